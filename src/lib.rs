@@ -1,0 +1,15 @@
+//! Impedance Lab: joint- and task-space impedance control of the Baxter dual-arm robot.
+//!
+//! Data flows one way: [`model`] (immutable description, from [`mjcf`]) → [`dynamics`] (kinematics, mass matrix,
+//! bias forces, constraints, integration over a preallocated [`dynamics::Data`]) → [`sim`] (the stepping interface
+//! shared by our engine and the optional MuJoCo backend) → control, rendering and the app (later issues).
+
+pub mod dynamics;
+pub mod mjcf;
+pub mod model;
+pub mod sim;
+
+#[cfg(feature = "mujoco")]
+pub mod mujoco;
+
+pub use model::Model;
