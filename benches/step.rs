@@ -1,1 +1,131 @@
-fn main() {}
+//! Simulation speed on the Baxter model: steps/s of our engine with zero torque and with a per-arm joint + task
+//! impedance controller computed every step; with `--features mujoco`, MuJoCo's `mj_step1`/`mj_step2` on the same
+//! XML with the same controller through the same [`Simulator`] interface; per-call cost of each algorithm.
+//!
+//! `cargo bench --bench step` (add `--features mujoco` for the side-by-side figures).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use impedance_lab::dynamics::{self, Engine};
+use impedance_lab::mjcf::{LoadOptions, load_file};
+use impedance_lab::sim::Simulator;
+use std::hint::black_box;
+use std::path::Path;
+
+const MODEL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/baxter/baxter.xml");
+const ARMS: [&str; 2] = ["right", "left"];
+const ARM_JOINTS: [&str; 7] = ["s0", "s1", "e0", "e1", "w0", "w1", "w2"];
+/// The report's Fig. 3 start posture (right arm; the left arm is given separately in PARAMETERS.md).
+const Q_RIGHT: [f64; 7] = [-0.511, 0.538, 1.561, 1.609, -0.009, 0.590, -0.017];
+const Q_LEFT: [f64; 7] = [0.467, 0.542, -1.560, 1.618, 0.012, 0.575, 0.023];
+
+/// Per-arm joint impedance about the start posture plus task-space position impedance holding the start point:
+/// τ = Kq(q0 − q) − Bq q̇ + Jpᵀ(Kp(p0 − p) − Bp ṗ), Kq = 5, Bq = 7, Kp = 60, Bp = 10 (Fig. 4's gains).
+struct Controller {
+    qadr: [[usize; 7]; 2],
+    q0: [[f64; 7]; 2],
+    site: [usize; 2],
+    p0: [[f64; 3]; 2],
+    jacp: Vec<f64>,
+    jacr: Vec<f64>,
+    ctrl: Vec<f64>,
+}
+
+impl Controller {
+    fn new(sim: &impl Simulator, model: &impedance_lab::Model) -> Self {
+        let mut qadr = [[0; 7]; 2];
+        for (a, arm) in ARMS.iter().enumerate() {
+            for (k, j) in ARM_JOINTS.iter().enumerate() {
+                let id = model.joint_id(&format!("{arm}_{j}")).expect("arm joint in model");
+                qadr[a][k] = model.joints[id].qpos_adr;
+            }
+        }
+        let site = [model.site_id("right_ee").expect("right_ee"), model.site_id("left_ee").expect("left_ee")];
+        let p0 = [sim.site_pose(site[0]).0, sim.site_pose(site[1]).0];
+        let nv = sim.nv();
+        Self { qadr, q0: [Q_RIGHT, Q_LEFT], site, p0, jacp: vec![0.0; 3 * nv], jacr: vec![0.0; 3 * nv], ctrl: vec![0.0; sim.nu()] }
+    }
+
+    /// Controls for the 14 motors (model order: right s0..w2, left s0..w2), from the state after step1.
+    fn update(&mut self, sim: &mut impl Simulator) {
+        let nv = sim.nv();
+        for a in 0..2 {
+            sim.site_jacobian(self.site[a], &mut self.jacp, &mut self.jacr);
+            let p = sim.site_pose(self.site[a]).0;
+            let (qpos, qvel) = (sim.qpos(), sim.qvel());
+            let mut f = [0.0; 3];
+            for r in 0..3 {
+                let pdot: f64 = (0..nv).map(|i| self.jacp[r * nv + i] * qvel[i]).sum();
+                f[r] = 60.0 * (self.p0[a][r] - p[r]) - 10.0 * pdot;
+            }
+            for k in 0..7 {
+                let i = self.qadr[a][k];
+                let task: f64 = (0..3).map(|r| self.jacp[r * nv + i] * f[r]).sum();
+                self.ctrl[7 * a + k] = 5.0 * (self.q0[a][k] - qpos[i]) - 7.0 * qvel[i] + task;
+            }
+        }
+        sim.set_ctrl(&self.ctrl);
+    }
+}
+
+fn start(sim: &mut impl Simulator, model: &impedance_lab::Model) {
+    let mut q = model.qpos0();
+    for (a, arm) in ARMS.iter().enumerate() {
+        for (k, j) in ARM_JOINTS.iter().enumerate() {
+            let id = model.joint_id(&format!("{arm}_{j}")).expect("arm joint");
+            q[model.joints[id].qpos_adr] = if a == 0 { Q_RIGHT[k] } else { Q_LEFT[k] };
+        }
+    }
+    sim.set_state(0.0, &q, &vec![0.0; model.nv]);
+}
+
+fn benches(c: &mut Criterion) {
+    let model = load_file(Path::new(MODEL), &LoadOptions::default()).expect("Baxter model loads").model;
+    let mut engine = Engine::new(model.clone());
+    start(&mut engine, &model);
+
+    let mut g = c.benchmark_group("step");
+    g.bench_function("ours/zero_torque", |b| b.iter(|| engine.step()));
+    start(&mut engine, &model);
+    let mut ctl = Controller::new(&engine, &model);
+    g.bench_function("ours/impedance", |b| {
+        b.iter(|| {
+            engine.step1();
+            ctl.update(&mut engine);
+            engine.step2();
+        })
+    });
+    #[cfg(feature = "mujoco")]
+    {
+        let meshes = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/baxter/meshes"));
+        let mut mj = impedance_lab::mujoco::MujocoSim::load(Path::new(MODEL), Some(meshes)).expect("MuJoCo loads");
+        start(&mut mj, &model);
+        g.bench_function("mujoco/zero_torque", |b| b.iter(|| mj.step()));
+        start(&mut mj, &model);
+        let mut ctl = Controller::new(&mj, &model);
+        g.bench_function("mujoco/impedance", |b| {
+            b.iter(|| {
+                mj.step1();
+                ctl.update(&mut mj);
+                mj.step2();
+            })
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("algorithm");
+    let (m, mut d) = (&engine.model, engine.data.clone());
+    let nv = m.nv;
+    let (mut jacp, mut jacr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
+    let site = m.site_id("right_ee").expect("right_ee");
+    g.bench_function("forward_kinematics", |b| b.iter(|| dynamics::forward_kinematics(m, &mut d)));
+    g.bench_function("crba", |b| b.iter(|| dynamics::crba(m, &mut d)));
+    g.bench_function("rnea_bias", |b| b.iter(|| dynamics::bias_forces(m, &mut d)));
+    g.bench_function("jacobian_site", |b| {
+        b.iter(|| dynamics::jacobian_site(m, &d, black_box(site), &mut jacp, &mut jacr))
+    });
+    g.bench_function("forward_dynamics", |b| b.iter(|| dynamics::forward(m, &mut d)));
+    g.finish();
+}
+
+criterion_group!(step, benches);
+criterion_main!(step);

@@ -1,8 +1,287 @@
-//! Rigid-body dynamics over a [`crate::Model`] with preallocated [`Data`].
+//! Rigid-body dynamics of a kinematic tree of hinge and slide joints over a [`crate::Model`] with preallocated
+//! [`Data`]: one algorithm per file, textbook names.
+//!
+//! - [`forward_kinematics`] (kinematics.rs): body/geom/site poses, motion subspaces, spatial inertias.
+//! - [`jacobian_site`], [`jacobian_body`], [`site_jacdot_qdot`] (jacobian.rs).
+//! - [`crba`] (crba.rs): mass matrix. [`rnea`] (rnea.rs): inverse dynamics and bias forces.
+//! - [`factor_ltdl`] / [`solve_ltdl`] (factor.rs): sparse factorisation along the tree.
+//! - constraint.rs: MuJoCo's soft joint limits. integrate.rs: Euler and RK4. forward.rs: the staged step.
+
+mod constraint;
+mod crba;
+mod data;
+mod factor;
+mod forward;
+mod integrate;
+mod jacobian;
+mod kinematics;
+mod rnea;
+pub mod spatial;
+
+pub use constraint::{LimitRows, SOLIMP, SOLREF, impedance};
+pub use crba::crba;
+pub use data::Data;
+pub use factor::{factor_ltdl, solve_ltdl};
+pub use forward::{
+    forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step, step1, step2,
+};
+pub use integrate::{euler, rk4};
+pub use jacobian::{jacobian_body, jacobian_point, jacobian_site, site_jacdot_qdot};
+pub use kinematics::forward_kinematics;
+pub use rnea::{bias_forces, passive_forces, rnea};
 
 use crate::Model;
+use crate::sim::Simulator;
 
-/// Fill the model constants that need dynamics: `dof_invweight0` = diag(M⁻¹) at qpos0 (as MuJoCo's `mj_setConst`).
+/// Fill the model constants that need dynamics (MuJoCo's `mj_setConst`): `dof_invweight0` = diag(M⁻¹) at qpos0,
+/// the scale of each joint-limit constraint's regulariser.
 pub fn set_constants(model: &mut Model) {
     model.dof_invweight0 = vec![1.0; model.nv];
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data);
+    crba(model, &mut data);
+    factor_ltdl(model, &data.qm, None, &mut data.qld);
+    let mut col = vec![0.0; model.nv];
+    for i in 0..model.nv {
+        col.fill(0.0);
+        col[i] = 1.0;
+        solve_ltdl(model, &data.qld, &mut col);
+        model.dof_invweight0[i] = col[i];
+    }
+}
+
+/// Our engine behind the [`Simulator`] interface: a model and its data.
+#[derive(Debug, Clone)]
+pub struct Engine {
+    pub model: Model,
+    pub data: Data,
+}
+
+impl Engine {
+    /// A simulation at qpos0, at rest, with position and velocity stages computed.
+    pub fn new(model: Model) -> Self {
+        let data = Data::new(&model);
+        let mut engine = Self { model, data };
+        forward(&engine.model, &mut engine.data);
+        engine
+    }
+}
+
+fn pose(p: &nalgebra::Vector3<f64>, r: &nalgebra::Matrix3<f64>) -> ([f64; 3], [f64; 9]) {
+    let mut m = [0.0; 9];
+    for i in 0..3 {
+        for j in 0..3 {
+            m[3 * i + j] = r[(i, j)];
+        }
+    }
+    ([p.x, p.y, p.z], m)
+}
+
+impl Simulator for Engine {
+    fn nq(&self) -> usize {
+        self.model.nq
+    }
+    fn nv(&self) -> usize {
+        self.model.nv
+    }
+    fn nu(&self) -> usize {
+        self.model.nu()
+    }
+    fn time(&self) -> f64 {
+        self.data.time
+    }
+    fn qpos(&self) -> &[f64] {
+        &self.data.qpos
+    }
+    fn qvel(&self) -> &[f64] {
+        &self.data.qvel
+    }
+    fn set_state(&mut self, time: f64, qpos: &[f64], qvel: &[f64]) {
+        self.data.time = time;
+        self.data.qpos.copy_from_slice(qpos);
+        self.data.qvel.copy_from_slice(qvel);
+        forward(&self.model, &mut self.data);
+    }
+    fn set_ctrl(&mut self, ctrl: &[f64]) {
+        self.data.ctrl.copy_from_slice(ctrl);
+    }
+    fn step1(&mut self) {
+        step1(&self.model, &mut self.data);
+    }
+    fn step2(&mut self) {
+        step2(&self.model, &mut self.data);
+    }
+    fn body_pose(&self, body: usize) -> ([f64; 3], [f64; 9]) {
+        pose(&self.data.xpos[body], &self.data.xmat[body])
+    }
+    fn site_pose(&self, site: usize) -> ([f64; 3], [f64; 9]) {
+        pose(&self.data.site_xpos[site], &self.data.site_xmat[site])
+    }
+    fn site_jacobian(&self, site: usize, jacp: &mut [f64], jacr: &mut [f64]) {
+        jacobian_site(&self.model, &self.data, site, jacp, jacr);
+    }
+    fn mass_matrix(&self, out: &mut [f64]) {
+        out.copy_from_slice(&self.data.qm);
+    }
+    fn bias(&self) -> &[f64] {
+        &self.data.qfrc_bias
+    }
+    fn passive(&self) -> &[f64] {
+        &self.data.qfrc_passive
+    }
+    fn qacc(&self) -> &[f64] {
+        &self.data.qacc
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod testmodel;
+
+#[cfg(test)]
+mod tests {
+    //! Engine invariants on a hand-built tree: M symmetric positive definite and equal to RNEA column by
+    //! column, Jacobians equal finite differences of FK, J̇q̇ equals the finite difference of J along q̇.
+    use super::*;
+
+    fn state(model: &Model, seed: u64) -> Data {
+        let mut rng = fastrand::Rng::with_seed(seed);
+        let mut data = Data::new(model);
+        for q in data.qpos.iter_mut() {
+            *q = rng.f64() * 2.0 - 1.0;
+        }
+        for v in data.qvel.iter_mut() {
+            *v = rng.f64() * 4.0 - 2.0;
+        }
+        forward(model, &mut data);
+        data
+    }
+
+    #[test]
+    fn mass_matrix_equals_rnea_columns_and_is_spd() {
+        let model = testmodel::tree_model();
+        let nv = model.nv;
+        for seed in 0..20 {
+            let mut data = state(&model, seed);
+            data.qvel.fill(0.0);
+            let mut tau0 = vec![0.0; nv];
+            let mut tau = vec![0.0; nv];
+            rnea(&model, &mut data, Some(&vec![0.0; nv]), &mut tau0);
+            for j in 0..nv {
+                let mut e = vec![0.0; nv];
+                e[j] = 1.0;
+                rnea(&model, &mut data, Some(&e), &mut tau);
+                for i in 0..nv {
+                    let col = tau[i] - tau0[i];
+                    assert!((col - data.qm[i * nv + j]).abs() < 1e-12, "M({i},{j}) {} vs {col}", data.qm[i * nv + j]);
+                    assert!((data.qm[i * nv + j] - data.qm[j * nv + i]).abs() < 1e-15);
+                }
+            }
+            let m = nalgebra::DMatrix::from_row_slice(nv, nv, &data.qm);
+            assert!(m.cholesky().is_some(), "M not positive definite at seed {seed}");
+        }
+    }
+
+    #[test]
+    fn sparse_factor_solves_like_dense() {
+        let model = testmodel::tree_model();
+        let nv = model.nv;
+        let data = state(&model, 7);
+        let m = nalgebra::DMatrix::from_row_slice(nv, nv, &data.qm);
+        let b = nalgebra::DVector::from_fn(nv, |i, _| (i as f64 * 0.7).sin());
+        let dense = m.clone().lu().solve(&b).expect("M invertible");
+        let mut x = b.as_slice().to_vec();
+        solve_ltdl(&model, &data.qld, &mut x);
+        for i in 0..nv {
+            assert!((x[i] - dense[i]).abs() < 1e-10 * dense.amax(), "{i}: {} vs {}", x[i], dense[i]);
+        }
+    }
+
+    #[test]
+    fn site_jacobian_equals_finite_differences() {
+        let model = testmodel::tree_model();
+        let nv = model.nv;
+        let eps = 1e-6;
+        for seed in 0..10 {
+            let data = state(&model, seed);
+            let (mut jacp, mut jacr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
+            jacobian_site(&model, &data, 0, &mut jacp, &mut jacr);
+            for j in 0..nv {
+                let mut plus = data.clone();
+                let mut minus = data.clone();
+                plus.qpos[j] += eps;
+                minus.qpos[j] -= eps;
+                forward_kinematics(&model, &mut plus);
+                forward_kinematics(&model, &mut minus);
+                let dp = (plus.site_xpos[0] - minus.site_xpos[0]) / (2.0 * eps);
+                // angular: R⁺ R⁻ᵀ ≈ I + [ω]× 2ε
+                let dr = plus.site_xmat[0] * minus.site_xmat[0].transpose();
+                let w = nalgebra::Vector3::new(dr[(2, 1)] - dr[(1, 2)], dr[(0, 2)] - dr[(2, 0)], dr[(1, 0)] - dr[(0, 1)]) / (4.0 * eps);
+                for r in 0..3 {
+                    assert!((jacp[r * nv + j] - dp[r]).abs() < 1e-8, "jacp[{r},{j}]");
+                    assert!((jacr[r * nv + j] - w[r]).abs() < 1e-8, "jacr[{r},{j}]");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn jacdot_qdot_equals_finite_difference_of_jacobian() {
+        let model = testmodel::tree_model();
+        let nv = model.nv;
+        let eps = 1e-6;
+        let data = state(&model, 3);
+        let (lin, ang) = site_jacdot_qdot(&model, &data, 0);
+        let jac_at = |sign: f64| {
+            let mut d = data.clone();
+            for i in 0..nv {
+                d.qpos[i] += sign * eps * d.qvel[i];
+            }
+            forward_kinematics(&model, &mut d);
+            let (mut jp, mut jr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
+            jacobian_site(&model, &d, 0, &mut jp, &mut jr);
+            (jp, jr)
+        };
+        let ((jp1, jr1), (jp0, jr0)) = (jac_at(1.0), jac_at(-1.0));
+        for r in 0..3 {
+            let (mut fd_lin, mut fd_ang) = (0.0, 0.0);
+            for i in 0..nv {
+                fd_lin += (jp1[r * nv + i] - jp0[r * nv + i]) / (2.0 * eps) * data.qvel[i];
+                fd_ang += (jr1[r * nv + i] - jr0[r * nv + i]) / (2.0 * eps) * data.qvel[i];
+            }
+            assert!((lin[r] - fd_lin).abs() < 1e-6, "lin {r}: {} vs {fd_lin}", lin[r]);
+            assert!((ang[r] - fd_ang).abs() < 1e-6, "ang {r}: {} vs {fd_ang}", ang[r]);
+        }
+    }
+
+    /// Largest |E(t) − E(0)| / E(0) of a free motion (no gravity, torque, limits) over 0.5 s at timestep h.
+    fn energy_drift(integrator: crate::model::Integrator, h: f64) -> f64 {
+        let mut model = testmodel::tree_model();
+        model.opt.gravity_m_per_s2.fill(0.0);
+        model.opt.limit_enabled = false;
+        model.opt.integrator = integrator;
+        model.opt.timestep_s = h;
+        let mut data = state(&model, 11);
+        let e0 = data.kinetic_energy();
+        let mut worst: f64 = 0.0;
+        let steps = (0.5 / h).round() as usize;
+        for _ in 0..steps {
+            step(&model, &mut data);
+            forward(&model, &mut data);
+            worst = worst.max((data.kinetic_energy() - e0).abs() / e0);
+        }
+        worst
+    }
+
+    #[test]
+    fn kinetic_energy_is_conserved_to_the_integrators_order() {
+        use crate::model::Integrator::{Euler, Rk4};
+        // semi-implicit Euler: first order, drift halves with the timestep
+        let (e1, e2) = (energy_drift(Euler, 1e-3), energy_drift(Euler, 5e-4));
+        assert!(e1 < 5e-2, "Euler drift {e1}");
+        assert!((e1 / e2 - 2.0).abs() < 0.5, "Euler order: {e1} / {e2}");
+        // RK4: fourth order, drift falls ~16× per halving
+        let (r1, r2) = (energy_drift(Rk4, 4e-3), energy_drift(Rk4, 2e-3));
+        assert!(r1 < 1e-6, "RK4 drift {r1}");
+        assert!(r1 / r2 > 10.0, "RK4 order: {r1} / {r2}");
+    }
 }

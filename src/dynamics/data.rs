@@ -1,0 +1,167 @@
+//! Preallocated per-simulation buffers (Pinocchio's `Data`, MuJoCo's `mjData`). Everything a step writes lives
+//! here, sized once from the [`Model`]; no step allocates.
+
+use super::constraint::LimitRows;
+use super::spatial::{Force, Inertia, Motion};
+use crate::Model;
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+#[derive(Debug, Clone)]
+pub struct Data {
+    /// Simulated time (s).
+    pub time: f64,
+    /// Joint positions (nq).
+    pub qpos: Vec<f64>,
+    /// Joint velocities (nv).
+    pub qvel: Vec<f64>,
+    /// Joint accelerations from the last forward dynamics (nv).
+    pub qacc: Vec<f64>,
+    /// Actuator controls (nu), torques for motors (times gear).
+    pub ctrl: Vec<f64>,
+    /// Generalised forces applied directly by the user (nv).
+    pub qfrc_applied: Vec<f64>,
+    /// Generalised forces of the actuators (nv).
+    pub qfrc_actuator: Vec<f64>,
+    /// Joint springs and dampers (nv).
+    pub qfrc_passive: Vec<f64>,
+    /// Coriolis, centrifugal and gravity forces: RNEA(q, q̇, 0) (nv).
+    pub qfrc_bias: Vec<f64>,
+    /// Everything but constraints: passive − bias + applied + actuator (nv).
+    pub qfrc_smooth: Vec<f64>,
+    /// Acceleration without constraints: M⁻¹ qfrc_smooth (nv).
+    pub qacc_smooth: Vec<f64>,
+    /// Joint-limit forces from the constraint solver (nv).
+    pub qfrc_constraint: Vec<f64>,
+
+    /// Body frames in the world (per body).
+    pub xpos: Vec<Vector3<f64>>,
+    pub xquat: Vec<UnitQuaternion<f64>>,
+    pub xmat: Vec<Matrix3<f64>>,
+    /// Body centre of mass and principal-axes frame in the world (per body).
+    pub xipos: Vec<Vector3<f64>>,
+    pub ximat: Vec<Matrix3<f64>>,
+    /// Joint anchor and axis in the world (per joint).
+    pub xanchor: Vec<Vector3<f64>>,
+    pub xaxis: Vec<Vector3<f64>>,
+    /// Geom and site frames in the world.
+    pub geom_xpos: Vec<Vector3<f64>>,
+    pub geom_xmat: Vec<Matrix3<f64>>,
+    pub site_xpos: Vec<Vector3<f64>>,
+    pub site_xmat: Vec<Matrix3<f64>>,
+
+    /// Motion subspace of each DoF: the spatial velocity of its body per unit q̇ (world frame, about the origin).
+    pub cdof: Vec<Motion>,
+    /// Its time derivative at the current velocity, ḋ = v ×ₘ cdof.
+    pub cdof_dot: Vec<Motion>,
+    /// Spatial inertia of each body (world frame, about the origin).
+    pub cinert: Vec<Inertia>,
+    /// Composite inertia of each body's subtree (CRBA).
+    pub crb: Vec<Inertia>,
+    /// Spatial velocity of each body.
+    pub cvel: Vec<Motion>,
+    /// Velocity-product spatial acceleration of each body (q̈ = 0, no gravity): what J̇q̇ is made of.
+    pub cacc_vp: Vec<Motion>,
+    /// RNEA scratch: spatial accelerations and forces per body.
+    pub(crate) rnea_acc: Vec<Motion>,
+    pub(crate) rnea_frc: Vec<Force>,
+
+    /// Joint-space mass matrix, dense nv×nv row-major, symmetric (both triangles filled).
+    pub qm: Vec<f64>,
+    /// Sparse LᵀDL factor of M (+ h·damping in the Euler step) in the same dense layout: row i holds L(i, j) for
+    /// the ancestors j of i, the diagonal holds D.
+    pub qld: Vec<f64>,
+    /// Whether `qld` currently holds M + h·diag(damping) rather than M.
+    pub(crate) qld_has_damping: bool,
+
+    /// Joint-limit constraint rows of the current state.
+    pub limits: LimitRows,
+
+    /// Last DoF of each body's kinematic chain (its own last DoF, else its nearest ancestor's): where a
+    /// Jacobian's DoF walk starts.
+    pub body_last_dof: Vec<Option<usize>>,
+    /// Joint damping per DoF, and whether any is non-zero (then Euler treats damping implicitly).
+    pub dof_damping: Vec<f64>,
+    pub has_damping: bool,
+    /// Scratch vectors (nv) for solves and integrators.
+    pub(crate) scratch: [Vec<f64>; 2],
+    pub(crate) rk4: super::integrate::Rk4Scratch,
+}
+
+impl Data {
+    pub fn new(model: &Model) -> Self {
+        let (nq, nv, nu, nb) = (model.nq, model.nv, model.nu(), model.bodies.len());
+        let nj = model.joints.len();
+        let mut body_last_dof = vec![None; nb];
+        for b in 1..nb {
+            let own = model.bodies[b].joints.clone().filter_map(|j| model.joints.get(j).map(|jt| jt.dof)).max();
+            body_last_dof[b] = own.or(body_last_dof[model.bodies[b].parent]);
+        }
+        let mut dof_damping = vec![0.0; nv];
+        for jnt in &model.joints {
+            dof_damping[jnt.dof] = jnt.damping;
+        }
+        let has_damping = dof_damping.iter().any(|&d| d > 0.0);
+        let mut data = Data {
+            time: 0.0,
+            qpos: model.qpos0(),
+            qvel: vec![0.0; nv],
+            qacc: vec![0.0; nv],
+            ctrl: vec![0.0; nu],
+            qfrc_applied: vec![0.0; nv],
+            qfrc_actuator: vec![0.0; nv],
+            qfrc_passive: vec![0.0; nv],
+            qfrc_bias: vec![0.0; nv],
+            qfrc_smooth: vec![0.0; nv],
+            qacc_smooth: vec![0.0; nv],
+            qfrc_constraint: vec![0.0; nv],
+            xpos: vec![Vector3::zeros(); nb],
+            xquat: vec![UnitQuaternion::identity(); nb],
+            xmat: vec![Matrix3::identity(); nb],
+            xipos: vec![Vector3::zeros(); nb],
+            ximat: vec![Matrix3::identity(); nb],
+            xanchor: vec![Vector3::zeros(); nj],
+            xaxis: vec![Vector3::zeros(); nj],
+            geom_xpos: vec![Vector3::zeros(); model.geoms.len()],
+            geom_xmat: vec![Matrix3::identity(); model.geoms.len()],
+            site_xpos: vec![Vector3::zeros(); model.sites.len()],
+            site_xmat: vec![Matrix3::identity(); model.sites.len()],
+            cdof: vec![Motion::ZERO; nv],
+            cdof_dot: vec![Motion::ZERO; nv],
+            cinert: vec![Inertia::ZERO; nb],
+            crb: vec![Inertia::ZERO; nb],
+            cvel: vec![Motion::ZERO; nb],
+            cacc_vp: vec![Motion::ZERO; nb],
+            rnea_acc: vec![Motion::ZERO; nb],
+            rnea_frc: vec![Force::ZERO; nb],
+            qm: vec![0.0; nv * nv],
+            qld: vec![0.0; nv * nv],
+            qld_has_damping: false,
+            limits: LimitRows::new(model),
+            body_last_dof,
+            dof_damping,
+            has_damping,
+            scratch: [vec![0.0; nv], vec![0.0; nv]],
+            rk4: super::integrate::Rk4Scratch::new(nq, nv),
+        };
+        data.qpos.resize(nq, 0.0);
+        data
+    }
+
+    /// Mass matrix entry M(i, j).
+    #[inline]
+    pub fn m(&self, nv: usize, i: usize, j: usize) -> f64 {
+        self.qm[i * nv + j]
+    }
+
+    /// Kinetic energy ½ q̇ᵀ M q̇ (needs [`super::crba`] at the current state).
+    pub fn kinetic_energy(&self) -> f64 {
+        let nv = self.qvel.len();
+        let mut e = 0.0;
+        for i in 0..nv {
+            for j in 0..nv {
+                e += self.qvel[i] * self.qm[i * nv + j] * self.qvel[j];
+            }
+        }
+        0.5 * e
+    }
+}

@@ -1,0 +1,90 @@
+//! The simulation step as named stages, in MuJoCo's order (`engine_forward.c`):
+//! position → velocity → actuation → acceleration → constraint → integrate.
+
+use super::Data;
+use super::constraint::{instantiate_limits, reference_limits, solve_limits};
+use super::crba::crba;
+use super::factor::{factor_ltdl, solve_ltdl};
+use super::integrate::{euler, rk4};
+use super::kinematics::forward_kinematics;
+use super::rnea::{bias_forces, passive_forces};
+use crate::Model;
+use crate::model::Integrator;
+
+/// Position stage: kinematics, mass matrix and its factor, which joint limits are violated.
+pub fn fwd_position(model: &Model, data: &mut Data) {
+    forward_kinematics(model, data);
+    crba(model, data);
+    factor_ltdl(model, &data.qm, None, &mut data.qld);
+    data.qld_has_damping = false;
+    instantiate_limits(model, data);
+}
+
+/// Velocity stage: Coriolis/centrifugal/gravity bias, passive spring-dampers, limit reference accelerations.
+pub fn fwd_velocity(model: &Model, data: &mut Data) {
+    bias_forces(model, data);
+    passive_forces(model, data);
+    reference_limits(model, data);
+}
+
+/// Actuation stage: motor torques gear · ctrl (clamped to `ctrlrange` when limited) on their joints.
+pub fn fwd_actuation(model: &Model, data: &mut Data) {
+    data.qfrc_actuator.fill(0.0);
+    for (a, act) in model.actuators.iter().enumerate() {
+        let mut u = data.ctrl[a];
+        if let Some((lo, hi)) = act.ctrlrange {
+            u = u.clamp(lo, hi);
+        }
+        data.qfrc_actuator[model.joints[act.joint].dof] += act.gear * u;
+    }
+}
+
+/// Acceleration stage: smooth forces and the unconstrained acceleration q̈₀ = M⁻¹ qfrc_smooth.
+pub fn fwd_acceleration(model: &Model, data: &mut Data) {
+    for i in 0..model.nv {
+        data.qfrc_smooth[i] = data.qfrc_passive[i] - data.qfrc_bias[i] + data.qfrc_applied[i] + data.qfrc_actuator[i];
+    }
+    data.qacc_smooth.copy_from_slice(&data.qfrc_smooth);
+    solve_ltdl(model, &data.qld, &mut data.qacc_smooth);
+}
+
+/// Constraint stage: joint-limit forces and the constrained acceleration.
+pub fn fwd_constraint(model: &Model, data: &mut Data) {
+    solve_limits(model, data);
+}
+
+/// Forward dynamics at the current state and controls (`mj_forward`).
+pub fn forward(model: &Model, data: &mut Data) {
+    fwd_position(model, data);
+    fwd_velocity(model, data);
+    fwd_actuation(model, data);
+    fwd_acceleration(model, data);
+    fwd_constraint(model, data);
+}
+
+/// `mj_step1`: everything that depends on position and velocity, so a controller can read M, J and bias.
+pub fn step1(model: &Model, data: &mut Data) {
+    fwd_position(model, data);
+    fwd_velocity(model, data);
+}
+
+/// `mj_step2`: actuation, acceleration, constraints, then integrate one timestep.
+pub fn step2(model: &Model, data: &mut Data) {
+    fwd_actuation(model, data);
+    fwd_acceleration(model, data);
+    fwd_constraint(model, data);
+    integrate(model, data);
+}
+
+/// One full step (`mj_step`).
+pub fn step(model: &Model, data: &mut Data) {
+    forward(model, data);
+    integrate(model, data);
+}
+
+fn integrate(model: &Model, data: &mut Data) {
+    match model.opt.integrator {
+        Integrator::Euler => euler(model, data),
+        Integrator::Rk4 => rk4(model, data),
+    }
+}

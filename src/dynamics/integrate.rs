@@ -1,0 +1,97 @@
+//! Time integration (MuJoCo's `mj_Euler`, `mj_RungeKutta`).
+
+use super::Data;
+use super::factor::{factor_ltdl, solve_ltdl};
+use super::forward::forward;
+use crate::Model;
+
+/// Semi-implicit Euler: q̇ ← q̇ + h q̈, q ← q + h q̇ (the new velocity). When joints have damping, q̈ is recomputed
+/// with the damping implicit, (M + h B) q̈ = qfrc_smooth + qfrc_constraint, as MuJoCo does.
+pub fn euler(model: &Model, data: &mut Data) {
+    let h = model.opt.timestep_s;
+    if data.has_damping {
+        for (i, s) in data.scratch[1].iter_mut().enumerate() {
+            *s = h * data.dof_damping[i];
+        }
+        factor_ltdl(model, &data.qm, Some(&data.scratch[1]), &mut data.qld);
+        data.qld_has_damping = true;
+        for i in 0..model.nv {
+            data.qacc[i] = data.qfrc_smooth[i] + data.qfrc_constraint[i];
+        }
+        solve_ltdl(model, &data.qld, &mut data.qacc);
+    }
+    for i in 0..model.nv {
+        data.qvel[i] += h * data.qacc[i];
+    }
+    integrate_pos(model, &mut data.qpos, &data.qvel, h);
+    data.time += h;
+}
+
+/// q ← q + h q̇ for hinge and slide joints.
+fn integrate_pos(model: &Model, qpos: &mut [f64], qvel: &[f64], h: f64) {
+    for jnt in &model.joints {
+        qpos[jnt.qpos_adr] += h * qvel[jnt.dof];
+    }
+}
+
+/// Buffers of the Runge-Kutta stages.
+#[derive(Debug, Clone)]
+pub struct Rk4Scratch {
+    qpos0: Vec<f64>,
+    qvel0: Vec<f64>,
+    k_qvel: [Vec<f64>; 4],
+    k_qacc: [Vec<f64>; 4],
+}
+
+impl Rk4Scratch {
+    pub fn new(nq: usize, nv: usize) -> Self {
+        let z = || vec![0.0; nv];
+        Self { qpos0: vec![0.0; nq], qvel0: z(), k_qvel: [z(), z(), z(), z()], k_qacc: [z(), z(), z(), z()] }
+    }
+}
+
+/// Classic 4th-order Runge-Kutta on (q, q̇) with the controls held; the first stage reuses the accelerations of
+/// the forward dynamics already computed at the start of the step.
+pub fn rk4(model: &Model, data: &mut Data) {
+    const A: [[f64; 3]; 3] = [[0.5, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 1.0]];
+    const B: [f64; 4] = [1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0];
+    const C: [f64; 3] = [0.5, 0.5, 1.0];
+    let h = model.opt.timestep_s;
+    let t0 = data.time;
+    let mut s = std::mem::replace(&mut data.rk4, Rk4Scratch::new(0, 0));
+    s.qpos0.copy_from_slice(&data.qpos);
+    s.qvel0.copy_from_slice(&data.qvel);
+    s.k_qvel[0].copy_from_slice(&data.qvel);
+    s.k_qacc[0].copy_from_slice(&data.qacc);
+    for stage in 1..4 {
+        for i in 0..model.nv {
+            let (mut dv, mut dq) = (0.0, 0.0);
+            for (j, a) in A[stage - 1].iter().enumerate().take(stage) {
+                dv += a * s.k_qacc[j][i];
+                dq += a * s.k_qvel[j][i];
+            }
+            data.qvel[i] = s.qvel0[i] + h * dv;
+            data.scratch[0][i] = dq;
+        }
+        data.qpos.copy_from_slice(&s.qpos0);
+        integrate_pos(model, &mut data.qpos, &data.scratch[0], h);
+        data.time = t0 + C[stage - 1] * h;
+        forward(model, data);
+        s.k_qvel[stage].copy_from_slice(&data.qvel);
+        s.k_qacc[stage].copy_from_slice(&data.qacc);
+    }
+    for i in 0..model.nv {
+        let (mut dv, mut dq) = (0.0, 0.0);
+        for k in 0..4 {
+            dv += B[k] * s.k_qacc[k][i];
+            dq += B[k] * s.k_qvel[k][i];
+        }
+        data.qvel[i] = s.qvel0[i] + h * dv;
+        data.qacc[i] = dv;
+        data.scratch[0][i] = dq;
+    }
+    data.qpos.copy_from_slice(&s.qpos0);
+    integrate_pos(model, &mut data.qpos, &data.scratch[0], h);
+    data.time = t0 + h;
+    data.rk4 = s;
+}
