@@ -1,0 +1,426 @@
+//! MuJoCo 4.0.1 backend (feature `mujoco`): a safe owner of one `mjModel`/`mjData` pair implementing
+//! [`Simulator`], the reference our engine ([`crate::dynamics`]) is cross-checked against.
+//!
+//! Loading goes through MuJoCo's model specification (`mj_parseXML` → optional `meshdir` override →
+//! `mj_compile`), so the XML file is read in place (its includes and relative paths resolve as MuJoCo does) and
+//! the mesh directory can still point elsewhere (`shared/assets/baxter/meshes`).
+//!
+//! All `unsafe` is in this file and [`ffi`]; each block states why it is sound. The invariants it relies on:
+//! `model` and `data` are non-null, were made by `mj_compile`/`mj_makeData` for each other, are owned only by
+//! this value and are freed once in [`Drop`]; every array read is one MuJoCo allocated with the model's sizes.
+
+mod ffi;
+
+use crate::sim::Simulator;
+use std::ffi::{CStr, CString, c_char, c_int};
+use std::os::unix::ffi::OsStrExt;
+use std::path::{Path, PathBuf};
+
+/// MuJoCo's error buffer size (its own examples use 1000).
+const ERROR_LEN: usize = 1000;
+
+#[derive(Debug, thiserror::Error)]
+pub enum MujocoError {
+    /// Parsing or compiling the model failed; `message` is MuJoCo's error string.
+    #[error("MuJoCo cannot load {path}: {message}")]
+    Load { path: PathBuf, message: String },
+    #[error("path contains a NUL byte: {0}")]
+    NulInPath(PathBuf),
+    #[error("cannot resolve mesh directory {path}: {source}")]
+    MeshDir {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("mj_makeData failed for {0}")]
+    MakeData(PathBuf),
+}
+
+/// A joint as MuJoCo compiled it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointInfo {
+    pub name: String,
+    /// `mjtJoint`: 0 free, 1 ball, 2 slide, 3 hinge.
+    pub kind: i32,
+    pub qpos_adr: usize,
+    pub dof_adr: usize,
+    /// `Some((lower, upper))` when the joint is limited (`jnt_limited`, `jnt_range`).
+    pub range: Option<(f64, f64)>,
+}
+
+/// One MuJoCo model with its data. Not `Sync` (MuJoCo's `mjData` has scratch memory); `Send` because the pair
+/// is owned exclusively and MuJoCo keeps no thread-local or global state tied to it.
+pub struct MujocoSim {
+    model: *mut ffi::mjModel,
+    data: *mut ffi::mjData,
+}
+
+// SAFETY: `model`/`data` are heap allocations owned only by this value (no aliasing handles exist); MuJoCo
+// functions on a model/data pair have no thread affinity, so moving the owner to another thread is sound.
+unsafe impl Send for MujocoSim {}
+
+/// Version of the linked library, e.g. `"4.0.1"`.
+pub fn version_string() -> String {
+    // SAFETY: mj_versionString returns a pointer to a static NUL-terminated string.
+    unsafe { CStr::from_ptr(ffi::mj_versionString()) }
+        .to_string_lossy()
+        .into_owned()
+}
+
+fn c_path(path: &Path) -> Result<CString, MujocoError> {
+    CString::new(path.as_os_str().as_bytes())
+        .map_err(|_| MujocoError::NulInPath(path.to_path_buf()))
+}
+
+fn error_string(buf: &[c_char]) -> String {
+    let bytes: Vec<u8> = buf
+        .iter()
+        .take_while(|&&c| c != 0)
+        .map(|&c| c as u8)
+        .collect();
+    String::from_utf8_lossy(&bytes).trim().to_string()
+}
+
+impl MujocoSim {
+    /// Load an MJCF file; `mesh_dir` overrides the compiler's `meshdir` (made absolute against the current
+    /// directory when relative). The data is reset and `mj_forward` has run, so poses and M are valid.
+    pub fn load(xml_path: &Path, mesh_dir: Option<&Path>) -> Result<Self, MujocoError> {
+        let load_err = |message: String| MujocoError::Load {
+            path: xml_path.to_path_buf(),
+            message,
+        };
+        let c_xml = c_path(xml_path)?;
+        let c_mesh = match mesh_dir {
+            Some(dir) => {
+                let abs = std::path::absolute(dir).map_err(|source| MujocoError::MeshDir {
+                    path: dir.to_path_buf(),
+                    source,
+                })?;
+                Some(c_path(&abs)?)
+            }
+            None => None,
+        };
+        let mut err = [0 as c_char; ERROR_LEN];
+        // SAFETY: c_xml is NUL-terminated; a null VFS is allowed; err is writable for ERROR_LEN bytes.
+        let spec = unsafe {
+            ffi::mj_parseXML(
+                c_xml.as_ptr(),
+                std::ptr::null(),
+                err.as_mut_ptr(),
+                ERROR_LEN as c_int,
+            )
+        };
+        if spec.is_null() {
+            return Err(load_err(error_string(&err)));
+        }
+        // SAFETY: spec is a valid mjSpec from mj_parseXML, deleted once below; its `compiler.meshdir` is the
+        // mjString that mjs_setString expects, and c_mesh is NUL-terminated (MuJoCo copies it).
+        let model = unsafe {
+            if let Some(dir) = &c_mesh {
+                ffi::mjs_setString((*spec).compiler.meshdir, dir.as_ptr());
+            }
+            let model = ffi::mj_compile(spec, std::ptr::null());
+            let message = if model.is_null() {
+                CStr::from_ptr(ffi::mjs_getError(spec))
+                    .to_string_lossy()
+                    .into_owned()
+            } else {
+                String::new()
+            };
+            ffi::mj_deleteSpec(spec);
+            if model.is_null() {
+                return Err(load_err(message));
+            }
+            model
+        };
+        // SAFETY: model is a valid compiled model.
+        let data = unsafe { ffi::mj_makeData(model) };
+        if data.is_null() {
+            // SAFETY: model is valid and not used afterwards.
+            unsafe { ffi::mj_deleteModel(model) };
+            return Err(MujocoError::MakeData(xml_path.to_path_buf()));
+        }
+        let mut sim = Self { model, data };
+        sim.reset();
+        Ok(sim)
+    }
+
+    fn m(&self) -> &ffi::mjModel {
+        // SAFETY: non-null, valid for self's lifetime (module invariant); mutated only through &mut self.
+        unsafe { &*self.model }
+    }
+
+    fn d(&self) -> &ffi::mjData {
+        // SAFETY: as for m().
+        unsafe { &*self.data }
+    }
+
+    /// A MuJoCo array of `len` numbers as a slice borrowed from `self`.
+    fn slice<T>(&self, ptr: *const T, len: usize) -> &[T] {
+        if len == 0 {
+            return &[];
+        }
+        // SAFETY: callers pass a model/data array pointer with its documented length (module invariant); the
+        // memory lives as long as self and is not written while the shared borrow lasts.
+        unsafe { std::slice::from_raw_parts(ptr, len) }
+    }
+
+    fn slice_mut<T>(&mut self, ptr: *mut T, len: usize) -> &mut [T] {
+        if len == 0 {
+            return &mut [];
+        }
+        // SAFETY: as slice(); the exclusive borrow of self makes this the only access.
+        unsafe { std::slice::from_raw_parts_mut(ptr, len) }
+    }
+
+    /// Reset to `qpos0`, zero velocity and time (`mj_resetData`), then `mj_forward`.
+    pub fn reset(&mut self) {
+        // SAFETY: valid model/data pair (module invariant).
+        unsafe {
+            ffi::mj_resetData(self.model, self.data);
+            ffi::mj_forward(self.model, self.data);
+        }
+    }
+
+    /// Recompute everything from the current state without integrating (`mj_forward`).
+    pub fn forward(&mut self) {
+        // SAFETY: valid model/data pair.
+        unsafe { ffi::mj_forward(self.model, self.data) }
+    }
+
+    fn name2id(&self, kind: ffi::mjtObj, name: &str) -> Option<usize> {
+        let name = CString::new(name).ok()?;
+        // SAFETY: valid model; name is NUL-terminated.
+        let id = unsafe { ffi::mj_name2id(self.model, kind as c_int, name.as_ptr()) };
+        usize::try_from(id).ok()
+    }
+
+    fn id2name(&self, kind: ffi::mjtObj, id: usize) -> Option<String> {
+        // SAFETY: valid model; MuJoCo checks the id range and returns null for unknown/unnamed objects, else a
+        // NUL-terminated string inside the model's name buffer.
+        let ptr = unsafe { ffi::mj_id2name(self.model, kind as c_int, c_int::try_from(id).ok()?) };
+        if ptr.is_null() {
+            return None;
+        }
+        // SAFETY: non-null, NUL-terminated, lives as long as the model.
+        Some(
+            unsafe { CStr::from_ptr(ptr) }
+                .to_string_lossy()
+                .into_owned(),
+        )
+    }
+
+    pub fn body_id(&self, name: &str) -> Option<usize> {
+        self.name2id(ffi::mjtObj_mjOBJ_BODY, name)
+    }
+    pub fn joint_id(&self, name: &str) -> Option<usize> {
+        self.name2id(ffi::mjtObj_mjOBJ_JOINT, name)
+    }
+    pub fn site_id(&self, name: &str) -> Option<usize> {
+        self.name2id(ffi::mjtObj_mjOBJ_SITE, name)
+    }
+    pub fn actuator_id(&self, name: &str) -> Option<usize> {
+        self.name2id(ffi::mjtObj_mjOBJ_ACTUATOR, name)
+    }
+    pub fn body_name(&self, id: usize) -> Option<String> {
+        self.id2name(ffi::mjtObj_mjOBJ_BODY, id)
+    }
+    pub fn site_name(&self, id: usize) -> Option<String> {
+        self.id2name(ffi::mjtObj_mjOBJ_SITE, id)
+    }
+    pub fn actuator_name(&self, id: usize) -> Option<String> {
+        self.id2name(ffi::mjtObj_mjOBJ_ACTUATOR, id)
+    }
+
+    /// Index into qpos of the named joint.
+    pub fn joint_qpos_adr(&self, name: &str) -> Option<usize> {
+        self.joint_id(name).map(|j| self.joint(j).qpos_adr)
+    }
+    /// Index into qvel of the named joint.
+    pub fn joint_dof_adr(&self, name: &str) -> Option<usize> {
+        self.joint_id(name).map(|j| self.joint(j).dof_adr)
+    }
+
+    /// Joint `id` (panics when out of range).
+    pub fn joint(&self, id: usize) -> JointInfo {
+        assert!(
+            id < self.njnt(),
+            "joint {id} out of range (njnt = {})",
+            self.njnt()
+        );
+        let m = self.m();
+        let n = self.njnt();
+        let limited = self.slice(m.jnt_limited, n)[id];
+        let range = self.slice(m.jnt_range, 2 * n);
+        JointInfo {
+            name: self
+                .id2name(ffi::mjtObj_mjOBJ_JOINT, id)
+                .unwrap_or_default(),
+            kind: self.slice(m.jnt_type, n)[id],
+            qpos_adr: self.slice(m.jnt_qposadr, n)[id] as usize,
+            dof_adr: self.slice(m.jnt_dofadr, n)[id] as usize,
+            range: limited.then(|| (range[2 * id], range[2 * id + 1])),
+        }
+    }
+
+    /// All joints in model order.
+    pub fn joints(&self) -> Vec<JointInfo> {
+        (0..self.njnt()).map(|j| self.joint(j)).collect()
+    }
+
+    pub fn model_nbody(&self) -> usize {
+        self.m().nbody as usize
+    }
+    pub fn njnt(&self) -> usize {
+        self.m().njnt as usize
+    }
+    pub fn nsite(&self) -> usize {
+        self.m().nsite as usize
+    }
+    /// `opt.timestep` in seconds.
+    pub fn timestep(&self) -> f64 {
+        self.m().opt.timestep
+    }
+    /// Number of detected contacts after the last forward/step.
+    pub fn ncon(&self) -> usize {
+        self.d().ncon as usize
+    }
+    /// Number of active constraint rows (joint limits, contacts, ...) after the last forward/step.
+    pub fn nefc(&self) -> usize {
+        self.d().nefc as usize
+    }
+    /// Constraint forces in joint space (`qfrc_constraint`), length nv.
+    pub fn qfrc_constraint(&self) -> &[f64] {
+        self.slice(self.d().qfrc_constraint, self.nv())
+    }
+    /// Current controls, length nu.
+    pub fn ctrl(&self) -> &[f64] {
+        self.slice(self.d().ctrl, self.nu())
+    }
+    /// World-frame Jacobian of the body frame origin (`mj_jacBody`): 3×nv each, row-major.
+    pub fn body_jacobian(&self, body: usize, jacp: &mut [f64], jacr: &mut [f64]) {
+        assert!(body < self.model_nbody(), "body {body} out of range");
+        let nv = self.nv();
+        assert!(
+            jacp.len() >= 3 * nv && jacr.len() >= 3 * nv,
+            "Jacobian buffers must hold 3×nv"
+        );
+        // SAFETY: valid model/data; buffers hold 3×nv numbers; body id checked.
+        unsafe {
+            ffi::mj_jacBody(
+                self.model,
+                self.data,
+                jacp.as_mut_ptr(),
+                jacr.as_mut_ptr(),
+                body as c_int,
+            )
+        }
+    }
+}
+
+impl Drop for MujocoSim {
+    fn drop(&mut self) {
+        // SAFETY: both were allocated by MuJoCo for this value and are freed exactly once; data before model.
+        unsafe {
+            ffi::mj_deleteData(self.data);
+            ffi::mj_deleteModel(self.model);
+        }
+    }
+}
+
+impl Simulator for MujocoSim {
+    fn nq(&self) -> usize {
+        self.m().nq as usize
+    }
+    fn nv(&self) -> usize {
+        self.m().nv as usize
+    }
+    fn nu(&self) -> usize {
+        self.m().nu as usize
+    }
+    fn time(&self) -> f64 {
+        self.d().time
+    }
+    fn qpos(&self) -> &[f64] {
+        self.slice(self.d().qpos, self.nq())
+    }
+    fn qvel(&self) -> &[f64] {
+        self.slice(self.d().qvel, self.nv())
+    }
+    fn set_state(&mut self, time: f64, qpos: &[f64], qvel: &[f64]) {
+        let (nq, nv) = (self.nq(), self.nv());
+        assert_eq!(qpos.len(), nq, "qpos length");
+        assert_eq!(qvel.len(), nv, "qvel length");
+        let (pq, pv) = (self.d().qpos, self.d().qvel);
+        self.slice_mut(pq, nq).copy_from_slice(qpos);
+        self.slice_mut(pv, nv).copy_from_slice(qvel);
+        // SAFETY: exclusive access through &mut self; data is valid.
+        unsafe { (*self.data).time = time };
+        self.forward();
+    }
+    fn set_ctrl(&mut self, ctrl: &[f64]) {
+        let nu = self.nu();
+        assert_eq!(ctrl.len(), nu, "ctrl length");
+        let p = self.d().ctrl;
+        self.slice_mut(p, nu).copy_from_slice(ctrl);
+    }
+    fn step1(&mut self) {
+        // SAFETY: valid model/data pair.
+        unsafe { ffi::mj_step1(self.model, self.data) }
+    }
+    fn step2(&mut self) {
+        // SAFETY: valid model/data pair.
+        unsafe { ffi::mj_step2(self.model, self.data) }
+    }
+    fn step(&mut self) {
+        // SAFETY: valid model/data pair.
+        unsafe { ffi::mj_step(self.model, self.data) }
+    }
+    fn body_pose(&self, body: usize) -> ([f64; 3], [f64; 9]) {
+        let n = self.model_nbody();
+        assert!(body < n, "body {body} out of range (nbody = {n})");
+        let pos = &self.slice(self.d().xpos, 3 * n)[3 * body..3 * body + 3];
+        let mat = &self.slice(self.d().xmat, 9 * n)[9 * body..9 * body + 9];
+        (pos.try_into().expect("3"), mat.try_into().expect("9"))
+    }
+    fn site_pose(&self, site: usize) -> ([f64; 3], [f64; 9]) {
+        let n = self.nsite();
+        assert!(site < n, "site {site} out of range (nsite = {n})");
+        let pos = &self.slice(self.d().site_xpos, 3 * n)[3 * site..3 * site + 3];
+        let mat = &self.slice(self.d().site_xmat, 9 * n)[9 * site..9 * site + 9];
+        (pos.try_into().expect("3"), mat.try_into().expect("9"))
+    }
+    fn site_jacobian(&self, site: usize, jacp: &mut [f64], jacr: &mut [f64]) {
+        assert!(site < self.nsite(), "site {site} out of range");
+        let nv = self.nv();
+        assert!(
+            jacp.len() >= 3 * nv && jacr.len() >= 3 * nv,
+            "Jacobian buffers must hold 3×nv"
+        );
+        // SAFETY: valid model/data; buffers hold 3×nv numbers; site id checked. mj_jacSite only reads m and d.
+        unsafe {
+            ffi::mj_jacSite(
+                self.model,
+                self.data,
+                jacp.as_mut_ptr(),
+                jacr.as_mut_ptr(),
+                site as c_int,
+            )
+        }
+    }
+    fn mass_matrix(&self, out: &mut [f64]) {
+        let nv = self.nv();
+        assert!(out.len() >= nv * nv, "mass matrix buffer must hold nv×nv");
+        // SAFETY: valid model/data; out holds nv×nv numbers. mj_fullM (4.0: takes mjData) only reads d's M.
+        unsafe { ffi::mj_fullM(self.model, self.data, out.as_mut_ptr()) }
+    }
+    fn bias(&self) -> &[f64] {
+        self.slice(self.d().qfrc_bias, self.nv())
+    }
+    fn passive(&self) -> &[f64] {
+        self.slice(self.d().qfrc_passive, self.nv())
+    }
+    fn qacc(&self) -> &[f64] {
+        self.slice(self.d().qacc, self.nv())
+    }
+}
