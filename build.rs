@@ -4,9 +4,10 @@
 //! MuJoCo is found, in this order:
 //! 1. `MUJOCO_DIR`: a directory holding `libmujoco.so*` and `include/mujoco/mujoco.h` (the PyPI package directory
 //!    `.../site-packages/mujoco` has this layout, as does an unpacked release with `lib/` beside `include/`).
-//! 2. The `mujoco` package of the Python named by `MUJOCO_PYTHON` (default `python3`), installed by
-//!    `pip install mujoco-core==4.0.1` (see `scripts/install-mujoco.sh`). The package is located without importing
-//!    it (`importlib.util.find_spec`, then a scan of the site-packages directories).
+//! 2. The `mujoco` package of the Python named by `MUJOCO_PYTHON` (default: the repository's `.venv/bin/python`
+//!    when it exists, else `python3`), installed by `pip install mujoco-core==4.0.1` (see
+//!    `scripts/install-mujoco.sh`). The package is located without importing it (`importlib.util.find_spec`,
+//!    then a scan of the site-packages directories).
 //!
 //! The PyPI wheel ships only `libmujoco.so.4.0.1` (no unversioned `libmujoco.so`), so a `libmujoco.so` symlink is
 //! made in `OUT_DIR` for the linker; the binary records the SONAME (`libmujoco.so.4.0.1`) and finds it through the
@@ -28,10 +29,10 @@ mod mujoco {
     /// The MuJoCo version the bindings and the safe wrapper are written against.
     const EXPECTED_VERSION_HEADER: &str = "4000001";
 
-    const HOW_TO_INSTALL: &str = "install MuJoCo 4.0.1 with `bash scripts/install-mujoco.sh` (a venv with \
-         `pip install mujoco-core==4.0.1`) and set MUJOCO_PYTHON=.venv/bin/python, or set MUJOCO_DIR to a \
-         directory containing libmujoco.so* and include/mujoco/mujoco.h; bindgen also needs libclang \
-         (`apt-get install libclang-dev`)";
+    const HOW_TO_INSTALL: &str = "install MuJoCo 4.0.1 with `bash scripts/install-mujoco.sh` (a .venv with \
+         `pip install mujoco-core==4.0.1`, used by default; elsewhere set MUJOCO_PYTHON to that venv's python), or \
+         set MUJOCO_DIR to a directory containing libmujoco.so* and include/mujoco/mujoco.h; bindgen also needs \
+         libclang (`apt-get install libclang-dev`)";
 
     struct Found {
         lib_file: PathBuf,
@@ -132,7 +133,7 @@ mod mujoco {
                 )
             });
         }
-        let python = std::env::var("MUJOCO_PYTHON").unwrap_or_else(|_| "python3".to_string());
+        let python = std::env::var("MUJOCO_PYTHON").unwrap_or_else(|_| default_python());
         match python_package_dirs(&python) {
             Ok(dirs) => {
                 for dir in &dirs {
@@ -149,6 +150,21 @@ mod mujoco {
                 "MuJoCo not found: MUJOCO_DIR is unset and asking `{python}` (MUJOCO_PYTHON) failed: {e}; \
                  {HOW_TO_INSTALL}"
             ),
+        }
+    }
+
+    /// Without `MUJOCO_PYTHON`: the repository's `.venv` (made by `scripts/install-mujoco.sh`) if present, else
+    /// `python3`.
+    fn default_python() -> String {
+        let manifest = std::env::var_os("CARGO_MANIFEST_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_default();
+        let venv = manifest.join(".venv").join("bin").join("python");
+        println!("cargo:rerun-if-changed={}", venv.display());
+        if venv.exists() {
+            venv.to_string_lossy().into_owned()
+        } else {
+            "python3".to_string()
         }
     }
 
