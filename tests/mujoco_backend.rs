@@ -76,6 +76,7 @@ fn load_failures_are_errors() {
         .expect("malformed XML must be an error");
     assert!(matches!(err, MujocoError::Load { .. }));
     let text = err.to_string();
+    println!("malformed XML: {text}");
     assert!(
         text.contains("malformed.xml") && text.len() > "MuJoCo cannot load ".len() + 20,
         "{text}"

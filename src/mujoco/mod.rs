@@ -34,6 +34,9 @@ pub enum MujocoError {
     },
     #[error("mj_makeData failed for {0}")]
     MakeData(PathBuf),
+    /// The linked library is not the version the bindings were generated from.
+    #[error("libmujoco reports version {library}, the headers used for the bindings are {headers}")]
+    Version { library: i32, headers: u32 },
 }
 
 /// A joint as MuJoCo compiled it.
@@ -85,6 +88,14 @@ impl MujocoSim {
     /// Load an MJCF file; `mesh_dir` overrides the compiler's `meshdir` (made absolute against the current
     /// directory when relative). The data is reset and `mj_forward` has run, so poses and M are valid.
     pub fn load(xml_path: &Path, mesh_dir: Option<&Path>) -> Result<Self, MujocoError> {
+        // SAFETY: mj_version has no preconditions.
+        let library = unsafe { ffi::mj_version() };
+        if u32::try_from(library).ok() != Some(ffi::mjVERSION_HEADER) {
+            return Err(MujocoError::Version {
+                library,
+                headers: ffi::mjVERSION_HEADER,
+            });
+        }
         let load_err = |message: String| MujocoError::Load {
             path: xml_path.to_path_buf(),
             message,
@@ -121,9 +132,12 @@ impl MujocoSim {
             }
             let model = ffi::mj_compile(spec, std::ptr::null());
             let message = if model.is_null() {
-                CStr::from_ptr(ffi::mjs_getError(spec))
-                    .to_string_lossy()
-                    .into_owned()
+                let e = ffi::mjs_getError(spec);
+                if e.is_null() {
+                    String::from("mj_compile failed")
+                } else {
+                    CStr::from_ptr(e).to_string_lossy().into_owned()
+                }
             } else {
                 String::new()
             };
