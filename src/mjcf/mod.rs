@@ -1,10 +1,37 @@
 //! MJCF (MuJoCo XML) loader: parses with roxmltree and compiles into a [`crate::Model`].
 //!
-//! API contract (implemented in this module's files):
+//! API contract:
 //! - [`load_file`] reads a file; [`load_str`] parses text with a source name used in messages.
 //! - Errors are [`MjcfError`] naming file, line:column, element and attribute; unknown elements/attributes become
 //!   [`Warning`]s in [`Loaded::warnings`].
 //! - At the end the loader calls [`crate::dynamics::set_constants`] to fill model constants (`dof_invweight0`).
+//!
+//! Supported subset and decisions (MuJoCo's semantics unless said otherwise):
+//! - `<compiler>`: angle (default degree), meshdir/assetdir, eulerseq, autolimits, inertiafromgeom,
+//!   inertiagrouprange, boundmass, boundinertia, balanceinertia, settotalmass, discardvisual, strippath;
+//!   fusestatic="true" warns (bodies are kept); texture/mesh-processing settings are ignored silently.
+//! - `<option>`: timestep, gravity, integrator (Euler, RK4; implicit/implicitfast load as Euler with a warning),
+//!   flags contact/limit/gravity; any other option attribute or non-default flag warns.
+//! - Bodies, inertials (diaginertia / fullinertia), hinge and slide joints, primitive and mesh geoms, sites,
+//!   meshes (files are not read), materials, default classes with class/childclass, `<motor>` actuators.
+//! - Other actuator types (`general`, `position`, ...) are skipped with a warning so the tree still loads.
+//! - Errors ([`MjcfError::Unsupported`]): ball/free joints, `freejoint`, tendons, equality constraints,
+//!   `include`, `frame`/`composite`/`replicate`/`attach` in bodies, hfield/sdf geoms, mesh fitting, non-joint
+//!   motor transmissions.
+//! - Deliberately ignored without a warning: `size`, `visual`, `statistic`, `contact` (contacts are not simulated;
+//!   an enabled contact flag warns once), cameras, lights, textures; rendering/contact-only attributes.
+//!   `sensor`, `keyframe`, `custom`, `extension`, `deformable` warn with the number of skipped elements.
+
+mod compile;
+mod defaults;
+mod error;
+mod inertia;
+mod orientation;
+mod parse;
+#[cfg(test)]
+mod tests;
+
+pub use error::{MjcfError, Warning};
 
 use crate::Model;
 use std::path::{Path, PathBuf};
@@ -23,45 +50,50 @@ pub struct Loaded {
     pub warnings: Vec<Warning>,
 }
 
-/// Something the loader skipped (unknown element or attribute), with where it was.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Warning {
-    pub file: String,
-    pub line: u32,
-    pub column: u32,
-    pub message: String,
-}
-
-impl std::fmt::Display for Warning {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}:{}:{}: {}", self.file, self.line, self.column, self.message)
-    }
-}
-
-#[derive(Debug, thiserror::Error)]
-pub enum MjcfError {
-    #[error("{file}: cannot read: {source}")]
-    Io {
-        file: String,
-        #[source]
-        source: std::io::Error,
-    },
-    #[error("{file}:{line}:{column}: {message}")]
-    Invalid { file: String, line: u32, column: u32, message: String },
-}
-
 pub fn load_file(path: &Path, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|source| MjcfError::Io { file: path.display().to_string(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| MjcfError::Io {
+        file: path.display().to_string(),
+        source,
+    })?;
     let base_dir = path.parent().unwrap_or(Path::new("."));
     load_str(&text, &path.display().to_string(), base_dir, opts)
 }
 
-pub fn load_str(_xml: &str, source_name: &str, _base_dir: &Path, _opts: &LoadOptions) -> Result<Loaded, MjcfError> {
-    Err(MjcfError::Invalid {
-        file: source_name.to_string(),
-        line: 1,
-        column: 1,
-        message: "MJCF loader not implemented yet".into(),
+/// Parse and compile MJCF text. `source_name` names the text in messages; `base_dir` is the directory the
+/// compiler's `meshdir` is resolved against.
+pub fn load_str(
+    xml: &str,
+    source_name: &str,
+    base_dir: &Path,
+    opts: &LoadOptions,
+) -> Result<Loaded, MjcfError> {
+    let popts = roxmltree::ParsingOptions {
+        allow_dtd: false,
+        nodes_limit: 1_000_000,
+        ..Default::default()
+    };
+    let doc = roxmltree::Document::parse_with_options(xml, popts).map_err(|e| {
+        let p = e.pos();
+        MjcfError::Xml {
+            file: source_name.to_string(),
+            line: p.row,
+            column: p.col,
+            message: e.to_string(),
+        }
+    })?;
+    let mut ctx = parse::Ctx {
+        file: source_name,
+        doc: &doc,
+        warnings: Vec::new(),
+    };
+    let model = compile::compile(
+        &mut ctx,
+        doc.root_element(),
+        base_dir,
+        opts.mesh_dir.as_deref(),
+    )?;
+    Ok(Loaded {
+        model,
+        warnings: ctx.warnings,
     })
 }

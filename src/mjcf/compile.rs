@@ -1,0 +1,1347 @@
+//! From the parsed document to a [`Model`]: compiler settings, options, assets, the body tree (joints, geoms,
+//! sites, inertias) and motors.
+
+use super::defaults::{ACTUATOR_TAGS, ClassDef, Defaults, MAX_DEPTH};
+use super::error::MjcfError;
+use super::inertia::{self, Part};
+use super::orientation as ori;
+use super::parse::{AttrVal, Ctx, Elem, Node, check_attrs, orient_names};
+use crate::model::{
+    Actuator, Body, Geom, GeomKind, Inertial, Integrator, Joint, JointKind, Material, Mesh, Model,
+    Options, Site, WORLD,
+};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum InertiaFromGeom {
+    False,
+    True,
+    Auto,
+}
+
+/// `<compiler>` settings (MuJoCo defaults: angle in degrees, eulerseq "xyz", autolimits on).
+struct Compiler<'a> {
+    angle_deg: bool,
+    meshdir: Option<&'a str>,
+    assetdir: Option<&'a str>,
+    eulerseq: [u8; 3],
+    autolimits: bool,
+    inertiafromgeom: InertiaFromGeom,
+    inertiagrouprange: (i32, i32),
+    boundmass: f64,
+    boundinertia: f64,
+    balanceinertia: bool,
+    settotalmass: f64,
+    discardvisual: bool,
+    strippath: bool,
+}
+
+impl Default for Compiler<'_> {
+    fn default() -> Self {
+        Compiler {
+            angle_deg: true,
+            meshdir: None,
+            assetdir: None,
+            eulerseq: *b"xyz",
+            autolimits: true,
+            inertiafromgeom: InertiaFromGeom::Auto,
+            inertiagrouprange: (0, 5),
+            boundmass: 0.0,
+            boundinertia: 0.0,
+            balanceinertia: false,
+            settotalmass: -1.0,
+            discardvisual: false,
+            strippath: false,
+        }
+    }
+}
+
+impl Compiler<'_> {
+    fn angle(&self, v: f64) -> f64 {
+        if self.angle_deg { v.to_radians() } else { v }
+    }
+}
+
+fn own<'a>(node: Node<'a>, name: &str) -> Option<AttrVal<'a>> {
+    node.attribute_node(name).map(|a| AttrVal::of(node, a))
+}
+
+fn elements<'a>(node: Node<'a>) -> impl Iterator<Item = Node<'a>> {
+    node.children().filter(|n| n.is_element())
+}
+
+/// Compile the document rooted at `<mujoco>`.
+pub(crate) fn compile<'a>(
+    ctx: &mut Ctx<'a>,
+    root: Node<'a>,
+    base_dir: &Path,
+    mesh_dir_override: Option<&Path>,
+) -> Result<Model, MjcfError> {
+    if root.tag_name().name() != "mujoco" {
+        return Err(ctx.invalid_node(root, "the root element must be <mujoco>"));
+    }
+    for a in root.attributes() {
+        if a.name() != "model" {
+            ctx.warn(
+                a.range().start,
+                format!("<mujoco> attribute '{}' is unknown, ignored", a.name()),
+            );
+        }
+    }
+    // `include` anywhere would silently lose content.
+    if let Some(n) = root
+        .descendants()
+        .find(|n| n.is_element() && n.tag_name().name() == "include")
+    {
+        return Err(ctx.unsupported_node(n, "file inclusion (<include>); merge the files first"));
+    }
+    let mut comp = Compiler::default();
+    for n in elements(root).filter(|n| n.tag_name().name() == "compiler") {
+        read_compiler(ctx, n, &mut comp)?;
+    }
+    let tops: Vec<Node<'a>> = elements(root)
+        .filter(|n| n.tag_name().name() == "default")
+        .collect();
+    let defs = Defaults::build(ctx, &tops)?;
+
+    let mut opt = Options::default();
+    let mut worldbodies = Vec::new();
+    let mut actuators = Vec::new();
+    let mut assets = Vec::new();
+    let mut contact_flag_pos = root.range().start;
+    for n in elements(root) {
+        match n.tag_name().name() {
+            "compiler" | "default" => {}
+            "option" => {
+                if let Some(p) = read_option(ctx, n, &mut opt)? {
+                    contact_flag_pos = p;
+                }
+            }
+            "asset" => assets.push(n),
+            "worldbody" => worldbodies.push(n),
+            "actuator" => actuators.push(n),
+            // Rendering and bookkeeping only, deliberately ignored; contacts are not simulated (see the warning
+            // below), so `<contact>` pairs and excludes have nothing to change.
+            "size" | "visual" | "statistic" | "contact" => {}
+            tag @ ("tendon" | "equality") => {
+                if let Some(first) = elements(n).next() {
+                    let what = if tag == "tendon" {
+                        "tendons"
+                    } else {
+                        "equality constraints"
+                    };
+                    let name = first
+                        .attribute("name")
+                        .map(|s| format!(" '{s}'"))
+                        .unwrap_or_default();
+                    return Err(ctx.unsupported_node(
+                        first,
+                        format!(
+                            "{what} (<{}>{name} in <{tag}>) are not representable in this kinematic-tree engine",
+                            first.tag_name().name()
+                        ),
+                    ));
+                }
+            }
+            tag @ ("sensor" | "keyframe" | "custom" | "extension" | "deformable") => {
+                let count = elements(n).count();
+                if count > 0 {
+                    ctx.warn(
+                        n.range().start,
+                        format!(
+                            "<{tag}> is not supported by this engine: {count} element(s) skipped"
+                        ),
+                    );
+                }
+            }
+            tag => ctx.warn(
+                n.range().start,
+                format!("unknown element <{tag}> in <mujoco>, ignored"),
+            ),
+        }
+    }
+
+    let mut b = Builder {
+        ctx,
+        defs: &defs,
+        comp: &comp,
+        bodies: Vec::new(),
+        joints: Vec::new(),
+        geoms: Vec::new(),
+        sites: Vec::new(),
+        meshes: Vec::new(),
+        materials: Vec::new(),
+        parts: Vec::new(),
+        explicit: Vec::new(),
+        mesh_warned: Vec::new(),
+        names: HashMap::new(),
+    };
+    for n in assets {
+        b.assets(n)?;
+    }
+    b.bodies.push(Body {
+        name: "world".into(),
+        parent: WORLD,
+        pos_parent: Vector3::zeros(),
+        quat_parent: UnitQuaternion::identity(),
+        inertial: Inertial::zero(),
+        joints: 0..0,
+    });
+    b.parts.push(Vec::new());
+    b.explicit.push(true);
+    b.mesh_warned.push(false);
+    b.names.insert(("body", "world".to_string()), ());
+    for n in worldbodies {
+        for a in n.attributes() {
+            b.ctx.warn(
+                a.range().start,
+                format!("<worldbody> attribute '{}' is unknown, ignored", a.name()),
+            );
+        }
+        b.body_children(n, WORLD, None, 0)?;
+    }
+    b.finish_inertias()?;
+    let mut acts = Vec::new();
+    for n in actuators {
+        b.actuators(n, &mut acts)?;
+    }
+
+    if opt.contact_enabled && !b.geoms.is_empty() {
+        b.ctx.warn(
+            contact_flag_pos,
+            "contacts are enabled but not simulated by this engine (add <flag contact=\"disable\"/> to silence)",
+        );
+    }
+
+    let mesh_dir = match mesh_dir_override {
+        Some(p) => p.to_path_buf(),
+        None => match comp.meshdir.or(comp.assetdir) {
+            Some(d) => base_dir.join(d),
+            None => base_dir.to_path_buf(),
+        },
+    };
+    let nv = b.joints.len();
+    let mut dof_parent = vec![None; nv];
+    let mut dof_body = vec![0; nv];
+    let mut last_dof: Vec<Option<usize>> = vec![None; b.bodies.len()];
+    for (i, body) in b.bodies.iter().enumerate() {
+        let mut prev = if i == WORLD {
+            None
+        } else {
+            last_dof[body.parent]
+        };
+        for j in body.joints.clone() {
+            dof_parent[j] = prev;
+            dof_body[j] = i;
+            prev = Some(j);
+        }
+        last_dof[i] = prev;
+    }
+    let mut model = Model {
+        name: root
+            .attribute("model")
+            .unwrap_or("MuJoCo Model")
+            .to_string(),
+        opt,
+        bodies: b.bodies,
+        joints: b.joints,
+        geoms: b.geoms,
+        sites: b.sites,
+        actuators: acts,
+        meshes: b.meshes,
+        materials: b.materials,
+        mesh_dir,
+        nq: nv,
+        nv,
+        dof_parent,
+        dof_body,
+        dof_invweight0: vec![0.0; nv],
+    };
+    crate::dynamics::set_constants(&mut model);
+    Ok(model)
+}
+
+fn read_compiler<'a>(
+    ctx: &mut Ctx<'a>,
+    n: Node<'a>,
+    c: &mut Compiler<'a>,
+) -> Result<(), MjcfError> {
+    for attr in n.attributes() {
+        let a = AttrVal::of(n, attr);
+        match a.name {
+            "angle" => c.angle_deg = ctx.keyword(&a, &["radian", "degree"])? == 1,
+            "meshdir" => c.meshdir = Some(a.value),
+            "assetdir" => c.assetdir = Some(a.value),
+            "eulerseq" => {
+                let s = a.value.as_bytes();
+                match <[u8; 3]>::try_from(s) {
+                    Ok(seq) if seq.iter().all(|ch| b"xyzXYZ".contains(ch)) => c.eulerseq = seq,
+                    _ => return Err(ctx.bad(&a, "expected 3 characters from x, y, z, X, Y, Z")),
+                }
+            }
+            "autolimits" => c.autolimits = ctx.boolean(&a)?,
+            "inertiafromgeom" => {
+                c.inertiafromgeom = match ctx.keyword(&a, &["false", "true", "auto"])? {
+                    0 => InertiaFromGeom::False,
+                    1 => InertiaFromGeom::True,
+                    _ => InertiaFromGeom::Auto,
+                }
+            }
+            "inertiagrouprange" => {
+                let v = ctx.floats(&a, 2, 2)?;
+                if v.iter().any(|x| x.fract() != 0.0) {
+                    return Err(ctx.bad(&a, "expected two integers"));
+                }
+                c.inertiagrouprange = (v[0] as i32, v[1] as i32);
+            }
+            "boundmass" | "boundinertia" => {
+                let v = ctx.float(&a)?;
+                if v < 0.0 {
+                    return Err(ctx.bad(&a, "must be non-negative"));
+                }
+                if a.name == "boundmass" {
+                    c.boundmass = v
+                } else {
+                    c.boundinertia = v
+                }
+            }
+            "balanceinertia" => c.balanceinertia = ctx.boolean(&a)?,
+            "settotalmass" => c.settotalmass = ctx.float(&a)?,
+            "discardvisual" => c.discardvisual = ctx.boolean(&a)?,
+            "strippath" => c.strippath = ctx.boolean(&a)?,
+            "coordinate" => {
+                if a.value.trim() != "local" {
+                    return Err(ctx.unsupported(
+                        a.pos,
+                        "compiler",
+                        Some("coordinate"),
+                        "only local coordinates",
+                    ));
+                }
+            }
+            "fusestatic" => {
+                if ctx.boolean(&a)? {
+                    ctx.warn(
+                        a.pos,
+                        "compiler fusestatic=\"true\" is not implemented: static bodies are kept",
+                    );
+                }
+            }
+            // Rendering, meshes (not read here), free-joint alignment (free joints are rejected) or compiler
+            // performance: no effect on this engine's model.
+            "texturedir" | "fitaabb" | "usethread" | "exactmeshinertia" | "convexhull"
+            | "saveinertial" | "alignfree" | "maxhullvert" => {}
+            other => ctx.warn(
+                a.pos,
+                format!("<compiler> attribute '{other}' is not supported, ignored"),
+            ),
+        }
+    }
+    for ch in elements(n) {
+        ctx.warn(
+            ch.range().start,
+            format!(
+                "element <{}> in <compiler> is not supported, ignored",
+                ch.tag_name().name()
+            ),
+        );
+    }
+    Ok(())
+}
+
+/// Returns the position of the contact flag when one is given.
+fn read_option<'a>(
+    ctx: &mut Ctx<'a>,
+    n: Node<'a>,
+    opt: &mut Options,
+) -> Result<Option<usize>, MjcfError> {
+    for attr in n.attributes() {
+        let a = AttrVal::of(n, attr);
+        match a.name {
+            "timestep" => {
+                let v = ctx.float(&a)?;
+                if v <= 0.0 {
+                    return Err(ctx.bad(&a, "timestep must be positive"));
+                }
+                opt.timestep_s = v;
+            }
+            "gravity" => opt.gravity_m_per_s2 = Vector3::from(ctx.vec3(&a)?),
+            "integrator" => {
+                match ctx.keyword(&a, &["Euler", "RK4", "implicit", "implicitfast"])? {
+                    0 => opt.integrator = Integrator::Euler,
+                    1 => opt.integrator = Integrator::Rk4,
+                    _ => {
+                        opt.integrator = Integrator::Euler;
+                        ctx.warn(
+                            a.pos,
+                            format!(
+                                "integrator '{}' is not supported, using Euler",
+                                a.value.trim()
+                            ),
+                        );
+                    }
+                }
+            }
+            other => ctx.warn(
+                a.pos,
+                format!("<option> attribute '{other}' is not supported by this engine, ignored"),
+            ),
+        }
+    }
+    let mut contact_pos = None;
+    let mut gravity_off = false;
+    for ch in elements(n) {
+        if ch.tag_name().name() != "flag" {
+            ctx.warn(
+                ch.range().start,
+                format!(
+                    "element <{}> in <option> is not supported, ignored",
+                    ch.tag_name().name()
+                ),
+            );
+            continue;
+        }
+        for attr in ch.attributes() {
+            let a = AttrVal::of(ch, attr);
+            let enable = ctx.keyword(&a, &["disable", "enable"])? == 1;
+            match a.name {
+                "contact" => {
+                    opt.contact_enabled = enable;
+                    contact_pos = Some(a.pos);
+                }
+                "limit" => opt.limit_enabled = enable,
+                "gravity" => gravity_off = !enable,
+                name => {
+                    const DEFAULT_OFF: [&str; 6] = [
+                        "override",
+                        "energy",
+                        "fwdinv",
+                        "invdiscrete",
+                        "multiccd",
+                        "sleep",
+                    ];
+                    let default_on = !DEFAULT_OFF.contains(&name);
+                    if enable != default_on {
+                        ctx.warn(
+                            a.pos,
+                            format!(
+                                "option flag '{name}' is not supported by this engine, ignored"
+                            ),
+                        );
+                    }
+                }
+            }
+        }
+    }
+    if gravity_off {
+        opt.gravity_m_per_s2 = Vector3::zeros();
+    }
+    Ok(contact_pos)
+}
+
+struct Builder<'a, 'c> {
+    ctx: &'c mut Ctx<'a>,
+    defs: &'c Defaults<'a>,
+    comp: &'c Compiler<'a>,
+    bodies: Vec<Body>,
+    joints: Vec<Joint>,
+    geoms: Vec<Geom>,
+    sites: Vec<Site>,
+    meshes: Vec<Mesh>,
+    materials: Vec<Material>,
+    /// Per body: geom mass contributions.
+    parts: Vec<Vec<Part>>,
+    /// Per body: has an explicit `<inertial>` (the world counts as explicit).
+    explicit: Vec<bool>,
+    /// Per body: a mesh geom would have contributed mass.
+    mesh_warned: Vec<bool>,
+    /// (kind, name) of every named object, for duplicate detection.
+    names: HashMap<(&'static str, String), ()>,
+}
+
+impl<'a, 'c> Builder<'a, 'c> {
+    /// The class an element uses: its `class`, else the inherited childclass, else "main".
+    fn class_of(
+        &self,
+        node: Node<'a>,
+        childclass: Option<&'c ClassDef<'a>>,
+    ) -> Result<Option<&'c ClassDef<'a>>, MjcfError> {
+        let defs: &'c Defaults<'a> = self.defs;
+        if let Some(a) = own(node, "class") {
+            return defs.class(self.ctx, &a).map(Some);
+        }
+        Ok(childclass.or(defs.main()))
+    }
+
+    fn unique(&mut self, kind: &'static str, a: Option<AttrVal<'a>>) -> Result<String, MjcfError> {
+        let Some(a) = a else { return Ok(String::new()) };
+        let name = a.value.to_string();
+        if name.is_empty() {
+            return Ok(name);
+        }
+        if self.names.insert((kind, name.clone()), ()).is_some() {
+            return Err(self.ctx.bad(&a, format!("duplicate {kind} name '{name}'")));
+        }
+        Ok(name)
+    }
+
+    fn f64_or(&self, e: &Elem<'a, '_>, name: &str, default: f64) -> Result<f64, MjcfError> {
+        match e.get(name) {
+            Some(a) => self.ctx.float(&a),
+            None => Ok(default),
+        }
+    }
+
+    fn nonneg(&self, e: &Elem<'a, '_>, name: &str, default: f64) -> Result<f64, MjcfError> {
+        match e.get(name) {
+            Some(a) => {
+                let v = self.ctx.float(&a)?;
+                if v < 0.0 {
+                    return Err(self.ctx.bad(&a, "must be non-negative"));
+                }
+                Ok(v)
+            }
+            None => Ok(default),
+        }
+    }
+
+    fn vec3_or(
+        &self,
+        e: &Elem<'a, '_>,
+        name: &str,
+        default: [f64; 3],
+    ) -> Result<Vector3<f64>, MjcfError> {
+        Ok(Vector3::from(match e.get(name) {
+            Some(a) => self.ctx.vec3(&a)?,
+            None => default,
+        }))
+    }
+
+    fn range(&self, a: &AttrVal<'a>) -> Result<(f64, f64), MjcfError> {
+        let v = self.ctx.floats(a, 2, 2)?;
+        if v[0] > v[1] {
+            return Err(self.ctx.bad(
+                a,
+                format!("lower bound {} is above upper bound {}", v[0], v[1]),
+            ));
+        }
+        Ok((v[0], v[1]))
+    }
+
+    fn rgba(&self, e: &Elem<'a, '_>, default: [f32; 4]) -> Result<[f32; 4], MjcfError> {
+        match e.get("rgba") {
+            Some(a) => {
+                let v = self.ctx.floats(&a, 4, 4)?;
+                Ok([v[0] as f32, v[1] as f32, v[2] as f32, v[3] as f32])
+            }
+            None => Ok(default),
+        }
+    }
+
+    /// Orientation from at most one specifier, own attributes taking precedence over the class's.
+    fn orientation(&self, e: &Elem<'a, '_>) -> Result<Option<UnitQuaternion<f64>>, MjcfError> {
+        let mut found: Vec<AttrVal<'a>> = orient_names().iter().filter_map(|n| e.own(n)).collect();
+        if found.is_empty() {
+            found = orient_names()
+                .iter()
+                .filter_map(|n| e.class.and_then(|c| c.get(e.kind, n)))
+                .collect();
+        }
+        let Some(a) = found.first().copied() else {
+            return Ok(None);
+        };
+        if let Some(b) = found.get(1) {
+            return Err(self.ctx.bad(
+                b,
+                format!(
+                    "more than one orientation specifier ('{}' and '{}')",
+                    a.name, b.name
+                ),
+            ));
+        }
+        let ctx = &*self.ctx;
+        let q = match a.name {
+            "quat" => {
+                let v = ctx.floats(&a, 4, 4)?;
+                ori::from_quat([v[0], v[1], v[2], v[3]])
+                    .ok_or_else(|| ctx.bad(&a, "zero quaternion"))?
+            }
+            "axisangle" => {
+                let v = ctx.floats(&a, 4, 4)?;
+                ori::from_axis_angle([v[0], v[1], v[2]], self.comp.angle(v[3]))
+                    .ok_or_else(|| ctx.bad(&a, "zero rotation axis"))?
+            }
+            "euler" => {
+                let v = ctx.vec3(&a)?;
+                ori::from_euler(v.map(|x| self.comp.angle(x)), &self.comp.eulerseq)
+            }
+            "xyaxes" => {
+                let v = ctx.floats(&a, 6, 6)?;
+                ori::from_xyaxes([v[0], v[1], v[2], v[3], v[4], v[5]])
+                    .ok_or_else(|| ctx.bad(&a, "x axis is zero or y axis is parallel to it"))?
+            }
+            _ => ori::from_zaxis(ctx.vec3(&a)?).ok_or_else(|| ctx.bad(&a, "zero z axis"))?,
+        };
+        Ok(Some(q))
+    }
+
+    fn frame(&self, e: &Elem<'a, '_>) -> Result<(Vector3<f64>, UnitQuaternion<f64>), MjcfError> {
+        let pos = self.vec3_or(e, "pos", [0.0; 3])?;
+        let q = self
+            .orientation(e)?
+            .unwrap_or_else(UnitQuaternion::identity);
+        Ok((pos, q))
+    }
+
+    fn assets(&mut self, n: Node<'a>) -> Result<(), MjcfError> {
+        for ch in elements(n) {
+            match ch.tag_name().name() {
+                "mesh" => {
+                    check_attrs(self.ctx, ch, "mesh");
+                    let e = Elem::new(ch, "mesh", self.class_of(ch, None)?);
+                    let Some(file) = e.get("file") else {
+                        return Err(self
+                            .ctx
+                            .unsupported_node(ch, "a mesh without 'file' (inline vertex data)"));
+                    };
+                    let mut path = PathBuf::from(file.value);
+                    if self.comp.strippath
+                        && let Some(f) = path.file_name()
+                    {
+                        path = PathBuf::from(f);
+                    }
+                    let name_attr = e.own("name");
+                    let name = match name_attr {
+                        Some(a) => a.value.to_string(),
+                        None => path
+                            .file_stem()
+                            .map(|s| s.to_string_lossy().into_owned())
+                            .unwrap_or_default(),
+                    };
+                    if self.meshes.iter().any(|m| m.name == name) {
+                        let at = name_attr.unwrap_or(file);
+                        return Err(self.ctx.bad(&at, format!("duplicate mesh name '{name}'")));
+                    }
+                    let scale = self.vec3_or(&e, "scale", [1.0; 3])?;
+                    self.meshes.push(Mesh {
+                        name,
+                        file: path,
+                        scale,
+                    });
+                }
+                "material" => {
+                    check_attrs(self.ctx, ch, "material");
+                    let e = Elem::new(ch, "material", self.class_of(ch, None)?);
+                    let Some(na) = e.own("name") else {
+                        return Err(self.ctx.invalid_node(ch, "a material needs a 'name'"));
+                    };
+                    if self.materials.iter().any(|m| m.name == na.value) {
+                        return Err(self
+                            .ctx
+                            .bad(&na, format!("duplicate material name '{}'", na.value)));
+                    }
+                    let rgba = self.rgba(&e, [1.0; 4])?;
+                    self.materials.push(Material {
+                        name: na.value.to_string(),
+                        rgba,
+                    });
+                }
+                // Textures only matter to a renderer, which reads them itself.
+                "texture" => {}
+                tag @ ("hfield" | "skin" | "model" | "plugin") => {
+                    self.ctx.warn(
+                        ch.range().start,
+                        format!("asset <{tag}> is not supported, ignored"),
+                    );
+                }
+                tag => self.ctx.warn(
+                    ch.range().start,
+                    format!("unknown element <{tag}> in <asset>, ignored"),
+                ),
+            }
+        }
+        Ok(())
+    }
+
+    /// Process the children of a body (or the world): first its own elements, then child bodies, so that
+    /// joints, geoms and sites are numbered body by body in depth-first order, as MuJoCo does.
+    fn body_children(
+        &mut self,
+        n: Node<'a>,
+        body: usize,
+        childclass: Option<&'c ClassDef<'a>>,
+        depth: usize,
+    ) -> Result<(), MjcfError> {
+        let world = body == WORLD;
+        let mut inertial_seen = false;
+        let first_joint = self.joints.len();
+        for ch in elements(n) {
+            let tag = ch.tag_name().name();
+            match tag {
+                "body" => {}
+                "inertial" if !world => {
+                    if inertial_seen {
+                        return Err(self
+                            .ctx
+                            .invalid_node(ch, "more than one <inertial> in a body"));
+                    }
+                    inertial_seen = true;
+                    self.inertial(ch, body)?;
+                }
+                "joint" if !world => self.joint(ch, body, childclass)?,
+                "geom" => self.geom(ch, body, childclass)?,
+                "site" => self.site(ch, body, childclass)?,
+                // Rendering only.
+                "camera" | "light" => {}
+                "freejoint" => {
+                    return Err(self.ctx.unsupported_node(
+                        ch,
+                        "free joints (this engine has hinge and slide joints only)",
+                    ));
+                }
+                "inertial" | "joint" => {
+                    return Err(self
+                        .ctx
+                        .invalid_node(ch, format!("<{tag}> is not allowed in <worldbody>")));
+                }
+                "frame" | "composite" | "flexcomp" | "replicate" | "attach" | "plugin" => {
+                    return Err(self
+                        .ctx
+                        .unsupported_node(ch, format!("<{tag}> inside a body")));
+                }
+                _ => self.ctx.warn(
+                    ch.range().start,
+                    format!(
+                        "unknown element <{tag}> in <{}>, ignored",
+                        n.tag_name().name()
+                    ),
+                ),
+            }
+        }
+        if let Some(b) = self.bodies.get_mut(body) {
+            b.joints = first_joint..self.joints.len();
+        }
+        for ch in elements(n).filter(|c| c.tag_name().name() == "body") {
+            self.body(ch, body, childclass, depth + 1)?;
+        }
+        Ok(())
+    }
+
+    fn body(
+        &mut self,
+        n: Node<'a>,
+        parent: usize,
+        childclass: Option<&'c ClassDef<'a>>,
+        depth: usize,
+    ) -> Result<(), MjcfError> {
+        if depth > MAX_DEPTH {
+            return Err(self
+                .ctx
+                .invalid_node(n, format!("bodies nested deeper than {MAX_DEPTH}")));
+        }
+        check_attrs(self.ctx, n, "body");
+        let childclass = match own(n, "childclass") {
+            Some(a) => {
+                let defs: &'c Defaults<'a> = self.defs;
+                Some(defs.class(self.ctx, &a)?)
+            }
+            None => childclass,
+        };
+        let e = Elem::new(n, "body", None);
+        let name = self.unique("body", e.own("name"))?;
+        let (pos, quat) = self.frame(&e)?;
+        let idx = self.bodies.len();
+        self.bodies.push(Body {
+            name,
+            parent,
+            pos_parent: pos,
+            quat_parent: quat,
+            inertial: Inertial::zero(),
+            joints: 0..0,
+        });
+        self.parts.push(Vec::new());
+        self.explicit.push(false);
+        self.mesh_warned.push(false);
+        self.body_children(n, idx, childclass, depth)
+    }
+
+    fn inertial(&mut self, n: Node<'a>, body: usize) -> Result<(), MjcfError> {
+        check_attrs(self.ctx, n, "inertial");
+        let e = Elem::new(n, "inertial", None);
+        let Some(pa) = e.own("pos") else {
+            return Err(self.ctx.invalid_node(n, "missing required attribute 'pos'"));
+        };
+        let pos = Vector3::from(self.ctx.vec3(&pa)?);
+        let Some(ma) = e.own("mass") else {
+            return Err(self
+                .ctx
+                .invalid_node(n, "missing required attribute 'mass'"));
+        };
+        let mass = self.ctx.float(&ma)?;
+        if mass < 0.0 {
+            return Err(self.ctx.bad(&ma, "mass must be non-negative"));
+        }
+        let q = self.orientation(&e)?;
+        let (diag, quat) = match (e.own("diaginertia"), e.own("fullinertia")) {
+            (Some(_), Some(f)) => {
+                return Err(self
+                    .ctx
+                    .bad(&f, "give either diaginertia or fullinertia, not both"));
+            }
+            (None, None) => {
+                return Err(self
+                    .ctx
+                    .invalid_node(n, "missing 'diaginertia' or 'fullinertia'"));
+            }
+            (Some(d), None) => {
+                let v = self.ctx.vec3(&d)?;
+                if v.iter().any(|x| *x < 0.0) {
+                    return Err(self.ctx.bad(&d, "inertia must be non-negative"));
+                }
+                (Vector3::from(v), q.unwrap_or_else(UnitQuaternion::identity))
+            }
+            (None, Some(f)) => {
+                if q.is_some() {
+                    return Err(self.ctx.bad(
+                        &f,
+                        "fullinertia cannot be combined with an inertial orientation",
+                    ));
+                }
+                let v = self.ctx.floats(&f, 6, 6)?;
+                let m = Matrix3::new(v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2]);
+                inertia::principal(&m).ok_or_else(|| {
+                    self.ctx
+                        .bad(&f, "inertia matrix is not positive semi-definite")
+                })?
+            }
+        };
+        let diag = self.check_inertia(diag, &e)?;
+        if let Some(b) = self.bodies.get_mut(body) {
+            b.inertial = Inertial {
+                mass_kg: mass,
+                com_body: pos,
+                principal_quat_body: quat,
+                principal_inertia_kg_m2: diag,
+            };
+        }
+        if let Some(x) = self.explicit.get_mut(body) {
+            *x = true;
+        }
+        Ok(())
+    }
+
+    /// MuJoCo's triangle-inequality check (or `balanceinertia`).
+    fn check_inertia(&self, d: Vector3<f64>, e: &Elem<'a, '_>) -> Result<Vector3<f64>, MjcfError> {
+        let tol = 1e-12 * (d.x + d.y + d.z);
+        let ok = d.x + d.y >= d.z - tol && d.y + d.z >= d.x - tol && d.x + d.z >= d.y - tol;
+        if ok {
+            return Ok(d);
+        }
+        if self.comp.balanceinertia {
+            let m = (d.x + d.y + d.z) / 3.0;
+            return Ok(Vector3::new(m, m, m));
+        }
+        let at = e.own("diaginertia").or(e.own("fullinertia"));
+        let msg =
+            "principal inertia violates A + B >= C (use compiler balanceinertia=\"true\" to fix)";
+        Err(match at {
+            Some(a) => self.ctx.bad(&a, msg),
+            None => self.ctx.invalid_node(e.node, msg),
+        })
+    }
+
+    fn limited(
+        &self,
+        e: &Elem<'a, '_>,
+        flag: &str,
+        range: Option<AttrVal<'a>>,
+    ) -> Result<bool, MjcfError> {
+        let l = match e.get(flag) {
+            Some(a) => self.ctx.tristate(&a)?,
+            None => None,
+        };
+        match l {
+            Some(v) => Ok(v),
+            None if self.comp.autolimits => Ok(range.is_some()),
+            None => match range {
+                Some(r) => Err(self.ctx.bad(
+                    &r,
+                    format!(
+                        "a range is given but '{flag}' is not, and compiler autolimits is false"
+                    ),
+                )),
+                None => Ok(false),
+            },
+        }
+    }
+
+    fn joint(
+        &mut self,
+        n: Node<'a>,
+        body: usize,
+        childclass: Option<&'c ClassDef<'a>>,
+    ) -> Result<(), MjcfError> {
+        check_attrs(self.ctx, n, "joint");
+        let e = Elem::new(n, "joint", self.class_of(n, childclass)?);
+        let kind = match e.get("type") {
+            Some(a) => match self.ctx.keyword(&a, &["hinge", "slide", "ball", "free"])? {
+                0 => JointKind::Hinge,
+                1 => JointKind::Slide,
+                _ => {
+                    return Err(self.ctx.unsupported(
+                        a.pos,
+                        a.element,
+                        Some("type"),
+                        format!(
+                            "{} joints (this engine has hinge and slide joints only)",
+                            a.value.trim()
+                        ),
+                    ));
+                }
+            },
+            None => JointKind::Hinge,
+        };
+        let name = self.unique("joint", e.own("name"))?;
+        let pos = self.vec3_or(&e, "pos", [0.0; 3])?;
+        let axis = self.vec3_or(&e, "axis", [0.0, 0.0, 1.0])?;
+        let norm = axis.norm();
+        if norm < ori::MIN_NORM {
+            let a = e.get("axis");
+            return Err(match a {
+                Some(a) => self.ctx.bad(&a, "zero joint axis"),
+                None => self.ctx.invalid_node(n, "zero joint axis"),
+            });
+        }
+        let ang = |v: f64| {
+            if kind == JointKind::Hinge {
+                self.comp.angle(v)
+            } else {
+                v
+            }
+        };
+        let range_attr = e.get("range");
+        let limited = self.limited(&e, "limited", range_attr)?;
+        let range = match range_attr {
+            Some(a) => Some(self.range(&a)?),
+            None => None,
+        };
+        let range = if limited {
+            match range {
+                Some((lo, hi)) if lo < hi => Some((ang(lo), ang(hi))),
+                Some(_) => {
+                    let a = range_attr.unwrap_or(AttrVal {
+                        name: "range",
+                        value: "",
+                        pos: n.range().start,
+                        element: "joint",
+                        class: None,
+                    });
+                    return Err(self
+                        .ctx
+                        .bad(&a, "a limited joint needs range lower < upper"));
+                }
+                None => {
+                    return Err(self
+                        .ctx
+                        .invalid_node(n, "joint is limited but has no 'range'"));
+                }
+            }
+        } else {
+            None
+        };
+        let joint = Joint {
+            name,
+            kind,
+            body,
+            pos_body: pos,
+            axis_body: axis / norm,
+            range,
+            damping: self.nonneg(&e, "damping", 0.0)?,
+            armature: self.nonneg(&e, "armature", 0.0)?,
+            stiffness: self.nonneg(&e, "stiffness", 0.0)?,
+            springref: ang(self.f64_or(&e, "springref", 0.0)?),
+            qpos_ref: ang(self.f64_or(&e, "ref", 0.0)?),
+            qpos_adr: self.joints.len(),
+            dof: self.joints.len(),
+        };
+        self.joints.push(joint);
+        Ok(())
+    }
+
+    /// `fromto` on capsule/cylinder/box/ellipsoid: centre, orientation (z along the segment) and half-length.
+    fn fromto(
+        &self,
+        a: &AttrVal<'a>,
+    ) -> Result<(Vector3<f64>, UnitQuaternion<f64>, f64), MjcfError> {
+        let v = self.ctx.floats(a, 6, 6)?;
+        let from = Vector3::new(v[0], v[1], v[2]);
+        let to = Vector3::new(v[3], v[4], v[5]);
+        let d = to - from;
+        let q = ori::from_zaxis([d.x, d.y, d.z])
+            .ok_or_else(|| self.ctx.bad(a, "the two points coincide"))?;
+        Ok(((from + to) * 0.5, q, d.norm() * 0.5))
+    }
+
+    fn geom(
+        &mut self,
+        n: Node<'a>,
+        body: usize,
+        childclass: Option<&'c ClassDef<'a>>,
+    ) -> Result<(), MjcfError> {
+        check_attrs(self.ctx, n, "geom");
+        let e = Elem::new(n, "geom", self.class_of(n, childclass)?);
+        let type_attr = e.get("type");
+        let kind = match type_attr {
+            Some(a) => {
+                const T: [&str; 9] = [
+                    "plane",
+                    "sphere",
+                    "capsule",
+                    "ellipsoid",
+                    "cylinder",
+                    "box",
+                    "mesh",
+                    "hfield",
+                    "sdf",
+                ];
+                match self.ctx.keyword(&a, &T)? {
+                    0 => GeomKind::Plane,
+                    1 => GeomKind::Sphere,
+                    2 => GeomKind::Capsule,
+                    3 => GeomKind::Ellipsoid,
+                    4 => GeomKind::Cylinder,
+                    5 => GeomKind::Box,
+                    6 => GeomKind::Mesh,
+                    _ => {
+                        return Err(self.ctx.unsupported(
+                            a.pos,
+                            a.element,
+                            Some("type"),
+                            format!("geom type '{}'", a.value.trim()),
+                        ));
+                    }
+                }
+            }
+            None => GeomKind::Sphere,
+        };
+        let name = self.unique("geom", e.own("name"))?;
+        let mut size = [0.0; 3];
+        let size_attr = e.get("size");
+        if let Some(a) = size_attr {
+            for (s, v) in size.iter_mut().zip(self.ctx.floats(&a, 1, 3)?) {
+                *s = v;
+            }
+        }
+        let (mut pos, mut quat) = self.frame(&e)?;
+        let fromto = e.get("fromto");
+        if let Some(a) = fromto {
+            let (p, q, half) = match kind {
+                GeomKind::Capsule | GeomKind::Cylinder | GeomKind::Box | GeomKind::Ellipsoid => {
+                    self.fromto(&a)?
+                }
+                _ => {
+                    return Err(self.ctx.bad(
+                        &a,
+                        "fromto needs a capsule, cylinder, box or ellipsoid geom",
+                    ));
+                }
+            };
+            pos = p;
+            quat = q;
+            match kind {
+                GeomKind::Capsule | GeomKind::Cylinder => size[1] = half,
+                _ => size[2] = half,
+            }
+        }
+        // Sizes a primitive needs, which must be positive.
+        let needed = match kind {
+            GeomKind::Sphere => 1,
+            GeomKind::Capsule | GeomKind::Cylinder => 2,
+            GeomKind::Box | GeomKind::Ellipsoid => 3,
+            GeomKind::Plane | GeomKind::Mesh => 0,
+        };
+        if let Some(k) = size.iter().take(needed).position(|s| *s <= 0.0) {
+            let msg = format!("size[{k}] of a {kind:?} geom must be positive");
+            return Err(match size_attr {
+                Some(a) => self.ctx.bad(&a, msg),
+                None => self.ctx.invalid_node(n, format!("{msg} (no 'size' given)")),
+            });
+        }
+        if kind == GeomKind::Plane && size.iter().any(|s| *s < 0.0) {
+            if let Some(a) = size_attr {
+                return Err(self.ctx.bad(&a, "plane sizes must be non-negative"));
+            }
+        }
+        let mesh = match e.get("mesh") {
+            Some(a) => {
+                if kind != GeomKind::Mesh {
+                    return Err(self.ctx.unsupported(
+                        a.pos,
+                        a.element,
+                        Some("mesh"),
+                        "fitting a primitive geom to a mesh (the loader does not read mesh files)",
+                    ));
+                }
+                Some(
+                    self.meshes
+                        .iter()
+                        .position(|m| m.name == a.value)
+                        .ok_or_else(|| self.ctx.bad(&a, format!("unknown mesh '{}'", a.value)))?,
+                )
+            }
+            None if kind == GeomKind::Mesh => {
+                return Err(self
+                    .ctx
+                    .invalid_node(n, "a mesh geom needs a 'mesh' attribute"));
+            }
+            None => None,
+        };
+        let material = match e.get("material") {
+            Some(a) => Some(
+                self.materials
+                    .iter()
+                    .position(|m| m.name == a.value)
+                    .ok_or_else(|| self.ctx.bad(&a, format!("unknown material '{}'", a.value)))?,
+            ),
+            None => None,
+        };
+        let int_or = |s: &Self, name: &str, d: i32| -> Result<i32, MjcfError> {
+            match e.get(name) {
+                Some(a) => s.ctx.int(&a),
+                None => Ok(d),
+            }
+        };
+        let group = int_or(self, "group", 0)?;
+        let contype = int_or(self, "contype", 1)?;
+        let conaffinity = int_or(self, "conaffinity", 1)?;
+        if self.comp.discardvisual && contype == 0 && conaffinity == 0 {
+            return Ok(());
+        }
+        let rgba = self.rgba(&e, [0.5, 0.5, 0.5, 1.0])?;
+        let mass_attr = e.get("mass");
+        let mass = match mass_attr {
+            Some(a) => {
+                let m = self.ctx.float(&a)?;
+                if m < 0.0 {
+                    return Err(self.ctx.bad(&a, "mass must be non-negative"));
+                }
+                Some(m)
+            }
+            None => None,
+        };
+        let density = self.nonneg(&e, "density", 1000.0)?;
+        let (g0, g1) = self.comp.inertiagrouprange;
+        if body != WORLD && group >= g0 && group <= g1 {
+            match kind {
+                GeomKind::Mesh => {
+                    if mass != Some(0.0) && !self.mesh_warned.get(body).copied().unwrap_or(true) {
+                        if let Some(w) = self.mesh_warned.get_mut(body) {
+                            *w = true;
+                        }
+                        // Only reported if the body ends up taking its inertia from geoms (see finish_inertias).
+                    }
+                }
+                GeomKind::Plane => {}
+                _ => {
+                    let vol = inertia::volume(kind, &size);
+                    let dens = match mass {
+                        Some(m) if vol > 0.0 => m / vol,
+                        Some(_) => 0.0,
+                        None => density,
+                    };
+                    let (m, diag) = inertia::geom_inertia(kind, &size, dens);
+                    if let Some(p) = self.parts.get_mut(body) {
+                        p.push(Part {
+                            mass: m,
+                            pos,
+                            quat,
+                            diag,
+                        });
+                    }
+                }
+            }
+        }
+        self.geoms.push(Geom {
+            name: (!name.is_empty()).then_some(name),
+            body,
+            kind,
+            size,
+            pos_body: pos,
+            quat_body: quat,
+            rgba,
+            mesh,
+            material,
+            group,
+            contype,
+            conaffinity,
+        });
+        Ok(())
+    }
+
+    fn site(
+        &mut self,
+        n: Node<'a>,
+        body: usize,
+        childclass: Option<&'c ClassDef<'a>>,
+    ) -> Result<(), MjcfError> {
+        check_attrs(self.ctx, n, "site");
+        let e = Elem::new(n, "site", self.class_of(n, childclass)?);
+        let name = self.unique("site", e.own("name"))?;
+        let (mut pos, mut quat) = self.frame(&e)?;
+        if let Some(a) = e.get("fromto") {
+            let (p, q, _) = self.fromto(&a)?;
+            pos = p;
+            quat = q;
+        }
+        if let Some(a) = e.get("size") {
+            self.ctx.floats(&a, 1, 3)?;
+        }
+        self.sites.push(Site {
+            name,
+            body,
+            pos_body: pos,
+            quat_body: quat,
+        });
+        Ok(())
+    }
+
+    /// Bodies without `<inertial>` take theirs from their geoms (compiler inertiafromgeom); bounds and
+    /// settotalmass are applied last.
+    fn finish_inertias(&mut self) -> Result<(), MjcfError> {
+        for i in 1..self.bodies.len() {
+            let explicit = self.explicit.get(i).copied().unwrap_or(false);
+            let from_geoms = match self.comp.inertiafromgeom {
+                InertiaFromGeom::True => true,
+                InertiaFromGeom::False => false,
+                InertiaFromGeom::Auto => !explicit,
+            };
+            if from_geoms {
+                let parts = self.parts.get(i).map(Vec::as_slice).unwrap_or(&[]);
+                let inertial = inertia::combine(parts);
+                if self.mesh_warned.get(i).copied().unwrap_or(false) {
+                    let pos = self.ctx.doc.root_element().range().start;
+                    let msg = format!(
+                        "body '{}' takes its inertia from geoms, but its mesh geoms contribute nothing (mesh files are not read)",
+                        self.bodies[i].name
+                    );
+                    self.ctx.warn(pos, msg);
+                }
+                self.bodies[i].inertial = inertial;
+            }
+            let (bm, bi) = (self.comp.boundmass, self.comp.boundinertia);
+            let inr = &mut self.bodies[i].inertial;
+            inr.mass_kg = inr.mass_kg.max(bm);
+            inr.principal_inertia_kg_m2 = inr.principal_inertia_kg_m2.map(|x| x.max(bi));
+        }
+        if self.comp.settotalmass > 0.0 {
+            let total: f64 = self.bodies.iter().map(|b| b.inertial.mass_kg).sum();
+            if total > 0.0 {
+                let s = self.comp.settotalmass / total;
+                for b in &mut self.bodies {
+                    b.inertial.mass_kg *= s;
+                    b.inertial.principal_inertia_kg_m2 *= s;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn actuators(&mut self, n: Node<'a>, out: &mut Vec<Actuator>) -> Result<(), MjcfError> {
+        for ch in elements(n) {
+            let tag = ch.tag_name().name();
+            if tag != "motor" {
+                if ACTUATOR_TAGS.contains(&tag) {
+                    let name = ch
+                        .attribute("name")
+                        .map(|s| format!(" '{s}'"))
+                        .unwrap_or_default();
+                    self.ctx.warn(
+                        ch.range().start,
+                        format!("actuator <{tag}>{name} is not supported (only <motor>), skipped"),
+                    );
+                } else {
+                    self.ctx.warn(
+                        ch.range().start,
+                        format!("unknown element <{tag}> in <actuator>, ignored"),
+                    );
+                }
+                continue;
+            }
+            check_attrs(self.ctx, ch, "motor");
+            let e = Elem::new(ch, "actuator", self.class_of(ch, None)?);
+            for t in [
+                "tendon",
+                "site",
+                "body",
+                "jointinparent",
+                "cranksite",
+                "slidersite",
+                "refsite",
+            ] {
+                if let Some(a) = e.own(t) {
+                    return Err(self.ctx.unsupported(
+                        a.pos,
+                        "motor",
+                        Some(t),
+                        "only joint transmissions are supported",
+                    ));
+                }
+            }
+            let Some(ja) = e.own("joint") else {
+                return Err(self.ctx.invalid_node(ch, "a motor needs a 'joint'"));
+            };
+            let joint = self
+                .joints
+                .iter()
+                .position(|j| j.name == ja.value)
+                .ok_or_else(|| self.ctx.bad(&ja, format!("unknown joint '{}'", ja.value)))?;
+            let name = self.unique("actuator", e.own("name"))?;
+            let gear = match e.get("gear") {
+                Some(a) => {
+                    let g = self.ctx.floats(&a, 1, 6)?;
+                    if g.iter().skip(1).any(|x| *x != 0.0) {
+                        self.ctx.warn(a.pos, "gear components after the first only apply to ball/free joints, ignored");
+                    }
+                    g[0]
+                }
+                None => 1.0,
+            };
+            let cr = e.get("ctrlrange");
+            let ctrl_limited = self.limited(&e, "ctrllimited", cr)?;
+            let ctrlrange = match (ctrl_limited, cr) {
+                (false, _) => None,
+                (true, Some(a)) => {
+                    let (lo, hi) = self.range(&a)?;
+                    if lo >= hi {
+                        return Err(self
+                            .ctx
+                            .bad(&a, "a limited control range needs lower < upper"));
+                    }
+                    Some((lo, hi))
+                }
+                (true, None) => {
+                    return Err(self
+                        .ctx
+                        .invalid_node(ch, "ctrllimited is true but there is no 'ctrlrange'"));
+                }
+            };
+            let fr = e.get("forcerange");
+            if self.limited(&e, "forcelimited", fr)? {
+                let at = fr.map_or(ch.range().start, |a| a.pos);
+                self.ctx.warn(
+                    at,
+                    "motor force limits are not supported by this engine, ignored",
+                );
+            }
+            out.push(Actuator {
+                name,
+                joint,
+                gear,
+                ctrlrange,
+            });
+        }
+        Ok(())
+    }
+}

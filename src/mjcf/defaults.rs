@@ -1,0 +1,180 @@
+//! Default classes (`<default>`): nested classes inherit their parent's attributes; an element takes its own
+//! attribute, else the one of its class (`class`, else the nearest `childclass` of its ancestors, else "main").
+
+use super::error::MjcfError;
+use super::parse::{AttrVal, Ctx, Node, check_attrs};
+use std::collections::HashMap;
+
+/// Deepest nesting of `<default>` or `<body>` accepted (protects the recursive descent).
+pub(crate) const MAX_DEPTH: usize = 200;
+
+/// Actuator shortcut elements: in MuJoCo they all write one actuator default.
+pub(crate) const ACTUATOR_TAGS: [&str; 10] = [
+    "motor",
+    "general",
+    "position",
+    "velocity",
+    "intvelocity",
+    "damper",
+    "cylinder",
+    "muscle",
+    "adhesion",
+    "plugin",
+];
+/// Actuator attributes shared through defaults with `<motor>`.
+const ACTUATOR_SHARED: [&str; 5] = [
+    "gear",
+    "ctrlrange",
+    "ctrllimited",
+    "forcerange",
+    "forcelimited",
+];
+
+/// The merged attributes of one class: (element kind, attribute) → value.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ClassDef<'a> {
+    pub name: &'a str,
+    attrs: HashMap<(&'static str, &'a str), AttrVal<'a>>,
+}
+
+impl<'a> ClassDef<'a> {
+    pub fn get(&self, kind: &'static str, name: &str) -> Option<AttrVal<'a>> {
+        self.attrs.get(&(kind, name)).copied()
+    }
+}
+
+#[derive(Debug, Default)]
+pub(crate) struct Defaults<'a> {
+    classes: HashMap<&'a str, ClassDef<'a>>,
+}
+
+impl<'a> Defaults<'a> {
+    pub fn main(&self) -> Option<&ClassDef<'a>> {
+        self.classes.get("main")
+    }
+    /// The class named by attribute `a` (`class` or `childclass`), or an error naming it.
+    pub fn class(&self, ctx: &Ctx<'a>, a: &AttrVal<'a>) -> Result<&ClassDef<'a>, MjcfError> {
+        self.classes
+            .get(a.value)
+            .ok_or_else(|| ctx.bad(a, format!("unknown default class '{}'", a.value)))
+    }
+
+    /// Read all top-level `<default>` elements.
+    pub fn build(ctx: &mut Ctx<'a>, tops: &[Node<'a>]) -> Result<Self, MjcfError> {
+        let mut d = Defaults::default();
+        for &top in tops {
+            let name = top.attribute("class").unwrap_or("main");
+            d.add(ctx, top, None, name, 0)?;
+        }
+        if !d.classes.contains_key("main") {
+            d.classes.insert(
+                "main",
+                ClassDef {
+                    name: "main",
+                    attrs: HashMap::new(),
+                },
+            );
+        }
+        Ok(d)
+    }
+
+    fn add(
+        &mut self,
+        ctx: &mut Ctx<'a>,
+        node: Node<'a>,
+        parent: Option<&ClassDef<'a>>,
+        name: &'a str,
+        depth: usize,
+    ) -> Result<(), MjcfError> {
+        if depth > MAX_DEPTH {
+            return Err(ctx.invalid_node(
+                node,
+                format!("default classes nested deeper than {MAX_DEPTH}"),
+            ));
+        }
+        if self.classes.contains_key(name) {
+            let at = node
+                .attribute_node("class")
+                .map_or(node.range().start, |a| a.range().start);
+            return Err(ctx.invalid(
+                at,
+                "default",
+                Some("class"),
+                format!("duplicate default class '{name}'"),
+            ));
+        }
+        for a in node.attributes() {
+            if a.name() != "class" {
+                ctx.warn(
+                    a.range().start,
+                    format!("<default> attribute '{}' is unknown, ignored", a.name()),
+                );
+            }
+        }
+        let mut def = parent.cloned().unwrap_or_default();
+        def.name = name;
+        let mut nested = Vec::new();
+        for child in node.children().filter(|n| n.is_element()) {
+            let tag = child.tag_name().name();
+            match tag {
+                "default" => nested.push(child),
+                "joint" | "geom" | "site" | "mesh" | "material" => {
+                    let kind: &'static str = match tag {
+                        "joint" => "joint",
+                        "geom" => "geom",
+                        "site" => "site",
+                        "mesh" => "mesh",
+                        _ => "material",
+                    };
+                    check_attrs(ctx, child, kind);
+                    for a in child.attributes() {
+                        if a.name() == "name" || a.name() == "class" {
+                            ctx.warn(
+                                a.range().start,
+                                format!(
+                                    "attribute '{}' has no meaning in a default class, ignored",
+                                    a.name()
+                                ),
+                            );
+                            continue;
+                        }
+                        let mut v = AttrVal::of(child, a);
+                        v.class = Some(name);
+                        def.attrs.insert((kind, a.name()), v);
+                    }
+                }
+                t if ACTUATOR_TAGS.contains(&t) => {
+                    if t == "motor" {
+                        check_attrs(ctx, child, "motor");
+                    }
+                    for a in child
+                        .attributes()
+                        .filter(|a| ACTUATOR_SHARED.contains(&a.name()))
+                    {
+                        let mut v = AttrVal::of(child, a);
+                        v.class = Some(name);
+                        def.attrs.insert(("actuator", a.name()), v);
+                    }
+                }
+                // Rendering-only or belonging to features that are rejected where they are used.
+                "camera" | "light" | "pair" | "equality" | "tendon" | "texture" => {}
+                "include" => return Err(ctx.unsupported_node(child, "file inclusion")),
+                _ => ctx.warn(
+                    child.range().start,
+                    format!("unknown element <{tag}> in <default>, ignored"),
+                ),
+            }
+        }
+        for child in nested {
+            let Some(cname) = child.attribute("class") else {
+                return Err(ctx.invalid_node(child, "a nested <default> needs a 'class' attribute"));
+            };
+            self.add(ctx, child, Some(&def), cname, depth + 1)?;
+        }
+        if self.classes.contains_key(name) {
+            return Err(ctx.invalid_node(node, format!("duplicate default class '{name}'")));
+        }
+        self.classes.insert(name, def);
+        Ok(())
+    }
+}

@@ -1,0 +1,82 @@
+//! Loader errors and warnings, each naming file, line:column and (where it applies) element and attribute.
+
+/// Something the loader skipped or approximated (unknown element or attribute, unsupported feature that is safe
+/// to leave out), with where it was.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning {
+    pub file: String,
+    pub line: u32,
+    pub column: u32,
+    pub message: String,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}:{}:{}: {}",
+            self.file, self.line, self.column, self.message
+        )
+    }
+}
+
+/// Why a model could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum MjcfError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    /// The text is not well-formed XML (or uses a DTD, which is refused).
+    #[error("{file}:{line}:{column}: XML error: {message}")]
+    Xml {
+        file: String,
+        line: u32,
+        column: u32,
+        message: String,
+    },
+    /// Well-formed XML that is not a valid model: bad number, wrong count, unknown name, bad value...
+    /// `attribute` is `None` when the problem is the element itself (missing child, duplicate name...).
+    #[error("{file}:{line}:{column}: <{element}>{attr}: {message}", attr = attr_suffix(attribute))]
+    Invalid {
+        file: String,
+        line: u32,
+        column: u32,
+        element: String,
+        attribute: Option<String>,
+        message: String,
+    },
+    /// A valid MJCF feature this engine does not represent (tendons, equality constraints, ball/free joints,
+    /// `include`, ...); loading it without the feature would give a wrong model.
+    #[error("{file}:{line}:{column}: <{element}>{attr} is not supported: {message}", attr = attr_suffix(attribute))]
+    Unsupported {
+        file: String,
+        line: u32,
+        column: u32,
+        element: String,
+        attribute: Option<String>,
+        message: String,
+    },
+}
+
+fn attr_suffix(attribute: &Option<String>) -> String {
+    match attribute {
+        Some(a) => format!(" attribute '{a}'"),
+        None => String::new(),
+    }
+}
+
+impl MjcfError {
+    /// Line of the error (0 for I/O errors).
+    pub fn line(&self) -> u32 {
+        match self {
+            MjcfError::Io { .. } => 0,
+            MjcfError::Xml { line, .. }
+            | MjcfError::Invalid { line, .. }
+            | MjcfError::Unsupported { line, .. } => *line,
+        }
+    }
+}

@@ -1,0 +1,362 @@
+//! Reading attributes: located values (own or inherited from a default class), numbers, keywords and the
+//! diagnostics context that turns byte offsets into file:line:column.
+
+use super::defaults::ClassDef;
+use super::error::{MjcfError, Warning};
+
+pub(crate) type Node<'a> = roxmltree::Node<'a, 'a>;
+
+/// Source context: file name, document (for positions) and the warnings collected so far.
+pub(crate) struct Ctx<'a> {
+    pub file: &'a str,
+    pub doc: &'a roxmltree::Document<'a>,
+    pub warnings: Vec<Warning>,
+}
+
+impl<'a> Ctx<'a> {
+    pub fn line_col(&self, byte: usize) -> (u32, u32) {
+        let p = self.doc.text_pos_at(byte);
+        (p.row, p.col)
+    }
+    pub fn warn(&mut self, byte: usize, message: impl Into<String>) {
+        let (line, column) = self.line_col(byte);
+        self.warnings.push(Warning {
+            file: self.file.to_string(),
+            line,
+            column,
+            message: message.into(),
+        });
+    }
+    pub fn invalid(
+        &self,
+        byte: usize,
+        element: &str,
+        attribute: Option<&str>,
+        message: impl Into<String>,
+    ) -> MjcfError {
+        let (line, column) = self.line_col(byte);
+        MjcfError::Invalid {
+            file: self.file.to_string(),
+            line,
+            column,
+            element: element.to_string(),
+            attribute: attribute.map(str::to_string),
+            message: message.into(),
+        }
+    }
+    pub fn unsupported(
+        &self,
+        byte: usize,
+        element: &str,
+        attribute: Option<&str>,
+        message: impl Into<String>,
+    ) -> MjcfError {
+        let (line, column) = self.line_col(byte);
+        MjcfError::Unsupported {
+            file: self.file.to_string(),
+            line,
+            column,
+            element: element.to_string(),
+            attribute: attribute.map(str::to_string),
+            message: message.into(),
+        }
+    }
+    /// Error about an element as a whole (position of its start tag).
+    pub fn invalid_node(&self, node: Node<'a>, message: impl Into<String>) -> MjcfError {
+        self.invalid(node.range().start, node.tag_name().name(), None, message)
+    }
+    pub fn unsupported_node(&self, node: Node<'a>, message: impl Into<String>) -> MjcfError {
+        self.unsupported(node.range().start, node.tag_name().name(), None, message)
+    }
+
+    /// Error about an attribute value.
+    pub fn bad(&self, a: &AttrVal<'a>, message: impl Into<String>) -> MjcfError {
+        let mut m: String = message.into();
+        if let Some(c) = a.class {
+            m.push_str(&format!(" (inherited from default class '{c}')"));
+        }
+        self.invalid(a.pos, a.element, Some(a.name), m)
+    }
+
+    /// Parse whitespace-separated finite numbers, between `min` and `max` of them.
+    pub fn floats(&self, a: &AttrVal<'a>, min: usize, max: usize) -> Result<Vec<f64>, MjcfError> {
+        let mut out = Vec::new();
+        for tok in a.value.split_ascii_whitespace() {
+            let v: f64 = tok
+                .parse()
+                .map_err(|_| self.bad(a, format!("'{tok}' is not a number")))?;
+            if !v.is_finite() {
+                return Err(self.bad(a, format!("'{tok}' is not a finite number")));
+            }
+            out.push(v);
+            if out.len() > max {
+                break;
+            }
+        }
+        if out.len() < min || out.len() > max {
+            let expect = if min == max {
+                format!("{min}")
+            } else {
+                format!("{min} to {max}")
+            };
+            return Err(self.bad(
+                a,
+                format!("expected {expect} numbers, got '{}'", a.value.trim()),
+            ));
+        }
+        Ok(out)
+    }
+    pub fn float(&self, a: &AttrVal<'a>) -> Result<f64, MjcfError> {
+        Ok(self.floats(a, 1, 1)?[0])
+    }
+    pub fn vec3(&self, a: &AttrVal<'a>) -> Result<[f64; 3], MjcfError> {
+        let v = self.floats(a, 3, 3)?;
+        Ok([v[0], v[1], v[2]])
+    }
+    pub fn int(&self, a: &AttrVal<'a>) -> Result<i32, MjcfError> {
+        a.value
+            .trim()
+            .parse::<i32>()
+            .map_err(|_| self.bad(a, format!("'{}' is not an integer", a.value.trim())))
+    }
+    pub fn boolean(&self, a: &AttrVal<'a>) -> Result<bool, MjcfError> {
+        match a.value.trim() {
+            "true" => Ok(true),
+            "false" => Ok(false),
+            v => Err(self.bad(a, format!("'{v}' is not 'true' or 'false'"))),
+        }
+    }
+    /// `true` / `false` / `auto` (→ `None`).
+    pub fn tristate(&self, a: &AttrVal<'a>) -> Result<Option<bool>, MjcfError> {
+        match a.value.trim() {
+            "true" => Ok(Some(true)),
+            "false" => Ok(Some(false)),
+            "auto" => Ok(None),
+            v => Err(self.bad(a, format!("'{v}' is not 'true', 'false' or 'auto'"))),
+        }
+    }
+    /// One of `choices`; returns its index.
+    pub fn keyword(&self, a: &AttrVal<'a>, choices: &[&str]) -> Result<usize, MjcfError> {
+        let v = a.value.trim();
+        choices
+            .iter()
+            .position(|c| *c == v)
+            .ok_or_else(|| self.bad(a, format!("'{v}' is not one of {}", choices.join(", "))))
+    }
+}
+
+/// An attribute value with where it was written (possibly in a default class).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct AttrVal<'a> {
+    pub name: &'a str,
+    pub value: &'a str,
+    /// Byte offset of the attribute in the source.
+    pub pos: usize,
+    /// Tag of the element it was written on.
+    pub element: &'a str,
+    /// Default class it came from, when inherited.
+    pub class: Option<&'a str>,
+}
+
+impl<'a> AttrVal<'a> {
+    pub fn of(node: Node<'a>, attr: roxmltree::Attribute<'a, 'a>) -> Self {
+        AttrVal {
+            name: attr.name(),
+            value: attr.value(),
+            pos: attr.range().start,
+            element: node.tag_name().name(),
+            class: None,
+        }
+    }
+}
+
+/// An element with the default class that applies to it.
+#[derive(Clone, Copy)]
+pub(crate) struct Elem<'a, 'c> {
+    pub node: Node<'a>,
+    pub kind: &'static str,
+    pub class: Option<&'c ClassDef<'a>>,
+}
+
+impl<'a, 'c> Elem<'a, 'c> {
+    pub fn new(node: Node<'a>, kind: &'static str, class: Option<&'c ClassDef<'a>>) -> Self {
+        Elem { node, kind, class }
+    }
+    /// The element's own attribute, else the one inherited from its class.
+    pub fn get(&self, name: &str) -> Option<AttrVal<'a>> {
+        if let Some(a) = self.own(name) {
+            return Some(a);
+        }
+        self.class.and_then(|c| c.get(self.kind, name))
+    }
+    pub fn own(&self, name: &str) -> Option<AttrVal<'a>> {
+        self.node
+            .attribute_node(name)
+            .map(|a| AttrVal::of(self.node, a))
+    }
+}
+
+/// Attributes an element kind implements; those it deliberately ignores without a word (visual or contact
+/// parameters of an engine without rendering state or contacts); anything else gets a warning.
+pub(crate) struct AttrSpec {
+    pub implemented: &'static [&'static str],
+    pub silent: &'static [&'static str],
+}
+
+const ORIENT: [&str; 5] = ["quat", "euler", "axisangle", "xyaxes", "zaxis"];
+
+pub(crate) fn spec(kind: &str) -> Option<AttrSpec> {
+    let s = match kind {
+        "joint" => AttrSpec {
+            implemented: &[
+                "name",
+                "class",
+                "type",
+                "pos",
+                "axis",
+                "range",
+                "limited",
+                "damping",
+                "armature",
+                "stiffness",
+                "springref",
+                "ref",
+            ],
+            silent: &["group", "user"],
+        },
+        "geom" => AttrSpec {
+            implemented: &[
+                "name",
+                "class",
+                "type",
+                "size",
+                "fromto",
+                "pos",
+                "quat",
+                "euler",
+                "axisangle",
+                "xyaxes",
+                "zaxis",
+                "rgba",
+                "material",
+                "group",
+                "contype",
+                "conaffinity",
+                "mesh",
+                "mass",
+                "density",
+            ],
+            silent: &[
+                "friction",
+                "margin",
+                "gap",
+                "condim",
+                "priority",
+                "solmix",
+                "solref",
+                "solimp",
+                "user",
+                "fluidshape",
+                "fluidcoef",
+            ],
+        },
+        "site" => AttrSpec {
+            implemented: &[
+                "name",
+                "class",
+                "pos",
+                "quat",
+                "euler",
+                "axisangle",
+                "xyaxes",
+                "zaxis",
+                "fromto",
+                "type",
+                "size",
+            ],
+            silent: &["rgba", "group", "material", "user"],
+        },
+        "mesh" => AttrSpec {
+            implemented: &["name", "class", "file", "scale"],
+            silent: &["content_type", "smoothnormal", "maxhullvert", "inertia"],
+        },
+        "material" => AttrSpec {
+            implemented: &["name", "class", "rgba"],
+            silent: &[
+                "texture",
+                "texrepeat",
+                "texuniform",
+                "emission",
+                "specular",
+                "shininess",
+                "reflectance",
+                "metallic",
+                "roughness",
+            ],
+        },
+        "motor" => AttrSpec {
+            implemented: &[
+                "name",
+                "class",
+                "joint",
+                "gear",
+                "ctrlrange",
+                "ctrllimited",
+                "forcelimited",
+                "forcerange",
+            ],
+            silent: &["group", "user"],
+        },
+        "body" => AttrSpec {
+            implemented: &[
+                "name",
+                "pos",
+                "quat",
+                "euler",
+                "axisangle",
+                "xyaxes",
+                "zaxis",
+                "childclass",
+            ],
+            silent: &["user"],
+        },
+        "inertial" => AttrSpec {
+            implemented: &[
+                "pos",
+                "quat",
+                "euler",
+                "axisangle",
+                "xyaxes",
+                "zaxis",
+                "mass",
+                "diaginertia",
+                "fullinertia",
+            ],
+            silent: &[],
+        },
+        _ => return None,
+    };
+    Some(s)
+}
+
+/// Warn about every attribute of `node` that `kind` neither implements nor deliberately ignores.
+pub(crate) fn check_attrs(ctx: &mut Ctx<'_>, node: Node<'_>, kind: &str) {
+    let Some(s) = spec(kind) else { return };
+    for a in node.attributes() {
+        let n = a.name();
+        if !s.implemented.contains(&n) && !s.silent.contains(&n) {
+            ctx.warn(
+                a.range().start,
+                format!(
+                    "<{}> attribute '{n}' is not supported by this engine, ignored",
+                    node.tag_name().name()
+                ),
+            );
+        }
+    }
+}
+
+/// The orientation attribute names, in MuJoCo's order.
+pub(crate) fn orient_names() -> &'static [&'static str; 5] {
+    &ORIENT
+}
