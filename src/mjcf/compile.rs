@@ -978,7 +978,8 @@ impl<'a, 'c> Builder<'a, 'c> {
         let v = self.ctx.floats(a, 6, 6)?;
         let from = Vector3::new(v[0], v[1], v[2]);
         let to = Vector3::new(v[3], v[4], v[5]);
-        let d = to - from;
+        // MuJoCo points the frame's z axis from `to` towards `from`.
+        let d = from - to;
         let q = ori::from_zaxis([d.x, d.y, d.z])
             .ok_or_else(|| self.ctx.bad(a, "the two points coincide"))?;
         Ok(((from + to) * 0.5, q, d.norm() * 0.5))
@@ -1052,7 +1053,11 @@ impl<'a, 'c> Builder<'a, 'c> {
             quat = q;
             match kind {
                 GeomKind::Capsule | GeomKind::Cylinder => size[1] = half,
-                _ => size[2] = half,
+                // As MuJoCo: the cross-section of a box or ellipsoid along fromto is square / circular.
+                _ => {
+                    size[1] = size[0];
+                    size[2] = half;
+                }
             }
         }
         // Sizes a primitive needs, which must be positive.

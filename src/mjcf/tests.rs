@@ -1,1 +1,507 @@
+//! Inline-XML checks of the compiler semantics. Expected numbers marked "MuJoCo" were produced by MuJoCo
+//! 4.0.1's compiler (Python bindings) from the same XML; they are the reference, not this loader's output.
 
+use super::{LoadOptions, MjcfError, load_str};
+use crate::Model;
+use crate::model::{GeomKind, JointKind};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use std::path::Path;
+
+fn load(xml: &str) -> Model {
+    match load_str(
+        xml,
+        "test.xml",
+        Path::new("/models"),
+        &LoadOptions::default(),
+    ) {
+        Ok(l) => l.model,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+fn load_err(xml: &str) -> MjcfError {
+    match load_str(xml, "test.xml", Path::new("."), &LoadOptions::default()) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e,
+    }
+}
+
+fn assert_quat(q: &UnitQuaternion<f64>, b: [f64; 4], what: &str) {
+    let a = [q.w, q.i, q.j, q.k];
+    let same = (0..4).map(|k| (a[k] - b[k]).abs()).fold(0.0, f64::max);
+    let flip = (0..4).map(|k| (a[k] + b[k]).abs()).fold(0.0, f64::max);
+    assert!(same.min(flip) < 1e-12, "{what}: {a:?} vs MuJoCo {b:?}");
+}
+
+fn assert_vec(a: &Vector3<f64>, b: [f64; 3], tol: f64, what: &str) {
+    assert!(
+        (a - Vector3::from(b)).abs().max() <= tol,
+        "{what}: {a:?} vs MuJoCo {b:?}"
+    );
+}
+
+/// Body inertia tensor about the COM in the body frame: [Ixx, Iyy, Izz, Ixy, Ixz, Iyz].
+fn tensor(m: &Model, body: usize) -> [f64; 6] {
+    let i = &m.bodies[body].inertial;
+    let r = i.principal_quat_body.to_rotation_matrix().into_inner();
+    let t: Matrix3<f64> = r * Matrix3::from_diagonal(&i.principal_inertia_kg_m2) * r.transpose();
+    [
+        t[(0, 0)],
+        t[(1, 1)],
+        t[(2, 2)],
+        t[(0, 1)],
+        t[(0, 2)],
+        t[(1, 2)],
+    ]
+}
+
+fn assert_tensor(m: &Model, body: usize, b: [f64; 6], tol: f64) {
+    let a = tensor(m, body);
+    for k in 0..6 {
+        assert!((a[k] - b[k]).abs() < tol, "inertia {a:?} vs MuJoCo {b:?}");
+    }
+}
+
+const ORI: &str = r#"<mujoco><compiler COMPILER/><worldbody>
+<body quat="1 -1 0 0"/>
+<body euler="10 20 30"/>
+<body axisangle="1 1 0 30"/>
+<body xyaxes="1 1 0 -1 1 0.3"/>
+<body zaxis="1 2 3"/>
+<body zaxis="0 0 -1"/>
+</worldbody></mujoco>"#;
+
+// MuJoCo body_quat of bodies 1..=6 of ORI (degree, the default unit).
+const ORI_DEGREE: [[f64; 4]; 6] = [
+    [0.7071067811865475, -0.7071067811865475, 0.0, 0.0],
+    [
+        0.943714364147489,
+        0.12767944069578063,
+        0.14487812541736914,
+        0.2685358227515692,
+    ],
+    [
+        0.9659258262890683,
+        0.1830127018922193,
+        0.1830127018922193,
+        0.0,
+    ],
+    [
+        0.9188380190683311,
+        0.09638508861778866,
+        0.03992401091602069,
+        0.38059516912213126,
+    ],
+    [
+        0.9491532346616307,
+        -0.28157860306687144,
+        0.14078930153343572,
+        0.0,
+    ],
+    [6.123233995736766e-17, 1.0, 0.0, 0.0],
+];
+
+#[test]
+fn orientation_forms_default_degree() {
+    let m = load(&ORI.replace("COMPILER", ""));
+    for (i, q) in ORI_DEGREE.iter().enumerate() {
+        assert_quat(&m.bodies[i + 1].quat_parent, *q, &format!("body {}", i + 1));
+    }
+}
+
+#[test]
+fn orientation_forms_radian() {
+    let m = load(&ORI.replace("COMPILER", r#"angle="radian""#));
+    // MuJoCo: euler "10 20 30" and axisangle "1 1 0 30" read as radians; the others do not depend on the unit.
+    assert_quat(
+        &m.bodies[2].quat_parent,
+        [
+            -0.15842344532664895,
+            -0.711600756621822,
+            -0.4059918508695311,
+            -0.551087100351312,
+        ],
+        "euler",
+    );
+    assert_quat(
+        &m.bodies[3].quat_parent,
+        [
+            -0.7596879128588213,
+            0.459822941498251,
+            0.459822941498251,
+            0.0,
+        ],
+        "axisangle",
+    );
+    for i in [0, 3, 4, 5] {
+        assert_quat(&m.bodies[i + 1].quat_parent, ORI_DEGREE[i], "unit-free");
+    }
+}
+
+#[test]
+fn eulerseq_extrinsic_and_mixed() {
+    let m = load(&ORI.replace("COMPILER", r#"eulerseq="ZYX""#));
+    // MuJoCo, eulerseq="ZYX" (fixed axes).
+    assert_quat(
+        &m.bodies[2].quat_parent,
+        [
+            0.943714364147489,
+            0.2685358227515692,
+            0.14487812541736914,
+            0.12767944069578063,
+        ],
+        "ZYX",
+    );
+    let m = load(&ORI.replace("COMPILER", r#"eulerseq="xYz""#));
+    // MuJoCo, eulerseq="xYz" (mixed).
+    assert_quat(
+        &m.bodies[2].quat_parent,
+        [
+            0.9515485246437885,
+            0.12767944069578063,
+            0.14487812541736914,
+            0.2392983377447303,
+        ],
+        "xYz",
+    );
+}
+
+#[test]
+fn degree_conversion_of_hinge_not_slide() {
+    let m = load(
+        r#"<mujoco><worldbody><body><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+        <joint name="h" range="-90 45" ref="10" springref="20"/>
+        <joint name="s" type="slide" axis="0 3 4" range="-0.1 0.2" ref="0.05"/>
+        </body></worldbody></mujoco>"#,
+    );
+    let (h, s) = (&m.joints[0], &m.joints[1]);
+    assert_eq!((h.kind, s.kind), (JointKind::Hinge, JointKind::Slide));
+    // MuJoCo: jnt_range, qpos0, qpos_spring, jnt_axis.
+    let (lo, hi) = h.range.unwrap();
+    assert!((lo + 1.5707963267948966).abs() < 1e-15 && (hi - 0.7853981633974483).abs() < 1e-15);
+    assert!((h.qpos_ref - 0.17453292519943295).abs() < 1e-15);
+    assert!((h.springref - 0.3490658503988659).abs() < 1e-15);
+    assert_eq!(s.range, Some((-0.1, 0.2)));
+    assert_eq!(s.qpos_ref, 0.05);
+    assert_vec(&s.axis_body, [0.0, 0.6, 0.8], 1e-15, "axis");
+    assert_eq!(m.qpos0(), vec![h.qpos_ref, 0.05]);
+}
+
+#[test]
+fn fromto_geoms() {
+    let m = load(
+        r#"<mujoco><worldbody><body>
+        <geom type="capsule" fromto="0 0 0 0.1 0.2 0.3" size="0.05"/>
+        <geom type="cylinder" fromto="0.1 0 0 0.1 0 -0.4" size="0.02"/>
+        <geom type="box" fromto="0 0 0 0 0.3 0" size="0.1 0.2"/>
+        <geom type="ellipsoid" fromto="-0.1 -0.1 0.2 0.1 0.1 0.2" size="0.03 0.04"/>
+        </body></worldbody></mujoco>"#,
+    );
+    // MuJoCo geom_size, geom_pos, geom_quat.
+    let want: [([f64; 3], [f64; 3], [f64; 4]); 4] = [
+        (
+            [0.05, 0.18708286933869708, 0.0],
+            [0.05, 0.1, 0.15],
+            [
+                0.31481444873347764,
+                0.8489484615068863,
+                -0.42447423075344315,
+                0.0,
+            ],
+        ),
+        ([0.02, 0.2, 0.0], [0.1, 0.0, -0.2], [1.0, 0.0, 0.0, 0.0]),
+        (
+            [0.1, 0.1, 0.15],
+            [0.0, 0.15, 0.0],
+            [0.7071067811865476, 0.7071067811865475, 0.0, 0.0],
+        ),
+        (
+            [0.03, 0.03, 0.14142135623730953],
+            [0.0, 0.0, 0.2],
+            [
+                0.7071067811865476,
+                0.4999999999999999,
+                -0.4999999999999999,
+                0.0,
+            ],
+        ),
+    ];
+    for (g, (size, pos, quat)) in m.geoms.iter().zip(want) {
+        assert_vec(&Vector3::from(g.size), size, 1e-15, "size");
+        assert_vec(&g.pos_body, pos, 1e-15, "pos");
+        assert_quat(&g.quat_body, quat, "quat");
+    }
+    // MuJoCo body_mass, body_ipos and inertia tensor (from body_inertia, body_iquat).
+    assert!((m.bodies[1].inertial.mass_kg - 16.498090392386423).abs() < 1e-11);
+    assert_vec(
+        &m.bodies[1].inertial.com_body,
+        [
+            0.013539746595289299,
+            0.1300895382724871,
+            0.03184863553228965,
+        ],
+        1e-14,
+        "com",
+    );
+    assert_tensor(
+        &m,
+        1,
+        [
+            0.32073771007899077,
+            0.2443072201635447,
+            0.1920502567167638,
+            0.0029514443741742295,
+            -0.020467021171076127,
+            -0.006914465428288709,
+        ],
+        1e-12,
+    );
+}
+
+#[test]
+fn fullinertia_principal_axes() {
+    let m = load(
+        r#"<mujoco><worldbody><body><inertial pos="0.1 0.2 0.3" mass="2"
+        fullinertia="0.3 0.4 0.5 0.01 -0.02 0.03"/><joint/></body></worldbody></mujoco>"#,
+    );
+    let i = &m.bodies[1].inertial;
+    assert_eq!(i.mass_kg, 2.0);
+    assert_vec(&i.com_body, [0.1, 0.2, 0.3], 0.0, "com");
+    let d = i.principal_inertia_kg_m2;
+    assert!(d.x >= d.y && d.y >= d.z, "descending as MuJoCo: {d:?}");
+    // MuJoCo reconstructs the tensor to ~1e-14 (it stores its eigen-decomposition).
+    assert_tensor(&m, 1, [0.3, 0.4, 0.5, 0.01, -0.02, 0.03], 1e-13);
+}
+
+#[test]
+fn inertia_from_primitive_geoms() {
+    let m = load(
+        r#"<mujoco><compiler angle="radian"/><worldbody><body pos="1 0 0">
+        <joint/>
+        <geom type="sphere" size="0.1" pos="0.1 0 0"/>
+        <geom type="box" size="0.1 0.2 0.3" pos="0 0.2 0" euler="0.3 0.2 0.1"/>
+        <geom type="capsule" size="0.05 0.2" pos="0 0 0.3" quat="1 1 0 0" density="500"/>
+        <geom type="cylinder" size="0.04 0.1" pos="-0.2 0 0" mass="0.7"/>
+        <geom type="ellipsoid" size="0.05 0.06 0.07" pos="0 -0.2 0.1" zaxis="1 1 1"/>
+        </body></worldbody></mujoco>"#,
+    );
+    // MuJoCo (inertiafromgeom="auto", density 1000).
+    assert!((m.bodies[1].inertial.mass_kg - 55.6010318623856).abs() < 1e-11);
+    assert_vec(
+        &m.bodies[1].inertial.com_body,
+        [
+            0.005015716635778884,
+            0.16949453086992813,
+            0.011469990525664416,
+        ],
+        1e-14,
+        "com",
+    );
+    assert_tensor(
+        &m,
+        1,
+        [
+            2.604493854072238,
+            1.801977121554182,
+            1.3904461777116812,
+            0.1651796033178554,
+            -0.22036236044177201,
+            0.3308139442775461,
+        ],
+        1e-11,
+    );
+    assert_quat(
+        &m.geoms[1].quat_body,
+        [
+            0.981856172866081,
+            0.1534393020242226,
+            0.09115754934299071,
+            0.06407134770607116,
+        ],
+        "euler radian",
+    );
+    assert_quat(
+        &m.geoms[4].quat_body,
+        [
+            0.8880738339771153,
+            -0.32505758367186816,
+            0.32505758367186816,
+            0.0,
+        ],
+        "zaxis",
+    );
+}
+
+#[test]
+fn autolimits_and_explicit_limited() {
+    let m = load(
+        r#"<mujoco><worldbody><body><geom size="0.1"/>
+        <joint name="a" range="-1 1"/>
+        <joint name="b" range="-1 1" limited="false"/>
+        <joint name="c"/>
+        </body></worldbody></mujoco>"#,
+    );
+    // MuJoCo: jnt_limited = [1, 0, 0]; range of "a" in degrees → radians.
+    let r = m.joints[0].range.unwrap();
+    assert!((r.1 - 0.017453292519943295).abs() < 1e-15 && (r.0 + r.1).abs() < 1e-15);
+    assert_eq!((m.joints[1].range, m.joints[2].range), (None, None));
+    // MuJoCo: a sphere of radius 0.1 at density 1000.
+    assert!((m.bodies[1].inertial.mass_kg - 4.188790204786391).abs() < 1e-12);
+    // autolimits="false": a range needs limited.
+    let e = load_err(
+        r#"<mujoco><compiler autolimits="false"/><worldbody><body><geom size="0.1"/>
+        <joint range="-1 1"/></body></worldbody></mujoco>"#,
+    );
+    assert!(e.to_string().contains("autolimits"), "{e}");
+    assert_eq!(e.line(), 2);
+    let m = load(
+        r#"<mujoco><compiler autolimits="false"/><worldbody><body><geom size="0.1"/>
+        <joint range="-1 1" limited="true"/><joint/></body></worldbody></mujoco>"#,
+    );
+    assert!(m.joints[0].range.is_some() && m.joints[1].range.is_none());
+}
+
+#[test]
+fn defaults_class_and_childclass() {
+    let m = load(
+        r#"<mujoco><compiler angle="radian"/>
+        <default>
+          <joint damping="1" armature="0.1"/>
+          <geom rgba="1 0 0 1" size="0.1"/>
+          <default class="arm">
+            <joint damping="2" axis="0 1 0"/>
+            <geom group="2"/>
+            <default class="finger">
+              <joint type="slide" range="0 0.04"/>
+              <geom contype="0" rgba="0 1 0 1"/>
+            </default>
+          </default>
+        </default>
+        <worldbody>
+        <body childclass="arm">
+          <joint name="j0"/>
+          <geom/>
+          <body>
+            <joint name="j1" class="finger"/>
+            <geom class="main"/>
+            <body childclass="finger">
+              <joint name="j2" damping="5"/>
+              <geom size="0.2"/>
+            </body>
+          </body>
+        </body>
+        <body><joint name="j3"/><geom/></body>
+        </worldbody></mujoco>"#,
+    );
+    // MuJoCo: jnt_type, jnt_limited/range, jnt_axis, dof_damping, dof_armature.
+    let j = &m.joints;
+    assert_eq!(
+        j.iter().map(|j| j.kind).collect::<Vec<_>>(),
+        [
+            JointKind::Hinge,
+            JointKind::Slide,
+            JointKind::Slide,
+            JointKind::Hinge
+        ]
+    );
+    assert_eq!(
+        j.iter().map(|j| j.damping).collect::<Vec<_>>(),
+        [2.0, 2.0, 5.0, 1.0]
+    );
+    assert!(j.iter().all(|j| j.armature == 0.1));
+    assert_eq!(
+        j.iter().map(|j| j.range).collect::<Vec<_>>(),
+        [None, Some((0.0, 0.04)), Some((0.0, 0.04)), None]
+    );
+    assert_vec(&j[0].axis_body, [0.0, 1.0, 0.0], 0.0, "axis");
+    assert_vec(&j[3].axis_body, [0.0, 0.0, 1.0], 0.0, "axis");
+    // MuJoCo: geom_group, geom_contype, geom_rgba, geom_size[0].
+    let g = &m.geoms;
+    assert_eq!(g.iter().map(|g| g.group).collect::<Vec<_>>(), [2, 0, 2, 0]);
+    assert_eq!(
+        g.iter().map(|g| g.contype).collect::<Vec<_>>(),
+        [1, 1, 0, 1]
+    );
+    assert_eq!(g[2].rgba, [0.0, 1.0, 0.0, 1.0]);
+    assert_eq!(g[1].rgba, [1.0, 0.0, 0.0, 1.0]);
+    assert_eq!(
+        g.iter().map(|g| g.size[0]).collect::<Vec<_>>(),
+        [0.1, 0.1, 0.2, 0.1]
+    );
+    assert!(g.iter().all(|g| g.kind == GeomKind::Sphere));
+    // dof_parent: j0 → None, j1 → j0, j2 → j1, j3 → None.
+    assert_eq!(m.dof_parent, vec![None, Some(0), Some(1), None]);
+    assert_eq!(m.dof_body, vec![1, 2, 3, 4]);
+}
+
+#[test]
+fn mesh_dir_and_assets() {
+    let xml = r#"<mujoco><compiler meshdir="meshes" angle="radian"/>
+        <asset><mesh file="a/b.stl" scale="2 2 2"/><material name="m" rgba="0 0 1 1"/><texture name="t" type="2d" builtin="checker" width="8" height="8"/></asset>
+        <worldbody><body><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/><joint/>
+        <geom type="mesh" mesh="b" material="m"/></body></worldbody></mujoco>"#;
+    let m = load(xml);
+    assert_eq!(m.mesh_dir, Path::new("/models/meshes"));
+    assert_eq!(m.meshes[0].name, "b");
+    assert_eq!(m.meshes[0].file, Path::new("a/b.stl"));
+    assert_eq!(m.meshes[0].scale, Vector3::new(2.0, 2.0, 2.0));
+    assert_eq!((m.geoms[0].mesh, m.geoms[0].material), (Some(0), Some(0)));
+    assert_eq!(m.materials[0].rgba, [0.0, 0.0, 1.0, 1.0]);
+    let opts = LoadOptions {
+        mesh_dir: Some("/elsewhere".into()),
+    };
+    let l = load_str(xml, "x", Path::new("/models"), &opts).unwrap();
+    assert_eq!(l.model.mesh_dir, Path::new("/elsewhere"));
+}
+
+#[test]
+fn options_and_warnings() {
+    let l = load_str(
+        r#"<mujoco><option timestep="0.005" gravity="0 0 -1" integrator="implicitfast"><flag limit="disable"/></option>
+        <worldbody><body><geom size="0.1" foo="1"/><joint/></body><light/></worldbody><sensor><jointpos joint="x"/></sensor></mujoco>"#,
+        "w.xml",
+        Path::new("."),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let o = &l.model.opt;
+    assert_eq!(o.timestep_s, 0.005);
+    assert_eq!(o.gravity_m_per_s2, Vector3::new(0.0, 0.0, -1.0));
+    assert!(!o.limit_enabled && o.contact_enabled);
+    let text: Vec<String> = l.warnings.iter().map(|w| w.to_string()).collect();
+    assert!(
+        text.iter()
+            .any(|w| w.starts_with("w.xml:1:") && w.contains("implicitfast")),
+        "{text:?}"
+    );
+    assert!(
+        text.iter()
+            .any(|w| w.starts_with("w.xml:2:") && w.contains("'foo'")),
+        "{text:?}"
+    );
+    assert!(text.iter().any(|w| w.contains("<sensor>")), "{text:?}");
+    assert!(
+        text.iter().any(|w| w.contains("contacts are enabled")),
+        "{text:?}"
+    );
+}
+
+#[test]
+fn inertial_orientation_and_boundmass() {
+    let m = load(
+        r#"<mujoco><compiler boundmass="0.5" boundinertia="0.01"/><worldbody>
+        <body><inertial pos="0 0 0" euler="90 0 0" mass="0.1" diaginertia="1 2 2.5"/><joint/></body>
+        <body><joint/><geom size="1e-3"/></body></worldbody></mujoco>"#,
+    );
+    let i = &m.bodies[1].inertial;
+    assert_eq!(i.mass_kg, 0.5);
+    assert_quat(
+        &i.principal_quat_body,
+        [0.5f64.sqrt(), 0.5f64.sqrt(), 0.0, 0.0],
+        "inertial euler",
+    );
+    assert_eq!(
+        m.bodies[2].inertial.principal_inertia_kg_m2,
+        Vector3::new(0.01, 0.01, 0.01)
+    );
+}
