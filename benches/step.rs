@@ -35,14 +35,27 @@ impl Controller {
         let mut qadr = [[0; 7]; 2];
         for (a, arm) in ARMS.iter().enumerate() {
             for (k, j) in ARM_JOINTS.iter().enumerate() {
-                let id = model.joint_id(&format!("{arm}_{j}")).expect("arm joint in model");
+                let id = model
+                    .joint_id(&format!("{arm}_{j}"))
+                    .expect("arm joint in model");
                 qadr[a][k] = model.joints[id].qpos_adr;
             }
         }
-        let site = [model.site_id("right_ee").expect("right_ee"), model.site_id("left_ee").expect("left_ee")];
+        let site = [
+            model.site_id("right_ee").expect("right_ee"),
+            model.site_id("left_ee").expect("left_ee"),
+        ];
         let p0 = [sim.site_pose(site[0]).0, sim.site_pose(site[1]).0];
         let nv = sim.nv();
-        Self { qadr, q0: [Q_RIGHT, Q_LEFT], site, p0, jacp: vec![0.0; 3 * nv], jacr: vec![0.0; 3 * nv], ctrl: vec![0.0; sim.nu()] }
+        Self {
+            qadr,
+            q0: [Q_RIGHT, Q_LEFT],
+            site,
+            p0,
+            jacp: vec![0.0; 3 * nv],
+            jacr: vec![0.0; 3 * nv],
+            ctrl: vec![0.0; sim.nu()],
+        }
     }
 
     /// Controls for the 14 motors (model order: right s0..w2, left s0..w2), from the state after step1.
@@ -79,7 +92,9 @@ fn start(sim: &mut impl Simulator, model: &impedance_lab::Model) {
 }
 
 fn benches(c: &mut Criterion) {
-    let model = load_file(Path::new(MODEL), &LoadOptions::default()).expect("Baxter model loads").model;
+    let model = load_file(Path::new(MODEL), &LoadOptions::default())
+        .expect("Baxter model loads")
+        .model;
     let mut engine = Engine::new(model.clone());
     start(&mut engine, &model);
 
@@ -96,8 +111,12 @@ fn benches(c: &mut Criterion) {
     });
     #[cfg(feature = "mujoco")]
     {
-        let meshes = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/baxter/meshes"));
-        let mut mj = impedance_lab::mujoco::MujocoSim::load(Path::new(MODEL), Some(meshes)).expect("MuJoCo loads");
+        let meshes = Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../shared/assets/baxter/meshes"
+        ));
+        let mut mj = impedance_lab::mujoco::MujocoSim::load(Path::new(MODEL), Some(meshes))
+            .expect("MuJoCo loads");
         start(&mut mj, &model);
         g.bench_function("mujoco/zero_torque", |b| b.iter(|| mj.step()));
         start(&mut mj, &model);
@@ -117,13 +136,17 @@ fn benches(c: &mut Criterion) {
     let nv = m.nv;
     let (mut jacp, mut jacr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
     let site = m.site_id("right_ee").expect("right_ee");
-    g.bench_function("forward_kinematics", |b| b.iter(|| dynamics::forward_kinematics(m, &mut d)));
+    g.bench_function("forward_kinematics", |b| {
+        b.iter(|| dynamics::forward_kinematics(m, &mut d))
+    });
     g.bench_function("crba", |b| b.iter(|| dynamics::crba(m, &mut d)));
     g.bench_function("rnea_bias", |b| b.iter(|| dynamics::bias_forces(m, &mut d)));
     g.bench_function("jacobian_site", |b| {
         b.iter(|| dynamics::jacobian_site(m, &d, black_box(site), &mut jacp, &mut jacr))
     });
-    g.bench_function("forward_dynamics", |b| b.iter(|| dynamics::forward(m, &mut d)));
+    g.bench_function("forward_dynamics", |b| {
+        b.iter(|| dynamics::forward(m, &mut d))
+    });
     g.finish();
 }
 

@@ -7,7 +7,11 @@ use impedance_lab::model::{JointKind, Model};
 use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(name = "impedance-lab", version, about = "Impedance control laboratory for the Baxter robot")]
+#[command(
+    name = "impedance-lab",
+    version,
+    about = "Impedance control laboratory for the Baxter robot"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -73,12 +77,24 @@ fn describe(m: &Model) -> String {
             Some((lo, hi)) => format!("[{lo}, {hi}]"),
             None => "unlimited".into(),
         };
-        let _ = writeln!(s, "  {:<28} {kind:<6} dof {:>2}  body {:<24} range {range}", j.name, j.dof, m.bodies[j.body].name);
+        let _ = writeln!(
+            s,
+            "  {:<28} {kind:<6} dof {:>2}  body {:<24} range {range}",
+            j.name, j.dof, m.bodies[j.body].name
+        );
     }
     let _ = writeln!(s, "bodies ({}):", m.bodies.len());
     for (i, b) in m.bodies.iter().enumerate() {
-        let parent = if i == 0 { "-".to_string() } else { m.bodies[b.parent].name.clone() };
-        let _ = writeln!(s, "  {:<28} parent {parent:<24} mass {:.6} kg", b.name, b.inertial.mass_kg);
+        let parent = if i == 0 {
+            "-".to_string()
+        } else {
+            m.bodies[b.parent].name.clone()
+        };
+        let _ = writeln!(
+            s,
+            "  {:<28} parent {parent:<24} mass {:.6} kg",
+            b.name, b.inertial.mass_kg
+        );
     }
     let _ = writeln!(s, "sites ({}):", m.sites.len());
     for st in &m.sites {
@@ -90,7 +106,11 @@ fn describe(m: &Model) -> String {
             Some((lo, hi)) => format!("ctrlrange [{lo}, {hi}]"),
             None => "unlimited".into(),
         };
-        let _ = writeln!(s, "  {:<28} motor on {:<24} gear {} {range}", a.name, m.joints[a.joint].name, a.gear);
+        let _ = writeln!(
+            s,
+            "  {:<28} motor on {:<24} gear {} {range}",
+            a.name, m.joints[a.joint].name, a.gear
+        );
     }
     s
 }

@@ -175,7 +175,10 @@ pub fn solve_limits(model: &Model, data: &mut Data) {
             let bad = if rows.active[r] {
                 rows.force[r] < 0.0
             } else {
-                let y: f64 = rows.rhs[r] + (0..n).map(|s| rows.a_plus_r[r * n + s] * rows.force[s]).sum::<f64>();
+                let y: f64 = rows.rhs[r]
+                    + (0..n)
+                        .map(|s| rows.a_plus_r[r * n + s] * rows.force[s])
+                        .sum::<f64>();
                 y < 0.0
             };
             if bad {
@@ -215,7 +218,11 @@ fn solve_active(rows: &mut LimitRows, n: usize) {
             for c in 0..b {
                 s -= chol[a * m + c] * chol[b * m + c];
             }
-            chol[a * m + b] = if a == b { s.max(MIN_VAL).sqrt() } else { s / chol[b * m + b] };
+            chol[a * m + b] = if a == b {
+                s.max(MIN_VAL).sqrt()
+            } else {
+                s / chol[b * m + b]
+            };
         }
     }
     // forward then backward substitution, into force[idx[..]]

@@ -93,7 +93,11 @@ impl Data {
         let nj = model.joints.len();
         let mut body_last_dof = vec![None; nb];
         for b in 1..nb {
-            let own = model.bodies[b].joints.clone().filter_map(|j| model.joints.get(j).map(|jt| jt.dof)).max();
+            let own = model.bodies[b]
+                .joints
+                .clone()
+                .filter_map(|j| model.joints.get(j).map(|jt| jt.dof))
+                .max();
             body_last_dof[b] = own.or(body_last_dof[model.bodies[b].parent]);
         }
         let mut dof_damping = vec![0.0; nv];

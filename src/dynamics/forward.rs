@@ -42,7 +42,8 @@ pub fn fwd_actuation(model: &Model, data: &mut Data) {
 /// Acceleration stage: smooth forces and the unconstrained acceleration q̈₀ = M⁻¹ qfrc_smooth.
 pub fn fwd_acceleration(model: &Model, data: &mut Data) {
     for i in 0..model.nv {
-        data.qfrc_smooth[i] = data.qfrc_passive[i] - data.qfrc_bias[i] + data.qfrc_applied[i] + data.qfrc_actuator[i];
+        data.qfrc_smooth[i] =
+            data.qfrc_passive[i] - data.qfrc_bias[i] + data.qfrc_applied[i] + data.qfrc_actuator[i];
     }
     data.qacc_smooth.copy_from_slice(&data.qfrc_smooth);
     solve_ltdl(model, &data.qld, &mut data.qacc_smooth);

@@ -46,7 +46,12 @@ pub struct Rk4Scratch {
 impl Rk4Scratch {
     pub fn new(nq: usize, nv: usize) -> Self {
         let z = || vec![0.0; nv];
-        Self { qpos0: vec![0.0; nq], qvel0: z(), k_qvel: [z(), z(), z(), z()], k_qacc: [z(), z(), z(), z()] }
+        Self {
+            qpos0: vec![0.0; nq],
+            qvel0: z(),
+            k_qvel: [z(), z(), z(), z()],
+            k_qacc: [z(), z(), z(), z()],
+        }
     }
 }
 

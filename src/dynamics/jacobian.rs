@@ -8,7 +8,14 @@ use nalgebra::Vector3;
 /// Jacobian of the world point `point` rigidly attached to `body`: `jacp` (3×nv row-major) maps q̇ to the
 /// point's linear velocity, `jacr` (3×nv) to the body's angular velocity. Column i = (ω_i × p + v_O,i, ω_i)
 /// for each DoF i on the body's path to the root, zero elsewhere.
-pub fn jacobian_point(model: &Model, data: &Data, body: usize, point: &Vector3<f64>, jacp: &mut [f64], jacr: &mut [f64]) {
+pub fn jacobian_point(
+    model: &Model,
+    data: &Data,
+    body: usize,
+    point: &Vector3<f64>,
+    jacp: &mut [f64],
+    jacr: &mut [f64],
+) {
     let nv = model.nv;
     jacp[..3 * nv].fill(0.0);
     jacr[..3 * nv].fill(0.0);
@@ -26,7 +33,14 @@ pub fn jacobian_point(model: &Model, data: &Data, body: usize, point: &Vector3<f
 
 /// Site Jacobian (`mj_jacSite`).
 pub fn jacobian_site(model: &Model, data: &Data, site: usize, jacp: &mut [f64], jacr: &mut [f64]) {
-    jacobian_point(model, data, model.sites[site].body, &data.site_xpos[site], jacp, jacr);
+    jacobian_point(
+        model,
+        data,
+        model.sites[site].body,
+        &data.site_xpos[site],
+        jacp,
+        jacr,
+    );
 }
 
 /// Body-frame-origin Jacobian (`mj_jacBody`).

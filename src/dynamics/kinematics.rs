@@ -28,7 +28,8 @@ pub fn forward_kinematics(model: &Model, data: &mut Data) {
             let dq = data.qpos[jnt.qpos_adr] - jnt.qpos_ref;
             match jnt.kind {
                 JointKind::Hinge => {
-                    let local = UnitQuaternion::from_axis_angle(&Unit::new_unchecked(jnt.axis_body), dq);
+                    let local =
+                        UnitQuaternion::from_axis_angle(&Unit::new_unchecked(jnt.axis_body), dq);
                     xquat *= local;
                     // keep the anchor fixed: the frame rotates about the axis through it
                     xpos = xanchor - xquat * jnt.pos_body;
@@ -44,7 +45,12 @@ pub fn forward_kinematics(model: &Model, data: &mut Data) {
         data.xquat[b] = xquat;
         data.xmat[b] = xmat;
         data.xipos[b] = xpos + xmat * body.inertial.com_body;
-        data.ximat[b] = xmat * body.inertial.principal_quat_body.to_rotation_matrix().matrix();
+        data.ximat[b] = xmat
+            * body
+                .inertial
+                .principal_quat_body
+                .to_rotation_matrix()
+                .matrix();
     }
     for (g, geom) in model.geoms.iter().enumerate() {
         let b = geom.body;
@@ -73,7 +79,8 @@ fn com_pos(model: &Model, data: &mut Data) {
     for (b, body) in model.bodies.iter().enumerate().skip(1) {
         let inertial = &body.inertial;
         let r = &data.ximat[b];
-        let i_com = r * nalgebra::Matrix3::from_diagonal(&inertial.principal_inertia_kg_m2) * r.transpose();
+        let i_com =
+            r * nalgebra::Matrix3::from_diagonal(&inertial.principal_inertia_kg_m2) * r.transpose();
         data.cinert[b] = Inertia::from_body(inertial.mass_kg, &data.xipos[b], &i_com);
     }
 }

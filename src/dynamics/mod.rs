@@ -23,7 +23,8 @@ pub use crba::crba;
 pub use data::Data;
 pub use factor::{factor_ltdl, solve_ltdl};
 pub use forward::{
-    forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step, step1, step2,
+    forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step,
+    step1, step2,
 };
 pub use integrate::{euler, rk4};
 pub use jacobian::{jacobian_body, jacobian_point, jacobian_site, site_jacdot_qdot};
@@ -172,12 +173,19 @@ mod tests {
                 rnea(&model, &mut data, Some(&e), &mut tau);
                 for i in 0..nv {
                     let col = tau[i] - tau0[i];
-                    assert!((col - data.qm[i * nv + j]).abs() < 1e-12, "M({i},{j}) {} vs {col}", data.qm[i * nv + j]);
+                    assert!(
+                        (col - data.qm[i * nv + j]).abs() < 1e-12,
+                        "M({i},{j}) {} vs {col}",
+                        data.qm[i * nv + j]
+                    );
                     assert!((data.qm[i * nv + j] - data.qm[j * nv + i]).abs() < 1e-15);
                 }
             }
             let m = nalgebra::DMatrix::from_row_slice(nv, nv, &data.qm);
-            assert!(m.cholesky().is_some(), "M not positive definite at seed {seed}");
+            assert!(
+                m.cholesky().is_some(),
+                "M not positive definite at seed {seed}"
+            );
         }
     }
 
@@ -192,7 +200,12 @@ mod tests {
         let mut x = b.as_slice().to_vec();
         solve_ltdl(&model, &data.qld, &mut x);
         for i in 0..nv {
-            assert!((x[i] - dense[i]).abs() < 1e-10 * dense.amax(), "{i}: {} vs {}", x[i], dense[i]);
+            assert!(
+                (x[i] - dense[i]).abs() < 1e-10 * dense.amax(),
+                "{i}: {} vs {}",
+                x[i],
+                dense[i]
+            );
         }
     }
 
@@ -215,7 +228,11 @@ mod tests {
                 let dp = (plus.site_xpos[0] - minus.site_xpos[0]) / (2.0 * eps);
                 // angular: R⁺ R⁻ᵀ ≈ I + [ω]× 2ε
                 let dr = plus.site_xmat[0] * minus.site_xmat[0].transpose();
-                let w = nalgebra::Vector3::new(dr[(2, 1)] - dr[(1, 2)], dr[(0, 2)] - dr[(2, 0)], dr[(1, 0)] - dr[(0, 1)]) / (4.0 * eps);
+                let w = nalgebra::Vector3::new(
+                    dr[(2, 1)] - dr[(1, 2)],
+                    dr[(0, 2)] - dr[(2, 0)],
+                    dr[(1, 0)] - dr[(0, 1)],
+                ) / (4.0 * eps);
                 for r in 0..3 {
                     assert!((jacp[r * nv + j] - dp[r]).abs() < 1e-8, "jacp[{r},{j}]");
                     assert!((jacr[r * nv + j] - w[r]).abs() < 1e-8, "jacr[{r},{j}]");
@@ -248,8 +265,16 @@ mod tests {
                 fd_lin += (jp1[r * nv + i] - jp0[r * nv + i]) / (2.0 * eps) * data.qvel[i];
                 fd_ang += (jr1[r * nv + i] - jr0[r * nv + i]) / (2.0 * eps) * data.qvel[i];
             }
-            assert!((lin[r] - fd_lin).abs() < 1e-6, "lin {r}: {} vs {fd_lin}", lin[r]);
-            assert!((ang[r] - fd_ang).abs() < 1e-6, "ang {r}: {} vs {fd_ang}", ang[r]);
+            assert!(
+                (lin[r] - fd_lin).abs() < 1e-6,
+                "lin {r}: {} vs {fd_lin}",
+                lin[r]
+            );
+            assert!(
+                (ang[r] - fd_ang).abs() < 1e-6,
+                "ang {r}: {} vs {fd_ang}",
+                ang[r]
+            );
         }
     }
 

@@ -20,7 +20,10 @@ pub struct Force {
 }
 
 impl Motion {
-    pub const ZERO: Motion = Motion { ang: Vector3::new(0.0, 0.0, 0.0), lin: Vector3::new(0.0, 0.0, 0.0) };
+    pub const ZERO: Motion = Motion {
+        ang: Vector3::new(0.0, 0.0, 0.0),
+        lin: Vector3::new(0.0, 0.0, 0.0),
+    };
 
     #[inline]
     pub fn new(ang: Vector3<f64>, lin: Vector3<f64>) -> Self {
@@ -29,24 +32,36 @@ impl Motion {
 
     #[inline]
     pub fn scale(&self, s: f64) -> Motion {
-        Motion { ang: self.ang * s, lin: self.lin * s }
+        Motion {
+            ang: self.ang * s,
+            lin: self.lin * s,
+        }
     }
 
     #[inline]
     pub fn add(&self, o: &Motion) -> Motion {
-        Motion { ang: self.ang + o.ang, lin: self.lin + o.lin }
+        Motion {
+            ang: self.ang + o.ang,
+            lin: self.lin + o.lin,
+        }
     }
 
     /// Motion cross product `self ×ₘ m` (RBDA eq. 2.31): the rate of change of `m` moving with velocity `self`.
     #[inline]
     pub fn cross_motion(&self, m: &Motion) -> Motion {
-        Motion { ang: self.ang.cross(&m.ang), lin: self.ang.cross(&m.lin) + self.lin.cross(&m.ang) }
+        Motion {
+            ang: self.ang.cross(&m.ang),
+            lin: self.ang.cross(&m.lin) + self.lin.cross(&m.ang),
+        }
     }
 
     /// Force cross product `self ×* f` (RBDA eq. 2.32).
     #[inline]
     pub fn cross_force(&self, f: &Force) -> Force {
-        Force { ang: self.ang.cross(&f.ang) + self.lin.cross(&f.lin), lin: self.ang.cross(&f.lin) }
+        Force {
+            ang: self.ang.cross(&f.ang) + self.lin.cross(&f.lin),
+            lin: self.ang.cross(&f.lin),
+        }
     }
 
     /// Pairing of a motion and a force (power): mᵀ f.
@@ -63,7 +78,10 @@ impl Motion {
 }
 
 impl Force {
-    pub const ZERO: Force = Force { ang: Vector3::new(0.0, 0.0, 0.0), lin: Vector3::new(0.0, 0.0, 0.0) };
+    pub const ZERO: Force = Force {
+        ang: Vector3::new(0.0, 0.0, 0.0),
+        lin: Vector3::new(0.0, 0.0, 0.0),
+    };
 
     #[inline]
     pub fn add_assign(&mut self, o: &Force) {
@@ -88,15 +106,27 @@ impl Default for Inertia {
 }
 
 impl Inertia {
-    pub const ZERO: Inertia = Inertia { mass: 0.0, h: Vector3::new(0.0, 0.0, 0.0), rot: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0) };
+    pub const ZERO: Inertia = Inertia {
+        mass: 0.0,
+        h: Vector3::new(0.0, 0.0, 0.0),
+        rot: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
 
     /// A rigid body of mass `mass` with centre of mass `com_world` and inertia `inertia_com_world` about its
     /// centre of mass, both in world axes.
-    pub fn from_body(mass: f64, com_world: &Vector3<f64>, inertia_com_world: &Matrix3<f64>) -> Self {
+    pub fn from_body(
+        mass: f64,
+        com_world: &Vector3<f64>,
+        inertia_com_world: &Matrix3<f64>,
+    ) -> Self {
         let c = com_world;
         // m [c]×[c]×ᵀ = m (|c|² I − c cᵀ)
         let parallel = (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * mass;
-        Inertia { mass, h: c * mass, rot: inertia_com_world + parallel }
+        Inertia {
+            mass,
+            h: c * mass,
+            rot: inertia_com_world + parallel,
+        }
     }
 
     #[inline]
@@ -109,7 +139,10 @@ impl Inertia {
     /// Momentum I·m of a body moving with spatial velocity `m`: (Ī ω + h × v_O, m v_O − h × ω).
     #[inline]
     pub fn mul_motion(&self, m: &Motion) -> Force {
-        Force { ang: self.rot * m.ang + self.h.cross(&m.lin), lin: m.lin * self.mass - self.h.cross(&m.ang) }
+        Force {
+            ang: self.rot * m.ang + self.h.cross(&m.lin),
+            lin: m.lin * self.mass - self.h.cross(&m.ang),
+        }
     }
 }
 

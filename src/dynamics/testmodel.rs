@@ -4,7 +4,14 @@
 use crate::model::*;
 use nalgebra::{UnitQuaternion, Vector3};
 
-fn body(name: &str, parent: usize, pos: [f64; 3], rpy: [f64; 3], mass: f64, joints: std::ops::Range<usize>) -> Body {
+fn body(
+    name: &str,
+    parent: usize,
+    pos: [f64; 3],
+    rpy: [f64; 3],
+    mass: f64,
+    joints: std::ops::Range<usize>,
+) -> Body {
     Body {
         name: name.into(),
         parent,
@@ -20,7 +27,14 @@ fn body(name: &str, parent: usize, pos: [f64; 3], rpy: [f64; 3], mass: f64, join
     }
 }
 
-fn joint(name: &str, kind: JointKind, body: usize, axis: [f64; 3], pos: [f64; 3], dof: usize) -> Joint {
+fn joint(
+    name: &str,
+    kind: JointKind,
+    body: usize,
+    axis: [f64; 3],
+    pos: [f64; 3],
+    dof: usize,
+) -> Joint {
     Joint {
         name: name.into(),
         kind,
@@ -42,7 +56,14 @@ fn joint(name: &str, kind: JointKind, body: usize, axis: [f64; 3], pos: [f64; 3]
 pub fn tree_model() -> Model {
     use JointKind::*;
     let bodies = vec![
-        Body { name: "world".into(), parent: 0, pos_parent: Vector3::zeros(), quat_parent: UnitQuaternion::identity(), inertial: Inertial::zero(), joints: 0..0 },
+        Body {
+            name: "world".into(),
+            parent: 0,
+            pos_parent: Vector3::zeros(),
+            quat_parent: UnitQuaternion::identity(),
+            inertial: Inertial::zero(),
+            joints: 0..0,
+        },
         body("base", 0, [0.0, 0.0, 0.5], [0.0, 0.0, 0.2], 3.0, 0..1),
         body("a1", 1, [0.1, 0.2, 0.1], [0.4, 0.0, 0.0], 2.0, 1..2),
         body("a2", 2, [0.0, 0.0, 0.3], [0.0, 0.7, 0.0], 1.5, 2..4),
@@ -59,7 +80,12 @@ pub fn tree_model() -> Model {
         joint("j_b1", Hinge, 5, [0.0, 1.0, -0.3], [0.0, 0.0, 0.0], 5),
         joint("j_b2", Slide, 6, [1.0, 0.0, 0.0], [0.0, 0.0, 0.0], 6),
     ];
-    let sites = vec![Site { name: "tip".into(), body: 4, pos_body: Vector3::new(0.02, 0.01, 0.2), quat_body: UnitQuaternion::from_euler_angles(0.1, 0.0, 0.0) }];
+    let sites = vec![Site {
+        name: "tip".into(),
+        body: 4,
+        pos_body: Vector3::new(0.02, 0.01, 0.2),
+        quat_body: UnitQuaternion::from_euler_angles(0.1, 0.0, 0.0),
+    }];
     let dof_parent = vec![None, Some(0), Some(1), Some(2), Some(3), Some(0), Some(5)];
     let dof_body = vec![1, 2, 3, 3, 4, 5, 6];
     let mut opt = Options::default();
