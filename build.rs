@@ -60,21 +60,13 @@ mod mujoco {
         std::fs::create_dir_all(&link_dir).expect("create OUT_DIR/mujoco-link");
         let link = link_dir.join("libmujoco.so");
         let _ = std::fs::remove_file(&link);
-        std::os::unix::fs::symlink(&found.lib_file, &link).unwrap_or_else(|e| {
-            panic!(
-                "cannot symlink {} -> {}: {e}",
-                link.display(),
-                found.lib_file.display()
-            )
-        });
+        std::os::unix::fs::symlink(&found.lib_file, &link)
+            .unwrap_or_else(|e| panic!("cannot symlink {} -> {}: {e}", link.display(), found.lib_file.display()));
         println!("cargo:rustc-link-search=native={}", link_dir.display());
         println!("cargo:rustc-link-lib=dylib=mujoco");
         // The loader finds libmujoco.so.<version> (its SONAME) in the real directory.
         println!("cargo:rustc-link-arg=-Wl,-rpath,{}", lib_dir.display());
-        println!(
-            "cargo:rustc-env=IMPEDANCE_LAB_MUJOCO_LIB={}",
-            found.lib_file.display()
-        );
+        println!("cargo:rustc-env=IMPEDANCE_LAB_MUJOCO_LIB={}", found.lib_file.display());
 
         let bindings = bindgen::Builder::default()
             .header(header.to_string_lossy())
@@ -110,12 +102,7 @@ mod mujoco {
             .derive_debug(false)
             .layout_tests(true)
             .generate()
-            .unwrap_or_else(|e| {
-                panic!(
-                    "bindgen failed on {}: {e}; {HOW_TO_INSTALL}",
-                    header.display()
-                )
-            });
+            .unwrap_or_else(|e| panic!("bindgen failed on {}: {e}; {HOW_TO_INSTALL}", header.display()));
         let out = out_dir.join("mujoco_bindings.rs");
         bindings
             .write_to_file(&out)
@@ -222,15 +209,10 @@ for p in seen:
         if !include_dir.join("mujoco").join("mujoco.h").is_file() {
             return None;
         }
-        let lib_file = [dir.to_path_buf(), dir.join("lib")]
-            .iter()
-            .find_map(|d| find_lib(d))?;
+        let lib_file = [dir.to_path_buf(), dir.join("lib")].iter().find_map(|d| find_lib(d))?;
         let lib_file = lib_file.canonicalize().unwrap_or(lib_file);
         let include_dir = include_dir.canonicalize().unwrap_or(include_dir);
-        Some(Found {
-            lib_file,
-            include_dir,
-        })
+        Some(Found { lib_file, include_dir })
     }
 
     /// `libmujoco.so` if present, else the `libmujoco.so.<version>` with the longest name (most specific).

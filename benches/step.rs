@@ -35,9 +35,7 @@ impl Controller {
         let mut qadr = [[0; 7]; 2];
         for (a, arm) in ARMS.iter().enumerate() {
             for (k, j) in ARM_JOINTS.iter().enumerate() {
-                let id = model
-                    .joint_id(&format!("{arm}_{j}"))
-                    .expect("arm joint in model");
+                let id = model.joint_id(&format!("{arm}_{j}")).expect("arm joint in model");
                 qadr[a][k] = model.joints[id].qpos_adr;
             }
         }
@@ -111,12 +109,8 @@ fn benches(c: &mut Criterion) {
     });
     #[cfg(feature = "mujoco")]
     {
-        let meshes = Path::new(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../shared/assets/baxter/meshes"
-        ));
-        let mut mj = impedance_lab::mujoco::MujocoSim::load(Path::new(MODEL), Some(meshes))
-            .expect("MuJoCo loads");
+        let meshes = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/baxter/meshes"));
+        let mut mj = impedance_lab::mujoco::MujocoSim::load(Path::new(MODEL), Some(meshes)).expect("MuJoCo loads");
         start(&mut mj, &model);
         g.bench_function("mujoco/zero_torque", |b| b.iter(|| mj.step()));
         start(&mut mj, &model);
@@ -144,9 +138,7 @@ fn benches(c: &mut Criterion) {
     g.bench_function("jacobian_site", |b| {
         b.iter(|| dynamics::jacobian_site(m, &d, black_box(site), &mut jacp, &mut jacr))
     });
-    g.bench_function("forward_dynamics", |b| {
-        b.iter(|| dynamics::forward(m, &mut d))
-    });
+    g.bench_function("forward_dynamics", |b| b.iter(|| dynamics::forward(m, &mut d)));
     g.finish();
 }
 

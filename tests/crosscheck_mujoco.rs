@@ -11,15 +11,12 @@ use impedance_lab::sim::Simulator;
 use std::path::Path;
 
 const XML: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/baxter/baxter.xml");
-const MESHES: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/assets/baxter/meshes"
-);
+const MESHES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/baxter/meshes");
 
 /// The 14 arm joints in actuator order (`motor_right_s0` .. `motor_left_w2`).
 const ARM_JOINTS: [&str; 14] = [
-    "right_s0", "right_s1", "right_e0", "right_e1", "right_w0", "right_w1", "right_w2", "left_s0",
-    "left_s1", "left_e0", "left_e1", "left_w0", "left_w1", "left_w2",
+    "right_s0", "right_s1", "right_e0", "right_e1", "right_w0", "right_w1", "right_w2", "left_s0", "left_s1",
+    "left_e0", "left_e1", "left_w0", "left_w1", "left_w2",
 ];
 
 /// Tolerance for the static quantities, relative to the largest absolute entry of MuJoCo's value.
@@ -47,9 +44,7 @@ fn max_abs(x: &[f64]) -> f64 {
 
 fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
 }
 
 /// max |ours − theirs| / max |theirs| (0 when both are exactly zero).
@@ -75,11 +70,9 @@ struct Pair {
 }
 
 fn load_pair() -> Pair {
-    let loaded =
-        load_file(Path::new(XML), &LoadOptions::default()).expect("our loader reads baxter.xml");
+    let loaded = load_file(Path::new(XML), &LoadOptions::default()).expect("our loader reads baxter.xml");
     let model: Model = loaded.model;
-    let theirs =
-        MujocoSim::load(Path::new(XML), Some(Path::new(MESHES))).expect("MuJoCo loads baxter.xml");
+    let theirs = MujocoSim::load(Path::new(XML), Some(Path::new(MESHES))).expect("MuJoCo loads baxter.xml");
 
     assert_eq!(model.nq, theirs.nq(), "nq");
     assert_eq!(model.nv, theirs.nv(), "nv");
@@ -118,9 +111,7 @@ fn load_pair() -> Pair {
             let name = theirs
                 .body_name(b)
                 .unwrap_or_else(|| panic!("MuJoCo body {b} has no name"));
-            let ours = model
-                .body_id(&name)
-                .unwrap_or_else(|| panic!("body {name} missing"));
+            let ours = model.body_id(&name).unwrap_or_else(|| panic!("body {name} missing"));
             (name, ours, b)
         })
         .collect();
@@ -129,20 +120,12 @@ fn load_pair() -> Pair {
             let name = theirs
                 .site_name(s)
                 .unwrap_or_else(|| panic!("MuJoCo site {s} has no name"));
-            let ours = model
-                .site_id(&name)
-                .unwrap_or_else(|| panic!("site {name} missing"));
+            let ours = model.site_id(&name).unwrap_or_else(|| panic!("site {name} missing"));
             (name, ours, s)
         })
         .collect();
-    let arm_qpos = ARM_JOINTS
-        .iter()
-        .map(|n| theirs.joint_qpos_adr(n).unwrap())
-        .collect();
-    let arm_dof = ARM_JOINTS
-        .iter()
-        .map(|n| theirs.joint_dof_adr(n).unwrap())
-        .collect();
+    let arm_qpos = ARM_JOINTS.iter().map(|n| theirs.joint_qpos_adr(n).unwrap()).collect();
+    let arm_dof = ARM_JOINTS.iter().map(|n| theirs.joint_dof_adr(n).unwrap()).collect();
     Pair {
         ours: Engine::new(model),
         theirs,
@@ -178,10 +161,7 @@ fn stack_poses(poses: impl Iterator<Item = ([f64; 3], [f64; 9])>) -> (Vec<f64>, 
 }
 
 /// One step as both backends are driven: `step1`, controls from the state at time t, `step2`.
-fn controlled_step(
-    sim: &mut impl Simulator,
-    controller: &impl Fn(f64, &[f64], &[f64]) -> Vec<f64>,
-) {
+fn controlled_step(sim: &mut impl Simulator, controller: &impl Fn(f64, &[f64], &[f64]) -> Vec<f64>) {
     sim.step1();
     let ctrl = controller(sim.time(), sim.qpos(), sim.qvel());
     sim.set_ctrl(&ctrl);
@@ -252,10 +232,7 @@ fn compare_runs(
             ours.qpos(),
             theirs.qpos()
         );
-        assert!(
-            (ours.time() - theirs.time()).abs() < 1e-12,
-            "time differs at step {k}"
-        );
+        assert!((ours.time() - theirs.time()).abs() < 1e-12, "time differs at step {k}");
     }
     max_err
 }
@@ -285,9 +262,7 @@ fn random_states_match_mujoco() {
     for _ in 0..STATES {
         let mut qpos = vec![0.0; nq];
         for j in &joints {
-            let (lo, hi) = j
-                .range
-                .unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+            let (lo, hi) = j.range.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
             qpos[j.qpos_adr] = lo + (hi - lo) * rng.f64();
         }
         let qvel: Vec<f64> = (0..nv).map(|_| -2.0 + 4.0 * rng.f64()).collect();
@@ -295,9 +270,7 @@ fn random_states_match_mujoco() {
         theirs.set_state(0.0, &qpos, &qvel);
         compare_static(&ours, &theirs, &bodies, &sites, &jac_sites, &mut errs);
     }
-    println!(
-        "max relative errors over {STATES} random states (relative to MuJoCo's max |entry|): {errs:#?}"
-    );
+    println!("max relative errors over {STATES} random states (relative to MuJoCo's max |entry|): {errs:#?}");
     let all = [
         ("M", errs.mass_matrix),
         ("bias", errs.bias),
@@ -383,8 +356,5 @@ fn constant_torque_into_right_w1_limit_matches_mujoco() {
         "right_w1 limit run, 2 s: max |qpos ours − MuJoCo| = {err:.3e} rad; right_w1 ends at {q_ours:.6} (ours), \
          {q_theirs:.6} (MuJoCo)"
     );
-    assert!(
-        (q_theirs - 2.094).abs() < 0.01,
-        "MuJoCo holds right_w1 at its limit"
-    );
+    assert!((q_theirs - 2.094).abs() < 0.01, "MuJoCo holds right_w1 at its limit");
 }

@@ -58,10 +58,7 @@ fn mass_matrix_is_spd_equals_rnea_and_decouples_the_arms() {
             dynamics::rnea(&model, &mut data, Some(&e), &mut tau);
             for i in 0..nv {
                 let m_ij = data.qm[i * nv + j];
-                assert!(
-                    (tau[i] - tau0[i] - m_ij).abs() <= 1e-12 * scale,
-                    "M({i},{j})"
-                );
+                assert!((tau[i] - tau0[i] - m_ij).abs() <= 1e-12 * scale, "M({i},{j})");
                 assert_eq!(m_ij, data.qm[j * nv + i], "M symmetric");
             }
         }
@@ -72,11 +69,7 @@ fn mass_matrix_is_spd_equals_rnea_and_decouples_the_arms() {
         }
         let m = nalgebra::DMatrix::from_row_slice(nv, nv, &data.qm);
         let eig = m.symmetric_eigenvalues();
-        assert!(
-            eig.min() > 0.0,
-            "M not positive definite: min eigenvalue {}",
-            eig.min()
-        );
+        assert!(eig.min() > 0.0, "M not positive definite: min eigenvalue {}", eig.min());
     }
 }
 
@@ -107,14 +100,8 @@ fn site_jacobians_equal_finite_differences_of_fk() {
                 ) / (4.0 * eps);
                 for r in 0..3 {
                     // central differences: truncation error ~ eps² · |third derivative| ≈ 1e-12, rounding ~1e-10
-                    assert!(
-                        (jacp[r * nv + j] - dp[r]).abs() < 1e-8,
-                        "{site} jacp[{r},{j}]"
-                    );
-                    assert!(
-                        (jacr[r * nv + j] - w[r]).abs() < 1e-8,
-                        "{site} jacr[{r},{j}]"
-                    );
+                    assert!((jacp[r * nv + j] - dp[r]).abs() < 1e-8, "{site} jacp[{r},{j}]");
+                    assert!((jacr[r * nv + j] - w[r]).abs() < 1e-8, "{site} jacr[{r},{j}]");
                 }
             }
         }
@@ -123,10 +110,7 @@ fn site_jacobians_equal_finite_differences_of_fk() {
 
 #[test]
 fn free_motion_conserves_kinetic_energy() {
-    for (integrator, h, tol) in [
-        (Integrator::Euler, 1e-3, 2e-2),
-        (Integrator::Rk4, 1e-3, 1e-8),
-    ] {
+    for (integrator, h, tol) in [(Integrator::Euler, 1e-3, 2e-2), (Integrator::Rk4, 1e-3, 1e-8)] {
         let mut model = baxter();
         model.opt.limit_enabled = false;
         model.opt.integrator = integrator;
@@ -144,10 +128,7 @@ fn free_motion_conserves_kinetic_energy() {
             dynamics::forward(&model, &mut data);
             worst = worst.max((data.kinetic_energy() - e0).abs() / e0);
         }
-        assert!(
-            worst < tol,
-            "{integrator:?}: relative energy drift {worst} over 1 s"
-        );
+        assert!(worst < tol, "{integrator:?}: relative energy drift {worst} over 1 s");
     }
 }
 
@@ -157,20 +138,14 @@ fn end_effector_sits_at_the_circle_centre_at_the_fig3_posture() {
     let mut engine = Engine::new(model.clone());
     let mut q = model.qpos0();
     let right = [-0.511, 0.538, 1.561, 1.609, -0.009, 0.590, -0.017];
-    for (k, j) in ["s0", "s1", "e0", "e1", "w0", "w1", "w2"]
-        .iter()
-        .enumerate()
-    {
+    for (k, j) in ["s0", "s1", "e0", "e1", "w0", "w1", "w2"].iter().enumerate() {
         q[model.joints[model.joint_id(&format!("right_{j}")).expect("joint")].qpos_adr] = right[k];
     }
     engine.set_state(0.0, &q, &vec![0.0; model.nv]);
     let (p, _) = engine.site_pose(model.site_id("right_ee").expect("right_ee"));
     let err = ((p[0] - 0.75).powi(2) + (p[1] + 0.30).powi(2) + (p[2] - 0.30).powi(2)).sqrt();
     // the caption's posture is rounded to 1 mrad; MuJoCo puts the point 5.5 mm from the centre too
-    assert!(
-        err < 6e-3,
-        "right_ee at {p:?}, {err} m from the circle centre"
-    );
+    assert!(err < 6e-3, "right_ee at {p:?}, {err} m from the circle centre");
 }
 
 #[test]
@@ -198,8 +173,5 @@ fn a_joint_pushed_into_its_limit_is_held_there() {
     assert!(max_q > hi, "never reached the limit: max q {max_q}");
     // MuJoCo overshoots by 0.064 rad here (the default solref 0.02 s is soft against 2 N·m on a light wrist)
     assert!(max_q < hi + 0.1, "ran through the limit: max q {max_q}");
-    assert!(
-        (q - hi).abs() < 0.01,
-        "not resting at the limit: q {q}, limit {hi}"
-    );
+    assert!((q - hi).abs() < 0.01, "not resting at the limit: q {q}, limit {hi}");
 }

@@ -7,15 +7,7 @@ use impedance_lab::mjcf::{LoadOptions, Loaded, MjcfError, load_file, load_str};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
 
-type Row = (
-    &'static str,
-    [f64; 3],
-    [f64; 4],
-    f64,
-    [f64; 3],
-    [f64; 4],
-    [f64; 3],
-);
+type Row = (&'static str, [f64; 3], [f64; 4], f64, [f64; 3], [f64; 4], [f64; 3]);
 
 fn path(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -68,21 +60,11 @@ fn check(m: &Model, bodies: &[Row], joints: &[(&str, Option<[f64; 2]>, f64, f64)
             continue;
         }
         close(&v(&b.inertial.com_body), ipos, 1e-12, name);
-        close(
-            &v(&b.inertial.principal_inertia_kg_m2),
-            inertia,
-            1e-12,
-            name,
-        );
+        close(&v(&b.inertial.principal_inertia_kg_m2), inertia, 1e-12, name);
         // Principal frames can differ by 180° turns about a principal axis (eigenvector signs, e.g. from
         // fullinertia); compare the inertia tensors they give.
-        let mj = UnitQuaternion::from_quaternion(Quaternion::new(
-            iquat[0], iquat[1], iquat[2], iquat[3],
-        ));
-        let ours = tensor(
-            &b.inertial.principal_quat_body,
-            &b.inertial.principal_inertia_kg_m2,
-        );
+        let mj = UnitQuaternion::from_quaternion(Quaternion::new(iquat[0], iquat[1], iquat[2], iquat[3]));
+        let ours = tensor(&b.inertial.principal_quat_body, &b.inertial.principal_inertia_kg_m2);
         let theirs = tensor(&mj, &Vector3::from(*inertia));
         close(ours.as_slice(), theirs.as_slice(), 1e-12, name);
     }
@@ -101,10 +83,7 @@ fn check(m: &Model, bodies: &[Row], joints: &[(&str, Option<[f64; 2]>, f64, f64)
 fn skipped_actuators(l: &Loaded) -> usize {
     l.warnings
         .iter()
-        .filter(|w| {
-            w.message
-                .contains("is not supported (only <motor>), skipped")
-        })
+        .filter(|w| w.message.contains("is not supported (only <motor>), skipped"))
         .count()
 }
 
@@ -170,10 +149,7 @@ fn expect_tendon_error(rel: &str, line: u32) {
             ..
         }) => {
             assert_eq!((l, element.as_str()), (line, "fixed"), "{message}");
-            assert!(
-                message.contains("tendons") && message.contains("'split'"),
-                "{message}"
-            );
+            assert!(message.contains("tendons") && message.contains("'split'"), "{message}");
         }
         other => panic!("{rel}: expected Unsupported tendon error, got {other:?}"),
     }
@@ -411,11 +387,7 @@ const SAWYER: &[Row] = &[
             0.2273351496645903,
             0.6705575266994364,
         ],
-        [
-            0.007403514437746956,
-            0.006817764082187016,
-            0.006729421480066024,
-        ],
+        [0.007403514437746956, 0.006817764082187016, 0.006729421480066024],
     ),
     (
         "right_l0",
@@ -1040,11 +1012,7 @@ const PANDA: &[Row] = &[
             0.007417745723970082,
             0.6599521432245956,
         ],
-        [
-            0.004304650123430995,
-            0.0038798390919025393,
-            0.0031305107846664577,
-        ],
+        [0.004304650123430995, 0.0038798390919025393, 0.0031305107846664577],
     ),
     (
         "link1",
@@ -1072,11 +1040,7 @@ const PANDA: &[Row] = &[
             -0.1228775526580429,
             0.5200272166947526,
         ],
-        [
-            0.031032642565176665,
-            0.028300106936833876,
-            0.002734250497989519,
-        ],
+        [0.031032642565176665, 0.028300106936833876, 0.002734250497989519],
     ),
     (
         "link3",
@@ -1090,11 +1054,7 @@ const PANDA: &[Row] = &[
             0.2520531687823756,
             0.7050962230686904,
         ],
-        [
-            0.04150138828861057,
-            0.04147925727066558,
-            0.0012463544407238258,
-        ],
+        [0.04150138828861057, 0.04147925727066558, 0.0012463544407238258],
     ),
     (
         "link4",
@@ -1108,11 +1068,7 @@ const PANDA: &[Row] = &[
             -0.09620337157529757,
             0.5355175805695881,
         ],
-        [
-            0.03495964042412708,
-            0.028148276242039784,
-            0.010620083333833187,
-        ],
+        [0.03495964042412708, 0.028148276242039784, 0.010620083333833187],
     ),
     (
         "link5",
@@ -1126,11 +1082,7 @@ const PANDA: &[Row] = &[
             0.07191866671900189,
             -0.1410372387308908,
         ],
-        [
-            0.036762538266730434,
-            0.028853091260661566,
-            0.008034370472607995,
-        ],
+        [0.036762538266730434, 0.028853091260661566, 0.008034370472607995],
     ),
     (
         "link6",
@@ -1144,11 +1096,7 @@ const PANDA: &[Row] = &[
             0.028722697791211893,
             0.7980791111890853,
         ],
-        [
-            0.005842761226567756,
-            0.004310373704197246,
-            0.0015978650692349983,
-        ],
+        [0.005842761226567756, 0.004310373704197246, 0.0015978650692349983],
     ),
     (
         "link7",
@@ -1162,11 +1110,7 @@ const PANDA: &[Row] = &[
             0.07335951841924426,
             -0.05370665475716065,
         ],
-        [
-            0.012734492874724498,
-            0.01010547714435624,
-            0.004518029980919319,
-        ],
+        [0.012734492874724498, 0.01010547714435624, 0.004518029980919319],
     ),
     (
         "hand",

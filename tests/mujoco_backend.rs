@@ -7,10 +7,7 @@ use impedance_lab::sim::Simulator;
 use std::path::{Path, PathBuf};
 
 const XML: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/baxter/baxter.xml");
-const MESHES: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/assets/baxter/meshes"
-);
+const MESHES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/baxter/meshes");
 
 const RIGHT_ARM: [&str; 7] = [
     "right_s0", "right_s1", "right_e0", "right_e1", "right_w0", "right_w1", "right_w2",
@@ -21,8 +18,7 @@ fn baxter() -> MujocoSim {
 }
 
 fn temp_dir(tag: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("impedance-lab-mujoco-{tag}-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("impedance-lab-mujoco-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
@@ -66,11 +62,7 @@ fn load_failures_are_errors() {
 
     let dir = temp_dir("bad");
     let bad = dir.join("malformed.xml");
-    std::fs::write(
-        &bad,
-        "<mujoco><worldbody><body name='a'></worldbody></mujoco>",
-    )
-    .unwrap();
+    std::fs::write(&bad, "<mujoco><worldbody><body name='a'></worldbody></mujoco>").unwrap();
     let err = MujocoSim::load(&bad, None)
         .err()
         .expect("malformed XML must be an error");
@@ -149,16 +141,8 @@ fn mass_matrix_is_symmetric_positive_definite_and_bias_vanishes_at_rest() {
             }
         }
         // gravity is 0 in this model: with zero velocity there are no bias or passive forces.
-        assert!(
-            sim.bias().iter().all(|&b| b.abs() < 1e-12),
-            "{:?}",
-            sim.bias()
-        );
-        assert!(
-            sim.passive().iter().all(|&b| b.abs() < 1e-12),
-            "{:?}",
-            sim.passive()
-        );
+        assert!(sim.bias().iter().all(|&b| b.abs() < 1e-12), "{:?}", sim.bias());
+        assert!(sim.passive().iter().all(|&b| b.abs() < 1e-12), "{:?}", sim.passive());
     }
 }
 
@@ -174,16 +158,8 @@ fn right_ee_at_fig3_start_posture() {
     let site = sim.site_id("right_ee").unwrap();
     let (p, r) = sim.site_pose(site);
     let target = [0.75, -0.30, 0.30];
-    let dist = p
-        .iter()
-        .zip(target)
-        .map(|(a, b)| (a - b) * (a - b))
-        .sum::<f64>()
-        .sqrt();
-    println!(
-        "right_ee at Fig. 3 start: {p:?} ({:.2} mm from {target:?})",
-        dist * 1e3
-    );
+    let dist = p.iter().zip(target).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+    println!("right_ee at Fig. 3 start: {p:?} ({:.2} mm from {target:?})", dist * 1e3);
     assert!(dist < 0.006, "right_ee at {p:?}, {dist} m from {target:?}");
     // The rotation is orthonormal.
     for i in 0..3 {

@@ -175,10 +175,7 @@ pub fn solve_limits(model: &Model, data: &mut Data) {
             let bad = if rows.active[r] {
                 rows.force[r] < 0.0
             } else {
-                let y: f64 = rows.rhs[r]
-                    + (0..n)
-                        .map(|s| rows.a_plus_r[r * n + s] * rows.force[s])
-                        .sum::<f64>();
+                let y: f64 = rows.rhs[r] + (0..n).map(|s| rows.a_plus_r[r * n + s] * rows.force[s]).sum::<f64>();
                 y < 0.0
             };
             if bad {

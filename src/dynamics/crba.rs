@@ -10,10 +10,13 @@ use crate::Model;
 /// armature is added on the diagonal, as MuJoCo does.
 pub fn crba(model: &Model, data: &mut Data) {
     let nv = model.nv;
-    data.crb.copy_from_slice(&data.cinert);
-    for b in (1..model.bodies.len()).rev() {
+    for &b in &data.moving {
+        data.crb[b] = data.cinert[b];
+    }
+    for k in (0..data.moving.len()).rev() {
+        let b = data.moving[k];
         let p = model.bodies[b].parent;
-        if p != 0 {
+        if data.body_last_dof[p].is_some() {
             let child = data.crb[b];
             data.crb[p].add_assign(&child);
         }

@@ -79,6 +79,10 @@ pub struct Data {
     /// Last DoF of each body's kinematic chain (its own last DoF, else its nearest ancestor's): where a
     /// Jacobian's DoF walk starts.
     pub body_last_dof: Vec<Option<usize>>,
+    /// Bodies that some joint moves, in tree order; the rest keep the poses placed when this `Data` was made.
+    pub moving: Vec<usize>,
+    /// Constant local rotation matrices, converted once from the model's quaternions.
+    pub local: LocalFrames,
     /// Joint damping per DoF, and whether any is non-zero (then Euler treats damping implicitly).
     pub dof_damping: Vec<f64>,
     pub has_damping: bool,
@@ -141,13 +145,16 @@ impl Data {
             qld: vec![0.0; nv * nv],
             qld_has_damping: false,
             limits: LimitRows::new(model),
-            body_last_dof,
+            body_last_dof: body_last_dof.clone(),
+            moving: (1..nb).filter(|&b| body_last_dof[b].is_some()).collect(),
+            local: LocalFrames::new(model),
             dof_damping,
             has_damping,
             scratch: [vec![0.0; nv], vec![0.0; nv]],
             rk4: super::integrate::Rk4Scratch::new(nq, nv),
         };
         data.qpos.resize(nq, 0.0);
+        super::kinematics::static_kinematics(model, &mut data);
         data
     }
 
@@ -167,5 +174,28 @@ impl Data {
             }
         }
         0.5 * e
+    }
+}
+
+/// Rotation matrices of the model's constant local frames (inertia axes in bodies, geoms, sites).
+#[derive(Debug, Clone)]
+pub struct LocalFrames {
+    pub body_imat: Vec<Matrix3<f64>>,
+    pub geom_mat: Vec<Matrix3<f64>>,
+    pub site_mat: Vec<Matrix3<f64>>,
+}
+
+impl LocalFrames {
+    fn new(model: &Model) -> Self {
+        let mat = |q: &UnitQuaternion<f64>| *q.to_rotation_matrix().matrix();
+        Self {
+            body_imat: model
+                .bodies
+                .iter()
+                .map(|b| mat(&b.inertial.principal_quat_body))
+                .collect(),
+            geom_mat: model.geoms.iter().map(|g| mat(&g.quat_body)).collect(),
+            site_mat: model.sites.iter().map(|s| mat(&s.quat_body)).collect(),
+        }
     }
 }

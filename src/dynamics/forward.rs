@@ -6,14 +6,16 @@ use super::constraint::{instantiate_limits, reference_limits, solve_limits};
 use super::crba::crba;
 use super::factor::{factor_ltdl, solve_ltdl};
 use super::integrate::{euler, rk4};
-use super::kinematics::forward_kinematics;
+use super::kinematics::{body_kinematics, site_kinematics};
 use super::rnea::{bias_forces, passive_forces};
 use crate::Model;
 use crate::model::Integrator;
 
-/// Position stage: kinematics, mass matrix and its factor, which joint limits are violated.
+/// Position stage: body and site kinematics, mass matrix and its factor, which joint limits are violated.
+/// (Geom frames are left to [`super::geom_kinematics`]: without contacts only drawing needs them.)
 pub fn fwd_position(model: &Model, data: &mut Data) {
-    forward_kinematics(model, data);
+    body_kinematics(model, data);
+    site_kinematics(model, data);
     crba(model, data);
     factor_ltdl(model, &data.qm, None, &mut data.qld);
     data.qld_has_damping = false;
@@ -42,8 +44,7 @@ pub fn fwd_actuation(model: &Model, data: &mut Data) {
 /// Acceleration stage: smooth forces and the unconstrained acceleration q̈₀ = M⁻¹ qfrc_smooth.
 pub fn fwd_acceleration(model: &Model, data: &mut Data) {
     for i in 0..model.nv {
-        data.qfrc_smooth[i] =
-            data.qfrc_passive[i] - data.qfrc_bias[i] + data.qfrc_applied[i] + data.qfrc_actuator[i];
+        data.qfrc_smooth[i] = data.qfrc_passive[i] - data.qfrc_bias[i] + data.qfrc_applied[i] + data.qfrc_actuator[i];
     }
     data.qacc_smooth.copy_from_slice(&data.qfrc_smooth);
     solve_ltdl(model, &data.qld, &mut data.qacc_smooth);

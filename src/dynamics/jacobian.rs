@@ -33,14 +33,7 @@ pub fn jacobian_point(
 
 /// Site Jacobian (`mj_jacSite`).
 pub fn jacobian_site(model: &Model, data: &Data, site: usize, jacp: &mut [f64], jacr: &mut [f64]) {
-    jacobian_point(
-        model,
-        data,
-        model.sites[site].body,
-        &data.site_xpos[site],
-        jacp,
-        jacr,
-    );
+    jacobian_point(model, data, model.sites[site].body, &data.site_xpos[site], jacp, jacr);
 }
 
 /// Body-frame-origin Jacobian (`mj_jacBody`).

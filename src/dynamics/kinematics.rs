@@ -7,17 +7,44 @@ use crate::Model;
 use crate::model::JointKind;
 use nalgebra::{Unit, UnitQuaternion};
 
-/// Forward kinematics at `data.qpos` (Featherstone RBDA §4.1, the outward pass).
-///
-/// For each body in tree order: place its frame relative to the parent, then apply its joints in order — a
-/// hinge rotates the frame about its world axis through the anchor, a slide translates it along the axis.
+/// Forward kinematics at `data.qpos`: bodies, geoms and sites, motion subspaces and spatial inertias.
 pub fn forward_kinematics(model: &Model, data: &mut Data) {
+    body_kinematics(model, data);
+    site_kinematics(model, data);
+    geom_kinematics(model, data);
+}
+
+/// The part of forward kinematics the dynamics need (everything but geoms, which only drawing and contacts use).
+///
+/// Only bodies that some joint moves are visited: the others (world, torso, mounts) were placed once by
+/// [`static_kinematics`] when the [`Data`] was made.
+pub fn body_kinematics(model: &Model, data: &mut Data) {
+    for k in 0..data.moving.len() {
+        place_body(model, data, data.moving[k]);
+    }
+    com_pos(model, data);
+}
+
+/// Place every body, moving or not (done once per [`Data`]), and their spatial inertias.
+pub(crate) fn static_kinematics(model: &Model, data: &mut Data) {
     data.xpos[0].fill(0.0);
     data.xquat[0] = UnitQuaternion::identity();
     data.xmat[0] = nalgebra::Matrix3::identity();
     data.xipos[0].fill(0.0);
     data.ximat[0] = nalgebra::Matrix3::identity();
-    for (b, body) in model.bodies.iter().enumerate().skip(1) {
+    for b in 1..model.bodies.len() {
+        place_body(model, data, b);
+        set_inertia(model, data, b);
+    }
+}
+
+/// Frame of body `b` from its parent's and its joints (Featherstone RBDA §4.1): placed relative to the parent,
+/// then each joint in order — a hinge rotates the frame about its world axis through the anchor, a slide
+/// translates it along the axis.
+#[inline]
+fn place_body(model: &Model, data: &mut Data, b: usize) {
+    {
+        let body = &model.bodies[b];
         let p = body.parent;
         let mut xpos = data.xpos[p] + data.xmat[p] * body.pos_parent;
         let mut xquat = data.xquat[p] * body.quat_parent;
@@ -28,8 +55,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data) {
             let dq = data.qpos[jnt.qpos_adr] - jnt.qpos_ref;
             match jnt.kind {
                 JointKind::Hinge => {
-                    let local =
-                        UnitQuaternion::from_axis_angle(&Unit::new_unchecked(jnt.axis_body), dq);
+                    let local = UnitQuaternion::from_axis_angle(&Unit::new_unchecked(jnt.axis_body), dq);
                     xquat *= local;
                     // keep the anchor fixed: the frame rotates about the axis through it
                     xpos = xanchor - xquat * jnt.pos_body;
@@ -45,24 +71,26 @@ pub fn forward_kinematics(model: &Model, data: &mut Data) {
         data.xquat[b] = xquat;
         data.xmat[b] = xmat;
         data.xipos[b] = xpos + xmat * body.inertial.com_body;
-        data.ximat[b] = xmat
-            * body
-                .inertial
-                .principal_quat_body
-                .to_rotation_matrix()
-                .matrix();
+        data.ximat[b] = xmat * data.local.body_imat[b];
     }
-    for (g, geom) in model.geoms.iter().enumerate() {
-        let b = geom.body;
-        data.geom_xpos[g] = data.xpos[b] + data.xmat[b] * geom.pos_body;
-        data.geom_xmat[g] = data.xmat[b] * geom.quat_body.to_rotation_matrix().matrix();
-    }
+}
+
+/// Site frames in the world, from their bodies' frames.
+pub fn site_kinematics(model: &Model, data: &mut Data) {
     for (s, site) in model.sites.iter().enumerate() {
         let b = site.body;
         data.site_xpos[s] = data.xpos[b] + data.xmat[b] * site.pos_body;
-        data.site_xmat[s] = data.xmat[b] * site.quat_body.to_rotation_matrix().matrix();
+        data.site_xmat[s] = data.xmat[b] * data.local.site_mat[s];
     }
-    com_pos(model, data);
+}
+
+/// Geom frames in the world, from their bodies' frames (for drawing; the step does not need them).
+pub fn geom_kinematics(model: &Model, data: &mut Data) {
+    for (g, geom) in model.geoms.iter().enumerate() {
+        let b = geom.body;
+        data.geom_xpos[g] = data.xpos[b] + data.xmat[b] * geom.pos_body;
+        data.geom_xmat[g] = data.xmat[b] * data.local.geom_mat[g];
+    }
 }
 
 /// Motion subspaces and spatial inertias in the world frame (MuJoCo's `mj_comPos`, here about the world origin).
@@ -76,11 +104,16 @@ fn com_pos(model: &Model, data: &mut Data) {
             JointKind::Slide => Motion::new(nalgebra::Vector3::zeros(), a),
         };
     }
-    for (b, body) in model.bodies.iter().enumerate().skip(1) {
-        let inertial = &body.inertial;
-        let r = &data.ximat[b];
-        let i_com =
-            r * nalgebra::Matrix3::from_diagonal(&inertial.principal_inertia_kg_m2) * r.transpose();
-        data.cinert[b] = Inertia::from_body(inertial.mass_kg, &data.xipos[b], &i_com);
+    for k in 0..data.moving.len() {
+        set_inertia(model, data, data.moving[k]);
     }
+}
+
+/// Spatial inertia of body `b` about the world origin from its mass, centre and principal frame.
+#[inline]
+fn set_inertia(model: &Model, data: &mut Data, b: usize) {
+    let inertial = &model.bodies[b].inertial;
+    let r = &data.ximat[b];
+    let i_com = r * nalgebra::Matrix3::from_diagonal(&inertial.principal_inertia_kg_m2) * r.transpose();
+    data.cinert[b] = Inertia::from_body(inertial.mass_kg, &data.xipos[b], &i_com);
 }

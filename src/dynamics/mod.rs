@@ -23,12 +23,11 @@ pub use crba::crba;
 pub use data::Data;
 pub use factor::{factor_ltdl, solve_ltdl};
 pub use forward::{
-    forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step,
-    step1, step2,
+    forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step, step1, step2,
 };
 pub use integrate::{euler, rk4};
 pub use jacobian::{jacobian_body, jacobian_point, jacobian_site, site_jacdot_qdot};
-pub use kinematics::forward_kinematics;
+pub use kinematics::{body_kinematics, forward_kinematics, geom_kinematics, site_kinematics};
 pub use rnea::{bias_forces, passive_forces, rnea};
 
 use crate::Model;
@@ -182,10 +181,7 @@ mod tests {
                 }
             }
             let m = nalgebra::DMatrix::from_row_slice(nv, nv, &data.qm);
-            assert!(
-                m.cholesky().is_some(),
-                "M not positive definite at seed {seed}"
-            );
+            assert!(m.cholesky().is_some(), "M not positive definite at seed {seed}");
         }
     }
 
@@ -265,16 +261,8 @@ mod tests {
                 fd_lin += (jp1[r * nv + i] - jp0[r * nv + i]) / (2.0 * eps) * data.qvel[i];
                 fd_ang += (jr1[r * nv + i] - jr0[r * nv + i]) / (2.0 * eps) * data.qvel[i];
             }
-            assert!(
-                (lin[r] - fd_lin).abs() < 1e-6,
-                "lin {r}: {} vs {fd_lin}",
-                lin[r]
-            );
-            assert!(
-                (ang[r] - fd_ang).abs() < 1e-6,
-                "ang {r}: {} vs {fd_ang}",
-                ang[r]
-            );
+            assert!((lin[r] - fd_lin).abs() < 1e-6, "lin {r}: {} vs {fd_lin}", lin[r]);
+            assert!((ang[r] - fd_ang).abs() < 1e-6, "ang {r}: {} vs {fd_ang}", ang[r]);
         }
     }
 

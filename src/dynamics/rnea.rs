@@ -15,7 +15,9 @@ pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64
     data.cvel[0] = Motion::ZERO;
     data.cacc_vp[0] = Motion::ZERO;
     data.rnea_acc[0] = Motion::ZERO;
-    for (b, body) in model.bodies.iter().enumerate().skip(1) {
+    for k in 0..data.moving.len() {
+        let b = data.moving[k];
+        let body = &model.bodies[b];
         let p = body.parent;
         let mut v = data.cvel[p];
         let mut a = data.cacc_vp[p];
@@ -47,9 +49,10 @@ pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64
         data.rnea_frc[b] = f;
     }
     // inward pass: accumulate subtree forces, project on each DoF
-    for b in (1..model.bodies.len()).rev() {
+    for k in (0..data.moving.len()).rev() {
+        let b = data.moving[k];
         let p = model.bodies[b].parent;
-        if p != 0 {
+        if data.body_last_dof[p].is_some() {
             let child: Force = data.rnea_frc[b];
             data.rnea_frc[p].add_assign(&child);
         }

@@ -114,11 +114,7 @@ impl Inertia {
 
     /// A rigid body of mass `mass` with centre of mass `com_world` and inertia `inertia_com_world` about its
     /// centre of mass, both in world axes.
-    pub fn from_body(
-        mass: f64,
-        com_world: &Vector3<f64>,
-        inertia_com_world: &Matrix3<f64>,
-    ) -> Self {
+    pub fn from_body(mass: f64, com_world: &Vector3<f64>, inertia_com_world: &Matrix3<f64>) -> Self {
         let c = com_world;
         // m [c]×[c]×ᵀ = m (|c|² I − c cᵀ)
         let parallel = (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * mass;

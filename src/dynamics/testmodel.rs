@@ -4,14 +4,7 @@
 use crate::model::*;
 use nalgebra::{UnitQuaternion, Vector3};
 
-fn body(
-    name: &str,
-    parent: usize,
-    pos: [f64; 3],
-    rpy: [f64; 3],
-    mass: f64,
-    joints: std::ops::Range<usize>,
-) -> Body {
+fn body(name: &str, parent: usize, pos: [f64; 3], rpy: [f64; 3], mass: f64, joints: std::ops::Range<usize>) -> Body {
     Body {
         name: name.into(),
         parent,
@@ -27,14 +20,7 @@ fn body(
     }
 }
 
-fn joint(
-    name: &str,
-    kind: JointKind,
-    body: usize,
-    axis: [f64; 3],
-    pos: [f64; 3],
-    dof: usize,
-) -> Joint {
+fn joint(name: &str, kind: JointKind, body: usize, axis: [f64; 3], pos: [f64; 3], dof: usize) -> Joint {
     Joint {
         name: name.into(),
         kind,

@@ -7,8 +7,7 @@ use super::inertia::{self, Part};
 use super::orientation as ori;
 use super::parse::{AttrVal, Ctx, Elem, Node, check_attrs, orient_names};
 use crate::model::{
-    Actuator, Body, Geom, GeomKind, Inertial, Integrator, Joint, JointKind, Material, Mesh, Model,
-    Options, Site, WORLD,
+    Actuator, Body, Geom, GeomKind, Inertial, Integrator, Joint, JointKind, Material, Mesh, Model, Options, Site, WORLD,
 };
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
@@ -101,9 +100,7 @@ pub(crate) fn compile<'a>(
     for n in elements(root).filter(|n| n.tag_name().name() == "compiler") {
         read_compiler(ctx, n, &mut comp)?;
     }
-    let tops: Vec<Node<'a>> = elements(root)
-        .filter(|n| n.tag_name().name() == "default")
-        .collect();
+    let tops: Vec<Node<'a>> = elements(root).filter(|n| n.tag_name().name() == "default").collect();
     let defs = Defaults::build(ctx, &tops)?;
 
     let mut opt = Options::default();
@@ -132,10 +129,7 @@ pub(crate) fn compile<'a>(
                     } else {
                         "equality constraints"
                     };
-                    let name = first
-                        .attribute("name")
-                        .map(|s| format!(" '{s}'"))
-                        .unwrap_or_default();
+                    let name = first.attribute("name").map(|s| format!(" '{s}'")).unwrap_or_default();
                     return Err(ctx.unsupported_node(
                         first,
                         format!(
@@ -150,16 +144,11 @@ pub(crate) fn compile<'a>(
                 if count > 0 {
                     ctx.warn(
                         n.range().start,
-                        format!(
-                            "<{tag}> is not supported by this engine: {count} element(s) skipped"
-                        ),
+                        format!("<{tag}> is not supported by this engine: {count} element(s) skipped"),
                     );
                 }
             }
-            tag => ctx.warn(
-                n.range().start,
-                format!("unknown element <{tag}> in <mujoco>, ignored"),
-            ),
+            tag => ctx.warn(n.range().start, format!("unknown element <{tag}> in <mujoco>, ignored")),
         }
     }
 
@@ -227,11 +216,7 @@ pub(crate) fn compile<'a>(
     let mut dof_body = vec![0; nv];
     let mut last_dof: Vec<Option<usize>> = vec![None; b.bodies.len()];
     for (i, body) in b.bodies.iter().enumerate() {
-        let mut prev = if i == WORLD {
-            None
-        } else {
-            last_dof[body.parent]
-        };
+        let mut prev = if i == WORLD { None } else { last_dof[body.parent] };
         for j in body.joints.clone() {
             dof_parent[j] = prev;
             dof_body[j] = i;
@@ -240,10 +225,7 @@ pub(crate) fn compile<'a>(
         last_dof[i] = prev;
     }
     let mut model = Model {
-        name: root
-            .attribute("model")
-            .unwrap_or("MuJoCo Model")
-            .to_string(),
+        name: root.attribute("model").unwrap_or("MuJoCo Model").to_string(),
         opt,
         bodies: b.bodies,
         joints: b.joints,
@@ -263,11 +245,7 @@ pub(crate) fn compile<'a>(
     Ok(model)
 }
 
-fn read_compiler<'a>(
-    ctx: &mut Ctx<'a>,
-    n: Node<'a>,
-    c: &mut Compiler<'a>,
-) -> Result<(), MjcfError> {
+fn read_compiler<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, c: &mut Compiler<'a>) -> Result<(), MjcfError> {
     for attr in n.attributes() {
         let a = AttrVal::of(n, attr);
         match a.name {
@@ -313,12 +291,7 @@ fn read_compiler<'a>(
             "strippath" => c.strippath = ctx.boolean(&a)?,
             "coordinate" => {
                 if a.value.trim() != "local" {
-                    return Err(ctx.unsupported(
-                        a.pos,
-                        "compiler",
-                        Some("coordinate"),
-                        "only local coordinates",
-                    ));
+                    return Err(ctx.unsupported(a.pos, "compiler", Some("coordinate"), "only local coordinates"));
                 }
             }
             "fusestatic" => {
@@ -331,8 +304,8 @@ fn read_compiler<'a>(
             }
             // Rendering, meshes (not read here), free-joint alignment (free joints are rejected) or compiler
             // performance: no effect on this engine's model.
-            "texturedir" | "fitaabb" | "usethread" | "exactmeshinertia" | "convexhull"
-            | "saveinertial" | "alignfree" | "maxhullvert" => {}
+            "texturedir" | "fitaabb" | "usethread" | "exactmeshinertia" | "convexhull" | "saveinertial"
+            | "alignfree" | "maxhullvert" => {}
             other => ctx.warn(
                 a.pos,
                 format!("<compiler> attribute '{other}' is not supported, ignored"),
@@ -352,11 +325,7 @@ fn read_compiler<'a>(
 }
 
 /// Returns the position of the contact flag when one is given.
-fn read_option<'a>(
-    ctx: &mut Ctx<'a>,
-    n: Node<'a>,
-    opt: &mut Options,
-) -> Result<Option<usize>, MjcfError> {
+fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options) -> Result<Option<usize>, MjcfError> {
     for attr in n.attributes() {
         let a = AttrVal::of(n, attr);
         match a.name {
@@ -368,22 +337,17 @@ fn read_option<'a>(
                 opt.timestep_s = v;
             }
             "gravity" => opt.gravity_m_per_s2 = Vector3::from(ctx.vec3(&a)?),
-            "integrator" => {
-                match ctx.keyword(&a, &["Euler", "RK4", "implicit", "implicitfast"])? {
-                    0 => opt.integrator = Integrator::Euler,
-                    1 => opt.integrator = Integrator::Rk4,
-                    _ => {
-                        opt.integrator = Integrator::Euler;
-                        ctx.warn(
-                            a.pos,
-                            format!(
-                                "integrator '{}' is not supported, using Euler",
-                                a.value.trim()
-                            ),
-                        );
-                    }
+            "integrator" => match ctx.keyword(&a, &["Euler", "RK4", "implicit", "implicitfast"])? {
+                0 => opt.integrator = Integrator::Euler,
+                1 => opt.integrator = Integrator::Rk4,
+                _ => {
+                    opt.integrator = Integrator::Euler;
+                    ctx.warn(
+                        a.pos,
+                        format!("integrator '{}' is not supported, using Euler", a.value.trim()),
+                    );
                 }
-            }
+            },
             other => ctx.warn(
                 a.pos,
                 format!("<option> attribute '{other}' is not supported by this engine, ignored"),
@@ -414,21 +378,12 @@ fn read_option<'a>(
                 "limit" => opt.limit_enabled = enable,
                 "gravity" => gravity_off = !enable,
                 name => {
-                    const DEFAULT_OFF: [&str; 6] = [
-                        "override",
-                        "energy",
-                        "fwdinv",
-                        "invdiscrete",
-                        "multiccd",
-                        "sleep",
-                    ];
+                    const DEFAULT_OFF: [&str; 6] = ["override", "energy", "fwdinv", "invdiscrete", "multiccd", "sleep"];
                     let default_on = !DEFAULT_OFF.contains(&name);
                     if enable != default_on {
                         ctx.warn(
                             a.pos,
-                            format!(
-                                "option flag '{name}' is not supported by this engine, ignored"
-                            ),
+                            format!("option flag '{name}' is not supported by this engine, ignored"),
                         );
                     }
                 }
@@ -507,12 +462,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         }
     }
 
-    fn vec3_or(
-        &self,
-        e: &Elem<'a, '_>,
-        name: &str,
-        default: [f64; 3],
-    ) -> Result<Vector3<f64>, MjcfError> {
+    fn vec3_or(&self, e: &Elem<'a, '_>, name: &str, default: [f64; 3]) -> Result<Vector3<f64>, MjcfError> {
         Ok(Vector3::from(match e.get(name) {
             Some(a) => self.ctx.vec3(&a)?,
             None => default,
@@ -522,10 +472,9 @@ impl<'a, 'c> Builder<'a, 'c> {
     fn range(&self, a: &AttrVal<'a>) -> Result<(f64, f64), MjcfError> {
         let v = self.ctx.floats(a, 2, 2)?;
         if v[0] > v[1] {
-            return Err(self.ctx.bad(
-                a,
-                format!("lower bound {} is above upper bound {}", v[0], v[1]),
-            ));
+            return Err(self
+                .ctx
+                .bad(a, format!("lower bound {} is above upper bound {}", v[0], v[1])));
         }
         Ok((v[0], v[1]))
     }
@@ -555,18 +504,14 @@ impl<'a, 'c> Builder<'a, 'c> {
         if let Some(b) = found.get(1) {
             return Err(self.ctx.bad(
                 b,
-                format!(
-                    "more than one orientation specifier ('{}' and '{}')",
-                    a.name, b.name
-                ),
+                format!("more than one orientation specifier ('{}' and '{}')", a.name, b.name),
             ));
         }
         let ctx = &*self.ctx;
         let q = match a.name {
             "quat" => {
                 let v = ctx.floats(&a, 4, 4)?;
-                ori::from_quat([v[0], v[1], v[2], v[3]])
-                    .ok_or_else(|| ctx.bad(&a, "zero quaternion"))?
+                ori::from_quat([v[0], v[1], v[2], v[3]]).ok_or_else(|| ctx.bad(&a, "zero quaternion"))?
             }
             "axisangle" => {
                 let v = ctx.floats(&a, 4, 4)?;
@@ -589,9 +534,7 @@ impl<'a, 'c> Builder<'a, 'c> {
 
     fn frame(&self, e: &Elem<'a, '_>) -> Result<(Vector3<f64>, UnitQuaternion<f64>), MjcfError> {
         let pos = self.vec3_or(e, "pos", [0.0; 3])?;
-        let q = self
-            .orientation(e)?
-            .unwrap_or_else(UnitQuaternion::identity);
+        let q = self.orientation(e)?.unwrap_or_else(UnitQuaternion::identity);
         Ok((pos, q))
     }
 
@@ -638,9 +581,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                         return Err(self.ctx.invalid_node(ch, "a material needs a 'name'"));
                     };
                     if self.materials.iter().any(|m| m.name == na.value) {
-                        return Err(self
-                            .ctx
-                            .bad(&na, format!("duplicate material name '{}'", na.value)));
+                        return Err(self.ctx.bad(&na, format!("duplicate material name '{}'", na.value)));
                     }
                     let rgba = self.rgba(&e, [1.0; 4])?;
                     self.materials.push(Material {
@@ -651,15 +592,12 @@ impl<'a, 'c> Builder<'a, 'c> {
                 // Textures only matter to a renderer, which reads them itself.
                 "texture" => {}
                 tag @ ("hfield" | "skin" | "model" | "plugin") => {
-                    self.ctx.warn(
-                        ch.range().start,
-                        format!("asset <{tag}> is not supported, ignored"),
-                    );
+                    self.ctx
+                        .warn(ch.range().start, format!("asset <{tag}> is not supported, ignored"));
                 }
-                tag => self.ctx.warn(
-                    ch.range().start,
-                    format!("unknown element <{tag}> in <asset>, ignored"),
-                ),
+                tag => self
+                    .ctx
+                    .warn(ch.range().start, format!("unknown element <{tag}> in <asset>, ignored")),
             }
         }
         Ok(())
@@ -683,9 +621,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                 "body" => {}
                 "inertial" if !world => {
                     if inertial_seen {
-                        return Err(self
-                            .ctx
-                            .invalid_node(ch, "more than one <inertial> in a body"));
+                        return Err(self.ctx.invalid_node(ch, "more than one <inertial> in a body"));
                     }
                     inertial_seen = true;
                     self.inertial(ch, body)?;
@@ -696,10 +632,9 @@ impl<'a, 'c> Builder<'a, 'c> {
                 // Rendering only.
                 "camera" | "light" => {}
                 "freejoint" => {
-                    return Err(self.ctx.unsupported_node(
-                        ch,
-                        "free joints (this engine has hinge and slide joints only)",
-                    ));
+                    return Err(self
+                        .ctx
+                        .unsupported_node(ch, "free joints (this engine has hinge and slide joints only)"));
                 }
                 "inertial" | "joint" => {
                     return Err(self
@@ -707,16 +642,11 @@ impl<'a, 'c> Builder<'a, 'c> {
                         .invalid_node(ch, format!("<{tag}> is not allowed in <worldbody>")));
                 }
                 "frame" | "composite" | "flexcomp" | "replicate" | "attach" | "plugin" => {
-                    return Err(self
-                        .ctx
-                        .unsupported_node(ch, format!("<{tag}> inside a body")));
+                    return Err(self.ctx.unsupported_node(ch, format!("<{tag}> inside a body")));
                 }
                 _ => self.ctx.warn(
                     ch.range().start,
-                    format!(
-                        "unknown element <{tag}> in <{}>, ignored",
-                        n.tag_name().name()
-                    ),
+                    format!("unknown element <{tag}> in <{}>, ignored", n.tag_name().name()),
                 ),
             }
         }
@@ -775,9 +705,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         };
         let pos = Vector3::from(self.ctx.vec3(&pa)?);
         let Some(ma) = e.own("mass") else {
-            return Err(self
-                .ctx
-                .invalid_node(n, "missing required attribute 'mass'"));
+            return Err(self.ctx.invalid_node(n, "missing required attribute 'mass'"));
         };
         let mass = self.ctx.float(&ma)?;
         if mass < 0.0 {
@@ -786,14 +714,10 @@ impl<'a, 'c> Builder<'a, 'c> {
         let q = self.orientation(&e)?;
         let (diag, quat) = match (e.own("diaginertia"), e.own("fullinertia")) {
             (Some(_), Some(f)) => {
-                return Err(self
-                    .ctx
-                    .bad(&f, "give either diaginertia or fullinertia, not both"));
+                return Err(self.ctx.bad(&f, "give either diaginertia or fullinertia, not both"));
             }
             (None, None) => {
-                return Err(self
-                    .ctx
-                    .invalid_node(n, "missing 'diaginertia' or 'fullinertia'"));
+                return Err(self.ctx.invalid_node(n, "missing 'diaginertia' or 'fullinertia'"));
             }
             (Some(d), None) => {
                 let v = self.ctx.vec3(&d)?;
@@ -804,17 +728,14 @@ impl<'a, 'c> Builder<'a, 'c> {
             }
             (None, Some(f)) => {
                 if q.is_some() {
-                    return Err(self.ctx.bad(
-                        &f,
-                        "fullinertia cannot be combined with an inertial orientation",
-                    ));
+                    return Err(self
+                        .ctx
+                        .bad(&f, "fullinertia cannot be combined with an inertial orientation"));
                 }
                 let v = self.ctx.floats(&f, 6, 6)?;
                 let m = Matrix3::new(v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2]);
-                inertia::principal(&m).ok_or_else(|| {
-                    self.ctx
-                        .bad(&f, "inertia matrix is not positive semi-definite")
-                })?
+                inertia::principal(&m)
+                    .ok_or_else(|| self.ctx.bad(&f, "inertia matrix is not positive semi-definite"))?
             }
         };
         let diag = self.check_inertia(diag, &e)?;
@@ -844,20 +765,14 @@ impl<'a, 'c> Builder<'a, 'c> {
             return Ok(Vector3::new(m, m, m));
         }
         let at = e.own("diaginertia").or(e.own("fullinertia"));
-        let msg =
-            "principal inertia violates A + B >= C (use compiler balanceinertia=\"true\" to fix)";
+        let msg = "principal inertia violates A + B >= C (use compiler balanceinertia=\"true\" to fix)";
         Err(match at {
             Some(a) => self.ctx.bad(&a, msg),
             None => self.ctx.invalid_node(e.node, msg),
         })
     }
 
-    fn limited(
-        &self,
-        e: &Elem<'a, '_>,
-        flag: &str,
-        range: Option<AttrVal<'a>>,
-    ) -> Result<bool, MjcfError> {
+    fn limited(&self, e: &Elem<'a, '_>, flag: &str, range: Option<AttrVal<'a>>) -> Result<bool, MjcfError> {
         let l = match e.get(flag) {
             Some(a) => self.ctx.tristate(&a)?,
             None => None,
@@ -868,21 +783,14 @@ impl<'a, 'c> Builder<'a, 'c> {
             None => match range {
                 Some(r) => Err(self.ctx.bad(
                     &r,
-                    format!(
-                        "a range is given but '{flag}' is not, and compiler autolimits is false"
-                    ),
+                    format!("a range is given but '{flag}' is not, and compiler autolimits is false"),
                 )),
                 None => Ok(false),
             },
         }
     }
 
-    fn joint(
-        &mut self,
-        n: Node<'a>,
-        body: usize,
-        childclass: Option<&'c ClassDef<'a>>,
-    ) -> Result<(), MjcfError> {
+    fn joint(&mut self, n: Node<'a>, body: usize, childclass: Option<&'c ClassDef<'a>>) -> Result<(), MjcfError> {
         check_attrs(self.ctx, n, "joint");
         let e = Elem::new(n, "joint", self.class_of(n, childclass)?);
         let kind = match e.get("type") {
@@ -938,14 +846,10 @@ impl<'a, 'c> Builder<'a, 'c> {
                         element: "joint",
                         class: None,
                     });
-                    return Err(self
-                        .ctx
-                        .bad(&a, "a limited joint needs range lower < upper"));
+                    return Err(self.ctx.bad(&a, "a limited joint needs range lower < upper"));
                 }
                 None => {
-                    return Err(self
-                        .ctx
-                        .invalid_node(n, "joint is limited but has no 'range'"));
+                    return Err(self.ctx.invalid_node(n, "joint is limited but has no 'range'"));
                 }
             }
         } else {
@@ -971,26 +875,17 @@ impl<'a, 'c> Builder<'a, 'c> {
     }
 
     /// `fromto` on capsule/cylinder/box/ellipsoid: centre, orientation (z along the segment) and half-length.
-    fn fromto(
-        &self,
-        a: &AttrVal<'a>,
-    ) -> Result<(Vector3<f64>, UnitQuaternion<f64>, f64), MjcfError> {
+    fn fromto(&self, a: &AttrVal<'a>) -> Result<(Vector3<f64>, UnitQuaternion<f64>, f64), MjcfError> {
         let v = self.ctx.floats(a, 6, 6)?;
         let from = Vector3::new(v[0], v[1], v[2]);
         let to = Vector3::new(v[3], v[4], v[5]);
         // MuJoCo points the frame's z axis from `to` towards `from`.
         let d = from - to;
-        let q = ori::from_zaxis([d.x, d.y, d.z])
-            .ok_or_else(|| self.ctx.bad(a, "the two points coincide"))?;
+        let q = ori::from_zaxis([d.x, d.y, d.z]).ok_or_else(|| self.ctx.bad(a, "the two points coincide"))?;
         Ok(((from + to) * 0.5, q, d.norm() * 0.5))
     }
 
-    fn geom(
-        &mut self,
-        n: Node<'a>,
-        body: usize,
-        childclass: Option<&'c ClassDef<'a>>,
-    ) -> Result<(), MjcfError> {
+    fn geom(&mut self, n: Node<'a>, body: usize, childclass: Option<&'c ClassDef<'a>>) -> Result<(), MjcfError> {
         check_attrs(self.ctx, n, "geom");
         let e = Elem::new(n, "geom", self.class_of(n, childclass)?);
         let type_attr = e.get("type");
@@ -1039,14 +934,11 @@ impl<'a, 'c> Builder<'a, 'c> {
         let fromto = e.get("fromto");
         if let Some(a) = fromto {
             let (p, q, half) = match kind {
-                GeomKind::Capsule | GeomKind::Cylinder | GeomKind::Box | GeomKind::Ellipsoid => {
-                    self.fromto(&a)?
-                }
+                GeomKind::Capsule | GeomKind::Cylinder | GeomKind::Box | GeomKind::Ellipsoid => self.fromto(&a)?,
                 _ => {
-                    return Err(self.ctx.bad(
-                        &a,
-                        "fromto needs a capsule, cylinder, box or ellipsoid geom",
-                    ));
+                    return Err(self
+                        .ctx
+                        .bad(&a, "fromto needs a capsule, cylinder, box or ellipsoid geom"));
                 }
             };
             pos = p;
@@ -1097,9 +989,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                 )
             }
             None if kind == GeomKind::Mesh => {
-                return Err(self
-                    .ctx
-                    .invalid_node(n, "a mesh geom needs a 'mesh' attribute"));
+                return Err(self.ctx.invalid_node(n, "a mesh geom needs a 'mesh' attribute"));
             }
             None => None,
         };
@@ -1185,12 +1075,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         Ok(())
     }
 
-    fn site(
-        &mut self,
-        n: Node<'a>,
-        body: usize,
-        childclass: Option<&'c ClassDef<'a>>,
-    ) -> Result<(), MjcfError> {
+    fn site(&mut self, n: Node<'a>, body: usize, childclass: Option<&'c ClassDef<'a>>) -> Result<(), MjcfError> {
         check_attrs(self.ctx, n, "site");
         let e = Elem::new(n, "site", self.class_of(n, childclass)?);
         let name = self.unique("site", e.own("name"))?;
@@ -1258,10 +1143,7 @@ impl<'a, 'c> Builder<'a, 'c> {
             let tag = ch.tag_name().name();
             if tag != "motor" {
                 if ACTUATOR_TAGS.contains(&tag) {
-                    let name = ch
-                        .attribute("name")
-                        .map(|s| format!(" '{s}'"))
-                        .unwrap_or_default();
+                    let name = ch.attribute("name").map(|s| format!(" '{s}'")).unwrap_or_default();
                     self.ctx.warn(
                         ch.range().start,
                         format!("actuator <{tag}>{name} is not supported (only <motor>), skipped"),
@@ -1307,7 +1189,10 @@ impl<'a, 'c> Builder<'a, 'c> {
                 Some(a) => {
                     let g = self.ctx.floats(&a, 1, 6)?;
                     if g.iter().skip(1).any(|x| *x != 0.0) {
-                        self.ctx.warn(a.pos, "gear components after the first only apply to ball/free joints, ignored");
+                        self.ctx.warn(
+                            a.pos,
+                            "gear components after the first only apply to ball/free joints, ignored",
+                        );
                     }
                     g[0]
                 }
@@ -1320,9 +1205,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                 (true, Some(a)) => {
                     let (lo, hi) = self.range(&a)?;
                     if lo >= hi {
-                        return Err(self
-                            .ctx
-                            .bad(&a, "a limited control range needs lower < upper"));
+                        return Err(self.ctx.bad(&a, "a limited control range needs lower < upper"));
                     }
                     Some((lo, hi))
                 }
@@ -1335,10 +1218,8 @@ impl<'a, 'c> Builder<'a, 'c> {
             let fr = e.get("forcerange");
             if self.limited(&e, "forcelimited", fr)? {
                 let at = fr.map_or(ch.range().start, |a| a.pos);
-                self.ctx.warn(
-                    at,
-                    "motor force limits are not supported by this engine, ignored",
-                );
+                self.ctx
+                    .warn(at, "motor force limits are not supported by this engine, ignored");
             }
             out.push(Actuator {
                 name,

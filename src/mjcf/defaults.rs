@@ -22,13 +22,7 @@ pub(crate) const ACTUATOR_TAGS: [&str; 10] = [
     "plugin",
 ];
 /// Actuator attributes shared through defaults with `<motor>`.
-const ACTUATOR_SHARED: [&str; 5] = [
-    "gear",
-    "ctrlrange",
-    "ctrllimited",
-    "forcerange",
-    "forcelimited",
-];
+const ACTUATOR_SHARED: [&str; 5] = ["gear", "ctrlrange", "ctrllimited", "forcerange", "forcelimited"];
 
 /// The merged attributes of one class: (element kind, attribute) → value.
 #[derive(Debug, Clone, Default)]
@@ -87,10 +81,7 @@ impl<'a> Defaults<'a> {
         depth: usize,
     ) -> Result<(), MjcfError> {
         if depth > MAX_DEPTH {
-            return Err(ctx.invalid_node(
-                node,
-                format!("default classes nested deeper than {MAX_DEPTH}"),
-            ));
+            return Err(ctx.invalid_node(node, format!("default classes nested deeper than {MAX_DEPTH}")));
         }
         if self.classes.contains_key(name) {
             let at = node
@@ -131,10 +122,7 @@ impl<'a> Defaults<'a> {
                         if a.name() == "name" || a.name() == "class" {
                             ctx.warn(
                                 a.range().start,
-                                format!(
-                                    "attribute '{}' has no meaning in a default class, ignored",
-                                    a.name()
-                                ),
+                                format!("attribute '{}' has no meaning in a default class, ignored", a.name()),
                             );
                             continue;
                         }
@@ -147,10 +135,7 @@ impl<'a> Defaults<'a> {
                     if t == "motor" {
                         check_attrs(ctx, child, "motor");
                     }
-                    for a in child
-                        .attributes()
-                        .filter(|a| ACTUATOR_SHARED.contains(&a.name()))
-                    {
+                    for a in child.attributes().filter(|a| ACTUATOR_SHARED.contains(&a.name())) {
                         let mut v = AttrVal::of(child, a);
                         v.class = Some(name);
                         def.attrs.insert(("actuator", a.name()), v);

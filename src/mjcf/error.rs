@@ -12,11 +12,7 @@ pub struct Warning {
 
 impl std::fmt::Display for Warning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{}:{}:{}: {}",
-            self.file, self.line, self.column, self.message
-        )
+        write!(f, "{}:{}:{}: {}", self.file, self.line, self.column, self.message)
     }
 }
 
@@ -74,9 +70,9 @@ impl MjcfError {
     pub fn line(&self) -> u32 {
         match self {
             MjcfError::Io { .. } => 0,
-            MjcfError::Xml { line, .. }
-            | MjcfError::Invalid { line, .. }
-            | MjcfError::Unsupported { line, .. } => *line,
+            MjcfError::Xml { line, .. } | MjcfError::Invalid { line, .. } | MjcfError::Unsupported { line, .. } => {
+                *line
+            }
         }
     }
 }

@@ -57,8 +57,7 @@ pub(crate) fn geom_inertia(kind: GeomKind, s: &[f64; 3], density: f64) -> (f64, 
             let (r, h) = (s[0], 2.0 * s[1]);
             let mc = density * PI * r * r * h;
             let ms = density * 4.0 / 3.0 * PI * r * r * r;
-            let ixx = mc * (3.0 * r * r + h * h) / 12.0
-                + ms * (0.4 * r * r + h * h / 4.0 + 3.0 * h * r / 8.0);
+            let ixx = mc * (3.0 * r * r + h * h) / 12.0 + ms * (0.4 * r * r + h * h / 4.0 + 3.0 * h * r / 8.0);
             Vector3::new(ixx, ixx, mc * r * r / 2.0 + ms * 0.4 * r * r)
         }
         GeomKind::Cylinder => {
@@ -101,10 +100,7 @@ pub(crate) fn combine(parts: &[Part]) -> Inertial {
     if mass <= 0.0 || !mass.is_finite() {
         return Inertial::zero();
     }
-    let com = parts
-        .iter()
-        .fold(Vector3::zeros(), |acc, p| acc + p.pos * p.mass)
-        / mass;
+    let com = parts.iter().fold(Vector3::zeros(), |acc, p| acc + p.pos * p.mass) / mass;
     let mut i = Matrix3::zeros();
     for p in parts {
         let r = p.quat.to_rotation_matrix().into_inner();

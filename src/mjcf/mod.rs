@@ -61,12 +61,7 @@ pub fn load_file(path: &Path, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
 
 /// Parse and compile MJCF text. `source_name` names the text in messages; `base_dir` is the directory the
 /// compiler's `meshdir` is resolved against.
-pub fn load_str(
-    xml: &str,
-    source_name: &str,
-    base_dir: &Path,
-    opts: &LoadOptions,
-) -> Result<Loaded, MjcfError> {
+pub fn load_str(xml: &str, source_name: &str, base_dir: &Path, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
     let popts = roxmltree::ParsingOptions {
         allow_dtd: false,
         nodes_limit: 1_000_000,
@@ -86,12 +81,7 @@ pub fn load_str(
         doc: &doc,
         warnings: Vec::new(),
     };
-    let model = compile::compile(
-        &mut ctx,
-        doc.root_element(),
-        base_dir,
-        opts.mesh_dir.as_deref(),
-    )?;
+    let model = compile::compile(&mut ctx, doc.root_element(), base_dir, opts.mesh_dir.as_deref())?;
     Ok(Loaded {
         model,
         warnings: ctx.warnings,

@@ -64,9 +64,9 @@ pub(crate) fn from_xyaxes(v: [f64; 6]) -> Option<UnitQuaternion<f64>> {
     let y = y / yn;
     let z = x.cross(&y);
     let m = Matrix3::from_columns(&[x, y, z]);
-    Some(UnitQuaternion::from_rotation_matrix(
-        &Rotation3::from_matrix_unchecked(m),
-    ))
+    Some(UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+        m,
+    )))
 }
 
 pub(crate) fn from_zaxis(v: [f64; 3]) -> Option<UnitQuaternion<f64>> {

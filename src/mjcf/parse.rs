@@ -99,10 +99,7 @@ impl<'a> Ctx<'a> {
             } else {
                 format!("{min} to {max}")
             };
-            return Err(self.bad(
-                a,
-                format!("expected {expect} numbers, got '{}'", a.value.trim()),
-            ));
+            return Err(self.bad(a, format!("expected {expect} numbers, got '{}'", a.value.trim())));
         }
         Ok(out)
     }
@@ -190,9 +187,7 @@ impl<'a, 'c> Elem<'a, 'c> {
         self.class.and_then(|c| c.get(self.kind, name))
     }
     pub fn own(&self, name: &str) -> Option<AttrVal<'a>> {
-        self.node
-            .attribute_node(name)
-            .map(|a| AttrVal::of(self.node, a))
+        self.node.attribute_node(name).map(|a| AttrVal::of(self.node, a))
     }
 }
 

@@ -8,12 +8,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::path::Path;
 
 fn load(xml: &str) -> Model {
-    match load_str(
-        xml,
-        "test.xml",
-        Path::new("/models"),
-        &LoadOptions::default(),
-    ) {
+    match load_str(xml, "test.xml", Path::new("/models"), &LoadOptions::default()) {
         Ok(l) => l.model,
         Err(e) => panic!("{e}"),
     }
@@ -45,14 +40,7 @@ fn tensor(m: &Model, body: usize) -> [f64; 6] {
     let i = &m.bodies[body].inertial;
     let r = i.principal_quat_body.to_rotation_matrix().into_inner();
     let t: Matrix3<f64> = r * Matrix3::from_diagonal(&i.principal_inertia_kg_m2) * r.transpose();
-    [
-        t[(0, 0)],
-        t[(1, 1)],
-        t[(2, 2)],
-        t[(0, 1)],
-        t[(0, 2)],
-        t[(1, 2)],
-    ]
+    [t[(0, 0)], t[(1, 1)], t[(2, 2)], t[(0, 1)], t[(0, 2)], t[(1, 2)]]
 }
 
 fn assert_tensor(m: &Model, body: usize, b: [f64; 6], tol: f64) {
@@ -80,24 +68,14 @@ const ORI_DEGREE: [[f64; 4]; 6] = [
         0.14487812541736914,
         0.2685358227515692,
     ],
-    [
-        0.9659258262890683,
-        0.1830127018922193,
-        0.1830127018922193,
-        0.0,
-    ],
+    [0.9659258262890683, 0.1830127018922193, 0.1830127018922193, 0.0],
     [
         0.9188380190683311,
         0.09638508861778866,
         0.03992401091602069,
         0.38059516912213126,
     ],
-    [
-        0.9491532346616307,
-        -0.28157860306687144,
-        0.14078930153343572,
-        0.0,
-    ],
+    [0.9491532346616307, -0.28157860306687144, 0.14078930153343572, 0.0],
     [6.123233995736766e-17, 1.0, 0.0, 0.0],
 ];
 
@@ -125,12 +103,7 @@ fn orientation_forms_radian() {
     );
     assert_quat(
         &m.bodies[3].quat_parent,
-        [
-            -0.7596879128588213,
-            0.459822941498251,
-            0.459822941498251,
-            0.0,
-        ],
+        [-0.7596879128588213, 0.459822941498251, 0.459822941498251, 0.0],
         "axisangle",
     );
     for i in [0, 3, 4, 5] {
@@ -202,12 +175,7 @@ fn fromto_geoms() {
         (
             [0.05, 0.18708286933869708, 0.0],
             [0.05, 0.1, 0.15],
-            [
-                0.31481444873347764,
-                0.8489484615068863,
-                -0.42447423075344315,
-                0.0,
-            ],
+            [0.31481444873347764, 0.8489484615068863, -0.42447423075344315, 0.0],
         ),
         ([0.02, 0.2, 0.0], [0.1, 0.0, -0.2], [1.0, 0.0, 0.0, 0.0]),
         (
@@ -218,12 +186,7 @@ fn fromto_geoms() {
         (
             [0.03, 0.03, 0.14142135623730953],
             [0.0, 0.0, 0.2],
-            [
-                0.7071067811865476,
-                0.4999999999999999,
-                -0.4999999999999999,
-                0.0,
-            ],
+            [0.7071067811865476, 0.4999999999999999, -0.4999999999999999, 0.0],
         ),
     ];
     for (g, (size, pos, quat)) in m.geoms.iter().zip(want) {
@@ -235,11 +198,7 @@ fn fromto_geoms() {
     assert!((m.bodies[1].inertial.mass_kg - 16.498090392386423).abs() < 1e-11);
     assert_vec(
         &m.bodies[1].inertial.com_body,
-        [
-            0.013539746595289299,
-            0.1300895382724871,
-            0.03184863553228965,
-        ],
+        [0.013539746595289299, 0.1300895382724871, 0.03184863553228965],
         1e-14,
         "com",
     );
@@ -289,11 +248,7 @@ fn inertia_from_primitive_geoms() {
     assert!((m.bodies[1].inertial.mass_kg - 55.6010318623856).abs() < 1e-11);
     assert_vec(
         &m.bodies[1].inertial.com_body,
-        [
-            0.005015716635778884,
-            0.16949453086992813,
-            0.011469990525664416,
-        ],
+        [0.005015716635778884, 0.16949453086992813, 0.011469990525664416],
         1e-14,
         "com",
     );
@@ -322,12 +277,7 @@ fn inertia_from_primitive_geoms() {
     );
     assert_quat(
         &m.geoms[4].quat_body,
-        [
-            0.8880738339771153,
-            -0.32505758367186816,
-            0.32505758367186816,
-            0.0,
-        ],
+        [0.8880738339771153, -0.32505758367186816, 0.32505758367186816, 0.0],
         "zaxis",
     );
 }
@@ -397,17 +347,9 @@ fn defaults_class_and_childclass() {
     let j = &m.joints;
     assert_eq!(
         j.iter().map(|j| j.kind).collect::<Vec<_>>(),
-        [
-            JointKind::Hinge,
-            JointKind::Slide,
-            JointKind::Slide,
-            JointKind::Hinge
-        ]
+        [JointKind::Hinge, JointKind::Slide, JointKind::Slide, JointKind::Hinge]
     );
-    assert_eq!(
-        j.iter().map(|j| j.damping).collect::<Vec<_>>(),
-        [2.0, 2.0, 5.0, 1.0]
-    );
+    assert_eq!(j.iter().map(|j| j.damping).collect::<Vec<_>>(), [2.0, 2.0, 5.0, 1.0]);
     assert!(j.iter().all(|j| j.armature == 0.1));
     assert_eq!(
         j.iter().map(|j| j.range).collect::<Vec<_>>(),
@@ -418,16 +360,10 @@ fn defaults_class_and_childclass() {
     // MuJoCo: geom_group, geom_contype, geom_rgba, geom_size[0].
     let g = &m.geoms;
     assert_eq!(g.iter().map(|g| g.group).collect::<Vec<_>>(), [2, 0, 2, 0]);
-    assert_eq!(
-        g.iter().map(|g| g.contype).collect::<Vec<_>>(),
-        [1, 1, 0, 1]
-    );
+    assert_eq!(g.iter().map(|g| g.contype).collect::<Vec<_>>(), [1, 1, 0, 1]);
     assert_eq!(g[2].rgba, [0.0, 1.0, 0.0, 1.0]);
     assert_eq!(g[1].rgba, [1.0, 0.0, 0.0, 1.0]);
-    assert_eq!(
-        g.iter().map(|g| g.size[0]).collect::<Vec<_>>(),
-        [0.1, 0.1, 0.2, 0.1]
-    );
+    assert_eq!(g.iter().map(|g| g.size[0]).collect::<Vec<_>>(), [0.1, 0.1, 0.2, 0.1]);
     assert!(g.iter().all(|g| g.kind == GeomKind::Sphere));
     // dof_parent: j0 → None, j1 → j0, j2 → j1, j3 → None.
     assert_eq!(m.dof_parent, vec![None, Some(0), Some(1), None]);
@@ -475,15 +411,11 @@ fn options_and_warnings() {
         "{text:?}"
     );
     assert!(
-        text.iter()
-            .any(|w| w.starts_with("w.xml:2:") && w.contains("'foo'")),
+        text.iter().any(|w| w.starts_with("w.xml:2:") && w.contains("'foo'")),
         "{text:?}"
     );
     assert!(text.iter().any(|w| w.contains("<sensor>")), "{text:?}");
-    assert!(
-        text.iter().any(|w| w.contains("contacts are enabled")),
-        "{text:?}"
-    );
+    assert!(text.iter().any(|w| w.contains("contacts are enabled")), "{text:?}");
 }
 
 #[test]

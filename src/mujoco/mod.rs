@@ -71,16 +71,11 @@ pub fn version_string() -> String {
 }
 
 fn c_path(path: &Path) -> Result<CString, MujocoError> {
-    CString::new(path.as_os_str().as_bytes())
-        .map_err(|_| MujocoError::NulInPath(path.to_path_buf()))
+    CString::new(path.as_os_str().as_bytes()).map_err(|_| MujocoError::NulInPath(path.to_path_buf()))
 }
 
 fn error_string(buf: &[c_char]) -> String {
-    let bytes: Vec<u8> = buf
-        .iter()
-        .take_while(|&&c| c != 0)
-        .map(|&c| c as u8)
-        .collect();
+    let bytes: Vec<u8> = buf.iter().take_while(|&&c| c != 0).map(|&c| c as u8).collect();
     String::from_utf8_lossy(&bytes).trim().to_string()
 }
 
@@ -113,14 +108,7 @@ impl MujocoSim {
         };
         let mut err = [0 as c_char; ERROR_LEN];
         // SAFETY: c_xml is NUL-terminated; a null VFS is allowed; err is writable for ERROR_LEN bytes.
-        let spec = unsafe {
-            ffi::mj_parseXML(
-                c_xml.as_ptr(),
-                std::ptr::null(),
-                err.as_mut_ptr(),
-                ERROR_LEN as c_int,
-            )
-        };
+        let spec = unsafe { ffi::mj_parseXML(c_xml.as_ptr(), std::ptr::null(), err.as_mut_ptr(), ERROR_LEN as c_int) };
         if spec.is_null() {
             return Err(load_err(error_string(&err)));
         }
@@ -217,11 +205,7 @@ impl MujocoSim {
             return None;
         }
         // SAFETY: non-null, NUL-terminated, lives as long as the model.
-        Some(
-            unsafe { CStr::from_ptr(ptr) }
-                .to_string_lossy()
-                .into_owned(),
-        )
+        Some(unsafe { CStr::from_ptr(ptr) }.to_string_lossy().into_owned())
     }
 
     pub fn body_id(&self, name: &str) -> Option<usize> {
@@ -257,19 +241,13 @@ impl MujocoSim {
 
     /// Joint `id` (panics when out of range).
     pub fn joint(&self, id: usize) -> JointInfo {
-        assert!(
-            id < self.njnt(),
-            "joint {id} out of range (njnt = {})",
-            self.njnt()
-        );
+        assert!(id < self.njnt(), "joint {id} out of range (njnt = {})", self.njnt());
         let m = self.m();
         let n = self.njnt();
         let limited = self.slice(m.jnt_limited, n)[id];
         let range = self.slice(m.jnt_range, 2 * n);
         JointInfo {
-            name: self
-                .id2name(ffi::mjtObj_mjOBJ_JOINT, id)
-                .unwrap_or_default(),
+            name: self.id2name(ffi::mjtObj_mjOBJ_JOINT, id).unwrap_or_default(),
             kind: self.slice(m.jnt_type, n)[id],
             qpos_adr: self.slice(m.jnt_qposadr, n)[id] as usize,
             dof_adr: self.slice(m.jnt_dofadr, n)[id] as usize,
