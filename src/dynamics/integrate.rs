@@ -87,9 +87,9 @@ pub fn rk4(model: &Model, data: &mut Data) {
     }
     for i in 0..model.nv {
         let (mut dv, mut dq) = (0.0, 0.0);
-        for k in 0..4 {
-            dv += B[k] * s.k_qacc[k][i];
-            dq += B[k] * s.k_qvel[k][i];
+        for (k, b) in B.iter().enumerate() {
+            dv += b * s.k_qacc[k][i];
+            dq += b * s.k_qvel[k][i];
         }
         data.qvel[i] = s.qvel0[i] + h * dv;
         data.qacc[i] = dv;

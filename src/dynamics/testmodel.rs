@@ -74,9 +74,11 @@ pub fn tree_model() -> Model {
     }];
     let dof_parent = vec![None, Some(0), Some(1), Some(2), Some(3), Some(0), Some(5)];
     let dof_body = vec![1, 2, 3, 3, 4, 5, 6];
-    let mut opt = Options::default();
-    opt.gravity_m_per_s2 = Vector3::new(0.0, 0.0, -9.81);
-    opt.timestep_s = 0.001;
+    let opt = Options {
+        gravity_m_per_s2: Vector3::new(0.0, 0.0, -9.81),
+        timestep_s: 0.001,
+        ..Default::default()
+    };
     let mut model = Model {
         name: "tree".into(),
         opt,
