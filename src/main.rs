@@ -2,8 +2,10 @@
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
+use impedance_lab::dynamics::Engine;
 use impedance_lab::mjcf::{LoadOptions, load_file};
 use impedance_lab::model::{JointKind, Model};
+use impedance_lab::sim::Simulator;
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -27,6 +29,15 @@ enum Command {
         #[arg(long)]
         meshes: Option<PathBuf>,
     },
+    /// Step a model with zero torque and print simulation steps per second (wall clock).
+    Bench {
+        /// MJCF file
+        #[arg(default_value = "assets/baxter/baxter.xml")]
+        model: PathBuf,
+        /// Number of steps
+        #[arg(long, default_value_t = 100_000)]
+        steps: u64,
+    },
 }
 
 fn main() -> anyhow::Result<()> {
@@ -44,6 +55,21 @@ fn main() -> anyhow::Result<()> {
                     println!("  {w}");
                 }
             }
+        }
+        Command::Bench { model, steps } => {
+            let loaded =
+                load_file(&model, &LoadOptions::default()).with_context(|| format!("loading {}", model.display()))?;
+            let mut engine = Engine::new(loaded.model);
+            let start = std::time::Instant::now();
+            for _ in 0..steps {
+                engine.step();
+            }
+            let secs = start.elapsed().as_secs_f64();
+            println!(
+                "{steps} steps in {secs:.3} s: {:.0} steps/s ({:.3} µs/step)",
+                steps as f64 / secs,
+                1e6 * secs / steps as f64
+            );
         }
     }
     Ok(())

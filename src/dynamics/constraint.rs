@@ -155,7 +155,7 @@ pub fn solve_limits(model: &Model, data: &mut Data) {
         let col = &mut rows.minv_jt[r * nv..(r + 1) * nv];
         col.fill(0.0);
         col[rows.dof[r]] = rows.sign[r];
-        solve_ltdl(model, &data.qld, col);
+        solve_ltdl(&data.paths, &data.qld, col);
     }
     for r in 0..n {
         for s in 0..n {

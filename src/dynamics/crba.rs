@@ -5,31 +5,30 @@ use crate::Model;
 
 /// Fill `data.qm` with M(q) at the state of the last [`super::forward_kinematics`].
 ///
-/// Composite inertias are accumulated from the leaves inwards; then M(i, j) = cdof_jᵀ · (I_c(i) · cdof_i) for
+/// Composite inertias are accumulated from the leaves inwards over the bodies with DoFs (welded bodies are already
+/// lumped into them by [`super::body_kinematics`]); then M(i, j) = cdof_jᵀ · (I_c(i) · cdof_i) for
 /// every DoF j on the path from DoF i to its root (the only non-zero entries: the tree's sparsity). Joint
 /// armature is added on the diagonal, as MuJoCo does.
 pub fn crba(model: &Model, data: &mut Data) {
     let nv = model.nv;
-    for &b in &data.moving {
-        data.crb[b] = data.cinert[b];
+    for &b in &data.dof_bodies {
+        data.crb[b] = data.clump[b];
     }
-    for k in (0..data.moving.len()).rev() {
-        let b = data.moving[k];
-        let p = model.bodies[b].parent;
-        if data.body_last_dof[p].is_some() {
+    for k in (0..data.dof_bodies.len()).rev() {
+        let b = data.dof_bodies[k];
+        let p = data.owner_parent[b];
+        if p != 0 {
             let child = data.crb[b];
             data.crb[p].add_assign(&child);
         }
     }
-    data.qm.fill(0.0);
+    // entries off the paths stay zero from `Data::new`
     for i in 0..nv {
         let f = data.crb[model.dof_body[i]].mul_motion(&data.cdof[i]);
-        let mut j = Some(i);
-        while let Some(jj) = j {
-            let mij = data.cdof[jj].dot(&f);
-            data.qm[i * nv + jj] = mij;
-            data.qm[jj * nv + i] = mij;
-            j = model.dof_parent[jj];
+        for &j in data.paths.path(i) {
+            let mij = data.cdof[j].dot(&f);
+            data.qm[i * nv + j] = mij;
+            data.qm[j * nv + i] = mij;
         }
     }
     for jnt in &model.joints {

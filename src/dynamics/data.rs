@@ -35,11 +35,9 @@ pub struct Data {
 
     /// Body frames in the world (per body).
     pub xpos: Vec<Vector3<f64>>,
-    pub xquat: Vec<UnitQuaternion<f64>>,
     pub xmat: Vec<Matrix3<f64>>,
-    /// Body centre of mass and principal-axes frame in the world (per body).
+    /// Body centre of mass in the world (per body).
     pub xipos: Vec<Vector3<f64>>,
-    pub ximat: Vec<Matrix3<f64>>,
     /// Joint anchor and axis in the world (per joint).
     pub xanchor: Vec<Vector3<f64>>,
     pub xaxis: Vec<Vector3<f64>>,
@@ -55,6 +53,8 @@ pub struct Data {
     pub cdof_dot: Vec<Motion>,
     /// Spatial inertia of each body (world frame, about the origin).
     pub cinert: Vec<Inertia>,
+    /// Inertia of each body with DoFs plus the bodies welded to it.
+    pub clump: Vec<Inertia>,
     /// Composite inertia of each body's subtree (CRBA).
     pub crb: Vec<Inertia>,
     /// Spatial velocity of each body.
@@ -81,6 +81,15 @@ pub struct Data {
     pub body_last_dof: Vec<Option<usize>>,
     /// Bodies that some joint moves, in tree order; the rest keep the poses placed when this `Data` was made.
     pub moving: Vec<usize>,
+    /// Moving bodies with DoFs of their own, and those without (welded to an ancestor that has DoFs).
+    pub dof_bodies: Vec<usize>,
+    pub welded: Vec<usize>,
+    /// For a moving body: the body with DoFs it moves with (itself if it has DoFs); 0 for a static body.
+    pub owner: Vec<usize>,
+    /// For a body with DoFs: the owner of its parent (the next body with DoFs towards the root), 0 at a root.
+    pub owner_parent: Vec<usize>,
+    /// Each DoF's path to the root: the sparsity pattern of M, its factor and the Jacobians.
+    pub paths: DofPaths,
     /// Constant local rotation matrices, converted once from the model's quaternions.
     pub local: LocalFrames,
     /// Joint damping per DoF, and whether any is non-zero (then Euler treats damping implicitly).
@@ -104,6 +113,7 @@ impl Data {
                 .max();
             body_last_dof[b] = own.or(body_last_dof[model.bodies[b].parent]);
         }
+        let topo = Topology::new(model, &body_last_dof);
         let mut dof_damping = vec![0.0; nv];
         for jnt in &model.joints {
             dof_damping[jnt.dof] = jnt.damping;
@@ -123,10 +133,8 @@ impl Data {
             qacc_smooth: vec![0.0; nv],
             qfrc_constraint: vec![0.0; nv],
             xpos: vec![Vector3::zeros(); nb],
-            xquat: vec![UnitQuaternion::identity(); nb],
             xmat: vec![Matrix3::identity(); nb],
             xipos: vec![Vector3::zeros(); nb],
-            ximat: vec![Matrix3::identity(); nb],
             xanchor: vec![Vector3::zeros(); nj],
             xaxis: vec![Vector3::zeros(); nj],
             geom_xpos: vec![Vector3::zeros(); model.geoms.len()],
@@ -136,6 +144,7 @@ impl Data {
             cdof: vec![Motion::ZERO; nv],
             cdof_dot: vec![Motion::ZERO; nv],
             cinert: vec![Inertia::ZERO; nb],
+            clump: vec![Inertia::ZERO; nb],
             crb: vec![Inertia::ZERO; nb],
             cvel: vec![Motion::ZERO; nb],
             cacc_vp: vec![Motion::ZERO; nb],
@@ -146,7 +155,12 @@ impl Data {
             qld_has_damping: false,
             limits: LimitRows::new(model),
             body_last_dof: body_last_dof.clone(),
-            moving: (1..nb).filter(|&b| body_last_dof[b].is_some()).collect(),
+            moving: topo.moving,
+            dof_bodies: topo.dof_bodies,
+            welded: topo.welded,
+            owner: topo.owner,
+            owner_parent: topo.owner_parent,
+            paths: topo.paths,
             local: LocalFrames::new(model),
             dof_damping,
             has_damping,
@@ -177,25 +191,105 @@ impl Data {
     }
 }
 
-/// Rotation matrices of the model's constant local frames (inertia axes in bodies, geoms, sites).
+/// Constants of the model's local frames, converted once from its quaternions.
 #[derive(Debug, Clone)]
 pub struct LocalFrames {
-    pub body_imat: Vec<Matrix3<f64>>,
+    /// Body frame orientation in its parent.
+    pub body_mat: Vec<Matrix3<f64>>,
+    /// Inertia about the centre of mass in body axes, R_i diag(I) R_iᵀ.
+    pub body_inertia: Vec<Matrix3<f64>>,
     pub geom_mat: Vec<Matrix3<f64>>,
     pub site_mat: Vec<Matrix3<f64>>,
+    /// Whether a joint's anchor is off the body origin, and whether its axis is the body's z axis.
+    pub joint_offset: Vec<bool>,
+    pub joint_z_axis: Vec<bool>,
 }
 
 impl LocalFrames {
     fn new(model: &Model) -> Self {
         let mat = |q: &UnitQuaternion<f64>| *q.to_rotation_matrix().matrix();
         Self {
-            body_imat: model
+            body_mat: model.bodies.iter().map(|b| mat(&b.quat_parent)).collect(),
+            body_inertia: model
                 .bodies
                 .iter()
-                .map(|b| mat(&b.inertial.principal_quat_body))
+                .map(|b| {
+                    let r = mat(&b.inertial.principal_quat_body);
+                    r * Matrix3::from_diagonal(&b.inertial.principal_inertia_kg_m2) * r.transpose()
+                })
                 .collect(),
             geom_mat: model.geoms.iter().map(|g| mat(&g.quat_body)).collect(),
             site_mat: model.sites.iter().map(|s| mat(&s.quat_body)).collect(),
+            joint_offset: model.joints.iter().map(|j| j.pos_body != Vector3::zeros()).collect(),
+            joint_z_axis: model.joints.iter().map(|j| j.axis_body == Vector3::z()).collect(),
+        }
+    }
+}
+
+/// Which bodies move and how DoFs chain, derived once from the model.
+struct Topology {
+    moving: Vec<usize>,
+    dof_bodies: Vec<usize>,
+    welded: Vec<usize>,
+    owner: Vec<usize>,
+    owner_parent: Vec<usize>,
+    paths: DofPaths,
+}
+
+/// DoF i's path to the root, i first, as one flat list: `path(i)` = i, parent(i), …, its root DoF.
+#[derive(Debug, Clone)]
+pub struct DofPaths {
+    path: Vec<usize>,
+    adr: Vec<usize>,
+}
+
+impl DofPaths {
+    /// Number of DoFs.
+    #[inline]
+    pub fn nv(&self) -> usize {
+        self.adr.len() - 1
+    }
+
+    #[inline]
+    pub fn path(&self, i: usize) -> &[usize] {
+        &self.path[self.adr[i]..self.adr[i + 1]]
+    }
+}
+
+impl Topology {
+    fn new(model: &Model, body_last_dof: &[Option<usize>]) -> Self {
+        let nb = model.bodies.len();
+        let moving: Vec<usize> = (1..nb).filter(|&b| body_last_dof[b].is_some()).collect();
+        let has_dofs = |b: usize| !model.bodies[b].joints.is_empty();
+        let mut owner = vec![0; nb];
+        let mut owner_parent = vec![0; nb];
+        for &b in &moving {
+            let p = model.bodies[b].parent;
+            owner[b] = if has_dofs(b) { b } else { owner[p] };
+            if has_dofs(b) {
+                owner_parent[b] = owner[p];
+            }
+        }
+        let mut dof_path = Vec::new();
+        let mut dof_path_adr = vec![0];
+        for i in 0..model.nv {
+            let mut d = Some(i);
+            while let Some(dd) = d {
+                dof_path.push(dd);
+                d = model.dof_parent[dd];
+            }
+            dof_path_adr.push(dof_path.len());
+        }
+        Self {
+            dof_bodies: moving.iter().copied().filter(|&b| has_dofs(b)).collect(),
+            welded: moving.iter().copied().filter(|&b| !has_dofs(b)).collect(),
+            moving,
+            owner,
+            owner_parent,
+            paths: DofPaths {
+                path: dof_path,
+                adr: dof_path_adr,
+            },
         }
     }
 }

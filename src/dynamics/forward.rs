@@ -17,7 +17,7 @@ pub fn fwd_position(model: &Model, data: &mut Data) {
     body_kinematics(model, data);
     site_kinematics(model, data);
     crba(model, data);
-    factor_ltdl(model, &data.qm, None, &mut data.qld);
+    factor_ltdl(&data.paths, &data.qm, None, &mut data.qld);
     data.qld_has_damping = false;
     instantiate_limits(model, data);
 }
@@ -47,7 +47,7 @@ pub fn fwd_acceleration(model: &Model, data: &mut Data) {
         data.qfrc_smooth[i] = data.qfrc_passive[i] - data.qfrc_bias[i] + data.qfrc_applied[i] + data.qfrc_actuator[i];
     }
     data.qacc_smooth.copy_from_slice(&data.qfrc_smooth);
-    solve_ltdl(model, &data.qld, &mut data.qacc_smooth);
+    solve_ltdl(&data.paths, &data.qld, &mut data.qacc_smooth);
 }
 
 /// Constraint stage: joint-limit forces and the constrained acceleration.

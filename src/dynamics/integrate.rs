@@ -13,12 +13,12 @@ pub fn euler(model: &Model, data: &mut Data) {
         for (i, s) in data.scratch[1].iter_mut().enumerate() {
             *s = h * data.dof_damping[i];
         }
-        factor_ltdl(model, &data.qm, Some(&data.scratch[1]), &mut data.qld);
+        factor_ltdl(&data.paths, &data.qm, Some(&data.scratch[1]), &mut data.qld);
         data.qld_has_damping = true;
         for i in 0..model.nv {
             data.qacc[i] = data.qfrc_smooth[i] + data.qfrc_constraint[i];
         }
-        solve_ltdl(model, &data.qld, &mut data.qacc);
+        solve_ltdl(&data.paths, &data.qld, &mut data.qacc);
     }
     for i in 0..model.nv {
         data.qvel[i] += h * data.qacc[i];

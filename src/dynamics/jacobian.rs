@@ -19,15 +19,14 @@ pub fn jacobian_point(
     let nv = model.nv;
     jacp[..3 * nv].fill(0.0);
     jacr[..3 * nv].fill(0.0);
-    let mut dof = data.body_last_dof[body];
-    while let Some(i) = dof {
+    let Some(last) = data.body_last_dof[body] else { return };
+    for &i in data.paths.path(last) {
         let c = &data.cdof[i];
         let lin = c.point_velocity(point);
         for r in 0..3 {
             jacp[r * nv + i] = lin[r];
             jacr[r * nv + i] = c.ang[r];
         }
-        dof = model.dof_parent[i];
     }
 }
 
@@ -44,7 +43,7 @@ pub fn jacobian_body(model: &Model, data: &Data, body: usize, jacp: &mut [f64], 
 /// J̇q̇ of a site: its classical linear and angular acceleration when q̈ = 0, p̈ = a_O + α × p + ω × ṗ
 /// (needs [`super::rnea`]'s velocity pass at the current state, i.e. after `step1`).
 pub fn site_jacdot_qdot(model: &Model, data: &Data, site: usize) -> (Vector3<f64>, Vector3<f64>) {
-    let b = model.sites[site].body;
+    let b = data.owner[model.sites[site].body];
     let p = &data.site_xpos[site];
     let (v, a) = (&data.cvel[b], &data.cacc_vp[b]);
     let p_dot = v.point_velocity(p);

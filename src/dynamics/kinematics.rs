@@ -2,10 +2,11 @@
 //! body's spatial inertia (MuJoCo's `mj_kinematics` + `mj_comPos`).
 
 use super::Data;
+use super::spatial::skew;
 use super::spatial::{Inertia, Motion};
 use crate::Model;
 use crate::model::JointKind;
-use nalgebra::{Unit, UnitQuaternion};
+use nalgebra::{Matrix3, Vector3};
 
 /// Forward kinematics at `data.qpos`: bodies, geoms and sites, motion subspaces and spatial inertias.
 pub fn forward_kinematics(model: &Model, data: &mut Data) {
@@ -28,10 +29,8 @@ pub fn body_kinematics(model: &Model, data: &mut Data) {
 /// Place every body, moving or not (done once per [`Data`]), and their spatial inertias.
 pub(crate) fn static_kinematics(model: &Model, data: &mut Data) {
     data.xpos[0].fill(0.0);
-    data.xquat[0] = UnitQuaternion::identity();
-    data.xmat[0] = nalgebra::Matrix3::identity();
+    data.xmat[0] = Matrix3::identity();
     data.xipos[0].fill(0.0);
-    data.ximat[0] = nalgebra::Matrix3::identity();
     for b in 1..model.bodies.len() {
         place_body(model, data, b);
         set_inertia(model, data, b);
@@ -39,39 +38,50 @@ pub(crate) fn static_kinematics(model: &Model, data: &mut Data) {
 }
 
 /// Frame of body `b` from its parent's and its joints (Featherstone RBDA §4.1): placed relative to the parent,
-/// then each joint in order — a hinge rotates the frame about its world axis through the anchor, a slide
-/// translates it along the axis.
+/// then each joint in order — a hinge rotates the frame about its axis through the anchor, a slide translates
+/// it along the axis. Rotations compose as matrices; a hinge about the body's z axis (the usual case, and every
+/// Baxter joint) rotates two columns instead of multiplying a matrix.
 #[inline]
 fn place_body(model: &Model, data: &mut Data, b: usize) {
-    {
-        let body = &model.bodies[b];
-        let p = body.parent;
-        let mut xpos = data.xpos[p] + data.xmat[p] * body.pos_parent;
-        let mut xquat = data.xquat[p] * body.quat_parent;
-        for j in body.joints.clone() {
-            let jnt = &model.joints[j];
-            let xanchor = xquat * jnt.pos_body + xpos;
-            let xaxis = xquat * jnt.axis_body;
-            let dq = data.qpos[jnt.qpos_adr] - jnt.qpos_ref;
-            match jnt.kind {
-                JointKind::Hinge => {
-                    let local = UnitQuaternion::from_axis_angle(&Unit::new_unchecked(jnt.axis_body), dq);
-                    xquat *= local;
+    let body = &model.bodies[b];
+    let p = body.parent;
+    let mut xpos = data.xpos[p] + data.xmat[p] * body.pos_parent;
+    let mut xmat = data.xmat[p] * data.local.body_mat[b];
+    for j in body.joints.clone() {
+        let jnt = &model.joints[j];
+        let offset = data.local.joint_offset[j];
+        let xanchor = if offset { xpos + xmat * jnt.pos_body } else { xpos };
+        let xaxis = xmat * jnt.axis_body;
+        let dq = data.qpos[jnt.qpos_adr] - jnt.qpos_ref;
+        match jnt.kind {
+            JointKind::Hinge => {
+                rotate_about_local_axis(&mut xmat, &jnt.axis_body, data.local.joint_z_axis[j], dq);
+                if offset {
                     // keep the anchor fixed: the frame rotates about the axis through it
-                    xpos = xanchor - xquat * jnt.pos_body;
+                    xpos = xanchor - xmat * jnt.pos_body;
                 }
-                JointKind::Slide => xpos += xaxis * dq,
             }
-            data.xanchor[j] = xanchor;
-            data.xaxis[j] = xaxis;
+            JointKind::Slide => xpos += xaxis * dq,
         }
-        xquat.renormalize();
-        let xmat = *xquat.to_rotation_matrix().matrix();
-        data.xpos[b] = xpos;
-        data.xquat[b] = xquat;
-        data.xmat[b] = xmat;
-        data.xipos[b] = xpos + xmat * body.inertial.com_body;
-        data.ximat[b] = xmat * data.local.body_imat[b];
+        data.xanchor[j] = xanchor;
+        data.xaxis[j] = xaxis;
+    }
+    data.xpos[b] = xpos;
+    data.xmat[b] = xmat;
+    data.xipos[b] = xpos + xmat * body.inertial.com_body;
+}
+
+/// `xmat ← xmat · R(axis, angle)` with R from Rodrigues' formula, R = c I + s [a]× + (1 − c) a aᵀ.
+#[inline]
+fn rotate_about_local_axis(xmat: &mut Matrix3<f64>, axis: &Vector3<f64>, z_axis: bool, angle: f64) {
+    let (s, c) = angle.sin_cos();
+    if z_axis {
+        let (c0, c1) = (xmat.column(0).clone_owned(), xmat.column(1).clone_owned());
+        xmat.set_column(0, &(c0 * c + c1 * s));
+        xmat.set_column(1, &(c1 * c - c0 * s));
+    } else {
+        let r = Matrix3::identity() * c + skew(axis) * s + axis * axis.transpose() * (1.0 - c);
+        *xmat *= r;
     }
 }
 
@@ -96,24 +106,34 @@ pub fn geom_kinematics(model: &Model, data: &mut Data) {
 /// Motion subspaces and spatial inertias in the world frame (MuJoCo's `mj_comPos`, here about the world origin).
 ///
 /// A hinge with world axis a through anchor r has cdof = (a, r × a); a slide along a has cdof = (0, a).
+/// Bodies welded to their parent (no joints) move with it, so their inertias are lumped into the nearest body
+/// that has DoFs: the recursions of CRBA and RNEA then visit only bodies with DoFs.
 fn com_pos(model: &Model, data: &mut Data) {
     for (j, jnt) in model.joints.iter().enumerate() {
         let (a, r) = (data.xaxis[j], data.xanchor[j]);
         data.cdof[jnt.dof] = match jnt.kind {
             JointKind::Hinge => Motion::new(a, r.cross(&a)),
-            JointKind::Slide => Motion::new(nalgebra::Vector3::zeros(), a),
+            JointKind::Slide => Motion::new(Vector3::zeros(), a),
         };
     }
     for k in 0..data.moving.len() {
         set_inertia(model, data, data.moving[k]);
     }
+    for k in 0..data.dof_bodies.len() {
+        let b = data.dof_bodies[k];
+        data.clump[b] = data.cinert[b];
+    }
+    for k in 0..data.welded.len() {
+        let b = data.welded[k];
+        let inertia = data.cinert[b];
+        data.clump[data.owner[b]].add_assign(&inertia);
+    }
 }
 
-/// Spatial inertia of body `b` about the world origin from its mass, centre and principal frame.
+/// Spatial inertia of body `b` about the world origin: I_c = R I_body Rᵀ, then the parallel-axis shift.
 #[inline]
 fn set_inertia(model: &Model, data: &mut Data, b: usize) {
-    let inertial = &model.bodies[b].inertial;
-    let r = &data.ximat[b];
-    let i_com = r * nalgebra::Matrix3::from_diagonal(&inertial.principal_inertia_kg_m2) * r.transpose();
-    data.cinert[b] = Inertia::from_body(inertial.mass_kg, &data.xipos[b], &i_com);
+    let r = &data.xmat[b];
+    let i_com = r * data.local.body_inertia[b] * r.transpose();
+    data.cinert[b] = Inertia::from_body(model.bodies[b].inertial.mass_kg, &data.xipos[b], &i_com);
 }

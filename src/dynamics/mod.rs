@@ -40,12 +40,12 @@ pub fn set_constants(model: &mut Model) {
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data);
     crba(model, &mut data);
-    factor_ltdl(model, &data.qm, None, &mut data.qld);
+    factor_ltdl(&data.paths, &data.qm, None, &mut data.qld);
     let mut col = vec![0.0; model.nv];
     for i in 0..model.nv {
         col.fill(0.0);
         col[i] = 1.0;
-        solve_ltdl(model, &data.qld, &mut col);
+        solve_ltdl(&data.paths, &data.qld, &mut col);
         model.dof_invweight0[i] = col[i];
     }
 }
@@ -194,7 +194,7 @@ mod tests {
         let b = nalgebra::DVector::from_fn(nv, |i, _| (i as f64 * 0.7).sin());
         let dense = m.clone().lu().solve(&b).expect("M invertible");
         let mut x = b.as_slice().to_vec();
-        solve_ltdl(&model, &data.qld, &mut x);
+        solve_ltdl(&data.paths, &data.qld, &mut x);
         for i in 0..nv {
             assert!(
                 (x[i] - dense[i]).abs() < 1e-10 * dense.amax(),

@@ -7,18 +7,19 @@ use crate::Model;
 
 /// Inverse dynamics at the current kinematics and `data.qvel`: writes M q̈ + C q̇ + g into `tau` (length nv).
 ///
-/// Also stores, as by-products of the velocity pass, each body's spatial velocity (`cvel`), each DoF's
-/// `cdof_dot` and each body's velocity-product acceleration without gravity (`cacc_vp`).
+/// Visits only bodies with DoFs, each carrying the bodies welded to it (`clump`). Also stores, as by-products of
+/// the velocity pass, their spatial velocity (`cvel`), each DoF's `cdof_dot` and their velocity-product
+/// acceleration without gravity (`cacc_vp`); a welded body moves as its `owner`.
 pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64]) {
     // outward pass: velocities and accelerations; gravity enters as an upward acceleration of the world
     let gravity = Motion::new(nalgebra::Vector3::zeros(), -model.opt.gravity_m_per_s2);
     data.cvel[0] = Motion::ZERO;
     data.cacc_vp[0] = Motion::ZERO;
     data.rnea_acc[0] = Motion::ZERO;
-    for k in 0..data.moving.len() {
-        let b = data.moving[k];
+    for k in 0..data.dof_bodies.len() {
+        let b = data.dof_bodies[k];
         let body = &model.bodies[b];
-        let p = body.parent;
+        let p = data.owner_parent[b];
         let mut v = data.cvel[p];
         let mut a = data.cacc_vp[p];
         for j in body.joints.clone() {
@@ -42,17 +43,17 @@ pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64
             data.rnea_acc[b] = imposed;
             a_total = a_total.add(&imposed);
         }
-        let inertia = &data.cinert[b];
+        let inertia = &data.clump[b];
         let momentum = inertia.mul_motion(&v);
         let mut f = inertia.mul_motion(&a_total);
         f.add_assign(&v.cross_force(&momentum));
         data.rnea_frc[b] = f;
     }
     // inward pass: accumulate subtree forces, project on each DoF
-    for k in (0..data.moving.len()).rev() {
-        let b = data.moving[k];
-        let p = model.bodies[b].parent;
-        if data.body_last_dof[p].is_some() {
+    for k in (0..data.dof_bodies.len()).rev() {
+        let b = data.dof_bodies[k];
+        let p = data.owner_parent[b];
+        if p != 0 {
             let child: Force = data.rnea_frc[b];
             data.rnea_frc[p].add_assign(&child);
         }
