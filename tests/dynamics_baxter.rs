@@ -50,24 +50,25 @@ fn mass_matrix_is_spd_equals_rnea_and_decouples_the_arms() {
         let mut data = random_state(&model, &mut rng);
         data.qvel.fill(0.0);
         let (mut tau0, mut tau) = (vec![0.0; nv], vec![0.0; nv]);
+        let mut qm = vec![0.0; nv * nv];
+        data.mass_matrix(&mut qm);
         dynamics::rnea(&model, &mut data, Some(&vec![0.0; nv]), &mut tau0);
-        let scale = data.qm.iter().fold(0.0_f64, |a, b| a.max(b.abs()));
+        let scale = qm.iter().fold(0.0_f64, |a, b| a.max(b.abs()));
         for j in 0..nv {
             let mut e = vec![0.0; nv];
             e[j] = 1.0;
             dynamics::rnea(&model, &mut data, Some(&e), &mut tau);
             for i in 0..nv {
-                let m_ij = data.qm[i * nv + j];
+                let m_ij = qm[i * nv + j];
                 assert!((tau[i] - tau0[i] - m_ij).abs() <= 1e-12 * scale, "M({i},{j})");
-                assert_eq!(m_ij, data.qm[j * nv + i], "M symmetric");
+                assert_eq!(m_ij, qm[j * nv + i], "M symmetric");
+                // accelerating one arm needs no torque on the other (checked through RNEA, not M's pattern)
+                if right.contains(&i) && left.contains(&j) || left.contains(&i) && right.contains(&j) {
+                    assert!((tau[i] - tau0[i]).abs() <= 1e-14 * scale, "arms couple: {i}, {j}");
+                }
             }
         }
-        for &r in &right {
-            for &l in &left {
-                assert_eq!(data.qm[r * nv + l], 0.0, "arms couple through M");
-            }
-        }
-        let m = nalgebra::DMatrix::from_row_slice(nv, nv, &data.qm);
+        let m = nalgebra::DMatrix::from_row_slice(nv, nv, &qm);
         let eig = m.symmetric_eigenvalues();
         assert!(eig.min() > 0.0, "M not positive definite: min eigenvalue {}", eig.min());
     }

@@ -65,10 +65,10 @@ pub struct Data {
     pub(crate) rnea_acc: Vec<Motion>,
     pub(crate) rnea_frc: Vec<Force>,
 
-    /// Joint-space mass matrix, dense nv×nv row-major, symmetric (both triangles filled).
+    /// Joint-space mass matrix M(q), packed along the DoF paths like `qld` (only the entries the tree can make
+    /// non-zero); [`Data::mass_matrix`] expands it to a dense matrix.
     pub qm: Vec<f64>,
-    /// Sparse LᵀDL factor of M (+ h·damping in the Euler step) in the same dense layout: row i holds L(i, j) for
-    /// the ancestors j of i, the diagonal holds D.
+    /// Sparse LᵀDL factor of M (+ h·damping in the Euler step), packed along the DoF paths (see factor.rs).
     pub qld: Vec<f64>,
     /// Whether `qld` currently holds M + h·diag(damping) rather than M.
     pub(crate) qld_has_damping: bool,
@@ -150,8 +150,8 @@ impl Data {
             cacc_vp: vec![Motion::ZERO; nb],
             rnea_acc: vec![Motion::ZERO; nb],
             rnea_frc: vec![Force::ZERO; nb],
-            qm: vec![0.0; nv * nv],
-            qld: vec![0.0; nv * nv],
+            qm: vec![0.0; topo.paths.packed_len()],
+            qld: vec![0.0; topo.paths.packed_len()],
             qld_has_damping: false,
             limits: LimitRows::new(model),
             body_last_dof: body_last_dof.clone(),
@@ -172,22 +172,30 @@ impl Data {
         data
     }
 
-    /// Mass matrix entry M(i, j).
-    #[inline]
-    pub fn m(&self, nv: usize, i: usize, j: usize) -> f64 {
-        self.qm[i * nv + j]
+    /// Dense M(q), nv×nv row-major (needs [`super::crba`] at the current state).
+    pub fn mass_matrix(&self, out: &mut [f64]) {
+        let nv = self.qvel.len();
+        out[..nv * nv].fill(0.0);
+        for i in 0..nv {
+            for (m, &j) in self.qm[self.paths.row(i)].iter().zip(self.paths.path(i)) {
+                out[i * nv + j] = *m;
+                out[j * nv + i] = *m;
+            }
+        }
     }
 
     /// Kinetic energy ½ q̇ᵀ M q̇ (needs [`super::crba`] at the current state).
     pub fn kinetic_energy(&self) -> f64 {
-        let nv = self.qvel.len();
-        let mut e = 0.0;
-        for i in 0..nv {
-            for j in 0..nv {
-                e += self.qvel[i] * self.qm[i * nv + j] * self.qvel[j];
+        let v = &self.qvel;
+        let mut twice = 0.0;
+        for i in 0..v.len() {
+            let row = &self.qm[self.paths.row(i)];
+            twice += row[0] * v[i] * v[i];
+            for (m, &j) in row.iter().zip(self.paths.path(i)).skip(1) {
+                twice += 2.0 * m * v[i] * v[j];
             }
         }
-        0.5 * e
+        0.5 * twice
     }
 }
 
@@ -253,6 +261,17 @@ impl DofPaths {
     #[inline]
     pub fn path(&self, i: usize) -> &[usize] {
         &self.path[self.adr[i]..self.adr[i + 1]]
+    }
+
+    /// Where row i of a packed factor lives (one entry per DoF of `path(i)`).
+    #[inline]
+    pub fn row(&self, i: usize) -> std::ops::Range<usize> {
+        self.adr[i]..self.adr[i + 1]
+    }
+
+    /// Length of a packed factor.
+    pub fn packed_len(&self) -> usize {
+        self.path.len()
     }
 }
 

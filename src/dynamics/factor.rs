@@ -2,31 +2,36 @@
 //! MuJoCo's `mj_factorM` / `mj_solveM`). M(i, j) ≠ 0 only when j is on DoF i's path to the root (or i on j's),
 //! and the factor has the same pattern: the two arms of Baxter never touch each other's entries, and the cost is
 //! O(Σ depth²) instead of O(nv³).
+//!
+//! The factor is stored packed by rows along the paths: row i holds L(i, path(i)[m]) at `adr(i) + m`, with D(i)
+//! at m = 0. Since an ancestor's path is the tail of its descendant's, every update of the elimination is a
+//! contiguous `row_i -= a · row_k[n..]`.
 
 use super::data::DofPaths;
 
-/// Factor the nv×nv row-major symmetric `m` (+ `diag_add` on its diagonal) into `ld` in place of its lower
-/// triangle: `ld(i, j)` for ancestors j of i holds L(i, j), `ld(i, i)` holds D(i). Other entries are untouched.
+/// Factor the packed symmetric `m` (as [`super::crba`] writes it), plus `diag_add` on its diagonal, into the
+/// packed `ld` (both of length [`DofPaths::packed_len`]).
 pub fn factor_ltdl(paths: &DofPaths, m: &[f64], diag_add: Option<&[f64]>, ld: &mut [f64]) {
     let nv = paths.nv();
-    for i in 0..nv {
-        for &j in paths.path(i) {
-            ld[i * nv + j] = m[i * nv + j];
-        }
-        if let Some(d) = diag_add {
-            ld[i * nv + i] += d[i];
+    ld.copy_from_slice(m);
+    if let Some(d) = diag_add {
+        for (i, di) in d.iter().enumerate().take(nv) {
+            ld[paths.row(i).start] += di;
         }
     }
-    for k in (0..nv).rev() {
-        let path = paths.path(k);
-        let dkk = ld[k * nv + k];
-        for (n, &i) in path.iter().enumerate().skip(1) {
-            let a = ld[k * nv + i] / dkk;
-            // i's own path is the rest of k's
-            for &j in &path[n..] {
-                ld[i * nv + j] -= a * ld[k * nv + j];
+    for k in (1..nv).rev() {
+        let path_k = paths.path(k);
+        let start_k = paths.row(k).start;
+        for (n, &i) in path_k.iter().enumerate().skip(1) {
+            let rows_i = paths.row(i);
+            // i < k, so row i lies before row k
+            let (head, tail) = ld.split_at_mut(start_k);
+            let row_k = &mut tail[..path_k.len()];
+            let a = row_k[n] / row_k[0];
+            for (x, y) in head[rows_i].iter_mut().zip(&row_k[n..]) {
+                *x -= a * y;
             }
-            ld[k * nv + i] = a;
+            row_k[n] = a;
         }
     }
 }
@@ -37,19 +42,16 @@ pub fn solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
     // Lᵀ y = b
     for i in (0..nv).rev() {
         let xi = x[i];
-        for &j in &paths.path(i)[1..] {
-            x[j] -= ld[i * nv + j] * xi;
+        for (l, &j) in ld[paths.row(i)].iter().zip(paths.path(i)).skip(1) {
+            x[j] -= l * xi;
         }
     }
-    // D z = y
-    for (i, xi) in x.iter_mut().enumerate().take(nv) {
-        *xi /= ld[i * nv + i];
-    }
-    // L x = z
+    // D z = y, then L x = z
     for i in 0..nv {
-        let mut s = x[i];
-        for &j in &paths.path(i)[1..] {
-            s -= ld[i * nv + j] * x[j];
+        let row = &ld[paths.row(i)];
+        let mut s = x[i] / row[0];
+        for (l, &j) in row.iter().zip(paths.path(i)).skip(1) {
+            s -= l * x[j];
         }
         x[i] = s;
     }

@@ -121,7 +121,7 @@ impl Simulator for Engine {
         jacobian_site(&self.model, &self.data, site, jacp, jacr);
     }
     fn mass_matrix(&self, out: &mut [f64]) {
-        out.copy_from_slice(&self.data.qm);
+        self.data.mass_matrix(out);
     }
     fn bias(&self) -> &[f64] {
         &self.data.qfrc_bias
@@ -163,6 +163,8 @@ mod tests {
         for seed in 0..20 {
             let mut data = state(&model, seed);
             data.qvel.fill(0.0);
+            let mut qm = vec![0.0; nv * nv];
+            data.mass_matrix(&mut qm);
             let mut tau0 = vec![0.0; nv];
             let mut tau = vec![0.0; nv];
             rnea(&model, &mut data, Some(&vec![0.0; nv]), &mut tau0);
@@ -173,14 +175,14 @@ mod tests {
                 for i in 0..nv {
                     let col = tau[i] - tau0[i];
                     assert!(
-                        (col - data.qm[i * nv + j]).abs() < 1e-12,
+                        (col - qm[i * nv + j]).abs() < 1e-12,
                         "M({i},{j}) {} vs {col}",
-                        data.qm[i * nv + j]
+                        qm[i * nv + j]
                     );
-                    assert!((data.qm[i * nv + j] - data.qm[j * nv + i]).abs() < 1e-15);
+                    assert!((qm[i * nv + j] - qm[j * nv + i]).abs() < 1e-15);
                 }
             }
-            let m = nalgebra::DMatrix::from_row_slice(nv, nv, &data.qm);
+            let m = nalgebra::DMatrix::from_row_slice(nv, nv, &qm);
             assert!(m.cholesky().is_some(), "M not positive definite at seed {seed}");
         }
     }
@@ -190,7 +192,9 @@ mod tests {
         let model = testmodel::tree_model();
         let nv = model.nv;
         let data = state(&model, 7);
-        let m = nalgebra::DMatrix::from_row_slice(nv, nv, &data.qm);
+        let mut qm = vec![0.0; nv * nv];
+        data.mass_matrix(&mut qm);
+        let m = nalgebra::DMatrix::from_row_slice(nv, nv, &qm);
         let b = nalgebra::DVector::from_fn(nv, |i, _| (i as f64 * 0.7).sin());
         let dense = m.clone().lu().solve(&b).expect("M invertible");
         let mut x = b.as_slice().to_vec();
