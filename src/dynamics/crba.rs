@@ -12,7 +12,7 @@ use crate::Model;
 /// armature is added on the diagonal, as MuJoCo does.
 pub fn crba(model: &Model, data: &mut Data) {
     for &b in &data.dof_bodies {
-        data.crb[b] = data.clump[b];
+        data.crb[b] = data.cinert[b];
     }
     for k in (0..data.dof_bodies.len()).rev() {
         let b = data.dof_bodies[k];

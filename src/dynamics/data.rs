@@ -51,10 +51,8 @@ pub struct Data {
     pub cdof: Vec<Motion>,
     /// Its time derivative at the current velocity, ḋ = v ×ₘ cdof.
     pub cdof_dot: Vec<Motion>,
-    /// Spatial inertia of each body (world frame, about the origin).
+    /// Spatial inertia (world frame, about the origin) of each body with DoFs, the bodies welded to it included.
     pub cinert: Vec<Inertia>,
-    /// Inertia of each body with DoFs plus the bodies welded to it.
-    pub clump: Vec<Inertia>,
     /// Composite inertia of each body's subtree (CRBA).
     pub crb: Vec<Inertia>,
     /// Spatial velocity of each body.
@@ -81,9 +79,8 @@ pub struct Data {
     pub body_last_dof: Vec<Option<usize>>,
     /// Bodies that some joint moves, in tree order; the rest keep the poses placed when this `Data` was made.
     pub moving: Vec<usize>,
-    /// Moving bodies with DoFs of their own, and those without (welded to an ancestor that has DoFs).
+    /// Moving bodies with DoFs of their own (the others are welded to an ancestor that has DoFs).
     pub dof_bodies: Vec<usize>,
-    pub welded: Vec<usize>,
     /// For a moving body: the body with DoFs it moves with (itself if it has DoFs); 0 for a static body.
     pub owner: Vec<usize>,
     /// For a body with DoFs: the owner of its parent (the next body with DoFs towards the root), 0 at a root.
@@ -144,7 +141,6 @@ impl Data {
             cdof: vec![Motion::ZERO; nv],
             cdof_dot: vec![Motion::ZERO; nv],
             cinert: vec![Inertia::ZERO; nb],
-            clump: vec![Inertia::ZERO; nb],
             crb: vec![Inertia::ZERO; nb],
             cvel: vec![Motion::ZERO; nb],
             cacc_vp: vec![Motion::ZERO; nb],
@@ -157,7 +153,6 @@ impl Data {
             body_last_dof: body_last_dof.clone(),
             moving: topo.moving,
             dof_bodies: topo.dof_bodies,
-            welded: topo.welded,
             owner: topo.owner,
             owner_parent: topo.owner_parent,
             paths: topo.paths,
@@ -169,6 +164,7 @@ impl Data {
         };
         data.qpos.resize(nq, 0.0);
         super::kinematics::static_kinematics(model, &mut data);
+        data.local.lumped = LumpedInertial::lump_welded(model, &data);
         data
     }
 
@@ -208,6 +204,8 @@ pub struct LocalFrames {
     pub body_inertia: Vec<Matrix3<f64>>,
     pub geom_mat: Vec<Matrix3<f64>>,
     pub site_mat: Vec<Matrix3<f64>>,
+    /// Mass properties of each body with DoFs together with the bodies welded to it, in its own frame.
+    pub lumped: Vec<LumpedInertial>,
     /// Whether a joint's anchor is off the body origin, and whether its axis is the body's z axis.
     pub joint_offset: Vec<bool>,
     pub joint_z_axis: Vec<bool>,
@@ -228,6 +226,7 @@ impl LocalFrames {
                 .collect(),
             geom_mat: model.geoms.iter().map(|g| mat(&g.quat_body)).collect(),
             site_mat: model.sites.iter().map(|s| mat(&s.quat_body)).collect(),
+            lumped: Vec::new(),
             joint_offset: model.joints.iter().map(|j| j.pos_body != Vector3::zeros()).collect(),
             joint_z_axis: model.joints.iter().map(|j| j.axis_body == Vector3::z()).collect(),
         }
@@ -238,7 +237,6 @@ impl LocalFrames {
 struct Topology {
     moving: Vec<usize>,
     dof_bodies: Vec<usize>,
-    welded: Vec<usize>,
     owner: Vec<usize>,
     owner_parent: Vec<usize>,
     paths: DofPaths,
@@ -301,7 +299,6 @@ impl Topology {
         }
         Self {
             dof_bodies: moving.iter().copied().filter(|&b| has_dofs(b)).collect(),
-            welded: moving.iter().copied().filter(|&b| !has_dofs(b)).collect(),
             moving,
             owner,
             owner_parent,
@@ -310,5 +307,63 @@ impl Topology {
                 adr: dof_path_adr,
             },
         }
+    }
+}
+
+/// Mass, centre of mass and inertia about it, in a body's frame, of a body and everything welded to it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LumpedInertial {
+    pub mass_kg: f64,
+    pub com_body: Vector3<f64>,
+    pub inertia_com_body: Matrix3<f64>,
+}
+
+impl LumpedInertial {
+    /// Lump every moving body into its owner, using the relative poses of a placed `data` (they are constant:
+    /// welded bodies do not move relative to their owner).
+    fn lump_welded(model: &Model, data: &Data) -> Vec<LumpedInertial> {
+        let nb = model.bodies.len();
+        let zero = LumpedInertial {
+            mass_kg: 0.0,
+            com_body: Vector3::zeros(),
+            inertia_com_body: Matrix3::zeros(),
+        };
+        let mut lumped = vec![zero; nb];
+        // members of each owner, in its frame: (mass, centre, inertia about that centre)
+        let member = |o: usize, b: usize| {
+            let (ro, po) = (&data.xmat[o], &data.xpos[o]);
+            let r_ob = ro.transpose() * data.xmat[b];
+            let inertial = &model.bodies[b].inertial;
+            let c = ro.transpose() * (data.xipos[b] - po);
+            (
+                inertial.mass_kg,
+                c,
+                r_ob * data.local.body_inertia[b] * r_ob.transpose(),
+            )
+        };
+        for &o in &data.dof_bodies {
+            let members: Vec<usize> = data.moving.iter().copied().filter(|&b| data.owner[b] == o).collect();
+            let mass: f64 = members.iter().map(|&b| model.bodies[b].inertial.mass_kg).sum();
+            let mut com = Vector3::zeros();
+            if mass > 0.0 {
+                for &b in &members {
+                    let (m, c, _) = member(o, b);
+                    com += c * m;
+                }
+                com /= mass;
+            }
+            let mut inertia = Matrix3::zeros();
+            for &b in &members {
+                let (m, c, i) = member(o, b);
+                let d = c - com;
+                inertia += i + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m;
+            }
+            lumped[o] = LumpedInertial {
+                mass_kg: mass,
+                com_body: com,
+                inertia_com_body: inertia,
+            };
+        }
+        lumped
     }
 }

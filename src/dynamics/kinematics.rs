@@ -26,14 +26,13 @@ pub fn body_kinematics(model: &Model, data: &mut Data) {
     com_pos(model, data);
 }
 
-/// Place every body, moving or not (done once per [`Data`]), and their spatial inertias.
+/// Place every body, moving or not (done once per [`Data`]).
 pub(crate) fn static_kinematics(model: &Model, data: &mut Data) {
     data.xpos[0].fill(0.0);
     data.xmat[0] = Matrix3::identity();
     data.xipos[0].fill(0.0);
     for b in 1..model.bodies.len() {
         place_body(model, data, b);
-        set_inertia(model, data, b);
     }
 }
 
@@ -106,8 +105,9 @@ pub fn geom_kinematics(model: &Model, data: &mut Data) {
 /// Motion subspaces and spatial inertias in the world frame (MuJoCo's `mj_comPos`, here about the world origin).
 ///
 /// A hinge with world axis a through anchor r has cdof = (a, r × a); a slide along a has cdof = (0, a).
-/// Bodies welded to their parent (no joints) move with it, so their inertias are lumped into the nearest body
-/// that has DoFs: the recursions of CRBA and RNEA then visit only bodies with DoFs.
+/// Bodies welded to their parent (no joints) move with it, so their mass properties were lumped once into the
+/// nearest body that has DoFs ([`super::data::LumpedInertial`]): only bodies with DoFs get an inertia here, and
+/// the recursions of CRBA and RNEA visit only them.
 fn com_pos(model: &Model, data: &mut Data) {
     for (j, jnt) in model.joints.iter().enumerate() {
         let (a, r) = (data.xaxis[j], data.xanchor[j]);
@@ -116,24 +116,12 @@ fn com_pos(model: &Model, data: &mut Data) {
             JointKind::Slide => Motion::new(Vector3::zeros(), a),
         };
     }
-    for k in 0..data.moving.len() {
-        set_inertia(model, data, data.moving[k]);
-    }
     for k in 0..data.dof_bodies.len() {
         let b = data.dof_bodies[k];
-        data.clump[b] = data.cinert[b];
+        let lumped = &data.local.lumped[b];
+        let r = &data.xmat[b];
+        let com_world = data.xpos[b] + r * lumped.com_body;
+        let i_com = r * lumped.inertia_com_body * r.transpose();
+        data.cinert[b] = Inertia::from_body(lumped.mass_kg, &com_world, &i_com);
     }
-    for k in 0..data.welded.len() {
-        let b = data.welded[k];
-        let inertia = data.cinert[b];
-        data.clump[data.owner[b]].add_assign(&inertia);
-    }
-}
-
-/// Spatial inertia of body `b` about the world origin: I_c = R I_body Rᵀ, then the parallel-axis shift.
-#[inline]
-fn set_inertia(model: &Model, data: &mut Data, b: usize) {
-    let r = &data.xmat[b];
-    let i_com = r * data.local.body_inertia[b] * r.transpose();
-    data.cinert[b] = Inertia::from_body(model.bodies[b].inertial.mass_kg, &data.xipos[b], &i_com);
 }

@@ -7,7 +7,7 @@ use crate::Model;
 
 /// Inverse dynamics at the current kinematics and `data.qvel`: writes M q̈ + C q̇ + g into `tau` (length nv).
 ///
-/// Visits only bodies with DoFs, each carrying the bodies welded to it (`clump`). Also stores, as by-products of
+/// Visits only bodies with DoFs, each carrying the bodies welded to it (`cinert`). Also stores, as by-products of
 /// the velocity pass, their spatial velocity (`cvel`), each DoF's `cdof_dot` and their velocity-product
 /// acceleration without gravity (`cacc_vp`); a welded body moves as its `owner`.
 pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64]) {
@@ -43,7 +43,7 @@ pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64
             data.rnea_acc[b] = imposed;
             a_total = a_total.add(&imposed);
         }
-        let inertia = &data.clump[b];
+        let inertia = &data.cinert[b];
         let momentum = inertia.mul_motion(&v);
         let mut f = inertia.mul_motion(&a_total);
         f.add_assign(&v.cross_force(&momentum));
