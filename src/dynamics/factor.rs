@@ -21,14 +21,14 @@ pub fn factor_ltdl(paths: &DofPaths, m: &[f64], diag_add: Option<&[f64]>, ld: &m
     }
     for k in (1..nv).rev() {
         let path_k = paths.path(k);
-        let start_k = paths.row(k).start;
+        // every row i on k's path comes before row k
+        let (head, tail) = ld.split_at_mut(paths.row(k).start);
+        let row_k = &mut tail[..path_k.len()];
+        let dkk = row_k[0];
         for (n, &i) in path_k.iter().enumerate().skip(1) {
-            let rows_i = paths.row(i);
-            // i < k, so row i lies before row k
-            let (head, tail) = ld.split_at_mut(start_k);
-            let row_k = &mut tail[..path_k.len()];
-            let a = row_k[n] / row_k[0];
-            for (x, y) in head[rows_i].iter_mut().zip(&row_k[n..]) {
+            let a = row_k[n] / dkk;
+            // i's path is the rest of k's
+            for (x, y) in head[paths.row(i)].iter_mut().zip(&row_k[n..]) {
                 *x -= a * y;
             }
             row_k[n] = a;
