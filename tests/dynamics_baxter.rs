@@ -176,3 +176,33 @@ fn a_joint_pushed_into_its_limit_is_held_there() {
     assert!(max_q < hi + 0.1, "ran through the limit: max q {max_q}");
     assert!((q - hi).abs() < 0.01, "not resting at the limit: q {q}, limit {hi}");
 }
+
+#[test]
+fn a_diverging_run_is_detected_with_time_and_dof() {
+    let model = baxter();
+    let mut engine = Engine::new(model.clone());
+    let mut ctrl = vec![0.0; model.nu()];
+    let act = model.actuator_id("motor_right_e1").expect("motor");
+    for _ in 0..10 {
+        engine.step();
+    }
+    assert_eq!(engine.data.instability, None);
+    ctrl[act] = f64::NAN;
+    engine.set_ctrl(&ctrl);
+    engine.step();
+    let bad = engine.data.instability.expect("NaN torque must be reported");
+    assert_eq!(bad.bad_ctrl, Some(act));
+    assert!((bad.time - 0.010).abs() < 1e-12, "time {}", bad.time);
+    assert!(bad.to_string().contains("t = 0.0100 s"), "{bad}");
+    // a huge but finite torque is caught by the 1e10 threshold
+    ctrl[act] = 0.0;
+    engine.set_ctrl(&ctrl);
+    engine.set_state(0.0, &model.qpos0(), &vec![0.0; model.nv]);
+    assert_eq!(engine.data.instability, None);
+    ctrl[act] = 1e12;
+    engine.set_ctrl(&ctrl);
+    engine.step();
+    let bad = engine.data.instability.expect("1e12 N·m must be reported");
+    assert!(bad.qacc.abs() > 1e10);
+    assert_eq!(bad.bad_ctrl, None);
+}

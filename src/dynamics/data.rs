@@ -71,6 +71,8 @@ pub struct Data {
     /// Whether `qld` currently holds M + h·diag(damping) rather than M.
     pub(crate) qld_has_damping: bool,
 
+    /// Set by the first step whose acceleration is NaN, infinite or beyond [`super::MAX_QACC`].
+    pub instability: Option<super::Instability>,
     /// Joint-limit constraint rows of the current state.
     pub limits: LimitRows,
 
@@ -149,6 +151,7 @@ impl Data {
             qm: vec![0.0; topo.paths.packed_len()],
             qld: vec![0.0; topo.paths.packed_len()],
             qld_has_damping: false,
+            instability: None,
             limits: LimitRows::new(model),
             body_last_dof: body_last_dof.clone(),
             moving: topo.moving,
@@ -166,6 +169,11 @@ impl Data {
         super::kinematics::static_kinematics(model, &mut data);
         data.local.lumped = LumpedInertial::lump_welded(model, &data);
         data
+    }
+
+    /// Forget a recorded instability (after a reset of the state).
+    pub fn clear_instability(&mut self) {
+        self.instability = None;
     }
 
     /// Dense M(q), nv×nv row-major (needs [`super::crba`] at the current state).

@@ -50,9 +50,54 @@ pub fn fwd_acceleration(model: &Model, data: &mut Data) {
     solve_ltdl(&data.paths, &data.qld, &mut data.qacc_smooth);
 }
 
-/// Constraint stage: joint-limit forces and the constrained acceleration.
+/// Constraint stage: joint-limit forces and the constrained acceleration, then the check that it is sane.
 pub fn fwd_constraint(model: &Model, data: &mut Data) {
     solve_limits(model, data);
+    check_acceleration(data);
+}
+
+/// MuJoCo's `mjWARN_BADQACC` threshold: an acceleration beyond this (or NaN/Inf) means the run has diverged.
+pub const MAX_QACC: f64 = 1e10;
+
+/// A diverged run: when, which DoF's acceleration went bad first, and the input to blame when there is one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Instability {
+    pub time: f64,
+    pub dof: usize,
+    pub qacc: f64,
+    /// The first actuator whose control was NaN or infinite, if any (MuJoCo's `mjWARN_BADCTRL`).
+    pub bad_ctrl: Option<usize>,
+}
+
+impl std::fmt::Display for Instability {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "simulation diverged at t = {:.4} s: acceleration of DoF {} is {:e}",
+            self.time, self.dof, self.qacc
+        )?;
+        if let Some(a) = self.bad_ctrl {
+            write!(f, " (control of actuator {a} is not finite)")?;
+        }
+        Ok(())
+    }
+}
+
+/// Record the first instability (kept until [`Data::clear_instability`]); the state is left as it is, so the
+/// caller can stop and keep what it recorded.
+fn check_acceleration(data: &mut Data) {
+    if data.instability.is_some() {
+        return;
+    }
+    if let Some((dof, &qacc)) = data.qacc.iter().enumerate().find(|(_, a)| !(a.abs() <= MAX_QACC)) {
+        let bad_ctrl = data.ctrl.iter().position(|u| !u.is_finite());
+        data.instability = Some(Instability {
+            time: data.time,
+            dof,
+            qacc,
+            bad_ctrl,
+        });
+    }
 }
 
 /// Forward dynamics at the current state and controls (`mj_forward`).

@@ -23,7 +23,8 @@ pub use crba::crba;
 pub use data::Data;
 pub use factor::{factor_ltdl, solve_ltdl};
 pub use forward::{
-    forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step, step1, step2,
+    Instability, MAX_QACC, forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step,
+    step1, step2,
 };
 pub use integrate::{euler, rk4};
 pub use jacobian::{jacobian_body, jacobian_point, jacobian_site, site_jacdot_qdot};
@@ -97,6 +98,7 @@ impl Simulator for Engine {
         &self.data.qvel
     }
     fn set_state(&mut self, time: f64, qpos: &[f64], qvel: &[f64]) {
+        self.data.clear_instability();
         self.data.time = time;
         self.data.qpos.copy_from_slice(qpos);
         self.data.qvel.copy_from_slice(qvel);
