@@ -10,7 +10,7 @@
 //! matrices), the same minimiser MuJoCo's Newton solver converges to.
 
 use super::Data;
-use super::factor::solve_ltdl;
+use super::factor::{finish_solve_ltdl, half_solve_unit, pivot};
 use crate::Model;
 
 /// MuJoCo's `mjMINVAL`, `mjMINIMP`, `mjMAXIMP`.
@@ -41,8 +41,8 @@ pub struct LimitRows {
     pub aref: Vec<f64>,
     /// Constraint force of each row (≥ 0).
     pub force: Vec<f64>,
-    // solver scratch
-    minv_jt: Vec<f64>,
+    // solver scratch: half-solves L⁻ᵀ Jᵀ of each row (nv each)
+    half: Vec<f64>,
     a_plus_r: Vec<f64>,
     chol: Vec<f64>,
     rhs: Vec<f64>,
@@ -65,7 +65,7 @@ impl LimitRows {
             r: vec![0.0; cap],
             aref: vec![0.0; cap],
             force: vec![0.0; cap],
-            minv_jt: vec![0.0; cap * nv],
+            half: vec![0.0; cap * nv],
             a_plus_r: vec![0.0; cap * cap],
             chol: vec![0.0; cap * cap],
             rhs: vec![0.0; cap],
@@ -150,18 +150,23 @@ pub fn solve_limits(model: &Model, data: &mut Data) {
         return;
     }
     let rows = &mut data.limits;
-    // M⁻¹ Jᵀ, column by column, and A + R
+    let paths = &data.paths;
+    // y_r = L⁻ᵀ J_rᵀ for each row (non-zero only on its DoF's path); then A = J M⁻¹ Jᵀ = Yᵀ D⁻¹ Y
     for r in 0..n {
-        let col = &mut rows.minv_jt[r * nv..(r + 1) * nv];
-        col.fill(0.0);
-        col[rows.dof[r]] = rows.sign[r];
-        solve_ltdl(&data.paths, &data.qld, col);
+        let y = &mut rows.half[r * nv..(r + 1) * nv];
+        y.fill(0.0);
+        half_solve_unit(paths, &data.qld, rows.dof[r], rows.sign[r], y);
     }
     for r in 0..n {
-        for s in 0..n {
-            let a_rs = rows.sign[r] * rows.minv_jt[s * nv + rows.dof[r]];
-            rows.a_plus_r[r * n + s] = a_rs + if r == s { rows.r[r] } else { 0.0 };
+        for s in 0..=r {
+            let mut a_rs = 0.0;
+            for &k in paths.path(rows.dof[r]) {
+                a_rs += rows.half[r * nv + k] * rows.half[s * nv + k] / pivot(paths, &data.qld, k);
+            }
+            rows.a_plus_r[r * n + s] = a_rs;
+            rows.a_plus_r[s * n + r] = a_rs;
         }
+        rows.a_plus_r[r * n + r] += rows.r[r];
         // y at f = 0: J q̈₀ − a_ref
         rows.rhs[r] = rows.sign[r] * data.qacc_smooth[rows.dof[r]] - rows.aref[r];
         rows.active[r] = rows.rhs[r] < 0.0;
@@ -188,12 +193,19 @@ pub fn solve_limits(model: &Model, data: &mut Data) {
             None => break,
         }
     }
+    // q̈ = q̈₀ + M⁻¹ Jᵀ f, one second half-solve for all rows: M⁻¹ Jᵀ f = L⁻¹ D⁻¹ (Σ_r f_r y_r)
+    let dq = &mut data.scratch[0];
+    dq.fill(0.0);
     for r in 0..n {
         let f = rows.force[r];
         data.qfrc_constraint[rows.dof[r]] += rows.sign[r] * f;
-        for i in 0..nv {
-            data.qacc[i] += rows.minv_jt[r * nv + i] * f;
+        for (d, y) in dq.iter_mut().zip(&rows.half[r * nv..(r + 1) * nv]) {
+            *d += f * y;
         }
+    }
+    finish_solve_ltdl(paths, &data.qld, dq);
+    for (a, d) in data.qacc.iter_mut().zip(dq.iter()) {
+        *a += d;
     }
 }
 
@@ -236,5 +248,70 @@ fn solve_active(rows: &mut LimitRows, n: usize) {
             s -= chol[c * m + a] * rows.force[idx[c]];
         }
         rows.force[idx[a]] = s / chol[a * m + a];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The limit forces solve MuJoCo's convex problem: f ≥ 0; on rows with force, f = −D (J q̈ − a_ref); on rows
+    //! without, J q̈ − a_ref ≥ 0; and M (q̈ − q̈₀) = Jᵀ f.
+    use super::*;
+    use crate::dynamics::{forward, testmodel::tree_model};
+
+    #[test]
+    fn limit_forces_satisfy_the_optimality_conditions() {
+        let model = tree_model();
+        let nv = model.nv;
+        let mut rng = fastrand::Rng::with_seed(4);
+        let mut rows_seen = 0;
+        for _ in 0..200 {
+            let mut data = Data::new(&model);
+            for i in 0..nv {
+                // ranges are ±1: push about half the joints past a limit
+                data.qpos[i] = (rng.f64() * 2.0 - 1.0) * 1.02;
+                data.qvel[i] = rng.f64() * 4.0 - 2.0;
+                data.qfrc_applied[i] = rng.f64() * 20.0 - 10.0;
+            }
+            forward(&model, &mut data);
+            let rows = &data.limits;
+            rows_seen += rows.n;
+            let mut m = vec![0.0; nv * nv];
+            data.mass_matrix(&mut m);
+            for r in 0..rows.n {
+                let f = rows.force[r];
+                let jar = rows.sign[r] * data.qacc[rows.dof[r]] - rows.aref[r];
+                assert!(f >= 0.0, "negative force {f}");
+                if f > 0.0 {
+                    assert!(
+                        (f + jar / rows.r[r]).abs() <= 1e-9 * f.max(1.0),
+                        "active row: f {f}, −D·jar {}",
+                        -jar / rows.r[r]
+                    );
+                } else {
+                    assert!(jar >= -1e-9, "inactive row with J q̈ − a_ref = {jar}");
+                }
+            }
+            for i in 0..nv {
+                let lhs: f64 = (0..nv)
+                    .map(|j| m[i * nv + j] * (data.qacc[j] - data.qacc_smooth[j]))
+                    .sum();
+                assert!((lhs - data.qfrc_constraint[i]).abs() < 1e-9, "M(q̈ − q̈₀) ≠ Jᵀf at {i}");
+            }
+        }
+        assert!(rows_seen > 200, "the test should exercise many rows, saw {rows_seen}");
+    }
+
+    #[test]
+    fn impedance_follows_the_solimp_sigmoid() {
+        // at the surface d0, past the width dwidth, at the midpoint half-way, monotone in between
+        assert!((impedance(0.0, &SOLIMP) - 0.9).abs() < 1e-15);
+        assert!((impedance(-0.002, &SOLIMP) - 0.95).abs() < 1e-15);
+        assert!((impedance(-0.0005, &SOLIMP) - 0.925).abs() < 1e-15);
+        let mut last = 0.0;
+        for k in 0..=100 {
+            let d = impedance(-0.001 * k as f64 / 100.0, &SOLIMP);
+            assert!(d >= last);
+            last = d;
+        }
     }
 }

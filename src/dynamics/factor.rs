@@ -46,6 +46,25 @@ pub fn solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
             x[j] -= l * xi;
         }
     }
+    finish_solve_ltdl(paths, ld, x);
+}
+
+/// The first half of a solve for a right-hand side `scale · e_dof`: y = L⁻ᵀ (scale · e_dof), which is non-zero only
+/// on the DoF's path. `y` must be zero on entry (it is left zero off the path). With these half-solves,
+/// (M⁻¹)(i, j) = Σ_k y_i(k) y_j(k) / D(k) costs a walk along two paths instead of a solve.
+pub fn half_solve_unit(paths: &DofPaths, ld: &[f64], dof: usize, scale: f64, y: &mut [f64]) {
+    y[dof] = scale;
+    for &n in paths.path(dof) {
+        let yn = y[n];
+        for (l, &j) in ld[paths.row(n)].iter().zip(paths.path(n)).skip(1) {
+            y[j] -= l * yn;
+        }
+    }
+}
+
+/// The second half of a solve: given y = L⁻ᵀ b in `x`, leave x = L⁻¹ D⁻¹ y = M⁻¹ b.
+pub fn finish_solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
+    let nv = paths.nv();
     // D z = y, then L x = z
     for i in 0..nv {
         let row = &ld[paths.row(i)];
@@ -55,4 +74,10 @@ pub fn solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
         }
         x[i] = s;
     }
+}
+
+/// D(i), the pivot of DoF i in a packed factor.
+#[inline]
+pub fn pivot(paths: &DofPaths, ld: &[f64], i: usize) -> f64 {
+    ld[paths.row(i).start]
 }
