@@ -267,8 +267,8 @@ mod tests {
         for _ in 0..200 {
             let mut data = Data::new(&model);
             for i in 0..nv {
-                // ranges are ±1: push about half the joints past a limit
-                data.qpos[i] = (rng.f64() * 2.0 - 1.0) * 1.02;
+                // ranges are ±1: push about a quarter of the joints past a limit
+                data.qpos[i] = (rng.f64() * 2.0 - 1.0) * 1.3;
                 data.qvel[i] = rng.f64() * 4.0 - 2.0;
                 data.qfrc_applied[i] = rng.f64() * 20.0 - 10.0;
             }
