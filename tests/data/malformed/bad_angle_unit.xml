@@ -1,0 +1,3 @@
+<mujoco model="bad">
+  <compiler angle="grad"/>
+</mujoco>

@@ -1,0 +1,3 @@
+<mujoco model="bad">
+  <option integrator="Verlet"/>
+</mujoco>

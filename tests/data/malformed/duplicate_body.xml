@@ -1,0 +1,6 @@
+<mujoco model="bad">
+  <worldbody>
+    <body name="b"/>
+    <body name="b"/>
+  </worldbody>
+</mujoco>

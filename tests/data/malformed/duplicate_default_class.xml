@@ -1,0 +1,6 @@
+<mujoco model="bad">
+  <default>
+    <default class="a"/>
+    <default class="a"/>
+  </default>
+</mujoco>

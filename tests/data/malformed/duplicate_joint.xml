@@ -1,0 +1,9 @@
+<mujoco model="bad">
+  <worldbody>
+    <body name="b">
+      <joint name="j"/>
+      <joint name="j"/>
+      <geom size="0.1"/>
+    </body>
+  </worldbody>
+</mujoco>

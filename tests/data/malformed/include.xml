@@ -1,0 +1,3 @@
+<mujoco model="bad">
+  <include file="other.xml"/>
+</mujoco>

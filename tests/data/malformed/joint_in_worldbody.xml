@@ -1,0 +1,5 @@
+<mujoco model="bad">
+  <worldbody>
+    <joint name="j"/>
+  </worldbody>
+</mujoco>

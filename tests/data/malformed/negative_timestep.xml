@@ -1,0 +1,3 @@
+<mujoco model="bad">
+  <option timestep="-0.01"/>
+</mujoco>

@@ -1,0 +1,7 @@
+<mujoco model="bad">
+  <default>
+    <default>
+      <geom size="1"/>
+    </default>
+  </default>
+</mujoco>

@@ -1,0 +1,7 @@
+<mujoco model="bad">
+  <worldbody>
+    <body name="b">
+      <geom type="sphere"/>
+    </body>
+  </worldbody>
+</mujoco>

@@ -1,0 +1,7 @@
+<mujoco model="bad">
+  <worldbody>
+    <body name="b">
+      <geom type="mesh" mesh="nope"/>
+    </body>
+  </worldbody>
+</mujoco>
