@@ -1,6 +1,9 @@
 //! Loading `assets/baxter/baxter.xml` gives the robot MuJoCo 4.0.1 compiles from the same file: tree, joints,
 //! motors, sites, options, and every body pose and inertial equal to MuJoCo's numbers.
 
+// The joint table holds the file's literal ranges (1.5708 rad), not approximations of FRAC_PI_2.
+#![allow(clippy::approx_constant)]
+
 use impedance_lab::mjcf::{LoadOptions, load_file};
 use impedance_lab::model::{GeomKind, Integrator, JointKind};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -30,7 +33,22 @@ fn close_quat(q: &UnitQuaternion<f64>, b: &[f64; 4], tol: f64, what: &str) {
 // mesh files; every Baxter body has an explicit <inertial>, so removing them changes no mass property):
 // body_pos, body_quat, body_mass, body_ipos, body_iquat, body_inertia; jnt_pos, jnt_axis, jnt_range;
 // geom_bodyid, geom_size, geom_pos, geom_quat. MuJoCo is the reference here, not this loader.
-const BODIES: &[(&str, [f64; 3], [f64; 4], f64, [f64; 3], [f64; 4], [f64; 3])] = &[
+/// name, pos, quat, mass, ipos, iquat, inertia.
+type BodyRow = (
+    &'static str,
+    [f64; 3],
+    [f64; 4],
+    f64,
+    [f64; 3],
+    [f64; 4],
+    [f64; 3],
+);
+/// name, pos, axis, range.
+type JointRow = (&'static str, [f64; 3], [f64; 3], [f64; 2]);
+/// body, size, pos, quat.
+type GeomRow = (usize, [f64; 3], [f64; 3], [f64; 4]);
+
+const BODIES: &[BodyRow] = &[
     (
         "world",
         [0.0, 0.0, 0.0],
@@ -461,7 +479,7 @@ const BODIES: &[(&str, [f64; 3], [f64; 4], f64, [f64; 3], [f64; 4], [f64; 3])] =
         [0.01, 0.01, 0.01],
     ),
 ];
-const JOINTS: &[(&str, [f64; 3], [f64; 3], [f64; 2])] = &[
+const JOINTS: &[JointRow] = &[
     (
         "head_pan",
         [0.0, 0.0, 0.0],
@@ -553,7 +571,7 @@ const JOINTS: &[(&str, [f64; 3], [f64; 3], [f64; 2])] = &[
     ),
 ];
 // body, size, pos, quat of the non-mesh geoms, in order
-const GEOMS: &[(usize, [f64; 3], [f64; 3], [f64; 4])] = &[
+const GEOMS: &[GeomRow] = &[
     (
         0,
         [4.0, 4.0, 0.05],

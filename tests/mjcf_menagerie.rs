@@ -2,6 +2,9 @@
 //! inertias as MuJoCo 4.0.1 compiles them, or, for the two with tendons and equality constraints (panda,
 //! xarm7), fail with an `Unsupported` error naming the tendon; with those two sections cut out they load too.
 
+// The tables at the end hold the files' literal ranges (6.28319, 3.1415 rad), not approximations of TAU/PI.
+#![allow(clippy::approx_constant)]
+
 use impedance_lab::Model;
 use impedance_lab::mjcf::{LoadOptions, Loaded, MjcfError, load_file, load_str};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};

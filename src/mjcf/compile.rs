@@ -1074,10 +1074,11 @@ impl<'a, 'c> Builder<'a, 'c> {
                 None => self.ctx.invalid_node(n, format!("{msg} (no 'size' given)")),
             });
         }
-        if kind == GeomKind::Plane && size.iter().any(|s| *s < 0.0) {
-            if let Some(a) = size_attr {
-                return Err(self.ctx.bad(&a, "plane sizes must be non-negative"));
-            }
+        if kind == GeomKind::Plane
+            && size.iter().any(|s| *s < 0.0)
+            && let Some(a) = size_attr
+        {
+            return Err(self.ctx.bad(&a, "plane sizes must be non-negative"));
         }
         let mesh = match e.get("mesh") {
             Some(a) => {
@@ -1140,12 +1141,12 @@ impl<'a, 'c> Builder<'a, 'c> {
         let (g0, g1) = self.comp.inertiagrouprange;
         if body != WORLD && group >= g0 && group <= g1 {
             match kind {
+                // Reported only if the body ends up taking its inertia from geoms (see finish_inertias).
                 GeomKind::Mesh => {
-                    if mass != Some(0.0) && !self.mesh_warned.get(body).copied().unwrap_or(true) {
-                        if let Some(w) = self.mesh_warned.get_mut(body) {
-                            *w = true;
-                        }
-                        // Only reported if the body ends up taking its inertia from geoms (see finish_inertias).
+                    if mass != Some(0.0)
+                        && let Some(w) = self.mesh_warned.get_mut(body)
+                    {
+                        *w = true;
                     }
                 }
                 GeomKind::Plane => {}

@@ -1,5 +1,7 @@
 //! Inline-XML checks of the compiler semantics. Expected numbers marked "MuJoCo" were produced by MuJoCo
 //! 4.0.1's compiler (Python bindings) from the same XML; they are the reference, not this loader's output.
+// Expected values are MuJoCo's printed numbers, kept verbatim rather than as std constants.
+#![allow(clippy::approx_constant)]
 
 use super::{LoadOptions, MjcfError, load_str};
 use crate::Model;
