@@ -461,6 +461,34 @@ case!(
     "not an integer"
 );
 
+case!(
+    geom_mass_overflow,
+    "geom_mass_overflow.xml",
+    "Invalid",
+    4,
+    Some("geom"),
+    Some("size"),
+    "overflows"
+);
+case!(
+    fullinertia_overflow,
+    "fullinertia_overflow.xml",
+    "Invalid",
+    4,
+    Some("inertial"),
+    Some("fullinertia"),
+    "positive semi-definite"
+);
+case!(
+    body_inertia_overflow,
+    "body_inertia_overflow.xml",
+    "Invalid",
+    3,
+    Some("body"),
+    N,
+    "not finite"
+);
+
 #[test]
 fn missing_file_is_io_error() {
     let e = load_err("does_not_exist.xml");
@@ -484,5 +512,5 @@ fn whole_corpus_errors_without_panic() {
             Err(_) => panic!("{name} panicked"),
         }
     }
-    assert!(n >= 45, "corpus has {n} files");
+    assert!(n >= 48, "corpus has {n} files");
 }

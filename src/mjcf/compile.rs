@@ -176,6 +176,7 @@ pub(crate) fn compile<'a>(
         parts: Vec::new(),
         explicit: Vec::new(),
         mesh_warned: Vec::new(),
+        body_at: Vec::new(),
         names: HashMap::new(),
     };
     for n in assets {
@@ -191,7 +192,8 @@ pub(crate) fn compile<'a>(
     });
     b.parts.push(Vec::new());
     b.explicit.push(true);
-    b.mesh_warned.push(false);
+    b.mesh_warned.push(None);
+    b.body_at.push(root.range().start);
     b.names.insert(("body", "world".to_string()), ());
     for n in worldbodies {
         for a in n.attributes() {
@@ -414,6 +416,28 @@ fn read_option<'a>(
                 "limit" => opt.limit_enabled = enable,
                 "gravity" => gravity_off = !enable,
                 name => {
+                    const DEFAULT_ON: [&str; 19] = [
+                        "constraint",
+                        "equality",
+                        "frictionloss",
+                        "spring",
+                        "damper",
+                        "clampctrl",
+                        "warmstart",
+                        "filterparent",
+                        "actuation",
+                        "refsafe",
+                        "sensor",
+                        "midphase",
+                        "nativeccd",
+                        "eulerdamp",
+                        "autoreset",
+                        "passive",
+                        "nativeccd",
+                        "island",
+                        "contact",
+                        "limit",
+                    ];
                     const DEFAULT_OFF: [&str; 6] = [
                         "override",
                         "energy",
@@ -422,14 +446,26 @@ fn read_option<'a>(
                         "multiccd",
                         "sleep",
                     ];
-                    let default_on = !DEFAULT_OFF.contains(&name);
-                    if enable != default_on {
-                        ctx.warn(
-                            a.pos,
-                            format!(
-                                "option flag '{name}' is not supported by this engine, ignored"
-                            ),
-                        );
+                    if DEFAULT_ON.contains(&name) {
+                        if !enable {
+                            ctx.warn(
+                                a.pos,
+                                format!(
+                                    "option flag '{name}' is not supported by this engine, ignored"
+                                ),
+                            );
+                        }
+                    } else if DEFAULT_OFF.contains(&name) {
+                        if enable {
+                            ctx.warn(
+                                a.pos,
+                                format!(
+                                    "option flag '{name}' is not supported by this engine, ignored"
+                                ),
+                            );
+                        }
+                    } else {
+                        ctx.warn(a.pos, format!("unknown option flag '{name}', ignored"));
                     }
                 }
             }
@@ -455,8 +491,10 @@ struct Builder<'a, 'c> {
     parts: Vec<Vec<Part>>,
     /// Per body: has an explicit `<inertial>` (the world counts as explicit).
     explicit: Vec<bool>,
-    /// Per body: a mesh geom would have contributed mass.
-    mesh_warned: Vec<bool>,
+    /// Per body: position of the first mesh geom that would have contributed mass.
+    mesh_warned: Vec<Option<usize>>,
+    /// Per body: byte offset of its element (for messages about the body).
+    body_at: Vec<usize>,
     /// (kind, name) of every named object, for duplicate detection.
     names: HashMap<(&'static str, String), ()>,
 }
@@ -763,7 +801,8 @@ impl<'a, 'c> Builder<'a, 'c> {
         });
         self.parts.push(Vec::new());
         self.explicit.push(false);
-        self.mesh_warned.push(false);
+        self.mesh_warned.push(None);
+        self.body_at.push(n.range().start);
         self.body_children(n, idx, childclass, depth)
     }
 
@@ -906,14 +945,13 @@ impl<'a, 'c> Builder<'a, 'c> {
         let name = self.unique("joint", e.own("name"))?;
         let pos = self.vec3_or(&e, "pos", [0.0; 3])?;
         let axis = self.vec3_or(&e, "axis", [0.0, 0.0, 1.0])?;
-        let norm = axis.norm();
-        if norm < ori::MIN_NORM {
+        let Some(axis) = ori::unit(axis) else {
             let a = e.get("axis");
             return Err(match a {
                 Some(a) => self.ctx.bad(&a, "zero joint axis"),
                 None => self.ctx.invalid_node(n, "zero joint axis"),
             });
-        }
+        };
         let ang = |v: f64| {
             if kind == JointKind::Hinge {
                 self.comp.angle(v)
@@ -956,7 +994,7 @@ impl<'a, 'c> Builder<'a, 'c> {
             kind,
             body,
             pos_body: pos,
-            axis_body: axis / norm,
+            axis_body: axis,
             range,
             damping: self.nonneg(&e, "damping", 0.0)?,
             armature: self.nonneg(&e, "armature", 0.0)?,
@@ -1144,9 +1182,9 @@ impl<'a, 'c> Builder<'a, 'c> {
                 // Reported only if the body ends up taking its inertia from geoms (see finish_inertias).
                 GeomKind::Mesh => {
                     if mass != Some(0.0)
-                        && let Some(w) = self.mesh_warned.get_mut(body)
+                        && let Some(w @ None) = self.mesh_warned.get_mut(body)
                     {
-                        *w = true;
+                        *w = Some(n.range().start);
                     }
                 }
                 GeomKind::Plane => {}
@@ -1158,6 +1196,13 @@ impl<'a, 'c> Builder<'a, 'c> {
                         None => density,
                     };
                     let (m, diag) = inertia::geom_inertia(kind, &size, dens);
+                    if !m.is_finite() || diag.iter().any(|x| !x.is_finite()) {
+                        let msg = "the geom's mass or inertia overflows";
+                        return Err(match size_attr {
+                            Some(a) => self.ctx.bad(&a, msg),
+                            None => self.ctx.invalid_node(n, msg),
+                        });
+                    }
                     if let Some(p) = self.parts.get_mut(body) {
                         p.push(Part {
                             mass: m,
@@ -1225,14 +1270,25 @@ impl<'a, 'c> Builder<'a, 'c> {
             };
             if from_geoms {
                 let parts = self.parts.get(i).map(Vec::as_slice).unwrap_or(&[]);
-                let inertial = inertia::combine(parts);
-                if self.mesh_warned.get(i).copied().unwrap_or(false) {
-                    let pos = self.ctx.doc.root_element().range().start;
+                let at = self.body_at.get(i).copied().unwrap_or(0);
+                let Some(inertial) = inertia::combine(parts) else {
+                    let (line, column) = self.ctx.line_col(at);
+                    return Err(MjcfError::Invalid {
+                        file: self.ctx.file.to_string(),
+                        line,
+                        column,
+                        element: "body".into(),
+                        attribute: None,
+                        message: "the inertia computed from the geoms is not finite".into(),
+                    });
+                };
+                if let Some(mesh_at) = self.mesh_warned.get(i).copied().flatten() {
                     let msg = format!(
-                        "body '{}' takes its inertia from geoms, but its mesh geoms contribute nothing (mesh files are not read)",
+                        "body '{}' takes its inertia from geoms, but its mesh geoms contribute nothing (mesh \
+                         files are not read)",
                         self.bodies[i].name
                     );
-                    self.ctx.warn(pos, msg);
+                    self.ctx.warn(mesh_at, msg);
                 }
                 self.bodies[i].inertial = inertial;
             }

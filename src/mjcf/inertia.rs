@@ -7,8 +7,17 @@ use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 /// Principal moments (descending, as MuJoCo's `mju_eig3`) and the rotation whose columns are the principal axes.
 /// `None` when the matrix has a clearly negative eigenvalue.
 pub(crate) fn principal(m: &Matrix3<f64>) -> Option<(Vector3<f64>, UnitQuaternion<f64>)> {
-    let sym = (m + m.transpose()) * 0.5;
-    let eig = nalgebra::SymmetricEigen::new(sym);
+    if m.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    // Scale to unit size first so that neither the symmetrisation nor the iteration overflows.
+    let scale = m.amax();
+    if scale == 0.0 {
+        return Some((Vector3::zeros(), UnitQuaternion::identity()));
+    }
+    let sym = (m / scale + m.transpose() / scale) * 0.5;
+    let mut eig = nalgebra::SymmetricEigen::try_new(sym, f64::EPSILON, 10_000)?;
+    eig.eigenvalues *= scale;
     let mut idx = [0usize, 1, 2];
     idx.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
     let scale = eig.eigenvalues.abs().max().max(f64::MIN_POSITIVE);
@@ -96,10 +105,14 @@ pub(crate) struct Part {
 }
 
 /// Combine parts into one inertial about the common centre of mass (parallel-axis theorem), principal axes.
-pub(crate) fn combine(parts: &[Part]) -> Inertial {
+/// `None` when the numbers overflow.
+pub(crate) fn combine(parts: &[Part]) -> Option<Inertial> {
     let mass: f64 = parts.iter().map(|p| p.mass).sum();
-    if mass <= 0.0 || !mass.is_finite() {
-        return Inertial::zero();
+    if !mass.is_finite() {
+        return None;
+    }
+    if mass <= 0.0 {
+        return Some(Inertial::zero());
     }
     let com = parts
         .iter()
@@ -112,17 +125,14 @@ pub(crate) fn combine(parts: &[Part]) -> Inertial {
         let d = p.pos - com;
         i += p.mass * (Matrix3::identity() * d.dot(&d) - d * d.transpose());
     }
-    match principal(&i) {
-        Some((diag, quat)) => Inertial {
-            mass_kg: mass,
-            com_body: com,
-            principal_quat_body: quat,
-            principal_inertia_kg_m2: diag,
-        },
-        None => Inertial {
-            mass_kg: mass,
-            com_body: com,
-            ..Inertial::zero()
-        },
+    if !com.iter().all(|x| x.is_finite()) {
+        return None;
     }
+    let (diag, quat) = principal(&i)?;
+    Some(Inertial {
+        mass_kg: mass,
+        com_body: com,
+        principal_quat_body: quat,
+        principal_inertia_kg_m2: diag,
+    })
 }

@@ -9,21 +9,30 @@ use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 /// Below this norm a direction or quaternion counts as zero (MuJoCo's mjEPS scale).
 pub(crate) const MIN_NORM: f64 = 1e-10;
 
-pub(crate) fn from_quat(v: [f64; 4]) -> Option<UnitQuaternion<f64>> {
-    let q = Quaternion::new(v[0], v[1], v[2], v[3]);
-    if q.norm() < MIN_NORM {
+/// Unit vector along `v`, or `None` when `v` is (nearly) zero; scaled first so huge components do not overflow.
+pub(crate) fn unit(v: Vector3<f64>) -> Option<Vector3<f64>> {
+    let m = v.amax();
+    if !m.is_finite() || m == 0.0 {
         return None;
     }
-    Some(UnitQuaternion::new_normalize(q))
+    let s = v / m;
+    if v.norm() < MIN_NORM {
+        return None;
+    }
+    Some(s / s.norm())
+}
+
+pub(crate) fn from_quat(v: [f64; 4]) -> Option<UnitQuaternion<f64>> {
+    let m = v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let q = Quaternion::new(v[0], v[1], v[2], v[3]);
+    if !m.is_finite() || m == 0.0 || q.norm() < MIN_NORM {
+        return None;
+    }
+    Some(UnitQuaternion::new_normalize(q / m))
 }
 
 pub(crate) fn from_axis_angle(axis: [f64; 3], angle_rad: f64) -> Option<UnitQuaternion<f64>> {
-    let a = Vector3::from(axis);
-    let n = a.norm();
-    if n < MIN_NORM {
-        return None;
-    }
-    let a = a / n;
+    let a = unit(Vector3::from(axis))?;
     let (s, c) = (angle_rad / 2.0).sin_cos();
     Some(UnitQuaternion::new_normalize(Quaternion::new(
         c,
@@ -49,19 +58,10 @@ pub(crate) fn from_euler(angles_rad: [f64; 3], seq: &[u8; 3]) -> UnitQuaternion<
 }
 
 pub(crate) fn from_xyaxes(v: [f64; 6]) -> Option<UnitQuaternion<f64>> {
-    let x = Vector3::new(v[0], v[1], v[2]);
-    let xn = x.norm();
-    if xn < MIN_NORM {
-        return None;
-    }
-    let x = x / xn;
-    let y = Vector3::new(v[3], v[4], v[5]);
-    let y = y - x * x.dot(&y);
-    let yn = y.norm();
-    if yn < MIN_NORM {
-        return None;
-    }
-    let y = y / yn;
+    let x = unit(Vector3::new(v[0], v[1], v[2]))?;
+    let y = unit(Vector3::new(v[3], v[4], v[5]))?;
+    // Orthogonalise y against x (on unit vectors, so the tolerance is relative).
+    let y = unit(y - x * x.dot(&y))?;
     let z = x.cross(&y);
     let m = Matrix3::from_columns(&[x, y, z]);
     Some(UnitQuaternion::from_rotation_matrix(
@@ -70,12 +70,7 @@ pub(crate) fn from_xyaxes(v: [f64; 6]) -> Option<UnitQuaternion<f64>> {
 }
 
 pub(crate) fn from_zaxis(v: [f64; 3]) -> Option<UnitQuaternion<f64>> {
-    let z = Vector3::from(v);
-    let n = z.norm();
-    if n < MIN_NORM {
-        return None;
-    }
-    let z = z / n;
+    let z = unit(Vector3::from(v))?;
     let axis = Vector3::z().cross(&z);
     let s = axis.norm();
     let axis = if s < MIN_NORM { Vector3::x() } else { axis / s };

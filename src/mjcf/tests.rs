@@ -507,3 +507,32 @@ fn inertial_orientation_and_boundmass() {
         Vector3::new(0.01, 0.01, 0.01)
     );
 }
+
+#[test]
+fn huge_but_finite_numbers_normalise() {
+    let m = load(
+        r#"<mujoco><worldbody><body quat="1e308 1e308 0 0"><joint axis="1e308 0 1e308"/>
+        <geom size="0.1" zaxis="0 1e308 0"/></body></worldbody></mujoco>"#,
+    );
+    let h = 0.5f64.sqrt();
+    assert_quat(&m.bodies[1].quat_parent, [h, h, 0.0, 0.0], "quat");
+    assert_vec(&m.joints[0].axis_body, [h, 0.0, h], 1e-15, "axis");
+    assert_quat(&m.geoms[0].quat_body, [h, -h, 0.0, 0.0], "zaxis");
+}
+
+#[test]
+fn unknown_flag_warns() {
+    let l = load_str(
+        r#"<mujoco><option><flag bogus="enable" spring="disable" contact="disable"/></option></mujoco>"#,
+        "f.xml",
+        Path::new("."),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let w: Vec<String> = l.warnings.iter().map(|w| w.message.clone()).collect();
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert!(
+        w[0].contains("unknown option flag 'bogus'") && w[1].contains("'spring'"),
+        "{w:?}"
+    );
+}
