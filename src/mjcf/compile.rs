@@ -433,7 +433,6 @@ fn read_option<'a>(
                         "eulerdamp",
                         "autoreset",
                         "passive",
-                        "nativeccd",
                         "island",
                         "contact",
                         "limit",
