@@ -1282,10 +1282,13 @@ impl<'a, 'c> Builder<'a, 'c> {
                     });
                 };
                 if let Some(mesh_at) = self.mesh_warned.get(i).copied().flatten() {
+                    let body = match self.bodies[i].name.as_str() {
+                        "" => format!("#{i}"),
+                        n => format!("'{n}'"),
+                    };
                     let msg = format!(
-                        "body '{}' takes its inertia from geoms, but its mesh geoms contribute nothing (mesh \
-                         files are not read)",
-                        self.bodies[i].name
+                        "body {body} takes its inertia from geoms, but its mesh geoms contribute nothing (mesh \
+                         files are not read)"
                     );
                     self.ctx.warn(mesh_at, msg);
                 }

@@ -536,3 +536,29 @@ fn unknown_flag_warns() {
         "{w:?}"
     );
 }
+
+#[test]
+fn mesh_geom_without_file_gives_no_mass_and_warns() {
+    let l = load_str(
+        r#"<mujoco><asset><mesh file="m.stl"/></asset><worldbody>
+        <body><joint/><geom type="mesh" mesh="m"/><geom size="0.1"/></body>
+        <body><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/><joint/><geom type="mesh" mesh="m"/></body>
+        </worldbody></mujoco>"#,
+        "mesh.xml",
+        Path::new("."),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    // Only the sphere counts (MuJoCo would add the mesh's volume, which needs the file).
+    assert!((l.model.bodies[1].inertial.mass_kg - 4.188790204786391).abs() < 1e-12);
+    let w: Vec<String> = l.warnings.iter().map(|w| w.to_string()).collect();
+    let mesh: Vec<&String> = w
+        .iter()
+        .filter(|w| w.contains("mesh geoms contribute nothing"))
+        .collect();
+    assert_eq!(mesh.len(), 1, "{w:?}");
+    assert!(
+        mesh[0].starts_with("mesh.xml:2:23:") && mesh[0].contains("body #1"),
+        "{w:?}"
+    );
+}
