@@ -489,6 +489,25 @@ case!(
     "not finite"
 );
 
+case!(
+    massless_moving_body,
+    "massless_moving_body.xml",
+    "Invalid",
+    3,
+    Some("body"),
+    N,
+    "moves (has joints)"
+);
+case!(
+    point_mass_moving_body,
+    "point_mass_moving_body.xml",
+    "Invalid",
+    3,
+    Some("body"),
+    N,
+    "no rotational inertia"
+);
+
 #[test]
 fn missing_file_is_io_error() {
     let e = load_err("does_not_exist.xml");
@@ -512,5 +531,5 @@ fn whole_corpus_errors_without_panic() {
             Err(_) => panic!("{name} panicked"),
         }
     }
-    assert!(n >= 48, "corpus has {n} files");
+    assert!(n >= 50, "corpus has {n} files");
 }

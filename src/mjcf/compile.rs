@@ -205,6 +205,7 @@ pub(crate) fn compile<'a>(
         b.body_children(n, WORLD, None, 0)?;
     }
     b.finish_inertias()?;
+    b.check_moving_masses()?;
     let mut acts = Vec::new();
     for n in actuators {
         b.actuators(n, &mut acts)?;
@@ -1307,6 +1308,61 @@ impl<'a, 'c> Builder<'a, 'c> {
                     b.inertial.mass_kg *= s;
                     b.inertial.principal_inertia_kg_m2 *= s;
                 }
+            }
+        }
+        Ok(())
+    }
+
+    /// As MuJoCo: every body with joints, together with the bodies welded to it (descendants reached without
+    /// crossing another joint), must have mass and rotational inertia above 1e-15; otherwise M is singular.
+    fn check_moving_masses(&self) -> Result<(), MjcfError> {
+        const MIN: f64 = 1e-15;
+        let n = self.bodies.len();
+        // Weld root of each body (itself when it has joints) and its pose in the root's frame.
+        let mut root = vec![WORLD; n];
+        let mut pose = vec![(Vector3::zeros(), UnitQuaternion::identity()); n];
+        let mut parts: Vec<Vec<Part>> = (0..n).map(|_| Vec::new()).collect();
+        for i in 1..n {
+            let b = &self.bodies[i];
+            if b.joints.is_empty() {
+                root[i] = root[b.parent];
+                let (pp, pq) = pose[b.parent];
+                pose[i] = (pp + pq * b.pos_parent, pq * b.quat_parent);
+            } else {
+                root[i] = i;
+            }
+            let (p, q) = pose[i];
+            let inr = &b.inertial;
+            parts[root[i]].push(Part {
+                mass: inr.mass_kg,
+                pos: p + q * inr.com_body,
+                quat: q * inr.principal_quat_body,
+                diag: inr.principal_inertia_kg_m2,
+            });
+        }
+        for (i, welded) in parts.iter().enumerate().skip(1) {
+            if self.bodies[i].joints.is_empty() {
+                continue;
+            }
+            let ok = match inertia::combine(welded) {
+                Some(c) => c.mass_kg >= MIN && c.principal_inertia_kg_m2.max() >= MIN,
+                None => true, // overflow is reported where the numbers come from
+            };
+            if !ok {
+                let at = self.body_at.get(i).copied().unwrap_or(0);
+                let (line, column) = self.ctx.line_col(at);
+                return Err(MjcfError::Invalid {
+                    file: self.ctx.file.to_string(),
+                    line,
+                    column,
+                    element: "body".into(),
+                    attribute: None,
+                    message: format!(
+                        "body '{}' moves (has joints) but it and the bodies welded to it have no mass or no \
+                         rotational inertia (MuJoCo: mass and inertia of moving bodies must be larger than mjMINVAL)",
+                        self.bodies[i].name
+                    ),
+                });
             }
         }
         Ok(())

@@ -562,3 +562,13 @@ fn mesh_geom_without_file_gives_no_mass_and_warns() {
         "{w:?}"
     );
 }
+
+#[test]
+fn moving_body_may_take_mass_from_welded_child() {
+    // MuJoCo accepts this (the child is welded to the jointed body).
+    let m = load(
+        r#"<mujoco><worldbody><body><joint/><body><geom size="0.1" pos="1 0 0"/></body></body></worldbody></mujoco>"#,
+    );
+    assert_eq!(m.bodies[1].inertial.mass_kg, 0.0);
+    assert!((m.bodies[2].inertial.mass_kg - 4.1887902047863905).abs() < 1e-12);
+}

@@ -1,0 +1,7 @@
+<mujoco model="bad">
+  <worldbody>
+    <body name="b">
+      <joint/>
+    </body>
+  </worldbody>
+</mujoco>
