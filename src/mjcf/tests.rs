@@ -572,3 +572,42 @@ fn moving_body_may_take_mass_from_welded_child() {
     assert_eq!(m.bodies[1].inertial.mass_kg, 0.0);
     assert!((m.bodies[2].inertial.mass_kg - 4.1887902047863905).abs() < 1e-12);
 }
+
+#[test]
+fn deep_nesting_is_refused_not_overflowed() {
+    // Runs on a test thread (2 MiB stack): the depth limit must stop the recursion well before the stack ends.
+    let deep = |n: usize, open: &str, close: &str| format!("{}{}", open.repeat(n), close.repeat(n));
+    let ok = format!(
+        "<mujoco><worldbody>{}</worldbody></mujoco>",
+        deep(200, r#"<body><joint/><geom size="0.1"/>"#, "</body>")
+    );
+    assert_eq!(load(&ok).nv, 200);
+    let too_deep = format!(
+        "<mujoco><worldbody>{}</worldbody></mujoco>",
+        deep(5000, "<body>", "</body>")
+    );
+    assert!(
+        load_err(&too_deep)
+            .to_string()
+            .contains("nested deeper than 200")
+    );
+    let defaults = format!(
+        "<mujoco>{}</mujoco>",
+        deep(5000, r#"<default class="c">"#, "</default>")
+    );
+    let e = load_err(&defaults);
+    assert!(
+        e.to_string().contains("nested deeper")
+            || e.to_string().contains("duplicate default class"),
+        "{e}"
+    );
+    let defaults: String = (0..5000)
+        .map(|i| format!(r#"<default class="c{i}">"#))
+        .collect();
+    let defaults = format!("<mujoco>{defaults}{}</mujoco>", "</default>".repeat(5000));
+    assert!(
+        load_err(&defaults)
+            .to_string()
+            .contains("nested deeper than 200")
+    );
+}
