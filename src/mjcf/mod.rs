@@ -18,6 +18,14 @@
 //! - Errors ([`MjcfError::Unsupported`]): ball/free joints, `freejoint`, tendons, equality constraints,
 //!   `include`, `frame`/`composite`/`replicate`/`attach` in bodies, hfield/sdf geoms, mesh fitting, non-joint
 //!   motor transmissions.
+//! - Invalid ([`MjcfError::Invalid`]): non-finite or malformed numbers, wrong component counts, unknown
+//!   mesh/material/class/joint names, duplicate names, negative masses/inertias, lower > upper ranges, zero
+//!   axes/quaternions, inertias violating A + B >= C, and (as MuJoCo) moving bodies whose welded subtree has no
+//!   mass or rotational inertia.
+//! - Attributes that affect dynamics but are not modelled (`frictionloss`, `solreflimit`, motor `forcerange`,
+//!   option `density`/`viscosity`, non-default flags...) are ignored with a warning; unknown elements and
+//!   attributes warn too. Mesh geoms add no mass when a body takes its inertia from geoms (mesh files are not
+//!   read; warned). Mesh geoms keep their authored pose (MuJoCo re-centres them at the mesh's inertial frame).
 //! - Deliberately ignored without a warning: `size`, `visual`, `statistic`, `contact` (contacts are not simulated;
 //!   an enabled contact flag warns once), cameras, lights, textures; rendering/contact-only attributes.
 //!   `sensor`, `keyframe`, `custom`, `extension`, `deformable` warn with the number of skipped elements.
