@@ -1160,9 +1160,6 @@ impl<'a, 'c> Builder<'a, 'c> {
         let group = int_or(self, "group", 0)?;
         let contype = int_or(self, "contype", 1)?;
         let conaffinity = int_or(self, "conaffinity", 1)?;
-        if self.comp.discardvisual && contype == 0 && conaffinity == 0 {
-            return Ok(());
-        }
         let rgba = self.rgba(&e, [0.5, 0.5, 0.5, 1.0])?;
         let mass_attr = e.get("mass");
         let mass = match mass_attr {
@@ -1213,6 +1210,10 @@ impl<'a, 'c> Builder<'a, 'c> {
                     }
                 }
             }
+        }
+        // As MuJoCo: a discarded visual geom still counts for the body's inertia.
+        if self.comp.discardvisual && contype == 0 && conaffinity == 0 {
+            return Ok(());
         }
         self.geoms.push(Geom {
             name: (!name.is_empty()).then_some(name),

@@ -611,3 +611,52 @@ fn deep_nesting_is_refused_not_overflowed() {
             .contains("nested deeper than 200")
     );
 }
+
+#[test]
+fn compiler_inertia_settings() {
+    // MuJoCo 4.0.1 body_mass / body_inertia for each snippet.
+    let one = |xml: &str| {
+        let m = load(xml);
+        (
+            m.bodies[1].inertial.mass_kg,
+            m.bodies[1].inertial.principal_inertia_kg_m2,
+            m.geoms.len(),
+        )
+    };
+    let near = |a: f64, b: f64| (a - b).abs() < 1e-12;
+    let (mass, i, _) = one(
+        r#"<mujoco><compiler inertiafromgeom="true"/><worldbody><body><joint/>
+        <inertial pos="0 0 0" mass="5" diaginertia="1 1 1"/><geom size="0.1"/></body></worldbody></mujoco>"#,
+    );
+    assert!(near(mass, 4.188790204786391) && near(i.x, 0.01675516081914557));
+    let (mass, _, ngeom) = one(
+        r#"<mujoco><compiler discardvisual="true"/><worldbody><body><joint/><geom size="0.1"/>
+        <geom size="0.2" contype="0" conaffinity="0"/></body></worldbody></mujoco>"#,
+    );
+    assert!(near(mass, 37.699111843077524) && ngeom == 1);
+    let (mass, i, _) = one(
+        r#"<mujoco><compiler balanceinertia="true"/><worldbody><body><joint/>
+        <inertial pos="0 0 0" mass="5" diaginertia="1 1 3"/></body></worldbody></mujoco>"#,
+    );
+    assert!(near(mass, 5.0) && near(i.x, 1.6666666666666667) && near(i.z, 1.6666666666666667));
+    let (mass, _, _) = one(
+        r#"<mujoco><compiler inertiagrouprange="0 1"/><worldbody><body><joint/><geom size="0.1"/>
+        <geom size="0.2" group="3"/></body></worldbody></mujoco>"#,
+    );
+    assert!(near(mass, 4.188790204786391));
+    let m = load(
+        r#"<mujoco><compiler settotalmass="10"/><worldbody><body><joint/><geom size="0.1"/>
+        <body><joint/><geom size="0.2"/></body></body></worldbody></mujoco>"#,
+    );
+    assert!(near(m.bodies[1].inertial.mass_kg, 1.111111111111111));
+    assert!(near(m.bodies[2].inertial.mass_kg, 8.888888888888888));
+    assert!(near(
+        m.bodies[2].inertial.principal_inertia_kg_m2.y,
+        0.14222222222222222
+    ));
+    // inertiafromgeom="false" leaves the body massless, which MuJoCo rejects for a moving body.
+    let e = load_err(
+        r#"<mujoco><compiler inertiafromgeom="false"/><worldbody><body><joint/><geom size="0.1"/></body></worldbody></mujoco>"#,
+    );
+    assert!(e.to_string().contains("mjMINVAL"), "{e}");
+}
