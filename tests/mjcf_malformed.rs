@@ -508,6 +508,25 @@ case!(
     "no rotational inertia"
 );
 
+case!(
+    site_fromto_sphere,
+    "site_fromto_sphere.xml",
+    "Invalid",
+    3,
+    Some("site"),
+    Some("fromto"),
+    "capsule, cylinder, box or ellipsoid site"
+);
+case!(
+    geom_fromto_sphere,
+    "geom_fromto_sphere.xml",
+    "Invalid",
+    4,
+    Some("geom"),
+    Some("fromto"),
+    "capsule, cylinder, box or ellipsoid geom"
+);
+
 #[test]
 fn missing_file_is_io_error() {
     let e = load_err("does_not_exist.xml");
@@ -531,5 +550,5 @@ fn whole_corpus_errors_without_panic() {
             Err(_) => panic!("{name} panicked"),
         }
     }
-    assert!(n >= 50, "corpus has {n} files");
+    assert!(n >= 52, "corpus has {n} files");
 }

@@ -1242,7 +1242,19 @@ impl<'a, 'c> Builder<'a, 'c> {
         let e = Elem::new(n, "site", self.class_of(n, childclass)?);
         let name = self.unique("site", e.own("name"))?;
         let (mut pos, mut quat) = self.frame(&e)?;
+        let site_type = match e.get("type") {
+            Some(a) => self
+                .ctx
+                .keyword(&a, &["sphere", "capsule", "ellipsoid", "cylinder", "box"])?,
+            None => 0,
+        };
         if let Some(a) = e.get("fromto") {
+            if site_type == 0 {
+                return Err(self.ctx.bad(
+                    &a,
+                    "fromto needs a capsule, cylinder, box or ellipsoid site",
+                ));
+            }
             let (p, q, _) = self.fromto(&a)?;
             pos = p;
             quat = q;

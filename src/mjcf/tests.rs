@@ -660,3 +660,23 @@ fn compiler_inertia_settings() {
     );
     assert!(e.to_string().contains("mjMINVAL"), "{e}");
 }
+
+#[test]
+fn site_fromto_and_default_orientation() {
+    let m = load(
+        r#"<mujoco><default><geom euler="0 0 90" pos="1 0 0"/></default><worldbody>
+        <site type="capsule" fromto="0 0 0 1 0 0" size="0.1"/>
+        <geom size="0.1"/><geom size="0.1" quat="0 1 0 0"/></worldbody></mujoco>"#,
+    );
+    let h = 0.5f64.sqrt();
+    // MuJoCo site_pos / site_quat, geom_pos / geom_quat.
+    assert_vec(&m.sites[0].pos_body, [0.5, 0.0, 0.0], 0.0, "site pos");
+    assert_quat(&m.sites[0].quat_body, [h, 0.0, -h, 0.0], "site quat");
+    assert_vec(&m.geoms[0].pos_body, [1.0, 0.0, 0.0], 0.0, "default pos");
+    assert_quat(&m.geoms[0].quat_body, [h, 0.0, 0.0, h], "default euler");
+    assert_quat(
+        &m.geoms[1].quat_body,
+        [0.0, 1.0, 0.0, 0.0],
+        "own quat overrides default euler",
+    );
+}

@@ -1,0 +1,7 @@
+<mujoco model="bad">
+  <worldbody>
+    <body name="b">
+      <geom type="sphere" size="0.1" fromto="0 0 0 1 0 0"/>
+    </body>
+  </worldbody>
+</mujoco>
