@@ -50,10 +50,15 @@ fn max_difference(integrator: &str) -> f64 {
     std::fs::create_dir_all(&dir).expect("temp dir");
     let path = dir.join("features.xml");
     std::fs::write(&path, &xml).expect("write temp model");
-    let model = load_str(&xml, "features.xml", &dir, &LoadOptions::default()).expect("our loader").model;
+    let model = load_str(&xml, "features.xml", &dir, &LoadOptions::default())
+        .expect("our loader")
+        .model;
     let mut ours = Engine::new(model.clone());
     let mut theirs = MujocoSim::load(&path, None).expect("MuJoCo loads the model");
-    assert_eq!((ours.nq(), ours.nv(), ours.nu()), (theirs.nq(), theirs.nv(), theirs.nu()));
+    assert_eq!(
+        (ours.nq(), ours.nv(), ours.nu()),
+        (theirs.nq(), theirs.nv(), theirs.nu())
+    );
     let qpos: Vec<f64> = (0..model.nq).map(|i| 0.1 * (i as f64 + 1.0).sin()).collect();
     let qvel: Vec<f64> = (0..model.nv).map(|i| 0.8 * (i as f64 * 1.7).cos()).collect();
     ours.set_state(0.0, &qpos, &qvel);

@@ -165,6 +165,7 @@ pub(crate) fn compile<'a>(
         parts: Vec::new(),
         explicit: Vec::new(),
         mesh_warned: Vec::new(),
+        body_at: Vec::new(),
         names: HashMap::new(),
     };
     for n in assets {
@@ -180,7 +181,8 @@ pub(crate) fn compile<'a>(
     });
     b.parts.push(Vec::new());
     b.explicit.push(true);
-    b.mesh_warned.push(false);
+    b.mesh_warned.push(None);
+    b.body_at.push(root.range().start);
     b.names.insert(("body", "world".to_string()), ());
     for n in worldbodies {
         for a in n.attributes() {
@@ -192,6 +194,7 @@ pub(crate) fn compile<'a>(
         b.body_children(n, WORLD, None, 0)?;
     }
     b.finish_inertias()?;
+    b.check_moving_masses()?;
     let mut acts = Vec::new();
     for n in actuators {
         b.actuators(n, &mut acts)?;
@@ -378,13 +381,44 @@ fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options) -> Result<
                 "limit" => opt.limit_enabled = enable,
                 "gravity" => gravity_off = !enable,
                 name => {
+                    const DEFAULT_ON: [&str; 19] = [
+                        "constraint",
+                        "equality",
+                        "frictionloss",
+                        "spring",
+                        "damper",
+                        "clampctrl",
+                        "warmstart",
+                        "filterparent",
+                        "actuation",
+                        "refsafe",
+                        "sensor",
+                        "midphase",
+                        "nativeccd",
+                        "eulerdamp",
+                        "autoreset",
+                        "passive",
+                        "island",
+                        "contact",
+                        "limit",
+                    ];
                     const DEFAULT_OFF: [&str; 6] = ["override", "energy", "fwdinv", "invdiscrete", "multiccd", "sleep"];
-                    let default_on = !DEFAULT_OFF.contains(&name);
-                    if enable != default_on {
-                        ctx.warn(
-                            a.pos,
-                            format!("option flag '{name}' is not supported by this engine, ignored"),
-                        );
+                    if DEFAULT_ON.contains(&name) {
+                        if !enable {
+                            ctx.warn(
+                                a.pos,
+                                format!("option flag '{name}' is not supported by this engine, ignored"),
+                            );
+                        }
+                    } else if DEFAULT_OFF.contains(&name) {
+                        if enable {
+                            ctx.warn(
+                                a.pos,
+                                format!("option flag '{name}' is not supported by this engine, ignored"),
+                            );
+                        }
+                    } else {
+                        ctx.warn(a.pos, format!("unknown option flag '{name}', ignored"));
                     }
                 }
             }
@@ -410,8 +444,10 @@ struct Builder<'a, 'c> {
     parts: Vec<Vec<Part>>,
     /// Per body: has an explicit `<inertial>` (the world counts as explicit).
     explicit: Vec<bool>,
-    /// Per body: a mesh geom would have contributed mass.
-    mesh_warned: Vec<bool>,
+    /// Per body: position of the first mesh geom that would have contributed mass.
+    mesh_warned: Vec<Option<usize>>,
+    /// Per body: byte offset of its element (for messages about the body).
+    body_at: Vec<usize>,
     /// (kind, name) of every named object, for duplicate detection.
     names: HashMap<(&'static str, String), ()>,
 }
@@ -693,7 +729,8 @@ impl<'a, 'c> Builder<'a, 'c> {
         });
         self.parts.push(Vec::new());
         self.explicit.push(false);
-        self.mesh_warned.push(false);
+        self.mesh_warned.push(None);
+        self.body_at.push(n.range().start);
         self.body_children(n, idx, childclass, depth)
     }
 
@@ -814,14 +851,13 @@ impl<'a, 'c> Builder<'a, 'c> {
         let name = self.unique("joint", e.own("name"))?;
         let pos = self.vec3_or(&e, "pos", [0.0; 3])?;
         let axis = self.vec3_or(&e, "axis", [0.0, 0.0, 1.0])?;
-        let norm = axis.norm();
-        if norm < ori::MIN_NORM {
+        let Some(axis) = ori::unit(axis) else {
             let a = e.get("axis");
             return Err(match a {
                 Some(a) => self.ctx.bad(&a, "zero joint axis"),
                 None => self.ctx.invalid_node(n, "zero joint axis"),
             });
-        }
+        };
         let ang = |v: f64| {
             if kind == JointKind::Hinge {
                 self.comp.angle(v)
@@ -860,7 +896,7 @@ impl<'a, 'c> Builder<'a, 'c> {
             kind,
             body,
             pos_body: pos,
-            axis_body: axis / norm,
+            axis_body: axis,
             range,
             damping: self.nonneg(&e, "damping", 0.0)?,
             armature: self.nonneg(&e, "armature", 0.0)?,
@@ -966,10 +1002,11 @@ impl<'a, 'c> Builder<'a, 'c> {
                 None => self.ctx.invalid_node(n, format!("{msg} (no 'size' given)")),
             });
         }
-        if kind == GeomKind::Plane && size.iter().any(|s| *s < 0.0) {
-            if let Some(a) = size_attr {
-                return Err(self.ctx.bad(&a, "plane sizes must be non-negative"));
-            }
+        if kind == GeomKind::Plane
+            && size.iter().any(|s| *s < 0.0)
+            && let Some(a) = size_attr
+        {
+            return Err(self.ctx.bad(&a, "plane sizes must be non-negative"));
         }
         let mesh = match e.get("mesh") {
             Some(a) => {
@@ -1011,9 +1048,6 @@ impl<'a, 'c> Builder<'a, 'c> {
         let group = int_or(self, "group", 0)?;
         let contype = int_or(self, "contype", 1)?;
         let conaffinity = int_or(self, "conaffinity", 1)?;
-        if self.comp.discardvisual && contype == 0 && conaffinity == 0 {
-            return Ok(());
-        }
         let rgba = self.rgba(&e, [0.5, 0.5, 0.5, 1.0])?;
         let mass_attr = e.get("mass");
         let mass = match mass_attr {
@@ -1030,12 +1064,12 @@ impl<'a, 'c> Builder<'a, 'c> {
         let (g0, g1) = self.comp.inertiagrouprange;
         if body != WORLD && group >= g0 && group <= g1 {
             match kind {
+                // Reported only if the body ends up taking its inertia from geoms (see finish_inertias).
                 GeomKind::Mesh => {
-                    if mass != Some(0.0) && !self.mesh_warned.get(body).copied().unwrap_or(true) {
-                        if let Some(w) = self.mesh_warned.get_mut(body) {
-                            *w = true;
-                        }
-                        // Only reported if the body ends up taking its inertia from geoms (see finish_inertias).
+                    if mass != Some(0.0)
+                        && let Some(w @ None) = self.mesh_warned.get_mut(body)
+                    {
+                        *w = Some(n.range().start);
                     }
                 }
                 GeomKind::Plane => {}
@@ -1047,6 +1081,13 @@ impl<'a, 'c> Builder<'a, 'c> {
                         None => density,
                     };
                     let (m, diag) = inertia::geom_inertia(kind, &size, dens);
+                    if !m.is_finite() || diag.iter().any(|x| !x.is_finite()) {
+                        let msg = "the geom's mass or inertia overflows";
+                        return Err(match size_attr {
+                            Some(a) => self.ctx.bad(&a, msg),
+                            None => self.ctx.invalid_node(n, msg),
+                        });
+                    }
                     if let Some(p) = self.parts.get_mut(body) {
                         p.push(Part {
                             mass: m,
@@ -1057,6 +1098,10 @@ impl<'a, 'c> Builder<'a, 'c> {
                     }
                 }
             }
+        }
+        // As MuJoCo: a discarded visual geom still counts for the body's inertia.
+        if self.comp.discardvisual && contype == 0 && conaffinity == 0 {
+            return Ok(());
         }
         self.geoms.push(Geom {
             name: (!name.is_empty()).then_some(name),
@@ -1080,7 +1125,18 @@ impl<'a, 'c> Builder<'a, 'c> {
         let e = Elem::new(n, "site", self.class_of(n, childclass)?);
         let name = self.unique("site", e.own("name"))?;
         let (mut pos, mut quat) = self.frame(&e)?;
+        let site_type = match e.get("type") {
+            Some(a) => self
+                .ctx
+                .keyword(&a, &["sphere", "capsule", "ellipsoid", "cylinder", "box"])?,
+            None => 0,
+        };
         if let Some(a) = e.get("fromto") {
+            if site_type == 0 {
+                return Err(self
+                    .ctx
+                    .bad(&a, "fromto needs a capsule, cylinder, box or ellipsoid site"));
+            }
             let (p, q, _) = self.fromto(&a)?;
             pos = p;
             quat = q;
@@ -1109,14 +1165,28 @@ impl<'a, 'c> Builder<'a, 'c> {
             };
             if from_geoms {
                 let parts = self.parts.get(i).map(Vec::as_slice).unwrap_or(&[]);
-                let inertial = inertia::combine(parts);
-                if self.mesh_warned.get(i).copied().unwrap_or(false) {
-                    let pos = self.ctx.doc.root_element().range().start;
+                let at = self.body_at.get(i).copied().unwrap_or(0);
+                let Some(inertial) = inertia::combine(parts) else {
+                    let (line, column) = self.ctx.line_col(at);
+                    return Err(MjcfError::Invalid {
+                        file: self.ctx.file.to_string(),
+                        line,
+                        column,
+                        element: "body".into(),
+                        attribute: None,
+                        message: "the inertia computed from the geoms is not finite".into(),
+                    });
+                };
+                if let Some(mesh_at) = self.mesh_warned.get(i).copied().flatten() {
+                    let body = match self.bodies[i].name.as_str() {
+                        "" => format!("#{i}"),
+                        n => format!("'{n}'"),
+                    };
                     let msg = format!(
-                        "body '{}' takes its inertia from geoms, but its mesh geoms contribute nothing (mesh files are not read)",
-                        self.bodies[i].name
+                        "body {body} takes its inertia from geoms, but its mesh geoms contribute nothing (mesh \
+                         files are not read)"
                     );
-                    self.ctx.warn(pos, msg);
+                    self.ctx.warn(mesh_at, msg);
                 }
                 self.bodies[i].inertial = inertial;
             }
@@ -1133,6 +1203,61 @@ impl<'a, 'c> Builder<'a, 'c> {
                     b.inertial.mass_kg *= s;
                     b.inertial.principal_inertia_kg_m2 *= s;
                 }
+            }
+        }
+        Ok(())
+    }
+
+    /// As MuJoCo: every body with joints, together with the bodies welded to it (descendants reached without
+    /// crossing another joint), must have mass and rotational inertia above 1e-15; otherwise M is singular.
+    fn check_moving_masses(&self) -> Result<(), MjcfError> {
+        const MIN: f64 = 1e-15;
+        let n = self.bodies.len();
+        // Weld root of each body (itself when it has joints) and its pose in the root's frame.
+        let mut root = vec![WORLD; n];
+        let mut pose = vec![(Vector3::zeros(), UnitQuaternion::identity()); n];
+        let mut parts: Vec<Vec<Part>> = (0..n).map(|_| Vec::new()).collect();
+        for i in 1..n {
+            let b = &self.bodies[i];
+            if b.joints.is_empty() {
+                root[i] = root[b.parent];
+                let (pp, pq) = pose[b.parent];
+                pose[i] = (pp + pq * b.pos_parent, pq * b.quat_parent);
+            } else {
+                root[i] = i;
+            }
+            let (p, q) = pose[i];
+            let inr = &b.inertial;
+            parts[root[i]].push(Part {
+                mass: inr.mass_kg,
+                pos: p + q * inr.com_body,
+                quat: q * inr.principal_quat_body,
+                diag: inr.principal_inertia_kg_m2,
+            });
+        }
+        for (i, welded) in parts.iter().enumerate().skip(1) {
+            if self.bodies[i].joints.is_empty() {
+                continue;
+            }
+            let ok = match inertia::combine(welded) {
+                Some(c) => c.mass_kg >= MIN && c.principal_inertia_kg_m2.max() >= MIN,
+                None => true, // overflow is reported where the numbers come from
+            };
+            if !ok {
+                let at = self.body_at.get(i).copied().unwrap_or(0);
+                let (line, column) = self.ctx.line_col(at);
+                return Err(MjcfError::Invalid {
+                    file: self.ctx.file.to_string(),
+                    line,
+                    column,
+                    element: "body".into(),
+                    attribute: None,
+                    message: format!(
+                        "body '{}' moves (has joints) but it and the bodies welded to it have no mass or no \
+                         rotational inertia (MuJoCo: mass and inertia of moving bodies must be larger than mjMINVAL)",
+                        self.bodies[i].name
+                    ),
+                });
             }
         }
         Ok(())

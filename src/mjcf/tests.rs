@@ -1,5 +1,7 @@
 //! Inline-XML checks of the compiler semantics. Expected numbers marked "MuJoCo" were produced by MuJoCo
 //! 4.0.1's compiler (Python bindings) from the same XML; they are the reference, not this loader's output.
+// Expected values are MuJoCo's printed numbers, kept verbatim rather than as std constants.
+#![allow(clippy::approx_constant)]
 
 use super::{LoadOptions, MjcfError, load_str};
 use crate::Model;
@@ -435,5 +437,163 @@ fn inertial_orientation_and_boundmass() {
     assert_eq!(
         m.bodies[2].inertial.principal_inertia_kg_m2,
         Vector3::new(0.01, 0.01, 0.01)
+    );
+}
+
+#[test]
+fn huge_but_finite_numbers_normalise() {
+    let m = load(
+        r#"<mujoco><worldbody><body quat="1e308 1e308 0 0"><joint axis="1e308 0 1e308"/>
+        <geom size="0.1" zaxis="0 1e308 0"/></body></worldbody></mujoco>"#,
+    );
+    let h = 0.5f64.sqrt();
+    assert_quat(&m.bodies[1].quat_parent, [h, h, 0.0, 0.0], "quat");
+    assert_vec(&m.joints[0].axis_body, [h, 0.0, h], 1e-15, "axis");
+    assert_quat(&m.geoms[0].quat_body, [h, -h, 0.0, 0.0], "zaxis");
+}
+
+#[test]
+fn unknown_flag_warns() {
+    let l = load_str(
+        r#"<mujoco><option><flag bogus="enable" spring="disable" contact="disable"/></option></mujoco>"#,
+        "f.xml",
+        Path::new("."),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let w: Vec<String> = l.warnings.iter().map(|w| w.message.clone()).collect();
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert!(
+        w[0].contains("unknown option flag 'bogus'") && w[1].contains("'spring'"),
+        "{w:?}"
+    );
+}
+
+#[test]
+fn mesh_geom_without_file_gives_no_mass_and_warns() {
+    let l = load_str(
+        r#"<mujoco><asset><mesh file="m.stl"/></asset><worldbody>
+        <body><joint/><geom type="mesh" mesh="m"/><geom size="0.1"/></body>
+        <body><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/><joint/><geom type="mesh" mesh="m"/></body>
+        </worldbody></mujoco>"#,
+        "mesh.xml",
+        Path::new("."),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    // Only the sphere counts (MuJoCo would add the mesh's volume, which needs the file).
+    assert!((l.model.bodies[1].inertial.mass_kg - 4.188790204786391).abs() < 1e-12);
+    let w: Vec<String> = l.warnings.iter().map(|w| w.to_string()).collect();
+    let mesh: Vec<&String> = w
+        .iter()
+        .filter(|w| w.contains("mesh geoms contribute nothing"))
+        .collect();
+    assert_eq!(mesh.len(), 1, "{w:?}");
+    assert!(
+        mesh[0].starts_with("mesh.xml:2:23:") && mesh[0].contains("body #1"),
+        "{w:?}"
+    );
+}
+
+#[test]
+fn moving_body_may_take_mass_from_welded_child() {
+    // MuJoCo accepts this (the child is welded to the jointed body).
+    let m = load(
+        r#"<mujoco><worldbody><body><joint/><body><geom size="0.1" pos="1 0 0"/></body></body></worldbody></mujoco>"#,
+    );
+    assert_eq!(m.bodies[1].inertial.mass_kg, 0.0);
+    assert!((m.bodies[2].inertial.mass_kg - 4.1887902047863905).abs() < 1e-12);
+}
+
+#[test]
+fn deep_nesting_is_refused_not_overflowed() {
+    // Runs on a test thread (2 MiB stack): the depth limit must stop the recursion well before the stack ends.
+    let deep = |n: usize, open: &str, close: &str| format!("{}{}", open.repeat(n), close.repeat(n));
+    let ok = format!(
+        "<mujoco><worldbody>{}</worldbody></mujoco>",
+        deep(200, r#"<body><joint/><geom size="0.1"/>"#, "</body>")
+    );
+    assert_eq!(load(&ok).nv, 200);
+    let too_deep = format!(
+        "<mujoco><worldbody>{}</worldbody></mujoco>",
+        deep(5000, "<body>", "</body>")
+    );
+    assert!(load_err(&too_deep).to_string().contains("nested deeper than 200"));
+    let defaults = format!(
+        "<mujoco>{}</mujoco>",
+        deep(5000, r#"<default class="c">"#, "</default>")
+    );
+    let e = load_err(&defaults);
+    assert!(
+        e.to_string().contains("nested deeper") || e.to_string().contains("duplicate default class"),
+        "{e}"
+    );
+    let defaults: String = (0..5000).map(|i| format!(r#"<default class="c{i}">"#)).collect();
+    let defaults = format!("<mujoco>{defaults}{}</mujoco>", "</default>".repeat(5000));
+    assert!(load_err(&defaults).to_string().contains("nested deeper than 200"));
+}
+
+#[test]
+fn compiler_inertia_settings() {
+    // MuJoCo 4.0.1 body_mass / body_inertia for each snippet.
+    let one = |xml: &str| {
+        let m = load(xml);
+        (
+            m.bodies[1].inertial.mass_kg,
+            m.bodies[1].inertial.principal_inertia_kg_m2,
+            m.geoms.len(),
+        )
+    };
+    let near = |a: f64, b: f64| (a - b).abs() < 1e-12;
+    let (mass, i, _) = one(r#"<mujoco><compiler inertiafromgeom="true"/><worldbody><body><joint/>
+        <inertial pos="0 0 0" mass="5" diaginertia="1 1 1"/><geom size="0.1"/></body></worldbody></mujoco>"#);
+    assert!(near(mass, 4.188790204786391) && near(i.x, 0.01675516081914557));
+    let (mass, _, ngeom) = one(
+        r#"<mujoco><compiler discardvisual="true"/><worldbody><body><joint/><geom size="0.1"/>
+        <geom size="0.2" contype="0" conaffinity="0"/></body></worldbody></mujoco>"#,
+    );
+    assert!(near(mass, 37.699111843077524) && ngeom == 1);
+    let (mass, i, _) = one(r#"<mujoco><compiler balanceinertia="true"/><worldbody><body><joint/>
+        <inertial pos="0 0 0" mass="5" diaginertia="1 1 3"/></body></worldbody></mujoco>"#);
+    assert!(near(mass, 5.0) && near(i.x, 1.6666666666666667) && near(i.z, 1.6666666666666667));
+    let (mass, _, _) = one(
+        r#"<mujoco><compiler inertiagrouprange="0 1"/><worldbody><body><joint/><geom size="0.1"/>
+        <geom size="0.2" group="3"/></body></worldbody></mujoco>"#,
+    );
+    assert!(near(mass, 4.188790204786391));
+    let m = load(
+        r#"<mujoco><compiler settotalmass="10"/><worldbody><body><joint/><geom size="0.1"/>
+        <body><joint/><geom size="0.2"/></body></body></worldbody></mujoco>"#,
+    );
+    assert!(near(m.bodies[1].inertial.mass_kg, 1.111111111111111));
+    assert!(near(m.bodies[2].inertial.mass_kg, 8.888888888888888));
+    assert!(near(
+        m.bodies[2].inertial.principal_inertia_kg_m2.y,
+        0.14222222222222222
+    ));
+    // inertiafromgeom="false" leaves the body massless, which MuJoCo rejects for a moving body.
+    let e = load_err(
+        r#"<mujoco><compiler inertiafromgeom="false"/><worldbody><body><joint/><geom size="0.1"/></body></worldbody></mujoco>"#,
+    );
+    assert!(e.to_string().contains("mjMINVAL"), "{e}");
+}
+
+#[test]
+fn site_fromto_and_default_orientation() {
+    let m = load(
+        r#"<mujoco><default><geom euler="0 0 90" pos="1 0 0"/></default><worldbody>
+        <site type="capsule" fromto="0 0 0 1 0 0" size="0.1"/>
+        <geom size="0.1"/><geom size="0.1" quat="0 1 0 0"/></worldbody></mujoco>"#,
+    );
+    let h = 0.5f64.sqrt();
+    // MuJoCo site_pos / site_quat, geom_pos / geom_quat.
+    assert_vec(&m.sites[0].pos_body, [0.5, 0.0, 0.0], 0.0, "site pos");
+    assert_quat(&m.sites[0].quat_body, [h, 0.0, -h, 0.0], "site quat");
+    assert_vec(&m.geoms[0].pos_body, [1.0, 0.0, 0.0], 0.0, "default pos");
+    assert_quat(&m.geoms[0].quat_body, [h, 0.0, 0.0, h], "default euler");
+    assert_quat(
+        &m.geoms[1].quat_body,
+        [0.0, 1.0, 0.0, 0.0],
+        "own quat overrides default euler",
     );
 }
