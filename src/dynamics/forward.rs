@@ -89,7 +89,12 @@ fn check_acceleration(data: &mut Data) {
     if data.instability.is_some() {
         return;
     }
-    if let Some((dof, &qacc)) = data.qacc.iter().enumerate().find(|(_, a)| !a.is_finite() || a.abs() > MAX_QACC) {
+    if let Some((dof, &qacc)) = data
+        .qacc
+        .iter()
+        .enumerate()
+        .find(|(_, a)| !a.is_finite() || a.abs() > MAX_QACC)
+    {
         let bad_ctrl = data.ctrl.iter().position(|u| !u.is_finite());
         data.instability = Some(Instability {
             time: data.time,
