@@ -290,6 +290,47 @@ fn random_states_match_mujoco() {
     }
 }
 
+/// Accelerations and joint-limit forces at random states that press limits (q up to 5 % of each range beyond
+/// either bound, random velocities and torques). MuJoCo's Newton solver stops at a relative cost improvement of
+/// 1e-8 (`opt.tolerance`), so its forces need not be exact to round-off; here they are (~1e-13), and 1e-9 leaves
+/// room for that stopping rule.
+#[test]
+fn constrained_accelerations_match_mujoco() {
+    const REL_TOL: f64 = 1e-9;
+    let Pair {
+        mut ours, mut theirs, ..
+    } = load_pair();
+    let joints = theirs.joints();
+    let (nq, nv, nu) = (theirs.nq(), theirs.nv(), theirs.nu());
+    let mut rng = fastrand::Rng::with_seed(0xC0_57_A1);
+    let (mut qacc_err, mut frc_err, mut rows) = (0.0f64, 0.0f64, 0usize);
+    for _ in 0..500 {
+        let mut qpos = vec![0.0; nq];
+        for j in &joints {
+            let (lo, hi) = j.range.unwrap_or((-3.0, 3.0));
+            let w = hi - lo;
+            qpos[j.qpos_adr] = lo - 0.05 * w + 1.1 * w * rng.f64();
+        }
+        let qvel: Vec<f64> = (0..nv).map(|_| -2.0 + 4.0 * rng.f64()).collect();
+        let ctrl: Vec<f64> = (0..nu).map(|_| -20.0 + 40.0 * rng.f64()).collect();
+        ours.set_ctrl(&ctrl);
+        theirs.set_ctrl(&ctrl);
+        ours.set_state(0.0, &qpos, &qvel);
+        theirs.set_state(0.0, &qpos, &qvel);
+        qacc_err = qacc_err.max(rel_err(ours.qacc(), theirs.qacc()));
+        frc_err = frc_err.max(rel_err(&ours.data.qfrc_constraint, theirs.qfrc_constraint()));
+        rows += ours.data.limits.n;
+        assert_eq!(ours.data.limits.n, theirs.nefc(), "number of limit rows");
+    }
+    println!(
+        "constrained states: {rows} limit rows; max relative error qacc {qacc_err:.3e}, qfrc_constraint {frc_err:.3e}"
+    );
+    // 19 joints × 2 sides × 4.5 % chance each: about 1.7 rows per state
+    assert!(rows > 500, "the states should press many limits, saw {rows} rows");
+    assert!(qacc_err <= REL_TOL, "qacc relative error {qacc_err:.3e}");
+    assert!(frc_err <= REL_TOL, "qfrc_constraint relative error {frc_err:.3e}");
+}
+
 #[test]
 fn joint_impedance_min_jerk_run_matches_mujoco() {
     let Pair {

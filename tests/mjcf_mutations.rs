@@ -139,9 +139,17 @@ fn mutated_models_never_panic() {
     for i in 0..count {
         let mut s = seeds[rng.usize(0..seeds.len())].clone();
         mutate(&mut rng, &mut s);
-        let r = std::panic::catch_unwind(|| load_str(&s, "mutant.xml", Path::new("."), &LoadOptions::default()));
+        // load, and step whatever loads: neither may panic (a model may diverge, which is reported, not a panic)
+        let r = std::panic::catch_unwind(|| {
+            let loaded = load_str(&s, "mutant.xml", Path::new("."), &LoadOptions::default())?;
+            let mut engine = impedance_lab::dynamics::Engine::new(loaded.model);
+            for _ in 0..5 {
+                impedance_lab::sim::Simulator::step(&mut engine);
+            }
+            Ok::<_, impedance_lab::mjcf::MjcfError>(())
+        });
         match r {
-            Ok(Ok(_)) => ok += 1,
+            Ok(Ok(())) => ok += 1,
             Ok(Err(_)) => err += 1,
             Err(_) => {
                 let dump = std::env::temp_dir().join(format!("mjcf_mutant_{seed}_{i}.xml"));
@@ -150,5 +158,7 @@ fn mutated_models_never_panic() {
             }
         }
     }
-    println!("{count} mutants: {ok} loaded, {err} refused, 0 panics");
+    println!("{count} mutants: {ok} loaded and stepped, {err} refused, 0 panics");
+    // the mutations are small: a good share must still load, or the test only exercises the error paths
+    assert!(ok * 20 > count, "only {ok} of {count} mutants loaded");
 }

@@ -41,6 +41,9 @@ pub struct LimitRows {
     pub aref: Vec<f64>,
     /// Constraint force of each row (≥ 0).
     pub force: Vec<f64>,
+    /// False when the pivoting stopped at its iteration cap (only possible through round-off on a nearly
+    /// singular problem); the forces are then the last iterate's.
+    pub converged: bool,
     // solver scratch: half-solves L⁻ᵀ Jᵀ of each row (nv each)
     half: Vec<f64>,
     a_plus_r: Vec<f64>,
@@ -65,6 +68,7 @@ impl LimitRows {
             r: vec![0.0; cap],
             aref: vec![0.0; cap],
             force: vec![0.0; cap],
+            converged: true,
             half: vec![0.0; cap * nv],
             a_plus_r: vec![0.0; cap * cap],
             chol: vec![0.0; cap * cap],
@@ -173,6 +177,7 @@ pub fn solve_limits(model: &Model, data: &mut Data) {
     }
     // principal pivoting with the least-index rule
     let max_pivots = 64 * n + 64;
+    rows.converged = false;
     for _ in 0..max_pivots {
         solve_active(rows, n);
         let mut violated = None;
@@ -190,7 +195,10 @@ pub fn solve_limits(model: &Model, data: &mut Data) {
         }
         match violated {
             Some(r) => rows.active[r] = !rows.active[r],
-            None => break,
+            None => {
+                rows.converged = true;
+                break;
+            }
         }
     }
     // q̈ = q̈₀ + M⁻¹ Jᵀ f, one second half-solve for all rows: M⁻¹ Jᵀ f = L⁻¹ D⁻¹ (Σ_r f_r y_r)

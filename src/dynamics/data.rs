@@ -66,10 +66,10 @@ pub struct Data {
     /// Joint-space mass matrix M(q), packed along the DoF paths like `qld` (only the entries the tree can make
     /// non-zero); [`Data::mass_matrix`] expands it to a dense matrix.
     pub qm: Vec<f64>,
-    /// Sparse LᵀDL factor of M (+ h·damping in the Euler step), packed along the DoF paths (see factor.rs).
+    /// Sparse LᵀDL factor of M, packed along the DoF paths (see factor.rs): valid from `step1` to the next one.
     pub qld: Vec<f64>,
-    /// Whether `qld` currently holds M + h·diag(damping) rather than M.
-    pub(crate) qld_has_damping: bool,
+    /// Packed factor of M + h·diag(damping), the implicit-damping Euler step's matrix (MuJoCo's `qH`).
+    pub qh: Vec<f64>,
 
     /// Set by the first step whose acceleration is NaN, infinite or beyond [`super::MAX_QACC`].
     pub instability: Option<super::Instability>,
@@ -150,7 +150,7 @@ impl Data {
             rnea_frc: vec![Force::ZERO; nb],
             qm: vec![0.0; topo.paths.packed_len()],
             qld: vec![0.0; topo.paths.packed_len()],
-            qld_has_damping: false,
+            qh: vec![0.0; topo.paths.packed_len()],
             instability: None,
             limits: LimitRows::new(model),
             body_last_dof: body_last_dof.clone(),
@@ -165,7 +165,6 @@ impl Data {
             scratch: [vec![0.0; nv], vec![0.0; nv]],
             rk4: super::integrate::Rk4Scratch::new(nq, nv),
         };
-        data.qpos.resize(nq, 0.0);
         super::kinematics::static_kinematics(model, &mut data);
         data.local.lumped = LumpedInertial::lump_welded(model, &data);
         data
@@ -206,8 +205,9 @@ impl Data {
 /// Constants of the model's local frames, converted once from its quaternions.
 #[derive(Debug, Clone)]
 pub struct LocalFrames {
-    /// Body frame orientation in its parent.
+    /// Body frame orientation in its parent, and whether it differs from the identity.
     pub body_mat: Vec<Matrix3<f64>>,
+    pub body_rotated: Vec<bool>,
     /// Inertia about the centre of mass in body axes, R_i diag(I) R_iᵀ.
     pub body_inertia: Vec<Matrix3<f64>>,
     pub geom_mat: Vec<Matrix3<f64>>,
@@ -224,6 +224,11 @@ impl LocalFrames {
         let mat = |q: &UnitQuaternion<f64>| *q.to_rotation_matrix().matrix();
         Self {
             body_mat: model.bodies.iter().map(|b| mat(&b.quat_parent)).collect(),
+            body_rotated: model
+                .bodies
+                .iter()
+                .map(|b| b.quat_parent != UnitQuaternion::identity())
+                .collect(),
             body_inertia: model
                 .bodies
                 .iter()

@@ -9,6 +9,9 @@
 
 use super::data::DofPaths;
 
+/// Smallest pivot D(k) kept (MuJoCo's `mjMINVAL`).
+pub const MIN_PIVOT: f64 = 1e-15;
+
 /// Factor the packed symmetric `m` (as [`super::crba`] writes it), plus `diag_add` on its diagonal, into the
 /// packed `ld` (both of length [`DofPaths::packed_len`]).
 pub fn factor_ltdl(paths: &DofPaths, m: &[f64], diag_add: Option<&[f64]>, ld: &mut [f64]) {
@@ -24,6 +27,8 @@ pub fn factor_ltdl(paths: &DofPaths, m: &[f64], diag_add: Option<&[f64]>, ld: &m
         // every row i on k's path comes before row k
         let (head, tail) = ld.split_at_mut(paths.row(k).start);
         let row_k = &mut tail[..path_k.len()];
+        // a vanishing pivot (a massless direction the loader let through) is clamped as MuJoCo's mj_factorM does
+        row_k[0] = row_k[0].max(MIN_PIVOT);
         let dkk = row_k[0];
         for (n, &i) in path_k.iter().enumerate().skip(1) {
             let a = row_k[n] / dkk;
@@ -33,6 +38,10 @@ pub fn factor_ltdl(paths: &DofPaths, m: &[f64], diag_add: Option<&[f64]>, ld: &m
             }
             row_k[n] = a;
         }
+    }
+    // DoF 0 has no ancestors, so the loop above never took it as k: clamp its (now final) pivot here
+    if nv > 0 {
+        ld[0] = ld[0].max(MIN_PIVOT);
     }
 }
 

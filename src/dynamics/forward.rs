@@ -18,7 +18,6 @@ pub fn fwd_position(model: &Model, data: &mut Data) {
     site_kinematics(model, data);
     crba(model, data);
     factor_ltdl(&data.paths, &data.qm, None, &mut data.qld);
-    data.qld_has_damping = false;
     instantiate_limits(model, data);
 }
 

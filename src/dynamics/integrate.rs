@@ -5,23 +5,26 @@ use super::factor::{factor_ltdl, solve_ltdl};
 use super::forward::forward;
 use crate::Model;
 
-/// Semi-implicit Euler: q̇ ← q̇ + h q̈, q ← q + h q̇ (the new velocity). When joints have damping, q̈ is recomputed
-/// with the damping implicit, (M + h B) q̈ = qfrc_smooth + qfrc_constraint, as MuJoCo does.
+/// Semi-implicit Euler: q̇ ← q̇ + h q̈, q ← q + h q̇ (the new velocity). When joints have damping, the q̈ used is
+/// recomputed with the damping implicit, (M + h B) q̈ = qfrc_smooth + qfrc_constraint, factored into its own
+/// buffer `qh` as MuJoCo does (`data.qacc` and the factor of M stay as the forward dynamics left them).
 pub fn euler(model: &Model, data: &mut Data) {
     let h = model.opt.timestep_s;
-    if data.has_damping {
-        for (i, s) in data.scratch[1].iter_mut().enumerate() {
-            *s = h * data.dof_damping[i];
+    let qacc = if data.has_damping {
+        for (s, b) in data.scratch[1].iter_mut().zip(&data.dof_damping) {
+            *s = h * b;
         }
-        factor_ltdl(&data.paths, &data.qm, Some(&data.scratch[1]), &mut data.qld);
-        data.qld_has_damping = true;
+        factor_ltdl(&data.paths, &data.qm, Some(&data.scratch[1]), &mut data.qh);
         for i in 0..model.nv {
-            data.qacc[i] = data.qfrc_smooth[i] + data.qfrc_constraint[i];
+            data.scratch[0][i] = data.qfrc_smooth[i] + data.qfrc_constraint[i];
         }
-        solve_ltdl(&data.paths, &data.qld, &mut data.qacc);
-    }
-    for i in 0..model.nv {
-        data.qvel[i] += h * data.qacc[i];
+        solve_ltdl(&data.paths, &data.qh, &mut data.scratch[0]);
+        &data.scratch[0]
+    } else {
+        &data.qacc
+    };
+    for (v, a) in data.qvel.iter_mut().zip(qacc) {
+        *v += h * a;
     }
     integrate_pos(model, &mut data.qpos, &data.qvel, h);
     data.time += h;

@@ -45,16 +45,25 @@ fn place_body(model: &Model, data: &mut Data, b: usize) {
     let body = &model.bodies[b];
     let p = body.parent;
     let mut xpos = data.xpos[p] + data.xmat[p] * body.pos_parent;
-    let mut xmat = data.xmat[p] * data.local.body_mat[b];
+    let mut xmat = if data.local.body_rotated[b] {
+        data.xmat[p] * data.local.body_mat[b]
+    } else {
+        data.xmat[p]
+    };
     for j in body.joints.clone() {
         let jnt = &model.joints[j];
         let offset = data.local.joint_offset[j];
+        let z_axis = data.local.joint_z_axis[j];
         let xanchor = if offset { xpos + xmat * jnt.pos_body } else { xpos };
-        let xaxis = xmat * jnt.axis_body;
+        let xaxis = if z_axis {
+            xmat.column(2).clone_owned()
+        } else {
+            xmat * jnt.axis_body
+        };
         let dq = data.qpos[jnt.qpos_adr] - jnt.qpos_ref;
         match jnt.kind {
             JointKind::Hinge => {
-                rotate_about_local_axis(&mut xmat, &jnt.axis_body, data.local.joint_z_axis[j], dq);
+                rotate_about_local_axis(&mut xmat, &jnt.axis_body, z_axis, dq);
                 if offset {
                     // keep the anchor fixed: the frame rotates about the axis through it
                     xpos = xanchor - xmat * jnt.pos_body;

@@ -5,7 +5,8 @@ use super::Data;
 use super::spatial::{Force, Motion};
 use crate::Model;
 
-/// Inverse dynamics at the current kinematics and `data.qvel`: writes M q̈ + C q̇ + g into `tau` (length nv).
+/// Inverse dynamics at the current kinematics and `data.qvel`: writes M q̈ + C q̇ + g into `tau` (length nv),
+/// joint armature included (MuJoCo's `mj_rne` leaves it out; its M has it, and so does ours).
 ///
 /// Visits only bodies with DoFs, each carrying the bodies welded to it (`cinert`). Also stores, as by-products of
 /// the velocity pass, their spatial velocity (`cvel`), each DoF's `cdof_dot` and their velocity-product
@@ -60,6 +61,12 @@ pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64
     }
     for (i, t) in tau.iter_mut().enumerate().take(model.nv) {
         *t = data.cdof[i].dot(&data.rnea_frc[model.dof_body[i]]);
+    }
+    // rotor inertia of the joints (armature), which M carries on its diagonal
+    if let Some(qacc) = qacc {
+        for jnt in &model.joints {
+            tau[jnt.dof] += jnt.armature * qacc[jnt.dof];
+        }
     }
 }
 

@@ -21,6 +21,8 @@ fn body(name: &str, parent: usize, pos: [f64; 3], rpy: [f64; 3], mass: f64, join
 }
 
 fn joint(name: &str, kind: JointKind, body: usize, axis: [f64; 3], pos: [f64; 3], dof: usize) -> Joint {
+    // a little armature on every joint, more on the slides, so M's diagonal terms are exercised
+    let armature = if kind == JointKind::Slide { 0.05 } else { 0.01 };
     Joint {
         name: name.into(),
         kind,
@@ -29,7 +31,7 @@ fn joint(name: &str, kind: JointKind, body: usize, axis: [f64; 3], pos: [f64; 3]
         axis_body: Vector3::from(axis).normalize(),
         range: Some((-1.0, 1.0)),
         damping: 0.0,
-        armature: 0.0,
+        armature,
         stiffness: 0.0,
         springref: 0.0,
         qpos_ref: 0.0,
@@ -38,7 +40,8 @@ fn joint(name: &str, kind: JointKind, body: usize, axis: [f64; 3], pos: [f64; 3]
     }
 }
 
-/// World → base(hinge) → {arm a: a1(hinge), a2(hinge+slide), a3(hinge)}, {arm b: b1(hinge), b2(slide)}.
+/// World → base(hinge) → {arm a: a1(hinge), a2(hinge+slide), a3(hinge) → a4 (welded, carries a site)},
+/// {arm b: b1(hinge), b2(slide)}.
 pub fn tree_model() -> Model {
     use JointKind::*;
     let bodies = vec![
@@ -56,6 +59,7 @@ pub fn tree_model() -> Model {
         body("a3", 3, [0.05, 0.0, 0.25], [0.1, 0.2, 0.3], 1.0, 4..5),
         body("b1", 1, [0.1, -0.2, 0.1], [-0.4, 0.0, 0.0], 2.0, 5..6),
         body("b2", 5, [0.0, 0.1, 0.3], [0.0, -0.5, 0.2], 0.8, 6..7),
+        body("a4", 4, [0.0, 0.05, 0.15], [0.3, 0.0, -0.4], 0.6, 7..7),
     ];
     let joints = vec![
         joint("j_base", Hinge, 1, [0.0, 0.0, 1.0], [0.0, 0.0, 0.0], 0),
@@ -68,7 +72,7 @@ pub fn tree_model() -> Model {
     ];
     let sites = vec![Site {
         name: "tip".into(),
-        body: 4,
+        body: 7,
         pos_body: Vector3::new(0.02, 0.01, 0.2),
         quat_body: UnitQuaternion::from_euler_angles(0.1, 0.0, 0.0),
     }];

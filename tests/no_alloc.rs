@@ -1,0 +1,74 @@
+//! Stepping allocates nothing: after `Engine::new`, `step1`/`step2` (Euler, with joint limits active and implicit
+//! damping), RK4 steps, Jacobians and J̇q̇ make no heap allocation (counted by a global allocator).
+
+use impedance_lab::dynamics::{self, Engine};
+use impedance_lab::mjcf::{LoadOptions, load_file};
+use impedance_lab::model::Integrator;
+use impedance_lab::sim::Simulator;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator unchanged; only counts calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    f();
+    ALLOCATIONS.load(Ordering::Relaxed) - before
+}
+
+#[test]
+fn steps_do_not_allocate() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/baxter/baxter.xml");
+    let mut model = load_file(&path, &LoadOptions::default()).expect("Baxter loads").model;
+    // damping on the arms so the implicit-damping branch of Euler runs too
+    for j in model.joints.iter_mut() {
+        j.damping = 0.1;
+    }
+    for integrator in [Integrator::Euler, Integrator::Rk4] {
+        model.opt.integrator = integrator;
+        let mut engine = Engine::new(model.clone());
+        // push every arm joint hard so several limits are active
+        let ctrl = vec![5.0; model.nu()];
+        let site = model.site_id("right_ee").expect("site");
+        let (mut jacp, mut jacr) = (vec![0.0; 3 * model.nv], vec![0.0; 3 * model.nv]);
+        let mut rows = 0;
+        let n = allocations_during(|| {
+            for _ in 0..2000 {
+                engine.step1();
+                engine.site_jacobian(site, &mut jacp, &mut jacr);
+                let _ = dynamics::site_jacdot_qdot(&engine.model, &engine.data, site);
+                engine.set_ctrl(&ctrl);
+                engine.step2();
+                rows = rows.max(engine.data.limits.n);
+            }
+        });
+        assert!(
+            rows >= 3,
+            "{integrator:?}: the run should press several limits, saw {rows} rows"
+        );
+        assert_eq!(n, 0, "{integrator:?}: {n} heap allocations in 2000 steps");
+    }
+}
