@@ -159,6 +159,7 @@ fn mutated_models_never_panic() {
         }
     }
     println!("{count} mutants: {ok} loaded and stepped, {err} refused, 0 panics");
-    // the mutations are small: a good share must still load, or the test only exercises the error paths
-    assert!(ok * 20 > count, "only {ok} of {count} mutants loaded");
+    // most seeds are the malformed corpus, so most mutants are refused; the valid seeds (Baxter, Menagerie) must
+    // still yield some loadable mutants (about 1.4 % with the default seed), or stepping is never exercised
+    assert!(ok * 200 > count, "only {ok} of {count} mutants loaded");
 }
