@@ -49,10 +49,13 @@ pub fn factor_ltdl(paths: &DofPaths, m: &[f64], diag_add: Option<&[f64]>, ld: &m
 pub fn solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
     let nv = paths.nv();
     // Lᵀ y = b
-    for i in (0..nv).rev() {
+    for i in (1..nv).rev() {
         let xi = x[i];
-        for (l, &j) in ld[paths.row(i)].iter().zip(paths.path(i)).skip(1) {
-            x[j] -= l * xi;
+        if xi != 0.0 {
+            let (row, path) = (&ld[paths.row(i)], paths.path(i));
+            for m in 1..path.len() {
+                x[path[m]] -= row[m] * xi;
+            }
         }
     }
     finish_solve_ltdl(paths, ld, x);
@@ -73,13 +76,12 @@ pub fn half_solve_unit(paths: &DofPaths, ld: &[f64], dof: usize, scale: f64, y: 
 
 /// The second half of a solve: given y = L⁻ᵀ b in `x`, leave x = L⁻¹ D⁻¹ y = M⁻¹ b.
 pub fn finish_solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
-    let nv = paths.nv();
     // D z = y, then L x = z
-    for i in 0..nv {
-        let row = &ld[paths.row(i)];
+    for i in 0..paths.nv() {
+        let (row, path) = (&ld[paths.row(i)], paths.path(i));
         let mut s = x[i] / row[0];
-        for (l, &j) in row.iter().zip(paths.path(i)).skip(1) {
-            s -= l * x[j];
+        for m in 1..path.len() {
+            s -= row[m] * x[path[m]];
         }
         x[i] = s;
     }
