@@ -20,7 +20,7 @@ impl std::fmt::Display for Warning {
 #[derive(Debug, thiserror::Error)]
 pub enum MjcfError {
     /// The file could not be read.
-    #[error("{file}: cannot read: {source}")]
+    #[error("{file}: cannot read the file")]
     Io {
         file: String,
         #[source]
