@@ -7,6 +7,7 @@
 pub mod dynamics;
 pub mod mjcf;
 pub mod model;
+pub mod scenario;
 pub mod sim;
 
 #[cfg(feature = "mujoco")]

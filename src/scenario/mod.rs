@@ -1,0 +1,526 @@
+//! Scenario files: one experiment as editable TOML (serde). A scenario names the model, the duration and output
+//! sample interval, and per arm the initial posture, the end-effector site and the list of controller terms with
+//! their gains and virtual trajectories. The report's experiments are presets in `assets/scenarios/`.
+//!
+//! This module only reads and checks the file (everything that does not need the model); the runner resolves
+//! names against the model and builds the controllers.
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The embedded default model: Impedance Lab's Baxter MJCF.
+pub const BAXTER_XML: &str = include_str!("../../assets/baxter/baxter.xml");
+
+/// The presets, embedded so the binary (and the browser build) carries them: (file name, text).
+pub const PRESETS: &[(&str, &str)] = &[
+    ("fig2.toml", include_str!("../../assets/scenarios/fig2.toml")),
+    ("fig3.toml", include_str!("../../assets/scenarios/fig3.toml")),
+    ("fig4.toml", include_str!("../../assets/scenarios/fig4.toml")),
+    ("fig6.toml", include_str!("../../assets/scenarios/fig6.toml")),
+    (
+        "fig6_swapped.toml",
+        include_str!("../../assets/scenarios/fig6_swapped.toml"),
+    ),
+    ("fig7_osc.toml", include_str!("../../assets/scenarios/fig7_osc.toml")),
+    (
+        "fig7_impedance.toml",
+        include_str!("../../assets/scenarios/fig7_impedance.toml"),
+    ),
+    (
+        "fig7_impedance_swapped.toml",
+        include_str!("../../assets/scenarios/fig7_impedance_swapped.toml"),
+    ),
+    ("fig8.toml", include_str!("../../assets/scenarios/fig8.toml")),
+    (
+        "fig8_task_only.toml",
+        include_str!("../../assets/scenarios/fig8_task_only.toml"),
+    ),
+];
+
+/// A scenario file as written.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// `"baxter"` for the embedded model, else an MJCF path relative to the scenario file.
+    #[serde(default = "default_model")]
+    pub model: String,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Output sample interval (s); every step when absent.
+    #[serde(default)]
+    pub sample_interval: Option<f64>,
+    /// Per arm (`right`, `left`), in name order.
+    pub arms: BTreeMap<String, ArmSpec>,
+}
+
+fn default_model() -> String {
+    "baxter".into()
+}
+
+fn enabled() -> bool {
+    true
+}
+
+/// One arm: where it starts and what controls it.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmSpec {
+    /// Initial joint angles of `s0 s1 e0 e1 w0 w1 w2` (rad); the run starts at rest.
+    pub initial_q: Vec<f64>,
+    /// End-effector site (default `<arm>_ee`).
+    #[serde(default)]
+    pub site: Option<String>,
+    #[serde(default)]
+    pub terms: Vec<TermSpec>,
+}
+
+/// A stiffness or damping: `k` (k·I), `[k1, k2, …]` (diagonal) or a full matrix `[[…], …]` (rows).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Gain {
+    Scalar(f64),
+    Diagonal(Vec<f64>),
+    Full(Vec<Vec<f64>>),
+}
+
+/// One controller term (Eq. 2, 3, 4 or 8) with its gains and target.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum TermSpec {
+    /// Joint-space impedance (Eq. 2).
+    Joint {
+        stiffness: Gain,
+        damping: Gain,
+        target: JointTarget,
+        #[serde(default = "enabled")]
+        enabled: bool,
+    },
+    /// Task-space position impedance (Eq. 3).
+    Position {
+        stiffness: Gain,
+        damping: Gain,
+        target: PointTarget,
+        #[serde(default = "enabled")]
+        enabled: bool,
+    },
+    /// Task-space orientation impedance (Eq. 4), scalar gains.
+    Orientation {
+        stiffness: f64,
+        damping: f64,
+        #[serde(default)]
+        target: OrientationTarget,
+        #[serde(default = "enabled")]
+        enabled: bool,
+    },
+    /// Operational space control (Eq. 8), position part.
+    Osc {
+        stiffness: Gain,
+        damping: Gain,
+        target: PointTarget,
+        /// λ of the optional damped inverse Λ = (J M⁻¹ Jᵀ + λ² I)⁻¹; absent = the exact inverse (the report's).
+        #[serde(default)]
+        damped_lambda: Option<f64>,
+        #[serde(default = "enabled")]
+        enabled: bool,
+    },
+}
+
+/// Virtual joint trajectory q0(t) of the arm's 7 joints.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum JointTarget {
+    /// Hold the initial posture.
+    Initial,
+    Constant {
+        q: Vec<f64>,
+    },
+    /// Minimum jerk (Eq. 6) from `start` (default: the initial posture) to `end`.
+    MinJerk {
+        #[serde(default)]
+        start: Option<Vec<f64>>,
+        end: Vec<f64>,
+        t0: f64,
+        duration: f64,
+    },
+}
+
+/// Virtual end-effector trajectory p0(t) (world frame, m).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PointTarget {
+    /// Hold the end-effector point of the initial posture.
+    Initial,
+    Constant {
+        p: [f64; 3],
+    },
+    /// Minimum jerk (Eq. 6) from `start` (default: the initial point) to `end`, or to start + `end_offset`.
+    MinJerk {
+        #[serde(default)]
+        start: Option<[f64; 3]>,
+        #[serde(default)]
+        end: Option<[f64; 3]>,
+        #[serde(default)]
+        end_offset: Option<[f64; 3]>,
+        t0: f64,
+        duration: f64,
+    },
+    /// Eq. 7 in the YZ plane about `center` = (rx, ry, rz).
+    Circle {
+        center: [f64; 3],
+        radius: f64,
+        omega: f64,
+        #[serde(default)]
+        phase: f64,
+    },
+    /// Vertices visited in order and back to the first, one minimum-jerk edge each.
+    Polygon {
+        vertices: Vec<[f64; 3]>,
+        t0: f64,
+        edge_duration: f64,
+        #[serde(default)]
+        hold: f64,
+    },
+}
+
+/// Desired end-effector orientation R_d.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum OrientationTarget {
+    /// The end-effector orientation at the initial posture.
+    #[default]
+    Initial,
+    /// A rotation matrix, rows.
+    Constant { rotation: [[f64; 3]; 3] },
+}
+
+/// What is wrong with a scenario file: the file, the field (a dotted path such as `arms.right.terms[0].stiffness`)
+/// and what was found.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("{file}: cannot read the file")]
+    Io {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{file}: {message}")]
+    Parse { file: String, message: String },
+    #[error("{file}: {field}: {message}")]
+    Invalid {
+        file: String,
+        field: String,
+        message: String,
+    },
+}
+
+impl Scenario {
+    /// Read and check a scenario file.
+    pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        Scenario::from_toml(&text, &file)
+    }
+
+    /// Parse and check scenario text; `file` names it in errors.
+    pub fn from_toml(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
+        let scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            file: file.to_string(),
+            message: e.to_string(),
+        })?;
+        scenario.check(file)?;
+        Ok(scenario)
+    }
+
+    /// One of the embedded presets by file name (`fig3.toml`) or name (`fig3`).
+    pub fn preset(name: &str) -> Option<Scenario> {
+        let wanted = name.strip_suffix(".toml").unwrap_or(name);
+        PRESETS
+            .iter()
+            .find(|(file, _)| file.strip_suffix(".toml") == Some(wanted))
+            .and_then(|(file, text)| Scenario::from_toml(text, file).ok())
+    }
+
+    /// Checks that need no model: positive duration and sample interval, known arm names, 7-vectors, finite
+    /// numbers, gain shapes, trajectory parameters.
+    fn check(&self, file: &str) -> Result<(), ScenarioError> {
+        let bad = |field: String, message: String| ScenarioError::Invalid {
+            file: file.to_string(),
+            field,
+            message,
+        };
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return Err(bad(
+                "duration".into(),
+                format!("must be a positive number of seconds, got {}", self.duration),
+            ));
+        }
+        if let Some(dt) = self.sample_interval
+            && !(dt.is_finite() && dt > 0.0)
+        {
+            return Err(bad("sample_interval".into(), format!("must be positive, got {dt}")));
+        }
+        if self.arms.is_empty() {
+            return Err(bad(
+                "arms".into(),
+                "no arm is given (expected [arms.right] and/or [arms.left])".into(),
+            ));
+        }
+        for (arm, spec) in &self.arms {
+            let at = format!("arms.{arm}");
+            if arm != "right" && arm != "left" {
+                return Err(bad(at, "unknown arm (expected `right` or `left`)".into()));
+            }
+            check_vector(&spec.initial_q, 7, &format!("{at}.initial_q")).map_err(|(f, m)| bad(f, m))?;
+            for (i, term) in spec.terms.iter().enumerate() {
+                term.check(&format!("{at}.terms[{i}]")).map_err(|(f, m)| bad(f, m))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+type FieldError = (String, String);
+
+fn check_finite(x: f64, field: &str) -> Result<(), FieldError> {
+    if x.is_finite() {
+        Ok(())
+    } else {
+        Err((field.to_string(), format!("must be a finite number, got {x}")))
+    }
+}
+
+fn check_positive(x: f64, field: &str) -> Result<(), FieldError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err((field.to_string(), format!("must be positive, got {x}")))
+    }
+}
+
+fn check_vector(v: &[f64], n: usize, field: &str) -> Result<(), FieldError> {
+    if v.len() != n {
+        return Err((field.to_string(), format!("needs {n} values, got {}", v.len())));
+    }
+    for (i, x) in v.iter().enumerate() {
+        check_finite(*x, &format!("{field}[{i}]"))?;
+    }
+    Ok(())
+}
+
+impl Gain {
+    /// The n×n matrix this gain stands for, checked symmetric positive definite (stiffness) or positive
+    /// semi-definite (`allow_zero`, dampings and stiffnesses that may be switched off with 0).
+    pub fn matrix(&self, n: usize, field: &str) -> Result<nalgebra::DMatrix<f64>, FieldError> {
+        let m = match self {
+            Gain::Scalar(k) => {
+                check_finite(*k, field)?;
+                nalgebra::DMatrix::identity(n, n) * *k
+            }
+            Gain::Diagonal(d) => {
+                check_vector(d, n, field)?;
+                nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(d))
+            }
+            Gain::Full(rows) => {
+                if rows.len() != n {
+                    return Err((field.to_string(), format!("needs {n} rows, got {}", rows.len())));
+                }
+                for (i, row) in rows.iter().enumerate() {
+                    check_vector(row, n, &format!("{field}[{i}]"))?;
+                }
+                nalgebra::DMatrix::from_fn(n, n, |i, j| rows[i][j])
+            }
+        };
+        check_psd(&m, field)?;
+        Ok(m)
+    }
+}
+
+/// Symmetric (to 1e-9 relative) and positive semi-definite: a gain may be zero (a spring switched off), never
+/// negative in any direction.
+fn check_psd(m: &nalgebra::DMatrix<f64>, field: &str) -> Result<(), FieldError> {
+    let scale = m.amax().max(f64::MIN_POSITIVE);
+    if (m - m.transpose()).amax() > 1e-9 * scale {
+        return Err((field.to_string(), "must be symmetric".into()));
+    }
+    let min_eig = m.clone().symmetric_eigenvalues().min();
+    if min_eig < -1e-12 * scale {
+        return Err((
+            field.to_string(),
+            format!("must be positive semi-definite (smallest eigenvalue {min_eig:.6e} < 0)"),
+        ));
+    }
+    Ok(())
+}
+
+impl TermSpec {
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            TermSpec::Joint { .. } => "joint",
+            TermSpec::Position { .. } => "position",
+            TermSpec::Orientation { .. } => "orientation",
+            TermSpec::Osc { .. } => "osc",
+        }
+    }
+
+    fn check(&self, at: &str) -> Result<(), FieldError> {
+        match self {
+            TermSpec::Joint {
+                stiffness,
+                damping,
+                target,
+                ..
+            } => {
+                stiffness.matrix(7, &format!("{at}.stiffness"))?;
+                damping.matrix(7, &format!("{at}.damping"))?;
+                target.check(&format!("{at}.target"))
+            }
+            TermSpec::Position {
+                stiffness,
+                damping,
+                target,
+                ..
+            } => {
+                stiffness.matrix(3, &format!("{at}.stiffness"))?;
+                damping.matrix(3, &format!("{at}.damping"))?;
+                target.check(&format!("{at}.target"))
+            }
+            TermSpec::Osc {
+                stiffness,
+                damping,
+                target,
+                damped_lambda,
+                ..
+            } => {
+                stiffness.matrix(3, &format!("{at}.stiffness"))?;
+                damping.matrix(3, &format!("{at}.damping"))?;
+                if let Some(l) = damped_lambda {
+                    check_positive(*l, &format!("{at}.damped_lambda"))?;
+                }
+                target.check(&format!("{at}.target"))
+            }
+            TermSpec::Orientation {
+                stiffness,
+                damping,
+                target,
+                ..
+            } => {
+                for (x, name) in [(stiffness, "stiffness"), (damping, "damping")] {
+                    if !(x.is_finite() && *x >= 0.0) {
+                        return Err((
+                            format!("{at}.{name}"),
+                            format!("must be a non-negative number, got {x}"),
+                        ));
+                    }
+                }
+                if let OrientationTarget::Constant { rotation } = target {
+                    let r = nalgebra::Matrix3::from_fn(|i, j| rotation[i][j]);
+                    let err = (r.transpose() * r - nalgebra::Matrix3::identity()).amax();
+                    if !(err < 1e-6 && r.determinant() > 0.0) {
+                        return Err((
+                            format!("{at}.target.rotation"),
+                            "must be a rotation matrix (RᵀR = I, det 1)".into(),
+                        ));
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+impl JointTarget {
+    fn check(&self, at: &str) -> Result<(), FieldError> {
+        match self {
+            JointTarget::Initial => Ok(()),
+            JointTarget::Constant { q } => check_vector(q, 7, &format!("{at}.q")),
+            JointTarget::MinJerk {
+                start,
+                end,
+                t0,
+                duration,
+            } => {
+                if let Some(s) = start {
+                    check_vector(s, 7, &format!("{at}.start"))?;
+                }
+                check_vector(end, 7, &format!("{at}.end"))?;
+                check_finite(*t0, &format!("{at}.t0"))?;
+                check_positive(*duration, &format!("{at}.duration"))
+            }
+        }
+    }
+}
+
+impl PointTarget {
+    fn check(&self, at: &str) -> Result<(), FieldError> {
+        match self {
+            PointTarget::Initial => Ok(()),
+            PointTarget::Constant { p } => check_vector(p, 3, &format!("{at}.p")),
+            PointTarget::MinJerk {
+                start,
+                end,
+                end_offset,
+                t0,
+                duration,
+            } => {
+                if let Some(s) = start {
+                    check_vector(s, 3, &format!("{at}.start"))?;
+                }
+                match (end, end_offset) {
+                    (Some(e), None) => check_vector(e, 3, &format!("{at}.end"))?,
+                    (None, Some(o)) => check_vector(o, 3, &format!("{at}.end_offset"))?,
+                    _ => return Err((format!("{at}.end"), "give exactly one of `end` and `end_offset`".into())),
+                }
+                check_finite(*t0, &format!("{at}.t0"))?;
+                check_positive(*duration, &format!("{at}.duration"))
+            }
+            PointTarget::Circle {
+                center,
+                radius,
+                omega,
+                phase,
+            } => {
+                check_vector(center, 3, &format!("{at}.center"))?;
+                if !(radius.is_finite() && *radius >= 0.0) {
+                    return Err((
+                        format!("{at}.radius"),
+                        format!("must be a non-negative length, got {radius}"),
+                    ));
+                }
+                check_finite(*omega, &format!("{at}.omega"))?;
+                check_finite(*phase, &format!("{at}.phase"))
+            }
+            PointTarget::Polygon {
+                vertices,
+                t0,
+                edge_duration,
+                hold,
+            } => {
+                if vertices.len() < 2 {
+                    return Err((
+                        format!("{at}.vertices"),
+                        format!("needs at least 2 vertices, got {}", vertices.len()),
+                    ));
+                }
+                for (i, v) in vertices.iter().enumerate() {
+                    check_vector(v, 3, &format!("{at}.vertices[{i}]"))?;
+                }
+                check_finite(*t0, &format!("{at}.t0"))?;
+                check_positive(*edge_duration, &format!("{at}.edge_duration"))?;
+                if !(hold.is_finite() && *hold >= 0.0) {
+                    return Err((
+                        format!("{at}.hold"),
+                        format!("must be a non-negative duration, got {hold}"),
+                    ));
+                }
+                Ok(())
+            }
+        }
+    }
+}
