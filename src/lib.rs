@@ -7,6 +7,8 @@
 pub mod dynamics;
 pub mod mjcf;
 pub mod model;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod plot;
 pub mod scenario;
 pub mod sim;
 
