@@ -8,6 +8,7 @@ pub mod dynamics;
 pub mod mjcf;
 pub mod model;
 pub mod sim;
+pub mod trajectory;
 
 #[cfg(feature = "mujoco")]
 pub mod mujoco;
