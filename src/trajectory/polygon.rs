@@ -74,11 +74,11 @@ impl Polygon {
             return PointSample::at_rest(Vector3::zeros());
         };
         let slot = self.edge_duration + self.hold.max(0.0);
-        if n < 2 || !(t >= self.t0) || !(slot > 0.0 && slot.is_finite()) {
+        if n < 2 || t.is_nan() || t < self.t0 || !(slot > 0.0 && slot.is_finite()) {
             return PointSample::at_rest(first);
         }
         let k = ((t - self.t0) / slot).floor();
-        if !(k < n as f64) {
+        if k.is_nan() || k >= n as f64 {
             return PointSample::at_rest(first);
         }
         let k = k as usize; // 0 ≤ k < n here.
