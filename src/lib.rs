@@ -11,6 +11,7 @@ pub mod model;
 pub mod plot;
 pub mod scenario;
 pub mod sim;
+pub mod trajectory;
 
 #[cfg(feature = "mujoco")]
 pub mod mujoco;
