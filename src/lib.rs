@@ -2,8 +2,10 @@
 //!
 //! Data flows one way: [`model`] (immutable description, from [`mjcf`]) → [`dynamics`] (kinematics, mass matrix,
 //! bias forces, constraints, integration over a preallocated [`dynamics::Data`]) → [`sim`] (the stepping interface
-//! shared by our engine and the optional MuJoCo backend) → control, rendering and the app (later issues).
+//! shared by our engine and the optional MuJoCo backend) → [`control`] (the impedance and operational space terms,
+//! per arm) → rendering and the app (later issues).
 
+pub mod control;
 pub mod dynamics;
 pub mod mjcf;
 pub mod model;

@@ -1,0 +1,544 @@
+//! The report's controllers, one term per file, superimposed per arm (Eq. 5):
+//!
+//! - [`joint`]: joint-space impedance (Eq. 2),
+//! - [`position`]: position task-space impedance (Eq. 3),
+//! - [`orientation`]: orientation task-space impedance (Eq. 4),
+//! - [`osc`]: operational space control, position part (Eq. 8).
+//!
+//! Each term takes its targets as plain values for the current instant (the scenario runner samples the virtual
+//! trajectories); [`ArmController`] computes the enabled terms of one arm after `step1` into preallocated buffers
+//! and adds their sum to the actuator controls. Terms and gains are plain fields, changed between steps freely;
+//! [`ArmController::validate`] checks the gains of the enabled terms.
+
+pub mod joint;
+pub mod orientation;
+pub mod osc;
+pub mod position;
+
+pub use joint::joint_impedance;
+pub use orientation::{axis_angle, orientation_error, orientation_impedance};
+pub use osc::{OscGains, OscInverse, det_lambda_inv, operational_space};
+pub use position::position_impedance;
+
+use crate::Model;
+use crate::dynamics::{Data, jacobian_site, site_jacdot_qdot};
+use nalgebra::{DMatrix, Matrix3, Vector3};
+
+/// The seven arm joints, in the report's order, after the `<prefix>_`.
+pub const ARM_JOINTS: [&str; 7] = ["s0", "s1", "e0", "e1", "w0", "w1", "w2"];
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ControlError {
+    #[error("arm `{arm}`: the model has no joint `{joint}`")]
+    MissingJoint { arm: String, joint: String },
+    #[error("arm `{arm}`: no motor drives joint `{joint}`")]
+    MissingMotor { arm: String, joint: String },
+    #[error("arm `{arm}`: the model has no site `{site}`")]
+    MissingSite { arm: String, site: String },
+    #[error("{field}: is {rows}×{cols}, expected {n}×{n}")]
+    WrongShape {
+        field: String,
+        rows: usize,
+        cols: usize,
+        n: usize,
+    },
+    #[error("{field}: entry ({i}, {j}) is {value}, not finite")]
+    NonFinite {
+        field: String,
+        i: usize,
+        j: usize,
+        value: f64,
+    },
+    #[error("{field}: not symmetric, ({i}, {j}) = {a} but ({j}, {i}) = {b}")]
+    NotSymmetric {
+        field: String,
+        i: usize,
+        j: usize,
+        a: f64,
+        b: f64,
+    },
+    #[error("{field}: not positive definite (smallest eigenvalue {min_eigenvalue})")]
+    NotPositiveDefinite { field: String, min_eigenvalue: f64 },
+    #[error("{field} = {value}: must be {requirement}")]
+    BadScalar {
+        field: String,
+        value: f64,
+        requirement: &'static str,
+    },
+}
+
+/// A symmetric positive definite gain matrix: finite entries, symmetric to 1e-9 relative to its largest entry,
+/// and a Cholesky factor exists. Errors name `name` and the offending entry or eigenvalue.
+pub fn check_spd(name: &str, m: &DMatrix<f64>) -> Result<(), ControlError> {
+    let (rows, cols) = m.shape();
+    if rows != cols {
+        return Err(ControlError::WrongShape {
+            field: name.into(),
+            rows,
+            cols,
+            n: rows,
+        });
+    }
+    for i in 0..rows {
+        for j in 0..cols {
+            if !m[(i, j)].is_finite() {
+                return Err(ControlError::NonFinite {
+                    field: name.into(),
+                    i,
+                    j,
+                    value: m[(i, j)],
+                });
+            }
+        }
+    }
+    let scale = m.amax();
+    for i in 0..rows {
+        for j in i + 1..cols {
+            let (a, b) = (m[(i, j)], m[(j, i)]);
+            if (a - b).abs() > 1e-9 * scale {
+                return Err(ControlError::NotSymmetric {
+                    field: name.into(),
+                    i,
+                    j,
+                    a,
+                    b,
+                });
+            }
+        }
+    }
+    if m.clone().cholesky().is_none() {
+        let sym = (m + m.transpose()) * 0.5;
+        return Err(ControlError::NotPositiveDefinite {
+            field: name.into(),
+            min_eigenvalue: sym.symmetric_eigenvalues().min(),
+        });
+    }
+    Ok(())
+}
+
+/// [`check_spd`] of a 3×3 matrix.
+pub fn check_spd3(name: &str, m: &Matrix3<f64>) -> Result<(), ControlError> {
+    check_spd(name, &DMatrix::from_iterator(3, 3, m.iter().copied()))
+}
+
+fn check_shape(name: &str, m: &DMatrix<f64>, n: usize) -> Result<(), ControlError> {
+    if m.shape() != (n, n) {
+        return Err(ControlError::WrongShape {
+            field: name.into(),
+            rows: m.nrows(),
+            cols: m.ncols(),
+            n,
+        });
+    }
+    Ok(())
+}
+
+fn check_scalar(name: &str, value: f64, positive: bool) -> Result<(), ControlError> {
+    let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
+    if ok {
+        Ok(())
+    } else {
+        Err(ControlError::BadScalar {
+            field: name.into(),
+            value,
+            requirement: if positive { "finite and > 0" } else { "finite and ≥ 0" },
+        })
+    }
+}
+
+/// One arm: its seven joints' DoFs and qpos addresses, the motors driving them, and its end-effector site.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Arm {
+    pub name: String,
+    pub dofs: Vec<usize>,
+    /// qpos address of each joint (equal to the DoF for the hinges of Baxter).
+    pub qpos: Vec<usize>,
+    pub actuators: Vec<usize>,
+    /// Gear of each motor: ctrl = τ / gear.
+    pub gears: Vec<f64>,
+    pub site: usize,
+}
+
+impl Arm {
+    /// The arm of joints `<prefix>_s0 … <prefix>_w2`, the first motor driving each, and site `site`.
+    pub fn new(model: &Model, prefix: &str, site: &str) -> Result<Arm, ControlError> {
+        let mut arm = Arm {
+            name: prefix.into(),
+            dofs: Vec::with_capacity(7),
+            qpos: Vec::with_capacity(7),
+            actuators: Vec::with_capacity(7),
+            gears: Vec::with_capacity(7),
+            site: 0,
+        };
+        for j in ARM_JOINTS {
+            let joint = format!("{prefix}_{j}");
+            let id = model.joint_id(&joint).ok_or_else(|| ControlError::MissingJoint {
+                arm: prefix.into(),
+                joint: joint.clone(),
+            })?;
+            let act = model
+                .actuators
+                .iter()
+                .position(|a| a.joint == id)
+                .ok_or_else(|| ControlError::MissingMotor {
+                    arm: prefix.into(),
+                    joint: joint.clone(),
+                })?;
+            arm.dofs.push(model.joints[id].dof);
+            arm.qpos.push(model.joints[id].qpos_adr);
+            arm.actuators.push(act);
+            arm.gears.push(model.actuators[act].gear);
+        }
+        arm.site = model.site_id(site).ok_or_else(|| ControlError::MissingSite {
+            arm: prefix.into(),
+            site: site.into(),
+        })?;
+        Ok(arm)
+    }
+
+    /// Number of arm joints (7).
+    pub fn n(&self) -> usize {
+        self.dofs.len()
+    }
+}
+
+/// The superimposed terms (Eq. 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TermKind {
+    Joint = 0,
+    Position = 1,
+    Orientation = 2,
+    OperationalSpace = 3,
+}
+
+impl TermKind {
+    pub const ALL: [TermKind; 4] = [
+        TermKind::Joint,
+        TermKind::Position,
+        TermKind::Orientation,
+        TermKind::OperationalSpace,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            TermKind::Joint => "joint",
+            TermKind::Position => "position",
+            TermKind::Orientation => "orientation",
+            TermKind::OperationalSpace => "osc",
+        }
+    }
+}
+
+/// A task-space target at one instant: position, velocity, acceleration (world frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointTarget {
+    pub p: Vector3<f64>,
+    pub v: Vector3<f64>,
+    pub a: Vector3<f64>,
+}
+
+/// Every term's target at the current instant, as the scenario runner samples it: q₀, q̇₀ on the arm's joints (in
+/// [`ARM_JOINTS`] order), p₀, ṗ₀, p̈₀ of the site, R_d (world).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Targets<'a> {
+    pub q0: &'a [f64],
+    pub qd0: &'a [f64],
+    pub p0: Vector3<f64>,
+    pub v0: Vector3<f64>,
+    pub a0: Vector3<f64>,
+    pub r_d: Matrix3<f64>,
+}
+
+impl Targets<'_> {
+    pub fn point(&self) -> PointTarget {
+        PointTarget {
+            p: self.p0,
+            v: self.v0,
+            a: self.a0,
+        }
+    }
+}
+
+/// What the task-space terms read of the end-effector site at the current state (after `step1`).
+#[derive(Debug, Clone, Copy)]
+pub struct SiteState<'a> {
+    /// Position, velocity ṗ = J_p q̇ (all DoFs), orientation R_c, angular velocity ω = J_ω q̇.
+    pub p: Vector3<f64>,
+    pub v: Vector3<f64>,
+    pub r: Matrix3<f64>,
+    pub omega: Vector3<f64>,
+    /// J̇q̇ of the position (zero unless asked for).
+    pub jdot_qdot: Vector3<f64>,
+    /// The site's 3×nv row-major position and angular Jacobians.
+    pub jacp: &'a [f64],
+    pub jacr: &'a [f64],
+    /// The arm's DoFs: the columns the torques go to.
+    pub dofs: &'a [usize],
+}
+
+impl<'a> SiteState<'a> {
+    /// Fill `jacp`, `jacr` (3·nv each) for `site` and read its state; J̇q̇ only when `with_jdot_qdot`.
+    pub fn compute(
+        model: &Model,
+        data: &Data,
+        site: usize,
+        dofs: &'a [usize],
+        with_jdot_qdot: bool,
+        jacp: &'a mut [f64],
+        jacr: &'a mut [f64],
+    ) -> SiteState<'a> {
+        jacobian_site(model, data, site, jacp, jacr);
+        let (jacp, jacr) = (&*jacp, &*jacr);
+        SiteState {
+            p: data.site_xpos[site],
+            v: j_times(jacp, &data.qvel),
+            r: data.site_xmat[site],
+            omega: j_times(jacr, &data.qvel),
+            jdot_qdot: if with_jdot_qdot {
+                site_jacdot_qdot(model, data, site).0
+            } else {
+                Vector3::zeros()
+            },
+            jacp,
+            jacr,
+            dofs,
+        }
+    }
+}
+
+/// J x of a 3×nv row-major J and x of length nv.
+pub fn j_times(jac: &[f64], x: &[f64]) -> Vector3<f64> {
+    let nv = x.len();
+    Vector3::from_fn(|r, _| jac[r * nv..(r + 1) * nv].iter().zip(x).map(|(a, b)| a * b).sum())
+}
+
+/// τ_k = (Jᵀ f)_{dofs[k]}: the transpose of a 3×nv row-major J, restricted to the columns `dofs`.
+pub fn jt_times(jac: &[f64], dofs: &[usize], f: &Vector3<f64>, tau: &mut [f64]) {
+    let nv = jac.len() / 3;
+    for (t, &d) in tau.iter_mut().zip(dofs) {
+        *t = jac[d] * f[0] + jac[nv + d] * f[1] + jac[2 * nv + d] * f[2];
+    }
+}
+
+/// Joint gains (n×n): K_q, B_q.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointGains {
+    pub stiffness: DMatrix<f64>,
+    pub damping: DMatrix<f64>,
+}
+
+/// Position gains (3×3): K_p, B_p.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PositionGains {
+    pub stiffness: Matrix3<f64>,
+    pub damping: Matrix3<f64>,
+}
+
+/// Orientation gains: k_θ, b_θ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrientationGains {
+    pub stiffness: f64,
+    pub damping: f64,
+}
+
+/// The gains of every term of one arm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gains {
+    pub joint: JointGains,
+    pub position: PositionGains,
+    pub orientation: OrientationGains,
+    pub osc: OscGains,
+}
+
+impl Gains {
+    /// All zero (n arm joints), OSC exact.
+    pub fn zero(n: usize) -> Self {
+        Self {
+            joint: JointGains {
+                stiffness: DMatrix::zeros(n, n),
+                damping: DMatrix::zeros(n, n),
+            },
+            position: PositionGains {
+                stiffness: Matrix3::zeros(),
+                damping: Matrix3::zeros(),
+            },
+            orientation: OrientationGains {
+                stiffness: 0.0,
+                damping: 0.0,
+            },
+            osc: OscGains::zero(),
+        }
+    }
+}
+
+/// What the controller saw at the last [`ArmController::compute`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Diagnostics {
+    /// Site position, velocity ṗ, orientation R_c.
+    pub p: Vector3<f64>,
+    pub v: Vector3<f64>,
+    pub r_c: Matrix3<f64>,
+    /// Angle of R_cᵀ R_d and ‖R_cᵀ R_d − I‖ (Frobenius).
+    pub theta: f64,
+    pub ori_err: f64,
+    /// det(J M⁻¹ Jᵀ) of the site's position Jacobian.
+    pub det_lambda_inv: f64,
+}
+
+/// One arm's superimposed controller (Eq. 5): τ = Σ of the enabled terms, on the arm's motors.
+#[derive(Debug, Clone)]
+pub struct ArmController {
+    pub arm: Arm,
+    /// Which terms are on, indexed by `TermKind as usize`.
+    pub enabled: [bool; 4],
+    pub gains: Gains,
+    /// Each term's torque on the arm's joints (n each; zero when disabled), indexed by `TermKind as usize`.
+    pub tau_terms: [Vec<f64>; 4],
+    /// Their sum.
+    pub tau: Vec<f64>,
+    pub diagnostics: Diagnostics,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    jacp: Vec<f64>,
+    jacr: Vec<f64>,
+    scratch: Vec<f64>,
+}
+
+impl ArmController {
+    /// All terms off, zero gains, buffers sized for `nv` DoFs.
+    pub fn new(arm: Arm, nv: usize) -> Self {
+        let n = arm.n();
+        Self {
+            arm,
+            enabled: [false; 4],
+            gains: Gains::zero(n),
+            tau_terms: std::array::from_fn(|_| vec![0.0; n]),
+            tau: vec![0.0; n],
+            diagnostics: Diagnostics {
+                p: Vector3::zeros(),
+                v: Vector3::zeros(),
+                r_c: Matrix3::identity(),
+                theta: 0.0,
+                ori_err: 0.0,
+                det_lambda_inv: 0.0,
+            },
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            jacp: vec![0.0; 3 * nv],
+            jacr: vec![0.0; 3 * nv],
+            scratch: vec![0.0; nv],
+        }
+    }
+
+    pub fn is_enabled(&self, term: TermKind) -> bool {
+        self.enabled[term as usize]
+    }
+
+    pub fn set_enabled(&mut self, term: TermKind, on: bool) {
+        self.enabled[term as usize] = on;
+    }
+
+    pub fn term(&self, term: TermKind) -> &[f64] {
+        &self.tau_terms[term as usize]
+    }
+
+    /// Check the gains of the enabled terms: matrices of the right size, symmetric positive definite; k_θ > 0,
+    /// b_θ ≥ 0; a damped OSC λ > 0. Errors name the field, e.g. `right.joint.stiffness`.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        let name = |s: &str| format!("{}.{s}", self.arm.name);
+        let g = &self.gains;
+        if self.is_enabled(TermKind::Joint) {
+            for (field, m) in [
+                ("joint.stiffness", &g.joint.stiffness),
+                ("joint.damping", &g.joint.damping),
+            ] {
+                check_shape(&name(field), m, self.arm.n())?;
+                check_spd(&name(field), m)?;
+            }
+        }
+        if self.is_enabled(TermKind::Position) {
+            check_spd3(&name("position.stiffness"), &g.position.stiffness)?;
+            check_spd3(&name("position.damping"), &g.position.damping)?;
+        }
+        if self.is_enabled(TermKind::Orientation) {
+            check_scalar(&name("orientation.stiffness"), g.orientation.stiffness, true)?;
+            check_scalar(&name("orientation.damping"), g.orientation.damping, false)?;
+        }
+        if self.is_enabled(TermKind::OperationalSpace) {
+            check_spd3(&name("osc.stiffness"), &g.osc.stiffness)?;
+            check_spd3(&name("osc.damping"), &g.osc.damping)?;
+            if let OscInverse::Damped { lambda } = g.osc.inverse {
+                check_scalar(&name("osc.inverse.lambda"), lambda, true)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// After `step1`: the diagnostics, every enabled term's torque and their sum; no allocation.
+    pub fn compute(&mut self, model: &Model, data: &Data, targets: &Targets) {
+        let n = self.arm.n();
+        debug_assert!(targets.q0.len() == n && targets.qd0.len() == n);
+        for k in 0..n {
+            self.q[k] = data.qpos[self.arm.qpos[k]];
+            self.qd[k] = data.qvel[self.arm.dofs[k]];
+        }
+        let with_osc = self.enabled[TermKind::OperationalSpace as usize];
+        let site = SiteState::compute(
+            model,
+            data,
+            self.arm.site,
+            &self.arm.dofs,
+            with_osc,
+            &mut self.jacp,
+            &mut self.jacr,
+        );
+        let (theta, _) = orientation::orientation_error_axis(&site.r, &targets.r_d);
+        self.diagnostics = Diagnostics {
+            p: site.p,
+            v: site.v,
+            r_c: site.r,
+            theta,
+            ori_err: orientation_error(&site.r, &targets.r_d),
+            det_lambda_inv: det_lambda_inv(data, site.jacp, &mut self.scratch),
+        };
+        let g = &self.gains;
+        let point = targets.point();
+        for term in TermKind::ALL {
+            let tau = &mut self.tau_terms[term as usize];
+            if !self.enabled[term as usize] {
+                tau.fill(0.0);
+                continue;
+            }
+            match term {
+                TermKind::Joint => joint_impedance(
+                    &g.joint.stiffness,
+                    &g.joint.damping,
+                    targets.q0,
+                    &self.q,
+                    targets.qd0,
+                    &self.qd,
+                    tau,
+                ),
+                TermKind::Position => {
+                    position_impedance(&g.position.stiffness, &g.position.damping, &point, &site, tau);
+                }
+                TermKind::Orientation => {
+                    orientation_impedance(g.orientation.stiffness, g.orientation.damping, &targets.r_d, &site, tau);
+                }
+                TermKind::OperationalSpace => {
+                    operational_space(data, &site, &g.osc, &point, &mut self.scratch, tau);
+                }
+            }
+        }
+        for k in 0..n {
+            self.tau[k] = self.tau_terms.iter().map(|t| t[k]).sum();
+        }
+    }
+
+    /// Add this arm's torques into the actuator controls: ctrl[actuators[k]] += τ_k / gear_k.
+    pub fn apply(&self, ctrl: &mut [f64]) {
+        for ((&a, &g), t) in self.arm.actuators.iter().zip(&self.arm.gears).zip(&self.tau) {
+            ctrl[a] += t / g;
+        }
+    }
+}
