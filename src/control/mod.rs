@@ -542,3 +542,50 @@ impl ArmController {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn term_names() {
+        let names: Vec<&str> = TermKind::ALL.iter().map(|t| t.name()).collect();
+        assert_eq!(names, ["joint", "position", "orientation", "osc"]);
+        assert!(TermKind::ALL.iter().enumerate().all(|(i, &t)| t as usize == i));
+    }
+
+    #[test]
+    fn check_spd_tolerates_rounding_but_not_asymmetry() {
+        let mut m = DMatrix::from_diagonal_element(3, 3, 100.0);
+        m[(0, 1)] = 1.0;
+        m[(1, 0)] = 1.0 + 1e-9;
+        check_spd("k", &m).expect("asymmetry 1e-11 relative");
+        m[(1, 0)] = 1.0 + 1e-6;
+        assert!(matches!(check_spd("k", &m), Err(ControlError::NotSymmetric { .. })));
+        let e = check_spd("k", &DMatrix::zeros(2, 3)).unwrap_err();
+        assert_eq!(e.to_string(), "k: is 2×3, expected 2×2");
+        let e = check_spd3(
+            "x.position.damping",
+            &Matrix3::from_diagonal(&Vector3::new(1.0, -3.0, 2.0)),
+        )
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "x.position.damping: not positive definite (smallest eigenvalue -3)"
+        );
+        let e = check_spd3("x.position.damping", &Matrix3::from_diagonal_element(f64::INFINITY)).unwrap_err();
+        assert_eq!(e.to_string(), "x.position.damping: entry (0, 0) is inf, not finite");
+    }
+
+    #[test]
+    fn scalar_gains() {
+        assert!(check_scalar("k", 1.0, true).is_ok() && check_scalar("b", 0.0, false).is_ok());
+        assert!(check_scalar("k", 0.0, true).is_err() && check_scalar("b", f64::NAN, false).is_err());
+        assert_eq!(
+            check_scalar("right.orientation.stiffness", -2.0, true)
+                .unwrap_err()
+                .to_string(),
+            "right.orientation.stiffness = -2: must be finite and > 0"
+        );
+    }
+}

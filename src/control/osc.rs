@@ -11,7 +11,8 @@ pub enum OscInverse {
     /// The plain inverse, as in the report: it grows without bound near a singularity, and when J M⁻¹ Jᵀ is
     /// exactly singular Λ (hence the force) is NaN — left for the runner's divergence check to catch.
     Exact,
-    /// Damped least squares: Λ = (J M⁻¹ Jᵀ + λ² I)⁻¹, λ > 0 (m/s² per N scale; not in the report).
+    /// Damped least squares: Λ = (J M⁻¹ Jᵀ + λ² I)⁻¹, λ > 0 (λ² in the units of J M⁻¹ Jᵀ, 1/kg; not in the
+    /// report).
     Damped { lambda: f64 },
 }
 
