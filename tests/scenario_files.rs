@@ -110,7 +110,7 @@ fn bad_inputs_name_file_field_and_value() {
         (
             "stiffness = 5.0",
             "stiffness = -5.0",
-            &["arms.right.terms[0].stiffness", "semi-definite"],
+            &["arms.right.terms[0].stiffness", "positive definite", "-5"],
         ),
         (
             "stiffness = 5.0",
@@ -120,7 +120,7 @@ fn bad_inputs_name_file_field_and_value() {
         (
             "damping = 1.0",
             "damping = [1, 1, 1, 1, 1, 1, -0.5]",
-            &["terms[0].damping", "semi-definite"],
+            &["terms[0].damping", "positive definite"],
         ),
         ("kind = \"joint\"", "kind = \"spring\"", &["unknown variant", "spring"]),
         (
@@ -168,7 +168,7 @@ fn non_symmetric_and_indefinite_full_gains_are_refused() {
         "{msg}"
     );
     let msg = error_of(&position("[[1, 2, 0], [2, 1, 0], [0, 0, 1]]"));
-    assert!(msg.contains("semi-definite") && msg.contains("-1"), "{msg}");
+    assert!(msg.contains("positive definite") && msg.contains("-1"), "{msg}");
     Scenario::from_toml(&position("[[2, 1, 0], [1, 2, 0], [0, 0, 1]]"), "ok.toml").expect("SPD full gain");
     let msg = error_of(&position("[[1, 0], [0, 1]]"));
     assert!(msg.contains("3 rows"), "{msg}");

@@ -315,8 +315,8 @@ fn check_vector(v: &[f64], n: usize, field: &str) -> Result<(), FieldError> {
 }
 
 impl Gain {
-    /// The n×n matrix this gain stands for, checked symmetric positive definite (stiffness) or positive
-    /// semi-definite (`allow_zero`, dampings and stiffnesses that may be switched off with 0).
+    /// The n×n matrix this gain stands for, checked symmetric positive definite ([`crate::control::check_spd`]); a
+    /// term is switched off with `enabled = false`, not with a zero gain.
     pub fn matrix(&self, n: usize, field: &str) -> Result<nalgebra::DMatrix<f64>, FieldError> {
         let m = match self {
             Gain::Scalar(k) => {
@@ -337,26 +337,14 @@ impl Gain {
                 nalgebra::DMatrix::from_fn(n, n, |i, j| rows[i][j])
             }
         };
-        check_psd(&m, field)?;
+        crate::control::check_spd(field, &m).map_err(|e| {
+            // the control error starts with the field name already
+            let message = e.to_string();
+            let message = message.strip_prefix(&format!("{field}: ")).unwrap_or(&message).to_string();
+            (field.to_string(), message)
+        })?;
         Ok(m)
     }
-}
-
-/// Symmetric (to 1e-9 relative) and positive semi-definite: a gain may be zero (a spring switched off), never
-/// negative in any direction.
-fn check_psd(m: &nalgebra::DMatrix<f64>, field: &str) -> Result<(), FieldError> {
-    let scale = m.amax().max(f64::MIN_POSITIVE);
-    if (m - m.transpose()).amax() > 1e-9 * scale {
-        return Err((field.to_string(), "must be symmetric".into()));
-    }
-    let min_eig = m.clone().symmetric_eigenvalues().min();
-    if min_eig < -1e-12 * scale {
-        return Err((
-            field.to_string(),
-            format!("must be positive semi-definite (smallest eigenvalue {min_eig:.6e} < 0)"),
-        ));
-    }
-    Ok(())
 }
 
 impl TermSpec {
