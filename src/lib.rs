@@ -10,9 +10,12 @@ pub mod dynamics;
 pub mod mjcf;
 pub mod model;
 #[cfg(not(target_arch = "wasm32"))]
+pub mod output;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod plot;
 pub mod scenario;
 pub mod sim;
+pub mod simulation;
 pub mod trajectory;
 
 #[cfg(feature = "mujoco")]

@@ -1,12 +1,16 @@
-//! `impedance-lab` command line. For now: `info MODEL.xml` describes a model as our loader compiles it.
+//! `impedance-lab` command line: `info` describes a model, `run` runs a scenario headless, `figures` runs every
+//! preset, `bench` measures the engine.
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use impedance_lab::dynamics::Engine;
 use impedance_lab::mjcf::{LoadOptions, load_file};
 use impedance_lab::model::{JointKind, Model};
+use impedance_lab::output::write_run;
+use impedance_lab::scenario::{PRESETS, Scenario};
 use impedance_lab::sim::Simulator;
-use std::path::PathBuf;
+use impedance_lab::simulation::{Simulation, Summary};
+use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
 #[command(
@@ -28,6 +32,25 @@ enum Command {
         /// Directory to resolve mesh files against (overrides the model's meshdir)
         #[arg(long)]
         meshes: Option<PathBuf>,
+    },
+    /// Run a scenario headless: trajectory.csv, summary.json and PNG plots in --out.
+    Run {
+        /// Scenario file, or the name of a preset (fig2, fig3, fig4, fig6, fig6_swapped, fig7_osc, ...)
+        scenario: String,
+        /// Output directory
+        #[arg(long)]
+        out: PathBuf,
+        /// Record a row every N steps (default: the scenario's sample_interval)
+        #[arg(long)]
+        every: Option<usize>,
+    },
+    /// Run every preset into --out/<name>/ and write an index (index.md) showing all plots.
+    Figures {
+        #[arg(long)]
+        out: PathBuf,
+        /// Record a row every N steps (default: each scenario's sample_interval)
+        #[arg(long)]
+        every: Option<usize>,
     },
     /// Step a model with zero torque and print simulation steps per second (wall clock).
     Bench {
@@ -56,6 +79,59 @@ fn main() -> anyhow::Result<()> {
                 }
             }
         }
+        Command::Run { scenario, out, every } => {
+            let mut sim = open_scenario(&scenario)?;
+            let bar = progress_bar(sim.total_steps() as u64, &sim.scenario.name);
+            let summary = run_into(&mut sim, &out, every, &bar)?;
+            bar.finish_and_clear();
+            report(&summary, &out);
+        }
+        Command::Figures { out, every } => {
+            let mut index = String::from(
+                "# Impedance Lab: the report's figures\n\nEvery preset in `assets/scenarios/`, run headless by `impedance-lab figures`.\n",
+            );
+            let total: u64 = PRESETS.len() as u64;
+            let bar = progress_bar(total, "presets");
+            for (file, _) in PRESETS {
+                let name = file.trim_end_matches(".toml");
+                let mut sim = open_scenario(name)?;
+                bar.set_message(name.to_string());
+                let dir = out.join(name);
+                let hidden = indicatif::ProgressBar::hidden();
+                let summary = run_into(&mut sim, &dir, every, &hidden)?;
+                bar.inc(1);
+                index.push_str(&format!("\n## {name}\n\n{}\n\n", sim.scenario.description));
+                match &summary.unstable {
+                    Some(d) => index.push_str(&format!("**Diverged** at t = {:.3} s: {d}\n\n", d.time_s)),
+                    None => index.push_str(&format!("Completed {} s.\n\n", summary.simulated_s)),
+                }
+                for (arm, a) in &summary.arms {
+                    if let Some(e) = a.task_error {
+                        index.push_str(&format!("- {arm}: task error RMS {:.4} m, max {:.4} m\n", e.rms, e.max));
+                    }
+                    if !a.per_period_drift_rad.is_empty() {
+                        let d: Vec<String> = a.per_period_drift_rad.iter().map(|d| format!("{d:.2e}")).collect();
+                        index.push_str(&format!("- {arm}: joint drift per period {} rad\n", d.join(", ")));
+                    }
+                }
+                index.push('\n');
+                let mut pngs: Vec<_> = std::fs::read_dir(&dir)?
+                    .flatten()
+                    .map(|e| e.path())
+                    .filter(|p| p.extension().is_some_and(|e| e == "png"))
+                    .collect();
+                pngs.sort();
+                for png in pngs {
+                    if let Some(f) = png.file_name().and_then(|f| f.to_str()) {
+                        index.push_str(&format!("![{name} {f}]({name}/{f})\n"));
+                    }
+                }
+            }
+            bar.finish_and_clear();
+            let path = out.join("index.md");
+            std::fs::write(&path, index).with_context(|| format!("writing {}", path.display()))?;
+            println!("{} presets → {}", total, path.display());
+        }
         Command::Bench { model, steps } => {
             let loaded =
                 load_file(&model, &LoadOptions::default()).with_context(|| format!("loading {}", model.display()))?;
@@ -73,6 +149,71 @@ fn main() -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// A scenario file, or a preset by name.
+fn open_scenario(arg: &str) -> anyhow::Result<Simulation> {
+    let path = Path::new(arg);
+    if path.is_file() {
+        let scenario = Scenario::from_file(path)?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Ok(Simulation::new(scenario, arg, base)?)
+    } else if let Some(scenario) = Scenario::preset(arg) {
+        let file = format!("assets/scenarios/{}.toml", scenario.name);
+        Ok(Simulation::new(scenario, &file, Path::new("."))?)
+    } else {
+        let names: Vec<&str> = PRESETS.iter().map(|(f, _)| f.trim_end_matches(".toml")).collect();
+        anyhow::bail!("{arg}: no such scenario file, and not a preset ({})", names.join(", "))
+    }
+}
+
+fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg:>24} [{bar:40}] {pos}/{len} ({elapsed})") {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_message(what.to_string());
+    bar
+}
+
+/// Run and write the outputs; the run's own divergence is a result, not an error.
+fn run_into(
+    sim: &mut Simulation,
+    out: &Path,
+    every: Option<usize>,
+    bar: &indicatif::ProgressBar,
+) -> anyhow::Result<Summary> {
+    let every = sim.record_every(every);
+    let (rec, summary) = sim.run(every, |done| bar.set_position(done as u64));
+    write_run(out, sim, &rec, &summary).with_context(|| format!("writing the outputs of {}", sim.file))?;
+    Ok(summary)
+}
+
+fn report(summary: &Summary, out: &Path) {
+    match &summary.unstable {
+        Some(d) => println!(
+            "{}: DIVERGED at t = {:.4} s — {d}; rows up to then are kept",
+            summary.scenario, d.time_s
+        ),
+        None => println!(
+            "{}: completed {} s ({} steps)",
+            summary.scenario, summary.simulated_s, summary.steps
+        ),
+    }
+    for (arm, a) in &summary.arms {
+        let mut line = format!(
+            "  {arm}: max |τ| {:.3} N·m, min det(Λ⁻¹) {:.3e}",
+            a.max_abs_torque_nm, a.min_det_lambda_inv
+        );
+        if let Some(e) = a.task_error {
+            line.push_str(&format!(", task error RMS {:.4} m / max {:.4} m", e.rms, e.max));
+        }
+        if let Some(e) = a.final_joint_error_rad {
+            line.push_str(&format!(", final joint error {e:.2e} rad"));
+        }
+        println!("{line}");
+    }
+    println!("  outputs in {}", out.display());
 }
 
 fn describe(m: &Model) -> String {

@@ -124,10 +124,12 @@ pub fn line_plot(
         } else {
             chart.draw_series(LineSeries::new(points, style))
         };
-        drawn
-            .map_err(|e| err(&e))?
-            .label(s.label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
+        let drawn = drawn.map_err(|e| err(&e))?;
+        if !s.label.is_empty() {
+            drawn
+                .label(s.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
+        }
     }
     if series.iter().any(|s| !s.label.is_empty()) {
         chart

@@ -340,7 +340,10 @@ impl Gain {
         crate::control::check_spd(field, &m).map_err(|e| {
             // the control error starts with the field name already
             let message = e.to_string();
-            let message = message.strip_prefix(&format!("{field}: ")).unwrap_or(&message).to_string();
+            let message = message
+                .strip_prefix(&format!("{field}: "))
+                .unwrap_or(&message)
+                .to_string();
             (field.to_string(), message)
         })?;
         Ok(m)

@@ -1,0 +1,510 @@
+//! A scenario running: the model, the engine, and per arm a controller (the superposition of its terms, Eq. 5) fed
+//! by the sampled virtual trajectories. Each step runs in MuJoCo's split order: `step1` (kinematics, M, bias at
+//! time t) → targets at t → every term's torque → controls → `step2` (integrate), and a diverging run is caught
+//! after the step that went bad.
+//!
+//! [`record`] turns steps into the rows of `trajectory.csv`; [`summary`] accumulates `summary.json`.
+
+pub mod record;
+pub mod summary;
+
+pub use record::Recorder;
+pub use summary::{Summary, SummaryBuilder};
+
+use crate::control::{Arm, ArmController, ControlError, OscInverse, Targets, TermKind};
+use crate::dynamics::Engine;
+use crate::mjcf::{LoadOptions, MjcfError, load_file, load_str};
+use crate::scenario::{BAXTER_XML, JointTarget, OrientationTarget, PointTarget, Scenario, ScenarioError, TermSpec};
+use crate::sim::Simulator;
+use crate::trajectory::{JointTrajectory, PointSample, PointTrajectory, Polygon, TrajectoryError};
+use nalgebra::{Matrix3, Vector3};
+use std::path::Path;
+
+#[derive(Debug, thiserror::Error)]
+pub enum SimulationError {
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    #[error("{file}: model: {source}")]
+    Model {
+        file: String,
+        #[source]
+        source: Box<MjcfError>,
+    },
+    #[error("{file}: {field}: {source}")]
+    Control {
+        file: String,
+        field: String,
+        #[source]
+        source: ControlError,
+    },
+    #[error("{file}: {field}: {source}")]
+    Trajectory {
+        file: String,
+        field: String,
+        #[source]
+        source: TrajectoryError,
+    },
+    #[error("{file}: {field}: {message}")]
+    Invalid {
+        file: String,
+        field: String,
+        message: String,
+    },
+}
+
+/// Why a run stopped early: when, what the engine saw, and which term pushed hardest at that moment.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Divergence {
+    pub time_s: f64,
+    /// The engine's account (first bad acceleration).
+    pub message: String,
+    /// `<arm>.<term>` with the largest |τ| at the last control, and that torque.
+    pub term: String,
+    pub term_max_abs_torque_nm: f64,
+}
+
+impl std::fmt::Display for Divergence {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}; largest torque from the {} term ({:.3e} N·m)",
+            self.message, self.term, self.term_max_abs_torque_nm
+        )
+    }
+}
+
+/// One arm's controller and its sampled targets.
+#[derive(Debug, Clone)]
+pub struct ArmRun {
+    pub controller: ArmController,
+    /// The terms this scenario configures, in the file's order (enabled or not).
+    pub terms: Vec<TermKind>,
+    pub joint_target: JointTrajectory,
+    pub point_target: PointTrajectory,
+    pub r_d: Matrix3<f64>,
+    /// Targets at the current step.
+    pub q0: Vec<f64>,
+    pub qd0: Vec<f64>,
+    qdd0: Vec<f64>,
+    pub p0: PointSample,
+}
+
+impl ArmRun {
+    pub fn name(&self) -> &str {
+        &self.controller.arm.name
+    }
+    pub fn has(&self, term: TermKind) -> bool {
+        self.terms.contains(&term)
+    }
+    /// Whether a task-space position target is in use (position impedance or operational space control).
+    pub fn has_point_target(&self) -> bool {
+        self.has(TermKind::Position) || self.has(TermKind::OperationalSpace)
+    }
+}
+
+/// A running scenario.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    pub scenario: Scenario,
+    /// Where the scenario came from, for messages.
+    pub file: String,
+    pub engine: Engine,
+    pub arms: Vec<ArmRun>,
+    ctrl: Vec<f64>,
+    /// Set once the run has diverged; further steps do nothing.
+    pub divergence: Option<Divergence>,
+}
+
+/// The engine's model for a scenario: the embedded Baxter, or an MJCF file relative to the scenario's directory.
+fn load_model(scenario: &Scenario, file: &str, base_dir: &Path) -> Result<crate::Model, SimulationError> {
+    let loaded = if scenario.model == "baxter" {
+        load_str(
+            BAXTER_XML,
+            "assets/baxter/baxter.xml",
+            Path::new("assets/baxter"),
+            &LoadOptions::default(),
+        )
+    } else {
+        load_file(&base_dir.join(&scenario.model), &LoadOptions::default())
+    };
+    loaded.map(|l| l.model).map_err(|e| SimulationError::Model {
+        file: file.to_string(),
+        source: Box::new(e),
+    })
+}
+
+impl Simulation {
+    /// Build a scenario: load its model, place the arms at their initial postures (at rest), resolve sites and
+    /// joints, and set up every term. `file` names the scenario in messages; `base_dir` resolves a model path.
+    pub fn new(scenario: Scenario, file: &str, base_dir: &Path) -> Result<Simulation, SimulationError> {
+        let model = load_model(&scenario, file, base_dir)?;
+        let mut engine = Engine::new(model.clone());
+        // initial posture: the arms' joints as given, everything else at qpos0, at rest
+        let mut qpos = model.qpos0();
+        let mut arms_built = Vec::new();
+        for (name, spec) in &scenario.arms {
+            let site = spec.site.clone().unwrap_or_else(|| format!("{name}_ee"));
+            let arm = Arm::new(&model, name, &site).map_err(|source| SimulationError::Control {
+                file: file.to_string(),
+                field: format!("arms.{name}"),
+                source,
+            })?;
+            for (k, &adr) in arm.qpos.iter().enumerate() {
+                qpos[adr] = spec.initial_q[k];
+            }
+            arms_built.push(arm);
+        }
+        engine.set_state(0.0, &qpos, &vec![0.0; model.nv]);
+        let mut arms = Vec::new();
+        for ((name, spec), arm) in scenario.arms.iter().zip(arms_built) {
+            arms.push(build_arm(&engine, file, name, spec, arm)?);
+        }
+        let ctrl = vec![0.0; model.nu()];
+        let mut sim = Simulation {
+            scenario,
+            file: file.to_string(),
+            engine,
+            arms,
+            ctrl,
+            divergence: None,
+        };
+        sim.sample_targets();
+        Ok(sim)
+    }
+
+    /// A preset by name (`fig3`), on the embedded model.
+    pub fn preset(name: &str) -> Option<Simulation> {
+        let scenario = Scenario::preset(name)?;
+        let file = format!("assets/scenarios/{}.toml", scenario.name);
+        Simulation::new(scenario, &file, Path::new(".")).ok()
+    }
+
+    pub fn time(&self) -> f64 {
+        self.engine.time()
+    }
+
+    /// Number of steps the scenario's duration takes.
+    pub fn total_steps(&self) -> usize {
+        (self.scenario.duration / self.engine.model.opt.timestep_s).round() as usize
+    }
+
+    fn sample_targets(&mut self) {
+        let t = self.engine.time();
+        for arm in &mut self.arms {
+            arm.joint_target.sample(t, &mut arm.q0, &mut arm.qd0, &mut arm.qdd0);
+            arm.p0 = arm.point_target.sample(t);
+        }
+    }
+
+    /// First half of a step: `step1` at time t, sample the targets at t, compute every term and set the controls.
+    /// After it, the state, the targets and each term's torque all refer to time t (what a recorder writes).
+    pub fn control(&mut self) {
+        self.engine.step1();
+        self.sample_targets();
+        self.ctrl.fill(0.0);
+        let (model, data) = (&self.engine.model, &self.engine.data);
+        for arm in &mut self.arms {
+            let targets = Targets {
+                q0: &arm.q0,
+                qd0: &arm.qd0,
+                p0: arm.p0.p,
+                v0: arm.p0.v,
+                a0: arm.p0.a,
+                r_d: arm.r_d,
+            };
+            arm.controller.compute(model, data, &targets);
+            arm.controller.apply(&mut self.ctrl);
+        }
+        self.engine.set_ctrl(&self.ctrl);
+    }
+
+    /// Second half: integrate; a NaN, infinite or > 1e10 acceleration marks the run diverged.
+    pub fn integrate(&mut self) {
+        self.engine.step2();
+        if self.divergence.is_none()
+            && let Some(bad) = self.engine.data.instability
+        {
+            let (term, torque) = self.strongest_term();
+            self.divergence = Some(Divergence {
+                time_s: bad.time,
+                message: bad.to_string(),
+                term,
+                term_max_abs_torque_nm: torque,
+            });
+        }
+    }
+
+    /// One whole step. Does nothing once the run has diverged.
+    pub fn step(&mut self) {
+        if self.divergence.is_none() {
+            self.control();
+            self.integrate();
+        }
+    }
+
+    /// Output rows every `every` steps: `--every N` when given, else the scenario's sample interval, else 1.
+    pub fn record_every(&self, every: Option<usize>) -> usize {
+        let h = self.engine.model.opt.timestep_s;
+        every
+            .or(self.scenario.sample_interval.map(|dt| (dt / h).round() as usize))
+            .unwrap_or(1)
+            .max(1)
+    }
+
+    /// Run the whole scenario (or until it diverges), recording a row every `every` steps and the summary over
+    /// every step; `progress` hears the number of steps done now and then.
+    pub fn run(&mut self, every: usize, mut progress: impl FnMut(usize)) -> (Recorder, Summary) {
+        let mut recorder = Recorder::new(self);
+        let mut summary = SummaryBuilder::new(self);
+        let every = every.max(1);
+        let total = self.total_steps();
+        for s in 0..total {
+            self.control();
+            summary.observe(self);
+            if s % every == 0 {
+                recorder.record(self);
+            }
+            self.integrate();
+            if self.divergence.is_some() {
+                break;
+            }
+            if s % 1000 == 999 {
+                progress(s + 1);
+            }
+        }
+        if self.divergence.is_none() && total.is_multiple_of(every) {
+            // the final state, with the controls it would get
+            self.control();
+            recorder.record(self);
+        }
+        progress(total);
+        (recorder, summary.finish(self))
+    }
+
+    /// The `<arm>.<term>` whose torque is largest in magnitude at the last control (NaN counts as largest).
+    fn strongest_term(&self) -> (String, f64) {
+        let mut best = (String::from("none"), 0.0f64);
+        for arm in &self.arms {
+            for &kind in &arm.terms {
+                let m = arm
+                    .controller
+                    .term(kind)
+                    .iter()
+                    .fold(0.0f64, |m, t| if t.is_nan() { f64::NAN } else { m.max(t.abs()) });
+                if m.is_nan() || m > best.1 || best.0 == "none" {
+                    best = (format!("{}.{}", arm.name(), kind.name()), m);
+                    if m.is_nan() {
+                        return best;
+                    }
+                }
+            }
+        }
+        best
+    }
+}
+
+fn matrix3(m: &nalgebra::DMatrix<f64>) -> Matrix3<f64> {
+    Matrix3::from_fn(|i, j| m[(i, j)])
+}
+
+/// Configure one arm's controller and targets from its scenario entry (state already at the initial posture).
+fn build_arm(
+    engine: &Engine,
+    file: &str,
+    name: &str,
+    spec: &crate::scenario::ArmSpec,
+    arm: Arm,
+) -> Result<ArmRun, SimulationError> {
+    let invalid = |field: String, message: String| SimulationError::Invalid {
+        file: file.to_string(),
+        field,
+        message,
+    };
+    let data = &engine.data;
+    let (p_start, r_start) = (data.site_xpos[arm.site], data.site_xmat[arm.site]);
+    let mut controller = ArmController::new(arm, engine.model.nv);
+    let mut terms = Vec::new();
+    let mut joint_target = JointTrajectory::Constant {
+        q: spec.initial_q.clone(),
+    };
+    let mut point_target: Option<(PointTarget, PointTrajectory)> = None;
+    let mut r_d = r_start;
+    let gain = |g: &crate::scenario::Gain, n: usize, field: String| {
+        g.matrix(n, &field).map_err(|(field, message)| invalid(field, message))
+    };
+    for (i, term) in spec.terms.iter().enumerate() {
+        let at = format!("arms.{name}.terms[{i}]");
+        let (kind, enabled) = match term {
+            TermSpec::Joint {
+                stiffness,
+                damping,
+                target,
+                enabled,
+            } => {
+                controller.gains.joint.stiffness = gain(stiffness, 7, format!("{at}.stiffness"))?;
+                controller.gains.joint.damping = gain(damping, 7, format!("{at}.damping"))?;
+                joint_target = joint_trajectory(target, &spec.initial_q);
+                joint_target.validate().map_err(|source| SimulationError::Trajectory {
+                    file: file.to_string(),
+                    field: format!("{at}.target"),
+                    source,
+                })?;
+                (TermKind::Joint, *enabled)
+            }
+            TermSpec::Position {
+                stiffness,
+                damping,
+                target,
+                enabled,
+            }
+            | TermSpec::Osc {
+                stiffness,
+                damping,
+                target,
+                enabled,
+                ..
+            } => {
+                let kind = if matches!(term, TermSpec::Position { .. }) {
+                    let gains = &mut controller.gains.position;
+                    gains.stiffness = matrix3(&gain(stiffness, 3, format!("{at}.stiffness"))?);
+                    gains.damping = matrix3(&gain(damping, 3, format!("{at}.damping"))?);
+                    TermKind::Position
+                } else {
+                    let gains = &mut controller.gains.osc;
+                    gains.stiffness = matrix3(&gain(stiffness, 3, format!("{at}.stiffness"))?);
+                    gains.damping = matrix3(&gain(damping, 3, format!("{at}.damping"))?);
+                    if let TermSpec::Osc {
+                        damped_lambda: Some(lambda),
+                        ..
+                    } = term
+                    {
+                        gains.inverse = OscInverse::Damped { lambda: *lambda };
+                    }
+                    TermKind::OperationalSpace
+                };
+                let trajectory = point_trajectory(target, &p_start);
+                trajectory.validate().map_err(|source| SimulationError::Trajectory {
+                    file: file.to_string(),
+                    field: format!("{at}.target"),
+                    source,
+                })?;
+                if let Some((earlier, _)) = &point_target
+                    && earlier != target
+                {
+                    return Err(invalid(
+                        format!("{at}.target"),
+                        "an arm has one task-space target: the position and operational space terms must share it"
+                            .into(),
+                    ));
+                }
+                point_target = Some((target.clone(), trajectory));
+                (kind, *enabled)
+            }
+            TermSpec::Orientation {
+                stiffness,
+                damping,
+                target,
+                enabled,
+            } => {
+                controller.gains.orientation.stiffness = *stiffness;
+                controller.gains.orientation.damping = *damping;
+                if let OrientationTarget::Constant { rotation } = target {
+                    r_d = Matrix3::from_fn(|i, j| rotation[i][j]);
+                }
+                (TermKind::Orientation, *enabled)
+            }
+        };
+        if terms.contains(&kind) {
+            return Err(invalid(at, format!("a second `{}` term for this arm", kind.name())));
+        }
+        terms.push(kind);
+        controller.set_enabled(kind, enabled);
+    }
+    controller.validate().map_err(|source| SimulationError::Control {
+        file: file.to_string(),
+        field: format!("arms.{name}"),
+        source,
+    })?;
+    let point_target = point_target
+        .map(|(_, t)| t)
+        .unwrap_or(PointTrajectory::Constant { p: p_start });
+    Ok(ArmRun {
+        controller,
+        terms,
+        joint_target,
+        point_target,
+        r_d,
+        q0: vec![0.0; 7],
+        qd0: vec![0.0; 7],
+        qdd0: vec![0.0; 7],
+        p0: PointSample::at_rest(p_start),
+    })
+}
+
+fn joint_trajectory(target: &JointTarget, initial: &[f64]) -> JointTrajectory {
+    match target {
+        JointTarget::Initial => JointTrajectory::Constant { q: initial.to_vec() },
+        JointTarget::Constant { q } => JointTrajectory::Constant { q: q.clone() },
+        JointTarget::MinJerk {
+            start,
+            end,
+            t0,
+            duration,
+        } => JointTrajectory::MinJerk {
+            start: start.clone().unwrap_or_else(|| initial.to_vec()),
+            end: end.clone(),
+            t0: *t0,
+            duration: *duration,
+        },
+    }
+}
+
+fn point_trajectory(target: &PointTarget, initial: &Vector3<f64>) -> PointTrajectory {
+    let v = |a: &[f64; 3]| Vector3::new(a[0], a[1], a[2]);
+    match target {
+        PointTarget::Initial => PointTrajectory::Constant { p: *initial },
+        PointTarget::Constant { p } => PointTrajectory::Constant { p: v(p) },
+        PointTarget::MinJerk {
+            start,
+            end,
+            end_offset,
+            t0,
+            duration,
+        } => {
+            let start = start.as_ref().map(v).unwrap_or(*initial);
+            let end = match (end, end_offset) {
+                (Some(e), _) => v(e),
+                (None, Some(o)) => start + v(o),
+                (None, None) => start,
+            };
+            PointTrajectory::MinJerk {
+                start,
+                end,
+                t0: *t0,
+                duration: *duration,
+            }
+        }
+        PointTarget::Circle {
+            center,
+            radius,
+            omega,
+            phase,
+        } => PointTrajectory::Circle {
+            center: v(center),
+            radius: *radius,
+            omega: *omega,
+            phase: *phase,
+        },
+        PointTarget::Polygon {
+            vertices,
+            t0,
+            edge_duration,
+            hold,
+        } => PointTrajectory::Polygon(Polygon {
+            vertices: vertices.iter().map(v).collect(),
+            t0: *t0,
+            edge_duration: *edge_duration,
+            hold: *hold,
+        }),
+    }
+}
