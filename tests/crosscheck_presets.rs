@@ -40,7 +40,12 @@ fn presets_through_mujoco_match_our_engine_until_the_first_limit_contact() {
                 break;
             }
             steps += 1;
-            let err = ours.engine.qpos().iter().zip(mj.qpos()).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            let err = ours
+                .engine
+                .qpos()
+                .iter()
+                .zip(mj.qpos())
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
             let tol = if contact_at.is_none() {
                 worst = worst.max(err);
                 1e-6
@@ -48,7 +53,11 @@ fn presets_through_mujoco_match_our_engine_until_the_first_limit_contact() {
                 worst_after = worst_after.max(err);
                 1e-4
             };
-            assert!(err <= tol, "{name}: step {steps} (t = {:.3} s): |Δq| = {err:.3e} > {tol:.0e}", ours.time());
+            assert!(
+                err <= tol,
+                "{name}: step {steps} (t = {:.3} s): |Δq| = {err:.3e} > {tol:.0e}",
+                ours.time()
+            );
         }
         println!(
             "{name}: {steps} steps; max |q ours − q MuJoCo| {worst:.3e} rad before the first limit contact (at {}), \
