@@ -1,0 +1,87 @@
+//! Controller and scenario speed: each term's cost per step (`ArmController::compute` with only that term on), a
+//! whole preset run, and all presets as `impedance-lab figures` runs them (without writing files).
+//!
+//! `cargo bench --bench control`
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use impedance_lab::control::{Targets, TermKind};
+use impedance_lab::scenario::PRESETS;
+use impedance_lab::simulation::Simulation;
+
+fn term_cost(c: &mut Criterion) {
+    let mut g = c.benchmark_group("term");
+    // fig6 configures joint, position and orientation; fig7_osc the operational space term
+    for (preset, kind) in [
+        ("fig6", TermKind::Joint),
+        ("fig6", TermKind::Position),
+        ("fig6", TermKind::Orientation),
+        ("fig7_osc", TermKind::OperationalSpace),
+    ] {
+        let mut sim = Simulation::preset(preset).expect("preset");
+        sim.control();
+        let arm = &mut sim.arms[0];
+        for k in [
+            TermKind::Joint,
+            TermKind::Position,
+            TermKind::Orientation,
+            TermKind::OperationalSpace,
+        ] {
+            arm.controller.set_enabled(k, k == kind);
+        }
+        let (model, data) = (&sim.engine.model, &sim.engine.data);
+        let targets = Targets {
+            q0: &arm.q0,
+            qd0: &arm.qd0,
+            p0: arm.p0.p,
+            v0: arm.p0.v,
+            a0: arm.p0.a,
+            r_d: arm.r_d,
+        };
+        let controller = &mut arm.controller;
+        g.bench_function(kind.name(), |b| b.iter(|| controller.compute(model, data, &targets)));
+    }
+    // what every step pays even with all terms off: site Jacobian, orientation error, det(Λ⁻¹)
+    let mut sim = Simulation::preset("fig6").expect("preset");
+    sim.control();
+    let arm = &mut sim.arms[0];
+    arm.controller.enabled = [false; 4];
+    let (model, data) = (&sim.engine.model, &sim.engine.data);
+    let targets = Targets {
+        q0: &arm.q0,
+        qd0: &arm.qd0,
+        p0: arm.p0.p,
+        v0: arm.p0.v,
+        a0: arm.p0.a,
+        r_d: arm.r_d,
+    };
+    let controller = &mut arm.controller;
+    g.bench_function("diagnostics_only", |b| {
+        b.iter(|| controller.compute(model, data, &targets))
+    });
+    g.finish();
+}
+
+fn preset_cost(c: &mut Criterion) {
+    let mut g = c.benchmark_group("preset");
+    g.sample_size(10);
+    g.bench_function("fig3_4s", |b| {
+        b.iter(|| {
+            let mut sim = Simulation::preset("fig3").expect("preset");
+            let every = sim.record_every(None);
+            sim.run(every, |_| {})
+        })
+    });
+    g.bench_function("all_presets", |b| {
+        b.iter(|| {
+            for (file, _) in PRESETS {
+                let mut sim = Simulation::preset(file).expect("preset");
+                let every = sim.record_every(None);
+                let _ = sim.run(every, |_| {});
+            }
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(control, term_cost, preset_cost);
+criterion_main!(control);
