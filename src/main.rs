@@ -102,7 +102,7 @@ fn main() -> anyhow::Result<()> {
                 bar.inc(1);
                 index.push_str(&format!("\n## {name}\n\n{}\n\n", sim.scenario.description));
                 match &summary.unstable {
-                    Some(d) => index.push_str(&format!("**Diverged** at t = {:.3} s: {d}\n\n", d.time_s)),
+                    Some(d) => index.push_str(&format!("**Diverged** at t = {:.3} s: {d}.\n\n", d.time_s)),
                     None => index.push_str(&format!("Completed {} s.\n\n", summary.simulated_s)),
                 }
                 for (arm, a) in &summary.arms {

@@ -56,7 +56,7 @@ pub enum SimulationError {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Divergence {
     pub time_s: f64,
-    /// The engine's account (first bad acceleration).
+    /// The engine's account: the first joint whose acceleration went bad (NaN, infinite or beyond 1e10).
     pub message: String,
     /// `<arm>.<term>` with the largest |τ| at the last control, and that torque.
     pub term: String,
@@ -225,9 +225,19 @@ impl Simulation {
             && let Some(bad) = self.engine.data.instability
         {
             let (term, torque) = self.strongest_term();
+            let model = &self.engine.model;
+            let joint = model
+                .joints
+                .iter()
+                .find(|j| j.dof == bad.dof)
+                .map_or("?", |j| j.name.as_str());
+            let mut message = format!("acceleration of {joint} is {:e} rad/s²", bad.qacc);
+            if let Some(a) = bad.bad_ctrl {
+                message.push_str(&format!(" (the control of {} is not finite)", model.actuators[a].name));
+            }
             self.divergence = Some(Divergence {
                 time_s: bad.time,
-                message: bad.to_string(),
+                message,
                 term,
                 term_max_abs_torque_nm: torque,
             });
