@@ -1,9 +1,10 @@
 //! Impedance Lab: joint- and task-space impedance control of the Baxter dual-arm robot.
 //!
 //! Data flows one way: [`model`] (immutable description, from [`mjcf`]) → [`dynamics`] (kinematics, mass matrix,
-//! bias forces, constraints, integration over a preallocated [`dynamics::Data`]) → [`sim`] (the stepping interface
-//! shared by our engine and the optional MuJoCo backend) → [`control`] (the impedance and operational space terms,
-//! per arm) → rendering and the app (later issues).
+//! bias forces, constraints, integration over a preallocated [`dynamics::Data`]; [`sim`] is the stepping interface
+//! it shares with the optional MuJoCo backend) → [`control`] (the impedance and operational space terms, per arm,
+//! fed targets from [`trajectory`]) → [`simulation`] (a [`scenario`] running: engine + controllers, recorded rows,
+//! summary) → headless output ([`output`], [`plot`]), and later the renderer and the app.
 
 pub mod control;
 pub mod dynamics;
