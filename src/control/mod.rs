@@ -312,7 +312,7 @@ pub fn j_times(jac: &[f64], x: &[f64]) -> Vector3<f64> {
     Vector3::from_fn(|r, _| jac[r * nv..(r + 1) * nv].iter().zip(x).map(|(a, b)| a * b).sum())
 }
 
-/// τ_k = (Jᵀ f)_{dofs[k]}: the transpose of a 3×nv row-major J, restricted to the columns `dofs`.
+/// τ_k = (Jᵀ f) at `dofs[k]`: the transpose of a 3×nv row-major J, restricted to the columns `dofs`.
 pub fn jt_times(jac: &[f64], dofs: &[usize], f: &Vector3<f64>, tau: &mut [f64]) {
     let nv = jac.len() / 3;
     for (t, &d) in tau.iter_mut().zip(dofs) {
@@ -535,7 +535,7 @@ impl ArmController {
         }
     }
 
-    /// Add this arm's torques into the actuator controls: ctrl[actuators[k]] += τ_k / gear_k.
+    /// Add this arm's torques into the actuator controls: `ctrl[actuators[k]] += τ_k / gear_k`.
     pub fn apply(&self, ctrl: &mut [f64]) {
         for ((&a, &g), t) in self.arm.actuators.iter().zip(&self.arm.gears).zip(&self.tau) {
             ctrl[a] += t / g;

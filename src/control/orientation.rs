@@ -7,7 +7,7 @@ use nalgebra::{Matrix3, Vector3};
 /// Below this sin θ (with cos θ > 0) the axis is arbitrary: x is returned.
 const TINY: f64 = 1e-300;
 
-/// Axis-angle (θ, ε) of a rotation matrix: R = exp(θ [ε]×), θ ∈ [0, π], |ε| = 1. Robust at both ends:
+/// Axis-angle (θ, ε) of a rotation matrix: R = exp(θ ⌊ε⌋×), θ ∈ [0, π], |ε| = 1. Robust at both ends:
 ///
 /// - θ is atan2(sin θ, cos θ) with sin θ = |w|, w = vee(R − Rᵀ)/2 = sin θ ε, and cos θ = (tr R − 1)/2, so it is
 ///   accurate over the whole range (no acos of a number near ±1);

@@ -4,7 +4,7 @@ use super::Data;
 use crate::Model;
 
 /// Fill `data.qm` with M(q) at the state of the last [`super::forward_kinematics`], packed along the DoF paths
-/// (row i holds M(i, path(i)[m]); [`Data::mass_matrix`] expands it).
+/// (row i holds M(i, `path(i)[m]`); [`Data::mass_matrix`] expands it).
 ///
 /// Composite inertias are accumulated from the leaves inwards over the bodies with DoFs (welded bodies are already
 /// lumped into them by [`super::body_kinematics`]); then M(i, j) = cdof_jᵀ · (I_c(i) · cdof_i) for

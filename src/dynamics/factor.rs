@@ -13,7 +13,7 @@ use super::data::DofPaths;
 pub const MIN_PIVOT: f64 = 1e-15;
 
 /// Factor the packed symmetric `m` (as [`super::crba`] writes it), plus `diag_add` on its diagonal, into the
-/// packed `ld` (both of length [`DofPaths::packed_len`]).
+/// packed `ld` (both of length `DofPaths::packed_len`).
 pub fn factor_ltdl(paths: &DofPaths, m: &[f64], diag_add: Option<&[f64]>, ld: &mut [f64]) {
     let nv = paths.nv();
     ld.copy_from_slice(m);

@@ -18,7 +18,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data) {
 /// The part of forward kinematics the dynamics need (everything but geoms, which only drawing and contacts use).
 ///
 /// Only bodies that some joint moves are visited: the others (world, torso, mounts) were placed once by
-/// [`static_kinematics`] when the [`Data`] was made.
+/// `static_kinematics` when the [`Data`] was made.
 pub fn body_kinematics(model: &Model, data: &mut Data) {
     for k in 0..data.moving.len() {
         place_body(model, data, data.moving[k]);

@@ -91,7 +91,7 @@ impl Force {
 }
 
 /// Spatial inertia about the world origin: mass m, first moment h = m·c and rotational inertia Ī about the origin
-/// (Ī = I_c + m [c]×[c]×ᵀ, RBDA eq. 2.63). Sums of bodies' inertias (composite inertias) stay in this form.
+/// (Ī = I_c + m ⌊c⌋× ⌊c⌋×ᵀ, RBDA eq. 2.63). Sums of bodies' inertias (composite inertias) stay in this form.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inertia {
     pub mass: f64,
@@ -142,7 +142,7 @@ impl Inertia {
     }
 }
 
-/// Skew-symmetric matrix [v]× with [v]× w = v × w.
+/// Skew-symmetric matrix ⌊v⌋× with ⌊v⌋× w = v × w.
 #[inline]
 pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)

@@ -192,7 +192,7 @@ impl PointTrajectory {
     }
 }
 
-/// What is wrong with a trajectory, naming the field (e.g. "duration", "radius", "vertices[2].y", "end[3]") and
+/// What is wrong with a trajectory, naming the field (e.g. "duration", "radius", `vertices[2].y`, `end[3]`) and
 /// the value.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TrajectoryError {

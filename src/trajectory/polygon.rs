@@ -7,7 +7,7 @@ use super::min_jerk::min_jerk_point;
 
 /// Vertices visited in order and then back to the first, each edge a minimum-jerk segment (Eq. 6) of
 /// `edge_duration`, the first starting at `t0`, with `hold` seconds of rest at each vertex after arriving
-/// (0 = no holds); p0 = vertices[0] before t0 and after the last edge (the closing one).
+/// (0 = no holds); p0 = `vertices[0]` before t0 and after the last edge (the closing one).
 ///
 /// Edge k (from vertex k to vertex (k + 1) mod n) runs over [t0 + k (D + hold), t0 + k (D + hold) + D].
 #[derive(Debug, Clone, PartialEq)]
@@ -57,7 +57,7 @@ impl Polygon {
         }
     }
 
-    /// Time at which the closing edge arrives back at vertices[0] (t0 before any edge for < 2 vertices).
+    /// Time at which the closing edge arrives back at `vertices[0]` (t0 before any edge for < 2 vertices).
     pub fn end_time(&self) -> f64 {
         let n = self.vertices.len();
         if n < 2 {
