@@ -426,7 +426,7 @@ impl ArmController {
             qd: vec![0.0; n],
             jacp: vec![0.0; 3 * nv],
             jacr: vec![0.0; 3 * nv],
-            scratch: vec![0.0; nv],
+            scratch: vec![0.0; 3 * nv],
         }
     }
 

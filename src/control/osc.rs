@@ -2,7 +2,7 @@
 //! report plots.
 
 use super::{PointTarget, SiteState, jt_times};
-use crate::dynamics::{Data, solve_ltdl};
+use crate::dynamics::{Data, half_solve_ltdl, pivot, solve_ltdl};
 use nalgebra::{Matrix3, Vector3};
 
 /// How Λ = (J M⁻¹ Jᵀ)⁻¹ is formed.
@@ -35,15 +35,28 @@ impl OscGains {
 }
 
 /// Λ⁻¹ = J M⁻¹ Jᵀ (3×3) of a 3×nv row-major `jacp`, with M⁻¹ applied through the sparse LᵀDL factor
-/// (`data.qld`, valid after `step1`). `scratch` holds nv values; nothing allocates.
+/// (`data.qld`, valid after `step1`). `scratch` holds 3·nv values; nothing allocates.
 pub fn lambda_inv(data: &Data, jacp: &[f64], scratch: &mut [f64]) -> Matrix3<f64> {
-    let nv = scratch.len();
-    let mut a = Matrix3::zeros();
+    // J M⁻¹ Jᵀ = Yᵀ D⁻¹ Y with Y = L⁻ᵀ Jᵀ: three half-solves of M's factor, then dot products scaled by 1/D
+    let nv = scratch.len() / 3;
     for k in 0..3 {
-        scratch.copy_from_slice(&jacp[k * nv..(k + 1) * nv]);
-        solve_ltdl(&data.paths, &data.qld, scratch);
+        let y = &mut scratch[k * nv..(k + 1) * nv];
+        y.copy_from_slice(&jacp[k * nv..(k + 1) * nv]);
+        half_solve_ltdl(&data.paths, &data.qld, y);
+    }
+    let mut a = Matrix3::zeros();
+    for i in 0..nv {
+        let inv_d = 1.0 / pivot(&data.paths, &data.qld, i);
+        let y = [scratch[i], scratch[nv + i], scratch[2 * nv + i]];
         for r in 0..3 {
-            a[(r, k)] = dot(&jacp[r * nv..(r + 1) * nv], scratch);
+            for k in 0..=r {
+                a[(r, k)] += y[r] * y[k] * inv_d;
+            }
+        }
+    }
+    for r in 0..3 {
+        for k in r + 1..3 {
+            a[(r, k)] = a[(k, r)];
         }
     }
     a
@@ -57,7 +70,8 @@ pub fn det_lambda_inv(data: &Data, jacp: &[f64], scratch: &mut [f64]) -> f64 {
 
 /// b* = −J M⁻¹ (C q̇ + g) = −J M⁻¹ qfrc_bias, the site acceleration the bias forces would cause.
 pub fn bias_acceleration(data: &Data, jacp: &[f64], scratch: &mut [f64]) -> Vector3<f64> {
-    let nv = scratch.len();
+    let nv = scratch.len() / 3;
+    let scratch = &mut scratch[..nv];
     scratch.copy_from_slice(&data.qfrc_bias);
     solve_ltdl(&data.paths, &data.qld, scratch);
     Vector3::from_fn(|r, _| -dot(&jacp[r * nv..(r + 1) * nv], scratch))

@@ -47,9 +47,14 @@ pub fn factor_ltdl(paths: &DofPaths, m: &[f64], diag_add: Option<&[f64]>, ld: &m
 
 /// Solve (LᵀDL) x = b in place (`x` holds b on entry).
 pub fn solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
-    let nv = paths.nv();
-    // Lᵀ y = b
-    for i in (1..nv).rev() {
+    half_solve_ltdl(paths, ld, x);
+    finish_solve_ltdl(paths, ld, x);
+}
+
+/// The first half of a solve, y = L⁻ᵀ b in place: then bᵀ M⁻¹ c = Σ_k y_b(k) y_c(k) / D(k), so a product like
+/// J M⁻¹ Jᵀ needs one half-solve per row of J instead of a full solve per column. Zero entries of b cost nothing.
+pub fn half_solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
+    for i in (1..paths.nv()).rev() {
         let xi = x[i];
         if xi != 0.0 {
             let (row, path) = (&ld[paths.row(i)], paths.path(i));
@@ -58,7 +63,6 @@ pub fn solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
             }
         }
     }
-    finish_solve_ltdl(paths, ld, x);
 }
 
 /// The first half of a solve for a right-hand side `scale · e_dof`: y = L⁻ᵀ (scale · e_dof), which is non-zero only

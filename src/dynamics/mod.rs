@@ -21,7 +21,7 @@ pub mod spatial;
 pub use constraint::{LimitRows, SOLIMP, SOLREF, impedance};
 pub use crba::crba;
 pub use data::Data;
-pub use factor::{factor_ltdl, finish_solve_ltdl, half_solve_unit, solve_ltdl};
+pub use factor::{factor_ltdl, finish_solve_ltdl, half_solve_ltdl, half_solve_unit, pivot, solve_ltdl};
 pub use forward::{
     Instability, MAX_QACC, forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step,
     step1, step2,
