@@ -8,6 +8,7 @@
 
 pub mod control;
 pub mod dynamics;
+pub mod meshes;
 pub mod mjcf;
 pub mod model;
 #[cfg(not(target_arch = "wasm32"))]

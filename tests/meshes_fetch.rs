@@ -1,0 +1,167 @@
+//! `fetch_meshes` against a loopback HTTP server (127.0.0.1, port 0) that serves
+//! `../shared/assets/baxter/meshes/`: a tiny std-only static server in a thread that answers a bounded number of
+//! requests and stops by itself (also after a deadline). Nothing but 127.0.0.1 is contacted.
+#![cfg(not(target_arch = "wasm32"))]
+
+use impedance_lab::meshes::{MeshError, fetch_meshes, manifest};
+use sha2::{Digest, Sha256};
+use std::io::{BufRead, BufReader, Write};
+use std::net::TcpListener;
+use std::path::Path;
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+const MESHES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/baxter/meshes");
+
+#[derive(Clone, Copy)]
+enum Fault {
+    None,
+    /// Serve this file with one byte changed (same length).
+    Corrupt(&'static str),
+    /// Answer 404 for this file.
+    Missing(&'static str),
+}
+
+/// Serves `MESHES` on 127.0.0.1 for at most `max_requests` requests or 60 s; returns the base URL and the thread
+/// (which returns the number of requests it answered).
+fn serve(max_requests: usize, fault: Fault) -> (String, JoinHandle<usize>) {
+    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
+    listener.set_nonblocking(true).unwrap();
+    let base = format!("http://{}", listener.local_addr().unwrap());
+    let handle = std::thread::spawn(move || {
+        let deadline = Instant::now() + Duration::from_secs(60);
+        let mut served = 0;
+        while served < max_requests && Instant::now() < deadline {
+            let (stream, _) = match listener.accept() {
+                Ok(s) => s,
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
+                    std::thread::sleep(Duration::from_millis(5));
+                    continue;
+                }
+                Err(e) => panic!("accept: {e}"),
+            };
+            stream.set_nonblocking(false).unwrap();
+            stream.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
+            let mut reader = BufReader::new(stream);
+            let mut request_line = String::new();
+            if reader.read_line(&mut request_line).is_err() {
+                continue;
+            }
+            loop {
+                let mut header = String::new();
+                match reader.read_line(&mut header) {
+                    Ok(0) | Err(_) => break,
+                    Ok(_) if header == "\r\n" || header == "\n" => break,
+                    Ok(_) => {}
+                }
+            }
+            served += 1;
+            let path = request_line.split_whitespace().nth(1).unwrap_or("/").trim_start_matches('/').to_string();
+            let file = (!path.contains("..")).then(|| std::fs::read(Path::new(MESHES).join(&path)).ok()).flatten();
+            let (status, body) = match (fault, file) {
+                (Fault::Missing(p), _) if p == path => ("404 Not Found", b"not found".to_vec()),
+                (_, None) => ("404 Not Found", b"not found".to_vec()),
+                (Fault::Corrupt(p), Some(mut bytes)) if p == path => {
+                    let mid = bytes.len() / 2;
+                    bytes[mid] ^= 0xff;
+                    ("200 OK", bytes)
+                }
+                (_, Some(bytes)) => ("200 OK", bytes),
+            };
+            let mut stream = reader.into_inner();
+            let head = format!(
+                "HTTP/1.1 {status}\r\nContent-Length: {}\r\nContent-Type: application/octet-stream\r\n\
+                 Connection: close\r\n\r\n",
+                body.len()
+            );
+            let _ = stream.write_all(head.as_bytes()).and_then(|_| stream.write_all(&body));
+        }
+        served
+    });
+    (base, handle)
+}
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// No temporary (`.part`) file anywhere under `dir`.
+fn no_temp_files(dir: &Path) -> bool {
+    std::fs::read_dir(dir).map_or(true, |rd| {
+        rd.flatten().all(|e| {
+            let p = e.path();
+            if p.is_dir() { no_temp_files(&p) } else { !e.file_name().to_string_lossy().contains(".part") }
+        })
+    })
+}
+
+#[test]
+fn fetches_every_mesh_verified_then_skips_them() {
+    let entries = manifest();
+    let (base, server) = serve(entries.len(), Fault::None);
+    let dest = tempfile::tempdir().unwrap();
+    let mut calls = Vec::new();
+    let report = fetch_meshes(&base, dest.path(), |done, total, path| calls.push((done, total, path.to_string())))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(server.join().unwrap(), entries.len());
+    assert_eq!(report.downloaded.len(), entries.len());
+    assert!(report.skipped.is_empty());
+    assert_eq!(calls.len(), entries.len());
+    assert_eq!(calls.last().unwrap().0, entries.len());
+    let mut total = 0;
+    for e in &entries {
+        let bytes = std::fs::read(dest.path().join(&e.path)).unwrap();
+        assert_eq!(sha256_hex(&bytes), e.sha256, "{}", e.path);
+        assert_eq!(bytes, std::fs::read(Path::new(MESHES).join(&e.path)).unwrap());
+        total += bytes.len() as u64;
+    }
+    assert_eq!(report.bytes, total);
+    assert!(no_temp_files(dest.path()));
+
+    // Second run: everything present with the right hash, so no request at all (the server is gone).
+    let again = fetch_meshes(&base, dest.path(), |_, _, _| {}).unwrap();
+    assert_eq!(again.skipped.len(), entries.len());
+    assert!(again.downloaded.is_empty());
+}
+
+#[test]
+fn corrupt_file_is_a_hash_mismatch_naming_it_and_leaves_nothing() {
+    let bad = "head/H1.STL";
+    let position = manifest().iter().position(|e| e.path == bad).unwrap();
+    let (base, server) = serve(position + 1, Fault::Corrupt(bad));
+    let dest = tempfile::tempdir().unwrap();
+    let err = fetch_meshes(&base, dest.path(), |_, _, _| {}).unwrap_err();
+    server.join().unwrap();
+    match &err {
+        MeshError::HashMismatch { file, expected, actual } => {
+            assert_eq!(file, bad);
+            assert_ne!(expected, actual);
+        }
+        other => panic!("expected a hash mismatch, got {other:?}"),
+    }
+    assert!(err.to_string().contains(bad), "{err}");
+    assert!(!dest.path().join(bad).exists());
+    assert!(no_temp_files(dest.path()));
+    // The files before it arrived and are good.
+    assert!(dest.path().join("head/H0.STL").is_file());
+}
+
+#[test]
+fn missing_file_is_a_download_error_naming_it() {
+    let missing = "wrist/W2.STL";
+    let position = manifest().iter().position(|e| e.path == missing).unwrap();
+    let (base, server) = serve(position + 1, Fault::Missing(missing));
+    let dest = tempfile::tempdir().unwrap();
+    let err = fetch_meshes(&base, dest.path(), |_, _, _| {}).unwrap_err();
+    server.join().unwrap();
+    match &err {
+        MeshError::Download { file, reason, .. } => {
+            assert_eq!(file, missing);
+            assert!(reason.contains("404"), "{reason}");
+        }
+        other => panic!("expected a download error, got {other:?}"),
+    }
+    assert!(err.to_string().contains(missing), "{err}");
+    assert!(!dest.path().join(missing).exists());
+    assert!(no_temp_files(dest.path()));
+}
