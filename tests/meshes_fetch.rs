@@ -56,8 +56,15 @@ fn serve(max_requests: usize, fault: Fault) -> (String, JoinHandle<usize>) {
                 }
             }
             served += 1;
-            let path = request_line.split_whitespace().nth(1).unwrap_or("/").trim_start_matches('/').to_string();
-            let file = (!path.contains("..")).then(|| std::fs::read(Path::new(MESHES).join(&path)).ok()).flatten();
+            let path = request_line
+                .split_whitespace()
+                .nth(1)
+                .unwrap_or("/")
+                .trim_start_matches('/')
+                .to_string();
+            let file = (!path.contains(".."))
+                .then(|| std::fs::read(Path::new(MESHES).join(&path)).ok())
+                .flatten();
             let (status, body) = match (fault, file) {
                 (Fault::Missing(p), _) if p == path => ("404 Not Found", b"not found".to_vec()),
                 (_, None) => ("404 Not Found", b"not found".to_vec()),
@@ -90,7 +97,11 @@ fn no_temp_files(dir: &Path) -> bool {
     std::fs::read_dir(dir).map_or(true, |rd| {
         rd.flatten().all(|e| {
             let p = e.path();
-            if p.is_dir() { no_temp_files(&p) } else { !e.file_name().to_string_lossy().contains(".part") }
+            if p.is_dir() {
+                no_temp_files(&p)
+            } else {
+                !e.file_name().to_string_lossy().contains(".part")
+            }
         })
     })
 }
@@ -101,8 +112,10 @@ fn fetches_every_mesh_verified_then_skips_them() {
     let (base, server) = serve(entries.len(), Fault::None);
     let dest = tempfile::tempdir().unwrap();
     let mut calls = Vec::new();
-    let report = fetch_meshes(&base, dest.path(), |done, total, path| calls.push((done, total, path.to_string())))
-        .unwrap_or_else(|e| panic!("{e}"));
+    let report = fetch_meshes(&base, dest.path(), |done, total, path| {
+        calls.push((done, total, path.to_string()))
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(server.join().unwrap(), entries.len());
     assert_eq!(report.downloaded.len(), entries.len());
     assert!(report.skipped.is_empty());

@@ -20,7 +20,11 @@ fn cli_then_env_then_repo_then_cache() {
     std::env::set_current_dir(cwd.path()).unwrap();
 
     assert_eq!(resolve_mesh_dir(Some(a.path())).as_deref(), Some(a.path()));
-    assert_eq!(resolve_mesh_dir(Some(&missing)).as_deref(), Some(b.path()), "a missing --meshes is skipped");
+    assert_eq!(
+        resolve_mesh_dir(Some(&missing)).as_deref(),
+        Some(b.path()),
+        "a missing --meshes is skipped"
+    );
     assert_eq!(resolve_mesh_dir(None).as_deref(), Some(b.path()));
 
     unsafe { std::env::set_var(MESH_DIR_ENV, "") };
@@ -33,5 +37,8 @@ fn cli_then_env_then_repo_then_cache() {
     }
 
     std::fs::create_dir_all(cwd.path().join("assets/baxter/meshes")).unwrap();
-    assert_eq!(resolve_mesh_dir(None).as_deref(), Some(Path::new("assets/baxter/meshes")));
+    assert_eq!(
+        resolve_mesh_dir(None).as_deref(),
+        Some(Path::new("assets/baxter/meshes"))
+    );
 }

@@ -39,8 +39,17 @@ fn every_report_mesh_loads_with_header_count_and_raw_bounds() {
         let (n, lo, hi) = raw_binary(&bytes);
         let m = load_stl(&bytes, [1.0; 3], &e.path).unwrap_or_else(|err| panic!("{err}"));
         assert_eq!(m.triangle_count(), n, "{}", e.path);
-        assert_eq!((m.positions.len(), m.normals.len(), m.indices.len()), (3 * n, 3 * n, 3 * n), "{}", e.path);
-        assert!(m.indices.iter().enumerate().all(|(i, &ix)| ix as usize == i), "{}", e.path);
+        assert_eq!(
+            (m.positions.len(), m.normals.len(), m.indices.len()),
+            (3 * n, 3 * n, 3 * n),
+            "{}",
+            e.path
+        );
+        assert!(
+            m.indices.iter().enumerate().all(|(i, &ix)| ix as usize == i),
+            "{}",
+            e.path
+        );
         assert_eq!(m.bounds(), (lo, hi), "{}", e.path);
         for nrm in &m.normals {
             let len = (nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]).sqrt();
@@ -48,7 +57,13 @@ fn every_report_mesh_loads_with_header_count_and_raw_bounds() {
         }
         // MJCF-style scale: bounds scale per axis (exactly, for a power of two).
         let s = load_stl(&bytes, [0.5, 2.0, 0.25], &e.path).unwrap();
-        assert_eq!(s.bounds(), ([lo[0] * 0.5, lo[1] * 2.0, lo[2] * 0.25], [hi[0] * 0.5, hi[1] * 2.0, hi[2] * 0.25]));
+        assert_eq!(
+            s.bounds(),
+            (
+                [lo[0] * 0.5, lo[1] * 2.0, lo[2] * 0.25],
+                [hi[0] * 0.5, hi[1] * 2.0, hi[2] * 0.25]
+            )
+        );
     }
 }
 
@@ -76,7 +91,10 @@ fn random_bytes_are_errors_never_panics() {
             bytes.splice(0..0, b"solid junk\nfacet normal 0 0 1\n".iter().copied());
         }
         let r = load_stl(&bytes, [1.0; 3], "random.stl");
-        assert!(matches!(&r, Err(MeshError::Stl { name, .. }) if name == "random.stl"), "case {i}: {r:?}");
+        assert!(
+            matches!(&r, Err(MeshError::Stl { name, .. }) if name == "random.stl"),
+            "case {i}: {r:?}"
+        );
     }
     // A real mesh with random bytes written over its triangles: loads or errors, never panics, never non-finite.
     let good = read("lower_elbow/E1.STL");

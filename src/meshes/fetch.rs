@@ -39,7 +39,10 @@ pub struct FetchReport {
 
 /// [`MESH_URL_ENV`] if set and non-empty, else [`DEFAULT_MESH_URL`].
 pub fn mesh_base_url() -> String {
-    std::env::var(MESH_URL_ENV).ok().filter(|v| !v.is_empty()).unwrap_or_else(|| DEFAULT_MESH_URL.to_string())
+    std::env::var(MESH_URL_ENV)
+        .ok()
+        .filter(|v| !v.is_empty())
+        .unwrap_or_else(|| DEFAULT_MESH_URL.to_string())
 }
 
 /// Downloads every file of the committed SHA-256 list ([`super::manifest`]) from `base_url` (`<base_url>/<path>`)
@@ -110,8 +113,15 @@ impl Drop for TempFile {
 
 fn download_one(agent: &ureq::Agent, base: &str, entry: &MeshEntry, target: &Path) -> Result<u64, MeshError> {
     let url = format!("{base}/{}", entry.path);
-    let fail = |reason: String| MeshError::Download { file: entry.path.clone(), url: url.clone(), reason };
-    let io_err = |path: &Path, source| MeshError::Io { path: path.to_path_buf(), source };
+    let fail = |reason: String| MeshError::Download {
+        file: entry.path.clone(),
+        url: url.clone(),
+        reason,
+    };
+    let io_err = |path: &Path, source| MeshError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
 
     let mut response = agent.get(&url).call().map_err(|e| fail(e.to_string()))?;
     let status = response.status();
@@ -121,7 +131,10 @@ fn download_one(agent: &ureq::Agent, base: &str, entry: &MeshEntry, target: &Pat
 
     let dir = target.parent().unwrap_or(Path::new("."));
     fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
-    let file_name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let file_name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp_path = dir.join(format!(".{file_name}.part-{}", std::process::id()));
     let mut file = File::create(&tmp_path).map_err(|e| io_err(&tmp_path, e))?;
     let mut guard = TempFile(Some(tmp_path.clone()));
@@ -146,7 +159,11 @@ fn download_one(agent: &ureq::Agent, base: &str, entry: &MeshEntry, target: &Pat
 
     let actual = hex(&hasher.finalize());
     if actual != entry.sha256 {
-        return Err(MeshError::HashMismatch { file: entry.path.clone(), expected: entry.sha256.clone(), actual });
+        return Err(MeshError::HashMismatch {
+            file: entry.path.clone(),
+            expected: entry.sha256.clone(),
+            actual,
+        });
     }
     fs::rename(&tmp_path, target).map_err(|e| io_err(target, e))?;
     guard.0 = None;

@@ -42,7 +42,11 @@ pub enum MeshError {
     Download { file: String, url: String, reason: String },
     /// A file's SHA-256 is not the one in the committed list.
     #[error("SHA-256 mismatch for `{file}`: expected {expected}, got {actual}")]
-    HashMismatch { file: String, expected: String, actual: String },
+    HashMismatch {
+        file: String,
+        expected: String,
+        actual: String,
+    },
     /// A line of a SHA-256 list is malformed.
     #[error("SHA-256 list, line {line}: {reason}")]
     Manifest { line: usize, reason: String },
@@ -80,9 +84,14 @@ pub fn parse_manifest(text: &str) -> Result<Vec<MeshEntry>, MeshError> {
             || path.contains('\\')
             || path.split('/').any(|c| c.is_empty() || c == "." || c == "..")
         {
-            return Err(err(format!("path must be relative, without `.`/`..` components: {path:?}")));
+            return Err(err(format!(
+                "path must be relative, without `.`/`..` components: {path:?}"
+            )));
         }
-        entries.push(MeshEntry { path: path.to_string(), sha256: hash.to_ascii_lowercase() });
+        entries.push(MeshEntry {
+            path: path.to_string(),
+            sha256: hash.to_ascii_lowercase(),
+        });
     }
     Ok(entries)
 }
@@ -99,7 +108,9 @@ pub fn manifest() -> Vec<MeshEntry> {
 /// then draws primitives and says so). A `cli` or environment path that is not a directory is skipped, so a caller
 /// that wants to warn about it compares the result with what it passed.
 pub fn resolve_mesh_dir(cli: Option<&Path>) -> Option<PathBuf> {
-    let env = std::env::var_os(MESH_DIR_ENV).filter(|v| !v.is_empty()).map(PathBuf::from);
+    let env = std::env::var_os(MESH_DIR_ENV)
+        .filter(|v| !v.is_empty())
+        .map(PathBuf::from);
     cli.map(Path::to_path_buf)
         .into_iter()
         .chain(env)
@@ -119,7 +130,9 @@ pub fn default_cache_dir() -> Option<PathBuf> {
     } else if cfg!(target_os = "macos") {
         var("HOME").map(|h| h.join("Library/Caches"))
     } else {
-        var("XDG_CACHE_HOME").filter(|p| p.is_absolute()).or_else(|| var("HOME").map(|h| h.join(".cache")))
+        var("XDG_CACHE_HOME")
+            .filter(|p| p.is_absolute())
+            .or_else(|| var("HOME").map(|h| h.join(".cache")))
     };
     base.map(|b| b.join("impedance-lab").join("meshes"))
 }
@@ -138,9 +151,15 @@ mod tests {
 
     #[test]
     fn manifest_rejects_bad_lines() {
-        for bad in ["nothex  a.STL", &format!("{}  ../x.STL", "a".repeat(64)), &format!("{}  /abs.STL", "a".repeat(64))]
-        {
-            assert!(matches!(parse_manifest(bad), Err(MeshError::Manifest { line: 1, .. })), "{bad}");
+        for bad in [
+            "nothex  a.STL",
+            &format!("{}  ../x.STL", "a".repeat(64)),
+            &format!("{}  /abs.STL", "a".repeat(64)),
+        ] {
+            assert!(
+                matches!(parse_manifest(bad), Err(MeshError::Manifest { line: 1, .. })),
+                "{bad}"
+            );
         }
     }
 }

@@ -52,7 +52,10 @@ impl TriangleMesh {
 /// triangles counter-clockwise seen from outside. Errors (never panics) on truncated or corrupt data, non-finite
 /// coordinates, a non-finite scale, or a file without triangles.
 pub fn load_stl(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMesh, MeshError> {
-    let err = |reason: String| MeshError::Stl { name: name.to_string(), reason };
+    let err = |reason: String| MeshError::Stl {
+        name: name.to_string(),
+        reason,
+    };
     if !scale.iter().all(|s| s.is_finite()) {
         return Err(err(format!("scale {scale:?} is not finite")));
     }
@@ -67,7 +70,10 @@ pub fn load_stl(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMes
         bytes
     } else {
         let Some(n) = binary_count else {
-            return Err(err(format!("truncated: {} bytes, a binary STL needs at least 84", bytes.len())));
+            return Err(err(format!(
+                "truncated: {} bytes, a binary STL needs at least 84",
+                bytes.len()
+            )));
         };
         let need = 84 + 50 * n as u64;
         if (bytes.len() as u64) < need {
@@ -92,14 +98,21 @@ pub fn load_stl(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMes
     let mut mesh = TriangleMesh::default();
     for (i, tri) in reader.enumerate() {
         let tri = tri.map_err(|e| err(format!("triangle {i}: {e}")))?;
-        let mut v = tri.vertices.map(|p| [p[0] * scale[0], p[1] * scale[1], p[2] * scale[2]]);
+        let mut v = tri
+            .vertices
+            .map(|p| [p[0] * scale[0], p[1] * scale[1], p[2] * scale[2]]);
         if !v.iter().flatten().all(|c| c.is_finite()) {
-            return Err(err(format!("triangle {i}: non-finite vertex coordinate {:?}", tri.vertices)));
+            return Err(err(format!(
+                "triangle {i}: non-finite vertex coordinate {:?}",
+                tri.vertices
+            )));
         }
         if flip {
             v.swap(1, 2);
         }
-        let n = face_normal(&v).or_else(|| unit([tri.normal[0], tri.normal[1], tri.normal[2]])).unwrap_or([0.0; 3]);
+        let n = face_normal(&v)
+            .or_else(|| unit([tri.normal[0], tri.normal[1], tri.normal[2]]))
+            .unwrap_or([0.0; 3]);
         let base = u32::try_from(mesh.positions.len()).map_err(|_| err("more than 2³² vertices".into()))?;
         mesh.positions.extend_from_slice(&v);
         mesh.normals.extend_from_slice(&[n; 3]);
@@ -114,7 +127,11 @@ pub fn load_stl(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMes
 fn face_normal(v: &[[f32; 3]; 3]) -> Option<[f32; 3]> {
     let a = [v[1][0] - v[0][0], v[1][1] - v[0][1], v[1][2] - v[0][2]];
     let b = [v[2][0] - v[0][0], v[2][1] - v[0][1], v[2][2] - v[0][2]];
-    unit([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+    unit([
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ])
 }
 
 fn unit(n: [f32; 3]) -> Option<[f32; 3]> {
