@@ -5,8 +5,10 @@
 //! the same TLS, but a much smaller C build (no cmake, no large assembler step) on every machine that builds the
 //! app. rustls 0.23.48 deprecates `ring::default_provider` because it lacks post-quantum key exchange; that
 //! protects the secrecy of recorded traffic, and these are public files whose integrity comes from the committed
-//! SHA-256 list, not from TLS, so we keep ring (switching to aws-lc-rs is ureq's default feature set). Trust roots are Mozilla's (webpki-roots), compiled in. Environment proxies (`HTTPS_PROXY`, `NO_PROXY`)
-//! are honoured as ureq does by default.
+//! SHA-256 list, not from TLS, so we keep ring (switching to aws-lc-rs is ureq's default feature set). Trust roots
+//! are Mozilla's (webpki-roots), compiled in. Environment proxies (`HTTPS_PROXY`, `NO_PROXY`) are honoured as
+//! ureq does by default, except for a loopback base URL (a local mirror or a test server), which a proxy could
+//! not reach.
 
 use super::{MeshEntry, MeshError, manifest};
 use sha2::{Digest, Sha256};
@@ -57,8 +59,8 @@ pub fn fetch_meshes(
     mut progress: impl FnMut(usize, usize, &str),
 ) -> Result<FetchReport, MeshError> {
     let entries = manifest();
-    let agent = agent();
     let base = base_url.trim_end_matches('/');
+    let agent = agent(is_loopback(base));
     let mut report = FetchReport::default();
     for (i, entry) in entries.iter().enumerate() {
         let target = dest.join(&entry.path);
@@ -75,19 +77,35 @@ pub fn fetch_meshes(
 
 // ring's provider is deprecated only for lacking post-quantum key exchange; see the module doc.
 #[allow(deprecated)]
-fn agent() -> ureq::Agent {
+fn agent(no_proxy: bool) -> ureq::Agent {
     let tls = ureq::tls::TlsConfig::builder()
         .provider(ureq::tls::TlsProvider::Rustls)
         .unversioned_rustls_crypto_provider(Arc::new(rustls::crypto::ring::default_provider()))
         .build();
-    ureq::Agent::config_builder()
-        .tls_config(tls)
+    let mut config = ureq::Agent::config_builder().tls_config(tls);
+    if no_proxy {
+        config = config.proxy(None);
+    }
+    config
         .http_status_as_error(false)
         .timeout_connect(Some(Duration::from_secs(30)))
         .timeout_per_read(Some(Duration::from_secs(60)))
         .user_agent(concat!("impedance-lab/", env!("CARGO_PKG_VERSION")))
         .build()
         .new_agent()
+}
+
+/// Whether `url`'s host is `localhost`, `127.x.x.x` or `[::1]`.
+fn is_loopback(url: &str) -> bool {
+    let rest = url.split_once("://").map_or(url, |(_, r)| r);
+    let authority = rest.split('/').next().unwrap_or("");
+    let host = authority.rsplit_once('@').map_or(authority, |(_, h)| h);
+    let host = if host.starts_with('[') {
+        host.split(']').next().map(|h| &h[1..]).unwrap_or("")
+    } else {
+        host.split(':').next().unwrap_or("")
+    };
+    host.eq_ignore_ascii_case("localhost") || host.parse::<std::net::IpAddr>().is_ok_and(|ip| ip.is_loopback())
 }
 
 /// SHA-256 (lowercase hex) of a file, `None` if it cannot be read.
@@ -168,4 +186,22 @@ fn download_one(agent: &ureq::Agent, base: &str, entry: &MeshEntry, target: &Pat
     fs::rename(&tmp_path, target).map_err(|e| io_err(target, e))?;
     guard.0 = None;
     Ok(total)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn loopback_hosts() {
+        for (url, yes) in [
+            ("http://127.0.0.1:8000", true),
+            ("http://localhost/x", true),
+            ("http://[::1]:80/m", true),
+            ("http://127.1.2.3", true),
+            ("https://example.org/x", false),
+            ("http://10.0.0.1:8000", false),
+            ("http://127.0.0.1.example.org", false),
+        ] {
+            assert_eq!(super::is_loopback(url), yes, "{url}");
+        }
+    }
 }
