@@ -1,0 +1,43 @@
+//! The wgpu renderer: the model's geoms at `data.geom_xpos` / `data.geom_xmat`, lit, on a ground grid.
+//!
+//! - [`camera`]: the orbit camera and its presets (pure math).
+//! - [`tessellate`]: unit meshes of MuJoCo's primitives, scaled per instance by the geom `size`.
+//! - [`scene`]: GPU buffers and pipelines of one model; per frame only the instance transforms change.
+//! - [`offscreen`]: a headless device, [`render_to_rgba`] and PNG files.
+//!
+//! Shaders live in `shaders/*.wgsl`. Native only for now (the browser build will reuse [`scene`] on eframe's
+//! device). Meshes come from the caller as [`MeshData`] indexed like [`crate::Model::meshes`]; without them the
+//! primitive geoms are drawn and the mesh geoms skipped.
+
+pub mod camera;
+pub mod offscreen;
+pub mod scene;
+pub mod tessellate;
+
+pub use camera::{CameraPreset, OrbitCamera};
+pub use offscreen::{Frame, Offscreen, read_png, render_to_rgba, write_png};
+pub use scene::SceneRenderer;
+
+/// A triangle mesh in its geom's frame, counter-clockwise triangles seen from outside, one normal per position.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MeshData {
+    pub positions: Vec<[f32; 3]>,
+    pub normals: Vec<[f32; 3]>,
+    pub indices: Vec<u32>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    #[error("no graphics adapter: {0}")]
+    NoAdapter(String),
+    #[error("requesting a device: {0}")]
+    Device(String),
+    #[error("GPU error: {0}")]
+    Gpu(String),
+    #[error("image size {width}×{height}: each side must be between 1 and {max}")]
+    Size { width: u32, height: u32, max: u32 },
+    #[error("{0}: {1}")]
+    Io(String, std::io::Error),
+    #[error("PNG: {0}")]
+    Png(String),
+}

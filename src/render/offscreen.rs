@@ -1,0 +1,306 @@
+//! Headless rendering: a device without a surface, a frame rendered into an MSAA texture, resolved, copied to a
+//! buffer with rows padded to wgpu's 256-byte alignment, and read back tightly packed.
+
+use super::camera::OrbitCamera;
+use super::scene::{CLEAR_COLOR, DEPTH_FORMAT, SceneRenderer};
+use super::{MeshData, RenderError};
+use crate::Model;
+use crate::dynamics::Data;
+use std::path::Path;
+
+/// The colour format of every off-screen frame: 8-bit sRGB, so the PNG holds what a screen would show.
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+pub const MSAA_SAMPLES: u32 = 4;
+
+/// A rendered frame: `width`×`height` RGBA8 (sRGB), rows top to bottom, no padding.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    pub width: u32,
+    pub height: u32,
+    pub rgba: Vec<u8>,
+    /// True when the model's mesh geoms were skipped and its primitive (collision) geoms drawn instead.
+    pub primitive_fallback: bool,
+}
+
+impl Frame {
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        let i = 4 * (y as usize * self.width as usize + x as usize);
+        [self.rgba[i], self.rgba[i + 1], self.rgba[i + 2], self.rgba[i + 3]]
+    }
+
+    pub fn save_png(&self, path: &Path) -> Result<(), RenderError> {
+        write_png(path, self.width, self.height, &self.rgba)
+    }
+}
+
+pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), RenderError> {
+    let file = std::fs::File::create(path).map_err(|e| RenderError::Io(path.display().to_string(), e))?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    let mut writer = encoder.write_header().map_err(|e| RenderError::Png(e.to_string()))?;
+    writer
+        .write_image_data(rgba)
+        .map_err(|e| RenderError::Png(e.to_string()))
+}
+
+/// Read an 8-bit RGBA (or RGB) PNG: (width, height, rgba).
+pub fn read_png(path: &Path) -> Result<(u32, u32, Vec<u8>), RenderError> {
+    let file = std::fs::File::open(path).map_err(|e| RenderError::Io(path.display().to_string(), e))?;
+    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+    decoder.set_transformations(png::Transformations::EXPAND);
+    let mut reader = decoder.read_info().map_err(|e| RenderError::Png(e.to_string()))?;
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader
+        .next_frame(&mut buf)
+        .map_err(|e| RenderError::Png(e.to_string()))?;
+    buf.truncate(info.buffer_size());
+    let rgba = match (info.color_type, info.bit_depth) {
+        (png::ColorType::Rgba, png::BitDepth::Eight) => buf,
+        (png::ColorType::Rgb, png::BitDepth::Eight) => {
+            buf.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect()
+        }
+        other => {
+            return Err(RenderError::Png(format!(
+                "{}: unsupported PNG layout {other:?}",
+                path.display()
+            )));
+        }
+    };
+    Ok((info.width, info.height, rgba))
+}
+
+/// A headless device, reusable across frames and models.
+pub struct Offscreen {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub adapter_info: wgpu::AdapterInfo,
+    /// [`MSAA_SAMPLES`] where the adapter supports it for [`COLOR_FORMAT`], else 1.
+    pub sample_count: u32,
+}
+
+impl Offscreen {
+    /// The first adapter that needs no surface (honouring `WGPU_BACKEND` etc.); failing that, a fallback
+    /// (software) adapter.
+    pub fn new() -> Result<Self, RenderError> {
+        pollster::block_on(Self::new_async())
+    }
+
+    async fn new_async() -> Result<Self, RenderError> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let mut options = wgpu::RequestAdapterOptions {
+            compatible_surface: None,
+            force_fallback_adapter: false,
+            ..Default::default()
+        };
+        let adapter = match instance.request_adapter(&options).await {
+            Ok(a) => a,
+            Err(first) => {
+                options.force_fallback_adapter = true;
+                instance
+                    .request_adapter(&options)
+                    .await
+                    .map_err(|second| RenderError::NoAdapter(format!("{first}; with fallback adapter: {second}")))?
+            }
+        };
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("impedance-lab offscreen"),
+                required_limits: wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| RenderError::Device(e.to_string()))?;
+        let flags = adapter.get_texture_format_features(COLOR_FORMAT).flags;
+        let sample_count = if flags.sample_count_supported(MSAA_SAMPLES) {
+            MSAA_SAMPLES
+        } else {
+            1
+        };
+        Ok(Self {
+            device,
+            queue,
+            adapter_info: adapter.get_info(),
+            sample_count,
+        })
+    }
+
+    /// "name (backend)" of the adapter in use, e.g. "llvmpipe (LLVM 19.1.1, 256 bits) (Gl)".
+    pub fn adapter_name(&self) -> String {
+        format!("{} ({:?})", self.adapter_info.name, self.adapter_info.backend)
+    }
+
+    pub fn scene(&self, model: &Model, meshes: Option<&[MeshData]>) -> Result<SceneRenderer, RenderError> {
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let scene = SceneRenderer::new(&self.device, model, meshes, COLOR_FORMAT, self.sample_count);
+        match pollster::block_on(scope.pop()) {
+            Some(e) => Err(RenderError::Gpu(e.to_string())),
+            None => scene,
+        }
+    }
+
+    /// Render `data`'s geom poses (call `geom_kinematics` first) as seen by `camera`.
+    pub fn render(
+        &self,
+        scene: &mut SceneRenderer,
+        model: &Model,
+        data: &Data,
+        camera: &OrbitCamera,
+        (width, height): (u32, u32),
+    ) -> Result<Frame, RenderError> {
+        let max = self.device.limits().max_texture_dimension_2d;
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(RenderError::Size { width, height, max });
+        }
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, format, samples, usage| {
+            self.device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size,
+                    mip_level_count: 1,
+                    sample_count: samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        let resolved_texture = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("frame"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: COLOR_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let resolved = resolved_texture.create_view(&Default::default());
+        let samples = scene.sample_count;
+        let msaa = (samples > 1).then(|| {
+            texture(
+                "frame msaa",
+                COLOR_FORMAT,
+                samples,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            )
+        });
+        let depth = texture("depth", DEPTH_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
+
+        scene.update(&self.queue, model, data, camera, width as f32 / height as f32);
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        {
+            let (view, resolve_target) = match &msaa {
+                Some(m) => (m, Some(&resolved)),
+                None => (&resolved, None),
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("scene"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(CLEAR_COLOR),
+                        store: if msaa.is_some() {
+                            wgpu::StoreOp::Discard
+                        } else {
+                            wgpu::StoreOp::Store
+                        },
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            scene.draw(&mut pass);
+        }
+        let unpadded = 4 * width;
+        let padded = unpadded.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: padded as u64 * height as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &resolved_texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(height),
+                },
+            },
+            size,
+        );
+        self.queue.submit([encoder.finish()]);
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(RenderError::Gpu(e.to_string()));
+        }
+
+        let (tx, rx) = std::sync::mpsc::channel();
+        readback.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::Gpu(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| RenderError::Gpu(e.to_string()))?
+            .map_err(|e| RenderError::Gpu(e.to_string()))?;
+        let mut rgba = Vec::with_capacity((unpadded * height) as usize);
+        {
+            let view = readback
+                .get_mapped_range(..)
+                .map_err(|e| RenderError::Gpu(e.to_string()))?;
+            for row in view.chunks_exact(padded as usize) {
+                rgba.extend_from_slice(&row[..unpadded as usize]);
+            }
+        }
+        readback.unmap();
+        Ok(Frame {
+            width,
+            height,
+            rgba,
+            primitive_fallback: scene.primitive_fallback(),
+        })
+    }
+}
+
+/// One frame on a fresh headless device: `model` at `data`'s geom poses (call `geom_kinematics` first). Without
+/// `meshes` (indexed like `model.meshes`), mesh geoms are skipped and primitives drawn
+/// ([`Frame::primitive_fallback`]).
+pub fn render_to_rgba(
+    model: &Model,
+    data: &Data,
+    camera: &OrbitCamera,
+    size: (u32, u32),
+    meshes: Option<&[MeshData]>,
+) -> Result<Frame, RenderError> {
+    let gpu = Offscreen::new()?;
+    let mut scene = gpu.scene(model, meshes)?;
+    gpu.render(&mut scene, model, data, camera, size)
+}

@@ -1,0 +1,424 @@
+//! The GPU side of a model: unit primitives (and caller meshes) uploaded once, one instance per drawn geom whose
+//! transform is rewritten each frame from `data.geom_xpos` / `data.geom_xmat`, and the pipelines that draw them
+//! into any render pass with the renderer's colour format, [`DEPTH_FORMAT`] depth and sample count.
+
+use super::camera::OrbitCamera;
+use super::tessellate::{Primitive, UnitMesh, Vertex, unit_mesh};
+use super::{MeshData, RenderError};
+use crate::Model;
+use crate::dynamics::Data;
+use crate::model::GeomKind;
+use wgpu::util::DeviceExt;
+
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// MuJoCo's geom rgba when none is given; a geom with this colour takes its material's.
+pub const MUJOCO_DEFAULT_RGBA: [f32; 4] = [0.5, 0.5, 0.5, 1.0];
+/// Ground grid: minor line spacing (m) and a major line every this many minor ones.
+pub const GRID_SPACING_M: f32 = 0.1;
+pub const GRID_MAJOR_EVERY: f32 = 5.0;
+/// Background (linear rgb).
+pub const CLEAR_COLOR: wgpu::Color = wgpu::Color {
+    r: 0.045,
+    g: 0.055,
+    b: 0.07,
+    a: 1.0,
+};
+
+/// Per-instance data, as `InstanceIn` in shaders/scene.wgsl.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct Instance {
+    /// Column-major rigid transform (geom frame → world), no scale.
+    pub model: [[f32; 4]; 4],
+    /// Per-axis scale of the unit mesh; w: capsule half-length.
+    pub scale: [f32; 4],
+    pub color: [f32; 4],
+    /// x: 1 draws the ground grid.
+    pub params: [f32; 4],
+}
+
+/// Uniforms, as `Globals` in shaders/scene.wgsl.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct Globals {
+    pub view_proj: [[f32; 4]; 4],
+    pub eye: [f32; 4],
+    pub key_light: [f32; 4],
+    pub fill_light: [f32; 4],
+    pub ambient: [f32; 4],
+    pub grid: [f32; 4],
+}
+
+impl Globals {
+    /// Lights move with the camera (a studio rig): the key from the viewer's upper left, the fill from the right,
+    /// so every view of the robot is lit from the front.
+    pub fn new(camera: &OrbitCamera, aspect: f32) -> Self {
+        let back = camera.eye_direction();
+        let (right, up) = camera.right_up();
+        let key = (-0.45 * right + 0.75 * up + 0.6 * back).normalize();
+        let fill = (0.7 * right - 0.1 * up + 0.5 * back).normalize();
+        let eye = camera.eye();
+        Self {
+            view_proj: camera.view_proj(aspect).into(),
+            eye: [eye.x, eye.y, eye.z, 1.0],
+            key_light: [key.x, key.y, key.z, 0.85],
+            fill_light: [fill.x, fill.y, fill.z, 0.3],
+            ambient: [0.2, 0.21, 0.23, 0.35],
+            grid: [GRID_SPACING_M, GRID_MAJOR_EVERY, 4.0, 10.0],
+        }
+    }
+}
+
+/// What a drawn geom is tessellated from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Shape {
+    Primitive(Primitive),
+    /// Index into [`Model::meshes`] (and the caller's `MeshData` slice).
+    Mesh(usize),
+}
+
+/// Which geoms are drawn, and how: fixed for a model and a set of meshes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DrawList {
+    /// (geom index, shape), sorted opaque first then by shape, so each (transparency, shape) run is one draw call.
+    pub geoms: Vec<(usize, Shape)>,
+    /// True when mesh geoms are skipped and the primitive (collision) geoms stand in for them.
+    pub primitive_fallback: bool,
+}
+
+impl DrawList {
+    /// Without meshes every non-mesh geom is drawn (for Baxter: the collision primitives) and mesh geoms are
+    /// skipped. With meshes, the visual set: mesh geoms that have data, planes, and primitives outside group 0
+    /// (MuJoCo's collision group).
+    pub fn new(model: &Model, meshes: Option<&[MeshData]>) -> Self {
+        let has_mesh = |m: usize| meshes.and_then(|ms| ms.get(m)).is_some_and(|d| !d.indices.is_empty());
+        let mut geoms: Vec<(usize, Shape)> = model
+            .geoms
+            .iter()
+            .enumerate()
+            .filter_map(|(g, geom)| {
+                let shape = match geom.kind {
+                    GeomKind::Plane => Shape::Primitive(Primitive::Plane),
+                    GeomKind::Sphere | GeomKind::Ellipsoid => Shape::Primitive(Primitive::Sphere),
+                    GeomKind::Capsule => Shape::Primitive(Primitive::Capsule),
+                    GeomKind::Cylinder => Shape::Primitive(Primitive::Cylinder),
+                    GeomKind::Box => Shape::Primitive(Primitive::Box),
+                    GeomKind::Mesh => Shape::Mesh(geom.mesh?),
+                };
+                let keep = match (meshes.is_some(), shape) {
+                    (false, Shape::Mesh(_)) => false,
+                    (false, Shape::Primitive(_)) => true,
+                    (true, Shape::Mesh(m)) => has_mesh(m),
+                    (true, Shape::Primitive(p)) => p == Primitive::Plane || geom.group != 0,
+                };
+                keep.then_some((g, shape))
+            })
+            .filter(|&(g, _)| geom_color(model, g)[3] > 0.0)
+            .collect();
+        geoms.sort_by_key(|&(g, shape)| (geom_color(model, g)[3] < 1.0, shape, g));
+        let primitive_fallback = meshes.is_none() && model.geoms.iter().any(|g| g.kind == GeomKind::Mesh);
+        Self {
+            geoms,
+            primitive_fallback,
+        }
+    }
+}
+
+/// A geom's colour: its rgba, or its material's when the geom's is MuJoCo's default.
+pub fn geom_color(model: &Model, g: usize) -> [f32; 4] {
+    let geom = &model.geoms[g];
+    match geom.material.and_then(|m| model.materials.get(m)) {
+        Some(material) if geom.rgba == MUJOCO_DEFAULT_RGBA => material.rgba,
+        _ => geom.rgba,
+    }
+}
+
+/// The unit-mesh scale of a geom from its MuJoCo `size` (see [`super::tessellate`]).
+pub fn geom_scale(model: &Model, g: usize) -> [f32; 4] {
+    let geom = &model.geoms[g];
+    let s = geom.size.map(|v| v as f32);
+    match geom.kind {
+        GeomKind::Sphere => [s[0], s[0], s[0], 0.0],
+        GeomKind::Capsule => [s[0], s[0], s[0], s[1]],
+        GeomKind::Cylinder => [s[0], s[0], s[1], 0.0],
+        GeomKind::Box | GeomKind::Ellipsoid => [s[0], s[1], s[2], 0.0],
+        // MuJoCo: a plane's size 0 means infinite; draw it large.
+        GeomKind::Plane => {
+            let half = |v: f32| if v > 0.0 { v } else { 20.0 };
+            [half(s[0]), half(s[1]), 1.0, 0.0]
+        }
+        GeomKind::Mesh => {
+            let k = geom
+                .mesh
+                .and_then(|m| model.meshes.get(m))
+                .map_or([1.0; 3], |m| m.scale.map(|v| v as f32).into());
+            [k[0], k[1], k[2], 0.0]
+        }
+    }
+}
+
+/// Instances of the draw list at the current geom poses (`data.geom_xpos`, `data.geom_xmat`).
+pub fn instances(model: &Model, data: &Data, list: &DrawList, out: &mut Vec<Instance>) {
+    out.clear();
+    for &(g, shape) in &list.geoms {
+        let (p, r) = (&data.geom_xpos[g], &data.geom_xmat[g]);
+        let mut m = [[0.0f32; 4]; 4];
+        for c in 0..3 {
+            for row in 0..3 {
+                m[c][row] = r[(row, c)] as f32;
+            }
+        }
+        m[3] = [p.x as f32, p.y as f32, p.z as f32, 1.0];
+        let grid = matches!(shape, Shape::Primitive(Primitive::Plane));
+        out.push(Instance {
+            model: m,
+            scale: geom_scale(model, g),
+            color: geom_color(model, g),
+            params: [if grid { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
+        });
+    }
+}
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    count: u32,
+}
+
+/// One draw call: a run of instances sharing a shape and a transparency.
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct Batch {
+    shape: Shape,
+    transparent: bool,
+    instances: std::ops::Range<u32>,
+}
+
+/// Everything on the GPU needed to draw one model.
+pub struct SceneRenderer {
+    opaque: wgpu::RenderPipeline,
+    transparent: wgpu::RenderPipeline,
+    globals: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    primitives: Vec<(Primitive, GpuMesh)>,
+    meshes: Vec<(usize, GpuMesh)>,
+    instance_buffer: wgpu::Buffer,
+    list: DrawList,
+    batches: Vec<Batch>,
+    scratch: Vec<Instance>,
+    pub color_format: wgpu::TextureFormat,
+    pub sample_count: u32,
+}
+
+fn upload(device: &wgpu::Device, mesh: &UnitMesh, label: &str) -> GpuMesh {
+    GpuMesh {
+        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents: bytemuck::cast_slice(&mesh.vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        }),
+        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents: bytemuck::cast_slice(&mesh.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        }),
+        count: mesh.indices.len() as u32,
+    }
+}
+
+impl SceneRenderer {
+    pub fn new(
+        device: &wgpu::Device,
+        model: &Model,
+        meshes: Option<&[MeshData]>,
+        color_format: wgpu::TextureFormat,
+        sample_count: u32,
+    ) -> Result<Self, RenderError> {
+        let list = DrawList::new(model, meshes);
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("scene.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/scene.wgsl").into()),
+        });
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("globals"),
+            size: std::mem::size_of::<Globals>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("globals"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("globals"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32];
+        let instance_attrs = wgpu::vertex_attr_array![
+            3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Float32x4
+        ];
+        let buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<Vertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &vertex_attrs,
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<Instance>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &instance_attrs,
+            }),
+        ];
+        let pipeline = |transparent: bool| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(if transparent {
+                    "scene transparent"
+                } else {
+                    "scene opaque"
+                }),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &buffers,
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    front_face: wgpu::FrontFace::Ccw,
+                    // Planes and caller meshes may be seen from behind; the shader lights both sides.
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(!transparent),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: sample_count,
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: color_format,
+                        blend: transparent.then_some(wgpu::BlendState::ALPHA_BLENDING),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let (opaque, transparent) = (pipeline(false), pipeline(true));
+
+        let mut shapes: Vec<Shape> = list.geoms.iter().map(|&(_, s)| s).collect();
+        shapes.sort();
+        shapes.dedup();
+        let mut primitives = Vec::new();
+        let mut gpu_meshes = Vec::new();
+        for shape in shapes {
+            match shape {
+                Shape::Primitive(p) => primitives.push((p, upload(device, &unit_mesh(p), "primitive"))),
+                Shape::Mesh(m) => {
+                    if let Some(data) = meshes.and_then(|ms| ms.get(m)) {
+                        gpu_meshes.push((m, upload(device, &UnitMesh::from_mesh_data(data), "mesh")));
+                    }
+                }
+            }
+        }
+        let mut batches: Vec<Batch> = Vec::new();
+        for (i, &(g, shape)) in list.geoms.iter().enumerate() {
+            let transparent = geom_color(model, g)[3] < 1.0;
+            match batches.last_mut() {
+                Some(b) if b.shape == shape && b.transparent == transparent => b.instances.end = i as u32 + 1,
+                _ => batches.push(Batch {
+                    shape,
+                    transparent,
+                    instances: i as u32..i as u32 + 1,
+                }),
+            }
+        }
+        let instance_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("instances"),
+            size: (list.geoms.len().max(1) * std::mem::size_of::<Instance>()) as u64,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Ok(Self {
+            opaque,
+            transparent,
+            globals,
+            bind_group,
+            primitives,
+            meshes: gpu_meshes,
+            instance_buffer,
+            scratch: Vec::with_capacity(list.geoms.len()),
+            list,
+            batches,
+            color_format,
+            sample_count,
+        })
+    }
+
+    pub fn draw_list(&self) -> &DrawList {
+        &self.list
+    }
+
+    /// True when the model's mesh geoms are skipped and its primitive geoms drawn instead.
+    pub fn primitive_fallback(&self) -> bool {
+        self.list.primitive_fallback
+    }
+
+    /// Upload this frame's camera and geom poses (call after `geom_kinematics`).
+    pub fn update(&mut self, queue: &wgpu::Queue, model: &Model, data: &Data, camera: &OrbitCamera, aspect: f32) {
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&Globals::new(camera, aspect)));
+        instances(model, data, &self.list, &mut self.scratch);
+        if !self.scratch.is_empty() {
+            queue.write_buffer(&self.instance_buffer, 0, bytemuck::cast_slice(&self.scratch));
+        }
+    }
+
+    /// Draw every geom: opaque runs first, then the translucent ones without depth writes.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(1, self.instance_buffer.slice(..));
+        for batch in &self.batches {
+            let mesh = match batch.shape {
+                Shape::Primitive(p) => self.primitives.iter().find(|(k, _)| *k == p).map(|(_, m)| m),
+                Shape::Mesh(i) => self.meshes.iter().find(|(k, _)| *k == i).map(|(_, m)| m),
+            };
+            let Some(mesh) = mesh else { continue };
+            pass.set_pipeline(if batch.transparent {
+                &self.transparent
+            } else {
+                &self.opaque
+            });
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.count, 0, batch.instances.clone());
+        }
+    }
+}
