@@ -1,12 +1,13 @@
 //! `impedance-lab` command line: `info` describes a model, `run` runs a scenario headless, `figures` runs every
-//! preset, `bench` measures the engine.
+//! preset, `render` draws a scenario's posture at a time into a PNG, `bench` measures the engine.
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
-use impedance_lab::dynamics::Engine;
+use impedance_lab::dynamics::{self, Engine};
 use impedance_lab::mjcf::{LoadOptions, load_file};
 use impedance_lab::model::{JointKind, Model};
 use impedance_lab::output::write_run;
+use impedance_lab::render::{CameraPreset, OrbitCamera, render_to_rgba};
 use impedance_lab::scenario::{PRESETS, Scenario};
 use impedance_lab::sim::Simulator;
 use impedance_lab::simulation::{Simulation, Summary};
@@ -51,6 +52,23 @@ enum Command {
         /// Record a row every N steps (default: each scenario's sample_interval)
         #[arg(long)]
         every: Option<usize>,
+    },
+    /// Run a scenario to time --t and render the robot into a PNG (off-screen, no window).
+    Render {
+        /// Scenario file, or the name of a preset
+        scenario: String,
+        /// Simulated time of the frame (s)
+        #[arg(long, default_value_t = 0.0)]
+        t: f64,
+        /// Output PNG
+        #[arg(long)]
+        out: PathBuf,
+        /// Image size, WIDTHxHEIGHT
+        #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+        size: (u32, u32),
+        /// Camera preset: default, front, top or side
+        #[arg(long, default_value = "default", value_parser = parse_camera)]
+        camera: CameraPreset,
     },
     /// Step a model with zero torque and print simulation steps per second (wall clock).
     Bench {
@@ -132,6 +150,47 @@ fn main() -> anyhow::Result<()> {
             std::fs::write(&path, index).with_context(|| format!("writing {}", path.display()))?;
             println!("{} presets → {}", total, path.display());
         }
+        Command::Render {
+            scenario,
+            t,
+            out,
+            size,
+            camera,
+        } => {
+            let mut sim = open_scenario(&scenario)?;
+            let h = sim.engine.model.opt.timestep_s;
+            while sim.time() < t - 0.5 * h && sim.divergence.is_none() {
+                sim.step();
+            }
+            if let Some(d) = &sim.divergence {
+                eprintln!(
+                    "note: the run diverged at t = {:.3} s ({d}); rendering its last state",
+                    d.time_s
+                );
+            }
+            dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
+            let frame = render_to_rgba(
+                &sim.engine.model,
+                &sim.engine.data,
+                &OrbitCamera::preset(camera),
+                size,
+                None,
+            )?;
+            frame.save_png(&out)?;
+            let fallback = if frame.primitive_fallback {
+                ", primitive geoms (no meshes)"
+            } else {
+                ""
+            };
+            println!(
+                "{} at t = {:.3} s → {} ({}×{}{fallback})",
+                sim.scenario.name,
+                sim.time(),
+                out.display(),
+                size.0,
+                size.1
+            );
+        }
         Command::Bench { model, steps } => {
             let loaded =
                 load_file(&model, &LoadOptions::default()).with_context(|| format!("loading {}", model.display()))?;
@@ -149,6 +208,27 @@ fn main() -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("{s}: expected WIDTHxHEIGHT, e.g. 1280x720"))?;
+    let side = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|&n| n > 0)
+            .ok_or_else(|| format!("{s}: bad size"))
+    };
+    Ok((side(w)?, side(h)?))
+}
+
+fn parse_camera(s: &str) -> Result<CameraPreset, String> {
+    CameraPreset::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = CameraPreset::ALL.iter().map(|p| p.name()).collect();
+        format!("{s}: not a camera preset ({})", names.join(", "))
+    })
 }
 
 /// A scenario file, or a preset by name.
