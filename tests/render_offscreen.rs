@@ -1,0 +1,301 @@
+//! Off-screen renders of Baxter are stable — the fig3 start posture and fig7_impedance at T = 5 s match golden
+//! PNGs within a measured tolerance — and moving one joint changes pixels only where that joint's links are drawn.
+//!
+//! The tests skip (printing why) only when no graphics adapter at all can be created; any other failure fails.
+//! `IMPEDANCE_LAB_UPDATE_SNAPSHOTS=1` rewrites the goldens; a failed comparison writes `NAME.new.png` and
+//! `NAME.diff.png` (|difference| × 8) next to `tests/snapshots/NAME.png`.
+
+use impedance_lab::Model;
+use impedance_lab::dynamics::{Data, forward_kinematics};
+use impedance_lab::model::GeomKind;
+use impedance_lab::render::scene::DrawList;
+use impedance_lab::render::{Frame, MeshData, Offscreen, OrbitCamera, RenderError, read_png};
+use impedance_lab::simulation::Simulation;
+use std::path::PathBuf;
+
+const SIZE: (u32, u32) = (480, 270);
+
+/// Golden tolerance, from measurements on Debian 12's Mesa 22.3.6 (llvmpipe, LLVM 15), 480×270, MSAA 4×:
+/// - run to run on one adapter: bit-identical (mean |Δ| 0, no pixel differs), GL and Vulkan alike;
+/// - llvmpipe GL (`WGPU_BACKEND=gl`) against lavapipe Vulkan (the goldens): mean |Δ| 0.0006 (fig3) and
+///   0.0005 (fig7) per channel, 1 pixel of 129 600 (7.7e-6) off by more than 24/255.
+///
+/// The limits sit ~30× above those and well below the smallest change the scene tests care about: turning the
+/// right wrist by 0.5 rad changes ~340 pixels (2.6e-3) — asserted to fail this tolerance below.
+const MAX_MEAN_ABS_DIFF: f64 = 0.02;
+/// A pixel "differs" when one of its channels is off by more than this many 255ths.
+const PIXEL_THRESHOLD: u8 = 24;
+const MAX_DIFFERING_FRACTION: f64 = 2e-4;
+
+fn gpu() -> Option<Offscreen> {
+    match Offscreen::new() {
+        Ok(gpu) => {
+            eprintln!("rendering on {} ({} samples)", gpu.adapter_name(), gpu.sample_count);
+            Some(gpu)
+        }
+        Err(RenderError::NoAdapter(why)) => {
+            eprintln!("SKIPPED: no graphics adapter can be created ({why})");
+            None
+        }
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// The preset run to time `t` (s), with geom poses at the current state.
+fn posture(preset: &str, t: f64) -> Simulation {
+    let mut sim = Simulation::preset(preset).unwrap_or_else(|| panic!("no preset {preset}"));
+    let h = sim.engine.model.opt.timestep_s;
+    while sim.time() < t - 0.5 * h {
+        sim.step();
+    }
+    assert!(sim.divergence.is_none(), "{preset} diverged");
+    forward_kinematics(&sim.engine.model, &mut sim.engine.data);
+    sim
+}
+
+fn render(gpu: &Offscreen, model: &Model, data: &Data, camera: &OrbitCamera, meshes: Option<&[MeshData]>) -> Frame {
+    let mut scene = gpu.scene(model, meshes).expect("scene");
+    gpu.render(&mut scene, model, data, camera, SIZE).expect("render")
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Diff {
+    mean_abs: f64,
+    differing_fraction: f64,
+}
+
+fn diff(a: &[u8], b: &[u8], threshold: u8) -> Diff {
+    assert_eq!(a.len(), b.len());
+    let (mut sum, mut differing) = (0u64, 0usize);
+    for (pa, pb) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+        let d = (0..3).map(|c| pa[c].abs_diff(pb[c])).collect::<Vec<_>>();
+        sum += d.iter().map(|&v| v as u64).sum::<u64>();
+        differing += usize::from(d.iter().any(|&v| v > threshold));
+    }
+    let pixels = a.len() / 4;
+    Diff {
+        mean_abs: sum as f64 / (3 * pixels) as f64,
+        differing_fraction: differing as f64 / pixels as f64,
+    }
+}
+
+fn snapshot(frame: &Frame, name: &str) {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");
+    let golden = dir.join(format!("{name}.png"));
+    if std::env::var("IMPEDANCE_LAB_UPDATE_SNAPSHOTS").is_ok_and(|v| v == "1") {
+        frame.save_png(&golden).unwrap();
+        eprintln!("updated {}", golden.display());
+        return;
+    }
+    let new = dir.join(format!("{name}.new.png"));
+    let Ok((w, h, expected)) = read_png(&golden) else {
+        frame.save_png(&new).unwrap();
+        panic!(
+            "{} is missing; wrote {} (IMPEDANCE_LAB_UPDATE_SNAPSHOTS=1 accepts it)",
+            golden.display(),
+            new.display()
+        );
+    };
+    assert_eq!((w, h), (frame.width, frame.height), "{name}: golden size");
+    let d = diff(&expected, &frame.rgba, PIXEL_THRESHOLD);
+    eprintln!("{name}: {d:?}");
+    if d.mean_abs > MAX_MEAN_ABS_DIFF || d.differing_fraction > MAX_DIFFERING_FRACTION {
+        frame.save_png(&new).unwrap();
+        let amplified: Vec<u8> = expected
+            .chunks_exact(4)
+            .zip(frame.rgba.chunks_exact(4))
+            .flat_map(|(a, b)| {
+                let c = |i: usize| a[i].abs_diff(b[i]).saturating_mul(8);
+                [c(0), c(1), c(2), 255]
+            })
+            .collect();
+        let diff_png = dir.join(format!("{name}.diff.png"));
+        impedance_lab::render::write_png(&diff_png, w, h, &amplified).unwrap();
+        panic!(
+            "{name}: mean |Δ| {:.3} (max {MAX_MEAN_ABS_DIFF}), {:.4} of pixels differ by > {PIXEL_THRESHOLD}/255 \
+             (max {MAX_DIFFERING_FRACTION}); see {} and {}",
+            d.mean_abs,
+            d.differing_fraction,
+            new.display(),
+            diff_png.display()
+        );
+    }
+}
+
+#[test]
+fn fig3_start_posture_matches_its_golden() {
+    let Some(gpu) = gpu() else { return };
+    let sim = posture("fig3", 0.0);
+    let frame = render(&gpu, &sim.engine.model, &sim.engine.data, &OrbitCamera::default(), None);
+    assert!(
+        frame.primitive_fallback,
+        "Baxter's visual geoms are meshes: without meshes, primitives stand in"
+    );
+    snapshot(&frame, "fig3_start");
+}
+
+#[test]
+fn fig7_impedance_at_5_s_matches_its_golden() {
+    let Some(gpu) = gpu() else { return };
+    let sim = posture("fig7_impedance", 5.0);
+    let frame = render(&gpu, &sim.engine.model, &sim.engine.data, &OrbitCamera::default(), None);
+    snapshot(&frame, "fig7_impedance_5s");
+}
+
+/// Bodies in the subtree of `root` (itself included).
+fn subtree(model: &Model, root: usize) -> Vec<usize> {
+    (0..model.bodies.len())
+        .filter(|&b| {
+            let mut a = b;
+            while a != root && a != 0 {
+                a = model.bodies[a].parent;
+            }
+            a == root
+        })
+        .collect()
+}
+
+/// Pixel box (x0, y0, x1, y1) covering the drawn geoms of `bodies`: each geom's bounding sphere, projected.
+fn projected_box(model: &Model, data: &Data, camera: &OrbitCamera, bodies: &[usize]) -> [f32; 4] {
+    let list = DrawList::new(model, None);
+    let focal_px = 0.5 * SIZE.1 as f32 / (0.5 * camera.fov_y_rad).tan();
+    let forward = -camera.eye_direction();
+    let mut bb = [f32::MAX, f32::MAX, f32::MIN, f32::MIN];
+    for &(g, _) in &list.geoms {
+        let geom = &model.geoms[g];
+        if !bodies.contains(&geom.body) {
+            continue;
+        }
+        let s = geom.size.map(|v| v as f32);
+        let radius = match geom.kind {
+            GeomKind::Sphere => s[0],
+            GeomKind::Capsule => s[0] + s[1],
+            GeomKind::Cylinder => s[0].hypot(s[1]),
+            _ => (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt(),
+        };
+        let c = data.geom_xpos[g].map(|v| v as f32);
+        let depth = (c - camera.eye()).dot(&forward);
+        let (x, y) = camera.project(c, SIZE).expect("in front of the camera");
+        let r = radius * focal_px / depth;
+        bb = [bb[0].min(x - r), bb[1].min(y - r), bb[2].max(x + r), bb[3].max(y + r)];
+    }
+    bb
+}
+
+#[test]
+fn turning_the_right_wrist_changes_pixels_only_around_the_right_wrist_and_hand() {
+    let Some(gpu) = gpu() else { return };
+    let sim = posture("fig3", 0.0);
+    let (model, mut data) = (&sim.engine.model, sim.engine.data.clone());
+    let camera = OrbitCamera::default();
+    let before = render(&gpu, model, &data, &camera, None);
+    let joint = model.joint_id("right_w1").unwrap();
+    let moved_bodies = subtree(model, model.joints[joint].body);
+    let box_before = projected_box(model, &data, &camera, &moved_bodies);
+    data.qpos[model.joints[joint].qpos_adr] += 0.5;
+    forward_kinematics(model, &mut data);
+    let after = render(&gpu, model, &data, &camera, None);
+    let box_after = projected_box(model, &data, &camera, &moved_bodies);
+
+    let (w, h) = SIZE;
+    let mut changed = [u32::MAX, u32::MAX, 0, 0];
+    let mut count = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let (a, b) = (before.pixel(x, y), after.pixel(x, y));
+            if (0..3).any(|c| a[c].abs_diff(b[c]) > 8) {
+                count += 1;
+                changed = [
+                    changed[0].min(x),
+                    changed[1].min(y),
+                    changed[2].max(x),
+                    changed[3].max(y),
+                ];
+            }
+        }
+    }
+    let expected = [
+        box_before[0].min(box_after[0]) - 2.0,
+        box_before[1].min(box_after[1]) - 2.0,
+        box_before[2].max(box_after[2]) + 2.0,
+        box_before[3].max(box_after[3]) + 2.0,
+    ];
+    eprintln!("{count} pixels changed in {changed:?}; the moved links project into {expected:?}");
+    assert!(
+        count > 100,
+        "turning the wrist by 0.5 rad must show ({count} pixels changed)"
+    );
+    let d = diff(&before.rgba, &after.rgba, PIXEL_THRESHOLD);
+    assert!(
+        d.mean_abs > MAX_MEAN_ABS_DIFF || d.differing_fraction > MAX_DIFFERING_FRACTION,
+        "the golden tolerance must not hide a turned wrist: {d:?}"
+    );
+    let area = (expected[2] - expected[0]) * (expected[3] - expected[1]);
+    assert!(
+        area < 0.1 * (w * h) as f32,
+        "the moved links cover a small part of the image: {expected:?}"
+    );
+    assert!(
+        changed[0] as f32 >= expected[0]
+            && changed[1] as f32 >= expected[1]
+            && changed[2] as f32 <= expected[2]
+            && changed[3] as f32 <= expected[3],
+        "changed pixels {changed:?} outside the moved links' box {expected:?}"
+    );
+    // From the default front-left view, Baxter's right arm is on the image's left.
+    let shoulder = model.body_id("right_upper_shoulder").unwrap();
+    let (sx, _) = camera.project(data.xpos[shoulder].map(|v| v as f32), SIZE).unwrap();
+    assert!(sx < 0.5 * w as f32, "right shoulder at x = {sx}");
+}
+
+#[test]
+fn odd_sizes_read_back_without_row_padding_and_the_background_is_the_clear_colour() {
+    let Some(gpu) = gpu() else { return };
+    let sim = posture("fig3", 0.0);
+    let (model, data) = (&sim.engine.model, &sim.engine.data);
+    let mut scene = gpu.scene(model, None).unwrap();
+    let frame = gpu
+        .render(&mut scene, model, data, &OrbitCamera::default(), (67, 33))
+        .unwrap();
+    assert_eq!((frame.width, frame.height, frame.rgba.len()), (67, 33, 67 * 33 * 4));
+    let srgb = |c: f64| (255.0 * (1.055 * c.powf(1.0 / 2.4) - 0.055)).round() as i32;
+    let clear = impedance_lab::render::scene::CLEAR_COLOR;
+    let expected = [srgb(clear.r), srgb(clear.g), srgb(clear.b)];
+    for (x, y) in [(0, 0), (66, 0)] {
+        let p = frame.pixel(x, y);
+        for c in 0..3 {
+            assert!(
+                (p[c] as i32 - expected[c]).abs() <= 2,
+                "pixel ({x}, {y}) = {p:?}, clear colour {expected:?}"
+            );
+        }
+        assert_eq!(p[3], 255);
+    }
+    assert!(
+        gpu.render(&mut scene, model, data, &OrbitCamera::default(), (0, 10))
+            .is_err()
+    );
+}
+
+#[test]
+fn meshes_replace_the_primitive_fallback() {
+    let Some(gpu) = gpu() else { return };
+    let sim = posture("fig3", 0.0);
+    let (model, data) = (&sim.engine.model, &sim.engine.data);
+    // A 10 cm tetrahedron for every mesh of the model.
+    let tetra = MeshData {
+        positions: vec![[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]],
+        normals: vec![
+            [-0.577, -0.577, -0.577],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ],
+        indices: vec![0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3],
+    };
+    let meshes = vec![tetra; model.meshes.len()];
+    let with = render(&gpu, model, data, &OrbitCamera::default(), Some(&meshes));
+    assert!(!with.primitive_fallback);
+    let without = render(&gpu, model, data, &OrbitCamera::default(), None);
+    assert!(diff(&with.rgba, &without.rgba, 8).differing_fraction > 0.01);
+}
