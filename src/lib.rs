@@ -4,7 +4,7 @@
 //! bias forces, constraints, integration over a preallocated [`dynamics::Data`]; [`sim`] is the stepping interface
 //! it shares with the optional MuJoCo backend) → [`control`] (the impedance and operational space terms, per arm,
 //! fed targets from [`trajectory`]) → [`simulation`] (a [`scenario`] running: engine + controllers, recorded rows,
-//! summary) → headless output ([`output`], [`plot`]) and the wgpu renderer (`render`, native only for now); later the app.
+//! summary) → headless output ([`output`], [`plot`]) and the wgpu renderer ([`render`]); later the app.
 
 pub mod control;
 pub mod dynamics;
@@ -14,7 +14,6 @@ pub mod model;
 pub mod output;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod plot;
-#[cfg(not(target_arch = "wasm32"))]
 pub mod render;
 pub mod scenario;
 pub mod sim;

@@ -3,18 +3,20 @@
 //! - [`camera`]: the orbit camera and its presets (pure math).
 //! - [`tessellate`]: unit meshes of MuJoCo's primitives, scaled per instance by the geom `size`.
 //! - [`scene`]: GPU buffers and pipelines of one model; per frame only the instance transforms change.
-//! - [`offscreen`]: a headless device, [`render_to_rgba`] and PNG files.
+//! - `offscreen` (native only): a headless device, `render_to_rgba` and PNG files.
 //!
-//! Shaders live in `shaders/*.wgsl`. Native only for now (the browser build will reuse [`scene`] on eframe's
-//! device). Meshes come from the caller as [`MeshData`] indexed like [`crate::Model::meshes`]; without them the
+//! Shaders live in `shaders/*.wgsl`. Camera, tessellation and scene build for wasm32 too (for the browser app
+//! on eframe's device); the off-screen path blocks on futures, so it is native only. Meshes come from the caller as [`MeshData`] indexed like [`crate::Model::meshes`]; without them the
 //! primitive geoms are drawn and the mesh geoms skipped.
 
 pub mod camera;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod offscreen;
 pub mod scene;
 pub mod tessellate;
 
 pub use camera::{CameraPreset, OrbitCamera};
+#[cfg(not(target_arch = "wasm32"))]
 pub use offscreen::{Frame, Offscreen, read_png, render_to_rgba, write_png};
 pub use scene::SceneRenderer;
 
