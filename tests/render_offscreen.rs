@@ -142,6 +142,40 @@ fn fig7_impedance_at_5_s_matches_its_golden() {
     snapshot(&frame, "fig7_impedance_5s");
 }
 
+/// The tolerance's origin, checked: each backend that exists here (llvmpipe GL, lavapipe Vulkan) matches the
+/// goldens, whichever of them wrote them.
+#[test]
+fn goldens_hold_on_every_available_backend() {
+    if gpu().is_none() {
+        return;
+    }
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");
+    let sim = posture("fig3", 0.0);
+    let Ok((_, _, golden)) = read_png(&dir.join("fig3_start.png")) else {
+        panic!("tests/snapshots/fig3_start.png is missing (IMPEDANCE_LAB_UPDATE_SNAPSHOTS=1 writes it)");
+    };
+    let mut tried = 0;
+    for backends in [wgpu::Backends::GL, wgpu::Backends::VULKAN] {
+        let gpu = match Offscreen::with_backends(backends) {
+            Ok(gpu) => gpu,
+            Err(e) => {
+                eprintln!("{backends:?}: not available here ({e})");
+                continue;
+            }
+        };
+        tried += 1;
+        let frame = render(&gpu, &sim.engine.model, &sim.engine.data, &OrbitCamera::default(), None);
+        let d = diff(&golden, &frame.rgba, PIXEL_THRESHOLD);
+        eprintln!("{} vs golden: {d:?}", gpu.adapter_name());
+        assert!(
+            d.mean_abs <= MAX_MEAN_ABS_DIFF && d.differing_fraction <= MAX_DIFFERING_FRACTION,
+            "{}: {d:?} exceeds the golden tolerance",
+            gpu.adapter_name()
+        );
+    }
+    assert!(tried > 0, "an adapter exists, so some backend must render");
+}
+
 /// Bodies in the subtree of `root` (itself included).
 fn subtree(model: &Model, root: usize) -> Vec<usize> {
     (0..model.bodies.len())

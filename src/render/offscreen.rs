@@ -84,11 +84,20 @@ impl Offscreen {
     /// The first adapter that needs no surface (honouring `WGPU_BACKEND` etc.); failing that, a fallback
     /// (software) adapter.
     pub fn new() -> Result<Self, RenderError> {
-        pollster::block_on(Self::new_async())
+        pollster::block_on(Self::new_async(
+            wgpu::InstanceDescriptor::new_without_display_handle_from_env(),
+        ))
     }
 
-    async fn new_async() -> Result<Self, RenderError> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+    /// As [`Offscreen::new`], on the given backends only (ignoring `WGPU_BACKEND`), e.g. to compare GL with Vulkan.
+    pub fn with_backends(backends: wgpu::Backends) -> Result<Self, RenderError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = backends;
+        pollster::block_on(Self::new_async(desc))
+    }
+
+    async fn new_async(desc: wgpu::InstanceDescriptor) -> Result<Self, RenderError> {
+        let instance = wgpu::Instance::new(desc);
         let mut options = wgpu::RequestAdapterOptions {
             compatible_surface: None,
             force_fallback_adapter: false,

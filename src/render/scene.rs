@@ -422,3 +422,102 @@ impl SceneRenderer {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mjcf::{LoadOptions, load_str};
+    use crate::scenario::BAXTER_XML;
+
+    fn baxter() -> Model {
+        load_str(
+            BAXTER_XML,
+            "baxter.xml",
+            std::path::Path::new("assets/baxter"),
+            &LoadOptions::default(),
+        )
+        .unwrap()
+        .model
+    }
+
+    #[test]
+    fn without_meshes_the_primitives_stand_in_and_mesh_geoms_are_skipped() {
+        let model = baxter();
+        let list = DrawList::new(&model, None);
+        assert!(list.primitive_fallback);
+        assert!(
+            list.geoms
+                .iter()
+                .all(|&(g, s)| model.geoms[g].kind != GeomKind::Mesh && matches!(s, Shape::Primitive(_)))
+        );
+        let ground = model
+            .geoms
+            .iter()
+            .position(|g| g.name.as_deref() == Some("ground"))
+            .unwrap();
+        assert!(list.geoms.contains(&(ground, Shape::Primitive(Primitive::Plane))));
+        // Opaque runs first: the translucent head spheres come last.
+        let first_translucent = list
+            .geoms
+            .iter()
+            .position(|&(g, _)| geom_color(&model, g)[3] < 1.0)
+            .unwrap();
+        assert!(
+            list.geoms[first_translucent..]
+                .iter()
+                .all(|&(g, _)| geom_color(&model, g)[3] < 1.0)
+        );
+        let drawn = model.geoms.iter().filter(|g| g.kind != GeomKind::Mesh).count();
+        assert_eq!(list.geoms.len(), drawn);
+    }
+
+    #[test]
+    fn with_meshes_the_visual_set_is_drawn() {
+        let model = baxter();
+        let cube = MeshData {
+            positions: vec![[0.0; 3]; 3],
+            normals: vec![[0.0, 0.0, 1.0]; 3],
+            indices: vec![0, 1, 2],
+        };
+        let meshes = vec![cube; model.meshes.len()];
+        let list = DrawList::new(&model, Some(&meshes));
+        assert!(!list.primitive_fallback);
+        for &(g, shape) in &list.geoms {
+            let geom = &model.geoms[g];
+            assert!(
+                geom.kind == GeomKind::Mesh || geom.kind == GeomKind::Plane || geom.group != 0,
+                "{geom:?}"
+            );
+            assert_eq!(matches!(shape, Shape::Mesh(_)), geom.kind == GeomKind::Mesh);
+        }
+        assert!(list.geoms.iter().any(|&(_, s)| matches!(s, Shape::Mesh(_))));
+    }
+
+    #[test]
+    fn scale_follows_mujoco_size_and_material_colours_replace_the_default() {
+        let mut model = baxter();
+        let kinds = |k: GeomKind| model.geoms.iter().position(|g| g.kind == k).unwrap();
+        let capsule = kinds(GeomKind::Capsule);
+        let s = model.geoms[capsule].size.map(|v| v as f32);
+        assert_eq!(geom_scale(&model, capsule), [s[0], s[0], s[0], s[1]]);
+        let cylinder = kinds(GeomKind::Cylinder);
+        let s = model.geoms[cylinder].size.map(|v| v as f32);
+        assert_eq!(geom_scale(&model, cylinder), [s[0], s[0], s[1], 0.0]);
+        let bx = kinds(GeomKind::Box);
+        let s = model.geoms[bx].size.map(|v| v as f32);
+        assert_eq!(geom_scale(&model, bx), [s[0], s[1], s[2], 0.0]);
+        let plane = kinds(GeomKind::Plane);
+        assert_eq!(geom_scale(&model, plane), [4.0, 4.0, 1.0, 0.0]);
+
+        model.materials.push(crate::model::Material {
+            name: "blue".into(),
+            rgba: [0.0, 0.0, 1.0, 1.0],
+        });
+        let m = model.materials.len() - 1;
+        model.geoms[bx].material = Some(m);
+        let own = model.geoms[bx].rgba;
+        assert_eq!(geom_color(&model, bx), own, "an explicit rgba wins over the material");
+        model.geoms[bx].rgba = MUJOCO_DEFAULT_RGBA;
+        assert_eq!(geom_color(&model, bx), [0.0, 0.0, 1.0, 1.0]);
+    }
+}
