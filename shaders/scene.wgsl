@@ -59,10 +59,13 @@ fn vs_main(v: VertexIn, inst: InstanceIn) -> VertexOut {
     return out;
 }
 
+// Coverage of grid lines one pixel wide at integer `coord`; faded out where cells shrink below ~3 pixels
+// (grazing angles, far away), which would otherwise alias into moiré.
 fn grid_lines(coord: vec2<f32>) -> f32 {
     let w = max(fwidth(coord), vec2<f32>(1e-6));
     let d = abs(fract(coord - 0.5) - 0.5) / w;
-    return 1.0 - min(min(d.x, d.y), 1.0);
+    let line = 1.0 - min(min(d.x, d.y), 1.0);
+    return line * (1.0 - smoothstep(0.15, 0.45, max(w.x, w.y)));
 }
 
 @fragment

@@ -16,9 +16,10 @@ use std::path::PathBuf;
 const SIZE: (u32, u32) = (480, 270);
 
 /// Golden tolerance, from measurements on Debian 12's Mesa 22.3.6 (llvmpipe, LLVM 15), 480×270, MSAA 4×:
-/// - run to run on one adapter: bit-identical (mean |Δ| 0, no pixel differs), GL and Vulkan alike;
-/// - llvmpipe GL (`WGPU_BACKEND=gl`) against lavapipe Vulkan (the goldens): mean |Δ| 0.0006 (fig3) and
-///   0.0005 (fig7) per channel, 1 pixel of 129 600 (7.7e-6) off by more than 24/255.
+/// - run to run on one adapter: bit-identical (mean |Δ| 0, no pixel differs), GL and Vulkan alike, and with
+///   `LP_NUM_THREADS` 1 or 8;
+/// - llvmpipe GL (`WGPU_BACKEND=gl`) against lavapipe Vulkan (which wrote the goldens): mean |Δ| 0.0005 (fig3)
+///   and 0.0004 (fig7) per channel, 1 pixel of 129 600 (7.7e-6) off by more than 24/255.
 ///
 /// The limits sit ~30× above those and well below the smallest change the scene tests care about: turning the
 /// right wrist by 0.5 rad changes ~340 pixels (2.6e-3) — asserted to fail this tolerance below.
