@@ -334,3 +334,56 @@ fn meshes_replace_the_primitive_fallback() {
     let without = render(&gpu, model, data, &OrbitCamera::default(), None);
     assert!(diff(&with.rgba, &without.rgba, 8).differing_fraction > 0.01);
 }
+
+/// The two goldens show different postures: fig7's hands have moved forward by T = 5 s, by more than the
+/// golden tolerance (else the second golden would guard nothing the first does not).
+#[test]
+fn the_fig7_golden_shows_the_hands_moved_from_the_fig3_start() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");
+    let (Ok((_, _, start)), Ok((_, _, moved))) = (
+        read_png(&dir.join("fig3_start.png")),
+        read_png(&dir.join("fig7_impedance_5s.png")),
+    ) else {
+        panic!("goldens missing (IMPEDANCE_LAB_UPDATE_SNAPSHOTS=1 writes them)");
+    };
+    let d = diff(&start, &moved, PIXEL_THRESHOLD);
+    eprintln!("fig3 start vs fig7 at 5 s: {d:?}");
+    assert!(
+        d.mean_abs > MAX_MEAN_ABS_DIFF || d.differing_fraction > MAX_DIFFERING_FRACTION,
+        "{d:?}"
+    );
+}
+
+#[test]
+fn the_render_command_writes_a_png_of_the_asked_size() {
+    if gpu().is_none() {
+        return;
+    }
+    let out = std::env::temp_dir().join(format!("impedance-lab-render-{}.png", std::process::id()));
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_impedance-lab"))
+        .args([
+            "render",
+            "fig7_impedance",
+            "--t",
+            "0.5",
+            "--size",
+            "96x54",
+            "--camera",
+            "side",
+            "--out",
+        ])
+        .arg(&out)
+        .status()
+        .expect("run impedance-lab");
+    assert!(status.success());
+    let (w, h, rgba) = read_png(&out).unwrap();
+    assert_eq!((w, h, rgba.len()), (96, 54, 96 * 54 * 4));
+    std::fs::remove_file(&out).ok();
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_impedance-lab"))
+        .args(["render", "fig3", "--camera", "nope", "--out"])
+        .arg(&out)
+        .output()
+        .expect("run impedance-lab");
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("default, front, top, side"));
+}
