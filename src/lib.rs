@@ -4,7 +4,7 @@
 //! bias forces, constraints, integration over a preallocated [`dynamics::Data`]; [`sim`] is the stepping interface
 //! it shares with the optional MuJoCo backend) → [`control`] (the impedance and operational space terms, per arm,
 //! fed targets from [`trajectory`]) → [`simulation`] (a [`scenario`] running: engine + controllers, recorded rows,
-//! summary) → headless output ([`output`], [`plot`]), and later the renderer and the app.
+//! summary) → headless output ([`output`], [`plot`]) and the wgpu renderer ([`render`]); later the app.
 
 pub mod control;
 pub mod dynamics;
@@ -15,6 +15,7 @@ pub mod model;
 pub mod output;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod plot;
+pub mod render;
 pub mod scenario;
 pub mod sim;
 pub mod simulation;
