@@ -2,7 +2,7 @@
 //! report's panels — q vs q0 per arm, p vs p0 in the YZ plane and over time, orientation error, det(Λ⁻¹).
 
 use crate::control::{ARM_JOINTS, TermKind};
-use crate::plot::{PlotError, Series, line_plot};
+use crate::plot::{Panel, PlotError, Series, line_plot};
 use crate::simulation::{Recorder, Simulation, Summary};
 use std::path::{Path, PathBuf};
 
@@ -53,157 +53,102 @@ pub fn write_run(dir: &Path, sim: &Simulation, rec: &Recorder, summary: &Summary
 pub fn write_plots(dir: &Path, sim: &Simulation, rec: &Recorder) -> Result<Vec<PathBuf>, OutputError> {
     let col = |name: &str| rec.column(name).unwrap_or_default();
     let t = col("t");
-    let title = |what: &str| format!("{} — {what}", sim.scenario.name);
     let mut files = Vec::new();
+    let mut plot = |file: String, what: &str, axes: (&str, &str), series: &[Series], equal_axes: bool| {
+        let path = dir.join(file);
+        let title = format!("{} — {what}", sim.scenario.name);
+        let panel = Panel {
+            title: &title,
+            x_label: axes.0,
+            y_label: axes.1,
+            equal_axes,
+        };
+        line_plot(&path, &panel, series, PLOT_SIZE)?;
+        files.push(path);
+        Ok::<(), OutputError>(())
+    };
     for arm in &sim.arms {
         let name = arm.name();
-        // q vs q0
+        // q vs q0, one colour per joint
         let q: Vec<(String, Vec<f64>, Option<Vec<f64>>)> = ARM_JOINTS
             .iter()
             .map(|j| {
-                let joint = format!("{name}_{j}");
                 (
-                    joint.clone(),
-                    col(&format!("q.{joint}")),
-                    rec.column(&format!("q0.{joint}")),
+                    format!("{name}_{j}"),
+                    col(&format!("q.{name}_{j}")),
+                    rec.column(&format!("q0.{name}_{j}")),
                 )
             })
             .collect();
         let mut series = Vec::new();
         for (k, (joint, y, y0)) in q.iter().enumerate() {
-            series.push(Series {
-                label: joint.clone(),
-                x: &t,
-                y,
-                dashed: false,
-                colour: k,
-            });
+            series.push(Series::solid(joint.clone(), &t, y, k));
             if let Some(y0) = y0 {
-                series.push(Series {
-                    label: String::new(),
-                    x: &t,
-                    y: y0,
-                    dashed: true,
-                    colour: k,
-                });
+                series.push(Series::dashed(&t, y0, k));
             }
         }
-        let path = dir.join(format!("joints_{name}.png"));
         let what = if arm.has(TermKind::Joint) {
             "q (solid) vs q0 (dashed)"
         } else {
             "q"
         };
-        line_plot(
-            &path,
-            &title(&format!("{name} arm: {what}")),
-            "t (s)",
-            "joint angle (rad)",
+        plot(
+            format!("joints_{name}.png"),
+            &format!("{name} arm: {what}"),
+            ("t (s)", "joint angle (rad)"),
             &series,
-            PLOT_SIZE,
             false,
         )?;
-        files.push(path);
 
+        // the end-effector point: in the YZ plane (where the report's paths lie) and over time
         let site = &sim.engine.model.sites[arm.controller.arm.site].name;
         let p: Vec<Vec<f64>> = ["x", "y", "z"].iter().map(|c| col(&format!("p.{site}.{c}"))).collect();
+        let p0: Vec<Vec<f64>> = ["x", "y", "z"].iter().map(|c| col(&format!("p0.{site}.{c}"))).collect();
+        let mut yz = vec![Series::solid("p", &p[1], &p[2], 0)];
         if arm.has_point_target() {
-            let p0: Vec<Vec<f64>> = ["x", "y", "z"].iter().map(|c| col(&format!("p0.{site}.{c}"))).collect();
-            let yz = [
-                Series {
-                    label: "p".into(),
-                    x: &p[1],
-                    y: &p[2],
-                    dashed: false,
-                    colour: 0,
-                },
-                Series {
-                    label: "p0".into(),
-                    x: &p0[1],
-                    y: &p0[2],
-                    dashed: true,
-                    colour: 1,
-                },
-            ];
-            let path = dir.join(format!("task_{name}_yz.png"));
-            line_plot(
-                &path,
-                &title(&format!("{site}: p vs p0, YZ plane")),
-                "y (m)",
-                "z (m)",
+            yz.push(Series {
+                label: "p0".into(),
+                ..Series::dashed(&p0[1], &p0[2], 1)
+            });
+            plot(
+                format!("task_{name}_yz.png"),
+                &format!("{site}: p vs p0, YZ plane"),
+                ("y (m)", "z (m)"),
                 &yz,
-                PLOT_SIZE,
                 true,
             )?;
-            files.push(path);
             let mut over_time = Vec::new();
             for (k, c) in ["x", "y", "z"].iter().enumerate() {
-                over_time.push(Series {
-                    label: format!("p.{c}"),
-                    x: &t,
-                    y: &p[k],
-                    dashed: false,
-                    colour: k,
-                });
-                over_time.push(Series {
-                    label: String::new(),
-                    x: &t,
-                    y: &p0[k],
-                    dashed: true,
-                    colour: k,
-                });
+                over_time.push(Series::solid(format!("p.{c}"), &t, &p[k], k));
+                over_time.push(Series::dashed(&t, &p0[k], k));
             }
-            let path = dir.join(format!("task_{name}_time.png"));
-            line_plot(
-                &path,
-                &title(&format!("{site}: p (solid) vs p0 (dashed)")),
-                "t (s)",
-                "m",
+            let what = format!("{site}: p (solid) vs p0 (dashed)");
+            plot(
+                format!("task_{name}_time.png"),
+                &what,
+                ("t (s)", "m"),
                 &over_time,
-                PLOT_SIZE,
                 false,
             )?;
-            files.push(path);
         } else {
-            let yz = [Series {
-                label: "p".into(),
-                x: &p[1],
-                y: &p[2],
-                dashed: false,
-                colour: 0,
-            }];
-            let path = dir.join(format!("task_{name}_yz.png"));
-            line_plot(
-                &path,
-                &title(&format!("{site}: path in the YZ plane")),
-                "y (m)",
-                "z (m)",
+            plot(
+                format!("task_{name}_yz.png"),
+                &format!("{site}: path in the YZ plane"),
+                ("y (m)", "z (m)"),
                 &yz,
-                PLOT_SIZE,
                 true,
             )?;
-            files.push(path);
         }
         if arm.has(TermKind::Orientation) {
             let e = col(&format!("ori_err.{site}"));
-            let s = [Series {
-                label: "||Rc^T Rd - I|| (Frobenius)".into(),
-                x: &t,
-                y: &e,
-                dashed: false,
-                colour: 2,
-            }];
-            let path = dir.join(format!("orientation_{name}.png"));
-            line_plot(
-                &path,
-                &title(&format!("{site}: orientation error")),
-                "t (s)",
-                "Frobenius norm",
+            let s = [Series::solid("||Rc^T Rd - I|| (Frobenius)", &t, &e, 2)];
+            plot(
+                format!("orientation_{name}.png"),
+                &format!("{site}: orientation error"),
+                ("t (s)", "Frobenius norm"),
                 &s,
-                PLOT_SIZE,
                 false,
             )?;
-            files.push(path);
         }
     }
     // det(Λ⁻¹) of every site, on a log scale
@@ -222,24 +167,14 @@ pub fn write_plots(dir: &Path, sim: &Simulation, rec: &Recorder) -> Result<Vec<P
     let series: Vec<Series> = logs
         .iter()
         .enumerate()
-        .map(|(k, (site, d))| Series {
-            label: site.clone(),
-            x: &t,
-            y: d,
-            dashed: false,
-            colour: k,
-        })
+        .map(|(k, (site, d))| Series::solid(site.clone(), &t, d, k))
         .collect();
-    let path = dir.join("det_lambda_inv.png");
-    line_plot(
-        &path,
-        &title("log10 det(Jp M^-1 Jp^T)"),
-        "t (s)",
-        "log10 det",
+    plot(
+        "det_lambda_inv.png".into(),
+        "log10 det(Jp M^-1 Jp^T)",
+        ("t (s)", "log10 det"),
         &series,
-        PLOT_SIZE,
         false,
     )?;
-    files.push(path);
     Ok(files)
 }

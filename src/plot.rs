@@ -14,6 +14,38 @@ pub struct Series<'a> {
     pub colour: usize,
 }
 
+impl<'a> Series<'a> {
+    /// A measured curve.
+    pub fn solid(label: impl Into<String>, x: &'a [f64], y: &'a [f64], colour: usize) -> Self {
+        Series {
+            label: label.into(),
+            x,
+            y,
+            dashed: false,
+            colour,
+        }
+    }
+    /// A target curve, dashed and without its own legend entry.
+    pub fn dashed(x: &'a [f64], y: &'a [f64], colour: usize) -> Self {
+        Series {
+            label: String::new(),
+            x,
+            y,
+            dashed: true,
+            colour,
+        }
+    }
+}
+
+/// Titles and axes of one plot.
+pub struct Panel<'a> {
+    pub title: &'a str,
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    /// The same scale on both axes (paths in a plane).
+    pub equal_axes: bool,
+}
+
 #[derive(Debug, thiserror::Error)]
 #[error("{file}: cannot draw the plot: {message}")]
 pub struct PlotError {
@@ -63,16 +95,14 @@ fn bounds(series: &[Series]) -> ((f64, f64), (f64, f64)) {
     )
 }
 
-/// Draw `series` into a PNG of `size` pixels. With `equal_axes` both axes get the same scale (paths in a plane).
-pub fn line_plot(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[Series],
-    size: (u32, u32),
-    equal_axes: bool,
-) -> Result<(), PlotError> {
+/// Draw `series` into a PNG of `size` pixels.
+pub fn line_plot(path: &Path, panel: &Panel, series: &[Series], size: (u32, u32)) -> Result<(), PlotError> {
+    let Panel {
+        title,
+        x_label,
+        y_label,
+        equal_axes,
+    } = *panel;
     register_font();
     let err = |e: &dyn std::fmt::Display| PlotError {
         file: path.display().to_string(),
