@@ -20,7 +20,8 @@ pub trait Simulator {
     fn set_ctrl(&mut self, ctrl: &[f64]);
     /// Position/velocity stages: kinematics, Jacobians, mass matrix, bias forces (`mj_step1`).
     fn step1(&mut self);
-    /// Actuation, acceleration, constraints, integration (`mj_step2`).
+    /// Actuation, acceleration, constraints, integration (`mj_step2`). With the RK4 integrator our engine runs
+    /// RK4 here too, where MuJoCo's `mj_step2` falls back to Euler; the report's model uses Euler.
     fn step2(&mut self);
     /// `step1` then `step2` with the controls already set.
     fn step(&mut self) {
