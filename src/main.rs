@@ -69,6 +69,9 @@ enum Command {
         /// Camera preset: default, front, top or side
         #[arg(long, default_value = "default", value_parser = parse_camera)]
         camera: CameraPreset,
+        /// Mesh directory (else IMPEDANCE_LAB_MESHES, assets/baxter/meshes, the cache; none: primitives)
+        #[arg(long)]
+        meshes: Option<PathBuf>,
     },
     /// Step a model with zero torque and print simulation steps per second (wall clock).
     Bench {
@@ -156,8 +159,10 @@ fn main() -> anyhow::Result<()> {
             out,
             size,
             camera,
+            meshes,
         } => {
             let mut sim = open_scenario(&scenario)?;
+            let mesh_data = load_meshes(&sim.engine.model, meshes.as_deref());
             let h = sim.engine.model.opt.timestep_s;
             while sim.time() < t - 0.5 * h && sim.divergence.is_none() {
                 sim.step();
@@ -174,7 +179,7 @@ fn main() -> anyhow::Result<()> {
                 &sim.engine.data,
                 &OrbitCamera::preset(camera),
                 size,
-                None,
+                mesh_data.as_deref(),
             )?;
             frame.save_png(&out)?;
             let fallback = if frame.primitive_fallback {
@@ -229,6 +234,21 @@ fn parse_camera(s: &str) -> Result<CameraPreset, String> {
         let names: Vec<&str> = CameraPreset::ALL.iter().map(|p| p.name()).collect();
         format!("{s}: not a camera preset ({})", names.join(", "))
     })
+}
+
+/// The model's meshes from the first mesh directory found, or None (primitives are drawn) with a note saying why.
+fn load_meshes(model: &Model, cli: Option<&Path>) -> Option<Vec<impedance_lab::render::MeshData>> {
+    let Some(dir) = impedance_lab::meshes::resolve_mesh_dir(cli) else {
+        eprintln!("note: no mesh directory found (see --meshes, scripts/fetch-meshes): drawing collision primitives");
+        return None;
+    };
+    match impedance_lab::meshes::load_model_meshes(model, &dir) {
+        Ok(meshes) => Some(meshes.into_iter().map(Into::into).collect()),
+        Err(e) => {
+            eprintln!("note: {e}: drawing collision primitives instead");
+            None
+        }
+    }
 }
 
 /// A scenario file, or a preset by name.

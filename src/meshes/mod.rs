@@ -119,6 +119,29 @@ pub fn resolve_mesh_dir(cli: Option<&Path>) -> Option<PathBuf> {
         .find(|p| p.is_dir())
 }
 
+/// Read and parse every mesh of `model` from `dir` (each `model.meshes[i].file`, with its scale), in model order.
+/// The first file that is missing or malformed is the error, naming it.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn load_model_meshes(model: &crate::Model, dir: &Path) -> Result<Vec<TriangleMesh>, MeshError> {
+    model
+        .meshes
+        .iter()
+        .map(|mesh| {
+            let path = dir.join(&mesh.file);
+            let bytes = std::fs::read(&path).map_err(|source| MeshError::Io {
+                path: path.clone(),
+                source,
+            })?;
+            let s = mesh.scale;
+            load_stl(
+                &bytes,
+                [s.x as f32, s.y as f32, s.z as f32],
+                &path.display().to_string(),
+            )
+        })
+        .collect()
+}
+
 /// Where downloaded meshes go by default: the user's cache directory + `impedance-lab/meshes`, from std environment
 /// variables only (no `dirs` crate: four lines of lookup do not need a dependency): `$XDG_CACHE_HOME`, else
 /// `$HOME/.cache` on Linux and other Unixes, `$HOME/Library/Caches` on macOS, `%LOCALAPPDATA%` on Windows. Relative

@@ -28,6 +28,16 @@ pub struct MeshData {
     pub indices: Vec<u32>,
 }
 
+impl From<crate::meshes::TriangleMesh> for MeshData {
+    fn from(mesh: crate::meshes::TriangleMesh) -> Self {
+        MeshData {
+            positions: mesh.positions,
+            normals: mesh.normals,
+            indices: mesh.indices,
+        }
+    }
+}
+
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
     #[error("no graphics adapter: {0}")]

@@ -1,0 +1,64 @@
+//! With the report's meshes (`../shared/assets/baxter/meshes`) the renderer draws the real robot: every mesh of the
+//! model loads, the frame is not the primitive fallback, and it differs visibly from the primitive drawing; a mesh
+//! directory without the files is an error naming the missing file.
+
+use impedance_lab::meshes::{MeshError, load_model_meshes};
+use impedance_lab::render::{CameraPreset, MeshData, Offscreen, OrbitCamera, RenderError};
+use impedance_lab::simulation::Simulation;
+use std::path::Path;
+
+const MESHES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/baxter/meshes");
+
+#[test]
+fn the_real_meshes_replace_the_primitives() {
+    let mut sim = Simulation::preset("fig3").expect("fig3");
+    impedance_lab::dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
+    let model = &sim.engine.model;
+    let meshes: Vec<MeshData> = load_model_meshes(model, Path::new(MESHES))
+        .expect("all Baxter meshes load")
+        .into_iter()
+        .map(Into::into)
+        .collect();
+    assert_eq!(meshes.len(), model.meshes.len());
+    assert!(meshes.iter().all(|m| !m.indices.is_empty()));
+    let gpu = match Offscreen::new() {
+        Ok(gpu) => gpu,
+        Err(RenderError::NoAdapter(why)) => {
+            eprintln!("SKIPPED: no graphics adapter can be created ({why})");
+            return;
+        }
+        Err(e) => panic!("{e}"),
+    };
+    let camera = OrbitCamera::preset(CameraPreset::Default);
+    let size = (320, 180);
+    let mut with = gpu.scene(model, Some(&meshes)).expect("scene with meshes");
+    let mut without = gpu.scene(model, None).expect("scene without meshes");
+    let a = gpu
+        .render(&mut with, model, &sim.engine.data, &camera, size)
+        .expect("render meshes");
+    let b = gpu
+        .render(&mut without, model, &sim.engine.data, &camera, size)
+        .expect("render primitives");
+    assert!(!a.primitive_fallback && b.primitive_fallback);
+    // the pedestal's legs, the torso and the arm shells are shaped differently from the primitives: a few
+    // percent of the pixels change (a 0.5 rad wrist turn changes ~0.3 %, so this is well above noise)
+    let differing = a
+        .rgba
+        .chunks(4)
+        .zip(b.rgba.chunks(4))
+        .filter(|(p, q)| p.iter().zip(*q).any(|(x, y)| x.abs_diff(*y) > 24))
+        .count();
+    let fraction = differing as f64 / f64::from(size.0 * size.1);
+    assert!(fraction > 0.02, "meshes change only {fraction:.4} of the pixels");
+}
+
+#[test]
+fn a_missing_mesh_file_is_named() {
+    let sim = Simulation::preset("fig3").expect("fig3");
+    let dir = std::env::temp_dir().join(format!("impedance-lab-no-meshes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let e = load_model_meshes(&sim.engine.model, &dir).expect_err("no files there");
+    assert!(matches!(e, MeshError::Io { .. }), "{e}");
+    assert!(e.to_string().contains("torso/base_link.STL"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
