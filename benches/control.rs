@@ -29,14 +29,7 @@ fn term_cost(c: &mut Criterion) {
             arm.controller.set_enabled(k, k == kind);
         }
         let (model, data) = (&sim.engine.model, &sim.engine.data);
-        let targets = Targets {
-            q0: &arm.q0,
-            qd0: &arm.qd0,
-            p0: arm.p0.p,
-            v0: arm.p0.v,
-            a0: arm.p0.a,
-            r_d: arm.r_d,
-        };
+        let targets = Targets::new(&arm.q0, &arm.qd0, &arm.p0, arm.r_d);
         let controller = &mut arm.controller;
         g.bench_function(kind.name(), |b| b.iter(|| controller.compute(model, data, &targets)));
     }
@@ -46,14 +39,7 @@ fn term_cost(c: &mut Criterion) {
     let arm = &mut sim.arms[0];
     arm.controller.enabled = [false; 4];
     let (model, data) = (&sim.engine.model, &sim.engine.data);
-    let targets = Targets {
-        q0: &arm.q0,
-        qd0: &arm.qd0,
-        p0: arm.p0.p,
-        v0: arm.p0.v,
-        a0: arm.p0.a,
-        r_d: arm.r_d,
-    };
+    let targets = Targets::new(&arm.q0, &arm.qd0, &arm.p0, arm.r_d);
     let controller = &mut arm.controller;
     g.bench_function("diagnostics_only", |b| {
         b.iter(|| controller.compute(model, data, &targets))

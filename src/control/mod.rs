@@ -249,7 +249,19 @@ pub struct Targets<'a> {
     pub r_d: Matrix3<f64>,
 }
 
-impl Targets<'_> {
+impl<'a> Targets<'a> {
+    /// The targets as the runner samples them: q₀, q̇₀ of the joint trajectory, a sampled point p₀(t), R_d.
+    pub fn new(q0: &'a [f64], qd0: &'a [f64], p0: &crate::trajectory::PointSample, r_d: Matrix3<f64>) -> Self {
+        Targets {
+            q0,
+            qd0,
+            p0: p0.p,
+            v0: p0.v,
+            a0: p0.a,
+            r_d,
+        }
+    }
+
     pub fn point(&self) -> PointTarget {
         PointTarget {
             p: self.p0,

@@ -204,14 +204,7 @@ impl Simulation {
         self.ctrl.fill(0.0);
         let (model, data) = (&self.engine.model, &self.engine.data);
         for arm in &mut self.arms {
-            let targets = Targets {
-                q0: &arm.q0,
-                qd0: &arm.qd0,
-                p0: arm.p0.p,
-                v0: arm.p0.v,
-                a0: arm.p0.a,
-                r_d: arm.r_d,
-            };
+            let targets = Targets::new(&arm.q0, &arm.qd0, &arm.p0, arm.r_d);
             arm.controller.compute(model, data, &targets);
             arm.controller.apply(&mut self.ctrl);
         }
