@@ -12,6 +12,8 @@ struct Globals {
     ambient: vec4<f32>,
     // x: minor spacing (m), y: major every N minor lines, z: fade start (m from the eye), w: fade end.
     grid: vec4<f32>,
+    // xy: viewport size (pixels).
+    viewport: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> globals: Globals;

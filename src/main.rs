@@ -4,10 +4,11 @@
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use impedance_lab::dynamics::{self, Engine};
+use impedance_lab::meshes::{MeshSource, obtain_meshes};
 use impedance_lab::mjcf::{LoadOptions, load_file};
 use impedance_lab::model::{JointKind, Model};
 use impedance_lab::output::write_run;
-use impedance_lab::render::{CameraPreset, OrbitCamera, render_to_rgba};
+use impedance_lab::render::{CameraPreset, Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
 use impedance_lab::scenario::{PRESETS, Scenario};
 use impedance_lab::sim::Simulator;
 use impedance_lab::simulation::{Simulation, Summary};
@@ -53,16 +54,32 @@ enum Command {
         #[arg(long)]
         every: Option<usize>,
     },
-    /// Run a scenario to time --t and render the robot into a PNG (off-screen, no window).
+    /// Run a scenario to time --t and render the robot into a PNG (off-screen, no window), or with --frames the
+    /// whole run as a PNG sequence.
     Render {
         /// Scenario file, or the name of a preset
         scenario: String,
         /// Simulated time of the frame (s)
         #[arg(long, default_value_t = 0.0)]
         t: f64,
-        /// Output PNG
+        /// Output PNG (one frame at --t)
+        #[arg(long, required_unless_present = "frames", conflicts_with = "frames")]
+        out: Option<PathBuf>,
+        /// Write the run as a PNG sequence into this directory (frame_00000.png, ...)
         #[arg(long)]
-        out: PathBuf,
+        frames: Option<PathBuf>,
+        /// Frames per simulated second for --frames
+        #[arg(long, default_value_t = 30.0, requires = "frames")]
+        fps: f64,
+        /// End of the --frames sequence (s); default: the scenario's duration
+        #[arg(long, requires = "frames")]
+        until: Option<f64>,
+        /// Leave out the overlays (targets, springs, frames, paths, trails, limit tint)
+        #[arg(long)]
+        no_overlays: bool,
+        /// Never download the meshes (draw primitives when none are found)
+        #[arg(long)]
+        offline: bool,
         /// Image size, WIDTHxHEIGHT
         #[arg(long, default_value = "1280x720", value_parser = parse_size)]
         size: (u32, u32),
@@ -157,44 +174,58 @@ fn main() -> anyhow::Result<()> {
             scenario,
             t,
             out,
+            frames,
+            fps,
+            until,
+            no_overlays,
+            offline,
             size,
             camera,
             meshes,
         } => {
             let mut sim = open_scenario(&scenario)?;
-            let mesh_data = load_meshes(&sim.engine.model, meshes.as_deref());
-            let h = sim.engine.model.opt.timestep_s;
-            while sim.time() < t - 0.5 * h && sim.divergence.is_none() {
-                sim.step();
+            let mesh_data = load_meshes(&sim.engine.model, meshes.as_deref(), offline);
+            let gpu = Offscreen::new()?;
+            let mut scene = gpu.scene(&sim.engine.model, mesh_data.as_deref())?;
+            scene.tint_limits = !no_overlays;
+            let mut view = OverlayState::new(&sim);
+            view.enabled = !no_overlays;
+            let camera = OrbitCamera::preset(camera);
+            match (frames, out) {
+                (Some(dir), _) => {
+                    let end = until.unwrap_or(sim.scenario.duration);
+                    render_frames(&gpu, &mut scene, &mut view, &mut sim, &camera, size, &dir, fps, end)?;
+                }
+                (None, Some(out)) => {
+                    let h = sim.engine.model.opt.timestep_s;
+                    while sim.time() < t - 0.5 * h && sim.divergence.is_none() {
+                        sim.step();
+                        view.observe(&sim);
+                    }
+                    if let Some(d) = &sim.divergence {
+                        eprintln!(
+                            "note: the run diverged at t = {:.3} s ({d}); rendering its last state",
+                            d.time_s
+                        );
+                    }
+                    let frame = render_frame(&gpu, &mut scene, &mut view, &mut sim, &camera, size)?;
+                    frame.save_png(&out)?;
+                    println!(
+                        "{} at t = {:.3} s → {} ({}×{}{})",
+                        sim.scenario.name,
+                        sim.time(),
+                        out.display(),
+                        size.0,
+                        size.1,
+                        if frame.primitive_fallback {
+                            ", primitive geoms (no meshes)"
+                        } else {
+                            ""
+                        }
+                    );
+                }
+                (None, None) => anyhow::bail!("render needs --out FILE or --frames DIR"),
             }
-            if let Some(d) = &sim.divergence {
-                eprintln!(
-                    "note: the run diverged at t = {:.3} s ({d}); rendering its last state",
-                    d.time_s
-                );
-            }
-            dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
-            let frame = render_to_rgba(
-                &sim.engine.model,
-                &sim.engine.data,
-                &OrbitCamera::preset(camera),
-                size,
-                mesh_data.as_deref(),
-            )?;
-            frame.save_png(&out)?;
-            let fallback = if frame.primitive_fallback {
-                ", primitive geoms (no meshes)"
-            } else {
-                ""
-            };
-            println!(
-                "{} at t = {:.3} s → {} ({}×{}{fallback})",
-                sim.scenario.name,
-                sim.time(),
-                out.display(),
-                size.0,
-                size.1
-            );
         }
         Command::Bench { model, steps } => {
             let loaded =
@@ -236,19 +267,124 @@ fn parse_camera(s: &str) -> Result<CameraPreset, String> {
     })
 }
 
-/// The model's meshes from the first mesh directory found, or None (primitives are drawn) with a note saying why.
-fn load_meshes(model: &Model, cli: Option<&Path>) -> Option<Vec<impedance_lab::render::MeshData>> {
-    let Some(dir) = impedance_lab::meshes::resolve_mesh_dir(cli) else {
-        eprintln!("note: no mesh directory found (see --meshes, scripts/fetch-meshes): drawing collision primitives");
-        return None;
+/// The model's meshes (found, or downloaded into the cache with a progress bar unless `offline`), or None with
+/// one line in the log saying that primitives are drawn and why.
+fn load_meshes(model: &Model, cli: Option<&Path>, offline: bool) -> Option<Vec<impedance_lab::render::MeshData>> {
+    let bar = indicatif::ProgressBar::hidden();
+    let (meshes, source) = obtain_meshes(model, cli, offline, |done, total, path| {
+        if bar.is_hidden() && done < total {
+            bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            bar.set_length(total as u64);
+            if let Ok(style) = indicatif::ProgressStyle::with_template("{msg:>24} [{bar:40}] {pos}/{len} {wide_msg}") {
+                bar.set_style(style.progress_chars("=> "));
+            }
+            bar.set_message("meshes");
+        }
+        bar.set_position(done as u64);
+        let _ = path;
+    });
+    bar.finish_and_clear();
+    match &source {
+        MeshSource::Found(_) => {}
+        MeshSource::Fetched(..) | MeshSource::Missing(_) => eprintln!("note: {source}"),
+    }
+    meshes
+}
+
+/// Geom poses at the simulation's current state, this view's overlays, one frame read back.
+fn render_frame(
+    gpu: &Offscreen,
+    scene: &mut SceneRenderer,
+    view: &mut OverlayState,
+    sim: &mut Simulation,
+    camera: &OrbitCamera,
+    size: (u32, u32),
+) -> anyhow::Result<Frame> {
+    dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
+    let overlays = view.build(sim, camera, size.1 as f32);
+    scene.set_overlays(&gpu.device, &gpu.queue, overlays);
+    Ok(gpu.render(scene, &sim.engine.model, &sim.engine.data, camera, size)?)
+}
+
+/// The run from t = 0 to `end_s` as `dir/frame_NNNNN.png`, one frame every 1/`fps` simulated seconds (frame k at
+/// the first step at or after k/fps). A divergence ends the sequence with the last state rendered and reported.
+#[allow(clippy::too_many_arguments)]
+fn render_frames(
+    gpu: &Offscreen,
+    scene: &mut SceneRenderer,
+    view: &mut OverlayState,
+    sim: &mut Simulation,
+    camera: &OrbitCamera,
+    size: (u32, u32),
+    dir: &Path,
+    fps: f64,
+    end_s: f64,
+) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        fps.is_finite() && fps > 0.0,
+        "--fps must be a positive number, got {fps}"
+    );
+    anyhow::ensure!(
+        end_s.is_finite() && end_s >= 0.0,
+        "--until must be a time ≥ 0, got {end_s}"
+    );
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let h = sim.engine.model.opt.timestep_s;
+    let count = (end_s * fps + 1e-9).floor() as u64 + 1;
+    let bar = progress_bar(count, &format!("{} frames", sim.scenario.name));
+    let mut frame = Frame {
+        width: size.0,
+        height: size.1,
+        rgba: Vec::new(),
+        primitive_fallback: scene.primitive_fallback(),
     };
-    match impedance_lab::meshes::load_model_meshes(model, &dir) {
-        Ok(meshes) => Some(meshes.into_iter().map(Into::into).collect()),
-        Err(e) => {
-            eprintln!("note: {e}: drawing collision primitives instead");
-            None
+    let mut written = 0;
+    for k in 0..count {
+        let t_frame = k as f64 / fps;
+        while sim.time() < t_frame - 0.5 * h && sim.divergence.is_none() {
+            sim.step();
+            view.observe(sim);
+        }
+        dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
+        let overlays = view.build(sim, camera, size.1 as f32);
+        scene.set_overlays(&gpu.device, &gpu.queue, overlays);
+        gpu.render_into(
+            scene,
+            &sim.engine.model,
+            &sim.engine.data,
+            camera,
+            size,
+            Some(&mut frame.rgba),
+        )?;
+        let path = dir.join(format!("frame_{k:05}.png"));
+        frame.save_png(&path)?;
+        written += 1;
+        bar.inc(1);
+        if sim.divergence.is_some() {
+            break;
         }
     }
+    bar.finish_and_clear();
+    if let Some(d) = &sim.divergence {
+        eprintln!(
+            "note: the run diverged at t = {:.3} s ({d}); the sequence stops there",
+            d.time_s
+        );
+    }
+    println!(
+        "{}: {written} frames at {fps} fps up to t = {:.3} s → {}/frame_*.png ({}×{}{})",
+        sim.scenario.name,
+        sim.time(),
+        dir.display(),
+        size.0,
+        size.1,
+        if frame.primitive_fallback {
+            ", primitive geoms (no meshes)"
+        } else {
+            ""
+        }
+    );
+    Ok(())
 }
 
 /// A scenario file, or a preset by name.

@@ -5,88 +5,10 @@
 
 use impedance_lab::meshes::{MeshError, fetch_meshes, manifest};
 use sha2::{Digest, Sha256};
-use std::io::{BufRead, BufReader, Write};
-use std::net::TcpListener;
 use std::path::Path;
-use std::thread::JoinHandle;
-use std::time::{Duration, Instant};
 
-const MESHES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/baxter/meshes");
-
-#[derive(Clone, Copy)]
-enum Fault {
-    None,
-    /// Serve this file with one byte changed (same length).
-    Corrupt(&'static str),
-    /// Answer 404 for this file.
-    Missing(&'static str),
-}
-
-/// Serves `MESHES` on 127.0.0.1 for at most `max_requests` requests or 60 s; returns the base URL and the thread
-/// (which returns the number of requests it answered).
-fn serve(max_requests: usize, fault: Fault) -> (String, JoinHandle<usize>) {
-    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
-    listener.set_nonblocking(true).unwrap();
-    let base = format!("http://{}", listener.local_addr().unwrap());
-    let handle = std::thread::spawn(move || {
-        let deadline = Instant::now() + Duration::from_secs(60);
-        let mut served = 0;
-        while served < max_requests && Instant::now() < deadline {
-            let (stream, _) = match listener.accept() {
-                Ok(s) => s,
-                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
-                    std::thread::sleep(Duration::from_millis(5));
-                    continue;
-                }
-                Err(e) => panic!("accept: {e}"),
-            };
-            stream.set_nonblocking(false).unwrap();
-            stream.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
-            let mut reader = BufReader::new(stream);
-            let mut request_line = String::new();
-            if reader.read_line(&mut request_line).is_err() {
-                continue;
-            }
-            loop {
-                let mut header = String::new();
-                match reader.read_line(&mut header) {
-                    Ok(0) | Err(_) => break,
-                    Ok(_) if header == "\r\n" || header == "\n" => break,
-                    Ok(_) => {}
-                }
-            }
-            served += 1;
-            let path = request_line
-                .split_whitespace()
-                .nth(1)
-                .unwrap_or("/")
-                .trim_start_matches('/')
-                .to_string();
-            let file = (!path.contains(".."))
-                .then(|| std::fs::read(Path::new(MESHES).join(&path)).ok())
-                .flatten();
-            let (status, body) = match (fault, file) {
-                (Fault::Missing(p), _) if p == path => ("404 Not Found", b"not found".to_vec()),
-                (_, None) => ("404 Not Found", b"not found".to_vec()),
-                (Fault::Corrupt(p), Some(mut bytes)) if p == path => {
-                    let mid = bytes.len() / 2;
-                    bytes[mid] ^= 0xff;
-                    ("200 OK", bytes)
-                }
-                (_, Some(bytes)) => ("200 OK", bytes),
-            };
-            let mut stream = reader.into_inner();
-            let head = format!(
-                "HTTP/1.1 {status}\r\nContent-Length: {}\r\nContent-Type: application/octet-stream\r\n\
-                 Connection: close\r\n\r\n",
-                body.len()
-            );
-            let _ = stream.write_all(head.as_bytes()).and_then(|_| stream.write_all(&body));
-        }
-        served
-    });
-    (base, handle)
-}
+mod support;
+use support::http::{Fault, MESHES, serve};
 
 fn sha256_hex(bytes: &[u8]) -> String {
     Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()

@@ -370,6 +370,7 @@ fn the_render_command_writes_a_png_of_the_asked_size() {
             "96x54",
             "--camera",
             "side",
+            "--offline",
             "--out",
         ])
         .arg(&out)

@@ -7,10 +7,14 @@
 
 #[cfg(not(target_arch = "wasm32"))]
 mod fetch;
+#[cfg(not(target_arch = "wasm32"))]
+mod obtain;
 mod stl;
 
 #[cfg(not(target_arch = "wasm32"))]
 pub use fetch::{DEFAULT_MESH_URL, FetchReport, MESH_URL_ENV, fetch_meshes, mesh_base_url};
+#[cfg(not(target_arch = "wasm32"))]
+pub use obtain::{MeshSource, obtain_meshes};
 pub use stl::{TriangleMesh, load_stl};
 
 use std::path::{Path, PathBuf};

@@ -2,6 +2,7 @@
 //!
 //! - [`camera`]: the orbit camera and its presets (pure math).
 //! - [`tessellate`]: unit meshes of MuJoCo's primitives, scaled per instance by the geom `size`.
+//! - [`overlay`]: targets, springs, frames, paths and limit tints drawn over the robot, sized in pixels.
 //! - [`scene`]: GPU buffers and pipelines of one model; per frame only the instance transforms change.
 //! - `offscreen` (native only): a headless device, `render_to_rgba` and PNG files.
 //!
@@ -12,12 +13,14 @@
 pub mod camera;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod offscreen;
+pub mod overlay;
 pub mod scene;
 pub mod tessellate;
 
 pub use camera::{CameraPreset, OrbitCamera};
 #[cfg(not(target_arch = "wasm32"))]
 pub use offscreen::{Frame, Offscreen, read_png, render_to_rgba, write_png};
+pub use overlay::{OverlayState, Overlays, Trail, simulation_overlays};
 pub use scene::SceneRenderer;
 
 /// A triangle mesh in its geom's frame, counter-clockwise triangles seen from outside, one normal per position.

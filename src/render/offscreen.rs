@@ -78,6 +78,8 @@ pub struct Offscreen {
     pub adapter_info: wgpu::AdapterInfo,
     /// [`MSAA_SAMPLES`] where the adapter supports it for [`COLOR_FORMAT`], else 1.
     pub sample_count: u32,
+    /// The last frame size's textures, reused while the size stays.
+    targets: std::sync::Mutex<Option<Targets>>,
 }
 
 impl Offscreen {
@@ -132,6 +134,7 @@ impl Offscreen {
             queue,
             adapter_info: adapter.get_info(),
             sample_count,
+            targets: std::sync::Mutex::new(None),
         })
     }
 
@@ -149,67 +152,60 @@ impl Offscreen {
         }
     }
 
-    /// Render `data`'s geom poses (call `geom_kinematics` first) as seen by `camera`.
+    /// Render `data`'s geom poses (call `geom_kinematics` first) and the scene's overlays as seen by `camera`,
+    /// and read the frame back.
     pub fn render(
         &self,
         scene: &mut SceneRenderer,
         model: &Model,
         data: &Data,
         camera: &OrbitCamera,
-        (width, height): (u32, u32),
+        size: (u32, u32),
     ) -> Result<Frame, RenderError> {
+        let mut frame = Frame {
+            width: size.0,
+            height: size.1,
+            rgba: Vec::new(),
+            primitive_fallback: scene.primitive_fallback(),
+        };
+        self.render_into(scene, model, data, camera, size, Some(&mut frame.rgba))?;
+        Ok(frame)
+    }
+
+    /// As [`Offscreen::render`], writing the pixels into `rgba` (resized, its capacity reused), or, with `None`, only
+    /// drawing and waiting for the GPU (what a window pays per frame, without the readback). Textures and the
+    /// readback buffer are kept for the next frame of the same size: a steady sequence allocates nothing new.
+    pub fn render_into(
+        &self,
+        scene: &mut SceneRenderer,
+        model: &Model,
+        data: &Data,
+        camera: &OrbitCamera,
+        (width, height): (u32, u32),
+        rgba: Option<&mut Vec<u8>>,
+    ) -> Result<(), RenderError> {
         let max = self.device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::Size { width, height, max });
         }
-        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let size = wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        };
-        let texture = |label, format, samples, usage| {
-            self.device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size,
-                    mip_level_count: 1,
-                    sample_count: samples,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage,
-                    view_formats: &[],
-                })
-                .create_view(&Default::default())
-        };
-        let resolved_texture = self.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("frame"),
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: COLOR_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
-        let resolved = resolved_texture.create_view(&Default::default());
+        let mut cache = self.targets.lock().map_err(|e| RenderError::Gpu(e.to_string()))?;
         let samples = scene.sample_count;
-        let msaa = (samples > 1).then(|| {
-            texture(
-                "frame msaa",
-                COLOR_FORMAT,
-                samples,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-            )
-        });
-        let depth = texture("depth", DEPTH_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
-
-        scene.update(&self.queue, model, data, camera, width as f32 / height as f32);
+        if cache
+            .as_ref()
+            .is_none_or(|t| t.size != (width, height) || t.samples != samples)
+        {
+            *cache = Some(Targets::new(&self.device, (width, height), samples));
+        }
+        let Some(targets) = cache.as_ref() else {
+            return Err(RenderError::Gpu("render targets missing".into()));
+        };
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        scene.update(&self.queue, model, data, camera, (width, height));
         let mut encoder = self.device.create_command_encoder(&Default::default());
         {
-            let (view, resolve_target) = match &msaa {
-                Some(m) => (m, Some(&resolved)),
-                None => (&resolved, None),
+            let (view, resolve_target) = match &targets.msaa {
+                Some(m) => (m, Some(&targets.resolved_view)),
+                None => (&targets.resolved_view, None),
             };
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene"),
@@ -219,7 +215,7 @@ impl Offscreen {
                     resolve_target,
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(CLEAR_COLOR),
-                        store: if msaa.is_some() {
+                        store: if targets.msaa.is_some() {
                             wgpu::StoreOp::Discard
                         } else {
                             wgpu::StoreOp::Store
@@ -227,7 +223,7 @@ impl Offscreen {
                     },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth,
+                    view: &targets.depth,
                     depth_ops: Some(wgpu::Operations {
                         load: wgpu::LoadOp::Clear(1.0),
                         store: wgpu::StoreOp::Discard,
@@ -240,38 +236,42 @@ impl Offscreen {
             });
             scene.draw(&mut pass);
         }
-        let unpadded = 4 * width;
-        let padded = unpadded.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: padded as u64 * height as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &resolved_texture,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(padded),
-                    rows_per_image: Some(height),
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        if rgba.is_some() {
+            encoder.copy_texture_to_buffer(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &targets.resolved,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
                 },
-            },
-            size,
-        );
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &targets.readback,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(targets.padded_row),
+                        rows_per_image: Some(height),
+                    },
+                },
+                size,
+            );
+        }
         self.queue.submit([encoder.finish()]);
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(RenderError::Gpu(e.to_string()));
         }
-
+        let Some(rgba) = rgba else {
+            self.device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map_err(|e| RenderError::Gpu(e.to_string()))?;
+            return Ok(());
+        };
         let (tx, rx) = std::sync::mpsc::channel();
-        readback.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+        targets.readback.slice(..).map_async(wgpu::MapMode::Read, move |r| {
             let _ = tx.send(r);
         });
         self.device
@@ -280,22 +280,89 @@ impl Offscreen {
         rx.recv()
             .map_err(|e| RenderError::Gpu(e.to_string()))?
             .map_err(|e| RenderError::Gpu(e.to_string()))?;
-        let mut rgba = Vec::with_capacity((unpadded * height) as usize);
+        let unpadded = 4 * width as usize;
+        rgba.clear();
+        rgba.reserve(unpadded * height as usize);
         {
-            let view = readback
+            let view = targets
+                .readback
                 .get_mapped_range(..)
                 .map_err(|e| RenderError::Gpu(e.to_string()))?;
-            for row in view.chunks_exact(padded as usize) {
-                rgba.extend_from_slice(&row[..unpadded as usize]);
+            for row in view.chunks_exact(targets.padded_row as usize) {
+                rgba.extend_from_slice(&row[..unpadded]);
             }
         }
-        readback.unmap();
-        Ok(Frame {
+        targets.readback.unmap();
+        Ok(())
+    }
+}
+
+/// The textures of one frame size: MSAA colour (when sampling), the resolved sRGB frame, depth, and a readback
+/// buffer with rows padded to wgpu's 256-byte alignment.
+struct Targets {
+    size: (u32, u32),
+    samples: u32,
+    msaa: Option<wgpu::TextureView>,
+    resolved: wgpu::Texture,
+    resolved_view: wgpu::TextureView,
+    depth: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    padded_row: u32,
+}
+
+impl Targets {
+    fn new(device: &wgpu::Device, (width, height): (u32, u32), samples: u32) -> Self {
+        let size = wgpu::Extent3d {
             width,
             height,
-            rgba,
-            primitive_fallback: scene.primitive_fallback(),
-        })
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, format, samples, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let resolved = texture(
+            "frame",
+            COLOR_FORMAT,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
+        let msaa = (samples > 1).then(|| {
+            texture(
+                "frame msaa",
+                COLOR_FORMAT,
+                samples,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            )
+            .create_view(&Default::default())
+        });
+        let depth = texture("depth", DEPTH_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
+            .create_view(&Default::default());
+        let padded_row = (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: padded_row as u64 * height as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Self {
+            size: (width, height),
+            samples,
+            msaa,
+            resolved_view: resolved.create_view(&Default::default()),
+            resolved,
+            depth,
+            readback,
+            padded_row,
+        }
     }
 }
 

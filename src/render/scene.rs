@@ -3,6 +3,7 @@
 //! into any render pass with the renderer's colour format, [`DEPTH_FORMAT`] depth and sample count.
 
 use super::camera::OrbitCamera;
+use super::overlay::{self, OverlayPipelines, Overlays};
 use super::tessellate::{Primitive, UnitMesh, Vertex, unit_mesh};
 use super::{MeshData, RenderError};
 use crate::Model;
@@ -47,24 +48,28 @@ pub struct Globals {
     pub fill_light: [f32; 4],
     pub ambient: [f32; 4],
     pub grid: [f32; 4],
+    /// xy: viewport size in pixels (overlays are sized in pixels).
+    pub viewport: [f32; 4],
 }
 
 impl Globals {
     /// Lights move with the camera (a studio rig): the key from the viewer's upper left, the fill from the right,
     /// so every view of the robot is lit from the front.
-    pub fn new(camera: &OrbitCamera, aspect: f32) -> Self {
+    pub fn new(camera: &OrbitCamera, (width_px, height_px): (u32, u32)) -> Self {
+        let (w, h) = (width_px.max(1) as f32, height_px.max(1) as f32);
         let back = camera.eye_direction();
         let (right, up) = camera.right_up();
         let key = (-0.45 * right + 0.75 * up + 0.6 * back).normalize();
         let fill = (0.7 * right - 0.1 * up + 0.5 * back).normalize();
         let eye = camera.eye();
         Self {
-            view_proj: camera.view_proj(aspect).into(),
+            view_proj: camera.view_proj(w / h).into(),
             eye: [eye.x, eye.y, eye.z, 1.0],
             key_light: [key.x, key.y, key.z, 0.85],
             fill_light: [fill.x, fill.y, fill.z, 0.3],
             ambient: [0.2, 0.21, 0.23, 0.35],
             grid: [GRID_SPACING_M, GRID_MAJOR_EVERY, 4.0, 10.0],
+            viewport: [w, h, 0.0, 0.0],
         }
     }
 }
@@ -157,8 +162,9 @@ pub fn geom_scale(model: &Model, g: usize) -> [f32; 4] {
     }
 }
 
-/// Instances of the draw list at the current geom poses (`data.geom_xpos`, `data.geom_xmat`).
-pub fn instances(model: &Model, data: &Data, list: &DrawList, out: &mut Vec<Instance>) {
+/// Instances of the draw list at the current geom poses (`data.geom_xpos`, `data.geom_xmat`), each geom's colour
+/// tinted by its body's entry in `limit_tint` (0..1, see [`overlay::limit_proximity`]; empty: no tint).
+pub fn instances(model: &Model, data: &Data, list: &DrawList, limit_tint: &[f32], out: &mut Vec<Instance>) {
     out.clear();
     for &(g, shape) in &list.geoms {
         let (p, r) = (&data.geom_xpos[g], &data.geom_xmat[g]);
@@ -170,10 +176,15 @@ pub fn instances(model: &Model, data: &Data, list: &DrawList, out: &mut Vec<Inst
         }
         m[3] = [p.x as f32, p.y as f32, p.z as f32, 1.0];
         let grid = matches!(shape, Shape::Primitive(Primitive::Plane));
+        // A diverged state may hold NaN or infinite poses: such a geom collapses to nothing instead of smearing.
+        let finite = m.iter().flatten().all(|v| v.is_finite());
         out.push(Instance {
-            model: m,
-            scale: geom_scale(model, g),
-            color: geom_color(model, g),
+            model: if finite { m } else { [[0.0; 4]; 4] },
+            scale: if finite { geom_scale(model, g) } else { [0.0; 4] },
+            color: overlay::tint(
+                geom_color(model, g),
+                limit_tint.get(model.geoms[g].body).copied().unwrap_or(0.0),
+            ),
             params: [if grid { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
         });
     }
@@ -205,6 +216,10 @@ pub struct SceneRenderer {
     list: DrawList,
     batches: Vec<Batch>,
     scratch: Vec<Instance>,
+    overlays: OverlayPipelines,
+    limit_tint: Vec<f32>,
+    /// Tint links whose joint is near a limit (on by default).
+    pub tint_limits: bool,
     pub color_format: wgpu::TextureFormat,
     pub sample_count: u32,
 }
@@ -333,6 +348,7 @@ impl SceneRenderer {
             })
         };
         let (opaque, transparent) = (pipeline(false), pipeline(true));
+        let overlays = OverlayPipelines::new(device, &layout, color_format, DEPTH_FORMAT, sample_count);
 
         let mut shapes: Vec<Shape> = list.geoms.iter().map(|&(_, s)| s).collect();
         shapes.sort();
@@ -376,6 +392,9 @@ impl SceneRenderer {
             meshes: gpu_meshes,
             instance_buffer,
             scratch: Vec::with_capacity(list.geoms.len()),
+            overlays,
+            limit_tint: Vec::with_capacity(model.bodies.len()),
+            tint_limits: true,
             list,
             batches,
             color_format,
@@ -392,16 +411,33 @@ impl SceneRenderer {
         self.list.primitive_fallback
     }
 
-    /// Upload this frame's camera and geom poses (call after `geom_kinematics`).
-    pub fn update(&mut self, queue: &wgpu::Queue, model: &Model, data: &Data, camera: &OrbitCamera, aspect: f32) {
-        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&Globals::new(camera, aspect)));
-        instances(model, data, &self.list, &mut self.scratch);
+    /// Upload this frame's camera and geom poses (call after `geom_kinematics`) for a viewport of `viewport_px`.
+    pub fn update(
+        &mut self,
+        queue: &wgpu::Queue,
+        model: &Model,
+        data: &Data,
+        camera: &OrbitCamera,
+        viewport_px: (u32, u32),
+    ) {
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&Globals::new(camera, viewport_px)));
+        if self.tint_limits {
+            overlay::limit_proximity(model, &data.qpos, &mut self.limit_tint);
+        } else {
+            self.limit_tint.clear();
+        }
+        instances(model, data, &self.list, &self.limit_tint, &mut self.scratch);
         if !self.scratch.is_empty() {
             queue.write_buffer(&self.instance_buffer, 0, bytemuck::cast_slice(&self.scratch));
         }
     }
 
-    /// Draw every geom: opaque runs first, then the translucent ones without depth writes.
+    /// Upload this frame's overlays (an empty set draws none); buffers grow only when a frame needs more.
+    pub fn set_overlays(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, overlays: &Overlays) {
+        self.overlays.upload(device, queue, overlays);
+    }
+
+    /// Draw every geom: opaque runs first, then the translucent ones without depth writes, then the overlays.
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_vertex_buffer(1, self.instance_buffer.slice(..));
@@ -420,6 +456,7 @@ impl SceneRenderer {
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.count, 0, batch.instances.clone());
         }
+        self.overlays.draw(pass);
     }
 }
 
@@ -491,6 +528,25 @@ mod tests {
             assert_eq!(matches!(shape, Shape::Mesh(_)), geom.kind == GeomKind::Mesh);
         }
         assert!(list.geoms.iter().any(|&(_, s)| matches!(s, Shape::Mesh(_))));
+    }
+
+    #[test]
+    fn non_finite_poses_collapse_and_limit_tints_apply_per_body() {
+        let model = baxter();
+        let mut data = Data::new(&model);
+        crate::dynamics::forward_kinematics(&model, &mut data);
+        let list = DrawList::new(&model, None);
+        let (g, _) = list.geoms[0];
+        data.geom_xpos[g].x = f64::NAN;
+        let mut tints = vec![0.0; model.bodies.len()];
+        let (g1, _) = list.geoms[1];
+        tints[model.geoms[g1].body] = 1.0;
+        let mut out = Vec::new();
+        instances(&model, &data, &list, &tints, &mut out);
+        assert_eq!(out.len(), list.geoms.len());
+        assert_eq!(out[0].scale, [0.0; 4], "a NaN pose draws nothing");
+        assert!(out.iter().all(|i| i.model.iter().flatten().all(|v| v.is_finite())));
+        assert_eq!(out[1].color, overlay::tint(geom_color(&model, g1), 1.0));
     }
 
     #[test]
