@@ -1,13 +1,14 @@
 //! Frame time of the off-screen renderer: a 1280×720 frame of the fig7 impedance posture with overlays, including
 //! the readback to CPU memory (what `render --frames` pays), and the same frame drawn without readback (what a
-//! window pays: draw, submit, wait for the GPU). With the report's meshes when `../shared/assets/baxter/meshes`
-//! (or `IMPEDANCE_LAB_MESHES`) exists, and with the primitive fallback.
+//! window pays: draw, submit, wait for the GPU). With the primitive fallback, and where `../shared/assets/baxter/meshes`
+//! (or `IMPEDANCE_LAB_MESHES`) exists with the report's meshes as drawn (simplified, `meshes::load_draw_meshes`)
+//! and at full resolution.
 //!
 //! `cargo bench --bench render` (on lavapipe or llvmpipe where there is no GPU)
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use impedance_lab::dynamics::forward_kinematics;
-use impedance_lab::meshes::{load_model_meshes, resolve_mesh_dir};
+use impedance_lab::meshes::{load_draw_meshes, load_model_meshes, resolve_mesh_dir};
 use impedance_lab::render::{MeshData, Offscreen, OrbitCamera, OverlayState};
 use impedance_lab::simulation::Simulation;
 use std::path::Path;
@@ -30,16 +31,19 @@ fn frames(c: &mut Criterion) {
     forward_kinematics(&sim.engine.model, &mut sim.engine.data);
     let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/assets/baxter/meshes");
     let dir = resolve_mesh_dir(shared.is_dir().then_some(shared.as_path()));
-    let meshes: Option<Vec<MeshData>> = dir
-        .and_then(|d| load_model_meshes(&sim.engine.model, &d).ok())
+    let full: Option<Vec<MeshData>> = dir
+        .as_ref()
+        .and_then(|d| load_model_meshes(&sim.engine.model, d).ok())
         .map(|m| m.into_iter().map(Into::into).collect());
+    let drawn = dir.and_then(|d| load_draw_meshes(&sim.engine.model, &d).ok());
     let camera = OrbitCamera::default();
     let size = (1280, 720);
     let mut g = c.benchmark_group("frame_1280x720");
     g.sample_size(20);
     let mut sets = vec![("primitives", None)];
-    if let Some(m) = meshes.as_deref() {
-        sets.push(("meshes", Some(m)));
+    if let (Some(full), Some(drawn)) = (full.as_deref(), drawn.as_deref()) {
+        sets.push(("meshes_simplified", Some(drawn)));
+        sets.push(("meshes_full", Some(full)));
     }
     for (name, set) in sets {
         let mut scene = gpu.scene(&sim.engine.model, set).expect("scene");

@@ -2,7 +2,7 @@
 //! model loads, the frame is not the primitive fallback, and it differs visibly from the primitive drawing; a mesh
 //! directory without the files is an error naming the missing file.
 
-use impedance_lab::meshes::{MeshError, load_model_meshes};
+use impedance_lab::meshes::{MeshError, load_draw_meshes, load_model_meshes};
 use impedance_lab::render::{CameraPreset, MeshData, Offscreen, OrbitCamera, RenderError};
 use impedance_lab::simulation::Simulation;
 use std::path::Path;
@@ -61,4 +61,70 @@ fn a_missing_mesh_file_is_named() {
     assert!(matches!(e, MeshError::Io { .. }), "{e}");
     assert!(e.to_string().contains("torso/base_link.STL"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn simplified_meshes_draw_the_same_robot_with_a_fraction_of_the_triangles() {
+    let mut sim = Simulation::preset("fig3").expect("fig3");
+    impedance_lab::dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
+    let model = &sim.engine.model;
+    let full: Vec<MeshData> = load_model_meshes(model, Path::new(MESHES))
+        .expect("all Baxter meshes load")
+        .into_iter()
+        .map(Into::into)
+        .collect();
+    let drawn = load_draw_meshes(model, Path::new(MESHES)).expect("simplified");
+    // Triangles as drawn (geoms that use each mesh), before and after.
+    let count = |ms: &[MeshData]| -> usize {
+        model
+            .geoms
+            .iter()
+            .filter_map(|g| g.mesh)
+            .map(|m| ms[m].indices.len() / 3)
+            .sum()
+    };
+    let (n_full, n_drawn) = (count(&full), count(&drawn));
+    eprintln!("triangles drawn: {n_full} full, {n_drawn} simplified");
+    for (i, (f, d)) in full.iter().zip(&drawn).enumerate() {
+        eprintln!(
+            "  {:<24} {:>6} → {:>6}",
+            model.meshes[i].file.display().to_string(),
+            f.indices.len() / 3,
+            d.indices.len() / 3
+        );
+    }
+    assert!(n_drawn * 3 < n_full, "at least 3× fewer: {n_full} → {n_drawn}");
+    let gpu = match Offscreen::new() {
+        Ok(gpu) => gpu,
+        Err(e) => {
+            eprintln!("SKIPPED: {e}");
+            return;
+        }
+    };
+    // Close up on the right hand (1 m away; the fingers are where most triangles went).
+    let camera = OrbitCamera {
+        target: sim.engine.data.site_xpos[model.site_id("right_ee").unwrap()].cast::<f32>(),
+        distance_m: 1.0,
+        ..Default::default()
+    };
+    let size = (480, 270);
+    let mut a = gpu.scene(model, Some(&full)).unwrap();
+    let mut b = gpu.scene(model, Some(&drawn)).unwrap();
+    let fa = gpu.render(&mut a, model, &sim.engine.data, &camera, size).unwrap();
+    let fb = gpu.render(&mut b, model, &sim.engine.data, &camera, size).unwrap();
+    let differing = fa
+        .rgba
+        .chunks(4)
+        .zip(fb.rgba.chunks(4))
+        .filter(|(p, q)| p.iter().zip(*q).any(|(x, y)| x.abs_diff(*y) > 24))
+        .count();
+    let fraction = differing as f64 / f64::from(size.0 * size.1);
+    eprintln!("close-up: {fraction:.4} of pixels differ by > 24/255");
+    if std::env::var_os("IMPEDANCE_LAB_KEEP_IMAGES").is_some() {
+        fa.save_png(&std::env::temp_dir().join("hand_full.png")).unwrap();
+        fb.save_png(&std::env::temp_dir().join("hand_simplified.png")).unwrap();
+    }
+    // Facet shading along silhouettes and creases changes; a 0.5 rad wrist turn changes ~0.3 % of a whole-robot
+    // frame, so a close-up within 1.5 % is "the same robot".
+    assert!(fraction < 0.015, "simplification changed {fraction:.4} of the close-up");
 }

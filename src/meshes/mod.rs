@@ -9,12 +9,14 @@
 mod fetch;
 #[cfg(not(target_arch = "wasm32"))]
 mod obtain;
+mod simplify;
 mod stl;
 
 #[cfg(not(target_arch = "wasm32"))]
 pub use fetch::{DEFAULT_MESH_URL, FetchReport, MESH_URL_ENV, fetch_meshes, mesh_base_url};
 #[cfg(not(target_arch = "wasm32"))]
 pub use obtain::{MeshSource, obtain_meshes};
+pub use simplify::{DRAW_CELL_M, cluster_simplify};
 pub use stl::{TriangleMesh, load_stl};
 
 use std::path::{Path, PathBuf};
@@ -144,6 +146,15 @@ pub fn load_model_meshes(model: &crate::Model, dir: &Path) -> Result<Vec<Triangl
             )
         })
         .collect()
+}
+
+/// [`load_model_meshes`], each simplified for drawing ([`cluster_simplify`] at [`DRAW_CELL_M`]), as GPU mesh data.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn load_draw_meshes(model: &crate::Model, dir: &Path) -> Result<Vec<crate::render::MeshData>, MeshError> {
+    Ok(load_model_meshes(model, dir)?
+        .iter()
+        .map(|m| cluster_simplify(m, DRAW_CELL_M).into())
+        .collect())
 }
 
 /// Where downloaded meshes go by default: the user's cache directory + `impedance-lab/meshes`, from std environment

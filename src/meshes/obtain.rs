@@ -2,7 +2,7 @@
 //! why the primitives are drawn instead — one decision, shared by the CLI and the desktop app.
 
 use super::{
-    FetchReport, MeshError, default_cache_dir, fetch_meshes, load_model_meshes, mesh_base_url, resolve_mesh_dir,
+    FetchReport, MeshError, default_cache_dir, fetch_meshes, load_draw_meshes, mesh_base_url, resolve_mesh_dir,
 };
 use crate::Model;
 use crate::render::MeshData;
@@ -19,7 +19,8 @@ pub enum MeshSource {
     Missing(String),
 }
 
-/// The meshes to draw and where they came from. `model`'s meshes are loaded from the first directory
+/// The meshes to draw (simplified for drawing, see [`load_draw_meshes`]) and where they came from. `model`'s meshes
+/// are loaded from the first directory
 /// [`resolve_mesh_dir`] finds; when there is none (or the cache is incomplete) and `offline` is false, the committed
 /// list is downloaded from [`mesh_base_url`] into [`default_cache_dir`] first, `progress(done, total, path)`
 /// reporting each file. Any failure (download, hash, a malformed STL) is not an error: it is the `Missing` reason
@@ -33,9 +34,7 @@ pub fn obtain_meshes(
     if model.meshes.is_empty() {
         return (Some(Vec::new()), MeshSource::Found(PathBuf::new()));
     }
-    let load = |dir: &Path| -> Result<Vec<MeshData>, MeshError> {
-        Ok(load_model_meshes(model, dir)?.into_iter().map(Into::into).collect())
-    };
+    let load = |dir: &Path| -> Result<Vec<MeshData>, MeshError> { load_draw_meshes(model, dir) };
     let cache = default_cache_dir();
     let found = resolve_mesh_dir(cli_dir);
     let mut note = String::new();
