@@ -32,7 +32,8 @@ struct InstanceIn {
     // xyz: per-axis scale; w: capsule half-length.
     @location(7) scale: vec4<f32>,
     @location(8) color: vec4<f32>,
-    // x: 1 draws the ground grid.
+    // x: 1 draws the ground grid; y: 1 shades flat, each triangle's normal from screen-space derivatives
+    // (meshes, whose corners are welded so shared vertices carry no single normal).
     @location(9) params: vec4<f32>,
 };
 
@@ -41,7 +42,8 @@ struct VertexOut {
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) color: vec4<f32>,
-    @location(3) grid: f32,
+    // x: grid, y: flat shading.
+    @location(3) flags: vec2<f32>,
 };
 
 @vertex
@@ -57,7 +59,7 @@ fn vs_main(v: VertexIn, inst: InstanceIn) -> VertexOut {
     out.world = world.xyz;
     out.normal = normalize(n_world);
     out.color = vec4<f32>(pow(inst.color.rgb, vec3<f32>(2.2)), inst.color.a);
-    out.grid = inst.params.x;
+    out.flags = inst.params.xy;
     return out;
 }
 
@@ -72,17 +74,21 @@ fn grid_lines(coord: vec2<f32>) -> f32 {
 
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    // Derivatives in uniform control flow: computed for every fragment, used only on the ground.
+    // Derivatives in uniform control flow: computed for every fragment, used only on the ground / meshes.
     let minor = grid_lines(in.world.xy / globals.grid.x);
     let major = grid_lines(in.world.xy / (globals.grid.x * globals.grid.y));
 
+    let flat_n = cross(dpdx(in.world), dpdy(in.world));
     var n = normalize(in.normal);
+    if (in.flags.y > 0.5 && dot(flat_n, flat_n) > 1e-20) {
+        n = normalize(flat_n);
+    }
     let to_eye = normalize(globals.eye.xyz - in.world);
     if (dot(n, to_eye) < 0.0) {
         n = -n; // two-sided: the inside of a cut-away or a plane seen from below
     }
     var base = in.color.rgb;
-    if (in.grid > 0.5) {
+    if (in.flags.x > 0.5) {
         let dist = length(globals.eye.xyz - in.world);
         let fade = 1.0 - smoothstep(globals.grid.z, globals.grid.w, dist);
         let line = max(0.45 * minor, 0.9 * major) * fade;

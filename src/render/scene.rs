@@ -34,7 +34,7 @@ pub struct Instance {
     /// Per-axis scale of the unit mesh; w: capsule half-length.
     pub scale: [f32; 4],
     pub color: [f32; 4],
-    /// x: 1 draws the ground grid.
+    /// x: 1 draws the ground grid; y: 1 shades flat from screen-space derivatives (welded meshes).
     pub params: [f32; 4],
 }
 
@@ -185,7 +185,12 @@ pub fn instances(model: &Model, data: &Data, list: &DrawList, limit_tint: &[f32]
                 geom_color(model, g),
                 limit_tint.get(model.geoms[g].body).copied().unwrap_or(0.0),
             ),
-            params: [if grid { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
+            params: [
+                if grid { 1.0 } else { 0.0 },
+                if matches!(shape, Shape::Mesh(_)) { 1.0 } else { 0.0 },
+                0.0,
+                0.0,
+            ],
         });
     }
 }
@@ -360,7 +365,7 @@ impl SceneRenderer {
                 Shape::Primitive(p) => primitives.push((p, upload(device, &unit_mesh(p), "primitive"))),
                 Shape::Mesh(m) => {
                     if let Some(data) = meshes.and_then(|ms| ms.get(m)) {
-                        gpu_meshes.push((m, upload(device, &UnitMesh::from_mesh_data(data), "mesh")));
+                        gpu_meshes.push((m, upload(device, &UnitMesh::welded_from_mesh_data(data), "mesh")));
                     }
                 }
             }

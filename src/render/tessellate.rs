@@ -55,6 +55,36 @@ impl UnitMesh {
         self.indices.extend_from_slice(&[a, b, c, a, c, d]);
     }
 
+    /// A caller's mesh for drawing flat-shaded (the shader takes each triangle's normal from screen-space
+    /// derivatives, see `params.y` in shaders/scene.wgsl): corners at bit-identical positions are welded into one
+    /// vertex, so a closed STL surface runs ~6× fewer vertices through the vertex shader than one vertex per
+    /// corner. Triangles with an out-of-range index are dropped.
+    pub fn welded_from_mesh_data(mesh: &MeshData) -> Self {
+        let n = mesh.positions.len();
+        let mut index_of: std::collections::HashMap<[u32; 3], u32> = std::collections::HashMap::new();
+        let mut out = UnitMesh::default();
+        let mut remap = vec![0u32; n];
+        for (i, p) in mesh.positions.iter().enumerate() {
+            let key = p.map(f32::to_bits);
+            remap[i] = *index_of.entry(key).or_insert_with(|| {
+                out.vertices.push(Vertex {
+                    position: *p,
+                    normal: mesh.normals.get(i).copied().unwrap_or([0.0, 0.0, 1.0]),
+                    cap: 0.0,
+                });
+                (out.vertices.len() - 1) as u32
+            });
+        }
+        out.indices = mesh
+            .indices
+            .chunks_exact(3)
+            .filter(|t| t.iter().all(|&i| (i as usize) < n))
+            .flatten()
+            .map(|&i| remap[i as usize])
+            .collect();
+        out
+    }
+
     /// A caller's mesh (for mesh geoms), drawn with `cap` 0.
     pub fn from_mesh_data(mesh: &MeshData) -> Self {
         let n = mesh.positions.len();
@@ -216,6 +246,33 @@ fn cube() -> UnitMesh {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn welding_shares_identical_corners_and_keeps_the_triangles() {
+        // Two triangles of a square, one vertex per corner as the STL loader emits them.
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ];
+        let mesh = MeshData {
+            positions: p.to_vec(),
+            normals: vec![[0.0, 0.0, 1.0]; 6],
+            indices: (0..6).collect(),
+        };
+        let welded = UnitMesh::welded_from_mesh_data(&mesh);
+        assert_eq!(welded.vertices.len(), 4);
+        assert_eq!(welded.indices.len(), 6);
+        for (k, &i) in welded.indices.iter().enumerate() {
+            assert_eq!(
+                welded.vertices[i as usize].position, p[k],
+                "corner {k} keeps its position"
+            );
+        }
+    }
+
     use super::*;
     use nalgebra::Vector3;
 
