@@ -2,18 +2,6 @@
 // width, expanded from one instance each into a six-vertex quad. Each is drawn twice: where visible
 // (depth LessEqual) at full opacity, and where hidden behind geometry (depth Greater) at `hidden_alpha`.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    eye: vec4<f32>,
-    key_light: vec4<f32>,
-    fill_light: vec4<f32>,
-    ambient: vec4<f32>,
-    grid: vec4<f32>,
-    // xy: viewport size (pixels).
-    viewport: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> globals: Globals;
 
 override hidden_alpha: f32 = 1.0;
 

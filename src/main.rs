@@ -208,7 +208,8 @@ fn main() -> anyhow::Result<()> {
                             d.time_s
                         );
                     }
-                    let frame = render_frame(&gpu, &mut scene, &mut view, &mut sim, &camera, size)?;
+                    let mut frame = empty_frame(size);
+                    render_frame(&gpu, &mut scene, &mut view, &mut sim, &camera, &mut frame)?;
                     frame.save_png(&out)?;
                     println!(
                         "{} at t = {:.3} s → {} ({}×{}{})",
@@ -291,19 +292,38 @@ fn load_meshes(model: &Model, cli: Option<&Path>, offline: bool) -> Option<Vec<i
     meshes
 }
 
-/// Geom poses at the simulation's current state, this view's overlays, one frame read back.
+/// Geom poses at the simulation's current state, this view's overlays, one frame read back into `frame`.
 fn render_frame(
     gpu: &Offscreen,
     scene: &mut SceneRenderer,
     view: &mut OverlayState,
     sim: &mut Simulation,
     camera: &OrbitCamera,
-    size: (u32, u32),
-) -> anyhow::Result<Frame> {
+    frame: &mut Frame,
+) -> anyhow::Result<()> {
     dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
+    let size = (frame.width, frame.height);
     let overlays = view.build(sim, camera, size.1 as f32);
     scene.set_overlays(&gpu.device, &gpu.queue, overlays);
-    Ok(gpu.render(scene, &sim.engine.model, &sim.engine.data, camera, size)?)
+    gpu.render_into(
+        scene,
+        &sim.engine.model,
+        &sim.engine.data,
+        camera,
+        size,
+        Some(&mut frame.rgba),
+    )?;
+    frame.primitive_fallback = scene.primitive_fallback();
+    Ok(())
+}
+
+fn empty_frame((width, height): (u32, u32)) -> Frame {
+    Frame {
+        width,
+        height,
+        rgba: Vec::new(),
+        primitive_fallback: false,
+    }
 }
 
 /// The run from t = 0 to `end_s` as `dir/frame_NNNNN.png`, one frame every 1/`fps` simulated seconds (frame k at
@@ -332,12 +352,7 @@ fn render_frames(
     let h = sim.engine.model.opt.timestep_s;
     let count = (end_s * fps + 1e-9).floor() as u64 + 1;
     let bar = progress_bar(count, &format!("{} frames", sim.scenario.name));
-    let mut frame = Frame {
-        width: size.0,
-        height: size.1,
-        rgba: Vec::new(),
-        primitive_fallback: scene.primitive_fallback(),
-    };
+    let mut frame = empty_frame(size);
     let mut written = 0;
     for k in 0..count {
         let t_frame = k as f64 / fps;
@@ -345,17 +360,7 @@ fn render_frames(
             sim.step();
             view.observe(sim);
         }
-        dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
-        let overlays = view.build(sim, camera, size.1 as f32);
-        scene.set_overlays(&gpu.device, &gpu.queue, overlays);
-        gpu.render_into(
-            scene,
-            &sim.engine.model,
-            &sim.engine.data,
-            camera,
-            size,
-            Some(&mut frame.rgba),
-        )?;
+        render_frame(gpu, scene, view, sim, camera, &mut frame)?;
         let path = dir.join(format!("frame_{k:05}.png"));
         frame.save_png(&path)?;
         written += 1;

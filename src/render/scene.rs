@@ -25,6 +25,11 @@ pub const CLEAR_COLOR: wgpu::Color = wgpu::Color {
     a: 1.0,
 };
 
+/// `shaders/globals.wgsl` (the [`Globals`] uniform every shader reads) followed by a shader's own source.
+pub fn shader_source(body: &str) -> String {
+    format!("{}\n{body}", include_str!("../../shaders/globals.wgsl"))
+}
+
 /// Per-instance data, as `InstanceIn` in shaders/scene.wgsl.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
@@ -38,7 +43,7 @@ pub struct Instance {
     pub params: [f32; 4],
 }
 
-/// Uniforms, as `Globals` in shaders/scene.wgsl.
+/// Uniforms, as `Globals` in shaders/globals.wgsl.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Globals {
@@ -256,7 +261,7 @@ impl SceneRenderer {
         let list = DrawList::new(model, meshes);
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/scene.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(shader_source(include_str!("../../shaders/scene.wgsl")).into()),
         });
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
