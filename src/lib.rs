@@ -4,8 +4,10 @@
 //! bias forces, constraints, integration over a preallocated [`dynamics::Data`]; [`sim`] is the stepping interface
 //! it shares with the optional MuJoCo backend) → [`control`] (the impedance and operational space terms, per arm,
 //! fed targets from [`trajectory`]) → [`simulation`] (a [`scenario`] running: engine + controllers, recorded rows,
-//! summary) → headless output ([`output`], [`plot`]) and the wgpu renderer ([`render`]); later the app.
+//! summary) → headless output ([`output`], [`plot`]) and the wgpu renderer ([`render`]), shown live by the
+//! interactive [`app`].
 
+pub mod app;
 pub mod control;
 pub mod dynamics;
 pub mod meshes;

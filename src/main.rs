@@ -1,4 +1,4 @@
-//! `impedance-lab` command line: `info` describes a model, `run` runs a scenario headless, `figures` runs every
+//! `impedance-lab` command line: with no subcommand (or `app [SCENARIO]`) the interactive app, `info` describes a model, `run` runs a scenario headless, `figures` runs every
 //! preset, `render` draws a scenario's posture at a time into a PNG, `bench` measures the engine.
 
 use anyhow::Context;
@@ -21,11 +21,23 @@ use std::path::{Path, PathBuf};
 )]
 struct Cli {
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
+
+/// What the app opens with when no scenario is named.
+const APP_DEFAULT_SCENARIO: &str = "fig3";
 
 #[derive(Subcommand)]
 enum Command {
+    /// The interactive app (the default): 3-D view, controls, live plots. Needs a display.
+    App {
+        /// Scenario file, or the name of a preset
+        #[arg(default_value = APP_DEFAULT_SCENARIO)]
+        scenario: String,
+        /// Mesh directory (else IMPEDANCE_LAB_MESHES, assets/baxter/meshes, the cache; none: primitives)
+        #[arg(long)]
+        meshes: Option<PathBuf>,
+    },
     /// Print a model's degrees of freedom, joints, bodies, sites, actuators and the loader's warnings.
     Info {
         /// MJCF file, e.g. assets/baxter/baxter.xml
@@ -86,7 +98,12 @@ enum Command {
 
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
-    match cli.command {
+    let command = cli.command.unwrap_or(Command::App {
+        scenario: APP_DEFAULT_SCENARIO.into(),
+        meshes: None,
+    });
+    match command {
+        Command::App { scenario, meshes } => run_app(&scenario, meshes)?,
         Command::Info { model, meshes } => {
             let loaded = load_file(&model, &LoadOptions { mesh_dir: meshes })
                 .with_context(|| format!("loading {}", model.display()))?;
@@ -234,6 +251,61 @@ fn parse_camera(s: &str) -> Result<CameraPreset, String> {
         let names: Vec<&str> = CameraPreset::ALL.iter().map(|p| p.name()).collect();
         format!("{s}: not a camera preset ({})", names.join(", "))
     })
+}
+
+/// The interactive app in a window; without a display (or when the window cannot be made) say how to run
+/// headless and run the scenario headless into `impedance-lab-out/<name>/` instead.
+fn run_app(scenario: &str, meshes: Option<PathBuf>) -> anyhow::Result<()> {
+    let sim = open_scenario(scenario)?;
+    let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
+        .iter()
+        .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()));
+    let why = if has_display {
+        let options = eframe::NativeOptions {
+            viewport: eframe::egui::ViewportBuilder::default()
+                .with_inner_size([1400.0, 900.0])
+                .with_title("Impedance Lab"),
+            // the 3-D view renders into its own MSAA + depth target (src/app/viewport.rs): egui's pass needs neither
+            depth_buffer: 0,
+            multisampling: 1,
+            ..Default::default()
+        };
+        let first = sim.clone();
+        let result = eframe::run_native(
+            "Impedance Lab",
+            options,
+            Box::new(move |cc| {
+                let loader: impedance_lab::app::MeshLoader =
+                    Box::new(move |model| load_meshes(model, meshes.as_deref()));
+                Ok(Box::new(impedance_lab::app::ImpedanceLabApp::new(
+                    cc.wgpu_render_state.as_ref(),
+                    first,
+                    Some(loader),
+                )))
+            }),
+        );
+        match result {
+            Ok(()) => return Ok(()),
+            Err(e) => format!("the window could not be created ({e})"),
+        }
+    } else {
+        "no display (neither DISPLAY nor WAYLAND_DISPLAY is set)".to_string()
+    };
+    let out = PathBuf::from("impedance-lab-out").join(&sim.scenario.name);
+    eprintln!(
+        "impedance-lab: {why}, so the interactive app cannot start.\n\
+         Headless use: `impedance-lab run {name} --out {out}` (one scenario), `impedance-lab figures --out figures` \
+         (every preset), `impedance-lab render {name} --t 1.0 --out frame.png` (a picture).\n\
+         Running `impedance-lab run {name} --out {out}` now.",
+        name = sim.scenario.name,
+        out = out.display()
+    );
+    let mut sim = sim;
+    let bar = progress_bar(sim.total_steps() as u64, &sim.scenario.name);
+    let summary = run_into(&mut sim, &out, None, &bar)?;
+    bar.finish_and_clear();
+    report(&summary, &out);
+    Ok(())
 }
 
 /// The model's meshes from the first mesh directory found, or None (primitives are drawn) with a note saying why.

@@ -87,6 +87,9 @@ pub struct ArmRun {
     pub qd0: Vec<f64>,
     qdd0: Vec<f64>,
     pub p0: PointSample,
+    /// A held task-space target (the app's dragged p0): when set, every step uses it as p0 instead of sampling
+    /// `point_target`; `None` resumes the trajectory at the current time.
+    pub point_override: Option<PointSample>,
 }
 
 impl ArmRun {
@@ -192,7 +195,7 @@ impl Simulation {
         let t = self.engine.time();
         for arm in &mut self.arms {
             arm.joint_target.sample(t, &mut arm.q0, &mut arm.qd0, &mut arm.qdd0);
-            arm.p0 = arm.point_target.sample(t);
+            arm.p0 = arm.point_override.unwrap_or_else(|| arm.point_target.sample(t));
         }
     }
 
@@ -441,6 +444,7 @@ fn build_arm(
         qd0: vec![0.0; 7],
         qdd0: vec![0.0; 7],
         p0: PointSample::at_rest(p_start),
+        point_override: None,
     })
 }
 

@@ -97,6 +97,14 @@ impl Recorder {
 
     /// Append the current row (see the module doc for when).
     pub fn record(&mut self, sim: &Simulation) {
+        let mut values = std::mem::take(&mut self.values);
+        self.row_into(sim, &mut values);
+        self.values = values;
+    }
+
+    /// Append the current row's values (one per column) to `out`, without keeping them: for callers that hold
+    /// rows themselves (the app's bounded history).
+    pub fn row_into(&self, sim: &Simulation, out: &mut Vec<f64>) {
         let (model, data) = (&sim.engine.model, &sim.engine.data);
         for source in &self.sources {
             let v = match *source {
@@ -117,7 +125,7 @@ impl Recorder {
                 Source::OriErr(arm) => sim.arms[arm].controller.diagnostics.ori_err,
                 Source::TermTorque { arm, term, k } => sim.arms[arm].controller.term(term)[k],
             };
-            self.values.push(v);
+            out.push(v);
         }
     }
 
@@ -140,8 +148,17 @@ impl Recorder {
 
     /// CSV with a header line; floats in Rust's shortest round-trip form (full precision, `.` decimal).
     pub fn write_csv(&self, w: &mut impl Write) -> std::io::Result<()> {
+        self.write_csv_rows(w, self.values.chunks(self.columns.len()))
+    }
+
+    /// [`Self::write_csv`] of rows held elsewhere (each `columns.len()` values, as [`Self::row_into`] gives them).
+    pub fn write_csv_rows<'a>(
+        &self,
+        w: &mut impl Write,
+        rows: impl IntoIterator<Item = &'a [f64]>,
+    ) -> std::io::Result<()> {
         writeln!(w, "{}", self.columns.join(","))?;
-        for row in self.values.chunks(self.columns.len()) {
+        for row in rows {
             let mut first = true;
             for v in row {
                 if !first {

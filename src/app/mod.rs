@@ -1,0 +1,507 @@
+//! The interactive app (eframe): the 3-D view in the central panel, the controls in a side panel, live plots
+//! at the bottom. One [`ImpedanceLabApp`] serves the desktop and (later) the browser shell, so this module does
+//! no filesystem access except behind `cfg(not(target_arch = "wasm32"))` and uses egui's frame time, not
+//! `std::time`.
+//!
+//! - [`clock`]: real time → fixed 1 kHz steps (speed, pause, single step, no spiral of death);
+//! - [`history`]: the plots' bounded ring of recorder rows, CSV export;
+//! - [`viewport`]: the renderer drawing into the view's texture;
+//! - [`gizmo`]: dragging the virtual target p0;
+//! - [`controls`], [`plots`]: the panels.
+
+pub mod clock;
+pub mod controls;
+pub mod gizmo;
+pub mod history;
+pub mod plots;
+pub mod viewport;
+
+use crate::Model;
+use crate::render::{CameraPreset, MeshData, OrbitCamera};
+use crate::scenario::PRESETS;
+use crate::simulation::Simulation;
+use crate::trajectory::PointSample;
+use clock::Clock;
+use gizmo::{PointerInput, Projection, TranslateGizmo};
+use history::{DEFAULT_CAPACITY_ROWS, History, RECORD_INTERVAL_S};
+use std::sync::{Arc, Mutex};
+
+/// Gives the model's meshes (or None: collision primitives are drawn). The desktop binary reads a mesh
+/// directory; tests and the browser pass none.
+pub type MeshLoader = Box<dyn Fn(&Model) -> Option<Vec<MeshData>>>;
+
+/// One running simulation with what it needs for reset and plots.
+pub struct SimSlot {
+    pub sim: Simulation,
+    /// The state right after loading: Reset restores it (gains, terms and trajectories included).
+    pub initial: Simulation,
+    pub history: History,
+    record_every: u64,
+}
+
+impl SimSlot {
+    pub fn new(sim: Simulation) -> SimSlot {
+        let h = sim.engine.model.opt.timestep_s;
+        SimSlot {
+            history: History::new(&sim, DEFAULT_CAPACITY_ROWS),
+            initial: sim.clone(),
+            record_every: ((RECORD_INTERVAL_S / h).round() as u64).max(1),
+            sim,
+        }
+    }
+
+    pub fn reset(&mut self) {
+        self.sim = self.initial.clone();
+        self.history.clear();
+    }
+
+    /// Run up to `steps` steps (fewer once diverged), recording a history row every [`RECORD_INTERVAL_S`].
+    pub fn advance(&mut self, steps: usize) {
+        let h = self.sim.engine.model.opt.timestep_s;
+        for _ in 0..steps {
+            if self.sim.divergence.is_some() {
+                break;
+            }
+            self.sim.control();
+            let k = (self.sim.time() / h).round() as u64;
+            if k.is_multiple_of(self.record_every) {
+                self.history.push(&self.sim);
+            }
+            self.sim.integrate();
+        }
+    }
+}
+
+/// The interactive laboratory.
+pub struct ImpedanceLabApp {
+    /// The simulations shown; [0] is the main one (a "ghost" comparison run can be pushed later).
+    pub runs: Vec<SimSlot>,
+    pub clock: Clock,
+    /// The arm whose target the gizmo drags and whose curves the plots show.
+    pub selected_arm: usize,
+    pub camera: OrbitCamera,
+    pub gizmo: TranslateGizmo,
+    /// On releasing the gizmo: true resumes the trajectory, false holds the target where it was dropped.
+    pub resume_on_release: bool,
+    pub plot_state: plots::PlotState,
+    pub arm_ui: Vec<controls::ArmUi>,
+    /// The last status or error line (shown in the side panel).
+    pub message: Option<String>,
+    /// Where the 3-D view was drawn last frame (egui points): for tests that aim at the gizmo.
+    pub last_view_rect: Option<egui::Rect>,
+    render_state: Option<egui_wgpu::RenderState>,
+    view: Option<viewport::SceneView>,
+    view_error: Option<String>,
+    meshes: Option<MeshLoader>,
+    scenario_choice: String,
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+    open_path: String,
+    screenshot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
+    was_diverged: bool,
+}
+
+impl ImpedanceLabApp {
+    /// The app on a simulation. `render_state` is eframe's (or a test's) wgpu state; without it the view says
+    /// so instead of drawing. Nothing here needs eframe's `CreationContext`.
+    pub fn new(
+        render_state: Option<&egui_wgpu::RenderState>,
+        sim: Simulation,
+        meshes: Option<MeshLoader>,
+    ) -> ImpedanceLabApp {
+        let mut app = ImpedanceLabApp {
+            scenario_choice: sim.scenario.name.clone(),
+            runs: Vec::new(),
+            clock: Clock::default(),
+            selected_arm: 0,
+            camera: OrbitCamera::preset(CameraPreset::Default),
+            gizmo: TranslateGizmo::default(),
+            resume_on_release: false,
+            plot_state: plots::PlotState::default(),
+            arm_ui: Vec::new(),
+            message: None,
+            last_view_rect: None,
+            render_state: render_state.cloned(),
+            view: None,
+            view_error: None,
+            meshes,
+            open_path: String::new(),
+            screenshot: Arc::new(Mutex::new(None)),
+            was_diverged: false,
+        };
+        app.load(sim);
+        app
+    }
+
+    /// Replace the main simulation (a new scenario): rebuild the view for its model.
+    pub fn load(&mut self, sim: Simulation) {
+        self.scenario_choice = sim.scenario.name.clone();
+        self.arm_ui = sim
+            .arms
+            .iter()
+            .map(|arm| {
+                let g = &arm.controller.gains;
+                let d3 = |m: &nalgebra::Matrix3<f64>| nalgebra::DMatrix::from_fn(3, 3, |i, j| m[(i, j)]);
+                let mut ui = controls::ArmUi::default();
+                ui.per_axis[0] = !controls::is_scalar(&g.joint.stiffness) || !controls::is_scalar(&g.joint.damping);
+                ui.per_axis[1] =
+                    !controls::is_scalar(&d3(&g.position.stiffness)) || !controls::is_scalar(&d3(&g.position.damping));
+                ui.per_axis[3] =
+                    !controls::is_scalar(&d3(&g.osc.stiffness)) || !controls::is_scalar(&d3(&g.osc.damping));
+                ui
+            })
+            .collect();
+        self.selected_arm = 0;
+        self.gizmo = TranslateGizmo::default();
+        self.view = None;
+        self.view_error = None;
+        if let Some(rs) = &self.render_state {
+            let meshes = self.meshes.as_ref().and_then(|load| load(&sim.engine.model));
+            match viewport::SceneView::new(rs, &sim.engine.model, meshes.as_deref()) {
+                Ok(v) => self.view = Some(v),
+                Err(e) => self.view_error = Some(format!("3-D view unavailable: {e}")),
+            }
+        } else {
+            self.view_error = Some("3-D view unavailable: no wgpu render state".into());
+        }
+        let slot = SimSlot::new(sim);
+        if self.runs.is_empty() {
+            self.runs.push(slot);
+        } else {
+            self.runs[0] = slot;
+        }
+        self.was_diverged = false;
+    }
+
+    pub fn main_sim(&self) -> &Simulation {
+        &self.runs[0].sim
+    }
+
+    pub fn reset(&mut self) {
+        for run in &mut self.runs {
+            run.reset();
+        }
+        self.gizmo = TranslateGizmo::default();
+        self.was_diverged = false;
+        self.message = None;
+    }
+
+    /// Advance every run by the steps this frame's wall time asks for.
+    pub fn advance(&mut self, frame_dt_s: f64) {
+        let h = self.runs[0].sim.engine.model.opt.timestep_s;
+        let steps = self.clock.steps_for_frame(frame_dt_s, h);
+        for run in &mut self.runs {
+            run.advance(steps);
+        }
+        let diverged = self.runs[0].sim.divergence.is_some();
+        if diverged && !self.was_diverged {
+            self.clock.paused = true;
+        }
+        self.was_diverged = diverged;
+    }
+
+    /// One frame of the whole UI: keys, stepping, panels.
+    pub fn show(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        if !ctx.egui_wants_keyboard_input() {
+            let (space, right, back) = ctx.input(|i| {
+                (
+                    i.key_pressed(egui::Key::Space),
+                    i.key_pressed(egui::Key::ArrowRight),
+                    i.key_pressed(egui::Key::Backspace),
+                )
+            });
+            if space {
+                self.clock.toggle_pause();
+            }
+            if right {
+                self.clock.single_step();
+            }
+            if back {
+                self.reset();
+            }
+        }
+        let dt = ctx.input(|i| i.stable_dt) as f64;
+        self.advance(dt);
+        self.save_pending_screenshot();
+
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls_panel(ui));
+            });
+        egui::Panel::bottom("plots")
+            .resizable(true)
+            .default_size(240.0)
+            .show(ui, |ui| {
+                let run = &self.runs[0];
+                plots::plots(ui, &mut self.plot_state, &run.sim, &run.history, self.selected_arm);
+            });
+        egui::CentralPanel::no_frame().show(ui, |ui| self.view_panel(ui));
+        if !self.clock.paused {
+            ctx.request_repaint();
+        }
+    }
+
+    fn controls_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Impedance Lab");
+        ui.horizontal(|ui| {
+            let mut choice = self.scenario_choice.clone();
+            egui::ComboBox::from_label("scenario")
+                .selected_text(choice.clone())
+                .show_ui(ui, |ui| {
+                    for (file, _) in PRESETS {
+                        let name = file.trim_end_matches(".toml");
+                        ui.selectable_value(&mut choice, name.to_string(), name);
+                    }
+                });
+            if choice != self.scenario_choice {
+                match Simulation::preset(&choice) {
+                    Some(sim) => self.load(sim),
+                    None => self.message = Some(format!("{choice}: the preset does not load")),
+                }
+            }
+        });
+        #[cfg(not(target_arch = "wasm32"))]
+        ui.horizontal(|ui| {
+            ui.add(egui::TextEdit::singleline(&mut self.open_path).hint_text("scenario.toml"));
+            if ui.button("Open file").clicked() {
+                match open_scenario_file(&self.open_path) {
+                    Ok(sim) => self.load(sim),
+                    Err(e) => self.message = Some(e),
+                }
+            }
+        });
+        ui.horizontal(|ui| {
+            if ui.button("Reset").clicked() {
+                self.reset();
+            }
+            let label = if self.clock.paused { "Play" } else { "Pause" };
+            if ui.button(label).clicked() {
+                self.clock.toggle_pause();
+            }
+            if ui.button("Step").clicked() {
+                self.clock.single_step();
+            }
+        });
+        let mut speed = self.clock.speed;
+        if ui
+            .add(
+                egui::Slider::new(&mut speed, clock::MIN_SPEED..=clock::MAX_SPEED)
+                    .logarithmic(true)
+                    .prefix("×")
+                    .text("speed"),
+            )
+            .changed()
+        {
+            self.clock.set_speed(speed);
+        }
+        let sim = &self.runs[0].sim;
+        ui.label(format!(
+            "t = {:.3} s{}",
+            sim.time(),
+            if self.clock.paused { " (paused)" } else { "" }
+        ));
+        ui.label("keys: Space pause, Right arrow step, Backspace reset");
+        ui.separator();
+        let names: Vec<String> = sim.arms.iter().map(|a| a.name().to_string()).collect();
+        ui.horizontal(|ui| {
+            ui.label("gizmo arm");
+            for (i, n) in names.iter().enumerate() {
+                ui.radio_value(&mut self.selected_arm, i, n.as_str());
+            }
+        });
+        ui.checkbox(&mut self.resume_on_release, "resume trajectory on release");
+        if let Some(arm) = self.runs[0].sim.arms.get_mut(self.selected_arm)
+            && arm.point_override.is_some()
+            && ui.button("release held target").clicked()
+        {
+            arm.point_override = None;
+        }
+        for (i, name) in names.iter().enumerate() {
+            ui.separator();
+            ui.strong(format!("{name} arm"));
+            controls::arm_controls(ui, &mut self.runs[0].sim, i, &mut self.arm_ui[i], &mut self.message);
+        }
+        ui.separator();
+        #[cfg(not(target_arch = "wasm32"))]
+        ui.horizontal(|ui| {
+            if ui.button("Export CSV").clicked() {
+                self.message = Some(self.export_csv());
+            }
+            if ui.button("Screenshot PNG").clicked() {
+                let slot = self.screenshot.clone();
+                ui.ctx().request_screenshot(move |image| {
+                    if let Ok(mut s) = slot.lock() {
+                        *s = Some(image);
+                    }
+                });
+            }
+        });
+        if let Some(m) = &self.message {
+            ui.label(m.as_str());
+        }
+    }
+
+    /// The recorded window as `trajectory.csv`-style CSV in the current directory; returns the status line.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn export_csv(&self) -> String {
+        let run = &self.runs[0];
+        let path = std::path::PathBuf::from(format!(
+            "impedance-lab-{}-t{:.3}.csv",
+            run.sim.scenario.name,
+            run.sim.time()
+        ));
+        let result = std::fs::File::create(&path).and_then(|f| {
+            let mut w = std::io::BufWriter::new(f);
+            run.history.write_csv(&mut w)?;
+            std::io::Write::flush(&mut w)
+        });
+        match result {
+            Ok(()) => format!("CSV ({} rows) written to {}", run.history.len(), path.display()),
+            Err(e) => format!("writing {}: {e}", path.display()),
+        }
+    }
+
+    fn save_pending_screenshot(&mut self) {
+        let image = self.screenshot.lock().ok().and_then(|mut s| s.take());
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(image) = image {
+            let path = std::path::PathBuf::from(format!("impedance-lab-{:.3}.png", self.runs[0].sim.time()));
+            let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+            let [w, h] = image.size;
+            self.message = Some(match crate::render::write_png(&path, w as u32, h as u32, &rgba) {
+                Ok(()) => format!("screenshot written to {}", path.display()),
+                Err(e) => format!("screenshot: {e}"),
+            });
+        }
+        #[cfg(target_arch = "wasm32")]
+        drop(image);
+    }
+
+    fn view_panel(&mut self, ui: &mut egui::Ui) {
+        let rect = ui.max_rect();
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        self.last_view_rect = Some(rect);
+        let ppp = ui.ctx().pixels_per_point();
+        let size_px = (
+            (rect.width() * ppp).round().max(1.0) as u32,
+            (rect.height() * ppp).round().max(1.0) as u32,
+        );
+        {
+            let sim = &mut self.runs[0].sim;
+            crate::dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
+        }
+        if let (Some(view), Some(rs)) = (&mut self.view, &self.render_state) {
+            let sim = &self.runs[0].sim;
+            view.render(rs, &sim.engine.model, &sim.engine.data, &self.camera, size_px);
+        }
+        let painter = ui.painter_at(rect);
+        match self.view.as_ref().and_then(|v| v.texture()) {
+            Some(id) => {
+                painter.image(
+                    id,
+                    rect,
+                    egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                    egui::Color32::WHITE,
+                );
+            }
+            None => {
+                painter.rect_filled(rect, 0.0, egui::Color32::from_gray(40));
+            }
+        }
+
+        // the gizmo on the selected arm's p0, then the camera with what the gizmo did not take
+        let mut gizmo_busy = false;
+        if let Some(proj) = Projection::new(&self.camera, rect)
+            && let Some(arm) = self.runs[0].sim.arms.get_mut(self.selected_arm)
+            && arm.has_point_target()
+        {
+            let p0 = arm.p0.p;
+            if p0.iter().all(|x| x.is_finite()) {
+                let length = TranslateGizmo::handle_length_m(&self.camera);
+                let input = ui.input(|i| PointerInput {
+                    pos: i
+                        .pointer
+                        .latest_pos()
+                        .filter(|p| rect.contains(*p) || self.gizmo.is_dragging()),
+                    pressed: i.pointer.primary_pressed(),
+                    down: i.pointer.primary_down(),
+                });
+                let out = self.gizmo.update(&proj, &p0, length, input);
+                if let Some(p) = out.p_world {
+                    let held = PointSample::at_rest(p);
+                    arm.point_override = Some(held);
+                    arm.p0 = held;
+                }
+                if out.released && self.resume_on_release {
+                    arm.point_override = None;
+                }
+                gizmo_busy = out.dragging || out.released;
+                gizmo::TranslateGizmo::paint(&painter, &proj, &arm.p0.p, length, out.hot_axis);
+            }
+        }
+        if !gizmo_busy {
+            let delta = response.drag_delta();
+            if response.dragged_by(egui::PointerButton::Primary) {
+                self.camera.orbit(-delta.x * 0.01, delta.y * 0.01);
+            } else if response.dragged_by(egui::PointerButton::Secondary)
+                || response.dragged_by(egui::PointerButton::Middle)
+            {
+                let h = rect.height().max(1.0);
+                self.camera.pan(-delta.x / h, delta.y / h);
+            }
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.camera.zoom((-scroll * 0.002).exp());
+            }
+        }
+
+        // overlays: camera presets, notes, the divergence banner
+        let top = egui::Rect::from_min_size(rect.min + egui::vec2(8.0, 8.0), egui::vec2(rect.width() - 16.0, 200.0));
+        let mut overlay = ui.new_child(egui::UiBuilder::new().max_rect(top));
+        overlay.horizontal(|ui| {
+            ui.label("camera");
+            for preset in CameraPreset::ALL {
+                if ui.button(preset.name()).clicked() {
+                    self.camera = OrbitCamera::preset(preset);
+                }
+            }
+        });
+        if let Some(e) = &self.view_error {
+            overlay.colored_label(egui::Color32::YELLOW, e.as_str());
+        } else if self.view.as_ref().is_some_and(|v| v.primitive_fallback()) {
+            overlay.label(
+                egui::RichText::new("no meshes: drawing collision primitives").color(egui::Color32::LIGHT_YELLOW),
+            );
+        }
+        if let Some(d) = &self.runs[0].sim.divergence {
+            egui::Frame::new()
+                .fill(egui::Color32::from_rgb(170, 20, 20))
+                .inner_margin(6.0)
+                .show(&mut overlay, |ui| {
+                    ui.colored_label(
+                        egui::Color32::WHITE,
+                        format!("Diverged at t = {:.3} s: {d}. Press Reset (Backspace).", d.time_s),
+                    );
+                });
+        }
+    }
+}
+
+/// A scenario file from the desktop's file field, or why not.
+#[cfg(not(target_arch = "wasm32"))]
+fn open_scenario_file(path: &str) -> Result<Simulation, String> {
+    let path = std::path::Path::new(path.trim());
+    let scenario = crate::scenario::Scenario::from_file(path).map_err(|e| e.to_string())?;
+    let base = path.parent().unwrap_or(std::path::Path::new("."));
+    Simulation::new(scenario, &path.display().to_string(), base).map_err(|e| e.to_string())
+}
+
+impl eframe::App for ImpedanceLabApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.show(ui);
+    }
+}

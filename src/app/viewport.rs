@@ -1,0 +1,159 @@
+//! The 3-D view: the project's [`SceneRenderer`] draws into the app's own off-screen target (4× MSAA colour,
+//! [`DEPTH_FORMAT`] depth, resolved into an sRGB texture), which egui shows as an image in the central panel.
+//!
+//! Why not draw inside egui's render pass through an `egui_wgpu::CallbackTrait`: the pipelines must match that
+//! pass exactly, and the pass differs between hosts — eframe's native pass has the `NativeOptions` depth buffer
+//! and MSAA, egui_kittest's snapshot pass (egui_kittest 0.37 `wgpu.rs`) has neither (1 sample, no depth) — and a
+//! callback must own a copy of the model's poses ('static). Our own target keeps one code path for the window,
+//! the browser and the tests, with the same picture as `impedance-lab render`.
+
+use crate::Model;
+use crate::dynamics::Data;
+use crate::render::scene::DEPTH_FORMAT;
+use crate::render::{MeshData, OrbitCamera, RenderError, SceneRenderer};
+
+/// The view's colour format: sRGB like egui's own textures (and the off-screen renderer's PNGs).
+pub const SCENE_COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+pub const SCENE_MSAA_SAMPLES: u32 = 4;
+
+struct Target {
+    size: (u32, u32),
+    msaa: wgpu::TextureView,
+    depth: wgpu::TextureView,
+    resolved: wgpu::TextureView,
+}
+
+/// GPU state of the view: the scene's pipelines and buffers, the target, its egui texture id.
+pub struct SceneView {
+    scene: SceneRenderer,
+    target: Option<Target>,
+    texture: Option<egui::TextureId>,
+}
+
+impl SceneView {
+    pub fn new(rs: &egui_wgpu::RenderState, model: &Model, meshes: Option<&[MeshData]>) -> Result<Self, RenderError> {
+        let scene = SceneRenderer::new(&rs.device, model, meshes, SCENE_COLOR_FORMAT, SCENE_MSAA_SAMPLES)?;
+        Ok(SceneView {
+            scene,
+            target: None,
+            texture: None,
+        })
+    }
+
+    pub fn primitive_fallback(&self) -> bool {
+        self.scene.primitive_fallback()
+    }
+
+    /// The texture egui shows (after at least one [`Self::render`]).
+    pub fn texture(&self) -> Option<egui::TextureId> {
+        self.texture
+    }
+
+    fn ensure_target(&mut self, rs: &egui_wgpu::RenderState, size: (u32, u32)) {
+        if self.target.as_ref().is_some_and(|t| t.size == size) {
+            return;
+        }
+        let extent = wgpu::Extent3d {
+            width: size.0,
+            height: size.1,
+            depth_or_array_layers: 1,
+        };
+        let view = |label, format, samples, usage| {
+            rs.device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: extent,
+                    mip_level_count: 1,
+                    sample_count: samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let target = Target {
+            size,
+            msaa: view("view msaa", SCENE_COLOR_FORMAT, SCENE_MSAA_SAMPLES, attachment),
+            depth: view("view depth", DEPTH_FORMAT, SCENE_MSAA_SAMPLES, attachment),
+            resolved: view(
+                "view",
+                SCENE_COLOR_FORMAT,
+                1,
+                attachment | wgpu::TextureUsages::TEXTURE_BINDING,
+            ),
+        };
+        let mut renderer = rs.renderer.write();
+        match self.texture {
+            Some(id) => renderer.update_egui_texture_from_wgpu_texture(
+                &rs.device,
+                &target.resolved,
+                wgpu::FilterMode::Linear,
+                id,
+            ),
+            None => {
+                self.texture =
+                    Some(renderer.register_native_texture(&rs.device, &target.resolved, wgpu::FilterMode::Linear))
+            }
+        }
+        self.target = Some(target);
+    }
+
+    /// Draw the state's geoms (after kinematics) into a `size_px` target. Non-finite poses (a diverged run)
+    /// are not drawn: the last good picture stays.
+    pub fn render(
+        &mut self,
+        rs: &egui_wgpu::RenderState,
+        model: &Model,
+        data: &Data,
+        camera: &OrbitCamera,
+        size_px: (u32, u32),
+    ) {
+        let max = rs.device.limits().max_texture_dimension_2d;
+        let size = (size_px.0.clamp(1, max), size_px.1.clamp(1, max));
+        let finite = data.geom_xpos.iter().all(|p| p.iter().all(|x| x.is_finite()))
+            && data.geom_xmat.iter().all(|m| m.iter().all(|x| x.is_finite()));
+        if !finite && self.target.is_some() {
+            return;
+        }
+        self.ensure_target(rs, size);
+        let Some(target) = &self.target else { return };
+        if finite {
+            self.scene
+                .update(&rs.queue, model, data, camera, size.0 as f32 / size.1 as f32);
+        }
+        let mut encoder = rs.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("3-D view"),
+        });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("3-D view"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &target.msaa,
+                    depth_slice: None,
+                    resolve_target: Some(&target.resolved),
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(crate::render::scene::CLEAR_COLOR),
+                        store: wgpu::StoreOp::Discard,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &target.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if finite {
+                self.scene.draw(&mut pass);
+            }
+        }
+        rs.queue.submit(Some(encoder.finish()));
+    }
+}

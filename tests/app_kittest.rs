@@ -1,0 +1,162 @@
+//! The real app driven through egui_kittest on a CPU adapter (llvmpipe or lavapipe): a term switched off stops
+//! contributing torque, a gain slider sets the simulation's gain, dragging the gizmo moves p0 by what the pointer
+//! shows, Space stops simulated time, and the main view matches its committed snapshot.
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::{Harness, SnapshotOptions};
+use impedance_lab::app::ImpedanceLabApp;
+use impedance_lab::app::gizmo::{Projection, TranslateGizmo};
+use impedance_lab::control::TermKind;
+use impedance_lab::simulation::Simulation;
+use nalgebra::{Matrix3, Vector3};
+
+fn render_state() -> egui_wgpu::RenderState {
+    egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    )
+}
+
+fn harness(preset: &str) -> Harness<'static, ImpedanceLabApp> {
+    let rs = render_state();
+    let sim = Simulation::preset(preset).expect("preset");
+    let app = ImpedanceLabApp::new(Some(&rs), sim, None);
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_step_dt(1.0 / 60.0)
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs))
+        .build_ui_state(|ui, app: &mut ImpedanceLabApp| app.show(ui), app)
+}
+
+fn arm_index(app: &ImpedanceLabApp, name: &str) -> usize {
+    app.main_sim().arms.iter().position(|a| a.name() == name).expect("arm")
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+#[test]
+fn switching_a_term_off_sends_its_torque_trace_to_zero() {
+    let mut h = harness("fig3");
+    h.run_steps(10);
+    let right = arm_index(h.state(), "right");
+    let before = max_abs(h.state().main_sim().arms[right].controller.term(TermKind::Position));
+    assert!(before > 0.1, "the position term works before: {before} N·m");
+    h.get_by_label("right position").click();
+    h.run_steps(10);
+    let app = h.state();
+    assert!(!app.main_sim().arms[right].controller.is_enabled(TermKind::Position));
+    assert_eq!(
+        max_abs(app.main_sim().arms[right].controller.term(TermKind::Position)),
+        0.0
+    );
+    let history = &app.runs[0].history;
+    let last = history.row(history.len() - 1);
+    for j in ["s0", "s1", "e0", "e1", "w0", "w1", "w2"] {
+        let c = history
+            .column_index(&format!("tau_term.right.position.right_{j}"))
+            .expect("column");
+        assert_eq!(last[c], 0.0, "the plotted trace of right_{j} is zero");
+    }
+}
+
+#[test]
+fn moving_a_gain_slider_changes_the_gain_in_the_simulation() {
+    let mut h = harness("fig3");
+    h.run_steps(2);
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "right position K")
+        .set_value_accesskit(800.0);
+    h.run_steps(2);
+    let app = h.state();
+    let k = app.main_sim().arms[arm_index(app, "right")]
+        .controller
+        .gains
+        .position
+        .stiffness;
+    // the slider sets K = 800 I exactly (no rounding is configured); 1e-9 relative for the float path
+    assert!((k - Matrix3::identity() * 800.0).amax() < 800.0 * 1e-9, "{k}");
+    let left = app.main_sim().arms[arm_index(app, "left")]
+        .controller
+        .gains
+        .position
+        .stiffness;
+    assert_eq!(left, Matrix3::identity() * 500.0, "the other arm keeps its gain");
+}
+
+#[test]
+fn dragging_the_gizmo_moves_p0_by_the_pointer_motion() {
+    let mut h = harness("fig3");
+    h.run_steps(3);
+    h.state_mut().clock.paused = true;
+    let right = arm_index(h.state(), "right");
+    h.state_mut().selected_arm = right;
+    h.run_steps(2);
+    let app = h.state();
+    let rect = app.last_view_rect.expect("the view was drawn");
+    let proj = Projection::new(&app.camera, rect).expect("invertible");
+    let p_start = app.main_sim().arms[right].p0.p;
+    let len = TranslateGizmo::handle_length_m(&app.camera);
+    let grab_world = p_start + 0.6 * len * Vector3::x();
+    let grab = proj.to_screen(&grab_world).expect("visible");
+    let to = proj
+        .to_screen(&(grab_world + Vector3::new(0.1, 0.0, 0.0)))
+        .expect("visible");
+    h.hover_at(grab);
+    h.run_steps(1);
+    h.drag_at(grab);
+    h.run_steps(1);
+    for k in 1..=5 {
+        h.hover_at(grab + (to - grab) * (k as f32 / 5.0));
+        h.run_steps(1);
+    }
+    h.drop_at(to);
+    h.run_steps(2);
+    let arm = &h.state().main_sim().arms[right];
+    let moved = arm.p0.p - p_start;
+    // pointer positions are f32 points: ~1 mm of slack at 3.4 m from the eye and 800×600 points of view
+    assert!(
+        (moved - Vector3::new(0.1, 0.0, 0.0)).norm() < 1e-3,
+        "p0 moved by {moved:?}, expected 0.1 m along x"
+    );
+    assert!(
+        arm.point_override.is_some(),
+        "released without resume: the target holds"
+    );
+}
+
+#[test]
+fn space_pauses_and_resumes() {
+    let mut h = harness("fig3");
+    h.run_steps(5);
+    let t_running = h.state().main_sim().time();
+    assert!(t_running > 0.05, "runs in real time: {t_running} s after 5 frames");
+    h.key_press(egui::Key::Space);
+    h.run_steps(1);
+    let t_paused = h.state().main_sim().time();
+    h.run_steps(10);
+    assert_eq!(h.state().main_sim().time(), t_paused, "paused: time stands still");
+    h.key_press(egui::Key::Space);
+    h.run_steps(6);
+    let t_resumed = h.state().main_sim().time();
+    // 6 frames of 1/60 s at 1 kHz: 100 steps (± 1 for the frame the key lands in), 1 ms each
+    assert!(
+        ((t_resumed - t_paused) - 0.1).abs() < 0.0175,
+        "resumed: {} s",
+        t_resumed - t_paused
+    );
+}
+
+#[test]
+fn the_main_view_matches_its_snapshot() {
+    let mut h = harness("fig3");
+    h.state_mut().clock.paused = true;
+    h.state_mut().runs[0].advance(500);
+    h.run_steps(3);
+    // Tolerance: the 3-D view is rasterized by whichever CPU adapter wgpu finds (llvmpipe GL or lavapipe
+    // Vulkan), which differ in MSAA edge coverage by a few levels on silhouette pixels; the UI text is the same.
+    // A per-pixel threshold of 2 (kittest's default is 0.6) and up to 0.5 % of the 1280×800 pixels may differ;
+    // a missing robot, a moved arm or a broken panel changes far more than that.
+    let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(5120);
+    h.snapshot_options("app_main_view", &options);
+}
