@@ -160,3 +160,48 @@ fn the_main_view_matches_its_snapshot() {
     let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(5120);
     h.snapshot_options("app_main_view", &options);
 }
+
+#[test]
+fn every_preset_loads_and_runs_in_the_app() {
+    for (file, _) in impedance_lab::scenario::PRESETS {
+        let name = file.trim_end_matches(".toml");
+        let mut h = harness(name);
+        // (the harness's first frame, at construction, may count as a long one: measure from after it)
+        let t0_s = h.state().main_sim().time();
+        h.run_steps(4);
+        let t_s = h.state().main_sim().time() - t0_s;
+        // 4 frames of 1/60 s at ×1: 66 or 67 steps of 1 ms
+        assert!((0.065..=0.068).contains(&t_s), "{name}: {t_s} s simulated in 4 frames");
+        assert!(h.state().main_sim().divergence.is_none(), "{name} diverged");
+    }
+}
+
+#[test]
+fn a_diverging_run_pauses_with_a_banner_and_reset_restores_the_scenario() {
+    let mut h = harness("fig3");
+    h.run_steps(2);
+    let right = arm_index(h.state(), "right");
+    // far beyond what the sliders allow: the explicit 1 kHz step cannot hold a 1e12 N/m spring
+    h.state_mut().runs[0].sim.arms[right]
+        .controller
+        .gains
+        .position
+        .stiffness = Matrix3::identity() * 1e12;
+    h.run_steps(20);
+    let app = h.state();
+    let d = app.main_sim().divergence.clone().expect("the run diverges");
+    assert!(app.clock.paused, "a diverged run pauses");
+    let banner = format!("Diverged at t = {:.3} s", d.time_s);
+    h.get(egui_kittest::kittest::by().label_contains(&banner));
+    h.key_press(egui::Key::Backspace);
+    h.run_steps(1);
+    let app = h.state();
+    assert!(app.main_sim().divergence.is_none());
+    assert!(
+        app.main_sim().time() < 0.02,
+        "back at the start: t = {} s",
+        app.main_sim().time()
+    );
+    let k = app.main_sim().arms[right].controller.gains.position.stiffness;
+    assert_eq!(k, Matrix3::identity() * 500.0, "the scenario's gain is back");
+}

@@ -1,6 +1,7 @@
-//! A 3-D translate gizmo for the virtual target p0: three axis arrows at p0; pressing on one and dragging moves
-//! p0 along that world axis so that the grabbed point stays under the pointer (the closest point of the
-//! pointer's ray to the axis line).
+//! 3-D gizmos for the virtual target: [`TranslateGizmo`], three axis arrows at p0 (pressing on one and dragging
+//! moves p0 along that world axis so that the grabbed point stays under the pointer: the closest point of the
+//! pointer's ray to the axis line), and [`RotateGizmo`], three rings about p0 (dragging one turns R_d about that
+//! world axis by the angle the pointer sweeps in the ring's plane).
 //!
 //! Why our own and not `transform-gizmo-egui`: its 0.10 release builds on egui 0.36 and 0.11 needs rustc 1.96
 //! (this project is on egui 0.37 and rustc 1.95), and the core `transform-gizmo` 0.10 also requires rustc 1.96
@@ -8,7 +9,7 @@
 //! here free of egui's input so that tests drive it with synthetic pointer states.
 
 use crate::render::OrbitCamera;
-use nalgebra::{Matrix4, Vector3, Vector4};
+use nalgebra::{Matrix3, Matrix4, Rotation3, Unit, Vector3, Vector4};
 
 /// Pointer distance (points) within which an axis handle is grabbed.
 pub const PICK_RADIUS_PT: f32 = 10.0;
@@ -210,10 +211,194 @@ impl TranslateGizmo {
     }
 }
 
+/// Ring radius as a multiple of the arrows' length (outside them, so the two gizmos do not overlap).
+pub const RING_FACTOR: f64 = 1.4;
+const RING_SEGMENTS: usize = 64;
+
+/// Where the ray `o + t·d` meets the plane through `c` with normal `n` (None when parallel or behind).
+fn ray_plane(o: &Vector3<f64>, d: &Vector3<f64>, c: &Vector3<f64>, n: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let den = d.dot(n);
+    if den.abs() < 1e-9 {
+        return None;
+    }
+    let t = (c - o).dot(n) / den;
+    (t > 0.0).then(|| o + t * d)
+}
+
+/// Two unit vectors spanning the plane ⊥ world axis `axis`.
+fn plane_basis(axis: usize) -> (Vector3<f64>, Vector3<f64>) {
+    (Vector3::ith((axis + 1) % 3, 1.0), Vector3::ith((axis + 2) % 3, 1.0))
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Turn {
+    axis: usize,
+    r_start: Matrix3<f64>,
+    /// Unit vector from the centre to the grabbed point, in the ring's plane.
+    v_grab: Vector3<f64>,
+}
+
+/// What one frame of the rotate gizmo gave.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RotateOutput {
+    pub hot_axis: Option<usize>,
+    pub dragging: bool,
+    /// R_d now (world), while dragging.
+    pub r_world: Option<Matrix3<f64>>,
+    pub released: bool,
+}
+
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RotateGizmo {
+    turn: Option<Turn>,
+}
+
+impl RotateGizmo {
+    pub fn is_dragging(&self) -> bool {
+        self.turn.is_some()
+    }
+
+    /// The ring of `axis` (radius `radius_m` about `center`) on screen, closed; points behind the eye left out.
+    pub fn ring(proj: &Projection, center: &Vector3<f64>, radius_m: f64, axis: usize) -> Vec<egui::Pos2> {
+        let (e1, e2) = plane_basis(axis);
+        (0..=RING_SEGMENTS)
+            .filter_map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / RING_SEGMENTS as f64;
+                proj.to_screen(&(center + radius_m * (a.cos() * e1 + a.sin() * e2)))
+            })
+            .collect()
+    }
+
+    pub fn pick(proj: &Projection, center: &Vector3<f64>, radius_m: f64, pos: egui::Pos2) -> Option<usize> {
+        (0..3)
+            .filter_map(|axis| {
+                let ring = Self::ring(proj, center, radius_m, axis);
+                let d = ring
+                    .windows(2)
+                    .map(|w| distance_to_segment(pos, w[0], w[1]))
+                    .fold(f32::INFINITY, f32::min);
+                (d <= PICK_RADIUS_PT).then_some((axis, d))
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(axis, _)| axis)
+    }
+
+    fn in_plane(proj: &Projection, center: &Vector3<f64>, axis: usize, pos: egui::Pos2) -> Option<Vector3<f64>> {
+        let n = Vector3::ith(axis, 1.0);
+        let (o, d) = proj.ray(pos);
+        let v = ray_plane(&o, &d, center, &n)? - center;
+        let v = v - v.dot(&n) * n;
+        (v.norm() > 1e-9).then(|| v.normalize())
+    }
+
+    pub fn update(
+        &mut self,
+        proj: &Projection,
+        center: &Vector3<f64>,
+        r_current: &Matrix3<f64>,
+        radius_m: f64,
+        input: PointerInput,
+    ) -> RotateOutput {
+        let mut out = RotateOutput::default();
+        if let Some(turn) = self.turn {
+            if !input.down {
+                self.turn = None;
+                out.released = true;
+                return out;
+            }
+            out.hot_axis = Some(turn.axis);
+            out.dragging = true;
+            if let Some(v) = input.pos.and_then(|pos| Self::in_plane(proj, center, turn.axis, pos)) {
+                let n = Vector3::ith(turn.axis, 1.0);
+                let angle = n.dot(&turn.v_grab.cross(&v)).atan2(turn.v_grab.dot(&v));
+                let r = Rotation3::from_axis_angle(&Unit::new_unchecked(n), angle).into_inner() * turn.r_start;
+                if r.iter().all(|x| x.is_finite()) {
+                    out.r_world = Some(r);
+                }
+            }
+            return out;
+        }
+        let Some(pos) = input.pos else { return out };
+        out.hot_axis = Self::pick(proj, center, radius_m, pos);
+        if input.pressed
+            && let Some(axis) = out.hot_axis
+            && let Some(v_grab) = Self::in_plane(proj, center, axis, pos)
+        {
+            self.turn = Some(Turn {
+                axis,
+                r_start: *r_current,
+                v_grab,
+            });
+            out.dragging = true;
+            out.r_world = Some(*r_current);
+        }
+        out
+    }
+
+    pub fn paint(painter: &egui::Painter, proj: &Projection, center: &Vector3<f64>, radius_m: f64, hot: Option<usize>) {
+        for (axis, color) in AXIS_COLORS.iter().enumerate() {
+            let width = if hot == Some(axis) { 4.0 } else { 2.0 };
+            let ring = Self::ring(proj, center, radius_m, axis);
+            painter.add(egui::Shape::line(
+                ring,
+                egui::Stroke::new(width, color.gamma_multiply(0.8)),
+            ));
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::render::CameraPreset;
+
+    #[test]
+    fn turning_a_ring_rotates_r_d_about_its_axis_by_the_swept_angle() {
+        let (proj, p, len) = setup();
+        let radius = RING_FACTOR * len;
+        let r_start = Rotation3::from_euler_angles(0.2, -0.4, 1.0).into_inner();
+        for axis in 0..3 {
+            let (e1, e2) = plane_basis(axis);
+            let at = |a: f64| {
+                proj.to_screen(&(p + radius * (a.cos() * e1 + a.sin() * e2)))
+                    .expect("visible")
+            };
+            // grab the ring at an angle where it is not seen edge-on, sweep 0.3 rad
+            let a0 = [0.5, 2.0, 3.5, 5.0]
+                .into_iter()
+                .find(|&a| RotateGizmo::pick(&proj, &p, radius, at(a)) == Some(axis))
+                .expect("a grabbable point on the ring");
+            let mut gizmo = RotateGizmo::default();
+            let start = gizmo.update(
+                &proj,
+                &p,
+                &r_start,
+                radius,
+                PointerInput {
+                    pos: Some(at(a0)),
+                    pressed: true,
+                    down: true,
+                },
+            );
+            assert!(start.dragging, "axis {axis}");
+            let turned = gizmo.update(
+                &proj,
+                &p,
+                &r_start,
+                radius,
+                PointerInput {
+                    pos: Some(at(a0 + 0.3)),
+                    pressed: false,
+                    down: true,
+                },
+            );
+            let r = turned.r_world.expect("dragging");
+            let want =
+                Rotation3::from_axis_angle(&Unit::new_unchecked(Vector3::ith(axis, 1.0)), 0.3).into_inner() * r_start;
+            assert!((r - want).amax() < 1e-4, "axis {axis}: {r} vs {want}");
+            assert!(gizmo.update(&proj, &p, &r, radius, PointerInput::default()).released);
+        }
+    }
 
     fn setup() -> (Projection, Vector3<f64>, f64) {
         let camera = OrbitCamera::preset(CameraPreset::Default);

@@ -81,6 +81,8 @@ pub struct ImpedanceLabApp {
     pub selected_arm: usize,
     pub camera: OrbitCamera,
     pub gizmo: TranslateGizmo,
+    /// Turns the selected arm's R_d when it has an orientation term (R_d stays where it is dropped).
+    pub rotate_gizmo: gizmo::RotateGizmo,
     /// On releasing the gizmo: true resumes the trajectory, false holds the target where it was dropped.
     pub resume_on_release: bool,
     pub plot_state: plots::PlotState,
@@ -98,6 +100,8 @@ pub struct ImpedanceLabApp {
     open_path: String,
     screenshot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     was_diverged: bool,
+    /// Simulated seconds per wall-clock second over the last frames (exponential average, time constant ~1 s).
+    real_time_factor: f64,
 }
 
 impl ImpedanceLabApp {
@@ -115,6 +119,7 @@ impl ImpedanceLabApp {
             selected_arm: 0,
             camera: OrbitCamera::preset(CameraPreset::Default),
             gizmo: TranslateGizmo::default(),
+            rotate_gizmo: gizmo::RotateGizmo::default(),
             resume_on_release: false,
             plot_state: plots::PlotState::default(),
             arm_ui: Vec::new(),
@@ -127,6 +132,7 @@ impl ImpedanceLabApp {
             open_path: String::new(),
             screenshot: Arc::new(Mutex::new(None)),
             was_diverged: false,
+            real_time_factor: 0.0,
         };
         app.load(sim);
         app
@@ -152,6 +158,7 @@ impl ImpedanceLabApp {
             .collect();
         self.selected_arm = 0;
         self.gizmo = TranslateGizmo::default();
+        self.rotate_gizmo = gizmo::RotateGizmo::default();
         self.view = None;
         self.view_error = None;
         if let Some(rs) = &self.render_state {
@@ -181,6 +188,7 @@ impl ImpedanceLabApp {
             run.reset();
         }
         self.gizmo = TranslateGizmo::default();
+        self.rotate_gizmo = gizmo::RotateGizmo::default();
         self.was_diverged = false;
         self.message = None;
     }
@@ -189,8 +197,14 @@ impl ImpedanceLabApp {
     pub fn advance(&mut self, frame_dt_s: f64) {
         let h = self.runs[0].sim.engine.model.opt.timestep_s;
         let steps = self.clock.steps_for_frame(frame_dt_s, h);
+        let t_before = self.runs[0].sim.time();
         for run in &mut self.runs {
             run.advance(steps);
+        }
+        if frame_dt_s > 0.0 && frame_dt_s.is_finite() {
+            let factor = (self.runs[0].sim.time() - t_before) / frame_dt_s;
+            let a = (frame_dt_s / 1.0).min(1.0);
+            self.real_time_factor += a * (factor - self.real_time_factor);
         }
         let diverged = self.runs[0].sim.divergence.is_some();
         if diverged && !self.was_diverged {
@@ -199,9 +213,12 @@ impl ImpedanceLabApp {
         self.was_diverged = diverged;
     }
 
-    /// One frame of the whole UI: keys, stepping, panels.
-    pub fn show(&mut self, ui: &mut egui::Ui) {
-        let ctx = ui.ctx().clone();
+    /// Once per frame: keys and stepping. egui may run the UI more than once in a frame (a discarded first
+    /// pass while layouts settle); this runs only in the first pass, so a frame never steps or toggles twice.
+    pub fn logic(&mut self, ctx: &egui::Context) {
+        if ctx.current_pass_index() > 0 {
+            return;
+        }
         if !ctx.egui_wants_keyboard_input() {
             let (space, right, back) = ctx.input(|i| {
                 (
@@ -220,9 +237,16 @@ impl ImpedanceLabApp {
                 self.reset();
             }
         }
+        // the measured frame time while repainting continuously; a prediction after an idle gap (paused)
         let dt = ctx.input(|i| i.stable_dt) as f64;
         self.advance(dt);
         self.save_pending_screenshot();
+    }
+
+    /// One frame of the whole UI: [`Self::logic`], then the panels.
+    pub fn show(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        self.logic(&ctx);
 
         egui::Panel::left("controls")
             .resizable(true)
@@ -300,7 +324,11 @@ impl ImpedanceLabApp {
         ui.label(format!(
             "t = {:.3} s{}",
             sim.time(),
-            if self.clock.paused { " (paused)" } else { "" }
+            if self.clock.paused {
+                " (paused)".to_string()
+            } else {
+                format!(", ×{:.2} real time", self.real_time_factor)
+            }
         ));
         ui.label("keys: Space pause, Right arrow step, Backspace reset");
         ui.separator();
@@ -411,24 +439,28 @@ impl ImpedanceLabApp {
             }
         }
 
-        // the gizmo on the selected arm's p0, then the camera with what the gizmo did not take
+        // the gizmos on the selected arm's target (translate p0; rotate R_d with an orientation term), then the
+        // camera with what the gizmos did not take
         let mut gizmo_busy = false;
         if let Some(proj) = Projection::new(&self.camera, rect)
             && let Some(arm) = self.runs[0].sim.arms.get_mut(self.selected_arm)
-            && arm.has_point_target()
         {
-            let p0 = arm.p0.p;
-            if p0.iter().all(|x| x.is_finite()) {
-                let length = TranslateGizmo::handle_length_m(&self.camera);
-                let input = ui.input(|i| PointerInput {
-                    pos: i
-                        .pointer
-                        .latest_pos()
-                        .filter(|p| rect.contains(*p) || self.gizmo.is_dragging()),
-                    pressed: i.pointer.primary_pressed(),
-                    down: i.pointer.primary_down(),
-                });
-                let out = self.gizmo.update(&proj, &p0, length, input);
+            let length = TranslateGizmo::handle_length_m(&self.camera);
+            let dragging = self.gizmo.is_dragging() || self.rotate_gizmo.is_dragging();
+            let input = ui.input(|i| PointerInput {
+                pos: i.pointer.latest_pos().filter(|p| rect.contains(*p) || dragging),
+                pressed: i.pointer.primary_pressed(),
+                down: i.pointer.primary_down(),
+            });
+            let center = if arm.has_point_target() {
+                arm.p0.p
+            } else {
+                arm.controller.diagnostics.p
+            };
+            let finite = center.iter().all(|x| x.is_finite());
+            let mut translate_hot = None;
+            if finite && arm.has_point_target() && !self.rotate_gizmo.is_dragging() {
+                let out = self.gizmo.update(&proj, &center, length, input);
                 if let Some(p) = out.p_world {
                     let held = PointSample::at_rest(p);
                     arm.point_override = Some(held);
@@ -437,8 +469,24 @@ impl ImpedanceLabApp {
                 if out.released && self.resume_on_release {
                     arm.point_override = None;
                 }
-                gizmo_busy = out.dragging || out.released;
-                gizmo::TranslateGizmo::paint(&painter, &proj, &arm.p0.p, length, out.hot_axis);
+                gizmo_busy |= out.dragging || out.released;
+                translate_hot = out.hot_axis;
+            }
+            if finite && arm.has(crate::control::TermKind::Orientation) {
+                let radius = gizmo::RING_FACTOR * length;
+                let mut hot = None;
+                if !self.gizmo.is_dragging() && translate_hot.is_none() {
+                    let out = self.rotate_gizmo.update(&proj, &center, &arm.r_d, radius, input);
+                    if let Some(r) = out.r_world {
+                        arm.r_d = r;
+                    }
+                    gizmo_busy |= out.dragging || out.released;
+                    hot = out.hot_axis;
+                }
+                gizmo::RotateGizmo::paint(&painter, &proj, &center, radius, hot);
+            }
+            if finite && arm.has_point_target() {
+                TranslateGizmo::paint(&painter, &proj, &arm.p0.p, length, translate_hot);
             }
         }
         if !gizmo_busy {
