@@ -205,3 +205,45 @@ fn a_diverging_run_pauses_with_a_banner_and_reset_restores_the_scenario() {
     let k = app.main_sim().arms[right].controller.gains.position.stiffness;
     assert_eq!(k, Matrix3::identity() * 500.0, "the scenario's gain is back");
 }
+
+#[test]
+fn ctrl_dragging_a_link_pulls_it_until_released() {
+    let mut h = harness("fig3");
+    h.state_mut().clock.paused = true;
+    h.run_steps(2);
+    let app = h.state();
+    let model = &app.main_sim().engine.model;
+    let body = model
+        .bodies
+        .iter()
+        .position(|b| b.name == "right_lower_forearm")
+        .expect("body");
+    let geom = model.geoms.iter().position(|g| g.body == body).expect("a geom");
+    let proj = Projection::new(&app.camera, app.last_view_rect.expect("drawn")).expect("invertible");
+    let at = proj
+        .to_screen(&app.main_sim().engine.data.geom_xpos[geom])
+        .expect("visible");
+    h.hover_at(at);
+    h.run_steps(1);
+    h.event(egui::Event::PointerButton {
+        pos: at,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: egui::Modifiers::CTRL,
+    });
+    h.run_steps(1);
+    h.hover_at(at + egui::vec2(0.0, -60.0));
+    h.run_steps(1);
+    h.key_press(egui::Key::ArrowRight);
+    h.run_steps(1);
+    let sim = h.state().main_sim();
+    let pert = sim.perturbation.expect("a pull while held");
+    assert_eq!(pert.body, body);
+    // 60 points up on screen at ~3 m: the target is well above the anchor (≈ 0.2 m), and the pull acts
+    let lift_m = pert.target_world_m.z - pert.anchor_world(&sim.engine.data).z;
+    assert!(lift_m > 0.1, "target {lift_m} m above the anchor");
+    assert!(sim.engine.data.qfrc_applied.iter().any(|q| q.abs() > 1.0));
+    h.drop_at(at + egui::vec2(0.0, -60.0));
+    h.run_steps(1);
+    assert!(h.state().main_sim().perturbation.is_none(), "released: no pull");
+}

@@ -216,7 +216,7 @@ pub const RING_FACTOR: f64 = 1.4;
 const RING_SEGMENTS: usize = 64;
 
 /// Where the ray `o + t·d` meets the plane through `c` with normal `n` (None when parallel or behind).
-fn ray_plane(o: &Vector3<f64>, d: &Vector3<f64>, c: &Vector3<f64>, n: &Vector3<f64>) -> Option<Vector3<f64>> {
+pub fn ray_plane(o: &Vector3<f64>, d: &Vector3<f64>, c: &Vector3<f64>, n: &Vector3<f64>) -> Option<Vector3<f64>> {
     let den = d.dot(n);
     if den.abs() < 1e-9 {
         return None;

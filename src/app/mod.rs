@@ -30,6 +30,22 @@ use std::sync::{Arc, Mutex};
 /// directory; tests and the browser pass none.
 pub type MeshLoader = Box<dyn Fn(&Model) -> Option<Vec<MeshData>>>;
 
+/// Ctrl+drag on a link: the spring's constants (as MuJoCo `simulate`'s mouse perturbation, without its scaling
+/// by the body's mass).
+pub const PERTURB_STIFFNESS_N_PER_M: f64 = 300.0;
+pub const PERTURB_DAMPING_N_S_PER_M: f64 = 20.0;
+/// A link is picked within this distance (points) of one of its geoms' centres.
+pub const PERTURB_PICK_RADIUS_PT: f32 = 30.0;
+
+/// A Ctrl+drag in progress: the pulled body, its anchor, the plane (through the anchor, facing the camera) in
+/// which the pointer moves the target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PerturbDrag {
+    pub body: usize,
+    pub anchor_body_m: nalgebra::Vector3<f64>,
+    pub plane_point_world_m: nalgebra::Vector3<f64>,
+}
+
 /// One running simulation with what it needs for reset and plots.
 pub struct SimSlot {
     pub sim: Simulation,
@@ -81,6 +97,8 @@ pub struct ImpedanceLabApp {
     pub selected_arm: usize,
     pub camera: OrbitCamera,
     pub gizmo: TranslateGizmo,
+    /// The Ctrl+drag perturbation in progress.
+    pub perturb: Option<PerturbDrag>,
     /// Turns the selected arm's R_d when it has an orientation term (R_d stays where it is dropped).
     pub rotate_gizmo: gizmo::RotateGizmo,
     /// On releasing the gizmo: true resumes the trajectory, false holds the target where it was dropped.
@@ -120,6 +138,7 @@ impl ImpedanceLabApp {
             camera: OrbitCamera::preset(CameraPreset::Default),
             gizmo: TranslateGizmo::default(),
             rotate_gizmo: gizmo::RotateGizmo::default(),
+            perturb: None,
             resume_on_release: false,
             plot_state: plots::PlotState::default(),
             arm_ui: Vec::new(),
@@ -159,6 +178,7 @@ impl ImpedanceLabApp {
         self.selected_arm = 0;
         self.gizmo = TranslateGizmo::default();
         self.rotate_gizmo = gizmo::RotateGizmo::default();
+        self.perturb = None;
         self.view = None;
         self.view_error = None;
         if let Some(rs) = &self.render_state {
@@ -189,6 +209,7 @@ impl ImpedanceLabApp {
         }
         self.gizmo = TranslateGizmo::default();
         self.rotate_gizmo = gizmo::RotateGizmo::default();
+        self.perturb = None;
         self.was_diverged = false;
         self.message = None;
     }
@@ -331,6 +352,7 @@ impl ImpedanceLabApp {
             }
         ));
         ui.label("keys: Space pause, Right arrow step, Backspace reset");
+        ui.label("view: drag orbit, right/middle-drag pan, wheel zoom, Ctrl+drag pull a link");
         ui.separator();
         let names: Vec<String> = sim.arms.iter().map(|a| a.name().to_string()).collect();
         ui.horizontal(|ui| {
@@ -441,8 +463,9 @@ impl ImpedanceLabApp {
 
         // the gizmos on the selected arm's target (translate p0; rotate R_d with an orientation term), then the
         // camera with what the gizmos did not take
-        let mut gizmo_busy = false;
-        if let Some(proj) = Projection::new(&self.camera, rect)
+        let mut gizmo_busy = self.perturb_link(ui, rect, &painter);
+        if !gizmo_busy
+            && let Some(proj) = Projection::new(&self.camera, rect)
             && let Some(arm) = self.runs[0].sim.arms.get_mut(self.selected_arm)
         {
             let length = TranslateGizmo::handle_length_m(&self.camera);
@@ -536,6 +559,81 @@ impl ImpedanceLabApp {
                     );
                 });
         }
+    }
+}
+
+impl ImpedanceLabApp {
+    /// Ctrl+drag on a link pulls it with a spring-damper ([`crate::simulation::Perturbation`]); returns whether
+    /// the pointer is taken by it this frame.
+    fn perturb_link(&mut self, ui: &egui::Ui, rect: egui::Rect, painter: &egui::Painter) -> bool {
+        let Some(proj) = Projection::new(&self.camera, rect) else {
+            return false;
+        };
+        let (pos, pressed, down, ctrl) = ui.input(|i| {
+            // Ctrl as held now, or as the press itself carried it
+            let ctrl_press = i.events.iter().any(|e| {
+                matches!(e, egui::Event::PointerButton { button: egui::PointerButton::Primary, pressed: true, modifiers, .. } if modifiers.ctrl)
+            });
+            (
+                i.pointer.latest_pos(),
+                i.pointer.primary_pressed(),
+                i.pointer.primary_down(),
+                i.modifiers.ctrl || ctrl_press,
+            )
+        });
+        let sim = &mut self.runs[0].sim;
+        let (model, data) = (&sim.engine.model, &sim.engine.data);
+        if self.perturb.is_none() {
+            let Some(pos) = pos.filter(|p| pressed && ctrl && rect.contains(*p)) else {
+                return false;
+            };
+            let picked = model
+                .geoms
+                .iter()
+                .enumerate()
+                .filter(|(_, g)| g.body != 0)
+                .filter_map(|(i, g)| {
+                    let p = data.geom_xpos[i];
+                    let d = (proj.to_screen(&p)? - pos).length();
+                    (d <= PERTURB_PICK_RADIUS_PT).then_some((g.body, p, d))
+                })
+                .min_by(|a, b| a.2.total_cmp(&b.2));
+            let Some((body, p_world, _)) = picked else { return false };
+            self.perturb = Some(PerturbDrag {
+                body,
+                anchor_body_m: data.xmat[body].transpose() * (p_world - data.xpos[body]),
+                plane_point_world_m: p_world,
+            });
+        }
+        let Some(drag) = self.perturb else { return false };
+        if !down {
+            self.perturb = None;
+            sim.perturbation = None;
+            return true;
+        }
+        let normal = self.camera.eye_direction().cast::<f64>();
+        let target = pos
+            .and_then(|pos| {
+                let (o, d) = proj.ray(pos);
+                gizmo::ray_plane(&o, &d, &drag.plane_point_world_m, &normal)
+            })
+            .or(sim.perturbation.map(|p| p.target_world_m))
+            .unwrap_or(drag.plane_point_world_m);
+        let pert = crate::simulation::Perturbation {
+            body: drag.body,
+            anchor_body_m: drag.anchor_body_m,
+            target_world_m: target,
+            stiffness_n_per_m: PERTURB_STIFFNESS_N_PER_M,
+            damping_n_s_per_m: PERTURB_DAMPING_N_S_PER_M,
+        };
+        sim.perturbation = Some(pert);
+        let anchor = pert.anchor_world(&sim.engine.data);
+        if let (Some(a), Some(t)) = (proj.to_screen(&anchor), proj.to_screen(&target)) {
+            let orange = egui::Color32::from_rgb(255, 150, 30);
+            painter.line_segment([a, t], egui::Stroke::new(2.0, orange));
+            painter.circle_filled(t, 4.0, orange);
+        }
+        true
     }
 }
 

@@ -73,6 +73,26 @@ impl std::fmt::Display for Divergence {
     }
 }
 
+/// A spring-damper pulling a point of a body towards a world target (the app's Ctrl+drag, as in MuJoCo
+/// `simulate`): f = k (target − anchor) − b v_anchor, applied as generalised forces Jᵀ f through the point's
+/// Jacobian (`qfrc_applied`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perturbation {
+    pub body: usize,
+    /// The pulled point in the body's frame.
+    pub anchor_body_m: Vector3<f64>,
+    pub target_world_m: Vector3<f64>,
+    pub stiffness_n_per_m: f64,
+    pub damping_n_s_per_m: f64,
+}
+
+impl Perturbation {
+    /// The anchor in the world at the current kinematics.
+    pub fn anchor_world(&self, data: &crate::dynamics::Data) -> Vector3<f64> {
+        data.xpos[self.body] + data.xmat[self.body] * self.anchor_body_m
+    }
+}
+
 /// One arm's controller and its sampled targets.
 #[derive(Debug, Clone)]
 pub struct ArmRun {
@@ -116,6 +136,10 @@ pub struct Simulation {
     ctrl: Vec<f64>,
     /// Set once the run has diverged; further steps do nothing.
     pub divergence: Option<Divergence>,
+    /// A user's pull on a link, applied at every step while set.
+    pub perturbation: Option<Perturbation>,
+    /// Whether `qfrc_applied` holds a perturbation's force (cleared once, when it ends).
+    perturbing: bool,
 }
 
 /// The engine's model for a scenario: the embedded Baxter, or an MJCF file relative to the scenario's directory.
@@ -170,6 +194,8 @@ impl Simulation {
             arms,
             ctrl,
             divergence: None,
+            perturbation: None,
+            perturbing: false,
         };
         sim.sample_targets();
         Ok(sim)
@@ -212,6 +238,34 @@ impl Simulation {
             arm.controller.apply(&mut self.ctrl);
         }
         self.engine.set_ctrl(&self.ctrl);
+        self.apply_perturbation();
+    }
+
+    /// `qfrc_applied` = Jᵀ f of the perturbation at the kinematics of `step1`; zeroed when it ends, otherwise
+    /// left alone (no allocation without a perturbation).
+    fn apply_perturbation(&mut self) {
+        let (model, data) = (&self.engine.model, &mut self.engine.data);
+        let Some(pert) = self.perturbation else {
+            if self.perturbing {
+                data.qfrc_applied.fill(0.0);
+                self.perturbing = false;
+            }
+            return;
+        };
+        self.perturbing = true;
+        data.qfrc_applied.fill(0.0);
+        let nv = model.nv;
+        let anchor = pert.anchor_world(data);
+        let (mut jacp, mut jacr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
+        crate::dynamics::jacobian_point(model, data, pert.body, &anchor, &mut jacp, &mut jacr);
+        let v = crate::control::j_times(&jacp, &data.qvel);
+        let f = pert.stiffness_n_per_m * (pert.target_world_m - anchor) - pert.damping_n_s_per_m * v;
+        if !f.iter().all(|x| x.is_finite()) {
+            return;
+        }
+        for (i, q) in data.qfrc_applied.iter_mut().enumerate() {
+            *q = jacp[i] * f[0] + jacp[nv + i] * f[1] + jacp[2 * nv + i] * f[2];
+        }
     }
 
     /// Second half: integrate; a NaN, infinite or > 1e10 acceleration marks the run diverged.
