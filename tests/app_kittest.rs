@@ -247,3 +247,32 @@ fn ctrl_dragging_a_link_pulls_it_until_released() {
     h.run_steps(1);
     assert!(h.state().main_sim().perturbation.is_none(), "released: no pull");
 }
+
+#[test]
+fn csv_and_screenshot_exports_write_the_window_and_the_frame() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut h = harness("fig3");
+    h.state_mut().export_dir = dir.path().to_path_buf();
+    h.run_steps(6);
+    h.state_mut().clock.paused = true;
+    h.run_steps(1);
+    h.get_by_label("Export CSV").click();
+    h.run_steps(1);
+    let t_s = h.state().main_sim().time();
+    let csv_path = dir.path().join(format!("impedance-lab-fig3-t{t_s:.3}.csv"));
+    let text = std::fs::read_to_string(&csv_path).expect("the CSV is written");
+    let history = &h.state().runs[0].history;
+    let header = impedance_lab::simulation::Recorder::new(h.state().main_sim())
+        .columns
+        .join(",");
+    assert_eq!(text.lines().next(), Some(header.as_str()), "trajectory.csv's header");
+    assert_eq!(text.lines().count(), history.len() + 1, "one line per recorded row");
+    assert!(history.len() >= 9, "~0.1 s at 100 Hz: {} rows", history.len());
+
+    h.get_by_label("Screenshot PNG").click();
+    h.run_steps(3);
+    let png = dir.path().join(format!("impedance-lab-fig3-t{t_s:.3}.png"));
+    let (w, hgt, rgba) = impedance_lab::render::read_png(&png).expect("the screenshot is written");
+    assert_eq!((w, hgt), (1280, 800), "the whole window at 1 pixel per point");
+    assert_eq!(rgba.len(), (w * hgt * 4) as usize);
+}

@@ -107,6 +107,9 @@ pub struct ImpedanceLabApp {
     pub arm_ui: Vec<controls::ArmUi>,
     /// The last status or error line (shown in the side panel).
     pub message: Option<String>,
+    /// Where "Export CSV" and "Screenshot PNG" write (the current directory by default).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub export_dir: std::path::PathBuf,
     /// Where the 3-D view was drawn last frame (egui points): for tests that aim at the gizmo.
     pub last_view_rect: Option<egui::Rect>,
     render_state: Option<egui_wgpu::RenderState>,
@@ -144,6 +147,8 @@ impl ImpedanceLabApp {
             arm_ui: Vec::new(),
             message: None,
             last_view_rect: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            export_dir: std::path::PathBuf::from("."),
             render_state: render_state.cloned(),
             view: None,
             view_error: None,
@@ -397,7 +402,7 @@ impl ImpedanceLabApp {
     #[cfg(not(target_arch = "wasm32"))]
     pub fn export_csv(&self) -> String {
         let run = &self.runs[0];
-        let path = std::path::PathBuf::from(format!(
+        let path = self.export_dir.join(format!(
             "impedance-lab-{}-t{:.3}.csv",
             run.sim.scenario.name,
             run.sim.time()
@@ -417,7 +422,11 @@ impl ImpedanceLabApp {
         let image = self.screenshot.lock().ok().and_then(|mut s| s.take());
         #[cfg(not(target_arch = "wasm32"))]
         if let Some(image) = image {
-            let path = std::path::PathBuf::from(format!("impedance-lab-{:.3}.png", self.runs[0].sim.time()));
+            let path = self.export_dir.join(format!(
+                "impedance-lab-{}-t{:.3}.png",
+                self.runs[0].sim.scenario.name,
+                self.runs[0].sim.time()
+            ));
             let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
             let [w, h] = image.size;
             self.message = Some(match crate::render::write_png(&path, w as u32, h as u32, &rgba) {
