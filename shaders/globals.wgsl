@@ -16,3 +16,17 @@ struct Globals {
 };
 
 @group(0) @binding(0) var<uniform> globals: Globals;
+
+// 1 when the colour target is not sRGB (e.g. the app's view texture, which egui samples as gamma-encoded
+// bytes): the fragment shaders then encode their linear result themselves. Set per pipeline from its format.
+override encode_srgb: f32 = 0.0;
+
+fn output_color(linear: vec4<f32>) -> vec4<f32> {
+    if (encode_srgb > 0.5) {
+        let c = clamp(linear.rgb, vec3<f32>(0.0), vec3<f32>(1.0));
+        let lo = c * 12.92;
+        let hi = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
+        return vec4<f32>(select(hi, lo, c <= vec3<f32>(0.0031308)), linear.a);
+    }
+    return linear;
+}

@@ -63,7 +63,7 @@ fn fs_point(in: PointOut) -> @location(0) vec4<f32> {
     let shade = 0.45 + 0.55 * max(dot(n, normalize(vec3<f32>(-0.4, 0.5, 0.8))), 0.0);
     let rim = smoothstep(in.radius_px - 1.8, in.radius_px - 0.6, d);
     let rgb = mix(in.color.rgb * shade, vec3<f32>(0.02), rim * 0.85);
-    return vec4<f32>(rgb, in.color.a * coverage * hidden_alpha);
+    return output_color(vec4<f32>(rgb, in.color.a * coverage * hidden_alpha));
 }
 
 struct SegmentIn {
@@ -124,5 +124,5 @@ fn vs_segment(@builtin(vertex_index) vi: u32, s: SegmentIn) -> SegmentOut {
 @fragment
 fn fs_segment(in: SegmentOut) -> @location(0) vec4<f32> {
     let coverage = clamp(in.half_width_px + 0.5 - abs(in.across_px), 0.0, 1.0);
-    return vec4<f32>(in.color.rgb, in.color.a * coverage * hidden_alpha);
+    return output_color(vec4<f32>(in.color.rgb, in.color.a * coverage * hidden_alpha));
 }

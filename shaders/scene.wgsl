@@ -92,5 +92,5 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         spec += pow(max(dot(n, h), 0.0), 48.0) * l.w * select(0.0, 1.0, diffuse > 0.0);
     }
     let rgb = base * light + vec3<f32>(globals.ambient.w * spec);
-    return vec4<f32>(rgb, in.color.a);
+    return output_color(vec4<f32>(rgb, in.color.a));
 }

@@ -417,7 +417,10 @@ impl OverlayPipelines {
         let segment_attrs = wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4, 3 => Float32x4];
         let pipeline =
             |label: &str, vs: &str, fs: &str, stride: usize, attrs: &[wgpu::VertexAttribute], hidden: bool| {
-                let constants = [("hidden_alpha", if hidden { HIDDEN_ALPHA } else { 1.0 })];
+                let constants = [
+                    ("hidden_alpha", if hidden { HIDDEN_ALPHA } else { 1.0 }),
+                    ("encode_srgb", super::scene::encode_srgb(color_format)),
+                ];
                 device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                     label: Some(label),
                     layout: Some(&layout),

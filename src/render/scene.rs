@@ -25,6 +25,33 @@ pub const CLEAR_COLOR: wgpu::Color = wgpu::Color {
     a: 1.0,
 };
 
+/// The `encode_srgb` pipeline constant of shaders/globals.wgsl: 1 for a colour target that does not encode sRGB
+/// itself, so the shader does.
+pub fn encode_srgb(format: wgpu::TextureFormat) -> f64 {
+    if format.is_srgb() { 0.0 } else { 1.0 }
+}
+
+/// [`CLEAR_COLOR`] as a render pass into `format` must be told: as it is for an sRGB target (the hardware
+/// encodes), sRGB-encoded for a plain one (as the shaders do, see [`encode_srgb`]).
+pub fn clear_color(format: wgpu::TextureFormat) -> wgpu::Color {
+    if format.is_srgb() {
+        return CLEAR_COLOR;
+    }
+    let encode = |c: f64| {
+        if c <= 0.0031308 {
+            12.92 * c
+        } else {
+            1.055 * c.powf(1.0 / 2.4) - 0.055
+        }
+    };
+    wgpu::Color {
+        r: encode(CLEAR_COLOR.r),
+        g: encode(CLEAR_COLOR.g),
+        b: encode(CLEAR_COLOR.b),
+        a: CLEAR_COLOR.a,
+    }
+}
+
 /// `shaders/globals.wgsl` (the [`Globals`] uniform every shader reads) followed by a shader's own source.
 pub fn shader_source(body: &str) -> String {
     format!("{}\n{body}", include_str!("../../shaders/globals.wgsl"))
@@ -311,6 +338,7 @@ impl SceneRenderer {
                 attributes: &instance_attrs,
             }),
         ];
+        let encode_constants = [("encode_srgb", encode_srgb(color_format))];
         let pipeline = |transparent: bool| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(if transparent {
@@ -346,7 +374,10 @@ impl SceneRenderer {
                 fragment: Some(wgpu::FragmentState {
                     module: &shader,
                     entry_point: Some("fs_main"),
-                    compilation_options: Default::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &encode_constants,
+                        ..Default::default()
+                    },
                     targets: &[Some(wgpu::ColorTargetState {
                         format: color_format,
                         blend: transparent.then_some(wgpu::BlendState::ALPHA_BLENDING),
@@ -538,6 +569,18 @@ mod tests {
             assert_eq!(matches!(shape, Shape::Mesh(_)), geom.kind == GeomKind::Mesh);
         }
         assert!(list.geoms.iter().any(|&(_, s)| matches!(s, Shape::Mesh(_))));
+    }
+
+    #[test]
+    fn a_plain_target_gets_the_clear_colour_srgb_encoded() {
+        assert_eq!(clear_color(wgpu::TextureFormat::Rgba8UnormSrgb), CLEAR_COLOR);
+        let c = clear_color(wgpu::TextureFormat::Rgba8Unorm);
+        // 0.045, 0.055, 0.07 linear are the bytes 60, 66, 75 of the off-screen PNGs' background
+        for (v, byte) in [(c.r, 60.0), (c.g, 66.0), (c.b, 75.0)] {
+            assert!((v * 255.0 - byte).abs() < 0.6, "{v} vs {byte}/255");
+        }
+        assert_eq!(encode_srgb(wgpu::TextureFormat::Rgba8Unorm), 1.0);
+        assert_eq!(encode_srgb(wgpu::TextureFormat::Bgra8UnormSrgb), 0.0);
     }
 
     #[test]
