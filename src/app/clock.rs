@@ -3,8 +3,9 @@
 //! [`MAX_STEPS_PER_FRAME`] steps, and what it cannot catch up is dropped, so a slow machine runs slower than
 //! real time instead of falling ever further behind (the "spiral of death").
 
-/// Frames longer than this (a stall, a dragged window) count as this long.
-pub const MAX_FRAME_DT_S: f64 = 0.1;
+/// Frames longer than this (a stall, a dragged window) count as this long. A quarter second keeps the simulation
+/// real-time down to 4 fps, which a software renderer (llvmpipe, lavapipe: 0.1–0.2 s per 1400×900 frame) needs.
+pub const MAX_FRAME_DT_S: f64 = 0.25;
 /// At 1 kHz: 1/4 s of simulated time per frame, e.g. ×10 speed at 40 fps.
 pub const MAX_STEPS_PER_FRAME: usize = 250;
 pub const MIN_SPEED: f64 = 0.1;
@@ -97,9 +98,13 @@ mod tests {
         assert!(steps.abs_diff(100) <= 1, "×0.1: {steps}");
         clock.set_speed(100.0);
         assert_eq!(clock.speed, MAX_SPEED);
-        // a 1 s stall counts as 0.1 s, ×10 = 1000 steps wanted, 250 run, the rest dropped
+        // a 1 s stall counts as 0.25 s, ×10 = 2500 steps wanted, 250 run, the rest dropped
         assert_eq!(clock.steps_for_frame(1.0, 1e-3), MAX_STEPS_PER_FRAME);
         assert_eq!(clock.steps_for_frame(0.0, 1e-3), 0, "nothing carried over");
+        // a slow software-rendered frame (0.2 s) at ×1 still advances 0.2 s: real time at 5 fps
+        clock.set_speed(1.0);
+        let slow = clock.steps_for_frame(0.2, 1e-3);
+        assert!(slow.abs_diff(200) <= 1, "{slow}");
     }
 
     #[test]
