@@ -22,6 +22,8 @@ pub mod scenario;
 pub mod sim;
 pub mod simulation;
 pub mod trajectory;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 
 #[cfg(feature = "mujoco")]
 pub mod mujoco;

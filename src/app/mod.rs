@@ -7,13 +7,15 @@
 //! - [`history`]: the plots' bounded ring of recorder rows, CSV export;
 //! - [`viewport`]: the renderer drawing into the view's texture;
 //! - [`gizmo`]: dragging the virtual target p0;
-//! - [`controls`], [`plots`]: the panels.
+//! - [`controls`], [`plots`]: the panels;
+//! - [`share`]: the view as a URL fragment (the browser's shareable link).
 
 pub mod clock;
 pub mod controls;
 pub mod gizmo;
 pub mod history;
 pub mod plots;
+pub mod share;
 pub mod viewport;
 
 use crate::Model;

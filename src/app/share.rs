@@ -1,0 +1,343 @@
+//! The shareable view: the scenario, the term switches and the gains as a URL fragment, e.g.
+//! `scenario=fig3&right.joint.k=300&right.position.b=40&left.osc.on=0`. The browser shell reads it at start and on
+//! every change of `location.hash`, and writes it back when the user changes something, so a link reproduces the
+//! view. Nothing here touches the browser: the parsing and the encoding are plain functions of strings, tested
+//! natively.
+//!
+//! Keys (`<arm>` is an arm's name, `<term>` one of `joint`, `position`, `orientation`, `osc`):
+//! - `scenario=<preset>`: a preset name (`fig3`); a different one loads it;
+//! - `<arm>.<term>.k`, `<arm>.<term>.b`: stiffness / damping, one number (s·I) or, for the matrix terms, one
+//!   number per axis separated by commas (a diagonal); within the sliders' ranges and accepted by the controller's
+//!   validation (SPD), else refused;
+//! - `<arm>.<term>.on`: `1` / `0` (also `true` / `false`, `on` / `off`).
+//!
+//! A fragment describes the whole state: what it does not mention is the scenario's own value. Unknown keys, bad
+//! numbers and refused values are collected as problems (shown in the UI), never panics; the rest still applies.
+//! [`ImpedanceLabApp::fragment`] writes only what differs from the loaded scenario, so the preset's own link is
+//! `scenario=<name>`.
+
+use super::ImpedanceLabApp;
+use super::controls::{
+    JOINT_DAMPING_RANGE, JOINT_STIFFNESS_RANGE, ORIENTATION_DAMPING_RANGE, ORIENTATION_STIFFNESS_RANGE,
+    TASK_DAMPING_RANGE, TASK_STIFFNESS_RANGE, is_scalar,
+};
+use crate::control::{Gains, TermKind};
+use crate::simulation::Simulation;
+use nalgebra::{DMatrix, Matrix3};
+use std::ops::RangeInclusive;
+
+/// Stiffness or damping.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GainKind {
+    Stiffness,
+    Damping,
+}
+
+/// One `key=value` of a fragment, understood.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Setting {
+    Scenario(String),
+    /// Gain values: one (s·I) or one per axis (a diagonal).
+    Gain {
+        arm: String,
+        term: TermKind,
+        kind: GainKind,
+        values: Vec<f64>,
+    },
+    Enabled {
+        arm: String,
+        term: TermKind,
+        on: bool,
+    },
+}
+
+fn term_by_name(name: &str) -> Option<TermKind> {
+    TermKind::ALL.into_iter().find(|t| t.name() == name)
+}
+
+/// Splits a fragment (with or without the leading `#`) into settings and the problems of the pairs that could
+/// not be understood. Percent-escapes are not decoded: every valid key and value is plain ASCII.
+pub fn parse_fragment(fragment: &str) -> (Vec<Setting>, Vec<String>) {
+    let mut settings = Vec::new();
+    let mut problems = Vec::new();
+    for pair in fragment.trim_start_matches('#').split('&').filter(|p| !p.is_empty()) {
+        let (key, value) = pair.split_once('=').unwrap_or((pair, ""));
+        let (key, value) = (key.trim(), value.trim());
+        if key == "scenario" {
+            if value.is_empty() {
+                problems.push("scenario: empty name".into());
+            } else {
+                settings.push(Setting::Scenario(value.to_string()));
+            }
+            continue;
+        }
+        let parts: Vec<&str> = key.split('.').collect();
+        let [arm, term, field] = parts[..] else {
+            problems.push(format!("unknown key `{key}`"));
+            continue;
+        };
+        let Some(term) = term_by_name(term) else {
+            problems.push(format!(
+                "`{key}`: unknown term `{term}` (joint, position, orientation, osc)"
+            ));
+            continue;
+        };
+        let arm = arm.to_string();
+        match field {
+            "k" | "b" => {
+                let kind = if field == "k" {
+                    GainKind::Stiffness
+                } else {
+                    GainKind::Damping
+                };
+                let values: Result<Vec<f64>, _> = value.split(',').map(|v| v.trim().parse::<f64>()).collect();
+                match values {
+                    Ok(values) if values.iter().all(|v| v.is_finite()) => settings.push(Setting::Gain {
+                        arm,
+                        term,
+                        kind,
+                        values,
+                    }),
+                    _ => problems.push(format!(
+                        "`{key}`: `{value}` is not a number (or comma-separated numbers)"
+                    )),
+                }
+            }
+            "on" => match value {
+                "1" | "true" | "on" => settings.push(Setting::Enabled { arm, term, on: true }),
+                "0" | "false" | "off" => settings.push(Setting::Enabled { arm, term, on: false }),
+                _ => problems.push(format!("`{key}`: `{value}` is not 1 or 0")),
+            },
+            _ => problems.push(format!("unknown key `{key}` (fields: k, b, on)")),
+        }
+    }
+    (settings, problems)
+}
+
+/// The slider range of a gain (the same ranges the side panel allows).
+pub fn gain_range(term: TermKind, kind: GainKind) -> RangeInclusive<f64> {
+    match (term, kind) {
+        (TermKind::Joint, GainKind::Stiffness) => JOINT_STIFFNESS_RANGE,
+        (TermKind::Joint, GainKind::Damping) => JOINT_DAMPING_RANGE,
+        (TermKind::Position | TermKind::OperationalSpace, GainKind::Stiffness) => TASK_STIFFNESS_RANGE,
+        (TermKind::Position | TermKind::OperationalSpace, GainKind::Damping) => TASK_DAMPING_RANGE,
+        (TermKind::Orientation, GainKind::Stiffness) => ORIENTATION_STIFFNESS_RANGE,
+        (TermKind::Orientation, GainKind::Damping) => ORIENTATION_DAMPING_RANGE,
+    }
+}
+
+fn matrix_of(gains: &Gains, term: TermKind, kind: GainKind) -> DMatrix<f64> {
+    let d3 = |m: &Matrix3<f64>| DMatrix::from_fn(3, 3, |i, j| m[(i, j)]);
+    let s = kind == GainKind::Stiffness;
+    match term {
+        TermKind::Joint => {
+            if s {
+                gains.joint.stiffness.clone()
+            } else {
+                gains.joint.damping.clone()
+            }
+        }
+        TermKind::Position => d3(if s {
+            &gains.position.stiffness
+        } else {
+            &gains.position.damping
+        }),
+        TermKind::OperationalSpace => d3(if s { &gains.osc.stiffness } else { &gains.osc.damping }),
+        TermKind::Orientation => DMatrix::from_element(
+            1,
+            1,
+            if s {
+                gains.orientation.stiffness
+            } else {
+                gains.orientation.damping
+            },
+        ),
+    }
+}
+
+fn set_matrix(gains: &mut Gains, term: TermKind, kind: GainKind, m: &DMatrix<f64>) {
+    let m3 = || Matrix3::from_fn(|i, j| m[(i, j)]);
+    let s = kind == GainKind::Stiffness;
+    match (term, s) {
+        (TermKind::Joint, true) => gains.joint.stiffness = m.clone(),
+        (TermKind::Joint, false) => gains.joint.damping = m.clone(),
+        (TermKind::Position, true) => gains.position.stiffness = m3(),
+        (TermKind::Position, false) => gains.position.damping = m3(),
+        (TermKind::OperationalSpace, true) => gains.osc.stiffness = m3(),
+        (TermKind::OperationalSpace, false) => gains.osc.damping = m3(),
+        (TermKind::Orientation, true) => gains.orientation.stiffness = m[(0, 0)],
+        (TermKind::Orientation, false) => gains.orientation.damping = m[(0, 0)],
+    }
+}
+
+/// A number with 4 significant digits, without trailing zeros (`300`, `12.35`, `0.0125`).
+fn short(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+fn key(arm: &str, term: TermKind, field: &str) -> String {
+    format!("{arm}.{}.{field}", term.name())
+}
+
+impl ImpedanceLabApp {
+    /// The fragment (without `#`) of the current view: the scenario, then each switch and gain that differs from
+    /// the loaded scenario's.
+    pub fn fragment(&self) -> String {
+        let run = &self.runs[0];
+        let mut pairs = vec![format!("scenario={}", run.sim.scenario.name)];
+        for (arm, initial) in run.sim.arms.iter().zip(&run.initial.arms) {
+            let name = arm.name();
+            for &term in &arm.terms {
+                let on = arm.controller.is_enabled(term);
+                if on != initial.controller.is_enabled(term) {
+                    pairs.push(format!("{}={}", key(name, term, "on"), u8::from(on)));
+                }
+                for (kind, field) in [(GainKind::Stiffness, "k"), (GainKind::Damping, "b")] {
+                    let m = matrix_of(&arm.controller.gains, term, kind);
+                    if m == matrix_of(&initial.controller.gains, term, kind) {
+                        continue;
+                    }
+                    let text = if is_scalar(&m) {
+                        short(m[(0, 0)])
+                    } else {
+                        (0..m.nrows()).map(|i| short(m[(i, i)])).collect::<Vec<_>>().join(",")
+                    };
+                    pairs.push(format!("{}={text}", key(name, term, field)));
+                }
+            }
+        }
+        pairs.join("&")
+    }
+
+    /// Applies a fragment: loads its scenario when it names another one, then sets every switch and gain to the
+    /// scenario's own value unless the fragment gives one. Returns the problems (unknown keys, bad or refused
+    /// values); what is valid applies regardless.
+    pub fn apply_fragment(&mut self, fragment: &str) -> Vec<String> {
+        let (settings, mut problems) = parse_fragment(fragment);
+        for s in &settings {
+            if let Setting::Scenario(name) = s
+                && *name != self.runs[0].sim.scenario.name
+            {
+                match Simulation::preset(name) {
+                    Some(sim) => self.load(sim),
+                    None => problems.push(format!("scenario `{name}`: no such preset")),
+                }
+            }
+        }
+        let run = &mut self.runs[0];
+        for (i, arm) in run.sim.arms.iter_mut().enumerate() {
+            let initial = &run.initial.arms[i].controller;
+            let name = arm.name().to_string();
+            let mut trial = arm.controller.clone();
+            trial.gains = initial.gains.clone();
+            for &term in &arm.terms {
+                trial.set_enabled(term, initial.is_enabled(term));
+            }
+            for s in &settings {
+                match s {
+                    Setting::Enabled { arm: a, term, on } if *a == name => {
+                        if arm.terms.contains(term) {
+                            trial.set_enabled(*term, *on);
+                        } else {
+                            problems.push(format!("`{}`: the scenario has no such term", key(a, *term, "on")));
+                        }
+                    }
+                    Setting::Gain {
+                        arm: a,
+                        term,
+                        kind,
+                        values,
+                    } if *a == name => {
+                        let field = if *kind == GainKind::Stiffness { "k" } else { "b" };
+                        let k = key(a, *term, field);
+                        let n = matrix_of(&trial.gains, *term, *kind).nrows();
+                        let range = gain_range(*term, *kind);
+                        if !arm.terms.contains(term) {
+                            problems.push(format!("`{k}`: the scenario has no {} term on this arm", term.name()));
+                        } else if values.len() != 1 && values.len() != n {
+                            problems.push(format!("`{k}`: expected 1 or {n} values, got {}", values.len()));
+                        } else if let Some(v) = values.iter().find(|v| !range.contains(v)) {
+                            problems.push(format!("`{k}` = {v} is outside {} … {}", range.start(), range.end()));
+                        } else {
+                            let m = if values.len() == 1 {
+                                DMatrix::identity(n, n) * values[0]
+                            } else {
+                                DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(values))
+                            };
+                            let mut candidate = trial.clone();
+                            set_matrix(&mut candidate.gains, *term, *kind, &m);
+                            match candidate.validate() {
+                                Ok(()) => {
+                                    trial = candidate;
+                                    if !is_scalar(&m)
+                                        && let Some(ui) = self.arm_ui.get_mut(i)
+                                    {
+                                        ui.per_axis[*term as usize] = true;
+                                    }
+                                }
+                                Err(e) => problems.push(format!("`{k}` refused: {e}")),
+                            }
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            match trial.validate() {
+                Ok(()) => arm.controller = trial,
+                Err(e) => problems.push(format!("{name} arm: refused: {e}")),
+            }
+        }
+        for s in &settings {
+            let a = match s {
+                Setting::Gain { arm, .. } | Setting::Enabled { arm, .. } => arm,
+                Setting::Scenario(_) => continue,
+            };
+            if !run.sim.arms.iter().any(|arm| arm.name() == a) {
+                problems.push(format!("no arm `{a}` in this scenario"));
+            }
+        }
+        problems.dedup();
+        problems
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_keys_and_reports_bad_ones() {
+        let (s, p) = parse_fragment(
+            "#scenario=fig3&right.joint.k=300&left.position.b=1,2,3&left.osc.on=0&x=1&a.b.c=2&right.joint.k=abc&right.joint.b=NaN",
+        );
+        assert_eq!(s.len(), 4);
+        assert_eq!(s[0], Setting::Scenario("fig3".into()));
+        assert_eq!(
+            s[1],
+            Setting::Gain {
+                arm: "right".into(),
+                term: TermKind::Joint,
+                kind: GainKind::Stiffness,
+                values: vec![300.0]
+            }
+        );
+        assert_eq!(p.len(), 4, "{p:?}");
+    }
+
+    #[test]
+    fn short_numbers_keep_four_digits() {
+        assert_eq!(short(300.0), "300");
+        assert_eq!(short(12.3456), "12.35");
+        assert_eq!(short(0.012345), "0.01235");
+        assert_eq!(short(12345.6), "12346");
+    }
+}

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Builds the browser demo into web/dist/: one static folder (wasm, JS glue, index.html, the meshes when a mesh
+# directory exists) that works from any static file server with no request outside its own origin.
+#
+#   bash web/build.sh            # then e.g.: python3 -m http.server -d web/dist 8080
+#
+# Needs: rustup's wasm32-unknown-unknown target (else the Debian rustc-web fallback below), wasm-bindgen-cli of
+# the exact version Cargo.lock pins (cargo install wasm-bindgen-cli --version <it>), wasm-opt from Debian binaryen.
+# Meshes: ../shared/assets/baxter/meshes, $IMPEDANCE_LAB_MESHES or assets/baxter/meshes (first that exists).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
+DIST=$ROOT/web/dist
+PROFILE=web-release
+
+# wasm-bindgen-cli must match the crate exactly (Cargo.toml pins it).
+want=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/"/, "", $3); print $3; exit }' Cargo.lock)
+have=$(wasm-bindgen --version 2>/dev/null | awk '{ print $2 }' || true)
+if [ "$have" != "$want" ]; then
+  echo "error: wasm-bindgen-cli $want is needed (found '${have:-none}'):" >&2
+  echo "       cargo install wasm-bindgen-cli --version $want" >&2
+  exit 1
+fi
+command -v wasm-opt >/dev/null || { echo "error: wasm-opt missing: apt-get install binaryen" >&2; exit 1; }
+
+# A cdylib for the browser only (`cargo rustc --crate-type`), so the native builds do not also link one.
+echo "== cargo (wasm32-unknown-unknown, profile $PROFILE)"
+if rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
+  cargo rustc --lib --target wasm32-unknown-unknown --profile "$PROFILE" --crate-type cdylib
+else
+  # DEVELOPERS.md's fallback: Debian's rustc-web + cargo-web + rust-web-src (+ lld-22), std built from source.
+  echo "note: rustup's wasm32 target is missing: Debian rustc-web with -Zbuild-std" >&2
+  RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 /usr/bin/cargo rustc --lib --target wasm32-unknown-unknown \
+    --profile "$PROFILE" --crate-type cdylib -Zbuild-std=std,panic_abort
+fi
+WASM=$TARGET_DIR/wasm32-unknown-unknown/$PROFILE/impedance_lab.wasm
+rm -rf "$DIST"
+mkdir -p "$DIST"
+
+# wasm-opt runs on rustc's module, before wasm-bindgen: Debian 12's binaryen (108) rewrites the externref table
+# that wasm-bindgen adds as an `anyref` table, which browsers then refuse to fill ("WebAssembly.Table.set():
+# Argument 1 is invalid for table"). Before wasm-bindgen there is no reference-typed table to damage, and
+# wasm-bindgen keeps the optimised code as it is.
+echo "== wasm-opt -Oz"
+# the features rustc's wasm32-unknown-unknown enables by default
+wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
+  --enable-reference-types --enable-multivalue "$WASM" -o "$DIST/impedance_lab.opt.wasm"
+
+echo "== wasm-bindgen --target web"
+wasm-bindgen --target web --no-typescript --out-dir "$DIST" --out-name impedance_lab "$DIST/impedance_lab.opt.wasm"
+rm "$DIST/impedance_lab.opt.wasm"
+cp web/index.html "$DIST/"
+
+echo "== meshes"
+mkdir -p "$DIST/meshes"
+mesh_dir=""
+for d in "$ROOT/../shared/assets/baxter/meshes" "${IMPEDANCE_LAB_MESHES:-}" "$ROOT/assets/baxter/meshes"; do
+  if [ -n "$d" ] && [ -d "$d" ]; then mesh_dir=$d; break; fi
+done
+if [ -n "$mesh_dir" ]; then
+  # only the listed files, checked against the committed SHA-256 list (the page checks them again)
+  (cd "$mesh_dir" && sha256sum --quiet -c "$ROOT/assets/baxter/MESHES.sha256") || {
+    echo "error: $mesh_dir does not match assets/baxter/MESHES.sha256" >&2; exit 1; }
+  while read -r _ path; do
+    path=${path#./}
+    mkdir -p "$DIST/meshes/$(dirname "$path")"
+    cp "$mesh_dir/$path" "$DIST/meshes/$path"
+  done < <(grep -v '^#' assets/baxter/MESHES.sha256 | grep -v '^$')
+  cp assets/baxter/MESHES.sha256 "$DIST/meshes/MESHES.sha256"
+  echo "meshes from $mesh_dir"
+else
+  # an empty list tells the page "no meshes" without a 404 per file
+  echo "# this build has no meshes: the page draws collision primitives" > "$DIST/meshes/MESHES.sha256"
+  echo "no mesh directory: the page will draw collision primitives"
+fi
+
+size=$(stat -c %s "$DIST/impedance_lab_bg.wasm")
+echo "== web/dist ready: impedance_lab_bg.wasm $size bytes ($(awk "BEGIN { printf \"%.2f\", $size / 1048576 }") MiB)"

@@ -1,0 +1,278 @@
+// Browser end-to-end test of web/dist/ in headless Debian Chromium (playwright-core; no browser is downloaded).
+// Invariants it pins: the page loads from a local server and draws its first frame; the canvas shows the robot
+// (a loose comparison with golden.png); the URL fragment sets the scenario and gains and reports bad keys; a gain
+// slider dragged with the real mouse changes the gain in the simulation and in the fragment; no console error; no
+// request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
+//
+//   node web/e2e/run.mjs            (web/e2e.sh builds web/dist first)
+//   UPDATE_GOLDEN=1 node ...        rewrites golden.png from this run
+// Environment: CHROMIUM (browser binary), E2E_DIST (folder served), NATIVE_STEPS_PER_S (native `impedance-lab
+// bench` figure: then wasm must reach 50 % of it), E2E_FIRST_FRAME_LIMIT_MS (default 3000).
+
+import { chromium } from "playwright-core";
+import http from "node:http";
+import fs from "node:fs";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const dist = path.resolve(process.env.E2E_DIST ?? path.join(here, "..", "dist"));
+const goldenPath = path.join(here, "golden.png");
+const outDir = path.join(here, "out");
+const firstFrameLimitMs = Number(process.env.E2E_FIRST_FRAME_LIMIT_MS ?? 3000);
+// Golden tolerance: mean absolute difference of the 80×50-cell box-filtered images, per RGB channel, in 0–255
+// levels. The picture is not bit-exact between runs: the arms move on their circle in real time (the
+// screenshot's sim time varies by a frame or more), SwiftShader's MSAA and egui's font rasterisation may differ
+// slightly between Chromium versions. A layout change, a missing robot or a black view moves it far more (see
+// the figures the test prints).
+const goldenTolerance = 6.0;
+const viewport = { width: 1280, height: 800 };
+
+const failures = [];
+const check = (ok, what) => {
+  console.log(`${ok ? "ok  " : "FAIL"} ${what}`);
+  if (!ok) failures.push(what);
+};
+
+// ---- a static server on 127.0.0.1 for dist/ -------------------------------------------------------------------
+const types = {
+  ".html": "text/html; charset=utf-8",
+  ".js": "text/javascript; charset=utf-8",
+  ".wasm": "application/wasm",
+  ".png": "image/png",
+  ".STL": "application/octet-stream",
+  ".sha256": "text/plain; charset=utf-8",
+};
+const server = http.createServer((req, res) => {
+  const url = new URL(req.url, "http://127.0.0.1");
+  const rel = decodeURIComponent(url.pathname).replace(/^\/+/, "") || "index.html";
+  const file = path.resolve(dist, rel);
+  if (!file.startsWith(dist + path.sep) || !fs.existsSync(file) || !fs.statSync(file).isFile()) {
+    res.writeHead(404).end("not found");
+    return;
+  }
+  res.writeHead(200, { "content-type": types[path.extname(file)] ?? "application/octet-stream" });
+  fs.createReadStream(file).pipe(res);
+});
+await new Promise((resolve) => server.listen(0, "127.0.0.1", resolve));
+const origin = `http://127.0.0.1:${server.address().port}`;
+console.log(`serving ${dist} at ${origin}`);
+
+const executablePath =
+  process.env.CHROMIUM ??
+  ["/usr/lib/chromium/chromium", "/usr/bin/chromium"].find((p) => fs.existsSync(p)) ??
+  "/usr/bin/chromium";
+const browser = await chromium.launch({
+  executablePath,
+  headless: true,
+  args: [
+    "--no-sandbox",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--disable-default-apps",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--ignore-gpu-blocklist",
+  ],
+});
+
+/** A page on `url` with the console, page errors and every request recorded. */
+async function open(url) {
+  const context = await browser.newContext({ viewport, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  const log = { errors: [], console: [], foreign: [] };
+  page.on("console", (m) => {
+    log.console.push(`${m.type()}: ${m.text()}`);
+    if (m.type() === "error") log.errors.push(m.text());
+  });
+  page.on("pageerror", (e) => log.errors.push(`page error: ${e.message}`));
+  page.on("request", (r) => {
+    const u = r.url();
+    if (!u.startsWith(origin + "/") && !u.startsWith("data:") && !u.startsWith("blob:")) log.foreign.push(u);
+  });
+  await page.goto(origin + url, { waitUntil: "load" });
+  return { context, page, log };
+}
+
+const lab = (page) => page.evaluate(() => window.__impedanceLab ?? null);
+async function waitLab(page, predicate, what, timeoutMs = 30000) {
+  const t0 = Date.now();
+  for (;;) {
+    const state = await lab(page);
+    if (state && predicate(state)) return state;
+    if (Date.now() - t0 > timeoutMs) throw new Error(`timed out waiting for ${what}: ${JSON.stringify(state)}`);
+    await page.waitForTimeout(100);
+  }
+}
+
+/** Mean absolute RGB difference (0–255) of two PNGs box-filtered to 80×50, computed in a blank page. */
+async function compare(pngA, pngB) {
+  const context = await browser.newContext();
+  const page = await context.newPage();
+  const result = await page.evaluate(
+    async ([a, b]) => {
+      const load = async (b64) => {
+        const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+        const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
+        const [w, h] = [bitmap.width, bitmap.height];
+        const full = new OffscreenCanvas(w, h).getContext("2d");
+        full.drawImage(bitmap, 0, 0);
+        const px = full.getImageData(0, 0, w, h).data;
+        const [cw, ch] = [80, 50];
+        const cells = new Float64Array(cw * ch * 3);
+        const counts = new Float64Array(cw * ch);
+        for (let y = 0; y < h; y++) {
+          for (let x = 0; x < w; x++) {
+            const c = Math.floor((y * ch) / h) * cw + Math.floor((x * cw) / w);
+            const i = (y * w + x) * 4;
+            cells[c * 3] += px[i];
+            cells[c * 3 + 1] += px[i + 1];
+            cells[c * 3 + 2] += px[i + 2];
+            counts[c] += 1;
+          }
+        }
+        for (let c = 0; c < cw * ch; c++) for (let k = 0; k < 3; k++) cells[c * 3 + k] /= counts[c];
+        return { w, h, cells };
+      };
+      const [x, y] = [await load(a), await load(b)];
+      if (x.w !== y.w || x.h !== y.h) return { sizeMismatch: [x.w, x.h, y.w, y.h] };
+      let sum = 0;
+      for (let i = 0; i < x.cells.length; i++) sum += Math.abs(x.cells[i] - y.cells[i]);
+      return { meanAbs: sum / x.cells.length };
+    },
+    [pngA.toString("base64"), pngB.toString("base64")],
+  );
+  await context.close();
+  return result;
+}
+
+/** Standard deviation of the grey level inside a rectangle of a PNG (a uniform view means no robot). */
+async function spread(png, rect) {
+  const context = await browser.newContext();
+  const page = await context.newPage();
+  const sd = await page.evaluate(
+    async ([b64, r]) => {
+      const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
+      const g = new OffscreenCanvas(bitmap.width, bitmap.height).getContext("2d");
+      g.drawImage(bitmap, 0, 0);
+      const px = g.getImageData(r.x, r.y, r.w, r.h).data;
+      let [s, s2, n] = [0, 0, 0];
+      for (let i = 0; i < px.length; i += 4) {
+        const v = (px[i] + px[i + 1] + px[i + 2]) / 3;
+        s += v;
+        s2 += v * v;
+        n += 1;
+      }
+      return Math.sqrt(Math.max(0, s2 / n - (s / n) ** 2));
+    },
+    [png.toString("base64"), rect],
+  );
+  await context.close();
+  return sd;
+}
+
+let exitCode = 0;
+let current = null; // the log of the page under test, printed when something throws
+try {
+  // ---- 1. load with a fragment: first frame, meshes, scenario and gain from the URL, a bad key reported ------
+  const { context, page, log } = await open("/?e2e#scenario=fig3&right.position.k=300&bogus=1");
+  current = log;
+  const first = await waitLab(page, (s) => s.firstFrameMs !== undefined && s.sliders, "the first frame");
+  console.log(`first frame: ${first.firstFrameMs.toFixed(0)} ms after navigation start; ${first.meshes}`);
+  check(first.firstFrameMs <= firstFrameLimitMs, `first frame within ${firstFrameLimitMs} ms (${first.firstFrameMs.toFixed(0)} ms)`);
+  check((await page.$("#loading")) === null, "the loading indicator is gone after the first frame");
+  check(first.scenario === "fig3", `scenario from the fragment (${first.scenario})`);
+  check(Math.abs(first.gains["right.position.k"] - 300) < 1e-9, `right.position.k = 300 from the fragment (${first.gains["right.position.k"]})`);
+  check(Math.abs(first.gains["left.position.k"] - 500) < 1e-9, `left.position.k keeps the preset's 500 (${first.gains["left.position.k"]})`);
+  check(first.problems.some((p) => p.includes("bogus")), `the unknown key is reported (${JSON.stringify(first.problems)})`);
+
+  // ---- 2. the canvas shows the robot ---------------------------------------------------------------------------
+  await page.waitForTimeout(1500);
+  const shot = await page.screenshot();
+  fs.mkdirSync(outDir, { recursive: true });
+  // the 3-D view: right of the side panel (330 pt), above the plots (240 pt)
+  const view = { x: 360, y: 60, w: viewport.width - 400, h: viewport.height - 340 };
+  const sd = await spread(shot, view);
+  check(sd > 8, `the 3-D view is not uniform (grey-level SD ${sd.toFixed(1)})`);
+  if (process.env.UPDATE_GOLDEN === "1" || !fs.existsSync(goldenPath)) {
+    fs.writeFileSync(goldenPath, shot);
+    console.log(`wrote ${goldenPath}`);
+  } else {
+    const diff = await compare(shot, fs.readFileSync(goldenPath));
+    const ok = diff.meanAbs !== undefined && diff.meanAbs <= goldenTolerance;
+    check(ok, `screenshot matches golden.png (mean |Δ| ${diff.meanAbs?.toFixed(2) ?? JSON.stringify(diff)} ≤ ${goldenTolerance})`);
+    if (!ok) {
+      fs.writeFileSync(path.join(outDir, "screenshot.new.png"), shot);
+      console.log(`new screenshot: ${path.join(outDir, "screenshot.new.png")}`);
+    }
+  }
+
+  // ---- 3. a changed fragment changes the gain -------------------------------------------------------------------
+  await page.evaluate(() => {
+    location.hash = "#scenario=fig3&right.position.k=800";
+  });
+  const after = await waitLab(page, (s) => s.gains["right.position.k"] === 800, "right.position.k = 800", 10000).catch((e) => e);
+  check(!(after instanceof Error), "a new fragment sets right.position.k = 800");
+
+  // ---- 4. drag a gain slider with the mouse ----------------------------------------------------------------------
+  const state = await lab(page);
+  const slider = state.sliders.find((s) => s.label === "right position K" && s.visible);
+  check(slider !== undefined, `the "right position K" slider is on screen (${JSON.stringify(state.sliders)})`);
+  if (slider) {
+    const k = state.cssPerPoint;
+    const [x0, x1, y] = [slider.x0 * k, slider.x1 * k, slider.y * k];
+    await page.mouse.move(x0 + 0.5 * (x1 - x0), y);
+    await page.mouse.down();
+    for (let i = 1; i <= 5; i++) await page.mouse.move(x0 + (0.5 + 0.06 * i) * (x1 - x0), y);
+    await page.mouse.up();
+    const dragged = await waitLab(page, (s) => s.gains["right.position.k"] !== 800, "the dragged gain", 5000).catch((e) => e);
+    if (dragged instanceof Error) {
+      check(false, "dragging the slider changes right.position.k");
+    } else {
+      const gain = dragged.gains["right.position.k"];
+      const inHash = Number(/right\.position\.k=([0-9.eE+-]+)/.exec(decodeURIComponent(dragged.hash))?.[1]);
+      console.log(`dragged: right.position.k 800 → ${gain.toFixed(1)} N/m; fragment ${dragged.hash}`);
+      check(gain > 800 && gain <= 10000, `dragging right raises right.position.k (800 → ${gain.toFixed(1)} N/m)`);
+      check(Math.abs(inHash - gain) <= 5e-4 * gain, `the fragment follows the slider (${inHash} vs ${gain.toFixed(3)}, 4 significant digits)`);
+      check(Math.abs(dragged.gains["left.position.k"] - 500) < 1e-9, "the other arm's gain is untouched");
+    }
+  }
+  check(log.errors.length === 0, `no console errors (${JSON.stringify(log.errors)})`);
+  check(log.foreign.length === 0, `no request outside ${origin} (${JSON.stringify(log.foreign)})`);
+  if (failures.length) console.log(log.console.slice(-30).join("\n"));
+  await context.close();
+
+  // ---- 5. ?bench: steps/s in wasm ----------------------------------------------------------------------------------
+  const b = await open("/?bench=100000");
+  current = b.log;
+  const bench = (await waitLab(b.page, (s) => s.bench, "the bench figures", 120000)).bench;
+  const line = b.log.console.find((l) => l.includes("bench:"));
+  console.log(`wasm ${line ?? JSON.stringify(bench)}`);
+  const native = Number(process.env.NATIVE_STEPS_PER_S ?? NaN);
+  if (Number.isFinite(native) && native > 0) {
+    const ratio = bench.engineStepsPerS / native;
+    check(ratio >= 0.5, `wasm engine steps/s ${bench.engineStepsPerS.toFixed(0)} ≥ 50 % of native ${native.toFixed(0)} (${(100 * ratio).toFixed(0)} %)`);
+  } else {
+    console.log("(no NATIVE_STEPS_PER_S: the wasm/native ratio is not checked)");
+  }
+  check(b.log.errors.length === 0, `bench page: no console errors (${JSON.stringify(b.log.errors)})`);
+  check(b.log.foreign.length === 0, "bench page: no request outside the origin");
+  await b.context.close();
+} catch (e) {
+  console.log(`FAIL ${e.stack ?? e}`);
+  if (current) console.log(current.console.slice(-40).join("\n"));
+  failures.push(String(e));
+} finally {
+  await browser.close();
+  server.close();
+}
+if (failures.length) {
+  console.log(`\n${failures.length} check(s) failed`);
+  exitCode = 1;
+} else {
+  console.log("\nall browser checks passed");
+}
+process.exit(exitCode);
