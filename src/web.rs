@@ -2,7 +2,8 @@
 //! egui_demo_app does, running the same [`ImpedanceLabApp`] as the desktop.
 //!
 //! - Meshes: fetched from the page's own origin (`meshes/<path>`, relative URLs) for every entry of the committed
-//!   list ([`meshes::manifest`]), each checked against its SHA-256, parsed with [`meshes::load_stl`]; if the build
+//!   list ([`meshes::manifest`]), each checked against its SHA-256, parsed with [`meshes::load_stl`] and simplified
+//!   for drawing ([`meshes::cluster_simplify`]); if the build
 //!   has none (`meshes/MESHES.sha256` empty or absent) or one fails, the collision primitives are drawn and the side
 //!   panel says why.
 //! - The URL fragment carries the scenario, the term switches and the gains ([`crate::app::share`]): read at start
@@ -192,7 +193,8 @@ fn model_meshes(model: &Model, files: &HashMap<String, Vec<u8>>) -> Option<Vec<M
             })?;
             let s = mesh.scale;
             match meshes::load_stl(bytes, [s.x as f32, s.y as f32, s.z as f32], &path) {
-                Ok(m) => Some(MeshData::from(m)),
+                // simplified for drawing, as natively (`meshes::load_draw_meshes`): SwiftShader is a CPU rasteriser
+                Ok(m) => Some(MeshData::from(meshes::cluster_simplify(&m, meshes::DRAW_CELL_M))),
                 Err(e) => {
                     log::warn!("{e}");
                     None
