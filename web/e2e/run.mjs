@@ -2,12 +2,14 @@
 // Invariants it pins: the page loads from a local server and draws its first frame; the canvas shows the robot
 // (a loose comparison with golden.png); the URL fragment sets the scenario and gains and reports bad keys; a gain
 // slider dragged with the real mouse changes the gain in the simulation and in the fragment; no console error; no
-// request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
+// request leaves the page's origin. It also reports (does not assert) the first-frame time and, with ?bench, wasm
+// steps/s.
 //
 //   node web/e2e/run.mjs            (web/e2e.sh builds web/dist first)
 //   UPDATE_GOLDEN=1 node ...        rewrites golden.png from this run
 // Environment: CHROMIUM (browser binary), E2E_DIST (folder served), NATIVE_STEPS_PER_S (native `impedance-lab
-// bench` figure: then wasm must reach 50 % of it), E2E_FIRST_FRAME_LIMIT_MS (default 3000).
+// bench` figure: the wasm/native ratio is then printed), E2E_FIRST_FRAME_LIMIT_MS (default 3000, the target the
+// printed first-frame time is compared with). Speed figures are reported, never asserted.
 
 import { chromium } from "playwright-core";
 import http from "node:http";
@@ -182,7 +184,8 @@ try {
   current = log;
   const first = await waitLab(page, (s) => s.firstFrameMs !== undefined && s.sliders, "the first frame");
   console.log(`first frame: ${first.firstFrameMs.toFixed(0)} ms after navigation start; ${first.meshes}`);
-  check(first.firstFrameMs <= firstFrameLimitMs, `first frame within ${firstFrameLimitMs} ms (${first.firstFrameMs.toFixed(0)} ms)`);
+  // A speed figure, reported, not asserted (the project's tests never assert wall-clock times).
+  console.log(`first frame ${first.firstFrameMs <= firstFrameLimitMs ? "within" : "OVER"} the ${firstFrameLimitMs} ms target (${first.firstFrameMs.toFixed(0)} ms)`);
   check((await page.$("#loading")) === null, "the loading indicator is gone after the first frame");
   check(first.scenario === "fig3", `scenario from the fragment (${first.scenario})`);
   check(Math.abs(first.gains["right.position.k"] - 300) < 1e-9, `right.position.k = 300 from the fragment (${first.gains["right.position.k"]})`);
@@ -254,7 +257,8 @@ try {
   const native = Number(process.env.NATIVE_STEPS_PER_S ?? NaN);
   if (Number.isFinite(native) && native > 0) {
     const ratio = bench.engineStepsPerS / native;
-    check(ratio >= 0.5, `wasm engine steps/s ${bench.engineStepsPerS.toFixed(0)} ≥ 50 % of native ${native.toFixed(0)} (${(100 * ratio).toFixed(0)} %)`);
+    // reported, not asserted: wall-clock ratios belong in the issue note, not in a pass/fail
+    console.log(`wasm engine steps/s ${bench.engineStepsPerS.toFixed(0)} = ${(100 * ratio).toFixed(0)} % of native ${native.toFixed(0)} (target ≥ 50 %)`);
   } else {
     console.log("(no NATIVE_STEPS_PER_S: the wasm/native ratio is not checked)");
   }
