@@ -42,9 +42,10 @@ mkdir -p "$DIST"
 # that wasm-bindgen adds as an `anyref` table, which browsers then refuse to fill ("WebAssembly.Table.set():
 # Argument 1 is invalid for table"). Before wasm-bindgen there is no reference-typed table to damage, and
 # wasm-bindgen keeps the optimised code as it is.
-echo "== wasm-opt -Oz"
+WASM_OPT_FLAG=${WASM_OPT_FLAG:--Oz}
+echo "== wasm-opt $WASM_OPT_FLAG"
 # the features rustc's wasm32-unknown-unknown enables by default
-wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
+wasm-opt "$WASM_OPT_FLAG" --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
   --enable-reference-types --enable-multivalue "$WASM" -o "$DIST/impedance_lab.opt.wasm"
 
 echo "== wasm-bindgen --target web"

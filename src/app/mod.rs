@@ -128,6 +128,9 @@ pub struct ImpedanceLabApp {
     open_path: String,
     screenshot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     was_diverged: bool,
+    /// The dark theme is set on the first frame: the labels drawn over the 3-D view are light-on-dark, and a
+    /// browser in light mode would otherwise make them unreadable.
+    theme_set: bool,
     /// Simulated seconds per wall-clock second over the last frames (exponential average, time constant ~1 s).
     real_time_factor: f64,
 }
@@ -163,6 +166,7 @@ impl ImpedanceLabApp {
             open_path: String::new(),
             screenshot: Arc::new(Mutex::new(None)),
             was_diverged: false,
+            theme_set: false,
             real_time_factor: 0.0,
         };
         app.load(sim);
@@ -251,6 +255,10 @@ impl ImpedanceLabApp {
     pub fn logic(&mut self, ctx: &egui::Context) {
         if ctx.current_pass_index() > 0 {
             return;
+        }
+        if !self.theme_set {
+            ctx.set_theme(egui::Theme::Dark);
+            self.theme_set = true;
         }
         if !ctx.egui_wants_keyboard_input() {
             let (space, right, back) = ctx.input(|i| {
