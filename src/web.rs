@@ -10,7 +10,7 @@
 //! - `?bench[=STEPS]` first times the engine (as `impedance-lab bench` does natively) and the full simulation step,
 //!   printing steps/s to the console.
 //! - `window.__impedanceLab` tells the page (and the end-to-end test) what happened: `firstFrameMs` (from
-//!   navigation start), `meshes`, `problems`, `bench`, and with `?e2e` also per-frame `hash`, `gains` and the
+//!   navigation start), `timings`, `meshes`, `problems`, `bench`, and with `?e2e` also per-frame `hash`, `gains` and the
 //!   screen rectangles of the gain sliders (CSS pixels), so the test can drag a real slider.
 
 use crate::Model;
@@ -54,6 +54,7 @@ impl WebHandle {
     /// Fetches the meshes, reads the URL, runs `?bench` if asked, then starts the app on `canvas`.
     pub async fn start(&self, canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
         let window = web_sys::window().ok_or_else(|| JsValue::from_str("no window"))?;
+        let start_ms = now_ms();
         let search = window.location().search().unwrap_or_default();
         let params = web_sys::UrlSearchParams::new_with_str(&search).ok();
         let param = |name: &str| params.as_ref().and_then(|p| p.get(name));
@@ -68,7 +69,8 @@ impl WebHandle {
             Ok(files) => format!("meshes: {} files loaded", files.len()),
             Err(e) => format!("meshes unavailable ({e}): drawing collision primitives"),
         };
-        log::info!("{mesh_note}");
+        let meshes_ms = now_ms();
+        log::info!("{mesh_note} ({:.0} ms)", meshes_ms - start_ms);
         let loader: Option<MeshLoader> = match mesh_bytes {
             Ok(files) if !files.is_empty() => Some(Box::new(move |model: &Model| model_meshes(model, &files))),
             _ => None,
@@ -83,6 +85,11 @@ impl WebHandle {
                 eframe::WebOptions::default(),
                 Box::new(move |cc| {
                     let mut app = ImpedanceLabApp::new(cc.wgpu_render_state.as_ref(), sim, loader);
+                    let timings = serde_json::json!({
+                        "startMs": start_ms,
+                        "meshesMs": meshes_ms,
+                        "appMs": now_ms(),
+                    });
                     let problems = app.apply_fragment(&hash);
                     app.message = Some(if problems.is_empty() {
                         mesh_note.clone()
@@ -100,6 +107,7 @@ impl WebHandle {
                         problems,
                         mesh_note,
                         bench: bench_json,
+                        timings,
                         locator,
                         first_frame_done: false,
                     }))
@@ -120,6 +128,11 @@ impl WebHandle {
     pub fn panic_message(&self) -> Option<String> {
         self.runner.panic_summary().map(|s| s.message())
     }
+}
+
+/// Milliseconds since navigation start (0 without `performance`).
+fn now_ms() -> f64 {
+    web_sys::window().and_then(|w| w.performance()).map_or(0.0, |p| p.now())
 }
 
 fn js_error(e: JsValue) -> String {
@@ -215,11 +228,7 @@ fn bench(steps_text: &str) -> BenchResult {
         .ok()
         .filter(|&n| n > 0)
         .unwrap_or(DEFAULT_BENCH_STEPS);
-    let now = || {
-        web_sys::window()
-            .and_then(|w| w.performance())
-            .map_or(0.0, |p| p.now() / 1000.0)
-    };
+    let now = || now_ms() / 1000.0;
     let Some(sim) = Simulation::preset(DEFAULT_SCENARIO) else {
         return BenchResult {
             line: "bench: the default scenario does not load".into(),
@@ -314,6 +323,8 @@ struct WebApp {
     problems: Vec<String>,
     mesh_note: String,
     bench: Option<serde_json::Value>,
+    /// When (ms from navigation start) `start` ran, the meshes were ready and the app was built.
+    timings: serde_json::Value,
     /// With `?e2e`: the gain sliders' labels, for the test.
     locator: Option<LabelLocator>,
     first_frame_done: bool,
@@ -400,6 +411,7 @@ impl WebApp {
             "meshes": self.mesh_note,
             "problems": self.problems,
             "bench": self.bench,
+            "timings": self.timings,
             "hash": self.last_hash,
             "scenario": self.app.main_sim().scenario.name,
             "timeS": self.app.main_sim().time(),

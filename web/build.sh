@@ -40,16 +40,30 @@ mkdir -p "$DIST"
 
 # wasm-opt runs on rustc's module, before wasm-bindgen: Debian 12's binaryen (108) rewrites the externref table
 # that wasm-bindgen adds as an `anyref` table, which browsers then refuse to fill ("WebAssembly.Table.set():
-# Argument 1 is invalid for table"). Before wasm-bindgen there is no reference-typed table to damage, and
-# wasm-bindgen keeps the optimised code as it is.
-echo "== wasm-opt -Oz"
-# the features rustc's wasm32-unknown-unknown enables by default
-wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
-  --enable-reference-types --enable-multivalue "$WASM" -o "$DIST/impedance_lab.opt.wasm"
-
-echo "== wasm-bindgen --target web"
-wasm-bindgen --target web --no-typescript --out-dir "$DIST" --out-name impedance_lab "$DIST/impedance_lab.opt.wasm"
-rm "$DIST/impedance_lab.opt.wasm"
+# Argument 1 is invalid for table"). Before wasm-bindgen there is no reference-typed table to damage. wasm-bindgen
+# must still be able to interpret its descriptor functions in the optimised module; if it cannot, the module is
+# bound unoptimised (bigger, with a warning). WASM_OPT_AFTER=/path/to/wasm-opt (binaryen >= 116, e.g. npm
+# `binaryen`) runs it after wasm-bindgen instead, the order wasm-bindgen recommends.
+FEATURES="--enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
+  --enable-reference-types --enable-multivalue"   # what rustc's wasm32-unknown-unknown enables by default
+bindgen() { wasm-bindgen --target web --no-typescript --out-dir "$DIST" --out-name impedance_lab "$1"; }
+if [ -n "${WASM_OPT_AFTER:-}" ]; then
+  echo "== wasm-bindgen --target web, then $WASM_OPT_AFTER -Oz"
+  bindgen "$WASM"
+  # shellcheck disable=SC2086
+  "$WASM_OPT_AFTER" -Oz $FEATURES "$DIST/impedance_lab_bg.wasm" -o "$DIST/impedance_lab_bg.opt.wasm"
+  mv "$DIST/impedance_lab_bg.opt.wasm" "$DIST/impedance_lab_bg.wasm"
+else
+  echo "== wasm-opt -Oz, then wasm-bindgen --target web"
+  # shellcheck disable=SC2086
+  wasm-opt -Oz $FEATURES "$WASM" -o "$DIST/impedance_lab.opt.wasm"
+  if ! bindgen "$DIST/impedance_lab.opt.wasm" 2>"$DIST/bindgen.log"; then
+    echo "warning: wasm-bindgen cannot read the wasm-opt output ($(grep -m1 -i 'panicked\|error' "$DIST/bindgen.log" || true));" >&2
+    echo "         binding the unoptimised module (set WASM_OPT_AFTER to a binaryen >= 116 wasm-opt)" >&2
+    bindgen "$WASM"
+  fi
+  rm -f "$DIST/impedance_lab.opt.wasm" "$DIST/bindgen.log"
+fi
 cp web/index.html "$DIST/"
 
 echo "== meshes"

@@ -181,9 +181,18 @@ try {
   const { context, page, log } = await open("/?e2e#scenario=fig3&right.position.k=300&bogus=1");
   current = log;
   const first = await waitLab(page, (s) => s.firstFrameMs !== undefined && s.sliders, "the first frame");
-  console.log(`first frame: ${first.firstFrameMs.toFixed(0)} ms after navigation start; ${first.meshes}`);
+  const t = first.timings ?? {};
+  console.log(
+    `first frame: ${first.firstFrameMs.toFixed(0)} ms after navigation start (wasm started ${t.startMs?.toFixed(0)} ms, ` +
+      `meshes ready ${t.meshesMs?.toFixed(0)} ms, app built ${t.appMs?.toFixed(0)} ms); ${first.meshes}`,
+  );
   check(first.firstFrameMs <= firstFrameLimitMs, `first frame within ${firstFrameLimitMs} ms (${first.firstFrameMs.toFixed(0)} ms)`);
-  check((await page.$("#loading")) === null, "the loading indicator is gone after the first frame");
+  // index.html removes it on its next animation frame after the app's first one
+  const loadingGone = await page
+    .waitForSelector("#loading", { state: "detached", timeout: 2000 })
+    .then(() => true)
+    .catch(() => false);
+  check(loadingGone, "the loading indicator is gone after the first frame");
   check(first.scenario === "fig3", `scenario from the fragment (${first.scenario})`);
   check(Math.abs(first.gains["right.position.k"] - 300) < 1e-9, `right.position.k = 300 from the fragment (${first.gains["right.position.k"]})`);
   check(Math.abs(first.gains["left.position.k"] - 500) < 1e-9, `left.position.k keeps the preset's 500 (${first.gains["left.position.k"]})`);
