@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The browser end-to-end test (web/e2e/run.mjs) on web/dist/: builds it with web/build.sh unless
 # E2E_REUSE_DIST=1 and it exists, installs playwright-core (npm ci, no browser download) when missing, and passes
-# the native `impedance-lab bench` figure when a release binary exists (then wasm must reach 50 % of it).
+# the native `impedance-lab bench` figure when a release binary exists (the wasm/native ratio is reported;
+# E2E_REQUIRE_BENCH_RATIO=1 makes below 50 % a failure).
 # Needs Debian chromium (apt-get install chromium); exits non-zero when a check fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
