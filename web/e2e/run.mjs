@@ -18,18 +18,19 @@ import { fileURLToPath } from "node:url";
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const dist = path.resolve(process.env.E2E_DIST ?? path.join(here, "..", "dist"));
-const goldenPath = path.join(here, "golden.png");
+// one golden per build kind: the real meshes, or the collision primitives of a build without them
+const goldenFor = (withMeshes) => path.join(here, withMeshes ? "golden.png" : "golden-primitives.png");
 const outDir = path.join(here, "out");
 // The issue's target is a first frame within 3 s; on a shared 2-core machine it varies by a second (SwiftShader
 // renders on the same cores), so the target is reported and only a clearly broken start (the limit) fails.
 const firstFrameTargetMs = 3000;
 const firstFrameLimitMs = Number(process.env.E2E_FIRST_FRAME_LIMIT_MS ?? 10000);
-// Golden tolerance: mean absolute difference of the 80×50-cell box-filtered images, per RGB channel, in 0–255
-// levels. The picture is not bit-exact between runs: the arms move on their circle in real time (the
-// screenshot's sim time varies by a frame or more), SwiftShader's MSAA and egui's font rasterisation may differ
-// slightly between Chromium versions. A layout change, a missing robot or a black view moves it far more (see
-// the figures the test prints).
-const goldenTolerance = 6.0;
+// Golden tolerance: mean absolute difference of the 3-D view's 80×50-cell box-filtered images, per RGB channel,
+// in 0–255 levels. The picture is not bit-exact between runs: the arms move on their circle in real time (the
+// screenshot's sim time varies by a frame or more), SwiftShader's MSAA may differ slightly between Chromium
+// versions; measured 1–2 between runs here. Primitives instead of meshes measured ~6, a missing robot or a
+// black view far more.
+const goldenTolerance = 3.0;
 const viewport = { width: 1280, height: 800 };
 
 const failures = [];
@@ -112,18 +113,19 @@ async function waitLab(page, predicate, what, timeoutMs = 30000) {
 }
 
 /** Mean absolute RGB difference (0–255) of two PNGs box-filtered to 80×50, computed in a blank page. */
-async function compare(pngA, pngB) {
+async function compare(pngA, pngB, rect) {
   const context = await browser.newContext();
   const page = await context.newPage();
   const result = await page.evaluate(
-    async ([a, b]) => {
+    async ([a, b, r]) => {
       const load = async (b64) => {
         const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
         const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
-        const [w, h] = [bitmap.width, bitmap.height];
-        const full = new OffscreenCanvas(w, h).getContext("2d");
+        if (bitmap.width < r.x + r.w || bitmap.height < r.y + r.h) return { w: bitmap.width, h: bitmap.height, cells: [] };
+        const [w, h] = [r.w, r.h];
+        const full = new OffscreenCanvas(bitmap.width, bitmap.height).getContext("2d");
         full.drawImage(bitmap, 0, 0);
-        const px = full.getImageData(0, 0, w, h).data;
+        const px = full.getImageData(r.x, r.y, w, h).data;
         const [cw, ch] = [80, 50];
         const cells = new Float64Array(cw * ch * 3);
         const counts = new Float64Array(cw * ch);
@@ -141,12 +143,12 @@ async function compare(pngA, pngB) {
         return { w, h, cells };
       };
       const [x, y] = [await load(a), await load(b)];
-      if (x.w !== y.w || x.h !== y.h) return { sizeMismatch: [x.w, x.h, y.w, y.h] };
+      if (x.w !== y.w || x.h !== y.h || !x.cells.length) return { sizeMismatch: [x.w, x.h, y.w, y.h] };
       let sum = 0;
       for (let i = 0; i < x.cells.length; i++) sum += Math.abs(x.cells[i] - y.cells[i]);
       return { meanAbs: sum / x.cells.length };
     },
-    [pngA.toString("base64"), pngB.toString("base64")],
+    [pngA.toString("base64"), pngB.toString("base64"), rect],
   );
   await context.close();
   return result;
@@ -211,13 +213,14 @@ try {
   const view = { x: 360, y: 60, w: viewport.width - 400, h: viewport.height - 340 };
   const sd = await spread(shot, view);
   check(sd > 8, `the 3-D view is not uniform (grey-level SD ${sd.toFixed(1)})`);
+  const goldenPath = goldenFor(!first.meshes.includes("primitives"));
   if (process.env.UPDATE_GOLDEN === "1" || !fs.existsSync(goldenPath)) {
     fs.writeFileSync(goldenPath, shot);
     console.log(`wrote ${goldenPath}`);
   } else {
-    const diff = await compare(shot, fs.readFileSync(goldenPath));
+    const diff = await compare(shot, fs.readFileSync(goldenPath), view);
     const ok = diff.meanAbs !== undefined && diff.meanAbs <= goldenTolerance;
-    check(ok, `screenshot matches golden.png (mean |Δ| ${diff.meanAbs?.toFixed(2) ?? JSON.stringify(diff)} ≤ ${goldenTolerance})`);
+    check(ok, `the 3-D view matches ${path.basename(goldenPath)} (mean |Δ| ${diff.meanAbs?.toFixed(2) ?? JSON.stringify(diff)} ≤ ${goldenTolerance})`);
     if (!ok) {
       fs.writeFileSync(path.join(outDir, "screenshot.new.png"), shot);
       console.log(`new screenshot: ${path.join(outDir, "screenshot.new.png")}`);
