@@ -2,14 +2,13 @@
 // Invariants it pins: the page loads from a local server and draws its first frame; the canvas shows the robot
 // (a loose comparison with golden.png); the URL fragment sets the scenario and gains and reports bad keys; a gain
 // slider dragged with the real mouse changes the gain in the simulation and in the fragment; no console error; no
-// request leaves the page's origin. It also reports (does not assert) the first-frame time and, with ?bench, wasm
-// steps/s.
+// request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
 //
 //   node web/e2e/run.mjs            (web/e2e.sh builds web/dist first)
 //   UPDATE_GOLDEN=1 node ...        rewrites golden.png from this run
 // Environment: CHROMIUM (browser binary), E2E_DIST (folder served), NATIVE_STEPS_PER_S (native `impedance-lab
-// bench` figure: the wasm/native ratio is then printed), E2E_FIRST_FRAME_LIMIT_MS (default 3000, the target the
-// printed first-frame time is compared with). Speed figures are reported, never asserted.
+// bench` figure: the wasm/native ratio is reported, and enforced with E2E_REQUIRE_BENCH_RATIO=1),
+// E2E_FIRST_FRAME_LIMIT_MS (default 10000; the 3 s target is reported).
 
 import { chromium } from "playwright-core";
 import http from "node:http";
@@ -19,15 +18,19 @@ import { fileURLToPath } from "node:url";
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const dist = path.resolve(process.env.E2E_DIST ?? path.join(here, "..", "dist"));
-const goldenPath = path.join(here, "golden.png");
+// one golden per build kind: the real meshes, or the collision primitives of a build without them
+const goldenFor = (withMeshes) => path.join(here, withMeshes ? "golden.png" : "golden-primitives.png");
 const outDir = path.join(here, "out");
-const firstFrameLimitMs = Number(process.env.E2E_FIRST_FRAME_LIMIT_MS ?? 3000);
-// Golden tolerance: mean absolute difference of the 80×50-cell box-filtered images, per RGB channel, in 0–255
-// levels. The picture is not bit-exact between runs: the arms move on their circle in real time (the
-// screenshot's sim time varies by a frame or more), SwiftShader's MSAA and egui's font rasterisation may differ
-// slightly between Chromium versions. A layout change, a missing robot or a black view moves it far more (see
-// the figures the test prints).
-const goldenTolerance = 6.0;
+// The issue's target is a first frame within 3 s; on a shared 2-core machine it varies by a second (SwiftShader
+// renders on the same cores), so the target is reported and only a clearly broken start (the limit) fails.
+const firstFrameTargetMs = 3000;
+const firstFrameLimitMs = Number(process.env.E2E_FIRST_FRAME_LIMIT_MS ?? 10000);
+// Golden tolerance: mean absolute difference of the 3-D view's 80×50-cell box-filtered images, per RGB channel,
+// in 0–255 levels. The picture is not bit-exact between runs: the arms move on their circle in real time (the
+// screenshot's sim time varies by a frame or more), SwiftShader's MSAA may differ slightly between Chromium
+// versions; measured 1–2 between runs here. Primitives instead of meshes measured ~6, a missing robot or a
+// black view far more.
+const goldenTolerance = 3.0;
 const viewport = { width: 1280, height: 800 };
 
 const failures = [];
@@ -110,18 +113,19 @@ async function waitLab(page, predicate, what, timeoutMs = 30000) {
 }
 
 /** Mean absolute RGB difference (0–255) of two PNGs box-filtered to 80×50, computed in a blank page. */
-async function compare(pngA, pngB) {
+async function compare(pngA, pngB, rect) {
   const context = await browser.newContext();
   const page = await context.newPage();
   const result = await page.evaluate(
-    async ([a, b]) => {
+    async ([a, b, r]) => {
       const load = async (b64) => {
         const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
         const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
-        const [w, h] = [bitmap.width, bitmap.height];
-        const full = new OffscreenCanvas(w, h).getContext("2d");
+        if (bitmap.width < r.x + r.w || bitmap.height < r.y + r.h) return { w: bitmap.width, h: bitmap.height, cells: [] };
+        const [w, h] = [r.w, r.h];
+        const full = new OffscreenCanvas(bitmap.width, bitmap.height).getContext("2d");
         full.drawImage(bitmap, 0, 0);
-        const px = full.getImageData(0, 0, w, h).data;
+        const px = full.getImageData(r.x, r.y, w, h).data;
         const [cw, ch] = [80, 50];
         const cells = new Float64Array(cw * ch * 3);
         const counts = new Float64Array(cw * ch);
@@ -139,12 +143,12 @@ async function compare(pngA, pngB) {
         return { w, h, cells };
       };
       const [x, y] = [await load(a), await load(b)];
-      if (x.w !== y.w || x.h !== y.h) return { sizeMismatch: [x.w, x.h, y.w, y.h] };
+      if (x.w !== y.w || x.h !== y.h || !x.cells.length) return { sizeMismatch: [x.w, x.h, y.w, y.h] };
       let sum = 0;
       for (let i = 0; i < x.cells.length; i++) sum += Math.abs(x.cells[i] - y.cells[i]);
       return { meanAbs: sum / x.cells.length };
     },
-    [pngA.toString("base64"), pngB.toString("base64")],
+    [pngA.toString("base64"), pngB.toString("base64"), rect],
   );
   await context.close();
   return result;
@@ -183,10 +187,19 @@ try {
   const { context, page, log } = await open("/?e2e#scenario=fig3&right.position.k=300&bogus=1");
   current = log;
   const first = await waitLab(page, (s) => s.firstFrameMs !== undefined && s.sliders, "the first frame");
-  console.log(`first frame: ${first.firstFrameMs.toFixed(0)} ms after navigation start; ${first.meshes}`);
-  // A speed figure, reported, not asserted (the project's tests never assert wall-clock times).
-  console.log(`first frame ${first.firstFrameMs <= firstFrameLimitMs ? "within" : "OVER"} the ${firstFrameLimitMs} ms target (${first.firstFrameMs.toFixed(0)} ms)`);
-  check((await page.$("#loading")) === null, "the loading indicator is gone after the first frame");
+  const t = first.timings ?? {};
+  console.log(
+    `first frame: ${first.firstFrameMs.toFixed(0)} ms after navigation start (wasm started ${t.startMs?.toFixed(0)} ms, ` +
+      `meshes ready ${t.meshesMs?.toFixed(0)} ms, app built ${t.appMs?.toFixed(0)} ms); ${first.meshes}`,
+  );
+  check(first.firstFrameMs <= firstFrameLimitMs, `first frame within ${firstFrameLimitMs} ms (${first.firstFrameMs.toFixed(0)} ms)`);
+  console.log(`     first-frame target ≤ ${firstFrameTargetMs} ms: ${first.firstFrameMs <= firstFrameTargetMs ? "met" : "MISSED"}`);
+  // index.html removes it on its next animation frame after the app's first one
+  const loadingGone = await page
+    .waitForSelector("#loading", { state: "detached", timeout: 2000 })
+    .then(() => true)
+    .catch(() => false);
+  check(loadingGone, "the loading indicator is gone after the first frame");
   check(first.scenario === "fig3", `scenario from the fragment (${first.scenario})`);
   check(Math.abs(first.gains["right.position.k"] - 300) < 1e-9, `right.position.k = 300 from the fragment (${first.gains["right.position.k"]})`);
   check(Math.abs(first.gains["left.position.k"] - 500) < 1e-9, `left.position.k keeps the preset's 500 (${first.gains["left.position.k"]})`);
@@ -200,13 +213,14 @@ try {
   const view = { x: 360, y: 60, w: viewport.width - 400, h: viewport.height - 340 };
   const sd = await spread(shot, view);
   check(sd > 8, `the 3-D view is not uniform (grey-level SD ${sd.toFixed(1)})`);
+  const goldenPath = goldenFor(!first.meshes.includes("primitives"));
   if (process.env.UPDATE_GOLDEN === "1" || !fs.existsSync(goldenPath)) {
     fs.writeFileSync(goldenPath, shot);
     console.log(`wrote ${goldenPath}`);
   } else {
-    const diff = await compare(shot, fs.readFileSync(goldenPath));
+    const diff = await compare(shot, fs.readFileSync(goldenPath), view);
     const ok = diff.meanAbs !== undefined && diff.meanAbs <= goldenTolerance;
-    check(ok, `screenshot matches golden.png (mean |Δ| ${diff.meanAbs?.toFixed(2) ?? JSON.stringify(diff)} ≤ ${goldenTolerance})`);
+    check(ok, `the 3-D view matches ${path.basename(goldenPath)} (mean |Δ| ${diff.meanAbs?.toFixed(2) ?? JSON.stringify(diff)} ≤ ${goldenTolerance})`);
     if (!ok) {
       fs.writeFileSync(path.join(outDir, "screenshot.new.png"), shot);
       console.log(`new screenshot: ${path.join(outDir, "screenshot.new.png")}`);
@@ -241,6 +255,7 @@ try {
       check(gain > 800 && gain <= 10000, `dragging right raises right.position.k (800 → ${gain.toFixed(1)} N/m)`);
       check(Math.abs(inHash - gain) <= 5e-4 * gain, `the fragment follows the slider (${inHash} vs ${gain.toFixed(3)}, 4 significant digits)`);
       check(Math.abs(dragged.gains["left.position.k"] - 500) < 1e-9, "the other arm's gain is untouched");
+      fs.writeFileSync(path.join(outDir, "after-drag.png"), await page.screenshot());
     }
   }
   check(log.errors.length === 0, `no console errors (${JSON.stringify(log.errors)})`);
@@ -257,8 +272,10 @@ try {
   const native = Number(process.env.NATIVE_STEPS_PER_S ?? NaN);
   if (Number.isFinite(native) && native > 0) {
     const ratio = bench.engineStepsPerS / native;
-    // reported, not asserted: wall-clock ratios belong in the issue note, not in a pass/fail
-    console.log(`wasm engine steps/s ${bench.engineStepsPerS.toFixed(0)} = ${(100 * ratio).toFixed(0)} % of native ${native.toFixed(0)} (target ≥ 50 %)`);
+    const what = `wasm engine steps/s ${bench.engineStepsPerS.toFixed(0)} ≥ 50 % of native ${native.toFixed(0)} (${(100 * ratio).toFixed(0)} %)`;
+    // timings on a shared machine are noisy: a failure only when asked for (E2E_REQUIRE_BENCH_RATIO=1)
+    if (process.env.E2E_REQUIRE_BENCH_RATIO === "1") check(ratio >= 0.5, what);
+    else console.log(`${ratio >= 0.5 ? "met " : "MISSED"} (target, not enforced) ${what}`);
   } else {
     console.log("(no NATIVE_STEPS_PER_S: the wasm/native ratio is not checked)");
   }
