@@ -134,34 +134,13 @@ impl SceneView {
         let mut encoder = rs.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("3-D view"),
         });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("3-D view"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &target.msaa,
-                    depth_slice: None,
-                    resolve_target: Some(&target.resolved),
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(crate::render::scene::clear_color(SCENE_COLOR_FORMAT)),
-                        store: wgpu::StoreOp::Discard,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &target.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            if finite {
-                self.scene.draw(&mut pass);
-            }
-        }
+        self.scene.encode_pass(
+            &mut encoder,
+            &target.msaa,
+            Some(&target.resolved),
+            &target.depth,
+            finite,
+        );
         rs.queue.submit(Some(encoder.finish()));
     }
 }

@@ -2,7 +2,7 @@
 //! buffer with rows padded to wgpu's 256-byte alignment, and read back tightly packed.
 
 use super::camera::OrbitCamera;
-use super::scene::{CLEAR_COLOR, DEPTH_FORMAT, SceneRenderer};
+use super::scene::{DEPTH_FORMAT, SceneRenderer};
 use super::{MeshData, RenderError};
 use crate::Model;
 use crate::dynamics::Data;
@@ -202,40 +202,11 @@ impl Offscreen {
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         scene.update(&self.queue, model, data, camera, (width, height));
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        {
-            let (view, resolve_target) = match &targets.msaa {
-                Some(m) => (m, Some(&targets.resolved_view)),
-                None => (&targets.resolved_view, None),
-            };
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("scene"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(CLEAR_COLOR),
-                        store: if targets.msaa.is_some() {
-                            wgpu::StoreOp::Discard
-                        } else {
-                            wgpu::StoreOp::Store
-                        },
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &targets.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            scene.draw(&mut pass);
-        }
+        let (view, resolve) = match &targets.msaa {
+            Some(m) => (m, Some(&targets.resolved_view)),
+            None => (&targets.resolved_view, None),
+        };
+        scene.encode_pass(&mut encoder, view, resolve, &targets.depth, true);
         let size = wgpu::Extent3d {
             width,
             height,
