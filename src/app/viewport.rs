@@ -1,5 +1,6 @@
-//! The 3-D view: the project's [`SceneRenderer`] draws into the app's own off-screen target (4× MSAA colour,
-//! [`DEPTH_FORMAT`] depth, resolved into an sRGB texture), which egui shows as an image in the central panel.
+//! The 3-D view: the project's [`SceneRenderer`] draws into the app's own off-screen target ([`FrameTargets`]:
+//! 4× MSAA colour and depth, resolved into a texture of sRGB bytes), which egui shows as an image in the central
+//! panel.
 //!
 //! Why not draw inside egui's render pass through an `egui_wgpu::CallbackTrait`: the pipelines must match that
 //! pass exactly, and the pass differs between hosts — eframe's native pass has the `NativeOptions` depth buffer
@@ -9,7 +10,7 @@
 
 use crate::Model;
 use crate::dynamics::Data;
-use crate::render::scene::DEPTH_FORMAT;
+use crate::render::target::FrameTargets;
 use crate::render::{MeshData, OrbitCamera, Overlays, RenderError, SceneRenderer};
 
 /// The view's colour format: plain `Rgba8Unorm` holding sRGB-encoded bytes (the scene shaders encode them
@@ -19,19 +20,12 @@ use crate::render::{MeshData, OrbitCamera, Overlays, RenderError, SceneRenderer}
 pub const SCENE_COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 pub const SCENE_MSAA_SAMPLES: u32 = 4;
 
-struct Target {
-    size: (u32, u32),
-    msaa: wgpu::TextureView,
-    depth: wgpu::TextureView,
-    resolved: wgpu::TextureView,
-}
-
 /// GPU state of the view: the scene's pipelines and buffers, the target, its egui texture id.
 pub struct SceneView {
     scene: SceneRenderer,
     /// Tint links whose joint nears a limit.
     pub tint_limits: bool,
-    target: Option<Target>,
+    target: Option<FrameTargets>,
     texture: Option<egui::TextureId>,
 }
 
@@ -59,48 +53,24 @@ impl SceneView {
         if self.target.as_ref().is_some_and(|t| t.size == size) {
             return;
         }
-        let extent = wgpu::Extent3d {
-            width: size.0,
-            height: size.1,
-            depth_or_array_layers: 1,
-        };
-        let view = |label, format, samples, usage| {
-            rs.device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: extent,
-                    mip_level_count: 1,
-                    sample_count: samples,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage,
-                    view_formats: &[],
-                })
-                .create_view(&Default::default())
-        };
-        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let target = Target {
+        let target = FrameTargets::new(
+            &rs.device,
             size,
-            msaa: view("view msaa", SCENE_COLOR_FORMAT, SCENE_MSAA_SAMPLES, attachment),
-            depth: view("view depth", DEPTH_FORMAT, SCENE_MSAA_SAMPLES, attachment),
-            resolved: view(
-                "view",
-                SCENE_COLOR_FORMAT,
-                1,
-                attachment | wgpu::TextureUsages::TEXTURE_BINDING,
-            ),
-        };
+            SCENE_MSAA_SAMPLES,
+            SCENE_COLOR_FORMAT,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        );
         let mut renderer = rs.renderer.write();
         match self.texture {
             Some(id) => renderer.update_egui_texture_from_wgpu_texture(
                 &rs.device,
-                &target.resolved,
+                &target.resolved_view,
                 wgpu::FilterMode::Linear,
                 id,
             ),
             None => {
                 self.texture =
-                    Some(renderer.register_native_texture(&rs.device, &target.resolved, wgpu::FilterMode::Linear))
+                    Some(renderer.register_native_texture(&rs.device, &target.resolved_view, wgpu::FilterMode::Linear))
             }
         }
         self.target = Some(target);
@@ -134,13 +104,7 @@ impl SceneView {
         let mut encoder = rs.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("3-D view"),
         });
-        self.scene.encode_pass(
-            &mut encoder,
-            &target.msaa,
-            Some(&target.resolved),
-            &target.depth,
-            finite,
-        );
+        target.encode(&self.scene, &mut encoder, finite);
         rs.queue.submit(Some(encoder.finish()));
     }
 }

@@ -3,6 +3,7 @@
 //! - [`camera`]: the orbit camera and its presets (pure math).
 //! - [`tessellate`]: unit meshes of MuJoCo's primitives, scaled per instance by the geom `size`.
 //! - [`overlay`]: targets, springs, frames, paths and limit tints drawn over the robot, sized in pixels.
+//! - [`target`]: the colour / MSAA / depth textures of one frame size and the pass into them.
 //! - [`scene`]: GPU buffers and pipelines of one model; per frame only the instance transforms change.
 //! - `offscreen` (native only): a headless device, `render_to_rgba` and PNG files.
 //!
@@ -15,6 +16,7 @@ pub mod camera;
 pub mod offscreen;
 pub mod overlay;
 pub mod scene;
+pub mod target;
 pub mod tessellate;
 
 pub use camera::{CameraPreset, OrbitCamera};

@@ -2,7 +2,8 @@
 //! buffer with rows padded to wgpu's 256-byte alignment, and read back tightly packed.
 
 use super::camera::OrbitCamera;
-use super::scene::{DEPTH_FORMAT, SceneRenderer};
+use super::scene::SceneRenderer;
+use super::target::FrameTargets;
 use super::{MeshData, RenderError};
 use crate::Model;
 use crate::dynamics::Data;
@@ -192,7 +193,7 @@ impl Offscreen {
         let samples = scene.sample_count;
         if cache
             .as_ref()
-            .is_none_or(|t| t.size != (width, height) || t.samples != samples)
+            .is_none_or(|t| t.frame.size != (width, height) || t.frame.samples != samples)
         {
             *cache = Some(Targets::new(&self.device, (width, height), samples));
         }
@@ -202,11 +203,7 @@ impl Offscreen {
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         scene.update(&self.queue, model, data, camera, (width, height));
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        let (view, resolve) = match &targets.msaa {
-            Some(m) => (m, Some(&targets.resolved_view)),
-            None => (&targets.resolved_view, None),
-        };
-        scene.encode_pass(&mut encoder, view, resolve, &targets.depth, true);
+        targets.frame.encode(scene, &mut encoder, true);
         let size = wgpu::Extent3d {
             width,
             height,
@@ -215,7 +212,7 @@ impl Offscreen {
         if rgba.is_some() {
             encoder.copy_texture_to_buffer(
                 wgpu::TexelCopyTextureInfo {
-                    texture: &targets.resolved,
+                    texture: &targets.frame.resolved,
                     mip_level: 0,
                     origin: wgpu::Origin3d::ZERO,
                     aspect: wgpu::TextureAspect::All,
@@ -268,55 +265,23 @@ impl Offscreen {
     }
 }
 
-/// The textures of one frame size: MSAA colour (when sampling), the resolved sRGB frame, depth, and a readback
-/// buffer with rows padded to wgpu's 256-byte alignment.
+/// One frame size's textures ([`FrameTargets`]) and a readback buffer with rows padded to wgpu's 256-byte
+/// alignment.
 struct Targets {
-    size: (u32, u32),
-    samples: u32,
-    msaa: Option<wgpu::TextureView>,
-    resolved: wgpu::Texture,
-    resolved_view: wgpu::TextureView,
-    depth: wgpu::TextureView,
+    frame: FrameTargets,
     readback: wgpu::Buffer,
     padded_row: u32,
 }
 
 impl Targets {
     fn new(device: &wgpu::Device, (width, height): (u32, u32), samples: u32) -> Self {
-        let size = wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        };
-        let texture = |label, format, samples, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
-        let resolved = texture(
-            "frame",
+        let frame = FrameTargets::new(
+            device,
+            (width, height),
+            samples,
             COLOR_FORMAT,
-            1,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            wgpu::TextureUsages::COPY_SRC,
         );
-        let msaa = (samples > 1).then(|| {
-            texture(
-                "frame msaa",
-                COLOR_FORMAT,
-                samples,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-            )
-            .create_view(&Default::default())
-        });
-        let depth = texture("depth", DEPTH_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
-            .create_view(&Default::default());
         let padded_row = (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
@@ -325,12 +290,7 @@ impl Targets {
             mapped_at_creation: false,
         });
         Self {
-            size: (width, height),
-            samples,
-            msaa,
-            resolved_view: resolved.create_view(&Default::default()),
-            resolved,
-            depth,
+            frame,
             readback,
             padded_row,
         }
