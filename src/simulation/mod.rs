@@ -140,6 +140,9 @@ pub struct Simulation {
     pub perturbation: Option<Perturbation>,
     /// Whether `qfrc_applied` holds a perturbation's force (cleared once, when it ends).
     perturbing: bool,
+    /// Scratch point Jacobians (3×nv, translation and rotation) for the perturbation, so a drag allocates nothing
+    /// per step.
+    perturb_jac: (Vec<f64>, Vec<f64>),
 }
 
 /// The engine's model for a scenario: the embedded Baxter, or an MJCF file relative to the scenario's directory.
@@ -196,6 +199,7 @@ impl Simulation {
             divergence: None,
             perturbation: None,
             perturbing: false,
+            perturb_jac: (vec![0.0; 3 * model.nv], vec![0.0; 3 * model.nv]),
         };
         sim.sample_targets();
         Ok(sim)
@@ -256,9 +260,9 @@ impl Simulation {
         data.qfrc_applied.fill(0.0);
         let nv = model.nv;
         let anchor = pert.anchor_world(data);
-        let (mut jacp, mut jacr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
-        crate::dynamics::jacobian_point(model, data, pert.body, &anchor, &mut jacp, &mut jacr);
-        let v = crate::control::j_times(&jacp, &data.qvel);
+        let (jacp, jacr) = (&mut self.perturb_jac.0, &mut self.perturb_jac.1);
+        crate::dynamics::jacobian_point(model, data, pert.body, &anchor, jacp, jacr);
+        let v = crate::control::j_times(jacp, &data.qvel);
         let f = pert.stiffness_n_per_m * (pert.target_world_m - anchor) - pert.damping_n_s_per_m * v;
         if !f.iter().all(|x| x.is_finite()) {
             return;
