@@ -315,6 +315,7 @@ fn run_app(scenario: &str, meshes: Option<PathBuf>, offline: bool) -> anyhow::Re
             "Impedance Lab",
             options,
             Box::new(move |cc| {
+                impedance_lab::app::setup_context(&cc.egui_ctx);
                 let loader: impedance_lab::app::MeshLoader =
                     Box::new(move |model| load_meshes(model, meshes.as_deref(), offline));
                 Ok(Box::new(impedance_lab::app::ImpedanceLabApp::new(

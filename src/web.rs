@@ -11,8 +11,9 @@
 //! - `?bench[=STEPS]` first times the engine (as `impedance-lab bench` does natively) and the full simulation step,
 //!   printing steps/s to the console.
 //! - `window.__impedanceLab` tells the page (and the end-to-end test) what happened: `firstFrameMs` (from
-//!   navigation start), `timings`, `meshes`, `problems`, `bench`, and with `?e2e` also per-frame `hash`, `gains` and the
-//!   screen rectangles of the gain sliders (CSS pixels), so the test can drag a real slider.
+//!   navigation start), `timings`, `meshes`, `problems`, `bench`, and with `?e2e` also per-frame `hash`, `gains`,
+//!   `message` (the side panel's status line), the screen rectangles of the gain sliders and the centres of
+//!   the file buttons ([`E2E_BUTTONS`]; points), so the test can drag a real slider and click a real button.
 
 use crate::Model;
 use crate::app::{ImpedanceLabApp, MeshLoader};
@@ -85,6 +86,7 @@ impl WebHandle {
                 canvas,
                 eframe::WebOptions::default(),
                 Box::new(move |cc| {
+                    crate::app::setup_context(&cc.egui_ctx);
                     let mut app = ImpedanceLabApp::new(cc.wgpu_render_state.as_ref(), sim, loader);
                     let timings = serde_json::json!({
                         "startMs": start_ms,
@@ -283,7 +285,11 @@ fn bench(steps_text: &str) -> BenchResult {
     }
 }
 
-/// A gain slider's label text as it appears on screen (`right joint K`) and where egui painted it (points).
+/// The buttons whose centres `?e2e` publishes.
+pub const E2E_BUTTONS: [&str; 3] = ["Upload scenario…", "Export CSV", "Screenshot PNG"];
+
+/// A gain slider's label text as it appears on screen (`right joint K`), or a button of [`E2E_BUTTONS`], and
+/// where egui painted it (points).
 #[derive(Clone, Default)]
 struct LabelLocator {
     labels: Arc<Mutex<Vec<(String, egui::Rect, bool)>>>,
@@ -299,7 +305,7 @@ impl LabelLocator {
             }
             egui::Shape::Text(t) => {
                 let text = t.galley.text();
-                if text.ends_with(" K") || text.ends_with(" B") {
+                if text.ends_with(" K") || text.ends_with(" B") || E2E_BUTTONS.contains(&text) {
                     let rect = egui::Rect::from_min_size(t.pos, t.galley.size());
                     out.push((text.to_string(), rect, clip.contains_rect(rect)));
                 }
@@ -377,6 +383,7 @@ impl WebApp {
         });
         labels
             .iter()
+            .filter(|(text, _, _)| !E2E_BUTTONS.contains(&text.as_str()))
             .filter_map(|(text, label, visible)| {
                 let slider = widgets
                     .iter()
@@ -387,6 +394,25 @@ impl WebApp {
                     "visible": visible,
                     "x0": slider.min.x, "x1": slider.max.x, "y": slider.center().y,
                 }))
+            })
+            .collect()
+    }
+
+    /// The file buttons' label centres (points): clicking there clicks the button.
+    fn buttons(&self) -> serde_json::Map<String, serde_json::Value> {
+        let Some(locator) = &self.locator else {
+            return serde_json::Map::new();
+        };
+        let labels = locator.labels.lock().map(|l| l.clone()).unwrap_or_default();
+        labels
+            .iter()
+            .filter(|(text, _, _)| E2E_BUTTONS.contains(&text.as_str()))
+            .map(|(text, rect, visible)| {
+                let c = rect.center();
+                (
+                    text.clone(),
+                    serde_json::json!({ "x": c.x, "y": c.y, "visible": visible }),
+                )
             })
             .collect()
     }
@@ -430,6 +456,8 @@ impl WebApp {
         if self.locator.is_some() {
             state["gains"] = self.gains().into();
             state["sliders"] = self.sliders(ctx).into();
+            state["buttons"] = self.buttons().into();
+            state["message"] = self.app.message.clone().into();
         }
         let old = js_sys::Reflect::get(&window, &JsValue::from_str("__impedanceLab")).ok();
         let first_ms = old

@@ -21,11 +21,15 @@ fn harness(preset: &str) -> Harness<'static, ImpedanceLabApp> {
     let rs = render_state();
     let sim = Simulation::preset(preset).expect("preset");
     let app = ImpedanceLabApp::new(Some(&rs), sim, None);
-    Harness::builder()
+    // the shipped fonts from the first frame (the shells install them at creation); kittest panics on a glyph
+    // they lack, so every test here also checks that they cover the text it shows
+    let h = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
         .with_step_dt(1.0 / 60.0)
         .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs))
-        .build_ui_state(|ui, app: &mut ImpedanceLabApp| app.show(ui), app)
+        .build_ui_state(|ui, app: &mut ImpedanceLabApp| app.show(ui), app);
+    impedance_lab::app::setup_context(&h.ctx);
+    h
 }
 
 fn arm_index(app: &ImpedanceLabApp, name: &str) -> usize {
@@ -177,6 +181,18 @@ fn every_preset_loads_and_runs_in_the_app() {
 }
 
 #[test]
+fn every_plot_tab_draws_its_curves_with_the_shipped_fonts() {
+    // fig8: joint, position, orientation and operational-space terms, so every tab has curves
+    let mut h = harness("fig8");
+    h.run_steps(20);
+    for tab in impedance_lab::app::plots::PlotTab::ALL {
+        h.get_by_label(tab.title()).click();
+        h.run_steps(2);
+        assert_eq!(h.state().plot_state.tab, tab, "{} selected", tab.title());
+    }
+}
+
+#[test]
 fn a_diverging_run_pauses_with_a_banner_and_reset_restores_the_scenario() {
     let mut h = harness("fig3");
     h.run_steps(2);
@@ -252,7 +268,7 @@ fn ctrl_dragging_a_link_pulls_it_until_released() {
 fn csv_and_screenshot_exports_write_the_window_and_the_frame() {
     let dir = tempfile::tempdir().expect("temp dir");
     let mut h = harness("fig3");
-    h.state_mut().export_dir = dir.path().to_path_buf();
+    h.state_mut().exporter.dir = dir.path().to_path_buf();
     h.run_steps(6);
     h.state_mut().clock.paused = true;
     h.run_steps(1);
@@ -275,4 +291,108 @@ fn csv_and_screenshot_exports_write_the_window_and_the_frame() {
     let (w, hgt, rgba) = impedance_lab::render::read_png(&png).expect("the screenshot is written");
     assert_eq!((w, hgt), (1280, 800), "the whole window at 1 pixel per point");
     assert_eq!(rgba.len(), (w * hgt * 4) as usize);
+}
+
+/// A file dropped on the window, as egui-winit hands it over (a path the app reads).
+#[derive(Debug)]
+struct DroppedPath(std::path::PathBuf);
+
+impl egui::DroppedFile for DroppedPath {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+fn drop_file(h: &mut Harness<'static, ImpedanceLabApp>, path: &std::path::Path) {
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(DroppedPath(path.to_path_buf())));
+    h.run_steps(1);
+}
+
+#[test]
+fn a_dropped_scenario_file_replaces_the_run_and_a_bad_one_is_reported_without_stopping_it() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let preset = std::fs::read_to_string("assets/scenarios/fig3.toml").expect("fig3 preset");
+    let mine = preset.replacen("name = \"fig3\"", "name = \"my_circle\"", 1).replacen(
+        "stiffness = 500.0",
+        "stiffness = 640.0",
+        1,
+    );
+    let good = dir.path().join("my_circle.toml");
+    std::fs::write(&good, &mine).expect("write");
+    let mut h = harness("fig4");
+    h.run_steps(3);
+    drop_file(&mut h, &good);
+    let app = h.state();
+    assert_eq!(app.main_sim().scenario.name, "my_circle");
+    let right = arm_index(app, "right");
+    let k = app.main_sim().arms[right].controller.gains.position.stiffness;
+    assert_eq!(k, Matrix3::identity() * 640.0, "the file's right-arm stiffness");
+    assert!(
+        app.message.as_deref().is_some_and(|m| m.contains("my_circle.toml")),
+        "{:?}",
+        app.message
+    );
+
+    // a TOML error (line 8 has no value) names the file and the line; the run goes on
+    let bad = dir.path().join("broken.toml");
+    let lines: Vec<&str> = mine.lines().collect();
+    let broken = lines
+        .iter()
+        .enumerate()
+        .map(|(i, l)| if i == 7 { "duration =" } else { l })
+        .collect::<Vec<_>>();
+    std::fs::write(&bad, broken.join("\n")).expect("write");
+    let t_before = h.state().main_sim().time();
+    drop_file(&mut h, &bad);
+    h.run_steps(2);
+    let app = h.state();
+    let message = app.message.clone().unwrap_or_default();
+    assert!(
+        message.contains("broken.toml") && message.contains("line 8"),
+        "{message}"
+    );
+    assert_eq!(app.main_sim().scenario.name, "my_circle", "the loaded run stays");
+    assert!(app.main_sim().time() > t_before, "and keeps running");
+
+    // a scenario that names an unknown site is refused with the field
+    let unknown = dir.path().join("unknown_site.toml");
+    std::fs::write(
+        &unknown,
+        mine.replacen("site = \"right_ee\"", "site = \"right_nose\"", 1),
+    )
+    .expect("write");
+    drop_file(&mut h, &unknown);
+    let message = h.state().message.clone().unwrap_or_default();
+    assert!(
+        message.contains("unknown_site.toml") && message.contains("right_nose"),
+        "{message}"
+    );
+}
+
+#[test]
+fn the_open_file_field_loads_a_scenario_from_its_path() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("opened.toml");
+    let preset = std::fs::read_to_string("assets/scenarios/fig3.toml").expect("fig3 preset");
+    std::fs::write(&path, preset.replacen("name = \"fig3\"", "name = \"opened\"", 1)).expect("write");
+    let mut h = harness("fig4");
+    h.get_by_label("Open file").click();
+    h.run_steps(1);
+    assert!(
+        h.state().message.as_deref().is_some_and(|m| !m.is_empty()),
+        "an empty path is reported"
+    );
+    h.get_by_role(egui::accesskit::Role::TextInput).click();
+    h.run_steps(1);
+    h.get_by_role(egui::accesskit::Role::TextInput)
+        .type_text(&path.display().to_string());
+    h.run_steps(1);
+    h.get_by_label("Open file").click();
+    h.run_steps(1);
+    assert_eq!(h.state().main_sim().scenario.name, "opened", "{:?}", h.state().message);
 }

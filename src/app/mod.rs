@@ -8,10 +8,12 @@
 //! - [`viewport`]: the renderer drawing into the view's texture;
 //! - [`gizmo`]: dragging the virtual target p0;
 //! - [`controls`], [`plots`]: the panels;
-//! - [`share`]: the view as a URL fragment (the browser's shareable link).
+//! - [`share`]: the view as a URL fragment (the browser's shareable link);
+//! - [`files`]: scenario files in (open, drop, upload), CSV and PNG out (files or downloads).
 
 pub mod clock;
 pub mod controls;
+pub mod files;
 pub mod gizmo;
 pub mod history;
 pub mod plots;
@@ -114,9 +116,10 @@ pub struct ImpedanceLabApp {
     pub arm_ui: Vec<controls::ArmUi>,
     /// The last status or error line (shown in the side panel).
     pub message: Option<String>,
-    /// Where "Export CSV" and "Screenshot PNG" write (the current directory by default).
-    #[cfg(not(target_arch = "wasm32"))]
-    pub export_dir: std::path::PathBuf,
+    /// Where "Export CSV" and "Screenshot PNG" go (a directory on the desktop, downloads in the browser).
+    pub exporter: files::Exporter,
+    /// Scenario files that arrived (dropped, uploaded) and load on the next frame.
+    pub inbox: files::Inbox,
     /// Where the 3-D view was drawn last frame (egui points): for tests that aim at the gizmo.
     pub last_view_rect: Option<egui::Rect>,
     render_state: Option<egui_wgpu::RenderState>,
@@ -128,9 +131,8 @@ pub struct ImpedanceLabApp {
     open_path: String,
     screenshot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     was_diverged: bool,
-    /// The dark theme is set on the first frame: the labels drawn over the 3-D view are light-on-dark, and a
-    /// browser in light mode would otherwise make them unreadable.
-    theme_set: bool,
+    /// [`setup_context`] ran (on the first frame, unless the shell ran it at creation).
+    context_set: bool,
     /// Simulated seconds per wall-clock second over the last frames (exponential average, time constant ~1 s).
     real_time_factor: f64,
 }
@@ -157,8 +159,8 @@ impl ImpedanceLabApp {
             arm_ui: Vec::new(),
             message: None,
             last_view_rect: None,
-            #[cfg(not(target_arch = "wasm32"))]
-            export_dir: std::path::PathBuf::from("."),
+            exporter: files::Exporter::default(),
+            inbox: files::Inbox::default(),
             render_state: render_state.cloned(),
             view: None,
             view_error: None,
@@ -166,7 +168,7 @@ impl ImpedanceLabApp {
             open_path: String::new(),
             screenshot: Arc::new(Mutex::new(None)),
             was_diverged: false,
-            theme_set: false,
+            context_set: false,
             real_time_factor: 0.0,
         };
         app.load(sim);
@@ -256,9 +258,9 @@ impl ImpedanceLabApp {
         if ctx.current_pass_index() > 0 {
             return;
         }
-        if !self.theme_set {
-            ctx.set_theme(egui::Theme::Dark);
-            self.theme_set = true;
+        if !self.context_set {
+            setup_context(ctx);
+            self.context_set = true;
         }
         if !ctx.egui_wants_keyboard_input() {
             let (space, right, back) = ctx.input(|i| {
@@ -277,6 +279,13 @@ impl ImpedanceLabApp {
             if back {
                 self.reset();
             }
+        }
+        // scenario files dropped on the window or uploaded: the last one that loads wins
+        for file in ctx.input_mut(|i| std::mem::take(&mut i.raw.dropped_files)) {
+            files::receive_dropped(file, &self.inbox, ctx);
+        }
+        for file in self.inbox.take() {
+            self.open_incoming(file);
         }
         // the measured frame time while repainting continuously; a prediction after an idle gap (paused)
         let dt = ctx.input(|i| i.stable_dt) as f64;
@@ -331,12 +340,23 @@ impl ImpedanceLabApp {
         ui.horizontal(|ui| {
             ui.add(egui::TextEdit::singleline(&mut self.open_path).hint_text("scenario.toml"));
             if ui.button("Open file").clicked() {
-                match open_scenario_file(&self.open_path) {
-                    Ok(sim) => self.load(sim),
-                    Err(e) => self.message = Some(e),
+                if self.open_path.trim().is_empty() {
+                    self.message = Some("Open file: type a scenario file's path first".into());
+                } else {
+                    let file = files::Incoming::read(std::path::Path::new(self.open_path.trim()));
+                    self.open_incoming(file);
                 }
             }
         });
+        #[cfg(target_arch = "wasm32")]
+        ui.horizontal(|ui| {
+            if ui.button("Upload scenario…").clicked()
+                && let Err(e) = files::pick_scenario(self.inbox.clone(), ui.ctx().clone())
+            {
+                self.message = Some(format!("upload: {e}"));
+            }
+        });
+        ui.weak("or drop a scenario .toml on the window");
         ui.horizontal(|ui| {
             if ui.button("Reset").clicked() {
                 self.reset();
@@ -394,7 +414,6 @@ impl ImpedanceLabApp {
             controls::arm_controls(ui, &mut self.runs[0].sim, i, &mut self.arm_ui[i], &mut self.message);
         }
         ui.separator();
-        #[cfg(not(target_arch = "wasm32"))]
         ui.horizontal(|ui| {
             if ui.button("Export CSV").clicked() {
                 self.message = Some(self.export_csv());
@@ -413,44 +432,48 @@ impl ImpedanceLabApp {
         }
     }
 
-    /// The recorded window as `trajectory.csv`-style CSV in the current directory; returns the status line.
-    #[cfg(not(target_arch = "wasm32"))]
+    /// Loads a scenario file that arrived (opened by path, dropped, uploaded); what went wrong, naming the file
+    /// and the line or field, goes to the message line and the current run continues.
+    pub fn open_incoming(&mut self, file: files::Incoming) {
+        match simulation_from_file(&file) {
+            Ok(sim) => {
+                self.load(sim);
+                self.message = Some(format!("opened {}", file.name));
+            }
+            Err(e) => self.message = Some(e),
+        }
+    }
+
+    /// Exports' file names: the scenario and the simulated time, e.g. `impedance-lab-fig3-t1.250.csv`.
+    fn export_name(&self, extension: &str) -> String {
+        let sim = &self.runs[0].sim;
+        format!("impedance-lab-{}-t{:.3}.{extension}", sim.scenario.name, sim.time())
+    }
+
+    /// The recorded window as `trajectory.csv`-style CSV (a file in the export directory on the desktop, a
+    /// download in the browser); returns the status line.
     pub fn export_csv(&self) -> String {
         let run = &self.runs[0];
-        let path = self.export_dir.join(format!(
-            "impedance-lab-{}-t{:.3}.csv",
-            run.sim.scenario.name,
-            run.sim.time()
-        ));
-        let result = std::fs::File::create(&path).and_then(|f| {
-            let mut w = std::io::BufWriter::new(f);
-            run.history.write_csv(&mut w)?;
-            std::io::Write::flush(&mut w)
-        });
-        match result {
-            Ok(()) => format!("CSV ({} rows) written to {}", run.history.len(), path.display()),
-            Err(e) => format!("writing {}: {e}", path.display()),
+        let mut bytes = Vec::new();
+        if let Err(e) = run.history.write_csv(&mut bytes) {
+            return format!("CSV: {e}");
+        }
+        let name = self.export_name("csv");
+        match self.exporter.save(&name, "text/csv", &bytes) {
+            Ok(status) => format!("CSV ({} rows) {status}", run.history.len()),
+            Err(e) => format!("CSV: {e}"),
         }
     }
 
     fn save_pending_screenshot(&mut self) {
         let image = self.screenshot.lock().ok().and_then(|mut s| s.take());
-        #[cfg(not(target_arch = "wasm32"))]
         if let Some(image) = image {
-            let path = self.export_dir.join(format!(
-                "impedance-lab-{}-t{:.3}.png",
-                self.runs[0].sim.scenario.name,
-                self.runs[0].sim.time()
-            ));
-            let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-            let [w, h] = image.size;
-            self.message = Some(match crate::render::write_png(&path, w as u32, h as u32, &rgba) {
-                Ok(()) => format!("screenshot written to {}", path.display()),
+            let name = self.export_name("png");
+            self.message = Some(match self.exporter.save_png(&name, &image) {
+                Ok(status) => format!("screenshot {status}"),
                 Err(e) => format!("screenshot: {e}"),
             });
         }
-        #[cfg(target_arch = "wasm32")]
-        drop(image);
     }
 
     fn view_panel(&mut self, ui: &mut egui::Ui) {
@@ -598,6 +621,14 @@ impl ImpedanceLabApp {
                     );
                 });
         }
+        if ui.input(|i| !i.raw.hovered_files.is_empty()) {
+            egui::Frame::new()
+                .fill(egui::Color32::from_rgba_unmultiplied(20, 60, 120, 220))
+                .inner_margin(6.0)
+                .show(&mut overlay, |ui| {
+                    ui.colored_label(egui::Color32::WHITE, "Drop a scenario .toml to open it");
+                });
+        }
     }
 }
 
@@ -676,13 +707,50 @@ impl ImpedanceLabApp {
     }
 }
 
-/// A scenario file from the desktop's file field, or why not.
-#[cfg(not(target_arch = "wasm32"))]
-fn open_scenario_file(path: &str) -> Result<Simulation, String> {
-    let path = std::path::Path::new(path.trim());
-    let scenario = crate::scenario::Scenario::from_file(path).map_err(|e| e.to_string())?;
-    let base = path.parent().unwrap_or(std::path::Path::new("."));
-    Simulation::new(scenario, &path.display().to_string(), base).map_err(|e| e.to_string())
+/// The app's fonts: egui's Ubuntu Light for all text (monospace included) and egui's icon font. egui's default
+/// set adds Hack for monospace, which the app does not use: leaving it out keeps 309 kB out of the browser's
+/// `.wasm` (the wasm build has no `default_fonts`). The kittest harness panics on a glyph these fonts lack, so
+/// the tests that drive the app check that they cover its text.
+pub fn font_definitions() -> egui::FontDefinitions {
+    let mut fonts = egui::FontDefinitions::empty();
+    fonts.font_data.insert(
+        "Ubuntu-Light".into(),
+        Arc::new(egui::FontData::from_static(epaint_default_fonts::UBUNTU_LIGHT)),
+    );
+    // as egui's own definitions tweak it
+    let icons = egui::FontData::from_static(epaint_default_fonts::EGUI_ICONS).tweak(egui::FontTweak {
+        scale: 0.90,
+        ..Default::default()
+    });
+    fonts.font_data.insert("egui-icons".into(), Arc::new(icons));
+    for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
+        fonts
+            .families
+            .insert(family, vec!["Ubuntu-Light".into(), "egui-icons".into()]);
+    }
+    fonts
+}
+
+/// What the app needs of its egui context: [`font_definitions`] and the dark theme (the labels drawn over the 3-D
+/// view are light on dark; a browser in light mode would make them unreadable). The shells call it at creation
+/// so the first frame has the fonts; the app calls it on its first frame in any case.
+pub fn setup_context(ctx: &egui::Context) {
+    ctx.set_fonts(font_definitions());
+    ctx.set_theme(egui::Theme::Dark);
+}
+
+/// The simulation of a scenario file that arrived, or why not (naming the file, and the line or field).
+fn simulation_from_file(file: &files::Incoming) -> Result<Simulation, String> {
+    let text = file.text.as_deref().map_err(|e| e.to_string())?;
+    let scenario = crate::scenario::Scenario::from_toml(text, &file.name).map_err(|e| e.to_string())?;
+    if cfg!(target_arch = "wasm32") && scenario.model != "baxter" {
+        return Err(format!(
+            "{}: model = \"{}\": the browser has only the embedded Baxter model (model = \"baxter\")",
+            file.name, scenario.model
+        ));
+    }
+    let base = file.dir.clone().unwrap_or_else(|| std::path::PathBuf::from("."));
+    Simulation::new(scenario, &file.name, &base).map_err(|e| e.to_string())
 }
 
 impl eframe::App for ImpedanceLabApp {

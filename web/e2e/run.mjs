@@ -1,8 +1,10 @@
 // Browser end-to-end test of web/dist/ in headless Debian Chromium (playwright-core; no browser is downloaded).
 // Invariants it pins: the page loads from a local server and draws its first frame; the canvas shows the robot
 // (a loose comparison with golden.png); the URL fragment sets the scenario and gains and reports bad keys; a gain
-// slider dragged with the real mouse changes the gain in the simulation and in the fragment; no console error; no
-// request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
+// slider dragged with the real mouse changes the gain in the simulation and in the fragment; "Export CSV" and
+// "Screenshot PNG" download the plotted window (trajectory.csv's columns) and the window's pixels; a scenario
+// uploaded through the file chooser replaces the run, and a broken one is reported by file and line while the run
+// goes on; no console error; no request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
 //
 //   node web/e2e/run.mjs            (web/e2e.sh builds web/dist first)
 //   UPDATE_GOLDEN=1 node ...        rewrites golden.png from this run
@@ -99,6 +101,24 @@ async function open(url) {
   });
   await page.goto(origin + url, { waitUntil: "load" });
   return { context, page, log };
+}
+
+const repo = path.resolve(here, "..", "..");
+
+/** Clicks one of the app's published buttons (scrolling the side panel until it is on screen). */
+async function clickButton(page, label) {
+  for (let i = 0; i < 30; i++) {
+    const state = await lab(page);
+    const b = state.buttons?.[label];
+    if (b?.visible) {
+      await page.mouse.click(b.x * state.cssPerPoint, b.y * state.cssPerPoint);
+      return;
+    }
+    await page.mouse.move(150, 400);
+    await page.mouse.wheel(0, b && b.y * state.cssPerPoint < 400 ? -200 : 200);
+    await page.waitForTimeout(150);
+  }
+  throw new Error(`the "${label}" button never came on screen: ${JSON.stringify((await lab(page)).buttons)}`);
 }
 
 const lab = (page) => page.evaluate(() => window.__impedanceLab ?? null);
@@ -258,12 +278,55 @@ try {
       fs.writeFileSync(path.join(outDir, "after-drag.png"), await page.screenshot());
     }
   }
+
+  // ---- 5. downloads: the plotted window as CSV, the window as PNG ---------------------------------------------------
+  const [csvDownload] = await Promise.all([page.waitForEvent("download", { timeout: 10000 }), clickButton(page, "Export CSV")]);
+  const csvText = fs.readFileSync(await csvDownload.path(), "utf8");
+  const csvLines = csvText.trim().split("\n");
+  const header = csvLines[0].split(",");
+  console.log(`CSV download ${csvDownload.suggestedFilename()}: ${csvLines.length - 1} rows × ${header.length} columns`);
+  check(/^impedance-lab-fig3-t[0-9.]+\.csv$/.test(csvDownload.suggestedFilename()), `the CSV's name (${csvDownload.suggestedFilename()})`);
+  check(header[0] === "t" && header.includes("p0.right_ee.x") && header.includes("tau_term.right.position.right_s0"), `trajectory.csv's columns (${header.slice(0, 4).join(",")}…)`);
+  check(csvLines.length > 10 && csvLines.slice(1).every((l) => l.split(",").length === header.length && l.split(",").every((v) => Number.isFinite(Number(v)))), "every CSV row is complete and numeric");
+  const [pngDownload] = await Promise.all([page.waitForEvent("download", { timeout: 10000 }), clickButton(page, "Screenshot PNG")]);
+  const pngBytes = fs.readFileSync(await pngDownload.path());
+  const [pngW, pngH] = [pngBytes.readUInt32BE(16), pngBytes.readUInt32BE(20)];
+  check(pngBytes.subarray(1, 4).toString() === "PNG" && pngW === viewport.width && pngH === viewport.height, `the screenshot is a ${viewport.width}×${viewport.height} PNG (${pngW}×${pngH})`);
+  fs.writeFileSync(path.join(outDir, "downloaded-screenshot.png"), pngBytes);
+  const pngSd = await spread(pngBytes, view);
+  check(pngSd > 8, `the downloaded screenshot shows the 3-D view (grey-level SD ${pngSd.toFixed(1)})`);
+
+  // ---- 6. upload a scenario through the file chooser ----------------------------------------------------------------
+  const preset = fs.readFileSync(path.join(repo, "assets", "scenarios", "fig3.toml"), "utf8");
+  const mine = preset.replace('name = "fig3"', 'name = "my_circle"').replace("stiffness = 500.0", "stiffness = 640.0");
+  const upload = async (name, text) => {
+    const [chooser] = await Promise.all([page.waitForEvent("filechooser", { timeout: 10000 }), clickButton(page, "Upload scenario…")]);
+    await chooser.setFiles({ name, mimeType: "text/plain", buffer: Buffer.from(text) });
+  };
+  await upload("my_circle.toml", mine);
+  const uploaded = await waitLab(page, (s) => s.scenario === "my_circle", "the uploaded scenario", 10000).catch((e) => e);
+  check(!(uploaded instanceof Error), "the uploaded scenario replaces the run");
+  if (!(uploaded instanceof Error)) {
+    check(uploaded.gains["right.position.k"] === 640, `its right.position.k = 640 (${uploaded.gains["right.position.k"]})`);
+    check(uploaded.message?.includes("my_circle.toml"), `the status line names the file (${uploaded.message})`);
+    const broken = mine.split("\n").map((l, i) => (i === 7 ? "duration =" : l)).join("\n");
+    const t0 = uploaded.timeS;
+    await upload("broken.toml", broken);
+    const refused = await waitLab(page, (s) => s.message?.includes("broken.toml"), "the broken upload's message", 10000).catch((e) => e);
+    check(!(refused instanceof Error) && refused.message.includes("line 8"), `a broken upload is reported by file and line (${refused.message ?? refused})`);
+    if (!(refused instanceof Error)) {
+      await page.waitForTimeout(300);
+      const later = await lab(page);
+      check(later.scenario === "my_circle" && later.timeS > t0, `the run goes on (${later.scenario}, t ${t0.toFixed(2)} → ${later.timeS.toFixed(2)} s)`);
+    }
+  }
+
   check(log.errors.length === 0, `no console errors (${JSON.stringify(log.errors)})`);
   check(log.foreign.length === 0, `no request outside ${origin} (${JSON.stringify(log.foreign)})`);
   if (failures.length) console.log(log.console.slice(-30).join("\n"));
   await context.close();
 
-  // ---- 5. ?bench: steps/s in wasm ----------------------------------------------------------------------------------
+  // ---- 7. ?bench: steps/s in wasm ----------------------------------------------------------------------------------
   const b = await open("/?bench=100000");
   current = b.log;
   const bench = (await waitLab(b.page, (s) => s.bench, "the bench figures", 120000)).bench;
