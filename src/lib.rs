@@ -7,25 +7,22 @@
 //! summary) → headless output ([`output`], [`plot`]) and the wgpu renderer ([`render`]), shown live by the
 //! interactive [`app`].
 
+//!
+//! The core — [`model`], [`mjcf`], [`dynamics`], [`sim`], [`control`], [`trajectory`], [`scenario`],
+//! [`simulation`] — is the `impedance-core` crate (optimised for speed in the browser build while the rest is
+//! optimised for size), re-exported here under the same paths.
+
+pub use impedance_core::{Model, control, dynamics, mjcf, model, scenario, sim, simulation, trajectory};
+
 pub mod app;
-pub mod control;
-pub mod dynamics;
 pub mod meshes;
-pub mod mjcf;
-pub mod model;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod output;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod plot;
 pub mod render;
-pub mod scenario;
-pub mod sim;
-pub mod simulation;
-pub mod trajectory;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
 #[cfg(feature = "mujoco")]
 pub mod mujoco;
-
-pub use model::Model;

@@ -1,5 +1,5 @@
 //! The simulation interface shared by our engine ([`crate::dynamics::Engine`]) and the optional MuJoCo backend
-//! (`crate::mujoco::MujocoSim`, feature `mujoco`), so tests and benchmarks drive both the same way.
+//! (`impedance_lab::mujoco::MujocoSim`, feature `mujoco` of the app crate), so tests and benchmarks drive both the same way.
 //!
 //! Conventions (MuJoCo's): matrices are row-major `&[f64]`; a site/body Jacobian is 3×nv (linear, `jacp`) and
 //! 3×nv (angular, `jacr`) in the world frame; rotation matrices are 3×3 row-major (`xmat`).

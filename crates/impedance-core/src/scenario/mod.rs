@@ -10,31 +10,34 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The embedded default model: Impedance Lab's Baxter MJCF.
-pub const BAXTER_XML: &str = include_str!("../../assets/baxter/baxter.xml");
+pub const BAXTER_XML: &str = include_str!("../../../../assets/baxter/baxter.xml");
 
 /// The presets, embedded so the binary (and the browser build) carries them: (file name, text).
 pub const PRESETS: &[(&str, &str)] = &[
-    ("fig2.toml", include_str!("../../assets/scenarios/fig2.toml")),
-    ("fig3.toml", include_str!("../../assets/scenarios/fig3.toml")),
-    ("fig4.toml", include_str!("../../assets/scenarios/fig4.toml")),
-    ("fig6.toml", include_str!("../../assets/scenarios/fig6.toml")),
+    ("fig2.toml", include_str!("../../../../assets/scenarios/fig2.toml")),
+    ("fig3.toml", include_str!("../../../../assets/scenarios/fig3.toml")),
+    ("fig4.toml", include_str!("../../../../assets/scenarios/fig4.toml")),
+    ("fig6.toml", include_str!("../../../../assets/scenarios/fig6.toml")),
     (
         "fig6_swapped.toml",
-        include_str!("../../assets/scenarios/fig6_swapped.toml"),
+        include_str!("../../../../assets/scenarios/fig6_swapped.toml"),
     ),
-    ("fig7_osc.toml", include_str!("../../assets/scenarios/fig7_osc.toml")),
+    (
+        "fig7_osc.toml",
+        include_str!("../../../../assets/scenarios/fig7_osc.toml"),
+    ),
     (
         "fig7_impedance.toml",
-        include_str!("../../assets/scenarios/fig7_impedance.toml"),
+        include_str!("../../../../assets/scenarios/fig7_impedance.toml"),
     ),
     (
         "fig7_impedance_swapped.toml",
-        include_str!("../../assets/scenarios/fig7_impedance_swapped.toml"),
+        include_str!("../../../../assets/scenarios/fig7_impedance_swapped.toml"),
     ),
-    ("fig8.toml", include_str!("../../assets/scenarios/fig8.toml")),
+    ("fig8.toml", include_str!("../../../../assets/scenarios/fig8.toml")),
     (
         "fig8_task_only.toml",
-        include_str!("../../assets/scenarios/fig8_task_only.toml"),
+        include_str!("../../../../assets/scenarios/fig8_task_only.toml"),
     ),
 ];
 
