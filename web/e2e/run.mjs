@@ -4,7 +4,7 @@
 // slider dragged with the real mouse changes the gain in the simulation and in the fragment; "Export CSV" and
 // "Screenshot PNG" download the plotted window (trajectory.csv's columns) and the window's pixels; a scenario
 // uploaded through the file chooser replaces the run, and a broken one is reported by file and line while the run
-// goes on; no console error; no request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
+// goes on; the .wasm is at most 6 MB; no console error; no request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
 //
 //   node web/e2e/run.mjs            (web/e2e.sh builds web/dist first)
 //   UPDATE_GOLDEN=1 node ...        rewrites golden.png from this run
@@ -199,6 +199,11 @@ async function spread(png, rect) {
   await context.close();
   return sd;
 }
+
+// ---- 0. the size budget of the issue: the .wasm (after wasm-opt) at most 6 MB ----------------------------------------
+// (deterministic for a toolchain: web/build.sh's profile keeps the core at opt-level 3 and the rest at "s")
+const wasmBytes = fs.statSync(path.join(dist, "impedance_lab_bg.wasm")).size;
+check(wasmBytes <= 6_000_000, `impedance_lab_bg.wasm is ${(wasmBytes / 1e6).toFixed(2)} MB ≤ 6 MB`);
 
 let exitCode = 0;
 let current = null; // the log of the page under test, printed when something throws
