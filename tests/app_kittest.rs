@@ -166,6 +166,30 @@ fn the_main_view_matches_its_snapshot() {
 }
 
 #[test]
+fn the_ghost_view_matches_its_snapshot() {
+    // a ghost made at 0.1 s keeps K = 500 N/m; the main run's right arm softened to 60 N/m lags its circle
+    let mut h = harness("fig3");
+    h.state_mut().clock.paused = true;
+    h.state_mut().runs[0].advance(100);
+    h.state_mut().start_ghost();
+    let right = arm_index(h.state(), "right");
+    h.state_mut().runs[0].sim.arms[right]
+        .controller
+        .gains
+        .position
+        .stiffness = Matrix3::identity() * 60.0;
+    h.state_mut().selected_arm = right;
+    h.state_mut().plot_state.tab = impedance_lab::app::plots::PlotTab::Position;
+    for run in &mut h.state_mut().runs {
+        run.advance(700);
+    }
+    h.run_steps(3);
+    // the tolerance of the main view's snapshot (above)
+    let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(5120);
+    h.snapshot_options("app_ghost_view", &options);
+}
+
+#[test]
 fn every_preset_loads_and_runs_in_the_app() {
     for (file, _) in impedance_lab::scenario::PRESETS {
         let name = file.trim_end_matches(".toml");
@@ -395,4 +419,47 @@ fn the_open_file_field_loads_a_scenario_from_its_path() {
     h.get_by_label("Open file").click();
     h.run_steps(1);
     assert_eq!(h.state().main_sim().scenario.name, "opened", "{:?}", h.state().message);
+}
+
+#[test]
+fn a_ghost_keeps_its_settings_beside_the_changed_run_and_restarts_with_reset() {
+    let mut h = harness("fig3");
+    h.run_steps(10);
+    let right = arm_index(h.state(), "right");
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "right position K")
+        .set_value_accesskit(2000.0);
+    h.run_steps(1);
+    h.get_by_label("Ghost from here").click();
+    h.run_steps(1);
+    assert!(h.state().ghost_sim().is_some(), "a ghost runs");
+    // the main run goes back to the file's gains; the ghost keeps K = 2000
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "right position K")
+        .set_value_accesskit(200.0);
+    h.run_steps(30);
+    let k = |sim: &Simulation| sim.arms[right].controller.gains.position.stiffness[(0, 0)];
+    let app = h.state();
+    let ghost = app.ghost_sim().expect("ghost");
+    assert!((k(app.main_sim()) - 200.0).abs() < 1e-6, "main K {}", k(app.main_sim()));
+    assert!((k(ghost) - 2000.0).abs() < 1e-6, "ghost K {}", k(ghost));
+    assert_eq!(ghost.time(), app.main_sim().time(), "the two step together");
+    let gap_m =
+        (app.main_sim().arms[right].controller.diagnostics.p - ghost.arms[right].controller.diagnostics.p).norm();
+    assert!(gap_m > 1e-3, "a 10× stiffer hand tracks differently: {gap_m} m apart");
+    assert_eq!(
+        app.runs[1].history.len(),
+        app.runs[0].history.len(),
+        "the ghost's window spans the main one's"
+    );
+
+    // Reset: both from the scenario's start, the ghost still with its K
+    h.key_press(egui::Key::Backspace);
+    h.run_steps(1);
+    let app = h.state();
+    let ghost = app.ghost_sim().expect("the ghost survives a reset");
+    assert!(app.main_sim().time() < 0.05 && ghost.time() == app.main_sim().time());
+    assert!((k(ghost) - 2000.0).abs() < 1e-6 && (k(app.main_sim()) - 500.0).abs() < 1e-6);
+
+    h.get_by_label("Remove ghost").click();
+    h.run_steps(1);
+    assert!(h.state().ghost_sim().is_none());
 }

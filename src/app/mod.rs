@@ -7,6 +7,7 @@
 //! - [`history`]: the plots' bounded ring of recorder rows, CSV export;
 //! - [`viewport`]: the renderer drawing into the view's texture;
 //! - [`gizmo`]: dragging the virtual target p0;
+//! - a ghost: `runs[1]`, a copy of the main run that keeps its settings ([`ImpedanceLabApp::start_ghost`]);
 //! - [`controls`], [`plots`]: the panels;
 //! - [`share`]: the view as a URL fragment (the browser's shareable link);
 //! - [`files`]: scenario files in (open, drop, upload), CSV and PNG out (files or downloads).
@@ -208,12 +209,9 @@ impl ImpedanceLabApp {
         } else {
             self.view_error = Some("3-D view unavailable: no wgpu render state".into());
         }
-        let slot = SimSlot::new(sim);
-        if self.runs.is_empty() {
-            self.runs.push(slot);
-        } else {
-            self.runs[0] = slot;
-        }
+        // a new scenario: no ghost (it compared settings of the old one)
+        self.runs.clear();
+        self.runs.push(SimSlot::new(sim));
         self.was_diverged = false;
     }
 
@@ -221,9 +219,33 @@ impl ImpedanceLabApp {
         &self.runs[0].sim
     }
 
+    /// The comparison run, if any.
+    pub fn ghost_sim(&self) -> Option<&Simulation> {
+        self.runs.get(1).map(|g| &g.sim)
+    }
+
+    /// Starts a ghost: a copy of the main run as it is now (state, gains, terms, targets), stepping beside it;
+    /// what is changed afterwards changes the main run only, so the two show what the change does. Replaces an
+    /// earlier ghost.
+    pub fn start_ghost(&mut self) {
+        let mut ghost = SimSlot::new(self.runs[0].sim.clone());
+        ghost.history = self.runs[0].history.clone();
+        self.runs.truncate(1);
+        self.runs.push(ghost);
+    }
+
+    pub fn remove_ghost(&mut self) {
+        self.runs.truncate(1);
+    }
+
+    /// Back to the scenario's start: the main run as loaded; a ghost from the same start, keeping its settings.
     pub fn reset(&mut self) {
-        for run in &mut self.runs {
-            run.reset();
+        let (main, ghosts) = self.runs.split_at_mut(1);
+        main[0].reset();
+        for ghost in ghosts {
+            let mut sim = main[0].initial.clone();
+            copy_settings(&ghost.sim, &mut sim);
+            *ghost = SimSlot::new(sim);
         }
         self.gizmo = TranslateGizmo::default();
         self.rotate_gizmo = gizmo::RotateGizmo::default();
@@ -309,7 +331,15 @@ impl ImpedanceLabApp {
             .default_size(240.0)
             .show(ui, |ui| {
                 let run = &self.runs[0];
-                plots::plots(ui, &mut self.plot_state, &run.sim, &run.history, self.selected_arm);
+                let ghost = self.runs.get(1).map(|g| &g.history);
+                plots::plots(
+                    ui,
+                    &mut self.plot_state,
+                    &run.sim,
+                    &run.history,
+                    ghost,
+                    self.selected_arm,
+                );
             });
         egui::CentralPanel::no_frame().show(ui, |ui| self.view_panel(ui));
         if !self.clock.paused {
@@ -381,20 +411,20 @@ impl ImpedanceLabApp {
         {
             self.clock.set_speed(speed);
         }
-        let sim = &self.runs[0].sim;
         ui.label(format!(
             "t = {:.3} s{}",
-            sim.time(),
+            self.runs[0].sim.time(),
             if self.clock.paused {
                 " (paused)".to_string()
             } else {
                 format!(", ×{:.2} real time", self.real_time_factor)
             }
         ));
+        self.ghost_controls(ui);
         ui.label("keys: Space pause, Right arrow step, Backspace reset");
         ui.label("view: drag orbit, right/middle-drag pan, wheel zoom, Ctrl+drag pull a link");
         ui.separator();
-        let names: Vec<String> = sim.arms.iter().map(|a| a.name().to_string()).collect();
+        let names: Vec<String> = self.runs[0].sim.arms.iter().map(|a| a.name().to_string()).collect();
         ui.horizontal(|ui| {
             ui.label("gizmo arm");
             for (i, n) in names.iter().enumerate() {
@@ -430,6 +460,37 @@ impl ImpedanceLabApp {
         if let Some(m) = &self.message {
             ui.label(m.as_str());
         }
+    }
+
+    /// "Ghost from here" / "Remove ghost", and how far the two end-effectors are apart.
+    fn ghost_controls(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| match self.runs.len() {
+            1 => {
+                if ui
+                    .button("Ghost from here")
+                    .on_hover_text(
+                        "copy the run as it is now into a translucent ghost that keeps these settings; \
+                         then change gains or terms and compare (plots: dashed)",
+                    )
+                    .clicked()
+                {
+                    self.start_ghost();
+                }
+            }
+            _ => {
+                if ui.button("Remove ghost").clicked() {
+                    self.remove_ghost();
+                    return;
+                }
+                let (main, ghost) = (&self.runs[0].sim, &self.runs[1].sim);
+                if let (Some(a), Some(b)) = (main.arms.get(self.selected_arm), ghost.arms.get(self.selected_arm)) {
+                    let gap_mm = 1e3 * (a.controller.diagnostics.p - b.controller.diagnostics.p).norm();
+                    if gap_mm.is_finite() {
+                        ui.label(format!("{} hand vs ghost: {gap_mm:.1} mm", a.name()));
+                    }
+                }
+            }
+        });
     }
 
     /// Loads a scenario file that arrived (opened by path, dropped, uploaded); what went wrong, naming the file
@@ -485,21 +546,19 @@ impl ImpedanceLabApp {
             (rect.width() * ppp).round().max(1.0) as u32,
             (rect.height() * ppp).round().max(1.0) as u32,
         );
-        {
-            let sim = &mut self.runs[0].sim;
-            crate::dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
+        for run in &mut self.runs {
+            crate::dynamics::forward_kinematics(&run.sim.engine.model, &mut run.sim.engine.data);
         }
         if let (Some(view), Some(rs)) = (&mut self.view, &self.render_state) {
-            let run = &mut self.runs[0];
+            let (main, ghosts) = self.runs.split_at_mut(1);
+            let run = &mut main[0];
             let overlays = run.overlays.build(&run.sim, &self.camera, size_px.1 as f32);
-            view.render(
-                rs,
-                &run.sim.engine.model,
-                &run.sim.engine.data,
-                &self.camera,
-                size_px,
-                overlays,
-            );
+            let shown = viewport::Shown {
+                model: &run.sim.engine.model,
+                data: &run.sim.engine.data,
+                ghost: ghosts.first().map(|g| &g.sim.engine.data),
+            };
+            view.render(rs, shown, &self.camera, size_px, overlays);
         }
         let painter = ui.painter_at(rect);
         match self.view.as_ref().and_then(|v| v.texture()) {
@@ -737,6 +796,19 @@ pub fn font_definitions() -> egui::FontDefinitions {
 pub fn setup_context(ctx: &egui::Context) {
     ctx.set_fonts(font_definitions());
     ctx.set_theme(egui::Theme::Dark);
+}
+
+/// What makes a run's settings (per arm: the switches, the gains, the trajectories, a held target) copied from
+/// one simulation of a scenario onto another of the same scenario.
+fn copy_settings(from: &Simulation, onto: &mut Simulation) {
+    for (a, b) in from.arms.iter().zip(onto.arms.iter_mut()) {
+        b.controller.enabled = a.controller.enabled;
+        b.controller.gains = a.controller.gains.clone();
+        b.joint_target = a.joint_target.clone();
+        b.point_target = a.point_target.clone();
+        b.r_d = a.r_d;
+        b.point_override = a.point_override;
+    }
 }
 
 /// The simulation of a scenario file that arrived, or why not (naming the file, and the line or field).

@@ -62,13 +62,28 @@ fn finite_points(points: impl Iterator<Item = (f64, f64)>) -> PlotPoints<'static
         .collect()
 }
 
-fn column_line(history: &History, column: &str, name: String) -> Option<Line<'static>> {
-    let c = history.column_index(column)?;
-    Some(Line::new(name, finite_points(history.series(c))))
-}
+/// Line colours, in order; a ghost's line has its main line's colour, dashed and paler.
+const PALETTE: [egui::Color32; 8] = [
+    egui::Color32::from_rgb(230, 90, 80),
+    egui::Color32::from_rgb(90, 150, 240),
+    egui::Color32::from_rgb(120, 200, 90),
+    egui::Color32::from_rgb(240, 180, 60),
+    egui::Color32::from_rgb(190, 110, 230),
+    egui::Color32::from_rgb(70, 200, 200),
+    egui::Color32::from_rgb(240, 120, 180),
+    egui::Color32::from_rgb(200, 200, 200),
+];
 
-/// The tab bar, the joint choice and the chosen plot for arm `arm`.
-pub fn plots(ui: &mut egui::Ui, state: &mut PlotState, sim: &Simulation, history: &History, arm: usize) {
+/// The tab bar, the joint choice and the chosen plot for arm `arm`, with a ghost run's recorded window dashed
+/// beside the main one's.
+pub fn plots(
+    ui: &mut egui::Ui,
+    state: &mut PlotState,
+    sim: &Simulation,
+    history: &History,
+    ghost: Option<&History>,
+    arm: usize,
+) {
     ui.horizontal(|ui| {
         for tab in PlotTab::ALL {
             ui.selectable_value(&mut state.tab, tab, tab.title());
@@ -84,24 +99,67 @@ pub fn plots(ui: &mut egui::Ui, state: &mut PlotState, sim: &Simulation, history
             }
         });
     }
-    let mut lines: Vec<Line<'static>> = Vec::new();
     let joints: Vec<String> = ARM_JOINTS
         .iter()
         .enumerate()
         .filter(|(k, _)| state.joints[*k])
         .map(|(_, j)| format!("{name}_{j}"))
         .collect();
-    match state.tab {
+    if state.tab == PlotTab::Torques && (run.terms.is_empty() || !TermKind::ALL.iter().any(|t| run.has(*t))) {
+        ui.label("this arm has no terms");
+    }
+    let main = tab_lines(state.tab, history, run, &name, &site, &joints);
+    if main.is_empty() {
+        ui.label("nothing to plot for this arm");
+    }
+    let ghost_lines = ghost.map(|g| tab_lines(state.tab, g, run, &name, &site, &joints));
+    let mut lines: Vec<Line<'static>> = Vec::new();
+    for (i, (label, points)) in main.into_iter().enumerate() {
+        lines.push(Line::new(label, points).color(PALETTE[i % PALETTE.len()]));
+    }
+    for (i, (label, points)) in ghost_lines.into_iter().flatten().enumerate() {
+        let color = PALETTE[i % PALETTE.len()].gamma_multiply(0.7);
+        lines.push(
+            Line::new(format!("{label} (ghost)"), points)
+                .color(color)
+                .style(egui_plot::LineStyle::dashed_dense()),
+        );
+    }
+    Plot::new(("plot", state.tab as usize))
+        .legend(Legend::default())
+        .x_axis_label("t (s)")
+        .show(ui, |plot_ui| {
+            for line in lines {
+                plot_ui.line(line);
+            }
+        });
+}
+
+/// The curves of one tab from a recorded window: (legend label, points).
+fn tab_lines(
+    tab: PlotTab,
+    history: &History,
+    run: &crate::simulation::ArmRun,
+    name: &str,
+    site: &str,
+    joints: &[String],
+) -> Vec<(String, PlotPoints<'static>)> {
+    let mut lines = Vec::new();
+    let column_line = |column: &str, label: String| {
+        let c = history.column_index(column)?;
+        Some((label, finite_points(history.series(c))))
+    };
+    match tab {
         PlotTab::Joints => {
-            for j in &joints {
-                lines.extend(column_line(history, &format!("q.{j}"), format!("q {j}")));
-                lines.extend(column_line(history, &format!("q0.{j}"), format!("q0 {j}")));
+            for j in joints {
+                lines.extend(column_line(&format!("q.{j}"), format!("q {j}")));
+                lines.extend(column_line(&format!("q0.{j}"), format!("q0 {j}")));
             }
         }
         PlotTab::Position => {
             for axis in ["x", "y", "z"] {
-                lines.extend(column_line(history, &format!("p.{site}.{axis}"), format!("p {axis}")));
-                lines.extend(column_line(history, &format!("p0.{site}.{axis}"), format!("p0 {axis}")));
+                lines.extend(column_line(&format!("p.{site}.{axis}"), format!("p {axis}")));
+                lines.extend(column_line(&format!("p0.{site}.{axis}"), format!("p0 {axis}")));
             }
         }
         PlotTab::TaskError => {
@@ -119,48 +177,23 @@ pub fn plots(ui: &mut egui::Ui, state: &mut PlotState, sim: &Simulation, history
                     let e2: f64 = cols.iter().map(|&(p, p0)| (r[p0] - r[p]).powi(2)).sum();
                     (r[0], e2.sqrt())
                 });
-                lines.push(Line::new("|p0 - p| (m)", finite_points(points)));
+                lines.push(("|p0 - p| (m)".to_string(), finite_points(points)));
             }
         }
         PlotTab::Orientation => {
-            lines.extend(column_line(
-                history,
-                &format!("ori_err.{site}"),
-                "|R_c^T R_d - I|".into(),
-            ));
+            lines.extend(column_line(&format!("ori_err.{site}"), "|R_c^T R_d - I|".into()));
         }
         PlotTab::DetLambdaInv => {
-            lines.extend(column_line(
-                history,
-                &format!("det_lambda_inv.{site}"),
-                "det(J M^-1 J^T)".into(),
-            ));
+            lines.extend(column_line(&format!("det_lambda_inv.{site}"), "det(J M^-1 J^T)".into()));
         }
         PlotTab::Torques => {
             for &term in &run.terms {
-                for j in &joints {
+                for j in joints {
                     let t = term.name();
-                    lines.extend(column_line(
-                        history,
-                        &format!("tau_term.{name}.{t}.{j}"),
-                        format!("{t} {j}"),
-                    ));
+                    lines.extend(column_line(&format!("tau_term.{name}.{t}.{j}"), format!("{t} {j}")));
                 }
-            }
-            if run.terms.is_empty() || !TermKind::ALL.iter().any(|t| run.has(*t)) {
-                ui.label("this arm has no terms");
             }
         }
     }
-    if lines.is_empty() {
-        ui.label("nothing to plot for this arm");
-    }
-    Plot::new(("plot", state.tab as usize))
-        .legend(Legend::default())
-        .x_axis_label("t (s)")
-        .show(ui, |plot_ui| {
-            for line in lines {
-                plot_ui.line(line);
-            }
-        });
+    lines
 }

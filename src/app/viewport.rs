@@ -20,6 +20,15 @@ use crate::render::{MeshData, OrbitCamera, Overlays, RenderError, SceneRenderer}
 pub const SCENE_COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 pub const SCENE_MSAA_SAMPLES: u32 = 4;
 
+/// What one frame of the view shows: a model's state (after kinematics) and, optionally, a ghost's state of the
+/// same model.
+#[derive(Clone, Copy)]
+pub struct Shown<'a> {
+    pub model: &'a Model,
+    pub data: &'a Data,
+    pub ghost: Option<&'a Data>,
+}
+
 /// GPU state of the view: the scene's pipelines and buffers, the target, its egui texture id.
 pub struct SceneView {
     scene: SceneRenderer,
@@ -76,17 +85,18 @@ impl SceneView {
         self.target = Some(target);
     }
 
-    /// Draw the state's geoms (after kinematics) and `overlays` into a `size_px` target. Non-finite poses (a
-    /// diverged run) are not drawn: the last good picture stays.
+    /// Draw the state's geoms (after kinematics), a comparison run's as a translucent ghost (after its
+    /// kinematics), and `overlays` into a `size_px` target. Non-finite poses (a diverged run) are not drawn: the
+    /// last good picture stays (a diverged ghost alone is hidden).
     pub fn render(
         &mut self,
         rs: &egui_wgpu::RenderState,
-        model: &Model,
-        data: &Data,
+        shown: Shown<'_>,
         camera: &OrbitCamera,
         size_px: (u32, u32),
         overlays: &Overlays,
     ) {
+        let Shown { model, data, ghost } = shown;
         let max = rs.device.limits().max_texture_dimension_2d;
         let size = (size_px.0.clamp(1, max), size_px.1.clamp(1, max));
         let finite = data.geom_xpos.iter().all(|p| p.iter().all(|x| x.is_finite()))
@@ -100,6 +110,7 @@ impl SceneView {
             self.scene.tint_limits = self.tint_limits;
             self.scene.update(&rs.queue, model, data, camera, size);
             self.scene.set_overlays(&rs.device, &rs.queue, overlays);
+            self.scene.update_ghost(&rs.queue, model, ghost);
         }
         let mut encoder = rs.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("3-D view"),

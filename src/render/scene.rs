@@ -233,6 +233,9 @@ struct GpuMesh {
     count: u32,
 }
 
+/// The ghost's colour (a second, comparison run drawn over the first): pale blue, translucent.
+pub const GHOST_RGBA: [f32; 4] = [0.3, 0.62, 1.0, 0.5];
+
 /// One draw call: a run of instances sharing a shape and a transparency.
 #[derive(Debug, Clone, PartialEq, Eq)]
 struct Batch {
@@ -250,6 +253,10 @@ pub struct SceneRenderer {
     primitives: Vec<(Primitive, GpuMesh)>,
     meshes: Vec<(usize, GpuMesh)>,
     instance_buffer: wgpu::Buffer,
+    /// The ghost's instances (same draw list, [`GHOST_RGBA`], solid geoms only), drawn when `ghost_shown`.
+    ghost_buffer: wgpu::Buffer,
+    ghost_scratch: Vec<Instance>,
+    ghost_shown: bool,
     list: DrawList,
     batches: Vec<Batch>,
     scratch: Vec<Instance>,
@@ -421,12 +428,15 @@ impl SceneRenderer {
                 }),
             }
         }
-        let instance_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("instances"),
-            size: (list.geoms.len().max(1) * std::mem::size_of::<Instance>()) as u64,
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let instance_buffer_of = |label| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: (list.geoms.len().max(1) * std::mem::size_of::<Instance>()) as u64,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        let (instance_buffer, ghost_buffer) = (instance_buffer_of("instances"), instance_buffer_of("ghost instances"));
         Ok(Self {
             opaque,
             transparent,
@@ -435,6 +445,9 @@ impl SceneRenderer {
             primitives,
             meshes: gpu_meshes,
             instance_buffer,
+            ghost_buffer,
+            ghost_scratch: Vec::with_capacity(list.geoms.len()),
+            ghost_shown: false,
             scratch: Vec::with_capacity(list.geoms.len()),
             overlays,
             limit_tint: Vec::with_capacity(model.bodies.len()),
@@ -473,6 +486,29 @@ impl SceneRenderer {
         instances(model, data, &self.list, &self.limit_tint, &mut self.scratch);
         if !self.scratch.is_empty() {
             queue.write_buffer(&self.instance_buffer, 0, bytemuck::cast_slice(&self.scratch));
+        }
+    }
+
+    /// Upload a ghost's geom poses (a second run of the same model, after its kinematics), or hide the ghost
+    /// (`None`). It is drawn after the scene in [`GHOST_RGBA`], depth-tested against it without writing depth, so
+    /// it shows where it differs from the scene and vanishes where the two coincide. A non-finite ghost is hidden.
+    pub fn update_ghost(&mut self, queue: &wgpu::Queue, model: &Model, data: Option<&Data>) {
+        self.ghost_shown = false;
+        let Some(data) = data else { return };
+        instances(model, data, &self.list, &[], &mut self.ghost_scratch);
+        for (instance, &(g, shape)) in self.ghost_scratch.iter_mut().zip(&self.list.geoms) {
+            // the solid parts only: not the ground, not the scene's own translucent geoms (they write no depth,
+            // so a coincident ghost copy would show over them)
+            if shape == Shape::Primitive(Primitive::Plane) || geom_color(model, g)[3] < 1.0 {
+                instance.scale = [0.0; 4];
+            }
+            instance.color = GHOST_RGBA;
+        }
+        let finite = data.geom_xpos.iter().all(|p| p.iter().all(|x| x.is_finite()))
+            && data.geom_xmat.iter().all(|m| m.iter().all(|x| x.is_finite()));
+        if finite && !self.ghost_scratch.is_empty() {
+            queue.write_buffer(&self.ghost_buffer, 0, bytemuck::cast_slice(&self.ghost_scratch));
+            self.ghost_shown = true;
         }
     }
 
@@ -523,17 +559,27 @@ impl SceneRenderer {
         }
     }
 
-    /// Draw every geom: opaque runs first, then the translucent ones without depth writes, then the overlays.
+    /// Draw every geom: opaque runs first, then the translucent ones without depth writes, then the ghost (all
+    /// translucent), then the overlays.
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_bind_group(0, &self.bind_group, &[]);
-        pass.set_vertex_buffer(1, self.instance_buffer.slice(..));
+        self.draw_batches(pass, &self.instance_buffer, false);
+        if self.ghost_shown {
+            self.draw_batches(pass, &self.ghost_buffer, true);
+        }
+        self.overlays.draw(pass);
+    }
+
+    /// Every batch with `instances`; `all_transparent` draws them all with the translucent pipeline.
+    fn draw_batches(&self, pass: &mut wgpu::RenderPass<'_>, instances: &wgpu::Buffer, all_transparent: bool) {
+        pass.set_vertex_buffer(1, instances.slice(..));
         for batch in &self.batches {
             let mesh = match batch.shape {
                 Shape::Primitive(p) => self.primitives.iter().find(|(k, _)| *k == p).map(|(_, m)| m),
                 Shape::Mesh(i) => self.meshes.iter().find(|(k, _)| *k == i).map(|(_, m)| m),
             };
             let Some(mesh) = mesh else { continue };
-            pass.set_pipeline(if batch.transparent {
+            pass.set_pipeline(if batch.transparent || all_transparent {
                 &self.transparent
             } else {
                 &self.opaque
@@ -542,7 +588,6 @@ impl SceneRenderer {
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.count, 0, batch.instances.clone());
         }
-        self.overlays.draw(pass);
     }
 }
 
