@@ -1,5 +1,5 @@
 //! The interactive app (eframe): the 3-D view in the central panel, the controls in a side panel, live plots
-//! at the bottom. One [`ImpedanceLabApp`] serves the desktop and (later) the browser shell, so this module does
+//! at the bottom. One [`ImpedanceLabApp`] serves the desktop and the browser shell, so this module does
 //! no filesystem access except behind `cfg(not(target_arch = "wasm32"))` and uses egui's frame time, not
 //! `std::time`.
 //!
