@@ -41,11 +41,19 @@ impl Incoming {
         }
     }
 
-    /// A file on disk (desktop).
+    /// A file on disk (desktop); one larger than [`MAX_SCENARIO_BYTES`] is refused without reading it.
     #[cfg(not(target_arch = "wasm32"))]
     pub fn read(path: &std::path::Path) -> Incoming {
         let name = path.display().to_string();
         let dir = Some(path.parent().unwrap_or(std::path::Path::new(".")).to_path_buf());
+        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+        if size > MAX_SCENARIO_BYTES as u64 {
+            return Incoming {
+                text: Err(too_large(&name, size as f64)),
+                name,
+                dir,
+            };
+        }
         match std::fs::read(path) {
             Ok(bytes) => Incoming::from_bytes(&name, dir, &bytes),
             Err(e) => Incoming {
@@ -57,26 +65,17 @@ impl Incoming {
     }
 }
 
-/// A file dropped on the window goes to `inbox`: at once on the desktop (read from its path), once the browser
-/// has read it on the web (asynchronously; then a repaint is asked of `ctx`).
+/// A file dropped on the window goes to `inbox`: at once on the desktop (read from its path, [`Incoming::read`]),
+/// once the browser has read it on the web (asynchronously; then a repaint is asked of `ctx`).
 pub fn receive_dropped(file: egui::DroppedFileHandle, inbox: &Inbox, ctx: &egui::Context) {
-    let path = file.path();
-    let name = path.display().to_string();
     #[cfg(not(target_arch = "wasm32"))]
     {
         let _ = ctx;
-        let dir = path.parent().map(std::path::Path::to_path_buf);
-        inbox.push(match file.bytes() {
-            Ok(bytes) => Incoming::from_bytes(&name, dir, &bytes),
-            Err(e) => Incoming {
-                text: Err(format!("{name}: {e}")),
-                name,
-                dir,
-            },
-        });
+        inbox.push(Incoming::read(file.path()));
     }
     #[cfg(target_arch = "wasm32")]
     {
+        let name = file.path().display().to_string();
         let (inbox, ctx) = (inbox.clone(), ctx.clone());
         wasm_bindgen_futures::spawn_local(async move {
             inbox.push(match file.bytes_async().await {
@@ -307,6 +306,11 @@ mod tests {
         assert!(e.starts_with("a.stl: not UTF-8") && e.contains("byte 1"), "{e}");
         let big = Incoming::from_bytes("big.toml", None, &vec![b' '; MAX_SCENARIO_BYTES + 1]);
         assert!(big.text.unwrap_err().contains("too large"));
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("big.toml");
+        std::fs::write(&path, vec![b' '; MAX_SCENARIO_BYTES + 1]).expect("write");
+        let e = Incoming::read(&path).text.unwrap_err();
+        assert!(e.contains("big.toml") && e.contains("too large"), "{e}");
     }
 
     #[derive(Debug)]
