@@ -136,6 +136,8 @@ pub struct ImpedanceLabApp {
     context_set: bool,
     /// Simulated seconds per wall-clock second over the last frames (exponential average, time constant ~1 s).
     real_time_factor: f64,
+    /// Frames per second over the last frames (the same average).
+    pub frame_rate_hz: f64,
 }
 
 impl ImpedanceLabApp {
@@ -171,6 +173,7 @@ impl ImpedanceLabApp {
             was_diverged: false,
             context_set: false,
             real_time_factor: 0.0,
+            frame_rate_hz: 0.0,
         };
         app.load(sim);
         app
@@ -266,6 +269,13 @@ impl ImpedanceLabApp {
             let factor = (self.runs[0].sim.time() - t_before) / frame_dt_s;
             let a = (frame_dt_s / 1.0).min(1.0);
             self.real_time_factor += a * (factor - self.real_time_factor);
+            // (seeded by the first frame, so the display does not start from 0)
+            let rate = 1.0 / frame_dt_s;
+            self.frame_rate_hz = if self.frame_rate_hz > 0.0 {
+                self.frame_rate_hz + a * (rate - self.frame_rate_hz)
+            } else {
+                rate
+            };
         }
         let diverged = self.runs[0].sim.divergence.is_some();
         if diverged && !self.was_diverged {
@@ -417,7 +427,7 @@ impl ImpedanceLabApp {
             if self.clock.paused {
                 " (paused)".to_string()
             } else {
-                format!(", ×{:.2} real time", self.real_time_factor)
+                format!(", ×{:.2} real time, {:.0} fps", self.real_time_factor, self.frame_rate_hz)
             }
         ));
         self.ghost_controls(ui);
