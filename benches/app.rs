@@ -3,7 +3,8 @@
 //! the gizmo), the 3-D view drawn into its texture, then waiting for the GPU to finish. At 1280×800 points on
 //! fig3, with the collision primitives and, where `../shared/assets/baxter/meshes` (or `IMPEDANCE_LAB_MESHES`)
 //! has the report's meshes, with them as the app draws them (simplified). A second figure isolates the
-//! simulation's share: the 17 steps alone.
+//! simulation's share: the 17 steps alone; a third, the frame with no GPU (physics, UI, plots — what the CPU pays
+//! per frame when a GPU draws the scene).
 //!
 //! `cargo bench --bench app` (on lavapipe or llvmpipe where there is no GPU: those rasterise on the CPU, so the
 //! frame time is the renderer's CPU cost, far above a GPU's)
@@ -54,6 +55,18 @@ fn app_frame(c: &mut Criterion) {
         let t_s = h.state().main_sim().time();
         assert!(t_s > 1.0, "the simulation advanced ({t_s} s)");
     }
+    // The same frame with no GPU at all: the physics, the UI logic and the plots' layout — the CPU's share of a
+    // frame on a machine whose GPU draws the scene.
+    let app = ImpedanceLabApp::new(None, Simulation::preset("fig3").expect("fig3"), None);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_step_dt(FRAME_DT_S)
+        .build_ui_state(|ui, app: &mut ImpedanceLabApp| app.show(ui), app);
+    setup_context(&h.ctx);
+    h.run_steps(60);
+    g.bench_function("cpu_only_no_scene", |b| b.iter(|| h.step()));
+    let t_s = h.state().main_sim().time();
+    assert!(t_s > 1.0, "the simulation advanced ({t_s} s)");
     g.finish();
 
     let mut sim = Simulation::preset("fig3").expect("fig3");

@@ -427,7 +427,10 @@ impl ImpedanceLabApp {
             if self.clock.paused {
                 " (paused)".to_string()
             } else {
-                format!(", ×{:.2} real time, {:.0} fps", self.real_time_factor, self.frame_rate_hz)
+                format!(
+                    ", ×{:.2} real time, {:.0} fps",
+                    self.real_time_factor, self.frame_rate_hz
+                )
             }
         ));
         self.ghost_controls(ui);
