@@ -9,10 +9,10 @@
 
 //!
 //! The core — [`model`], [`mjcf`], [`dynamics`], [`sim`], [`control`], [`trajectory`], [`scenario`],
-//! [`simulation`] — is the `impedance-core` crate (optimised for speed in the browser build while the rest is
+//! [`simulation`], [`throughput`] — is the `impedance-core` crate (optimised for speed in the browser build while the rest is
 //! optimised for size), re-exported here under the same paths.
 
-pub use impedance_core::{Model, control, dynamics, mjcf, model, scenario, sim, simulation, trajectory};
+pub use impedance_core::{Model, control, dynamics, mjcf, model, scenario, sim, simulation, throughput, trajectory};
 
 pub mod app;
 pub mod meshes;

@@ -12,6 +12,7 @@ use impedance_lab::render::{CameraPreset, Frame, Offscreen, OrbitCamera, Overlay
 use impedance_lab::scenario::{PRESETS, Scenario};
 use impedance_lab::sim::Simulator;
 use impedance_lab::simulation::{Simulation, Summary};
+use impedance_lab::throughput::{WARM_UP_S, time_steps};
 use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
@@ -105,7 +106,8 @@ enum Command {
         #[arg(long)]
         meshes: Option<PathBuf>,
     },
-    /// Step a model with zero torque and print simulation steps per second (wall clock).
+    /// Step a model with zero torque and print simulation steps per second (wall clock; warm-up, then the best
+    /// of several rounds — measured as the browser's `?bench` measures it).
     Bench {
         /// MJCF file
         #[arg(default_value = "assets/baxter/baxter.xml")]
@@ -113,6 +115,9 @@ enum Command {
         /// Number of steps
         #[arg(long, default_value_t = 100_000)]
         steps: u64,
+        /// Timed rounds, each from the initial state (the best is the figure)
+        #[arg(long, default_value_t = 5)]
+        rounds: u32,
     },
 }
 
@@ -253,20 +258,19 @@ fn main() -> anyhow::Result<()> {
                 (None, None) => anyhow::bail!("render needs --out FILE or --frames DIR"),
             }
         }
-        Command::Bench { model, steps } => {
+        Command::Bench { model, steps, rounds } => {
             let loaded =
                 load_file(&model, &LoadOptions::default()).with_context(|| format!("loading {}", model.display()))?;
-            let mut engine = Engine::new(loaded.model);
             let start = std::time::Instant::now();
-            for _ in 0..steps {
-                engine.step();
-            }
-            let secs = start.elapsed().as_secs_f64();
-            println!(
-                "{steps} steps in {secs:.3} s: {:.0} steps/s ({:.3} µs/step)",
-                steps as f64 / secs,
-                1e6 * secs / steps as f64
+            let t = time_steps(
+                || Engine::new(loaded.model.clone()),
+                |engine| engine.step(),
+                steps,
+                rounds,
+                WARM_UP_S,
+                || start.elapsed().as_secs_f64(),
             );
+            println!("engine: {}", t.line());
         }
     }
     Ok(())

@@ -8,8 +8,9 @@
 //!   panel says why.
 //! - The URL fragment carries the scenario, the term switches and the gains ([`crate::app::share`]): read at start
 //!   and whenever `location.hash` changes, written back (`history.replaceState`) when the user changes them.
-//! - `?bench[=STEPS]` first times the engine (as `impedance-lab bench` does natively) and the full simulation step,
-//!   printing steps/s to the console.
+//! - `?bench[=STEPS]` first times the engine and the full simulation step, measured as `impedance-lab bench`
+//!   measures natively ([`crate::throughput`]: warm-up, then the best of [`BENCH_ROUNDS`] rounds), printing
+//!   steps/s to the console.
 //! - `window.__impedanceLab` tells the page (and the end-to-end test) what happened: `firstFrameMs` (from
 //!   navigation start), `timings`, `meshes`, `problems`, `bench`, and with `?e2e` also per-frame `hash`, `gains`,
 //!   `message` (the side panel's status line), the screen rectangles of the gain sliders and the centres of
@@ -23,6 +24,7 @@ use crate::meshes;
 use crate::render::MeshData;
 use crate::sim::Simulator;
 use crate::simulation::Simulation;
+use crate::throughput::{WARM_UP_S, time_steps};
 use sha2::{Digest, Sha256};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -33,6 +35,8 @@ use wasm_bindgen_futures::JsFuture;
 pub const DEFAULT_SCENARIO: &str = "fig3";
 /// Steps of `?bench` without a number (`impedance-lab bench`'s default too).
 pub const DEFAULT_BENCH_STEPS: u32 = 100_000;
+/// Timed rounds of `?bench` (as `impedance-lab bench`'s default): the best is the figure.
+pub const BENCH_ROUNDS: u32 = 5;
 
 /// The handle `index.html` holds: `new WebHandle()`, `await handle.start(canvas)`, `handle.destroy()`.
 #[wasm_bindgen]
@@ -231,56 +235,36 @@ fn bench(steps_text: &str) -> BenchResult {
         .parse::<u32>()
         .ok()
         .filter(|&n| n > 0)
-        .unwrap_or(DEFAULT_BENCH_STEPS);
-    let now = || now_ms() / 1000.0;
+        .unwrap_or(DEFAULT_BENCH_STEPS) as u64;
     let Some(sim) = Simulation::preset(DEFAULT_SCENARIO) else {
         return BenchResult {
             line: "bench: the default scenario does not load".into(),
             json: serde_json::json!({ "error": "the default scenario does not load" }),
         };
     };
-    // untimed warm-up first: V8 runs wasm in its baseline compiler (Liftoff) until a function is hot, then
-    // replaces it with optimised code compiled in the background, which takes a while for a large module; so
-    // warm up for a wall-clock time (and at least a quarter of the steps); the figure is the steady state, as
-    // natively
-    const WARM_UP_S: f64 = 1.5;
-    let warm_up = (steps / 4).max(1000);
-    let mut engine = Engine::new(sim.engine.model.clone());
-    let t_warm = now();
-    let mut n = 0;
-    while n < warm_up || now() - t_warm < WARM_UP_S {
-        engine.step();
-        n += 1;
-    }
-    let t0 = now();
-    for _ in 0..steps {
-        engine.step();
-    }
-    let engine_s = (now() - t0).max(1e-9);
-    let mut full = sim.clone();
-    let (t_warm, mut n) = (now(), 0);
-    while n < warm_up || now() - t_warm < WARM_UP_S {
-        full.step();
-        n += 1;
-    }
-    let mut full = sim;
-    let t0 = now();
-    for _ in 0..steps {
-        full.step();
-    }
-    let full_s = (now() - t0).max(1e-9);
-    let engine_rate = steps as f64 / engine_s;
-    let full_rate = steps as f64 / full_s;
+    let now = || now_ms() / 1000.0;
+    let engine = time_steps(
+        || Engine::new(sim.engine.model.clone()),
+        |e| e.step(),
+        steps,
+        BENCH_ROUNDS,
+        WARM_UP_S,
+        now,
+    );
+    let full = time_steps(|| sim.clone(), |s| s.step(), steps, BENCH_ROUNDS, WARM_UP_S, now);
     BenchResult {
         line: format!(
-            "bench: {steps} steps in {engine_s:.3} s: {engine_rate:.0} steps/s ({:.3} µs/step); \
-             with the controllers ({DEFAULT_SCENARIO}): {full_rate:.0} steps/s",
-            1e6 * engine_s / steps as f64
+            "bench: engine: {}; with the controllers ({DEFAULT_SCENARIO}): {}",
+            engine.line(),
+            full.line()
         ),
         json: serde_json::json!({
             "steps": steps,
-            "engineStepsPerS": engine_rate,
-            "simulationStepsPerS": full_rate,
+            "rounds": BENCH_ROUNDS,
+            "engineStepsPerS": engine.best_steps_per_s,
+            "engineMedianStepsPerS": engine.median_steps_per_s,
+            "simulationStepsPerS": full.best_steps_per_s,
+            "simulationMedianStepsPerS": full.median_steps_per_s,
         }),
     }
 }

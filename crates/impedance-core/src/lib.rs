@@ -17,6 +17,7 @@ pub mod model;
 pub mod scenario;
 pub mod sim;
 pub mod simulation;
+pub mod throughput;
 pub mod trajectory;
 
 pub use model::Model;
