@@ -3,8 +3,8 @@
 //! the gizmo), the 3-D view drawn into its texture, then waiting for the GPU to finish. At 1280×800 points on
 //! fig3, with the collision primitives and, where `../shared/assets/baxter/meshes` (or `IMPEDANCE_LAB_MESHES`)
 //! has the report's meshes, with them as the app draws them (simplified). A second figure isolates the
-//! simulation's share: the 17 steps alone; a third, the frame with no GPU (physics, UI, plots — what the CPU pays
-//! per frame when a GPU draws the scene).
+//! simulation's share: the 17 steps alone; a third, the frame with no GPU (physics, UI, plots, tessellation — what
+//! the CPU pays per frame, besides encoding the scene's draw calls, when a GPU draws).
 //!
 //! `cargo bench --bench app` (on lavapipe or llvmpipe where there is no GPU: those rasterise on the CPU, so the
 //! frame time is the renderer's CPU cost, far above a GPU's)
@@ -64,7 +64,16 @@ fn app_frame(c: &mut Criterion) {
         .build_ui_state(|ui, app: &mut ImpedanceLabApp| app.show(ui), app);
     setup_context(&h.ctx);
     h.run_steps(60);
-    g.bench_function("cpu_only_no_scene", |b| b.iter(|| h.step()));
+    g.bench_function("cpu_only_no_scene", |b| {
+        b.iter(|| {
+            h.step();
+            // what eframe does next on the CPU: the frame's shapes into triangles
+            let out = h.output();
+            let triangles = h.ctx.tessellate(out.shapes.clone(), out.pixels_per_point);
+            assert!(!triangles.is_empty(), "the UI painted something");
+            triangles
+        })
+    });
     let t_s = h.state().main_sim().time();
     assert!(t_s > 1.0, "the simulation advanced ({t_s} s)");
     g.finish();
