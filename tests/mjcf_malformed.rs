@@ -20,20 +20,14 @@ fn parts(e: &MjcfError) -> (&'static str, u32, Option<&str>, Option<&str>, &str)
     match e {
         MjcfError::Io { .. } => ("Io", 0, None, None, ""),
         MjcfError::Xml { line, message, .. } => ("Xml", *line, None, None, message),
-        MjcfError::Invalid {
-            line,
-            element,
-            attribute,
+        MjcfError::Invalid { at, message } => ("Invalid", at.line, Some(&at.element), at.attribute.as_deref(), message),
+        MjcfError::Unsupported { at, message } => (
+            "Unsupported",
+            at.line,
+            Some(&at.element),
+            at.attribute.as_deref(),
             message,
-            ..
-        } => ("Invalid", *line, Some(element), attribute.as_deref(), message),
-        MjcfError::Unsupported {
-            line,
-            element,
-            attribute,
-            message,
-            ..
-        } => ("Unsupported", *line, Some(element), attribute.as_deref(), message),
+        ),
     }
 }
 

@@ -173,13 +173,8 @@ fn menagerie_baxter() {
 
 fn expect_tendon_error(rel: &str, line: u32) {
     match load_file(&path(rel), &LoadOptions::default()) {
-        Err(MjcfError::Unsupported {
-            line: l,
-            element,
-            message,
-            ..
-        }) => {
-            assert_eq!((l, element.as_str()), (line, "fixed"), "{message}");
+        Err(MjcfError::Unsupported { at, message }) => {
+            assert_eq!((at.line, at.element.as_str()), (line, "fixed"), "{message}");
             assert!(message.contains("tendons") && message.contains("'split'"), "{message}");
         }
         other => panic!("{rel}: expected Unsupported tendon error, got {other:?}"),

@@ -1167,15 +1167,12 @@ impl<'a, 'c> Builder<'a, 'c> {
                 let parts = self.parts.get(i).map(Vec::as_slice).unwrap_or(&[]);
                 let at = self.body_at.get(i).copied().unwrap_or(0);
                 let Some(inertial) = inertia::combine(parts) else {
-                    let (line, column) = self.ctx.line_col(at);
-                    return Err(MjcfError::Invalid {
-                        file: self.ctx.file.to_string(),
-                        line,
-                        column,
-                        element: "body".into(),
-                        attribute: None,
-                        message: "the inertia computed from the geoms is not finite".into(),
-                    });
+                    return Err(self.ctx.invalid(
+                        at,
+                        "body",
+                        None,
+                        "the inertia computed from the geoms is not finite",
+                    ));
                 };
                 if let Some(mesh_at) = self.mesh_warned.get(i).copied().flatten() {
                     let body = match self.bodies[i].name.as_str() {
@@ -1245,19 +1242,16 @@ impl<'a, 'c> Builder<'a, 'c> {
             };
             if !ok {
                 let at = self.body_at.get(i).copied().unwrap_or(0);
-                let (line, column) = self.ctx.line_col(at);
-                return Err(MjcfError::Invalid {
-                    file: self.ctx.file.to_string(),
-                    line,
-                    column,
-                    element: "body".into(),
-                    attribute: None,
-                    message: format!(
+                return Err(self.ctx.invalid(
+                    at,
+                    "body",
+                    None,
+                    format!(
                         "body '{}' moves (has joints) but it and the bodies welded to it have no mass or no \
                          rotational inertia (MuJoCo: mass and inertia of moving bodies must be larger than mjMINVAL)",
                         self.bodies[i].name
                     ),
-                });
+                ));
             }
         }
         Ok(())

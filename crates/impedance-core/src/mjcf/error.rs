@@ -35,33 +35,33 @@ pub enum MjcfError {
         message: String,
     },
     /// Well-formed XML that is not a valid model: bad number, wrong count, unknown name, bad value...
-    /// `attribute` is `None` when the problem is the element itself (missing child, duplicate name...).
-    #[error("{file}:{line}:{column}: <{element}>{attr}: {message}", attr = attr_suffix(attribute))]
-    Invalid {
-        file: String,
-        line: u32,
-        column: u32,
-        element: String,
-        attribute: Option<String>,
-        message: String,
-    },
+    #[error("{at}: {message}")]
+    Invalid { at: Location, message: String },
     /// A valid MJCF feature this engine does not represent (tendons, equality constraints, ball/free joints,
     /// `include`, ...); loading it without the feature would give a wrong model.
-    #[error("{file}:{line}:{column}: <{element}>{attr} is not supported: {message}", attr = attr_suffix(attribute))]
-    Unsupported {
-        file: String,
-        line: u32,
-        column: u32,
-        element: String,
-        attribute: Option<String>,
-        message: String,
-    },
+    #[error("{at} is not supported: {message}")]
+    Unsupported { at: Location, message: String },
 }
 
-fn attr_suffix(attribute: &Option<String>) -> String {
-    match attribute {
-        Some(a) => format!(" attribute '{a}'"),
-        None => String::new(),
+/// Where in a model file a problem is: file, line:column (of the element's start tag or of the attribute), the
+/// element, and the attribute when the problem is one attribute's value (`None` when it is the element itself:
+/// a missing child, a duplicate name...). Shown as `file:line:column: <element> attribute 'name'`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Location {
+    pub file: String,
+    pub line: u32,
+    pub column: u32,
+    pub element: String,
+    pub attribute: Option<String>,
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}:{}: <{}>", self.file, self.line, self.column, self.element)?;
+        match &self.attribute {
+            Some(a) => write!(f, " attribute '{a}'"),
+            None => Ok(()),
+        }
     }
 }
 
@@ -70,9 +70,8 @@ impl MjcfError {
     pub fn line(&self) -> u32 {
         match self {
             MjcfError::Io { .. } => 0,
-            MjcfError::Xml { line, .. } | MjcfError::Invalid { line, .. } | MjcfError::Unsupported { line, .. } => {
-                *line
-            }
+            MjcfError::Xml { line, .. } => *line,
+            MjcfError::Invalid { at, .. } | MjcfError::Unsupported { at, .. } => at.line,
         }
     }
 }

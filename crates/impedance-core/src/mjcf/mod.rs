@@ -18,10 +18,10 @@
 //! - Errors ([`MjcfError::Unsupported`]): ball/free joints, `freejoint`, tendons, equality constraints,
 //!   `include`, `frame`/`composite`/`replicate`/`attach` in bodies, hfield/sdf geoms, mesh fitting, non-joint
 //!   motor transmissions.
-//! - Invalid ([`MjcfError::Invalid`]): non-finite or malformed numbers, wrong component counts, unknown
-//!   mesh/material/class/joint names, duplicate names, negative masses/inertias, lower > upper ranges, zero
-//!   axes/quaternions, inertias violating A + B >= C, and (as MuJoCo) moving bodies whose welded subtree has no
-//!   mass or rotational inertia.
+//! - Invalid ([`MjcfError::Invalid`], at a [`Location`]): non-finite or malformed numbers, wrong component
+//!   counts, unknown mesh/material/class/joint names, duplicate names, negative masses/inertias, lower > upper
+//!   ranges, zero axes/quaternions, inertias violating A + B >= C, and (as MuJoCo) moving bodies whose welded
+//!   subtree has no mass or rotational inertia.
 //! - Attributes that affect dynamics but are not modelled (`frictionloss`, `solreflimit`, motor `forcerange`,
 //!   option `density`/`viscosity`, non-default flags...) are ignored with a warning; unknown elements and
 //!   attributes warn too. Mesh geoms add no mass when a body takes its inertia from geoms (mesh files are not
@@ -39,7 +39,7 @@ mod parse;
 #[cfg(test)]
 mod tests;
 
-pub use error::{MjcfError, Warning};
+pub use error::{Location, MjcfError, Warning};
 
 use crate::Model;
 use std::path::{Path, PathBuf};

@@ -2,7 +2,7 @@
 //! diagnostics context that turns byte offsets into file:line:column.
 
 use super::defaults::ClassDef;
-use super::error::{MjcfError, Warning};
+use super::error::{Location, MjcfError, Warning};
 
 pub(crate) type Node<'a> = roxmltree::Node<'a, 'a>;
 
@@ -27,6 +27,17 @@ impl<'a> Ctx<'a> {
             message: message.into(),
         });
     }
+    /// The location of `element` (and `attribute`) at `byte`.
+    pub fn locate(&self, byte: usize, element: &str, attribute: Option<&str>) -> Location {
+        let (line, column) = self.line_col(byte);
+        Location {
+            file: self.file.to_string(),
+            line,
+            column,
+            element: element.to_string(),
+            attribute: attribute.map(str::to_string),
+        }
+    }
     pub fn invalid(
         &self,
         byte: usize,
@@ -34,13 +45,8 @@ impl<'a> Ctx<'a> {
         attribute: Option<&str>,
         message: impl Into<String>,
     ) -> MjcfError {
-        let (line, column) = self.line_col(byte);
         MjcfError::Invalid {
-            file: self.file.to_string(),
-            line,
-            column,
-            element: element.to_string(),
-            attribute: attribute.map(str::to_string),
+            at: self.locate(byte, element, attribute),
             message: message.into(),
         }
     }
@@ -51,13 +57,8 @@ impl<'a> Ctx<'a> {
         attribute: Option<&str>,
         message: impl Into<String>,
     ) -> MjcfError {
-        let (line, column) = self.line_col(byte);
         MjcfError::Unsupported {
-            file: self.file.to_string(),
-            line,
-            column,
-            element: element.to_string(),
-            attribute: attribute.map(str::to_string),
+            at: self.locate(byte, element, attribute),
             message: message.into(),
         }
     }
