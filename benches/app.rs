@@ -18,6 +18,30 @@ use std::path::Path;
 
 const FRAME_DT_S: f32 = 1.0 / 60.0;
 
+/// The app on fig3 at 1280×800 points, stepped at 60 fps, drawing its 3-D view with `render_state` (none: no
+/// scene), after a second of frames (history in the plots, trails filled).
+fn fig3_harness(
+    render_state: Option<&egui_wgpu::RenderState>,
+    meshes: Option<MeshLoader>,
+) -> Harness<'static, ImpedanceLabApp> {
+    let app = ImpedanceLabApp::new(render_state, Simulation::preset("fig3").expect("fig3"), meshes);
+    let mut builder = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_step_dt(FRAME_DT_S);
+    if let Some(rs) = render_state {
+        builder = builder.renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone()));
+    }
+    let mut h = builder.build_ui_state(|ui, app: &mut ImpedanceLabApp| app.show(ui), app);
+    setup_context(&h.ctx);
+    h.run_steps(60);
+    h
+}
+
+fn assert_advanced(h: &Harness<'static, ImpedanceLabApp>) {
+    let t_s = h.state().main_sim().time();
+    assert!(t_s > 1.0, "the simulation advanced ({t_s} s)");
+}
+
 fn app_frame(c: &mut Criterion) {
     let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/assets/baxter/meshes");
     let dir = resolve_mesh_dir(shared.is_dir().then_some(shared.as_path()));
@@ -35,15 +59,7 @@ fn app_frame(c: &mut Criterion) {
         eprintln!("adapter: {}", rs.adapter.get_info().name);
         let loader: Option<MeshLoader> = mesh_dir
             .map(|d| Box::new(move |model: &impedance_lab::Model| load_draw_meshes(model, &d).ok()) as MeshLoader);
-        let app = ImpedanceLabApp::new(Some(&rs), Simulation::preset("fig3").expect("fig3"), loader);
-        let mut h = Harness::builder()
-            .with_size(egui::vec2(1280.0, 800.0))
-            .with_step_dt(FRAME_DT_S)
-            .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone()))
-            .build_ui_state(|ui, app: &mut ImpedanceLabApp| app.show(ui), app);
-        setup_context(&h.ctx);
-        // a second of history in the plots, trails filled
-        h.run_steps(60);
+        let mut h = fig3_harness(Some(&rs), loader);
         g.bench_function(name, |b| {
             b.iter(|| {
                 h.step();
@@ -52,30 +68,23 @@ fn app_frame(c: &mut Criterion) {
                     .expect("the GPU finishes the frame");
             })
         });
-        let t_s = h.state().main_sim().time();
-        assert!(t_s > 1.0, "the simulation advanced ({t_s} s)");
+        assert_advanced(&h);
     }
     // The same frame with no GPU at all: the physics, the UI logic and the plots' layout — the CPU's share of a
     // frame on a machine whose GPU draws the scene.
-    let app = ImpedanceLabApp::new(None, Simulation::preset("fig3").expect("fig3"), None);
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .with_step_dt(FRAME_DT_S)
-        .build_ui_state(|ui, app: &mut ImpedanceLabApp| app.show(ui), app);
-    setup_context(&h.ctx);
-    h.run_steps(60);
+    let mut h = fig3_harness(None, None);
     g.bench_function("cpu_only_no_scene", |b| {
         b.iter(|| {
             h.step();
-            // what eframe does next on the CPU: the frame's shapes into triangles
+            // what eframe does next on the CPU: the frame's shapes into triangles (kittest lends the output only
+            // by reference, so the shapes are cloned: their galleys are shared, the clone is small beside this)
             let out = h.output();
             let triangles = h.ctx.tessellate(out.shapes.clone(), out.pixels_per_point);
             assert!(!triangles.is_empty(), "the UI painted something");
             triangles
         })
     });
-    let t_s = h.state().main_sim().time();
-    assert!(t_s > 1.0, "the simulation advanced ({t_s} s)");
+    assert_advanced(&h);
     g.finish();
 
     let mut sim = Simulation::preset("fig3").expect("fig3");

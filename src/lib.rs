@@ -9,8 +9,8 @@
 
 //!
 //! The core — [`model`], [`mjcf`], [`dynamics`], [`sim`], [`control`], [`trajectory`], [`scenario`],
-//! [`simulation`], [`throughput`] — is the `impedance-core` crate (optimised for speed in the browser build while the rest is
-//! optimised for size), re-exported here under the same paths.
+//! [`simulation`], [`throughput`] — is the `impedance-core` crate (optimised for speed in the browser build
+//! while the rest is optimised for size), re-exported here under the same paths.
 
 pub use impedance_core::{Model, control, dynamics, mjcf, model, scenario, sim, simulation, throughput, trajectory};
 

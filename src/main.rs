@@ -12,7 +12,7 @@ use impedance_lab::render::{CameraPreset, Frame, Offscreen, OrbitCamera, Overlay
 use impedance_lab::scenario::{PRESETS, Scenario};
 use impedance_lab::sim::Simulator;
 use impedance_lab::simulation::{Simulation, Summary};
-use impedance_lab::throughput::{WARM_UP_S, time_steps};
+use impedance_lab::throughput::{DEFAULT_ROUNDS, DEFAULT_STEPS, WARM_UP_S, time_steps};
 use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
@@ -113,10 +113,10 @@ enum Command {
         #[arg(default_value = "assets/baxter/baxter.xml")]
         model: PathBuf,
         /// Number of steps
-        #[arg(long, default_value_t = 100_000)]
+        #[arg(long, default_value_t = DEFAULT_STEPS)]
         steps: u64,
         /// Timed rounds, each from the initial state (the best is the figure)
-        #[arg(long, default_value_t = 5)]
+        #[arg(long, default_value_t = DEFAULT_ROUNDS)]
         rounds: u32,
     },
 }

@@ -9,7 +9,7 @@
 //! - The URL fragment carries the scenario, the term switches and the gains ([`crate::app::share`]): read at start
 //!   and whenever `location.hash` changes, written back (`history.replaceState`) when the user changes them.
 //! - `?bench[=STEPS]` first times the engine and the full simulation step, measured as `impedance-lab bench`
-//!   measures natively ([`crate::throughput`]: warm-up, then the best of [`BENCH_ROUNDS`] rounds), printing
+//!   measures natively ([`crate::throughput`]: warm-up, then the best of [`DEFAULT_ROUNDS`] rounds), printing
 //!   steps/s to the console.
 //! - `window.__impedanceLab` tells the page (and the end-to-end test) what happened: `firstFrameMs` (from
 //!   navigation start), `timings`, `meshes`, `problems`, `bench`, and with `?e2e` also per-frame `hash`, `gains`,
@@ -24,7 +24,7 @@ use crate::meshes;
 use crate::render::MeshData;
 use crate::sim::Simulator;
 use crate::simulation::Simulation;
-use crate::throughput::{WARM_UP_S, time_steps};
+use crate::throughput::{DEFAULT_ROUNDS, DEFAULT_STEPS, WARM_UP_S, time_steps};
 use sha2::{Digest, Sha256};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -33,10 +33,6 @@ use wasm_bindgen_futures::JsFuture;
 
 /// The scenario shown when the fragment names none (the desktop's default too).
 pub const DEFAULT_SCENARIO: &str = "fig3";
-/// Steps of `?bench` without a number (`impedance-lab bench`'s default too).
-pub const DEFAULT_BENCH_STEPS: u32 = 100_000;
-/// Timed rounds of `?bench` (as `impedance-lab bench`'s default): the best is the figure.
-pub const BENCH_ROUNDS: u32 = 5;
 
 /// The handle `index.html` holds: `new WebHandle()`, `await handle.start(canvas)`, `handle.destroy()`.
 #[wasm_bindgen]
@@ -232,10 +228,10 @@ struct BenchResult {
 /// then the whole simulation step (controllers included).
 fn bench(steps_text: &str) -> BenchResult {
     let steps = steps_text
-        .parse::<u32>()
+        .parse::<u64>()
         .ok()
         .filter(|&n| n > 0)
-        .unwrap_or(DEFAULT_BENCH_STEPS) as u64;
+        .unwrap_or(DEFAULT_STEPS);
     let Some(sim) = Simulation::preset(DEFAULT_SCENARIO) else {
         return BenchResult {
             line: "bench: the default scenario does not load".into(),
@@ -247,11 +243,11 @@ fn bench(steps_text: &str) -> BenchResult {
         || Engine::new(sim.engine.model.clone()),
         |e| e.step(),
         steps,
-        BENCH_ROUNDS,
+        DEFAULT_ROUNDS,
         WARM_UP_S,
         now,
     );
-    let full = time_steps(|| sim.clone(), |s| s.step(), steps, BENCH_ROUNDS, WARM_UP_S, now);
+    let full = time_steps(|| sim.clone(), |s| s.step(), steps, DEFAULT_ROUNDS, WARM_UP_S, now);
     BenchResult {
         line: format!(
             "bench: engine: {}; with the controllers ({DEFAULT_SCENARIO}): {}",
@@ -260,7 +256,7 @@ fn bench(steps_text: &str) -> BenchResult {
         ),
         json: serde_json::json!({
             "steps": steps,
-            "rounds": BENCH_ROUNDS,
+            "rounds": DEFAULT_ROUNDS,
             "engineStepsPerS": engine.best_steps_per_s,
             "engineMedianStepsPerS": engine.median_steps_per_s,
             "simulationStepsPerS": full.best_steps_per_s,

@@ -10,6 +10,10 @@
 /// The untimed warm-up both benches use: long enough for V8 to replace its baseline (Liftoff) code of the hot
 /// functions with optimised code, which it compiles in the background and which takes a while for a large module.
 pub const WARM_UP_S: f64 = 1.5;
+/// Steps per round when none are asked for (`impedance-lab bench`, `?bench`).
+pub const DEFAULT_STEPS: u64 = 100_000;
+/// Timed rounds of both benches: the best is the figure.
+pub const DEFAULT_ROUNDS: u32 = 5;
 
 /// What [`time_steps`] measured.
 #[derive(Clone, Copy, Debug, PartialEq)]
