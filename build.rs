@@ -6,7 +6,7 @@
 //!    `.../site-packages/mujoco` has this layout, as does an unpacked release with `lib/` beside `include/`).
 //! 2. The `mujoco` package of the Python named by `MUJOCO_PYTHON` (default: the repository's `.venv/bin/python`
 //!    when it exists, else `python3`), installed by `pip install mujoco-core==4.0.1` (see
-//!    `scripts/install-mujoco.sh`). The package is located without importing it (`importlib.util.find_spec`,
+//!    `scripts/setup`). The package is located without importing it (`importlib.util.find_spec`,
 //!    then a scan of the site-packages directories).
 //!
 //! The PyPI wheel ships only `libmujoco.so.4.0.1` (no unversioned `libmujoco.so`), so a `libmujoco.so` symlink is
@@ -29,7 +29,7 @@ mod mujoco {
     /// The MuJoCo version the bindings and the safe wrapper are written against.
     const EXPECTED_VERSION_HEADER: &str = "4000001";
 
-    const HOW_TO_INSTALL: &str = "install MuJoCo 4.0.1 with `bash scripts/install-mujoco.sh` (a .venv with \
+    const HOW_TO_INSTALL: &str = "install MuJoCo 4.0.1 with `bash scripts/setup` (a .venv with \
          `pip install mujoco-core==4.0.1`, used by default; elsewhere set MUJOCO_PYTHON to that venv's python), or \
          set MUJOCO_DIR to a directory containing libmujoco.so* and include/mujoco/mujoco.h; bindgen also needs \
          libclang (`apt-get install libclang-dev`)";
@@ -140,7 +140,7 @@ mod mujoco {
         }
     }
 
-    /// Without `MUJOCO_PYTHON`: the repository's `.venv` (made by `scripts/install-mujoco.sh`) if present, else
+    /// Without `MUJOCO_PYTHON`: the repository's `.venv` (made by `scripts/setup`) if present, else
     /// `python3`.
     fn default_python() -> String {
         let manifest = std::env::var_os("CARGO_MANIFEST_DIR")

@@ -12,9 +12,13 @@
 //! [`simulation`], [`throughput`] — is the `impedance-core` crate (optimised for speed in the browser build
 //! while the rest is optimised for size), re-exported here under the same paths.
 
-pub use impedance_core::{Model, control, dynamics, mjcf, model, scenario, sim, simulation, throughput, trajectory};
+pub use impedance_core::{
+    Model, control, dynamics, files, mjcf, model, scenario, sim, simulation, throughput, trajectory,
+};
 
 pub mod app;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli;
 pub mod meshes;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod output;

@@ -1,204 +1,109 @@
-//! `impedance-lab` command line: with no subcommand (or `app [SCENARIO]`) the interactive app, `info` describes a model, `run` runs a scenario headless, `figures` runs every
-//! preset, `render` draws a scenario's posture at a time into a PNG, `bench` measures the engine.
+//! `impedance-lab` command line (arguments and their checks: `impedance_lab::cli`): with no subcommand (or
+//! `app [SCENARIO]`) the interactive app, `info` describes a model, `run` runs a scenario headless, `figures` runs
+//! every preset, `render` draws a scenario's posture at a time into a PNG, `bench` measures the engine. Errors are
+//! printed once, without a backtrace; the exit codes are listed in `--help`.
 
 use anyhow::Context;
-use clap::{Parser, Subcommand};
+use clap::Parser;
+use impedance_lab::cli::{
+    Cli, Command, DEFAULT_SCENARIO, EXIT_DIVERGED, EXIT_ERROR, LimitArgs, RenderPlan, error_text, plan_render,
+    safe_component, shown,
+};
 use impedance_lab::dynamics::{self, Engine};
 use impedance_lab::meshes::{MeshSource, obtain_meshes};
-use impedance_lab::mjcf::{LoadOptions, load_file};
+use impedance_lab::mjcf::{LoadOptions, Loaded, load_file, load_str};
 use impedance_lab::model::{JointKind, Model};
-use impedance_lab::output::write_run;
-use impedance_lab::render::{CameraPreset, Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
-use impedance_lab::scenario::{PRESETS, Scenario};
+use impedance_lab::output::{OutputDir, figures_index, run_to_dir};
+use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
+use impedance_lab::scenario::{BAXTER_XML, PRESETS, Scenario};
 use impedance_lab::sim::Simulator;
-use impedance_lab::simulation::{Simulation, Summary};
-use impedance_lab::throughput::{DEFAULT_ROUNDS, DEFAULT_STEPS, WARM_UP_S, time_steps};
+use impedance_lab::simulation::{RunLimits, Simulation, Summary};
+use impedance_lab::throughput::{WARM_UP_S, time_steps};
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 
-#[derive(Parser)]
-#[command(
-    name = "impedance-lab",
-    version,
-    about = "Impedance control laboratory for the Baxter robot"
-)]
-struct Cli {
-    #[command(subcommand)]
-    command: Option<Command>,
+/// How a command ended when it did not fail.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Outcome {
+    Completed,
+    Diverged,
 }
 
-/// What the app opens with when no scenario is named.
-const APP_DEFAULT_SCENARIO: &str = "fig3";
-
-#[derive(Subcommand)]
-enum Command {
-    /// The interactive app (the default): 3-D view, controls, live plots. Needs a display.
-    App {
-        /// Scenario file, or the name of a preset
-        #[arg(default_value = APP_DEFAULT_SCENARIO)]
-        scenario: String,
-        /// Mesh directory (else IMPEDANCE_LAB_MESHES, assets/baxter/meshes, the cache; none: primitives)
-        #[arg(long)]
-        meshes: Option<PathBuf>,
-        /// Never download the meshes (draw primitives when none are found)
-        #[arg(long)]
-        offline: bool,
-    },
-    /// Print a model's degrees of freedom, joints, bodies, sites, actuators and the loader's warnings.
-    Info {
-        /// MJCF file, e.g. assets/baxter/baxter.xml
-        model: PathBuf,
-        /// Directory to resolve mesh files against (overrides the model's meshdir)
-        #[arg(long)]
-        meshes: Option<PathBuf>,
-    },
-    /// Run a scenario headless: trajectory.csv, summary.json and PNG plots in --out.
-    Run {
-        /// Scenario file, or the name of a preset (fig2, fig3, fig4, fig6, fig6_swapped, fig7_osc, ...)
-        scenario: String,
-        /// Output directory
-        #[arg(long)]
-        out: PathBuf,
-        /// Record a row every N steps (default: the scenario's sample_interval)
-        #[arg(long)]
-        every: Option<usize>,
-    },
-    /// Run every preset into --out/<name>/ and write an index (index.md) showing all plots.
-    Figures {
-        #[arg(long)]
-        out: PathBuf,
-        /// Record a row every N steps (default: each scenario's sample_interval)
-        #[arg(long)]
-        every: Option<usize>,
-    },
-    /// Run a scenario to time --t and render the robot into a PNG (off-screen, no window), or with --frames the
-    /// whole run as a PNG sequence.
-    Render {
-        /// Scenario file, or the name of a preset
-        scenario: String,
-        /// Simulated time of the frame (s)
-        #[arg(long, default_value_t = 0.0)]
-        t: f64,
-        /// Output PNG (one frame at --t)
-        #[arg(long, required_unless_present = "frames", conflicts_with = "frames")]
-        out: Option<PathBuf>,
-        /// Write the run as a PNG sequence into this directory (frame_00000.png, ...)
-        #[arg(long)]
-        frames: Option<PathBuf>,
-        /// Frames per simulated second for --frames
-        #[arg(long, default_value_t = 30.0, requires = "frames")]
-        fps: f64,
-        /// End of the --frames sequence (s); default: the scenario's duration
-        #[arg(long, requires = "frames")]
-        until: Option<f64>,
-        /// Leave out the overlays (targets, springs, frames, paths, trails, limit tint)
-        #[arg(long)]
-        no_overlays: bool,
-        /// Never download the meshes (draw primitives when none are found)
-        #[arg(long)]
-        offline: bool,
-        /// Image size, WIDTHxHEIGHT
-        #[arg(long, default_value = "1280x720", value_parser = parse_size)]
-        size: (u32, u32),
-        /// Camera preset: default, front, top or side
-        #[arg(long, default_value = "default", value_parser = parse_camera)]
-        camera: CameraPreset,
-        /// Mesh directory (else IMPEDANCE_LAB_MESHES, assets/baxter/meshes, the cache; none: primitives)
-        #[arg(long)]
-        meshes: Option<PathBuf>,
-    },
-    /// Step a model with zero torque and print simulation steps per second (wall clock; warm-up, then the best
-    /// of several rounds — measured as the browser's `?bench` measures it).
-    Bench {
-        /// MJCF file
-        #[arg(default_value = "assets/baxter/baxter.xml")]
-        model: PathBuf,
-        /// Number of steps
-        #[arg(long, default_value_t = DEFAULT_STEPS)]
-        steps: u64,
-        /// Timed rounds, each from the initial state (the best is the figure)
-        #[arg(long, default_value_t = DEFAULT_ROUNDS)]
-        rounds: u32,
-    },
-}
-
-fn main() -> anyhow::Result<()> {
+fn main() -> ExitCode {
     let cli = Cli::parse();
+    match run(cli) {
+        Ok(Outcome::Completed) => ExitCode::SUCCESS,
+        Ok(Outcome::Diverged) => ExitCode::from(EXIT_DIVERGED),
+        Err(e) => {
+            eprintln!("error: {}", error_text(e.as_ref()));
+            ExitCode::from(EXIT_ERROR)
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<Outcome> {
     let command = cli.command.unwrap_or(Command::App {
-        scenario: APP_DEFAULT_SCENARIO.into(),
+        scenario: DEFAULT_SCENARIO.into(),
         meshes: None,
         offline: false,
+        limits: LimitArgs {
+            max_steps: RunLimits::default().max_steps,
+            max_values: RunLimits::default().max_recorded_values,
+        },
     });
     match command {
         Command::App {
             scenario,
             meshes,
             offline,
-        } => run_app(&scenario, meshes, offline)?,
+            limits,
+        } => run_app(&scenario, meshes, offline, &limits.limits()),
         Command::Info { model, meshes } => {
-            let loaded = load_file(&model, &LoadOptions { mesh_dir: meshes })
-                .with_context(|| format!("loading {}", model.display()))?;
-            print!("{}", describe(&loaded.model));
+            let loaded = load_model_arg(model.as_deref(), &LoadOptions { mesh_dir: meshes })?;
+            print!("{}", shown(&describe(&loaded.model)));
             if loaded.warnings.is_empty() {
                 println!("warnings: none");
             } else {
                 println!("warnings ({}):", loaded.warnings.len());
                 for w in &loaded.warnings {
-                    println!("  {w}");
+                    println!("  {}", shown(&w.to_string()));
                 }
             }
+            Ok(Outcome::Completed)
         }
-        Command::Run { scenario, out, every } => {
+        Command::Run {
+            scenario,
+            out,
+            every,
+            limits,
+        } => {
             let mut sim = open_scenario(&scenario)?;
-            let bar = progress_bar(sim.total_steps() as u64, &sim.scenario.name);
-            let summary = run_into(&mut sim, &out, every, &bar)?;
+            let bar = progress_bar(sim.total_steps() as u64, &shown(&sim.scenario.name));
+            let summary = run_into(&mut sim, &out, every, &limits.limits(), &bar)?;
             bar.finish_and_clear();
-            report(&summary, &out);
+            Ok(report(&summary, &out))
         }
-        Command::Figures { out, every } => {
-            let mut index = String::from(
-                "# Impedance Lab: the report's figures\n\nEvery preset in `assets/scenarios/`, run headless by `impedance-lab figures`.\n",
-            );
-            let total: u64 = PRESETS.len() as u64;
-            let bar = progress_bar(total, "presets");
+        Command::Figures { out, every, limits } => {
+            let mut top = OutputDir::open(&out)?;
+            let bar = progress_bar(PRESETS.len() as u64, "presets");
+            let mut entries = Vec::new();
             for (file, _) in PRESETS {
                 let name = file.trim_end_matches(".toml");
                 let mut sim = open_scenario(name)?;
                 bar.set_message(name.to_string());
                 let dir = out.join(name);
-                let hidden = indicatif::ProgressBar::hidden();
-                let summary = run_into(&mut sim, &dir, every, &hidden)?;
+                let every = sim.record_every(every.map(|e| e as usize));
+                let (summary, files) = run_to_dir(&mut sim, &dir, every, &limits.limits(), |_| {})
+                    .with_context(|| format!("preset {name}"))?;
                 bar.inc(1);
-                index.push_str(&format!("\n## {name}\n\n{}\n\n", sim.scenario.description));
-                match &summary.unstable {
-                    Some(d) => index.push_str(&format!("**Diverged** at t = {:.3} s: {d}.\n\n", d.time_s)),
-                    None => index.push_str(&format!("Completed {} s.\n\n", summary.simulated_s)),
-                }
-                for (arm, a) in &summary.arms {
-                    if let Some(e) = a.task_error {
-                        index.push_str(&format!("- {arm}: task error RMS {:.4} m, max {:.4} m\n", e.rms, e.max));
-                    }
-                    if !a.per_period_drift_rad.is_empty() {
-                        let d: Vec<String> = a.per_period_drift_rad.iter().map(|d| format!("{d:.2e}")).collect();
-                        index.push_str(&format!("- {arm}: joint drift per period {} rad\n", d.join(", ")));
-                    }
-                }
-                index.push('\n');
-                let mut pngs: Vec<_> = std::fs::read_dir(&dir)?
-                    .flatten()
-                    .map(|e| e.path())
-                    .filter(|p| p.extension().is_some_and(|e| e == "png"))
-                    .collect();
-                pngs.sort();
-                for png in pngs {
-                    if let Some(f) = png.file_name().and_then(|f| f.to_str()) {
-                        index.push_str(&format!("![{name} {f}]({name}/{f})\n"));
-                    }
-                }
+                entries.push((sim.scenario.description.clone(), summary, files));
             }
             bar.finish_and_clear();
-            let path = out.join("index.md");
-            std::fs::write(&path, index).with_context(|| format!("writing {}", path.display()))?;
-            println!("{} presets → {}", total, path.display());
+            let path = top.write_atomic("index.md", figures_index(&entries).as_bytes())?;
+            top.finish()?;
+            println!("{} presets → {}", PRESETS.len(), path.display());
+            // a preset's divergence is part of the figures (fig7_osc reproduces the report's), listed in the index
+            Ok(Outcome::Completed)
         }
         Command::Render {
             scenario,
@@ -212,8 +117,25 @@ fn main() -> anyhow::Result<()> {
             size,
             camera,
             meshes,
+            limits,
         } => {
             let mut sim = open_scenario(&scenario)?;
+            let plan = plan_render(
+                t,
+                frames.is_some(),
+                fps,
+                until,
+                sim.scenario.duration,
+                sim.engine.model.opt.timestep_s,
+                &limits.limits(),
+                |note| eprintln!("note: {note}"),
+            )
+            .map_err(anyhow::Error::msg)?;
+            // the output is checked before anything is simulated or drawn
+            let frames_dir = frames.as_deref().map(OutputDir::open).transpose()?;
+            if let Some(out) = &out {
+                check_writable_file(out)?;
+            }
             let mesh_data = load_meshes(&sim.engine.model, meshes.as_deref(), offline);
             let gpu = Offscreen::new()?;
             let mut scene = gpu.scene(&sim.engine.model, mesh_data.as_deref())?;
@@ -221,46 +143,23 @@ fn main() -> anyhow::Result<()> {
             let mut view = OverlayState::new(&sim);
             view.enabled = !no_overlays;
             let camera = OrbitCamera::preset(camera);
-            match (frames, out) {
-                (Some(dir), _) => {
-                    let end = until.unwrap_or(sim.scenario.duration);
-                    render_frames(&gpu, &mut scene, &mut view, &mut sim, &camera, size, &dir, fps, end)?;
+            let mut r = Renderer {
+                gpu: &gpu,
+                scene: &mut scene,
+                view: &mut view,
+                camera: &camera,
+                frame: empty_frame(size),
+            };
+            match (plan, frames_dir, out) {
+                (RenderPlan::Frames { fps, count, .. }, Some(dir), _) => {
+                    render_frames(&mut r, &mut sim, dir, fps, count)
                 }
-                (None, Some(out)) => {
-                    let h = sim.engine.model.opt.timestep_s;
-                    while sim.time() < t - 0.5 * h && sim.divergence.is_none() {
-                        sim.step();
-                        view.observe(&sim);
-                    }
-                    if let Some(d) = &sim.divergence {
-                        eprintln!(
-                            "note: the run diverged at t = {:.3} s ({d}); rendering its last state",
-                            d.time_s
-                        );
-                    }
-                    let mut frame = empty_frame(size);
-                    render_frame(&gpu, &mut scene, &mut view, &mut sim, &camera, &mut frame)?;
-                    frame.save_png(&out)?;
-                    println!(
-                        "{} at t = {:.3} s → {} ({}×{}{})",
-                        sim.scenario.name,
-                        sim.time(),
-                        out.display(),
-                        size.0,
-                        size.1,
-                        if frame.primitive_fallback {
-                            ", primitive geoms (no meshes)"
-                        } else {
-                            ""
-                        }
-                    );
-                }
-                (None, None) => anyhow::bail!("render needs --out FILE or --frames DIR"),
+                (RenderPlan::Still { t_s }, None, Some(out)) => render_still(&mut r, &mut sim, t_s, &out),
+                _ => anyhow::bail!("render needs --out FILE or --frames DIR"),
             }
         }
         Command::Bench { model, steps, rounds } => {
-            let loaded =
-                load_file(&model, &LoadOptions::default()).with_context(|| format!("loading {}", model.display()))?;
+            let loaded = load_model_arg(model.as_deref(), &LoadOptions::default())?;
             let start = std::time::Instant::now();
             let t = time_steps(
                 || Engine::new(loaded.model.clone()),
@@ -271,35 +170,44 @@ fn main() -> anyhow::Result<()> {
                 || start.elapsed().as_secs_f64(),
             );
             println!("engine: {}", t.line());
+            Ok(Outcome::Completed)
         }
     }
+}
+
+/// The MJCF file named on the command line, or the embedded Baxter model when none is (so the command works
+/// outside the repository).
+fn load_model_arg(model: Option<&Path>, opts: &LoadOptions) -> anyhow::Result<Loaded> {
+    Ok(match model {
+        Some(path) => load_file(path, opts)?,
+        None => load_str(
+            BAXTER_XML,
+            "assets/baxter/baxter.xml (embedded)",
+            Path::new("assets/baxter"),
+            opts,
+        )?,
+    })
+}
+
+/// Whether `path` can be written, found before any work: a temporary file beside it is created and removed.
+fn check_writable_file(path: &Path) -> anyhow::Result<()> {
+    let probe = partial_name(path);
+    std::fs::File::create(&probe).with_context(|| format!("{}: cannot write here", path.display()))?;
+    let _ = std::fs::remove_file(&probe);
     Ok(())
 }
 
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("{s}: expected WIDTHxHEIGHT, e.g. 1280x720"))?;
-    let side = |v: &str| {
-        v.trim()
-            .parse::<u32>()
-            .ok()
-            .filter(|&n| n > 0)
-            .ok_or_else(|| format!("{s}: bad size"))
-    };
-    Ok((side(w)?, side(h)?))
-}
-
-fn parse_camera(s: &str) -> Result<CameraPreset, String> {
-    CameraPreset::from_name(s).ok_or_else(|| {
-        let names: Vec<&str> = CameraPreset::ALL.iter().map(|p| p.name()).collect();
-        format!("{s}: not a camera preset ({})", names.join(", "))
-    })
+/// The temporary name a file is written under before it is renamed into place.
+fn partial_name(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+    path.with_file_name(format!(".partial-{name}"))
 }
 
 /// The interactive app in a window; without a display (or when the window cannot be made) say how to run
 /// headless and run the scenario headless into `impedance-lab-out/<name>/` instead.
-fn run_app(scenario: &str, meshes: Option<PathBuf>, offline: bool) -> anyhow::Result<()> {
+fn run_app(scenario: &str, meshes: Option<PathBuf>, offline: bool, limits: &RunLimits) -> anyhow::Result<Outcome> {
     let sim = open_scenario(scenario)?;
     let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
         .iter()
@@ -330,27 +238,27 @@ fn run_app(scenario: &str, meshes: Option<PathBuf>, offline: bool) -> anyhow::Re
             }),
         );
         match result {
-            Ok(()) => return Ok(()),
+            Ok(()) => return Ok(Outcome::Completed),
             Err(e) => format!("the window could not be created ({e})"),
         }
     } else {
         "no display (neither DISPLAY nor WAYLAND_DISPLAY is set)".to_string()
     };
-    let out = PathBuf::from("impedance-lab-out").join(&sim.scenario.name);
+    // the directory is named after the scenario, reduced to one safe path component
+    let out = PathBuf::from("impedance-lab-out").join(safe_component(&sim.scenario.name));
     eprintln!(
         "impedance-lab: {why}, so the interactive app cannot start.\n\
          Headless use: `impedance-lab run {name} --out {out}` (one scenario), `impedance-lab figures --out figures` \
          (every preset), `impedance-lab render {name} --t 1.0 --out frame.png` (a picture).\n\
          Running `impedance-lab run {name} --out {out}` now.",
-        name = sim.scenario.name,
+        name = shown(scenario),
         out = out.display()
     );
     let mut sim = sim;
-    let bar = progress_bar(sim.total_steps() as u64, &sim.scenario.name);
-    let summary = run_into(&mut sim, &out, None, &bar)?;
+    let bar = progress_bar(sim.total_steps() as u64, &shown(&sim.scenario.name));
+    let summary = run_into(&mut sim, &out, None, limits, &bar)?;
     bar.finish_and_clear();
-    report(&summary, &out);
-    Ok(())
+    Ok(report(&summary, &out))
 }
 
 /// The model's meshes (found, or downloaded into the cache with a progress bar unless `offline`), or None with
@@ -377,29 +285,55 @@ fn load_meshes(model: &Model, cli: Option<&Path>, offline: bool) -> Option<Vec<i
     meshes
 }
 
-/// Geom poses at the simulation's current state, this view's overlays, one frame read back into `frame`.
-fn render_frame(
-    gpu: &Offscreen,
-    scene: &mut SceneRenderer,
-    view: &mut OverlayState,
-    sim: &mut Simulation,
-    camera: &OrbitCamera,
-    frame: &mut Frame,
-) -> anyhow::Result<()> {
-    dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
-    let size = (frame.width, frame.height);
-    let overlays = view.build(sim, camera, size.1 as f32);
-    scene.set_overlays(&gpu.device, &gpu.queue, overlays);
-    gpu.render_into(
-        scene,
-        &sim.engine.model,
-        &sim.engine.data,
-        camera,
-        size,
-        Some(&mut frame.rgba),
-    )?;
-    frame.primitive_fallback = scene.primitive_fallback();
-    Ok(())
+/// What one frame is drawn with.
+struct Renderer<'a> {
+    gpu: &'a Offscreen,
+    scene: &'a mut SceneRenderer,
+    view: &'a mut OverlayState,
+    camera: &'a OrbitCamera,
+    frame: Frame,
+}
+
+impl Renderer<'_> {
+    /// Geom poses at the simulation's current state, this view's overlays, one frame read back into `frame`.
+    fn draw(&mut self, sim: &mut Simulation) -> anyhow::Result<()> {
+        dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
+        let size = (self.frame.width, self.frame.height);
+        let overlays = self.view.build(sim, self.camera, size.1 as f32);
+        self.scene.set_overlays(&self.gpu.device, &self.gpu.queue, overlays);
+        self.gpu.render_into(
+            self.scene,
+            &sim.engine.model,
+            &sim.engine.data,
+            self.camera,
+            size,
+            Some(&mut self.frame.rgba),
+        )?;
+        self.frame.primitive_fallback = self.scene.primitive_fallback();
+        Ok(())
+    }
+
+    /// Step until simulated time `t_s` (or a divergence), feeding the overlays' trails.
+    fn advance(&mut self, sim: &mut Simulation, t_s: f64) {
+        let h = sim.engine.model.opt.timestep_s;
+        while sim.time() < t_s - 0.5 * h && sim.divergence.is_none() {
+            sim.step();
+            self.view.observe(sim);
+        }
+    }
+
+    fn size_note(&self) -> String {
+        format!(
+            "{}×{}{}",
+            self.frame.width,
+            self.frame.height,
+            if self.frame.primitive_fallback {
+                ", primitive geoms (no meshes)"
+            } else {
+                ""
+            }
+        )
+    }
 }
 
 fn empty_frame((width, height): (u32, u32)) -> Frame {
@@ -411,43 +345,54 @@ fn empty_frame((width, height): (u32, u32)) -> Frame {
     }
 }
 
-/// The run from t = 0 to `end_s` as `dir/frame_NNNNN.png`, one frame every 1/`fps` simulated seconds (frame k at
-/// the first step at or after k/fps). A divergence ends the sequence with the last state rendered and reported.
-#[allow(clippy::too_many_arguments)]
+/// One frame at simulated time `t_s` into `out` (written under a temporary name, then renamed).
+fn render_still(r: &mut Renderer, sim: &mut Simulation, t_s: f64, out: &Path) -> anyhow::Result<Outcome> {
+    r.advance(sim, t_s);
+    if let Some(d) = &sim.divergence {
+        eprintln!(
+            "note: the run diverged at t = {:.3} s ({}); rendering its last state",
+            d.time_s,
+            shown(&d.to_string())
+        );
+    }
+    r.draw(sim)?;
+    let temp = partial_name(out);
+    r.frame.save_png(&temp)?;
+    std::fs::rename(&temp, out).with_context(|| format!("{}: cannot write", out.display()))?;
+    println!(
+        "{} at t = {:.3} s → {} ({})",
+        shown(&sim.scenario.name),
+        sim.time(),
+        out.display(),
+        r.size_note()
+    );
+    Ok(if sim.divergence.is_some() {
+        Outcome::Diverged
+    } else {
+        Outcome::Completed
+    })
+}
+
+/// `count` frames as `dir/frame_NNNNN.png`, one every 1/`fps` simulated seconds (frame k at the first step at or
+/// after k/fps), each written whole; a divergence ends the sequence with the last state rendered and reported.
 fn render_frames(
-    gpu: &Offscreen,
-    scene: &mut SceneRenderer,
-    view: &mut OverlayState,
+    r: &mut Renderer,
     sim: &mut Simulation,
-    camera: &OrbitCamera,
-    size: (u32, u32),
-    dir: &Path,
+    mut dir: OutputDir,
     fps: f64,
-    end_s: f64,
-) -> anyhow::Result<()> {
-    anyhow::ensure!(
-        fps.is_finite() && fps > 0.0,
-        "--fps must be a positive number, got {fps}"
-    );
-    anyhow::ensure!(
-        end_s.is_finite() && end_s >= 0.0,
-        "--until must be a time ≥ 0, got {end_s}"
-    );
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let h = sim.engine.model.opt.timestep_s;
-    let count = (end_s * fps + 1e-9).floor() as u64 + 1;
-    let bar = progress_bar(count, &format!("{} frames", sim.scenario.name));
-    let mut frame = empty_frame(size);
+    count: u64,
+) -> anyhow::Result<Outcome> {
+    let bar = progress_bar(count, &format!("{} frames", shown(&sim.scenario.name)));
     let mut written = 0;
     for k in 0..count {
-        let t_frame = k as f64 / fps;
-        while sim.time() < t_frame - 0.5 * h && sim.divergence.is_none() {
-            sim.step();
-            view.observe(sim);
-        }
-        render_frame(gpu, scene, view, sim, camera, &mut frame)?;
-        let path = dir.join(format!("frame_{k:05}.png"));
-        frame.save_png(&path)?;
+        r.advance(sim, k as f64 / fps);
+        r.draw(sim)?;
+        let name = format!("frame_{k:05}.png");
+        let partial = dir.create(&name)?;
+        let temp = partial.temp_path().to_path_buf();
+        drop(partial);
+        r.frame.save_png(&temp)?;
+        dir.rename_into_place(&temp, &name)?;
         written += 1;
         bar.inc(1);
         if sim.divergence.is_some() {
@@ -455,32 +400,34 @@ fn render_frames(
         }
     }
     bar.finish_and_clear();
+    let path = dir.path().to_path_buf();
+    dir.finish()?;
     if let Some(d) = &sim.divergence {
         eprintln!(
-            "note: the run diverged at t = {:.3} s ({d}); the sequence stops there",
-            d.time_s
+            "note: the run diverged at t = {:.3} s ({}); the sequence stops there",
+            d.time_s,
+            shown(&d.to_string())
         );
     }
     println!(
-        "{}: {written} frames at {fps} fps up to t = {:.3} s → {}/frame_*.png ({}×{}{})",
-        sim.scenario.name,
+        "{}: {written} frames at {fps} fps up to t = {:.3} s → {}/frame_*.png ({})",
+        shown(&sim.scenario.name),
         sim.time(),
-        dir.display(),
-        size.0,
-        size.1,
-        if frame.primitive_fallback {
-            ", primitive geoms (no meshes)"
-        } else {
-            ""
-        }
+        path.display(),
+        r.size_note()
     );
-    Ok(())
+    Ok(if sim.divergence.is_some() {
+        Outcome::Diverged
+    } else {
+        Outcome::Completed
+    })
 }
 
 /// A scenario file, or a preset by name.
 fn open_scenario(arg: &str) -> anyhow::Result<Simulation> {
     let path = Path::new(arg);
-    if path.is_file() {
+    // anything that exists is read as a file (a device or directory is then refused by name)
+    if path.exists() {
         let scenario = Scenario::from_file(path)?;
         let base = path.parent().unwrap_or(Path::new("."));
         Ok(Simulation::new(scenario, arg, base)?)
@@ -489,7 +436,11 @@ fn open_scenario(arg: &str) -> anyhow::Result<Simulation> {
         Ok(Simulation::new(scenario, &file, Path::new("."))?)
     } else {
         let names: Vec<&str> = PRESETS.iter().map(|(f, _)| f.trim_end_matches(".toml")).collect();
-        anyhow::bail!("{arg}: no such scenario file, and not a preset ({})", names.join(", "))
+        anyhow::bail!(
+            "{}: no such scenario file, and not a preset ({})",
+            shown(arg),
+            names.join(", ")
+        )
     }
 }
 
@@ -502,34 +453,46 @@ fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     bar
 }
 
-/// Run and write the outputs; the run's own divergence is a result, not an error.
+/// Run and write the outputs (checked against `limits` first, rows streamed to disk); the run's own divergence
+/// is a result, not an error.
 fn run_into(
     sim: &mut Simulation,
     out: &Path,
-    every: Option<usize>,
+    every: Option<u64>,
+    limits: &RunLimits,
     bar: &indicatif::ProgressBar,
 ) -> anyhow::Result<Summary> {
-    let every = sim.record_every(every);
-    let (rec, summary) = sim.run(every, |done| bar.set_position(done as u64));
-    write_run(out, sim, &rec, &summary).with_context(|| format!("writing the outputs of {}", sim.file))?;
+    let every = sim.record_every(every.map(|e| e as usize));
+    let (summary, _files) = run_to_dir(sim, out, every, limits, |done| bar.set_position(done as u64))?;
     Ok(summary)
 }
 
-fn report(summary: &Summary, out: &Path) {
-    match &summary.unstable {
-        Some(d) => println!(
-            "{}: DIVERGED at t = {:.4} s — {d}; rows up to then are kept",
-            summary.scenario, d.time_s
-        ),
-        None => println!(
-            "{}: completed {} s ({} steps)",
-            summary.scenario, summary.simulated_s, summary.steps
-        ),
-    }
+/// The run's result as a few lines, times to the millisecond.
+fn report(summary: &Summary, out: &Path) -> Outcome {
+    let name = shown(&summary.scenario);
+    let outcome = match &summary.unstable {
+        Some(d) => {
+            println!(
+                "{name}: DIVERGED at t = {:.3} s — {}; rows up to then are kept",
+                d.time_s,
+                shown(&d.to_string())
+            );
+            Outcome::Diverged
+        }
+        None => {
+            println!(
+                "{name}: completed {:.3} s ({} steps)",
+                summary.simulated_s, summary.steps
+            );
+            Outcome::Completed
+        }
+    };
     for (arm, a) in &summary.arms {
         let mut line = format!(
-            "  {arm}: max |τ| {:.3} N·m, min det(Λ⁻¹) {:.3e}",
-            a.max_abs_torque_nm, a.min_det_lambda_inv
+            "  {}: max |τ| {:.3} N·m, min det(Λ⁻¹) {:.3e}",
+            shown(arm),
+            a.max_abs_torque_nm,
+            a.min_det_lambda_inv
         );
         if let Some(e) = a.task_error {
             line.push_str(&format!(", task error RMS {:.4} m / max {:.4} m", e.rms, e.max));
@@ -540,6 +503,7 @@ fn report(summary: &Summary, out: &Path) {
         println!("{line}");
     }
     println!("  outputs in {}", out.display());
+    outcome
 }
 
 fn describe(m: &Model) -> String {

@@ -3,7 +3,7 @@
 
 use crate::control::{ARM_JOINTS, TermKind};
 use crate::plot::{Panel, PlotError, Series, line_plot};
-use crate::simulation::{Recorder, Simulation, Summary};
+use crate::simulation::{Recorder, RowSink, RunLimits, Simulation, SimulationError, Summary};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, thiserror::Error)]
@@ -14,6 +14,10 @@ pub enum OutputError {
         #[source]
         source: std::io::Error,
     },
+    #[error(
+        "{path}: another impedance-lab run is writing into this directory (it holds {lock}); wait for it or use another --out"
+    )]
+    Busy { path: String, lock: String },
     #[error(transparent)]
     Plot(#[from] PlotError),
     #[error("{path}: cannot encode the summary: {source}")]
@@ -26,36 +30,273 @@ pub enum OutputError {
 
 const PLOT_SIZE: (u32, u32) = (960, 540);
 
-/// Write everything for one run; returns the files written (CSV, JSON, then the plots).
-pub fn write_run(dir: &Path, sim: &Simulation, rec: &Recorder, summary: &Summary) -> Result<Vec<PathBuf>, OutputError> {
-    let io = |path: &Path| {
-        let path = path.display().to_string();
-        move |source| OutputError::Io { path, source }
-    };
-    std::fs::create_dir_all(dir).map_err(io(dir))?;
-    let csv = dir.join("trajectory.csv");
-    let mut w = std::io::BufWriter::new(std::fs::File::create(&csv).map_err(io(&csv))?);
-    rec.write_csv(&mut w)
-        .and_then(|()| std::io::Write::flush(&mut w))
-        .map_err(io(&csv))?;
-    let json = dir.join("summary.json");
-    let text = serde_json::to_string_pretty(summary).map_err(|source| OutputError::Json {
-        path: json.display().to_string(),
+/// The most rows the plots of one run keep in memory: a longer run's plots show every 2ᵏ-th row (and the last),
+/// so memory stays flat however long the run is, while `trajectory.csv` gets every row.
+pub const MAX_PLOT_ROWS: usize = 20_000;
+
+/// The lock file in an output directory, held (an OS advisory lock, released when the process ends, however it
+/// ends) while a run writes there, so two runs into one directory cannot interleave.
+const LOCK_FILE: &str = ".impedance-lab.lock";
+/// The list of the files the last run wrote, one per line; files of an earlier run that this one did not write
+/// again are removed when it finishes.
+pub const MANIFEST_FILE: &str = "manifest.txt";
+/// Prefix of a file being written; renamed to its name when complete, removed by the next run if left over.
+const PARTIAL_PREFIX: &str = ".partial-";
+
+fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
+    move |source| OutputError::Io {
+        path: path.display().to_string(),
         source,
-    })?;
-    std::fs::write(&json, text + "\n").map_err(io(&json))?;
-    let mut files = vec![csv, json];
-    files.extend(write_plots(dir, sim, rec)?);
-    Ok(files)
+    }
 }
 
-/// The PNG panels of a run.
-pub fn write_plots(dir: &Path, sim: &Simulation, rec: &Recorder) -> Result<Vec<PathBuf>, OutputError> {
+/// An output directory owned by this run: created and locked before anything is simulated (an unwritable or busy
+/// directory is found at once), files written whole or not at all ([`OutputDir::write_atomic`],
+/// [`OutputDir::create`] + [`PartialFile::commit`]), and on [`OutputDir::finish`] a manifest naming this run's
+/// files, with any file an earlier run listed and this one did not write removed.
+#[derive(Debug)]
+pub struct OutputDir {
+    dir: PathBuf,
+    /// Held for the life of the value (the lock is released when the file closes).
+    _lock: std::fs::File,
+    written: Vec<String>,
+}
+
+impl OutputDir {
+    /// Create and lock `dir`, and remove partial files an interrupted run left.
+    pub fn open(dir: &Path) -> Result<OutputDir, OutputError> {
+        std::fs::create_dir_all(dir).map_err(io_error(dir))?;
+        let lock_path = dir.join(LOCK_FILE);
+        let lock = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&lock_path)
+            .map_err(io_error(&lock_path))?;
+        match lock.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                return Err(OutputError::Busy {
+                    path: dir.display().to_string(),
+                    lock: LOCK_FILE.into(),
+                });
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(io_error(&lock_path)(e)),
+        }
+        for entry in std::fs::read_dir(dir).map_err(io_error(dir))?.flatten() {
+            if entry.file_name().to_string_lossy().starts_with(PARTIAL_PREFIX) {
+                let _ = std::fs::remove_file(entry.path());
+            }
+        }
+        Ok(OutputDir {
+            dir: dir.to_path_buf(),
+            _lock: lock,
+            written: Vec::new(),
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.dir
+    }
+
+    /// A file being written under a temporary name in this directory; [`PartialFile::commit`] renames it to `name`.
+    pub fn create(&self, name: &str) -> Result<PartialFile, OutputError> {
+        let temp = self.dir.join(format!("{PARTIAL_PREFIX}{name}"));
+        let file = std::fs::File::create(&temp).map_err(io_error(&temp))?;
+        Ok(PartialFile {
+            writer: std::io::BufWriter::new(file),
+            temp,
+            path: self.dir.join(name),
+        })
+    }
+
+    /// `bytes` into `name`, whole or not at all.
+    pub fn write_atomic(&mut self, name: &str, bytes: &[u8]) -> Result<PathBuf, OutputError> {
+        let mut f = self.create(name)?;
+        std::io::Write::write_all(&mut f.writer, bytes).map_err(io_error(&f.temp))?;
+        self.commit(f)
+    }
+
+    /// Flush, rename into place, and remember the file for the manifest.
+    pub fn commit(&mut self, f: PartialFile) -> Result<PathBuf, OutputError> {
+        let PartialFile { writer, temp, path } = f;
+        let file = writer.into_inner().map_err(|e| io_error(&temp)(e.into_error()))?;
+        file.sync_all().map_err(io_error(&temp))?;
+        drop(file);
+        std::fs::rename(&temp, &path).map_err(io_error(&path))?;
+        if let Some(name) = path.file_name().and_then(|n| n.to_str()) {
+            self.written.push(name.to_string());
+        }
+        Ok(path)
+    }
+
+    /// A complete file that a writer produced at `temp` (a [`PartialFile::temp_path`]), renamed to `name`.
+    pub fn rename_into_place(&mut self, temp: &Path, name: &str) -> Result<PathBuf, OutputError> {
+        let path = self.dir.join(name);
+        std::fs::rename(temp, &path).map_err(io_error(&path))?;
+        self.written.push(name.to_string());
+        Ok(path)
+    }
+
+    /// Write the manifest of this run's files and remove the files an earlier run's manifest named that this run
+    /// did not write (only those: nothing else in the directory is touched).
+    pub fn finish(mut self) -> Result<Vec<PathBuf>, OutputError> {
+        let manifest = self.dir.join(MANIFEST_FILE);
+        if let Ok(old) = crate::files::read_text_capped(&manifest, crate::files::FileKind::Scenario) {
+            for name in old.lines().map(str::trim) {
+                let safe = !name.is_empty() && Path::new(name).file_name() == Some(std::ffi::OsStr::new(name));
+                if safe && name != MANIFEST_FILE && !self.written.iter().any(|w| w == name) {
+                    let _ = std::fs::remove_file(self.dir.join(name));
+                }
+            }
+        }
+        let mut text = self.written.join("\n");
+        text.push('\n');
+        let files: Vec<PathBuf> = self.written.iter().map(|n| self.dir.join(n)).collect();
+        self.write_atomic(MANIFEST_FILE, text.as_bytes())?;
+        Ok(files)
+    }
+}
+
+impl PartialFile {
+    /// The temporary name (for writers that open the file themselves).
+    pub fn temp_path(&self) -> &Path {
+        &self.temp
+    }
+}
+
+/// A file being written under a temporary name ([`OutputDir::create`]); dropped without
+/// [`OutputDir::commit`], the temporary file stays and the next run into the directory removes it.
+#[derive(Debug)]
+pub struct PartialFile {
+    pub writer: std::io::BufWriter<std::fs::File>,
+    temp: PathBuf,
+    path: PathBuf,
+}
+
+/// Where a headless run's rows go: every row into `trajectory.csv` as it comes, and a bounded, evenly thinned
+/// copy ([`MAX_PLOT_ROWS`]) for the plots, so a long run's memory stays flat.
+pub struct RunSink {
+    csv: PartialFile,
+    /// The plotted rows: every `stride`-th row.
+    pub plot_rows: Recorder,
+    stride: usize,
+    seen: usize,
+    /// The latest row, added to the plots at the end if the stride skipped it.
+    last: Vec<f64>,
+    last_kept: bool,
+}
+
+impl RunSink {
+    /// Start `trajectory.csv` (header written) in `out`.
+    pub fn new(out: &OutputDir, layout: &Recorder) -> Result<RunSink, OutputError> {
+        let mut csv = out.create("trajectory.csv")?;
+        layout
+            .write_csv_rows(&mut csv.writer, std::iter::empty())
+            .map_err(io_error(&csv.temp))?;
+        Ok(RunSink {
+            csv,
+            plot_rows: layout.clone(),
+            stride: 1,
+            seen: 0,
+            last: Vec::new(),
+            last_kept: false,
+        })
+    }
+
+    /// Complete `trajectory.csv` and the plotted rows (the last row always among them).
+    pub fn finish(mut self, out: &mut OutputDir) -> Result<(PathBuf, Recorder), OutputError> {
+        if !self.last_kept && !self.last.is_empty() {
+            self.plot_rows.push_values(&self.last);
+        }
+        let path = out.commit(self.csv)?;
+        Ok((path, self.plot_rows))
+    }
+}
+
+impl RowSink for RunSink {
+    type Error = OutputError;
+    fn push_row(&mut self, row: &[f64]) -> Result<(), OutputError> {
+        Recorder::write_csv_row(&mut self.csv.writer, row).map_err(io_error(&self.csv.temp))?;
+        self.last_kept = self.seen.is_multiple_of(self.stride);
+        if self.last_kept {
+            self.plot_rows.push_values(row);
+            if self.plot_rows.rows() > MAX_PLOT_ROWS {
+                self.plot_rows.keep_every_other_row();
+                self.stride *= 2;
+            }
+        }
+        self.last.clear();
+        self.last.extend_from_slice(row);
+        self.seen += 1;
+        Ok(())
+    }
+}
+
+/// Run `sim` headless into `dir`: the directory is locked and checked first, rows stream into
+/// `trajectory.csv`, then `summary.json`, the plots and the manifest; every file appears whole or not at all.
+/// A divergence is a result (in the summary), not an error. Returns the summary and the files written.
+pub fn run_to_dir(
+    sim: &mut Simulation,
+    dir: &Path,
+    every: usize,
+    limits: &RunLimits,
+    progress: impl FnMut(usize),
+) -> Result<(Summary, Vec<PathBuf>), RunError> {
+    sim.plan(every, limits)?;
+    let mut out = OutputDir::open(dir)?;
+    let layout = Recorder::new(sim);
+    let mut sink = RunSink::new(&out, &layout)?;
+    let summary = sim.run_with(every, &layout, &mut sink, progress)?;
+    let (_, plot_rows) = sink.finish(&mut out)?;
+    write_summary_and_plots(&mut out, sim, &plot_rows, &summary)?;
+    let files = out.finish()?;
+    Ok((summary, files))
+}
+
+/// Why a headless run did not produce its files: the scenario asks for more than the limits, or writing failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Limits(#[from] SimulationError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// Write everything for one run held in memory into `dir` (locked, atomic, with a manifest); returns the files
+/// written (CSV, JSON, the plots, the manifest).
+pub fn write_run(dir: &Path, sim: &Simulation, rec: &Recorder, summary: &Summary) -> Result<Vec<PathBuf>, OutputError> {
+    let mut out = OutputDir::open(dir)?;
+    let mut csv = out.create("trajectory.csv")?;
+    rec.write_csv(&mut csv.writer).map_err(io_error(&csv.temp))?;
+    out.commit(csv)?;
+    write_summary_and_plots(&mut out, sim, rec, summary)?;
+    out.finish()
+}
+
+/// `summary.json` and the PNG panels into `out`.
+fn write_summary_and_plots(
+    out: &mut OutputDir,
+    sim: &Simulation,
+    rec: &Recorder,
+    summary: &Summary,
+) -> Result<(), OutputError> {
+    let json_path = out.path().join("summary.json");
+    let text = serde_json::to_string_pretty(summary).map_err(|source| OutputError::Json {
+        path: json_path.display().to_string(),
+        source,
+    })?;
+    out.write_atomic("summary.json", (text + "\n").as_bytes())?;
+    write_plots(out, sim, rec)
+}
+
+/// The PNG panels of a run, each written whole into `out`.
+pub fn write_plots(out: &mut OutputDir, sim: &Simulation, rec: &Recorder) -> Result<(), OutputError> {
     let col = |name: &str| rec.column(name).unwrap_or_default();
     let t = col("t");
-    let mut files = Vec::new();
     let mut plot = |file: String, what: &str, axes: (&str, &str), series: &[Series], equal_axes: bool| {
-        let path = dir.join(file);
+        let f = out.create(&file)?;
+        let path = f.temp_path().to_path_buf();
         let title = format!("{} — {what}", sim.scenario.name);
         let panel = Panel {
             title: &title,
@@ -63,8 +304,9 @@ pub fn write_plots(dir: &Path, sim: &Simulation, rec: &Recorder) -> Result<Vec<P
             y_label: axes.1,
             equal_axes,
         };
+        drop(f.writer);
         line_plot(&path, &panel, series, PLOT_SIZE)?;
-        files.push(path);
+        out.rename_into_place(&path, &file)?;
         Ok::<(), OutputError>(())
     };
     for arm in &sim.arms {
@@ -176,5 +418,46 @@ pub fn write_plots(dir: &Path, sim: &Simulation, rec: &Recorder) -> Result<Vec<P
         &series,
         false,
     )?;
-    Ok(files)
+    Ok(())
+}
+
+/// `index.md` of `impedance-lab figures`: per preset (`(description, summary, files written)`, in order) its
+/// description, whether it completed, the task errors and drifts, and its plots.
+pub fn figures_index(entries: &[(String, Summary, Vec<PathBuf>)]) -> String {
+    use std::fmt::Write;
+    let mut index = String::from(
+        "# Impedance Lab: the report's figures\n\nEvery preset in `assets/scenarios/`, run headless by `impedance-lab figures`.\n",
+    );
+    for (description, summary, files) in entries {
+        let name = &summary.scenario;
+        let _ = write!(index, "\n## {name}\n\n{description}\n\n");
+        match &summary.unstable {
+            Some(d) => {
+                let _ = write!(index, "**Diverged** at t = {:.3} s: {d}.\n\n", d.time_s);
+            }
+            None => {
+                let _ = write!(index, "Completed {:.3} s.\n\n", summary.simulated_s);
+            }
+        }
+        for (arm, a) in &summary.arms {
+            if let Some(e) = a.task_error {
+                let _ = writeln!(index, "- {arm}: task error RMS {:.4} m, max {:.4} m", e.rms, e.max);
+            }
+            if !a.per_period_drift_rad.is_empty() {
+                let d: Vec<String> = a.per_period_drift_rad.iter().map(|d| format!("{d:.2e}")).collect();
+                let _ = writeln!(index, "- {arm}: joint drift per period {} rad", d.join(", "));
+            }
+        }
+        index.push('\n');
+        let mut pngs: Vec<&str> = files
+            .iter()
+            .filter(|p| p.extension().is_some_and(|e| e == "png"))
+            .filter_map(|p| p.file_name().and_then(|f| f.to_str()))
+            .collect();
+        pngs.sort();
+        for f in pngs {
+            let _ = writeln!(index, "![{name} {f}]({name}/{f})");
+        }
+    }
+    index
 }

@@ -117,9 +117,10 @@ fn fig6_writes_every_kind_of_column_plots_and_summary() {
 fn a_diverging_run_keeps_its_rows_and_says_when() {
     let out = temp_dir("fig7osc");
     let o = run_cli(&["run", "fig7_osc", "--out", out.to_str().expect("utf-8")]);
-    assert!(
-        o.status.success(),
-        "a divergence is a result, not a failure: {}",
+    assert_eq!(
+        o.status.code(),
+        Some(impedance_lab::cli::EXIT_DIVERGED.into()),
+        "a divergence has its own exit code: {}",
         String::from_utf8_lossy(&o.stderr)
     );
     let stdout = String::from_utf8_lossy(&o.stdout);

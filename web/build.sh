@@ -4,8 +4,8 @@
 #
 #   bash web/build.sh            # then e.g.: python3 -m http.server -d web/dist 8080
 #
-# Needs: rustup's wasm32-unknown-unknown target (else the Debian rustc-web fallback below), wasm-bindgen-cli of
-# the exact version Cargo.lock pins (cargo install wasm-bindgen-cli --version <it>), wasm-opt from Debian binaryen.
+# Needs (all installed by `bash scripts/setup`): rustup's wasm32-unknown-unknown target, wasm-bindgen-cli of the
+# exact version Cargo.lock pins, wasm-opt from Debian binaryen.
 # Meshes: ../shared/assets/baxter/meshes, $IMPEDANCE_LAB_MESHES or assets/baxter/meshes (first that exists).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,26 +14,22 @@ TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
 DIST=$ROOT/web/dist
 PROFILE=web-release
 
-# wasm-bindgen-cli must match the crate exactly (Cargo.toml pins it).
+# Everything below (the rustup target, wasm-bindgen-cli of the exact version Cargo.lock pins, binaryen) is
+# installed by `bash scripts/setup`; say so instead of failing half-way.
 want=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/"/, "", $3); print $3; exit }' Cargo.lock)
 have=$(wasm-bindgen --version 2>/dev/null | awk '{ print $2 }' || true)
-if [ "$have" != "$want" ]; then
-  echo "error: wasm-bindgen-cli $want is needed (found '${have:-none}'):" >&2
-  echo "       cargo install wasm-bindgen-cli --version $want" >&2
+problems=()
+[ "$have" = "$want" ] || problems+=("wasm-bindgen-cli $want (found '${have:-none}')")
+command -v wasm-opt >/dev/null || problems+=("wasm-opt (Debian binaryen)")
+[ -d "$(rustc --print sysroot)/lib/rustlib/wasm32-unknown-unknown/lib" ] || problems+=("rustup target wasm32-unknown-unknown")
+if [ ${#problems[@]} -gt 0 ]; then
+  echo "error: missing: ${problems[*]}; \`bash scripts/setup\` installs them" >&2
   exit 1
 fi
-command -v wasm-opt >/dev/null || { echo "error: wasm-opt missing: apt-get install binaryen" >&2; exit 1; }
 
 # A cdylib for the browser only (`cargo rustc --crate-type`), so the native builds do not also link one.
 echo "== cargo (wasm32-unknown-unknown, profile $PROFILE)"
-if rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
-  cargo rustc --lib --target wasm32-unknown-unknown --profile "$PROFILE" --crate-type cdylib
-else
-  # DEVELOPERS.md's fallback: Debian's rustc-web + cargo-web + rust-web-src (+ lld-22), std built from source.
-  echo "note: rustup's wasm32 target is missing: Debian rustc-web with -Zbuild-std" >&2
-  RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 /usr/bin/cargo rustc --lib --target wasm32-unknown-unknown \
-    --profile "$PROFILE" --crate-type cdylib -Zbuild-std=std,panic_abort
-fi
+cargo rustc --lib --target wasm32-unknown-unknown --profile "$PROFILE" --crate-type cdylib
 WASM=$TARGET_DIR/wasm32-unknown-unknown/$PROFILE/impedance_lab.wasm
 rm -rf "$DIST"
 mkdir -p "$DIST"

@@ -43,6 +43,10 @@ impl From<crate::meshes::TriangleMesh> for MeshData {
     }
 }
 
+/// The most pixels one frame may have (4096×4096, 64 MiB of RGBA before multisampling): beyond it the render
+/// targets alone would take gigabytes.
+pub const MAX_PIXELS: u64 = 4096 * 4096;
+
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
     #[error("no graphics adapter: {0}")]
@@ -53,6 +57,8 @@ pub enum RenderError {
     Gpu(String),
     #[error("image size {width}×{height}: each side must be between 1 and {max}")]
     Size { width: u32, height: u32, max: u32 },
+    #[error("image size {width}×{height}: more than {} pixels (4096×4096)", MAX_PIXELS)]
+    TooManyPixels { width: u32, height: u32 },
     #[error("{0}: {1}")]
     Io(String, std::io::Error),
     #[error("PNG: {0}")]

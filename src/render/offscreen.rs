@@ -189,13 +189,25 @@ impl Offscreen {
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::Size { width, height, max });
         }
+        if u64::from(width) * u64::from(height) > super::MAX_PIXELS {
+            return Err(RenderError::TooManyPixels { width, height });
+        }
         let mut cache = self.targets.lock().map_err(|e| RenderError::Gpu(e.to_string()))?;
         let samples = scene.sample_count;
         if cache
             .as_ref()
             .is_none_or(|t| t.frame.size != (width, height) || t.frame.samples != samples)
         {
-            *cache = Some(Targets::new(&self.device, (width, height), samples));
+            // an adapter out of memory is an error, not an abort
+            let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+            let targets = Targets::new(&self.device, (width, height), samples);
+            if let Some(e) = pollster::block_on(oom.pop()) {
+                *cache = None;
+                return Err(RenderError::Gpu(format!(
+                    "the adapter has no memory for {width}×{height} render targets: {e}"
+                )));
+            }
+            *cache = Some(targets);
         }
         let Some(targets) = cache.as_ref() else {
             return Err(RenderError::Gpu("render targets missing".into()));

@@ -12,6 +12,7 @@
 
 pub mod control;
 pub mod dynamics;
+pub mod files;
 pub mod mjcf;
 pub mod model;
 pub mod scenario;

@@ -35,6 +35,14 @@ pub enum ControlError {
     MissingMotor { arm: String, joint: String },
     #[error("arm `{arm}`: the model has no site `{site}`")]
     MissingSite { arm: String, site: String },
+    #[error("arm `{arm}`: site `{site}` is on body `{body}`, which the arm's joints do not move ({chain})")]
+    SiteNotOnArm {
+        arm: String,
+        site: String,
+        body: String,
+        /// Which chain the site belongs to instead, in words.
+        chain: String,
+    },
     #[error("{field}: is {rows}×{cols}, expected {n}×{n}")]
     WrongShape {
         field: String,
@@ -193,6 +201,7 @@ impl Arm {
             arm: prefix.into(),
             site: site.into(),
         })?;
+        check_site_on_chain(model, prefix, &arm, site)?;
         Ok(arm)
     }
 
@@ -201,6 +210,59 @@ impl Arm {
         self.dofs.len()
     }
 }
+
+/// The end-effector site must be moved by the arm's last joint (lie in the subtree of its body), else the task
+/// terms would push on a point the arm cannot move and the run "complete" with no effect. The error says which
+/// chain the site is on: the joints that move it, or none.
+fn check_site_on_chain(model: &Model, prefix: &str, arm: &Arm, site: &str) -> Result<(), ControlError> {
+    let last_dof = *arm.dofs.last().expect("an arm has 7 joints");
+    let last_body = model
+        .joints
+        .iter()
+        .find(|j| j.dof == last_dof)
+        .map(|j| j.body)
+        .expect("the arm's joints exist");
+    let site_body = model.sites[arm.site].body;
+    let mut b = site_body;
+    let mut moving = Vec::new();
+    loop {
+        if b == last_body {
+            return Ok(());
+        }
+        if b == 0 {
+            break;
+        }
+        moving.extend(
+            model.bodies[b]
+                .joints
+                .clone()
+                .rev()
+                .map(|j| model.joints[j].name.as_str()),
+        );
+        b = model.bodies[b].parent;
+    }
+    moving.reverse();
+    let chain = match moving.as_slice() {
+        [] => "no joint moves it".to_string(),
+        [only] => format!("only joint `{only}` moves it"),
+        [first, .., last] => format!(
+            "it belongs to the chain of joints `{first}` … `{last}`{}",
+            ARM_PREFIX_CANDIDATES
+                .iter()
+                .find(|p| **p != prefix && first.starts_with(&format!("{p}_")))
+                .map_or(String::new(), |p| format!(", the `{p}` arm"))
+        ),
+    };
+    Err(ControlError::SiteNotOnArm {
+        arm: prefix.into(),
+        site: site.into(),
+        body: model.bodies[site_body].name.clone(),
+        chain,
+    })
+}
+
+/// Arm names a scenario may use (for naming the other arm in messages).
+const ARM_PREFIX_CANDIDATES: [&str; 2] = ["right", "left"];
 
 /// The superimposed terms (Eq. 5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

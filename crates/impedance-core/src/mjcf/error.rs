@@ -19,12 +19,12 @@ impl std::fmt::Display for Warning {
 /// Why a model could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum MjcfError {
-    /// The file could not be read.
-    #[error("{file}: cannot read the file")]
+    /// The file could not be read (missing, not a regular file, larger than [`crate::files::FileKind::Mjcf`]'s
+    /// limit, not UTF-8); the message names the file.
+    #[error("{error}")]
     Io {
         file: String,
-        #[source]
-        source: std::io::Error,
+        error: crate::files::FileError,
     },
     /// The text is not well-formed XML (or uses a DTD, which is refused).
     #[error("{file}:{line}:{column}: XML error: {message}")]

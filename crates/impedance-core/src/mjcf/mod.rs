@@ -59,9 +59,9 @@ pub struct Loaded {
 }
 
 pub fn load_file(path: &Path, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
-    let text = std::fs::read_to_string(path).map_err(|source| MjcfError::Io {
+    let text = crate::files::read_text_capped(path, crate::files::FileKind::Mjcf).map_err(|error| MjcfError::Io {
         file: path.display().to_string(),
-        source,
+        error,
     })?;
     let base_dir = path.parent().unwrap_or(Path::new("."));
     load_str(&text, &path.display().to_string(), base_dir, opts)

@@ -5,12 +5,16 @@
 //! This module only reads and checks the file (everything that does not need the model); the runner resolves
 //! names against the model and builds the controllers.
 
-use serde::Deserialize;
+mod raw;
+
 use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The embedded default model: Impedance Lab's Baxter MJCF.
 pub const BAXTER_XML: &str = include_str!("../../../../assets/baxter/baxter.xml");
+
+/// The preset the app and the browser open with when no scenario is named.
+pub const DEFAULT_PRESET: &str = "fig3";
 
 /// The presets, embedded so the binary (and the browser build) carries them: (file name, text).
 pub const PRESETS: &[(&str, &str)] = &[
@@ -42,48 +46,32 @@ pub const PRESETS: &[(&str, &str)] = &[
 ];
 
 /// A scenario file as written.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
     pub name: String,
-    #[serde(default)]
     pub description: String,
     /// `"baxter"` for the embedded model, else an MJCF path relative to the scenario file.
-    #[serde(default = "default_model")]
     pub model: String,
     /// Simulated time (s).
     pub duration: f64,
-    /// Output sample interval (s); every step when absent.
-    #[serde(default)]
+    /// Output sample interval (s), a whole number of timesteps; every step when absent.
     pub sample_interval: Option<f64>,
     /// Per arm (`right`, `left`), in name order.
     pub arms: BTreeMap<String, ArmSpec>,
 }
 
-fn default_model() -> String {
-    "baxter".into()
-}
-
-fn enabled() -> bool {
-    true
-}
-
 /// One arm: where it starts and what controls it.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ArmSpec {
     /// Initial joint angles of `s0 s1 e0 e1 w0 w1 w2` (rad); the run starts at rest.
     pub initial_q: Vec<f64>,
     /// End-effector site (default `<arm>_ee`).
-    #[serde(default)]
     pub site: Option<String>,
-    #[serde(default)]
     pub terms: Vec<TermSpec>,
 }
 
 /// A stiffness or damping: `k` (k·I), `[k1, k2, …]` (diagonal) or a full matrix `[[…], …]` (rows).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Gain {
     Scalar(f64),
     Diagonal(Vec<f64>),
@@ -91,15 +79,13 @@ pub enum Gain {
 }
 
 /// One controller term (Eq. 2, 3, 4 or 8) with its gains and target.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum TermSpec {
     /// Joint-space impedance (Eq. 2).
     Joint {
         stiffness: Gain,
         damping: Gain,
         target: JointTarget,
-        #[serde(default = "enabled")]
         enabled: bool,
     },
     /// Task-space position impedance (Eq. 3).
@@ -107,16 +93,13 @@ pub enum TermSpec {
         stiffness: Gain,
         damping: Gain,
         target: PointTarget,
-        #[serde(default = "enabled")]
         enabled: bool,
     },
     /// Task-space orientation impedance (Eq. 4), scalar gains.
     Orientation {
         stiffness: f64,
         damping: f64,
-        #[serde(default)]
         target: OrientationTarget,
-        #[serde(default = "enabled")]
         enabled: bool,
     },
     /// Operational space control (Eq. 8), position part.
@@ -125,16 +108,13 @@ pub enum TermSpec {
         damping: Gain,
         target: PointTarget,
         /// λ of the optional damped inverse Λ = (J M⁻¹ Jᵀ + λ² I)⁻¹; absent = the exact inverse (the report's).
-        #[serde(default)]
         damped_lambda: Option<f64>,
-        #[serde(default = "enabled")]
         enabled: bool,
     },
 }
 
 /// Virtual joint trajectory q0(t) of the arm's 7 joints.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum JointTarget {
     /// Hold the initial posture.
     Initial,
@@ -143,7 +123,6 @@ pub enum JointTarget {
     },
     /// Minimum jerk (Eq. 6) from `start` (default: the initial posture) to `end`.
     MinJerk {
-        #[serde(default)]
         start: Option<Vec<f64>>,
         end: Vec<f64>,
         t0: f64,
@@ -152,8 +131,7 @@ pub enum JointTarget {
 }
 
 /// Virtual end-effector trajectory p0(t) (world frame, m).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum PointTarget {
     /// Hold the end-effector point of the initial posture.
     Initial,
@@ -162,11 +140,8 @@ pub enum PointTarget {
     },
     /// Minimum jerk (Eq. 6) from `start` (default: the initial point) to `end`, or to start + `end_offset`.
     MinJerk {
-        #[serde(default)]
         start: Option<[f64; 3]>,
-        #[serde(default)]
         end: Option<[f64; 3]>,
-        #[serde(default)]
         end_offset: Option<[f64; 3]>,
         t0: f64,
         duration: f64,
@@ -176,7 +151,6 @@ pub enum PointTarget {
         center: [f64; 3],
         radius: f64,
         omega: f64,
-        #[serde(default)]
         phase: f64,
     },
     /// Vertices visited in order and back to the first, one minimum-jerk edge each.
@@ -184,14 +158,12 @@ pub enum PointTarget {
         vertices: Vec<[f64; 3]>,
         t0: f64,
         edge_duration: f64,
-        #[serde(default)]
         hold: f64,
     },
 }
 
 /// Desired end-effector orientation R_d.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub enum OrientationTarget {
     /// The end-effector orientation at the initial posture.
     #[default]
@@ -204,11 +176,11 @@ pub enum OrientationTarget {
 /// and what was found.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    #[error("{file}: cannot read the file")]
+    /// Missing, not a regular file, larger than [`crate::files::FileKind::Scenario`]'s limit, not UTF-8.
+    #[error("{error}")]
     Io {
         file: String,
-        #[source]
-        source: std::io::Error,
+        error: crate::files::FileError,
     },
     #[error("{file}: {message}")]
     Parse { file: String, message: String },
@@ -224,19 +196,33 @@ impl Scenario {
     /// Read and check a scenario file.
     pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            file: file.clone(),
-            source,
+        let text = crate::files::read_text_capped(path, crate::files::FileKind::Scenario).map_err(|error| {
+            ScenarioError::Io {
+                file: file.clone(),
+                error,
+            }
         })?;
         Scenario::from_toml(&text, &file)
     }
 
-    /// Parse and check scenario text; `file` names it in errors.
+    /// Parse and check scenario text; `file` names it in errors. A TOML or type error names its line, column
+    /// and the field's path (`arms.right.terms[0].stiffness`).
     pub fn from_toml(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
-        let scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+        let parse = |message: String| ScenarioError::Parse {
             file: file.to_string(),
-            message: e.to_string(),
+            message,
+        };
+        let invalid = |(field, message): FieldError| ScenarioError::Invalid {
+            file: file.to_string(),
+            field,
+            message,
+        };
+        let de = toml::de::Deserializer::parse(text).map_err(|e| parse(toml_message(text, &e, "")))?;
+        let raw: raw::RawScenario = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            parse(toml_message(text, e.inner(), if path == "." { "" } else { &path }))
         })?;
+        let scenario = raw.into_scenario().map_err(invalid)?;
         scenario.check(file)?;
         Ok(scenario)
     }
@@ -261,13 +247,25 @@ impl Scenario {
         if !(self.duration.is_finite() && self.duration > 0.0) {
             return Err(bad(
                 "duration".into(),
-                format!("must be a positive number of seconds, got {}", self.duration),
+                format!("must be a positive number of seconds, got {}", fmt_num(self.duration)),
             ));
         }
         if let Some(dt) = self.sample_interval
             && !(dt.is_finite() && dt > 0.0)
         {
-            return Err(bad("sample_interval".into(), format!("must be positive, got {dt}")));
+            return Err(bad(
+                "sample_interval".into(),
+                format!("must be positive, got {}", fmt_num(dt)),
+            ));
+        }
+        if self.name.trim().is_empty() {
+            return Err(bad("name".into(), "must not be empty".into()));
+        }
+        if self.name.chars().count() > limits::MAX_NAME_CHARS {
+            return Err(bad(
+                "name".into(),
+                format!("is longer than {} characters", limits::MAX_NAME_CHARS),
+            ));
         }
         if self.arms.is_empty() {
             return Err(bad(
@@ -281,6 +279,16 @@ impl Scenario {
                 return Err(bad(at, "unknown arm (expected `right` or `left`)".into()));
             }
             check_vector(&spec.initial_q, 7, &format!("{at}.initial_q")).map_err(|(f, m)| bad(f, m))?;
+            if spec.terms.len() > limits::MAX_TERMS_PER_ARM {
+                return Err(bad(
+                    format!("{at}.terms"),
+                    format!(
+                        "{} terms is more than an arm may have ({})",
+                        spec.terms.len(),
+                        limits::MAX_TERMS_PER_ARM
+                    ),
+                ));
+            }
             for (i, term) in spec.terms.iter().enumerate() {
                 term.check(&format!("{at}.terms[{i}]")).map_err(|(f, m)| bad(f, m))?;
             }
@@ -289,13 +297,64 @@ impl Scenario {
     }
 }
 
-type FieldError = (String, String);
+use raw::FieldError;
+
+/// `line:column: field: message` of a TOML error, without toml's multi-line excerpt.
+fn toml_message(text: &str, e: &toml::de::Error, path: &str) -> String {
+    let mut out = String::new();
+    if let Some(span) = e.span() {
+        let before = &text[..span.start.min(text.len())];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        out.push_str(&format!("line {line}, column {column}: "));
+    }
+    if !path.is_empty() {
+        out.push_str(path);
+        out.push_str(": ");
+    }
+    out.push_str(e.message().trim_end());
+    out
+}
+
+/// A number as people read it in a message: plain in a usual range (`0.001`, `250`), `{:e}` beyond it (`1e300`
+/// rather than 301 digits), the debug form for NaN and infinities.
+pub fn fmt_num(x: f64) -> String {
+    if !x.is_finite() {
+        format!("{x:?}")
+    } else if x != 0.0 && !(1e-4..1e7).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A count (of steps, frames) as people read it: every digit while that is readable, else `1.000e300`.
+pub fn fmt_count(x: f64) -> String {
+    if x.is_finite() && x.abs() < 1e15 {
+        format!("{}", x.round())
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// Limits on what a scenario file may ask for (beyond them the file is refused, naming the field).
+pub mod limits {
+    /// Longest scenario name (characters).
+    pub const MAX_NAME_CHARS: usize = 200;
+    /// Terms per arm.
+    pub const MAX_TERMS_PER_ARM: usize = 16;
+    /// Vertices of a polygon target.
+    pub const MAX_POLYGON_VERTICES: usize = 1000;
+}
 
 fn check_finite(x: f64, field: &str) -> Result<(), FieldError> {
     if x.is_finite() {
         Ok(())
     } else {
-        Err((field.to_string(), format!("must be a finite number, got {x}")))
+        Err((
+            field.to_string(),
+            format!("must be a finite number, got {}", fmt_num(x)),
+        ))
     }
 }
 
@@ -303,7 +362,7 @@ fn check_positive(x: f64, field: &str) -> Result<(), FieldError> {
     if x.is_finite() && x > 0.0 {
         Ok(())
     } else {
-        Err((field.to_string(), format!("must be positive, got {x}")))
+        Err((field.to_string(), format!("must be positive, got {}", fmt_num(x))))
     }
 }
 
@@ -409,7 +468,7 @@ impl TermSpec {
                     if !(x.is_finite() && *x >= 0.0) {
                         return Err((
                             format!("{at}.{name}"),
-                            format!("must be a non-negative number, got {x}"),
+                            format!("must be a non-negative number, got {}", fmt_num(*x)),
                         ));
                     }
                 }
@@ -484,7 +543,7 @@ impl PointTarget {
                 if !(radius.is_finite() && *radius >= 0.0) {
                     return Err((
                         format!("{at}.radius"),
-                        format!("must be a non-negative length, got {radius}"),
+                        format!("must be a non-negative length, got {}", fmt_num(*radius)),
                     ));
                 }
                 check_finite(*omega, &format!("{at}.omega"))?;
@@ -496,6 +555,16 @@ impl PointTarget {
                 edge_duration,
                 hold,
             } => {
+                if vertices.len() > limits::MAX_POLYGON_VERTICES {
+                    return Err((
+                        format!("{at}.vertices"),
+                        format!(
+                            "{} vertices is more than a polygon may have ({})",
+                            vertices.len(),
+                            limits::MAX_POLYGON_VERTICES
+                        ),
+                    ));
+                }
                 if vertices.len() < 2 {
                     return Err((
                         format!("{at}.vertices"),
@@ -510,7 +579,7 @@ impl PointTarget {
                 if !(hold.is_finite() && *hold >= 0.0) {
                     return Err((
                         format!("{at}.hold"),
-                        format!("must be a non-negative duration, got {hold}"),
+                        format!("must be a non-negative duration, got {}", fmt_num(*hold)),
                     ));
                 }
                 Ok(())

@@ -14,7 +14,9 @@ pub use summary::{Summary, SummaryBuilder};
 use crate::control::{Arm, ArmController, ControlError, OscInverse, Targets, TermKind};
 use crate::dynamics::Engine;
 use crate::mjcf::{LoadOptions, MjcfError, load_file, load_str};
-use crate::scenario::{BAXTER_XML, JointTarget, OrientationTarget, PointTarget, Scenario, ScenarioError, TermSpec};
+use crate::scenario::{
+    BAXTER_XML, JointTarget, OrientationTarget, PointTarget, Scenario, ScenarioError, TermSpec, fmt_count, fmt_num,
+};
 use crate::sim::Simulator;
 use crate::trajectory::{JointTrajectory, PointSample, PointTrajectory, Polygon, TrajectoryError};
 use nalgebra::{Matrix3, Vector3};
@@ -50,6 +52,49 @@ pub enum SimulationError {
         field: String,
         message: String,
     },
+}
+
+/// Bounds on one headless run, checked by [`Simulation::plan`] before it starts: a scenario that asks for more is
+/// refused with the limit and how to raise it (the command line's `--max-steps`, `--max-values`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunLimits {
+    /// Steps of one run (20 million: 20,000 s at Baxter's 1 ms, about a minute of computing).
+    pub max_steps: u64,
+    /// Recorded values, rows × columns (100 million: a `trajectory.csv` of about 2 GB).
+    pub max_recorded_values: u64,
+}
+
+impl Default for RunLimits {
+    fn default() -> RunLimits {
+        RunLimits {
+            max_steps: 20_000_000,
+            max_recorded_values: 100_000_000,
+        }
+    }
+}
+
+/// The size of a planned run ([`Simulation::plan`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunPlan {
+    pub steps: u64,
+    /// Rows at most (the grid plus the final state).
+    pub rows: u64,
+    pub columns: u64,
+}
+
+/// Where recorded rows go: memory ([`Recorder`]) or a file as they come (the headless output).
+pub trait RowSink {
+    type Error;
+    /// One row, values in the columns of the [`Recorder`] that made it.
+    fn push_row(&mut self, row: &[f64]) -> Result<(), Self::Error>;
+}
+
+impl RowSink for Recorder {
+    type Error = std::convert::Infallible;
+    fn push_row(&mut self, row: &[f64]) -> Result<(), Self::Error> {
+        self.push_values(row);
+        Ok(())
+    }
 }
 
 /// Why a run stopped early: when, what the engine saw, and which term pushed hardest at that moment.
@@ -168,6 +213,7 @@ impl Simulation {
     /// joints, and set up every term. `file` names the scenario in messages; `base_dir` resolves a model path.
     pub fn new(scenario: Scenario, file: &str, base_dir: &Path) -> Result<Simulation, SimulationError> {
         let model = load_model(&scenario, file, base_dir)?;
+        check_timing(&scenario, file, model.opt.timestep_s)?;
         let mut engine = Engine::new(model.clone());
         // initial posture: the arms' joints as given, everything else at qpos0, at rest
         let mut qpos = model.qpos0();
@@ -315,18 +361,42 @@ impl Simulation {
             .max(1)
     }
 
-    /// Run the whole scenario (or until it diverges), recording a row every `every` steps and the summary over
-    /// every step; `progress` hears the number of steps done now and then.
-    pub fn run(&mut self, every: usize, mut progress: impl FnMut(usize)) -> (Recorder, Summary) {
-        let mut recorder = Recorder::new(self);
+    /// Run the whole scenario (or until it diverges) in memory: [`Self::run_with`] into a [`Recorder`]. For
+    /// runs of bounded size (tests, the presets); a long headless run streams its rows instead.
+    pub fn run(&mut self, every: usize, progress: impl FnMut(usize)) -> (Recorder, Summary) {
+        let layout = Recorder::new(self);
+        let mut recorder = layout.clone();
+        let summary = match self.run_with(every, &layout, &mut recorder, progress) {
+            Ok(summary) => summary,
+            Err(never) => match never {},
+        };
+        (recorder, summary)
+    }
+
+    /// Run the whole scenario (or until it diverges), handing `sink` a row (in `layout`'s columns) every `every`
+    /// steps and always the final state, and accumulating the summary over every step; `progress` hears the
+    /// number of steps done now and then. A sink error stops the run and is returned.
+    pub fn run_with<S: RowSink>(
+        &mut self,
+        every: usize,
+        layout: &Recorder,
+        sink: &mut S,
+        mut progress: impl FnMut(usize),
+    ) -> Result<Summary, S::Error> {
         let mut summary = SummaryBuilder::new(self);
+        let mut row = Vec::with_capacity(layout.columns.len());
+        let mut emit = |sim: &Simulation, sink: &mut S| {
+            row.clear();
+            layout.row_into(sim, &mut row);
+            sink.push_row(&row)
+        };
         let every = every.max(1);
         let total = self.total_steps();
         for s in 0..total {
             self.control();
             summary.observe(self);
             if s % every == 0 {
-                recorder.record(self);
+                emit(self, sink)?;
             }
             self.integrate();
             if self.divergence.is_some() {
@@ -336,13 +406,55 @@ impl Simulation {
                 progress(s + 1);
             }
         }
-        if self.divergence.is_none() && total.is_multiple_of(every) {
-            // the final state, with the controls it would get
+        if self.divergence.is_none() {
+            // the final state, with the controls it would get: always the last row, on the sampling grid or not
             self.control();
-            recorder.record(self);
+            emit(self, sink)?;
         }
         progress(total);
-        (recorder, summary.finish(self))
+        Ok(summary.finish(self))
+    }
+
+    /// What a headless run of this scenario recording every `every` steps will take, checked against `limits`
+    /// before anything runs: the step count and the number of recorded values (rows × columns).
+    pub fn plan(&self, every: usize, limits: &RunLimits) -> Result<RunPlan, SimulationError> {
+        let h = self.engine.model.opt.timestep_s;
+        let steps = (self.scenario.duration / h).round();
+        let limit = |field: &str, message: String| SimulationError::Invalid {
+            file: self.file.clone(),
+            field: field.to_string(),
+            message,
+        };
+        if !(steps <= limits.max_steps as f64) {
+            return Err(limit(
+                "duration",
+                format!(
+                    "{} s at the model's timestep of {} s is {} steps, more than the limit of {} steps per run \
+                     (--max-steps raises it)",
+                    fmt_num(self.scenario.duration),
+                    fmt_num(h),
+                    fmt_count(steps),
+                    limits.max_steps
+                ),
+            ));
+        }
+        let steps = steps as u64;
+        let every = every.max(1) as u64;
+        let rows = steps / every + 2;
+        let columns = Recorder::new(self).columns.len() as u64;
+        let values = rows.saturating_mul(columns);
+        if values > limits.max_recorded_values {
+            return Err(limit(
+                "sample_interval",
+                format!(
+                    "a row every {every} step(s) over {steps} steps is {rows} rows × {columns} columns = {values} \
+                     values, more than the limit of {} recorded values (record fewer rows with sample_interval or \
+                     --every, or raise the limit with --max-values)",
+                    limits.max_recorded_values
+                ),
+            ));
+        }
+        Ok(RunPlan { steps, rows, columns })
     }
 
     /// The `<arm>.<term>` whose torque is largest in magnitude at the last control (NaN counts as largest).
@@ -365,6 +477,43 @@ impl Simulation {
         }
         best
     }
+}
+
+/// The scenario's times against the model's timestep: a run of at least one step, and a sample interval that is
+/// a whole number of steps (not silently rounded).
+fn check_timing(scenario: &Scenario, file: &str, h: f64) -> Result<(), SimulationError> {
+    let invalid = |field: &str, message: String| SimulationError::Invalid {
+        file: file.to_string(),
+        field: field.to_string(),
+        message,
+    };
+    if scenario.duration < h * (1.0 - 1e-9) {
+        return Err(invalid(
+            "duration",
+            format!(
+                "{} s is shorter than one timestep of the model ({} s)",
+                fmt_num(scenario.duration),
+                fmt_num(h)
+            ),
+        ));
+    }
+    if let Some(dt) = scenario.sample_interval {
+        let k = (dt / h).round();
+        if k < 1.0 || (dt - k * h).abs() > 1e-9 * dt.max(h) {
+            let below = (dt / h).floor().max(1.0) * h;
+            return Err(invalid(
+                "sample_interval",
+                format!(
+                    "{} s is not a whole number of the model's timesteps ({} s); e.g. {} s or {} s",
+                    fmt_num(dt),
+                    fmt_num(h),
+                    fmt_num(below),
+                    fmt_num(below + h)
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn matrix3(m: &nalgebra::DMatrix<f64>) -> Matrix3<f64> {

@@ -95,6 +95,28 @@ impl Recorder {
         }
     }
 
+    /// Append one row of values (one per column) computed elsewhere ([`Self::row_into`]).
+    pub fn push_values(&mut self, row: &[f64]) {
+        debug_assert_eq!(row.len(), self.columns.len());
+        self.values.extend_from_slice(row);
+    }
+
+    /// Keep every other row (the first, third, …), halving the memory a bounded copy of a long run takes.
+    pub fn keep_every_other_row(&mut self) {
+        let n = self.columns.len();
+        let rows = self.rows();
+        for r in 1..rows.div_ceil(2) {
+            self.values.copy_within(2 * r * n..(2 * r + 1) * n, r * n);
+        }
+        self.values.truncate(rows.div_ceil(2) * n);
+    }
+
+    /// The last row's values, if any.
+    pub fn last_row(&self) -> Option<&[f64]> {
+        let n = self.columns.len();
+        (self.values.len() >= n).then(|| &self.values[self.values.len() - n..])
+    }
+
     /// Append the current row (see the module doc for when).
     pub fn record(&mut self, sim: &Simulation) {
         let mut values = std::mem::take(&mut self.values);
@@ -159,16 +181,21 @@ impl Recorder {
     ) -> std::io::Result<()> {
         writeln!(w, "{}", self.columns.join(","))?;
         for row in rows {
-            let mut first = true;
-            for v in row {
-                if !first {
-                    w.write_all(b",")?;
-                }
-                first = false;
-                write!(w, "{v:?}")?;
-            }
-            w.write_all(b"\n")?;
+            Recorder::write_csv_row(w, row)?;
         }
         Ok(())
+    }
+
+    /// One CSV line of values, in [`Self::write_csv`]'s number format.
+    pub fn write_csv_row(w: &mut impl Write, row: &[f64]) -> std::io::Result<()> {
+        let mut first = true;
+        for v in row {
+            if !first {
+                w.write_all(b",")?;
+            }
+            first = false;
+            write!(w, "{v:?}")?;
+        }
+        w.write_all(b"\n")
     }
 }

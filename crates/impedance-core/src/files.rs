@@ -1,0 +1,138 @@
+//! Reading input files with a size limit per kind, so no input — `/dev/zero`, a FIFO, a 100 MB scenario — can
+//! exhaust memory or hang: only regular files are read, their size is checked before reading (and the read
+//! itself stops one byte past the limit, in case the file grows meanwhile), and the error names the file and
+//! the limit.
+
+use std::io::Read;
+use std::path::Path;
+
+/// What a file is read as; each kind has its own size limit ([`FileKind::limit_bytes`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// A scenario (TOML): the presets are ~2 KB.
+    Scenario,
+    /// An MJCF model (XML): Menagerie's largest robot files are ~100 KB.
+    Mjcf,
+    /// A mesh (STL / OBJ): Menagerie's largest are a few MB.
+    Mesh,
+}
+
+impl FileKind {
+    /// The largest file of this kind that is read (bytes).
+    pub const fn limit_bytes(self) -> u64 {
+        match self {
+            FileKind::Scenario => 1 << 20,
+            FileKind::Mjcf => 16 << 20,
+            FileKind::Mesh => 128 << 20,
+        }
+    }
+
+    /// The kind's name in messages.
+    pub const fn name(self) -> &'static str {
+        match self {
+            FileKind::Scenario => "scenario",
+            FileKind::Mjcf => "MJCF model",
+            FileKind::Mesh => "mesh",
+        }
+    }
+}
+
+/// Why an input file was not read. Each message starts with the file.
+#[derive(Debug, thiserror::Error)]
+pub enum FileError {
+    #[error("{file}: cannot read the file: {source}")]
+    Io {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{file}: not a regular file (a {kind} file is read only from a regular file)")]
+    NotRegular { file: String, kind: &'static str },
+    #[error("{file}: {size} bytes is more than a {kind} file may have ({limit} bytes)")]
+    TooLarge {
+        file: String,
+        kind: &'static str,
+        size: u64,
+        limit: u64,
+    },
+    #[error("{file}: not UTF-8 text (byte {offset})")]
+    NotText { file: String, offset: usize },
+}
+
+/// The bytes of a regular file of at most `kind.limit_bytes()` bytes.
+pub fn read_capped(path: &Path, kind: FileKind) -> Result<Vec<u8>, FileError> {
+    let file_name = || path.display().to_string();
+    let io = |source| FileError::Io {
+        file: file_name(),
+        source,
+    };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(FileError::NotRegular {
+            file: file_name(),
+            kind: kind.name(),
+        });
+    }
+    let limit = kind.limit_bytes();
+    let too_large = |size| FileError::TooLarge {
+        file: file_name(),
+        kind: kind.name(),
+        size,
+        limit,
+    };
+    if meta.len() > limit {
+        return Err(too_large(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(io)?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+/// [`read_capped`] as UTF-8 text.
+pub fn read_text_capped(path: &Path, kind: FileKind) -> Result<String, FileError> {
+    let bytes = read_capped(path, kind)?;
+    String::from_utf8(bytes).map_err(|e| FileError::NotText {
+        file: path.display().to_string(),
+        offset: e.utf8_error().valid_up_to(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refuses_devices_directories_and_oversized_files() {
+        let dir = std::env::temp_dir().join(format!("impedance-files-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        assert!(matches!(
+            read_capped(Path::new("/dev/zero"), FileKind::Mjcf),
+            Err(FileError::NotRegular { .. })
+        ));
+        assert!(matches!(
+            read_capped(&dir, FileKind::Scenario),
+            Err(FileError::NotRegular { .. })
+        ));
+        let big = dir.join("big.toml");
+        std::fs::write(&big, vec![b'#'; (FileKind::Scenario.limit_bytes() + 1) as usize]).unwrap();
+        let e = read_capped(&big, FileKind::Scenario).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("1048577 bytes is more than a scenario file may have (1048576 bytes)"),
+            "{e}"
+        );
+        let ok = dir.join("ok.toml");
+        std::fs::write(&ok, b"name = 'x'").unwrap();
+        assert_eq!(read_text_capped(&ok, FileKind::Scenario).unwrap(), "name = 'x'");
+        std::fs::write(&ok, [0xff, 0xfe]).unwrap();
+        assert!(matches!(
+            read_text_capped(&ok, FileKind::Scenario),
+            Err(FileError::NotText { offset: 0, .. })
+        ));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,444 @@
+//! The command line of `impedance-lab`: its arguments (clap) and every check of their values, kept apart from
+//! `main.rs` so that the checks are tested and fuzzed (`fuzz/fuzz_targets/cli_args.rs`) without running anything.
+//!
+//! Every numeric flag is checked before any work starts: finite, in range, and the work it implies — steps,
+//! frames, pixels — within a stated limit, with a message that names the flag and the limit.
+
+use crate::render::{CameraPreset, MAX_PIXELS};
+use crate::scenario::{fmt_count, fmt_num};
+use crate::simulation::RunLimits;
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// Exit status of a command that finished what it was asked.
+pub const EXIT_OK: u8 = 0;
+/// Exit status of an error: bad input (the file, field and reason are printed), or output that cannot be written.
+pub const EXIT_ERROR: u8 = 1;
+/// Exit status of a usage error (clap's: unknown command or flag, a flag value that does not parse).
+pub const EXIT_USAGE: u8 = 2;
+/// Exit status of a run that diverged: it was stopped and reported, and its data up to then written. `figures`
+/// reports its presets' divergences in `index.md` and exits 0: one of them (fig7_osc) diverges by design.
+pub const EXIT_DIVERGED: u8 = 3;
+
+/// The most frames one `render --frames` writes.
+pub const MAX_FRAMES: u64 = 100_000;
+/// The longest side of a rendered image (wgpu's guaranteed texture size).
+pub const MAX_SIDE: u32 = 8192;
+
+const EXIT_CODES_HELP: &str = "\
+Exit codes:
+  0  completed
+  1  error: bad input (the file, field and reason are printed) or output that cannot be written
+  2  usage error: unknown command or flag, a flag value that does not parse or is out of range
+  3  the simulation diverged (run, render, the no-display fallback): stopped, reported, its data kept
+     (figures exits 0 with divergences listed in index.md: fig7_osc reproduces the report's OSC blow-up)";
+
+/// What the app opens with when no scenario is named (the browser shell uses the same).
+pub const DEFAULT_SCENARIO: &str = crate::scenario::DEFAULT_PRESET;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "impedance-lab",
+    version,
+    about = "Impedance control laboratory for robot arms (the Baxter report's experiments and beyond)",
+    after_help = EXIT_CODES_HELP
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// Bounds of one run (see [`RunLimits`]).
+#[derive(Args, Debug, Clone, Copy)]
+pub struct LimitArgs {
+    /// Refuse a run of more steps than this
+    #[arg(long, default_value_t = RunLimits::default().max_steps)]
+    pub max_steps: u64,
+    /// Refuse a run that would record more values (rows × columns) than this
+    #[arg(long, default_value_t = RunLimits::default().max_recorded_values)]
+    pub max_values: u64,
+}
+
+impl LimitArgs {
+    pub fn limits(&self) -> RunLimits {
+        RunLimits {
+            max_steps: self.max_steps,
+            max_recorded_values: self.max_values,
+        }
+    }
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// The interactive app (the default): 3-D view, controls, live plots. Needs a display; without one it runs
+    /// the scenario headless into impedance-lab-out/<name>/.
+    #[command(after_help = EXIT_CODES_HELP)]
+    App {
+        /// Scenario file, or the name of a preset
+        #[arg(default_value = DEFAULT_SCENARIO)]
+        scenario: String,
+        /// Mesh directory (else IMPEDANCE_LAB_MESHES, assets/baxter/meshes, the cache; none: primitives)
+        #[arg(long)]
+        meshes: Option<PathBuf>,
+        /// Never download the meshes (draw primitives when none are found)
+        #[arg(long)]
+        offline: bool,
+        #[command(flatten)]
+        limits: LimitArgs,
+    },
+    /// Print a model's degrees of freedom, joints, bodies, sites, actuators and the loader's warnings.
+    Info {
+        /// MJCF file (default: the embedded Baxter model)
+        model: Option<PathBuf>,
+        /// Directory to resolve mesh files against (overrides the model's meshdir)
+        #[arg(long)]
+        meshes: Option<PathBuf>,
+    },
+    /// Run a scenario headless: trajectory.csv, summary.json, PNG plots and manifest.txt in --out.
+    #[command(after_help = EXIT_CODES_HELP)]
+    Run {
+        /// Scenario file, or the name of a preset (fig2, fig3, fig4, fig6, fig6_swapped, fig7_osc, ...)
+        scenario: String,
+        /// Output directory
+        #[arg(long)]
+        out: PathBuf,
+        /// Record a row every N steps (default: the scenario's sample_interval)
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+        every: Option<u64>,
+        #[command(flatten)]
+        limits: LimitArgs,
+    },
+    /// Run every preset into --out/<name>/ and write an index (index.md) showing all plots.
+    #[command(after_help = EXIT_CODES_HELP)]
+    Figures {
+        #[arg(long)]
+        out: PathBuf,
+        /// Record a row every N steps (default: each scenario's sample_interval)
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+        every: Option<u64>,
+        #[command(flatten)]
+        limits: LimitArgs,
+    },
+    /// Run a scenario to time --t and render the robot into a PNG (off-screen, no window), or with --frames the
+    /// whole run as a PNG sequence.
+    #[command(after_help = EXIT_CODES_HELP)]
+    Render {
+        /// Scenario file, or the name of a preset
+        scenario: String,
+        /// Simulated time of the frame (s), 0 to the scenario's duration (default 0)
+        #[arg(long, value_parser = parse_time)]
+        t: Option<f64>,
+        /// Output PNG (one frame at --t)
+        #[arg(long, required_unless_present = "frames", conflicts_with = "frames")]
+        out: Option<PathBuf>,
+        /// Write the run as a PNG sequence into this directory (frame_00000.png, ...)
+        #[arg(long)]
+        frames: Option<PathBuf>,
+        /// Frames per simulated second for --frames (at most one frame per timestep)
+        #[arg(long, default_value_t = 30.0, requires = "frames", value_parser = parse_fps)]
+        fps: f64,
+        /// End of the --frames sequence (s), at most the scenario's duration (the default)
+        #[arg(long, requires = "frames", value_parser = parse_time)]
+        until: Option<f64>,
+        /// Leave out the overlays (targets, springs, frames, paths, trails, limit tint)
+        #[arg(long)]
+        no_overlays: bool,
+        /// Never download the meshes (draw primitives when none are found)
+        #[arg(long)]
+        offline: bool,
+        /// Image size, WIDTHxHEIGHT (each side ≤ 8192, at most 4096×4096 pixels)
+        #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+        size: (u32, u32),
+        /// Camera preset: default, front, top or side
+        #[arg(long, default_value = "default", value_parser = parse_camera)]
+        camera: CameraPreset,
+        /// Mesh directory (else IMPEDANCE_LAB_MESHES, assets/baxter/meshes, the cache; none: primitives)
+        #[arg(long)]
+        meshes: Option<PathBuf>,
+        #[command(flatten)]
+        limits: LimitArgs,
+    },
+    /// Step a model with zero torque and print simulation steps per second (wall clock; warm-up, then the best
+    /// of several rounds — measured as the browser's `?bench` measures it).
+    Bench {
+        /// MJCF file (default: the embedded Baxter model)
+        model: Option<PathBuf>,
+        /// Number of steps
+        #[arg(long, default_value_t = crate::throughput::DEFAULT_STEPS,
+              value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
+        steps: u64,
+        /// Timed rounds, each from the initial state (the best is the figure)
+        #[arg(long, default_value_t = crate::throughput::DEFAULT_ROUNDS,
+              value_parser = clap::value_parser!(u32).range(1..=1000))]
+        rounds: u32,
+    },
+}
+
+/// `WIDTHxHEIGHT`, each side 1..=[`MAX_SIDE`], at most [`MAX_PIXELS`] in all.
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{}`: expected WIDTHxHEIGHT, e.g. 1280x720", s.escape_debug()))?;
+    let side = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|n| (1..=MAX_SIDE).contains(n))
+            .ok_or_else(|| {
+                format!(
+                    "`{}`: each side must be a whole number from 1 to {MAX_SIDE}",
+                    s.escape_debug()
+                )
+            })
+    };
+    let (w, h) = (side(w)?, side(h)?);
+    if u64::from(w) * u64::from(h) > MAX_PIXELS {
+        return Err(format!("{w}x{h} is more than {MAX_PIXELS} pixels (4096×4096)"));
+    }
+    Ok((w, h))
+}
+
+/// A camera preset by name.
+pub fn parse_camera(s: &str) -> Result<CameraPreset, String> {
+    CameraPreset::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = CameraPreset::ALL.iter().map(|p| p.name()).collect();
+        format!("`{}`: not a camera preset ({})", s.escape_debug(), names.join(", "))
+    })
+}
+
+/// A simulated time: a finite number of seconds ≥ 0 (checked against the scenario by [`plan_render`]).
+pub fn parse_time(s: &str) -> Result<f64, String> {
+    let t: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{}`: not a number of seconds", s.escape_debug()))?;
+    if !(t.is_finite() && t >= 0.0) {
+        return Err(format!("{}: must be a finite time ≥ 0 s", fmt_num(t)));
+    }
+    Ok(t)
+}
+
+/// Frames per second: finite and positive (checked against the timestep by [`plan_render`]).
+pub fn parse_fps(s: &str) -> Result<f64, String> {
+    let f: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{}`: not a number", s.escape_debug()))?;
+    if !(f.is_finite() && f > 0.0) {
+        return Err(format!(
+            "{}: must be a positive number of frames per second",
+            fmt_num(f)
+        ));
+    }
+    Ok(f)
+}
+
+/// What `render` will do, from its flags and the scenario's duration and timestep.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RenderPlan {
+    /// One frame at this time.
+    Still { t_s: f64 },
+    /// `count` frames, one every 1/`fps` s, from 0 to `end_s`.
+    Frames { fps: f64, end_s: f64, count: u64 },
+}
+
+/// Check `render`'s times against the scenario: `--t` / `--until` within the duration, at most one frame per
+/// timestep, at most [`MAX_FRAMES`] frames, at most `limits.max_steps` steps simulated. `notes` hears what is
+/// accepted but ignored (`--t` with `--frames`).
+#[allow(clippy::too_many_arguments)]
+pub fn plan_render(
+    t: Option<f64>,
+    frames: bool,
+    fps: f64,
+    until: Option<f64>,
+    duration_s: f64,
+    timestep_s: f64,
+    limits: &RunLimits,
+    mut notes: impl FnMut(String),
+) -> Result<RenderPlan, String> {
+    let within = |flag: &str, v: f64| {
+        if v > duration_s * (1.0 + 1e-12) {
+            Err(format!(
+                "{flag} {} s is beyond the scenario's duration of {} s",
+                fmt_num(v),
+                fmt_num(duration_s)
+            ))
+        } else {
+            Ok(v)
+        }
+    };
+    let steps_to = |flag: &str, v: f64| {
+        let steps = (v / timestep_s).round();
+        if steps > limits.max_steps as f64 {
+            Err(format!(
+                "{flag} {} s is {} steps of {} s, more than the limit of {} steps (--max-steps raises it)",
+                fmt_num(v),
+                fmt_count(steps),
+                fmt_num(timestep_s),
+                limits.max_steps
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    if !frames {
+        let t = within("--t", t.unwrap_or(0.0))?;
+        steps_to("--t", t)?;
+        return Ok(RenderPlan::Still { t_s: t });
+    }
+    if t.is_some() {
+        notes("--t is ignored with --frames (the sequence runs from 0 to --until)".into());
+    }
+    let end_s = within("--until", until.unwrap_or(duration_s))?;
+    steps_to("--until", end_s)?;
+    if fps * timestep_s > 1.0 + 1e-9 {
+        return Err(format!(
+            "--fps {} is more frames per second than the model has steps ({} per second)",
+            fmt_num(fps),
+            fmt_num(1.0 / timestep_s)
+        ));
+    }
+    let count = (end_s * fps + 1e-9).floor() + 1.0;
+    if count > MAX_FRAMES as f64 {
+        return Err(format!(
+            "--fps {} up to {} s is {} frames, more than the limit of {MAX_FRAMES}",
+            fmt_num(fps),
+            fmt_num(end_s),
+            fmt_count(count)
+        ));
+    }
+    Ok(RenderPlan::Frames {
+        fps,
+        end_s,
+        count: count as u64,
+    })
+}
+
+/// One safe path component from a name taken from data (a scenario's `name`): letters, digits, `-`, `_` and `.`
+/// kept, anything else `_`, no leading dot, at most 64 characters; never empty, never `.` or `..`.
+pub fn safe_component(name: &str) -> String {
+    let mut s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .take(64)
+        .collect();
+    while s.starts_with('.') {
+        s.replace_range(..1, "_");
+    }
+    if s.is_empty() {
+        s.push_str("scenario");
+    }
+    s
+}
+
+/// Text from data as printed on a terminal: control characters (escape sequences, carriage returns) escaped.
+pub fn shown(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() && c != '\n' {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// A user error as printed: the message, then each cause that adds something (a cause already contained in the
+/// text so far is left out), control characters escaped; never a backtrace.
+pub fn error_text(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        let line = c.to_string();
+        if !text.contains(&line) {
+            text.push_str("\n  because: ");
+            text.push_str(&line);
+        }
+        cause = c.source();
+    }
+    shown(&text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn safe_component_never_leaves_the_directory() {
+        for (name, want) in [
+            ("fig3", "fig3"),
+            ("../../x", "_._.._x"),
+            ("/etc/passwd", "_etc_passwd"),
+            ("..", "_."),
+            ("", "scenario"),
+            ("a b\u{1b}[31m", "a_b__31m"),
+        ] {
+            let got = safe_component(name);
+            assert_eq!(got, want, "{name:?}");
+            assert!(!got.contains('/') && !got.starts_with('.') && !got.is_empty());
+        }
+        assert_eq!(safe_component(&"x".repeat(500)).len(), 64);
+    }
+
+    #[test]
+    fn numeric_flags_are_checked() {
+        assert_eq!(parse_size("640x480"), Ok((640, 480)));
+        assert!(parse_size("16384x16384").unwrap_err().contains("from 1 to 8192"));
+        assert!(
+            parse_size("8192x8192")
+                .unwrap_err()
+                .contains("more than 16777216 pixels")
+        );
+        assert!(parse_size("0x10").is_err());
+        for bad in ["-1", "NaN", "inf", "1e400"] {
+            assert!(parse_time(bad).is_err(), "{bad}");
+            assert!(parse_fps(bad).is_err(), "{bad}");
+        }
+        let limits = RunLimits::default();
+        let plan = |t, frames, fps, until| plan_render(t, frames, fps, until, 5.0, 0.001, &limits, |_| {});
+        assert_eq!(plan(Some(2.5), false, 30.0, None), Ok(RenderPlan::Still { t_s: 2.5 }));
+        assert!(
+            plan(Some(7.0), false, 30.0, None)
+                .unwrap_err()
+                .contains("beyond the scenario's duration")
+        );
+        assert!(
+            plan(None, true, 1e9, None)
+                .unwrap_err()
+                .contains("more frames per second than the model has")
+        );
+        assert!(plan(None, true, 30.0, Some(1e9)).unwrap_err().contains("beyond"));
+        assert_eq!(
+            plan(None, true, 30.0, None),
+            Ok(RenderPlan::Frames {
+                fps: 30.0,
+                end_s: 5.0,
+                count: 151
+            })
+        );
+        let long = plan_render(None, true, 1000.0, None, 1000.0, 0.001, &limits, |_| {});
+        assert!(
+            long.unwrap_err()
+                .contains("1000001 frames, more than the limit of 100000")
+        );
+        let mut notes = Vec::new();
+        plan_render(Some(1.0), true, 30.0, None, 5.0, 0.001, &limits, |n| notes.push(n)).unwrap();
+        assert_eq!(notes.len(), 1);
+    }
+
+    #[test]
+    fn errors_print_each_cause_once_with_control_characters_escaped() {
+        #[derive(Debug, thiserror::Error)]
+        #[error("scenario x\u{1b}y: cannot read: gone")]
+        struct Outer(#[source] std::io::Error);
+        let e = Outer(std::io::Error::other("gone"));
+        assert_eq!(error_text(&e), "scenario x\\u{1b}y: cannot read: gone");
+    }
+}
