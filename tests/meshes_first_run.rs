@@ -37,8 +37,7 @@ fn first_run_fetches_into_the_cache_then_reuses_it_and_offline_draws_primitives(
     if cfg!(any(windows, target_os = "macos")) {
         return; // the cache path below is the XDG one
     }
-    if impedance_lab::render::Offscreen::new().is_err() {
-        eprintln!("SKIPPED: no graphics adapter");
+    if support::gpu::offscreen().is_none() {
         return;
     }
     let home = tempfile::tempdir().unwrap();

@@ -2,22 +2,13 @@
 //! robot it tints the picture pale blue, where it coincides with the robot it vanishes (depth-tested, no depth
 //! writes), a diverged ghost is hidden, and hiding it restores the picture exactly.
 
+mod support;
+
 use impedance_lab::dynamics::forward_kinematics;
-use impedance_lab::render::{Frame, Offscreen, OrbitCamera, RenderError};
+use impedance_lab::render::{Frame, OrbitCamera};
 use impedance_lab::simulation::Simulation;
 
 const SIZE: (u32, u32) = (480, 270);
-
-fn gpu() -> Option<Offscreen> {
-    match Offscreen::new() {
-        Ok(gpu) => Some(gpu),
-        Err(RenderError::NoAdapter(why)) => {
-            eprintln!("SKIPPED: no graphics adapter can be created ({why})");
-            None
-        }
-        Err(e) => panic!("{e}"),
-    }
-}
 
 /// Pixels whose colour differs by more than `levels` (0–255) in some channel.
 fn changed(a: &Frame, b: &Frame, levels: u8) -> usize {
@@ -39,7 +30,7 @@ fn bluer(a: &Frame, b: &Frame, levels: i32) -> usize {
 
 #[test]
 fn a_ghost_apart_from_the_robot_tints_it_blue_a_coincident_one_vanishes() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = support::gpu::offscreen() else { return };
     let mut sim = Simulation::preset("fig3").expect("fig3");
     forward_kinematics(&sim.engine.model, &mut sim.engine.data);
     let model = sim.engine.model.clone();

@@ -2,8 +2,10 @@
 //! model loads, the frame is not the primitive fallback, and it differs visibly from the primitive drawing; a mesh
 //! directory without the files is an error naming the missing file.
 
+mod support;
+
 use impedance_lab::meshes::{MeshError, load_draw_meshes, load_model_meshes};
-use impedance_lab::render::{CameraPreset, MeshData, Offscreen, OrbitCamera, RenderError};
+use impedance_lab::render::{CameraPreset, MeshData, OrbitCamera};
 use impedance_lab::simulation::Simulation;
 use std::path::Path;
 
@@ -21,14 +23,7 @@ fn the_real_meshes_replace_the_primitives() {
         .collect();
     assert_eq!(meshes.len(), model.meshes.len());
     assert!(meshes.iter().all(|m| !m.indices.is_empty()));
-    let gpu = match Offscreen::new() {
-        Ok(gpu) => gpu,
-        Err(RenderError::NoAdapter(why)) => {
-            eprintln!("SKIPPED: no graphics adapter can be created ({why})");
-            return;
-        }
-        Err(e) => panic!("{e}"),
-    };
+    let Some(gpu) = support::gpu::offscreen() else { return };
     let camera = OrbitCamera::preset(CameraPreset::Default);
     let size = (320, 180);
     let mut with = gpu.scene(model, Some(&meshes)).expect("scene with meshes");
@@ -94,13 +89,7 @@ fn simplified_meshes_draw_the_same_robot_with_a_fraction_of_the_triangles() {
         );
     }
     assert!(n_drawn * 3 < n_full, "at least 3× fewer: {n_full} → {n_drawn}");
-    let gpu = match Offscreen::new() {
-        Ok(gpu) => gpu,
-        Err(e) => {
-            eprintln!("SKIPPED: {e}");
-            return;
-        }
-    };
+    let Some(gpu) = support::gpu::offscreen() else { return };
     // Close up on the right hand (1 m away; the fingers are where most triangles went).
     let camera = OrbitCamera {
         target: sim.engine.data.site_xpos[model.site_id("right_ee").unwrap()].cast::<f32>(),

@@ -1,15 +1,18 @@
 //! Off-screen renders of Baxter are stable — the fig3 start posture and fig7_impedance at T = 5 s match golden
 //! PNGs within a measured tolerance — and moving one joint changes pixels only where that joint's links are drawn.
 //!
-//! The tests skip (printing why) only when no graphics adapter at all can be created; any other failure fails.
+//! With no graphics adapter at all the tests skip (printing why), except under CI or `IMPEDANCE_LAB_REQUIRE_GPU=1`
+//! where that fails too (`tests/support/gpu.rs`); any other failure fails.
 //! `IMPEDANCE_LAB_UPDATE_SNAPSHOTS=1` rewrites the goldens; a failed comparison writes `NAME.new.png` and
 //! `NAME.diff.png` (|difference| × 8) next to `tests/snapshots/NAME.png`.
+
+mod support;
 
 use impedance_lab::Model;
 use impedance_lab::dynamics::{Data, forward_kinematics};
 use impedance_lab::model::GeomKind;
 use impedance_lab::render::scene::DrawList;
-use impedance_lab::render::{Frame, MeshData, Offscreen, OrbitCamera, RenderError, read_png};
+use impedance_lab::render::{Frame, MeshData, Offscreen, OrbitCamera, read_png};
 use impedance_lab::simulation::Simulation;
 use std::path::PathBuf;
 
@@ -27,20 +30,6 @@ const MAX_MEAN_ABS_DIFF: f64 = 0.02;
 /// A pixel "differs" when one of its channels is off by more than this many 255ths.
 const PIXEL_THRESHOLD: u8 = 24;
 const MAX_DIFFERING_FRACTION: f64 = 2e-4;
-
-fn gpu() -> Option<Offscreen> {
-    match Offscreen::new() {
-        Ok(gpu) => {
-            eprintln!("rendering on {} ({} samples)", gpu.adapter_name(), gpu.sample_count);
-            Some(gpu)
-        }
-        Err(RenderError::NoAdapter(why)) => {
-            eprintln!("SKIPPED: no graphics adapter can be created ({why})");
-            None
-        }
-        Err(e) => panic!("{e}"),
-    }
-}
 
 /// The preset run to time `t` (s), with geom poses at the current state.
 fn posture(preset: &str, t: f64) -> Simulation {
@@ -125,7 +114,7 @@ fn snapshot(frame: &Frame, name: &str) {
 
 #[test]
 fn fig3_start_posture_matches_its_golden() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = support::gpu::offscreen() else { return };
     let sim = posture("fig3", 0.0);
     let frame = render(&gpu, &sim.engine.model, &sim.engine.data, &OrbitCamera::default(), None);
     assert!(
@@ -137,7 +126,7 @@ fn fig3_start_posture_matches_its_golden() {
 
 #[test]
 fn fig7_impedance_at_5_s_matches_its_golden() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = support::gpu::offscreen() else { return };
     let sim = posture("fig7_impedance", 5.0);
     let frame = render(&gpu, &sim.engine.model, &sim.engine.data, &OrbitCamera::default(), None);
     snapshot(&frame, "fig7_impedance_5s");
@@ -147,7 +136,7 @@ fn fig7_impedance_at_5_s_matches_its_golden() {
 /// goldens, whichever of them wrote them.
 #[test]
 fn goldens_hold_on_every_available_backend() {
-    if gpu().is_none() {
+    if support::gpu::offscreen().is_none() {
         return;
     }
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");
@@ -219,7 +208,7 @@ fn projected_box(model: &Model, data: &Data, camera: &OrbitCamera, bodies: &[usi
 
 #[test]
 fn turning_the_right_wrist_changes_pixels_only_around_the_right_wrist_and_hand() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = support::gpu::offscreen() else { return };
     let sim = posture("fig3", 0.0);
     let (model, mut data) = (&sim.engine.model, sim.engine.data.clone());
     let camera = OrbitCamera::default();
@@ -285,7 +274,7 @@ fn turning_the_right_wrist_changes_pixels_only_around_the_right_wrist_and_hand()
 
 #[test]
 fn odd_sizes_read_back_without_row_padding_and_the_background_is_the_clear_colour() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = support::gpu::offscreen() else { return };
     let sim = posture("fig3", 0.0);
     let (model, data) = (&sim.engine.model, &sim.engine.data);
     let mut scene = gpu.scene(model, None).unwrap();
@@ -314,7 +303,7 @@ fn odd_sizes_read_back_without_row_padding_and_the_background_is_the_clear_colou
 
 #[test]
 fn meshes_replace_the_primitive_fallback() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = support::gpu::offscreen() else { return };
     let sim = posture("fig3", 0.0);
     let (model, data) = (&sim.engine.model, &sim.engine.data);
     // A 10 cm tetrahedron for every mesh of the model.
@@ -356,7 +345,7 @@ fn the_fig7_golden_shows_the_hands_moved_from_the_fig3_start() {
 
 #[test]
 fn the_render_command_writes_a_png_of_the_asked_size() {
-    if gpu().is_none() {
+    if support::gpu::offscreen().is_none() {
         return;
     }
     let out = std::env::temp_dir().join(format!("impedance-lab-render-{}.png", std::process::id()));

@@ -2,22 +2,13 @@
 //! with the same pixel area at any zoom, hidden parts stay faintly visible, a joint at its limit tints its link,
 //! and `render --frames` writes one PNG per 1/fps of simulated time.
 
+mod support;
+
 use impedance_lab::dynamics::forward_kinematics;
-use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, RenderError, SceneRenderer, read_png};
+use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer, read_png};
 use impedance_lab::simulation::Simulation;
 
 const SIZE: (u32, u32) = (480, 270);
-
-fn gpu() -> Option<Offscreen> {
-    match Offscreen::new() {
-        Ok(gpu) => Some(gpu),
-        Err(RenderError::NoAdapter(why)) => {
-            eprintln!("SKIPPED: no graphics adapter can be created ({why})");
-            None
-        }
-        Err(e) => panic!("{e}"),
-    }
-}
 
 fn posture(preset: &str, t: f64) -> (Simulation, OverlayState) {
     let mut sim = Simulation::preset(preset).unwrap();
@@ -66,7 +57,7 @@ fn gold_near(frame: &Frame, (x, y): (f32, f32), r: i32) -> usize {
 
 #[test]
 fn the_target_sphere_is_drawn_at_p0_and_keeps_its_pixel_size_at_any_zoom() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = support::gpu::offscreen() else { return };
     let (mut sim, mut view) = posture("fig3", 1.0);
     // In free space ahead of the right arm (at p0 itself the hand would hide it).
     sim.arms[0].p0.p = nalgebra::Vector3::new(1.0, -0.7, 0.6);
@@ -110,7 +101,7 @@ fn the_target_sphere_is_drawn_at_p0_and_keeps_its_pixel_size_at_any_zoom() {
 
 #[test]
 fn hidden_overlay_parts_are_faint_not_gone() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = support::gpu::offscreen() else { return };
     let (mut sim, mut view) = posture("fig3", 1.0);
     // Put the right target 1 m behind the pedestal column, seen from the front.
     sim.arms[0].p0.p = nalgebra::Vector3::new(-1.0, 0.0, -0.4);
@@ -136,7 +127,7 @@ fn hidden_overlay_parts_are_faint_not_gone() {
 
 #[test]
 fn a_joint_at_its_limit_tints_its_link() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = support::gpu::offscreen() else { return };
     let (mut sim, mut view) = posture("fig3", 0.0);
     view.enabled = false;
     let model = sim.engine.model.clone();
@@ -171,7 +162,7 @@ fn a_joint_at_its_limit_tints_its_link() {
 
 #[test]
 fn render_frames_writes_one_png_per_frame_interval() {
-    if gpu().is_none() {
+    if support::gpu::offscreen().is_none() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();

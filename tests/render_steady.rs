@@ -1,8 +1,10 @@
 //! Rendering a steady sequence does not grow memory: after a 60-frame warm-up, each further window of 60 frames of
 //! a moving simulation with overlays (same size, frames read back) leaves the live heap within a small bound.
 
+mod support;
+
 use impedance_lab::dynamics::forward_kinematics;
-use impedance_lab::render::{Offscreen, OrbitCamera, OverlayState};
+use impedance_lab::render::{OrbitCamera, OverlayState};
 use impedance_lab::simulation::Simulation;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicIsize, Ordering};
@@ -34,13 +36,7 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn a_steady_sequence_keeps_the_live_heap_flat() {
-    let gpu = match Offscreen::new() {
-        Ok(gpu) => gpu,
-        Err(e) => {
-            eprintln!("SKIPPED: {e}");
-            return;
-        }
-    };
+    let Some(gpu) = support::gpu::offscreen() else { return };
     let mut sim = Simulation::preset("fig3").unwrap();
     let mut view = OverlayState::new(&sim);
     let mut scene = gpu.scene(&sim.engine.model, None).unwrap();
