@@ -2,3 +2,6 @@
 
 pub mod gpu;
 pub mod http;
+// Generated (scripts/mujoco-goldens.py), one table row per line: left as the script writes it.
+#[rustfmt::skip]
+pub mod mujoco_goldens;
