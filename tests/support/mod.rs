@@ -1,3 +1,7 @@
 //! Helpers shared by several test binaries.
 
+pub mod gpu;
 pub mod http;
+// Generated (scripts/mujoco-goldens.py), one table row per line: left as the script writes it.
+#[rustfmt::skip]
+pub mod mujoco_goldens;
