@@ -126,7 +126,7 @@ fn bad_inputs_name_file_field_and_value() {
         (
             "target = { kind = \"initial\" }",
             "target = { kind = \"spiral\" }",
-            &["unknown variant", "spiral"],
+            &["terms[0].target.kind", "unknown target kind `spiral`"],
         ),
         (
             "target = { kind = \"initial\" }",

@@ -10,7 +10,7 @@
 use std::sync::{Arc, Mutex};
 
 /// A scenario file is a few kilobytes; anything much larger is not one (and is refused before it is parsed).
-pub const MAX_SCENARIO_BYTES: usize = 1 << 20;
+pub const MAX_SCENARIO_BYTES: usize = crate::files::FileKind::Scenario.limit_bytes() as usize;
 
 /// A file that arrived: its name (for messages), its directory on the desktop (a scenario's model path is
 /// relative to it), its text or why there is none.
@@ -41,25 +41,24 @@ impl Incoming {
         }
     }
 
-    /// A file on disk (desktop); one larger than [`MAX_SCENARIO_BYTES`] is refused without reading it.
+    /// A file on disk (desktop), read as the headless commands read a scenario
+    /// ([`crate::files::read_capped`]): only a regular file of at most [`MAX_SCENARIO_BYTES`], refused from its
+    /// size without reading it.
     #[cfg(not(target_arch = "wasm32"))]
     pub fn read(path: &std::path::Path) -> Incoming {
         let name = path.display().to_string();
         let dir = Some(path.parent().unwrap_or(std::path::Path::new(".")).to_path_buf());
-        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
-        if size > MAX_SCENARIO_BYTES as u64 {
-            return Incoming {
+        match crate::files::read_capped(path, crate::files::FileKind::Scenario) {
+            Ok(bytes) => Incoming::from_bytes(&name, dir, &bytes),
+            Err(crate::files::FileError::TooLarge { size, .. }) => Incoming {
                 text: Err(too_large(&name, size as f64)),
                 name,
                 dir,
-            };
-        }
-        match std::fs::read(path) {
-            Ok(bytes) => Incoming::from_bytes(&name, dir, &bytes),
+            },
             Err(e) => Incoming {
-                name: name.clone(),
+                name,
                 dir,
-                text: Err(format!("{name}: {e}")),
+                text: Err(e.to_string()),
             },
         }
     }

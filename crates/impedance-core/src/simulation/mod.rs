@@ -37,7 +37,7 @@ pub enum SimulationError {
         file: String,
         field: String,
         #[source]
-        source: ControlError,
+        source: Box<ControlError>,
     },
     #[error("{file}: {field}: {source}")]
     Trajectory {
@@ -223,7 +223,7 @@ impl Simulation {
             let arm = Arm::new(&model, name, &site).map_err(|source| SimulationError::Control {
                 file: file.to_string(),
                 field: format!("arms.{name}"),
-                source,
+                source: Box::new(source),
             })?;
             for (k, &adr) in arm.qpos.iter().enumerate() {
                 qpos[adr] = spec.initial_q[k];
@@ -425,7 +425,7 @@ impl Simulation {
             field: field.to_string(),
             message,
         };
-        if !(steps <= limits.max_steps as f64) {
+        if steps.is_nan() || steps > limits.max_steps as f64 {
             return Err(limit(
                 "duration",
                 format!(
@@ -636,7 +636,7 @@ fn build_arm(
     controller.validate().map_err(|source| SimulationError::Control {
         file: file.to_string(),
         field: format!("arms.{name}"),
-        source,
+        source: Box::new(source),
     })?;
     let point_target = point_target
         .map(|(_, t)| t)
