@@ -345,6 +345,15 @@ fn empty_frame((width, height): (u32, u32)) -> Frame {
     }
 }
 
+/// Whether the simulation ran to its end or diverged.
+fn outcome_of(sim: &Simulation) -> Outcome {
+    if sim.divergence.is_some() {
+        Outcome::Diverged
+    } else {
+        Outcome::Completed
+    }
+}
+
 /// One frame at simulated time `t_s` into `out` (written under a temporary name, then renamed).
 fn render_still(r: &mut Renderer, sim: &mut Simulation, t_s: f64, out: &Path) -> anyhow::Result<Outcome> {
     r.advance(sim, t_s);
@@ -366,11 +375,7 @@ fn render_still(r: &mut Renderer, sim: &mut Simulation, t_s: f64, out: &Path) ->
         out.display(),
         r.size_note()
     );
-    Ok(if sim.divergence.is_some() {
-        Outcome::Diverged
-    } else {
-        Outcome::Completed
-    })
+    Ok(outcome_of(sim))
 }
 
 /// `count` frames as `dir/frame_NNNNN.png`, one every 1/`fps` simulated seconds (frame k at the first step at or
@@ -416,11 +421,7 @@ fn render_frames(
         path.display(),
         r.size_note()
     );
-    Ok(if sim.divergence.is_some() {
-        Outcome::Diverged
-    } else {
-        Outcome::Completed
-    })
+    Ok(outcome_of(sim))
 }
 
 /// A scenario file, or a preset by name.

@@ -41,7 +41,10 @@ fn libclang_cpp_is_not_libclang() {
 fn a_user_who_is_not_root_gets_the_apt_line_at_once() {
     let empty = tempfile::tempdir().expect("temp dir");
     // as root, become `nobody` for this one command (setpriv, util-linux); otherwise we are not root already
-    let root = Command::new("id").arg("-u").output().is_ok_and(|o| o.stdout.starts_with(b"0\n"));
+    let root = Command::new("id")
+        .arg("-u")
+        .output()
+        .is_ok_and(|o| o.stdout.starts_with(b"0\n"));
     let mut cmd = if root {
         let mut c = Command::new("setpriv");
         c.args(["--reuid=65534", "--regid=65534", "--clear-groups", "bash", SETUP]);
@@ -64,5 +67,8 @@ fn a_user_who_is_not_root_gets_the_apt_line_at_once() {
         "{stderr}"
     );
     assert!(o.stdout.is_empty(), "nothing to evaluate after a failed set-up");
-    assert!(!empty.path().join("venv").exists(), "it stopped before installing anything");
+    assert!(
+        !empty.path().join("venv").exists(),
+        "it stopped before installing anything"
+    );
 }
