@@ -9,7 +9,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use impedance_lab::dynamics::forward_kinematics;
 use impedance_lab::meshes::{load_draw_meshes, load_model_meshes, resolve_mesh_dir};
-use impedance_lab::render::{MeshData, Offscreen, OrbitCamera, OverlayState};
+use impedance_lab::render::{Offscreen, OrbitCamera, OverlayState};
 use impedance_lab::simulation::Simulation;
 use std::path::Path;
 
@@ -31,10 +31,7 @@ fn frames(c: &mut Criterion) {
     forward_kinematics(&sim.engine.model, &mut sim.engine.data);
     let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/assets/baxter/meshes");
     let dir = resolve_mesh_dir(shared.is_dir().then_some(shared.as_path()));
-    let full: Option<Vec<MeshData>> = dir
-        .as_ref()
-        .and_then(|d| load_model_meshes(&sim.engine.model, d).ok())
-        .map(|m| m.into_iter().map(Into::into).collect());
+    let full = dir.as_ref().and_then(|d| load_model_meshes(&sim.engine.model, d).ok());
     let drawn = dir.and_then(|d| load_draw_meshes(&sim.engine.model, &d).ok());
     let camera = OrbitCamera::default();
     let size = (1280, 720);

@@ -355,7 +355,7 @@ fn run_app(scenario: &str, meshes: Option<PathBuf>, offline: bool) -> anyhow::Re
 
 /// The model's meshes (found, or downloaded into the cache with a progress bar unless `offline`), or None with
 /// one line in the log saying that primitives are drawn and why.
-fn load_meshes(model: &Model, cli: Option<&Path>, offline: bool) -> Option<Vec<impedance_lab::render::MeshData>> {
+fn load_meshes(model: &Model, cli: Option<&Path>, offline: bool) -> Option<Vec<impedance_lab::meshes::TriangleMesh>> {
     let bar = indicatif::ProgressBar::hidden();
     let (meshes, source) = obtain_meshes(model, cli, offline, |done, total, path| {
         if bar.is_hidden() && done < total {

@@ -21,7 +21,6 @@ use crate::app::{ImpedanceLabApp, MeshLoader};
 use crate::control::TermKind;
 use crate::dynamics::Engine;
 use crate::meshes;
-use crate::render::MeshData;
 use crate::sim::Simulator;
 use crate::simulation::Simulation;
 use crate::throughput::{DEFAULT_ROUNDS, DEFAULT_STEPS, WARM_UP_S, time_steps};
@@ -195,7 +194,7 @@ async fn fetch_meshes() -> Result<HashMap<String, Vec<u8>>, String> {
 }
 
 /// The model's meshes from the fetched files, in model order; None (primitives) if one is missing or malformed.
-fn model_meshes(model: &Model, files: &HashMap<String, Vec<u8>>) -> Option<Vec<MeshData>> {
+fn model_meshes(model: &Model, files: &HashMap<String, Vec<u8>>) -> Option<Vec<meshes::TriangleMesh>> {
     model
         .meshes
         .iter()
@@ -209,7 +208,7 @@ fn model_meshes(model: &Model, files: &HashMap<String, Vec<u8>>) -> Option<Vec<M
             let s = mesh.scale;
             match meshes::load_stl(bytes, [s.x as f32, s.y as f32, s.z as f32], &path) {
                 // simplified for drawing, as natively (`meshes::load_draw_meshes`): SwiftShader is a CPU rasteriser
-                Ok(m) => Some(MeshData::from(meshes::cluster_simplify(&m, meshes::DRAW_CELL_M))),
+                Ok(m) => Some(meshes::cluster_simplify(&m, meshes::DRAW_CELL_M)),
                 Err(e) => {
                     log::warn!("{e}");
                     None

@@ -2,8 +2,8 @@
 //! model loads, the frame is not the primitive fallback, and it differs visibly from the primitive drawing; a mesh
 //! directory without the files is an error naming the missing file.
 
-use impedance_lab::meshes::{MeshError, load_draw_meshes, load_model_meshes};
-use impedance_lab::render::{CameraPreset, MeshData, Offscreen, OrbitCamera, RenderError};
+use impedance_lab::meshes::{MeshError, TriangleMesh, load_draw_meshes, load_model_meshes};
+use impedance_lab::render::{CameraPreset, Offscreen, OrbitCamera, RenderError};
 use impedance_lab::simulation::Simulation;
 use std::path::Path;
 
@@ -14,11 +14,7 @@ fn the_real_meshes_replace_the_primitives() {
     let mut sim = Simulation::preset("fig3").expect("fig3");
     impedance_lab::dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
     let model = &sim.engine.model;
-    let meshes: Vec<MeshData> = load_model_meshes(model, Path::new(MESHES))
-        .expect("all Baxter meshes load")
-        .into_iter()
-        .map(Into::into)
-        .collect();
+    let meshes = load_model_meshes(model, Path::new(MESHES)).expect("all Baxter meshes load");
     assert_eq!(meshes.len(), model.meshes.len());
     assert!(meshes.iter().all(|m| !m.indices.is_empty()));
     let gpu = match Offscreen::new() {
@@ -68,14 +64,10 @@ fn simplified_meshes_draw_the_same_robot_with_a_fraction_of_the_triangles() {
     let mut sim = Simulation::preset("fig3").expect("fig3");
     impedance_lab::dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
     let model = &sim.engine.model;
-    let full: Vec<MeshData> = load_model_meshes(model, Path::new(MESHES))
-        .expect("all Baxter meshes load")
-        .into_iter()
-        .map(Into::into)
-        .collect();
+    let full = load_model_meshes(model, Path::new(MESHES)).expect("all Baxter meshes load");
     let drawn = load_draw_meshes(model, Path::new(MESHES)).expect("simplified");
     // Triangles as drawn (geoms that use each mesh), before and after.
-    let count = |ms: &[MeshData]| -> usize {
+    let count = |ms: &[TriangleMesh]| -> usize {
         model
             .geoms
             .iter()

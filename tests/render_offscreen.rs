@@ -7,9 +7,10 @@
 
 use impedance_lab::Model;
 use impedance_lab::dynamics::{Data, forward_kinematics};
+use impedance_lab::meshes::TriangleMesh;
 use impedance_lab::model::GeomKind;
 use impedance_lab::render::scene::DrawList;
-use impedance_lab::render::{Frame, MeshData, Offscreen, OrbitCamera, RenderError, read_png};
+use impedance_lab::render::{Frame, Offscreen, OrbitCamera, RenderError, read_png};
 use impedance_lab::simulation::Simulation;
 use std::path::PathBuf;
 
@@ -54,7 +55,7 @@ fn posture(preset: &str, t: f64) -> Simulation {
     sim
 }
 
-fn render(gpu: &Offscreen, model: &Model, data: &Data, camera: &OrbitCamera, meshes: Option<&[MeshData]>) -> Frame {
+fn render(gpu: &Offscreen, model: &Model, data: &Data, camera: &OrbitCamera, meshes: Option<&[TriangleMesh]>) -> Frame {
     let mut scene = gpu.scene(model, meshes).expect("scene");
     gpu.render(&mut scene, model, data, camera, SIZE).expect("render")
 }
@@ -318,7 +319,7 @@ fn meshes_replace_the_primitive_fallback() {
     let sim = posture("fig3", 0.0);
     let (model, data) = (&sim.engine.model, &sim.engine.data);
     // A 10 cm tetrahedron for every mesh of the model.
-    let tetra = MeshData {
+    let tetra = TriangleMesh {
         positions: vec![[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]],
         normals: vec![
             [-0.577, -0.577, -0.577],

@@ -22,7 +22,8 @@ pub mod share;
 pub mod viewport;
 
 use crate::Model;
-use crate::render::{CameraPreset, MeshData, OrbitCamera, OverlayState};
+use crate::meshes::TriangleMesh;
+use crate::render::{CameraPreset, OrbitCamera, OverlayState};
 use crate::scenario::PRESETS;
 use crate::simulation::Simulation;
 use crate::trajectory::PointSample;
@@ -33,7 +34,7 @@ use std::sync::{Arc, Mutex};
 
 /// Gives the model's meshes (or None: collision primitives are drawn). The desktop binary reads a mesh
 /// directory; tests and the browser pass none.
-pub type MeshLoader = Box<dyn Fn(&Model) -> Option<Vec<MeshData>>>;
+pub type MeshLoader = Box<dyn Fn(&Model) -> Option<Vec<TriangleMesh>>>;
 
 /// Ctrl+drag on a link: the spring's constants (as MuJoCo `simulate`'s mouse perturbation, without its scaling
 /// by the body's mass).

@@ -10,8 +10,9 @@
 
 use crate::Model;
 use crate::dynamics::Data;
+use crate::meshes::TriangleMesh;
 use crate::render::target::FrameTargets;
-use crate::render::{MeshData, OrbitCamera, Overlays, RenderError, SceneRenderer};
+use crate::render::{OrbitCamera, Overlays, RenderError, SceneRenderer};
 
 /// The view's colour format: plain `Rgba8Unorm` holding sRGB-encoded bytes (the scene shaders encode them
 /// themselves for a non-sRGB target, `encode_srgb` in shaders/globals.wgsl). egui samples a native texture as
@@ -39,7 +40,11 @@ pub struct SceneView {
 }
 
 impl SceneView {
-    pub fn new(rs: &egui_wgpu::RenderState, model: &Model, meshes: Option<&[MeshData]>) -> Result<Self, RenderError> {
+    pub fn new(
+        rs: &egui_wgpu::RenderState,
+        model: &Model,
+        meshes: Option<&[TriangleMesh]>,
+    ) -> Result<Self, RenderError> {
         let scene = SceneRenderer::new(&rs.device, model, meshes, SCENE_COLOR_FORMAT, SCENE_MSAA_SAMPLES)?;
         Ok(SceneView {
             scene,

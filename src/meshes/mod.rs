@@ -148,12 +148,12 @@ pub fn load_model_meshes(model: &crate::Model, dir: &Path) -> Result<Vec<Triangl
         .collect()
 }
 
-/// [`load_model_meshes`], each simplified for drawing ([`cluster_simplify`] at [`DRAW_CELL_M`]), as GPU mesh data.
+/// [`load_model_meshes`], each simplified for drawing ([`cluster_simplify`] at [`DRAW_CELL_M`]).
 #[cfg(not(target_arch = "wasm32"))]
-pub fn load_draw_meshes(model: &crate::Model, dir: &Path) -> Result<Vec<crate::render::MeshData>, MeshError> {
+pub fn load_draw_meshes(model: &crate::Model, dir: &Path) -> Result<Vec<TriangleMesh>, MeshError> {
     Ok(load_model_meshes(model, dir)?
         .iter()
-        .map(|m| cluster_simplify(m, DRAW_CELL_M).into())
+        .map(|m| cluster_simplify(m, DRAW_CELL_M))
         .collect())
 }
 

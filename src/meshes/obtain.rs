@@ -2,10 +2,10 @@
 //! why the primitives are drawn instead — one decision, shared by the CLI and the desktop app.
 
 use super::{
-    FetchReport, MeshError, default_cache_dir, fetch_meshes, load_draw_meshes, mesh_base_url, resolve_mesh_dir,
+    FetchReport, MeshError, TriangleMesh, default_cache_dir, fetch_meshes, load_draw_meshes, mesh_base_url,
+    resolve_mesh_dir,
 };
 use crate::Model;
-use crate::render::MeshData;
 use std::path::{Path, PathBuf};
 
 /// Where the drawn meshes came from, or why there are none.
@@ -30,11 +30,11 @@ pub fn obtain_meshes(
     cli_dir: Option<&Path>,
     offline: bool,
     mut progress: impl FnMut(usize, usize, &str),
-) -> (Option<Vec<MeshData>>, MeshSource) {
+) -> (Option<Vec<TriangleMesh>>, MeshSource) {
     if model.meshes.is_empty() {
         return (Some(Vec::new()), MeshSource::Found(PathBuf::new()));
     }
-    let load = |dir: &Path| -> Result<Vec<MeshData>, MeshError> { load_draw_meshes(model, dir) };
+    let load = |dir: &Path| -> Result<Vec<TriangleMesh>, MeshError> { load_draw_meshes(model, dir) };
     let cache = default_cache_dir();
     let found = resolve_mesh_dir(cli_dir);
     let mut note = String::new();

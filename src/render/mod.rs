@@ -8,8 +8,9 @@
 //! - `offscreen` (native only): a headless device, `render_to_rgba` and PNG files.
 //!
 //! Shaders live in `shaders/*.wgsl`. Camera, tessellation and scene build for wasm32 too (for the browser app
-//! on eframe's device); the off-screen path blocks on futures, so it is native only. Meshes come from the caller as [`MeshData`] indexed like [`crate::Model::meshes`]; without them the
-//! primitive geoms are drawn and the mesh geoms skipped.
+//! on eframe's device); the off-screen path blocks on futures, so it is native only. Meshes come from the caller as
+//! [`crate::meshes::TriangleMesh`]es indexed like [`crate::Model::meshes`] (the meshes module never names the
+//! renderer); without them the primitive geoms are drawn and the mesh geoms skipped.
 
 pub mod camera;
 #[cfg(not(target_arch = "wasm32"))]
@@ -24,24 +25,6 @@ pub use camera::{CameraPreset, OrbitCamera};
 pub use offscreen::{Frame, Offscreen, read_png, render_to_rgba, write_png};
 pub use overlay::{OverlayState, Overlays, Trail, simulation_overlays};
 pub use scene::SceneRenderer;
-
-/// A triangle mesh in its geom's frame, counter-clockwise triangles seen from outside, one normal per position.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct MeshData {
-    pub positions: Vec<[f32; 3]>,
-    pub normals: Vec<[f32; 3]>,
-    pub indices: Vec<u32>,
-}
-
-impl From<crate::meshes::TriangleMesh> for MeshData {
-    fn from(mesh: crate::meshes::TriangleMesh) -> Self {
-        MeshData {
-            positions: mesh.positions,
-            normals: mesh.normals,
-            indices: mesh.indices,
-        }
-    }
-}
 
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {

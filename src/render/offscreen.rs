@@ -1,12 +1,13 @@
 //! Headless rendering: a device without a surface, a frame rendered into an MSAA texture, resolved, copied to a
 //! buffer with rows padded to wgpu's 256-byte alignment, and read back tightly packed.
 
+use super::RenderError;
 use super::camera::OrbitCamera;
 use super::scene::SceneRenderer;
 use super::target::FrameTargets;
-use super::{MeshData, RenderError};
 use crate::Model;
 use crate::dynamics::Data;
+use crate::meshes::TriangleMesh;
 use std::path::Path;
 
 /// The colour format of every off-screen frame: 8-bit sRGB, so the PNG holds what a screen would show.
@@ -144,7 +145,7 @@ impl Offscreen {
         format!("{} ({:?})", self.adapter_info.name, self.adapter_info.backend)
     }
 
-    pub fn scene(&self, model: &Model, meshes: Option<&[MeshData]>) -> Result<SceneRenderer, RenderError> {
+    pub fn scene(&self, model: &Model, meshes: Option<&[TriangleMesh]>) -> Result<SceneRenderer, RenderError> {
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let scene = SceneRenderer::new(&self.device, model, meshes, COLOR_FORMAT, self.sample_count);
         match pollster::block_on(scope.pop()) {
@@ -305,7 +306,7 @@ pub fn render_to_rgba(
     data: &Data,
     camera: &OrbitCamera,
     size: (u32, u32),
-    meshes: Option<&[MeshData]>,
+    meshes: Option<&[TriangleMesh]>,
 ) -> Result<Frame, RenderError> {
     let gpu = Offscreen::new()?;
     let mut scene = gpu.scene(model, meshes)?;

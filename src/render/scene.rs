@@ -2,12 +2,13 @@
 //! transform is rewritten each frame from `data.geom_xpos` / `data.geom_xmat`, and the pipelines that draw them
 //! into any render pass with the renderer's colour format, [`DEPTH_FORMAT`] depth and sample count.
 
+use super::RenderError;
 use super::camera::OrbitCamera;
 use super::overlay::{self, OverlayPipelines, Overlays};
 use super::tessellate::{Primitive, UnitMesh, Vertex, unit_mesh};
-use super::{MeshData, RenderError};
 use crate::Model;
 use crate::dynamics::Data;
+use crate::meshes::TriangleMesh;
 use crate::model::GeomKind;
 use wgpu::util::DeviceExt;
 
@@ -110,7 +111,7 @@ impl Globals {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Shape {
     Primitive(Primitive),
-    /// Index into [`Model::meshes`] (and the caller's `MeshData` slice).
+    /// Index into [`Model::meshes`] (and the caller's `TriangleMesh` slice).
     Mesh(usize),
 }
 
@@ -127,7 +128,7 @@ impl DrawList {
     /// Without meshes every non-mesh geom is drawn (for Baxter: the collision primitives) and mesh geoms are
     /// skipped. With meshes, the visual set: mesh geoms that have data, planes, and primitives outside group 0
     /// (MuJoCo's collision group).
-    pub fn new(model: &Model, meshes: Option<&[MeshData]>) -> Self {
+    pub fn new(model: &Model, meshes: Option<&[TriangleMesh]>) -> Self {
         let has_mesh = |m: usize| meshes.and_then(|ms| ms.get(m)).is_some_and(|d| !d.indices.is_empty());
         let mut geoms: Vec<(usize, Shape)> = model
             .geoms
@@ -288,7 +289,7 @@ impl SceneRenderer {
     pub fn new(
         device: &wgpu::Device,
         model: &Model,
-        meshes: Option<&[MeshData]>,
+        meshes: Option<&[TriangleMesh]>,
         color_format: wgpu::TextureFormat,
         sample_count: u32,
     ) -> Result<Self, RenderError> {
@@ -642,7 +643,7 @@ mod tests {
     #[test]
     fn with_meshes_the_visual_set_is_drawn() {
         let model = baxter();
-        let cube = MeshData {
+        let cube = TriangleMesh {
             positions: vec![[0.0; 3]; 3],
             normals: vec![[0.0, 0.0, 1.0]; 3],
             indices: vec![0, 1, 2],

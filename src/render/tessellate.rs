@@ -13,7 +13,7 @@
 //! | box | [−1, 1]³, flat faces | (half-sizes; 0) |
 //! | plane | [−1, 1]² at z = 0, facing +z | (half-extents, 1; 0) |
 
-use super::MeshData;
+use crate::meshes::TriangleMesh;
 
 /// Vertex of a unit mesh: position, normal, capsule shift.
 #[repr(C)]
@@ -59,7 +59,7 @@ impl UnitMesh {
     /// derivatives, see `params.y` in shaders/scene.wgsl): corners at bit-identical positions are welded into one
     /// vertex, so a closed STL surface runs ~6× fewer vertices through the vertex shader than one vertex per
     /// corner. Triangles with an out-of-range index are dropped.
-    pub fn welded_from_mesh_data(mesh: &MeshData) -> Self {
+    pub fn welded_from_mesh_data(mesh: &TriangleMesh) -> Self {
         let n = mesh.positions.len();
         let mut index_of: std::collections::HashMap<[u32; 3], u32> = std::collections::HashMap::new();
         let mut out = UnitMesh::default();
@@ -86,7 +86,7 @@ impl UnitMesh {
     }
 
     /// A caller's mesh (for mesh geoms), drawn with `cap` 0.
-    pub fn from_mesh_data(mesh: &MeshData) -> Self {
+    pub fn from_mesh_data(mesh: &TriangleMesh) -> Self {
         let n = mesh.positions.len();
         let vertices = (0..n)
             .map(|i| Vertex {
@@ -257,7 +257,7 @@ mod tests {
             [1.0, 1.0, 0.0],
             [0.0, 1.0, 0.0],
         ];
-        let mesh = MeshData {
+        let mesh = TriangleMesh {
             positions: p.to_vec(),
             normals: vec![[0.0, 0.0, 1.0]; 6],
             indices: (0..6).collect(),
@@ -347,7 +347,7 @@ mod tests {
 
     #[test]
     fn mesh_data_drops_triangles_with_out_of_range_indices_and_partial_triangles() {
-        let mesh = MeshData {
+        let mesh = TriangleMesh {
             positions: vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
             normals: vec![[0.0, 0.0, 1.0]; 3],
             indices: vec![0, 1, 2, 0, 9, 1, 2],
