@@ -10,6 +10,7 @@
 //! ureq does by default, except for a loopback base URL (a local mirror or a test server), which a proxy could
 //! not reach.
 
+use super::draw::{hex, sha256_hex};
 use super::{MeshEntry, MeshError, manifest};
 use sha2::{Digest, Sha256};
 use std::fs::{self, File};
@@ -110,12 +111,7 @@ fn is_loopback(url: &str) -> bool {
 
 /// SHA-256 (lowercase hex) of a file, `None` if it cannot be read.
 fn hash_file(path: &Path) -> Option<String> {
-    let bytes = fs::read(path).ok()?;
-    Some(hex(&Sha256::digest(&bytes)))
-}
-
-fn hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
+    Some(sha256_hex(&fs::read(path).ok()?))
 }
 
 /// Removes the temporary file on drop unless it was renamed into place.
@@ -129,6 +125,8 @@ impl Drop for TempFile {
     }
 }
 
+/// Downloads `entry` from `base` into `target` (see [`fetch_meshes`]): streamed into a temporary file while
+/// hashing, renamed into place only once its SHA-256 matches. Returns the bytes downloaded.
 fn download_one(agent: &ureq::Agent, base: &str, entry: &MeshEntry, target: &Path) -> Result<u64, MeshError> {
     let url = format!("{base}/{}", entry.path);
     let fail = |reason: String| MeshError::Download {
@@ -175,14 +173,7 @@ fn download_one(agent: &ureq::Agent, base: &str, entry: &MeshEntry, target: &Pat
     file.sync_all().map_err(|e| io_err(&tmp_path, e))?;
     drop(file);
 
-    let actual = hex(&hasher.finalize());
-    if actual != entry.sha256 {
-        return Err(MeshError::HashMismatch {
-            file: entry.path.clone(),
-            expected: entry.sha256.clone(),
-            actual,
-        });
-    }
+    entry.check_sha256(hex(&hasher.finalize()))?;
     fs::rename(&tmp_path, target).map_err(|e| io_err(target, e))?;
     guard.0 = None;
     Ok(total)

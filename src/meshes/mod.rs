@@ -1,10 +1,13 @@
 //! The Baxter link meshes: where they are ([`resolve_mesh_dir`]), what they must be (the committed SHA-256 list,
-//! [`manifest`]), how they are parsed ([`load_stl`], on both targets) and, natively, how they are downloaded and
-//! verified ([`fetch_meshes`]).
+//! [`manifest`]), how they are parsed ([`load_stl`]) and simplified ([`cluster_simplify`]), and, natively, how they
+//! are downloaded and verified ([`fetch_meshes`]). Verify, parse, simplify is one pipeline for both shells: files
+//! from a directory ([`load_draw_meshes`], natively) or fetched into memory ([`MeshFiles`], the browser) become the
+//! [`TriangleMesh`]es that the renderer draws.
 //!
 //! The meshes are not in the repository: `scripts/fetch-meshes` (or [`fetch_meshes`]) downloads them from a pinned
 //! commit and checks each file against `assets/baxter/MESHES.sha256`, which is committed and embedded here.
 
+mod draw;
 #[cfg(not(target_arch = "wasm32"))]
 mod fetch;
 #[cfg(not(target_arch = "wasm32"))]
@@ -12,6 +15,7 @@ mod obtain;
 mod simplify;
 mod stl;
 
+pub use draw::MeshFiles;
 #[cfg(not(target_arch = "wasm32"))]
 pub use fetch::{DEFAULT_MESH_URL, FetchReport, MESH_URL_ENV, fetch_meshes, mesh_base_url};
 #[cfg(not(target_arch = "wasm32"))]
@@ -56,6 +60,9 @@ pub enum MeshError {
     /// A line of a SHA-256 list is malformed.
     #[error("SHA-256 list, line {line}: {reason}")]
     Manifest { line: usize, reason: String },
+    /// A mesh the model names is not among the files at hand ([`MeshFiles`]).
+    #[error("mesh `{file}` is not among the fetched files")]
+    MissingFile { file: String },
 }
 
 /// One file of the SHA-256 list.
@@ -129,32 +136,21 @@ pub fn resolve_mesh_dir(cli: Option<&Path>) -> Option<PathBuf> {
 /// The first file that is missing or malformed is the error, naming it.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn load_model_meshes(model: &crate::Model, dir: &Path) -> Result<Vec<TriangleMesh>, MeshError> {
-    model
-        .meshes
-        .iter()
-        .map(|mesh| {
-            let path = dir.join(&mesh.file);
-            let bytes = std::fs::read(&path).map_err(|source| MeshError::Io {
-                path: path.clone(),
-                source,
-            })?;
-            let s = mesh.scale;
-            load_stl(
-                &bytes,
-                [s.x as f32, s.y as f32, s.z as f32],
-                &path.display().to_string(),
-            )
-        })
-        .collect()
+    draw::parse_model_meshes(model, |file| {
+        let path = dir.join(file);
+        let bytes = std::fs::read(&path).map_err(|source| MeshError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        Ok((bytes.into(), path.display().to_string()))
+    })
 }
 
-/// [`load_model_meshes`], each simplified for drawing ([`cluster_simplify`] at [`DRAW_CELL_M`]).
+/// [`load_model_meshes`], each simplified for drawing ([`cluster_simplify`] at [`DRAW_CELL_M`]), as the browser's
+/// [`MeshFiles::draw_meshes`] does: what the renderer takes.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn load_draw_meshes(model: &crate::Model, dir: &Path) -> Result<Vec<TriangleMesh>, MeshError> {
-    Ok(load_model_meshes(model, dir)?
-        .iter()
-        .map(|m| cluster_simplify(m, DRAW_CELL_M))
-        .collect())
+    Ok(draw::for_drawing(&load_model_meshes(model, dir)?))
 }
 
 /// Where downloaded meshes go by default: the user's cache directory + `impedance-lab/meshes`, from std environment
