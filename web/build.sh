@@ -3,6 +3,7 @@
 # directory exists) that works from any static file server with no request outside its own origin.
 #
 #   bash web/build.sh            # then e.g.: python3 -m http.server -d web/dist 8080
+#   WEB_FEATURES=e2e-probe bash web/build.sh   # with the library's cargo features (web/e2e.sh's test probe)
 #
 # Needs: rustup's wasm32-unknown-unknown target (else the Debian rustc-web fallback below), wasm-bindgen-cli of
 # the exact version Cargo.lock pins (cargo install wasm-bindgen-cli --version <it>), wasm-opt from Debian binaryen.
@@ -13,6 +14,8 @@ ROOT=$PWD
 TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
 DIST=$ROOT/web/dist
 PROFILE=web-release
+# Cargo features (comma-separated); none for the shipped page. Recorded in web/dist/FEATURES for web/e2e.sh.
+WEB_FEATURES=${WEB_FEATURES:-}
 
 # wasm-bindgen-cli must match the crate exactly (Cargo.toml pins it).
 want=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/"/, "", $3); print $3; exit }' Cargo.lock)
@@ -25,14 +28,15 @@ fi
 command -v wasm-opt >/dev/null || { echo "error: wasm-opt missing: apt-get install binaryen" >&2; exit 1; }
 
 # A cdylib for the browser only (`cargo rustc --crate-type`), so the native builds do not also link one.
-echo "== cargo (wasm32-unknown-unknown, profile $PROFILE)"
+echo "== cargo (wasm32-unknown-unknown, profile $PROFILE, features '${WEB_FEATURES}')"
 if rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
-  cargo rustc --lib --target wasm32-unknown-unknown --profile "$PROFILE" --crate-type cdylib
+  cargo rustc --lib --target wasm32-unknown-unknown --profile "$PROFILE" --crate-type cdylib \
+    --features "$WEB_FEATURES"
 else
   # DEVELOPERS.md's fallback: Debian's rustc-web + cargo-web + rust-web-src (+ lld-22), std built from source.
   echo "note: rustup's wasm32 target is missing: Debian rustc-web with -Zbuild-std" >&2
   RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 /usr/bin/cargo rustc --lib --target wasm32-unknown-unknown \
-    --profile "$PROFILE" --crate-type cdylib -Zbuild-std=std,panic_abort
+    --profile "$PROFILE" --crate-type cdylib --features "$WEB_FEATURES" -Zbuild-std=std,panic_abort
 fi
 WASM=$TARGET_DIR/wasm32-unknown-unknown/$PROFILE/impedance_lab.wasm
 rm -rf "$DIST"
@@ -65,6 +69,7 @@ else
   rm -f "$DIST/impedance_lab.opt.wasm" "$DIST/bindgen.log"
 fi
 cp web/index.html "$DIST/"
+echo "$WEB_FEATURES" > "$DIST/FEATURES"
 
 echo "== meshes"
 mkdir -p "$DIST/meshes"

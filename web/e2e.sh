@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The browser end-to-end test (web/e2e/run.mjs) on web/dist/: builds it with web/build.sh unless
-# E2E_REUSE_DIST=1 and it exists, installs playwright-core (npm ci, no browser download) when missing, and passes
+# The browser end-to-end test (web/e2e/run.mjs) on web/dist/: builds it with web/build.sh and the test's probe
+# (feature e2e-probe) unless E2E_REUSE_DIST=1 and a probe build exists there, installs playwright-core (npm ci, no browser download) when missing, and passes
 # the native `impedance-lab bench` figure when a release binary exists (the wasm/native ratio is reported;
 # E2E_REQUIRE_BENCH_RATIO=1 makes below 50 % a failure).
 # Needs Debian chromium (apt-get install chromium); exits non-zero when a check fails.
@@ -8,10 +8,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 TARGET_DIR=${CARGO_TARGET_DIR:-$PWD/target}
 
-if [ "${E2E_REUSE_DIST:-0}" = 1 ] && [ -f web/dist/impedance_lab_bg.wasm ]; then
+if [ "${E2E_REUSE_DIST:-0}" = 1 ] && [ -f web/dist/impedance_lab_bg.wasm ] \
+  && grep -qw e2e-probe web/dist/FEATURES 2>/dev/null; then
   echo "== reusing web/dist"
 else
-  bash web/build.sh
+  [ "${E2E_REUSE_DIST:-0}" = 1 ] && echo "note: web/dist is not a build with the e2e-probe feature: rebuilding" >&2
+  WEB_FEATURES=e2e-probe bash web/build.sh
 fi
 
 if [ ! -d web/e2e/node_modules/playwright-core ]; then
