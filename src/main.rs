@@ -7,7 +7,7 @@ use impedance_lab::dynamics::{self, Engine};
 use impedance_lab::meshes::{MeshSource, obtain_meshes};
 use impedance_lab::mjcf::{LoadOptions, load_file};
 use impedance_lab::model::{JointKind, Model};
-use impedance_lab::output::write_run;
+use impedance_lab::output::{FigureRun, write_figures_index, write_run};
 use impedance_lab::render::{CameraPreset, Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
 use impedance_lab::scenario::{PRESETS, Scenario};
 use impedance_lab::sim::Simulator;
@@ -155,11 +155,9 @@ fn main() -> anyhow::Result<()> {
             report(&summary, &out);
         }
         Command::Figures { out, every } => {
-            let mut index = String::from(
-                "# Impedance Lab: the report's figures\n\nEvery preset in `assets/scenarios/`, run headless by `impedance-lab figures`.\n",
-            );
             let total: u64 = PRESETS.len() as u64;
             let bar = progress_bar(total, "presets");
+            let mut runs = Vec::new();
             for (file, _) in PRESETS {
                 let name = file.trim_end_matches(".toml");
                 let mut sim = open_scenario(name)?;
@@ -168,36 +166,14 @@ fn main() -> anyhow::Result<()> {
                 let hidden = indicatif::ProgressBar::hidden();
                 let summary = run_into(&mut sim, &dir, every, &hidden)?;
                 bar.inc(1);
-                index.push_str(&format!("\n## {name}\n\n{}\n\n", sim.scenario.description));
-                match &summary.unstable {
-                    Some(d) => index.push_str(&format!("**Diverged** at t = {:.3} s: {d}.\n\n", d.time_s)),
-                    None => index.push_str(&format!("Completed {} s.\n\n", summary.simulated_s)),
-                }
-                for (arm, a) in &summary.arms {
-                    if let Some(e) = a.task_error {
-                        index.push_str(&format!("- {arm}: task error RMS {:.4} m, max {:.4} m\n", e.rms, e.max));
-                    }
-                    if !a.per_period_drift_rad.is_empty() {
-                        let d: Vec<String> = a.per_period_drift_rad.iter().map(|d| format!("{d:.2e}")).collect();
-                        index.push_str(&format!("- {arm}: joint drift per period {} rad\n", d.join(", ")));
-                    }
-                }
-                index.push('\n');
-                let mut pngs: Vec<_> = std::fs::read_dir(&dir)?
-                    .flatten()
-                    .map(|e| e.path())
-                    .filter(|p| p.extension().is_some_and(|e| e == "png"))
-                    .collect();
-                pngs.sort();
-                for png in pngs {
-                    if let Some(f) = png.file_name().and_then(|f| f.to_str()) {
-                        index.push_str(&format!("![{name} {f}]({name}/{f})\n"));
-                    }
-                }
+                runs.push(FigureRun {
+                    name: name.to_string(),
+                    description: sim.scenario.description.clone(),
+                    summary,
+                });
             }
             bar.finish_and_clear();
-            let path = out.join("index.md");
-            std::fs::write(&path, index).with_context(|| format!("writing {}", path.display()))?;
+            let path = write_figures_index(&out, &runs)?;
             println!("{} presets → {}", total, path.display());
         }
         Command::Render {

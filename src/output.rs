@@ -1,5 +1,6 @@
 //! Headless output of a run into a directory: `trajectory.csv`, `summary.json` and PNG plots mirroring the
-//! report's panels — q vs q0 per arm, p vs p0 in the YZ plane and over time, orientation error, det(Λ⁻¹).
+//! report's panels — q vs q0 per arm, p vs p0 in the YZ plane and over time, orientation error, det(Λ⁻¹); and
+//! the figures' `index.md` over the runs of every preset ([`write_figures_index`]).
 
 use crate::control::{ARM_JOINTS, TermKind};
 use crate::plot::{Panel, PlotError, Series, line_plot};
@@ -10,6 +11,12 @@ use std::path::{Path, PathBuf};
 pub enum OutputError {
     #[error("{path}: cannot write: {source}")]
     Io {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{path}: cannot read: {source}")]
+    Read {
         path: String,
         #[source]
         source: std::io::Error,
@@ -177,4 +184,68 @@ pub fn write_plots(dir: &Path, sim: &Simulation, rec: &Recorder) -> Result<Vec<P
         false,
     )?;
     Ok(files)
+}
+
+/// One preset's run as the figures' index lists it ([`write_figures_index`]); its outputs are in `<out>/<name>/`.
+pub struct FigureRun {
+    /// The preset's name (`fig3`), which is also its directory beside the index.
+    pub name: String,
+    /// The scenario's description.
+    pub description: String,
+    /// The run's summary.
+    pub summary: Summary,
+}
+
+/// Writes `out/index.md`, the page that shows every run of `runs` (what `impedance-lab figures` wrote): per run a
+/// heading, the description, the outcome (completed, or where it diverged), each arm's task error and per-period
+/// joint drift, then its PNG plots (`<name>/*.png`, by file name). Returns the index's path.
+pub fn write_figures_index(out: &Path, runs: &[FigureRun]) -> Result<PathBuf, OutputError> {
+    let mut index = String::from(
+        "# Impedance Lab: the report's figures\n\nEvery preset in `assets/scenarios/`, run headless by `impedance-lab figures`.\n",
+    );
+    for FigureRun {
+        name,
+        description,
+        summary,
+    } in runs
+    {
+        index.push_str(&format!("\n## {name}\n\n{description}\n\n"));
+        match &summary.unstable {
+            Some(d) => index.push_str(&format!("**Diverged** at t = {:.3} s: {d}.\n\n", d.time_s)),
+            None => index.push_str(&format!("Completed {} s.\n\n", summary.simulated_s)),
+        }
+        for (arm, a) in &summary.arms {
+            if let Some(e) = a.task_error {
+                index.push_str(&format!("- {arm}: task error RMS {:.4} m, max {:.4} m\n", e.rms, e.max));
+            }
+            if !a.per_period_drift_rad.is_empty() {
+                let d: Vec<String> = a.per_period_drift_rad.iter().map(|d| format!("{d:.2e}")).collect();
+                index.push_str(&format!("- {arm}: joint drift per period {} rad\n", d.join(", ")));
+            }
+        }
+        index.push('\n');
+        let dir = out.join(name);
+        let read = |source| OutputError::Read {
+            path: dir.display().to_string(),
+            source,
+        };
+        let mut pngs: Vec<_> = std::fs::read_dir(&dir)
+            .map_err(read)?
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|e| e == "png"))
+            .collect();
+        pngs.sort();
+        for png in pngs {
+            if let Some(f) = png.file_name().and_then(|f| f.to_str()) {
+                index.push_str(&format!("![{name} {f}]({name}/{f})\n"));
+            }
+        }
+    }
+    let path = out.join("index.md");
+    std::fs::write(&path, index).map_err(|source| OutputError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    Ok(path)
 }
