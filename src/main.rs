@@ -3,6 +3,7 @@
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
+use impedance_lab::app::DEFAULT_SCENARIO;
 use impedance_lab::dynamics::{self, Engine};
 use impedance_lab::meshes::{MeshSource, obtain_meshes};
 use impedance_lab::mjcf::{LoadOptions, load_file};
@@ -26,15 +27,12 @@ struct Cli {
     command: Option<Command>,
 }
 
-/// What the app opens with when no scenario is named.
-const APP_DEFAULT_SCENARIO: &str = "fig3";
-
 #[derive(Subcommand)]
 enum Command {
     /// The interactive app (the default): 3-D view, controls, live plots. Needs a display.
     App {
         /// Scenario file, or the name of a preset
-        #[arg(default_value = APP_DEFAULT_SCENARIO)]
+        #[arg(default_value = DEFAULT_SCENARIO)]
         scenario: String,
         /// Mesh directory (else IMPEDANCE_LAB_MESHES, assets/baxter/meshes, the cache; none: primitives)
         #[arg(long)]
@@ -124,7 +122,7 @@ enum Command {
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     let command = cli.command.unwrap_or(Command::App {
-        scenario: APP_DEFAULT_SCENARIO.into(),
+        scenario: DEFAULT_SCENARIO.into(),
         meshes: None,
         offline: false,
     });

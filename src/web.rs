@@ -16,7 +16,7 @@
 //!   the real widgets (`probe`); the shipped build has no probe.
 
 use crate::Model;
-use crate::app::{ImpedanceLabApp, MeshLoader};
+use crate::app::{DEFAULT_SCENARIO, ImpedanceLabApp, MeshLoader};
 use crate::dynamics::Engine;
 use crate::meshes::{self, MeshFiles};
 use crate::sim::Simulator;
@@ -27,9 +27,6 @@ use wasm_bindgen_futures::JsFuture;
 
 #[cfg(feature = "e2e-probe")]
 mod probe;
-
-/// The scenario shown when the fragment names none (the desktop's default too).
-pub const DEFAULT_SCENARIO: &str = "fig3";
 
 /// The handle `index.html` holds: `new WebHandle()`, `await handle.start(canvas)`, `handle.destroy()`.
 #[wasm_bindgen]

@@ -32,6 +32,10 @@ use gizmo::{PointerInput, Projection, TranslateGizmo};
 use history::{DEFAULT_CAPACITY_ROWS, History, RECORD_INTERVAL_S};
 use std::sync::{Arc, Mutex};
 
+/// The scenario both shells open with when none is named: the desktop's `impedance-lab [app]`, the browser's page
+/// whose fragment names none (and its `?bench`).
+pub const DEFAULT_SCENARIO: &str = "fig3";
+
 /// Gives the model's meshes (or None: collision primitives are drawn). The desktop binary reads a mesh
 /// directory; tests and the browser pass none.
 pub type MeshLoader = Box<dyn Fn(&Model) -> Option<Vec<TriangleMesh>>>;
