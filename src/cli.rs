@@ -33,8 +33,8 @@ Exit codes:
   3  the simulation diverged (run, render, the no-display fallback): stopped, reported, its data kept
      (figures exits 0 with divergences listed in index.md: fig7_osc reproduces the report's OSC blow-up)";
 
-/// What the app opens with when no scenario is named (the browser shell uses the same).
-pub const DEFAULT_SCENARIO: &str = crate::scenario::DEFAULT_PRESET;
+/// What the app opens with when no scenario is named (the browser shell uses the same constant).
+pub use crate::app::DEFAULT_SCENARIO;
 
 #[derive(Parser, Debug)]
 #[command(

@@ -4,8 +4,8 @@
 
 mod support;
 
-use impedance_lab::meshes::{MeshError, load_draw_meshes, load_model_meshes};
-use impedance_lab::render::{CameraPreset, MeshData, OrbitCamera};
+use impedance_lab::meshes::{MeshError, TriangleMesh, load_draw_meshes, load_model_meshes};
+use impedance_lab::render::{CameraPreset, OrbitCamera};
 use impedance_lab::simulation::Simulation;
 use std::path::Path;
 
@@ -16,11 +16,7 @@ fn the_real_meshes_replace_the_primitives() {
     let mut sim = Simulation::preset("fig3").expect("fig3");
     impedance_lab::dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
     let model = &sim.engine.model;
-    let meshes: Vec<MeshData> = load_model_meshes(model, Path::new(MESHES))
-        .expect("all Baxter meshes load")
-        .into_iter()
-        .map(Into::into)
-        .collect();
+    let meshes = load_model_meshes(model, Path::new(MESHES)).expect("all Baxter meshes load");
     assert_eq!(meshes.len(), model.meshes.len());
     assert!(meshes.iter().all(|m| !m.indices.is_empty()));
     let Some(gpu) = support::gpu::offscreen() else { return };
@@ -53,7 +49,7 @@ fn a_missing_mesh_file_is_named() {
     let dir = std::env::temp_dir().join(format!("impedance-lab-no-meshes-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let e = load_model_meshes(&sim.engine.model, &dir).expect_err("no files there");
-    assert!(matches!(e, MeshError::Io { .. }), "{e}");
+    assert!(matches!(e, MeshError::Read(_)), "{e}");
     assert!(e.to_string().contains("torso/base_link.STL"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -63,14 +59,10 @@ fn simplified_meshes_draw_the_same_robot_with_a_fraction_of_the_triangles() {
     let mut sim = Simulation::preset("fig3").expect("fig3");
     impedance_lab::dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
     let model = &sim.engine.model;
-    let full: Vec<MeshData> = load_model_meshes(model, Path::new(MESHES))
-        .expect("all Baxter meshes load")
-        .into_iter()
-        .map(Into::into)
-        .collect();
+    let full = load_model_meshes(model, Path::new(MESHES)).expect("all Baxter meshes load");
     let drawn = load_draw_meshes(model, Path::new(MESHES)).expect("simplified");
     // Triangles as drawn (geoms that use each mesh), before and after.
-    let count = |ms: &[MeshData]| -> usize {
+    let count = |ms: &[TriangleMesh]| -> usize {
         model
             .geoms
             .iter()

@@ -3,6 +3,7 @@
 # directory exists) that works from any static file server with no request outside its own origin.
 #
 #   bash web/build.sh            # then e.g.: python3 -m http.server -d web/dist 8080
+#   WEB_FEATURES=e2e-probe bash web/build.sh   # with the library's cargo features (web/e2e.sh's test probe)
 #
 # Needs (all installed by `bash scripts/setup`): rustup's wasm32-unknown-unknown target, wasm-bindgen-cli of the
 # exact version Cargo.lock pins, wasm-opt from Debian binaryen.
@@ -13,6 +14,8 @@ ROOT=$PWD
 TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
 DIST=$ROOT/web/dist
 PROFILE=web-release
+# Cargo features (comma-separated); none for the shipped page. Recorded in web/dist/FEATURES for web/e2e.sh.
+WEB_FEATURES=${WEB_FEATURES:-}
 
 # Everything below (the rustup target, wasm-bindgen-cli of the exact version Cargo.lock pins, binaryen) is
 # installed by `bash scripts/setup`; say so instead of failing half-way.
@@ -28,8 +31,8 @@ if [ ${#problems[@]} -gt 0 ]; then
 fi
 
 # A cdylib for the browser only (`cargo rustc --crate-type`), so the native builds do not also link one.
-echo "== cargo (wasm32-unknown-unknown, profile $PROFILE)"
-cargo rustc --lib --target wasm32-unknown-unknown --profile "$PROFILE" --crate-type cdylib
+echo "== cargo (wasm32-unknown-unknown, profile $PROFILE, features '${WEB_FEATURES}')"
+cargo rustc --lib --target wasm32-unknown-unknown --profile "$PROFILE" --crate-type cdylib --features "$WEB_FEATURES"
 WASM=$TARGET_DIR/wasm32-unknown-unknown/$PROFILE/impedance_lab.wasm
 rm -rf "$DIST"
 mkdir -p "$DIST"
@@ -61,6 +64,7 @@ else
   rm -f "$DIST/impedance_lab.opt.wasm" "$DIST/bindgen.log"
 fi
 cp web/index.html "$DIST/"
+echo "$WEB_FEATURES" > "$DIST/FEATURES"
 
 echo "== meshes"
 mkdir -p "$DIST/meshes"

@@ -13,9 +13,6 @@ use std::path::Path;
 /// The embedded default model: Impedance Lab's Baxter MJCF.
 pub const BAXTER_XML: &str = include_str!("../../../../assets/baxter/baxter.xml");
 
-/// The preset the app and the browser open with when no scenario is named.
-pub const DEFAULT_PRESET: &str = "fig3";
-
 /// The presets, embedded so the binary (and the browser build) carries them: (file name, text).
 pub const PRESETS: &[(&str, &str)] = &[
     ("fig2.toml", include_str!("../../../../assets/scenarios/fig2.toml")),
