@@ -186,6 +186,7 @@ fn render_frames_writes_one_png_per_frame_interval() {
     let mut names: Vec<String> = std::fs::read_dir(dir.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.'))
         .collect();
     names.sort();
     assert_eq!(
@@ -194,8 +195,10 @@ fn render_frames_writes_one_png_per_frame_interval() {
             "frame_00000.png",
             "frame_00001.png",
             "frame_00002.png",
-            "frame_00003.png"
-        ]
+            "frame_00003.png",
+            "manifest.txt"
+        ],
+        "the frames and the manifest naming them (and the hidden lock file)"
     );
     let first = read_png(&dir.path().join(&names[0])).unwrap();
     let last = read_png(&dir.path().join(&names[3])).unwrap();
