@@ -365,9 +365,7 @@ fn render_still(r: &mut Renderer, sim: &mut Simulation, t_s: f64, out: &Path) ->
         );
     }
     r.draw(sim)?;
-    let temp = partial_name(out);
-    r.frame.save_png(&temp)?;
-    std::fs::rename(&temp, out).with_context(|| format!("{}: cannot write", out.display()))?;
+    r.frame.save_png(out)?;
     println!(
         "{} at t = {:.3} s → {} ({})",
         shown(&sim.scenario.name),
@@ -393,11 +391,8 @@ fn render_frames(
         r.advance(sim, k as f64 / fps);
         r.draw(sim)?;
         let name = format!("frame_{k:05}.png");
-        let partial = dir.create(&name)?;
-        let temp = partial.temp_path().to_path_buf();
-        drop(partial);
-        r.frame.save_png(&temp)?;
-        dir.rename_into_place(&temp, &name)?;
+        r.frame.save_png(&dir.path().join(&name))?;
+        dir.record_written(&name);
         written += 1;
         bar.inc(1);
         if sim.divergence.is_some() {

@@ -130,6 +130,11 @@ impl OutputDir {
         Ok(path)
     }
 
+    /// Count `name`, written whole by someone else (e.g. [`crate::render::write_png`]), among this run's files.
+    pub fn record_written(&mut self, name: &str) {
+        self.written.push(name.to_string());
+    }
+
     /// A complete file that a writer produced at `temp` (a [`PartialFile::temp_path`]), renamed to `name`.
     pub fn rename_into_place(&mut self, temp: &Path, name: &str) -> Result<PathBuf, OutputError> {
         let path = self.dir.join(name);
@@ -142,7 +147,7 @@ impl OutputDir {
     /// did not write (only those: nothing else in the directory is touched).
     pub fn finish(mut self) -> Result<Vec<PathBuf>, OutputError> {
         let manifest = self.dir.join(MANIFEST_FILE);
-        if let Ok(old) = crate::files::read_text_capped(&manifest, crate::files::FileKind::Scenario) {
+        if let Ok(old) = crate::files::read_text_capped(&manifest, crate::files::FileKind::Manifest) {
             for name in old.lines().map(str::trim) {
                 let safe = !name.is_empty() && Path::new(name).file_name() == Some(std::ffi::OsStr::new(name));
                 if safe && name != MANIFEST_FILE && !self.written.iter().any(|w| w == name) {

@@ -136,7 +136,7 @@ impl Exporter {
         {
             let _ = mime;
             let path = self.dir.join(name);
-            std::fs::write(&path, bytes).map_err(|e| format!("writing {}: {e}", path.display()))?;
+            crate::files::write_atomic(&path, bytes).map_err(|e| format!("writing {}: {e}", path.display()))?;
             Ok(format!("written to {}", path.display()))
         }
         #[cfg(target_arch = "wasm32")]

@@ -35,16 +35,20 @@ impl Frame {
     }
 }
 
+/// An 8-bit sRGB RGBA PNG, encoded in memory and written whole or not at all ([`crate::files::write_atomic`]).
 pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), RenderError> {
-    let file = std::fs::File::create(path).map_err(|e| RenderError::Io(path.display().to_string(), e))?;
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
-    encoder.set_color(png::ColorType::Rgba);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-    let mut writer = encoder.write_header().map_err(|e| RenderError::Png(e.to_string()))?;
-    writer
-        .write_image_data(rgba)
-        .map_err(|e| RenderError::Png(e.to_string()))
+    let mut bytes = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut bytes, width, height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        let mut writer = encoder.write_header().map_err(|e| RenderError::Png(e.to_string()))?;
+        writer
+            .write_image_data(rgba)
+            .map_err(|e| RenderError::Png(e.to_string()))?;
+    }
+    crate::files::write_atomic(path, &bytes).map_err(|e| RenderError::Io(path.display().to_string(), e))
 }
 
 /// Read an 8-bit RGBA (or RGB) PNG: (width, height, rgba).

@@ -1,7 +1,7 @@
 //! Reading input files with a size limit per kind, so no input — `/dev/zero`, a FIFO, a 100 MB scenario — can
 //! exhaust memory or hang: only regular files are read, their size is checked before reading (and the read
 //! itself stops one byte past the limit, in case the file grows meanwhile), and the error names the file and
-//! the limit.
+//! the limit. Output files are written with [`write_atomic`].
 
 use std::io::Read;
 use std::path::Path;
@@ -15,6 +15,8 @@ pub enum FileKind {
     Mjcf,
     /// A mesh (STL / OBJ): Menagerie's largest are a few MB.
     Mesh,
+    /// An output directory's `manifest.txt` (100,000 frame names are 2 MB).
+    Manifest,
 }
 
 impl FileKind {
@@ -24,6 +26,7 @@ impl FileKind {
             FileKind::Scenario => 1 << 20,
             FileKind::Mjcf => 16 << 20,
             FileKind::Mesh => 128 << 20,
+            FileKind::Manifest => 16 << 20,
         }
     }
 
@@ -33,6 +36,7 @@ impl FileKind {
             FileKind::Scenario => "scenario",
             FileKind::Mjcf => "MJCF model",
             FileKind::Mesh => "mesh",
+            FileKind::Manifest => "manifest",
         }
     }
 }
@@ -92,6 +96,26 @@ pub fn read_capped(path: &Path, kind: FileKind) -> Result<Vec<u8>, FileError> {
     Ok(bytes)
 }
 
+/// Write `bytes` to `path` whole or not at all: into `.partial-NAME` beside it, flushed to disk, then renamed
+/// over `path` (a rename within one directory is atomic), so a reader never sees a half-written file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let name = path
+        .file_name()
+        .ok_or_else(|| std::io::Error::new(std::io::ErrorKind::InvalidInput, "a file name is needed"))?;
+    let temp = path.with_file_name(format!(".partial-{}", name.to_string_lossy()));
+    let result = (|| {
+        let mut file = std::fs::File::create(&temp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        std::fs::rename(&temp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temp);
+    }
+    result
+}
+
 /// [`read_capped`] as UTF-8 text.
 pub fn read_text_capped(path: &Path, kind: FileKind) -> Result<String, FileError> {
     let bytes = read_capped(path, kind)?;
@@ -133,6 +157,28 @@ mod tests {
             read_text_capped(&ok, FileKind::Scenario),
             Err(FileError::NotText { offset: 0, .. })
         ));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn atomic_writes_leave_the_whole_file_or_nothing() {
+        let dir = std::env::temp_dir().join(format!("impedance-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("out.csv");
+        write_atomic(&path, b"old").unwrap();
+        write_atomic(&path, b"new, complete").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"new, complete");
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name())
+            .collect();
+        assert_eq!(
+            names,
+            [std::ffi::OsString::from("out.csv")],
+            "no temporary file is left"
+        );
+        assert!(write_atomic(&dir.join("missing/out.csv"), b"x").is_err());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
