@@ -191,18 +191,10 @@ fn load_model_arg(model: Option<&Path>, opts: &LoadOptions) -> anyhow::Result<Lo
 
 /// Whether `path` can be written, found before any work: a temporary file beside it is created and removed.
 fn check_writable_file(path: &Path) -> anyhow::Result<()> {
-    let probe = partial_name(path);
+    let probe = impedance_lab::files::partial_path(path);
     std::fs::File::create(&probe).with_context(|| format!("{}: cannot write here", path.display()))?;
     let _ = std::fs::remove_file(&probe);
     Ok(())
-}
-
-/// The temporary name a file is written under before it is renamed into place.
-fn partial_name(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-    path.with_file_name(format!(".partial-{name}"))
 }
 
 /// The interactive app in a window; without a display (or when the window cannot be made) say how to run

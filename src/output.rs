@@ -40,8 +40,6 @@ const LOCK_FILE: &str = ".impedance-lab.lock";
 /// The list of the files the last run wrote, one per line; files of an earlier run that this one did not write
 /// again are removed when it finishes.
 pub const MANIFEST_FILE: &str = "manifest.txt";
-/// Prefix of a file being written; renamed to its name when complete, removed by the next run if left over.
-const PARTIAL_PREFIX: &str = ".partial-";
 
 fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
     move |source| OutputError::Io {
@@ -84,7 +82,11 @@ impl OutputDir {
             Err(std::fs::TryLockError::Error(e)) => return Err(io_error(&lock_path)(e)),
         }
         for entry in std::fs::read_dir(dir).map_err(io_error(dir))?.flatten() {
-            if entry.file_name().to_string_lossy().starts_with(PARTIAL_PREFIX) {
+            if entry
+                .file_name()
+                .to_string_lossy()
+                .starts_with(crate::files::PARTIAL_PREFIX)
+            {
                 let _ = std::fs::remove_file(entry.path());
             }
         }
@@ -101,7 +103,7 @@ impl OutputDir {
 
     /// A file being written under a temporary name in this directory; [`PartialFile::commit`] renames it to `name`.
     pub fn create(&self, name: &str) -> Result<PartialFile, OutputError> {
-        let temp = self.dir.join(format!("{PARTIAL_PREFIX}{name}"));
+        let temp = crate::files::partial_path(&self.dir.join(name));
         let file = std::fs::File::create(&temp).map_err(io_error(&temp))?;
         Ok(PartialFile {
             writer: std::io::BufWriter::new(file),
@@ -110,11 +112,12 @@ impl OutputDir {
         })
     }
 
-    /// `bytes` into `name`, whole or not at all.
+    /// `bytes` into `name`, whole or not at all ([`crate::files::write_atomic`]).
     pub fn write_atomic(&mut self, name: &str, bytes: &[u8]) -> Result<PathBuf, OutputError> {
-        let mut f = self.create(name)?;
-        std::io::Write::write_all(&mut f.writer, bytes).map_err(io_error(&f.temp))?;
-        self.commit(f)
+        let path = self.dir.join(name);
+        crate::files::write_atomic(&path, bytes).map_err(io_error(&path))?;
+        self.record_written(name);
+        Ok(path)
     }
 
     /// Flush, rename into place, and remember the file for the manifest.
@@ -125,7 +128,7 @@ impl OutputDir {
         drop(file);
         std::fs::rename(&temp, &path).map_err(io_error(&path))?;
         if let Some(name) = path.file_name().and_then(|n| n.to_str()) {
-            self.written.push(name.to_string());
+            self.record_written(name);
         }
         Ok(path)
     }
@@ -135,11 +138,11 @@ impl OutputDir {
         self.written.push(name.to_string());
     }
 
-    /// A complete file that a writer produced at `temp` (a [`PartialFile::temp_path`]), renamed to `name`.
+    /// A complete file that a writer produced at `temp` (its [`crate::files::partial_path`]), renamed to `name`.
     pub fn rename_into_place(&mut self, temp: &Path, name: &str) -> Result<PathBuf, OutputError> {
         let path = self.dir.join(name);
         std::fs::rename(temp, &path).map_err(io_error(&path))?;
-        self.written.push(name.to_string());
+        self.record_written(name);
         Ok(path)
     }
 
@@ -160,13 +163,6 @@ impl OutputDir {
         let files: Vec<PathBuf> = self.written.iter().map(|n| self.dir.join(n)).collect();
         self.write_atomic(MANIFEST_FILE, text.as_bytes())?;
         Ok(files)
-    }
-}
-
-impl PartialFile {
-    /// The temporary name (for writers that open the file themselves).
-    pub fn temp_path(&self) -> &Path {
-        &self.temp
     }
 }
 
@@ -300,8 +296,8 @@ pub fn write_plots(out: &mut OutputDir, sim: &Simulation, rec: &Recorder) -> Res
     let col = |name: &str| rec.column(name).unwrap_or_default();
     let t = col("t");
     let mut plot = |file: String, what: &str, axes: (&str, &str), series: &[Series], equal_axes: bool| {
-        let f = out.create(&file)?;
-        let path = f.temp_path().to_path_buf();
+        // plotters writes the file itself: into the temporary name, renamed when complete
+        let path = crate::files::partial_path(&out.path().join(&file));
         let title = format!("{} — {what}", sim.scenario.name);
         let panel = Panel {
             title: &title,
@@ -309,7 +305,6 @@ pub fn write_plots(out: &mut OutputDir, sim: &Simulation, rec: &Recorder) -> Res
             y_label: axes.1,
             equal_axes,
         };
-        drop(f.writer);
         line_plot(&path, &panel, series, PLOT_SIZE)?;
         out.rename_into_place(&path, &file)?;
         Ok::<(), OutputError>(())

@@ -96,14 +96,20 @@ pub fn read_capped(path: &Path, kind: FileKind) -> Result<Vec<u8>, FileError> {
     Ok(bytes)
 }
 
-/// Write `bytes` to `path` whole or not at all: into `.partial-NAME` beside it, flushed to disk, then renamed
+/// Prefix of a file being written: `NAME` is written as `.partial-NAME` beside it and renamed when complete.
+pub const PARTIAL_PREFIX: &str = ".partial-";
+
+/// The temporary name `path` is written under before it is renamed into place.
+pub fn partial_path(path: &Path) -> std::path::PathBuf {
+    let name = path.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy());
+    path.with_file_name(format!("{PARTIAL_PREFIX}{name}"))
+}
+
+/// Write `bytes` to `path` whole or not at all: into [`partial_path`] beside it, flushed to disk, then renamed
 /// over `path` (a rename within one directory is atomic), so a reader never sees a half-written file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     use std::io::Write;
-    let name = path
-        .file_name()
-        .ok_or_else(|| std::io::Error::new(std::io::ErrorKind::InvalidInput, "a file name is needed"))?;
-    let temp = path.with_file_name(format!(".partial-{}", name.to_string_lossy()));
+    let temp = partial_path(path);
     let result = (|| {
         let mut file = std::fs::File::create(&temp)?;
         file.write_all(bytes)?;

@@ -111,19 +111,6 @@ impl Recorder {
         self.values.truncate(rows.div_ceil(2) * n);
     }
 
-    /// The last row's values, if any.
-    pub fn last_row(&self) -> Option<&[f64]> {
-        let n = self.columns.len();
-        (self.values.len() >= n).then(|| &self.values[self.values.len() - n..])
-    }
-
-    /// Append the current row (see the module doc for when).
-    pub fn record(&mut self, sim: &Simulation) {
-        let mut values = std::mem::take(&mut self.values);
-        self.row_into(sim, &mut values);
-        self.values = values;
-    }
-
     /// Append the current row's values (one per column) to `out`, without keeping them: for callers that hold
     /// rows themselves (the app's bounded history).
     pub fn row_into(&self, sim: &Simulation, out: &mut Vec<f64>) {
