@@ -94,6 +94,22 @@ pub enum Command {
         #[arg(long)]
         meshes: Option<PathBuf>,
     },
+    /// A model's numbers at given states (M, bias and passive forces, body and site positions, tendon lengths),
+    /// the same quantities as MuJoCo's after mj_forward, for debugging a model and comparing with other tools.
+    Inspect {
+        /// MJCF file
+        model: PathBuf,
+        /// States as JSON, {"states": [{"qpos": [...], "qvel": [...]}]} in MuJoCo's order (default: qpos0 at
+        /// rest)
+        #[arg(long)]
+        state: Option<PathBuf>,
+        /// Print one JSON object with every number (else a summary)
+        #[arg(long)]
+        json: bool,
+        /// Directory to resolve mesh files against (overrides the model's meshdir)
+        #[arg(long)]
+        meshes: Option<PathBuf>,
+    },
     /// Run a scenario headless: trajectory.csv, summary.json, PNG plots and manifest.txt in --out.
     #[command(after_help = EXIT_CODES_HELP)]
     Run {

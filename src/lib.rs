@@ -13,7 +13,7 @@
 //! while the rest is optimised for size), re-exported here under the same paths.
 
 pub use impedance_core::{
-    Model, control, dynamics, files, mjcf, model, scenario, sim, simulation, throughput, trajectory,
+    Model, control, dynamics, files, inspect, mjcf, model, scenario, sim, simulation, throughput, trajectory,
 };
 
 pub mod app;

@@ -1,5 +1,5 @@
 //! `impedance-lab` command line (arguments and their checks: `impedance_lab::cli`): with no subcommand (or
-//! `app [SCENARIO]`) the interactive app, `info` describes a model, `run` runs a scenario headless, `figures` runs
+//! `app [SCENARIO]`) the interactive app, `info` describes a model, `inspect` prints its numbers at given states, `run` runs a scenario headless, `figures` runs
 //! every preset, `render` draws a scenario's posture at a time into a PNG, `bench` measures the engine. Errors are
 //! printed once, without a backtrace; the exit codes are listed in `--help`.
 
@@ -10,6 +10,8 @@ use impedance_lab::cli::{
     safe_component, shown,
 };
 use impedance_lab::dynamics::{self, Engine};
+use impedance_lab::files::{FileKind, read_text_capped};
+use impedance_lab::inspect;
 use impedance_lab::meshes::{MeshSource, obtain_meshes};
 use impedance_lab::mjcf::{LoadOptions, Loaded, load_file, load_str};
 use impedance_lab::model::{JointKind, Model};
@@ -68,6 +70,31 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 for w in &loaded.warnings {
                     println!("  {}", shown(&w.to_string()));
                 }
+            }
+            Ok(Outcome::Completed)
+        }
+        Command::Inspect {
+            model,
+            state,
+            json,
+            meshes,
+        } => {
+            let loaded = load_file(&model, &LoadOptions { mesh_dir: meshes })?;
+            let states = match &state {
+                Some(path) => {
+                    let text = read_text_capped(path, FileKind::States)?;
+                    inspect::parse_states(&text, &path.display().to_string(), &loaded.model)?
+                }
+                None => inspect::default_states(&loaded.model),
+            };
+            for w in &loaded.warnings {
+                eprintln!("warning: {}", shown(&w.to_string()));
+            }
+            let report = inspect::inspect(&loaded.model, &states);
+            if json {
+                println!("{}", serde_json::to_string(&report)?);
+            } else {
+                print!("{}", shown(&report.text()));
             }
             Ok(Outcome::Completed)
         }

@@ -17,6 +17,8 @@ pub enum FileKind {
     Mesh,
     /// An output directory's `manifest.txt` (100,000 frame names are 2 MB).
     Manifest,
+    /// An `inspect --state` file (JSON): 10,000 states of a 30-DoF model are ~10 MB.
+    States,
 }
 
 impl FileKind {
@@ -27,6 +29,7 @@ impl FileKind {
             FileKind::Mjcf => 16 << 20,
             FileKind::Mesh => 128 << 20,
             FileKind::Manifest => 16 << 20,
+            FileKind::States => 32 << 20,
         }
     }
 
@@ -37,6 +40,7 @@ impl FileKind {
             FileKind::Mjcf => "MJCF model",
             FileKind::Mesh => "mesh",
             FileKind::Manifest => "manifest",
+            FileKind::States => "states",
         }
     }
 }

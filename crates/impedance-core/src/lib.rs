@@ -13,6 +13,7 @@
 pub mod control;
 pub mod dynamics;
 pub mod files;
+pub mod inspect;
 pub mod mjcf;
 pub mod model;
 pub mod scenario;

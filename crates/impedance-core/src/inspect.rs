@@ -1,0 +1,299 @@
+//! A model's numbers at given states, for people debugging a model and for comparison with other tools
+//! (`impedance-lab inspect MODEL.xml [--state STATES.json] --json`).
+//!
+//! Input ([`parse_states`]): `{"states": [{"qpos": [...], "qvel": [...]}, ...]}` in MuJoCo's qpos/qvel order;
+//! without a file, one state at `qpos0` at rest ([`default_states`]). Output ([`inspect`]): one [`Report`], the
+//! same quantities MuJoCo holds after `mj_forward` — `mj_fullM` (M, armature included), `qfrc_bias`,
+//! `qfrc_passive`, `xpos`, `site_xpos`, `ten_length` — with the model's joints, bodies, sites and tendons in
+//! MuJoCo's order (world body first).
+
+use crate::Model;
+use crate::dynamics::{Engine, forward};
+use crate::model::JointKind;
+use serde::{Deserialize, Serialize};
+
+/// The most states one file may hold (each is computed and printed: nv² + … numbers).
+pub const MAX_STATES: usize = 10_000;
+
+/// One state: positions (nq) and velocities (nv) in MuJoCo's order.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct State {
+    pub qpos: Vec<f64>,
+    pub qvel: Vec<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StatesFile {
+    states: Vec<State>,
+}
+
+/// Why a states file was refused; each message starts with the file.
+#[derive(Debug, thiserror::Error)]
+pub enum StatesError {
+    #[error("{file}: {path}: {message}")]
+    Json {
+        file: String,
+        path: String,
+        message: String,
+    },
+    #[error("{file}: {count} states, more than the {MAX_STATES} one file may hold")]
+    TooMany { file: String, count: usize },
+    #[error("{file}: states[{index}].{field}: {found} numbers, the model's {what} is {expected}")]
+    Length {
+        file: String,
+        index: usize,
+        field: &'static str,
+        found: usize,
+        what: &'static str,
+        expected: usize,
+    },
+    #[error("{file}: states[{index}].{field}[{at}] is not a finite number")]
+    NotFinite {
+        file: String,
+        index: usize,
+        field: &'static str,
+        at: usize,
+    },
+    #[error("{file}: the file holds no states")]
+    Empty { file: String },
+}
+
+/// The default input: one state at `qpos0`, at rest.
+pub fn default_states(model: &Model) -> Vec<State> {
+    vec![State {
+        qpos: model.qpos0(),
+        qvel: vec![0.0; model.nv],
+    }]
+}
+
+/// Parse a states file's text (`file` names it in messages) and check every state against the model: nq
+/// positions, nv velocities, all finite, at most [`MAX_STATES`].
+pub fn parse_states(text: &str, file: &str, model: &Model) -> Result<Vec<State>, StatesError> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    let parsed: StatesFile = serde_path_to_error::deserialize(&mut de).map_err(|e| StatesError::Json {
+        file: file.to_string(),
+        path: e.path().to_string(),
+        message: e.inner().to_string(),
+    })?;
+    let states = parsed.states;
+    if states.is_empty() {
+        return Err(StatesError::Empty { file: file.into() });
+    }
+    if states.len() > MAX_STATES {
+        return Err(StatesError::TooMany {
+            file: file.into(),
+            count: states.len(),
+        });
+    }
+    for (index, s) in states.iter().enumerate() {
+        for (field, values, what, expected) in [("qpos", &s.qpos, "nq", model.nq), ("qvel", &s.qvel, "nv", model.nv)] {
+            if values.len() != expected {
+                return Err(StatesError::Length {
+                    file: file.into(),
+                    index,
+                    field,
+                    found: values.len(),
+                    what,
+                    expected,
+                });
+            }
+            if let Some(at) = values.iter().position(|v| !v.is_finite()) {
+                return Err(StatesError::NotFinite {
+                    file: file.into(),
+                    index,
+                    field,
+                    at,
+                });
+            }
+        }
+    }
+    Ok(states)
+}
+
+/// A joint as the report lists it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct JointEntry {
+    pub name: String,
+    /// `hinge`, `slide`, `ball` or `free` (MuJoCo's names).
+    #[serde(rename = "type")]
+    pub kind: &'static str,
+    pub qpos_adr: usize,
+    pub dof_adr: usize,
+}
+
+/// The model's numbers at one state.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StateNumbers {
+    /// Dense joint-space inertia, nv rows of nv (`mj_fullM`).
+    #[serde(rename = "M")]
+    pub mass_matrix: Vec<Vec<f64>>,
+    pub qfrc_bias: Vec<f64>,
+    pub qfrc_passive: Vec<f64>,
+    /// World position of each body's frame (m), world first.
+    pub xpos: Vec<[f64; 3]>,
+    pub site_xpos: Vec<[f64; 3]>,
+    pub ten_length: Vec<f64>,
+}
+
+/// Everything `inspect --json` prints.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    pub model: String,
+    pub nq: usize,
+    pub nv: usize,
+    pub joints: Vec<JointEntry>,
+    pub bodies: Vec<String>,
+    pub sites: Vec<String>,
+    pub tendons: Vec<String>,
+    pub states: Vec<StateNumbers>,
+}
+
+impl Report {
+    /// The report for a reader: the sizes, then per state the diagonal of M and the force vectors.
+    pub fn text(&self) -> String {
+        use std::fmt::Write;
+        // `+ 0.0` prints −0 as 0
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{:.6e}", x + 0.0))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "model: {}\nnq = {}, nv = {}, joints = {}, bodies = {} (with world), sites = {}, tendons = {}",
+            self.model,
+            self.nq,
+            self.nv,
+            self.joints.len(),
+            self.bodies.len(),
+            self.sites.len(),
+            self.tendons.len()
+        );
+        for (k, st) in self.states.iter().enumerate() {
+            let diag: Vec<f64> = st.mass_matrix.iter().enumerate().map(|(i, row)| row[i]).collect();
+            let _ = writeln!(s, "state {k}:");
+            let _ = writeln!(s, "  diag(M)      {}", list(&diag));
+            let _ = writeln!(s, "  qfrc_bias    {}", list(&st.qfrc_bias));
+            let _ = writeln!(s, "  qfrc_passive {}", list(&st.qfrc_passive));
+            if !st.ten_length.is_empty() {
+                let _ = writeln!(s, "  ten_length   {}", list(&st.ten_length));
+            }
+            for (name, p) in self.sites.iter().zip(&st.site_xpos) {
+                let _ = writeln!(s, "  site {name}: [{:.6}, {:.6}, {:.6}] m", p[0], p[1], p[2]);
+            }
+        }
+        s.push_str("(--json prints every number: M, qfrc_bias, qfrc_passive, xpos, site_xpos, ten_length)\n");
+        s
+    }
+}
+
+/// MuJoCo's name of a joint type.
+pub fn joint_type_name(kind: JointKind) -> &'static str {
+    match kind {
+        JointKind::Hinge => "hinge",
+        JointKind::Slide => "slide",
+    }
+}
+
+/// The model's numbers at each state, after the forward dynamics at that state with zero controls.
+pub fn inspect(model: &Model, states: &[State]) -> Report {
+    let mut engine = Engine::new(model.clone());
+    let nv = model.nv;
+    let mut dense = vec![0.0; nv * nv];
+    let numbers = states
+        .iter()
+        .map(|s| {
+            let data = &mut engine.data;
+            data.qpos.copy_from_slice(&s.qpos);
+            data.qvel.copy_from_slice(&s.qvel);
+            data.ctrl.fill(0.0);
+            data.clear_instability();
+            forward(model, data);
+            data.mass_matrix(&mut dense);
+            StateNumbers {
+                mass_matrix: dense.chunks(nv.max(1)).take(nv).map(<[f64]>::to_vec).collect(),
+                qfrc_bias: data.qfrc_bias.clone(),
+                qfrc_passive: data.qfrc_passive.clone(),
+                xpos: data.xpos.iter().map(|p| [p.x, p.y, p.z]).collect(),
+                site_xpos: data.site_xpos.iter().map(|p| [p.x, p.y, p.z]).collect(),
+                ten_length: Vec::new(),
+            }
+        })
+        .collect();
+    Report {
+        model: model.name.clone(),
+        nq: model.nq,
+        nv,
+        joints: model
+            .joints
+            .iter()
+            .map(|j| JointEntry {
+                name: j.name.clone(),
+                kind: joint_type_name(j.kind),
+                qpos_adr: j.qpos_adr,
+                dof_adr: j.dof,
+            })
+            .collect(),
+        bodies: model.bodies.iter().map(|b| b.name.clone()).collect(),
+        sites: model.sites.iter().map(|s| s.name.clone()).collect(),
+        tendons: Vec::new(),
+        states: numbers,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! States files are checked against the model before anything is computed, and the report's M is the
+    //! engine's at that state.
+    use super::*;
+    use crate::dynamics::testmodel::tree_model;
+
+    #[test]
+    fn states_are_checked_against_the_model() {
+        let model = tree_model();
+        let (nq, nv) = (model.nq, model.nv);
+        let ok = format!(
+            r#"{{"states": [{{"qpos": {:?}, "qvel": {:?}}}]}}"#,
+            vec![0.1; nq],
+            vec![0.0; nv]
+        );
+        assert_eq!(parse_states(&ok, "s.json", &model).unwrap().len(), 1);
+        let short = format!(r#"{{"states": [{{"qpos": [0.1], "qvel": {:?}}}]}}"#, vec![0.0; nv]);
+        let e = parse_states(&short, "s.json", &model).unwrap_err().to_string();
+        assert_eq!(e, format!("s.json: states[0].qpos: 1 numbers, the model's nq is {nq}"));
+        let e = parse_states(r#"{"states": [{"qpos": "x"}]}"#, "s.json", &model)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("s.json: states[0].qpos: invalid type: string"), "{e}");
+        let e = parse_states(r#"{"states": []}"#, "s.json", &model)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(e, "s.json: the file holds no states");
+        let e = parse_states(r#"{"state": []}"#, "s.json", &model)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("s.json: state: unknown field `state`"), "{e}");
+    }
+
+    #[test]
+    fn report_holds_the_engines_numbers() {
+        let model = tree_model();
+        let mut states = default_states(&model);
+        states[0].qvel[0] = 0.5;
+        let report = inspect(&model, &states);
+        let mut engine = Engine::new(model.clone());
+        engine.data.qvel[0] = 0.5;
+        forward(&model, &mut engine.data);
+        let mut m = vec![0.0; model.nv * model.nv];
+        engine.data.mass_matrix(&mut m);
+        let got: Vec<f64> = report.states[0].mass_matrix.concat();
+        assert_eq!(got, m);
+        assert_eq!(report.states[0].qfrc_bias, engine.data.qfrc_bias);
+        assert_eq!(report.bodies.len(), model.bodies.len());
+        assert_eq!(report.states[0].xpos.len(), model.bodies.len());
+    }
+}

@@ -1,0 +1,203 @@
+//! `impedance-lab inspect MODEL --state STATES.json --json` prints, for every state, MuJoCo 4.0.1's own numbers
+//! after `mj_forward` (M, qfrc_bias, qfrc_passive to 1e-10 relative; xpos, site_xpos to 1e-12 m), with the
+//! joints, bodies and sites in MuJoCo's order; a bad states file is refused naming the file and the field.
+#![cfg(feature = "mujoco")]
+
+use impedance_lab::mujoco::MujocoSim;
+use impedance_lab::sim::Simulator;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_impedance-lab");
+
+fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// The models checked: MJCF file and the mesh directory MuJoCo needs (None: the file's own meshdir).
+fn models() -> Vec<(PathBuf, Option<PathBuf>)> {
+    vec![
+        (
+            repo("assets/baxter/baxter.xml"),
+            Some(repo("../shared/assets/baxter/meshes")),
+        ),
+        (repo("../shared/assets/menagerie_models/kuka_iiwa_14/iiwa14.xml"), None),
+        (repo("../shared/assets/menagerie_models/kinova_gen3/gen3.xml"), None),
+    ]
+}
+
+/// Seeded random states: limited joints inside their range, others within ±π; velocities within ±2.
+fn random_states(sim: &MujocoSim, count: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
+    let mut rng = fastrand::Rng::with_seed(seed);
+    let joints = sim.joints();
+    (0..count)
+        .map(|_| {
+            let mut qpos = vec![0.0; sim.nq()];
+            for j in &joints {
+                assert!(j.kind == 2 || j.kind == 3, "hinge and slide joints only here");
+                let (lo, hi) = j.range.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+                qpos[j.qpos_adr] = lo + (hi - lo) * rng.f64();
+            }
+            let qvel = (0..sim.nv()).map(|_| rng.f64() * 4.0 - 2.0).collect();
+            (qpos, qvel)
+        })
+        .collect()
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(items) => items.iter().flat_map(numbers).collect(),
+        Value::Number(n) => vec![n.as_f64().expect("a number")],
+        other => panic!("not a number: {other}"),
+    }
+}
+
+/// max |ours − theirs| / max(max |theirs|, 1e-300).
+fn rel_err(ours: &[f64], theirs: &[f64]) -> f64 {
+    assert_eq!(ours.len(), theirs.len());
+    let scale = theirs.iter().fold(0.0f64, |a, x| a.max(x.abs())).max(1e-300);
+    ours.iter().zip(theirs).fold(0.0f64, |a, (x, y)| a.max((x - y).abs())) / scale
+}
+
+fn abs_err(ours: &[f64], theirs: &[f64]) -> f64 {
+    assert_eq!(ours.len(), theirs.len());
+    ours.iter().zip(theirs).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()))
+}
+
+#[test]
+fn inspect_prints_mujocos_numbers_at_every_state() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for (xml, meshes) in models() {
+        let mut sim = MujocoSim::load(&xml, meshes.as_deref()).expect("MuJoCo loads the model");
+        let states = random_states(&sim, 200, 11);
+        let json: Vec<Value> = states
+            .iter()
+            .map(|(q, v)| serde_json::json!({"qpos": q, "qvel": v}))
+            .collect();
+        let file = dir.path().join("states.json");
+        std::fs::write(&file, serde_json::json!({ "states": json }).to_string()).expect("write states");
+        let out = Command::new(BIN)
+            .arg("inspect")
+            .arg(&xml)
+            .arg("--state")
+            .arg(&file)
+            .arg("--json")
+            .output()
+            .expect("run impedance-lab");
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            xml.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let report: Value = serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
+
+        let (nq, nv) = (sim.nq(), sim.nv());
+        assert_eq!(report["nq"], nq);
+        assert_eq!(report["nv"], nv);
+        let joints = report["joints"].as_array().expect("joints");
+        for (ours, theirs) in joints.iter().zip(sim.joints()) {
+            assert_eq!(ours["name"], theirs.name.as_str());
+            assert_eq!(ours["type"], if theirs.kind == 3 { "hinge" } else { "slide" });
+            assert_eq!(ours["qpos_adr"], theirs.qpos_adr);
+            assert_eq!(ours["dof_adr"], theirs.dof_adr);
+        }
+        let bodies = report["bodies"].as_array().expect("bodies");
+        assert_eq!(bodies.len(), sim.model_nbody());
+        for (b, name) in bodies.iter().enumerate().skip(1) {
+            assert_eq!(name.as_str(), sim.body_name(b).as_deref(), "body {b}");
+        }
+        let sites = report["sites"].as_array().expect("sites");
+        assert_eq!(sites.len(), sim.nsite());
+        for (s, name) in sites.iter().enumerate() {
+            assert_eq!(name.as_str(), sim.site_name(s).as_deref(), "site {s}");
+        }
+
+        let printed = report["states"].as_array().expect("states");
+        assert_eq!(printed.len(), states.len());
+        let (mut worst_rel, mut worst_pos) = (0.0f64, 0.0f64);
+        let mut m_theirs = vec![0.0; nv * nv];
+        for ((q, v), st) in states.iter().zip(printed) {
+            sim.set_state(0.0, q, v);
+            sim.mass_matrix(&mut m_theirs);
+            let m_ours = numbers(&st["M"]);
+            worst_rel = worst_rel
+                .max(rel_err(&m_ours, &m_theirs))
+                .max(rel_err(&numbers(&st["qfrc_bias"]), sim.bias()))
+                .max(rel_err(&numbers(&st["qfrc_passive"]), sim.passive()));
+            let xpos: Vec<f64> = (0..sim.model_nbody()).flat_map(|b| sim.body_pose(b).0).collect();
+            let site_xpos: Vec<f64> = (0..sim.nsite()).flat_map(|s| sim.site_pose(s).0).collect();
+            worst_pos = worst_pos
+                .max(abs_err(&numbers(&st["xpos"]), &xpos))
+                .max(abs_err(&numbers(&st["site_xpos"]), &site_xpos));
+        }
+        eprintln!(
+            "{}: 200 states, worst relative error of M/bias/passive {worst_rel:.2e}, of positions {worst_pos:.2e} m",
+            xml.display()
+        );
+        assert!(worst_rel <= 1e-10, "{}: relative error {worst_rel:e}", xml.display());
+        assert!(worst_pos <= 1e-12, "{}: position error {worst_pos:e} m", xml.display());
+    }
+}
+
+#[test]
+fn without_states_inspect_prints_qpos0_at_rest() {
+    let (xml, meshes) = &models()[1];
+    let sim = MujocoSim::load(xml, meshes.as_deref()).expect("MuJoCo loads the model");
+    let out = Command::new(BIN)
+        .args(["inspect", "--json"])
+        .arg(xml)
+        .output()
+        .expect("run impedance-lab");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    let states = report["states"].as_array().expect("states");
+    assert_eq!(states.len(), 1);
+    // MuJoCo's data after loading is qpos0 at rest with mj_forward run
+    assert!(rel_err(&numbers(&states[0]["qfrc_bias"]), sim.bias()) <= 1e-10);
+    let mut m = vec![0.0; sim.nv() * sim.nv()];
+    sim.mass_matrix(&mut m);
+    assert!(rel_err(&numbers(&states[0]["M"]), &m) <= 1e-10);
+}
+
+#[test]
+fn a_bad_states_file_is_refused_naming_the_file_and_field() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let xml = repo("../shared/assets/menagerie_models/kuka_iiwa_14/iiwa14.xml");
+    let cases = [
+        (
+            r#"{"states": [{"qpos": [0, 0], "qvel": [0, 0, 0, 0, 0, 0, 0]}]}"#,
+            "states[0].qpos: 2 numbers, the model's nq is 7",
+        ),
+        (
+            r#"{"states": [{"qpos": [0, 0, 0, 0, 0, 0, 0], "qvel": [0, 0, 0, 0, 0, 0, true]}]}"#,
+            "states[0].qvel[6]: invalid type: boolean",
+        ),
+        (
+            r#"{"states": [{"qpos": [0, 0, 0, 0, 0, 0, 0], "qvel": [0, 0, 0, 0, 0, 0, 1e999]}]}"#,
+            "number out of range",
+        ),
+        (r#"{"states": []}"#, "the file holds no states"),
+        (r#"{"states": [{"qpos": []"#, "EOF while parsing"),
+    ];
+    for (k, (text, want)) in cases.iter().enumerate() {
+        let file = dir.path().join(format!("bad{k}.json"));
+        std::fs::write(&file, text).expect("write");
+        let out = Command::new(BIN)
+            .arg("inspect")
+            .arg(&xml)
+            .arg("--state")
+            .arg(&file)
+            .env_remove("RUST_BACKTRACE")
+            .output()
+            .expect("run impedance-lab");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "case {k}: {err}");
+        assert!(
+            err.contains(&format!("bad{k}.json")) && err.contains(want),
+            "case {k}: {err}"
+        );
+        assert!(out.stdout.is_empty(), "case {k}: nothing on stdout");
+    }
+}
