@@ -14,7 +14,7 @@ use impedance_lab::files::{FileKind, read_text_capped};
 use impedance_lab::inspect;
 use impedance_lab::meshes::{MeshSource, obtain_meshes};
 use impedance_lab::mjcf::{LoadOptions, Loaded, load_file, load_str};
-use impedance_lab::model::{JointKind, Model};
+use impedance_lab::model::Model;
 use impedance_lab::output::{OutputDir, figures_index, run_to_dir};
 use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
 use impedance_lab::scenario::{BAXTER_XML, PRESETS, Scenario};
@@ -541,10 +541,7 @@ fn describe(m: &Model) -> String {
     );
     let _ = writeln!(s, "joints ({}):", m.joints.len());
     for j in &m.joints {
-        let kind = match j.kind {
-            JointKind::Hinge => "hinge",
-            JointKind::Slide => "slide",
-        };
+        let kind = j.kind.name();
         let range = match j.range {
             Some((lo, hi)) => format!("[{lo}, {hi}]"),
             None => "unlimited".into(),

@@ -5,6 +5,8 @@
 //! 11's features land; a file that loaded and now refuses fails here).
 #![cfg(feature = "mujoco")]
 
+mod support;
+
 use impedance_lab::dynamics::Engine;
 use impedance_lab::mjcf::{LoadOptions, MjcfError, load_file};
 use impedance_lab::mujoco::MujocoSim;
@@ -106,17 +108,7 @@ fn compare(ours: &mut Engine, theirs: &mut MujocoSim, seed: u64) -> (f64, f64) {
     let (mut m_ours, mut m_theirs) = (vec![0.0; nv * nv], vec![0.0; nv * nv]);
     let (mut worst_rel, mut worst_pos) = (0.0f64, 0.0f64);
     for _ in 0..STATES {
-        let mut qpos = vec![0.0; nq];
-        for j in &joints {
-            assert!(
-                j.kind == 2 || j.kind == 3,
-                "joint {}: hinge and slide only so far",
-                j.name
-            );
-            let (lo, hi) = j.range.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
-            qpos[j.qpos_adr] = lo + (hi - lo) * rng.f64();
-        }
-        let qvel: Vec<f64> = (0..nv).map(|_| rng.f64() * 4.0 - 2.0).collect();
+        let (qpos, qvel) = support::states::random_state(&joints, nq, nv, 2.0, &mut rng);
         ours.set_state(0.0, &qpos, &qvel);
         theirs.set_state(0.0, &qpos, &qvel);
         ours.mass_matrix(&mut m_ours);

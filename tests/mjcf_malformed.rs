@@ -236,22 +236,40 @@ case!(
     "zero joint axis"
 );
 case!(
-    freejoint,
-    "freejoint.xml",
-    "Unsupported",
-    4,
-    Some("freejoint"),
+    freejoint_nested,
+    "freejoint_nested.xml",
+    "Invalid",
+    6,
+    Some("body"),
     N,
-    "free joints"
+    "a free joint can only be used in a top-level body (a child of <worldbody>); 'floating' is inside 'base'"
 );
 case!(
-    ball_joint,
-    "ball_joint.xml",
-    "Unsupported",
+    freejoint_attribute,
+    "freejoint_attribute.xml",
+    "Invalid",
+    4,
+    Some("freejoint"),
+    Some("damping"),
+    "unknown attribute 'damping' of <freejoint>"
+);
+case!(
+    ball_range,
+    "ball_range.xml",
+    "Invalid",
     4,
     Some("joint"),
-    Some("type"),
-    "ball joints"
+    Some("range"),
+    "range[0] should be 0 in a ball joint"
+);
+case!(
+    too_many_dofs,
+    "too_many_dofs.xml",
+    "Invalid",
+    3,
+    Some("body"),
+    N,
+    "more than 6 DoFs in body 'b' (7"
 );
 case!(tendon, "tendon.xml", "Unsupported", 9, Some("fixed"), N, "tendons");
 case!(

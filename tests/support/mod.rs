@@ -2,6 +2,7 @@
 
 pub mod gpu;
 pub mod http;
+pub mod states;
 // Generated (scripts/mujoco-goldens.py), one table row per line: left as the script writes it.
 #[rustfmt::skip]
 pub mod mujoco_goldens;

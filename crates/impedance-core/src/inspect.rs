@@ -9,7 +9,6 @@
 
 use crate::Model;
 use crate::dynamics::{Engine, forward};
-use crate::model::JointKind;
 use serde::{Deserialize, Serialize};
 
 /// The most states one file may hold (each is computed and printed: nv² + … numbers).
@@ -191,14 +190,6 @@ impl Report {
     }
 }
 
-/// MuJoCo's name of a joint type.
-pub fn joint_type_name(kind: JointKind) -> &'static str {
-    match kind {
-        JointKind::Hinge => "hinge",
-        JointKind::Slide => "slide",
-    }
-}
-
 /// The model's numbers at each state, after the forward dynamics at that state with zero controls.
 pub fn inspect(model: &Model, states: &[State]) -> Report {
     let mut engine = Engine::new(model.clone());
@@ -233,7 +224,7 @@ pub fn inspect(model: &Model, states: &[State]) -> Report {
             .iter()
             .map(|j| JointEntry {
                 name: j.name.clone(),
-                kind: joint_type_name(j.kind),
+                kind: j.kind.name(),
                 qpos_adr: j.qpos_adr,
                 dof_adr: j.dof,
             })

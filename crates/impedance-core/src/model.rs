@@ -87,6 +87,42 @@ pub enum JointKind {
     Hinge,
     /// Translation along `axis` (1 DoF).
     Slide,
+    /// Rotation about `pos` (3 DoFs): a unit quaternion (w, x, y, z) in qpos, the body's angular velocity in its
+    /// own frame in qvel (MuJoCo's `mjJNT_BALL`).
+    Ball,
+    /// Free flight of a top-level body (6 DoFs): world position and unit quaternion in qpos (7 numbers), the
+    /// linear velocity in world axes then the angular velocity in body axes in qvel (MuJoCo's `mjJNT_FREE`).
+    Free,
+}
+
+impl JointKind {
+    /// Number of position coordinates (MuJoCo's `nq` per joint type).
+    pub const fn nq(self) -> usize {
+        match self {
+            JointKind::Hinge | JointKind::Slide => 1,
+            JointKind::Ball => 4,
+            JointKind::Free => 7,
+        }
+    }
+
+    /// Number of degrees of freedom.
+    pub const fn nv(self) -> usize {
+        match self {
+            JointKind::Hinge | JointKind::Slide => 1,
+            JointKind::Ball => 3,
+            JointKind::Free => 6,
+        }
+    }
+
+    /// MuJoCo's name of the type (`type` attribute, `inspect --json`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            JointKind::Hinge => "hinge",
+            JointKind::Slide => "slide",
+            JointKind::Ball => "ball",
+            JointKind::Free => "free",
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -98,7 +134,7 @@ pub struct Joint {
     pub pos_body: Vector3<f64>,
     /// Unit joint axis in the body frame.
     pub axis_body: Vector3<f64>,
-    /// `Some((lower, upper))` when the joint is limited.
+    /// `Some((lower, upper))` when the joint is limited; for a ball joint (0, largest rotation angle in rad).
     pub range: Option<(f64, f64)>,
     pub damping: f64,
     pub armature: f64,
@@ -106,10 +142,22 @@ pub struct Joint {
     pub springref: f64,
     /// Reference position (`ref`): the value of qpos at which the body is at its authored pose.
     pub qpos_ref: f64,
-    /// Index into qpos (nq); equal to `dof` for hinge/slide-only models.
+    /// First index into qpos (nq); equal to `dof` for hinge/slide-only models.
     pub qpos_adr: usize,
-    /// Index into qvel (nv).
+    /// First index into qvel (nv): the joint's DoFs are [`Joint::dofs`].
     pub dof: usize,
+}
+
+impl Joint {
+    /// The joint's DoFs (indices into qvel).
+    pub fn dofs(&self) -> std::ops::Range<usize> {
+        self.dof..self.dof + self.kind.nv()
+    }
+
+    /// The joint's position coordinates (indices into qpos).
+    pub fn qpos_range(&self) -> std::ops::Range<usize> {
+        self.qpos_adr..self.qpos_adr + self.kind.nq()
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -217,11 +265,34 @@ impl Model {
     pub fn nu(&self) -> usize {
         self.actuators.len()
     }
-    /// Joint positions at which every body sits at its authored pose (`qpos0`).
+    /// Joint positions at which every body sits at its authored pose (MuJoCo's `qpos0`): `ref` for hinges and
+    /// slides, the identity quaternion for ball joints, the body's authored position and orientation for a free
+    /// joint.
     pub fn qpos0(&self) -> Vec<f64> {
         let mut q = vec![0.0; self.nq];
         for j in &self.joints {
-            q[j.qpos_adr] = j.qpos_ref;
+            let a = j.qpos_adr;
+            match j.kind {
+                JointKind::Hinge | JointKind::Slide => q[a] = j.qpos_ref,
+                JointKind::Ball => q[a] = 1.0,
+                JointKind::Free => {
+                    let body = &self.bodies[j.body];
+                    let (p, r) = (&body.pos_parent, body.quat_parent.quaternion());
+                    q[a..a + 7].copy_from_slice(&[p.x, p.y, p.z, r.w, r.i, r.j, r.k]);
+                }
+            }
+        }
+        q
+    }
+
+    /// Spring reference positions (MuJoCo's `qpos_spring`): `springref` for hinges and slides, `qpos0` for ball
+    /// and free joints.
+    pub fn qpos_spring(&self) -> Vec<f64> {
+        let mut q = self.qpos0();
+        for j in &self.joints {
+            if matches!(j.kind, JointKind::Hinge | JointKind::Slide) {
+                q[j.qpos_adr] = j.springref;
+            }
         }
         q
     }

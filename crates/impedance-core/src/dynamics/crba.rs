@@ -30,6 +30,8 @@ pub fn crba(model: &Model, data: &mut Data) {
         }
     }
     for jnt in &model.joints {
-        data.qm[data.paths.row(jnt.dof).start] += jnt.armature;
+        for d in jnt.dofs() {
+            data.qm[data.paths.row(d).start] += jnt.armature;
+        }
     }
 }

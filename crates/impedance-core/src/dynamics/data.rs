@@ -108,14 +108,14 @@ impl Data {
             let own = model.bodies[b]
                 .joints
                 .clone()
-                .filter_map(|j| model.joints.get(j).map(|jt| jt.dof))
+                .filter_map(|j| model.joints.get(j).map(|jt| jt.dofs().end - 1))
                 .max();
             body_last_dof[b] = own.or(body_last_dof[model.bodies[b].parent]);
         }
         let topo = Topology::new(model, &body_last_dof);
         let mut dof_damping = vec![0.0; nv];
         for jnt in &model.joints {
-            dof_damping[jnt.dof] = jnt.damping;
+            dof_damping[jnt.dofs()].fill(jnt.damping);
         }
         let has_damping = dof_damping.iter().any(|&d| d > 0.0);
         let mut data = Data {

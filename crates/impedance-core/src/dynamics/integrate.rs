@@ -4,6 +4,8 @@ use super::Data;
 use super::factor::{factor_ltdl, solve_ltdl};
 use super::forward::forward;
 use crate::Model;
+use crate::model::JointKind;
+use nalgebra::Vector3;
 
 /// Semi-implicit Euler: q̇ ← q̇ + h q̈, q ← q + h q̇ (the new velocity). When joints have damping, the q̈ used is
 /// recomputed with the damping implicit, (M + h B) q̈ = qfrc_smooth + qfrc_constraint, factored into its own
@@ -30,11 +32,41 @@ pub fn euler(model: &Model, data: &mut Data) {
     data.time += h;
 }
 
-/// q ← q + h q̇ for hinge and slide joints.
-fn integrate_pos(model: &Model, qpos: &mut [f64], qvel: &[f64], h: f64) {
+/// q ← q ⊕ h q̇ (MuJoCo's `mj_integratePos`): hinges and slides add, a ball joint's quaternion turns by the
+/// rotation h ω (ω in the body's frame), a free joint adds h v to its position and turns its quaternion so.
+pub fn integrate_pos(model: &Model, qpos: &mut [f64], qvel: &[f64], h: f64) {
     for jnt in &model.joints {
-        qpos[jnt.qpos_adr] += h * qvel[jnt.dof];
+        let (a, d) = (jnt.qpos_adr, jnt.dof);
+        match jnt.kind {
+            JointKind::Hinge | JointKind::Slide => qpos[a] += h * qvel[d],
+            JointKind::Ball => quat_integrate(&mut qpos[a..a + 4], &qvel[d..d + 3], h),
+            JointKind::Free => {
+                for i in 0..3 {
+                    qpos[a + i] += h * qvel[d + i];
+                }
+                quat_integrate(&mut qpos[a + 3..a + 7], &qvel[d + 3..d + 6], h);
+            }
+        }
     }
+}
+
+/// `q ← q ⊗ exp(h ω / 2)`, normalised: the unit quaternion q turned by the rotation vector h ω in its own frame
+/// (MuJoCo's `mju_quatIntegrate`).
+fn quat_integrate(q: &mut [f64], omega: &[f64], h: f64) {
+    let norm = (omega[0] * omega[0] + omega[1] * omega[1] + omega[2] * omega[2]).sqrt();
+    let half = 0.5 * h * norm;
+    let (s, c) = half.sin_cos();
+    let r = if norm < 1e-15 {
+        [1.0, 0.0, 0.0, 0.0]
+    } else {
+        [c, s * omega[0] / norm, s * omega[1] / norm, s * omega[2] / norm]
+    };
+    let p = [q[0], q[1], q[2], q[3]];
+    q[0] = p[0] * r[0] - p[1] * r[1] - p[2] * r[2] - p[3] * r[3];
+    q[1] = p[0] * r[1] + p[1] * r[0] + p[2] * r[3] - p[3] * r[2];
+    q[2] = p[0] * r[2] - p[1] * r[3] + p[2] * r[0] + p[3] * r[1];
+    q[3] = p[0] * r[3] + p[1] * r[2] - p[2] * r[1] + p[3] * r[0];
+    super::kinematics::normalize4(q);
 }
 
 /// Buffers of the Runge-Kutta stages.
@@ -59,7 +91,10 @@ impl Rk4Scratch {
 }
 
 /// Classic 4th-order Runge-Kutta on (q, q̇) with the controls held; the first stage reuses the accelerations of
-/// the forward dynamics already computed at the start of the step.
+/// the forward dynamics already computed at the start of the step. Orientations of ball and free joints are
+/// integrated as MuJoCo 4 does, Runge-Kutta-Munthe-Kaas: a stage's orientation is q₀ ⊗ exp(h Σ a ω̃) and the
+/// rates ω̃ summed are the stages' angular velocities mapped through dexp⁻¹ ([`rkmk_rates`]), which keeps the
+/// tableau's fourth order on the rotations (`engine_forward.c` `mj_RungeKutta`, `rkCorrectVel`).
 pub fn rk4(model: &Model, data: &mut Data) {
     const A: [[f64; 3]; 3] = [[0.5, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 1.0]];
     const B: [f64; 4] = [1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0];
@@ -84,8 +119,10 @@ pub fn rk4(model: &Model, data: &mut Data) {
         data.qpos.copy_from_slice(&s.qpos0);
         integrate_pos(model, &mut data.qpos, &data.scratch[0], h);
         data.time = t0 + C[stage - 1] * h;
-        forward(model, data);
+        // the stage's position rate: its velocity, with ball and free rotations mapped to rotation-vector rates
         s.k_qvel[stage].copy_from_slice(&data.qvel);
+        rkmk_rates(model, &mut s.k_qvel[stage], &data.scratch[0], h);
+        forward(model, data);
         s.k_qacc[stage].copy_from_slice(&data.qacc);
     }
     for i in 0..model.nv {
@@ -102,4 +139,89 @@ pub fn rk4(model: &Model, data: &mut Data) {
     integrate_pos(model, &mut data.qpos, &data.scratch[0], h);
     data.time = t0 + h;
     data.rk4 = s;
+}
+
+/// Map the rotational velocities of ball and free joints in `vel` to the rates of the rotation vector
+/// r = h · `dq` that a Runge-Kutta stage's orientation q₀ ⊗ exp(r) was built from: ṙ = dexp⁻¹₋ᵣ(ω)
+/// (MuJoCo's `rkCorrectVel` with `mju_derivExpmap`). Hinge, slide and translational DoFs are unchanged.
+fn rkmk_rates(model: &Model, vel: &mut [f64], dq: &[f64], h: f64) {
+    for jnt in &model.joints {
+        let a = match jnt.kind {
+            JointKind::Ball => jnt.dof,
+            JointKind::Free => jnt.dof + 3,
+            JointKind::Hinge | JointKind::Slide => continue,
+        };
+        let rot = Vector3::new(dq[a], dq[a + 1], dq[a + 2]) * h;
+        let w = Vector3::new(vel[a], vel[a + 1], vel[a + 2]);
+        let rate = dexp_inv(rot, w);
+        vel[a..a + 3].copy_from_slice(rate.as_slice());
+    }
+}
+
+/// dexp⁻¹₋ᵣ(ω) = ω + ½ r × ω + c(|r|²) r × (r × ω): the rate of the rotation vector r of q = q₀ ⊗ exp(r) when
+/// the body turns with angular velocity ω in its own frame; r is first wrapped to an angle in (−π, π]
+/// (MuJoCo's `mju_derivExpmap`).
+fn dexp_inv(mut r: Vector3<f64>, w: Vector3<f64>) -> Vector3<f64> {
+    use std::f64::consts::PI;
+    let mut xx = r.norm_squared();
+    if xx > PI * PI {
+        let x = xx.sqrt();
+        r *= (x - 2.0 * PI * (x / (2.0 * PI) + 0.5).floor()) / x;
+        xx = r.norm_squared();
+    }
+    let rxw = r.cross(&w);
+    w + rxw * 0.5 + r.cross(&rxw) * bortz_coefficient(xx)
+}
+
+/// c(x²) = (1 − (x/2) cot(x/2)) / x², the coefficient of the second-order term of dexp⁻¹ (Bortz's equation):
+/// its Taylor series Σ (−1)ⁿ⁺¹ B₂ₙ x²ⁿ⁻² / (2n)! (Bernoulli numbers) below x = 1/2, where the closed form
+/// cancels, the closed form above.
+fn bortz_coefficient(xx: f64) -> f64 {
+    if xx < 0.25 {
+        // 1/12, 1/720, 1/30240, 1/1209600, 1/47900160, 691/1307674368000, 7/523069747200
+        const C: [f64; 7] = [
+            1.0 / 12.0,
+            1.0 / 720.0,
+            1.0 / 30240.0,
+            1.0 / 1209600.0,
+            1.0 / 47900160.0,
+            691.0 / 1307674368000.0,
+            7.0 / 523069747200.0,
+        ];
+        C.iter().rev().fold(0.0, |acc, c| c + xx * acc)
+    } else {
+        let x = xx.sqrt();
+        (1.0 - 0.5 * x / (0.5 * x).tan()) / xx
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The RKMK rate map: Bortz's coefficient is continuous where the series hands over to the closed form, and
+    //! dexp⁻¹ leaves a rate along the rotation axis unchanged.
+    use super::*;
+
+    #[test]
+    fn bortz_coefficient_is_smooth_across_the_switch() {
+        let closed = |xx: f64| {
+            let x = f64::sqrt(xx);
+            (1.0 - 0.5 * x / (0.5 * x).tan()) / xx
+        };
+        for xx in [0.2499, 0.25, 0.2501, 0.1, 0.01] {
+            assert!((bortz_coefficient(xx) - closed(xx)).abs() < 1e-14, "{xx}");
+        }
+        assert_eq!(bortz_coefficient(0.0), 1.0 / 12.0);
+    }
+
+    #[test]
+    fn dexp_inv_keeps_the_axial_rate() {
+        let r = Vector3::new(0.3, -0.2, 0.1);
+        let w = r * 2.5;
+        assert!((dexp_inv(r, w) - w).norm() < 1e-15);
+        // a rotation vector beyond π is wrapped: r and r − 2π r/|r| give the same map
+        let big = r.normalize() * 4.0;
+        let wrapped = r.normalize() * (4.0 - 2.0 * std::f64::consts::PI);
+        let v = Vector3::new(0.1, 0.5, -0.7);
+        assert!((dexp_inv(big, v) - dexp_inv(wrapped, v)).norm() < 1e-14);
+    }
 }

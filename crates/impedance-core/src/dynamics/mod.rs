@@ -32,6 +32,7 @@ pub use kinematics::{body_kinematics, forward_kinematics, geom_kinematics, site_
 pub use rnea::{bias_forces, passive_forces, rnea};
 
 use crate::Model;
+use crate::model::JointKind;
 use crate::sim::Simulator;
 
 /// Fill the model constants that need dynamics (MuJoCo's `mj_setConst`): `dof_invweight0` = diag(M⁻¹) at qpos0,
@@ -48,6 +49,20 @@ pub fn set_constants(model: &mut Model) {
         col[i] = 1.0;
         solve_ltdl(&data.paths, &data.qld, &mut col);
         model.dof_invweight0[i] = col[i];
+    }
+    // MuJoCo averages over a ball joint's DoFs, and over a free joint's translations and its rotations
+    // (`engine_setconst.c` `set0`)
+    for jnt in &model.joints {
+        let groups: &[std::ops::Range<usize>] = match jnt.kind {
+            JointKind::Hinge | JointKind::Slide => &[],
+            JointKind::Ball => &[0..3],
+            JointKind::Free => &[0..3, 3..6],
+        };
+        for g in groups {
+            let dofs = jnt.dof + g.start..jnt.dof + g.end;
+            let mean = model.dof_invweight0[dofs.clone()].iter().sum::<f64>() / 3.0;
+            model.dof_invweight0[dofs].fill(mean);
+        }
     }
 }
 

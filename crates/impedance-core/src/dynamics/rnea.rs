@@ -4,6 +4,7 @@
 use super::Data;
 use super::spatial::{Force, Motion};
 use crate::Model;
+use crate::model::{Joint, JointKind};
 
 /// Inverse dynamics at the current kinematics and `data.qvel`: writes M q̈ + C q̇ + g into `tau` (length nv),
 /// joint armature included (MuJoCo's `mj_rne` leaves it out; its M has it, and so does ours).
@@ -24,12 +25,7 @@ pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64
         let mut v = data.cvel[p];
         let mut a = data.cacc_vp[p];
         for j in body.joints.clone() {
-            let d = model.joints[j].dof;
-            let qd = data.qvel[d];
-            let cdof_dot = v.cross_motion(&data.cdof[d]);
-            data.cdof_dot[d] = cdof_dot;
-            v = v.add(&data.cdof[d].scale(qd));
-            a = a.add(&cdof_dot.scale(qd));
+            velocity_of_joint(&model.joints[j], data, &mut v, &mut a);
         }
         data.cvel[b] = v;
         data.cacc_vp[b] = a;
@@ -38,8 +34,9 @@ pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64
             // the imposed accelerations of the chain up to this body: Σ cdof q̈ over its DoFs and its ancestors'
             let mut imposed = data.rnea_acc[p];
             for j in body.joints.clone() {
-                let d = model.joints[j].dof;
-                imposed = imposed.add(&data.cdof[d].scale(qacc[d]));
+                for d in model.joints[j].dofs() {
+                    imposed = imposed.add(&data.cdof[d].scale(qacc[d]));
+                }
             }
             data.rnea_acc[b] = imposed;
             a_total = a_total.add(&imposed);
@@ -65,8 +62,44 @@ pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64
     // rotor inertia of the joints (armature), which M carries on its diagonal
     if let Some(qacc) = qacc {
         for jnt in &model.joints {
-            tau[jnt.dof] += jnt.armature * qacc[jnt.dof];
+            for d in jnt.dofs() {
+                tau[d] += jnt.armature * qacc[d];
+            }
         }
+    }
+}
+
+/// One joint's part of the velocity pass: each DoF's `cdof_dot` = v ×ₘ cdof, then v += Σ cdof q̇ and the
+/// velocity-product acceleration a += Σ cdof_dot q̇ (MuJoCo `mj_comVel`). A ball joint's three `cdof_dot` use the
+/// velocity before its own rotation, a free joint's translations have none (their axes are the world's) and its
+/// rotations use the velocity after the translation, as MuJoCo computes them.
+#[inline]
+fn velocity_of_joint(jnt: &Joint, data: &mut Data, v: &mut Motion, a: &mut Motion) {
+    let d = jnt.dof;
+    let rot = match jnt.kind {
+        JointKind::Hinge | JointKind::Slide => {
+            let (qd, cdof) = (data.qvel[d], data.cdof[d]);
+            let cdof_dot = v.cross_motion(&cdof);
+            data.cdof_dot[d] = cdof_dot;
+            *v = v.add(&cdof.scale(qd));
+            *a = a.add(&cdof_dot.scale(qd));
+            return;
+        }
+        JointKind::Ball => d,
+        JointKind::Free => {
+            for k in d..d + 3 {
+                data.cdof_dot[k] = Motion::ZERO;
+                *v = v.add(&data.cdof[k].scale(data.qvel[k]));
+            }
+            d + 3
+        }
+    };
+    for k in rot..rot + 3 {
+        data.cdof_dot[k] = v.cross_motion(&data.cdof[k]);
+    }
+    for k in rot..rot + 3 {
+        *v = v.add(&data.cdof[k].scale(data.qvel[k]));
+        *a = a.add(&data.cdof_dot[k].scale(data.qvel[k]));
     }
 }
 
@@ -77,10 +110,75 @@ pub fn bias_forces(model: &Model, data: &mut Data) {
     data.qfrc_bias = tau;
 }
 
-/// Passive joint forces `qfrc_passive`: springs −k (q − q_spring) and dampers −b q̇.
+/// Passive joint forces `qfrc_passive`: springs −k (q − q_spring) and dampers −b q̇ (MuJoCo `engine_passive.c`
+/// `mj_springdamper`). A ball joint's spring pulls its quaternion towards `qpos_spring` with the torque
+/// −k · subQuat(q, q_spring) (the rotation vector from the reference to q, in the body's frame); a free joint's
+/// translational spring pulls its position, its rotational spring as a ball's.
 pub fn passive_forces(model: &Model, data: &mut Data) {
     for jnt in &model.joints {
-        let (q, qd) = (data.qpos[jnt.qpos_adr], data.qvel[jnt.dof]);
-        data.qfrc_passive[jnt.dof] = -jnt.stiffness * (q - jnt.springref) - jnt.damping * qd;
+        let (a, d) = (jnt.qpos_adr, jnt.dof);
+        let k = jnt.stiffness;
+        match jnt.kind {
+            JointKind::Hinge | JointKind::Slide => {
+                data.qfrc_passive[d] = -k * (data.qpos[a] - jnt.springref);
+            }
+            JointKind::Ball | JointKind::Free => {
+                let (qa, da) = if jnt.kind == JointKind::Free {
+                    let body = &model.bodies[jnt.body];
+                    for i in 0..3 {
+                        data.qfrc_passive[d + i] = -k * (data.qpos[a + i] - body.pos_parent[i]);
+                    }
+                    (a + 3, d + 3)
+                } else {
+                    (a, d)
+                };
+                let reference = match jnt.kind {
+                    JointKind::Free => *model.bodies[jnt.body].quat_parent.quaternion(),
+                    _ => nalgebra::Quaternion::identity(),
+                };
+                let q = &data.qpos[qa..qa + 4];
+                let rot = sub_quat(
+                    &[q[0], q[1], q[2], q[3]],
+                    &[reference.w, reference.i, reference.j, reference.k],
+                );
+                for i in 0..3 {
+                    data.qfrc_passive[da + i] = -k * rot[i];
+                }
+            }
+        }
+        for i in jnt.dofs() {
+            data.qfrc_passive[i] -= jnt.damping * data.qvel[i];
+        }
     }
+}
+
+/// The rotation vector (axis × angle, angle in (−π, π]) that turns `qb` into `qa` in `qb`'s frame:
+/// log(qb⁻¹ qa) (MuJoCo's `mju_subQuat`, via `mju_quat2Vel` with dt = 1).
+pub fn sub_quat(qa: &[f64; 4], qb: &[f64; 4]) -> [f64; 3] {
+    // qb⁻¹ = conjugate of a unit quaternion
+    let (bw, bx, by, bz) = (qb[0], -qb[1], -qb[2], -qb[3]);
+    let (aw, ax, ay, az) = (qa[0], qa[1], qa[2], qa[3]);
+    let dif = [
+        bw * aw - bx * ax - by * ay - bz * az,
+        bw * ax + bx * aw + by * az - bz * ay,
+        bw * ay - bx * az + by * aw + bz * ax,
+        bw * az + bx * ay - by * ax + bz * aw,
+    ];
+    quat_to_vel(&dif, 1.0)
+}
+
+/// Angular velocity that rotates by the unit quaternion `q` in time `dt` (MuJoCo's `mju_quat2Vel`): the axis of
+/// q times its angle (wrapped into (−π, π]) over dt.
+pub fn quat_to_vel(q: &[f64; 4], dt: f64) -> [f64; 3] {
+    let axis = [q[1], q[2], q[3]];
+    let sin_half = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+    if sin_half < 1e-15 {
+        return [0.0; 3];
+    }
+    let mut angle = 2.0 * sin_half.atan2(q[0]);
+    if angle > std::f64::consts::PI {
+        angle -= 2.0 * std::f64::consts::PI;
+    }
+    let s = angle / dt / sin_half;
+    [axis[0] * s, axis[1] * s, axis[2] * s]
 }

@@ -214,16 +214,18 @@ pub(crate) fn compile<'a>(
             None => base_dir.to_path_buf(),
         },
     };
-    let nv = b.joints.len();
+    let (nq, nv) = b.next_joint_address();
     let mut dof_parent = vec![None; nv];
     let mut dof_body = vec![0; nv];
     let mut last_dof: Vec<Option<usize>> = vec![None; b.bodies.len()];
     for (i, body) in b.bodies.iter().enumerate() {
         let mut prev = if i == WORLD { None } else { last_dof[body.parent] };
         for j in body.joints.clone() {
-            dof_parent[j] = prev;
-            dof_body[j] = i;
-            prev = Some(j);
+            for d in b.joints[j].dofs() {
+                dof_parent[d] = prev;
+                dof_body[d] = i;
+                prev = Some(d);
+            }
         }
         last_dof[i] = prev;
     }
@@ -238,7 +240,7 @@ pub(crate) fn compile<'a>(
         meshes: b.meshes,
         materials: b.materials,
         mesh_dir,
-        nq: nv,
+        nq,
         nv,
         dof_parent,
         dof_body,
@@ -667,12 +669,8 @@ impl<'a, 'c> Builder<'a, 'c> {
                 "site" => self.site(ch, body, childclass)?,
                 // Rendering only.
                 "camera" | "light" => {}
-                "freejoint" => {
-                    return Err(self
-                        .ctx
-                        .unsupported_node(ch, "free joints (this engine has hinge and slide joints only)"));
-                }
-                "inertial" | "joint" => {
+                "freejoint" if !world => self.freejoint(ch, body)?,
+                "inertial" | "joint" | "freejoint" => {
                     return Err(self
                         .ctx
                         .invalid_node(ch, format!("<{tag}> is not allowed in <worldbody>")));
@@ -689,6 +687,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         if let Some(b) = self.bodies.get_mut(body) {
             b.joints = first_joint..self.joints.len();
         }
+        self.check_body_joints(n, body)?;
         for ch in elements(n).filter(|c| c.tag_name().name() == "body") {
             self.body(ch, body, childclass, depth + 1)?;
         }
@@ -834,17 +833,8 @@ impl<'a, 'c> Builder<'a, 'c> {
             Some(a) => match self.ctx.keyword(&a, &["hinge", "slide", "ball", "free"])? {
                 0 => JointKind::Hinge,
                 1 => JointKind::Slide,
-                _ => {
-                    return Err(self.ctx.unsupported(
-                        a.pos,
-                        a.element,
-                        Some("type"),
-                        format!(
-                            "{} joints (this engine has hinge and slide joints only)",
-                            a.value.trim()
-                        ),
-                    ));
-                }
+                2 => JointKind::Ball,
+                _ => JointKind::Free,
             },
             None => JointKind::Hinge,
         };
@@ -859,7 +849,7 @@ impl<'a, 'c> Builder<'a, 'c> {
             });
         };
         let ang = |v: f64| {
-            if kind == JointKind::Hinge {
+            if matches!(kind, JointKind::Hinge | JointKind::Ball) {
                 self.comp.angle(v)
             } else {
                 v
@@ -871,7 +861,28 @@ impl<'a, 'c> Builder<'a, 'c> {
             Some(a) => Some(self.range(&a)?),
             None => None,
         };
-        let range = if limited {
+        // MuJoCo: a ball joint's limit is on its rotation angle, range = (0, largest angle); a free joint has none
+        if kind == JointKind::Ball
+            && limited
+            && let (Some(a), Some((lo, _))) = (range_attr, range)
+            && lo != 0.0
+        {
+            return Err(self.ctx.bad(
+                &a,
+                "range[0] should be 0 in a ball joint (its limit is on the rotation angle: range=\"0 max\")",
+            ));
+        }
+        if kind == JointKind::Ball
+            && limited
+            && let Some(a) = range_attr
+        {
+            return Err(self
+                .ctx
+                .unsupported(a.pos, "joint", Some("range"), "limits of ball joints"));
+        }
+        let range = if kind == JointKind::Free {
+            None
+        } else if limited {
             match range {
                 Some((lo, hi)) if lo < hi => Some((ang(lo), ang(hi))),
                 Some(_) => {
@@ -891,22 +902,103 @@ impl<'a, 'c> Builder<'a, 'c> {
         } else {
             None
         };
+        // ball and free joints have no axis, reference or spring reference (MuJoCo sets the axis to z)
+        let scalar = matches!(kind, JointKind::Hinge | JointKind::Slide);
+        let (qpos_adr, dof) = self.next_joint_address();
         let joint = Joint {
             name,
             kind,
             body,
-            pos_body: pos,
-            axis_body: axis,
+            pos_body: if kind == JointKind::Free { Vector3::zeros() } else { pos },
+            axis_body: if scalar { axis } else { Vector3::z() },
             range,
             damping: self.nonneg(&e, "damping", 0.0)?,
             armature: self.nonneg(&e, "armature", 0.0)?,
             stiffness: self.nonneg(&e, "stiffness", 0.0)?,
-            springref: ang(self.f64_or(&e, "springref", 0.0)?),
-            qpos_ref: ang(self.f64_or(&e, "ref", 0.0)?),
-            qpos_adr: self.joints.len(),
-            dof: self.joints.len(),
+            springref: if scalar {
+                ang(self.f64_or(&e, "springref", 0.0)?)
+            } else {
+                0.0
+            },
+            qpos_ref: if scalar { ang(self.f64_or(&e, "ref", 0.0)?) } else { 0.0 },
+            qpos_adr,
+            dof,
         };
         self.joints.push(joint);
+        Ok(())
+    }
+
+    /// qpos and qvel addresses of the next joint: after the last one's coordinates.
+    fn next_joint_address(&self) -> (usize, usize) {
+        self.joints
+            .last()
+            .map_or((0, 0), |j| (j.qpos_range().end, j.dofs().end))
+    }
+
+    /// `<freejoint>`: a free joint with MuJoCo's defaults (no class: damping, armature and stiffness are 0).
+    fn freejoint(&mut self, n: Node<'a>, body: usize) -> Result<(), MjcfError> {
+        for a in n.attributes() {
+            let v = AttrVal::of(n, a);
+            match v.name {
+                "name" | "group" => {}
+                "align" => {
+                    if self.ctx.keyword(&v, &["false", "true", "auto"])? == 1 {
+                        return Err(self.ctx.unsupported(
+                            v.pos,
+                            "freejoint",
+                            Some("align"),
+                            "aligning a free body with its inertial frame (align=\"true\")",
+                        ));
+                    }
+                }
+                other => {
+                    return Err(self.ctx.bad(&v, format!("unknown attribute '{other}' of <freejoint>")));
+                }
+            }
+        }
+        let name = self.unique("joint", own(n, "name"))?;
+        let (qpos_adr, dof) = self.next_joint_address();
+        self.joints.push(Joint {
+            name,
+            kind: JointKind::Free,
+            body,
+            pos_body: Vector3::zeros(),
+            axis_body: Vector3::z(),
+            range: None,
+            damping: 0.0,
+            armature: 0.0,
+            stiffness: 0.0,
+            springref: 0.0,
+            qpos_ref: 0.0,
+            qpos_adr,
+            dof,
+        });
+        Ok(())
+    }
+
+    /// MuJoCo's rules for a body's joints: a free joint only in a child of the world and alone, at most 6 DoFs.
+    fn check_body_joints(&mut self, n: Node<'a>, body: usize) -> Result<(), MjcfError> {
+        let Some(b) = self.bodies.get(body) else { return Ok(()) };
+        let joints = &self.joints[b.joints.clone()];
+        let dofs: usize = joints.iter().map(|j| j.kind.nv()).sum();
+        if joints.iter().any(|j| j.kind == JointKind::Free) && b.parent != WORLD {
+            return Err(self.ctx.invalid_node(
+                n,
+                format!(
+                    "a free joint can only be used in a top-level body (a child of <worldbody>); '{}' is inside '{}'",
+                    b.name, self.bodies[b.parent].name
+                ),
+            ));
+        }
+        if dofs > 6 {
+            return Err(self.ctx.invalid_node(
+                n,
+                format!(
+                    "more than 6 DoFs in body '{}' ({dofs}; a free joint must be its body's only joint)",
+                    b.name
+                ),
+            ));
+        }
         Ok(())
     }
 
@@ -1303,6 +1395,14 @@ impl<'a, 'c> Builder<'a, 'c> {
                 .iter()
                 .position(|j| j.name == ja.value)
                 .ok_or_else(|| self.ctx.bad(&ja, format!("unknown joint '{}'", ja.value)))?;
+            if !matches!(self.joints[joint].kind, JointKind::Hinge | JointKind::Slide) {
+                return Err(self.ctx.unsupported(
+                    ja.pos,
+                    "motor",
+                    Some("joint"),
+                    format!("actuators on {} joints", self.joints[joint].kind.name()),
+                ));
+            }
             let name = self.unique("actuator", e.own("name"))?;
             let gear = match e.get("gear") {
                 Some(a) => {

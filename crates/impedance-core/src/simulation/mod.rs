@@ -329,7 +329,7 @@ impl Simulation {
             let joint = model
                 .joints
                 .iter()
-                .find(|j| j.dof == bad.dof)
+                .find(|j| j.dofs().contains(&bad.dof))
                 .map_or("?", |j| j.name.as_str());
             let mut message = format!("acceleration of {joint} is {:e} rad/s²", bad.qacc);
             if let Some(a) = bad.bad_ctrl {

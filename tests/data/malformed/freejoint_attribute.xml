@@ -1,7 +1,7 @@
 <mujoco model="bad">
   <worldbody>
     <body name="b">
-      <freejoint/>
+      <freejoint damping="1"/>
       <geom size="0.1"/>
     </body>
   </worldbody>
