@@ -1,6 +1,7 @@
 //! Stepping allocates nothing: after `Engine::new`, `step1`/`step2` (Euler, with joint limits active and implicit
-//! damping), RK4 steps, Jacobians and J̇q̇ make no heap allocation (counted by a global allocator, per thread: the
-//! test harness's own threads may allocate meanwhile, and the engine runs on the calling thread only).
+//! damping), RK4 steps, Jacobians and J̇q̇ make no heap allocation, on hinge joints and on free and ball joints
+//! (counted by a global allocator, per thread: the test harness's own threads may allocate meanwhile, and the
+//! engine runs on the calling thread only).
 
 use impedance_lab::dynamics::{self, Engine};
 use impedance_lab::mjcf::{LoadOptions, load_file};
@@ -80,5 +81,25 @@ fn steps_do_not_allocate() {
             "{integrator:?}: the run should press several limits, saw {rows} rows"
         );
         assert_eq!(n, 0, "{integrator:?}: {n} heap allocations in 2000 steps");
+    }
+}
+
+#[test]
+fn quaternion_joints_step_without_allocating() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/free_ball.xml");
+    let mut model = load_file(&path, &LoadOptions::default()).expect("free_ball loads").model;
+    for integrator in [Integrator::Euler, Integrator::Rk4] {
+        model.opt.integrator = integrator;
+        let mut engine = Engine::new(model.clone());
+        let qvel = vec![1.0; model.nv];
+        let qpos = engine.qpos().to_vec();
+        engine.set_state(0.0, &qpos, &qvel);
+        let n = allocations_during(|| {
+            for _ in 0..2000 {
+                engine.step();
+            }
+        });
+        assert_eq!(n, 0, "{integrator:?}: {n} heap allocations in 2000 steps");
+        assert!(engine.qpos()[2] < 0.0, "{integrator:?}: the box fell");
     }
 }

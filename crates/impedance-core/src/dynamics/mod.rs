@@ -53,13 +53,14 @@ pub fn set_constants(model: &mut Model) {
     // MuJoCo averages over a ball joint's DoFs, and over a free joint's translations and its rotations
     // (`engine_setconst.c` `set0`)
     for jnt in &model.joints {
-        let groups: &[std::ops::Range<usize>] = match jnt.kind {
+        // first DoF of each group of three
+        let groups: &[usize] = match jnt.kind {
             JointKind::Hinge | JointKind::Slide => &[],
-            JointKind::Ball => &[0..3],
-            JointKind::Free => &[0..3, 3..6],
+            JointKind::Ball => &[0],
+            JointKind::Free => &[0, 3],
         };
         for g in groups {
-            let dofs = jnt.dof + g.start..jnt.dof + g.end;
+            let dofs = jnt.dof + g..jnt.dof + g + 3;
             let mean = model.dof_invweight0[dofs.clone()].iter().sum::<f64>() / 3.0;
             model.dof_invweight0[dofs].fill(mean);
         }

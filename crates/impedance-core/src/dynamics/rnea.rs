@@ -141,8 +141,8 @@ pub fn passive_forces(model: &Model, data: &mut Data) {
                     &[q[0], q[1], q[2], q[3]],
                     &[reference.w, reference.i, reference.j, reference.k],
                 );
-                for i in 0..3 {
-                    data.qfrc_passive[da + i] = -k * rot[i];
+                for (f, r) in data.qfrc_passive[da..da + 3].iter_mut().zip(rot) {
+                    *f = -k * r;
                 }
             }
         }
