@@ -87,7 +87,9 @@ fn steps_do_not_allocate() {
 #[test]
 fn quaternion_joints_step_without_allocating() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/free_ball.xml");
-    let mut model = load_file(&path, &LoadOptions::default()).expect("free_ball loads").model;
+    let mut model = load_file(&path, &LoadOptions::default())
+        .expect("free_ball loads")
+        .model;
     for integrator in [Integrator::Euler, Integrator::Rk4] {
         model.opt.integrator = integrator;
         let mut engine = Engine::new(model.clone());
