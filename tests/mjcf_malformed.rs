@@ -253,15 +253,77 @@ case!(
     Some("type"),
     "ball joints"
 );
-case!(tendon, "tendon.xml", "Unsupported", 9, Some("fixed"), N, "tendons");
 case!(
-    equality,
-    "equality.xml",
+    tendon_unknown_joint,
+    "tendon_unknown_joint.xml",
+    "Invalid",
+    10,
+    Some("joint"),
+    Some("joint"),
+    "unknown joint 'nope'"
+);
+case!(
+    tendon_empty,
+    "tendon_empty.xml",
+    "Invalid",
+    9,
+    Some("fixed"),
+    N,
+    "path cannot be empty"
+);
+case!(
+    tendon_bad_range,
+    "tendon_bad_range.xml",
+    "Invalid",
+    9,
+    Some("fixed"),
+    Some("range"),
+    "lower bound 0.5 is above upper bound -0.5"
+);
+case!(
+    tendon_spatial,
+    "tendon_spatial.xml",
     "Unsupported",
+    9,
+    Some("spatial"),
+    N,
+    "spatial tendons"
+);
+case!(
+    equality_no_joint,
+    "equality_no_joint.xml",
+    "Invalid",
     9,
     Some("joint"),
     N,
-    "equality constraints"
+    "needs 'joint1'"
+);
+case!(
+    equality_unknown_body,
+    "equality_unknown_body.xml",
+    "Invalid",
+    9,
+    Some("connect"),
+    Some("body1"),
+    "unknown body 'nope'"
+);
+case!(
+    equality_polycoef_count,
+    "equality_polycoef_count.xml",
+    "Invalid",
+    9,
+    Some("joint"),
+    Some("polycoef"),
+    "expected 5 numbers"
+);
+case!(
+    equality_connect_no_anchor,
+    "equality_connect_no_anchor.xml",
+    "Invalid",
+    9,
+    Some("connect"),
+    N,
+    "needs an 'anchor'"
 );
 case!(
     include,

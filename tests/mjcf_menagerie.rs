@@ -1,11 +1,11 @@
 //! The seven Menagerie arm MJCFs in `../shared/assets/menagerie/` (no mesh files) load their kinematic tree and
-//! inertias as MuJoCo 4.0.1 compiles them, or, for the two with tendons and equality constraints (panda,
-//! xarm7), fail with an `Unsupported` error naming the tendon; with those two sections cut out they load too.
+//! inertias as MuJoCo 4.0.1 compiles them; the two with gripper tendons and equality constraints (panda, xarm7)
+//! load them too.
 
 mod support;
 
 use impedance_lab::Model;
-use impedance_lab::mjcf::{LoadOptions, Loaded, MjcfError, load_file, load_str};
+use impedance_lab::mjcf::{LoadOptions, Loaded, load_file};
 use impedance_lab::model::GeomKind;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
@@ -171,45 +171,45 @@ fn menagerie_baxter() {
     }
 }
 
-fn expect_tendon_error(rel: &str, line: u32) {
-    match load_file(&path(rel), &LoadOptions::default()) {
-        Err(MjcfError::Unsupported { at, message }) => {
-            assert_eq!((at.line, at.element.as_str()), (line, "fixed"), "{message}");
-            assert!(message.contains("tendons") && message.contains("'split'"), "{message}");
-        }
-        other => panic!("{rel}: expected Unsupported tendon error, got {other:?}"),
-    }
-}
-
-/// The file with its `<tendon>` and `<equality>` sections cut out (the finger coupling is then lost).
-fn without_tendon_and_equality(rel: &str) -> Loaded {
-    let text = std::fs::read_to_string(path(rel)).unwrap();
-    let mut out = text.clone();
-    for tag in ["tendon", "equality"] {
-        let (a, b) = (
-            out.find(&format!("<{tag}>")).unwrap(),
-            out.find(&format!("</{tag}>")).unwrap(),
-        );
-        out.replace_range(a..b + tag.len() + 3, "");
-    }
-    let dir = path(rel).parent().unwrap().to_path_buf();
-    load_str(&out, rel, &dir, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"))
+/// The gripper coupling of a file: its fixed tendon `split` (0.5 of each finger joint) and its equality kinds.
+fn check_gripper_coupling(m: &Model, fingers: [&str; 2], kinds: &[&str]) {
+    assert_eq!(m.tendons.len(), 1);
+    let t = &m.tendons[0];
+    assert_eq!(t.name, "split");
+    let joints: Vec<(&str, f64)> = t.joints.iter().map(|tj| (m.joints[tj.joint].name.as_str(), tj.coef)).collect();
+    assert_eq!(joints, vec![(fingers[0], 0.5), (fingers[1], 0.5)]);
+    use impedance_lab::model::EqualityKind as K;
+    let got: Vec<&str> = m
+        .equalities
+        .iter()
+        .map(|e| match e.kind {
+            K::Connect { .. } | K::ConnectSites { .. } => "connect",
+            K::Weld { .. } | K::WeldSites { .. } => "weld",
+            K::Joint { .. } => "joint",
+            K::Tendon { .. } => "tendon",
+        })
+        .collect();
+    assert_eq!(got, kinds);
 }
 
 #[test]
-fn panda_tendon_unsupported_tree_otherwise() {
-    expect_tendon_error("franka_emika_panda/panda.xml", 254);
-    let l = without_tendon_and_equality("franka_emika_panda/panda.xml");
+fn panda_loads_with_its_finger_tendon_and_equality() {
+    let l = load("franka_emika_panda/panda.xml");
     check(&l.model, PANDA, PANDA_JOINTS);
     check_frames(&l.model, PANDA_GEOMS, PANDA_SITES);
+    check_gripper_coupling(&l.model, ["finger_joint1", "finger_joint2"], &["joint"]);
     assert_eq!(skipped_actuators(&l), 8);
 }
 
 #[test]
-fn xarm7_tendon_unsupported_tree_otherwise() {
-    expect_tendon_error("ufactory_xarm7/xarm7.xml", 175);
-    let l = without_tendon_and_equality("ufactory_xarm7/xarm7.xml");
+fn xarm7_loads_with_its_gripper_tendon_and_equalities() {
+    let l = load("ufactory_xarm7/xarm7.xml");
     check(&l.model, XARM7, XARM7_JOINTS);
     check_frames(&l.model, XARM7_GEOMS, XARM7_SITES);
+    check_gripper_coupling(
+        &l.model,
+        ["right_driver_joint", "left_driver_joint"],
+        &["connect", "connect", "joint"],
+    );
     assert_eq!(skipped_actuators(&l), 8);
 }

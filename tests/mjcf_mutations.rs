@@ -64,6 +64,7 @@ fn seeds() -> Vec<String> {
     let mut files: Vec<PathBuf> = vec![root.join("assets/baxter/baxter.xml")];
     for dir in [
         root.join("tests/data/malformed"),
+        root.join("tests/data/constraints"),
         root.join("../shared/assets/menagerie"),
     ] {
         let Ok(rd) = std::fs::read_dir(&dir) else {

@@ -285,6 +285,100 @@ impl MujocoSim {
     pub fn qfrc_constraint(&self) -> &[f64] {
         self.slice(self.d().qfrc_constraint, self.nv())
     }
+    /// Constraint forces per row (`efc_force`), length nefc.
+    pub fn efc_force(&self) -> &[f64] {
+        self.slice(self.d().efc_force, self.nefc())
+    }
+    /// Constraint residual per row (`efc_pos`), length nefc.
+    pub fn efc_pos(&self) -> &[f64] {
+        self.slice(self.d().efc_pos, self.nefc())
+    }
+    /// Regulariser per row (`efc_R`), length nefc.
+    pub fn efc_r(&self) -> &[f64] {
+        self.slice(self.d().efc_R, self.nefc())
+    }
+    /// Reference acceleration per row (`efc_aref`), length nefc.
+    pub fn efc_aref(&self) -> &[f64] {
+        self.slice(self.d().efc_aref, self.nefc())
+    }
+    /// Constraint type per row (`efc_type`, `mjtConstraint`: 0 equality, 3 joint limit, 4 tendon limit, ...).
+    pub fn efc_type(&self) -> &[i32] {
+        self.slice(self.d().efc_type, self.nefc())
+    }
+    /// Number of equality-constraint rows (`ne`) of the last forward/step.
+    pub fn ne(&self) -> usize {
+        self.d().ne as usize
+    }
+    /// Number of tendons and equality constraints.
+    pub fn ntendon(&self) -> usize {
+        self.m().ntendon as usize
+    }
+    pub fn neq(&self) -> usize {
+        self.m().neq as usize
+    }
+    /// Tendon lengths (`ten_length`) and velocities (`ten_velocity`), length ntendon.
+    pub fn ten_length(&self) -> &[f64] {
+        self.slice(self.d().ten_length, self.ntendon())
+    }
+    pub fn ten_velocity(&self) -> &[f64] {
+        self.slice(self.d().ten_velocity, self.ntendon())
+    }
+    /// Dense moment-arm matrix (`ten_J`, sparse in MuJoCo) into `out`, ntendon × nv row-major.
+    pub fn ten_moment(&self, out: &mut [f64]) {
+        let (nt, nv) = (self.ntendon(), self.nv());
+        assert!(out.len() >= nt * nv, "tendon moment buffer must hold ntendon×nv");
+        out[..nt * nv].fill(0.0);
+        let m = self.m();
+        let rownnz = self.slice(m.ten_J_rownnz, nt);
+        let rowadr = self.slice(m.ten_J_rowadr, nt);
+        let nnz = self.m().nJten as usize;
+        let colind = self.slice(m.ten_J_colind, nnz);
+        let vals = self.slice(self.d().ten_J, nnz);
+        for t in 0..nt {
+            let adr = rowadr[t] as usize;
+            for k in adr..adr + rownnz[t] as usize {
+                out[t * nv + colind[k] as usize] = vals[k];
+            }
+        }
+    }
+    /// Model constants of `mj_setConst`: `tendon_length0`, `tendon_invweight0` (ntendon), `body_invweight0`
+    /// (nbody × 2), `dof_invweight0` (nv), and `tendon_lengthspring` (ntendon × 2).
+    pub fn tendon_length0(&self) -> &[f64] {
+        self.slice(self.m().tendon_length0, self.ntendon())
+    }
+    pub fn tendon_invweight0(&self) -> &[f64] {
+        self.slice(self.m().tendon_invweight0, self.ntendon())
+    }
+    pub fn body_invweight0(&self) -> &[f64] {
+        self.slice(self.m().body_invweight0, 2 * self.model_nbody())
+    }
+    pub fn dof_invweight0(&self) -> &[f64] {
+        self.slice(self.m().dof_invweight0, self.nv())
+    }
+    pub fn tendon_lengthspring(&self) -> &[f64] {
+        self.slice(self.m().tendon_lengthspring, 2 * self.ntendon())
+    }
+    /// Equality data (`eq_data`), neq × 12 (mjNEQDATA).
+    pub fn eq_data(&self) -> &[f64] {
+        self.slice(self.m().eq_data, 12 * self.neq())
+    }
+    /// Generalised applied forces (`qfrc_applied`), length nv, writable.
+    pub fn qfrc_applied_mut(&mut self) -> &mut [f64] {
+        let (p, nv) = (self.d().qfrc_applied, self.nv());
+        self.slice_mut(p, nv)
+    }
+    /// The constraint solver's stopping rule (`opt.tolerance`, `opt.iterations`; also the line search's
+    /// `opt.ls_tolerance`, `opt.ls_iterations`): tiny tolerances and many iterations make MuJoCo return the exact
+    /// minimiser of its convex problem.
+    pub fn set_solver_tolerance(&mut self, tolerance: f64, iterations: i32) {
+        // SAFETY: valid model, exclusively borrowed; these option fields are plain numbers read at each step.
+        unsafe {
+            (*self.model).opt.tolerance = tolerance;
+            (*self.model).opt.iterations = iterations;
+            (*self.model).opt.ls_tolerance = tolerance;
+            (*self.model).opt.ls_iterations = iterations;
+        }
+    }
     /// Current controls, length nu.
     pub fn ctrl(&self) -> &[f64] {
         self.slice(self.d().ctrl, self.nu())

@@ -110,6 +110,9 @@ pub struct Joint {
     pub qpos_adr: usize,
     /// Index into qvel (nv).
     pub dof: usize,
+    /// Solver reference and impedance of the limit rows (`solreflimit`, `solimplimit`).
+    pub solref_limit: [f64; 2],
+    pub solimp_limit: [f64; 5],
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -159,6 +162,84 @@ pub struct Actuator {
     pub ctrlrange: Option<(f64, f64)>,
 }
 
+/// One joint of a fixed tendon: length += coef · q.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TendonJoint {
+    pub joint: usize,
+    pub coef: f64,
+}
+
+/// A fixed tendon (`<tendon><fixed>`): a linear combination of joint positions (MuJoCo `mjTNDN_FIXED`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tendon {
+    pub name: String,
+    pub joints: Vec<TendonJoint>,
+    /// `Some((lower, upper))` when the tendon is limited (m).
+    pub range: Option<(f64, f64)>,
+    pub solref_limit: [f64; 2],
+    pub solimp_limit: [f64; 5],
+    /// Spring stiffness (N/m), damping (N·s/m) and the spring's rest length deadband `[lower, upper]` (m).
+    pub stiffness: f64,
+    pub damping: f64,
+    pub springlength: (f64, f64),
+    /// Length at qpos0 (MuJoCo's `tendon_length0`) and J M⁻¹ Jᵀ there (`tendon_invweight0`), set at load.
+    pub length0: f64,
+    pub invweight0: f64,
+}
+
+/// What an equality constraint ties together (MuJoCo's `mjtEq` with `eq_data`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum EqualityKind {
+    /// Point `anchor1` of body1 (body frame) coincides with point `anchor2` of body2 (body frame; computed at
+    /// load from qpos0 as MuJoCo does).
+    Connect {
+        body1: usize,
+        body2: usize,
+        anchor1: Vector3<f64>,
+        anchor2: Vector3<f64>,
+    },
+    /// Connect by two sites' origins.
+    ConnectSites { site1: usize, site2: usize },
+    /// Body2's point `anchor2` (its frame) coincides with body1's point `anchor1` (its frame), and body2's frame
+    /// is body1's rotated by `relquat` (MuJoCo's `eq_data` 0..3, 3..6, 6..10), rotation rows × `torquescale`.
+    Weld {
+        body1: usize,
+        body2: usize,
+        anchor1: Vector3<f64>,
+        anchor2: Vector3<f64>,
+        relquat: [f64; 4],
+        torquescale: f64,
+    },
+    /// Weld by two sites' frames.
+    WeldSites {
+        site1: usize,
+        site2: usize,
+        torquescale: f64,
+    },
+    /// q1 − q1₀ = Σ polycoef[k] (q2 − q2₀)^k (joint2 absent: q1 − q1₀ = polycoef[0]).
+    Joint {
+        joint1: usize,
+        joint2: Option<usize>,
+        polycoef: [f64; 5],
+    },
+    /// The same with tendon lengths and their lengths at qpos0.
+    Tendon {
+        tendon1: usize,
+        tendon2: Option<usize>,
+        polycoef: [f64; 5],
+    },
+}
+
+/// An equality constraint (`<equality>`): soft bilateral rows with their own solver parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Equality {
+    pub name: String,
+    pub kind: EqualityKind,
+    pub active: bool,
+    pub solref: [f64; 2],
+    pub solimp: [f64; 5],
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
     pub name: String,
@@ -198,6 +279,12 @@ pub struct Model {
     pub dof_body: Vec<usize>,
     /// Diagonal of M⁻¹ at qpos0 per DoF, MuJoCo's `dof_invweight0`, used to scale constraint impedance.
     pub dof_invweight0: Vec<f64>,
+    /// Fixed tendons and equality constraints.
+    pub tendons: Vec<Tendon>,
+    pub equalities: Vec<Equality>,
+    /// MuJoCo's `body_invweight0`: mean translational and rotational diagonal of J M⁻¹ Jᵀ of each body's
+    /// centre-of-mass Jacobian at qpos0 (0 for bodies welded to the world).
+    pub body_invweight0: Vec<[f64; 2]>,
 }
 
 impl Model {
@@ -209,6 +296,9 @@ impl Model {
     }
     pub fn site_id(&self, name: &str) -> Option<usize> {
         self.sites.iter().position(|s| s.name == name)
+    }
+    pub fn tendon_id(&self, name: &str) -> Option<usize> {
+        self.tendons.iter().position(|t| t.name == name)
     }
     pub fn actuator_id(&self, name: &str) -> Option<usize> {
         self.actuators.iter().position(|a| a.name == name)

@@ -1,17 +1,25 @@
-//! Joint limits as MuJoCo's soft constraints (MuJoCo documentation, "Computation → Constraint model" and
-//! "Solver parameters"), with the default `solref = (0.02, 1)`, `solimp = (0.9, 0.95, 0.001, 0.5, 2)`, margin 0.
+//! MuJoCo's soft constraints (MuJoCo documentation, "Computation → Constraint model" and "Solver parameters";
+//! `engine_core_constraint.c`): equality rows (`connect`, `weld`, `joint`, `tendon`), joint-limit rows and
+//! tendon-limit rows, in MuJoCo's order (equalities, then joint limits, then tendon limits). Each row has a
+//! Jacobian row J_r (dense over the nv DoFs), a residual `pos` (< 0 inside a violated limit) and velocity
+//! `vel` = J_r q̇, and its own `solref`/`solimp` (MuJoCo's defaults `solref = (0.02, 1)`,
+//! `solimp = (0.9, 0.95, 0.001, 0.5, 2)`, margin 0).
 //!
-//! Each violated limit becomes a row with Jacobian ±e_dof, distance `pos` (< 0 when violated) and velocity
-//! `vel`. MuJoCo's convex problem is: minimise over q̈
-//!   ½ (q̈ − q̈₀)ᵀ M (q̈ − q̈₀) + Σ_rows ½ D (J q̈ − a_ref)²  over the rows with J q̈ − a_ref < 0,
-//! whose optimum has forces f = −D (J q̈ − a_ref) ≥ 0 on the active rows. With A = J M⁻¹ Jᵀ and R = 1/D this is
-//! the linear complementarity problem f ≥ 0, y = (A + R) f + (J q̈₀ − a_ref) ≥ 0, fᵀy = 0, with A + R symmetric
-//! positive definite. We solve it exactly by principal pivoting (Murty's least-index rule, finite for such
-//! matrices), the same minimiser MuJoCo's Newton solver converges to.
+//! MuJoCo's convex problem is: minimise over q̈
+//!   ½ (q̈ − q̈₀)ᵀ M (q̈ − q̈₀) + Σ_rows ½ D (J q̈ − a_ref)²
+//! over every equality row and over the limit rows with J q̈ − a_ref < 0; its optimum has forces
+//! f = −D (J q̈ − a_ref), of either sign on equality rows and ≥ 0 on limit rows. With A = J M⁻¹ Jᵀ and R = 1/D
+//! this is the mixed linear complementarity problem y = (A + R) f + (J q̈₀ − a_ref), y = 0 on equality rows,
+//! f ≥ 0, y ≥ 0, fᵀy = 0 on limit rows, with A + R symmetric positive definite. Eliminating the equality rows
+//! (always in the active set) leaves a positive-definite LCP on the limit rows, which principal pivoting with
+//! Murty's least-index rule solves exactly in finitely many pivots: the same minimiser MuJoCo's Newton solver
+//! converges to.
 
 use super::Data;
-use super::factor::{finish_solve_ltdl, half_solve_unit, pivot};
+use super::factor::{finish_solve_ltdl, half_solve_ltdl, pivot};
+use super::jacobian::jacobian_point;
 use crate::Model;
+use crate::model::{EqualityKind, JointKind};
 
 /// MuJoCo's `mjMINVAL`, `mjMINIMP`, `mjMAXIMP`.
 const MIN_VAL: f64 = 1e-15;
@@ -23,23 +31,39 @@ pub const SOLREF: [f64; 2] = [0.02, 1.0];
 /// Default constraint impedance: d0, d_width, width, midpoint, power.
 pub const SOLIMP: [f64; 5] = [0.9, 0.95, 0.001, 0.5, 2.0];
 
-/// Constraint rows of the current state, preallocated for every limited joint's two sides.
+/// What a constraint row belongs to (MuJoCo's `efc_type` with `efc_id`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RowKind {
+    /// A row of equality constraint `i` (bilateral).
+    Equality(usize),
+    /// A side of joint `i`'s range (unilateral).
+    JointLimit(usize),
+    /// A side of tendon `i`'s range (unilateral).
+    TendonLimit(usize),
+}
+
+/// Constraint rows of the current state (MuJoCo's `efc_*` arrays), preallocated for every equality's rows and
+/// every limited joint's and tendon's two sides.
 #[derive(Debug, Clone)]
 pub struct LimitRows {
     /// Number of rows in use.
     pub n: usize,
+    pub kind: Vec<RowKind>,
+    /// For joint-limit rows: the joint, its DoF and +1 for a lower limit, −1 for an upper one (the row's
+    /// Jacobian is `sign · e_dof`); `usize::MAX`, `usize::MAX`, 0 on other rows.
     pub joint: Vec<usize>,
     pub dof: Vec<usize>,
-    /// +1 for a lower limit, −1 for an upper one: the row's Jacobian is `sign · e_dof`.
     pub sign: Vec<f64>,
-    /// Signed distance to the limit (negative inside the violation) and its rate.
+    /// Dense Jacobian rows, nv each (MuJoCo's `efc_J`).
+    pub jac: Vec<f64>,
+    /// Residual (negative inside a violated limit) and its rate J q̇.
     pub pos: Vec<f64>,
     pub vel: Vec<f64>,
     /// Impedance, regulariser R and reference acceleration of each row.
     pub imp: Vec<f64>,
     pub r: Vec<f64>,
     pub aref: Vec<f64>,
-    /// Constraint force of each row (≥ 0).
+    /// Constraint force of each row (MuJoCo's `efc_force`; ≥ 0 on limit rows).
     pub force: Vec<f64>,
     /// False when the pivoting stopped at its iteration cap (only possible through round-off on a nearly
     /// singular problem); the forces are then the last iterate's.
@@ -51,17 +75,33 @@ pub struct LimitRows {
     rhs: Vec<f64>,
     active: Vec<bool>,
     idx: Vec<usize>,
+    // Jacobian scratch (3 × nv each)
+    jacp: [Vec<f64>; 2],
+    jacr: [Vec<f64>; 2],
+}
+
+/// Number of rows of an equality constraint (MuJoCo: connect 3, weld 6, joint and tendon 1).
+pub fn equality_rows(kind: &EqualityKind) -> usize {
+    match kind {
+        EqualityKind::Connect { .. } | EqualityKind::ConnectSites { .. } => 3,
+        EqualityKind::Weld { .. } | EqualityKind::WeldSites { .. } => 6,
+        EqualityKind::Joint { .. } | EqualityKind::Tendon { .. } => 1,
+    }
 }
 
 impl LimitRows {
     pub fn new(model: &Model) -> Self {
-        let cap = 2 * model.joints.iter().filter(|j| j.range.is_some()).count();
+        let cap = 2 * model.joints.iter().filter(|j| j.range.is_some()).count()
+            + 2 * model.tendons.iter().filter(|t| t.range.is_some()).count()
+            + model.equalities.iter().map(|e| equality_rows(&e.kind)).sum::<usize>();
         let nv = model.nv;
         Self {
             n: 0,
+            kind: vec![RowKind::JointLimit(0); cap],
             joint: vec![0; cap],
             dof: vec![0; cap],
             sign: vec![0.0; cap],
+            jac: vec![0.0; cap * nv],
             pos: vec![0.0; cap],
             vel: vec![0.0; cap],
             imp: vec![0.0; cap],
@@ -75,7 +115,60 @@ impl LimitRows {
             rhs: vec![0.0; cap],
             active: vec![false; cap],
             idx: vec![0; cap],
+            jacp: [vec![0.0; 3 * nv], vec![0.0; 3 * nv]],
+            jacr: [vec![0.0; 3 * nv], vec![0.0; 3 * nv]],
         }
+    }
+
+    /// No rows and no storage (allocates nothing): a placeholder while the rows are borrowed out of [`Data`].
+    fn empty() -> Self {
+        Self {
+            n: 0,
+            kind: Vec::new(),
+            joint: Vec::new(),
+            dof: Vec::new(),
+            sign: Vec::new(),
+            jac: Vec::new(),
+            pos: Vec::new(),
+            vel: Vec::new(),
+            imp: Vec::new(),
+            r: Vec::new(),
+            aref: Vec::new(),
+            force: Vec::new(),
+            converged: true,
+            half: Vec::new(),
+            a_plus_r: Vec::new(),
+            chol: Vec::new(),
+            rhs: Vec::new(),
+            active: Vec::new(),
+            idx: Vec::new(),
+            jacp: [Vec::new(), Vec::new()],
+            jacr: [Vec::new(), Vec::new()],
+        }
+    }
+
+    /// Jacobian row `r` (nv).
+    pub fn jac_row(&self, r: usize) -> &[f64] {
+        let nv = self.jac.len() / self.kind.len().max(1);
+        &self.jac[r * nv..(r + 1) * nv]
+    }
+
+    /// Whether row `r` is an equality row (force of either sign, always in the cost).
+    pub fn bilateral(&self, r: usize) -> bool {
+        matches!(self.kind[r], RowKind::Equality(_))
+    }
+
+    /// Start a row: record its kind and residual, return its (zeroed) Jacobian row.
+    fn push(&mut self, nv: usize, kind: RowKind, pos: f64) -> usize {
+        let k = self.n;
+        self.kind[k] = kind;
+        self.joint[k] = usize::MAX;
+        self.dof[k] = usize::MAX;
+        self.sign[k] = 0.0;
+        self.pos[k] = pos;
+        self.jac[k * nv..(k + 1) * nv].fill(0.0);
+        self.n += 1;
+        k
     }
 }
 
@@ -101,50 +194,451 @@ pub fn impedance(pos: f64, solimp: &[f64; 5]) -> f64 {
     d0 + y * (dw - d0)
 }
 
-/// Position stage: one row per violated side of each limited joint (`dist < margin`, margin 0).
-pub fn instantiate_limits(model: &Model, data: &mut Data) {
-    let rows = &mut data.limits;
-    rows.n = 0;
-    if !model.opt.limit_enabled {
-        return;
+/// `solimp` as MuJoCo's `getsolparam` enforces it: d0, d_width and midpoint in [mjMINIMP, mjMAXIMP], width ≥ 0,
+/// power ≥ 1.
+pub fn clamp_solimp(solimp: &[f64; 5]) -> [f64; 5] {
+    [
+        solimp[0].clamp(MIN_IMP, MAX_IMP),
+        solimp[1].clamp(MIN_IMP, MAX_IMP),
+        solimp[2].max(0.0),
+        solimp[3].clamp(MIN_IMP, MAX_IMP),
+        solimp[4].max(1.0),
+    ]
+}
+
+/// Stiffness K and damping B of a row's reference acceleration a_ref = −B·vel − K·imp·pos (MuJoCo
+/// `mj_makeImpedance`): standard `solref` (timeconst τ > 0, dampratio ζ > 0, τ raised to 2h by `refsafe`)
+/// gives K = 1/(d_w² τ² ζ²), B = 2/(d_w τ); direct `solref` (both ≤ 0) gives K = −solref₀/d_w², B = −solref₁/d_w;
+/// a mixed-sign `solref` is replaced by the default, as MuJoCo does.
+pub fn reference_gains(solref: &[f64; 2], dmax: f64, timestep_s: f64) -> (f64, f64) {
+    let mut r = *solref;
+    if (r[0] > 0.0) ^ (r[1] > 0.0) {
+        r = SOLREF;
     }
-    for (j, jnt) in model.joints.iter().enumerate() {
-        let Some((lo, hi)) = jnt.range else { continue };
-        let q = data.qpos[jnt.qpos_adr];
-        for (sign, dist) in [(1.0, q - lo), (-1.0, hi - q)] {
-            if dist < 0.0 {
-                let k = rows.n;
-                rows.joint[k] = j;
-                rows.dof[k] = jnt.dof;
-                rows.sign[k] = sign;
-                rows.pos[k] = dist;
-                rows.n += 1;
+    if r[0] > 0.0 {
+        r[0] = r[0].max(2.0 * timestep_s);
+    }
+    let k = if r[0] > 0.0 {
+        1.0 / (dmax * dmax * r[0] * r[0] * r[1] * r[1]).max(MIN_VAL)
+    } else {
+        -r[0] / (dmax * dmax).max(MIN_VAL)
+    };
+    let b = if r[1] > 0.0 {
+        2.0 / (dmax * r[0]).max(MIN_VAL)
+    } else {
+        -r[1] / dmax.max(MIN_VAL)
+    };
+    (k, b)
+}
+
+/// Hamilton product of quaternions (w, x, y, z), MuJoCo's `mju_mulQuat`.
+fn mul_quat(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
+    [
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    ]
+}
+
+fn quat_of(q: &nalgebra::UnitQuaternion<f64>) -> [f64; 4] {
+    let q = q.quaternion();
+    [q.w, q.i, q.j, q.k]
+}
+
+/// A body's world orientation as MuJoCo's `mj_kinematics` composes `xquat`: the parent's, times the body's
+/// local quaternion, times each hinge's axis-angle quaternion of (q − q₀), normalised at each body. (The sign
+/// of a quaternion matters to the weld residual, so it is built the way MuJoCo builds it, not from `xmat`.)
+pub fn body_xquat(model: &Model, qpos: &[f64], b: usize) -> [f64; 4] {
+    if b == 0 {
+        return [1.0, 0.0, 0.0, 0.0];
+    }
+    let body = &model.bodies[b];
+    let mut q = mul_quat(&body_xquat(model, qpos, body.parent), &quat_of(&body.quat_parent));
+    for j in body.joints.clone() {
+        let jnt = &model.joints[j];
+        if jnt.kind == JointKind::Hinge {
+            let half = 0.5 * (qpos[jnt.qpos_adr] - jnt.qpos_ref);
+            let (s, c) = half.sin_cos();
+            let a = &jnt.axis_body;
+            q = mul_quat(&q, &[c, a.x * s, a.y * s, a.z * s]);
+        }
+    }
+    let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+    if n > MIN_VAL {
+        [q[0] / n, q[1] / n, q[2] / n, q[3] / n]
+    } else {
+        [1.0, 0.0, 0.0, 0.0]
+    }
+}
+
+/// Position stage: the rows of the active equality constraints (MuJoCo `mj_instantiateEquality`), then one row
+/// per violated side of each limited joint and tendon (`mj_instantiateLimit`, `dist < margin`, margin 0).
+pub fn instantiate_limits(model: &Model, data: &mut Data) {
+    let mut rows = std::mem::replace(&mut data.limits, LimitRows::empty());
+    rows.n = 0;
+    instantiate_equality(model, data, &mut rows);
+    let nv = model.nv;
+    if model.opt.limit_enabled {
+        for (j, jnt) in model.joints.iter().enumerate() {
+            let Some((lo, hi)) = jnt.range else { continue };
+            let q = data.qpos[jnt.qpos_adr];
+            for (sign, dist) in [(1.0, q - lo), (-1.0, hi - q)] {
+                if dist < 0.0 {
+                    let k = rows.push(nv, RowKind::JointLimit(j), dist);
+                    rows.joint[k] = j;
+                    rows.dof[k] = jnt.dof;
+                    rows.sign[k] = sign;
+                    rows.jac[k * nv + jnt.dof] = sign;
+                }
+            }
+        }
+        for (t, tendon) in model.tendons.iter().enumerate() {
+            let Some((lo, hi)) = tendon.range else { continue };
+            let len = data.ten_length[t];
+            for (sign, dist) in [(1.0, len - lo), (-1.0, hi - len)] {
+                if dist < 0.0 {
+                    let k = rows.push(nv, RowKind::TendonLimit(t), dist);
+                    let moment = &data.ten_moment[t * nv..(t + 1) * nv];
+                    for (jr, m) in rows.jac[k * nv..(k + 1) * nv].iter_mut().zip(moment) {
+                        *jr = sign * m;
+                    }
+                }
+            }
+        }
+    }
+    data.limits = rows;
+}
+
+/// The equality rows (MuJoCo `mj_instantiateEquality`): residuals and Jacobians, body 1 minus body 2.
+/// - connect: r = p₁ − p₂ of the two anchors in the world, J = J_p(body1, p₁) − J_p(body2, p₂);
+/// - weld: the same translation, then r_rot = torquescale · vec(q̄₂ ⊗ q₁ ⊗ relquat) with its Jacobian
+///   ½ torquescale · vec(q̄₂ ⊗ (0, ω-column) ⊗ q₁ ⊗ relquat) per DoF column of J_r(body1) − J_r(body2);
+/// - joint / tendon: r = x₁ − x₁₀ − polycoef₀ − Σ_{k≥1} polycoef_k (x₂ − x₂₀)^k, J = J₁ − (dpoly/dx₂) J₂.
+///
+/// A row set whose Jacobian is all zero (two bodies that nothing moves) is skipped, as MuJoCo does.
+fn instantiate_equality(model: &Model, data: &Data, rows: &mut LimitRows) {
+    let nv = model.nv;
+    for (e, eq) in model.equalities.iter().enumerate() {
+        if !eq.active {
+            continue;
+        }
+        let first = rows.n;
+        match &eq.kind {
+            EqualityKind::Connect { .. }
+            | EqualityKind::ConnectSites { .. }
+            | EqualityKind::Weld { .. }
+            | EqualityKind::WeldSites { .. } => {
+                let (b1, b2, p1, p2, weld) = match &eq.kind {
+                    EqualityKind::Connect {
+                        body1,
+                        body2,
+                        anchor1,
+                        anchor2,
+                    } => (
+                        *body1,
+                        *body2,
+                        data.xpos[*body1] + data.xmat[*body1] * anchor1,
+                        data.xpos[*body2] + data.xmat[*body2] * anchor2,
+                        None,
+                    ),
+                    EqualityKind::ConnectSites { site1, site2 } => (
+                        model.sites[*site1].body,
+                        model.sites[*site2].body,
+                        data.site_xpos[*site1],
+                        data.site_xpos[*site2],
+                        None,
+                    ),
+                    EqualityKind::Weld {
+                        body1,
+                        body2,
+                        anchor1,
+                        anchor2,
+                        relquat,
+                        torquescale,
+                    } => {
+                        let q1 = mul_quat(&body_xquat(model, &data.qpos, *body1), relquat);
+                        let q2 = body_xquat(model, &data.qpos, *body2);
+                        (
+                            *body1,
+                            *body2,
+                            data.xpos[*body1] + data.xmat[*body1] * anchor1,
+                            data.xpos[*body2] + data.xmat[*body2] * anchor2,
+                            Some((q1, q2, *torquescale)),
+                        )
+                    }
+                    EqualityKind::WeldSites {
+                        site1,
+                        site2,
+                        torquescale,
+                    } => {
+                        let (s1, s2) = (&model.sites[*site1], &model.sites[*site2]);
+                        let q1 = mul_quat(&body_xquat(model, &data.qpos, s1.body), &quat_of(&s1.quat_body));
+                        let q2 = mul_quat(&body_xquat(model, &data.qpos, s2.body), &quat_of(&s2.quat_body));
+                        (
+                            s1.body,
+                            s2.body,
+                            data.site_xpos[*site1],
+                            data.site_xpos[*site2],
+                            Some((q1, q2, *torquescale)),
+                        )
+                    }
+                    _ => unreachable!("matched above"),
+                };
+                let [jp1, jp2] = &mut rows.jacp;
+                let [jr1, jr2] = &mut rows.jacr;
+                jacobian_point(model, data, b1, &p1, jp1, jr1);
+                jacobian_point(model, data, b2, &p2, jp2, jr2);
+                let d = p1 - p2;
+                for a in 0..3 {
+                    let k = rows.push(nv, RowKind::Equality(e), d[a]);
+                    for i in 0..nv {
+                        rows.jac[k * nv + i] = rows.jacp[0][a * nv + i] - rows.jacp[1][a * nv + i];
+                    }
+                }
+                if let Some((q1, q2, ts)) = weld {
+                    let q2_conj = [q2[0], -q2[1], -q2[2], -q2[3]];
+                    let err = mul_quat(&q2_conj, &q1);
+                    let base = rows.n;
+                    for a in 0..3 {
+                        rows.push(nv, RowKind::Equality(e), ts * err[a + 1]);
+                    }
+                    for i in 0..nv {
+                        let w = [
+                            0.0,
+                            rows.jacr[0][i] - rows.jacr[1][i],
+                            rows.jacr[0][nv + i] - rows.jacr[1][nv + i],
+                            rows.jacr[0][2 * nv + i] - rows.jacr[1][2 * nv + i],
+                        ];
+                        let col = mul_quat(&mul_quat(&q2_conj, &w), &q1);
+                        for a in 0..3 {
+                            rows.jac[(base + a) * nv + i] = 0.5 * ts * col[a + 1];
+                        }
+                    }
+                }
+            }
+            EqualityKind::Joint {
+                joint1,
+                joint2,
+                polycoef,
+            } => {
+                let j1 = &model.joints[*joint1];
+                let x1 = data.qpos[j1.qpos_adr] - j1.qpos_ref;
+                let (x2, dof2) = match joint2 {
+                    Some(j2) => {
+                        let j2 = &model.joints[*j2];
+                        (Some(data.qpos[j2.qpos_adr] - j2.qpos_ref), j2.dof)
+                    }
+                    None => (None, 0),
+                };
+                let (res, deriv) = polynomial_residual(x1, x2, polycoef);
+                let k = rows.push(nv, RowKind::Equality(e), res);
+                rows.jac[k * nv + j1.dof] += 1.0;
+                if x2.is_some() {
+                    rows.jac[k * nv + dof2] -= deriv;
+                }
+            }
+            EqualityKind::Tendon {
+                tendon1,
+                tendon2,
+                polycoef,
+            } => {
+                let x1 = data.ten_length[*tendon1] - model.tendons[*tendon1].length0;
+                let x2 = tendon2.map(|t| data.ten_length[t] - model.tendons[t].length0);
+                let (res, deriv) = polynomial_residual(x1, x2, polycoef);
+                let k = rows.push(nv, RowKind::Equality(e), res);
+                for i in 0..nv {
+                    let mut v = data.ten_moment[*tendon1 * nv + i];
+                    if let Some(t2) = tendon2 {
+                        v -= deriv * data.ten_moment[t2 * nv + i];
+                    }
+                    rows.jac[k * nv + i] = v;
+                }
+            }
+        }
+        if rows.jac[first * nv..rows.n * nv].iter().all(|&x| x == 0.0) {
+            rows.n = first;
+        }
+    }
+}
+
+/// The residual x₁ − c₀ − Σ_{k=1..4} c_k x₂^k of a joint or tendon equality and its derivative in x₂ (both
+/// coordinates relative to qpos0); with no second object, x₁ − c₀ and derivative 0.
+pub fn polynomial_residual(x1: f64, x2: Option<f64>, c: &[f64; 5]) -> (f64, f64) {
+    match x2 {
+        Some(d) => (
+            x1 - c[0] - (c[1] * d + c[2] * d * d + c[3] * d * d * d + c[4] * d * d * d * d),
+            c[1] + 2.0 * c[2] * d + 3.0 * c[3] * d * d + 4.0 * c[4] * d * d * d,
+        ),
+        None => (x1 - c[0], 0.0),
+    }
+}
+
+/// The velocity-product term J̇ q̇ of a connect's or weld's rows (MuJoCo 4.0.1 subtracts it from their
+/// reference acceleration, so the rows constrain the true acceleration of the residual, J q̈ + J̇ q̇; joint,
+/// tendon and limit rows get none). Translation: the difference of the two anchors' classical accelerations at
+/// q̈ = 0, a_O + α × p + ω × ṗ. Rotation: the time derivative of ½ ts · vec(q̄₂ ⊗ W ⊗ q₁), W = (0, ω₁ − ω₂), at
+/// q̈ = 0: ½ ts · vec(½ q̄₂ (0, −ω₂) W q₁ + q̄₂ (0, α₁ − α₂) q₁ + ½ q̄₂ W (0, ω₁) q₁). Needs the velocity pass of
+/// the bias forces (`cvel`, `cacc_vp`).
+pub fn equality_jdot_qdot(model: &Model, data: &Data, e: usize) -> [f64; 6] {
+    let eq = &model.equalities[e];
+    let (b1, b2, p1, p2) = match &eq.kind {
+        EqualityKind::Connect {
+            body1,
+            body2,
+            anchor1,
+            anchor2,
+        }
+        | EqualityKind::Weld {
+            body1,
+            body2,
+            anchor1,
+            anchor2,
+            ..
+        } => (
+            *body1,
+            *body2,
+            data.xpos[*body1] + data.xmat[*body1] * anchor1,
+            data.xpos[*body2] + data.xmat[*body2] * anchor2,
+        ),
+        EqualityKind::ConnectSites { site1, site2 } | EqualityKind::WeldSites { site1, site2, .. } => (
+            model.sites[*site1].body,
+            model.sites[*site2].body,
+            data.site_xpos[*site1],
+            data.site_xpos[*site2],
+        ),
+        _ => return [0.0; 6],
+    };
+    let motion = |b: usize| {
+        let o = data.owner[b];
+        if data.body_last_dof[b].is_none() {
+            (super::spatial::Motion::ZERO, super::spatial::Motion::ZERO)
+        } else {
+            (data.cvel[o], data.cacc_vp[o])
+        }
+    };
+    let ((v1, a1), (v2, a2)) = (motion(b1), motion(b2));
+    let point_acc = |v: &super::spatial::Motion, a: &super::spatial::Motion, p: &nalgebra::Vector3<f64>| {
+        a.point_velocity(p) + v.ang.cross(&v.point_velocity(p))
+    };
+    let lin = point_acc(&v1, &a1, &p1) - point_acc(&v2, &a2, &p2);
+    let mut out = [lin.x, lin.y, lin.z, 0.0, 0.0, 0.0];
+    let (q1, q2, ts) = match &eq.kind {
+        EqualityKind::Weld {
+            body1,
+            body2,
+            relquat,
+            torquescale,
+            ..
+        } => (
+            mul_quat(&body_xquat(model, &data.qpos, *body1), relquat),
+            body_xquat(model, &data.qpos, *body2),
+            *torquescale,
+        ),
+        EqualityKind::WeldSites {
+            site1,
+            site2,
+            torquescale,
+        } => {
+            let (s1, s2) = (&model.sites[*site1], &model.sites[*site2]);
+            (
+                mul_quat(&body_xquat(model, &data.qpos, s1.body), &quat_of(&s1.quat_body)),
+                mul_quat(&body_xquat(model, &data.qpos, s2.body), &quat_of(&s2.quat_body)),
+                *torquescale,
+            )
+        }
+        _ => return out,
+    };
+    let q2c = [q2[0], -q2[1], -q2[2], -q2[3]];
+    let pure = |v: nalgebra::Vector3<f64>| [0.0, v.x, v.y, v.z];
+    let w = pure(v1.ang - v2.ang);
+    let t1 = mul_quat(&mul_quat(&mul_quat(&q2c, &pure(-v2.ang)), &w), &q1);
+    let t2 = mul_quat(&mul_quat(&q2c, &pure(a1.ang - a2.ang)), &q1);
+    let t3 = mul_quat(&mul_quat(&mul_quat(&q2c, &w), &pure(v1.ang)), &q1);
+    for a in 0..3 {
+        out[3 + a] = 0.5 * ts * (0.5 * t1[a + 1] + t2[a + 1] + 0.5 * t3[a + 1]);
+    }
+    out
+}
+
+/// The approximate inverse inertia of a row that scales its regulariser (MuJoCo `mj_diagApprox`): equality
+/// connect rows body_invweight0ᵗʳᵃⁿˢ(b₁) + (b₂), weld rows the same with the rotational weights on rows 3–5,
+/// joint rows dof_invweight0 of both joints, tendon rows tendon_invweight0 of both tendons, joint-limit rows
+/// the joint's dof_invweight0, tendon-limit rows the tendon's tendon_invweight0.
+fn diag_approx(model: &Model, kind: RowKind, row_in_eq: usize) -> f64 {
+    match kind {
+        RowKind::JointLimit(j) => model.dof_invweight0[model.joints[j].dof],
+        RowKind::TendonLimit(t) => model.tendons[t].invweight0,
+        RowKind::Equality(e) => {
+            let rot = usize::from(row_in_eq > 2);
+            let bodies = |b1: usize, b2: usize| model.body_invweight0[b1][rot] + model.body_invweight0[b2][rot];
+            match &model.equalities[e].kind {
+                EqualityKind::Connect { body1, body2, .. } | EqualityKind::Weld { body1, body2, .. } => {
+                    bodies(*body1, *body2)
+                }
+                EqualityKind::ConnectSites { site1, site2 } | EqualityKind::WeldSites { site1, site2, .. } => {
+                    bodies(model.sites[*site1].body, model.sites[*site2].body)
+                }
+                EqualityKind::Joint { joint1, joint2, .. } => {
+                    model.dof_invweight0[model.joints[*joint1].dof]
+                        + joint2.map_or(0.0, |j| model.dof_invweight0[model.joints[j].dof])
+                }
+                EqualityKind::Tendon { tendon1, tendon2, .. } => {
+                    model.tendons[*tendon1].invweight0 + tendon2.map_or(0.0, |t| model.tendons[t].invweight0)
+                }
             }
         }
     }
 }
 
-/// Velocity stage: row velocities, impedance, regulariser and reference acceleration
-/// a_ref = −b·vel − k·d·pos with b = 2/(d_w τ), k = 1/(d_w² τ² ζ²) (MuJoCo's `mj_makeImpedance`).
+/// Velocity stage: row velocities J q̇, impedance (of |r| over a connect's or weld's rows, as MuJoCo's
+/// `getposdim`), regulariser R = max(mjMINVAL, (1 − d)/d · diagApprox) and reference acceleration
+/// a_ref = −B·vel − K·d·pos (MuJoCo's `mj_makeImpedance`, `mj_referenceConstraint`), minus J̇ q̇ on connect and
+/// weld rows ([`equality_jdot_qdot`]).
 pub fn reference_limits(model: &Model, data: &mut Data) {
-    let timeconst = SOLREF[0].max(2.0 * model.opt.timestep_s);
-    let dampratio = SOLREF[1];
-    let dmax = SOLIMP[1].clamp(MIN_IMP, MAX_IMP);
-    let b = 2.0 / (dmax * timeconst);
-    let k = 1.0 / (dmax * dmax * timeconst * timeconst * dampratio * dampratio);
-    let rows = &mut data.limits;
-    for r in 0..rows.n {
-        let dof = rows.dof[r];
-        rows.vel[r] = rows.sign[r] * data.qvel[dof];
-        let imp = impedance(rows.pos[r], &SOLIMP).clamp(MIN_IMP, MAX_IMP);
-        rows.imp[r] = imp;
-        rows.r[r] = ((1.0 - imp) * model.dof_invweight0[dof] / imp).max(MIN_VAL);
-        rows.aref[r] = -b * rows.vel[r] - k * imp * rows.pos[r];
+    let nv = model.nv;
+    let mut r = 0;
+    while r < data.limits.n {
+        let rows = &data.limits;
+        let kind = rows.kind[r];
+        let (solref, solimp, dim) = match kind {
+            RowKind::JointLimit(j) => (model.joints[j].solref_limit, model.joints[j].solimp_limit, 1),
+            RowKind::TendonLimit(t) => (model.tendons[t].solref_limit, model.tendons[t].solimp_limit, 1),
+            RowKind::Equality(e) => {
+                let eq = &model.equalities[e];
+                (eq.solref, eq.solimp, equality_rows(&eq.kind))
+            }
+        };
+        let solimp = clamp_solimp(&solimp);
+        let pos = if dim == 1 {
+            rows.pos[r]
+        } else {
+            rows.pos[r..r + dim].iter().map(|p| p * p).sum::<f64>().sqrt()
+        };
+        let imp = impedance(pos, &solimp);
+        let (k, b) = reference_gains(&solref, solimp[1], model.opt.timestep_s);
+        let jdot = match kind {
+            RowKind::Equality(e) if dim > 1 => equality_jdot_qdot(model, data, e),
+            _ => [0.0; 6],
+        };
+        let rows = &mut data.limits;
+        for (i, jd) in jdot.iter().enumerate().take(dim) {
+            let row = r + i;
+            rows.vel[row] = rows.jac[row * nv..(row + 1) * nv]
+                .iter()
+                .zip(&data.qvel)
+                .map(|(j, v)| j * v)
+                .sum();
+            rows.imp[row] = imp;
+            rows.r[row] = ((1.0 - imp) * diag_approx(model, kind, i) / imp).max(MIN_VAL);
+            rows.aref[row] = -b * rows.vel[row] - k * imp * rows.pos[row] - jd;
+        }
+        r += dim;
     }
 }
 
-/// Constraint stage: solve for the limit forces given `qacc_smooth` and the factor of M in `data.qld`, then
-/// set `qfrc_constraint` and `qacc`.
+/// Constraint stage: solve for the row forces given `qacc_smooth` and the factor of M in `data.qld`, then
+/// set `qfrc_constraint` = Jᵀ f and `qacc`.
 pub fn solve_limits(model: &Model, data: &mut Data) {
     let nv = model.nv;
     data.qfrc_constraint.fill(0.0);
@@ -155,33 +649,44 @@ pub fn solve_limits(model: &Model, data: &mut Data) {
     }
     let rows = &mut data.limits;
     let paths = &data.paths;
-    // y_r = L⁻ᵀ J_rᵀ for each row (non-zero only on its DoF's path); then A = J M⁻¹ Jᵀ = Yᵀ D⁻¹ Y
+    // y_r = L⁻ᵀ J_rᵀ for each row; then A = J M⁻¹ Jᵀ = Yᵀ D⁻¹ Y
     for r in 0..n {
         let y = &mut rows.half[r * nv..(r + 1) * nv];
-        y.fill(0.0);
-        half_solve_unit(paths, &data.qld, rows.dof[r], rows.sign[r], y);
+        y.copy_from_slice(&rows.jac[r * nv..(r + 1) * nv]);
+        half_solve_ltdl(paths, &data.qld, y);
     }
     for r in 0..n {
         for s in 0..=r {
             let mut a_rs = 0.0;
-            for &k in paths.path(rows.dof[r]) {
-                a_rs += rows.half[r * nv + k] * rows.half[s * nv + k] / pivot(paths, &data.qld, k);
+            for k in 0..nv {
+                let (yr, ys) = (rows.half[r * nv + k], rows.half[s * nv + k]);
+                if yr != 0.0 && ys != 0.0 {
+                    a_rs += yr * ys / pivot(paths, &data.qld, k);
+                }
             }
             rows.a_plus_r[r * n + s] = a_rs;
             rows.a_plus_r[s * n + r] = a_rs;
         }
         rows.a_plus_r[r * n + r] += rows.r[r];
         // y at f = 0: J q̈₀ − a_ref
-        rows.rhs[r] = rows.sign[r] * data.qacc_smooth[rows.dof[r]] - rows.aref[r];
-        rows.active[r] = rows.rhs[r] < 0.0;
+        let jq: f64 = rows.jac[r * nv..(r + 1) * nv]
+            .iter()
+            .zip(&data.qacc_smooth)
+            .map(|(j, a)| j * a)
+            .sum();
+        rows.rhs[r] = jq - rows.aref[r];
+        rows.active[r] = rows.bilateral(r) || rows.rhs[r] < 0.0;
     }
-    // principal pivoting with the least-index rule
+    // principal pivoting with the least-index rule over the limit rows; equality rows stay active
     let max_pivots = 64 * n + 64;
     rows.converged = false;
     for _ in 0..max_pivots {
         solve_active(rows, n);
         let mut violated = None;
         for r in 0..n {
+            if rows.bilateral(r) {
+                continue;
+            }
             let bad = if rows.active[r] {
                 rows.force[r] < 0.0
             } else {
@@ -206,8 +711,14 @@ pub fn solve_limits(model: &Model, data: &mut Data) {
     dq.fill(0.0);
     for r in 0..n {
         let f = rows.force[r];
-        data.qfrc_constraint[rows.dof[r]] += rows.sign[r] * f;
-        for (d, y) in dq.iter_mut().zip(&rows.half[r * nv..(r + 1) * nv]) {
+        let (jac, half) = (&rows.jac[r * nv..(r + 1) * nv], &rows.half[r * nv..(r + 1) * nv]);
+        for ((q, d), (j, y)) in data
+            .qfrc_constraint
+            .iter_mut()
+            .zip(dq.iter_mut())
+            .zip(jac.iter().zip(half))
+        {
+            *q += j * f;
             *d += f * y;
         }
     }

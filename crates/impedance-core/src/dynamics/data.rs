@@ -73,8 +73,13 @@ pub struct Data {
 
     /// Set by the first step whose acceleration is NaN, infinite or beyond [`super::MAX_QACC`].
     pub instability: Option<super::Instability>,
-    /// Joint-limit constraint rows of the current state.
+    /// Constraint rows of the current state: equality, joint-limit and tendon-limit rows.
     pub limits: LimitRows,
+    /// Tendon lengths (m) and velocities (m/s) after the position / velocity stages (MuJoCo's `ten_length`,
+    /// `ten_velocity`), and their moment-arm rows ∂L/∂q, ntendon × nv row-major (MuJoCo's dense `ten_J`).
+    pub ten_length: Vec<f64>,
+    pub ten_velocity: Vec<f64>,
+    pub ten_moment: Vec<f64>,
 
     /// Last DoF of each body's kinematic chain (its own last DoF, else its nearest ancestor's): where a
     /// Jacobian's DoF walk starts.
@@ -153,6 +158,9 @@ impl Data {
             qh: vec![0.0; topo.paths.packed_len()],
             instability: None,
             limits: LimitRows::new(model),
+            ten_length: vec![0.0; model.tendons.len()],
+            ten_velocity: vec![0.0; model.tendons.len()],
+            ten_moment: vec![0.0; model.tendons.len() * nv],
             body_last_dof: body_last_dof.clone(),
             moving: topo.moving,
             dof_bodies: topo.dof_bodies,
@@ -185,6 +193,12 @@ impl Data {
                 out[j * nv + i] = *m;
             }
         }
+    }
+
+    /// Moment-arm row of tendon `t` (nv): ∂L_t/∂q, valid after the position stage.
+    pub fn tendon_moment(&self, t: usize) -> &[f64] {
+        let nv = self.qvel.len();
+        &self.ten_moment[t * nv..(t + 1) * nv]
     }
 
     /// Kinetic energy ½ q̇ᵀ M q̇ (needs [`super::crba`] at the current state).

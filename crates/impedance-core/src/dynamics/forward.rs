@@ -8,23 +8,29 @@ use super::factor::{factor_ltdl, solve_ltdl};
 use super::integrate::{euler, rk4};
 use super::kinematics::{body_kinematics, site_kinematics};
 use super::rnea::{bias_forces, passive_forces};
+use super::tendon::{tendon_kinematics, tendon_passive_forces, tendon_velocities};
 use crate::Model;
 use crate::model::Integrator;
 
-/// Position stage: body and site kinematics, mass matrix and its factor, which joint limits are violated.
+/// Position stage: body and site kinematics, tendon lengths and moment arms, mass matrix and its factor, the
+/// equality rows and which joint and tendon limits are violated.
 /// (Geom frames are left to [`super::geom_kinematics`]: without contacts only drawing needs them.)
 pub fn fwd_position(model: &Model, data: &mut Data) {
     body_kinematics(model, data);
     site_kinematics(model, data);
+    tendon_kinematics(model, data);
     crba(model, data);
     factor_ltdl(&data.paths, &data.qm, None, &mut data.qld);
     instantiate_limits(model, data);
 }
 
-/// Velocity stage: Coriolis/centrifugal/gravity bias, passive spring-dampers, limit reference accelerations.
+/// Velocity stage: tendon velocities, Coriolis/centrifugal/gravity bias, passive spring-dampers of joints and
+/// tendons, constraint reference accelerations.
 pub fn fwd_velocity(model: &Model, data: &mut Data) {
+    tendon_velocities(model, data);
     bias_forces(model, data);
     passive_forces(model, data);
+    tendon_passive_forces(model, data);
     reference_limits(model, data);
 }
 
@@ -49,7 +55,7 @@ pub fn fwd_acceleration(model: &Model, data: &mut Data) {
     solve_ltdl(&data.paths, &data.qld, &mut data.qacc_smooth);
 }
 
-/// Constraint stage: joint-limit forces and the constrained acceleration, then the check that it is sane.
+/// Constraint stage: equality and limit forces and the constrained acceleration, then the check that it is sane.
 pub fn fwd_constraint(model: &Model, data: &mut Data) {
     solve_limits(model, data);
     check_acceleration(data);

@@ -5,7 +5,8 @@
 //! - [`jacobian_site`], [`jacobian_body`], [`site_jacdot_qdot`] (jacobian.rs).
 //! - [`crba`] (crba.rs): mass matrix. [`rnea`] (rnea.rs): inverse dynamics and bias forces.
 //! - [`factor_ltdl`] / [`solve_ltdl`] (factor.rs): sparse factorisation along the tree.
-//! - constraint.rs: MuJoCo's soft joint limits. integrate.rs: Euler and RK4. forward.rs: the staged step.
+//! - tendon.rs: fixed tendons (lengths, moment arms, spring-dampers).
+//! - constraint.rs: MuJoCo's soft equality, joint-limit and tendon-limit constraints. integrate.rs: Euler and RK4. forward.rs: the staged step.
 
 mod constraint;
 mod crba;
@@ -17,8 +18,12 @@ mod jacobian;
 mod kinematics;
 mod rnea;
 pub mod spatial;
+mod tendon;
 
-pub use constraint::{LimitRows, SOLIMP, SOLREF, impedance};
+pub use constraint::{
+    LimitRows, RowKind, SOLIMP, SOLREF, body_xquat, clamp_solimp, equality_rows, impedance, polynomial_residual,
+    reference_gains,
+};
 pub use crba::crba;
 pub use data::Data;
 pub use factor::{factor_ltdl, finish_solve_ltdl, half_solve_ltdl, half_solve_unit, pivot, solve_ltdl};
@@ -30,24 +35,56 @@ pub use integrate::{euler, rk4};
 pub use jacobian::{jacobian_body, jacobian_point, jacobian_site, site_jacdot_qdot};
 pub use kinematics::{body_kinematics, forward_kinematics, geom_kinematics, site_kinematics};
 pub use rnea::{bias_forces, passive_forces, rnea};
+pub use tendon::{tendon_kinematics, tendon_length, tendon_passive_force, tendon_passive_forces, tendon_velocities};
 
 use crate::Model;
 use crate::sim::Simulator;
 
-/// Fill the model constants that need dynamics (MuJoCo's `mj_setConst`): `dof_invweight0` = diag(M⁻¹) at qpos0,
-/// the scale of each joint-limit constraint's regulariser.
+/// Fill the model constants that need dynamics (MuJoCo's `mj_setConst`, at qpos0): `dof_invweight0` =
+/// diag(M⁻¹), the scale of each joint row's regulariser; `body_invweight0` = the mean translational and rotational
+/// diagonal of J M⁻¹ Jᵀ for each body's centre-of-mass Jacobian J (6 × nv; 0 for bodies welded to the world);
+/// each tendon's `length0` and `invweight0` = J M⁻¹ Jᵀ of its moment-arm row.
 pub fn set_constants(model: &mut Model) {
-    model.dof_invweight0 = vec![1.0; model.nv];
+    let nv = model.nv;
+    model.dof_invweight0 = vec![1.0; nv];
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data);
+    tendon_kinematics(model, &mut data);
     crba(model, &mut data);
     factor_ltdl(&data.paths, &data.qm, None, &mut data.qld);
-    let mut col = vec![0.0; model.nv];
-    for i in 0..model.nv {
+    let mut col = vec![0.0; nv];
+    for i in 0..nv {
         col.fill(0.0);
         col[i] = 1.0;
         solve_ltdl(&data.paths, &data.qld, &mut col);
         model.dof_invweight0[i] = col[i];
+    }
+    // vᵀ M⁻¹ v
+    let quad = |v: &[f64], col: &mut Vec<f64>| {
+        col.copy_from_slice(v);
+        solve_ltdl(&data.paths, &data.qld, col);
+        v.iter().zip(col.iter()).map(|(a, b)| a * b).sum::<f64>()
+    };
+    let nb = model.bodies.len();
+    model.body_invweight0 = vec![[0.0; 2]; nb];
+    let (mut jacp, mut jacr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
+    for b in 1..nb {
+        if data.body_last_dof[b].is_none() {
+            continue;
+        }
+        jacobian_point(model, &data, b, &data.xipos[b], &mut jacp, &mut jacr);
+        let mut w = [0.0; 2];
+        for r in 0..3 {
+            w[0] += quad(&jacp[r * nv..(r + 1) * nv], &mut col) / 3.0;
+            w[1] += quad(&jacr[r * nv..(r + 1) * nv], &mut col) / 3.0;
+        }
+        model.body_invweight0[b] = w;
+    }
+    for t in 0..model.tendons.len() {
+        let w = quad(data.tendon_moment(t), &mut col);
+        let tendon = &mut model.tendons[t];
+        tendon.length0 = data.ten_length[t];
+        tendon.invweight0 = w;
     }
 }
 

@@ -37,6 +37,8 @@ fn joint(name: &str, kind: JointKind, body: usize, axis: [f64; 3], pos: [f64; 3]
         qpos_ref: 0.0,
         qpos_adr: dof,
         dof,
+        solref_limit: crate::dynamics::SOLREF,
+        solimp_limit: crate::dynamics::SOLIMP,
     }
 }
 
@@ -99,6 +101,9 @@ pub fn tree_model() -> Model {
         dof_parent,
         dof_body,
         dof_invweight0: vec![],
+        tendons: vec![],
+        equalities: vec![],
+        body_invweight0: vec![],
     };
     super::set_constants(&mut model);
     model

@@ -1,6 +1,8 @@
 //! From the parsed document to a [`Model`]: compiler settings, options, assets, the body tree (joints, geoms,
 //! sites, inertias) and motors.
 
+mod constraints;
+
 use super::defaults::{ACTUATOR_TAGS, ClassDef, Defaults, MAX_DEPTH};
 use super::error::MjcfError;
 use super::inertia::{self, Part};
@@ -107,6 +109,8 @@ pub(crate) fn compile<'a>(
     let mut worldbodies = Vec::new();
     let mut actuators = Vec::new();
     let mut assets = Vec::new();
+    let mut tendon_sections = Vec::new();
+    let mut equality_sections = Vec::new();
     let mut contact_flag_pos = root.range().start;
     for n in elements(root) {
         match n.tag_name().name() {
@@ -122,23 +126,8 @@ pub(crate) fn compile<'a>(
             // Rendering and bookkeeping only, deliberately ignored; contacts are not simulated (see the warning
             // below), so `<contact>` pairs and excludes have nothing to change.
             "size" | "visual" | "statistic" | "contact" => {}
-            tag @ ("tendon" | "equality") => {
-                if let Some(first) = elements(n).next() {
-                    let what = if tag == "tendon" {
-                        "tendons"
-                    } else {
-                        "equality constraints"
-                    };
-                    let name = first.attribute("name").map(|s| format!(" '{s}'")).unwrap_or_default();
-                    return Err(ctx.unsupported_node(
-                        first,
-                        format!(
-                            "{what} (<{}>{name} in <{tag}>) are not representable in this kinematic-tree engine",
-                            first.tag_name().name()
-                        ),
-                    ));
-                }
-            }
+            "tendon" => tendon_sections.push(n),
+            "equality" => equality_sections.push(n),
             tag @ ("sensor" | "keyframe" | "custom" | "extension" | "deformable") => {
                 let count = elements(n).count();
                 if count > 0 {
@@ -195,6 +184,14 @@ pub(crate) fn compile<'a>(
     }
     b.finish_inertias()?;
     b.check_moving_masses()?;
+    let mut tendons = Vec::new();
+    for n in tendon_sections {
+        b.tendons(n, &mut tendons)?;
+    }
+    let mut equalities = Vec::new();
+    for n in equality_sections {
+        b.equalities(n, &tendons, &mut equalities)?;
+    }
     let mut acts = Vec::new();
     for n in actuators {
         b.actuators(n, &mut acts)?;
@@ -243,7 +240,11 @@ pub(crate) fn compile<'a>(
         dof_parent,
         dof_body,
         dof_invweight0: vec![0.0; nv],
+        tendons,
+        equalities,
+        body_invweight0: Vec::new(),
     };
+    constraints::resolve_equality_frames(&mut model);
     crate::dynamics::set_constants(&mut model);
     Ok(model)
 }
@@ -905,6 +906,8 @@ impl<'a, 'c> Builder<'a, 'c> {
             qpos_ref: ang(self.f64_or(&e, "ref", 0.0)?),
             qpos_adr: self.joints.len(),
             dof: self.joints.len(),
+            solref_limit: self.solref_attr(&e, "solreflimit", crate::dynamics::SOLREF)?,
+            solimp_limit: self.solimp_attr(&e, "solimplimit", crate::dynamics::SOLIMP)?,
         };
         self.joints.push(joint);
         Ok(())

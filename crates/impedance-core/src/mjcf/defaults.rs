@@ -109,12 +109,14 @@ impl<'a> Defaults<'a> {
             let tag = child.tag_name().name();
             match tag {
                 "default" => nested.push(child),
-                "joint" | "geom" | "site" | "mesh" | "material" => {
+                "joint" | "geom" | "site" | "mesh" | "material" | "tendon" | "equality" => {
                     let kind: &'static str = match tag {
                         "joint" => "joint",
                         "geom" => "geom",
                         "site" => "site",
                         "mesh" => "mesh",
+                        "tendon" => "tendon",
+                        "equality" => "equality",
                         _ => "material",
                     };
                     check_attrs(ctx, child, kind);
@@ -142,7 +144,7 @@ impl<'a> Defaults<'a> {
                     }
                 }
                 // Rendering-only or belonging to features that are rejected where they are used.
-                "camera" | "light" | "pair" | "equality" | "tendon" | "texture" => {}
+                "camera" | "light" | "pair" | "texture" => {}
                 "include" => return Err(ctx.unsupported_node(child, "file inclusion")),
                 _ => ctx.warn(
                     child.range().start,

@@ -6,6 +6,6 @@
     </body>
   </worldbody>
   <equality>
-    <joint joint1="j"/>
+    <connect body1="b"/>
   </equality>
 </mujoco>

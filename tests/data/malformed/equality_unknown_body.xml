@@ -5,9 +5,7 @@
       <geom size="0.1"/>
     </body>
   </worldbody>
-  <tendon>
-    <fixed name="t">
-      <joint joint="j" coef="1"/>
-    </fixed>
-  </tendon>
+  <equality>
+    <connect body1="nope" anchor="0 0 0"/>
+  </equality>
 </mujoco>

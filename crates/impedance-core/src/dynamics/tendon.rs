@@ -1,0 +1,75 @@
+//! Fixed tendons (MuJoCo `engine_core_smooth.c` `mj_tendon`, `engine_passive.c` `mj_passive`): a fixed tendon's
+//! length is L = Σ coef_j q_j, its moment arms ∂L/∂q̇ are the constant coefs on the joints' DoFs, its velocity is
+//! L̇ = Σ coef_j q̇_j; its spring-damper pulls with f = k·(deadband violation) − b·L̇ through Jᵀ f.
+
+use super::Data;
+use crate::Model;
+
+/// Length of tendon `t` at `qpos` (MuJoCo `mj_tendon`, fixed tendon: Σ coef·qpos).
+pub fn tendon_length(model: &Model, t: usize, qpos: &[f64]) -> f64 {
+    model.tendons[t]
+        .joints
+        .iter()
+        .map(|tj| tj.coef * qpos[model.joints[tj.joint].qpos_adr])
+        .sum()
+}
+
+/// Position stage: `ten_length` and the dense moment-arm rows `ten_moment` (ntendon × nv, MuJoCo's `ten_J`).
+/// A fixed tendon's moment arms are its coefs; they are rewritten each step (cheap) so that the rows stay
+/// what MuJoCo's `ten_J` holds even if a caller scribbles on them.
+pub fn tendon_kinematics(model: &Model, data: &mut Data) {
+    let nv = model.nv;
+    for (t, tendon) in model.tendons.iter().enumerate() {
+        let row = &mut data.ten_moment[t * nv..(t + 1) * nv];
+        row.fill(0.0);
+        for tj in &tendon.joints {
+            row[model.joints[tj.joint].dof] += tj.coef;
+        }
+        data.ten_length[t] = tendon_length(model, t, &data.qpos);
+    }
+}
+
+/// Velocity stage: `ten_velocity` = J q̇ (MuJoCo `mj_fwdVelocity`: ten_velocity = ten_J · qvel).
+pub fn tendon_velocities(model: &Model, data: &mut Data) {
+    let nv = model.nv;
+    for t in 0..model.tendons.len() {
+        let row = &data.ten_moment[t * nv..(t + 1) * nv];
+        data.ten_velocity[t] = row.iter().zip(&data.qvel).map(|(j, v)| j * v).sum();
+    }
+}
+
+/// The scalar tendon force of the spring-damper (MuJoCo `mj_passive`, tendon part): the spring pulls back to
+/// the deadband `[lower, upper]` = `springlength`, f = k (upper − L) above it, k (lower − L) below it, 0 inside;
+/// the damper adds −b L̇.
+pub fn tendon_passive_force(stiffness: f64, damping: f64, springlength: (f64, f64), length: f64, velocity: f64) -> f64 {
+    let (lower, upper) = springlength;
+    let spring = if length > upper {
+        stiffness * (upper - length)
+    } else if length < lower {
+        stiffness * (lower - length)
+    } else {
+        0.0
+    };
+    spring - damping * velocity
+}
+
+/// Add every tendon's passive force to `qfrc_passive` through its moment arms (after the joint part).
+pub fn tendon_passive_forces(model: &Model, data: &mut Data) {
+    let nv = model.nv;
+    for (t, tendon) in model.tendons.iter().enumerate() {
+        if tendon.stiffness == 0.0 && tendon.damping == 0.0 {
+            continue;
+        }
+        let f = tendon_passive_force(
+            tendon.stiffness,
+            tendon.damping,
+            tendon.springlength,
+            data.ten_length[t],
+            data.ten_velocity[t],
+        );
+        let row = &data.ten_moment[t * nv..(t + 1) * nv];
+        for (q, j) in data.qfrc_passive.iter_mut().zip(row) {
+            *q += j * f;
+        }
+    }
+}

@@ -1,0 +1,11 @@
+<mujoco model="bad">
+  <worldbody>
+    <body name="b">
+      <joint name="j"/>
+      <geom size="0.1"/>
+    </body>
+  </worldbody>
+  <equality>
+    <joint joint1="j" polycoef="0 1 0"/>
+  </equality>
+</mujoco>

@@ -1,0 +1,12 @@
+<mujoco model="bad">
+  <worldbody>
+    <body name="b">
+      <joint name="j"/>
+      <geom size="0.1"/>
+    </body>
+  </worldbody>
+  <tendon>
+    <fixed name="t">
+    </fixed>
+  </tendon>
+</mujoco>

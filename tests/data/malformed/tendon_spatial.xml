@@ -1,0 +1,13 @@
+<mujoco model="bad">
+  <worldbody>
+    <body name="b">
+      <joint name="j"/>
+      <geom size="0.1"/>
+    </body>
+  </worldbody>
+  <tendon>
+    <spatial name="t">
+      <site site="s"/>
+    </spatial>
+  </tendon>
+</mujoco>
