@@ -56,10 +56,9 @@ fn load_pair(path: &Path) -> Pair {
 /// equality frames of eq_data (connect anchor on body2, weld anchor on body1 and relative quaternion).
 fn check_constants(p: &Pair) {
     let m = &p.ours.model;
-    assert!(
-        rel_err(&m.dof_invweight0, p.theirs.dof_invweight0()) <= REL_TOL,
-        "dof_invweight0"
-    );
+    let e = rel_err(&m.dof_invweight0, p.theirs.dof_invweight0());
+    let (ours, theirs) = (&m.dof_invweight0, p.theirs.dof_invweight0());
+    assert!(e <= REL_TOL, "dof_invweight0 {e:e}: {ours:?} vs {theirs:?}");
     let biw: Vec<f64> = m.body_invweight0.iter().flatten().copied().collect();
     let e = rel_err(&biw, p.theirs.body_invweight0());
     assert!(
@@ -236,4 +235,60 @@ fn four_bar_connect_matches_mujoco() {
 #[test]
 fn welds_match_mujoco() {
     full_check("weld.xml", 14, 4500, 1.0);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The real grippers. Their servos are `general` actuators (not this part's; our loader skips them with a
+// warning), so MuJoCo's actuation is disabled; so are its contacts and joint friction loss (neither is modelled
+// here), and both integrate with semi-implicit Euler (the files ask for implicitfast, which our loader replaces
+// by Euler with a warning). What remains — M, bias, joint and tendon passive forces, tendon kinematics and the
+// equality + limit rows — must agree.
+
+fn menagerie(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/assets/menagerie_models")
+        .join(rel)
+}
+
+fn gripper_check(rel: &str, seed: u64, min_rows: usize, torque: f64) {
+    println!("{rel}");
+    let mut p = load_pair(&menagerie(rel));
+    p.theirs
+        .disable(MujocoSim::DISABLE_ACTUATION | MujocoSim::DISABLE_CONTACT | MujocoSim::DISABLE_FRICTIONLOSS);
+    p.theirs.use_euler();
+    for (j, info) in p.theirs.joints().iter().enumerate() {
+        assert_eq!(p.ours.model.joints[j].name, info.name, "joint order");
+    }
+    check_constants(&p);
+    let (rows, _) = check_states(&mut p, seed, 250);
+    assert!(
+        rows >= min_rows,
+        "{rel}: expected at least {min_rows} constraint rows, saw {rows}"
+    );
+    let dev = run_5s(&mut p, seed + 1, torque);
+    assert!(dev <= TRAJ_TOL, "{rel}: 5 s trajectory deviates by {dev:e}");
+}
+
+#[test]
+fn panda_hand_matches_mujoco() {
+    gripper_check("franka_emika_panda/hand.xml", 21, 250, 1.0);
+}
+
+#[test]
+fn panda_matches_mujoco() {
+    gripper_check("franka_emika_panda/panda.xml", 22, 250, 2.0);
+}
+
+#[test]
+fn xarm7_matches_mujoco() {
+    gripper_check("ufactory_xarm7/xarm7.xml", 23, 750, 2.0);
+}
+
+/// The 2F-85's silicone pads take their mass from a mesh (no `<inertial>`): until the loader computes mesh
+/// inertia (the loader part of issue 11) its M differs from MuJoCo's (dof_invweight0 of the follower chain
+/// 906.49 vs 900.31), so this check waits for that merge.
+#[test]
+#[ignore = "needs mesh inertia from the loader (right/left_silicone_pad have no <inertial>)"]
+fn robotiq_2f85_matches_mujoco() {
+    gripper_check("robotiq_2f85/2f85.xml", 24, 1750, 0.5);
 }

@@ -176,7 +176,11 @@ fn check_gripper_coupling(m: &Model, fingers: [&str; 2], kinds: &[&str]) {
     assert_eq!(m.tendons.len(), 1);
     let t = &m.tendons[0];
     assert_eq!(t.name, "split");
-    let joints: Vec<(&str, f64)> = t.joints.iter().map(|tj| (m.joints[tj.joint].name.as_str(), tj.coef)).collect();
+    let joints: Vec<(&str, f64)> = t
+        .joints
+        .iter()
+        .map(|tj| (m.joints[tj.joint].name.as_str(), tj.coef))
+        .collect();
     assert_eq!(joints, vec![(fingers[0], 0.5), (fingers[1], 0.5)]);
     use impedance_lab::model::EqualityKind as K;
     let got: Vec<&str> = m

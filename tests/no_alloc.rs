@@ -82,3 +82,34 @@ fn steps_do_not_allocate() {
         assert_eq!(n, 0, "{integrator:?}: {n} heap allocations in 2000 steps");
     }
 }
+
+/// The same with tendons (springs, limits) and every equality kind (connect, weld, joint, tendon; body and site
+/// forms): the constraint rows, their Jacobians and J̇q̇ terms reuse the buffers sized at load.
+#[test]
+fn steps_with_tendons_and_equalities_do_not_allocate() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/constraints");
+    for file in ["tendon_pair.xml", "joint_equality.xml", "fourbar.xml", "weld.xml"] {
+        let model = load_file(&dir.join(file), &LoadOptions::default())
+            .expect("loads")
+            .model;
+        for integrator in [Integrator::Euler, Integrator::Rk4] {
+            let mut model = model.clone();
+            model.opt.integrator = integrator;
+            let mut engine = Engine::new(model);
+            let nv = engine.model.nv;
+            let mut rows = 0;
+            let n = allocations_during(|| {
+                for k in 0..1000 {
+                    for i in 0..nv {
+                        engine.data.qfrc_applied[i] = if (k / 100 + i) % 2 == 0 { 3.0 } else { -3.0 };
+                    }
+                    engine.step1();
+                    engine.step2();
+                    rows = rows.max(engine.data.limits.n);
+                }
+            });
+            assert!(rows >= 1, "{file} {integrator:?}: no constraint rows");
+            assert_eq!(n, 0, "{file} {integrator:?}: {n} heap allocations in 1000 steps");
+        }
+    }
+}

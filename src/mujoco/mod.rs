@@ -362,6 +362,21 @@ impl MujocoSim {
     pub fn eq_data(&self) -> &[f64] {
         self.slice(self.m().eq_data, 12 * self.neq())
     }
+    /// `mjDSBL_FRICTIONLOSS`, `mjDSBL_CONTACT`, `mjDSBL_ACTUATION` (MuJoCo's `mjtDisableBit`, mjtype.h).
+    pub const DISABLE_FRICTIONLOSS: i32 = 1 << 2;
+    pub const DISABLE_CONTACT: i32 = 1 << 4;
+    pub const DISABLE_ACTUATION: i32 = 1 << 11;
+
+    /// Set bits of `opt.disableflags` (see the `DISABLE_*` constants).
+    pub fn disable(&mut self, bits: i32) {
+        // SAFETY: valid model, exclusively borrowed; a plain option field read at each step.
+        unsafe { (*self.model).opt.disableflags |= bits }
+    }
+    /// Use MuJoCo's semi-implicit Euler integrator (`mjINT_EULER`) whatever the file asked for.
+    pub fn use_euler(&mut self) {
+        // SAFETY: as for disable().
+        unsafe { (*self.model).opt.integrator = 0 }
+    }
     /// Generalised applied forces (`qfrc_applied`), length nv, writable.
     pub fn qfrc_applied_mut(&mut self) -> &mut [f64] {
         let (p, nv) = (self.d().qfrc_applied, self.nv());

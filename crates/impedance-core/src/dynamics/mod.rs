@@ -38,6 +38,7 @@ pub use rnea::{bias_forces, passive_forces, rnea};
 pub use tendon::{tendon_kinematics, tendon_length, tendon_passive_force, tendon_passive_forces, tendon_velocities};
 
 use crate::Model;
+use crate::model::JointKind;
 use crate::sim::Simulator;
 
 /// Fill the model constants that need dynamics (MuJoCo's `mj_setConst`, at qpos0): `dof_invweight0` =
@@ -66,10 +67,20 @@ pub fn set_constants(model: &mut Model) {
         v.iter().zip(col.iter()).map(|(a, b)| a * b).sum::<f64>()
     };
     let nb = model.bodies.len();
+    let sliders_only = simple_slider_bodies(model);
+    for j in &model.joints {
+        if sliders_only[j.body] {
+            model.dof_invweight0[j.dof] = 1.0 / model.bodies[j.body].inertial.mass_kg.max(1e-15);
+        }
+    }
     model.body_invweight0 = vec![[0.0; 2]; nb];
     let (mut jacp, mut jacr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
-    for b in 1..nb {
+    for (b, &slider) in sliders_only.iter().enumerate().skip(1) {
         if data.body_last_dof[b].is_none() {
+            continue;
+        }
+        if slider {
+            model.body_invweight0[b] = [1.0 / model.bodies[b].inertial.mass_kg.max(1e-15), 0.0];
             continue;
         }
         jacobian_point(model, &data, b, &data.xipos[b], &mut jacp, &mut jacr);
@@ -86,6 +97,41 @@ pub fn set_constants(model: &mut Model) {
         tendon.length0 = data.ten_length[t];
         tendon.invweight0 = w;
     }
+}
+
+/// MuJoCo's `body_simple == 2` (compiler, `mjCModel::CopyTree`): a body with slide joints only, its inertial
+/// frame its own frame, no children, hanging from the world or from a fixed child of the world, every joint at
+/// the body origin along one coordinate axis. For those MuJoCo's `mj_setConst` takes `dof_invweight0` =
+/// `body_invweight0`ᵗʳᵃⁿˢ = 1/mass (armature left out) and `body_invweight0`ʳᵒᵗ = 0, which the regularisers of
+/// their constraint rows then use.
+pub fn simple_slider_bodies(model: &Model) -> Vec<bool> {
+    const EPS: f64 = 1e-14;
+    let nb = model.bodies.len();
+    let mut simple = vec![false; nb];
+    let null_vec = |v: &nalgebra::Vector3<f64>| v.iter().all(|x| x.abs() < EPS);
+    for (b, body) in model.bodies.iter().enumerate().skip(1) {
+        let q = body.inertial.principal_quat_body.quaternion();
+        let same_frame = null_vec(&body.inertial.com_body) && (q.w.abs() - 1.0).abs() < EPS && null_vec(&q.imag());
+        let p = body.parent;
+        let root_ok = p == 0 || (model.bodies[p].parent == 0 && model.bodies[p].joints.is_empty());
+        simple[b] = same_frame && root_ok;
+    }
+    for b in 1..nb {
+        let p = model.bodies[b].parent;
+        if p > 0 {
+            simple[p] = false;
+        }
+    }
+    for (b, body) in model.bodies.iter().enumerate().skip(1) {
+        let joints = &model.joints[body.joints.clone()];
+        let aligned = |a: &nalgebra::Vector3<f64>| a.iter().filter(|x| x.abs() > EPS).count() == 1;
+        simple[b] = simple[b]
+            && !joints.is_empty()
+            && joints
+                .iter()
+                .all(|j| j.kind == JointKind::Slide && null_vec(&j.pos_body) && aligned(&j.axis_body));
+    }
+    simple
 }
 
 /// Our engine behind the [`Simulator`] interface: a model and its data.

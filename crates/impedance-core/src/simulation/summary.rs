@@ -162,7 +162,11 @@ impl SummaryBuilder {
         let model = &sim.engine.model;
         let rows = &data.limits;
         for r in 0..rows.n {
-            let name = &model.joints[rows.joint[r]].name;
+            // joint-limit rows only (equality and tendon-limit rows have no joint)
+            let crate::dynamics::RowKind::JointLimit(j) = rows.kind[r] else {
+                continue;
+            };
+            let name = &model.joints[j].name;
             self.limits
                 .entry(name.clone())
                 .and_modify(|c| c.steps += 1)
