@@ -128,3 +128,51 @@ fn five_second_flight_and_swing_match_mujoco() {
         assert!(worst <= 1e-6, "{integrator}: qpos differs from MuJoCo's by {worst:e}");
     }
 }
+
+/// Ball joints in their cones: at random states (many beyond the 25° and 40° limits) the constraint forces and
+/// qacc equal MuJoCo's (its solver run to 1e-15), and a 5 s swing into the limits follows MuJoCo's to 1e-6.
+#[test]
+fn ball_joint_limits_match_mujoco() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ball_limit.xml");
+    let (mut ours, mut theirs) = load(&path);
+    theirs.set_solver_tolerance(1e-15, 1000);
+    let mut rng = fastrand::Rng::with_seed(21);
+    let mut active = 0;
+    for _ in 0..200 {
+        let (qpos, qvel) = random_state(&theirs, &mut rng);
+        ours.set_state(0.0, &qpos, &qvel);
+        theirs.set_state(0.0, &qpos, &qvel);
+        active += ours.data.limits.n;
+        assert_eq!(ours.data.limits.n, theirs.nefc(), "rows");
+        let e = rel_err(ours.qacc(), theirs.qacc());
+        assert!(e <= 1e-9, "qacc: relative error {e:e}");
+        let e = rel_err(&ours.data.qfrc_constraint, theirs.qfrc_constraint());
+        assert!(e <= 1e-9, "qfrc_constraint: relative error {e:e}");
+    }
+    assert!(
+        active > 100,
+        "the states should violate the cones often, saw {active} rows"
+    );
+    // released 10° beyond both cones, at rest: it springs back and swings against them
+    let tilt = |deg: f64| {
+        let h = 0.5 * deg.to_radians();
+        [h.cos(), h.sin() * 0.6, h.sin() * 0.8, 0.0]
+    };
+    let mut qpos = theirs.qpos().to_vec();
+    qpos[0..4].copy_from_slice(&tilt(35.0));
+    qpos[4..8].copy_from_slice(&tilt(50.0));
+    let qvel = vec![0.0; theirs.nv()];
+    ours.set_state(0.0, &qpos, &qvel);
+    theirs.set_state(0.0, &qpos, &qvel);
+    let mut worst = 0.0f64;
+    let mut limited_steps = 0;
+    for _ in 0..5000 {
+        ours.step();
+        theirs.step();
+        limited_steps += usize::from(ours.data.limits.n > 0);
+        worst = worst.max(max_diff(ours.qpos(), theirs.qpos()));
+    }
+    eprintln!("ball limits: worst qpos difference over 5 s {worst:.2e}, {limited_steps} steps with a limit row");
+    assert!(limited_steps > 100, "the swing should press the cones");
+    assert!(worst <= 1e-6, "qpos differs from MuJoCo's by {worst:e}");
+}

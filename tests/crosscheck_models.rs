@@ -19,26 +19,13 @@ const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets");
 const NOT_YET: &[(&str, &str)] = &[
     ("menagerie_models/aloha/aloha.xml", "<include>"),
     ("menagerie_models/aloha/scene.xml", "<include>"),
-    ("menagerie_models/franka_emika_panda/hand.xml", "tendons"),
-    (
-        "menagerie_models/franka_emika_panda/mjx_hand.xml",
-        "equality constraints",
-    ),
-    (
-        "menagerie_models/franka_emika_panda/mjx_panda.xml",
-        "equality constraints",
-    ),
     ("menagerie_models/franka_emika_panda/mjx_scene.xml", "<include>"),
     ("menagerie_models/franka_emika_panda/mjx_single_cube.xml", "<include>"),
-    ("menagerie_models/franka_emika_panda/panda.xml", "tendons"),
     ("menagerie_models/franka_emika_panda/scene.xml", "<include>"),
     ("menagerie_models/kinova_gen3/scene.xml", "<include>"),
     ("menagerie_models/kuka_iiwa_14/scene.xml", "<include>"),
-    ("menagerie_models/robotiq_2f85/2f85.xml", "tendons"),
     ("menagerie_models/robotiq_2f85/scene.xml", "<include>"),
-    ("menagerie_models/ufactory_xarm7/hand.xml", "tendons"),
     ("menagerie_models/ufactory_xarm7/scene.xml", "<include>"),
-    ("menagerie_models/ufactory_xarm7/xarm7.xml", "tendons"),
 ];
 
 /// Relative tolerance of M, qfrc_bias and qfrc_passive (to the largest entry of MuJoCo's), and of positions (m).
