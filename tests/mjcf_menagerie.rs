@@ -105,11 +105,13 @@ fn check_frames(m: &Model, geoms: &[FrameRow], sites: &[FrameRow]) {
     }
 }
 
-/// Number of "actuator <...> is not supported" warnings.
-fn skipped_actuators(l: &Loaded) -> usize {
-    l.warnings
+/// Number of loaded servo actuators (general with a fixed gain and an affine bias, MuJoCo's position servos).
+fn servos(l: &Loaded) -> usize {
+    use impedance_lab::model::{BiasKind, GainKind};
+    l.model
+        .actuators
         .iter()
-        .filter(|w| w.message.contains("is not supported (only <motor>), skipped"))
+        .filter(|a| a.gain == GainKind::Fixed && a.bias == BiasKind::Affine && a.gainprm[0] == -a.biasprm[1])
         .count()
 }
 
@@ -122,11 +124,8 @@ fn ur5e() {
     let l = load("universal_robots_ur5e/ur5e.xml");
     check(&l.model, UR5E, UR5E_JOINTS);
     check_frames(&l.model, UR5E_GEOMS, UR5E_SITES);
-    assert_eq!((l.model.actuators.len(), skipped_actuators(&l)), (0, 6));
-    assert!(has_warning(
-        &l,
-        "integrator 'implicitfast' is not supported, using Euler"
-    ));
+    assert_eq!((l.model.actuators.len(), servos(&l)), (6, 6));
+    assert_eq!(l.model.opt.integrator, impedance_lab::model::Integrator::ImplicitFast);
 }
 
 #[test]
@@ -134,7 +133,7 @@ fn iiwa14() {
     let l = load("kuka_iiwa_14/iiwa14.xml");
     check(&l.model, IIWA14, IIWA14_JOINTS);
     check_frames(&l.model, IIWA14_GEOMS, IIWA14_SITES);
-    assert_eq!((l.model.actuators.len(), skipped_actuators(&l)), (0, 7));
+    assert_eq!((l.model.actuators.len(), servos(&l)), (7, 7));
     assert!(l.model.site_id("attachment_site").is_some());
 }
 
@@ -143,7 +142,7 @@ fn sawyer() {
     let l = load("rethink_robotics_sawyer/sawyer.xml");
     check(&l.model, SAWYER, SAWYER_JOINTS);
     check_frames(&l.model, SAWYER_GEOMS, SAWYER_SITES);
-    assert_eq!((l.model.actuators.len(), skipped_actuators(&l)), (0, 7));
+    assert_eq!((l.model.actuators.len(), servos(&l)), (7, 7));
     assert!(has_warning(&l, "'frictionloss' is not supported"));
     assert!(has_warning(&l, "integrator 'implicit' is not supported"));
 }
@@ -153,7 +152,7 @@ fn gen3() {
     let l = load("kinova_gen3/gen3.xml");
     check(&l.model, GEN3, GEN3_JOINTS);
     check_frames(&l.model, GEN3_GEOMS, GEN3_SITES);
-    assert_eq!((l.model.actuators.len(), skipped_actuators(&l)), (0, 7));
+    assert_eq!((l.model.actuators.len(), servos(&l)), (7, 7));
     // Every geom is a mesh, kept with its mesh reference (files not read).
     assert!(l.model.geoms.iter().all(|g| g.mesh.is_some()));
     assert!(l.model.mesh_dir.ends_with("kinova_gen3/assets"));
@@ -181,10 +180,14 @@ fn expect_tendon_error(rel: &str, line: u32) {
     }
 }
 
-/// The file with its `<tendon>` and `<equality>` sections cut out (the finger coupling is then lost).
+/// The file with its `<tendon>` and `<equality>` sections and the gripper's tendon actuator cut out (the finger
+/// coupling is then lost).
 fn without_tendon_and_equality(rel: &str) -> Loaded {
     let text = std::fs::read_to_string(path(rel)).unwrap();
     let mut out = text.clone();
+    let act = out.find(" tendon=\"").unwrap();
+    let (a, b) = (out[..act].rfind('<').unwrap(), act + out[act..].find("/>").unwrap());
+    out.replace_range(a..b + 2, "");
     for tag in ["tendon", "equality"] {
         let (a, b) = (
             out.find(&format!("<{tag}>")).unwrap(),
@@ -202,7 +205,7 @@ fn panda_tendon_unsupported_tree_otherwise() {
     let l = without_tendon_and_equality("franka_emika_panda/panda.xml");
     check(&l.model, PANDA, PANDA_JOINTS);
     check_frames(&l.model, PANDA_GEOMS, PANDA_SITES);
-    assert_eq!(skipped_actuators(&l), 8);
+    assert_eq!((l.model.actuators.len(), servos(&l)), (7, 7));
 }
 
 #[test]
@@ -211,5 +214,5 @@ fn xarm7_tendon_unsupported_tree_otherwise() {
     let l = without_tendon_and_equality("ufactory_xarm7/xarm7.xml");
     check(&l.model, XARM7, XARM7_JOINTS);
     check_frames(&l.model, XARM7_GEOMS, XARM7_SITES);
-    assert_eq!(skipped_actuators(&l), 8);
+    assert_eq!((l.model.actuators.len(), servos(&l)), (7, 7));
 }

@@ -289,6 +289,36 @@ impl MujocoSim {
     pub fn ctrl(&self) -> &[f64] {
         self.slice(self.d().ctrl, self.nu())
     }
+    /// Number of actuator force outputs (`nout`; nu for single-output actuators).
+    pub fn nout(&self) -> usize {
+        self.m().nout as usize
+    }
+    /// Actuator lengths (`actuator_length`), one per force output.
+    pub fn actuator_length(&self) -> &[f64] {
+        self.slice(self.d().actuator_length, self.nout())
+    }
+    /// Actuator velocities (`actuator_velocity`), one per force output.
+    pub fn actuator_velocity(&self) -> &[f64] {
+        self.slice(self.d().actuator_velocity, self.nout())
+    }
+    /// Actuator forces in actuation space (`actuator_force`), one per force output.
+    pub fn actuator_force(&self) -> &[f64] {
+        self.slice(self.d().actuator_force, self.nout())
+    }
+    /// Actuator forces in joint space (`qfrc_actuator`), length nv.
+    pub fn qfrc_actuator(&self) -> &[f64] {
+        self.slice(self.d().qfrc_actuator, self.nv())
+    }
+    /// How many times MuJoCo found a NaN, infinite or huge acceleration (`warning[mjWARN_BADQACC].number`; it then
+    /// resets the state, as `mj_checkAcc` does).
+    pub fn bad_qacc_warnings(&self) -> i32 {
+        // mjWARN_BADQACC is 5 in mjtype.h's mjtWarning of 4.0.1
+        self.d().warning[5].number
+    }
+    /// Gravity compensation forces (`qfrc_gravcomp`), length nv.
+    pub fn qfrc_gravcomp(&self) -> &[f64] {
+        self.slice(self.d().qfrc_gravcomp, self.nv())
+    }
     /// World-frame Jacobian of the body frame origin (`mj_jacBody`): 3×nv each, row-major.
     pub fn body_jacobian(&self, body: usize, jacp: &mut [f64], jacr: &mut [f64]) {
         assert!(body < self.model_nbody(), "body {body} out of range");

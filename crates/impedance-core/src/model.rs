@@ -18,6 +18,9 @@ pub enum Integrator {
     Euler,
     /// Classic 4th-order Runge-Kutta (MuJoCo's `RK4`).
     Rk4,
+    /// Euler implicit in the velocity derivatives of joint damping and actuator forces, without the Coriolis
+    /// derivatives (MuJoCo's `implicitfast`; its `implicit` loads as this with a warning).
+    ImplicitFast,
 }
 
 /// Global simulation options (`<option>`).
@@ -79,6 +82,9 @@ pub struct Body {
     pub inertial: Inertial,
     /// Joints of this body, as indices into [`Model::joints`] (consecutive).
     pub joints: std::ops::Range<usize>,
+    /// Gravity compensation as a fraction of the body's weight (MuJoCo's `body/@gravcomp`): an upward force
+    /// −gravcomp·m·g at the body's centre of mass, a passive force.
+    pub gravcomp: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -110,6 +116,11 @@ pub struct Joint {
     pub qpos_adr: usize,
     /// Index into qvel (nv).
     pub dof: usize,
+    /// `Some((lower, upper))` when the total actuator force on this joint is clamped (`actuatorfrcrange`).
+    pub actfrcrange: Option<(f64, f64)>,
+    /// Gravity compensation on this joint's DoF goes to `qfrc_actuator` instead of `qfrc_passive`
+    /// (`actuatorgravcomp`).
+    pub actgravcomp: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -149,14 +160,88 @@ pub struct Site {
     pub quat_body: UnitQuaternion<f64>,
 }
 
+/// What an actuator acts on (MuJoCo's `actuator_trntype` / `actuator_trnid`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Transmission {
+    /// A hinge or slide joint: length = gear · q, moment = gear on the joint's DoF.
+    Joint(usize),
+    /// A tendon (index into the model's tendons): length = gear · tendon length, moment = gear · tendon moment.
+    /// The loader does not produce it yet (tendons are not loaded); the dynamics refuse nothing but it has no
+    /// moment row until tendons exist (see `dynamics::actuation`).
+    Tendon(usize),
+}
+
+/// The element an actuator was written with (MuJoCo's `mjtActuator`, for display; the dynamics use the gain and
+/// bias below).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ActuatorKind {
+    Motor,
+    Position,
+    Velocity,
+    General,
+}
+
+/// Gain of the force generator (MuJoCo's `mjtGain`, the two types this engine has).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GainKind {
+    /// gain = gainprm[0].
+    Fixed,
+    /// gain = gainprm[0] + gainprm[1]·length + gainprm[2]·velocity.
+    Affine,
+}
+
+/// Bias of the force generator (MuJoCo's `mjtBias`, the two types this engine has).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BiasKind {
+    /// bias = 0.
+    None,
+    /// bias = biasprm[0] + biasprm[1]·length + biasprm[2]·velocity.
+    Affine,
+}
+
+/// Number of gain and bias parameters (MuJoCo's `mjNGAIN`, `mjNBIAS`).
+pub const NPRM: usize = 10;
+
+/// An actuator without internal dynamics (MuJoCo's `dyntype="none"`): force = gain · ctrl + bias, the control
+/// clamped to `ctrlrange` first and the force to `forcerange` after. A motor has gain 1 and bias 0.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Actuator {
     pub name: String,
-    /// The joint it drives.
+    /// The joint it drives (for [`Transmission::Joint`], the only transmission the loader makes today).
     pub joint: usize,
+    /// First component of `gear` (the only one for hinge and slide joints and tendons).
     pub gear: f64,
     /// `Some((lo, hi))` when the control is clamped.
     pub ctrlrange: Option<(f64, f64)>,
+    pub kind: ActuatorKind,
+    pub transmission: Transmission,
+    pub gain: GainKind,
+    pub gainprm: [f64; NPRM],
+    pub bias: BiasKind,
+    pub biasprm: [f64; NPRM],
+    /// `Some((lo, hi))` when the force is clamped.
+    pub forcerange: Option<(f64, f64)>,
+}
+
+impl Actuator {
+    /// A motor on `joint`: gain 1, bias 0 (MuJoCo's `<motor>`).
+    pub fn motor(name: impl Into<String>, joint: usize, gear: f64, ctrlrange: Option<(f64, f64)>) -> Self {
+        let mut gainprm = [0.0; NPRM];
+        gainprm[0] = 1.0;
+        Self {
+            name: name.into(),
+            joint,
+            gear,
+            ctrlrange,
+            kind: ActuatorKind::Motor,
+            transmission: Transmission::Joint(joint),
+            gain: GainKind::Fixed,
+            gainprm,
+            bias: BiasKind::None,
+            biasprm: [0.0; NPRM],
+            forcerange: None,
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]

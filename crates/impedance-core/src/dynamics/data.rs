@@ -32,6 +32,14 @@ pub struct Data {
     pub qacc_smooth: Vec<f64>,
     /// Joint-limit forces from the constraint solver (nv).
     pub qfrc_constraint: Vec<f64>,
+    /// Actuator lengths (gear · q), velocities (gear · q̇) and scalar forces (nu), MuJoCo's `actuator_length`,
+    /// `actuator_velocity`, `actuator_force`.
+    pub actuator_length: Vec<f64>,
+    pub actuator_velocity: Vec<f64>,
+    pub actuator_force: Vec<f64>,
+    /// Gravity compensation forces of the bodies with `gravcomp` (nv), MuJoCo's `qfrc_gravcomp`; part of
+    /// `qfrc_passive` (or of `qfrc_actuator` on joints with `actuatorgravcomp`).
+    pub qfrc_gravcomp: Vec<f64>,
 
     /// Body frames in the world (per body).
     pub xpos: Vec<Vector3<f64>>,
@@ -94,6 +102,10 @@ pub struct Data {
     /// Joint damping per DoF, and whether any is non-zero (then Euler treats damping implicitly).
     pub dof_damping: Vec<f64>,
     pub has_damping: bool,
+    /// Moving bodies with a non-zero `gravcomp`, and whether some joint takes its gravity compensation as an
+    /// actuator force.
+    pub gravcomp_bodies: Vec<usize>,
+    pub has_actgravcomp: bool,
     /// Scratch vectors (nv) for solves and integrators.
     pub(crate) scratch: [Vec<f64>; 2],
     pub(crate) rk4: super::integrate::Rk4Scratch,
@@ -131,6 +143,10 @@ impl Data {
             qfrc_smooth: vec![0.0; nv],
             qacc_smooth: vec![0.0; nv],
             qfrc_constraint: vec![0.0; nv],
+            actuator_length: vec![0.0; nu],
+            actuator_velocity: vec![0.0; nu],
+            actuator_force: vec![0.0; nu],
+            qfrc_gravcomp: vec![0.0; nv],
             xpos: vec![Vector3::zeros(); nb],
             xmat: vec![Matrix3::identity(); nb],
             xipos: vec![Vector3::zeros(); nb],
@@ -162,6 +178,13 @@ impl Data {
             local: LocalFrames::new(model),
             dof_damping,
             has_damping,
+            gravcomp_bodies: (1..nb)
+                .filter(|&b| {
+                    let body = &model.bodies[b];
+                    body_last_dof[b].is_some() && body.gravcomp != 0.0 && body.inertial.mass_kg != 0.0
+                })
+                .collect(),
+            has_actgravcomp: model.joints.iter().any(|j| j.actgravcomp),
             scratch: [vec![0.0; nv], vec![0.0; nv]],
             rk4: super::integrate::Rk4Scratch::new(nq, nv),
         };

@@ -2,10 +2,11 @@
 //! position → velocity → actuation → acceleration → constraint → integrate.
 
 use super::Data;
+use super::actuation::{actuation, actuator_lengths, actuator_velocities, gravcomp_forces};
 use super::constraint::{instantiate_limits, reference_limits, solve_limits};
 use super::crba::crba;
 use super::factor::{factor_ltdl, solve_ltdl};
-use super::integrate::{euler, rk4};
+use super::integrate::{euler, implicit_fast, rk4};
 use super::kinematics::{body_kinematics, site_kinematics};
 use super::rnea::{bias_forces, passive_forces};
 use crate::Model;
@@ -18,26 +19,24 @@ pub fn fwd_position(model: &Model, data: &mut Data) {
     site_kinematics(model, data);
     crba(model, data);
     factor_ltdl(&data.paths, &data.qm, None, &mut data.qld);
+    actuator_lengths(model, data);
     instantiate_limits(model, data);
 }
 
-/// Velocity stage: Coriolis/centrifugal/gravity bias, passive spring-dampers, limit reference accelerations.
+/// Velocity stage: actuator velocities, Coriolis/centrifugal/gravity bias, passive spring-dampers and gravity
+/// compensation, limit reference accelerations.
 pub fn fwd_velocity(model: &Model, data: &mut Data) {
+    actuator_velocities(model, data);
     bias_forces(model, data);
     passive_forces(model, data);
+    gravcomp_forces(model, data);
     reference_limits(model, data);
 }
 
-/// Actuation stage: motor torques gear · ctrl (clamped to `ctrlrange` when limited) on their joints.
+/// Actuation stage: actuator forces gain · ctrl + bias (control and force clamped to their ranges) and their
+/// generalised forces (see [`super::actuation`]).
 pub fn fwd_actuation(model: &Model, data: &mut Data) {
-    data.qfrc_actuator.fill(0.0);
-    for (a, act) in model.actuators.iter().enumerate() {
-        let mut u = data.ctrl[a];
-        if let Some((lo, hi)) = act.ctrlrange {
-            u = u.clamp(lo, hi);
-        }
-        data.qfrc_actuator[model.joints[act.joint].dof] += act.gear * u;
-    }
+    actuation(model, data);
 }
 
 /// Acceleration stage: smooth forces and the unconstrained acceleration q̈₀ = M⁻¹ qfrc_smooth.
@@ -137,5 +136,6 @@ fn integrate(model: &Model, data: &mut Data) {
     match model.opt.integrator {
         Integrator::Euler => euler(model, data),
         Integrator::Rk4 => rk4(model, data),
+        Integrator::ImplicitFast => implicit_fast(model, data),
     }
 }

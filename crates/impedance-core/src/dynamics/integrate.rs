@@ -30,6 +30,31 @@ pub fn euler(model: &Model, data: &mut Data) {
     data.time += h;
 }
 
+/// MuJoCo's `implicitfast` (`mj_implicit` in `engine_forward.c`, docs "Numerical integration"): the velocity
+/// update implicit in the velocity derivative D = ∂(qfrc_passive + qfrc_actuator)/∂q̇ without the Coriolis
+/// terms, (M − h D) q̈ = qfrc_smooth + qfrc_constraint, then q̇ ← q̇ + h q̈, q ← q + h q̇. With joint
+/// transmissions D is diagonal ([`super::actuation::damping_derivative`]), so M − h D is factored along the tree
+/// into `qh` like Euler's damped matrix; `data.qacc` keeps the explicit acceleration, as in MuJoCo.
+pub fn implicit_fast(model: &Model, data: &mut Data) {
+    let h = model.opt.timestep_s;
+    let mut diag = std::mem::take(&mut data.scratch[1]);
+    super::actuation::damping_derivative(model, data, &mut diag);
+    for s in diag.iter_mut() {
+        *s *= h;
+    }
+    factor_ltdl(&data.paths, &data.qm, Some(&diag), &mut data.qh);
+    data.scratch[1] = diag;
+    for i in 0..model.nv {
+        data.scratch[0][i] = data.qfrc_smooth[i] + data.qfrc_constraint[i];
+    }
+    solve_ltdl(&data.paths, &data.qh, &mut data.scratch[0]);
+    for (v, a) in data.qvel.iter_mut().zip(&data.scratch[0]) {
+        *v += h * a;
+    }
+    integrate_pos(model, &mut data.qpos, &data.qvel, h);
+    data.time += h;
+}
+
 /// q ← q + h q̇ for hinge and slide joints.
 fn integrate_pos(model: &Model, qpos: &mut [f64], qvel: &[f64], h: f64) {
     for jnt in &model.joints {

@@ -7,6 +7,7 @@
 //! - [`factor_ltdl`] / [`solve_ltdl`] (factor.rs): sparse factorisation along the tree.
 //! - constraint.rs: MuJoCo's soft joint limits. integrate.rs: Euler and RK4. forward.rs: the staged step.
 
+pub mod actuation;
 mod constraint;
 mod crba;
 mod data;
@@ -26,7 +27,7 @@ pub use forward::{
     Instability, MAX_QACC, forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step,
     step1, step2,
 };
-pub use integrate::{euler, rk4};
+pub use integrate::{euler, implicit_fast, rk4};
 pub use jacobian::{jacobian_body, jacobian_point, jacobian_site, site_jacdot_qdot};
 pub use kinematics::{body_kinematics, forward_kinematics, geom_kinematics, site_kinematics};
 pub use rnea::{bias_forces, passive_forces, rnea};

@@ -17,6 +17,7 @@ fn body(name: &str, parent: usize, pos: [f64; 3], rpy: [f64; 3], mass: f64, join
             principal_inertia_kg_m2: Vector3::new(0.03, 0.02, 0.015) * mass,
         },
         joints,
+        gravcomp: 0.0,
     }
 }
 
@@ -37,6 +38,8 @@ fn joint(name: &str, kind: JointKind, body: usize, axis: [f64; 3], pos: [f64; 3]
         qpos_ref: 0.0,
         qpos_adr: dof,
         dof,
+        actfrcrange: None,
+        actgravcomp: false,
     }
 }
 
@@ -52,6 +55,7 @@ pub fn tree_model() -> Model {
             quat_parent: UnitQuaternion::identity(),
             inertial: Inertial::zero(),
             joints: 0..0,
+            gravcomp: 0.0,
         },
         body("base", 0, [0.0, 0.0, 0.5], [0.0, 0.0, 0.2], 3.0, 0..1),
         body("a1", 1, [0.1, 0.2, 0.1], [0.4, 0.0, 0.0], 2.0, 1..2),

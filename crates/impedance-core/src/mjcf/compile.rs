@@ -7,7 +7,8 @@ use super::inertia::{self, Part};
 use super::orientation as ori;
 use super::parse::{AttrVal, Ctx, Elem, Node, check_attrs, orient_names};
 use crate::model::{
-    Actuator, Body, Geom, GeomKind, Inertial, Integrator, Joint, JointKind, Material, Mesh, Model, Options, Site, WORLD,
+    Actuator, ActuatorKind, BiasKind, Body, GainKind, Geom, GeomKind, Inertial, Integrator, Joint, JointKind, Material,
+    Mesh, Model, NPRM, Options, Site, Transmission, WORLD,
 };
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
@@ -18,6 +19,72 @@ enum InertiaFromGeom {
     False,
     True,
     Auto,
+}
+
+/// MuJoCo's actuator spec (`mjsActuator`), the part this engine models: what a default class holds and what each
+/// actuator element edits. Mechanical attributes stay as written (they are read where the actuator is compiled).
+#[derive(Debug, Clone)]
+struct ActSpec<'a> {
+    kind: ActuatorKind,
+    gain: GainKind,
+    bias: BiasKind,
+    gainprm: [f64; NPRM],
+    biasprm: [f64; NPRM],
+    inheritrange: f64,
+    /// Control models this engine does not simulate, kept until a shortcut resets the control model; refused
+    /// when an actuator uses them.
+    unsupported_dyn: Option<AttrVal<'a>>,
+    unsupported_gain: Option<AttrVal<'a>>,
+    unsupported_bias: Option<AttrVal<'a>>,
+    unsupported_element: Option<Node<'a>>,
+    gear: Option<AttrVal<'a>>,
+    ctrlrange: Option<AttrVal<'a>>,
+    ctrllimited: Option<AttrVal<'a>>,
+    forcerange: Option<AttrVal<'a>>,
+    forcelimited: Option<AttrVal<'a>>,
+    damping: Option<AttrVal<'a>>,
+    armature: Option<AttrVal<'a>>,
+}
+
+impl<'a> ActSpec<'a> {
+    /// MuJoCo's default actuator: a general actuator with gain 1 and no bias.
+    fn fresh() -> Self {
+        let mut gainprm = [0.0; NPRM];
+        gainprm[0] = 1.0;
+        Self {
+            kind: ActuatorKind::General,
+            gain: GainKind::Fixed,
+            bias: BiasKind::None,
+            gainprm,
+            biasprm: [0.0; NPRM],
+            inheritrange: 0.0,
+            unsupported_dyn: None,
+            unsupported_gain: None,
+            unsupported_bias: None,
+            unsupported_element: None,
+            gear: None,
+            ctrlrange: None,
+            ctrllimited: None,
+            forcerange: None,
+            forcelimited: None,
+            damping: None,
+            armature: None,
+        }
+    }
+
+    /// A shortcut owns the control model: start it from the general defaults (MuJoCo `user_api.cc` `SetControl`).
+    fn set_control(&mut self, kind: ActuatorKind) {
+        let fresh = Self::fresh();
+        self.kind = kind;
+        self.gain = fresh.gain;
+        self.bias = fresh.bias;
+        self.gainprm = fresh.gainprm;
+        self.biasprm = fresh.biasprm;
+        self.unsupported_dyn = None;
+        self.unsupported_gain = None;
+        self.unsupported_bias = None;
+        self.unsupported_element = None;
+    }
 }
 
 /// `<compiler>` settings (MuJoCo defaults: angle in degrees, eulerseq "xyz", autolimits on).
@@ -167,6 +234,7 @@ pub(crate) fn compile<'a>(
         mesh_warned: Vec::new(),
         body_at: Vec::new(),
         names: HashMap::new(),
+        act_specs: HashMap::new(),
     };
     for n in assets {
         b.assets(n)?;
@@ -178,6 +246,7 @@ pub(crate) fn compile<'a>(
         quat_parent: UnitQuaternion::identity(),
         inertial: Inertial::zero(),
         joints: 0..0,
+        gravcomp: 0.0,
     });
     b.parts.push(Vec::new());
     b.explicit.push(true);
@@ -196,6 +265,7 @@ pub(crate) fn compile<'a>(
     b.finish_inertias()?;
     b.check_moving_masses()?;
     let mut acts = Vec::new();
+    b.actuator_defaults()?;
     for n in actuators {
         b.actuators(n, &mut acts)?;
     }
@@ -245,7 +315,29 @@ pub(crate) fn compile<'a>(
         dof_invweight0: vec![0.0; nv],
     };
     crate::dynamics::set_constants(&mut model);
+    resolve_dampratio(&mut model);
     Ok(model)
+}
+
+/// Position servos written with `dampratio` (a positive biasprm[2]) get kv = dampratio · 2 √(kp · m), m the
+/// reflected inertia (J M⁻¹ Jᵀ)⁻¹ at qpos0 = 1 / (gear² (M⁻¹)ᵢᵢ) for a joint transmission (MuJoCo's
+/// `position/@dampratio`, resolved at compile time since 4.0.0); biasprm[2] becomes −kv.
+fn resolve_dampratio(model: &mut Model) {
+    let invweight = model.dof_invweight0.clone();
+    for act in &mut model.actuators {
+        let servo = act.gain == GainKind::Fixed && act.bias == BiasKind::Affine && act.gainprm[0] == -act.biasprm[1];
+        if !(servo && act.biasprm[2] > 0.0) {
+            continue;
+        }
+        let Transmission::Joint(j) = act.transmission else {
+            continue;
+        };
+        let minv = act.gear * act.gear * invweight[model.joints[j].dof];
+        if minv > 0.0 {
+            let mass = 1.0 / minv;
+            act.biasprm[2] = -act.biasprm[2] * 2.0 * (act.gainprm[0] * mass).sqrt();
+        }
+    }
 }
 
 fn read_compiler<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, c: &mut Compiler<'a>) -> Result<(), MjcfError> {
@@ -343,13 +435,14 @@ fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options) -> Result<
             "integrator" => match ctx.keyword(&a, &["Euler", "RK4", "implicit", "implicitfast"])? {
                 0 => opt.integrator = Integrator::Euler,
                 1 => opt.integrator = Integrator::Rk4,
-                _ => {
-                    opt.integrator = Integrator::Euler;
+                2 => {
+                    opt.integrator = Integrator::ImplicitFast;
                     ctx.warn(
                         a.pos,
-                        format!("integrator '{}' is not supported, using Euler", a.value.trim()),
+                        "integrator 'implicit' is not supported, using implicitfast (no Coriolis derivatives)",
                     );
                 }
+                _ => opt.integrator = Integrator::ImplicitFast,
             },
             other => ctx.warn(
                 a.pos,
@@ -450,6 +543,8 @@ struct Builder<'a, 'c> {
     body_at: Vec<usize>,
     /// (kind, name) of every named object, for duplicate detection.
     names: HashMap<(&'static str, String), ()>,
+    /// The actuator default of each class.
+    act_specs: HashMap<&'a str, ActSpec<'a>>,
 }
 
 impl<'a, 'c> Builder<'a, 'c> {
@@ -718,6 +813,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         let e = Elem::new(n, "body", None);
         let name = self.unique("body", e.own("name"))?;
         let (pos, quat) = self.frame(&e)?;
+        let gravcomp = self.f64_or(&e, "gravcomp", 0.0)?;
         let idx = self.bodies.len();
         self.bodies.push(Body {
             name,
@@ -726,6 +822,7 @@ impl<'a, 'c> Builder<'a, 'c> {
             quat_parent: quat,
             inertial: Inertial::zero(),
             joints: 0..0,
+            gravcomp,
         });
         self.parts.push(Vec::new());
         self.explicit.push(false);
@@ -891,6 +988,11 @@ impl<'a, 'c> Builder<'a, 'c> {
         } else {
             None
         };
+        let actfrcrange = self.joint_actfrcrange(&e)?;
+        let actgravcomp = match e.get("actuatorgravcomp") {
+            Some(a) => self.ctx.boolean(&a)?,
+            None => false,
+        };
         let joint = Joint {
             name,
             kind,
@@ -905,6 +1007,8 @@ impl<'a, 'c> Builder<'a, 'c> {
             qpos_ref: ang(self.f64_or(&e, "ref", 0.0)?),
             qpos_adr: self.joints.len(),
             dof: self.joints.len(),
+            actfrcrange,
+            actgravcomp,
         };
         self.joints.push(joint);
         Ok(())
@@ -1257,96 +1361,410 @@ impl<'a, 'c> Builder<'a, 'c> {
         Ok(())
     }
 
+    /// The actuator default of every class (MuJoCo's `mjCDef` actuator spec): the parent's, edited by the class's
+    /// own actuator elements in document order.
+    fn actuator_defaults(&mut self) -> Result<(), MjcfError> {
+        let defs: &'c Defaults<'a> = self.defs;
+        let mut names: Vec<&'a str> = defs.names().collect();
+        // parents first: a class is deeper than its parent
+        names.sort_by_key(|n| {
+            let mut depth = 0;
+            let mut c = defs.by_name(n).and_then(|c| c.parent);
+            while let Some(p) = c {
+                depth += 1;
+                c = defs.by_name(p).and_then(|c| c.parent);
+            }
+            depth
+        });
+        for name in names {
+            let Some(class) = defs.by_name(name) else { continue };
+            let mut spec = match class.parent.and_then(|p| self.act_specs.get(p)) {
+                Some(p) => p.clone(),
+                None => ActSpec::fresh(),
+            };
+            for &node in &class.actuator_nodes {
+                let source = self.param_source(node.tag_name().name(), &spec, class.parent);
+                spec = self.apply_actuator(spec, &source, node)?;
+            }
+            self.act_specs.insert(name, spec);
+        }
+        Ok(())
+    }
+
+    /// Where a shortcut takes its parameters (kp, kv, …) from, as MuJoCo 4.0 (changelog 4.0.0 "Actuation" 29): the
+    /// nearest actuator default up the class hierarchy written with the same shortcut or with `general`, else the
+    /// shortcut's documented defaults (which are those of a fresh spec).
+    fn param_source(&self, tag: &str, current: &ActSpec<'a>, mut parent: Option<&'a str>) -> ActSpec<'a> {
+        let wanted = match tag {
+            "motor" => Some(ActuatorKind::Motor),
+            "position" => Some(ActuatorKind::Position),
+            "velocity" => Some(ActuatorKind::Velocity),
+            _ => None,
+        };
+        let matches = |s: &ActSpec<'a>| s.kind == ActuatorKind::General || Some(s.kind) == wanted;
+        if matches(current) {
+            return current.clone();
+        }
+        while let Some(p) = parent {
+            if let Some(s) = self.act_specs.get(p)
+                && matches(s)
+            {
+                return s.clone();
+            }
+            parent = self.defs.by_name(p).and_then(|c| c.parent);
+        }
+        ActSpec::fresh()
+    }
+
+    /// Apply one actuator element (in a default class or in `<actuator>`) to a spec, as MuJoCo's XML reader does
+    /// (`OneActuator`, then `mjs_setToMotor` / `mjs_setToPosition` / `mjs_setToVelocity` of `user_api.cc`).
+    fn apply_actuator(
+        &mut self,
+        mut spec: ActSpec<'a>,
+        source: &ActSpec<'a>,
+        node: Node<'a>,
+    ) -> Result<ActSpec<'a>, MjcfError> {
+        let tag = node.tag_name().name();
+        let own = |name: &str| own(node, name);
+        for (slot, name) in [
+            (&mut spec.gear, "gear"),
+            (&mut spec.ctrlrange, "ctrlrange"),
+            (&mut spec.ctrllimited, "ctrllimited"),
+            (&mut spec.forcerange, "forcerange"),
+            (&mut spec.forcelimited, "forcelimited"),
+            (&mut spec.damping, "damping"),
+            (&mut spec.armature, "armature"),
+        ] {
+            if let Some(a) = own(name) {
+                *slot = Some(a);
+            }
+        }
+        let ctx = &*self.ctx;
+        match tag {
+            "general" => {
+                if let Some(a) = own("gaintype") {
+                    match ctx.keyword(&a, &["fixed", "affine", "muscle", "dcmotor", "pid", "so3", "user"])? {
+                        0 => (spec.gain, spec.unsupported_gain) = (GainKind::Fixed, None),
+                        1 => (spec.gain, spec.unsupported_gain) = (GainKind::Affine, None),
+                        _ => spec.unsupported_gain = Some(a),
+                    }
+                }
+                if let Some(a) = own("biastype") {
+                    match ctx.keyword(&a, &["none", "affine", "muscle", "dcmotor", "so3", "user"])? {
+                        0 => (spec.bias, spec.unsupported_bias) = (BiasKind::None, None),
+                        1 => (spec.bias, spec.unsupported_bias) = (BiasKind::Affine, None),
+                        _ => spec.unsupported_bias = Some(a),
+                    }
+                }
+                if let Some(a) = own("dyntype") {
+                    let k = ctx.keyword(
+                        &a,
+                        &[
+                            "none",
+                            "integrator",
+                            "filter",
+                            "filterexact",
+                            "pid",
+                            "dcmotor",
+                            "muscle",
+                            "user",
+                        ],
+                    )?;
+                    spec.unsupported_dyn = (k != 0).then_some(a);
+                }
+                for (prm, name) in [(&mut spec.gainprm, "gainprm"), (&mut spec.biasprm, "biasprm")] {
+                    if let Some(a) = own(name) {
+                        for (p, v) in prm.iter_mut().zip(ctx.floats(&a, 0, NPRM)?) {
+                            *p = v;
+                        }
+                    }
+                }
+                if let Some(a) = own("inheritrange") {
+                    spec.inheritrange = ctx.float(&a)?;
+                }
+            }
+            "motor" => spec.set_control(ActuatorKind::Motor),
+            "position" => {
+                let kp = match own("kp") {
+                    Some(a) => ctx.float(&a)?,
+                    None => source.gainprm[0],
+                };
+                let kv = own("kv");
+                let dampratio = own("dampratio");
+                if let (Some(_), Some(d)) = (kv, dampratio) {
+                    return Err(ctx.bad(&d, "kv and dampratio cannot both be defined"));
+                }
+                let mut b2 = source.biasprm[2];
+                if let Some(a) = kv {
+                    let v = ctx.float(&a)?;
+                    if v < 0.0 {
+                        return Err(ctx.bad(&a, "kv cannot be negative"));
+                    }
+                    b2 = -v;
+                }
+                if let Some(a) = dampratio {
+                    let v = ctx.float(&a)?;
+                    if v < 0.0 {
+                        return Err(ctx.bad(&a, "dampratio cannot be negative"));
+                    }
+                    b2 = v;
+                }
+                let mut filter = None;
+                if let Some(a) = own("timeconst") {
+                    let v = ctx.float(&a)?;
+                    if v < 0.0 {
+                        return Err(ctx.bad(&a, "timeconst cannot be negative"));
+                    }
+                    filter = (v != 0.0).then_some(a);
+                }
+                let inheritrange = match own("inheritrange") {
+                    Some(a) => ctx.float(&a)?,
+                    None => source.inheritrange,
+                };
+                if inheritrange > 0.0
+                    && let Some(a) = own("ctrlrange")
+                {
+                    return Err(ctx.bad(&a, "ctrlrange and inheritrange cannot both be defined"));
+                }
+                if kp < 0.0
+                    && let Some(a) = own("kp")
+                {
+                    self.ctx
+                        .warn(a.pos, "negative kp: the servo pushes away from its setpoint");
+                }
+                spec.set_control(ActuatorKind::Position);
+                spec.gainprm[0] = kp;
+                spec.biasprm[1] = -kp;
+                spec.biasprm[2] = b2;
+                spec.bias = BiasKind::Affine;
+                spec.inheritrange = inheritrange;
+                spec.unsupported_dyn = filter;
+            }
+            "velocity" => {
+                let kv = match own("kv") {
+                    Some(a) => ctx.float(&a)?,
+                    None => source.gainprm[0],
+                };
+                if kv < 0.0
+                    && let Some(a) = own("kv")
+                {
+                    self.ctx.warn(a.pos, "negative kv: the velocity servo is unstable");
+                }
+                spec.set_control(ActuatorKind::Velocity);
+                spec.gainprm[0] = kv;
+                spec.biasprm[2] = -kv;
+                spec.bias = BiasKind::Affine;
+            }
+            _ => {
+                spec.set_control(ActuatorKind::General);
+                spec.unsupported_element = Some(node);
+            }
+        }
+        Ok(spec)
+    }
+
+    /// Actuator limits (`ctrllimited`/`forcelimited` with their ranges): as MuJoCo, a limited range needs
+    /// lower < upper, and "auto" with compiler autolimits means limited exactly when lower < upper.
+    fn actuator_limits(
+        &self,
+        node: Node<'a>,
+        flag: Option<AttrVal<'a>>,
+        range: Option<AttrVal<'a>>,
+        what: &str,
+    ) -> Result<Option<(f64, f64)>, MjcfError> {
+        let r = match range {
+            Some(a) => {
+                let v = self.ctx.floats(&a, 2, 2)?;
+                Some((v[0], v[1]))
+            }
+            None => None,
+        };
+        let limited = match flag {
+            Some(a) => self.ctx.tristate(&a)?,
+            None => None,
+        };
+        match limited {
+            Some(false) => Ok(None),
+            Some(true) => match (r, range) {
+                (Some((lo, hi)), _) if lo < hi => Ok(Some((lo, hi))),
+                (Some((lo, hi)), Some(a)) => Err(self.ctx.bad(
+                    &a,
+                    format!("a limited {what} range needs lower < upper, got [{lo}, {hi}]"),
+                )),
+                _ => Err(self
+                    .ctx
+                    .invalid_node(node, format!("{what}limited is true but there is no '{what}range'"))),
+            },
+            None if self.comp.autolimits => Ok(r.filter(|(lo, hi)| lo < hi)),
+            None => match range {
+                Some(a) => Err(self.ctx.bad(
+                    &a,
+                    format!("a range is given but '{what}limited' is not, and compiler autolimits is false"),
+                )),
+                None => Ok(None),
+            },
+        }
+    }
+
     fn actuators(&mut self, n: Node<'a>, out: &mut Vec<Actuator>) -> Result<(), MjcfError> {
         for ch in elements(n) {
             let tag = ch.tag_name().name();
-            if tag != "motor" {
-                if ACTUATOR_TAGS.contains(&tag) {
-                    let name = ch.attribute("name").map(|s| format!(" '{s}'")).unwrap_or_default();
-                    self.ctx.warn(
-                        ch.range().start,
-                        format!("actuator <{tag}>{name} is not supported (only <motor>), skipped"),
-                    );
-                } else {
-                    self.ctx.warn(
-                        ch.range().start,
-                        format!("unknown element <{tag}> in <actuator>, ignored"),
-                    );
-                }
+            if !ACTUATOR_TAGS.contains(&tag) {
+                self.ctx.warn(
+                    ch.range().start,
+                    format!("unknown element <{tag}> in <actuator>, ignored"),
+                );
                 continue;
             }
-            check_attrs(self.ctx, ch, "motor");
-            let e = Elem::new(ch, "actuator", self.class_of(ch, None)?);
-            for t in [
-                "tendon",
-                "site",
-                "body",
-                "jointinparent",
-                "cranksite",
-                "slidersite",
-                "refsite",
-            ] {
-                if let Some(a) = e.own(t) {
-                    return Err(self.ctx.unsupported(
-                        a.pos,
-                        "motor",
-                        Some(t),
-                        "only joint transmissions are supported",
-                    ));
-                }
+            if !matches!(tag, "motor" | "position" | "velocity" | "general") {
+                return Err(self.ctx.unsupported_node(
+                    ch,
+                    format!(
+                        "actuator <{tag}> (this engine has motor, position, velocity and general actuators without \
+                         internal dynamics)"
+                    ),
+                ));
             }
-            let Some(ja) = e.own("joint") else {
-                return Err(self.ctx.invalid_node(ch, "a motor needs a 'joint'"));
-            };
-            let joint = self
-                .joints
-                .iter()
-                .position(|j| j.name == ja.value)
-                .ok_or_else(|| self.ctx.bad(&ja, format!("unknown joint '{}'", ja.value)))?;
-            let name = self.unique("actuator", e.own("name"))?;
-            let gear = match e.get("gear") {
-                Some(a) => {
-                    let g = self.ctx.floats(&a, 1, 6)?;
-                    if g.iter().skip(1).any(|x| *x != 0.0) {
-                        self.ctx.warn(
-                            a.pos,
-                            "gear components after the first only apply to ball/free joints, ignored",
-                        );
-                    }
-                    g[0]
-                }
-                None => 1.0,
-            };
-            let cr = e.get("ctrlrange");
-            let ctrl_limited = self.limited(&e, "ctrllimited", cr)?;
-            let ctrlrange = match (ctrl_limited, cr) {
-                (false, _) => None,
-                (true, Some(a)) => {
-                    let (lo, hi) = self.range(&a)?;
-                    if lo >= hi {
-                        return Err(self.ctx.bad(&a, "a limited control range needs lower < upper"));
-                    }
-                    Some((lo, hi))
-                }
-                (true, None) => {
-                    return Err(self
-                        .ctx
-                        .invalid_node(ch, "ctrllimited is true but there is no 'ctrlrange'"));
-                }
-            };
-            let fr = e.get("forcerange");
-            if self.limited(&e, "forcelimited", fr)? {
-                let at = fr.map_or(ch.range().start, |a| a.pos);
-                self.ctx
-                    .warn(at, "motor force limits are not supported by this engine, ignored");
-            }
-            out.push(Actuator {
-                name,
-                joint,
-                gear,
-                ctrlrange,
-            });
+            check_attrs(self.ctx, ch, tag);
+            let class = self.class_of(ch, None)?;
+            let class_name = class.map_or("main", |c| c.name);
+            let base = self.act_specs.get(class_name).cloned().unwrap_or_else(ActSpec::fresh);
+            let parent = class.and_then(|c| c.parent);
+            let source = self.param_source(tag, &base, parent);
+            let spec = self.apply_actuator(base, &source, ch)?;
+            out.push(self.compile_actuator(ch, spec)?);
         }
         Ok(())
+    }
+
+    /// The compiled actuator of a resolved spec: refusals, transmission, gear, limits, inheritrange.
+    fn compile_actuator(&mut self, ch: Node<'a>, spec: ActSpec<'a>) -> Result<Actuator, MjcfError> {
+        let tag = ch.tag_name().name();
+        if let Some(node) = spec.unsupported_element {
+            return Err(self.ctx.unsupported_node(
+                node,
+                format!(
+                    "actuator default <{}> (its control model is not simulated by this engine)",
+                    node.tag_name().name()
+                ),
+            ));
+        }
+        for (a, what) in [
+            (
+                spec.unsupported_dyn,
+                "actuator dynamics (dyntype other than none, or a position timeconst)",
+            ),
+            (spec.unsupported_gain, "this gaintype (only fixed and affine)"),
+            (spec.unsupported_bias, "this biastype (only none and affine)"),
+        ] {
+            if let Some(a) = a {
+                return Err(self.ctx.unsupported(a.pos, a.element, Some(a.name), what));
+            }
+        }
+        for t in ["site", "body", "jointinparent", "cranksite", "slidersite", "refsite"] {
+            if let Some(a) = own(ch, t) {
+                return Err(self.ctx.unsupported(
+                    a.pos,
+                    tag,
+                    Some(t),
+                    "only joint transmissions are supported (tendon ones once tendons are loaded)",
+                ));
+            }
+        }
+        if let Some(a) = own(ch, "tendon") {
+            return Err(self.ctx.unsupported(
+                a.pos,
+                tag,
+                Some("tendon"),
+                "tendon transmissions (tendons are not loaded by this engine yet)",
+            ));
+        }
+        let Some(ja) = own(ch, "joint") else {
+            return Err(self.ctx.invalid_node(ch, format!("a {tag} actuator needs a 'joint'")));
+        };
+        let joint = self
+            .joints
+            .iter()
+            .position(|j| j.name == ja.value)
+            .ok_or_else(|| self.ctx.bad(&ja, format!("unknown joint '{}'", ja.value)))?;
+        let name = self.unique("actuator", own(ch, "name"))?;
+        let gear = match spec.gear {
+            Some(a) => {
+                let g = self.ctx.floats(&a, 1, 6)?;
+                if g.iter().skip(1).any(|x| *x != 0.0) {
+                    self.ctx.warn(
+                        a.pos,
+                        "gear components after the first only apply to ball/free joints, ignored",
+                    );
+                }
+                g[0]
+            }
+            None => 1.0,
+        };
+        if let Some(a) = spec.damping
+            && self.ctx.floats(&a, 1, 3)?.iter().any(|x| *x != 0.0)
+        {
+            return Err(self
+                .ctx
+                .unsupported(a.pos, a.element, Some("damping"), "actuator damping"));
+        }
+        if let Some(a) = spec.armature
+            && self.ctx.float(&a)? != 0.0
+        {
+            return Err(self
+                .ctx
+                .unsupported(a.pos, a.element, Some("armature"), "actuator armature"));
+        }
+        // inheritrange: a position servo's ctrlrange from its joint's range (MuJoCo's `position/@inheritrange`)
+        let servo =
+            spec.gain == GainKind::Fixed && spec.bias == BiasKind::Affine && spec.gainprm[0] == -spec.biasprm[1];
+        let ctrlrange = if spec.inheritrange > 0.0 && servo {
+            let Some((lo, hi)) = self.joints[joint].range else {
+                return Err(self.ctx.bad(
+                    &ja,
+                    format!("inheritrange is used but joint '{}' has no range", ja.value),
+                ));
+            };
+            let (mid, half) = ((lo + hi) / 2.0, spec.inheritrange * (hi - lo) / 2.0);
+            Some((mid - half, mid + half))
+        } else {
+            self.actuator_limits(ch, spec.ctrllimited, spec.ctrlrange, "ctrl")?
+        };
+        let forcerange = self.actuator_limits(ch, spec.forcelimited, spec.forcerange, "force")?;
+        let mut gainprm = spec.gainprm;
+        if spec.kind == ActuatorKind::Motor {
+            gainprm = [0.0; NPRM];
+            gainprm[0] = 1.0;
+        }
+        Ok(Actuator {
+            name,
+            joint,
+            gear,
+            ctrlrange,
+            kind: spec.kind,
+            transmission: Transmission::Joint(joint),
+            gain: spec.gain,
+            gainprm,
+            bias: spec.bias,
+            biasprm: spec.biasprm,
+            forcerange,
+        })
+    }
+
+    /// A joint's `actuatorfrcrange` / `actuatorfrclimited` (MuJoCo's `jnt_actfrcrange`, `jnt_actfrclimited`).
+    fn joint_actfrcrange(&self, e: &Elem<'a, '_>) -> Result<Option<(f64, f64)>, MjcfError> {
+        let range_attr = e.get("actuatorfrcrange");
+        if !self.limited(e, "actuatorfrclimited", range_attr)? {
+            return Ok(None);
+        }
+        match range_attr {
+            Some(a) => {
+                let (lo, hi) = self.range(&a)?;
+                Ok(Some((lo, hi)))
+            }
+            None => Err(self
+                .ctx
+                .invalid_node(e.node, "actuatorfrclimited is true but there is no 'actuatorfrcrange'")),
+        }
     }
 }

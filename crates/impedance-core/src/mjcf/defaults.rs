@@ -21,14 +21,17 @@ pub(crate) const ACTUATOR_TAGS: [&str; 10] = [
     "adhesion",
     "plugin",
 ];
-/// Actuator attributes shared through defaults with `<motor>`.
-const ACTUATOR_SHARED: [&str; 5] = ["gear", "ctrlrange", "ctrllimited", "forcerange", "forcelimited"];
 
 /// The merged attributes of one class: (element kind, attribute) → value.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ClassDef<'a> {
     pub name: &'a str,
     attrs: HashMap<(&'static str, &'a str), AttrVal<'a>>,
+    /// The class this one is nested in (`None` for a top-level class).
+    pub parent: Option<&'a str>,
+    /// This class's own actuator elements, in document order: as in MuJoCo, each one edits the class's single
+    /// actuator default, which starts as the parent's (see `compile::ActSpec`).
+    pub actuator_nodes: Vec<Node<'a>>,
 }
 
 impl<'a> ClassDef<'a> {
@@ -45,6 +48,14 @@ pub(crate) struct Defaults<'a> {
 impl<'a> Defaults<'a> {
     pub fn main(&self) -> Option<&ClassDef<'a>> {
         self.classes.get("main")
+    }
+    /// Names of all classes.
+    pub fn names(&self) -> impl Iterator<Item = &'a str> + '_ {
+        self.classes.keys().copied()
+    }
+    /// The class called `name`.
+    pub fn by_name(&self, name: &str) -> Option<&ClassDef<'a>> {
+        self.classes.get(name)
     }
     /// The class named by attribute `a` (`class` or `childclass`), or an error naming it.
     pub fn class(&self, ctx: &Ctx<'a>, a: &AttrVal<'a>) -> Result<&ClassDef<'a>, MjcfError> {
@@ -65,7 +76,7 @@ impl<'a> Defaults<'a> {
                 "main",
                 ClassDef {
                     name: "main",
-                    attrs: HashMap::new(),
+                    ..Default::default()
                 },
             );
         }
@@ -104,6 +115,8 @@ impl<'a> Defaults<'a> {
         }
         let mut def = parent.cloned().unwrap_or_default();
         def.name = name;
+        def.parent = parent.map(|p| p.name);
+        def.actuator_nodes.clear();
         let mut nested = Vec::new();
         for child in node.children().filter(|n| n.is_element()) {
             let tag = child.tag_name().name();
@@ -132,14 +145,8 @@ impl<'a> Defaults<'a> {
                     }
                 }
                 t if ACTUATOR_TAGS.contains(&t) => {
-                    if t == "motor" {
-                        check_attrs(ctx, child, "motor");
-                    }
-                    for a in child.attributes().filter(|a| ACTUATOR_SHARED.contains(&a.name())) {
-                        let mut v = AttrVal::of(child, a);
-                        v.class = Some(name);
-                        def.attrs.insert(("actuator", a.name()), v);
-                    }
+                    check_attrs(ctx, child, t);
+                    def.actuator_nodes.push(child);
                 }
                 // Rendering-only or belonging to features that are rejected where they are used.
                 "camera" | "light" | "pair" | "equality" | "tendon" | "texture" => {}

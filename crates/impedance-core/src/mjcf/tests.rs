@@ -395,7 +395,7 @@ fn mesh_dir_and_assets() {
 #[test]
 fn options_and_warnings() {
     let l = load_str(
-        r#"<mujoco><option timestep="0.005" gravity="0 0 -1" integrator="implicitfast"><flag limit="disable"/></option>
+        r#"<mujoco><option timestep="0.005" gravity="0 0 -1" integrator="implicit"><flag limit="disable"/></option>
         <worldbody><body><geom size="0.1" foo="1"/><joint/></body><light/></worldbody><sensor><jointpos joint="x"/></sensor></mujoco>"#,
         "w.xml",
         Path::new("."),
@@ -406,10 +406,11 @@ fn options_and_warnings() {
     assert_eq!(o.timestep_s, 0.005);
     assert_eq!(o.gravity_m_per_s2, Vector3::new(0.0, 0.0, -1.0));
     assert!(!o.limit_enabled && o.contact_enabled);
+    assert_eq!(o.integrator, crate::model::Integrator::ImplicitFast);
     let text: Vec<String> = l.warnings.iter().map(|w| w.to_string()).collect();
     assert!(
         text.iter()
-            .any(|w| w.starts_with("w.xml:1:") && w.contains("implicitfast")),
+            .any(|w| w.starts_with("w.xml:1:") && w.contains("'implicit'") && w.contains("using implicitfast")),
         "{text:?}"
     );
     assert!(

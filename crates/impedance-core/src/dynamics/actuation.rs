@@ -1,0 +1,158 @@
+//! Actuators and gravity compensation (MuJoCo's `mj_transmission`, `mj_fwdActuation` in `engine_forward.c` /
+//! `engine_core_smooth.c`, `mj_gravcomp` in `engine_passive.c`), and the actuator part of the velocity derivative
+//! the implicit integrator uses (`mjd_actuator_vel` in `engine_derivative.c`).
+//!
+//! Transmissions: a joint transmission has length gear·q and the constant moment row gear·e_dof, so no moment
+//! matrix is stored. A tendon transmission (not produced by the loader yet) would have length gear·ten_length and
+//! moment row gear·ten_moment: the three places marked `TENDON:` below are where that row goes.
+
+use super::Data;
+use crate::Model;
+use crate::model::{Actuator, BiasKind, GainKind, Transmission};
+
+/// Actuator lengths (MuJoCo's `mj_transmission`): gear · q for a joint transmission. Position stage.
+pub fn actuator_lengths(model: &Model, data: &mut Data) {
+    for (a, act) in model.actuators.iter().enumerate() {
+        data.actuator_length[a] = match act.transmission {
+            Transmission::Joint(j) => act.gear * data.qpos[model.joints[j].qpos_adr],
+            // TENDON: act.gear * data.ten_length[t]
+            Transmission::Tendon(_) => 0.0,
+        };
+    }
+}
+
+/// Actuator velocities (MuJoCo's `mj_fwdVelocity`): moment · q̇ = gear · q̇ for a joint transmission. Velocity
+/// stage.
+pub fn actuator_velocities(model: &Model, data: &mut Data) {
+    for (a, act) in model.actuators.iter().enumerate() {
+        data.actuator_velocity[a] = match act.transmission {
+            Transmission::Joint(j) => act.gear * data.qvel[model.joints[j].dof],
+            // TENDON: act.gear * data.ten_velocity[t]
+            Transmission::Tendon(_) => 0.0,
+        };
+    }
+}
+
+/// The control an actuator acts on: `ctrl` clamped to `ctrlrange` when limited (MuJoCo's `clampctrl`).
+#[inline]
+pub fn clamped_ctrl(act: &Actuator, ctrl: f64) -> f64 {
+    match act.ctrlrange {
+        Some((lo, hi)) => ctrl.clamp(lo, hi),
+        None => ctrl,
+    }
+}
+
+/// Scalar actuator force (MuJoCo's `mj_fwdActuation`, "Actuation model" in the docs): gain · u + bias with
+/// gain = gainprm[0] (+ gainprm[1]·length + gainprm[2]·velocity when affine), bias = biasprm[0] +
+/// biasprm[1]·length + biasprm[2]·velocity when affine, u the clamped control; clamped to `forcerange` when
+/// limited.
+#[inline]
+pub fn actuator_force(act: &Actuator, ctrl: f64, length: f64, velocity: f64) -> f64 {
+    let u = clamped_ctrl(act, ctrl);
+    let (g, b) = (&act.gainprm, &act.biasprm);
+    let gain = match act.gain {
+        GainKind::Fixed => g[0],
+        GainKind::Affine => g[0] + g[1] * length + g[2] * velocity,
+    };
+    let bias = match act.bias {
+        BiasKind::None => 0.0,
+        BiasKind::Affine => b[0] + b[1] * length + b[2] * velocity,
+    };
+    let force = gain * u + bias;
+    match act.forcerange {
+        Some((lo, hi)) => force.clamp(lo, hi),
+        None => force,
+    }
+}
+
+/// Actuation stage (MuJoCo's `mj_fwdActuation`): actuator forces, qfrc_actuator = momentᵀ · force, plus the
+/// gravity compensation of joints with `actuatorgravcomp`, then each joint's total clamped to its
+/// `actuatorfrcrange`.
+pub fn actuation(model: &Model, data: &mut Data) {
+    data.qfrc_actuator.fill(0.0);
+    for (a, act) in model.actuators.iter().enumerate() {
+        let f = actuator_force(act, data.ctrl[a], data.actuator_length[a], data.actuator_velocity[a]);
+        data.actuator_force[a] = f;
+        match act.transmission {
+            Transmission::Joint(j) => data.qfrc_actuator[model.joints[j].dof] += act.gear * f,
+            // TENDON: for each (dof k, ten_moment m) of tendon t: qfrc_actuator[k] += act.gear * m * f
+            Transmission::Tendon(_) => {}
+        }
+    }
+    if data.has_actgravcomp {
+        for jnt in model.joints.iter().filter(|j| j.actgravcomp) {
+            data.qfrc_actuator[jnt.dof] += data.qfrc_gravcomp[jnt.dof];
+        }
+    }
+    for jnt in &model.joints {
+        if let Some((lo, hi)) = jnt.actfrcrange {
+            data.qfrc_actuator[jnt.dof] = data.qfrc_actuator[jnt.dof].clamp(lo, hi);
+        }
+    }
+}
+
+/// Gravity compensation (MuJoCo's `mj_gravcomp`, `engine_passive.c`): qfrc_gravcomp = Σ_b J_b(xipos_b)ᵀ
+/// (−gravcomp_b · m_b · g) over the bodies with gravcomp, each body's own mass at its own centre of mass; added
+/// to `qfrc_passive` except on joints with `actuatorgravcomp` (those go to `qfrc_actuator` in [`actuation`]).
+/// Velocity stage, after the joint springs and dampers.
+pub fn gravcomp_forces(model: &Model, data: &mut Data) {
+    if data.gravcomp_bodies.is_empty() {
+        return;
+    }
+    data.qfrc_gravcomp.fill(0.0);
+    let g = model.opt.gravity_m_per_s2;
+    if g == nalgebra::Vector3::zeros() {
+        return;
+    }
+    for &b in &data.gravcomp_bodies {
+        let body = &model.bodies[b];
+        let force_world = -g * (body.gravcomp * body.inertial.mass_kg);
+        let Some(last) = data.body_last_dof[b] else { continue };
+        let point = data.xipos[b];
+        for &i in data.paths.path(last) {
+            data.qfrc_gravcomp[i] += data.cdof[i].point_velocity(&point).dot(&force_world);
+        }
+    }
+    for jnt in &model.joints {
+        if !jnt.actgravcomp {
+            data.qfrc_passive[jnt.dof] += data.qfrc_gravcomp[jnt.dof];
+        }
+    }
+}
+
+/// Diagonal of −∂(qfrc_passive + qfrc_actuator)/∂q̇ per DoF, MuJoCo's −qDeriv of `implicitfast`
+/// (`mjd_passive_vel` + `mjd_actuator_vel`): joint damping plus, per actuator, −gear² · (biasprm[2] +
+/// gainprm[2] · u) of its affine terms (u the clamped control). As MuJoCo 4.0, an actuator whose force is clamped
+/// by its `forcerange`, or whose joint's total is clamped by `actuatorfrcrange`, contributes nothing. A joint
+/// transmission's moment row has one entry, so the derivative is diagonal and keeps M's sparsity.
+/// TENDON: a tendon transmission adds −gear² · d · ten_momentᵀ ten_moment, dense over the tendon's DoFs: it keeps
+/// M's sparsity only when those DoFs lie on one path to the root; otherwise the factor needs fill-in.
+pub fn damping_derivative(model: &Model, data: &Data, out: &mut [f64]) {
+    out[..model.nv].copy_from_slice(&data.dof_damping);
+    for (a, act) in model.actuators.iter().enumerate() {
+        if let Some((lo, hi)) = act.forcerange {
+            let f = data.actuator_force[a];
+            if f <= lo || f >= hi {
+                continue;
+            }
+        }
+        let Transmission::Joint(j) = act.transmission else {
+            continue;
+        };
+        let jnt = &model.joints[j];
+        if let Some((lo, hi)) = jnt.actfrcrange {
+            let f = data.qfrc_actuator[jnt.dof];
+            if f <= lo || f >= hi {
+                continue;
+            }
+        }
+        let mut dforce_dvel = 0.0;
+        if act.bias == BiasKind::Affine {
+            dforce_dvel += act.biasprm[2];
+        }
+        if act.gain == GainKind::Affine {
+            dforce_dvel += act.gainprm[2] * clamped_ctrl(act, data.ctrl[a]);
+        }
+        out[jnt.dof] -= act.gear * act.gear * dforce_dvel;
+    }
+}
