@@ -369,7 +369,97 @@ case!(
     9,
     Some("motor"),
     Some("ctrlrange"),
-    "above upper bound"
+    "a limited ctrl range needs lower < upper, got [1, -1]"
+);
+case!(
+    bad_gaintype,
+    "bad_gaintype.xml",
+    "Invalid",
+    9,
+    Some("general"),
+    Some("gaintype"),
+    "'spring' is not one of fixed, affine"
+);
+case!(
+    actuator_dyntype,
+    "actuator_dyntype.xml",
+    "Unsupported",
+    9,
+    Some("general"),
+    Some("dyntype"),
+    "actuator dynamics"
+);
+case!(
+    default_actuator_dyntype,
+    "default_actuator_dyntype.xml",
+    "Unsupported",
+    3,
+    Some("general"),
+    Some("dyntype"),
+    "actuator dynamics"
+);
+case!(
+    actuator_muscle_gain,
+    "actuator_muscle_gain.xml",
+    "Unsupported",
+    9,
+    Some("general"),
+    Some("gaintype"),
+    "only fixed and affine"
+);
+case!(
+    biasprm_count,
+    "biasprm_count.xml",
+    "Invalid",
+    9,
+    Some("general"),
+    Some("biasprm"),
+    "expected 0 to 10 numbers"
+);
+case!(
+    negative_kv,
+    "negative_kv.xml",
+    "Invalid",
+    9,
+    Some("position"),
+    Some("kv"),
+    "kv cannot be negative"
+);
+case!(
+    kv_and_dampratio,
+    "kv_and_dampratio.xml",
+    "Invalid",
+    9,
+    Some("position"),
+    Some("dampratio"),
+    "kv and dampratio cannot both be defined"
+);
+case!(
+    tendon_transmission,
+    "tendon_transmission.xml",
+    "Unsupported",
+    9,
+    Some("motor"),
+    Some("tendon"),
+    "tendon transmissions"
+);
+case!(
+    muscle_actuator,
+    "muscle_actuator.xml",
+    "Unsupported",
+    9,
+    Some("muscle"),
+    N,
+    "actuator <muscle>"
+);
+case!(
+    inheritrange_unlimited,
+    "inheritrange_unlimited.xml",
+    "Invalid",
+    9,
+    Some("position"),
+    Some("joint"),
+    "inheritrange is used but joint 'j' has no range"
 );
 case!(
     joint_in_worldbody,
@@ -524,5 +614,5 @@ fn whole_corpus_errors_without_panic() {
             Err(_) => panic!("{name} panicked"),
         }
     }
-    assert!(n >= 52, "corpus has {n} files");
+    assert!(n >= 62, "corpus has {n} files");
 }

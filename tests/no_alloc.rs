@@ -1,5 +1,6 @@
 //! Stepping allocates nothing: after `Engine::new`, `step1`/`step2` (Euler, with joint limits active and implicit
-//! damping), RK4 steps, Jacobians and J̇q̇ make no heap allocation (counted by a global allocator, per thread: the
+//! damping), RK4 and implicitfast steps, servo actuators with force ranges and gravity compensation, Jacobians and
+//! J̇q̇ make no heap allocation (counted by a global allocator, per thread: the
 //! test harness's own threads may allocate meanwhile, and the engine runs on the calling thread only).
 
 use impedance_lab::dynamics::{self, Engine};
@@ -57,7 +58,7 @@ fn steps_do_not_allocate() {
     for j in model.joints.iter_mut() {
         j.damping = 0.1;
     }
-    for integrator in [Integrator::Euler, Integrator::Rk4] {
+    for integrator in [Integrator::Euler, Integrator::Rk4, Integrator::ImplicitFast] {
         model.opt.integrator = integrator;
         let mut engine = Engine::new(model.clone());
         // push every arm joint hard so several limits are active
@@ -79,6 +80,29 @@ fn steps_do_not_allocate() {
             rows >= 3,
             "{integrator:?}: the run should press several limits, saw {rows} rows"
         );
+        assert_eq!(n, 0, "{integrator:?}: {n} heap allocations in 2000 steps");
+    }
+}
+
+/// The actuator test arm (position, velocity, general affine servos, force ranges, gravcomp, actuatorgravcomp) with
+/// each integrator.
+#[test]
+fn servo_steps_do_not_allocate() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/actuators_arm.xml");
+    let mut model = load_file(&path, &LoadOptions::default()).expect("arm loads").model;
+    assert!(model.bodies.iter().any(|b| b.gravcomp != 0.0));
+    for integrator in [Integrator::Euler, Integrator::Rk4, Integrator::ImplicitFast] {
+        model.opt.integrator = integrator;
+        let mut engine = Engine::new(model.clone());
+        let ctrl: Vec<f64> = (0..model.nu()).map(|a| 0.7 * (a as f64 + 1.0).sin()).collect();
+        let n = allocations_during(|| {
+            for _ in 0..2000 {
+                engine.step1();
+                engine.set_ctrl(&ctrl);
+                engine.step2();
+            }
+        });
+        assert!(engine.data.actuator_force.iter().any(|f| *f != 0.0));
         assert_eq!(n, 0, "{integrator:?}: {n} heap allocations in 2000 steps");
     }
 }

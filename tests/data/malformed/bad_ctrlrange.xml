@@ -6,6 +6,6 @@
     </body>
   </worldbody>
   <actuator>
-    <motor joint="j" ctrlrange="1 -1"/>
+    <motor joint="j" ctrlrange="1 -1" ctrllimited="true"/>
   </actuator>
 </mujoco>

@@ -1,0 +1,11 @@
+<mujoco model="bad">
+  <worldbody>
+    <body name="b">
+      <joint name="j"/>
+      <geom size="0.1"/>
+    </body>
+  </worldbody>
+  <actuator>
+    <general joint="j" dyntype="filter"/>
+  </actuator>
+</mujoco>
