@@ -551,9 +551,19 @@ fn describe(m: &Model) -> String {
             Some((lo, hi)) => format!("ctrlrange [{lo}, {hi}]"),
             None => "unlimited".into(),
         };
+        let kind = match a.kind {
+            impedance_lab::model::ActuatorKind::Motor => "motor",
+            impedance_lab::model::ActuatorKind::Position => "position",
+            impedance_lab::model::ActuatorKind::Velocity => "velocity",
+            impedance_lab::model::ActuatorKind::General => "general",
+        };
+        let force = match a.forcerange {
+            Some((lo, hi)) => format!(" forcerange [{lo}, {hi}]"),
+            None => String::new(),
+        };
         let _ = writeln!(
             s,
-            "  {:<28} motor on {:<24} gear {} {range}",
+            "  {:<28} {kind:<8} on {:<24} gear {} {range}{force}",
             a.name, m.joints[a.joint].name, a.gear
         );
     }

@@ -5,7 +5,10 @@
 //! - [`jacobian_site`], [`jacobian_body`], [`site_jacdot_qdot`] (jacobian.rs).
 //! - [`crba`] (crba.rs): mass matrix. [`rnea`] (rnea.rs): inverse dynamics and bias forces.
 //! - [`factor_ltdl`] / [`solve_ltdl`] (factor.rs): sparse factorisation along the tree.
-//! - constraint.rs: MuJoCo's soft joint limits. integrate.rs: Euler and RK4. forward.rs: the staged step.
+//! - [`actuation`] (actuation.rs): actuator lengths, velocities and forces (motor, servo gain/bias), their
+//!   generalised forces with the joint force ranges, gravity compensation, and the actuator velocity derivative.
+//! - constraint.rs: MuJoCo's soft joint limits. integrate.rs: Euler, implicitfast and RK4. forward.rs: the staged
+//!   step.
 
 pub mod actuation;
 mod constraint;

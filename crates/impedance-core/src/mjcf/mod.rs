@@ -10,19 +10,30 @@
 //! - `<compiler>`: angle (default degree), meshdir/assetdir, eulerseq, autolimits, inertiafromgeom,
 //!   inertiagrouprange, boundmass, boundinertia, balanceinertia, settotalmass, discardvisual, strippath;
 //!   fusestatic="true" warns (bodies are kept); texture/mesh-processing settings are ignored silently.
-//! - `<option>`: timestep, gravity, integrator (Euler, RK4; implicit/implicitfast load as Euler with a warning),
-//!   flags contact/limit/gravity; any other option attribute or non-default flag warns.
+//! - `<option>`: timestep, gravity, integrator (Euler, RK4, implicitfast; implicit loads as implicitfast with a
+//!   warning), flags contact/limit/gravity; any other option attribute or non-default flag warns.
 //! - Bodies, inertials (diaginertia / fullinertia), hinge and slide joints, primitive and mesh geoms, sites,
-//!   meshes (files are not read), materials, default classes with class/childclass, `<motor>` actuators.
-//! - Other actuator types (`general`, `position`, ...) are skipped with a warning so the tree still loads.
+//!   meshes (files are not read), materials, default classes with class/childclass; body `gravcomp`, joint
+//!   `actuatorfrcrange`/`actuatorfrclimited`/`actuatorgravcomp`.
+//! - Actuators: `motor`, `position` (kp, kv, dampratio resolved at load from the reflected inertia at qpos0,
+//!   inheritrange), `velocity` (kv) and `general` (gaintype/biastype fixed/none or affine, gainprm/biasprm up to
+//!   10 numbers, dyntype none, inheritrange), with gear (first component), ctrlrange/ctrllimited and
+//!   forcerange/forcelimited (autolimits: limited when lower < upper). Defaults as MuJoCo 4.0: each class holds one
+//!   actuator default edited by its actuator elements in order; a shortcut takes kp/kv/... from the nearest class
+//!   up the hierarchy whose default was written with the same shortcut or `general`, mechanical attributes from
+//!   any. Only joint transmissions.
 //! - Errors ([`MjcfError::Unsupported`]): ball/free joints, `freejoint`, tendons, equality constraints,
 //!   `include`, `frame`/`composite`/`replicate`/`attach` in bodies, hfield/sdf geoms, mesh fitting, non-joint
-//!   motor transmissions.
+//!   actuator transmissions (tendon ones included, until tendons are loaded), actuator dynamics (dyntype other
+//!   than none, a position `timeconst`), gain/bias types other than fixed/affine/none, the other actuator elements
+//!   (`intvelocity`, `damper`, `cylinder`, `muscle`, `adhesion`, ...), actuator `damping`/`armature`.
 //! - Invalid ([`MjcfError::Invalid`], at a [`Location`]): non-finite or malformed numbers, wrong component
 //!   counts, unknown mesh/material/class/joint names, duplicate names, negative masses/inertias, lower > upper
 //!   ranges, zero axes/quaternions, inertias violating A + B >= C, and (as MuJoCo) moving bodies whose welded
-//!   subtree has no mass or rotational inertia.
-//! - Attributes that affect dynamics but are not modelled (`frictionloss`, `solreflimit`, motor `forcerange`,
+//!   subtree has no mass or rotational inertia; limited ctrl/force ranges with lower >= upper, negative position
+//!   kv/dampratio/timeconst, kv with dampratio, inheritrange on a joint without range. A negative kp or velocity
+//!   kv loads with a warning (MuJoCo accepts them).
+//! - Attributes that affect dynamics but are not modelled (`frictionloss`, `solreflimit`, actuator `delay`,
 //!   option `density`/`viscosity`, non-default flags...) are ignored with a warning; unknown elements and
 //!   attributes warn too. Mesh geoms add no mass when a body takes its inertia from geoms (mesh files are not
 //!   read; warned). Mesh geoms keep their authored pose (MuJoCo re-centres them at the mesh's inertial frame).
