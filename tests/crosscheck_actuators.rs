@@ -9,6 +9,7 @@
 use impedance_lab::Model;
 use impedance_lab::dynamics::Engine;
 use impedance_lab::mjcf::{LoadOptions, load_str};
+use impedance_lab::model::{BiasKind, GainKind};
 use impedance_lab::mujoco::MujocoSim;
 use impedance_lab::sim::Simulator;
 use std::path::{Path, PathBuf};
@@ -50,7 +51,12 @@ struct Pair {
 }
 
 fn load_pair(path: &Path, integrator: &str, timestep: Option<f64>) -> Pair {
-    let xml = variant(path, integrator, timestep);
+    load_edited_pair(path, integrator, timestep, |x| x)
+}
+
+/// As [`load_pair`], with the model text edited first.
+fn load_edited_pair(path: &Path, integrator: &str, timestep: Option<f64>, edit: fn(String) -> String) -> Pair {
+    let xml = edit(variant(path, integrator, timestep));
     let name = path.file_name().expect("file name").to_string_lossy().into_owned();
     let tmp = std::env::temp_dir().join(format!(
         "impedance-lab-actuators-{}-{integrator}-{name}",
@@ -104,15 +110,19 @@ fn random_state(model: &Model, rng: &mut fastrand::Rng) -> (Vec<f64>, Vec<f64>, 
 }
 
 /// Worst relative errors over 200 random states: (length, velocity, force, qfrc_actuator, qfrc_passive,
-/// qfrc_gravcomp).
-fn random_states(path: &Path) -> [f64; 6] {
+/// qfrc_gravcomp, q̇ after one implicitfast step).
+fn random_states(path: &Path) -> [f64; 7] {
+    random_edited_states(path, |x| x)
+}
+
+fn random_edited_states(path: &Path, edit: fn(String) -> String) -> [f64; 7] {
     let Pair {
         model,
         mut ours,
         mut theirs,
-    } = load_pair(path, "implicitfast", None);
+    } = load_edited_pair(path, "implicitfast", None, edit);
     let mut rng = fastrand::Rng::with_seed(11);
-    let mut worst = [0.0f64; 6];
+    let mut worst = [0.0f64; 7];
     let mut clamped_forces = 0;
     for _ in 0..200 {
         let (qpos, qvel, ctrl) = random_state(&model, &mut rng);
@@ -132,6 +142,12 @@ fn random_states(path: &Path) -> [f64; 6] {
         for (w, e) in worst.iter_mut().zip(errs) {
             *w = w.max(e);
         }
+        // one implicitfast step from here: the actuator velocity derivative, saturated actuators left out
+        for sim in [&mut ours as &mut dyn Simulator, &mut theirs] {
+            sim.step();
+        }
+        worst[6] = worst[6].max(rel_err(ours.qvel(), theirs.qvel()));
+        let d = &ours.data;
         clamped_forces += model
             .actuators
             .iter()
@@ -141,14 +157,16 @@ fn random_states(path: &Path) -> [f64; 6] {
     }
     println!(
         "{}: worst relative error over 200 states: length {:.1e}, velocity {:.1e}, force {:.1e}, qfrc_actuator \
-         {:.1e}, qfrc_passive {:.1e}, qfrc_gravcomp {:.1e}; {clamped_forces} forces clamped",
+         {:.1e}, qfrc_passive {:.1e}, qfrc_gravcomp {:.1e}, qvel after a step {:.1e}; {clamped_forces} forces \
+         clamped",
         path.display(),
         worst[0],
         worst[1],
         worst[2],
         worst[3],
         worst[4],
-        worst[5]
+        worst[5],
+        worst[6]
     );
     for (w, what) in worst.iter().zip([
         "length",
@@ -277,6 +295,32 @@ fn iiwa14_random_states_match_mujoco() {
     random_states(&menagerie("kuka_iiwa_14/iiwa14.xml"));
 }
 
+/// The iiwa with gravity compensation on its links (as Menagerie's Panda has): 1 on links 1–4, 0.5 on 5–7 with
+/// link 6 compensated through its joint's actuator force.
+#[test]
+fn iiwa14_gravcomp_random_states_match_mujoco() {
+    let worst = random_edited_states(&menagerie("kuka_iiwa_14/iiwa14.xml"), |x| {
+        let mut x = x;
+        for (i, g) in [
+            (1, "1"),
+            (2, "1"),
+            (3, "1"),
+            (4, "1"),
+            (5, "0.5"),
+            (6, "0.5"),
+            (7, "0.5"),
+        ] {
+            let from = format!("<body name=\"link{i}\"");
+            assert!(x.contains(&from), "{from}");
+            x = x.replacen(&from, &format!("<body gravcomp=\"{g}\" name=\"link{i}\""), 1);
+        }
+        let j6 = "<joint name=\"joint6\"";
+        assert!(x.contains(j6));
+        x.replacen(j6, "<joint actuatorgravcomp=\"true\" name=\"joint6\"", 1)
+    });
+    assert!(worst[5] <= 1e-10);
+}
+
 #[test]
 fn gen3_random_states_match_mujoco() {
     random_states(&menagerie("kinova_gen3/gen3.xml"));
@@ -336,4 +380,128 @@ fn arm_compiled_parameters_match_mujoco() {
     let (lo, hi) = p2.ctrlrange.expect("inherited range");
     assert!((lo + 1.8).abs() < 1e-15 && (hi - 1.8).abs() < 1e-15, "{lo} {hi}");
     assert_eq!(p2.forcerange, Some((-8.0, 8.0)));
+}
+
+/// Actuator defaults compile as MuJoCo 4.0.1 compiles them: shortcuts reset the control model, take kp/kv from the
+/// nearest default written with the same shortcut or `general` up the class hierarchy and mechanical attributes
+/// from any, `general` takes its class's default as it is, defaults edit one spec in document order, dampratio
+/// becomes kv from the reflected inertia, inheritrange, and autolimits' lower < upper rule.
+#[test]
+fn actuator_defaults_compile_as_in_mujoco() {
+    const CASES: [(&str, &str); 18] = [
+        ("", r#"<position joint="j" kp="10" kv="2"/>"#),
+        (r#"<position kp="10" kv="2"/>"#, r#"<motor joint="j"/>"#),
+        (
+            r#"<general biasprm="1 2 3" biastype="affine"/>"#,
+            r#"<position joint="j" kp="5"/>"#,
+        ),
+        (r#"<position kv="3"/>"#, r#"<position joint="j" kp="5"/>"#),
+        (r#"<position kp="7"/>"#, r#"<general joint="j"/>"#),
+        (r#"<position kp="7"/>"#, r#"<velocity joint="j" kv="4"/>"#),
+        (r#"<general gainprm="7" biasprm="0 0 -2"/>"#, r#"<velocity joint="j"/>"#),
+        (r#"<velocity kv="4"/>"#, r#"<position joint="j"/>"#),
+        (
+            r#"<default class="A"><position kp="7" kv="1"/><default class="B"><velocity kv="3"/></default></default>"#,
+            r#"<position class="B" joint="j"/><general class="B" joint="k"/><position class="A" joint="k"/>"#,
+        ),
+        (
+            r#"<general gaintype="affine" gainprm="1 2 3"/>"#,
+            r#"<motor joint="j"/>"#,
+        ),
+        (
+            r#"<position kp="7" ctrlrange="-1 1" forcerange="-2 2" gear="3"/>"#,
+            r#"<motor joint="j"/>"#,
+        ),
+        (
+            r#"<position kp="7" ctrlrange="-1 1"/>"#,
+            r#"<position joint="j" inheritrange="0.8"/>"#,
+        ),
+        (
+            r#"<position kp="7"/><general gainprm="9"/>"#,
+            r#"<position joint="j"/>"#,
+        ),
+        (
+            r#"<general gainprm="9"/><position kp="7"/>"#,
+            r#"<position joint="j"/><general joint="k"/>"#,
+        ),
+        (
+            r#"<position kp="7" kv="2"/>"#,
+            r#"<position joint="j" dampratio="1"/><position joint="k" dampratio="0.5" gear="2"/>"#,
+        ),
+        (r#"<general dyntype="filter"/>"#, r#"<position joint="j"/>"#),
+        (
+            r#"<motor ctrlrange="-1 1"/>"#,
+            r#"<general joint="j" gaintype="affine" gainprm="1 0 2" biastype="affine" biasprm="1 2 3"/>"#,
+        ),
+        (
+            "",
+            r#"<general joint="j" ctrlrange="1 -1" forcerange="1 1"/><general joint="k" ctrlrange="0 1" forcerange="-1 1"/>"#,
+        ),
+    ];
+    for (i, (defaults, actuators)) in CASES.iter().enumerate() {
+        let xml = format!(
+            r#"<mujoco><default>{defaults}</default><worldbody><body><joint name="j" range="-1 1"/>
+            <geom size=".1" mass="1" pos="0.1 0 0"/><body pos="0 0 1"><joint name="k" axis="1 0 0"/>
+            <geom size=".1" mass="2" pos="0 0.2 0"/></body></body></worldbody><actuator>{actuators}</actuator></mujoco>"#
+        );
+        let tmp = std::env::temp_dir().join(format!(
+            "impedance-lab-actuator-defaults-{}-{i}.xml",
+            std::process::id()
+        ));
+        std::fs::write(&tmp, &xml).expect("write");
+        let theirs = MujocoSim::load(&tmp, None).unwrap_or_else(|e| panic!("case {i}: MuJoCo: {e}"));
+        let _ = std::fs::remove_file(&tmp);
+        let p = theirs.actuator_params();
+        let model = load_str(&xml, "case.xml", Path::new("."), &LoadOptions::default())
+            .unwrap_or_else(|e| panic!("case {i}: {e}"))
+            .model;
+        assert_eq!(model.nu(), theirs.nu(), "case {i}");
+        for (a, act) in model.actuators.iter().enumerate() {
+            let what = format!("case {i} ({defaults} | {actuators}), actuator {a}");
+            let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 * y.abs().max(1.0);
+            for k in 0..10 {
+                assert!(
+                    close(act.gainprm[k], p.gainprm[10 * a + k]),
+                    "{what}: gainprm {:?} vs {:?}",
+                    act.gainprm,
+                    &p.gainprm[10 * a..10 * a + 10]
+                );
+                assert!(
+                    close(act.biasprm[k], p.biasprm[10 * a + k]),
+                    "{what}: biasprm {:?} vs {:?}",
+                    act.biasprm,
+                    &p.biasprm[10 * a..10 * a + 10]
+                );
+            }
+            let gain = match act.gain {
+                GainKind::Fixed => 0,
+                GainKind::Affine => 1,
+            };
+            let bias = match act.bias {
+                BiasKind::None => 0,
+                BiasKind::Affine => 1,
+            };
+            assert_eq!(
+                (gain, bias, 0),
+                (p.gaintype[a], p.biastype[a], p.dyntype[a]),
+                "{what}: types"
+            );
+            assert_eq!(act.gear, p.gear0[a], "{what}: gear");
+            assert_eq!(act.ctrlrange.is_some(), p.ctrllimited[a], "{what}: ctrllimited");
+            if let Some((lo, hi)) = act.ctrlrange {
+                assert!(
+                    close(lo, p.ctrlrange[2 * a]) && close(hi, p.ctrlrange[2 * a + 1]),
+                    "{what}: ctrlrange"
+                );
+            }
+            assert_eq!(act.forcerange.is_some(), p.forcelimited[a], "{what}: forcelimited");
+            if let Some((lo, hi)) = act.forcerange {
+                assert_eq!(
+                    (lo, hi),
+                    (p.forcerange[2 * a], p.forcerange[2 * a + 1]),
+                    "{what}: forcerange"
+                );
+            }
+        }
+    }
 }

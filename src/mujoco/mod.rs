@@ -293,6 +293,30 @@ impl MujocoSim {
     pub fn nout(&self) -> usize {
         self.m().nout as usize
     }
+    /// Compiled actuator parameters, row-major per actuator: `actuator_gainprm` and `actuator_biasprm` (nu × 10,
+    /// mjNGAIN = mjNBIAS = 10), `actuator_ctrlrange` and `actuator_forcerange` (nu × 2), the limited flags (nu),
+    /// `actuator_gaintype` / `actuator_biastype` / `actuator_dyntype` (nu) and the first gear component per output.
+    pub fn actuator_params(&self) -> ActuatorParams {
+        let (nu, m) = (self.nu(), self.m());
+        let flags = |p: *const bool| self.slice(p, nu).to_vec();
+        ActuatorParams {
+            gainprm: self.slice(m.actuator_gainprm, 10 * nu).to_vec(),
+            biasprm: self.slice(m.actuator_biasprm, 10 * nu).to_vec(),
+            ctrlrange: self.slice(m.actuator_ctrlrange, 2 * nu).to_vec(),
+            forcerange: self.slice(m.actuator_forcerange, 2 * nu).to_vec(),
+            ctrllimited: flags(m.actuator_ctrllimited),
+            forcelimited: flags(m.actuator_forcelimited),
+            gaintype: self.slice(m.actuator_gaintype, nu).to_vec(),
+            biastype: self.slice(m.actuator_biastype, nu).to_vec(),
+            dyntype: self.slice(m.actuator_dyntype, nu).to_vec(),
+            gear0: self
+                .slice(m.actuator_gear, 6 * self.nout())
+                .iter()
+                .step_by(6)
+                .copied()
+                .collect(),
+        }
+    }
     /// Actuator lengths (`actuator_length`), one per force output.
     pub fn actuator_length(&self) -> &[f64] {
         self.slice(self.d().actuator_length, self.nout())
@@ -338,6 +362,21 @@ impl MujocoSim {
             )
         }
     }
+}
+
+/// A copy of MuJoCo's compiled actuator parameters (see [`MujocoSim::actuator_params`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActuatorParams {
+    pub gainprm: Vec<f64>,
+    pub biasprm: Vec<f64>,
+    pub ctrlrange: Vec<f64>,
+    pub forcerange: Vec<f64>,
+    pub ctrllimited: Vec<bool>,
+    pub forcelimited: Vec<bool>,
+    pub gaintype: Vec<i32>,
+    pub biastype: Vec<i32>,
+    pub dyntype: Vec<i32>,
+    pub gear0: Vec<f64>,
 }
 
 impl Drop for MujocoSim {

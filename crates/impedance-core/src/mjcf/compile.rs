@@ -1442,6 +1442,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         let ctx = &*self.ctx;
         match tag {
             "general" => {
+                spec.kind = ActuatorKind::General;
                 if let Some(a) = own("gaintype") {
                     match ctx.keyword(&a, &["fixed", "affine", "muscle", "dcmotor", "pid", "so3", "user"])? {
                         0 => (spec.gain, spec.unsupported_gain) = (GainKind::Fixed, None),
@@ -1731,11 +1732,6 @@ impl<'a, 'c> Builder<'a, 'c> {
             self.actuator_limits(ch, spec.ctrllimited, spec.ctrlrange, "ctrl")?
         };
         let forcerange = self.actuator_limits(ch, spec.forcelimited, spec.forcerange, "force")?;
-        let mut gainprm = spec.gainprm;
-        if spec.kind == ActuatorKind::Motor {
-            gainprm = [0.0; NPRM];
-            gainprm[0] = 1.0;
-        }
         Ok(Actuator {
             name,
             joint,
@@ -1744,7 +1740,7 @@ impl<'a, 'c> Builder<'a, 'c> {
             kind: spec.kind,
             transmission: Transmission::Joint(joint),
             gain: spec.gain,
-            gainprm,
+            gainprm: spec.gainprm,
             bias: spec.bias,
             biasprm: spec.biasprm,
             forcerange,
