@@ -156,3 +156,65 @@ pub fn damping_derivative(model: &Model, data: &Data, out: &mut [f64]) {
         out[jnt.dof] -= act.gear * act.gear * dforce_dvel;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{Engine, forward};
+    use crate::mjcf::{LoadOptions, load_str};
+    use crate::sim::Simulator;
+    use std::path::Path;
+
+    fn model(xml: &str) -> Model {
+        load_str(xml, "t.xml", Path::new("."), &LoadOptions::default())
+            .unwrap_or_else(|e| panic!("{e}"))
+            .model
+    }
+
+    /// A light pendulum under a stiff velocity servo (h·kv/I ≈ 3.9): explicit kv in Euler blows up, implicitfast
+    /// damps it (MuJoCo's reason for implicitfast).
+    const SERVO: &str = r#"<mujoco><option timestep="0.01" integrator="{i}"/><worldbody><body>
+        <joint name="j" axis="0 1 0"/><geom size=".1" mass="1" pos="0.5 0 0"/></body></worldbody>
+        <actuator><velocity joint="j" kv="100"/></actuator></mujoco>"#;
+
+    #[test]
+    fn implicitfast_is_implicit_in_the_servo_damping() {
+        let run = |integrator: &str| {
+            let mut e = Engine::new(model(&SERVO.replace("{i}", integrator)));
+            e.set_state(0.0, &[0.0], &[1.0]);
+            for _ in 0..50 {
+                e.step();
+            }
+            e.qvel()[0].abs()
+        };
+        assert!(run("Euler") > 1e3, "Euler should blow up");
+        assert!(run("implicitfast") < 1.0, "implicitfast should damp");
+    }
+
+    /// Force = gain·u + bias with the control and force clamps, and momentᵀ·force on the DoF; a saturated
+    /// actuator contributes no velocity derivative.
+    #[test]
+    fn forces_clamp_and_saturated_actuators_drop_out_of_the_derivative() {
+        let m = model(
+            r#"<mujoco><worldbody><body><joint name="j" axis="0 1 0" damping="0.5"/>
+            <geom size=".1" mass="1" pos="0.5 0 0"/></body></worldbody><actuator>
+            <position joint="j" kp="10" kv="2" gear="2" ctrlrange="-1 1" forcerange="-3 3"/>
+            <general joint="j" gaintype="affine" gainprm="1 0 -4" ctrlrange="0 2"/></actuator></mujoco>"#,
+        );
+        let mut d = Data::new(&m);
+        d.qpos[0] = 0.1;
+        d.qvel[0] = 0.2;
+        d.ctrl.copy_from_slice(&[5.0, 3.0]);
+        forward(&m, &mut d);
+        // position: length 0.2, velocity 0.4, u = 1 → 10 − 2 − 0.8 = 7.2, clamped to 3
+        assert_eq!(d.actuator_length[0], 0.2);
+        assert_eq!(d.actuator_force[0], 3.0);
+        // general: u = 2, gain 1 − 4 · 0.2 = 0.2 → 0.4
+        assert!((d.actuator_force[1] - 0.4).abs() < 1e-15);
+        assert!((d.qfrc_actuator[0] - (2.0 * 3.0 + 0.4)).abs() < 1e-15);
+        let mut diag = vec![0.0; 1];
+        damping_derivative(&m, &d, &mut diag);
+        // joint damping 0.5, the saturated servo nothing, the general −(−4 · 2)
+        assert!((diag[0] - (0.5 + 8.0)).abs() < 1e-15, "{diag:?}");
+    }
+}

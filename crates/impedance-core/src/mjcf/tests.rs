@@ -598,3 +598,54 @@ fn site_fromto_and_default_orientation() {
         "own quat overrides default euler",
     );
 }
+
+/// Actuator defaults as MuJoCo 4.0.1 compiles them (numbers from its compiler on the same XML): a shortcut in a
+/// class whose default was written with another shortcut takes its gains from the nearest ancestor with the same
+/// shortcut; `general` takes the class's default as it is; a motor resets the control model; dampratio becomes kv.
+#[test]
+fn actuator_defaults_follow_mujoco() {
+    let m = load(
+        r#"<mujoco><default><default class="A"><position kp="7" kv="1" forcerange="-2 2"/>
+        <default class="B"><velocity kv="3"/></default></default></default>
+        <worldbody><body><joint name="j" range="-1 1"/><geom size=".1" mass="1"/></body></worldbody>
+        <actuator><position class="B" joint="j"/><general class="B" joint="j"/><motor class="A" joint="j"/>
+        <position joint="j" kp="10" dampratio="1"/></actuator></mujoco>"#,
+    );
+    let a = &m.actuators;
+    // MuJoCo: gainprm[0], biasprm[0..3], forcerange
+    assert_eq!(
+        (a[0].gainprm[0], a[0].biasprm[..3].to_vec()),
+        (7.0, vec![0.0, -7.0, -1.0])
+    );
+    assert_eq!(
+        (a[1].gainprm[0], a[1].biasprm[..3].to_vec()),
+        (3.0, vec![0.0, 0.0, -3.0])
+    );
+    assert_eq!(
+        (a[2].gainprm[0], a[2].biasprm[..3].to_vec()),
+        (1.0, vec![0.0, 0.0, 0.0])
+    );
+    assert_eq!(a[2].forcerange, Some((-2.0, 2.0)));
+    assert_eq!(a[2].bias, crate::model::BiasKind::None);
+    // MuJoCo: −2·√(10 · 0.004) = −0.4 (the sphere's 2/5 m r² about the hinge)
+    assert!((a[3].biasprm[2] + 0.4).abs() < 1e-12, "{}", a[3].biasprm[2]);
+}
+
+/// As MuJoCo 4.0.1: with autolimits a range is limited only when lower < upper; a limited one must be so.
+#[test]
+fn actuator_limits_follow_autolimits() {
+    let m = load(
+        r#"<mujoco><worldbody><body><joint name="j"/><geom size=".1"/></body></worldbody><actuator>
+        <general joint="j" ctrlrange="1 -1" forcerange="1 1"/><general joint="j" ctrlrange="0 1"/></actuator></mujoco>"#,
+    );
+    assert_eq!((m.actuators[0].ctrlrange, m.actuators[0].forcerange), (None, None));
+    assert_eq!(m.actuators[1].ctrlrange, Some((0.0, 1.0)));
+    let e = load_err(
+        r#"<mujoco><worldbody><body><joint name="j"/><geom size=".1"/></body></worldbody><actuator>
+        <general joint="j" forcerange="1 1" forcelimited="true"/></actuator></mujoco>"#,
+    );
+    assert!(
+        e.to_string().contains("a limited force range needs lower < upper"),
+        "{e}"
+    );
+}
