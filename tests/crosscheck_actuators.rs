@@ -271,7 +271,8 @@ fn run(path: &Path, integrator: &str, timestep: Option<f64>) -> Run {
         }
     }
     println!(
-        "{} ({integrator}), 5 s: max |qpos ours − MuJoCo| = {worst:.3e} (joints travelled up to {travel:.2})",
+        "{} ({integrator}, h = {h:e} s), 5 s: max |qpos ours − MuJoCo| = {worst:.3e} (joints travelled up to \
+         {travel:.4})",
         path.display()
     );
     Run {
@@ -388,7 +389,12 @@ fn arm_compiled_parameters_match_mujoco() {
 /// becomes kv from the reflected inertia, inheritrange, and autolimits' lower < upper rule.
 #[test]
 fn actuator_defaults_compile_as_in_mujoco() {
-    const CASES: [(&str, &str); 18] = [
+    const CASES: [(&str, &str); 19] = [
+        (
+            "",
+            r#"<general joint="j" biastype="affine" gainprm="5" biasprm="0 -3 2"/>
+            <general joint="k" gaintype="affine" biastype="affine" gainprm="5" biasprm="0 -5 2"/>"#,
+        ),
         ("", r#"<position joint="j" kp="10" kv="2"/>"#),
         (r#"<position kp="10" kv="2"/>"#, r#"<motor joint="j"/>"#),
         (

@@ -325,7 +325,8 @@ pub(crate) fn compile<'a>(
 fn resolve_dampratio(model: &mut Model) {
     let invweight = model.dof_invweight0.clone();
     for act in &mut model.actuators {
-        let servo = act.gain == GainKind::Fixed && act.bias == BiasKind::Affine && act.gainprm[0] == -act.biasprm[1];
+        // as MuJoCo 4.0.1: an affine bias whose position gain cancels the gain's constant term, either gain type
+        let servo = act.bias == BiasKind::Affine && act.gainprm[0] == -act.biasprm[1];
         if !(servo && act.biasprm[2] > 0.0) {
             continue;
         }
