@@ -575,10 +575,25 @@ fn describe(m: &Model) -> String {
             Some((lo, hi)) => format!("ctrlrange [{lo}, {hi}]"),
             None => "unlimited".into(),
         };
+        let kind = match a.kind {
+            impedance_lab::model::ActuatorKind::Motor => "motor",
+            impedance_lab::model::ActuatorKind::Position => "position",
+            impedance_lab::model::ActuatorKind::Velocity => "velocity",
+            impedance_lab::model::ActuatorKind::General => "general",
+        };
+        let force = match a.forcerange {
+            Some((lo, hi)) => format!(" forcerange [{lo}, {hi}]"),
+            None => String::new(),
+        };
         let _ = writeln!(
             s,
-            "  {:<28} motor on {:<24} gear {} {range}",
-            a.name, m.joints[a.joint].name, a.gear
+            "  {:<28} {kind:<8} on {:<24} gear {} {range}{force}",
+            a.name,
+            match a.transmission {
+                impedance_lab::model::Transmission::Joint(j) => format!("joint {}", m.joints[j].name),
+                impedance_lab::model::Transmission::Tendon(t) => format!("tendon {}", m.tendons[t].name),
+            },
+            a.gear
         );
     }
     s

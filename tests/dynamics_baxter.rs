@@ -158,7 +158,7 @@ fn a_joint_pushed_into_its_limit_is_held_there() {
     let act = model
         .actuators
         .iter()
-        .position(|a| a.joint == w1)
+        .position(|a| a.joint() == Some(w1))
         .expect("motor on right_w1");
     let mut ctrl = vec![0.0; model.nu()];
     ctrl[act] = 2.0;

@@ -241,7 +241,7 @@ pub fn limit_proximity(model: &Model, qpos: &[f64], out: &mut Vec<f32>) {
     out.clear();
     out.resize(model.bodies.len(), 0.0);
     for actuator in &model.actuators {
-        let Some(joint) = model.joints.get(actuator.joint) else {
+        let Some(joint) = actuator.joint().and_then(|j| model.joints.get(j)) else {
             continue;
         };
         let (Some((lo, hi)), Some(&q)) = (joint.range, qpos.get(joint.qpos_adr)) else {

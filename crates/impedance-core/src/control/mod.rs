@@ -187,7 +187,7 @@ impl Arm {
             let act = model
                 .actuators
                 .iter()
-                .position(|a| a.joint == id)
+                .position(|a| a.joint() == Some(id))
                 .ok_or_else(|| ControlError::MissingMotor {
                     arm: prefix.into(),
                     joint: joint.clone(),

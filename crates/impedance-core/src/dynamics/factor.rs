@@ -22,6 +22,12 @@ pub fn factor_ltdl(paths: &DofPaths, m: &[f64], diag_add: Option<&[f64]>, ld: &m
             ld[paths.row(i).start] += di;
         }
     }
+    factor_ltdl_in_place(paths, ld);
+}
+
+/// Factor the packed symmetric matrix held in `ld` in place (as [`factor_ltdl`] after its copy).
+pub fn factor_ltdl_in_place(paths: &DofPaths, ld: &mut [f64]) {
+    let nv = paths.nv();
     for k in (1..nv).rev() {
         let path_k = paths.path(k);
         // every row i on k's path comes before row k

@@ -1,7 +1,7 @@
 //! Time integration (MuJoCo's `mj_Euler`, `mj_RungeKutta`).
 
 use super::Data;
-use super::factor::{factor_ltdl, solve_ltdl};
+use super::factor::{factor_ltdl, factor_ltdl_in_place, solve_ltdl};
 use super::forward::forward;
 use crate::Model;
 use crate::model::JointKind;
@@ -30,6 +30,100 @@ pub fn euler(model: &Model, data: &mut Data) {
     }
     integrate_pos(model, &mut data.qpos, &data.qvel, h);
     data.time += h;
+}
+
+/// MuJoCo's `implicitfast` (`mj_implicit` in `engine_forward.c`, docs "Numerical integration"): the velocity
+/// update implicit in the velocity derivative D = ∂(qfrc_passive + qfrc_actuator)/∂q̇ without the Coriolis
+/// terms, (M − h D) q̈ = qfrc_smooth + qfrc_constraint, then q̇ ← q̇ + h q̈, q ← q + h q̇. With joint
+/// transmissions D is diagonal ([`super::actuation::damping_derivative`]), so M − h D is factored along the tree
+/// into `qh` like Euler's damped matrix; `data.qacc` keeps the explicit acceleration, as in MuJoCo.
+///
+/// Tendon dampers and tendon actuators add c Jᵀ J within M's pattern
+/// ([`super::actuation::add_tendon_damping_derivative`]). A standalone free body (no children) keeps M in the
+/// global factor and gets its own 6×6 solve with the gyroscopic derivative ([`free_body_acceleration`]), as
+/// MuJoCo 4's `mj_implicitSkip` with `mjd_freeMhat`.
+pub fn implicit_fast(model: &Model, data: &mut Data) {
+    let h = model.opt.timestep_s;
+    let mut diag = std::mem::take(&mut data.scratch[1]);
+    super::actuation::damping_derivative(model, data, &mut diag);
+    data.qh.copy_from_slice(&data.qm);
+    for (i, d) in diag.iter().enumerate() {
+        data.qh[data.paths.row(i).start] += h * d;
+    }
+    let mut qh = std::mem::take(&mut data.qh);
+    super::actuation::add_tendon_damping_derivative(model, data, h, &mut qh);
+    data.qh = qh;
+    for &j in &data.standalone_free {
+        for i in model.joints[j].dofs() {
+            let row = data.paths.row(i);
+            data.qh[row.clone()].copy_from_slice(&data.qm[row]);
+        }
+    }
+    factor_ltdl_in_place(&data.paths, &mut data.qh);
+    for i in 0..model.nv {
+        data.scratch[0][i] = data.qfrc_smooth[i] + data.qfrc_constraint[i];
+    }
+    solve_ltdl(&data.paths, &data.qh, &mut data.scratch[0]);
+    for k in 0..data.standalone_free.len() {
+        let j = data.standalone_free[k];
+        if let Some(acc) = free_body_acceleration(model, data, j, &diag, h) {
+            let d = model.joints[j].dof;
+            data.scratch[0][d..d + 6].copy_from_slice(acc.as_slice());
+        }
+    }
+    data.scratch[1] = diag;
+    for (v, a) in data.qvel.iter_mut().zip(&data.scratch[0]) {
+        *v += h * a;
+    }
+    integrate_pos(model, &mut data.qpos, &data.qvel, h);
+    data.time += h;
+}
+
+/// The implicitfast acceleration of the standalone free body of joint `j` (MuJoCo `mjd_freeMhat`): the solution of
+/// A q̈ = qfrc_smooth + qfrc_constraint on its six DoFs with A = M + h · diag(`neg_deriv`) + h · B, B =
+/// ∂qfrc_bias/∂q̇ ([`free_body_bias_derivative`]); `None` when A is singular (the global solve's value stays).
+fn free_body_acceleration(
+    model: &Model,
+    data: &Data,
+    j: usize,
+    neg_deriv: &[f64],
+    h: f64,
+) -> Option<nalgebra::Vector6<f64>> {
+    let d = model.joints[j].dof;
+    let mut a = nalgebra::Matrix6::zeros();
+    for k in 0..6 {
+        // DoF d + k's path is d + k, d + k − 1, …, d
+        let row = &data.qm[data.paths.row(d + k)];
+        for (n, m) in row.iter().enumerate().take(k + 1) {
+            a[(k, k - n)] = *m;
+            a[(k - n, k)] = *m;
+        }
+        a[(k, k)] += h * neg_deriv[d + k];
+    }
+    a += free_body_bias_derivative(model, data, j) * h;
+    let rhs = nalgebra::Vector6::from_fn(|k, _| data.qfrc_smooth[d + k] + data.qfrc_constraint[d + k]);
+    a.lu().solve(&rhs)
+}
+
+/// B = ∂qfrc_bias/∂q̇ of a standalone free body in its joint's coordinates (world linear velocity of the body
+/// origin, body-frame angular velocity ω_b; MuJoCo `mjd_freeBias_vel`). With ω = R ω_b, s the centre of mass
+/// from the origin and I the inertia about the centre (world axes), the bias is f = m ω × (ω × s) on the
+/// translations and Rᵀ (s × f + ω × I ω) on the rotations; it does not depend on the linear velocity, so
+/// B = [[0, ∂f/∂ω R], [0, Rᵀ (⌊s⌋× ∂f/∂ω + ⌊ω⌋× I − ⌊I ω⌋×) R]] with ∂f/∂ω = m (ω sᵀ + (ω·s) 1 − 2 s ωᵀ).
+pub fn free_body_bias_derivative(model: &Model, data: &Data, j: usize) -> nalgebra::Matrix6<f64> {
+    use super::spatial::skew;
+    let (b, d) = (model.joints[j].body, model.joints[j].dof);
+    let r = data.xmat[b];
+    let mass = model.bodies[b].inertial.mass_kg;
+    let s = data.xipos[b] - data.xpos[b];
+    let inertia = r * data.local.body_inertia[b] * r.transpose();
+    let w = r * Vector3::new(data.qvel[d + 3], data.qvel[d + 4], data.qvel[d + 5]);
+    let df = (w * s.transpose() + nalgebra::Matrix3::identity() * w.dot(&s) - s * w.transpose() * 2.0) * mass;
+    let dn = skew(&s) * df + skew(&w) * inertia - skew(&(inertia * w));
+    let mut out = nalgebra::Matrix6::zeros();
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(df * r));
+    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&(r.transpose() * dn * r));
+    out
 }
 
 /// q ← q ⊕ h q̇ (MuJoCo's `mj_integratePos`): hinges and slides add, a ball joint's quaternion turns by the

@@ -5,9 +5,13 @@
 //! - [`jacobian_site`], [`jacobian_body`], [`site_jacdot_qdot`] (jacobian.rs).
 //! - [`crba`] (crba.rs): mass matrix. [`rnea`] (rnea.rs): inverse dynamics and bias forces.
 //! - [`factor_ltdl`] / [`solve_ltdl`] (factor.rs): sparse factorisation along the tree.
+//! - [`actuation`] (actuation.rs): actuator lengths, velocities and forces (motor, servo gain/bias), their
+//!   generalised forces with the joint force ranges, gravity compensation, and the actuator velocity derivative.
 //! - tendon.rs: fixed tendons (lengths, moment arms, spring-dampers).
-//! - constraint.rs: MuJoCo's soft equality, joint-limit and tendon-limit constraints. integrate.rs: Euler and RK4. forward.rs: the staged step.
+//! - constraint.rs: MuJoCo's soft equality, joint-limit and tendon-limit constraints. integrate.rs: Euler,
+//!   implicitfast and RK4. forward.rs: the staged step.
 
+pub mod actuation;
 mod constraint;
 mod crba;
 mod data;
@@ -31,7 +35,7 @@ pub use forward::{
     Instability, MAX_QACC, forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step,
     step1, step2,
 };
-pub use integrate::{euler, rk4};
+pub use integrate::{euler, implicit_fast, rk4};
 pub use jacobian::{jacobian_body, jacobian_point, jacobian_site, site_jacdot_qdot};
 pub use kinematics::{body_kinematics, forward_kinematics, geom_kinematics, site_kinematics};
 pub use rnea::{bias_forces, passive_forces, rnea};

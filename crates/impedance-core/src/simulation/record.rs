@@ -53,13 +53,16 @@ impl Recorder {
             push(format!("dq.{}", j.name), Source::Qvel(j.dof));
         }
         for (a, act) in model.actuators.iter().enumerate() {
-            let joint = &model.joints[act.joint].name;
-            push(format!("tau.{joint}"), Source::Torque(a));
+            let target = match act.transmission {
+                crate::model::Transmission::Joint(j) => &model.joints[j].name,
+                crate::model::Transmission::Tendon(t) => &model.tendons[t].name,
+            };
+            push(format!("tau.{target}"), Source::Torque(a));
             for (i, arm) in sim.arms.iter().enumerate() {
                 if let Some(k) = arm.controller.arm.actuators.iter().position(|&x| x == a)
                     && arm.has(TermKind::Joint)
                 {
-                    push(format!("q0.{joint}"), Source::Q0 { arm: i, k });
+                    push(format!("q0.{target}"), Source::Q0 { arm: i, k });
                 }
             }
         }
