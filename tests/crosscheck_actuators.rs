@@ -30,16 +30,18 @@ fn variant(path: &Path, integrator: &str, timestep: Option<f64>) -> String {
         .replace("integrator=\"implicitfast\"", &integrator_attr)
         .replace("meshdir=\"assets\"", &format!("meshdir=\"{dir}/assets\""));
     if !out.contains("contact=\"disable\"") {
-        out = out.replacen(
-            &format!("<option {integrator_attr}/>"),
-            &format!("<option {integrator_attr}><flag contact=\"disable\"/></option>"),
-            1,
-        );
-        assert!(
-            out.contains("contact=\"disable\""),
-            "{}: no <option> to extend",
-            path.display()
-        );
+        if !out.contains("<option") {
+            let at = out.find("<mujoco").expect("<mujoco>");
+            let end = at + out[at..].find('>').expect("mujoco tag ends");
+            out.insert_str(end + 1, &format!("<option {integrator_attr}/>"));
+        }
+        let at = out.find("<option").expect("<option>");
+        let end = at + out[at..].find('>').expect("option tag ends");
+        if out[..end].ends_with('/') {
+            out.replace_range(end - 1..end + 1, "><flag contact=\"disable\"/></option>");
+        } else {
+            out.insert_str(end + 1, "<flag contact=\"disable\"/>");
+        }
     }
     out
 }
@@ -50,11 +52,7 @@ struct Pair {
     theirs: MujocoSim,
 }
 
-fn load_pair(path: &Path, integrator: &str, timestep: Option<f64>) -> Pair {
-    load_edited_pair(path, integrator, timestep, |x| x)
-}
-
-/// As [`load_pair`], with the model text edited first.
+/// Our engine and MuJoCo on the same [`variant`] of a model, its text edited first.
 fn load_edited_pair(path: &Path, integrator: &str, timestep: Option<f64>, edit: fn(String) -> String) -> Pair {
     let xml = edit(variant(path, integrator, timestep));
     let name = path.file_name().expect("file name").to_string_lossy().into_owned();
@@ -201,7 +199,7 @@ fn run(path: &Path, integrator: &str, timestep: Option<f64>) -> Run {
         model,
         mut ours,
         mut theirs,
-    } = load_pair(path, integrator, timestep);
+    } = load_edited_pair(path, integrator, timestep, no_frictionloss);
     let mut rng = fastrand::Rng::with_seed(5);
     let q0 = model.qpos0();
     let qpos: Vec<f64> = q0.iter().map(|q| q + 0.05 * (rng.f64() - 0.5)).collect();
@@ -282,6 +280,11 @@ fn run(path: &Path, integrator: &str, timestep: Option<f64>) -> Run {
     }
 }
 
+/// This engine has no friction loss (it warns); xArm7's joints have `frictionloss="1"`, removed on both sides.
+fn no_frictionloss(xml: String) -> String {
+    xml.replace(" frictionloss=\"1\"", "")
+}
+
 fn menagerie(rel: &str) -> PathBuf {
     Path::new(MENAGERIE).join(rel)
 }
@@ -322,6 +325,20 @@ fn iiwa14_gravcomp_random_states_match_mujoco() {
     assert!(worst[5] <= 1e-10);
 }
 
+/// The other Menagerie arms that load today: Panda and xArm7 without their tendon-driven hands (xArm7's joint
+/// friction loss removed on both sides: this engine does not model it), and the MJX Panda (position shortcuts
+/// with a class forcerange, Euler).
+#[test]
+fn other_menagerie_arms_random_states_match_mujoco() {
+    for rel in [
+        "franka_emika_panda/panda_nohand.xml",
+        "franka_emika_panda/mjx_panda_nohand.xml",
+        "ufactory_xarm7/xarm7_nohand.xml",
+    ] {
+        random_edited_states(&menagerie(rel), no_frictionloss);
+    }
+}
+
 #[test]
 fn gen3_random_states_match_mujoco() {
     random_states(&menagerie("kinova_gen3/gen3.xml"));
@@ -333,6 +350,8 @@ fn servo_runs_match_mujoco() {
         PathBuf::from(ARM),
         menagerie("kuka_iiwa_14/iiwa14.xml"),
         menagerie("kinova_gen3/gen3.xml"),
+        menagerie("franka_emika_panda/panda_nohand.xml"),
+        menagerie("ufactory_xarm7/xarm7_nohand.xml"),
     ] {
         let arm = path == Path::new(ARM);
         // Euler takes kv explicitly: the Menagerie servos (kv = 50…200 on wrist inertias of 4e-4…9e-4 kg·m²) are
