@@ -3,7 +3,8 @@
 //! (passive and `actuatorgravcomp`) and the `implicitfast` integrator agree with MuJoCo 4.0.1: at 200 seeded random
 //! states with random controls, actuator lengths, velocities and forces, qfrc_actuator, qfrc_passive and
 //! qfrc_gravcomp ≤ 1e-10 relative; over 5 s of servos tracking random setpoints (Euler and implicitfast), joint
-//! positions ≤ 1e-6 of MuJoCo's. Models: tests/data/actuators_arm.xml and Menagerie's iiwa 14 and Gen3.
+//! positions ≤ 1e-6 of MuJoCo's. Models: tests/data/actuators_arm.xml and Menagerie's iiwa 14, Gen3, Panda and
+//! xArm7 without hands (contacts off on both sides; xArm7's joint friction loss, not modelled here, removed).
 #![cfg(feature = "mujoco")]
 
 use impedance_lab::Model;
