@@ -215,7 +215,10 @@ fn run(path: &Path, integrator: &str, timestep: Option<f64>) -> Run {
         .iter()
         .map(|a| {
             a.ctrlrange
-                .or(model.joints[a.joint].range.map(|(lo, hi)| (a.gear * lo, a.gear * hi)))
+                .or(a
+                    .joint()
+                    .and_then(|j| model.joints[j].range)
+                    .map(|(lo, hi)| (a.gear * lo, a.gear * hi)))
                 .unwrap_or((-1.0, 1.0))
         })
         .collect();

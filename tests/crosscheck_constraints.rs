@@ -238,11 +238,10 @@ fn welds_match_mujoco() {
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-// The real grippers. Their servos are `general` actuators (not this part's; our loader skips them with a
-// warning), so MuJoCo's actuation is disabled; so are its contacts and joint friction loss (neither is modelled
-// here), and both integrate with semi-implicit Euler (the files ask for implicitfast, which our loader replaces
-// by Euler with a warning). What remains — M, bias, joint and tendon passive forces, tendon kinematics and the
-// equality + limit rows — must agree.
+// The real grippers, with their servos (`general` actuators holding ctrl = 0, the gripper's on its tendon) and
+// the files' own implicitfast integrator; MuJoCo's contacts and joint friction loss are disabled (neither is
+// modelled here). M, bias, joint and tendon passive forces, tendon kinematics, actuator forces and the equality
+// + limit rows must agree.
 
 fn menagerie(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -254,8 +253,7 @@ fn gripper_check(rel: &str, seed: u64, min_rows: usize, torque: f64) {
     println!("{rel}");
     let mut p = load_pair(&menagerie(rel));
     p.theirs
-        .disable(MujocoSim::DISABLE_ACTUATION | MujocoSim::DISABLE_CONTACT | MujocoSim::DISABLE_FRICTIONLOSS);
-    p.theirs.use_euler();
+        .disable(MujocoSim::DISABLE_CONTACT | MujocoSim::DISABLE_FRICTIONLOSS);
     for (j, info) in p.theirs.joints().iter().enumerate() {
         assert_eq!(p.ours.model.joints[j].name, info.name, "joint order");
     }

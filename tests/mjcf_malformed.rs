@@ -515,13 +515,13 @@ case!(
     "kv and dampratio cannot both be defined"
 );
 case!(
-    tendon_transmission,
-    "tendon_transmission.xml",
-    "Unsupported",
+    actuator_unknown_tendon,
+    "actuator_unknown_tendon.xml",
+    "Invalid",
     9,
     Some("motor"),
     Some("tendon"),
-    "tendon transmissions"
+    "unknown tendon 't'"
 );
 case!(
     muscle_actuator,
@@ -539,7 +539,7 @@ case!(
     9,
     Some("position"),
     Some("joint"),
-    "inheritrange is used but joint 'j' has no range"
+    "inheritrange is used but 'j' has no range"
 );
 case!(
     joint_in_worldbody,

@@ -201,7 +201,15 @@ fn panda_loads_with_its_finger_tendon_and_equality() {
     check(&l.model, PANDA, PANDA_JOINTS);
     check_frames(&l.model, PANDA_GEOMS, PANDA_SITES);
     check_gripper_coupling(&l.model, ["finger_joint1", "finger_joint2"], &["joint"]);
-    assert_eq!((l.model.actuators.len(), servos(&l)), (8, 8));
+    // 7 arm servos and the gripper's actuator on the tendon
+    assert_eq!((l.model.actuators.len(), servos(&l)), (8, 7));
+    let gripper = &l.model.actuators[7];
+    assert_eq!(
+        gripper.transmission,
+        impedance_lab::model::Transmission::Tendon(0),
+        "{}",
+        gripper.name
+    );
 }
 
 #[test]
@@ -214,5 +222,13 @@ fn xarm7_loads_with_its_gripper_tendon_and_equalities() {
         ["right_driver_joint", "left_driver_joint"],
         &["connect", "connect", "joint"],
     );
-    assert_eq!((l.model.actuators.len(), servos(&l)), (8, 8));
+    // 7 arm servos and the gripper's actuator on the tendon
+    assert_eq!((l.model.actuators.len(), servos(&l)), (8, 7));
+    let gripper = &l.model.actuators[7];
+    assert_eq!(
+        gripper.transmission,
+        impedance_lab::model::Transmission::Tendon(0),
+        "{}",
+        gripper.name
+    );
 }

@@ -75,7 +75,11 @@ pub fn actuation(model: &Model, data: &mut Data) {
             Transmission::Joint(j) => data.qfrc_actuator[model.joints[j].dof] += act.gear * f,
             Transmission::Tendon(t) => {
                 let nv = model.nv;
-                for (q, m) in data.qfrc_actuator.iter_mut().zip(&data.ten_moment[t * nv..(t + 1) * nv]) {
+                for (q, m) in data
+                    .qfrc_actuator
+                    .iter_mut()
+                    .zip(&data.ten_moment[t * nv..(t + 1) * nv])
+                {
                     *q += act.gear * m * f;
                 }
             }

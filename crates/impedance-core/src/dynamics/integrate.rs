@@ -308,6 +308,43 @@ mod tests {
     }
 
     #[test]
+    fn free_body_bias_derivative_is_the_derivative_of_the_bias() {
+        // the bias of a free body is quadratic in q̇, so a central difference with any step is exact
+        let xml = r#"<mujoco><option gravity="0 0 -9.81"/><worldbody>
+            <body pos="0.3 0.1 1" quat="0.8 0.2 0.5 0.1"><freejoint/>
+              <geom type="box" size="0.2 0.1 0.05" pos="0.05 -0.02 0.03" mass="1.3"/></body>
+            </worldbody></mujoco>"#;
+        let model = crate::mjcf::load_str(xml, "free.xml", std::path::Path::new("."), &Default::default())
+            .expect("loads")
+            .model;
+        let mut data = Data::new(&model);
+        data.qvel.copy_from_slice(&[0.3, -0.2, 0.5, 1.1, -0.7, 2.3]);
+        forward(&model, &mut data);
+        let b = free_body_bias_derivative(&model, &data, 0);
+        let bias_at = |qvel: &[f64]| {
+            let mut d = data.clone();
+            d.qvel.copy_from_slice(qvel);
+            forward(&model, &mut d);
+            d.qfrc_bias.clone()
+        };
+        let scale = b.amax();
+        for k in 0..6 {
+            let (mut plus, mut minus) = (data.qvel.clone(), data.qvel.clone());
+            plus[k] += 1.0;
+            minus[k] -= 1.0;
+            let (bp, bm) = (bias_at(&plus), bias_at(&minus));
+            for r in 0..6 {
+                let fd = (bp[r] - bm[r]) / 2.0;
+                assert!(
+                    (b[(r, k)] - fd).abs() <= 1e-12 * scale,
+                    "B[{r},{k}] {} vs {fd}",
+                    b[(r, k)]
+                );
+            }
+        }
+    }
+
+    #[test]
     fn dexp_inv_keeps_the_axial_rate() {
         let r = Vector3::new(0.3, -0.2, 0.1);
         let w = r * 2.5;

@@ -1783,7 +1783,10 @@ impl<'a, 'c> Builder<'a, 'c> {
         }
         let (ja, transmission) = match (own(ch, "joint"), own(ch, "tendon")) {
             (Some(_), Some(t)) => {
-                return Err(self.ctx.bad(&t, format!("a {tag} actuator has one transmission: 'joint' or 'tendon'")));
+                return Err(self.ctx.bad(
+                    &t,
+                    format!("a {tag} actuator has one transmission: 'joint' or 'tendon'"),
+                ));
             }
             (None, None) => {
                 return Err(self
@@ -1852,10 +1855,9 @@ impl<'a, 'c> Builder<'a, 'c> {
                 Transmission::Tendon(t) => self.tendons[t].range,
             };
             let Some((lo, hi)) = range else {
-                return Err(self.ctx.bad(
-                    &ja,
-                    format!("inheritrange is used but '{}' has no range", ja.value),
-                ));
+                return Err(self
+                    .ctx
+                    .bad(&ja, format!("inheritrange is used but '{}' has no range", ja.value)));
             };
             let (mid, half) = ((lo + hi) / 2.0, spec.inheritrange * (hi - lo) / 2.0);
             Some((mid - half, mid + half))

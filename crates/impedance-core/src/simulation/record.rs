@@ -123,13 +123,9 @@ impl Recorder {
                 Source::Time => data.time,
                 Source::Qpos(i) => data.qpos[i],
                 Source::Qvel(i) => data.qvel[i],
-                Source::Torque(a) => {
-                    let act = &model.actuators[a];
-                    let u = act
-                        .ctrlrange
-                        .map_or(data.ctrl[a], |(lo, hi)| data.ctrl[a].clamp(lo, hi));
-                    act.gear * u
-                }
+                // the actuator's generalised force on its joint (or tendon) from the last actuation stage:
+                // gear · clamped control for a motor, the servo's force otherwise
+                Source::Torque(a) => model.actuators[a].gear * data.actuator_force[a],
                 Source::Q0 { arm, k } => sim.arms[arm].q0[k],
                 Source::P { arm, axis } => sim.arms[arm].controller.diagnostics.p[axis],
                 Source::P0 { arm, axis } => sim.arms[arm].p0.p[axis],
