@@ -5,7 +5,7 @@ use super::defaults::{ACTUATOR_TAGS, ClassDef, Defaults, MAX_DEPTH};
 use super::error::MjcfError;
 use super::inertia::{self, Part};
 use super::orientation as ori;
-use super::parse::{AttrVal, Ctx, Elem, Node, check_attrs, orient_names};
+use super::parse::{AttrVal, Ctx, Elem, Node, at, at_attr, check_attrs, orient_names};
 use crate::model::{
     Actuator, Body, Geom, GeomKind, Inertial, Integrator, Joint, JointKind, Material, Mesh, Model, Options, Site, WORLD,
 };
@@ -67,10 +67,6 @@ fn own<'a>(node: Node<'a>, name: &str) -> Option<AttrVal<'a>> {
     node.attribute_node(name).map(|a| AttrVal::of(node, a))
 }
 
-fn elements<'a>(node: Node<'a>) -> impl Iterator<Item = Node<'a>> {
-    node.children().filter(|n| n.is_element())
-}
-
 /// Compile the document rooted at `<mujoco>`.
 pub(crate) fn compile<'a>(
     ctx: &mut Ctx<'a>,
@@ -84,31 +80,34 @@ pub(crate) fn compile<'a>(
     for a in root.attributes() {
         if a.name() != "model" {
             ctx.warn(
-                a.range().start,
+                at_attr(root, a),
                 format!("<mujoco> attribute '{}' is unknown, ignored", a.name()),
             );
         }
     }
-    // `include` anywhere would silently lose content.
-    if let Some(n) = root
-        .descendants()
-        .find(|n| n.is_element() && n.tag_name().name() == "include")
-    {
-        return Err(ctx.unsupported_node(n, "file inclusion (<include>); merge the files first"));
-    }
     let mut comp = Compiler::default();
-    for n in elements(root).filter(|n| n.tag_name().name() == "compiler") {
+    for n in ctx
+        .elements(root)
+        .into_iter()
+        .filter(|n| n.tag_name().name() == "compiler")
+    {
         read_compiler(ctx, n, &mut comp)?;
     }
-    let tops: Vec<Node<'a>> = elements(root).filter(|n| n.tag_name().name() == "default").collect();
+    let tops: Vec<Node<'a>> = ctx
+        .elements(root)
+        .into_iter()
+        .filter(|n| n.tag_name().name() == "default")
+        .collect();
     let defs = Defaults::build(ctx, &tops)?;
 
     let mut opt = Options::default();
     let mut worldbodies = Vec::new();
     let mut actuators = Vec::new();
     let mut assets = Vec::new();
-    let mut contact_flag_pos = root.range().start;
-    for n in elements(root) {
+    let mut contact_flag_pos = at(root);
+    // Unsupported features: all of them are reported together once the tree is read.
+    let mut refusals = Vec::new();
+    for n in ctx.elements(root) {
         match n.tag_name().name() {
             "compiler" | "default" => {}
             "option" => {
@@ -123,14 +122,14 @@ pub(crate) fn compile<'a>(
             // below), so `<contact>` pairs and excludes have nothing to change.
             "size" | "visual" | "statistic" | "contact" => {}
             tag @ ("tendon" | "equality") => {
-                if let Some(first) = elements(n).next() {
+                if let Some(first) = ctx.elements(n).first().copied() {
                     let what = if tag == "tendon" {
                         "tendons"
                     } else {
                         "equality constraints"
                     };
                     let name = first.attribute("name").map(|s| format!(" '{s}'")).unwrap_or_default();
-                    return Err(ctx.unsupported_node(
+                    refusals.push(ctx.unsupported_node(
                         first,
                         format!(
                             "{what} (<{}>{name} in <{tag}>) are not representable in this kinematic-tree engine",
@@ -140,15 +139,15 @@ pub(crate) fn compile<'a>(
                 }
             }
             tag @ ("sensor" | "keyframe" | "custom" | "extension" | "deformable") => {
-                let count = elements(n).count();
+                let count = ctx.elements(n).len();
                 if count > 0 {
                     ctx.warn(
-                        n.range().start,
+                        at(n),
                         format!("<{tag}> is not supported by this engine: {count} element(s) skipped"),
                     );
                 }
             }
-            tag => ctx.warn(n.range().start, format!("unknown element <{tag}> in <mujoco>, ignored")),
+            tag => ctx.warn(at(n), format!("unknown element <{tag}> in <mujoco>, ignored")),
         }
     }
 
@@ -167,6 +166,8 @@ pub(crate) fn compile<'a>(
         mesh_warned: Vec::new(),
         body_at: Vec::new(),
         names: HashMap::new(),
+        in_frame: (Vector3::zeros(), UnitQuaternion::identity()),
+        refusals,
     };
     for n in assets {
         b.assets(n)?;
@@ -182,23 +183,31 @@ pub(crate) fn compile<'a>(
     b.parts.push(Vec::new());
     b.explicit.push(true);
     b.mesh_warned.push(None);
-    b.body_at.push(root.range().start);
+    b.body_at.push(at(root));
     b.names.insert(("body", "world".to_string()), ());
     for n in worldbodies {
         for a in n.attributes() {
             b.ctx.warn(
-                a.range().start,
+                at_attr(n, a),
                 format!("<worldbody> attribute '{}' is unknown, ignored", a.name()),
             );
         }
         b.body_children(n, WORLD, None, 0)?;
     }
     b.finish_inertias()?;
-    b.check_moving_masses()?;
     let mut acts = Vec::new();
     for n in actuators {
         b.actuators(n, &mut acts)?;
     }
+    if !b.refusals.is_empty() {
+        let mut all = std::mem::take(&mut b.refusals);
+        return Err(if all.len() == 1 {
+            all.remove(0)
+        } else {
+            MjcfError::Several(all)
+        });
+    }
+    b.check_moving_masses()?;
 
     if opt.contact_enabled && !b.geoms.is_empty() {
         b.ctx.warn(
@@ -315,9 +324,9 @@ fn read_compiler<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, c: &mut Compiler<'a>) -> Re
             ),
         }
     }
-    for ch in elements(n) {
+    for ch in ctx.elements(n) {
         ctx.warn(
-            ch.range().start,
+            at(ch),
             format!(
                 "element <{}> in <compiler> is not supported, ignored",
                 ch.tag_name().name()
@@ -359,10 +368,10 @@ fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options) -> Result<
     }
     let mut contact_pos = None;
     let mut gravity_off = false;
-    for ch in elements(n) {
+    for ch in ctx.elements(n) {
         if ch.tag_name().name() != "flag" {
             ctx.warn(
-                ch.range().start,
+                at(ch),
                 format!(
                     "element <{}> in <option> is not supported, ignored",
                     ch.tag_name().name()
@@ -450,6 +459,10 @@ struct Builder<'a, 'c> {
     body_at: Vec<usize>,
     /// (kind, name) of every named object, for duplicate detection.
     names: HashMap<(&'static str, String), ()>,
+    /// Pose of the `<frame>` the element being compiled is in, in its body's frame (identity outside frames).
+    in_frame: (Vector3<f64>, UnitQuaternion<f64>),
+    /// Unsupported features found so far (all are reported together).
+    refusals: Vec<MjcfError>,
 }
 
 impl<'a, 'c> Builder<'a, 'c> {
@@ -575,7 +588,7 @@ impl<'a, 'c> Builder<'a, 'c> {
     }
 
     fn assets(&mut self, n: Node<'a>) -> Result<(), MjcfError> {
-        for ch in elements(n) {
+        for ch in self.ctx.elements(n) {
             match ch.tag_name().name() {
                 "mesh" => {
                     check_attrs(self.ctx, ch, "mesh");
@@ -629,18 +642,19 @@ impl<'a, 'c> Builder<'a, 'c> {
                 "texture" => {}
                 tag @ ("hfield" | "skin" | "model" | "plugin") => {
                     self.ctx
-                        .warn(ch.range().start, format!("asset <{tag}> is not supported, ignored"));
+                        .warn(at(ch), format!("asset <{tag}> is not supported, ignored"));
                 }
                 tag => self
                     .ctx
-                    .warn(ch.range().start, format!("unknown element <{tag}> in <asset>, ignored")),
+                    .warn(at(ch), format!("unknown element <{tag}> in <asset>, ignored")),
             }
         }
         Ok(())
     }
 
     /// Process the children of a body (or the world): first its own elements, then child bodies, so that
-    /// joints, geoms and sites are numbered body by body in depth-first order, as MuJoCo does.
+    /// joints, geoms and sites are numbered body by body in depth-first order, as MuJoCo does. Elements inside
+    /// `<frame>`s count as the body's own, in document order, with the frame composed into their pose.
     fn body_children(
         &mut self,
         n: Node<'a>,
@@ -651,10 +665,17 @@ impl<'a, 'c> Builder<'a, 'c> {
         let world = body == WORLD;
         let mut inertial_seen = false;
         let first_joint = self.joints.len();
-        for ch in elements(n) {
+        let mut items = Vec::new();
+        let mut child_bodies = Vec::new();
+        let identity = (Vector3::zeros(), UnitQuaternion::identity());
+        self.collect_frames(n, identity, childclass, false, 0, &mut items, &mut child_bodies)?;
+        for (ch, pose, childclass, in_frame) in items {
+            self.in_frame = pose;
             let tag = ch.tag_name().name();
             match tag {
-                "body" => {}
+                "inertial" if in_frame => {
+                    return Err(self.ctx.invalid_node(ch, "<inertial> is not allowed in a <frame>"));
+                }
                 "inertial" if !world => {
                     if inertial_seen {
                         return Err(self.ctx.invalid_node(ch, "more than one <inertial> in a body"));
@@ -668,31 +689,94 @@ impl<'a, 'c> Builder<'a, 'c> {
                 // Rendering only.
                 "camera" | "light" => {}
                 "freejoint" => {
-                    return Err(self
-                        .ctx
-                        .unsupported_node(ch, "free joints (this engine has hinge and slide joints only)"));
+                    self.refuse(
+                        self.ctx
+                            .unsupported_node(ch, "free joints (this engine has hinge and slide joints only)"),
+                    );
                 }
                 "inertial" | "joint" => {
                     return Err(self
                         .ctx
                         .invalid_node(ch, format!("<{tag}> is not allowed in <worldbody>")));
                 }
-                "frame" | "composite" | "flexcomp" | "replicate" | "attach" | "plugin" => {
-                    return Err(self.ctx.unsupported_node(ch, format!("<{tag}> inside a body")));
+                "composite" | "flexcomp" | "replicate" | "attach" | "plugin" => {
+                    self.refuse(self.ctx.unsupported_node(ch, format!("<{tag}> inside a body")));
                 }
                 _ => self.ctx.warn(
-                    ch.range().start,
+                    at(ch),
                     format!("unknown element <{tag}> in <{}>, ignored", n.tag_name().name()),
                 ),
             }
         }
+        self.in_frame = identity;
         if let Some(b) = self.bodies.get_mut(body) {
             b.joints = first_joint..self.joints.len();
         }
-        for ch in elements(n).filter(|c| c.tag_name().name() == "body") {
+        for (ch, pose, childclass) in child_bodies {
+            self.in_frame = pose;
             self.body(ch, body, childclass, depth + 1)?;
         }
+        self.in_frame = identity;
         Ok(())
+    }
+
+    /// The children of a body or `<frame>` `n` (whose pose in the body is `pose`): the body's own elements
+    /// (element, frame pose, childclass, whether inside a frame) into `items`, child bodies into `bodies`.
+    /// MuJoCo (XML reference, `frame`): a frame's pose (pos and one orientation specifier, in the compiler's
+    /// angle unit and eulerseq) is composed into the poses of everything it holds, frames nest, and its
+    /// `childclass` applies to its children; a frame adds no body.
+    #[allow(clippy::type_complexity, clippy::too_many_arguments)]
+    fn collect_frames(
+        &mut self,
+        n: Node<'a>,
+        pose: (Vector3<f64>, UnitQuaternion<f64>),
+        childclass: Option<&'c ClassDef<'a>>,
+        in_frame: bool,
+        depth: usize,
+        items: &mut Vec<(
+            Node<'a>,
+            (Vector3<f64>, UnitQuaternion<f64>),
+            Option<&'c ClassDef<'a>>,
+            bool,
+        )>,
+        bodies: &mut Vec<(Node<'a>, (Vector3<f64>, UnitQuaternion<f64>), Option<&'c ClassDef<'a>>)>,
+    ) -> Result<(), MjcfError> {
+        for ch in self.ctx.elements(n) {
+            match ch.tag_name().name() {
+                "body" => bodies.push((ch, pose, childclass)),
+                "frame" => {
+                    if depth >= MAX_DEPTH {
+                        return Err(self
+                            .ctx
+                            .invalid_node(ch, format!("frames nested deeper than {MAX_DEPTH}")));
+                    }
+                    check_attrs(self.ctx, ch, "frame");
+                    let cc = match own(ch, "childclass") {
+                        Some(a) => {
+                            let defs: &'c Defaults<'a> = self.defs;
+                            Some(defs.class(self.ctx, &a)?)
+                        }
+                        None => childclass,
+                    };
+                    let (fp, fq) = self.frame(&Elem::new(ch, "frame", None))?;
+                    let composed = (pose.0 + pose.1 * fp, pose.1 * fq);
+                    self.collect_frames(ch, composed, cc, true, depth + 1, items, bodies)?;
+                }
+                _ => items.push((ch, pose, childclass, in_frame)),
+            }
+        }
+        Ok(())
+    }
+
+    /// A pose given inside the current `<frame>` (see [`Self::collect_frames`]), in the body frame.
+    fn framed(&self, pos: Vector3<f64>, quat: UnitQuaternion<f64>) -> (Vector3<f64>, UnitQuaternion<f64>) {
+        let (fp, fq) = self.in_frame;
+        (fp + fq * pos, fq * quat)
+    }
+
+    /// Keep an unsupported feature to report with the others of the file, and go on.
+    fn refuse(&mut self, e: MjcfError) {
+        self.refusals.push(e);
     }
 
     fn body(
@@ -718,6 +802,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         let e = Elem::new(n, "body", None);
         let name = self.unique("body", e.own("name"))?;
         let (pos, quat) = self.frame(&e)?;
+        let (pos, quat) = self.framed(pos, quat);
         let idx = self.bodies.len();
         self.bodies.push(Body {
             name,
@@ -730,7 +815,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         self.parts.push(Vec::new());
         self.explicit.push(false);
         self.mesh_warned.push(None);
-        self.body_at.push(n.range().start);
+        self.body_at.push(at(n));
         self.body_children(n, idx, childclass, depth)
     }
 
@@ -835,7 +920,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                 0 => JointKind::Hinge,
                 1 => JointKind::Slide,
                 _ => {
-                    return Err(self.ctx.unsupported(
+                    let e = self.ctx.unsupported(
                         a.pos,
                         a.element,
                         Some("type"),
@@ -843,7 +928,9 @@ impl<'a, 'c> Builder<'a, 'c> {
                             "{} joints (this engine has hinge and slide joints only)",
                             a.value.trim()
                         ),
-                    ));
+                    );
+                    self.refuse(e);
+                    return Ok(());
                 }
             },
             None => JointKind::Hinge,
@@ -878,7 +965,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                     let a = range_attr.unwrap_or(AttrVal {
                         name: "range",
                         value: "",
-                        pos: n.range().start,
+                        pos: at(n),
                         element: "joint",
                         class: None,
                     });
@@ -891,12 +978,13 @@ impl<'a, 'c> Builder<'a, 'c> {
         } else {
             None
         };
+        let (fp, fq) = self.in_frame;
         let joint = Joint {
             name,
             kind,
             body,
-            pos_body: pos,
-            axis_body: axis,
+            pos_body: fp + fq * pos,
+            axis_body: fq * axis,
             range,
             damping: self.nonneg(&e, "damping", 0.0)?,
             armature: self.nonneg(&e, "armature", 0.0)?,
@@ -947,12 +1035,14 @@ impl<'a, 'c> Builder<'a, 'c> {
                     5 => GeomKind::Box,
                     6 => GeomKind::Mesh,
                     _ => {
-                        return Err(self.ctx.unsupported(
+                        let e = self.ctx.unsupported(
                             a.pos,
                             a.element,
                             Some("type"),
                             format!("geom type '{}'", a.value.trim()),
-                        ));
+                        );
+                        self.refuse(e);
+                        return Ok(());
                     }
                 }
             }
@@ -988,6 +1078,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                 }
             }
         }
+        let (pos, quat) = self.framed(pos, quat);
         // Sizes a primitive needs, which must be positive.
         let needed = match kind {
             GeomKind::Sphere => 1,
@@ -1069,7 +1160,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                     if mass != Some(0.0)
                         && let Some(w @ None) = self.mesh_warned.get_mut(body)
                     {
-                        *w = Some(n.range().start);
+                        *w = Some(at(n));
                     }
                 }
                 GeomKind::Plane => {}
@@ -1144,6 +1235,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         if let Some(a) = e.get("size") {
             self.ctx.floats(&a, 1, 3)?;
         }
+        let (pos, quat) = self.framed(pos, quat);
         self.sites.push(Site {
             name,
             body,
@@ -1258,20 +1350,18 @@ impl<'a, 'c> Builder<'a, 'c> {
     }
 
     fn actuators(&mut self, n: Node<'a>, out: &mut Vec<Actuator>) -> Result<(), MjcfError> {
-        for ch in elements(n) {
+        for ch in self.ctx.elements(n) {
             let tag = ch.tag_name().name();
             if tag != "motor" {
                 if ACTUATOR_TAGS.contains(&tag) {
                     let name = ch.attribute("name").map(|s| format!(" '{s}'")).unwrap_or_default();
                     self.ctx.warn(
-                        ch.range().start,
+                        at(ch),
                         format!("actuator <{tag}>{name} is not supported (only <motor>), skipped"),
                     );
                 } else {
-                    self.ctx.warn(
-                        ch.range().start,
-                        format!("unknown element <{tag}> in <actuator>, ignored"),
-                    );
+                    self.ctx
+                        .warn(at(ch), format!("unknown element <{tag}> in <actuator>, ignored"));
                 }
                 continue;
             }
@@ -1336,7 +1426,7 @@ impl<'a, 'c> Builder<'a, 'c> {
             };
             let fr = e.get("forcerange");
             if self.limited(&e, "forcelimited", fr)? {
-                let at = fr.map_or(ch.range().start, |a| a.pos);
+                let at = fr.map_or(at(ch), |a| a.pos);
                 self.ctx
                     .warn(at, "motor force limits are not supported by this engine, ignored");
             }

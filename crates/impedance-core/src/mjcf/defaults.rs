@@ -2,7 +2,7 @@
 //! attribute, else the one of its class (`class`, else the nearest `childclass` of its ancestors, else "main").
 
 use super::error::MjcfError;
-use super::parse::{AttrVal, Ctx, Node, check_attrs};
+use super::parse::{AttrVal, Ctx, Node, at, at_attr, check_attrs};
 use std::collections::HashMap;
 
 /// Deepest nesting of `<default>` or `<body>` accepted (protects the recursive descent).
@@ -84,9 +84,7 @@ impl<'a> Defaults<'a> {
             return Err(ctx.invalid_node(node, format!("default classes nested deeper than {MAX_DEPTH}")));
         }
         if self.classes.contains_key(name) {
-            let at = node
-                .attribute_node("class")
-                .map_or(node.range().start, |a| a.range().start);
+            let at = node.attribute_node("class").map_or(at(node), |a| at_attr(node, a));
             return Err(ctx.invalid(
                 at,
                 "default",
@@ -97,7 +95,7 @@ impl<'a> Defaults<'a> {
         for a in node.attributes() {
             if a.name() != "class" {
                 ctx.warn(
-                    a.range().start,
+                    at_attr(node, a),
                     format!("<default> attribute '{}' is unknown, ignored", a.name()),
                 );
             }
@@ -105,7 +103,7 @@ impl<'a> Defaults<'a> {
         let mut def = parent.cloned().unwrap_or_default();
         def.name = name;
         let mut nested = Vec::new();
-        for child in node.children().filter(|n| n.is_element()) {
+        for child in ctx.elements(node) {
             let tag = child.tag_name().name();
             match tag {
                 "default" => nested.push(child),
@@ -121,7 +119,7 @@ impl<'a> Defaults<'a> {
                     for a in child.attributes() {
                         if a.name() == "name" || a.name() == "class" {
                             ctx.warn(
-                                a.range().start,
+                                at_attr(child, a),
                                 format!("attribute '{}' has no meaning in a default class, ignored", a.name()),
                             );
                             continue;
@@ -143,11 +141,7 @@ impl<'a> Defaults<'a> {
                 }
                 // Rendering-only or belonging to features that are rejected where they are used.
                 "camera" | "light" | "pair" | "equality" | "tendon" | "texture" => {}
-                "include" => return Err(ctx.unsupported_node(child, "file inclusion")),
-                _ => ctx.warn(
-                    child.range().start,
-                    format!("unknown element <{tag}> in <default>, ignored"),
-                ),
+                _ => ctx.warn(at(child), format!("unknown element <{tag}> in <default>, ignored")),
             }
         }
         for child in nested {

@@ -41,6 +41,15 @@ pub enum MjcfError {
     /// `include`, ...); loading it without the feature would give a wrong model.
     #[error("{at} is not supported: {message}")]
     Unsupported { at: Location, message: String },
+    /// Several problems found in one model (every unsupported feature, not only the first: top-level sections
+    /// first, then the body tree), shown one per line.
+    #[error("{}", several(.0))]
+    Several(Vec<MjcfError>),
+}
+
+fn several(all: &[MjcfError]) -> String {
+    let lines: Vec<String> = all.iter().map(ToString::to_string).collect();
+    format!("{} problems:\n{}", all.len(), lines.join("\n"))
 }
 
 /// Where in a model file a problem is: file, line:column (of the element's start tag or of the attribute), the
@@ -72,6 +81,7 @@ impl MjcfError {
             MjcfError::Io { .. } => 0,
             MjcfError::Xml { line, .. } => *line,
             MjcfError::Invalid { at, .. } | MjcfError::Unsupported { at, .. } => at.line,
+            MjcfError::Several(all) => all.first().map_or(0, MjcfError::line),
         }
     }
 }

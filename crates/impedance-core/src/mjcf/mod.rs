@@ -36,8 +36,11 @@ mod error;
 mod inertia;
 mod orientation;
 mod parse;
+mod source;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_include;
 
 pub use error::{Location, MjcfError, Warning};
 
@@ -64,32 +67,46 @@ pub fn load_file(path: &Path, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
         error,
     })?;
     let base_dir = path.parent().unwrap_or(Path::new("."));
-    load_str(&text, &path.display().to_string(), base_dir, opts)
+    load_text(text, &path.display().to_string(), base_dir, Some(path), opts)
 }
 
-/// Parse and compile MJCF text. `source_name` names the text in messages; `base_dir` is the directory the
-/// compiler's `meshdir` is resolved against.
+/// Parse and compile MJCF text. `source_name` names the text in messages; `base_dir` stands for the directory
+/// of the main model file: the compiler's `meshdir` and the paths of `<include>` elements are resolved against it
+/// (includes then also relative to the including file's directory, as [`load_file`] does).
 pub fn load_str(xml: &str, source_name: &str, base_dir: &Path, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
-    let popts = roxmltree::ParsingOptions {
-        allow_dtd: false,
-        nodes_limit: 1_000_000,
-        ..Default::default()
+    load_text(xml.to_string(), source_name, base_dir, None, opts)
+}
+
+fn load_text(
+    xml: String,
+    source_name: &str,
+    base_dir: &Path,
+    main_path: Option<&Path>,
+    opts: &LoadOptions,
+) -> Result<Loaded, MjcfError> {
+    let main = source::Source {
+        name: source_name.to_string(),
+        text: xml,
     };
-    let doc = roxmltree::Document::parse_with_options(xml, popts).map_err(|e| {
-        let p = e.pos();
-        MjcfError::Xml {
-            file: source_name.to_string(),
-            line: p.row,
-            column: p.col,
-            message: e.to_string(),
-        }
-    })?;
+    let sources = source::gather(main, base_dir, main_path)?;
+    let mut docs = Vec::with_capacity(sources.files.len());
+    for s in &sources.files {
+        docs.push(source::Parsed {
+            name: s.name.clone(),
+            doc: source::parse_xml(&s.text, &s.name)?,
+        });
+    }
+    let includes = sources
+        .includes
+        .iter()
+        .map(|&(from, byte, to)| (docs[from].doc.input_text().as_ptr() as usize + byte, to))
+        .collect();
     let mut ctx = parse::Ctx {
-        file: source_name,
-        doc: &doc,
+        docs: &docs,
+        includes,
         warnings: Vec::new(),
     };
-    let model = compile::compile(&mut ctx, doc.root_element(), base_dir, opts.mesh_dir.as_deref())?;
+    let model = compile::compile(&mut ctx, docs[0].doc.root_element(), base_dir, opts.mesh_dir.as_deref())?;
     Ok(Loaded {
         model,
         warnings: ctx.warnings,

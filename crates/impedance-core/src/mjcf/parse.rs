@@ -6,32 +6,80 @@ use super::error::{Location, MjcfError, Warning};
 
 pub(crate) type Node<'a> = roxmltree::Node<'a, 'a>;
 
-/// Source context: file name, document (for positions) and the warnings collected so far.
+/// Where a node starts, as a position that names its document too: the memory address of its first byte in the
+/// document's text. Every document of a model (the main file and its includes) stays alive, unmoved, for the
+/// whole compile, so [`Ctx::line_col`] maps the address back to the file and line:column.
+pub(crate) fn at(node: Node<'_>) -> usize {
+    node.document().input_text().as_ptr() as usize + node.range().start
+}
+
+/// [`at`] for an attribute of `node`.
+pub(crate) fn at_attr(node: Node<'_>, attr: roxmltree::Attribute<'_, '_>) -> usize {
+    node.document().input_text().as_ptr() as usize + attr.range().start
+}
+
+/// Source context: the model's documents (main file first, then its includes) with their file names, the
+/// `<include>` elements resolved to the document they name, and the warnings collected so far.
 pub(crate) struct Ctx<'a> {
-    pub file: &'a str,
-    pub doc: &'a roxmltree::Document<'a>,
+    pub docs: &'a [super::source::Parsed<'a>],
+    /// Address ([`at`]) of each `<include>` element → index into `docs` of the file it includes.
+    pub includes: std::collections::HashMap<usize, usize>,
     pub warnings: Vec<Warning>,
 }
 
 impl<'a> Ctx<'a> {
-    pub fn line_col(&self, byte: usize) -> (u32, u32) {
-        let p = self.doc.text_pos_at(byte);
-        (p.row, p.col)
+    /// The document holding position `pos` (see [`at`]) and the byte offset in its text.
+    fn doc_at(&self, pos: usize) -> Option<(&'a super::source::Parsed<'a>, usize)> {
+        self.docs.iter().find_map(|d| {
+            let start = d.doc.input_text().as_ptr() as usize;
+            let len = d.doc.input_text().len();
+            (pos >= start && pos < start + len.max(1)).then(|| (d, pos - start))
+        })
     }
-    pub fn warn(&mut self, byte: usize, message: impl Into<String>) {
-        let (line, column) = self.line_col(byte);
+    /// File name, line and column of position `pos` (see [`at`]).
+    pub fn file_line_col(&self, pos: usize) -> (String, u32, u32) {
+        match self.doc_at(pos) {
+            Some((d, byte)) => {
+                let p = d.doc.text_pos_at(byte);
+                (d.name.clone(), p.row, p.col)
+            }
+            None => (self.docs.first().map(|d| d.name.clone()).unwrap_or_default(), 0, 0),
+        }
+    }
+    /// The element children of `node`, each `<include>` replaced by the children of the included file's root
+    /// element (recursively), as MuJoCo's parser does.
+    pub fn elements(&self, node: Node<'a>) -> Vec<Node<'a>> {
+        let mut out = Vec::new();
+        self.push_elements(node, &mut out);
+        out
+    }
+    fn push_elements(&self, node: Node<'a>, out: &mut Vec<Node<'a>>) {
+        for ch in node.children().filter(|n| n.is_element()) {
+            if ch.tag_name().name() == "include"
+                && let Some(&i) = self.includes.get(&at(ch))
+                && let Some(d) = self.docs.get(i)
+            {
+                // Depth and cycles were bounded when the files were read.
+                self.push_elements(d.doc.root_element(), out);
+            } else {
+                out.push(ch);
+            }
+        }
+    }
+    pub fn warn(&mut self, pos: usize, message: impl Into<String>) {
+        let (file, line, column) = self.file_line_col(pos);
         self.warnings.push(Warning {
-            file: self.file.to_string(),
+            file,
             line,
             column,
             message: message.into(),
         });
     }
-    /// The location of `element` (and `attribute`) at `byte`.
-    pub fn locate(&self, byte: usize, element: &str, attribute: Option<&str>) -> Location {
-        let (line, column) = self.line_col(byte);
+    /// The location of `element` (and `attribute`) at `pos`.
+    pub fn locate(&self, pos: usize, element: &str, attribute: Option<&str>) -> Location {
+        let (file, line, column) = self.file_line_col(pos);
         Location {
-            file: self.file.to_string(),
+            file,
             line,
             column,
             element: element.to_string(),
@@ -64,10 +112,10 @@ impl<'a> Ctx<'a> {
     }
     /// Error about an element as a whole (position of its start tag).
     pub fn invalid_node(&self, node: Node<'a>, message: impl Into<String>) -> MjcfError {
-        self.invalid(node.range().start, node.tag_name().name(), None, message)
+        self.invalid(at(node), node.tag_name().name(), None, message)
     }
     pub fn unsupported_node(&self, node: Node<'a>, message: impl Into<String>) -> MjcfError {
-        self.unsupported(node.range().start, node.tag_name().name(), None, message)
+        self.unsupported(at(node), node.tag_name().name(), None, message)
     }
 
     /// Error about an attribute value.
@@ -148,7 +196,7 @@ impl<'a> Ctx<'a> {
 pub(crate) struct AttrVal<'a> {
     pub name: &'a str,
     pub value: &'a str,
-    /// Byte offset of the attribute in the source.
+    /// Position of the attribute in the sources (see [`at`]).
     pub pos: usize,
     /// Tag of the element it was written on.
     pub element: &'a str,
@@ -161,7 +209,7 @@ impl<'a> AttrVal<'a> {
         AttrVal {
             name: attr.name(),
             value: attr.value(),
-            pos: attr.range().start,
+            pos: at_attr(node, attr),
             element: node.tag_name().name(),
             class: None,
         }
@@ -316,6 +364,19 @@ pub(crate) fn spec(kind: &str) -> Option<AttrSpec> {
             ],
             silent: &["user"],
         },
+        "frame" => AttrSpec {
+            implemented: &[
+                "name",
+                "pos",
+                "quat",
+                "euler",
+                "axisangle",
+                "xyaxes",
+                "zaxis",
+                "childclass",
+            ],
+            silent: &[],
+        },
         "inertial" => AttrSpec {
             implemented: &[
                 "pos",
@@ -342,7 +403,7 @@ pub(crate) fn check_attrs(ctx: &mut Ctx<'_>, node: Node<'_>, kind: &str) {
         let n = a.name();
         if !s.implemented.contains(&n) && !s.silent.contains(&n) {
             ctx.warn(
-                a.range().start,
+                at_attr(node, a),
                 format!(
                     "<{}> attribute '{n}' is not supported by this engine, ignored",
                     node.tag_name().name()

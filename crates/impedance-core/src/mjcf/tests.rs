@@ -597,3 +597,130 @@ fn site_fromto_and_default_orientation() {
         "own quat overrides default euler",
     );
 }
+
+#[test]
+fn frames_compose_into_poses() {
+    // MuJoCo 4.0.1 on the same XML (eulerseq zyx, nested frames, childclass on a frame, a frame in the world).
+    let m = load(
+        r#"<mujoco>
+  <compiler eulerseq="zyx"/>
+  <default><default class="c"><geom size="0.2"/></default></default>
+  <worldbody>
+    <frame pos="1 2 3" euler="10 20 30">
+      <body name="b" pos="0.1 0.2 0.3" quat="1 0.2 0.3 0.4">
+        <joint axis="1 0 0"/>
+        <frame pos="0.5 0 0" axisangle="0 1 0 30" childclass="c">
+          <geom name="g" pos="0.1 0 0" euler="0 0 45"/>
+          <site name="s" pos="0 0.1 0"/>
+          <frame pos="0 0 1" xyaxes="0 1 0 -1 0 0">
+            <body name="c" pos="0 0 0.5"><joint axis="0 1 0"/><geom size="0.1"/></body>
+          </frame>
+        </frame>
+        <frame pos="0.1 0.2 0.3" euler="0 90 0"><joint pos="0 0 1" axis="1 0 0"/></frame>
+      </body>
+      <geom name="wg" size="0.1" pos="0 0 1"/>
+    </frame>
+  </worldbody>
+</mujoco>"#,
+    );
+    let b = &m.bodies[1];
+    assert_vec(
+        &b.pos_parent,
+        [1.2097040119980296, 2.060539531809566, 3.303906552150836],
+        1e-14,
+        "b pos",
+    );
+    assert_quat(
+        &b.quat_parent,
+        [
+            0.7322205419077835,
+            0.4348466136639451,
+            0.3404527520576874,
+            0.39856420337207665,
+        ],
+        "b quat",
+    );
+    let c = &m.bodies[2];
+    assert_vec(&c.pos_parent, [1.25, 0.0, 1.299038105676658], 1e-14, "c pos");
+    assert_quat(
+        &c.quat_parent,
+        [
+            0.6830127018922194,
+            0.1830127018922193,
+            0.18301270189221933,
+            0.6830127018922193,
+        ],
+        "c quat",
+    );
+    let wg = &m.geoms[0];
+    assert_eq!(wg.name.as_deref(), Some("wg"));
+    assert_vec(
+        &wg.pos_body,
+        [1.3785223063697924, 1.5590303894701176, 3.8137976813493735],
+        1e-14,
+        "wg pos",
+    );
+    assert_quat(
+        &wg.quat_body,
+        [
+            0.9515485246437885,
+            0.2392983377447303,
+            0.18930785741199999,
+            0.03813457647485015,
+        ],
+        "wg quat",
+    );
+    let g = &m.geoms[1];
+    assert_eq!(g.size[0], 0.2, "childclass of the frame");
+    assert_vec(
+        &g.pos_body,
+        [0.5866025403784438, 0.0, -0.049999999999999996],
+        1e-14,
+        "g pos",
+    );
+    assert_quat(
+        &g.quat_body,
+        [
+            0.8923991008325228,
+            0.3696438106143861,
+            0.23911761839433449,
+            -0.09904576054128762,
+        ],
+        "g quat",
+    );
+    assert_vec(&m.sites[0].pos_body, [0.5, 0.1, 0.0], 1e-14, "s pos");
+    assert_quat(
+        &m.sites[0].quat_body,
+        [0.9659258262890683, 0.0, 0.25881904510252074, 0.0],
+        "s quat",
+    );
+    // Joints: b's two (the second inside a frame), then c's.
+    assert_vec(
+        &m.joints[1].pos_body,
+        [1.1, 0.2, 0.3000000000000002],
+        1e-14,
+        "framed joint pos",
+    );
+    assert_vec(&m.joints[1].axis_body, [0.0, 0.0, -1.0], 1e-15, "framed joint axis");
+    assert_vec(&m.joints[2].axis_body, [0.0, 1.0, 0.0], 1e-15, "c joint axis");
+}
+
+#[test]
+fn every_unsupported_feature_is_reported() {
+    let e = load_err(
+        r#"<mujoco>
+  <worldbody>
+    <body><freejoint/><geom size="1"/></body>
+    <body><joint type="ball"/><geom size="1"/></body>
+  </worldbody>
+  <tendon><fixed name="t"><joint joint="j" coef="1"/></fixed></tendon>
+</mujoco>"#,
+    );
+    let MjcfError::Several(all) = &e else { panic!("{e}") };
+    assert_eq!(all.len(), 3, "{e}");
+    let text = e.to_string();
+    assert!(text.starts_with("3 problems:\n"), "{text}");
+    assert!(text.contains("test.xml:3:") && text.contains("free joints"), "{text}");
+    assert!(text.contains("test.xml:4:") && text.contains("ball joints"), "{text}");
+    assert!(text.contains("tendons"), "{text}");
+}
