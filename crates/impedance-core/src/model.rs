@@ -165,6 +165,26 @@ pub struct Mesh {
     /// File path relative to the model's mesh directory, as written in the MJCF (`torso/base_link.STL`).
     pub file: PathBuf,
     pub scale: Vector3<f64>,
+    /// `refpos` / `refquat`: the file's frame is moved by these before scaling (MuJoCo's mesh compiler).
+    pub refpos: Vector3<f64>,
+    pub refquat: UnitQuaternion<f64>,
+    /// MuJoCo's `mesh_pos` / `mesh_quat`: the mesh's inertial frame (centre of volume, principal axes) in the
+    /// transformed, scaled file frame; identity when the file was not read. Mesh geoms' poses
+    /// ([`Geom::pos_body`], [`Geom::quat_body`]) include this frame, as MuJoCo's `geom_pos` / `geom_quat` do, so
+    /// a file vertex is drawn at the geom pose times [`Mesh::vertex_in_geom_frame`].
+    pub frame_pos: Vector3<f64>,
+    pub frame_quat: UnitQuaternion<f64>,
+    /// Whether the loader read the file (when not, the frame is the identity and geoms keep the authored pose).
+    pub read: bool,
+}
+
+impl Mesh {
+    /// A vertex of the mesh file in the frame of a geom that uses this mesh (MuJoCo's processed vertex):
+    /// `frame_quat⁻¹ · (scale ⊙ (refquat⁻¹ · (v − refpos)) − frame_pos)`.
+    pub fn vertex_in_geom_frame(&self, v_file: Vector3<f64>) -> Vector3<f64> {
+        let scaled = (self.refquat.inverse() * (v_file - self.refpos)).component_mul(&self.scale);
+        self.frame_quat.inverse() * (scaled - self.frame_pos)
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]

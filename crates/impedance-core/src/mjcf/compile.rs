@@ -4,6 +4,7 @@
 use super::defaults::{ACTUATOR_TAGS, ClassDef, Defaults, MAX_DEPTH};
 use super::error::MjcfError;
 use super::inertia::{self, Part};
+use super::meshinertia::MeshInertia;
 use super::orientation as ori;
 use super::parse::{AttrVal, Ctx, Elem, Node, at, at_attr, check_attrs, orient_names};
 use crate::model::{
@@ -35,6 +36,7 @@ struct Compiler<'a> {
     settotalmass: f64,
     discardvisual: bool,
     strippath: bool,
+    fitaabb: bool,
 }
 
 impl Default for Compiler<'_> {
@@ -53,6 +55,7 @@ impl Default for Compiler<'_> {
             settotalmass: -1.0,
             discardvisual: false,
             strippath: false,
+            fitaabb: false,
         }
     }
 }
@@ -151,6 +154,13 @@ pub(crate) fn compile<'a>(
         }
     }
 
+    let mesh_dir = match mesh_dir_override {
+        Some(p) => p.to_path_buf(),
+        None => match comp.meshdir.or(comp.assetdir) {
+            Some(d) => base_dir.join(d),
+            None => base_dir.to_path_buf(),
+        },
+    };
     let mut b = Builder {
         ctx,
         defs: &defs,
@@ -163,7 +173,10 @@ pub(crate) fn compile<'a>(
         materials: Vec::new(),
         parts: Vec::new(),
         explicit: Vec::new(),
-        mesh_warned: Vec::new(),
+        mesh_missing: Vec::new(),
+        mesh_specs: Vec::new(),
+        mesh_proc: Vec::new(),
+        mesh_dir: mesh_dir.clone(),
         body_at: Vec::new(),
         names: HashMap::new(),
         in_frame: (Vector3::zeros(), UnitQuaternion::identity()),
@@ -182,7 +195,7 @@ pub(crate) fn compile<'a>(
     });
     b.parts.push(Vec::new());
     b.explicit.push(true);
-    b.mesh_warned.push(None);
+    b.mesh_missing.push(Vec::new());
     b.body_at.push(at(root));
     b.names.insert(("body", "world".to_string()), ());
     for n in worldbodies {
@@ -195,6 +208,13 @@ pub(crate) fn compile<'a>(
         b.body_children(n, WORLD, None, 0)?;
     }
     b.finish_inertias()?;
+    for (m, p) in b.meshes.iter_mut().zip(&b.mesh_proc) {
+        if let Some(Some(p)) = p {
+            m.frame_pos = p.pos;
+            m.frame_quat = p.unit_quat();
+            m.read = true;
+        }
+    }
     let mut acts = Vec::new();
     for n in actuators {
         b.actuators(n, &mut acts)?;
@@ -216,13 +236,6 @@ pub(crate) fn compile<'a>(
         );
     }
 
-    let mesh_dir = match mesh_dir_override {
-        Some(p) => p.to_path_buf(),
-        None => match comp.meshdir.or(comp.assetdir) {
-            Some(d) => base_dir.join(d),
-            None => base_dir.to_path_buf(),
-        },
-    };
     let nv = b.joints.len();
     let mut dof_parent = vec![None; nv];
     let mut dof_body = vec![0; nv];
@@ -301,6 +314,7 @@ fn read_compiler<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, c: &mut Compiler<'a>) -> Re
             "settotalmass" => c.settotalmass = ctx.float(&a)?,
             "discardvisual" => c.discardvisual = ctx.boolean(&a)?,
             "strippath" => c.strippath = ctx.boolean(&a)?,
+            "fitaabb" => c.fitaabb = ctx.boolean(&a)?,
             "coordinate" => {
                 if a.value.trim() != "local" {
                     return Err(ctx.unsupported(a.pos, "compiler", Some("coordinate"), "only local coordinates"));
@@ -316,8 +330,8 @@ fn read_compiler<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, c: &mut Compiler<'a>) -> Re
             }
             // Rendering, meshes (not read here), free-joint alignment (free joints are rejected) or compiler
             // performance: no effect on this engine's model.
-            "texturedir" | "fitaabb" | "usethread" | "exactmeshinertia" | "convexhull" | "saveinertial"
-            | "alignfree" | "maxhullvert" => {}
+            "texturedir" | "usethread" | "exactmeshinertia" | "convexhull" | "saveinertial" | "alignfree"
+            | "maxhullvert" => {}
             other => ctx.warn(
                 a.pos,
                 format!("<compiler> attribute '{other}' is not supported, ignored"),
@@ -439,6 +453,16 @@ fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options) -> Result<
     Ok(contact_pos)
 }
 
+/// What a `<mesh>` asset says about compiling its file.
+struct MeshSpec<'a> {
+    /// `None`: `convex`, not supported.
+    mode: Option<MeshInertia>,
+    inertia_attr: Option<AttrVal<'a>>,
+    refpos: [f64; 3],
+    refquat: [f64; 4],
+    file_attr: AttrVal<'a>,
+}
+
 struct Builder<'a, 'c> {
     ctx: &'c mut Ctx<'a>,
     defs: &'c Defaults<'a>,
@@ -453,12 +477,18 @@ struct Builder<'a, 'c> {
     parts: Vec<Vec<Part>>,
     /// Per body: has an explicit `<inertial>` (the world counts as explicit).
     explicit: Vec<bool>,
-    /// Per body: position of the first mesh geom that would have contributed mass.
-    mesh_warned: Vec<Option<usize>>,
+    /// Per body: the meshes (indices) whose files are absent but whose geoms would give the body mass.
+    mesh_missing: Vec<Vec<usize>>,
     /// Per body: byte offset of its element (for messages about the body).
     body_at: Vec<usize>,
     /// (kind, name) of every named object, for duplicate detection.
     names: HashMap<(&'static str, String), ()>,
+    /// Per mesh: `inertia` mode, refpos, refquat and the `file` attribute (for messages).
+    mesh_specs: Vec<MeshSpec<'a>>,
+    /// Per mesh: not read yet (`None`), file absent (`Some(None)`) or compiled.
+    mesh_proc: Vec<Option<Option<std::rc::Rc<super::meshinertia::Processed>>>>,
+    /// Directory mesh files are read from.
+    mesh_dir: PathBuf,
     /// Pose of the `<frame>` the element being compiled is in, in its body's frame (identity outside frames).
     in_frame: (Vector3<f64>, UnitQuaternion<f64>),
     /// Unsupported features found so far (all are reported together).
@@ -617,10 +647,47 @@ impl<'a, 'c> Builder<'a, 'c> {
                         return Err(self.ctx.bad(&at, format!("duplicate mesh name '{name}'")));
                     }
                     let scale = self.vec3_or(&e, "scale", [1.0; 3])?;
+                    let refpos = self.vec3_or(&e, "refpos", [0.0; 3])?;
+                    let refquat = match e.get("refquat") {
+                        Some(a) => {
+                            let v = self.ctx.floats(&a, 4, 4)?;
+                            if ori::from_quat([v[0], v[1], v[2], v[3]]).is_none() {
+                                return Err(self.ctx.bad(&a, "zero quaternion"));
+                            }
+                            [v[0], v[1], v[2], v[3]]
+                        }
+                        None => [1.0, 0.0, 0.0, 0.0],
+                    };
+                    let inertia_attr = e.get("inertia");
+                    let mode = match inertia_attr {
+                        Some(a) => match self.ctx.keyword(&a, &["legacy", "exact", "shell", "convex"])? {
+                            0 => Some(MeshInertia::Legacy),
+                            1 => Some(MeshInertia::Exact),
+                            2 => Some(MeshInertia::Shell),
+                            _ => None,
+                        },
+                        // MuJoCo 4.0.1's default (mjsMesh.inertia = mjMESH_INERTIA_LEGACY).
+                        None => Some(MeshInertia::Legacy),
+                    };
+                    self.mesh_specs.push(MeshSpec {
+                        mode,
+                        inertia_attr,
+                        refpos: [refpos.x, refpos.y, refpos.z],
+                        refquat,
+                        file_attr: file,
+                    });
+                    self.mesh_proc.push(None);
                     self.meshes.push(Mesh {
                         name,
                         file: path,
                         scale,
+                        refpos,
+                        refquat: UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                            refquat[0], refquat[1], refquat[2], refquat[3],
+                        )),
+                        frame_pos: Vector3::zeros(),
+                        frame_quat: UnitQuaternion::identity(),
+                        read: false,
                     });
                 }
                 "material" => {
@@ -774,6 +841,97 @@ impl<'a, 'c> Builder<'a, 'c> {
         (fp + fq * pos, fq * quat)
     }
 
+    /// Mesh `idx` compiled as MuJoCo compiles it (read on first use): `None` when its file is absent. A file that
+    /// is there but unreadable or malformed, or a mesh MuJoCo refuses, is an error at the `<mesh>`'s `file`.
+    fn mesh_processed(&mut self, idx: usize) -> Result<Option<std::rc::Rc<super::meshinertia::Processed>>, MjcfError> {
+        if let Some(Some(done)) = self.mesh_proc.get(idx) {
+            return Ok(done.clone());
+        }
+        let (Some(spec), Some(mesh)) = (self.mesh_specs.get(idx), self.meshes.get(idx)) else {
+            return Ok(None);
+        };
+        let (file_attr, spec_mode, inertia_attr) = (spec.file_attr, spec.mode, spec.inertia_attr);
+        let (refpos, refquat) = (spec.refpos, spec.refquat);
+        let path = self.mesh_dir.join(&mesh.file);
+        let shown = path.display().to_string();
+        let bytes = match crate::files::read_capped(&path, crate::files::FileKind::Mesh) {
+            Ok(b) => b,
+            Err(crate::files::FileError::Io { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => {
+                if let Some(p) = self.mesh_proc.get_mut(idx) {
+                    *p = Some(None);
+                }
+                return Ok(None);
+            }
+            Err(e) => return Err(self.ctx.bad(&file_attr, format!("mesh file: {e}"))),
+        };
+        let Some(mode) = spec_mode else {
+            let a = inertia_attr.unwrap_or(file_attr);
+            return Err(self.ctx.unsupported(
+                a.pos,
+                "mesh",
+                Some("inertia"),
+                "inertia=\"convex\" (the convex hull of a mesh is not computed by this loader)",
+            ));
+        };
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let data =
+            super::meshfile::parse(&bytes, &ext).map_err(|m| self.ctx.bad(&file_attr, format!("{shown}: {m}")))?;
+        let s = mesh.scale;
+        let p = super::meshinertia::process(&data, [s.x, s.y, s.z], refpos, refquat, mode)
+            .map_err(|m| self.ctx.bad(&file_attr, format!("mesh '{}' ({shown}): {m}", mesh.name)))?;
+        let p = std::rc::Rc::new(p);
+        if let Some(slot) = self.mesh_proc.get_mut(idx) {
+            *slot = Some(Some(p.clone()));
+        }
+        Ok(Some(p))
+    }
+
+    /// A body taking its inertia from geoms whose mesh files are absent: refused when the body moves (its mass
+    /// would be wrong), a warning when it is static.
+    fn report_missing_meshes(&mut self, body: usize, missing: &[usize]) {
+        let mut moves = false;
+        let mut b = body;
+        while b != WORLD {
+            moves |= !self.bodies[b].joints.is_empty();
+            b = self.bodies[b].parent;
+        }
+        let name = match self.bodies[body].name.as_str() {
+            "" => format!("#{body}"),
+            n => format!("'{n}'"),
+        };
+        let files: Vec<String> = missing
+            .iter()
+            .filter_map(|m| self.meshes.get(*m))
+            .map(|m| self.mesh_dir.join(&m.file).display().to_string())
+            .collect();
+        let at = self.body_at.get(body).copied().unwrap_or(0);
+        if moves {
+            let e = self.ctx.invalid(
+                at,
+                "body",
+                None,
+                format!(
+                    "body {name} moves and takes its inertia from mesh geoms whose files are absent: {} (give the \
+                     mesh directory, or an <inertial>)",
+                    files.join(", ")
+                ),
+            );
+            self.refuse(e);
+        } else {
+            self.ctx.warn(
+                at,
+                format!(
+                    "static body {name} takes its inertia from mesh geoms whose files are absent ({}): their mass \
+                     is left out",
+                    files.join(", ")
+                ),
+            );
+        }
+    }
+
     /// Keep an unsupported feature to report with the others of the file, and go on.
     fn refuse(&mut self, e: MjcfError) {
         self.refusals.push(e);
@@ -814,7 +972,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         });
         self.parts.push(Vec::new());
         self.explicit.push(false);
-        self.mesh_warned.push(None);
+        self.mesh_missing.push(Vec::new());
         self.body_at.push(at(n));
         self.body_children(n, idx, childclass, depth)
     }
@@ -1058,7 +1216,9 @@ impl<'a, 'c> Builder<'a, 'c> {
         }
         let (mut pos, mut quat) = self.frame(&e)?;
         let fromto = e.get("fromto");
-        if let Some(a) = fromto {
+        if let Some(a) = fromto
+            && e.get("mesh").is_none()
+        {
             let (p, q, half) = match kind {
                 GeomKind::Capsule | GeomKind::Cylinder | GeomKind::Box | GeomKind::Ellipsoid => self.fromto(&a)?,
                 _ => {
@@ -1078,19 +1238,67 @@ impl<'a, 'c> Builder<'a, 'c> {
                 }
             }
         }
+        // A mesh geom sits at its pose composed with the mesh's inertial frame; a primitive with a `mesh` is fitted
+        // to it (MuJoCo `mjCGeom::Compile`, `mjCMesh::FitGeom`). `absent`: the mesh file is not there.
+        let mut mesh = None;
+        let mut absent = None;
+        match e.get("mesh") {
+            Some(a) => {
+                let idx = self
+                    .meshes
+                    .iter()
+                    .position(|m| m.name == a.value)
+                    .ok_or_else(|| self.ctx.bad(&a, format!("unknown mesh '{}'", a.value)))?;
+                if let Some(f) = fromto {
+                    return Err(self.ctx.bad(&f, "fromto cannot be used with a mesh geom (MuJoCo)"));
+                }
+                if kind == GeomKind::Plane {
+                    return Err(self.ctx.bad(&a, "a plane cannot be fitted to a mesh (MuJoCo)"));
+                }
+                match self.mesh_processed(idx)? {
+                    Some(p) => {
+                        let mut mesh_pos = p.pos;
+                        if kind != GeomKind::Mesh {
+                            let fitscale = self.f64_or(&e, "fitscale", 1.0)?;
+                            let (s, mp) = super::meshinertia::fit(kind, &p, self.comp.fitaabb, fitscale, size);
+                            size = s;
+                            mesh_pos = mp;
+                        }
+                        pos += quat * mesh_pos;
+                        quat *= p.unit_quat();
+                    }
+                    None => absent = Some(idx),
+                }
+                if kind == GeomKind::Mesh {
+                    mesh = Some(idx);
+                }
+            }
+            None if kind == GeomKind::Mesh => {
+                return Err(self.ctx.invalid_node(n, "a mesh geom needs a 'mesh' attribute"));
+            }
+            None => {}
+        }
         let (pos, quat) = self.framed(pos, quat);
-        // Sizes a primitive needs, which must be positive.
+        // Sizes a primitive needs, which must be positive (unknown for a primitive fitted to an absent mesh).
         let needed = match kind {
             GeomKind::Sphere => 1,
             GeomKind::Capsule | GeomKind::Cylinder => 2,
             GeomKind::Box | GeomKind::Ellipsoid => 3,
             GeomKind::Plane | GeomKind::Mesh => 0,
         };
-        if let Some(k) = size.iter().take(needed).position(|s| *s <= 0.0) {
-            let msg = format!("size[{k}] of a {kind:?} geom must be positive");
+        let fitted = e.get("mesh").is_some() && kind != GeomKind::Mesh;
+        if let Some(k) = size.iter().take(needed).position(|s| *s <= 0.0)
+            && absent.is_none()
+        {
+            let msg = if fitted {
+                format!("size[{k}] of a {kind:?} geom fitted to its mesh is not positive")
+            } else {
+                format!("size[{k}] of a {kind:?} geom must be positive")
+            };
             return Err(match size_attr {
-                Some(a) => self.ctx.bad(&a, msg),
-                None => self.ctx.invalid_node(n, format!("{msg} (no 'size' given)")),
+                Some(a) if !fitted => self.ctx.bad(&a, msg),
+                _ if fitted => self.ctx.invalid_node(n, msg),
+                _ => self.ctx.invalid_node(n, format!("{msg} (no 'size' given)")),
             });
         }
         if kind == GeomKind::Plane
@@ -1099,28 +1307,6 @@ impl<'a, 'c> Builder<'a, 'c> {
         {
             return Err(self.ctx.bad(&a, "plane sizes must be non-negative"));
         }
-        let mesh = match e.get("mesh") {
-            Some(a) => {
-                if kind != GeomKind::Mesh {
-                    return Err(self.ctx.unsupported(
-                        a.pos,
-                        a.element,
-                        Some("mesh"),
-                        "fitting a primitive geom to a mesh (the loader does not read mesh files)",
-                    ));
-                }
-                Some(
-                    self.meshes
-                        .iter()
-                        .position(|m| m.name == a.value)
-                        .ok_or_else(|| self.ctx.bad(&a, format!("unknown mesh '{}'", a.value)))?,
-                )
-            }
-            None if kind == GeomKind::Mesh => {
-                return Err(self.ctx.invalid_node(n, "a mesh geom needs a 'mesh' attribute"));
-            }
-            None => None,
-        };
         let material = match e.get("material") {
             Some(a) => Some(
                 self.materials
@@ -1156,11 +1342,25 @@ impl<'a, 'c> Builder<'a, 'c> {
         if body != WORLD && group >= g0 && group <= g1 {
             match kind {
                 // Reported only if the body ends up taking its inertia from geoms (see finish_inertias).
-                GeomKind::Mesh => {
+                _ if absent.is_some() => {
                     if mass != Some(0.0)
-                        && let Some(w @ None) = self.mesh_warned.get_mut(body)
+                        && let (Some(m), Some(list)) = (absent, self.mesh_missing.get_mut(body))
+                        && !list.contains(&m)
                     {
-                        *w = Some(at(n));
+                        list.push(m);
+                    }
+                }
+                GeomKind::Mesh => {
+                    if let Some(p) = mesh.and_then(|m| self.mesh_proc.get(m).cloned().flatten().flatten()) {
+                        let (m, diag) = super::meshinertia::geom_mass_inertia(&p, mass, density);
+                        if let Some(parts) = self.parts.get_mut(body) {
+                            parts.push(Part {
+                                mass: m,
+                                pos,
+                                quat,
+                                diag,
+                            });
+                        }
                     }
                 }
                 GeomKind::Plane => {}
@@ -1192,6 +1392,14 @@ impl<'a, 'c> Builder<'a, 'c> {
         }
         // As MuJoCo: a discarded visual geom still counts for the body's inertia.
         if self.comp.discardvisual && contype == 0 && conaffinity == 0 {
+            return Ok(());
+        }
+        if fitted && let Some(m) = absent {
+            let msg = format!(
+                "the file of mesh '{}' is absent: this {kind:?} geom fitted to it has no size, skipped",
+                self.meshes[m].name
+            );
+            self.ctx.warn(at(n), msg);
             return Ok(());
         }
         self.geoms.push(Geom {
@@ -1266,16 +1474,9 @@ impl<'a, 'c> Builder<'a, 'c> {
                         "the inertia computed from the geoms is not finite",
                     ));
                 };
-                if let Some(mesh_at) = self.mesh_warned.get(i).copied().flatten() {
-                    let body = match self.bodies[i].name.as_str() {
-                        "" => format!("#{i}"),
-                        n => format!("'{n}'"),
-                    };
-                    let msg = format!(
-                        "body {body} takes its inertia from geoms, but its mesh geoms contribute nothing (mesh \
-                         files are not read)"
-                    );
-                    self.ctx.warn(mesh_at, msg);
+                let missing = self.mesh_missing.get(i).cloned().unwrap_or_default();
+                if !missing.is_empty() {
+                    self.report_missing_meshes(i, &missing);
                 }
                 self.bodies[i].inertial = inertial;
             }

@@ -34,6 +34,8 @@ mod compile;
 mod defaults;
 mod error;
 mod inertia;
+mod meshfile;
+mod meshinertia;
 mod orientation;
 mod parse;
 mod source;
@@ -41,6 +43,8 @@ mod source;
 mod tests;
 #[cfg(test)]
 mod tests_include;
+#[cfg(test)]
+mod tests_mesh;
 
 pub use error::{Location, MjcfError, Warning};
 

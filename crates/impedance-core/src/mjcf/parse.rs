@@ -289,6 +289,7 @@ pub(crate) fn spec(kind: &str) -> Option<AttrSpec> {
                 "mesh",
                 "mass",
                 "density",
+                "fitscale",
             ],
             silent: &[
                 "friction",
@@ -321,8 +322,8 @@ pub(crate) fn spec(kind: &str) -> Option<AttrSpec> {
             silent: &["rgba", "group", "material", "user"],
         },
         "mesh" => AttrSpec {
-            implemented: &["name", "class", "file", "scale"],
-            silent: &["content_type", "smoothnormal", "maxhullvert", "inertia"],
+            implemented: &["name", "class", "file", "scale", "refpos", "refquat", "inertia"],
+            silent: &["content_type", "smoothnormal", "maxhullvert"],
         },
         "material" => AttrSpec {
             implemented: &["name", "class", "rgba"],

@@ -470,29 +470,44 @@ fn unknown_flag_warns() {
 }
 
 #[test]
-fn mesh_geom_without_file_gives_no_mass_and_warns() {
-    let l = load_str(
-        r#"<mujoco><asset><mesh file="m.stl"/></asset><worldbody>
-        <body><joint/><geom type="mesh" mesh="m"/><geom size="0.1"/></body>
-        <body><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/><joint/><geom type="mesh" mesh="m"/></body>
-        </worldbody></mujoco>"#,
-        "mesh.xml",
-        Path::new("."),
-        &LoadOptions::default(),
-    )
-    .unwrap();
-    // Only the sphere counts (MuJoCo would add the mesh's volume, which needs the file).
-    assert!((l.model.bodies[1].inertial.mass_kg - 4.188790204786391).abs() < 1e-12);
-    let w: Vec<String> = l.warnings.iter().map(|w| w.to_string()).collect();
-    let mesh: Vec<&String> = w
-        .iter()
-        .filter(|w| w.contains("mesh geoms contribute nothing"))
-        .collect();
-    assert_eq!(mesh.len(), 1, "{w:?}");
+fn absent_mesh_files_refuse_moving_bodies_and_warn_for_static_ones() {
+    let xml = r#"<mujoco><asset><mesh file="m.stl"/><mesh file="n.obj"/></asset><worldbody>
+        <body name="a"><joint/><geom type="mesh" mesh="m"/><geom type="mesh" mesh="n"/><geom size="0.1"/></body>
+        <body name="b"><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/><joint/><geom type="mesh" mesh="m"/></body>
+        <body name="c"><geom type="mesh" mesh="m"/><geom type="mesh" mesh="n" mass="0"/><geom size="0.1"/>
+          <body name="d"><geom type="box" mesh="n"/></body></body>
+        </worldbody></mujoco>"#;
+    let e = load_str(xml, "mesh.xml", Path::new("/nonexistent"), &LoadOptions::default()).unwrap_err();
+    let text = e.to_string();
     assert!(
-        mesh[0].starts_with("mesh.xml:2:23:") && mesh[0].contains("body #1"),
+        text.starts_with("mesh.xml:2:9: <body>:")
+            && text.contains(
+                "body 'a' moves and takes its inertia from mesh geoms whose files are absent: \
+                              /nonexistent/m.stl, /nonexistent/n.obj"
+            ),
+        "{text}"
+    );
+    // Without the moving body: the static body loads with the sphere's mass only, and a warning; the box fitted
+    // to an absent mesh is skipped with a warning.
+    let xml = xml.replace(r#"<body name="a"><joint/>"#, r#"<body name="a">"#);
+    let l = load_str(&xml, "mesh.xml", Path::new("/nonexistent"), &LoadOptions::default()).unwrap();
+    let c = l.model.body_id("c").unwrap();
+    assert!((l.model.bodies[c].inertial.mass_kg - 4.188790204786391).abs() < 1e-12);
+    let w: Vec<String> = l.warnings.iter().map(|w| w.to_string()).collect();
+    assert!(
+        w.iter().any(|w| w.contains(
+            "static body 'c' takes its inertia from mesh geoms whose files are absent \
+                                     (/nonexistent/m.stl)"
+        )),
         "{w:?}"
     );
+    assert!(
+        w.iter()
+            .any(|w| w.contains("Box geom fitted to it has no size, skipped")),
+        "{w:?}"
+    );
+    assert_eq!(l.model.geoms.iter().filter(|g| g.kind == GeomKind::Box).count(), 0);
+    assert!(l.model.meshes.iter().all(|m| !m.read));
 }
 
 #[test]
