@@ -28,6 +28,11 @@ fn parts(e: &MjcfError) -> (&'static str, u32, Option<&str>, Option<&str>, &str)
             at.attribute.as_deref(),
             message,
         ),
+        // Several problems: the first one's parts.
+        MjcfError::Several(all) => match all.first() {
+            Some(first) => parts(first),
+            None => ("Several", 0, None, None, ""),
+        },
     }
 }
 
@@ -264,13 +269,13 @@ case!(
     "equality constraints"
 );
 case!(
-    include,
+    include_missing,
     "include.xml",
-    "Unsupported",
+    "Invalid",
     2,
     Some("include"),
-    N,
-    "file inclusion"
+    Some("file"),
+    "cannot open included file 'other.xml'"
 );
 case!(
     bad_joint_type,
@@ -525,4 +530,157 @@ fn whole_corpus_errors_without_panic() {
         }
     }
     assert!(n >= 52, "corpus has {n} files");
+}
+
+/// A scratch directory for malformed inputs made of several files (removed when dropped).
+struct Scratch(PathBuf);
+impl Scratch {
+    fn new(tag: &str) -> Scratch {
+        let d = std::env::temp_dir().join(format!("impedance-malformed-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        Scratch(d)
+    }
+    fn write(&self, name: &str, bytes: &[u8]) -> PathBuf {
+        let p = self.0.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        p
+    }
+    fn err(&self, main: &Path) -> MjcfError {
+        match load_file(main, &LoadOptions::default()) {
+            Ok(_) => panic!("{}: loaded, expected an error", main.display()),
+            Err(e) => e,
+        }
+    }
+}
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+#[test]
+fn include_cycle() {
+    let d = Scratch::new("cycle");
+    let a = d.write("a.xml", b"<mujoco>\n  <include file=\"b.xml\"/>\n</mujoco>");
+    let b = d.write("b.xml", b"<mujoco>\n\n  <include file=\"a.xml\"/>\n</mujoco>");
+    let e = d.err(&a);
+    assert_eq!(
+        parts(&e),
+        ("Invalid", 3, Some("include"), Some("file"), parts(&e).4),
+        "{e}"
+    );
+    let (a, b) = (a.display().to_string(), b.display().to_string());
+    assert!(e.to_string().starts_with(&format!("{b}:3:")), "{e}");
+    assert!(
+        e.to_string().contains(&format!("include cycle: {a} → {b} → {a}")),
+        "{e}"
+    );
+}
+
+#[test]
+fn include_too_deep() {
+    let d = Scratch::new("deep");
+    for k in 0..20 {
+        d.write(
+            &format!("f{k}.xml"),
+            format!("<mujoco><include file=\"f{}.xml\"/></mujoco>", k + 1).as_bytes(),
+        );
+    }
+    let e = d.err(&d.0.join("f0.xml"));
+    assert_eq!(parts(&e).0, "Invalid", "{e}");
+    assert!(e.to_string().contains("includes nested deeper than 16 files"), "{e}");
+    assert!(
+        e.to_string().starts_with(&d.0.join("f16.xml").display().to_string()),
+        "{e}"
+    );
+}
+
+/// A model with one moving body whose inertia comes from the mesh `file`, written as `bytes`.
+fn mesh_model(d: &Scratch, file: &str, bytes: &[u8]) -> PathBuf {
+    d.write(file, bytes);
+    d.write(
+        "model.xml",
+        format!(
+            "<mujoco>\n  <asset>\n    <mesh name=\"m\" file=\"{file}\"/>\n  </asset>\n  <worldbody>\n    <body><joint/>\
+             <geom type=\"mesh\" mesh=\"m\"/></body>\n  </worldbody>\n</mujoco>"
+        )
+        .as_bytes(),
+    )
+}
+
+fn assert_mesh_error(e: &MjcfError, file: &Path, fragment: &str) {
+    let (variant, line, element, attr, message) = parts(e);
+    assert_eq!(
+        (variant, line, element, attr),
+        ("Invalid", 3, Some("mesh"), Some("file")),
+        "{e}"
+    );
+    assert!(message.contains(&format!("{}: {fragment}", file.display())), "{e}");
+}
+
+#[test]
+fn mesh_truncated_binary_stl() {
+    let d = Scratch::new("stl");
+    let mut stl = vec![0u8; 80];
+    stl.extend_from_slice(&4u32.to_le_bytes());
+    stl.extend_from_slice(&[0u8; 150]);
+    let main = mesh_model(&d, "t.stl", &stl);
+    assert_mesh_error(
+        &d.err(&main),
+        &d.0.join("t.stl"),
+        "binary STL file with 4 triangles must have 284 bytes, it has 234",
+    );
+}
+
+#[test]
+fn mesh_obj_face_index_out_of_range() {
+    let d = Scratch::new("obj");
+    let main = mesh_model(&d, "o.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 -7\n");
+    assert_mesh_error(
+        &d.err(&main),
+        &d.0.join("o.obj"),
+        "line 6: vertex index -7 is out of range (4 vertices read)",
+    );
+}
+
+#[test]
+fn mesh_empty() {
+    let d = Scratch::new("empty");
+    let main = mesh_model(&d, "e.obj", b"# nothing\n");
+    assert_mesh_error(&d.err(&main), &d.0.join("e.obj"), "the mesh has no triangles");
+    let main = mesh_model(&d, "e.stl", b"");
+    assert_mesh_error(&d.err(&main), &d.0.join("e.stl"), "the STL file is empty");
+}
+
+#[test]
+fn mesh_not_a_mesh() {
+    let d = Scratch::new("notmesh");
+    let main = mesh_model(
+        &d,
+        "x.stl",
+        b"PK\x03\x04 this is a zip archive, not a mesh at all; it is long enough for a binary STL header: 0123456789",
+    );
+    assert_mesh_error(
+        &d.err(&main),
+        &d.0.join("x.stl"),
+        "binary STL file with 1701322828 triangles must have 85066141484 bytes, it has 100 (truncated or not an STL file)",
+    );
+}
+
+#[test]
+fn several_unsupported_features_are_all_reported() {
+    let d = Scratch::new("several");
+    let main = d.write(
+        "m.xml",
+        b"<mujoco>\n  <worldbody>\n    <body><freejoint/><geom size=\"1\"/></body>\n    <body><joint type=\"ball\"/>\
+          <geom size=\"1\"/></body>\n  </worldbody>\n  <equality><weld body1=\"a\"/></equality>\n</mujoco>",
+    );
+    let e = d.err(&main);
+    let MjcfError::Several(all) = &e else { panic!("{e}") };
+    let lines: Vec<u32> = all.iter().map(MjcfError::line).collect();
+    assert_eq!(lines, [6, 3, 4], "{e}");
+    let text = e.to_string();
+    assert_eq!(text.lines().count(), 4, "{text}");
+    assert!(text.starts_with("3 problems:\n"), "{text}");
 }

@@ -172,7 +172,12 @@ fn menagerie_baxter() {
 }
 
 fn expect_tendon_error(rel: &str, line: u32) {
-    match load_file(&path(rel), &LoadOptions::default()) {
+    // Every refusal is reported (tendon, then equality): the first is the tendon.
+    let first = match load_file(&path(rel), &LoadOptions::default()) {
+        Err(MjcfError::Several(all)) => Err(all.into_iter().next().expect("a refusal")),
+        other => other,
+    };
+    match first {
         Err(MjcfError::Unsupported { at, message }) => {
             assert_eq!((at.line, at.element.as_str()), (line, "fixed"), "{message}");
             assert!(message.contains("tendons") && message.contains("'split'"), "{message}");
