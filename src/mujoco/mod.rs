@@ -416,3 +416,62 @@ impl Simulator for MujocoSim {
         self.slice(self.d().qacc, self.nv())
     }
 }
+
+/// Compiled mass properties and geom frames (MuJoCo's `mjModel` arrays), for comparing a loader with MuJoCo's
+/// compiler.
+impl MujocoSim {
+    /// `body_mass`, length nbody.
+    pub fn body_mass(&self) -> &[f64] {
+        self.slice(self.m().body_mass, self.model_nbody())
+    }
+    /// `body_ipos` (centre of mass in the body frame), 3 per body.
+    pub fn body_ipos(&self) -> &[f64] {
+        self.slice(self.m().body_ipos, 3 * self.model_nbody())
+    }
+    /// `body_iquat` (principal axes in the body frame, w x y z), 4 per body.
+    pub fn body_iquat(&self) -> &[f64] {
+        self.slice(self.m().body_iquat, 4 * self.model_nbody())
+    }
+    /// `body_inertia` (principal moments), 3 per body.
+    pub fn body_inertia(&self) -> &[f64] {
+        self.slice(self.m().body_inertia, 3 * self.model_nbody())
+    }
+    pub fn ngeom(&self) -> usize {
+        self.m().ngeom as usize
+    }
+    /// `geom_bodyid`, length ngeom.
+    pub fn geom_bodyid(&self) -> &[i32] {
+        self.slice(self.m().geom_bodyid, self.ngeom())
+    }
+    /// `geom_type` (mjtGeom), length ngeom.
+    pub fn geom_type(&self) -> &[i32] {
+        self.slice(self.m().geom_type, self.ngeom())
+    }
+    /// `geom_pos` (in the body frame), 3 per geom.
+    pub fn geom_pos(&self) -> &[f64] {
+        self.slice(self.m().geom_pos, 3 * self.ngeom())
+    }
+    /// `geom_quat` (in the body frame, w x y z), 4 per geom.
+    pub fn geom_quat(&self) -> &[f64] {
+        self.slice(self.m().geom_quat, 4 * self.ngeom())
+    }
+    /// `geom_size`, 3 per geom.
+    pub fn geom_size(&self) -> &[f64] {
+        self.slice(self.m().geom_size, 3 * self.ngeom())
+    }
+    /// `geom_dataid` (the mesh of a mesh geom, else -1), length ngeom.
+    pub fn geom_dataid(&self) -> &[i32] {
+        self.slice(self.m().geom_dataid, self.ngeom())
+    }
+    pub fn nmesh(&self) -> usize {
+        self.m().nmesh as usize
+    }
+    /// `mesh_quat` (the mesh's inertial frame in its file frame, w x y z), 4 per mesh.
+    pub fn mesh_quat(&self) -> &[f64] {
+        self.slice(self.m().mesh_quat, 4 * self.nmesh())
+    }
+    /// `mesh_pos` (the mesh's centre in its file frame), 3 per mesh.
+    pub fn mesh_pos(&self) -> &[f64] {
+        self.slice(self.m().mesh_pos, 3 * self.nmesh())
+    }
+}

@@ -198,15 +198,15 @@ pub(crate) fn compile<'a>(
     b.mesh_missing.push(Vec::new());
     b.body_at.push(at(root));
     b.names.insert(("body", "world".to_string()), ());
-    for n in worldbodies {
+    for &n in &worldbodies {
         for a in n.attributes() {
             b.ctx.warn(
                 at_attr(n, a),
                 format!("<worldbody> attribute '{}' is unknown, ignored", a.name()),
             );
         }
-        b.body_children(n, WORLD, None, 0)?;
     }
+    b.body_children(&worldbodies, WORLD, None, 0)?;
     b.finish_inertias()?;
     for (m, p) in b.meshes.iter_mut().zip(&b.mesh_proc) {
         if let Some(Some(p)) = p {
@@ -724,7 +724,7 @@ impl<'a, 'c> Builder<'a, 'c> {
     /// `<frame>`s count as the body's own, in document order, with the frame composed into their pose.
     fn body_children(
         &mut self,
-        n: Node<'a>,
+        nodes: &[Node<'a>],
         body: usize,
         childclass: Option<&'c ClassDef<'a>>,
         depth: usize,
@@ -735,7 +735,10 @@ impl<'a, 'c> Builder<'a, 'c> {
         let mut items = Vec::new();
         let mut child_bodies = Vec::new();
         let identity = (Vector3::zeros(), UnitQuaternion::identity());
-        self.collect_frames(n, identity, childclass, false, 0, &mut items, &mut child_bodies)?;
+        // Several <worldbody> sections (e.g. one per included file) make one world body, as in MuJoCo.
+        for &n in nodes {
+            self.collect_frames(n, identity, childclass, false, 0, &mut items, &mut child_bodies)?;
+        }
         for (ch, pose, childclass, in_frame) in items {
             self.in_frame = pose;
             let tag = ch.tag_name().name();
@@ -771,7 +774,10 @@ impl<'a, 'c> Builder<'a, 'c> {
                 }
                 _ => self.ctx.warn(
                     at(ch),
-                    format!("unknown element <{tag}> in <{}>, ignored", n.tag_name().name()),
+                    format!(
+                        "unknown element <{tag}> in <{}>, ignored",
+                        ch.parent_element().map_or("", |p| p.tag_name().name())
+                    ),
                 ),
             }
         }
@@ -974,7 +980,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         self.explicit.push(false);
         self.mesh_missing.push(Vec::new());
         self.body_at.push(at(n));
-        self.body_children(n, idx, childclass, depth)
+        self.body_children(&[n], idx, childclass, depth)
     }
 
     fn inertial(&mut self, n: Node<'a>, body: usize) -> Result<(), MjcfError> {

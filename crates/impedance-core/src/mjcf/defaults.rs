@@ -83,7 +83,9 @@ impl<'a> Defaults<'a> {
         if depth > MAX_DEPTH {
             return Err(ctx.invalid_node(node, format!("default classes nested deeper than {MAX_DEPTH}")));
         }
-        if self.classes.contains_key(name) {
+        // As MuJoCo: a second top-level <default> (e.g. one in an included file) adds to the "main" class.
+        let merging = parent.is_none() && name == "main" && self.classes.contains_key("main");
+        if self.classes.contains_key(name) && !merging {
             let at = node.attribute_node("class").map_or(at(node), |a| at_attr(node, a));
             return Err(ctx.invalid(
                 at,
@@ -100,7 +102,11 @@ impl<'a> Defaults<'a> {
                 );
             }
         }
-        let mut def = parent.cloned().unwrap_or_default();
+        let mut def = if merging {
+            self.classes.get("main").cloned().unwrap_or_default()
+        } else {
+            parent.cloned().unwrap_or_default()
+        };
         def.name = name;
         let mut nested = Vec::new();
         for child in ctx.elements(node) {
@@ -150,7 +156,7 @@ impl<'a> Defaults<'a> {
             };
             self.add(ctx, child, Some(&def), cname, depth + 1)?;
         }
-        if self.classes.contains_key(name) {
+        if self.classes.contains_key(name) && !merging {
             return Err(ctx.invalid_node(node, format!("duplicate default class '{name}'")));
         }
         self.classes.insert(name, def);

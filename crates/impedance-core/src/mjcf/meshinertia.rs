@@ -141,12 +141,14 @@ fn mulmat(a: &[f64; 9], b: &[f64; 9]) -> [f64; 9] {
 
 /// MuJoCo `user_util.cc` `mjuu_eig3`: Jacobi eigen-decomposition of a symmetric 3×3 matrix by quaternion
 /// rotations from the identity; eigenvalues sorted descending by quarter turns. Returns (eigenvalues, quat).
-/// Stopping rule: the largest off-diagonal element below 1e-14 (absolute), no stop on a tiny rotation. MuJoCo
+/// Stopping rule: the largest off-diagonal element below 2e-15 (absolute), no stop on a tiny rotation. MuJoCo
 /// 3.x's published rule (1e-12, and a stop when the rotation's cosine is within 1e-12 of 1) does not reproduce
-/// MuJoCo 4.0.1's mesh frames; this one reproduces all of them in the mesh tests (`tests_mesh.rs`: a mesh whose
-/// off-diagonals are 1e-15 keeps the axis-aligned frame, one with 7e-13 is rotated further).
+/// MuJoCo 4.0.1's mesh frames; this one reproduces the cases of `tests_mesh.rs` and the eigenvalues of every
+/// Menagerie mesh, but not every mesh frame: for 48 of the 136 shared Menagerie meshes MuJoCo 4.0.1 picks
+/// another (equivalent) principal frame — a different sign or order of principal axes, or, for nearly equal
+/// moments, another rotation about them (see the report of issue 11). Mass properties do not depend on it.
 pub(crate) fn eig3(mat: &[f64; 9]) -> ([f64; 3], [f64; 4]) {
-    let eig_eps = 1e-14;
+    let eig_eps = 2e-15;
     let mut quat = [1.0, 0.0, 0.0, 0.0];
     let mut eigval = [0.0; 3];
     for _ in 0..500 {

@@ -739,3 +739,22 @@ fn every_unsupported_feature_is_reported() {
     assert!(text.contains("test.xml:4:") && text.contains("ball joints"), "{text}");
     assert!(text.contains("tendons"), "{text}");
 }
+
+#[test]
+fn second_top_level_default_adds_to_main() {
+    // MuJoCo 4.0.1: sizes 0.2 (main, overridden by the second <default>), box from class a, capsule from b, all
+    // with density 10 from the first; body mass 3.8080232822598874.
+    let m = load(
+        r#"<mujoco><default><geom size="0.1" density="10"/><default class="a"><geom type="box"/></default></default>
+<default><geom size="0.2"/><default class="b"><geom type="capsule" size="0.3 0.4"/></default></default>
+<worldbody><body><joint/><geom/><geom class="a" size="0.1 0.1 0.1"/><geom class="b"/></body></worldbody></mujoco>"#,
+    );
+    assert_eq!(m.geoms[0].size[0], 0.2);
+    assert_eq!(m.geoms[1].kind, GeomKind::Box);
+    assert_eq!(m.geoms[2].kind, GeomKind::Capsule);
+    assert!(
+        (m.bodies[1].inertial.mass_kg - 3.8080232822598874).abs() < 1e-12,
+        "{}",
+        m.bodies[1].inertial.mass_kg
+    );
+}
