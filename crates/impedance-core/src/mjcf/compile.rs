@@ -328,10 +328,17 @@ fn read_compiler<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, c: &mut Compiler<'a>) -> Re
                     );
                 }
             }
-            // Rendering, meshes (not read here), free-joint alignment (free joints are rejected) or compiler
-            // performance: no effect on this engine's model.
-            "texturedir" | "usethread" | "exactmeshinertia" | "convexhull" | "saveinertial" | "alignfree"
-            | "maxhullvert" => {}
+            // Rendering, compiler threads, saving inertials to XML, free-joint alignment (free joints are
+            // refused): no effect on this engine's model.
+            "texturedir" | "usethread" | "saveinertial" | "alignfree" => {}
+            // Not in MuJoCo 4.0.1's schema (it refuses them: "unrecognized attribute"); `exactmeshinertia` is
+            // now `mesh/@inertia`.
+            "exactmeshinertia" | "convexhull" | "maxhullvert" => {
+                return Err(ctx.bad(
+                    &a,
+                    "is not a <compiler> attribute in MuJoCo 4.0.1 (mesh inertia is set by <mesh inertia=...>)",
+                ));
+            }
             other => ctx.warn(
                 a.pos,
                 format!("<compiler> attribute '{other}' is not supported, ignored"),

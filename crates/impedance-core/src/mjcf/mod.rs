@@ -7,25 +7,47 @@
 //! - At the end the loader calls [`crate::dynamics::set_constants`] to fill model constants (`dof_invweight0`).
 //!
 //! Supported subset and decisions (MuJoCo's semantics unless said otherwise):
+//! - `<include file>` anywhere (see `source.rs`): the included file's root element is dropped and its children
+//!   take the `<include>`'s place; paths are looked up relative to the main model file's directory first, then
+//!   relative to the including file's (what MuJoCo 4.0.1 does); a file is included at most once (which refuses
+//!   cycles, reported as `include cycle: a.xml → b.xml → a.xml`), at most 16 nested and 256 files in all, an
+//!   empty or missing file is refused at the including `<include>`; messages from an included file name that
+//!   file and line. [`load_str`] resolves includes against its `base_dir` as the main file's directory.
+//!   Several top-level `<default>`s add to the "main" class and several `<worldbody>`s make one world body.
+//! - `<frame>` in bodies and the world, nested: pos and one orientation (compiler angle/eulerseq), `childclass`;
+//!   its pose is composed into the bodies, joints, geoms and sites it holds (MuJoCo allows joints in frames).
 //! - `<compiler>`: angle (default degree), meshdir/assetdir, eulerseq, autolimits, inertiafromgeom,
-//!   inertiagrouprange, boundmass, boundinertia, balanceinertia, settotalmass, discardvisual, strippath;
-//!   fusestatic="true" warns (bodies are kept); texture/mesh-processing settings are ignored silently.
+//!   inertiagrouprange, boundmass, boundinertia, balanceinertia, settotalmass, discardvisual, strippath, fitaabb;
+//!   fusestatic="true" warns (bodies are kept); texturedir, usethread, saveinertial, alignfree have no effect;
+//!   exactmeshinertia, convexhull, maxhullvert are refused as MuJoCo 4.0.1 refuses them. (Menagerie's compilers
+//!   use angle, autolimits, meshdir, texturedir, discardvisual, fusestatic only.)
 //! - `<option>`: timestep, gravity, integrator (Euler, RK4; implicit/implicitfast load as Euler with a warning),
 //!   flags contact/limit/gravity; any other option attribute or non-default flag warns.
 //! - Bodies, inertials (diaginertia / fullinertia), hinge and slide joints, primitive and mesh geoms, sites,
-//!   meshes (files are not read), materials, default classes with class/childclass, `<motor>` actuators.
+//!   meshes, materials, default classes with class/childclass, `<motor>` actuators.
+//! - Meshes (`meshfile.rs`, `meshinertia.rs`): STL (binary; ASCII too, which MuJoCo does not read) and OBJ files
+//!   are read from the mesh directory (size-capped, vertex and face counts limited, malformed files refused
+//!   naming the file and line) for MuJoCo 4.0.1's mesh compilation: `scale`, `refpos`, `refquat`, `inertia`
+//!   legacy (the default), exact and shell (`convex` is refused: no convex hull), the volume, centre and
+//!   principal frame, geom mass (`mass` or `density`) and box-equivalent inertia. Mesh geoms' poses include the
+//!   mesh's inertial frame (MuJoCo's `geom_pos`/`geom_quat`; [`crate::model::Mesh::frame_pos`] /
+//!   `frame_quat` say how to place the file's vertices). Primitives with a `mesh` are fitted to it (inertia box,
+//!   or compiler `fitaabb`; geom `fitscale`). Absent mesh files: a moving body that takes its inertia from mesh
+//!   geoms is refused naming the body and files; a static one warns; geoms keep their authored pose; a
+//!   primitive fitted to an absent mesh is skipped with a warning. Mesh principal frames use MuJoCo's Jacobi
+//!   algorithm but, for some meshes, MuJoCo 4.0.1 picks another equivalent frame (see `meshinertia::eig3`).
 //! - Other actuator types (`general`, `position`, ...) are skipped with a warning so the tree still loads.
 //! - Errors ([`MjcfError::Unsupported`]): ball/free joints, `freejoint`, tendons, equality constraints,
-//!   `include`, `frame`/`composite`/`replicate`/`attach` in bodies, hfield/sdf geoms, mesh fitting, non-joint
-//!   motor transmissions.
+//!   `composite`/`replicate`/`attach` in bodies, hfield/sdf geoms, mesh `inertia="convex"`, non-joint motor
+//!   transmissions. Every unsupported feature of a file is reported ([`MjcfError::Several`], one per line), not
+//!   only the first.
 //! - Invalid ([`MjcfError::Invalid`], at a [`Location`]): non-finite or malformed numbers, wrong component
 //!   counts, unknown mesh/material/class/joint names, duplicate names, negative masses/inertias, lower > upper
-//!   ranges, zero axes/quaternions, inertias violating A + B >= C, and (as MuJoCo) moving bodies whose welded
-//!   subtree has no mass or rotational inertia.
+//!   ranges, zero axes/quaternions, inertias violating A + B >= C, bad includes and mesh files, and (as MuJoCo)
+//!   moving bodies whose welded subtree has no mass or rotational inertia.
 //! - Attributes that affect dynamics but are not modelled (`frictionloss`, `solreflimit`, motor `forcerange`,
 //!   option `density`/`viscosity`, non-default flags...) are ignored with a warning; unknown elements and
-//!   attributes warn too. Mesh geoms add no mass when a body takes its inertia from geoms (mesh files are not
-//!   read; warned). Mesh geoms keep their authored pose (MuJoCo re-centres them at the mesh's inertial frame).
+//!   attributes warn too.
 //! - Deliberately ignored without a warning: `size`, `visual`, `statistic`, `contact` (contacts are not simulated;
 //!   an enabled contact flag warns once), cameras, lights, textures; rendering/contact-only attributes.
 //!   `sensor`, `keyframe`, `custom`, `extension`, `deformable` warn with the number of skipped elements.
