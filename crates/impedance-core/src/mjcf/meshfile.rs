@@ -374,4 +374,47 @@ mod tests {
         assert!(e.contains("line 6: a facet needs exactly 3 vertices"), "{e}");
         assert!(parse(b"xyz", "ply").unwrap_err().contains("unknown mesh file type"));
     }
+
+    #[test]
+    fn random_and_mutated_files_never_panic() {
+        let mut rng = fastrand::Rng::with_seed(11);
+        let stl = binary_stl(&TET);
+        let obj = b"v 0 0 0\nv 0 1 0\nv 1 0 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n".to_vec();
+        for i in 0..3000 {
+            let mut b = if i % 3 == 0 {
+                stl.clone()
+            } else if i % 3 == 1 {
+                obj.clone()
+            } else {
+                Vec::new()
+            };
+            if b.is_empty() {
+                b = (0..rng.usize(0..400)).map(|_| rng.u8(..)).collect();
+            } else {
+                for _ in 0..rng.usize(1..6) {
+                    let k = rng.usize(..b.len());
+                    b[k] = rng.u8(..);
+                }
+            }
+            for ext in ["stl", "obj"] {
+                if let Ok(d) = parse(&b, ext) {
+                    for scale in [[1.0, 1.0, 1.0], [1e-3, -1.0, 2.0], [1e300, 1e300, 1e300]] {
+                        for mode in [
+                            super::super::meshinertia::MeshInertia::Legacy,
+                            super::super::meshinertia::MeshInertia::Exact,
+                            super::super::meshinertia::MeshInertia::Shell,
+                        ] {
+                            let _ = super::super::meshinertia::process(
+                                &d,
+                                scale,
+                                [0.1, 0.0, 0.0],
+                                [0.0, 1.0, 0.0, 0.0],
+                                mode,
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
 }
