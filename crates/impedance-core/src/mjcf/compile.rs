@@ -6,8 +6,9 @@ mod constraints;
 use super::defaults::{ACTUATOR_TAGS, ClassDef, Defaults, MAX_DEPTH};
 use super::error::MjcfError;
 use super::inertia::{self, Part};
+use super::meshinertia::MeshInertia;
 use super::orientation as ori;
-use super::parse::{AttrVal, Ctx, Elem, Node, check_attrs, orient_names};
+use super::parse::{AttrVal, Ctx, Elem, Node, at, at_attr, check_attrs, orient_names};
 use crate::model::{
     Actuator, ActuatorKind, BiasKind, Body, GainKind, Geom, GeomKind, Inertial, Integrator, Joint, JointKind, Material,
     Mesh, Model, NPRM, Options, Site, Tendon, Transmission, WORLD,
@@ -104,6 +105,7 @@ struct Compiler<'a> {
     settotalmass: f64,
     discardvisual: bool,
     strippath: bool,
+    fitaabb: bool,
 }
 
 impl Default for Compiler<'_> {
@@ -122,6 +124,7 @@ impl Default for Compiler<'_> {
             settotalmass: -1.0,
             discardvisual: false,
             strippath: false,
+            fitaabb: false,
         }
     }
 }
@@ -134,10 +137,6 @@ impl Compiler<'_> {
 
 fn own<'a>(node: Node<'a>, name: &str) -> Option<AttrVal<'a>> {
     node.attribute_node(name).map(|a| AttrVal::of(node, a))
-}
-
-fn elements<'a>(node: Node<'a>) -> impl Iterator<Item = Node<'a>> {
-    node.children().filter(|n| n.is_element())
 }
 
 /// Compile the document rooted at `<mujoco>`.
@@ -153,23 +152,24 @@ pub(crate) fn compile<'a>(
     for a in root.attributes() {
         if a.name() != "model" {
             ctx.warn(
-                a.range().start,
+                at_attr(root, a),
                 format!("<mujoco> attribute '{}' is unknown, ignored", a.name()),
             );
         }
     }
-    // `include` anywhere would silently lose content.
-    if let Some(n) = root
-        .descendants()
-        .find(|n| n.is_element() && n.tag_name().name() == "include")
-    {
-        return Err(ctx.unsupported_node(n, "file inclusion (<include>); merge the files first"));
-    }
     let mut comp = Compiler::default();
-    for n in elements(root).filter(|n| n.tag_name().name() == "compiler") {
+    for n in ctx
+        .elements(root)
+        .into_iter()
+        .filter(|n| n.tag_name().name() == "compiler")
+    {
         read_compiler(ctx, n, &mut comp)?;
     }
-    let tops: Vec<Node<'a>> = elements(root).filter(|n| n.tag_name().name() == "default").collect();
+    let tops: Vec<Node<'a>> = ctx
+        .elements(root)
+        .into_iter()
+        .filter(|n| n.tag_name().name() == "default")
+        .collect();
     let defs = Defaults::build(ctx, &tops)?;
 
     let mut opt = Options::default();
@@ -178,8 +178,10 @@ pub(crate) fn compile<'a>(
     let mut assets = Vec::new();
     let mut tendon_sections = Vec::new();
     let mut equality_sections = Vec::new();
-    let mut contact_flag_pos = root.range().start;
-    for n in elements(root) {
+    let mut contact_flag_pos = at(root);
+    // Unsupported features: all of them are reported together once the tree is read.
+    let refusals = Vec::new();
+    for n in ctx.elements(root) {
         match n.tag_name().name() {
             "compiler" | "default" => {}
             "option" => {
@@ -196,18 +198,25 @@ pub(crate) fn compile<'a>(
             "tendon" => tendon_sections.push(n),
             "equality" => equality_sections.push(n),
             tag @ ("sensor" | "keyframe" | "custom" | "extension" | "deformable") => {
-                let count = elements(n).count();
+                let count = ctx.elements(n).len();
                 if count > 0 {
                     ctx.warn(
-                        n.range().start,
+                        at(n),
                         format!("<{tag}> is not supported by this engine: {count} element(s) skipped"),
                     );
                 }
             }
-            tag => ctx.warn(n.range().start, format!("unknown element <{tag}> in <mujoco>, ignored")),
+            tag => ctx.warn(at(n), format!("unknown element <{tag}> in <mujoco>, ignored")),
         }
     }
 
+    let mesh_dir = match mesh_dir_override {
+        Some(p) => p.to_path_buf(),
+        None => match comp.meshdir.or(comp.assetdir) {
+            Some(d) => base_dir.join(d),
+            None => base_dir.to_path_buf(),
+        },
+    };
     let mut b = Builder {
         ctx,
         defs: &defs,
@@ -220,11 +229,16 @@ pub(crate) fn compile<'a>(
         materials: Vec::new(),
         parts: Vec::new(),
         explicit: Vec::new(),
-        mesh_warned: Vec::new(),
+        mesh_missing: Vec::new(),
+        mesh_specs: Vec::new(),
+        mesh_proc: Vec::new(),
+        mesh_dir: mesh_dir.clone(),
         body_at: Vec::new(),
         names: HashMap::new(),
         act_specs: HashMap::new(),
         tendons: Vec::new(),
+        in_frame: (Vector3::zeros(), UnitQuaternion::identity()),
+        refusals,
     };
     for n in assets {
         b.assets(n)?;
@@ -240,20 +254,26 @@ pub(crate) fn compile<'a>(
     });
     b.parts.push(Vec::new());
     b.explicit.push(true);
-    b.mesh_warned.push(None);
-    b.body_at.push(root.range().start);
+    b.mesh_missing.push(Vec::new());
+    b.body_at.push(at(root));
     b.names.insert(("body", "world".to_string()), ());
-    for n in worldbodies {
+    for &n in &worldbodies {
         for a in n.attributes() {
             b.ctx.warn(
-                a.range().start,
+                at_attr(n, a),
                 format!("<worldbody> attribute '{}' is unknown, ignored", a.name()),
             );
         }
-        b.body_children(n, WORLD, None, 0)?;
     }
+    b.body_children(&worldbodies, WORLD, None, 0)?;
     b.finish_inertias()?;
-    b.check_moving_masses()?;
+    for (m, p) in b.meshes.iter_mut().zip(&b.mesh_proc) {
+        if let Some(Some(p)) = p {
+            m.frame_pos = p.pos;
+            m.frame_quat = p.unit_quat();
+            m.read = true;
+        }
+    }
     let mut tendons = Vec::new();
     for n in tendon_sections {
         b.tendons(n, &mut tendons)?;
@@ -268,6 +288,15 @@ pub(crate) fn compile<'a>(
     for n in actuators {
         b.actuators(n, &mut acts)?;
     }
+    if !b.refusals.is_empty() {
+        let mut all = std::mem::take(&mut b.refusals);
+        return Err(if all.len() == 1 {
+            all.remove(0)
+        } else {
+            MjcfError::Several(all)
+        });
+    }
+    b.check_moving_masses()?;
 
     if opt.contact_enabled && !b.geoms.is_empty() {
         b.ctx.warn(
@@ -276,13 +305,6 @@ pub(crate) fn compile<'a>(
         );
     }
 
-    let mesh_dir = match mesh_dir_override {
-        Some(p) => p.to_path_buf(),
-        None => match comp.meshdir.or(comp.assetdir) {
-            Some(d) => base_dir.join(d),
-            None => base_dir.to_path_buf(),
-        },
-    };
     let (nq, nv) = b.next_joint_address();
     let mut dof_parent = vec![None; nv];
     let mut dof_body = vec![0; nv];
@@ -392,6 +414,7 @@ fn read_compiler<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, c: &mut Compiler<'a>) -> Re
             "settotalmass" => c.settotalmass = ctx.float(&a)?,
             "discardvisual" => c.discardvisual = ctx.boolean(&a)?,
             "strippath" => c.strippath = ctx.boolean(&a)?,
+            "fitaabb" => c.fitaabb = ctx.boolean(&a)?,
             "coordinate" => {
                 if a.value.trim() != "local" {
                     return Err(ctx.unsupported(a.pos, "compiler", Some("coordinate"), "only local coordinates"));
@@ -405,19 +428,26 @@ fn read_compiler<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, c: &mut Compiler<'a>) -> Re
                     );
                 }
             }
-            // Rendering, meshes (not read here), free-joint alignment (free joints are rejected) or compiler
-            // performance: no effect on this engine's model.
-            "texturedir" | "fitaabb" | "usethread" | "exactmeshinertia" | "convexhull" | "saveinertial"
-            | "alignfree" | "maxhullvert" => {}
+            // Rendering, compiler threads, saving inertials to XML, free-joint alignment (free joints are
+            // refused): no effect on this engine's model.
+            "texturedir" | "usethread" | "saveinertial" | "alignfree" => {}
+            // Not in MuJoCo 4.0.1's schema (it refuses them: "unrecognized attribute"); `exactmeshinertia` is
+            // now `mesh/@inertia`.
+            "exactmeshinertia" | "convexhull" | "maxhullvert" => {
+                return Err(ctx.bad(
+                    &a,
+                    "is not a <compiler> attribute in MuJoCo 4.0.1 (mesh inertia is set by <mesh inertia=...>)",
+                ));
+            }
             other => ctx.warn(
                 a.pos,
                 format!("<compiler> attribute '{other}' is not supported, ignored"),
             ),
         }
     }
-    for ch in elements(n) {
+    for ch in ctx.elements(n) {
         ctx.warn(
-            ch.range().start,
+            at(ch),
             format!(
                 "element <{}> in <compiler> is not supported, ignored",
                 ch.tag_name().name()
@@ -460,10 +490,10 @@ fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options) -> Result<
     }
     let mut contact_pos = None;
     let mut gravity_off = false;
-    for ch in elements(n) {
+    for ch in ctx.elements(n) {
         if ch.tag_name().name() != "flag" {
             ctx.warn(
-                ch.range().start,
+                at(ch),
                 format!(
                     "element <{}> in <option> is not supported, ignored",
                     ch.tag_name().name()
@@ -531,6 +561,16 @@ fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options) -> Result<
     Ok(contact_pos)
 }
 
+/// What a `<mesh>` asset says about compiling its file.
+struct MeshSpec<'a> {
+    /// `None`: `convex`, not supported.
+    mode: Option<MeshInertia>,
+    inertia_attr: Option<AttrVal<'a>>,
+    refpos: [f64; 3],
+    refquat: [f64; 4],
+    file_attr: AttrVal<'a>,
+}
+
 struct Builder<'a, 'c> {
     ctx: &'c mut Ctx<'a>,
     defs: &'c Defaults<'a>,
@@ -545,8 +585,8 @@ struct Builder<'a, 'c> {
     parts: Vec<Vec<Part>>,
     /// Per body: has an explicit `<inertial>` (the world counts as explicit).
     explicit: Vec<bool>,
-    /// Per body: position of the first mesh geom that would have contributed mass.
-    mesh_warned: Vec<Option<usize>>,
+    /// Per body: the meshes (indices) whose files are absent but whose geoms would give the body mass.
+    mesh_missing: Vec<Vec<usize>>,
     /// Per body: byte offset of its element (for messages about the body).
     body_at: Vec<usize>,
     /// (kind, name) of every named object, for duplicate detection.
@@ -555,6 +595,16 @@ struct Builder<'a, 'c> {
     act_specs: HashMap<&'a str, ActSpec<'a>>,
     /// The compiled tendons, once the `<tendon>` sections are read (actuators may act on them).
     tendons: Vec<Tendon>,
+    /// Per mesh: `inertia` mode, refpos, refquat and the `file` attribute (for messages).
+    mesh_specs: Vec<MeshSpec<'a>>,
+    /// Per mesh: not read yet (`None`), file absent (`Some(None)`) or compiled.
+    mesh_proc: Vec<Option<Option<std::rc::Rc<super::meshinertia::Processed>>>>,
+    /// Directory mesh files are read from.
+    mesh_dir: PathBuf,
+    /// Pose of the `<frame>` the element being compiled is in, in its body's frame (identity outside frames).
+    in_frame: (Vector3<f64>, UnitQuaternion<f64>),
+    /// Unsupported features found so far (all are reported together).
+    refusals: Vec<MjcfError>,
 }
 
 impl<'a, 'c> Builder<'a, 'c> {
@@ -680,7 +730,7 @@ impl<'a, 'c> Builder<'a, 'c> {
     }
 
     fn assets(&mut self, n: Node<'a>) -> Result<(), MjcfError> {
-        for ch in elements(n) {
+        for ch in self.ctx.elements(n) {
             match ch.tag_name().name() {
                 "mesh" => {
                     check_attrs(self.ctx, ch, "mesh");
@@ -709,10 +759,47 @@ impl<'a, 'c> Builder<'a, 'c> {
                         return Err(self.ctx.bad(&at, format!("duplicate mesh name '{name}'")));
                     }
                     let scale = self.vec3_or(&e, "scale", [1.0; 3])?;
+                    let refpos = self.vec3_or(&e, "refpos", [0.0; 3])?;
+                    let refquat = match e.get("refquat") {
+                        Some(a) => {
+                            let v = self.ctx.floats(&a, 4, 4)?;
+                            if ori::from_quat([v[0], v[1], v[2], v[3]]).is_none() {
+                                return Err(self.ctx.bad(&a, "zero quaternion"));
+                            }
+                            [v[0], v[1], v[2], v[3]]
+                        }
+                        None => [1.0, 0.0, 0.0, 0.0],
+                    };
+                    let inertia_attr = e.get("inertia");
+                    let mode = match inertia_attr {
+                        Some(a) => match self.ctx.keyword(&a, &["legacy", "exact", "shell", "convex"])? {
+                            0 => Some(MeshInertia::Legacy),
+                            1 => Some(MeshInertia::Exact),
+                            2 => Some(MeshInertia::Shell),
+                            _ => None,
+                        },
+                        // MuJoCo 4.0.1's default (mjsMesh.inertia = mjMESH_INERTIA_LEGACY).
+                        None => Some(MeshInertia::Legacy),
+                    };
+                    self.mesh_specs.push(MeshSpec {
+                        mode,
+                        inertia_attr,
+                        refpos: [refpos.x, refpos.y, refpos.z],
+                        refquat,
+                        file_attr: file,
+                    });
+                    self.mesh_proc.push(None);
                     self.meshes.push(Mesh {
                         name,
                         file: path,
                         scale,
+                        refpos,
+                        refquat: UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                            refquat[0], refquat[1], refquat[2], refquat[3],
+                        )),
+                        frame_pos: Vector3::zeros(),
+                        frame_quat: UnitQuaternion::identity(),
+                        read: false,
                     });
                 }
                 "material" => {
@@ -734,21 +821,22 @@ impl<'a, 'c> Builder<'a, 'c> {
                 "texture" => {}
                 tag @ ("hfield" | "skin" | "model" | "plugin") => {
                     self.ctx
-                        .warn(ch.range().start, format!("asset <{tag}> is not supported, ignored"));
+                        .warn(at(ch), format!("asset <{tag}> is not supported, ignored"));
                 }
                 tag => self
                     .ctx
-                    .warn(ch.range().start, format!("unknown element <{tag}> in <asset>, ignored")),
+                    .warn(at(ch), format!("unknown element <{tag}> in <asset>, ignored")),
             }
         }
         Ok(())
     }
 
     /// Process the children of a body (or the world): first its own elements, then child bodies, so that
-    /// joints, geoms and sites are numbered body by body in depth-first order, as MuJoCo does.
+    /// joints, geoms and sites are numbered body by body in depth-first order, as MuJoCo does. Elements inside
+    /// `<frame>`s count as the body's own, in document order, with the frame composed into their pose.
     fn body_children(
         &mut self,
-        n: Node<'a>,
+        nodes: &[Node<'a>],
         body: usize,
         childclass: Option<&'c ClassDef<'a>>,
         depth: usize,
@@ -756,10 +844,20 @@ impl<'a, 'c> Builder<'a, 'c> {
         let world = body == WORLD;
         let mut inertial_seen = false;
         let first_joint = self.joints.len();
-        for ch in elements(n) {
+        let mut items = Vec::new();
+        let mut child_bodies = Vec::new();
+        let identity = (Vector3::zeros(), UnitQuaternion::identity());
+        // Several <worldbody> sections (e.g. one per included file) make one world body, as in MuJoCo.
+        for &n in nodes {
+            self.collect_frames(n, identity, childclass, false, 0, &mut items, &mut child_bodies)?;
+        }
+        for (ch, pose, childclass, in_frame) in items {
+            self.in_frame = pose;
             let tag = ch.tag_name().name();
             match tag {
-                "body" => {}
+                "inertial" if in_frame => {
+                    return Err(self.ctx.invalid_node(ch, "<inertial> is not allowed in a <frame>"));
+                }
                 "inertial" if !world => {
                     if inertial_seen {
                         return Err(self.ctx.invalid_node(ch, "more than one <inertial> in a body"));
@@ -778,23 +876,181 @@ impl<'a, 'c> Builder<'a, 'c> {
                         .ctx
                         .invalid_node(ch, format!("<{tag}> is not allowed in <worldbody>")));
                 }
-                "frame" | "composite" | "flexcomp" | "replicate" | "attach" | "plugin" => {
-                    return Err(self.ctx.unsupported_node(ch, format!("<{tag}> inside a body")));
+                "composite" | "flexcomp" | "replicate" | "attach" | "plugin" => {
+                    self.refuse(self.ctx.unsupported_node(ch, format!("<{tag}> inside a body")));
                 }
                 _ => self.ctx.warn(
-                    ch.range().start,
-                    format!("unknown element <{tag}> in <{}>, ignored", n.tag_name().name()),
+                    at(ch),
+                    format!(
+                        "unknown element <{tag}> in <{}>, ignored",
+                        ch.parent_element().map_or("", |p| p.tag_name().name())
+                    ),
                 ),
             }
         }
+        self.in_frame = identity;
         if let Some(b) = self.bodies.get_mut(body) {
             b.joints = first_joint..self.joints.len();
         }
-        self.check_body_joints(n, body)?;
-        for ch in elements(n).filter(|c| c.tag_name().name() == "body") {
+        if !world && let Some(&node) = nodes.first() {
+            self.check_body_joints(node, body)?;
+        }
+        for (ch, pose, childclass) in child_bodies {
+            self.in_frame = pose;
             self.body(ch, body, childclass, depth + 1)?;
         }
+        self.in_frame = identity;
         Ok(())
+    }
+
+    /// The children of a body or `<frame>` `n` (whose pose in the body is `pose`): the body's own elements
+    /// (element, frame pose, childclass, whether inside a frame) into `items`, child bodies into `bodies`.
+    /// MuJoCo (XML reference, `frame`): a frame's pose (pos and one orientation specifier, in the compiler's
+    /// angle unit and eulerseq) is composed into the poses of everything it holds, frames nest, and its
+    /// `childclass` applies to its children; a frame adds no body.
+    #[allow(clippy::type_complexity, clippy::too_many_arguments)]
+    fn collect_frames(
+        &mut self,
+        n: Node<'a>,
+        pose: (Vector3<f64>, UnitQuaternion<f64>),
+        childclass: Option<&'c ClassDef<'a>>,
+        in_frame: bool,
+        depth: usize,
+        items: &mut Vec<(
+            Node<'a>,
+            (Vector3<f64>, UnitQuaternion<f64>),
+            Option<&'c ClassDef<'a>>,
+            bool,
+        )>,
+        bodies: &mut Vec<(Node<'a>, (Vector3<f64>, UnitQuaternion<f64>), Option<&'c ClassDef<'a>>)>,
+    ) -> Result<(), MjcfError> {
+        for ch in self.ctx.elements(n) {
+            match ch.tag_name().name() {
+                "body" => bodies.push((ch, pose, childclass)),
+                "frame" => {
+                    if depth >= MAX_DEPTH {
+                        return Err(self
+                            .ctx
+                            .invalid_node(ch, format!("frames nested deeper than {MAX_DEPTH}")));
+                    }
+                    check_attrs(self.ctx, ch, "frame");
+                    let cc = match own(ch, "childclass") {
+                        Some(a) => {
+                            let defs: &'c Defaults<'a> = self.defs;
+                            Some(defs.class(self.ctx, &a)?)
+                        }
+                        None => childclass,
+                    };
+                    let (fp, fq) = self.frame(&Elem::new(ch, "frame", None))?;
+                    let composed = (pose.0 + pose.1 * fp, pose.1 * fq);
+                    self.collect_frames(ch, composed, cc, true, depth + 1, items, bodies)?;
+                }
+                _ => items.push((ch, pose, childclass, in_frame)),
+            }
+        }
+        Ok(())
+    }
+
+    /// A pose given inside the current `<frame>` (see [`Self::collect_frames`]), in the body frame.
+    fn framed(&self, pos: Vector3<f64>, quat: UnitQuaternion<f64>) -> (Vector3<f64>, UnitQuaternion<f64>) {
+        let (fp, fq) = self.in_frame;
+        (fp + fq * pos, fq * quat)
+    }
+
+    /// Mesh `idx` compiled as MuJoCo compiles it (read on first use): `None` when its file is absent. A file that
+    /// is there but unreadable or malformed, or a mesh MuJoCo refuses, is an error at the `<mesh>`'s `file`.
+    fn mesh_processed(&mut self, idx: usize) -> Result<Option<std::rc::Rc<super::meshinertia::Processed>>, MjcfError> {
+        if let Some(Some(done)) = self.mesh_proc.get(idx) {
+            return Ok(done.clone());
+        }
+        let (Some(spec), Some(mesh)) = (self.mesh_specs.get(idx), self.meshes.get(idx)) else {
+            return Ok(None);
+        };
+        let (file_attr, spec_mode, inertia_attr) = (spec.file_attr, spec.mode, spec.inertia_attr);
+        let (refpos, refquat) = (spec.refpos, spec.refquat);
+        let path = self.mesh_dir.join(&mesh.file);
+        let shown = path.display().to_string();
+        let bytes = match crate::files::read_capped(&path, crate::files::FileKind::Mesh) {
+            Ok(b) => b,
+            Err(crate::files::FileError::Io { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => {
+                if let Some(p) = self.mesh_proc.get_mut(idx) {
+                    *p = Some(None);
+                }
+                return Ok(None);
+            }
+            Err(e) => return Err(self.ctx.bad(&file_attr, format!("mesh file: {e}"))),
+        };
+        let Some(mode) = spec_mode else {
+            let a = inertia_attr.unwrap_or(file_attr);
+            return Err(self.ctx.unsupported(
+                a.pos,
+                "mesh",
+                Some("inertia"),
+                "inertia=\"convex\" (the convex hull of a mesh is not computed by this loader)",
+            ));
+        };
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let data =
+            super::meshfile::parse(&bytes, &ext).map_err(|m| self.ctx.bad(&file_attr, format!("{shown}: {m}")))?;
+        let s = mesh.scale;
+        let p = super::meshinertia::process(&data, [s.x, s.y, s.z], refpos, refquat, mode)
+            .map_err(|m| self.ctx.bad(&file_attr, format!("mesh '{}' ({shown}): {m}", mesh.name)))?;
+        let p = std::rc::Rc::new(p);
+        if let Some(slot) = self.mesh_proc.get_mut(idx) {
+            *slot = Some(Some(p.clone()));
+        }
+        Ok(Some(p))
+    }
+
+    /// A body taking its inertia from geoms whose mesh files are absent: refused when the body moves (its mass
+    /// would be wrong), a warning when it is static.
+    fn report_missing_meshes(&mut self, body: usize, missing: &[usize]) {
+        let mut moves = false;
+        let mut b = body;
+        while b != WORLD {
+            moves |= !self.bodies[b].joints.is_empty();
+            b = self.bodies[b].parent;
+        }
+        let name = match self.bodies[body].name.as_str() {
+            "" => format!("#{body}"),
+            n => format!("'{n}'"),
+        };
+        let files: Vec<String> = missing
+            .iter()
+            .filter_map(|m| self.meshes.get(*m))
+            .map(|m| self.mesh_dir.join(&m.file).display().to_string())
+            .collect();
+        let at = self.body_at.get(body).copied().unwrap_or(0);
+        if moves {
+            let e = self.ctx.invalid(
+                at,
+                "body",
+                None,
+                format!(
+                    "body {name} moves and takes its inertia from mesh geoms whose files are absent: {} (give the \
+                     mesh directory, or an <inertial>)",
+                    files.join(", ")
+                ),
+            );
+            self.refuse(e);
+        } else {
+            self.ctx.warn(
+                at,
+                format!(
+                    "static body {name} takes its inertia from mesh geoms whose files are absent ({}): their mass \
+                     is left out",
+                    files.join(", ")
+                ),
+            );
+        }
+    }
+
+    /// Keep an unsupported feature to report with the others of the file, and go on.
+    pub(super) fn refuse(&mut self, e: MjcfError) {
+        self.refusals.push(e);
     }
 
     fn body(
@@ -821,6 +1077,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         let name = self.unique("body", e.own("name"))?;
         let (pos, quat) = self.frame(&e)?;
         let gravcomp = self.f64_or(&e, "gravcomp", 0.0)?;
+        let (pos, quat) = self.framed(pos, quat);
         let idx = self.bodies.len();
         self.bodies.push(Body {
             name,
@@ -833,9 +1090,9 @@ impl<'a, 'c> Builder<'a, 'c> {
         });
         self.parts.push(Vec::new());
         self.explicit.push(false);
-        self.mesh_warned.push(None);
-        self.body_at.push(n.range().start);
-        self.body_children(n, idx, childclass, depth)
+        self.mesh_missing.push(Vec::new());
+        self.body_at.push(at(n));
+        self.body_children(&[n], idx, childclass, depth)
     }
 
     fn inertial(&mut self, n: Node<'a>, body: usize) -> Result<(), MjcfError> {
@@ -986,7 +1243,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                     let a = range_attr.unwrap_or(AttrVal {
                         name: "range",
                         value: "",
-                        pos: n.range().start,
+                        pos: at(n),
                         element: "joint",
                         class: None,
                     });
@@ -1018,12 +1275,13 @@ impl<'a, 'c> Builder<'a, 'c> {
             Some(a) => self.ctx.boolean(&a)?,
             None => false,
         };
+        let (fp, fq) = self.in_frame;
         let joint = Joint {
             name,
             kind,
             body,
-            pos_body: if kind == JointKind::Free { Vector3::zeros() } else { pos },
-            axis_body: if scalar { axis } else { Vector3::z() },
+            pos_body: if kind == JointKind::Free { Vector3::zeros() } else { fp + fq * pos },
+            axis_body: if scalar { fq * axis } else { Vector3::z() },
             range,
             damping: self.nonneg(&e, "damping", 0.0)?,
             armature: self.nonneg(&e, "armature", 0.0)?,
@@ -1160,12 +1418,14 @@ impl<'a, 'c> Builder<'a, 'c> {
                     5 => GeomKind::Box,
                     6 => GeomKind::Mesh,
                     _ => {
-                        return Err(self.ctx.unsupported(
+                        let e = self.ctx.unsupported(
                             a.pos,
                             a.element,
                             Some("type"),
                             format!("geom type '{}'", a.value.trim()),
-                        ));
+                        );
+                        self.refuse(e);
+                        return Ok(());
                     }
                 }
             }
@@ -1181,7 +1441,9 @@ impl<'a, 'c> Builder<'a, 'c> {
         }
         let (mut pos, mut quat) = self.frame(&e)?;
         let fromto = e.get("fromto");
-        if let Some(a) = fromto {
+        if let Some(a) = fromto
+            && e.get("mesh").is_none()
+        {
             let (p, q, half) = match kind {
                 GeomKind::Capsule | GeomKind::Cylinder | GeomKind::Box | GeomKind::Ellipsoid => self.fromto(&a)?,
                 _ => {
@@ -1201,18 +1463,67 @@ impl<'a, 'c> Builder<'a, 'c> {
                 }
             }
         }
-        // Sizes a primitive needs, which must be positive.
+        // A mesh geom sits at its pose composed with the mesh's inertial frame; a primitive with a `mesh` is fitted
+        // to it (MuJoCo `mjCGeom::Compile`, `mjCMesh::FitGeom`). `absent`: the mesh file is not there.
+        let mut mesh = None;
+        let mut absent = None;
+        match e.get("mesh") {
+            Some(a) => {
+                let idx = self
+                    .meshes
+                    .iter()
+                    .position(|m| m.name == a.value)
+                    .ok_or_else(|| self.ctx.bad(&a, format!("unknown mesh '{}'", a.value)))?;
+                if let Some(f) = fromto {
+                    return Err(self.ctx.bad(&f, "fromto cannot be used with a mesh geom (MuJoCo)"));
+                }
+                if kind == GeomKind::Plane {
+                    return Err(self.ctx.bad(&a, "a plane cannot be fitted to a mesh (MuJoCo)"));
+                }
+                match self.mesh_processed(idx)? {
+                    Some(p) => {
+                        let mut mesh_pos = p.pos;
+                        if kind != GeomKind::Mesh {
+                            let fitscale = self.f64_or(&e, "fitscale", 1.0)?;
+                            let (s, mp) = super::meshinertia::fit(kind, &p, self.comp.fitaabb, fitscale, size);
+                            size = s;
+                            mesh_pos = mp;
+                        }
+                        pos += quat * mesh_pos;
+                        quat *= p.unit_quat();
+                    }
+                    None => absent = Some(idx),
+                }
+                if kind == GeomKind::Mesh {
+                    mesh = Some(idx);
+                }
+            }
+            None if kind == GeomKind::Mesh => {
+                return Err(self.ctx.invalid_node(n, "a mesh geom needs a 'mesh' attribute"));
+            }
+            None => {}
+        }
+        let (pos, quat) = self.framed(pos, quat);
+        // Sizes a primitive needs, which must be positive (unknown for a primitive fitted to an absent mesh).
         let needed = match kind {
             GeomKind::Sphere => 1,
             GeomKind::Capsule | GeomKind::Cylinder => 2,
             GeomKind::Box | GeomKind::Ellipsoid => 3,
             GeomKind::Plane | GeomKind::Mesh => 0,
         };
-        if let Some(k) = size.iter().take(needed).position(|s| *s <= 0.0) {
-            let msg = format!("size[{k}] of a {kind:?} geom must be positive");
+        let fitted = e.get("mesh").is_some() && kind != GeomKind::Mesh;
+        if let Some(k) = size.iter().take(needed).position(|s| *s <= 0.0)
+            && absent.is_none()
+        {
+            let msg = if fitted {
+                format!("size[{k}] of a {kind:?} geom fitted to its mesh is not positive")
+            } else {
+                format!("size[{k}] of a {kind:?} geom must be positive")
+            };
             return Err(match size_attr {
-                Some(a) => self.ctx.bad(&a, msg),
-                None => self.ctx.invalid_node(n, format!("{msg} (no 'size' given)")),
+                Some(a) if !fitted => self.ctx.bad(&a, msg),
+                _ if fitted => self.ctx.invalid_node(n, msg),
+                _ => self.ctx.invalid_node(n, format!("{msg} (no 'size' given)")),
             });
         }
         if kind == GeomKind::Plane
@@ -1221,28 +1532,6 @@ impl<'a, 'c> Builder<'a, 'c> {
         {
             return Err(self.ctx.bad(&a, "plane sizes must be non-negative"));
         }
-        let mesh = match e.get("mesh") {
-            Some(a) => {
-                if kind != GeomKind::Mesh {
-                    return Err(self.ctx.unsupported(
-                        a.pos,
-                        a.element,
-                        Some("mesh"),
-                        "fitting a primitive geom to a mesh (the loader does not read mesh files)",
-                    ));
-                }
-                Some(
-                    self.meshes
-                        .iter()
-                        .position(|m| m.name == a.value)
-                        .ok_or_else(|| self.ctx.bad(&a, format!("unknown mesh '{}'", a.value)))?,
-                )
-            }
-            None if kind == GeomKind::Mesh => {
-                return Err(self.ctx.invalid_node(n, "a mesh geom needs a 'mesh' attribute"));
-            }
-            None => None,
-        };
         let material = match e.get("material") {
             Some(a) => Some(
                 self.materials
@@ -1278,11 +1567,25 @@ impl<'a, 'c> Builder<'a, 'c> {
         if body != WORLD && group >= g0 && group <= g1 {
             match kind {
                 // Reported only if the body ends up taking its inertia from geoms (see finish_inertias).
-                GeomKind::Mesh => {
+                _ if absent.is_some() => {
                     if mass != Some(0.0)
-                        && let Some(w @ None) = self.mesh_warned.get_mut(body)
+                        && let (Some(m), Some(list)) = (absent, self.mesh_missing.get_mut(body))
+                        && !list.contains(&m)
                     {
-                        *w = Some(n.range().start);
+                        list.push(m);
+                    }
+                }
+                GeomKind::Mesh => {
+                    if let Some(p) = mesh.and_then(|m| self.mesh_proc.get(m).cloned().flatten().flatten()) {
+                        let (m, diag) = super::meshinertia::geom_mass_inertia(&p, mass, density);
+                        if let Some(parts) = self.parts.get_mut(body) {
+                            parts.push(Part {
+                                mass: m,
+                                pos,
+                                quat,
+                                diag,
+                            });
+                        }
                     }
                 }
                 GeomKind::Plane => {}
@@ -1314,6 +1617,14 @@ impl<'a, 'c> Builder<'a, 'c> {
         }
         // As MuJoCo: a discarded visual geom still counts for the body's inertia.
         if self.comp.discardvisual && contype == 0 && conaffinity == 0 {
+            return Ok(());
+        }
+        if fitted && let Some(m) = absent {
+            let msg = format!(
+                "the file of mesh '{}' is absent: this {kind:?} geom fitted to it has no size, skipped",
+                self.meshes[m].name
+            );
+            self.ctx.warn(at(n), msg);
             return Ok(());
         }
         self.geoms.push(Geom {
@@ -1357,6 +1668,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         if let Some(a) = e.get("size") {
             self.ctx.floats(&a, 1, 3)?;
         }
+        let (pos, quat) = self.framed(pos, quat);
         self.sites.push(Site {
             name,
             body,
@@ -1387,16 +1699,9 @@ impl<'a, 'c> Builder<'a, 'c> {
                         "the inertia computed from the geoms is not finite",
                     ));
                 };
-                if let Some(mesh_at) = self.mesh_warned.get(i).copied().flatten() {
-                    let body = match self.bodies[i].name.as_str() {
-                        "" => format!("#{i}"),
-                        n => format!("'{n}'"),
-                    };
-                    let msg = format!(
-                        "body {body} takes its inertia from geoms, but its mesh geoms contribute nothing (mesh \
-                         files are not read)"
-                    );
-                    self.ctx.warn(mesh_at, msg);
+                let missing = self.mesh_missing.get(i).cloned().unwrap_or_default();
+                if !missing.is_empty() {
+                    self.report_missing_meshes(i, &missing);
                 }
                 self.bodies[i].inertial = inertial;
             }
@@ -1717,11 +2022,11 @@ impl<'a, 'c> Builder<'a, 'c> {
     }
 
     fn actuators(&mut self, n: Node<'a>, out: &mut Vec<Actuator>) -> Result<(), MjcfError> {
-        for ch in elements(n) {
+        for ch in self.ctx.elements(n) {
             let tag = ch.tag_name().name();
             if !ACTUATOR_TAGS.contains(&tag) {
                 self.ctx.warn(
-                    ch.range().start,
+                    at(ch),
                     format!("unknown element <{tag}> in <actuator>, ignored"),
                 );
                 continue;

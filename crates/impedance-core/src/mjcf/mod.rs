@@ -7,36 +7,66 @@
 //! - At the end the loader calls [`crate::dynamics::set_constants`] to fill model constants (`dof_invweight0`).
 //!
 //! Supported subset and decisions (MuJoCo's semantics unless said otherwise):
+//! - `<include file>` anywhere (see `source.rs`): the included file's root element is dropped and its children
+//!   take the `<include>`'s place; paths are looked up relative to the main model file's directory first, then
+//!   relative to the including file's (what MuJoCo 4.0.1 does); a file is included at most once (which refuses
+//!   cycles, reported as `include cycle: a.xml → b.xml → a.xml`), at most 16 nested and 256 files in all, an
+//!   empty or missing file is refused at the including `<include>`; messages from an included file name that
+//!   file and line. [`load_str`] resolves includes against its `base_dir` as the main file's directory.
+//!   Several top-level `<default>`s add to the "main" class and several `<worldbody>`s make one world body.
+//! - `<frame>` in bodies and the world, nested: pos and one orientation (compiler angle/eulerseq), `childclass`;
+//!   its pose is composed into the bodies, joints, geoms and sites it holds (MuJoCo allows joints in frames).
 //! - `<compiler>`: angle (default degree), meshdir/assetdir, eulerseq, autolimits, inertiafromgeom,
-//!   inertiagrouprange, boundmass, boundinertia, balanceinertia, settotalmass, discardvisual, strippath;
-//!   fusestatic="true" warns (bodies are kept); texture/mesh-processing settings are ignored silently.
+//!   inertiagrouprange, boundmass, boundinertia, balanceinertia, settotalmass, discardvisual, strippath, fitaabb;
+//!   fusestatic="true" warns (bodies are kept); texturedir, usethread, saveinertial, alignfree have no effect;
+//!   exactmeshinertia, convexhull, maxhullvert are refused as MuJoCo 4.0.1 refuses them. (Menagerie's compilers
+//!   use angle, autolimits, meshdir, texturedir, discardvisual, fusestatic only.)
 //! - `<option>`: timestep, gravity, integrator (Euler, RK4, implicitfast; implicit loads as implicitfast with a
 //!   warning), flags contact/limit/gravity; any other option attribute or non-default flag warns.
-//! - Bodies, inertials (diaginertia / fullinertia), hinge and slide joints, primitive and mesh geoms, sites,
-//!   meshes (files are not read), materials, default classes with class/childclass; body `gravcomp`, joint
-//!   `actuatorfrcrange`/`actuatorfrclimited`/`actuatorgravcomp`.
+//! - Bodies, inertials (diaginertia / fullinertia), primitive and mesh geoms, sites, meshes, materials, default
+//!   classes with class/childclass; body `gravcomp`, joint `actuatorfrcrange`/`actuatorfrclimited`/
+//!   `actuatorgravcomp`.
+//! - Joints: hinge, slide, ball (quaternion qpos, limit on the rotation angle, range = "0 max") and free
+//!   (`type="free"` or `<freejoint>`, only in a child of the world, its body's only joint); at most 6 DoFs per
+//!   body. Tendons and joint equalities couple hinge and slide joints only.
+//! - Meshes (`meshfile.rs`, `meshinertia.rs`): STL (binary; ASCII too, which MuJoCo does not read) and OBJ files
+//!   are read from the mesh directory (size-capped, vertex and face counts limited, malformed files refused
+//!   naming the file and line) for MuJoCo 4.0.1's mesh compilation: `scale`, `refpos`, `refquat`, `inertia`
+//!   legacy (the default), exact and shell (`convex` is refused: no convex hull), the volume, centre and
+//!   principal frame, geom mass (`mass` or `density`) and box-equivalent inertia. Mesh geoms' poses include the
+//!   mesh's inertial frame (MuJoCo's `geom_pos`/`geom_quat`; [`crate::model::Mesh::frame_pos`] /
+//!   `frame_quat` say how to place the file's vertices). Primitives with a `mesh` are fitted to it (inertia box,
+//!   or compiler `fitaabb`; geom `fitscale`). Absent mesh files: a moving body that takes its inertia from mesh
+//!   geoms is refused naming the body and files; a static one warns; geoms keep their authored pose; a
+//!   primitive fitted to an absent mesh is skipped with a warning. Mesh principal frames use MuJoCo's Jacobi
+//!   algorithm but, for some meshes, MuJoCo 4.0.1 picks another equivalent frame (see `meshinertia::eig3`).
+//! - Fixed tendons (`<tendon><fixed>`): coefficients, `range`/`limited`, `stiffness`, `damping`,
+//!   `springlength` (one value or a dead band), solreflimit/solimplimit, defaults. Equality constraints:
+//!   `connect` and `weld` (body or site forms, anchor, relpose, torquescale), `joint` and `tendon` (polycoef),
+//!   `active`, solref/solimp, defaults.
 //! - Actuators: `motor`, `position` (kp, kv, dampratio resolved at load from the reflected inertia at qpos0,
 //!   inheritrange), `velocity` (kv) and `general` (gaintype/biastype fixed/none or affine, gainprm/biasprm up to
 //!   10 numbers, dyntype none, inheritrange), with gear (first component), ctrlrange/ctrllimited and
-//!   forcerange/forcelimited (autolimits: limited when lower < upper). Defaults as MuJoCo 4.0: each class holds one
-//!   actuator default edited by its actuator elements in order; a shortcut takes kp/kv/... from the nearest class
-//!   up the hierarchy whose default was written with the same shortcut or `general`, mechanical attributes from
-//!   any. Only joint transmissions.
-//! - Errors ([`MjcfError::Unsupported`]): ball/free joints, `freejoint`, tendons, equality constraints,
-//!   `include`, `frame`/`composite`/`replicate`/`attach` in bodies, hfield/sdf geoms, mesh fitting, non-joint
-//!   actuator transmissions (tendon ones included, until tendons are loaded), actuator dynamics (dyntype other
-//!   than none, a position `timeconst`), gain/bias types other than fixed/affine/none, the other actuator elements
-//!   (`intvelocity`, `damper`, `cylinder`, `muscle`, `adhesion`, ...), actuator `damping`/`armature`.
+//!   forcerange/forcelimited (autolimits: limited when lower < upper), on a hinge or slide joint or a tendon.
+//!   Defaults as MuJoCo 4.0: each class holds one actuator default edited by its actuator elements in order; a
+//!   shortcut takes kp/kv/... from the nearest class up the hierarchy whose default was written with the same
+//!   shortcut or `general`, mechanical attributes from any.
+//! - Errors ([`MjcfError::Unsupported`]): spatial tendons, `composite`/`replicate`/`attach` in bodies,
+//!   hfield/sdf geoms, mesh `inertia="convex"`, `<freejoint align="true">`, actuators on ball/free joints or with
+//!   site/body/slider-crank transmissions, actuator dynamics (dyntype other than none, a position `timeconst`),
+//!   gain/bias types other than fixed/affine/none, the other actuator elements (`intvelocity`, `damper`,
+//!   `cylinder`, `muscle`, `adhesion`, ...), actuator `damping`/`armature`. Every unsupported feature of a file is
+//!   reported ([`MjcfError::Several`], one per line), not only the first.
 //! - Invalid ([`MjcfError::Invalid`], at a [`Location`]): non-finite or malformed numbers, wrong component
-//!   counts, unknown mesh/material/class/joint names, duplicate names, negative masses/inertias, lower > upper
-//!   ranges, zero axes/quaternions, inertias violating A + B >= C, and (as MuJoCo) moving bodies whose welded
-//!   subtree has no mass or rotational inertia; limited ctrl/force ranges with lower >= upper, negative position
-//!   kv/dampratio/timeconst, kv with dampratio, inheritrange on a joint without range. A negative kp or velocity
-//!   kv loads with a warning (MuJoCo accepts them).
-//! - Attributes that affect dynamics but are not modelled (`frictionloss`, `solreflimit`, actuator `delay`,
+//!   counts, unknown mesh/material/class/joint/tendon/body/site names, duplicate names, negative masses/inertias,
+//!   lower > upper ranges, zero axes/quaternions, inertias violating A + B >= C, bad includes and mesh files, a
+//!   free joint below the top level, more than 6 DoFs in a body, a ball range not starting at 0, and (as MuJoCo)
+//!   moving bodies whose welded subtree has no mass or rotational inertia; limited ctrl/force ranges with
+//!   lower >= upper, negative position kv/dampratio/timeconst, kv with dampratio, inheritrange without a range.
+//!   A negative kp or velocity kv loads with a warning (MuJoCo accepts them).
+//! - Attributes that affect dynamics but are not modelled (`frictionloss`, actuator `delay`,
 //!   option `density`/`viscosity`, non-default flags...) are ignored with a warning; unknown elements and
-//!   attributes warn too. Mesh geoms add no mass when a body takes its inertia from geoms (mesh files are not
-//!   read; warned). Mesh geoms keep their authored pose (MuJoCo re-centres them at the mesh's inertial frame).
+//!   attributes warn too.
 //! - Deliberately ignored without a warning: `size`, `visual`, `statistic`, `contact` (contacts are not simulated;
 //!   an enabled contact flag warns once), cameras, lights, textures; rendering/contact-only attributes.
 //!   `sensor`, `keyframe`, `custom`, `extension`, `deformable` warn with the number of skipped elements.
@@ -45,10 +75,17 @@ mod compile;
 mod defaults;
 mod error;
 mod inertia;
+mod meshfile;
+mod meshinertia;
 mod orientation;
 mod parse;
+mod source;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_include;
+#[cfg(test)]
+mod tests_mesh;
 
 pub use error::{Location, MjcfError, Warning};
 
@@ -75,32 +112,46 @@ pub fn load_file(path: &Path, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
         error,
     })?;
     let base_dir = path.parent().unwrap_or(Path::new("."));
-    load_str(&text, &path.display().to_string(), base_dir, opts)
+    load_text(text, &path.display().to_string(), base_dir, Some(path), opts)
 }
 
-/// Parse and compile MJCF text. `source_name` names the text in messages; `base_dir` is the directory the
-/// compiler's `meshdir` is resolved against.
+/// Parse and compile MJCF text. `source_name` names the text in messages; `base_dir` stands for the directory
+/// of the main model file: the compiler's `meshdir` and the paths of `<include>` elements are resolved against it
+/// (includes then also relative to the including file's directory, as [`load_file`] does).
 pub fn load_str(xml: &str, source_name: &str, base_dir: &Path, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
-    let popts = roxmltree::ParsingOptions {
-        allow_dtd: false,
-        nodes_limit: 1_000_000,
-        ..Default::default()
+    load_text(xml.to_string(), source_name, base_dir, None, opts)
+}
+
+fn load_text(
+    xml: String,
+    source_name: &str,
+    base_dir: &Path,
+    main_path: Option<&Path>,
+    opts: &LoadOptions,
+) -> Result<Loaded, MjcfError> {
+    let main = source::Source {
+        name: source_name.to_string(),
+        text: xml,
     };
-    let doc = roxmltree::Document::parse_with_options(xml, popts).map_err(|e| {
-        let p = e.pos();
-        MjcfError::Xml {
-            file: source_name.to_string(),
-            line: p.row,
-            column: p.col,
-            message: e.to_string(),
-        }
-    })?;
+    let sources = source::gather(main, base_dir, main_path)?;
+    let mut docs = Vec::with_capacity(sources.files.len());
+    for s in &sources.files {
+        docs.push(source::Parsed {
+            name: s.name.clone(),
+            doc: source::parse_xml(&s.text, &s.name)?,
+        });
+    }
+    let includes = sources
+        .includes
+        .iter()
+        .map(|&(from, byte, to)| (docs[from].doc.input_text().as_ptr() as usize + byte, to))
+        .collect();
     let mut ctx = parse::Ctx {
-        file: source_name,
-        doc: &doc,
+        docs: &docs,
+        includes,
         warnings: Vec::new(),
     };
-    let model = compile::compile(&mut ctx, doc.root_element(), base_dir, opts.mesh_dir.as_deref())?;
+    let model = compile::compile(&mut ctx, docs[0].doc.root_element(), base_dir, opts.mesh_dir.as_deref())?;
     Ok(Loaded {
         model,
         warnings: ctx.warnings,

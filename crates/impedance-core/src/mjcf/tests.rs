@@ -471,29 +471,44 @@ fn unknown_flag_warns() {
 }
 
 #[test]
-fn mesh_geom_without_file_gives_no_mass_and_warns() {
-    let l = load_str(
-        r#"<mujoco><asset><mesh file="m.stl"/></asset><worldbody>
-        <body><joint/><geom type="mesh" mesh="m"/><geom size="0.1"/></body>
-        <body><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/><joint/><geom type="mesh" mesh="m"/></body>
-        </worldbody></mujoco>"#,
-        "mesh.xml",
-        Path::new("."),
-        &LoadOptions::default(),
-    )
-    .unwrap();
-    // Only the sphere counts (MuJoCo would add the mesh's volume, which needs the file).
-    assert!((l.model.bodies[1].inertial.mass_kg - 4.188790204786391).abs() < 1e-12);
-    let w: Vec<String> = l.warnings.iter().map(|w| w.to_string()).collect();
-    let mesh: Vec<&String> = w
-        .iter()
-        .filter(|w| w.contains("mesh geoms contribute nothing"))
-        .collect();
-    assert_eq!(mesh.len(), 1, "{w:?}");
+fn absent_mesh_files_refuse_moving_bodies_and_warn_for_static_ones() {
+    let xml = r#"<mujoco><asset><mesh file="m.stl"/><mesh file="n.obj"/></asset><worldbody>
+        <body name="a"><joint/><geom type="mesh" mesh="m"/><geom type="mesh" mesh="n"/><geom size="0.1"/></body>
+        <body name="b"><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/><joint/><geom type="mesh" mesh="m"/></body>
+        <body name="c"><geom type="mesh" mesh="m"/><geom type="mesh" mesh="n" mass="0"/><geom size="0.1"/>
+          <body name="d"><geom type="box" mesh="n"/></body></body>
+        </worldbody></mujoco>"#;
+    let e = load_str(xml, "mesh.xml", Path::new("/nonexistent"), &LoadOptions::default()).unwrap_err();
+    let text = e.to_string();
     assert!(
-        mesh[0].starts_with("mesh.xml:2:23:") && mesh[0].contains("body #1"),
+        text.starts_with("mesh.xml:2:9: <body>:")
+            && text.contains(
+                "body 'a' moves and takes its inertia from mesh geoms whose files are absent: \
+                              /nonexistent/m.stl, /nonexistent/n.obj"
+            ),
+        "{text}"
+    );
+    // Without the moving body: the static body loads with the sphere's mass only, and a warning; the box fitted
+    // to an absent mesh is skipped with a warning.
+    let xml = xml.replace(r#"<body name="a"><joint/>"#, r#"<body name="a">"#);
+    let l = load_str(&xml, "mesh.xml", Path::new("/nonexistent"), &LoadOptions::default()).unwrap();
+    let c = l.model.body_id("c").unwrap();
+    assert!((l.model.bodies[c].inertial.mass_kg - 4.188790204786391).abs() < 1e-12);
+    let w: Vec<String> = l.warnings.iter().map(|w| w.to_string()).collect();
+    assert!(
+        w.iter().any(|w| w.contains(
+            "static body 'c' takes its inertia from mesh geoms whose files are absent \
+                                     (/nonexistent/m.stl)"
+        )),
         "{w:?}"
     );
+    assert!(
+        w.iter()
+            .any(|w| w.contains("Box geom fitted to it has no size, skipped")),
+        "{w:?}"
+    );
+    assert_eq!(l.model.geoms.iter().filter(|g| g.kind == GeomKind::Box).count(), 0);
+    assert!(l.model.meshes.iter().all(|m| !m.read));
 }
 
 #[test]
@@ -647,5 +662,151 @@ fn actuator_limits_follow_autolimits() {
     assert!(
         e.to_string().contains("a limited force range needs lower < upper"),
         "{e}"
+    );
+}
+
+#[test]
+fn frames_compose_into_poses() {
+    // MuJoCo 4.0.1 on the same XML (eulerseq zyx, nested frames, childclass on a frame, a frame in the world).
+    let m = load(
+        r#"<mujoco>
+  <compiler eulerseq="zyx"/>
+  <default><default class="c"><geom size="0.2"/></default></default>
+  <worldbody>
+    <frame pos="1 2 3" euler="10 20 30">
+      <body name="b" pos="0.1 0.2 0.3" quat="1 0.2 0.3 0.4">
+        <joint axis="1 0 0"/>
+        <frame pos="0.5 0 0" axisangle="0 1 0 30" childclass="c">
+          <geom name="g" pos="0.1 0 0" euler="0 0 45"/>
+          <site name="s" pos="0 0.1 0"/>
+          <frame pos="0 0 1" xyaxes="0 1 0 -1 0 0">
+            <body name="c" pos="0 0 0.5"><joint axis="0 1 0"/><geom size="0.1"/></body>
+          </frame>
+        </frame>
+        <frame pos="0.1 0.2 0.3" euler="0 90 0"><joint pos="0 0 1" axis="1 0 0"/></frame>
+      </body>
+      <geom name="wg" size="0.1" pos="0 0 1"/>
+    </frame>
+  </worldbody>
+</mujoco>"#,
+    );
+    let b = &m.bodies[1];
+    assert_vec(
+        &b.pos_parent,
+        [1.2097040119980296, 2.060539531809566, 3.303906552150836],
+        1e-14,
+        "b pos",
+    );
+    assert_quat(
+        &b.quat_parent,
+        [
+            0.7322205419077835,
+            0.4348466136639451,
+            0.3404527520576874,
+            0.39856420337207665,
+        ],
+        "b quat",
+    );
+    let c = &m.bodies[2];
+    assert_vec(&c.pos_parent, [1.25, 0.0, 1.299038105676658], 1e-14, "c pos");
+    assert_quat(
+        &c.quat_parent,
+        [
+            0.6830127018922194,
+            0.1830127018922193,
+            0.18301270189221933,
+            0.6830127018922193,
+        ],
+        "c quat",
+    );
+    let wg = &m.geoms[0];
+    assert_eq!(wg.name.as_deref(), Some("wg"));
+    assert_vec(
+        &wg.pos_body,
+        [1.3785223063697924, 1.5590303894701176, 3.8137976813493735],
+        1e-14,
+        "wg pos",
+    );
+    assert_quat(
+        &wg.quat_body,
+        [
+            0.9515485246437885,
+            0.2392983377447303,
+            0.18930785741199999,
+            0.03813457647485015,
+        ],
+        "wg quat",
+    );
+    let g = &m.geoms[1];
+    assert_eq!(g.size[0], 0.2, "childclass of the frame");
+    assert_vec(
+        &g.pos_body,
+        [0.5866025403784438, 0.0, -0.049999999999999996],
+        1e-14,
+        "g pos",
+    );
+    assert_quat(
+        &g.quat_body,
+        [
+            0.8923991008325228,
+            0.3696438106143861,
+            0.23911761839433449,
+            -0.09904576054128762,
+        ],
+        "g quat",
+    );
+    assert_vec(&m.sites[0].pos_body, [0.5, 0.1, 0.0], 1e-14, "s pos");
+    assert_quat(
+        &m.sites[0].quat_body,
+        [0.9659258262890683, 0.0, 0.25881904510252074, 0.0],
+        "s quat",
+    );
+    // Joints: b's two (the second inside a frame), then c's.
+    assert_vec(
+        &m.joints[1].pos_body,
+        [1.1, 0.2, 0.3000000000000002],
+        1e-14,
+        "framed joint pos",
+    );
+    assert_vec(&m.joints[1].axis_body, [0.0, 0.0, -1.0], 1e-15, "framed joint axis");
+    assert_vec(&m.joints[2].axis_body, [0.0, 1.0, 0.0], 1e-15, "c joint axis");
+}
+
+#[test]
+fn every_unsupported_feature_is_reported() {
+    let e = load_err(
+        r#"<mujoco>
+  <worldbody>
+    <body><joint/><geom size="1"/><composite type="grid" count="2 2 1"/></body>
+    <body><joint/><geom type="sdf" size="1"/></body>
+  </worldbody>
+  <tendon><spatial name="t"><site site="s"/></spatial></tendon>
+</mujoco>"#,
+    );
+    let MjcfError::Several(all) = &e else { panic!("{e}") };
+    assert_eq!(all.len(), 3, "{e}");
+    let text = e.to_string();
+    assert!(text.starts_with("3 problems:\n"), "{text}");
+    assert!(text.contains("test.xml:3:") && text.contains("<composite> inside a body"), "{text}");
+    assert!(text.contains("test.xml:4:") && text.contains("geom type 'sdf'"), "{text}");
+    assert!(text.contains("spatial tendons"), "{text}");
+}
+
+#[test]
+fn second_top_level_default_adds_to_main() {
+    // MuJoCo 4.0.1: sizes 0.2 (main, overridden by the second <default>), box from class a, capsule from b, all
+    // with density 10 from the first; body mass 3.8080232822598874.
+    let m = load(
+        r#"<mujoco><default><geom size="0.1" density="10"/><default class="a"><geom type="box"/></default></default>
+<default><geom size="0.2"/><default class="b"><geom type="capsule" size="0.3 0.4"/></default></default>
+<worldbody><body><joint/><geom/><geom class="a" size="0.1 0.1 0.1"/><geom class="b"/></body></worldbody></mujoco>"#,
+    );
+    assert_eq!(m.geoms[0].size[0], 0.2);
+    assert_eq!(m.geoms[1].kind, GeomKind::Box);
+    assert_eq!(m.geoms[2].kind, GeomKind::Capsule);
+    assert!(
+        (m.bodies[1].inertial.mass_kg - 3.8080232822598874).abs() < 1e-12,
+        "{}",
+        m.bodies[1].inertial.mass_kg
     );
 }

@@ -3,10 +3,10 @@
 //! The equality frames MuJoCo computes at qpos0 (a connect's anchor on body2, a weld's anchor on body1 and
 //! relative orientation) are filled by [`resolve_equality_frames`] once the model's kinematics exist.
 
-use super::{Builder, elements};
+use super::Builder;
 use crate::dynamics::{Data, SOLIMP, SOLREF, body_xquat, forward_kinematics};
 use crate::mjcf::error::MjcfError;
-use crate::mjcf::parse::{AttrVal, Elem, Node, check_attrs};
+use crate::mjcf::parse::{AttrVal, Elem, Node, at, check_attrs};
 use crate::model::{Equality, EqualityKind, Model, Tendon, TendonJoint};
 use nalgebra::Vector3;
 
@@ -78,18 +78,20 @@ impl<'a, 'c> Builder<'a, 'c> {
 
     /// The children of one `<tendon>` section: `<fixed>` tendons (spatial tendons are refused).
     pub(super) fn tendons(&mut self, n: Node<'a>, out: &mut Vec<Tendon>) -> Result<(), MjcfError> {
-        for ch in elements(n) {
+        for ch in self.ctx.elements(n) {
             match ch.tag_name().name() {
                 "fixed" => {}
                 "spatial" => {
-                    return Err(self.ctx.unsupported_node(
+                    let e = self.ctx.unsupported_node(
                         ch,
                         "spatial tendons (<spatial>); only fixed tendons (<fixed>) are supported",
-                    ));
+                    );
+                    self.refuse(e);
+                    continue;
                 }
                 tag => {
                     self.ctx.warn(
-                        ch.range().start,
+                        at(ch),
                         format!("unknown element <{tag}> in <tendon>, ignored"),
                     );
                     continue;
@@ -108,10 +110,10 @@ impl<'a, 'c> Builder<'a, 'c> {
         let e = Elem::new(n, "tendon", self.class_of(n, None)?);
         let name = self.unique("tendon", e.own("name"))?;
         let mut joints: Vec<TendonJoint> = Vec::new();
-        for ch in elements(n) {
+        for ch in self.ctx.elements(n) {
             if ch.tag_name().name() != "joint" {
                 self.ctx.warn(
-                    ch.range().start,
+                    at(ch),
                     format!("unknown element <{}> in <fixed>, ignored", ch.tag_name().name()),
                 );
                 continue;
@@ -207,7 +209,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         tendons: &[Tendon],
         out: &mut Vec<Equality>,
     ) -> Result<(), MjcfError> {
-        for ch in elements(n) {
+        for ch in self.ctx.elements(n) {
             let tag = ch.tag_name().name();
             match tag {
                 "connect" | "weld" | "joint" | "tendon" => {}
@@ -218,7 +220,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                 }
                 _ => {
                     self.ctx.warn(
-                        ch.range().start,
+                        at(ch),
                         format!("unknown element <{tag}> in <equality>, ignored"),
                     );
                     continue;
