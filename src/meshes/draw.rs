@@ -62,9 +62,38 @@ pub(super) fn parse_model_meshes<'a>(
         .map(|mesh| {
             let (bytes, name) = read(&mesh.file)?;
             let s = mesh.scale;
-            load_stl(&bytes, [s.x as f32, s.y as f32, s.z as f32], &name)
+            let mut m = load_stl(&bytes, [s.x as f32, s.y as f32, s.z as f32], &name)?;
+            to_geom_frame(mesh, &mut m);
+            Ok(m)
         })
         .collect()
+}
+
+/// Move the (scaled) file vertices into the frame of the geoms that use the mesh: when the loader read the mesh,
+/// mesh geoms' poses include the mesh's inertial frame (MuJoCo's `geom_pos`/`geom_quat`), so a vertex goes to
+/// `frame_quat⁻¹ · (scale ⊙ v − scale ⊙ refpos − frame_pos)` (`refquat` is the identity in every Menagerie
+/// model; otherwise [`crate::model::Mesh::vertex_in_geom_frame`] on the unscaled vertex). Normals rotate.
+fn to_geom_frame(mesh: &crate::model::Mesh, m: &mut TriangleMesh) {
+    if !mesh.read {
+        return;
+    }
+    let inv = mesh.frame_quat.inverse();
+    let off = mesh.refpos.component_mul(&mesh.scale) + mesh.frame_pos;
+    let ref_identity = mesh.refquat.angle() == 0.0;
+    for p in &mut m.positions {
+        let v = nalgebra::Vector3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]));
+        let g = if ref_identity || mesh.scale.iter().any(|x| *x == 0.0) {
+            inv * (v - off)
+        } else {
+            mesh.vertex_in_geom_frame(v.component_div(&mesh.scale))
+        };
+        *p = [g.x as f32, g.y as f32, g.z as f32];
+    }
+    let rot = (inv * mesh.refquat.inverse()).cast::<f32>();
+    for n in &mut m.normals {
+        let r = rot * nalgebra::Vector3::new(n[0], n[1], n[2]);
+        *n = [r.x, r.y, r.z];
+    }
 }
 
 /// Parsed meshes as drawn: each simplified on the [`DRAW_CELL_M`] grid (a software rasteriser pays for every
