@@ -156,7 +156,7 @@ fn compare(name: &str, m: &Model, mj: &MujocoSim) -> f64 {
 fn every_menagerie_file_mujoco_loads_loads_or_is_refused_for_a_later_feature() {
     let mut loaded = Vec::new();
     let mut refused = Vec::new();
-    let mut absent_refusals = 0;
+    let mut absent_refusals = Vec::new();
     let mut worst = 0.0f64;
     for f in files() {
         let name = f.display().to_string();
@@ -198,7 +198,7 @@ fn every_menagerie_file_mujoco_loads_loads_or_is_refused_for_a_later_feature() {
             Err(e) => {
                 let text = e.to_string();
                 if text.contains("whose files are absent: /nonexistent-mesh-dir/") {
-                    absent_refusals += 1;
+                    absent_refusals.push(name.clone());
                 } else {
                     assert!(later_feature(&e), "{name} without meshes:\n{text}");
                 }
@@ -206,7 +206,7 @@ fn every_menagerie_file_mujoco_loads_loads_or_is_refused_for_a_later_feature() {
         }
     }
     eprintln!(
-        "loaded {} (worst relative error {worst:e}), refused for later features {}, refused without meshes {}",
+        "loaded {} (worst relative error {worst:e}), refused for later features {}, refused without meshes {:?}",
         loaded.len(),
         refused.len(),
         absent_refusals
@@ -225,4 +225,8 @@ fn every_menagerie_file_mujoco_loads_loads_or_is_refused_for_a_later_feature() {
     }
     assert!(loaded.len() >= 7, "{loaded:?}");
     assert!(refused.len() >= 8, "{refused:?}");
+    assert!(
+        absent_refusals.iter().any(|f| f.ends_with("robotiq_2f85/2f85.xml")),
+        "{absent_refusals:?}"
+    );
 }
