@@ -338,7 +338,7 @@ fn arm_new_names_what_is_missing() {
     }
     let mut no_motor = model.clone();
     let w1 = model.joint_id("right_w1").expect("joint");
-    no_motor.actuators.retain(|a| a.joint != w1);
+    no_motor.actuators.retain(|a| a.joint() != Some(w1));
     match Arm::new(&no_motor, "right", "right_ee") {
         Err(e @ ControlError::MissingMotor { .. }) => assert!(e.to_string().contains("right_w1"), "{e}"),
         other => panic!("expected a missing motor, got {other:?}"),

@@ -57,8 +57,11 @@ struct Pair {
 fn load_edited_pair(path: &Path, integrator: &str, timestep: Option<f64>, edit: fn(String) -> String) -> Pair {
     let xml = edit(variant(path, integrator, timestep));
     let name = path.file_name().expect("file name").to_string_lossy().into_owned();
+    // one file per call: the tests run in parallel and may edit the same model
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let tmp = std::env::temp_dir().join(format!(
-        "impedance-lab-actuators-{}-{integrator}-{name}",
+        "impedance-lab-actuators-{}-{call}-{integrator}-{name}",
         std::process::id()
     ));
     std::fs::write(&tmp, &xml).expect("write temp model");

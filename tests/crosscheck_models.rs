@@ -17,15 +17,8 @@ const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets");
 
 /// Files MuJoCo loads and we refuse for now, with the words the refusal must contain (relative to `SHARED`).
 const NOT_YET: &[(&str, &str)] = &[
-    ("menagerie_models/aloha/aloha.xml", "<include>"),
-    ("menagerie_models/aloha/scene.xml", "<include>"),
-    ("menagerie_models/franka_emika_panda/mjx_scene.xml", "<include>"),
-    ("menagerie_models/franka_emika_panda/mjx_single_cube.xml", "<include>"),
-    ("menagerie_models/franka_emika_panda/scene.xml", "<include>"),
-    ("menagerie_models/kinova_gen3/scene.xml", "<include>"),
-    ("menagerie_models/kuka_iiwa_14/scene.xml", "<include>"),
-    ("menagerie_models/robotiq_2f85/scene.xml", "<include>"),
-    ("menagerie_models/ufactory_xarm7/scene.xml", "<include>"),
+    // its hanging box's spatial tendon (and the fluid viscosity of the scene) are not modelled yet
+    ("menagerie_models/robotiq_2f85/scene.xml", "spatial tendons"),
 ];
 
 /// Relative tolerance of M, qfrc_bias and qfrc_passive (to the largest entry of MuJoCo's), and of positions (m).
@@ -154,5 +147,5 @@ fn every_model_mujoco_loads_loads_and_agrees_or_is_listed() {
     for (f, _) in NOT_YET {
         assert!(Path::new(SHARED).join(f).exists(), "NOT_YET names a missing file {f}");
     }
-    assert!(compared >= 5, "only {compared} models compared");
+    assert!(compared >= 20, "only {compared} models compared");
 }
