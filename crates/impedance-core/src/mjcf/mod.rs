@@ -4,7 +4,8 @@
 //! - [`load_file`] reads a file; [`load_str`] parses text with a source name used in messages.
 //! - Errors are [`MjcfError`] naming file, line:column, element and attribute; unknown elements/attributes become
 //!   [`Warning`]s in [`Loaded::warnings`].
-//! - At the end the loader calls [`crate::dynamics::set_constants`] to fill model constants (`dof_invweight0`).
+//! - At the end the loader calls [`crate::dynamics::set_constants`] to fill model constants (`dof_invweight0`,
+//!   `body_invweight0`, tendon `length0`/`invweight0`), after the equality frames MuJoCo computes at qpos0.
 //!
 //! Supported subset and decisions (MuJoCo's semantics unless said otherwise):
 //! - `<compiler>`: angle (default degree), meshdir/assetdir, eulerseq, autolimits, inertiafromgeom,
@@ -15,14 +16,23 @@
 //! - Bodies, inertials (diaginertia / fullinertia), hinge and slide joints, primitive and mesh geoms, sites,
 //!   meshes (files are not read), materials, default classes with class/childclass, `<motor>` actuators.
 //! - Other actuator types (`general`, `position`, ...) are skipped with a warning so the tree still loads.
-//! - Errors ([`MjcfError::Unsupported`]): ball/free joints, `freejoint`, tendons, equality constraints,
+//! - `<tendon><fixed>` (joint/coef lists): `range`/`limited` (autolimits), `solreflimit`/`solimplimit`,
+//!   `stiffness`, `damping`, `springlength` (one value, or a two-value deadband; "-1 -1" = the length at the
+//!   joints' springref), default classes and `class`; `frictionloss`/`margin` warn, `armature` and `<spatial>`
+//!   tendons are refused.
+//! - `<equality>`: `connect` (body1/body2/anchor, or site1/site2), `weld` (body1/body2/anchor/relpose/
+//!   torquescale, or site1/site2), `joint` (joint1/joint2/polycoef), `tendon` (tendon1/tendon2/polycoef), with
+//!   `active`, `solref`, `solimp` and default classes; flex equalities are refused. Joint `solreflimit` and
+//!   `solimplimit` are honoured.
+//! - Errors ([`MjcfError::Unsupported`]): ball/free joints, `freejoint`, spatial tendons, flex equalities,
 //!   `include`, `frame`/`composite`/`replicate`/`attach` in bodies, hfield/sdf geoms, mesh fitting, non-joint
 //!   motor transmissions.
 //! - Invalid ([`MjcfError::Invalid`], at a [`Location`]): non-finite or malformed numbers, wrong component
-//!   counts, unknown mesh/material/class/joint names, duplicate names, negative masses/inertias, lower > upper
+//!   counts, unknown mesh/material/class/joint/body/site/tendon names, empty fixed tendons, equalities without
+//!   their objects, duplicate names, negative masses/inertias, lower > upper
 //!   ranges, zero axes/quaternions, inertias violating A + B >= C, and (as MuJoCo) moving bodies whose welded
 //!   subtree has no mass or rotational inertia.
-//! - Attributes that affect dynamics but are not modelled (`frictionloss`, `solreflimit`, motor `forcerange`,
+//! - Attributes that affect dynamics but are not modelled (`frictionloss`, joint `margin`, motor `forcerange`,
 //!   option `density`/`viscosity`, non-default flags...) are ignored with a warning; unknown elements and
 //!   attributes warn too. Mesh geoms add no mass when a body takes its inertia from geoms (mesh files are not
 //!   read; warned). Mesh geoms keep their authored pose (MuJoCo re-centres them at the mesh's inertial frame).

@@ -597,3 +597,48 @@ fn site_fromto_and_default_orientation() {
         "own quat overrides default euler",
     );
 }
+
+#[test]
+fn tendon_and_equality_defaults_and_spring_lengths() {
+    // MuJoCo: lengthspring [[1, 1], [0.3, 0.3]], stiffness [2, 2], damping [0.5, 0], limited [1, 0],
+    // eq_solref [0.01, 0.5], eq_active0 0, jnt_solref[1] [0.03, 2], jnt_solimp[1] [0.8, 0.95, 0.001, 0.5, 2]
+    let m = load(
+        r#"<mujoco><compiler angle="radian"/>
+        <default><tendon stiffness="2"/>
+          <default class="c"><tendon range="-1 1" damping="0.5"/><equality solref="0.01 0.5"/></default>
+        </default>
+        <worldbody><body><joint name="a" springref="0.4"/><geom size=".1"/>
+          <body pos="1 0 0"><joint name="b" springref="-0.2" solreflimit="0.03 2" solimplimit="0.8" range="-1 1"/>
+          <geom size=".1"/></body></body></worldbody>
+        <tendon><fixed name="t" class="c"><joint joint="a" coef="2"/><joint joint="b" coef="-1"/></fixed>
+          <fixed name="u" springlength="0.3"><joint joint="a" coef="1"/></fixed></tendon>
+        <equality><joint joint1="a" class="c" active="false"/></equality></mujoco>"#,
+    );
+    let (t, u) = (&m.tendons[0], &m.tendons[1]);
+    assert!((t.springlength.0 - 1.0).abs() < 1e-15 && (t.springlength.1 - 1.0).abs() < 1e-15);
+    assert_eq!(u.springlength, (0.3, 0.3));
+    assert_eq!((t.stiffness, u.stiffness, t.damping, u.damping), (2.0, 2.0, 0.5, 0.0));
+    assert_eq!((t.range, u.range), (Some((-1.0, 1.0)), None));
+    assert_eq!(m.equalities[0].solref, [0.01, 0.5]);
+    assert!(!m.equalities[0].active);
+    assert_eq!(m.joints[0].solref_limit, [0.02, 1.0]);
+    assert_eq!(m.joints[1].solref_limit, [0.03, 2.0]);
+    assert_eq!(m.joints[1].solimp_limit, [0.8, 0.95, 0.001, 0.5, 2.0]);
+}
+
+#[test]
+fn tendon_friction_loss_warns() {
+    let l = load_str(
+        r#"<mujoco><worldbody><body><joint name="a"/><geom size=".1"/></body></worldbody>
+        <tendon><fixed name="t" frictionloss="0.3"><joint joint="a" coef="1"/></fixed></tendon></mujoco>"#,
+        "test.xml",
+        Path::new("."),
+        &LoadOptions::default(),
+    )
+    .expect("loads");
+    assert!(
+        l.warnings.iter().any(|w| w.message.contains("tendon friction loss")),
+        "{:?}",
+        l.warnings
+    );
+}
