@@ -215,6 +215,11 @@ fn full_check(file: &str, seed: u64, min_rows: usize, torque: f64) {
     );
     let dev = run_5s(&mut p, seed + 1, torque);
     assert!(dev <= TRAJ_TOL, "{file}: 5 s trajectory deviates by {dev:e}");
+    // the same under RK4 (every stage runs the whole forward dynamics, constraints included)
+    p.ours.model.opt.integrator = impedance_lab::model::Integrator::Rk4;
+    p.theirs.use_rk4();
+    let dev = run_5s(&mut p, seed + 2, torque);
+    assert!(dev <= TRAJ_TOL, "{file}: 5 s RK4 trajectory deviates by {dev:e}");
 }
 
 #[test]

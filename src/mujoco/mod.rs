@@ -377,6 +377,11 @@ impl MujocoSim {
         // SAFETY: as for disable().
         unsafe { (*self.model).opt.integrator = 0 }
     }
+    /// Use MuJoCo's 4th-order Runge-Kutta integrator (`mjINT_RK4`).
+    pub fn use_rk4(&mut self) {
+        // SAFETY: as for disable().
+        unsafe { (*self.model).opt.integrator = 1 }
+    }
     /// Generalised applied forces (`qfrc_applied`), length nv, writable.
     pub fn qfrc_applied_mut(&mut self) -> &mut [f64] {
         let (p, nv) = (self.d().qfrc_applied, self.nv());
