@@ -275,9 +275,15 @@ pub fn body_xquat(model: &Model, qpos: &[f64], b: usize) -> [f64; 4] {
 /// Position stage: the rows of the active equality constraints (MuJoCo `mj_instantiateEquality`), then one row
 /// per violated side of each limited joint and tendon (`mj_instantiateLimit`, `dist < margin`, margin 0).
 pub fn instantiate_limits(model: &Model, data: &mut Data) {
-    let mut rows = std::mem::replace(&mut data.limits, LimitRows::empty());
-    rows.n = 0;
-    instantiate_equality(model, data, &mut rows);
+    data.limits.n = 0;
+    if !model.equalities.is_empty() {
+        // the Jacobians read `data` while the rows are written: borrow the rows out (the placeholder allocates
+        // nothing)
+        let mut rows = std::mem::replace(&mut data.limits, LimitRows::empty());
+        instantiate_equality(model, data, &mut rows);
+        data.limits = rows;
+    }
+    let rows = &mut data.limits;
     let nv = model.nv;
     if model.opt.limit_enabled {
         for (j, jnt) in model.joints.iter().enumerate() {
@@ -307,7 +313,6 @@ pub fn instantiate_limits(model: &Model, data: &mut Data) {
             }
         }
     }
-    data.limits = rows;
 }
 
 /// The equality rows (MuJoCo `mj_instantiateEquality`): residuals and Jacobians, body 1 minus body 2.
