@@ -215,6 +215,11 @@ fn full_check(file: &str, seed: u64, min_rows: usize, torque: f64) {
     );
     let dev = run_5s(&mut p, seed + 1, torque);
     assert!(dev <= TRAJ_TOL, "{file}: 5 s trajectory deviates by {dev:e}");
+    // the same under RK4 (every stage runs the whole forward dynamics, constraints included)
+    p.ours.model.opt.integrator = impedance_lab::model::Integrator::Rk4;
+    p.theirs.use_rk4();
+    let dev = run_5s(&mut p, seed + 2, torque);
+    assert!(dev <= TRAJ_TOL, "{file}: 5 s RK4 trajectory deviates by {dev:e}");
 }
 
 #[test]
@@ -282,11 +287,9 @@ fn xarm7_matches_mujoco() {
     gripper_check("ufactory_xarm7/xarm7.xml", 23, 750, 2.0);
 }
 
-/// The 2F-85's silicone pads take their mass from a mesh (no `<inertial>`): until the loader computes mesh
-/// inertia (the loader part of issue 11) its M differs from MuJoCo's (dof_invweight0 of the follower chain
-/// 906.49 vs 900.31), so this check waits for that merge.
+/// The 2F-85's closed four-bar linkages (two connects and a joint equality) and its tendon actuator; its
+/// silicone pads take their mass from their meshes (no `<inertial>`), which the loader now reads.
 #[test]
-#[ignore = "needs mesh inertia from the loader (right/left_silicone_pad have no <inertial>)"]
 fn robotiq_2f85_matches_mujoco() {
     gripper_check("robotiq_2f85/2f85.xml", 24, 1750, 0.5);
 }

@@ -283,15 +283,21 @@ pub fn body_xquat(model: &Model, qpos: &[f64], b: usize) -> [f64; 4] {
 /// Position stage: the rows of the active equality constraints (MuJoCo `mj_instantiateEquality`), then one row
 /// per violated side of each limited joint and tendon (`mj_instantiateLimit`, `dist < margin`, margin 0).
 pub fn instantiate_limits(model: &Model, data: &mut Data) {
-    let mut rows = std::mem::replace(&mut data.limits, LimitRows::empty());
-    rows.n = 0;
-    instantiate_equality(model, data, &mut rows);
+    data.limits.n = 0;
+    if !model.equalities.is_empty() {
+        // the Jacobians read `data` while the rows are written: borrow the rows out (the placeholder allocates
+        // nothing)
+        let mut rows = std::mem::replace(&mut data.limits, LimitRows::empty());
+        instantiate_equality(model, data, &mut rows);
+        data.limits = rows;
+    }
+    let rows = &mut data.limits;
     let nv = model.nv;
     if model.opt.limit_enabled {
         for (j, jnt) in model.joints.iter().enumerate() {
             let Some((lo, hi)) = jnt.range else { continue };
             if jnt.kind == JointKind::Ball {
-                ball_limit(j, jnt, hi, data, &mut rows);
+                ball_limit(j, jnt, hi, &data.qpos, nv, rows);
                 continue;
             }
             let q = data.qpos[jnt.qpos_adr];
@@ -319,16 +325,14 @@ pub fn instantiate_limits(model: &Model, data: &mut Data) {
             }
         }
     }
-    data.limits = rows;
 }
 
 /// A ball joint's limit (MuJoCo `mj_instantiateLimit`): with the joint's rotation written as angle θ ≥ 0 about
 /// the unit axis a (`mju_quat2Vel`), one row when θ exceeds the largest range value, distance max − θ, Jacobian
 /// −a on the joint's three DoFs (the rate of θ is a · ω).
-fn ball_limit(j: usize, jnt: &crate::model::Joint, max_angle: f64, data: &Data, rows: &mut LimitRows) {
-    let nv = data.qvel.len();
+fn ball_limit(j: usize, jnt: &crate::model::Joint, max_angle: f64, qpos: &[f64], nv: usize, rows: &mut LimitRows) {
     let a = jnt.qpos_adr;
-    let q = [data.qpos[a], data.qpos[a + 1], data.qpos[a + 2], data.qpos[a + 3]];
+    let q = [qpos[a], qpos[a + 1], qpos[a + 2], qpos[a + 3]];
     let rot = super::rnea::quat_to_vel(&q, 1.0);
     let angle = (rot[0] * rot[0] + rot[1] * rot[1] + rot[2] * rot[2]).sqrt();
     let dist = max_angle - angle;

@@ -4,7 +4,8 @@
 //! - [`load_file`] reads a file; [`load_str`] parses text with a source name used in messages.
 //! - Errors are [`MjcfError`] naming file, line:column, element and attribute; unknown elements/attributes become
 //!   [`Warning`]s in [`Loaded::warnings`].
-//! - At the end the loader calls [`crate::dynamics::set_constants`] to fill model constants (`dof_invweight0`).
+//! - At the end the loader calls [`crate::dynamics::set_constants`] to fill model constants (`dof_invweight0`,
+//!   `body_invweight0`, tendon `length0`/`invweight0`), after the equality frames MuJoCo computes at qpos0.
 //!
 //! Supported subset and decisions (MuJoCo's semantics unless said otherwise):
 //! - `<include file>` anywhere (see `source.rs`): the included file's root element is dropped and its children
