@@ -569,6 +569,59 @@ fn describe(m: &Model) -> String {
     for st in &m.sites {
         let _ = writeln!(s, "  {:<28} body {}", st.name, m.bodies[st.body].name);
     }
+    let _ = writeln!(s, "tendons ({}):", m.tendons.len());
+    for t in &m.tendons {
+        let joints: Vec<String> = t
+            .joints
+            .iter()
+            .map(|tj| format!("{} × {}", tj.coef, m.joints[tj.joint].name))
+            .collect();
+        let range = match t.range {
+            Some((lo, hi)) => format!("range [{lo}, {hi}]"),
+            None => "unlimited".into(),
+        };
+        let _ = writeln!(
+            s,
+            "  {:<28} fixed    {} {range}, stiffness {}, damping {}",
+            t.name,
+            joints.join(" + "),
+            t.stiffness,
+            t.damping
+        );
+    }
+    let _ = writeln!(s, "equality constraints ({}):", m.equalities.len());
+    for e in &m.equalities {
+        use impedance_lab::model::EqualityKind as K;
+        let body = |b: &usize| m.bodies[*b].name.as_str();
+        let site = |x: &usize| m.sites[*x].name.as_str();
+        let (kind, what) = match &e.kind {
+            K::Connect { body1, body2, .. } => ("connect", format!("body {} to {}", body(body1), body(body2))),
+            K::ConnectSites { site1, site2 } => ("connect", format!("site {} to {}", site(site1), site(site2))),
+            K::Weld { body1, body2, .. } => ("weld", format!("body {} to {}", body(body1), body(body2))),
+            K::WeldSites { site1, site2, .. } => ("weld", format!("site {} to {}", site(site1), site(site2))),
+            K::Joint { joint1, joint2, .. } => (
+                "joint",
+                match joint2 {
+                    Some(j2) => format!("{} to {}", m.joints[*joint1].name, m.joints[*j2].name),
+                    None => format!("{} fixed", m.joints[*joint1].name),
+                },
+            ),
+            K::Tendon { tendon1, tendon2, .. } => (
+                "tendon",
+                match tendon2 {
+                    Some(t2) => format!("{} to {}", m.tendons[*tendon1].name, m.tendons[*t2].name),
+                    None => format!("{} fixed", m.tendons[*tendon1].name),
+                },
+            ),
+        };
+        let name = if e.name.is_empty() {
+            "(unnamed)"
+        } else {
+            e.name.as_str()
+        };
+        let active = if e.active { "" } else { " (inactive)" };
+        let _ = writeln!(s, "  {name:<28} {kind:<8} {what}{active}");
+    }
     let _ = writeln!(s, "actuators ({}):", m.actuators.len());
     for a in &m.actuators {
         let range = match a.ctrlrange {

@@ -1,7 +1,10 @@
 //! `impedance-lab inspect MODEL --state STATES.json --json` prints, for every state, MuJoCo 4.0.1's own numbers
-//! after `mj_forward` (M, qfrc_bias, qfrc_passive to 1e-10 relative; xpos, site_xpos to 1e-12 m), with the
-//! joints, bodies and sites in MuJoCo's order; a bad states file is refused naming the file and the field.
+//! after `mj_forward` (M, qfrc_bias, qfrc_passive to 1e-10 relative; xpos, site_xpos, ten_length to 1e-12 m),
+//! with the joints, bodies, sites and tendons in MuJoCo's order; a bad states file is refused naming the file and
+//! the field.
 #![cfg(feature = "mujoco")]
+
+mod support;
 
 use impedance_lab::mujoco::MujocoSim;
 use impedance_lab::sim::Simulator;
@@ -24,24 +27,26 @@ fn models() -> Vec<(PathBuf, Option<PathBuf>)> {
         ),
         (repo("../shared/assets/menagerie_models/kuka_iiwa_14/iiwa14.xml"), None),
         (repo("../shared/assets/menagerie_models/kinova_gen3/gen3.xml"), None),
+        // a tendon (the fingers' split), equality constraints and servos
+        (
+            repo("../shared/assets/menagerie_models/franka_emika_panda/panda.xml"),
+            None,
+        ),
+        // the Panda and a free-floating cube (nq = 16, nv = 15), through an <include>
+        (
+            repo("../shared/assets/menagerie_models/franka_emika_panda/mjx_single_cube.xml"),
+            None,
+        ),
     ]
 }
 
-/// Seeded random states: limited joints inside their range, others within ±π; velocities within ±2.
+/// Seeded random states (tests/support/states.rs): limited joints inside their range, unit quaternions,
+/// velocities within ±2.
 fn random_states(sim: &MujocoSim, count: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
     let mut rng = fastrand::Rng::with_seed(seed);
     let joints = sim.joints();
     (0..count)
-        .map(|_| {
-            let mut qpos = vec![0.0; sim.nq()];
-            for j in &joints {
-                assert!(j.kind == 2 || j.kind == 3, "hinge and slide joints only here");
-                let (lo, hi) = j.range.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
-                qpos[j.qpos_adr] = lo + (hi - lo) * rng.f64();
-            }
-            let qvel = (0..sim.nv()).map(|_| rng.f64() * 4.0 - 2.0).collect();
-            (qpos, qvel)
-        })
+        .map(|_| support::states::random_state(&joints, sim.nq(), sim.nv(), 2.0, &mut rng))
         .collect()
 }
 
@@ -99,7 +104,8 @@ fn inspect_prints_mujocos_numbers_at_every_state() {
         let joints = report["joints"].as_array().expect("joints");
         for (ours, theirs) in joints.iter().zip(sim.joints()) {
             assert_eq!(ours["name"], theirs.name.as_str());
-            assert_eq!(ours["type"], if theirs.kind == 3 { "hinge" } else { "slide" });
+            let kind = ["free", "ball", "slide", "hinge"][theirs.kind as usize];
+            assert_eq!(ours["type"], kind);
             assert_eq!(ours["qpos_adr"], theirs.qpos_adr);
             assert_eq!(ours["dof_adr"], theirs.dof_adr);
         }
@@ -108,6 +114,7 @@ fn inspect_prints_mujocos_numbers_at_every_state() {
         for (b, name) in bodies.iter().enumerate().skip(1) {
             assert_eq!(name.as_str(), sim.body_name(b).as_deref(), "body {b}");
         }
+        assert_eq!(report["tendons"].as_array().expect("tendons").len(), sim.ntendon());
         let sites = report["sites"].as_array().expect("sites");
         assert_eq!(sites.len(), sim.nsite());
         for (s, name) in sites.iter().enumerate() {
@@ -130,7 +137,8 @@ fn inspect_prints_mujocos_numbers_at_every_state() {
             let site_xpos: Vec<f64> = (0..sim.nsite()).flat_map(|s| sim.site_pose(s).0).collect();
             worst_pos = worst_pos
                 .max(abs_err(&numbers(&st["xpos"]), &xpos))
-                .max(abs_err(&numbers(&st["site_xpos"]), &site_xpos));
+                .max(abs_err(&numbers(&st["site_xpos"]), &site_xpos))
+                .max(abs_err(&numbers(&st["ten_length"]), sim.ten_length()));
         }
         eprintln!(
             "{}: 200 states, worst relative error of M/bias/passive {worst_rel:.2e}, of positions {worst_pos:.2e} m",

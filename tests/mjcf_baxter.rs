@@ -60,7 +60,10 @@ fn tree_joints_and_actuators() {
     for a in &m.actuators {
         assert_eq!(a.gear, 1.0);
         assert_eq!(a.ctrlrange, None);
-        assert_eq!(format!("motor_{}", m.joints[a.joint().expect("a joint motor")].name), a.name);
+        assert_eq!(
+            format!("motor_{}", m.joints[a.joint().expect("a joint motor")].name),
+            a.name
+        );
     }
     assert!(m.site_id("right_ee").is_some() && m.site_id("left_ee").is_some());
     assert_eq!(

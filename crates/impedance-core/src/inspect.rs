@@ -211,7 +211,7 @@ pub fn inspect(model: &Model, states: &[State]) -> Report {
                 qfrc_passive: data.qfrc_passive.clone(),
                 xpos: data.xpos.iter().map(|p| [p.x, p.y, p.z]).collect(),
                 site_xpos: data.site_xpos.iter().map(|p| [p.x, p.y, p.z]).collect(),
-                ten_length: Vec::new(),
+                ten_length: data.ten_length.clone(),
             }
         })
         .collect();
@@ -231,7 +231,7 @@ pub fn inspect(model: &Model, states: &[State]) -> Report {
             .collect(),
         bodies: model.bodies.iter().map(|b| b.name.clone()).collect(),
         sites: model.sites.iter().map(|s| s.name.clone()).collect(),
-        tendons: Vec::new(),
+        tendons: model.tendons.iter().map(|t| t.name.clone()).collect(),
         states: numbers,
     }
 }

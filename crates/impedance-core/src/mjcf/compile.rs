@@ -1280,7 +1280,11 @@ impl<'a, 'c> Builder<'a, 'c> {
             name,
             kind,
             body,
-            pos_body: if kind == JointKind::Free { Vector3::zeros() } else { fp + fq * pos },
+            pos_body: if kind == JointKind::Free {
+                Vector3::zeros()
+            } else {
+                fp + fq * pos
+            },
             axis_body: if scalar { fq * axis } else { Vector3::z() },
             range,
             damping: self.nonneg(&e, "damping", 0.0)?,
@@ -2025,10 +2029,8 @@ impl<'a, 'c> Builder<'a, 'c> {
         for ch in self.ctx.elements(n) {
             let tag = ch.tag_name().name();
             if !ACTUATOR_TAGS.contains(&tag) {
-                self.ctx.warn(
-                    at(ch),
-                    format!("unknown element <{tag}> in <actuator>, ignored"),
-                );
+                self.ctx
+                    .warn(at(ch), format!("unknown element <{tag}> in <actuator>, ignored"));
                 continue;
             }
             if !matches!(tag, "motor" | "position" | "velocity" | "general") {

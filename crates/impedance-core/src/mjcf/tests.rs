@@ -787,8 +787,14 @@ fn every_unsupported_feature_is_reported() {
     assert_eq!(all.len(), 3, "{e}");
     let text = e.to_string();
     assert!(text.starts_with("3 problems:\n"), "{text}");
-    assert!(text.contains("test.xml:3:") && text.contains("<composite> inside a body"), "{text}");
-    assert!(text.contains("test.xml:4:") && text.contains("geom type 'sdf'"), "{text}");
+    assert!(
+        text.contains("test.xml:3:") && text.contains("<composite> inside a body"),
+        "{text}"
+    );
+    assert!(
+        text.contains("test.xml:4:") && text.contains("geom type 'sdf'"),
+        "{text}"
+    );
     assert!(text.contains("spatial tendons"), "{text}");
 }
 

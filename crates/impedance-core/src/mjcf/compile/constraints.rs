@@ -90,10 +90,8 @@ impl<'a, 'c> Builder<'a, 'c> {
                     continue;
                 }
                 tag => {
-                    self.ctx.warn(
-                        at(ch),
-                        format!("unknown element <{tag}> in <tendon>, ignored"),
-                    );
+                    self.ctx
+                        .warn(at(ch), format!("unknown element <{tag}> in <tendon>, ignored"));
                     continue;
                 }
             }
@@ -219,10 +217,8 @@ impl<'a, 'c> Builder<'a, 'c> {
                         .unsupported_node(ch, format!("<{tag}> equality constraints are not supported")));
                 }
                 _ => {
-                    self.ctx.warn(
-                        at(ch),
-                        format!("unknown element <{tag}> in <equality>, ignored"),
-                    );
+                    self.ctx
+                        .warn(at(ch), format!("unknown element <{tag}> in <equality>, ignored"));
                     continue;
                 }
             }
