@@ -1,6 +1,8 @@
 //! Simulation speed on the Baxter model: steps/s of our engine with zero torque and with a per-arm joint + task
 //! impedance controller computed every step; with `--features mujoco`, MuJoCo's `mj_step1`/`mj_step2` on the same
-//! XML with the same controller through the same [`Simulator`] interface; per-call cost of each algorithm.
+//! XML with the same controller through the same [`Simulator`] interface; per-call cost of each algorithm. And
+//! the Franka Panda with its hand (Menagerie `panda.xml`: 9 DoFs, the fingers' tendon and equality, eight
+//! `general` servos holding the home posture, implicitfast), ours and MuJoCo's (contacts off, as ours).
 //!
 //! `cargo bench --bench step` (add `--features mujoco` for the side-by-side figures).
 
@@ -12,6 +14,12 @@ use std::hint::black_box;
 use std::path::Path;
 
 const MODEL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/baxter/baxter.xml");
+const PANDA: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../shared/assets/menagerie_models/franka_emika_panda/panda.xml"
+);
+/// Panda's home keyframe: arm joints, then the gripper's opening (its tendon servo's control).
+const PANDA_HOME: [f64; 8] = [0.0, 0.0, 0.0, -1.57079, 0.0, 1.57079, -0.7853, 255.0];
 const ARMS: [&str; 2] = ["right", "left"];
 const ARM_JOINTS: [&str; 7] = ["s0", "s1", "e0", "e1", "w0", "w1", "w2"];
 /// The report's Fig. 3 start posture (right arm; the left arm is given separately in PARAMETERS.md).
@@ -125,6 +133,10 @@ fn benches(c: &mut Criterion) {
     }
     g.finish();
 
+    if Path::new(PANDA).exists() {
+        panda(c);
+    }
+
     let mut g = c.benchmark_group("algorithm");
     let (m, mut d) = (&engine.model, engine.data.clone());
     let nv = m.nv;
@@ -139,6 +151,26 @@ fn benches(c: &mut Criterion) {
         b.iter(|| dynamics::jacobian_site(m, &d, black_box(site), &mut jacp, &mut jacr))
     });
     g.bench_function("forward_dynamics", |b| b.iter(|| dynamics::forward(m, &mut d)));
+    g.finish();
+}
+
+/// One step of the Panda with its hand, its servos holding the home posture.
+fn panda(c: &mut Criterion) {
+    let model = load_file(Path::new(PANDA), &LoadOptions::default())
+        .expect("Panda loads")
+        .model;
+    let mut g = c.benchmark_group("panda");
+    let mut engine = Engine::new(model.clone());
+    engine.set_ctrl(&PANDA_HOME);
+    g.bench_function("ours/servo_hold", |b| b.iter(|| engine.step()));
+    #[cfg(feature = "mujoco")]
+    {
+        use impedance_lab::mujoco::MujocoSim;
+        let mut mj = MujocoSim::load(Path::new(PANDA), None).expect("MuJoCo loads the Panda");
+        mj.disable(MujocoSim::DISABLE_CONTACT);
+        mj.set_ctrl(&PANDA_HOME);
+        g.bench_function("mujoco/servo_hold", |b| b.iter(|| mj.step()));
+    }
     g.finish();
 }
 

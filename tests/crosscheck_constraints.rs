@@ -293,3 +293,17 @@ fn xarm7_matches_mujoco() {
 fn robotiq_2f85_matches_mujoco() {
     gripper_check("robotiq_2f85/2f85.xml", 24, 1750, 0.5);
 }
+
+/// ALOHA: two arms through `<include>`d actuators, each gripper's fingers tied by a joint equality (polycoef).
+#[test]
+fn aloha_matches_mujoco() {
+    gripper_check("aloha/aloha.xml", 25, 100, 1.0);
+}
+
+/// The Panda beside a free-floating cube (`mjx_single_cube.xml`): implicitfast's own 6×6 solve of a standalone
+/// free body (MuJoCo 4's `mjd_freeMhat`, with the gyroscopic derivative) while the cube tumbles and falls.
+#[test]
+fn panda_with_a_free_cube_matches_mujoco() {
+    // 0.05 N / N·m: the 3 cm, 96 g cube spins up to ~100 rad/s (1 N·m would spin it to thousands)
+    gripper_check("franka_emika_panda/mjx_single_cube.xml", 26, 50, 0.05);
+}
