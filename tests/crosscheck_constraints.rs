@@ -307,3 +307,10 @@ fn panda_with_a_free_cube_matches_mujoco() {
     // 0.05 N / N·m: the 3 cm, 96 g cube spins up to ~100 rad/s (1 N·m would spin it to thousands)
     gripper_check("franka_emika_panda/mjx_single_cube.xml", 26, 50, 0.05);
 }
+
+/// The 2F-85 scene: a free box hanging from a site by a limited spatial tendon (range 0 – 2 cm), in a fluid of
+/// viscosity 0.1 (MuJoCo's inertia-box drag), beside the gripper's closed linkages.
+#[test]
+fn robotiq_scene_with_a_hanging_box_matches_mujoco() {
+    gripper_check("robotiq_2f85/scene.xml", 27, 100, 0.05);
+}

@@ -1,7 +1,7 @@
 //! Every MJCF file in the shared Menagerie folders that MuJoCo 4.0.1 loads on its own either loads here with
 //! MuJoCo's compiled body masses, centres, principal inertias (and frames) and geom poses and sizes — to 1e-10
-//! relative — or is refused only for a feature this engine does not have yet (spatial tendons), never for
-//! `<include>`, `<frame>` or meshes; and without its mesh files a model loads
+//! relative — every one of them loads now (a refusal would have to be for a feature this engine does not have:
+//! tendon wrapping), never refused for `<include>`, `<frame>` or meshes; and without its mesh files a model loads
 //! with the same inertias where its moving bodies have `<inertial>`s, or is refused naming the body and files.
 #![cfg(feature = "mujoco")]
 
@@ -36,7 +36,7 @@ fn files() -> Vec<PathBuf> {
 fn later_feature(e: &MjcfError) -> bool {
     match e {
         MjcfError::Several(all) => all.iter().all(later_feature),
-        MjcfError::Unsupported { message, .. } => ["spatial tendons"].iter().any(|f| message.contains(f)),
+        MjcfError::Unsupported { message, .. } => ["in a spatial tendon"].iter().any(|f| message.contains(f)),
         _ => false,
     }
 }
@@ -222,8 +222,7 @@ fn every_menagerie_file_mujoco_loads_loads_or_is_refused_for_a_later_feature() {
         );
     }
     assert!(loaded.len() >= 20, "{loaded:?}");
-    // only the 2F-85 scene's hanging box (a spatial tendon) waits
-    assert!(refused.len() <= 1, "{refused:?}");
+    assert!(refused.is_empty(), "{refused:?}");
     assert!(
         absent_refusals.iter().any(|f| f.ends_with("robotiq_2f85/2f85.xml")),
         "{absent_refusals:?}"

@@ -16,10 +16,7 @@ use std::path::{Path, PathBuf};
 const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets");
 
 /// Files MuJoCo loads and we refuse for now, with the words the refusal must contain (relative to `SHARED`).
-const NOT_YET: &[(&str, &str)] = &[
-    // its hanging box's spatial tendon (and the fluid viscosity of the scene) are not modelled yet
-    ("menagerie_models/robotiq_2f85/scene.xml", "spatial tendons"),
-];
+const NOT_YET: &[(&str, &str)] = &[];
 
 /// Relative tolerance of M, qfrc_bias and qfrc_passive (to the largest entry of MuJoCo's), and of positions (m).
 const REL_TOL: f64 = 1e-10;

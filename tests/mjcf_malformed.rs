@@ -304,13 +304,31 @@ case!(
     "lower bound 0.5 is above upper bound -0.5"
 );
 case!(
-    tendon_spatial,
-    "tendon_spatial.xml",
+    tendon_spatial_unknown_site,
+    "tendon_spatial_unknown_site.xml",
+    "Invalid",
+    10,
+    Some("site"),
+    Some("site"),
+    "unknown site 's'"
+);
+case!(
+    tendon_wrap,
+    "tendon_wrap.xml",
     "Unsupported",
-    9,
+    13,
+    Some("geom"),
+    N,
+    "<geom> in a spatial tendon (wrapping and pulleys"
+);
+case!(
+    tendon_one_site,
+    "tendon_one_site.xml",
+    "Invalid",
+    10,
     Some("spatial"),
     N,
-    "spatial tendons"
+    "a spatial tendon needs at least two <site>s"
 );
 case!(
     equality_no_joint,
@@ -843,13 +861,14 @@ fn several_unsupported_features_are_all_reported() {
     let d = Scratch::new("several");
     let main = d.write(
         "m.xml",
-        b"<mujoco>\n  <worldbody>\n    <body><freejoint/><geom size=\"1\"/></body>\n    <body><joint type=\"ball\"/>\
-          <geom size=\"1\"/></body>\n  </worldbody>\n  <equality><weld body1=\"a\"/></equality>\n</mujoco>",
+        b"<mujoco>\n  <worldbody>\n    <body><joint/><geom size=\"1\"/><composite type=\"grid\"/></body>\n    \
+          <body><joint/><geom type=\"sdf\" size=\"1\"/></body>\n  </worldbody>\n  <tendon><spatial><pulley divisor=\"2\"/>\
+          <site site=\"s\"/></spatial></tendon>\n</mujoco>",
     );
     let e = d.err(&main);
     let MjcfError::Several(all) = &e else { panic!("{e}") };
     let lines: Vec<u32> = all.iter().map(MjcfError::line).collect();
-    assert_eq!(lines, [6, 3, 4], "{e}");
+    assert_eq!(lines, [3, 4, 6], "{e}");
     let text = e.to_string();
     assert_eq!(text.lines().count(), 4, "{text}");
     assert!(text.starts_with("3 problems:\n"), "{text}");

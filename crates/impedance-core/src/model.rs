@@ -34,6 +34,9 @@ pub struct Options {
     pub contact_enabled: bool,
     /// `<flag limit="disable"/>` turns joint-limit constraints off.
     pub limit_enabled: bool,
+    /// Fluid viscosity (`<option viscosity>`, Pa·s): MuJoCo's inertia-box fluid model, viscous terms
+    /// (`dynamics::fluid`). 0 by default.
+    pub viscosity: f64,
 }
 
 impl Default for Options {
@@ -44,6 +47,7 @@ impl Default for Options {
             integrator: Integrator::Euler,
             contact_enabled: true,
             limit_enabled: true,
+            viscosity: 0.0,
         }
     }
 }
@@ -309,7 +313,11 @@ pub struct TendonJoint {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tendon {
     pub name: String,
+    /// A fixed tendon's joints (empty for a spatial tendon).
     pub joints: Vec<TendonJoint>,
+    /// A spatial tendon's path: the sites it runs through in order, straight between them (empty for a fixed
+    /// tendon).
+    pub sites: Vec<usize>,
     /// `Some((lower, upper))` when the tendon is limited (m).
     pub range: Option<(f64, f64)>,
     pub solref_limit: [f64; 2],

@@ -88,6 +88,8 @@ pub struct Data {
     pub ten_length: Vec<f64>,
     pub ten_velocity: Vec<f64>,
     pub ten_moment: Vec<f64>,
+    /// Site Jacobian scratch of the spatial tendons (3 × nv each).
+    pub(crate) tendon_jac: [Vec<f64>; 3],
 
     /// Last DoF of each body's kinematic chain (its own last DoF, else its nearest ancestor's): where a
     /// Jacobian's DoF walk starts.
@@ -180,6 +182,11 @@ impl Data {
             ten_length: vec![0.0; model.tendons.len()],
             ten_velocity: vec![0.0; model.tendons.len()],
             ten_moment: vec![0.0; model.tendons.len() * nv],
+            tendon_jac: if model.tendons.iter().any(|t| !t.sites.is_empty()) {
+                [vec![0.0; 3 * nv], vec![0.0; 3 * nv], vec![0.0; 3 * nv]]
+            } else {
+                [Vec::new(), Vec::new(), Vec::new()]
+            },
             body_last_dof: body_last_dof.clone(),
             moving: topo.moving,
             dof_bodies: topo.dof_bodies,

@@ -6,6 +6,7 @@ use super::actuation::{actuation, actuator_lengths, actuator_velocities, gravcom
 use super::constraint::{instantiate_limits, reference_limits, solve_limits};
 use super::crba::crba;
 use super::factor::{factor_ltdl, solve_ltdl};
+use super::fluid::fluid_forces;
 use super::integrate::{euler, implicit_fast, rk4};
 use super::kinematics::{body_kinematics, site_kinematics};
 use super::rnea::{bias_forces, passive_forces};
@@ -34,6 +35,7 @@ pub fn fwd_velocity(model: &Model, data: &mut Data) {
     bias_forces(model, data);
     passive_forces(model, data);
     tendon_passive_forces(model, data);
+    fluid_forces(model, data);
     gravcomp_forces(model, data);
     reference_limits(model, data);
 }

@@ -16,6 +16,7 @@ mod constraint;
 mod crba;
 mod data;
 mod factor;
+mod fluid;
 mod forward;
 mod integrate;
 mod jacobian;
@@ -31,6 +32,7 @@ pub use constraint::{
 pub use crba::crba;
 pub use data::Data;
 pub use factor::{factor_ltdl, finish_solve_ltdl, half_solve_ltdl, half_solve_unit, pivot, solve_ltdl};
+pub use fluid::fluid_forces;
 pub use forward::{
     Instability, MAX_QACC, forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step,
     step1, step2,
@@ -109,6 +111,18 @@ pub fn set_constants(model: &mut Model) {
             w[1] += quad(&jacr[r * nv..(r + 1) * nv], &mut col) / 3.0;
         }
         model.body_invweight0[b] = w;
+    }
+    // a spatial tendon's default spring length: its length at qpos_spring (MuJoCo `setSpring`)
+    if model.tendons.iter().any(|t| t.springlength.0.is_nan()) {
+        let mut spring = data.clone();
+        spring.qpos.copy_from_slice(&model.qpos_spring());
+        forward_kinematics(model, &mut spring);
+        tendon_kinematics(model, &mut spring);
+        for (t, tendon) in model.tendons.iter_mut().enumerate() {
+            if tendon.springlength.0.is_nan() {
+                tendon.springlength = (spring.ten_length[t], spring.ten_length[t]);
+            }
+        }
     }
     for t in 0..model.tendons.len() {
         let w = quad(data.tendon_moment(t), &mut col);

@@ -1,11 +1,14 @@
-//! Fixed tendons (MuJoCo `engine_core_smooth.c` `mj_tendon`, `engine_passive.c` `mj_passive`): a fixed tendon's
-//! length is L = Σ coef_j q_j, its moment arms ∂L/∂q̇ are the constant coefs on the joints' DoFs, its velocity is
-//! L̇ = Σ coef_j q̇_j; its spring-damper pulls with f = k·(deadband violation) − b·L̇ through Jᵀ f.
+//! Tendons (MuJoCo `engine_core_smooth.c` `mj_tendon`, `engine_passive.c` `mj_passive`): a fixed tendon's
+//! length is L = Σ coef_j q_j, its moment arms ∂L/∂q̇ are the constant coefs on the joints' DoFs; a spatial
+//! tendon through sites s₀ … s_n (no wrapping) has L = Σ |p_{i+1} − p_i| and moment arms
+//! Σ u_iᵀ (J(s_{i+1}) − J(s_i)), u_i the unit vector from p_i to p_{i+1}. Its velocity is L̇ = J q̇; its
+//! spring-damper pulls with f = k·(deadband violation) − b·L̇ through Jᵀ f.
 
 use super::Data;
 use crate::Model;
 
-/// Length of tendon `t` at `qpos` (MuJoCo `mj_tendon`, fixed tendon: Σ coef·qpos).
+/// Length of fixed tendon `t` at `qpos` (MuJoCo `mj_tendon`, fixed tendon: Σ coef·qpos; 0 for a spatial tendon,
+/// whose length needs the kinematics: [`tendon_kinematics`]).
 pub fn tendon_length(model: &Model, t: usize, qpos: &[f64]) -> f64 {
     model.tendons[t]
         .joints
@@ -20,6 +23,10 @@ pub fn tendon_length(model: &Model, t: usize, qpos: &[f64]) -> f64 {
 pub fn tendon_kinematics(model: &Model, data: &mut Data) {
     let nv = model.nv;
     for (t, tendon) in model.tendons.iter().enumerate() {
+        if !tendon.sites.is_empty() {
+            spatial_tendon(model, data, t);
+            continue;
+        }
         let row = &mut data.ten_moment[t * nv..(t + 1) * nv];
         row.fill(0.0);
         for tj in &tendon.joints {
@@ -27,6 +34,36 @@ pub fn tendon_kinematics(model: &Model, data: &mut Data) {
         }
         data.ten_length[t] = tendon_length(model, t, &data.qpos);
     }
+}
+
+/// A spatial tendon's length and moment arms from its sites' world positions and Jacobians (MuJoCo `mj_tendon`,
+/// site-to-site segments). A segment of zero length adds to neither (MuJoCo skips its direction below mjMINVAL).
+fn spatial_tendon(model: &Model, data: &mut Data, t: usize) {
+    let nv = model.nv;
+    let [mut ja, mut jb, mut jr] = std::mem::take(&mut data.tendon_jac);
+    let sites = &model.tendons[t].sites;
+    let mut length = 0.0;
+    data.ten_moment[t * nv..(t + 1) * nv].fill(0.0);
+    for w in sites.windows(2) {
+        let (pa, pb) = (data.site_xpos[w[0]], data.site_xpos[w[1]]);
+        let d = pb - pa;
+        let len = d.norm();
+        length += len;
+        if len < 1e-15 {
+            continue;
+        }
+        let u = d / len;
+        super::jacobian_site(model, data, w[0], &mut ja, &mut jr);
+        super::jacobian_site(model, data, w[1], &mut jb, &mut jr);
+        let row = &mut data.ten_moment[t * nv..(t + 1) * nv];
+        for (i, r) in row.iter_mut().enumerate() {
+            for k in 0..3 {
+                *r += u[k] * (jb[k * nv + i] - ja[k * nv + i]);
+            }
+        }
+    }
+    data.ten_length[t] = length;
+    data.tendon_jac = [ja, jb, jr];
 }
 
 /// Velocity stage: `ten_velocity` = J q̇ (MuJoCo `mj_fwdVelocity`: ten_velocity = ten_J · qvel).

@@ -470,6 +470,13 @@ fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options) -> Result<
                 opt.timestep_s = v;
             }
             "gravity" => opt.gravity_m_per_s2 = Vector3::from(ctx.vec3(&a)?),
+            "viscosity" => {
+                let v = ctx.float(&a)?;
+                if v < 0.0 {
+                    return Err(ctx.bad(&a, "viscosity must be non-negative"));
+                }
+                opt.viscosity = v;
+            }
             "integrator" => match ctx.keyword(&a, &["Euler", "RK4", "implicit", "implicitfast"])? {
                 0 => opt.integrator = Integrator::Euler,
                 1 => opt.integrator = Integrator::Rk4,

@@ -23,7 +23,8 @@
 //!   exactmeshinertia, convexhull, maxhullvert are refused as MuJoCo 4.0.1 refuses them. (Menagerie's compilers
 //!   use angle, autolimits, meshdir, texturedir, discardvisual, fusestatic only.)
 //! - `<option>`: timestep, gravity, integrator (Euler, RK4, implicitfast; implicit loads as implicitfast with a
-//!   warning), flags contact/limit/gravity; any other option attribute or non-default flag warns.
+//!   warning), viscosity (MuJoCo's inertia-box fluid drag, `dynamics::fluid`), flags contact/limit/gravity; any
+//!   other option attribute (`density` among them) or non-default flag warns.
 //! - Bodies, inertials (diaginertia / fullinertia), primitive and mesh geoms, sites, meshes, materials, default
 //!   classes with class/childclass; body `gravcomp`, joint `actuatorfrcrange`/`actuatorfrclimited`/
 //!   `actuatorgravcomp`.
@@ -41,8 +42,9 @@
 //!   geoms is refused naming the body and files; a static one warns; geoms keep their authored pose; a
 //!   primitive fitted to an absent mesh is skipped with a warning. Mesh principal frames use MuJoCo's Jacobi
 //!   algorithm but, for some meshes, MuJoCo 4.0.1 picks another equivalent frame (see `meshinertia::eig3`).
-//! - Fixed tendons (`<tendon><fixed>`): coefficients, `range`/`limited`, `stiffness`, `damping`,
-//!   `springlength` (one value or a dead band), solreflimit/solimplimit, defaults. Equality constraints:
+//! - Tendons: fixed (`<fixed>`, joint coefficients) and spatial (`<spatial>` through `<site>`s, straight between
+//!   them), with `range`/`limited`, `stiffness`, `damping`, `springlength` (one value or a dead band; the default
+//!   is the length at qpos_spring), solreflimit/solimplimit, defaults. Equality constraints:
 //!   `connect` and `weld` (body or site forms, anchor, relpose, torquescale), `joint` and `tendon` (polycoef),
 //!   `active`, solref/solimp, defaults.
 //! - Actuators: `motor`, `position` (kp, kv, dampratio resolved at load from the reflected inertia at qpos0,
@@ -52,7 +54,7 @@
 //!   Defaults as MuJoCo 4.0: each class holds one actuator default edited by its actuator elements in order; a
 //!   shortcut takes kp/kv/... from the nearest class up the hierarchy whose default was written with the same
 //!   shortcut or `general`, mechanical attributes from any.
-//! - Errors ([`MjcfError::Unsupported`]): spatial tendons, `composite`/`replicate`/`attach` in bodies,
+//! - Errors ([`MjcfError::Unsupported`]): wrapping geoms and pulleys in spatial tendons, `composite`/`replicate`/`attach` in bodies,
 //!   hfield/sdf geoms, mesh `inertia="convex"`, `<freejoint align="true">`, actuators on ball/free joints or with
 //!   site/body/slider-crank transmissions, actuator dynamics (dyntype other than none, a position `timeconst`),
 //!   gain/bias types other than fixed/affine/none, the other actuator elements (`intvelocity`, `damper`,

@@ -80,15 +80,7 @@ impl<'a, 'c> Builder<'a, 'c> {
     pub(super) fn tendons(&mut self, n: Node<'a>, out: &mut Vec<Tendon>) -> Result<(), MjcfError> {
         for ch in self.ctx.elements(n) {
             match ch.tag_name().name() {
-                "fixed" => {}
-                "spatial" => {
-                    let e = self.ctx.unsupported_node(
-                        ch,
-                        "spatial tendons (<spatial>); only fixed tendons (<fixed>) are supported",
-                    );
-                    self.refuse(e);
-                    continue;
-                }
+                "fixed" | "spatial" => {}
                 tag => {
                     self.ctx
                         .warn(at(ch), format!("unknown element <{tag}> in <tendon>, ignored"));
@@ -98,17 +90,55 @@ impl<'a, 'c> Builder<'a, 'c> {
             if out.len() >= MAX_TENDONS {
                 return Err(self.ctx.invalid_node(ch, format!("more than {MAX_TENDONS} tendons")));
             }
-            out.push(self.fixed_tendon(ch)?);
+            match self.fixed_tendon(ch)? {
+                Some(t) => out.push(t),
+                None => continue,
+            }
         }
         Ok(())
     }
 
-    fn fixed_tendon(&mut self, n: Node<'a>) -> Result<Tendon, MjcfError> {
+    /// A `<fixed>` or `<spatial>` tendon; `None` when a spatial tendon uses wrapping (refused, reported with the
+    /// file's other refusals).
+    fn fixed_tendon(&mut self, n: Node<'a>) -> Result<Option<Tendon>, MjcfError> {
         check_attrs(self.ctx, n, "tendon");
+        let spatial = n.tag_name().name() == "spatial";
         let e = Elem::new(n, "tendon", self.class_of(n, None)?);
         let name = self.unique("tendon", e.own("name"))?;
         let mut joints: Vec<TendonJoint> = Vec::new();
-        for ch in self.ctx.elements(n) {
+        let mut sites: Vec<usize> = Vec::new();
+        for ch in self.ctx.elements(n).into_iter().filter(|_| spatial) {
+            match ch.tag_name().name() {
+                "site" => {
+                    if sites.len() >= MAX_TENDON_JOINTS {
+                        return Err(self
+                            .ctx
+                            .invalid_node(ch, format!("more than {MAX_TENDON_JOINTS} sites in a tendon")));
+                    }
+                    let Some(sa) = Elem::new(ch, "site", None).own("site") else {
+                        return Err(self.ctx.invalid_node(ch, "a tendon <site> needs a 'site'"));
+                    };
+                    sites.push(self.site_named(&sa)?);
+                }
+                tag @ ("geom" | "pulley") => {
+                    let e = self.ctx.unsupported_node(
+                        ch,
+                        format!("<{tag}> in a spatial tendon (wrapping and pulleys; straight site paths are)"),
+                    );
+                    self.refuse(e);
+                    return Ok(None);
+                }
+                tag => self
+                    .ctx
+                    .warn(at(ch), format!("unknown element <{tag}> in <spatial>, ignored")),
+            }
+        }
+        if spatial && sites.len() < 2 {
+            return Err(self
+                .ctx
+                .invalid_node(n, "a spatial tendon needs at least two <site>s in its path"));
+        }
+        for ch in self.ctx.elements(n).into_iter().filter(|_| !spatial) {
             if ch.tag_name().name() != "joint" {
                 self.ctx.warn(
                     at(ch),
@@ -133,7 +163,7 @@ impl<'a, 'c> Builder<'a, 'c> {
             let coef = self.ctx.float(&ca)?;
             joints.push(TendonJoint { joint, coef });
         }
-        if joints.is_empty() {
+        if joints.is_empty() && !spatial {
             return Err(self.ctx.invalid_node(
                 n,
                 "a fixed tendon needs at least one <joint> (its path cannot be empty)",
@@ -182,13 +212,19 @@ impl<'a, 'c> Builder<'a, 'c> {
             }
             None => None,
         };
+        // (a spatial tendon's length at qpos_spring needs the kinematics: NaN here, set by
+        // `dynamics::set_constants`)
         let springlength = springlength.unwrap_or_else(|| {
+            if spatial {
+                return (f64::NAN, f64::NAN);
+            }
             let l: f64 = joints.iter().map(|tj| tj.coef * self.joints[tj.joint].springref).sum();
             (l, l)
         });
-        Ok(Tendon {
+        Ok(Some(Tendon {
             name,
             joints,
+            sites,
             range,
             solref_limit: self.solref_attr(&e, "solreflimit", SOLREF)?,
             solimp_limit: self.solimp_attr(&e, "solimplimit", SOLIMP)?,
@@ -197,7 +233,7 @@ impl<'a, 'c> Builder<'a, 'c> {
             springlength,
             length0: 0.0,
             invweight0: 0.0,
-        })
+        }))
     }
 
     /// The children of one `<equality>` section.
