@@ -18,8 +18,18 @@ const PANDA: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../shared/assets/menagerie_models/franka_emika_panda/panda.xml"
 );
-/// Panda's home keyframe: arm joints, then the gripper's opening (its tendon servo's control).
-const PANDA_HOME: [f64; 8] = [0.0, 0.0, 0.0, -1.57079, 0.0, 1.57079, -0.7853, 255.0];
+/// Panda's home posture (its keyframe, rounded to π/2 and π/4): arm joints, then the gripper's opening (its
+/// tendon servo's control).
+const PANDA_HOME: [f64; 8] = [
+    0.0,
+    0.0,
+    0.0,
+    -std::f64::consts::FRAC_PI_2,
+    0.0,
+    std::f64::consts::FRAC_PI_2,
+    -std::f64::consts::FRAC_PI_4,
+    255.0,
+];
 const ARMS: [&str; 2] = ["right", "left"];
 const ARM_JOINTS: [&str; 7] = ["s0", "s1", "e0", "e1", "w0", "w1", "w2"];
 /// The report's Fig. 3 start posture (right arm; the left arm is given separately in PARAMETERS.md).
