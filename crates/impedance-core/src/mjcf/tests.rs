@@ -780,7 +780,7 @@ fn every_unsupported_feature_is_reported() {
     <body><joint/><geom size="1"/><composite type="grid" count="2 2 1"/></body>
     <body><joint/><geom type="sdf" size="1"/></body>
   </worldbody>
-  <tendon><spatial name="t"><site site="s"/></spatial></tendon>
+  <tendon><spatial name="t"><pulley divisor="2"/></spatial></tendon>
 </mujoco>"#,
     );
     let MjcfError::Several(all) = &e else { panic!("{e}") };
@@ -795,7 +795,7 @@ fn every_unsupported_feature_is_reported() {
         text.contains("test.xml:4:") && text.contains("geom type 'sdf'"),
         "{text}"
     );
-    assert!(text.contains("spatial tendons"), "{text}");
+    assert!(text.contains("<pulley> in a spatial tendon"), "{text}");
 }
 
 #[test]
