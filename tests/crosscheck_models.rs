@@ -220,7 +220,7 @@ fn every_model_mujoco_loads_loads_and_agrees_or_is_listed() {
                 report.push(format!(
                     "{name:<58} loads: worst rel {rel:.1e}, pos {pos:.1e} m, 5 s run {run:.1e}"
                 ));
-                if rel > REL_TOL || pos > POS_TOL_M || !(run <= RUN_TOL) {
+                if rel > REL_TOL || pos > POS_TOL_M || run > RUN_TOL || run.is_nan() {
                     failures.push(format!(
                         "{name}: relative error {rel:e}, position error {pos:e} m, 5 s run {run:e}"
                     ));
