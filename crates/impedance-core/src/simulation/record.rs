@@ -123,9 +123,18 @@ impl Recorder {
                 Source::Time => data.time,
                 Source::Qpos(i) => data.qpos[i],
                 Source::Qvel(i) => data.qvel[i],
-                // the actuator's generalised force on its joint (or tendon) from the last actuation stage:
-                // gear · clamped control for a motor, the servo's force otherwise
-                Source::Torque(a) => model.actuators[a].gear * data.actuator_force[a],
+                // the actuator's generalised force on its joint (or tendon) for the current control and state:
+                // gear · clamped control for a motor, gear · the servo's force otherwise
+                Source::Torque(a) => {
+                    let act = &model.actuators[a];
+                    let force = crate::dynamics::actuation::actuator_force(
+                        act,
+                        data.ctrl[a],
+                        data.actuator_length[a],
+                        data.actuator_velocity[a],
+                    );
+                    act.gear * force
+                }
                 Source::Q0 { arm, k } => sim.arms[arm].q0[k],
                 Source::P { arm, axis } => sim.arms[arm].controller.diagnostics.p[axis],
                 Source::P0 { arm, axis } => sim.arms[arm].p0.p[axis],
