@@ -370,6 +370,19 @@ fn resolve_dampratio(model: &mut Model) {
     }
 }
 
+/// A mesh file's bytes, or `None` when it is absent. The browser build has no file system: there every mesh file
+/// is absent (the model loads as without its meshes), and the mesh parsers are left out of the `.wasm`.
+fn read_mesh_file(path: &Path) -> Result<Option<Vec<u8>>, crate::files::FileError> {
+    if cfg!(target_arch = "wasm32") {
+        return Ok(None);
+    }
+    match crate::files::read_capped(path, crate::files::FileKind::Mesh) {
+        Ok(b) => Ok(Some(b)),
+        Err(crate::files::FileError::Io { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
 fn read_compiler<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, c: &mut Compiler<'a>) -> Result<(), MjcfError> {
     for attr in n.attributes() {
         let a = AttrVal::of(n, attr);
@@ -977,9 +990,9 @@ impl<'a, 'c> Builder<'a, 'c> {
         let (refpos, refquat) = (spec.refpos, spec.refquat);
         let path = self.mesh_dir.join(&mesh.file);
         let shown = path.display().to_string();
-        let bytes = match crate::files::read_capped(&path, crate::files::FileKind::Mesh) {
-            Ok(b) => b,
-            Err(crate::files::FileError::Io { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => {
+        let bytes = match read_mesh_file(&path) {
+            Ok(Some(b)) => b,
+            Ok(None) => {
                 if let Some(p) = self.mesh_proc.get_mut(idx) {
                     *p = Some(None);
                 }
