@@ -63,6 +63,19 @@ pub fn actuator_force(act: &Actuator, ctrl: f64, length: f64, velocity: f64) -> 
     }
 }
 
+/// ∂force/∂velocity of an actuator's affine terms at control `ctrl`: biasprm[2] + gainprm[2] · u (u clamped).
+#[inline]
+fn force_velocity_derivative(act: &Actuator, ctrl: f64) -> f64 {
+    let mut d = 0.0;
+    if act.bias == BiasKind::Affine {
+        d += act.biasprm[2];
+    }
+    if act.gain == GainKind::Affine {
+        d += act.gainprm[2] * clamped_ctrl(act, ctrl);
+    }
+    d
+}
+
 /// Actuation stage (MuJoCo's `mj_fwdActuation`): actuator forces, qfrc_actuator = momentᵀ · force, plus the
 /// gravity compensation of joints with `actuatorgravcomp`, then each joint's total clamped to its
 /// `actuatorfrcrange`.
@@ -155,13 +168,7 @@ pub fn damping_derivative(model: &Model, data: &Data, out: &mut [f64]) {
                 continue;
             }
         }
-        let mut dforce_dvel = 0.0;
-        if act.bias == BiasKind::Affine {
-            dforce_dvel += act.biasprm[2];
-        }
-        if act.gain == GainKind::Affine {
-            dforce_dvel += act.gainprm[2] * clamped_ctrl(act, data.ctrl[a]);
-        }
+        let dforce_dvel = force_velocity_derivative(act, data.ctrl[a]);
         out[jnt.dof] -= act.gear * act.gear * dforce_dvel;
     }
 }
@@ -202,13 +209,7 @@ pub fn add_tendon_damping_derivative(model: &Model, data: &Data, scale: f64, pac
                 continue;
             }
         }
-        let mut dforce_dvel = 0.0;
-        if act.bias == BiasKind::Affine {
-            dforce_dvel += act.biasprm[2];
-        }
-        if act.gain == GainKind::Affine {
-            dforce_dvel += act.gainprm[2] * clamped_ctrl(act, data.ctrl[a]);
-        }
+        let dforce_dvel = force_velocity_derivative(act, data.ctrl[a]);
         add(t, -act.gear * act.gear * dforce_dvel);
     }
 }

@@ -18,6 +18,7 @@
 use super::Data;
 use super::factor::{finish_solve_ltdl, half_solve_ltdl, pivot};
 use super::jacobian::jacobian_point;
+use super::spatial::mul_quat;
 use crate::Model;
 use crate::model::{EqualityKind, JointKind};
 
@@ -229,16 +230,6 @@ pub fn reference_gains(solref: &[f64; 2], dmax: f64, timestep_s: f64) -> (f64, f
         -r[1] / dmax.max(MIN_VAL)
     };
     (k, b)
-}
-
-/// Hamilton product of quaternions (w, x, y, z), MuJoCo's `mju_mulQuat`.
-fn mul_quat(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
-    [
-        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
-    ]
 }
 
 fn quat_of(q: &nalgebra::UnitQuaternion<f64>) -> [f64; 4] {

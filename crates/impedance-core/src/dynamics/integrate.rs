@@ -155,11 +155,8 @@ fn quat_integrate(q: &mut [f64], omega: &[f64], h: f64) {
     } else {
         [c, s * omega[0] / norm, s * omega[1] / norm, s * omega[2] / norm]
     };
-    let p = [q[0], q[1], q[2], q[3]];
-    q[0] = p[0] * r[0] - p[1] * r[1] - p[2] * r[2] - p[3] * r[3];
-    q[1] = p[0] * r[1] + p[1] * r[0] + p[2] * r[3] - p[3] * r[2];
-    q[2] = p[0] * r[2] - p[1] * r[3] + p[2] * r[0] + p[3] * r[1];
-    q[3] = p[0] * r[3] + p[1] * r[2] - p[2] * r[1] + p[3] * r[0];
+    let p = super::spatial::mul_quat(&[q[0], q[1], q[2], q[3]], &r);
+    q.copy_from_slice(&p);
     super::kinematics::normalize4(q);
 }
 

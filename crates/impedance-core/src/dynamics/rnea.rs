@@ -156,14 +156,7 @@ pub fn passive_forces(model: &Model, data: &mut Data) {
 /// log(qb⁻¹ qa) (MuJoCo's `mju_subQuat`, via `mju_quat2Vel` with dt = 1).
 pub fn sub_quat(qa: &[f64; 4], qb: &[f64; 4]) -> [f64; 3] {
     // qb⁻¹ = conjugate of a unit quaternion
-    let (bw, bx, by, bz) = (qb[0], -qb[1], -qb[2], -qb[3]);
-    let (aw, ax, ay, az) = (qa[0], qa[1], qa[2], qa[3]);
-    let dif = [
-        bw * aw - bx * ax - by * ay - bz * az,
-        bw * ax + bx * aw + by * az - bz * ay,
-        bw * ay - bx * az + by * aw + bz * ax,
-        bw * az + bx * ay - by * ax + bz * aw,
-    ];
+    let dif = super::spatial::mul_quat(&[qb[0], -qb[1], -qb[2], -qb[3]], qa);
     quat_to_vel(&dif, 1.0)
 }
 
