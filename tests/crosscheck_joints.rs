@@ -6,6 +6,8 @@
 
 mod support;
 
+use support::compare::{max_diff, rel_err};
+
 use impedance_lab::dynamics::Engine;
 use impedance_lab::mjcf::{LoadOptions, load_file};
 use impedance_lab::mujoco::MujocoSim;
@@ -13,19 +15,6 @@ use impedance_lab::sim::Simulator;
 use std::path::{Path, PathBuf};
 
 const XML: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/free_ball.xml");
-
-fn max_abs(x: &[f64]) -> f64 {
-    x.iter().fold(0.0f64, |a, v| a.max(v.abs()))
-}
-
-fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-}
-
-fn rel_err(ours: &[f64], theirs: &[f64]) -> f64 {
-    max_diff(ours, theirs) / max_abs(theirs).max(f64::MIN_POSITIVE)
-}
 
 /// The model file with `integrator` set, written beside the temp dir (MuJoCo reads a file).
 fn with_integrator(dir: &Path, integrator: &str) -> PathBuf {

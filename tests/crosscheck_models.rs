@@ -10,6 +10,8 @@
 
 mod support;
 
+use support::compare::{max_diff, rel_err};
+
 use impedance_lab::dynamics::Engine;
 use impedance_lab::mjcf::{LoadOptions, MjcfError, load_file};
 use impedance_lab::mujoco::MujocoSim;
@@ -59,24 +61,6 @@ fn rel_name(path: &Path) -> String {
         .expect("under SHARED")
         .to_string_lossy()
         .into_owned()
-}
-
-fn max_abs(x: &[f64]) -> f64 {
-    x.iter().fold(0.0f64, |a, v| a.max(v.abs()))
-}
-
-fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-}
-
-fn rel_err(ours: &[f64], theirs: &[f64]) -> f64 {
-    let d = max_diff(ours, theirs);
-    if d == 0.0 {
-        0.0
-    } else {
-        d / max_abs(theirs).max(f64::MIN_POSITIVE)
-    }
 }
 
 /// Controls in the middle `band` of each actuator's ctrlrange (or within ±`band` when unlimited).

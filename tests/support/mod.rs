@@ -1,5 +1,6 @@
 //! Helpers shared by several test binaries.
 
+pub mod compare;
 pub mod gpu;
 pub mod http;
 pub mod states;
