@@ -4,7 +4,7 @@
 //! states with random controls, actuator lengths, velocities and forces, qfrc_actuator, qfrc_passive and
 //! qfrc_gravcomp ≤ 1e-10 relative; over 5 s of servos tracking random setpoints (Euler and implicitfast), joint
 //! positions ≤ 1e-6 of MuJoCo's. Models: tests/data/actuators_arm.xml and Menagerie's iiwa 14, Gen3, Panda and
-//! xArm7 without hands (contacts off on both sides; xArm7's joint friction loss, not modelled here, removed).
+//! xArm7 without hands (contacts off on both sides; xArm7's joint friction loss on in both).
 #![cfg(feature = "mujoco")]
 
 use impedance_lab::Model;
@@ -203,7 +203,7 @@ fn run(path: &Path, integrator: &str, timestep: Option<f64>) -> Run {
         model,
         mut ours,
         mut theirs,
-    } = load_edited_pair(path, integrator, timestep, no_frictionloss);
+    } = load_edited_pair(path, integrator, timestep, |x| x);
     let mut rng = fastrand::Rng::with_seed(5);
     let q0 = model.qpos0();
     let qpos: Vec<f64> = q0.iter().map(|q| q + 0.05 * (rng.f64() - 0.5)).collect();
@@ -287,11 +287,6 @@ fn run(path: &Path, integrator: &str, timestep: Option<f64>) -> Run {
     }
 }
 
-/// This engine has no friction loss (it warns); xArm7's joints have `frictionloss="1"`, removed on both sides.
-fn no_frictionloss(xml: String) -> String {
-    xml.replace(" frictionloss=\"1\"", "")
-}
-
 fn menagerie(rel: &str) -> PathBuf {
     Path::new(MENAGERIE).join(rel)
 }
@@ -332,9 +327,8 @@ fn iiwa14_gravcomp_random_states_match_mujoco() {
     assert!(worst[5] <= 1e-10);
 }
 
-/// The other Menagerie arms that load today: Panda and xArm7 without their tendon-driven hands (xArm7's joint
-/// friction loss removed on both sides: this engine does not model it), and the MJX Panda (position shortcuts
-/// with a class forcerange, Euler).
+/// The other Menagerie arms: Panda and xArm7 without their tendon-driven hands (xArm7's joints with their friction
+/// loss), and the MJX Panda (position shortcuts with a class forcerange, Euler).
 #[test]
 fn other_menagerie_arms_random_states_match_mujoco() {
     for rel in [
@@ -342,7 +336,7 @@ fn other_menagerie_arms_random_states_match_mujoco() {
         "franka_emika_panda/mjx_panda_nohand.xml",
         "ufactory_xarm7/xarm7_nohand.xml",
     ] {
-        random_edited_states(&menagerie(rel), no_frictionloss);
+        random_edited_states(&menagerie(rel), |x| x);
     }
 }
 

@@ -1,6 +1,6 @@
-//! Fixed tendons, equality constraints (joint with polycoef, tendon, connect, weld) and joint/tendon limits agree
-//! with MuJoCo 4.0.1: the load-time constants, and at ≥ 200 seeded random states per model tendon lengths and
-//! moment arms, qfrc_passive, every constraint row's residual, regulariser, reference acceleration and force,
+//! Fixed tendons, equality constraints (joint with polycoef, tendon, connect, weld), joint/tendon limits and
+//! joint/tendon friction loss agree with MuJoCo 4.0.1: the load-time constants, and at ≥ 200 seeded random
+//! states per model tendon lengths and moment arms, qfrc_passive, every constraint row's residual, regulariser, reference acceleration and force,
 //! qfrc_constraint and qacc; 5 s runs under random joint torques follow MuJoCo's joint trajectories.
 //! MuJoCo's solver is run with `opt.tolerance` = 1e-15 and 1000 iterations, so both sides return the exact
 //! minimiser of the same convex problem and the forces agree to round-off.
@@ -232,6 +232,12 @@ fn joint_and_tendon_equalities_match_mujoco() {
     full_check("joint_equality.xml", 12, 750, 2.0);
 }
 
+/// Dry friction on joints and a tendon (box-bounded rows) with a limit and an equality in the same solve.
+#[test]
+fn friction_loss_matches_mujoco() {
+    full_check("friction.xml", 15, 1000, 3.0);
+}
+
 #[test]
 fn four_bar_connect_matches_mujoco() {
     full_check("fourbar.xml", 13, 1500, 2.0);
@@ -244,8 +250,8 @@ fn welds_match_mujoco() {
 
 // ---------------------------------------------------------------------------------------------------------------
 // The real grippers, with their servos (`general` actuators holding ctrl = 0, the gripper's on its tendon) and
-// the files' own implicitfast integrator; MuJoCo's contacts and joint friction loss are disabled (neither is
-// modelled here). M, bias, joint and tendon passive forces, tendon kinematics, actuator forces and the equality
+// the files' own implicitfast integrator; MuJoCo's contacts are disabled (not modelled here), joint and tendon
+// friction loss are on in both. M, bias, joint and tendon passive forces, tendon kinematics, actuator forces and the equality
 // + limit rows must agree.
 
 fn menagerie(rel: &str) -> PathBuf {
@@ -257,8 +263,7 @@ fn menagerie(rel: &str) -> PathBuf {
 fn gripper_check(rel: &str, seed: u64, min_rows: usize, torque: f64) {
     println!("{rel}");
     let mut p = load_pair(&menagerie(rel));
-    p.theirs
-        .disable(MujocoSim::DISABLE_CONTACT | MujocoSim::DISABLE_FRICTIONLOSS);
+    p.theirs.disable(MujocoSim::DISABLE_CONTACT);
     for (j, info) in p.theirs.joints().iter().enumerate() {
         assert_eq!(p.ours.model.joints[j].name, info.name, "joint order");
     }

@@ -5,7 +5,8 @@
 //! a 5 s run with random controls and applied torques follows MuJoCo's trajectory to 1e-6 in every qpos
 //! coordinate. A file may
 //! only be refused if listed in `NOT_YET` with the feature its message names (a file that loaded and now refuses
-//! fails here). MuJoCo's contacts and joint friction loss, which this engine does not model, are disabled.
+//! fails here). MuJoCo's contacts, which this engine does not model, are disabled; joint and tendon friction loss
+//! are on in both.
 #![cfg(feature = "mujoco")]
 
 mod support;
@@ -196,7 +197,7 @@ fn every_model_mujoco_loads_loads_and_agrees_or_is_listed() {
         let listed = NOT_YET.iter().find(|(f, _)| *f == name);
         match (load_file(path, &LoadOptions::default()), listed) {
             (Ok(loaded), None) => {
-                theirs.disable(MujocoSim::DISABLE_CONTACT | MujocoSim::DISABLE_FRICTIONLOSS);
+                theirs.disable(MujocoSim::DISABLE_CONTACT);
                 theirs.set_solver_tolerance(1e-15, 1000);
                 let mut ours = Engine::new(loaded.model);
                 let (rel, pos) = compare(&mut ours, &mut theirs, 1000 + k as u64);

@@ -143,7 +143,9 @@ fn sawyer() {
     check(&l.model, SAWYER, SAWYER_JOINTS);
     check_frames(&l.model, SAWYER_GEOMS, SAWYER_SITES);
     assert_eq!((l.model.actuators.len(), servos(&l)), (7, 7));
-    assert!(has_warning(&l, "'frictionloss' is not supported"));
+    // Sawyer's joints have dry friction, modelled as friction-loss rows: no warning
+    assert!(!has_warning(&l, "frictionloss"));
+    assert!(l.model.joints.iter().filter(|j| j.frictionloss > 0.0).count() >= 7);
     assert!(has_warning(&l, "integrator 'implicit' is not supported"));
 }
 

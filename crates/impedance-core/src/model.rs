@@ -34,6 +34,8 @@ pub struct Options {
     pub contact_enabled: bool,
     /// `<flag limit="disable"/>` turns joint-limit constraints off.
     pub limit_enabled: bool,
+    /// `<flag frictionloss="disable"/>` turns the joints' and tendons' friction-loss rows off.
+    pub frictionloss_enabled: bool,
     /// Fluid viscosity (`<option viscosity>`, Pa·s): MuJoCo's inertia-box fluid model, viscous terms
     /// (`dynamics::fluid`). 0 by default.
     pub viscosity: f64,
@@ -47,6 +49,7 @@ impl Default for Options {
             integrator: Integrator::Euler,
             contact_enabled: true,
             limit_enabled: true,
+            frictionloss_enabled: true,
             viscosity: 0.0,
         }
     }
@@ -164,6 +167,11 @@ pub struct Joint {
     /// Solver reference and impedance of the limit rows (`solreflimit`, `solimplimit`).
     pub solref_limit: [f64; 2],
     pub solimp_limit: [f64; 5],
+    /// Dry friction (`frictionloss`, N·m or N) on each of the joint's DoFs: one friction-loss constraint row per
+    /// DoF when > 0, with its own solver reference and impedance (`solreffriction`, `solimpfriction`).
+    pub frictionloss: f64,
+    pub solref_friction: [f64; 2],
+    pub solimp_friction: [f64; 5],
 }
 
 impl Joint {
@@ -322,6 +330,11 @@ pub struct Tendon {
     pub range: Option<(f64, f64)>,
     pub solref_limit: [f64; 2],
     pub solimp_limit: [f64; 5],
+    /// Dry friction on the tendon (`frictionloss`, N): one friction-loss row when > 0 (`solreffriction`,
+    /// `solimpfriction`).
+    pub frictionloss: f64,
+    pub solref_friction: [f64; 2],
+    pub solimp_friction: [f64; 5],
     /// Spring stiffness (N/m), damping (N·s/m) and the spring's rest length deadband `[lower, upper]` (m).
     pub stiffness: f64,
     pub damping: f64,

@@ -1,19 +1,23 @@
 //! MuJoCo's soft constraints (MuJoCo documentation, "Computation → Constraint model" and "Solver parameters";
-//! `engine_core_constraint.c`): equality rows (`connect`, `weld`, `joint`, `tendon`), joint-limit rows and
-//! tendon-limit rows, in MuJoCo's order (equalities, then joint limits, then tendon limits). Each row has a
+//! `engine_core_constraint.c`): equality rows (`connect`, `weld`, `joint`, `tendon`), friction-loss rows (one per
+//! DoF and per tendon with `frictionloss` > 0), joint-limit rows and tendon-limit rows, in MuJoCo's order
+//! (`mj_instantiateEquality`, `mj_instantiateFriction`, `mj_instantiateLimit`). Each row has a
 //! Jacobian row J_r (dense over the nv DoFs), a residual `pos` (< 0 inside a violated limit) and velocity
 //! `vel` = J_r q̇, and its own `solref`/`solimp` (MuJoCo's defaults `solref = (0.02, 1)`,
 //! `solimp = (0.9, 0.95, 0.001, 0.5, 2)`, margin 0).
 //!
 //! MuJoCo's convex problem is: minimise over q̈
-//!   ½ (q̈ − q̈₀)ᵀ M (q̈ − q̈₀) + Σ_rows ½ D (J q̈ − a_ref)²
-//! over every equality row and over the limit rows with J q̈ − a_ref < 0; its optimum has forces
-//! f = −D (J q̈ − a_ref), of either sign on equality rows and ≥ 0 on limit rows. With A = J M⁻¹ Jᵀ and R = 1/D
-//! this is the mixed linear complementarity problem y = (A + R) f + (J q̈₀ − a_ref), y = 0 on equality rows,
-//! f ≥ 0, y ≥ 0, fᵀy = 0 on limit rows, with A + R symmetric positive definite. Eliminating the equality rows
-//! (always in the active set) leaves a positive-definite LCP on the limit rows, which principal pivoting with
-//! Murty's least-index rule solves exactly in finitely many pivots: the same minimiser MuJoCo's Newton solver
-//! converges to.
+//!   ½ (q̈ − q̈₀)ᵀ M (q̈ − q̈₀) + Σ_rows s_r(J_r q̈ − a_ref,r)
+//! with s = ½ D x² on equality rows, on limit rows while x < 0 (else 0), and on friction-loss rows while
+//! |x| < R F (beyond, the linear Huber branch F |x| − ½ R F²; MuJoCo's `mj_constraintUpdate`). Its optimum has
+//! forces f = −D (J q̈ − a_ref) clipped to each row's bounds: free on equality rows, ≥ 0 on limit rows and in
+//! [−F, F] on friction rows. With A = J M⁻¹ Jᵀ and R = 1/D the forces are the minimiser of the dual, the
+//! strictly convex box-constrained quadratic program
+//!   min_f ½ fᵀ (A + R) f + fᵀ (J q̈₀ − a_ref)   subject to   lo_r ≤ f_r ≤ hi_r,
+//! whose gradient y = (A + R) f + (J q̈₀ − a_ref) is J q̈ − a_ref + R f. [`solve_limits`] solves it exactly with
+//! the primal active-set method for bound constraints (Nocedal & Wright, *Numerical Optimization*, 2nd ed.,
+//! Algorithm 16.3): finitely many steps, each a dense Cholesky solve on the rows off their bounds — the same
+//! minimiser MuJoCo's Newton solver converges to.
 
 use super::Data;
 use super::factor::{finish_solve_ltdl, half_solve_ltdl, pivot};
@@ -41,6 +45,18 @@ pub enum RowKind {
     JointLimit(usize),
     /// A side of tendon `i`'s range (unilateral).
     TendonLimit(usize),
+    /// The friction loss of DoF `i` (force in [−F, F]).
+    DofFriction(usize),
+    /// The friction loss of tendon `i` (force in [−F, F]).
+    TendonFriction(usize),
+}
+
+/// Where a row's force sits in the active-set solve: off its bounds (solved for) or held at one of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Bound {
+    Free,
+    Lower,
+    Upper,
 }
 
 /// Constraint rows of the current state (MuJoCo's `efc_*` arrays), preallocated for every equality's rows and
@@ -64,18 +80,23 @@ pub struct LimitRows {
     pub imp: Vec<f64>,
     pub r: Vec<f64>,
     pub aref: Vec<f64>,
-    /// Constraint force of each row (MuJoCo's `efc_force`; ≥ 0 on limit rows).
+    /// Constraint force of each row (MuJoCo's `efc_force`; ≥ 0 on limit rows, within ±`frictionloss` on
+    /// friction rows).
     pub force: Vec<f64>,
-    /// False when the pivoting stopped at its iteration cap (only possible through round-off on a nearly
-    /// singular problem); the forces are then the last iterate's.
+    /// Bounds of each row's force: (−∞, ∞) on equality rows, [0, ∞) on limit rows, [−F, F] on friction rows.
+    pub lower: Vec<f64>,
+    pub upper: Vec<f64>,
+    /// False when the active-set solve stopped at its iteration cap (only possible through round-off on a
+    /// nearly singular problem); the forces are then the last feasible iterate's.
     pub converged: bool,
     // solver scratch: half-solves L⁻ᵀ Jᵀ of each row (nv each)
     half: Vec<f64>,
     a_plus_r: Vec<f64>,
     chol: Vec<f64>,
     rhs: Vec<f64>,
-    active: Vec<bool>,
+    bound: Vec<Bound>,
     idx: Vec<usize>,
+    step: Vec<f64>,
     // Jacobian scratch (3 × nv each)
     jacp: [Vec<f64>; 2],
     jacr: [Vec<f64>; 2],
@@ -94,7 +115,14 @@ impl LimitRows {
     pub fn new(model: &Model) -> Self {
         let cap = 2 * model.joints.iter().filter(|j| j.range.is_some()).count()
             + 2 * model.tendons.iter().filter(|t| t.range.is_some()).count()
-            + model.equalities.iter().map(|e| equality_rows(&e.kind)).sum::<usize>();
+            + model.equalities.iter().map(|e| equality_rows(&e.kind)).sum::<usize>()
+            + model
+                .joints
+                .iter()
+                .filter(|j| j.frictionloss > 0.0)
+                .map(|j| j.kind.nv())
+                .sum::<usize>()
+            + model.tendons.iter().filter(|t| t.frictionloss > 0.0).count();
         let nv = model.nv;
         Self {
             n: 0,
@@ -109,13 +137,16 @@ impl LimitRows {
             r: vec![0.0; cap],
             aref: vec![0.0; cap],
             force: vec![0.0; cap],
+            lower: vec![0.0; cap],
+            upper: vec![0.0; cap],
             converged: true,
             half: vec![0.0; cap * nv],
             a_plus_r: vec![0.0; cap * cap],
             chol: vec![0.0; cap * cap],
             rhs: vec![0.0; cap],
-            active: vec![false; cap],
+            bound: vec![Bound::Free; cap],
             idx: vec![0; cap],
+            step: vec![0.0; cap],
             jacp: [vec![0.0; 3 * nv], vec![0.0; 3 * nv]],
             jacr: [vec![0.0; 3 * nv], vec![0.0; 3 * nv]],
         }
@@ -136,13 +167,16 @@ impl LimitRows {
             r: Vec::new(),
             aref: Vec::new(),
             force: Vec::new(),
+            lower: Vec::new(),
+            upper: Vec::new(),
             converged: true,
             half: Vec::new(),
             a_plus_r: Vec::new(),
             chol: Vec::new(),
             rhs: Vec::new(),
-            active: Vec::new(),
+            bound: Vec::new(),
             idx: Vec::new(),
+            step: Vec::new(),
             jacp: [Vec::new(), Vec::new()],
             jacr: [Vec::new(), Vec::new()],
         }
@@ -159,10 +193,16 @@ impl LimitRows {
         matches!(self.kind[r], RowKind::Equality(_))
     }
 
-    /// Start a row: record its kind and residual, return its (zeroed) Jacobian row.
+    /// Start a row: record its kind, residual and force bounds, return its index (its Jacobian row zeroed).
     fn push(&mut self, nv: usize, kind: RowKind, pos: f64) -> usize {
         let k = self.n;
         self.kind[k] = kind;
+        (self.lower[k], self.upper[k]) = match kind {
+            RowKind::Equality(_) => (f64::NEG_INFINITY, f64::INFINITY),
+            RowKind::JointLimit(_) | RowKind::TendonLimit(_) => (0.0, f64::INFINITY),
+            // set by the caller
+            RowKind::DofFriction(_) | RowKind::TendonFriction(_) => (0.0, 0.0),
+        };
         self.joint[k] = usize::MAX;
         self.dof[k] = usize::MAX;
         self.sign[k] = 0.0;
@@ -284,6 +324,9 @@ pub fn instantiate_limits(model: &Model, data: &mut Data) {
     }
     let rows = &mut data.limits;
     let nv = model.nv;
+    if model.opt.frictionloss_enabled {
+        instantiate_friction(model, &data.ten_moment, rows);
+    }
     if model.opt.limit_enabled {
         for (j, jnt) in model.joints.iter().enumerate() {
             let Some((lo, hi)) = jnt.range else { continue };
@@ -314,6 +357,30 @@ pub fn instantiate_limits(model: &Model, data: &mut Data) {
                     }
                 }
             }
+        }
+    }
+}
+
+/// The friction-loss rows (MuJoCo `mj_instantiateFriction`): one per DoF with `frictionloss` F > 0 (Jacobian
+/// e_dof; every DoF of a ball or free joint gets the joint's F), then one per tendon with F > 0 (Jacobian the
+/// tendon's moment row), residual 0, force bounds [−F, F].
+fn instantiate_friction(model: &Model, ten_moment: &[f64], rows: &mut LimitRows) {
+    let nv = model.nv;
+    for (j, jnt) in model.joints.iter().enumerate().filter(|(_, j)| j.frictionloss > 0.0) {
+        for dof in jnt.dofs() {
+            let k = rows.push(nv, RowKind::DofFriction(dof), 0.0);
+            rows.joint[k] = j;
+            rows.dof[k] = dof;
+            rows.sign[k] = 1.0;
+            rows.jac[k * nv + dof] = 1.0;
+            (rows.lower[k], rows.upper[k]) = (-jnt.frictionloss, jnt.frictionloss);
+        }
+    }
+    for (t, tendon) in model.tendons.iter().enumerate() {
+        if tendon.frictionloss > 0.0 {
+            let k = rows.push(nv, RowKind::TendonFriction(t), 0.0);
+            rows.jac[k * nv..(k + 1) * nv].copy_from_slice(&ten_moment[t * nv..(t + 1) * nv]);
+            (rows.lower[k], rows.upper[k]) = (-tendon.frictionloss, tendon.frictionloss);
         }
     }
 }
@@ -595,7 +662,8 @@ pub fn equality_jdot_qdot(model: &Model, data: &Data, e: usize) -> [f64; 6] {
 fn diag_approx(model: &Model, kind: RowKind, row_in_eq: usize) -> f64 {
     match kind {
         RowKind::JointLimit(j) => model.dof_invweight0[model.joints[j].dof],
-        RowKind::TendonLimit(t) => model.tendons[t].invweight0,
+        RowKind::TendonLimit(t) | RowKind::TendonFriction(t) => model.tendons[t].invweight0,
+        RowKind::DofFriction(d) => model.dof_invweight0[d],
         RowKind::Equality(e) => {
             let rot = usize::from(row_in_eq > 2);
             let bodies = |b1: usize, b2: usize| model.body_invweight0[b1][rot] + model.body_invweight0[b2][rot];
@@ -631,6 +699,11 @@ pub fn reference_limits(model: &Model, data: &mut Data) {
         let (solref, solimp, dim) = match kind {
             RowKind::JointLimit(j) => (model.joints[j].solref_limit, model.joints[j].solimp_limit, 1),
             RowKind::TendonLimit(t) => (model.tendons[t].solref_limit, model.tendons[t].solimp_limit, 1),
+            RowKind::DofFriction(_) => {
+                let jnt = &model.joints[rows.joint[r]];
+                (jnt.solref_friction, jnt.solimp_friction, 1)
+            }
+            RowKind::TendonFriction(t) => (model.tendons[t].solref_friction, model.tendons[t].solimp_friction, 1),
             RowKind::Equality(e) => {
                 let eq = &model.equalities[e];
                 (eq.solref, eq.solimp, equality_rows(&eq.kind))
@@ -702,37 +775,8 @@ pub fn solve_limits(model: &Model, data: &mut Data) {
             .map(|(j, a)| j * a)
             .sum();
         rows.rhs[r] = jq - rows.aref[r];
-        rows.active[r] = rows.bilateral(r) || rows.rhs[r] < 0.0;
     }
-    // principal pivoting with the least-index rule over the limit rows; equality rows stay active
-    let max_pivots = 64 * n + 64;
-    rows.converged = false;
-    for _ in 0..max_pivots {
-        solve_active(rows, n);
-        let mut violated = None;
-        for r in 0..n {
-            if rows.bilateral(r) {
-                continue;
-            }
-            let bad = if rows.active[r] {
-                rows.force[r] < 0.0
-            } else {
-                let y: f64 = rows.rhs[r] + (0..n).map(|s| rows.a_plus_r[r * n + s] * rows.force[s]).sum::<f64>();
-                y < 0.0
-            };
-            if bad {
-                violated = Some(r);
-                break;
-            }
-        }
-        match violated {
-            Some(r) => rows.active[r] = !rows.active[r],
-            None => {
-                rows.converged = true;
-                break;
-            }
-        }
-    }
+    active_set(rows, n);
     // q̈ = q̈₀ + M⁻¹ Jᵀ f, one second half-solve for all rows: M⁻¹ Jᵀ f = L⁻¹ D⁻¹ (Σ_r f_r y_r)
     let dq = &mut data.scratch[0];
     dq.fill(0.0);
@@ -755,18 +799,103 @@ pub fn solve_limits(model: &Model, data: &mut Data) {
     }
 }
 
-/// Forces of the active rows from (A + R)_AA f_A = −rhs_A (dense Cholesky of the small active block); zero on
-/// the inactive rows.
-fn solve_active(rows: &mut LimitRows, n: usize) {
-    let mut m = 0;
+/// The dual problem min ½ fᵀ H f + fᵀ rhs over lower ≤ f ≤ upper, H = A + R (in `a_plus_r`), by the primal
+/// active-set method for bound constraints (Nocedal & Wright, Algorithm 16.3). It starts at the feasible f = 0
+/// with the limit rows that need no force (rhs ≥ 0) held at their bound 0 and every other row free; each
+/// iteration solves for the free rows with the held ones at their bounds and moves toward that solution until a
+/// free row meets a bound (which it is then held at); at the free optimum it releases the held row whose
+/// gradient y = H f + rhs points most into the box (y < 0 at a lower bound, y > 0 at an upper one), or stops when
+/// none does — the Karush–Kuhn–Tucker point, which is unique since H is positive definite.
+fn active_set(rows: &mut LimitRows, n: usize) {
     for r in 0..n {
         rows.force[r] = 0.0;
-        if rows.active[r] {
+        let held = rows.lower[r] == 0.0 && rows.upper[r] == f64::INFINITY && rows.rhs[r] >= 0.0;
+        rows.bound[r] = if held { Bound::Lower } else { Bound::Free };
+    }
+    let max_iterations = 64 * n + 64;
+    rows.converged = false;
+    for _ in 0..max_iterations {
+        solve_free(rows, n);
+        // the longest step α ≤ 1 along step that keeps every free row within its bounds
+        let (mut alpha, mut blocking) = (1.0, None);
+        for r in 0..n {
+            if rows.bound[r] != Bound::Free {
+                continue;
+            }
+            let (f, p) = (rows.force[r], rows.step[r]);
+            let (limit, side) = if p < 0.0 {
+                (rows.lower[r], Bound::Lower)
+            } else if p > 0.0 {
+                (rows.upper[r], Bound::Upper)
+            } else {
+                continue;
+            };
+            let to_bound = ((limit - f) / p).max(0.0);
+            if to_bound < alpha {
+                (alpha, blocking) = (to_bound, Some((r, side)));
+            }
+        }
+        for r in 0..n {
+            if rows.bound[r] == Bound::Free {
+                rows.force[r] += alpha * rows.step[r];
+            }
+        }
+        if let Some((r, side)) = blocking {
+            rows.bound[r] = side;
+            rows.force[r] = if side == Bound::Lower {
+                rows.lower[r]
+            } else {
+                rows.upper[r]
+            };
+            continue;
+        }
+        // at the optimum over the free rows: release the held row whose multiplier has the wrong sign
+        let mut release = None;
+        let mut worst = 0.0;
+        for r in 0..n {
+            let into_box = match rows.bound[r] {
+                Bound::Free => continue,
+                Bound::Lower => -gradient(rows, n, r),
+                Bound::Upper => gradient(rows, n, r),
+            };
+            if into_box > worst {
+                (worst, release) = (into_box, Some(r));
+            }
+        }
+        match release {
+            Some(r) => rows.bound[r] = Bound::Free,
+            None => {
+                rows.converged = true;
+                break;
+            }
+        }
+    }
+}
+
+/// Row `r` of the dual's gradient H f + rhs.
+fn gradient(rows: &LimitRows, n: usize, r: usize) -> f64 {
+    rows.rhs[r] + (0..n).map(|s| rows.a_plus_r[r * n + s] * rows.force[s]).sum::<f64>()
+}
+
+/// The step to the minimiser over the free rows with the held rows at their current forces: step_F = t_F − f_F
+/// with H_FF t_F = −(rhs_F + H_FB f_B), a dense Cholesky solve of the small free block; 0 on held rows.
+fn solve_free(rows: &mut LimitRows, n: usize) {
+    // right-hand side −(rhs_F + H_FB f_B): the solve gives the free rows' target forces, the step is then
+    // target − f (solving for the targets, not the steps, keeps an all-free solve one plain solve)
+    let mut m = 0;
+    for r in 0..n {
+        rows.step[r] = 0.0;
+        if rows.bound[r] == Bound::Free {
+            let held: f64 = (0..n)
+                .filter(|&s| rows.bound[s] != Bound::Free)
+                .map(|s| rows.a_plus_r[r * n + s] * rows.force[s])
+                .sum();
+            rows.step[r] = -(rows.rhs[r] + held);
             rows.idx[m] = r;
             m += 1;
         }
     }
-    let (chol, idx) = (&mut rows.chol, &rows.idx);
+    let (chol, idx, step) = (&mut rows.chol, &rows.idx, &mut rows.step);
     for a in 0..m {
         for b in 0..=a {
             let mut s = rows.a_plus_r[idx[a] * n + idx[b]];
@@ -780,20 +909,23 @@ fn solve_active(rows: &mut LimitRows, n: usize) {
             };
         }
     }
-    // forward then backward substitution, into force[idx[..]]
+    // forward then backward substitution in place
     for a in 0..m {
-        let mut s = -rows.rhs[idx[a]];
+        let mut s = step[idx[a]];
         for c in 0..a {
-            s -= chol[a * m + c] * rows.force[idx[c]];
+            s -= chol[a * m + c] * step[idx[c]];
         }
-        rows.force[idx[a]] = s / chol[a * m + a];
+        step[idx[a]] = s / chol[a * m + a];
     }
     for a in (0..m).rev() {
-        let mut s = rows.force[idx[a]];
+        let mut s = step[idx[a]];
         for c in a + 1..m {
-            s -= chol[c * m + a] * rows.force[idx[c]];
+            s -= chol[c * m + a] * step[idx[c]];
         }
-        rows.force[idx[a]] = s / chol[a * m + a];
+        step[idx[a]] = s / chol[a * m + a];
+    }
+    for &r in &idx[..m] {
+        step[r] -= rows.force[r];
     }
 }
 
@@ -845,6 +977,66 @@ mod tests {
             }
         }
         assert!(rows_seen > 200, "the test should exercise many rows, saw {rows_seen}");
+    }
+
+    #[test]
+    fn friction_and_limit_forces_satisfy_the_optimality_conditions() {
+        // friction loss on every joint (so the rows mix box and sign bounds), limits as above
+        let mut model = tree_model();
+        for (i, j) in model.joints.iter_mut().enumerate() {
+            j.frictionloss = 0.5 + i as f64;
+        }
+        let nv = model.nv;
+        let mut rng = fastrand::Rng::with_seed(7);
+        let (mut interior, mut saturated) = (0, 0);
+        for _ in 0..300 {
+            let mut data = Data::new(&model);
+            for i in 0..nv {
+                data.qpos[i] = (rng.f64() * 2.0 - 1.0) * 1.3;
+                data.qvel[i] = (rng.f64() * 2.0 - 1.0) * 0.05_f64.powf(rng.f64() * 3.0);
+                data.qfrc_applied[i] = (rng.f64() * 2.0 - 1.0) * 10.0_f64.powf(rng.f64() * 2.0 - 1.0);
+            }
+            forward(&model, &mut data);
+            let rows = &data.limits;
+            assert!(rows.converged);
+            for r in 0..rows.n {
+                let f = rows.force[r];
+                let jar: f64 = rows.jac_row(r).iter().zip(&data.qacc).map(|(j, a)| j * a).sum::<f64>() - rows.aref[r];
+                let tol = 1e-9 * f.abs().max(1.0);
+                match rows.kind[r] {
+                    RowKind::DofFriction(_) => {
+                        let fl = rows.upper[r];
+                        assert!(f.abs() <= fl * (1.0 + 1e-15), "|f| {f} above the friction loss {fl}");
+                        if f.abs() < fl * (1.0 - 1e-12) {
+                            interior += 1;
+                            assert!(
+                                (f + jar / rows.r[r]).abs() <= tol,
+                                "interior friction row: f {f}, jar {jar}"
+                            );
+                        } else {
+                            saturated += 1;
+                            // saturated: the unclipped force −D·jar lies beyond the bound
+                            assert!(
+                                -jar / rows.r[r] * f.signum() >= fl - tol,
+                                "saturated row: f {f}, jar {jar}"
+                            );
+                        }
+                    }
+                    _ => {
+                        assert!(f >= 0.0);
+                        if f > 0.0 {
+                            assert!((f + jar / rows.r[r]).abs() <= tol);
+                        } else {
+                            assert!(jar >= -1e-9);
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            interior > 50 && saturated > 50,
+            "both friction regimes exercised: {interior}, {saturated}"
+        );
     }
 
     #[test]

@@ -40,6 +40,9 @@ fn joint(name: &str, kind: JointKind, body: usize, axis: [f64; 3], pos: [f64; 3]
         dof,
         solref_limit: crate::dynamics::SOLREF,
         solimp_limit: crate::dynamics::SOLIMP,
+        frictionloss: 0.0,
+        solref_friction: crate::dynamics::SOLREF,
+        solimp_friction: crate::dynamics::SOLIMP,
         actfrcrange: None,
         actgravcomp: false,
     }

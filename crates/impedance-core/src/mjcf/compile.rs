@@ -530,12 +530,12 @@ fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options) -> Result<
                     contact_pos = Some(a.pos);
                 }
                 "limit" => opt.limit_enabled = enable,
+                "frictionloss" => opt.frictionloss_enabled = enable,
                 "gravity" => gravity_off = !enable,
                 name => {
-                    const DEFAULT_ON: [&str; 19] = [
+                    const DEFAULT_ON: [&str; 18] = [
                         "constraint",
                         "equality",
-                        "frictionloss",
                         "spring",
                         "damper",
                         "clampctrl",
@@ -658,6 +658,18 @@ impl<'a, 'c> Builder<'a, 'c> {
             Some(a) => self.ctx.float(&a),
             None => Ok(default),
         }
+    }
+
+    /// `frictionloss` (default 0): as in MuJoCo, a value ≤ 0 adds no friction-loss row; a negative one warns.
+    pub(super) fn frictionloss(&mut self, e: &Elem<'a, '_>) -> Result<f64, MjcfError> {
+        let f = self.f64_or(e, "frictionloss", 0.0)?;
+        if f < 0.0
+            && let Some(a) = e.get("frictionloss")
+        {
+            self.ctx
+                .warn(a.pos, format!("negative frictionloss {f} has no effect (as in MuJoCo)"));
+        }
+        Ok(f.max(0.0))
     }
 
     fn nonneg(&self, e: &Elem<'a, '_>, name: &str, default: f64) -> Result<f64, MjcfError> {
@@ -1320,6 +1332,9 @@ impl<'a, 'c> Builder<'a, 'c> {
             dof,
             solref_limit: self.solref_attr(&e, "solreflimit", crate::dynamics::SOLREF)?,
             solimp_limit: self.solimp_attr(&e, "solimplimit", crate::dynamics::SOLIMP)?,
+            frictionloss: self.frictionloss(&e)?,
+            solref_friction: self.solref_attr(&e, "solreffriction", crate::dynamics::SOLREF)?,
+            solimp_friction: self.solimp_attr(&e, "solimpfriction", crate::dynamics::SOLIMP)?,
             actfrcrange,
             actgravcomp,
         };
@@ -1373,6 +1388,9 @@ impl<'a, 'c> Builder<'a, 'c> {
             dof,
             solref_limit: crate::dynamics::SOLREF,
             solimp_limit: crate::dynamics::SOLIMP,
+            frictionloss: 0.0,
+            solref_friction: crate::dynamics::SOLREF,
+            solimp_friction: crate::dynamics::SOLIMP,
             actfrcrange: None,
             actgravcomp: false,
         });

@@ -23,14 +23,15 @@
 //!   exactmeshinertia, convexhull, maxhullvert are refused as MuJoCo 4.0.1 refuses them. (Menagerie's compilers
 //!   use angle, autolimits, meshdir, texturedir, discardvisual, fusestatic only.)
 //! - `<option>`: timestep, gravity, integrator (Euler, RK4, implicitfast; implicit loads as implicitfast with a
-//!   warning), viscosity (MuJoCo's inertia-box fluid drag, `dynamics::fluid`), flags contact/limit/gravity; any
+//!   warning), viscosity (MuJoCo's inertia-box fluid drag, `dynamics::fluid`), flags contact/limit/gravity/frictionloss; any
 //!   other option attribute (`density` among them) or non-default flag warns.
 //! - Bodies, inertials (diaginertia / fullinertia), primitive and mesh geoms, sites, meshes, materials, default
 //!   classes with class/childclass; body `gravcomp`, joint `actuatorfrcrange`/`actuatorfrclimited`/
 //!   `actuatorgravcomp`.
 //! - Joints: hinge, slide, ball (quaternion qpos, limit on the rotation angle, range = "0 max") and free
 //!   (`type="free"` or `<freejoint>`, only in a child of the world, its body's only joint); at most 6 DoFs per
-//!   body. Tendons and joint equalities couple hinge and slide joints only.
+//!   body; `frictionloss` with solreffriction/solimpfriction (a friction-loss constraint row per DoF). Tendons
+//!   and joint equalities couple hinge and slide joints only.
 //! - Meshes (`meshfile.rs`, `meshinertia.rs`): STL (binary; ASCII too, which MuJoCo does not read) and OBJ files
 //!   are read from the mesh directory (size-capped, vertex and face counts limited, malformed files refused
 //!   naming the file and line) for MuJoCo 4.0.1's mesh compilation: `scale`, `refpos`, `refquat`, `inertia`
@@ -44,7 +45,8 @@
 //!   algorithm but, for some meshes, MuJoCo 4.0.1 picks another equivalent frame (see `meshinertia::eig3`).
 //! - Tendons: fixed (`<fixed>`, joint coefficients) and spatial (`<spatial>` through `<site>`s, straight between
 //!   them), with `range`/`limited`, `stiffness`, `damping`, `springlength` (one value or a dead band; the default
-//!   is the length at qpos_spring), solreflimit/solimplimit, defaults. Equality constraints:
+//!   is the length at qpos_spring), solreflimit/solimplimit, `frictionloss` with solreffriction/solimpfriction,
+//!   defaults. Equality constraints:
 //!   `connect` and `weld` (body or site forms, anchor, relpose, torquescale), `joint` and `tendon` (polycoef),
 //!   `active`, solref/solimp, defaults.
 //! - Actuators: `motor`, `position` (kp, kv, dampratio resolved at load from the reflected inertia at qpos0,
@@ -67,7 +69,7 @@
 //!   moving bodies whose welded subtree has no mass or rotational inertia; limited ctrl/force ranges with
 //!   lower >= upper, negative position kv/dampratio/timeconst, kv with dampratio, inheritrange without a range.
 //!   A negative kp or velocity kv loads with a warning (MuJoCo accepts them).
-//! - Attributes that affect dynamics but are not modelled (`frictionloss`, actuator `delay`,
+//! - Attributes that affect dynamics but are not modelled (joint and tendon `margin`, actuator `delay`,
 //!   option `density`/`viscosity`, non-default flags...) are ignored with a warning; unknown elements and
 //!   attributes warn too.
 //! - Deliberately ignored without a warning: `size`, `visual`, `statistic`, `contact` (contacts are not simulated;

@@ -846,17 +846,36 @@ fn tendon_and_equality_defaults_and_spring_lengths() {
 }
 
 #[test]
-fn tendon_friction_loss_warns() {
+fn friction_loss_loads_with_defaults_and_negative_values_warn() {
     let l = load_str(
-        r#"<mujoco><worldbody><body><joint name="a"/><geom size=".1"/></body></worldbody>
-        <tendon><fixed name="t" frictionloss="0.3"><joint joint="a" coef="1"/></fixed></tendon></mujoco>"#,
+        r#"<mujoco><default><joint frictionloss="0.2" solreffriction="0.05 2"/></default>
+        <worldbody><body><joint name="a"/><geom size=".1"/>
+        <body><joint name="b" frictionloss="-1"/><geom size=".1"/></body></body></worldbody>
+        <tendon><fixed name="t" frictionloss="0.3" solimpfriction="0.8 0.9 0.01 0.5 2"><joint joint="a" coef="1"/>
+        </fixed></tendon></mujoco>"#,
         "test.xml",
         Path::new("."),
         &LoadOptions::default(),
     )
     .expect("loads");
+    let m = &l.model;
+    assert_eq!(
+        (m.joints[0].frictionloss, m.joints[0].solref_friction),
+        (0.2, [0.05, 2.0])
+    );
+    assert_eq!(m.joints[1].frictionloss, 0.0);
+    assert_eq!(m.tendons[0].frictionloss, 0.3);
+    assert_eq!(m.tendons[0].solimp_friction, [0.8, 0.9, 0.01, 0.5, 2.0]);
+    assert_eq!(m.tendons[0].solref_friction, crate::dynamics::SOLREF);
     assert!(
-        l.warnings.iter().any(|w| w.message.contains("tendon friction loss")),
+        l.warnings
+            .iter()
+            .any(|w| w.message.contains("negative frictionloss -1")),
+        "{:?}",
+        l.warnings
+    );
+    assert!(
+        !l.warnings.iter().any(|w| w.message.contains("not supported")),
         "{:?}",
         l.warnings
     );

@@ -181,16 +181,11 @@ impl<'a, 'c> Builder<'a, 'c> {
             (true, Some((a, _))) => return Err(self.ctx.bad(&a, "a limited tendon needs range lower < upper")),
             (true, None) => return Err(self.ctx.invalid_node(n, "tendon is limited but has no 'range'")),
         };
-        for (attr, what) in [
-            ("frictionloss", "tendon friction loss"),
-            ("margin", "tendon limit margins"),
-        ] {
-            if let Some(a) = e.get(attr)
-                && self.ctx.float(&a)? != 0.0
-            {
-                self.ctx
-                    .warn(a.pos, format!("{what} are not supported by this engine, ignored"));
-            }
+        if let Some(a) = e.get("margin")
+            && self.ctx.float(&a)? != 0.0
+        {
+            self.ctx
+                .warn(a.pos, "tendon limit margins are not supported by this engine, ignored");
         }
         if let Some(a) = e.get("armature")
             && self.ctx.float(&a)? != 0.0
@@ -228,6 +223,9 @@ impl<'a, 'c> Builder<'a, 'c> {
             range,
             solref_limit: self.solref_attr(&e, "solreflimit", SOLREF)?,
             solimp_limit: self.solimp_attr(&e, "solimplimit", SOLIMP)?,
+            frictionloss: self.frictionloss(&e)?,
+            solref_friction: self.solref_attr(&e, "solreffriction", SOLREF)?,
+            solimp_friction: self.solimp_attr(&e, "solimpfriction", SOLIMP)?,
             stiffness: self.nonneg(&e, "stiffness", 0.0)?,
             damping: self.nonneg(&e, "damping", 0.0)?,
             springlength,
