@@ -37,7 +37,7 @@ fn term_cost(c: &mut Criterion) {
     let mut sim = Simulation::preset("fig6").expect("preset");
     sim.control();
     let arm = &mut sim.arms[0];
-    arm.controller.enabled = [false; 4];
+    arm.controller.enabled = impedance_lab::control::PerTerm::default();
     let (model, data) = (&sim.engine.model, &sim.engine.data);
     let targets = Targets::new(&arm.q0, &arm.qd0, &arm.p0, arm.r_d);
     let controller = &mut arm.controller;

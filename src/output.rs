@@ -1,9 +1,11 @@
 //! Headless output of a run into a directory: `trajectory.csv`, `summary.json` and PNG plots mirroring the
 //! report's panels — q vs q0 per arm, p vs p0 in the YZ plane and over time, orientation error, det(Λ⁻¹).
 
-use crate::control::{ARM_JOINTS, TermKind};
+use crate::control::TermKind;
 use crate::plot::{Panel, PlotError, Series, line_plot};
-use crate::simulation::{Recorder, RowSink, RunLimits, Simulation, SimulationError, Summary};
+use crate::simulation::{
+    ArmId, Axis, Column, MissingColumn, Recorder, RowSink, RunLimits, Simulation, SimulationError, Summary,
+};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, thiserror::Error)]
@@ -26,6 +28,8 @@ pub enum OutputError {
         #[source]
         source: serde_json::Error,
     },
+    #[error("plotting: {0}")]
+    Column(#[from] MissingColumn),
 }
 
 const PLOT_SIZE: (u32, u32) = (960, 540);
@@ -293,8 +297,8 @@ fn write_summary_and_plots(
 
 /// The PNG panels of a run, each written whole into `out`.
 pub fn write_plots(out: &mut OutputDir, sim: &Simulation, rec: &Recorder) -> Result<(), OutputError> {
-    let col = |name: &str| rec.column(name).unwrap_or_default();
-    let t = col("t");
+    let col = |column: Column| rec.values(column);
+    let t = col(Column::Time)?;
     let mut plot = |file: String, what: &str, axes: (&str, &str), series: &[Series], equal_axes: bool| {
         // plotters writes the file itself: into the temporary name, renamed when complete
         let path = crate::files::partial_path(&out.path().join(&file));
@@ -309,19 +313,19 @@ pub fn write_plots(out: &mut OutputDir, sim: &Simulation, rec: &Recorder) -> Res
         out.rename_into_place(&path, &file)?;
         Ok::<(), OutputError>(())
     };
-    for arm in &sim.arms {
-        let name = arm.name();
+    for (i, arm) in sim.arms.iter().enumerate() {
+        let (name, arm_id) = (arm.name(), ArmId(i));
+        let model = &sim.engine.model;
         // q vs q0, one colour per joint
-        let q: Vec<(String, Vec<f64>, Option<Vec<f64>>)> = ARM_JOINTS
-            .iter()
-            .map(|j| {
-                (
-                    format!("{name}_{j}"),
-                    col(&format!("q.{name}_{j}")),
-                    rec.column(&format!("q0.{name}_{j}")),
-                )
-            })
-            .collect();
+        let mut q: Vec<(String, Vec<f64>, Option<Vec<f64>>)> = Vec::new();
+        for (k, &joint) in arm.controller.arm.joints.iter().enumerate() {
+            let q0 = if arm.has(TermKind::Joint) {
+                Some(col(Column::Q0 { arm: arm_id, k })?)
+            } else {
+                None
+            };
+            q.push((model.joints[joint].name.clone(), col(Column::Qpos { joint })?, q0));
+        }
         let mut series = Vec::new();
         for (k, (joint, y, y0)) in q.iter().enumerate() {
             series.push(Series::solid(joint.clone(), &t, y, k));
@@ -344,8 +348,18 @@ pub fn write_plots(out: &mut OutputDir, sim: &Simulation, rec: &Recorder) -> Res
 
         // the end-effector point: in the YZ plane (where the report's paths lie) and over time
         let site = &sim.engine.model.sites[arm.controller.arm.site].name;
-        let p: Vec<Vec<f64>> = ["x", "y", "z"].iter().map(|c| col(&format!("p.{site}.{c}"))).collect();
-        let p0: Vec<Vec<f64>> = ["x", "y", "z"].iter().map(|c| col(&format!("p0.{site}.{c}"))).collect();
+        let p = Axis::ALL
+            .map(|axis| col(Column::P { arm: arm_id, axis }))
+            .into_iter()
+            .collect::<Result<Vec<_>, _>>()?;
+        let p0 = if arm.has_point_target() {
+            Axis::ALL
+                .map(|axis| col(Column::P0 { arm: arm_id, axis }))
+                .into_iter()
+                .collect::<Result<Vec<_>, _>>()?
+        } else {
+            Vec::new()
+        };
         let mut yz = vec![Series::solid("p", &p[1], &p[2], 0)];
         if arm.has_point_target() {
             yz.push(Series {
@@ -382,7 +396,7 @@ pub fn write_plots(out: &mut OutputDir, sim: &Simulation, rec: &Recorder) -> Res
             )?;
         }
         if arm.has(TermKind::Orientation) {
-            let e = col(&format!("ori_err.{site}"));
+            let e = col(Column::OriErr { arm: arm_id })?;
             let s = [Series::solid("||Rc^T Rd - I|| (Frobenius)", &t, &e, 2)];
             plot(
                 format!("orientation_{name}.png"),
@@ -394,18 +408,12 @@ pub fn write_plots(out: &mut OutputDir, sim: &Simulation, rec: &Recorder) -> Res
         }
     }
     // det(Λ⁻¹) of every site, on a log scale
-    let logs: Vec<(String, Vec<f64>)> = sim
-        .arms
-        .iter()
-        .map(|arm| {
-            let site = sim.engine.model.sites[arm.controller.arm.site].name.clone();
-            let d = col(&format!("det_lambda_inv.{site}"))
-                .iter()
-                .map(|v| v.log10())
-                .collect();
-            (site, d)
-        })
-        .collect();
+    let mut logs: Vec<(String, Vec<f64>)> = Vec::new();
+    for (i, arm) in sim.arms.iter().enumerate() {
+        let site = sim.engine.model.sites[arm.controller.arm.site].name.clone();
+        let d = col(Column::DetLambdaInv { arm: ArmId(i) })?;
+        logs.push((site, d.iter().map(|v| v.log10()).collect()));
+    }
     let series: Vec<Series> = logs
         .iter()
         .enumerate()

@@ -5,7 +5,7 @@
 
 use impedance_lab::Model;
 use impedance_lab::control::{
-    Arm, ArmController, ControlError, OscInverse, Targets, TermKind, axis_angle, check_spd, check_spd3,
+    Arm, ArmController, ControlError, OscInverse, PerTerm, Targets, TermKind, axis_angle, check_spd, check_spd3,
     orientation_error,
 };
 use impedance_lab::dynamics::{self, Data, Engine};
@@ -73,7 +73,7 @@ fn targets<'a>(q0: &'a [f64], qd0: &'a [f64]) -> Targets<'a> {
 }
 
 fn only(ctl: &mut ArmController, term: TermKind) {
-    ctl.enabled = [false; 4];
+    ctl.enabled = PerTerm::default();
     ctl.set_enabled(term, true);
 }
 
@@ -88,10 +88,10 @@ fn dense_jacobians(engine: &Engine, site: usize) -> (DMatrix<f64>, DMatrix<f64>)
 #[test]
 fn spring_terms_are_minus_the_gradient_of_their_potentials() {
     let model = model();
-    let arm = Arm::new(&model, "right", "right_ee").expect("right arm");
+    let arm = Arm::from_site(&model, "right", "right_ee").expect("right arm");
     let engine = engine_at(model.clone(), &arm, &FIG3_RIGHT, None);
     let (model, data) = (&engine.model, &engine.data);
-    let mut ctl = ArmController::new(arm.clone(), model.nv);
+    let mut ctl = ArmController::new(arm.clone(), &model);
     let n = 7;
     let q0: Vec<f64> = FIG3_RIGHT
         .iter()
@@ -163,7 +163,7 @@ fn spring_terms_are_minus_the_gradient_of_their_potentials() {
 #[test]
 fn damper_terms_are_minus_b_times_the_velocity_error_through_j() {
     let model = model();
-    let arm = Arm::new(&model, "right", "right_ee").expect("right arm");
+    let arm = Arm::from_site(&model, "right", "right_ee").expect("right arm");
     let nv = model.nv;
     let mut rng = fastrand::Rng::with_seed(9);
     let qvel: Vec<f64> = (0..nv).map(|_| rng.f64() * 2.0 - 1.0).collect();
@@ -172,7 +172,7 @@ fn damper_terms_are_minus_b_times_the_velocity_error_through_j() {
     let (jp, jr) = dense_jacobians(&engine, arm.site);
     let qd = DVector::from_column_slice(&qvel);
     let n = 7;
-    let mut ctl = ArmController::new(arm.clone(), nv);
+    let mut ctl = ArmController::new(arm.clone(), &model);
     let qd0: Vec<f64> = (0..n).map(|i| 0.2 * (i as f64).sin()).collect();
     let mut t = targets(&FIG3_RIGHT, &qd0);
     t.p0 = data.site_xpos[arm.site];
@@ -185,7 +185,12 @@ fn damper_terms_are_minus_b_times_the_velocity_error_through_j() {
     ctl.gains.position.damping = bp;
     ctl.gains.orientation.damping = b_theta;
     // K = 0 (and p, R on target): only the dampers act
-    ctl.enabled = [true, true, true, false];
+    ctl.enabled = PerTerm {
+        joint: true,
+        position: true,
+        orientation: true,
+        ..PerTerm::default()
+    };
     ctl.compute(model, data, &t);
     let qd_arm = DVector::from_fn(n, |k, _| qvel[arm.dofs[k]]);
     let joint = -(&bq * (qd_arm - DVector::from_column_slice(&qd0)));
@@ -235,14 +240,14 @@ fn site_acceleration(engine: &mut Engine, ctl: &ArmController) -> Vector3<f64> {
 fn osc_gives_the_site_the_commanded_acceleration() {
     let mut model = model();
     model.opt.limit_enabled = false;
-    let arm = Arm::new(&model, "right", "right_ee").expect("right arm");
+    let arm = Arm::from_site(&model, "right", "right_ee").expect("right arm");
     let nv = model.nv;
     let mut rng = fastrand::Rng::with_seed(21);
     let moving: Vec<f64> = (0..nv).map(|_| rng.f64() * 2.0 - 1.0).collect();
     let zero7 = [0.0; 7];
     for qvel in [None, Some(&moving[..])] {
         let mut engine = engine_at(model.clone(), &arm, &FIG3_RIGHT, qvel);
-        let mut ctl = ArmController::new(arm.clone(), nv);
+        let mut ctl = ArmController::new(arm.clone(), &model);
         only(&mut ctl, TermKind::OperationalSpace);
         let mut t = targets(&FIG3_RIGHT, &zero7);
         t.a0 = Vector3::new(0.7, -1.3, 2.1);
@@ -274,12 +279,12 @@ fn osc_gives_the_site_the_commanded_acceleration() {
 #[test]
 fn det_lambda_inv_is_positive_and_collapses_as_the_arm_straightens() {
     let model = model();
-    let arm = Arm::new(&model, "right", "right_ee").expect("right arm");
+    let arm = Arm::from_site(&model, "right", "right_ee").expect("right arm");
     let zero7 = [0.0; 7];
     let t = targets(&FIG3_RIGHT, &zero7);
     let det_at = |posture: &[f64; 7]| {
         let engine = engine_at(model.clone(), &arm, posture, None);
-        let mut ctl = ArmController::new(arm.clone(), engine.model.nv);
+        let mut ctl = ArmController::new(arm.clone(), &engine.model);
         ctl.compute(&engine.model, &engine.data, &t);
         ctl.diagnostics.det_lambda_inv
     };
@@ -307,7 +312,7 @@ fn det_lambda_inv_is_positive_and_collapses_as_the_arm_straightens() {
     );
     // Λ from the damped inverse stays finite where the exact one is huge
     let engine = engine_at(model.clone(), &arm, &[0.0; 7], None);
-    let mut ctl = ArmController::new(arm.clone(), engine.model.nv);
+    let mut ctl = ArmController::new(arm.clone(), &engine.model);
     only(&mut ctl, TermKind::OperationalSpace);
     ctl.gains.osc.inverse = OscInverse::Damped { lambda: 0.1 };
     ctl.compute(&engine.model, &engine.data, &t);
@@ -317,7 +322,7 @@ fn det_lambda_inv_is_positive_and_collapses_as_the_arm_straightens() {
 #[test]
 fn arm_new_names_what_is_missing() {
     let model = model();
-    let left = Arm::new(&model, "left", "left_ee").expect("left arm");
+    let left = Arm::from_site(&model, "left", "left_ee").expect("left arm");
     assert_eq!(left.dofs.len(), 7);
     assert_eq!(
         model
@@ -328,18 +333,18 @@ fn arm_new_names_what_is_missing() {
         Some("left_s0")
     );
     assert_eq!(model.actuators[left.actuators[6]].name, "motor_left_w2");
-    match Arm::new(&model, "middle", "right_ee") {
+    match Arm::from_joints(&model, "middle", &["middle_s0".to_string()], "right_ee") {
         Err(e @ ControlError::MissingJoint { .. }) => assert!(e.to_string().contains("middle_s0"), "{e}"),
         other => panic!("expected a missing joint, got {other:?}"),
     }
-    match Arm::new(&model, "right", "right_hand") {
+    match Arm::from_site(&model, "right", "right_hand") {
         Err(e @ ControlError::MissingSite { .. }) => assert!(e.to_string().contains("right_hand"), "{e}"),
         other => panic!("expected a missing site, got {other:?}"),
     }
     let mut no_motor = model.clone();
     let w1 = model.joint_id("right_w1").expect("joint");
     no_motor.actuators.retain(|a| a.joint() != Some(w1));
-    match Arm::new(&no_motor, "right", "right_ee") {
+    match Arm::from_site(&no_motor, "right", "right_ee") {
         Err(e @ ControlError::MissingMotor { .. }) => assert!(e.to_string().contains("right_w1"), "{e}"),
         other => panic!("expected a missing motor, got {other:?}"),
     }
@@ -376,8 +381,8 @@ fn gain_checks_name_the_field_and_the_value() {
 
     // through the controller: only enabled terms are checked, and errors carry the arm's name
     let model = model();
-    let arm = Arm::new(&model, "right", "right_ee").expect("right arm");
-    let mut ctl = ArmController::new(arm, model.nv);
+    let arm = Arm::from_site(&model, "right", "right_ee").expect("right arm");
+    let mut ctl = ArmController::new(arm, &model);
     ctl.validate().expect("nothing enabled, nothing to check");
     ctl.set_enabled(TermKind::Orientation, true);
     ctl.gains.orientation.stiffness = 5.0;
@@ -441,10 +446,10 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn compute_and_apply_do_not_allocate() {
     let model = model();
-    let arm = Arm::new(&model, "right", "right_ee").expect("right arm");
+    let arm = Arm::from_site(&model, "right", "right_ee").expect("right arm");
     let mut engine = engine_at(model, &arm, &FIG3_RIGHT, None);
-    let mut ctl = ArmController::new(arm, engine.model.nv);
-    ctl.enabled = [true; 4];
+    let mut ctl = ArmController::new(arm, &engine.model);
+    ctl.enabled = PerTerm::from_fn(|t| t != TermKind::Gravity);
     ctl.gains.joint.stiffness = DMatrix::identity(7, 7) * 5.0;
     ctl.gains.joint.damping = DMatrix::identity(7, 7) * 7.0;
     ctl.gains.position.stiffness = Matrix3::identity() * 60.0;

@@ -27,6 +27,7 @@ fn presets_carry_the_reports_gains() {
         | TermSpec::Position { stiffness, damping, .. }
         | TermSpec::Osc { stiffness, damping, .. } => (stiffness.clone(), damping.clone()),
         TermSpec::Orientation { stiffness, damping, .. } => (Gain::Scalar(*stiffness), Gain::Scalar(*damping)),
+        TermSpec::Gravity { .. } => panic!("the report's presets have no gravity term"),
     };
     let fig3 = Scenario::preset("fig3").expect("fig3");
     assert_eq!(gain(&fig3, "right", 0), (Gain::Scalar(500.0), Gain::Scalar(10.0)));

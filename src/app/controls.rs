@@ -9,7 +9,7 @@
 //! - orientation term: 1 / (J_ω M⁻¹ J_ωᵀ)ᵢᵢ, the apparent rotational inertia, for k_θ, b_θ about each axis;
 //! - operational space: 1 (the closed loop is a unit mass, ë = −K e − B ė).
 
-use crate::control::{TermKind, osc::lambda_inv};
+use crate::control::{PerTerm, TermKind, osc::lambda_inv};
 use crate::dynamics::jacobian_site;
 use crate::simulation::{ArmRun, Simulation};
 use crate::trajectory::{JointTrajectory, PointTrajectory};
@@ -140,12 +140,11 @@ fn matrix_editor(
 }
 
 const XYZ: [&str; 3] = ["x", "y", "z"];
-const JOINTS: [&str; 7] = ["s0", "s1", "e0", "e1", "w0", "w1", "w2"];
 
 /// Per-arm editor state kept by the app: which terms show per-axis sliders.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ArmUi {
-    pub per_axis: [bool; 4],
+    pub per_axis: PerTerm<bool>,
 }
 
 /// The editors of one arm; `message` receives the reason an edit was refused.
@@ -158,6 +157,14 @@ pub fn arm_controls(
 ) {
     let masses = EffectiveMass::of(sim, &sim.arms[arm_index]);
     let time_s = sim.time();
+    let joint_names: Vec<String> = sim.arms[arm_index]
+        .controller
+        .arm
+        .joints
+        .iter()
+        .map(|&j| sim.engine.model.joints[j].name.clone())
+        .collect();
+    let joint_labels: Vec<&str> = joint_names.iter().map(String::as_str).collect();
     let arm = &mut sim.arms[arm_index];
     let name = arm.name().to_string();
     for term in arm.terms.clone() {
@@ -172,7 +179,7 @@ pub fn arm_controls(
             }
         }
         ui.indent(format!("{name}.{t}"), |ui| {
-            let per_axis = &mut state.per_axis[term as usize];
+            let per_axis = &mut state.per_axis[term];
             let before = arm.controller.gains.clone();
             let g = &mut arm.controller.gains;
             let mut changed = false;
@@ -186,7 +193,7 @@ pub fn arm_controls(
                         &mut g.joint.stiffness,
                         *per_axis,
                         JOINT_STIFFNESS_RANGE,
-                        &JOINTS,
+                        &joint_labels,
                     );
                     changed |= matrix_editor(
                         ui,
@@ -195,7 +202,7 @@ pub fn arm_controls(
                         &mut g.joint.damping,
                         *per_axis,
                         JOINT_DAMPING_RANGE,
-                        &JOINTS,
+                        &joint_labels,
                     );
                     ui.label(damping_ratio_text(
                         &diagonal(&g.joint.stiffness),
@@ -267,6 +274,9 @@ pub fn arm_controls(
                     let (k, b) = ([o.stiffness; 3], [o.damping; 3]);
                     ui.label(damping_ratio_text(&k, &b, masses.rotation_kg_m2.as_slice()))
                         .on_hover_text("m_eff: 1/(J_ω M^-1 J_ω^T)_ii, the apparent rotational inertia about each axis");
+                }
+                TermKind::Gravity => {
+                    ui.label("τ = g(q) on the arm's joints (no gains)");
                 }
             }
             if changed && let Err(e) = arm.controller.validate() {

@@ -45,6 +45,11 @@ impl History {
         self.recorder.columns.iter().position(|c| c == name)
     }
 
+    /// Where a typed column is ([`crate::simulation::Recorder::index_of`]).
+    pub fn index_of(&self, column: crate::simulation::Column) -> Result<usize, crate::simulation::MissingColumn> {
+        self.recorder.index_of(column)
+    }
+
     pub fn len(&self) -> usize {
         self.len
     }

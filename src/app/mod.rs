@@ -22,6 +22,7 @@ pub mod share;
 pub mod viewport;
 
 use crate::Model;
+use crate::control::TermKind;
 use crate::meshes::TriangleMesh;
 use crate::render::{CameraPreset, OrbitCamera, OverlayState};
 use crate::scenario::PRESETS;
@@ -194,10 +195,11 @@ impl ImpedanceLabApp {
                 let g = &arm.controller.gains;
                 let d3 = |m: &nalgebra::Matrix3<f64>| nalgebra::DMatrix::from_fn(3, 3, |i, j| m[(i, j)]);
                 let mut ui = controls::ArmUi::default();
-                ui.per_axis[0] = !controls::is_scalar(&g.joint.stiffness) || !controls::is_scalar(&g.joint.damping);
-                ui.per_axis[1] =
+                ui.per_axis[TermKind::Joint] =
+                    !controls::is_scalar(&g.joint.stiffness) || !controls::is_scalar(&g.joint.damping);
+                ui.per_axis[TermKind::Position] =
                     !controls::is_scalar(&d3(&g.position.stiffness)) || !controls::is_scalar(&d3(&g.position.damping));
-                ui.per_axis[3] =
+                ui.per_axis[TermKind::OperationalSpace] =
                     !controls::is_scalar(&d3(&g.osc.stiffness)) || !controls::is_scalar(&d3(&g.osc.damping));
                 ui
             })

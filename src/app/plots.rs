@@ -2,8 +2,9 @@
 //! run's last rows) are left out of the lines.
 
 use super::history::History;
-use crate::control::{ARM_JOINTS, TermKind};
+use crate::control::TermKind;
 use crate::simulation::Simulation;
+use crate::simulation::{ArmId, Axis, Column};
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -42,15 +43,27 @@ impl PlotTab {
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlotState {
     pub tab: PlotTab,
-    /// Which of the selected arm's joints the joint and torque tabs show.
-    pub joints: [bool; 7],
+    /// Which of the selected arm's joints the joint and torque tabs show (by the arm's joint index; joints past
+    /// the end are shown when `default_shown` says so).
+    pub joints: Vec<bool>,
+}
+
+impl PlotState {
+    /// The first two joints are shown at first.
+    fn shown(&mut self, k: usize) -> &mut bool {
+        if self.joints.len() <= k {
+            let start = self.joints.len();
+            self.joints.extend((start..=k).map(|i| i < 2));
+        }
+        &mut self.joints[k]
+    }
 }
 
 impl Default for PlotState {
     fn default() -> Self {
         PlotState {
             tab: PlotTab::Joints,
-            joints: [true, true, false, false, false, false, false],
+            joints: vec![true, true],
         }
     }
 }
@@ -90,29 +103,36 @@ pub fn plots(
         }
     });
     let Some(run) = sim.arms.get(arm) else { return };
-    let name = run.name().to_string();
-    let site = sim.engine.model.sites[run.controller.arm.site].name.clone();
+    let model = &sim.engine.model;
+    let joint_names: Vec<&str> = run
+        .controller
+        .arm
+        .joints
+        .iter()
+        .map(|&j| model.joints[j].name.as_str())
+        .collect();
     if matches!(state.tab, PlotTab::Joints | PlotTab::Torques) {
-        ui.horizontal(|ui| {
-            for (k, j) in ARM_JOINTS.iter().enumerate() {
-                ui.checkbox(&mut state.joints[k], format!("{name}_{j}"));
+        ui.horizontal_wrapped(|ui| {
+            for (k, j) in joint_names.iter().enumerate() {
+                ui.checkbox(state.shown(k), *j);
             }
         });
     }
-    let joints: Vec<String> = ARM_JOINTS
+    let joints: Vec<(usize, &str)> = joint_names
         .iter()
         .enumerate()
-        .filter(|(k, _)| state.joints[*k])
-        .map(|(_, j)| format!("{name}_{j}"))
+        .filter(|(k, _)| *state.shown(*k))
+        .map(|(k, j)| (k, *j))
         .collect();
+    let arm_id = ArmId(arm);
     if state.tab == PlotTab::Torques && (run.terms.is_empty() || !TermKind::ALL.iter().any(|t| run.has(*t))) {
         ui.label("this arm has no terms");
     }
-    let main = tab_lines(state.tab, history, run, &name, &site, &joints);
+    let main = tab_lines(state.tab, history, run, arm_id, &joints);
     if main.is_empty() {
         ui.label("nothing to plot for this arm");
     }
-    let ghost_lines = ghost.map(|g| tab_lines(state.tab, g, run, &name, &site, &joints));
+    let ghost_lines = ghost.map(|g| tab_lines(state.tab, g, run, arm_id, &joints));
     let mut lines: Vec<Line<'static>> = Vec::new();
     for (i, (label, points)) in main.into_iter().enumerate() {
         lines.push(Line::new(label, points).color(PALETTE[i % PALETTE.len()]));
@@ -135,40 +155,42 @@ pub fn plots(
         });
 }
 
-/// The curves of one tab from a recorded window: (legend label, points).
+/// The curves of one tab from a recorded window: (legend label, points). A curve whose column the recording
+/// does not have (an arm without a joint term has no q0) is left out.
 fn tab_lines(
     tab: PlotTab,
     history: &History,
     run: &crate::simulation::ArmRun,
-    name: &str,
-    site: &str,
-    joints: &[String],
+    arm: ArmId,
+    joints: &[(usize, &str)],
 ) -> Vec<(String, PlotPoints<'static>)> {
     let mut lines = Vec::new();
-    let column_line = |column: &str, label: String| {
-        let c = history.column_index(column)?;
+    let column_line = |column: Column, label: String| {
+        let c = history.index_of(column).ok()?;
         Some((label, finite_points(history.series(c))))
     };
     match tab {
         PlotTab::Joints => {
-            for j in joints {
-                lines.extend(column_line(&format!("q.{j}"), format!("q {j}")));
-                lines.extend(column_line(&format!("q0.{j}"), format!("q0 {j}")));
+            for &(k, j) in joints {
+                let joint = run.controller.arm.joints[k];
+                lines.extend(column_line(Column::Qpos { joint }, format!("q {j}")));
+                lines.extend(column_line(Column::Q0 { arm, k }, format!("q0 {j}")));
             }
         }
         PlotTab::Position => {
-            for axis in ["x", "y", "z"] {
-                lines.extend(column_line(&format!("p.{site}.{axis}"), format!("p {axis}")));
-                lines.extend(column_line(&format!("p0.{site}.{axis}"), format!("p0 {axis}")));
+            for axis in Axis::ALL {
+                let a = axis.name();
+                lines.extend(column_line(Column::P { arm, axis }, format!("p {a}")));
+                lines.extend(column_line(Column::P0 { arm, axis }, format!("p0 {a}")));
             }
         }
         PlotTab::TaskError => {
-            let cols: Option<Vec<(usize, usize)>> = ["x", "y", "z"]
+            let cols: Option<Vec<(usize, usize)>> = Axis::ALL
                 .iter()
-                .map(|a| {
+                .map(|&axis| {
                     Some((
-                        history.column_index(&format!("p.{site}.{a}"))?,
-                        history.column_index(&format!("p0.{site}.{a}"))?,
+                        history.index_of(Column::P { arm, axis }).ok()?,
+                        history.index_of(Column::P0 { arm, axis }).ok()?,
                     ))
                 })
                 .collect();
@@ -181,16 +203,16 @@ fn tab_lines(
             }
         }
         PlotTab::Orientation => {
-            lines.extend(column_line(&format!("ori_err.{site}"), "|R_c^T R_d - I|".into()));
+            lines.extend(column_line(Column::OriErr { arm }, "|R_c^T R_d - I|".into()));
         }
         PlotTab::DetLambdaInv => {
-            lines.extend(column_line(&format!("det_lambda_inv.{site}"), "det(J M^-1 J^T)".into()));
+            lines.extend(column_line(Column::DetLambdaInv { arm }, "det(J M^-1 J^T)".into()));
         }
         PlotTab::Torques => {
             for &term in &run.terms {
-                for j in joints {
+                for &(k, j) in joints {
                     let t = term.name();
-                    lines.extend(column_line(&format!("tau_term.{name}.{t}.{j}"), format!("{t} {j}")));
+                    lines.extend(column_line(Column::TermTorque { arm, term, k }, format!("{t} {j}")));
                 }
             }
         }

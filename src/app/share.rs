@@ -52,7 +52,7 @@ pub enum Setting {
 }
 
 fn term_by_name(name: &str) -> Option<TermKind> {
-    TermKind::ALL.into_iter().find(|t| t.name() == name)
+    TermKind::from_name(name)
 }
 
 /// Splits a fragment (with or without the leading `#`) into settings and the problems of the pairs that could
@@ -78,7 +78,7 @@ pub fn parse_fragment(fragment: &str) -> (Vec<Setting>, Vec<String>) {
         };
         let Some(term) = term_by_name(term) else {
             problems.push(format!(
-                "`{key}`: unknown term `{term}` (joint, position, orientation, osc)"
+                "`{key}`: unknown term `{term}` (joint, position, orientation, osc, gravity)"
             ));
             continue;
         };
@@ -115,21 +115,26 @@ pub fn parse_fragment(fragment: &str) -> (Vec<Setting>, Vec<String>) {
 }
 
 /// The slider range of a gain (the same ranges the side panel allows).
-pub fn gain_range(term: TermKind, kind: GainKind) -> RangeInclusive<f64> {
-    match (term, kind) {
+/// The slider range of a gain (the same ranges the side panel allows); `None` for the gravity term, which has
+/// no gains.
+pub fn gain_range(term: TermKind, kind: GainKind) -> Option<RangeInclusive<f64>> {
+    Some(match (term, kind) {
         (TermKind::Joint, GainKind::Stiffness) => JOINT_STIFFNESS_RANGE,
         (TermKind::Joint, GainKind::Damping) => JOINT_DAMPING_RANGE,
         (TermKind::Position | TermKind::OperationalSpace, GainKind::Stiffness) => TASK_STIFFNESS_RANGE,
         (TermKind::Position | TermKind::OperationalSpace, GainKind::Damping) => TASK_DAMPING_RANGE,
         (TermKind::Orientation, GainKind::Stiffness) => ORIENTATION_STIFFNESS_RANGE,
         (TermKind::Orientation, GainKind::Damping) => ORIENTATION_DAMPING_RANGE,
-    }
+        (TermKind::Gravity, _) => return None,
+    })
 }
 
-fn matrix_of(gains: &Gains, term: TermKind, kind: GainKind) -> DMatrix<f64> {
+/// A term's gain as a matrix (1×1 for the orientation term's scalar); `None` for the gravity term.
+fn matrix_of(gains: &Gains, term: TermKind, kind: GainKind) -> Option<DMatrix<f64>> {
     let d3 = |m: &Matrix3<f64>| DMatrix::from_fn(3, 3, |i, j| m[(i, j)]);
     let s = kind == GainKind::Stiffness;
-    match term {
+    Some(match term {
+        TermKind::Gravity => return None,
         TermKind::Joint => {
             if s {
                 gains.joint.stiffness.clone()
@@ -152,7 +157,7 @@ fn matrix_of(gains: &Gains, term: TermKind, kind: GainKind) -> DMatrix<f64> {
                 gains.orientation.damping
             },
         ),
-    }
+    })
 }
 
 fn set_matrix(gains: &mut Gains, term: TermKind, kind: GainKind, m: &DMatrix<f64>) {
@@ -167,6 +172,7 @@ fn set_matrix(gains: &mut Gains, term: TermKind, kind: GainKind, m: &DMatrix<f64
         (TermKind::OperationalSpace, false) => gains.osc.damping = m3(),
         (TermKind::Orientation, true) => gains.orientation.stiffness = m[(0, 0)],
         (TermKind::Orientation, false) => gains.orientation.damping = m[(0, 0)],
+        (TermKind::Gravity, _) => {}
     }
 }
 
@@ -202,8 +208,10 @@ impl ImpedanceLabApp {
                     pairs.push(format!("{}={}", key(name, term, "on"), u8::from(on)));
                 }
                 for (kind, field) in [(GainKind::Stiffness, "k"), (GainKind::Damping, "b")] {
-                    let m = matrix_of(&arm.controller.gains, term, kind);
-                    if m == matrix_of(&initial.controller.gains, term, kind) {
+                    let Some(m) = matrix_of(&arm.controller.gains, term, kind) else {
+                        continue;
+                    };
+                    if Some(&m) == matrix_of(&initial.controller.gains, term, kind).as_ref() {
                         continue;
                     }
                     let text = if is_scalar(&m) {
@@ -259,8 +267,13 @@ impl ImpedanceLabApp {
                     } if *a == name => {
                         let field = if *kind == GainKind::Stiffness { "k" } else { "b" };
                         let k = key(a, *term, field);
-                        let n = matrix_of(&trial.gains, *term, *kind).nrows();
-                        let range = gain_range(*term, *kind);
+                        let (Some(current), Some(range)) =
+                            (matrix_of(&trial.gains, *term, *kind), gain_range(*term, *kind))
+                        else {
+                            problems.push(format!("`{k}`: the {} term has no gains", term.name()));
+                            continue;
+                        };
+                        let n = current.nrows();
                         if !arm.terms.contains(term) {
                             problems.push(format!("`{k}`: the scenario has no {} term on this arm", term.name()));
                         } else if values.len() != 1 && values.len() != n {
@@ -281,7 +294,7 @@ impl ImpedanceLabApp {
                                     if !is_scalar(&m)
                                         && let Some(ui) = self.arm_ui.get_mut(i)
                                     {
-                                        ui.per_axis[*term as usize] = true;
+                                        ui.per_axis[*term] = true;
                                     }
                                 }
                                 Err(e) => problems.push(format!("`{k}` refused: {e}")),

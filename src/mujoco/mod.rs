@@ -382,6 +382,24 @@ impl MujocoSim {
         // SAFETY: as for disable().
         unsafe { (*self.model).opt.integrator = 1 }
     }
+    /// Turn actuator `a` into a torque motor as [`crate::model::Actuator::as_torque_motor`] does: gain fixed 1
+    /// (`mjGAIN_FIXED`), no bias (`mjBIAS_NONE`), control unlimited; gear, transmission and force range kept.
+    pub fn make_torque_motor(&mut self, a: usize) {
+        assert!(a < self.nu(), "actuator {a} of {}", self.nu());
+        const NPRM: usize = 10; // mjNGAIN = mjNBIAS = 10
+        // SAFETY: valid model, exclusively borrowed, a < nu so every index is inside its array (nu × NPRM
+        // parameters, nu types and flags); plain numbers read at each step.
+        unsafe {
+            let m = &mut *self.model;
+            *m.actuator_gaintype.add(a) = 0;
+            *m.actuator_biastype.add(a) = 0;
+            for k in 0..NPRM {
+                *m.actuator_gainprm.add(a * NPRM + k) = if k == 0 { 1.0 } else { 0.0 };
+                *m.actuator_biasprm.add(a * NPRM + k) = 0.0;
+            }
+            *m.actuator_ctrllimited.add(a) = false;
+        }
+    }
     /// Generalised applied forces (`qfrc_applied`), length nv, writable.
     pub fn qfrc_applied_mut(&mut self) -> &mut [f64] {
         let (p, nv) = (self.d().qfrc_applied, self.nv());

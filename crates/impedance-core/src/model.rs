@@ -301,6 +301,26 @@ impl Actuator {
         }
     }
 
+    /// The same actuator as a torque motor (gain 1, no bias, unlimited control; gear, transmission and force range
+    /// kept): ctrl = τ / gear gives the generalised force τ, clamped to the force range. A scenario's arm drives
+    /// its joints' servos this way, so that a servo's own spring and damper do not fight the arm's controller.
+    pub fn as_torque_motor(&self) -> Actuator {
+        let mut gainprm = [0.0; NPRM];
+        gainprm[0] = 1.0;
+        Actuator {
+            name: self.name.clone(),
+            gear: self.gear,
+            ctrlrange: None,
+            kind: ActuatorKind::Motor,
+            transmission: self.transmission,
+            gain: GainKind::Fixed,
+            gainprm,
+            bias: BiasKind::None,
+            biasprm: [0.0; NPRM],
+            forcerange: self.forcerange,
+        }
+    }
+
     /// The joint it drives, for a joint transmission.
     pub fn joint(&self) -> Option<usize> {
         match self.transmission {
@@ -432,6 +452,17 @@ pub struct Material {
 }
 
 /// A compiled kinematic tree.
+/// A named state of the model (`<keyframe><key>`): time, qpos (nq), qvel (nv) and ctrl (nu).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Keyframe {
+    /// The key's name (may be empty).
+    pub name: String,
+    pub time_s: f64,
+    pub qpos: Vec<f64>,
+    pub qvel: Vec<f64>,
+    pub ctrl: Vec<f64>,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
     pub name: String,
@@ -459,6 +490,8 @@ pub struct Model {
     /// Fixed tendons and equality constraints.
     pub tendons: Vec<Tendon>,
     pub equalities: Vec<Equality>,
+    /// Named states (`<keyframe><key>`), in file order.
+    pub keyframes: Vec<Keyframe>,
     /// MuJoCo's `body_invweight0`: mean translational and rotational diagonal of J M⁻¹ Jᵀ of each body's
     /// centre-of-mass Jacobian at qpos0 (0 for bodies welded to the world).
     pub body_invweight0: Vec<[f64; 2]>,
@@ -470,6 +503,9 @@ impl Model {
     }
     pub fn joint_id(&self, name: &str) -> Option<usize> {
         self.joints.iter().position(|j| j.name == name)
+    }
+    pub fn keyframe_id(&self, name: &str) -> Option<usize> {
+        self.keyframes.iter().position(|k| k.name == name)
     }
     pub fn site_id(&self, name: &str) -> Option<usize> {
         self.sites.iter().position(|s| s.name == name)

@@ -3,7 +3,13 @@
 //! - [`joint`]: joint-space impedance (Eq. 2),
 //! - [`position`]: position task-space impedance (Eq. 3),
 //! - [`orientation`]: orientation task-space impedance (Eq. 4),
-//! - [`osc`]: operational space control, position part (Eq. 8).
+//! - [`osc`]: operational space control, position part (Eq. 8),
+//! - gravity compensation: g(q) on the arm's joints ([`crate::dynamics::gravity_forces`]), as torque-controlled
+//!   arms run (franka_ros, KUKA FRI), for models with gravity.
+//!
+//! An arm ([`Arm`]) is any chain of hinge and slide joints of the model with an end-effector site; each of its
+//! joints is driven through an actuator on it (a servo there is turned into a torque motor by the scenario runner,
+//! see [`Arm::servos`]). Per-term values are held in a [`PerTerm`], indexed by [`TermKind`].
 //!
 //! Each term takes its targets as plain values for the current instant (the scenario runner samples the virtual
 //! trajectories); [`ArmController`] computes the enabled terms of one arm after `step1` into preallocated buffers
@@ -21,18 +27,29 @@ pub use osc::{OscGains, OscInverse, det_lambda_inv, operational_space};
 pub use position::position_impedance;
 
 use crate::Model;
-use crate::dynamics::{Data, jacobian_site, site_jacdot_qdot};
+use crate::dynamics::spatial::Force;
+use crate::dynamics::{Data, gravity_forces, jacobian_site, site_jacdot_qdot};
+use crate::model::{BiasKind, GainKind, JointKind};
 use nalgebra::{DMatrix, Matrix3, Vector3};
-
-/// The seven arm joints, in the report's order, after the `<prefix>_`.
-pub const ARM_JOINTS: [&str; 7] = ["s0", "s1", "e0", "e1", "w0", "w1", "w2"];
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ControlError {
     #[error("arm `{arm}`: the model has no joint `{joint}`")]
     MissingJoint { arm: String, joint: String },
-    #[error("arm `{arm}`: no motor drives joint `{joint}`")]
+    #[error("arm `{arm}`: no actuator drives joint `{joint}`")]
     MissingMotor { arm: String, joint: String },
+    #[error("arm `{arm}`: joint `{joint}` is a {kind} joint; an arm's joints are hinges and slides")]
+    NotScalarJoint {
+        arm: String,
+        joint: String,
+        kind: &'static str,
+    },
+    #[error("arm `{arm}`: no hinge or slide joint moves site `{site}`")]
+    NoJoints { arm: String, site: String },
+    #[error("arm `{arm}`: {count} joints is more than an arm may have ({max})")]
+    TooManyJoints { arm: String, count: usize, max: usize },
+    #[error("arm `{arm}`: joint `{joint}` is listed twice")]
+    DuplicateJoint { arm: String, joint: String },
     #[error("arm `{arm}`: the model has no site `{site}`")]
     MissingSite { arm: String, site: String },
     #[error("arm `{arm}`: site `{site}` is on body `{body}`, which the arm's joints do not move ({chain})")]
@@ -154,74 +171,159 @@ fn check_scalar(name: &str, value: f64, positive: bool) -> Result<(), ControlErr
     }
 }
 
-/// One arm: its seven joints' DoFs and qpos addresses, the motors driving them, and its end-effector site.
+/// The most joints one arm may have (an input limit; Menagerie's arms have 6 or 7).
+pub const MAX_ARM_JOINTS: usize = 32;
+
+/// One arm: a chain of hinge and slide joints (root first), their DoFs and qpos addresses, the actuator driving
+/// each, and its end-effector site.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Arm {
     pub name: String,
+    /// The arm's joints (indices into the model's joints), root first.
+    pub joints: Vec<usize>,
     pub dofs: Vec<usize>,
-    /// qpos address of each joint (equal to the DoF for the hinges of Baxter).
+    /// qpos address of each joint (equal to the DoF for hinge/slide-only models).
     pub qpos: Vec<usize>,
     pub actuators: Vec<usize>,
-    /// Gear of each motor: ctrl = τ / gear.
+    /// Gear of each actuator: ctrl = τ / gear.
     pub gears: Vec<f64>,
     pub site: usize,
 }
 
 impl Arm {
-    /// The arm of joints `<prefix>_s0 … <prefix>_w2`, the first motor driving each, and site `site`.
-    pub fn new(model: &Model, prefix: &str, site: &str) -> Result<Arm, ControlError> {
-        let mut arm = Arm {
-            name: prefix.into(),
-            dofs: Vec::with_capacity(7),
-            qpos: Vec::with_capacity(7),
-            actuators: Vec::with_capacity(7),
-            gears: Vec::with_capacity(7),
-            site: 0,
-        };
-        for j in ARM_JOINTS {
-            let joint = format!("{prefix}_{j}");
-            let id = model.joint_id(&joint).ok_or_else(|| ControlError::MissingJoint {
-                arm: prefix.into(),
+    /// The arm of the named joints (root first), the first actuator driving each, and site `site`, which one of
+    /// the joints must move.
+    pub fn from_joints(model: &Model, name: &str, joints: &[String], site: &str) -> Result<Arm, ControlError> {
+        let mut ids = Vec::with_capacity(joints.len());
+        for joint in joints {
+            let id = model.joint_id(joint).ok_or_else(|| ControlError::MissingJoint {
+                arm: name.into(),
                 joint: joint.clone(),
             })?;
+            if ids.contains(&id) {
+                return Err(ControlError::DuplicateJoint {
+                    arm: name.into(),
+                    joint: joint.clone(),
+                });
+            }
+            ids.push(id);
+        }
+        let arm = Arm::of_joint_ids(model, name, &ids, site)?;
+        check_site_on_chain(model, name, &arm, site)?;
+        Ok(arm)
+    }
+
+    /// The arm that moves site `site`: the hinge and slide joints on the path from the site's body to the world
+    /// (or to a free joint, a floating base), root first. A ball joint on the path is refused.
+    pub fn from_site(model: &Model, name: &str, site: &str) -> Result<Arm, ControlError> {
+        let s = model.site_id(site).ok_or_else(|| ControlError::MissingSite {
+            arm: name.into(),
+            site: site.into(),
+        })?;
+        let mut ids = Vec::new();
+        let mut b = model.sites[s].body;
+        'walk: while b != 0 {
+            for j in model.bodies[b].joints.clone().rev() {
+                match model.joints[j].kind {
+                    JointKind::Hinge | JointKind::Slide => ids.push(j),
+                    JointKind::Free => break 'walk,
+                    JointKind::Ball => {
+                        return Err(ControlError::NotScalarJoint {
+                            arm: name.into(),
+                            joint: model.joints[j].name.clone(),
+                            kind: "ball",
+                        });
+                    }
+                }
+            }
+            b = model.bodies[b].parent;
+        }
+        if ids.is_empty() {
+            return Err(ControlError::NoJoints {
+                arm: name.into(),
+                site: site.into(),
+            });
+        }
+        ids.reverse();
+        Arm::of_joint_ids(model, name, &ids, site)
+    }
+
+    fn of_joint_ids(model: &Model, name: &str, ids: &[usize], site: &str) -> Result<Arm, ControlError> {
+        if ids.len() > MAX_ARM_JOINTS {
+            return Err(ControlError::TooManyJoints {
+                arm: name.into(),
+                count: ids.len(),
+                max: MAX_ARM_JOINTS,
+            });
+        }
+        let n = ids.len();
+        let mut arm = Arm {
+            name: name.into(),
+            joints: Vec::with_capacity(n),
+            dofs: Vec::with_capacity(n),
+            qpos: Vec::with_capacity(n),
+            actuators: Vec::with_capacity(n),
+            gears: Vec::with_capacity(n),
+            site: 0,
+        };
+        for &id in ids {
+            let joint = &model.joints[id];
+            if !matches!(joint.kind, JointKind::Hinge | JointKind::Slide) {
+                return Err(ControlError::NotScalarJoint {
+                    arm: name.into(),
+                    joint: joint.name.clone(),
+                    kind: joint.kind.name(),
+                });
+            }
             let act = model
                 .actuators
                 .iter()
                 .position(|a| a.joint() == Some(id))
                 .ok_or_else(|| ControlError::MissingMotor {
-                    arm: prefix.into(),
-                    joint: joint.clone(),
+                    arm: name.into(),
+                    joint: joint.name.clone(),
                 })?;
-            arm.dofs.push(model.joints[id].dof);
-            arm.qpos.push(model.joints[id].qpos_adr);
+            arm.joints.push(id);
+            arm.dofs.push(joint.dof);
+            arm.qpos.push(joint.qpos_adr);
             arm.actuators.push(act);
             arm.gears.push(model.actuators[act].gear);
         }
         arm.site = model.site_id(site).ok_or_else(|| ControlError::MissingSite {
-            arm: prefix.into(),
+            arm: name.into(),
             site: site.into(),
         })?;
-        check_site_on_chain(model, prefix, &arm, site)?;
         Ok(arm)
     }
 
-    /// Number of arm joints (7).
+    /// Number of joints.
     pub fn n(&self) -> usize {
         self.dofs.len()
     }
+
+    /// The arm's actuators that are not plain torque motors (gain fixed, no bias): servos, which the scenario
+    /// runner turns into torque motors ([`crate::model::Actuator::as_torque_motor`]) while the arm's controller
+    /// drives their joints.
+    pub fn servos(&self, model: &Model) -> Vec<usize> {
+        self.actuators
+            .iter()
+            .copied()
+            .filter(|&a| {
+                let act = &model.actuators[a];
+                !(act.gain == GainKind::Fixed && (act.bias == BiasKind::None || act.biasprm.iter().all(|&b| b == 0.0)))
+            })
+            .collect()
+    }
 }
 
-/// The end-effector site must be moved by the arm's last joint (lie in the subtree of its body), else the task
-/// terms would push on a point the arm cannot move and the run "complete" with no effect. The error says which
-/// chain the site is on: the joints that move it, or none.
 fn check_site_on_chain(model: &Model, prefix: &str, arm: &Arm, site: &str) -> Result<(), ControlError> {
-    let last_dof = *arm.dofs.last().expect("an arm has 7 joints");
-    let last_body = model
-        .joints
-        .iter()
-        .find(|j| j.dof == last_dof)
-        .map(|j| j.body)
-        .expect("the arm's joints exist");
+    let Some(&last) = arm.joints.last() else {
+        return Err(ControlError::NoJoints {
+            arm: prefix.into(),
+            site: site.into(),
+        });
+    };
+    let last_body = model.joints[last].body;
     let site_body = model.sites[arm.site].body;
     let mut b = site_body;
     let mut moving = Vec::new();
@@ -245,13 +347,7 @@ fn check_site_on_chain(model: &Model, prefix: &str, arm: &Arm, site: &str) -> Re
     let chain = match moving.as_slice() {
         [] => "no joint moves it".to_string(),
         [only] => format!("only joint `{only}` moves it"),
-        [first, .., last] => format!(
-            "it belongs to the chain of joints `{first}` … `{last}`{}",
-            ARM_PREFIX_CANDIDATES
-                .iter()
-                .find(|p| **p != prefix && first.starts_with(&format!("{p}_")))
-                .map_or(String::new(), |p| format!(", the `{p}` arm"))
-        ),
+        [first, .., last] => format!("it belongs to the chain of joints `{first}` … `{last}`"),
     };
     Err(ControlError::SiteNotOnArm {
         arm: prefix.into(),
@@ -262,23 +358,23 @@ fn check_site_on_chain(model: &Model, prefix: &str, arm: &Arm, site: &str) -> Re
 }
 
 /// Arm names a scenario may use (for naming the other arm in messages).
-const ARM_PREFIX_CANDIDATES: [&str; 2] = ["right", "left"];
-
-/// The superimposed terms (Eq. 5).
+/// The superimposed terms (Eq. 5), and gravity compensation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TermKind {
-    Joint = 0,
-    Position = 1,
-    Orientation = 2,
-    OperationalSpace = 3,
+    Joint,
+    Position,
+    Orientation,
+    OperationalSpace,
+    Gravity,
 }
 
 impl TermKind {
-    pub const ALL: [TermKind; 4] = [
+    pub const ALL: [TermKind; 5] = [
         TermKind::Joint,
         TermKind::Position,
         TermKind::Orientation,
         TermKind::OperationalSpace,
+        TermKind::Gravity,
     ];
 
     pub fn name(self) -> &'static str {
@@ -287,6 +383,65 @@ impl TermKind {
             TermKind::Position => "position",
             TermKind::Orientation => "orientation",
             TermKind::OperationalSpace => "osc",
+            TermKind::Gravity => "gravity",
+        }
+    }
+
+    /// The term of a name ([`Self::name`]).
+    pub fn from_name(name: &str) -> Option<TermKind> {
+        TermKind::ALL.into_iter().find(|t| t.name() == name)
+    }
+}
+
+/// One value per term kind (a switch, a torque vector, a setting), indexed by [`TermKind`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub struct PerTerm<T> {
+    pub joint: T,
+    pub position: T,
+    pub orientation: T,
+    pub osc: T,
+    pub gravity: T,
+}
+
+impl<T> PerTerm<T> {
+    /// Each term's value from `f(term)`.
+    pub fn from_fn(mut f: impl FnMut(TermKind) -> T) -> Self {
+        PerTerm {
+            joint: f(TermKind::Joint),
+            position: f(TermKind::Position),
+            orientation: f(TermKind::Orientation),
+            osc: f(TermKind::OperationalSpace),
+            gravity: f(TermKind::Gravity),
+        }
+    }
+
+    /// (term, value) in [`TermKind::ALL`]'s order.
+    pub fn iter(&self) -> impl Iterator<Item = (TermKind, &T)> {
+        TermKind::ALL.into_iter().map(move |t| (t, &self[t]))
+    }
+}
+
+impl<T> std::ops::Index<TermKind> for PerTerm<T> {
+    type Output = T;
+    fn index(&self, term: TermKind) -> &T {
+        match term {
+            TermKind::Joint => &self.joint,
+            TermKind::Position => &self.position,
+            TermKind::Orientation => &self.orientation,
+            TermKind::OperationalSpace => &self.osc,
+            TermKind::Gravity => &self.gravity,
+        }
+    }
+}
+
+impl<T> std::ops::IndexMut<TermKind> for PerTerm<T> {
+    fn index_mut(&mut self, term: TermKind) -> &mut T {
+        match term {
+            TermKind::Joint => &mut self.joint,
+            TermKind::Position => &mut self.position,
+            TermKind::Orientation => &mut self.orientation,
+            TermKind::OperationalSpace => &mut self.osc,
+            TermKind::Gravity => &mut self.gravity,
         }
     }
 }
@@ -300,7 +455,7 @@ pub struct PointTarget {
 }
 
 /// Every term's target at the current instant, as the scenario runner samples it: q₀, q̇₀ on the arm's joints (in
-/// [`ARM_JOINTS`] order), p₀, ṗ₀, p̈₀ of the site, R_d (world).
+/// [`Arm::joints`] order), p₀, ṗ₀, p̈₀ of the site, R_d (world).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Targets<'a> {
     pub q0: &'a [f64],
@@ -463,11 +618,11 @@ pub struct Diagnostics {
 #[derive(Debug, Clone)]
 pub struct ArmController {
     pub arm: Arm,
-    /// Which terms are on, indexed by `TermKind as usize`.
-    pub enabled: [bool; 4],
+    /// Which terms are on.
+    pub enabled: PerTerm<bool>,
     pub gains: Gains,
-    /// Each term's torque on the arm's joints (n each; zero when disabled), indexed by `TermKind as usize`.
-    pub tau_terms: [Vec<f64>; 4],
+    /// Each term's torque on the arm's joints (n each; zero when disabled).
+    pub tau_terms: PerTerm<Vec<f64>>,
     /// Their sum.
     pub tau: Vec<f64>,
     pub diagnostics: Diagnostics,
@@ -476,17 +631,20 @@ pub struct ArmController {
     jacp: Vec<f64>,
     jacr: Vec<f64>,
     scratch: Vec<f64>,
+    /// g(q) over all DoFs and one spatial force per body, for the gravity term.
+    gravity_nv: Vec<f64>,
+    gravity_frc: Vec<Force>,
 }
 
 impl ArmController {
     /// All terms off, zero gains, buffers sized for `nv` DoFs.
-    pub fn new(arm: Arm, nv: usize) -> Self {
-        let n = arm.n();
+    pub fn new(arm: Arm, model: &Model) -> Self {
+        let (n, nv) = (arm.n(), model.nv);
         Self {
             arm,
-            enabled: [false; 4],
+            enabled: PerTerm::default(),
             gains: Gains::zero(n),
-            tau_terms: std::array::from_fn(|_| vec![0.0; n]),
+            tau_terms: PerTerm::from_fn(|_| vec![0.0; n]),
             tau: vec![0.0; n],
             diagnostics: Diagnostics {
                 p: Vector3::zeros(),
@@ -501,19 +659,21 @@ impl ArmController {
             jacp: vec![0.0; 3 * nv],
             jacr: vec![0.0; 3 * nv],
             scratch: vec![0.0; 3 * nv],
+            gravity_nv: vec![0.0; nv],
+            gravity_frc: vec![Force::ZERO; model.bodies.len()],
         }
     }
 
     pub fn is_enabled(&self, term: TermKind) -> bool {
-        self.enabled[term as usize]
+        self.enabled[term]
     }
 
     pub fn set_enabled(&mut self, term: TermKind, on: bool) {
-        self.enabled[term as usize] = on;
+        self.enabled[term] = on;
     }
 
     pub fn term(&self, term: TermKind) -> &[f64] {
-        &self.tau_terms[term as usize]
+        &self.tau_terms[term]
     }
 
     /// Check the gains of the enabled terms: matrices of the right size, symmetric positive definite; k_θ > 0,
@@ -556,7 +716,7 @@ impl ArmController {
             self.q[k] = data.qpos[self.arm.qpos[k]];
             self.qd[k] = data.qvel[self.arm.dofs[k]];
         }
-        let with_osc = self.enabled[TermKind::OperationalSpace as usize];
+        let with_osc = self.enabled[TermKind::OperationalSpace];
         let site = SiteState::compute(
             model,
             data,
@@ -578,8 +738,8 @@ impl ArmController {
         let g = &self.gains;
         let point = targets.point();
         for term in TermKind::ALL {
-            let tau = &mut self.tau_terms[term as usize];
-            if !self.enabled[term as usize] {
+            let tau = &mut self.tau_terms[term];
+            if !self.enabled[term] {
                 tau.fill(0.0);
                 continue;
             }
@@ -602,10 +762,18 @@ impl ArmController {
                 TermKind::OperationalSpace => {
                     operational_space(data, &site, &g.osc, &point, &mut self.scratch, tau);
                 }
+                TermKind::Gravity => gravity_compensation(
+                    model,
+                    data,
+                    &self.arm.dofs,
+                    &mut self.gravity_frc,
+                    &mut self.gravity_nv,
+                    tau,
+                ),
             }
         }
         for k in 0..n {
-            self.tau[k] = self.tau_terms.iter().map(|t| t[k]).sum();
+            self.tau[k] = self.tau_terms.iter().map(|(_, t)| t[k]).sum();
         }
     }
 
@@ -617,6 +785,23 @@ impl ArmController {
     }
 }
 
+/// Gravity compensation on the arm's joints: τ = g(q) restricted to the arm's DoFs, less what the model's own
+/// gravity compensation (`gravcomp` bodies, `qfrc_gravcomp`) already supplies there, so that together they cancel
+/// gravity exactly on the arm (what torque-controlled arms do in their firmware).
+pub fn gravity_compensation(
+    model: &Model,
+    data: &Data,
+    dofs: &[usize],
+    scratch: &mut [Force],
+    g_nv: &mut [f64],
+    tau: &mut [f64],
+) {
+    gravity_forces(model, data, scratch, g_nv);
+    for (t, &d) in tau.iter_mut().zip(dofs) {
+        *t = g_nv[d] - data.qfrc_gravcomp[d];
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -624,8 +809,12 @@ mod tests {
     #[test]
     fn term_names() {
         let names: Vec<&str> = TermKind::ALL.iter().map(|t| t.name()).collect();
-        assert_eq!(names, ["joint", "position", "orientation", "osc"]);
-        assert!(TermKind::ALL.iter().enumerate().all(|(i, &t)| t as usize == i));
+        assert_eq!(names, ["joint", "position", "orientation", "osc", "gravity"]);
+        assert!(TermKind::ALL.iter().all(|&t| TermKind::from_name(t.name()) == Some(t)));
+        // PerTerm indexes each kind's own slot
+        let p = PerTerm::from_fn(|t| t.name());
+        assert!(TermKind::ALL.iter().all(|&t| p[t] == t.name()));
+        assert_eq!(p.iter().map(|(t, _)| t).collect::<Vec<_>>(), TermKind::ALL);
     }
 
     #[test]

@@ -18,6 +18,7 @@ mod data;
 mod factor;
 mod fluid;
 mod forward;
+mod gravity;
 mod integrate;
 mod jacobian;
 mod kinematics;
@@ -37,6 +38,7 @@ pub use forward::{
     Instability, MAX_QACC, forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step,
     step1, step2,
 };
+pub use gravity::gravity_forces;
 pub use integrate::{euler, implicit_fast, rk4};
 pub use jacobian::{jacobian_body, jacobian_point, jacobian_site, site_jacdot_qdot};
 pub use kinematics::{body_kinematics, forward_kinematics, geom_kinematics, site_kinematics};

@@ -111,6 +111,7 @@ pub fn tree_model() -> Model {
         tendons: vec![],
         equalities: vec![],
         body_invweight0: vec![],
+        keyframes: vec![],
     };
     super::set_constants(&mut model);
     model

@@ -2,6 +2,7 @@
 //! sites, inertias) and motors.
 
 mod constraints;
+mod keyframes;
 
 use super::defaults::{ACTUATOR_TAGS, ClassDef, Defaults, MAX_DEPTH};
 use super::error::MjcfError;
@@ -178,6 +179,7 @@ pub(crate) fn compile<'a>(
     let mut assets = Vec::new();
     let mut tendon_sections = Vec::new();
     let mut equality_sections = Vec::new();
+    let mut keyframe_sections = Vec::new();
     let mut contact_flag_pos = at(root);
     // Unsupported features: all of them are reported together once the tree is read.
     let refusals = Vec::new();
@@ -197,7 +199,8 @@ pub(crate) fn compile<'a>(
             "size" | "visual" | "statistic" | "contact" => {}
             "tendon" => tendon_sections.push(n),
             "equality" => equality_sections.push(n),
-            tag @ ("sensor" | "keyframe" | "custom" | "extension" | "deformable") => {
+            "keyframe" => keyframe_sections.push(n),
+            tag @ ("sensor" | "custom" | "extension" | "deformable") => {
                 let count = ctx.elements(n).len();
                 if count > 0 {
                     ctx.warn(
@@ -339,10 +342,12 @@ pub(crate) fn compile<'a>(
         tendons: std::mem::take(&mut b.tendons),
         equalities,
         body_invweight0: Vec::new(),
+        keyframes: Vec::new(),
     };
     constraints::resolve_equality_frames(&mut model);
     crate::dynamics::set_constants(&mut model);
     resolve_dampratio(&mut model);
+    model.keyframes = keyframes::keyframes(b.ctx, &keyframe_sections, &model)?;
     Ok(model)
 }
 

@@ -1,6 +1,13 @@
 //! Scenario files: one experiment as editable TOML (serde). A scenario names the model, the duration and output
-//! sample interval, and per arm the initial posture, the end-effector site and the list of controller terms with
-//! their gains and virtual trajectories. The report's experiments are presets in `assets/scenarios/`.
+//! sample interval, and per arm (`[arms.<name>]`, any name) which joints it is — a `joints` list, or found from
+//! its end-effector `site` by walking to the root — its initial posture (`initial_q`, or a model `keyframe`) and the
+//! list of controller terms with their gains and virtual trajectories. The report's experiments are presets in
+//! `assets/scenarios/`.
+//!
+//! The arm's joints are driven by torques through the actuators on them: a servo there (a `position` or
+//! `general` actuator with a bias) is turned into a torque motor with the servo's force range while the scenario
+//! runs ([`crate::model::Actuator::as_torque_motor`]); the model's other actuators (a gripper's servo) keep
+//! working, at the controls of the scenario's `keyframe` (or 0).
 //!
 //! This module only reads and checks the file (everything that does not need the model); the runner resolves
 //! names against the model and builds the controllers.
@@ -53,18 +60,54 @@ pub struct Scenario {
     pub duration: f64,
     /// Output sample interval (s), a whole number of timesteps; every step when absent.
     pub sample_interval: Option<f64>,
-    /// Per arm (`right`, `left`), in name order.
+    /// A model keyframe to start from (its qpos, and ctrl for the actuators the arms do not drive); else qpos0 and
+    /// zero controls. Each arm's own initial posture is then set over it.
+    pub keyframe: Option<String>,
+    /// Per arm, in name order.
     pub arms: BTreeMap<String, ArmSpec>,
 }
 
-/// One arm: where it starts and what controls it.
+/// One arm: which joints, where it starts and what controls it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ArmSpec {
-    /// Initial joint angles of `s0 s1 e0 e1 w0 w1 w2` (rad); the run starts at rest.
-    pub initial_q: Vec<f64>,
-    /// End-effector site (default `<arm>_ee`).
-    pub site: Option<String>,
+    /// The arm's joints, root first; absent: the hinge and slide joints that move the end effector.
+    pub joints: Option<Vec<String>>,
+    pub end_effector: EndEffector,
+    pub initial: InitialPosture,
     pub terms: Vec<TermSpec>,
+}
+
+/// The point the task-space terms control.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EndEffector {
+    /// A site of the model (`site`; default `<arm>_ee`).
+    Site(String),
+    /// A point fixed in a body (`body`, `point` in the body's frame, m, default its origin), for models without
+    /// a site there: the runner adds a site `<arm>_ee` at it.
+    Body { body: String, point: [f64; 3] },
+}
+
+/// Where an arm's joints start (at rest).
+#[derive(Debug, Clone, PartialEq)]
+pub enum InitialPosture {
+    /// The joint positions (rad, m), one per joint of the arm.
+    Q(Vec<f64>),
+    /// The arm's joints as in the model's keyframe of this name.
+    Keyframe(String),
+    /// As the scenario's keyframe sets them, else the model's qpos0.
+    Model,
+}
+
+impl ArmSpec {
+    /// The number of joints when the file says it (a `joints` list or an `initial_q`), for checks before the
+    /// model is loaded.
+    pub fn stated_joint_count(&self) -> Option<usize> {
+        match (&self.joints, &self.initial) {
+            (Some(j), _) => Some(j.len()),
+            (None, InitialPosture::Q(q)) => Some(q.len()),
+            _ => None,
+        }
+    }
 }
 
 /// A stiffness or damping: `k` (k·I), `[k1, k2, …]` (diagonal) or a full matrix `[[…], …]` (rows).
@@ -99,6 +142,8 @@ pub enum TermSpec {
         target: OrientationTarget,
         enabled: bool,
     },
+    /// Gravity compensation g(q) on the arm's joints (for models with gravity).
+    Gravity { enabled: bool },
     /// Operational space control (Eq. 8), position part.
     Osc {
         stiffness: Gain,
@@ -110,7 +155,7 @@ pub enum TermSpec {
     },
 }
 
-/// Virtual joint trajectory q0(t) of the arm's 7 joints.
+/// Virtual joint trajectory q0(t) of the arm's joints.
 #[derive(Debug, Clone, PartialEq)]
 pub enum JointTarget {
     /// Hold the initial posture.
@@ -233,8 +278,9 @@ impl Scenario {
             .and_then(|(file, text)| Scenario::from_toml(text, file).ok())
     }
 
-    /// Checks that need no model: positive duration and sample interval, known arm names, 7-vectors, finite
-    /// numbers, gain shapes, trajectory parameters.
+    /// Checks that need no model: positive duration and sample interval, arm names, vector lengths where the
+    /// file states the arm's joint count, finite numbers, gain shapes, trajectory parameters. The runner checks
+    /// the rest with the model's joint counts ([`TermSpec::check`]).
     fn check(&self, file: &str) -> Result<(), ScenarioError> {
         let bad = |field: String, message: String| ScenarioError::Invalid {
             file: file.to_string(),
@@ -267,15 +313,38 @@ impl Scenario {
         if self.arms.is_empty() {
             return Err(bad(
                 "arms".into(),
-                "no arm is given (expected [arms.right] and/or [arms.left])".into(),
+                "no arm is given (expected at least one [arms.<name>] table)".into(),
+            ));
+        }
+        if self.arms.len() > limits::MAX_ARMS {
+            return Err(bad(
+                "arms".into(),
+                format!(
+                    "{} arms is more than a scenario may have ({})",
+                    self.arms.len(),
+                    limits::MAX_ARMS
+                ),
             ));
         }
         for (arm, spec) in &self.arms {
             let at = format!("arms.{arm}");
-            if arm != "right" && arm != "left" {
-                return Err(bad(at, "unknown arm (expected `right` or `left`)".into()));
+            check_arm_name(arm).map_err(|m| bad(at.clone(), m))?;
+            if let Some(joints) = &spec.joints {
+                if joints.is_empty() || joints.len() > crate::control::MAX_ARM_JOINTS {
+                    return Err(bad(
+                        format!("{at}.joints"),
+                        format!(
+                            "needs 1 to {} joint names, got {}",
+                            crate::control::MAX_ARM_JOINTS,
+                            joints.len()
+                        ),
+                    ));
+                }
             }
-            check_vector(&spec.initial_q, 7, &format!("{at}.initial_q")).map_err(|(f, m)| bad(f, m))?;
+            let n = spec.stated_joint_count();
+            if let (InitialPosture::Q(q), Some(n)) = (&spec.initial, n) {
+                check_vector(q, n, &format!("{at}.initial_q")).map_err(|(f, m)| bad(f, m))?;
+            }
             if spec.terms.len() > limits::MAX_TERMS_PER_ARM {
                 return Err(bad(
                     format!("{at}.terms"),
@@ -287,7 +356,7 @@ impl Scenario {
                 ));
             }
             for (i, term) in spec.terms.iter().enumerate() {
-                term.check(&format!("{at}.terms[{i}]")).map_err(|(f, m)| bad(f, m))?;
+                term.check(&format!("{at}.terms[{i}]"), n).map_err(|(f, m)| bad(f, m))?;
             }
         }
         Ok(())
@@ -334,8 +403,27 @@ pub fn fmt_count(x: f64) -> String {
     }
 }
 
+/// An arm's name becomes part of column names and URLs: 1 to 64 ASCII letters, digits, `_` or `-`.
+fn check_arm_name(name: &str) -> Result<(), String> {
+    let ok = !name.is_empty()
+        && name.len() <= limits::MAX_ARM_NAME_CHARS
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "an arm's name must be 1 to {} ASCII letters, digits, `_` or `-`",
+            limits::MAX_ARM_NAME_CHARS
+        ))
+    }
+}
+
 /// Limits on what a scenario file may ask for (beyond them the file is refused, naming the field).
 pub mod limits {
+    /// Arms per scenario.
+    pub const MAX_ARMS: usize = 16;
+    /// Longest arm name (characters).
+    pub const MAX_ARM_NAME_CHARS: usize = 64;
     /// Longest scenario name (characters).
     pub const MAX_NAME_CHARS: usize = 200;
     /// Terms per arm.
@@ -416,10 +504,12 @@ impl TermSpec {
             TermSpec::Position { .. } => "position",
             TermSpec::Orientation { .. } => "orientation",
             TermSpec::Osc { .. } => "osc",
+            TermSpec::Gravity { .. } => "gravity",
         }
     }
 
-    fn check(&self, at: &str) -> Result<(), FieldError> {
+    /// The term's checks; those of joint-space sizes only when `n`, the arm's joint count, is known.
+    pub fn check(&self, at: &str, n: Option<usize>) -> Result<(), FieldError> {
         match self {
             TermSpec::Joint {
                 stiffness,
@@ -427,10 +517,13 @@ impl TermSpec {
                 target,
                 ..
             } => {
-                stiffness.matrix(7, &format!("{at}.stiffness"))?;
-                damping.matrix(7, &format!("{at}.damping"))?;
-                target.check(&format!("{at}.target"))
+                if let Some(n) = n {
+                    stiffness.matrix(n, &format!("{at}.stiffness"))?;
+                    damping.matrix(n, &format!("{at}.damping"))?;
+                }
+                target.check(&format!("{at}.target"), n)
             }
+            TermSpec::Gravity { .. } => Ok(()),
             TermSpec::Position {
                 stiffness,
                 damping,
@@ -486,10 +579,17 @@ impl TermSpec {
 }
 
 impl JointTarget {
-    fn check(&self, at: &str) -> Result<(), FieldError> {
+    fn check(&self, at: &str, n: Option<usize>) -> Result<(), FieldError> {
+        let vector = |v: &[f64], field: &str| match n {
+            Some(n) => check_vector(v, n, field),
+            None => v
+                .iter()
+                .enumerate()
+                .try_for_each(|(i, x)| check_finite(*x, &format!("{field}[{i}]"))),
+        };
         match self {
             JointTarget::Initial => Ok(()),
-            JointTarget::Constant { q } => check_vector(q, 7, &format!("{at}.q")),
+            JointTarget::Constant { q } => vector(q, &format!("{at}.q")),
             JointTarget::MinJerk {
                 start,
                 end,
@@ -497,9 +597,9 @@ impl JointTarget {
                 duration,
             } => {
                 if let Some(s) = start {
-                    check_vector(s, 7, &format!("{at}.start"))?;
+                    vector(s, &format!("{at}.start"))?;
                 }
-                check_vector(end, 7, &format!("{at}.end"))?;
+                vector(end, &format!("{at}.end"))?;
                 check_finite(*t0, &format!("{at}.t0"))?;
                 check_positive(*duration, &format!("{at}.duration"))
             }

@@ -6,7 +6,9 @@
 //! and target is one struct with every field optional: TOML errors keep their line, column and field path, and
 //! [`RawTerm::into_term`] checks which fields the `kind` takes, naming the field that is missing or foreign.
 
-use super::{ArmSpec, Gain, JointTarget, OrientationTarget, PointTarget, Scenario, TermSpec};
+use super::{
+    ArmSpec, EndEffector, Gain, InitialPosture, JointTarget, OrientationTarget, PointTarget, Scenario, TermSpec,
+};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -24,6 +26,8 @@ pub(super) struct RawScenario {
     duration: f64,
     #[serde(default)]
     sample_interval: Option<f64>,
+    #[serde(default)]
+    keyframe: Option<String>,
     arms: BTreeMap<String, RawArm>,
 }
 
@@ -34,9 +38,18 @@ fn default_model() -> String {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawArm {
-    initial_q: Vec<f64>,
+    #[serde(default)]
+    joints: Option<Vec<String>>,
+    #[serde(default)]
+    initial_q: Option<Vec<f64>>,
+    #[serde(default)]
+    keyframe: Option<String>,
     #[serde(default)]
     site: Option<String>,
+    #[serde(default)]
+    body: Option<String>,
+    #[serde(default)]
+    point: Option<Vec<f64>>,
     #[serde(default)]
     terms: Vec<RawTerm>,
 }
@@ -60,6 +73,7 @@ enum RawTermKind {
     Position,
     Orientation,
     Osc,
+    Gravity,
 }
 
 /// Every field any target kind has (joint, point and orientation targets alike).
@@ -95,11 +109,50 @@ impl RawScenario {
             for (i, term) in arm.terms.into_iter().enumerate() {
                 terms.push(term.into_term(&format!("{at}.terms[{i}]"))?);
             }
+            let initial = match (arm.initial_q, arm.keyframe) {
+                (Some(q), None) => InitialPosture::Q(q),
+                (None, Some(k)) => InitialPosture::Keyframe(k),
+                (None, None) => InitialPosture::Model,
+                (Some(_), Some(_)) => {
+                    return Err((
+                        format!("{at}.keyframe"),
+                        "give `initial_q` or `keyframe`, not both".into(),
+                    ));
+                }
+            };
+            let end_effector = match (arm.site, arm.body) {
+                (Some(_), Some(_)) => {
+                    return Err((format!("{at}.body"), "give `site` or `body`, not both".into()));
+                }
+                (None, Some(body)) => {
+                    let point = match arm.point {
+                        Some(p) => fixed::<3>(p, &format!("{at}.point"))?,
+                        None => [0.0; 3],
+                    };
+                    EndEffector::Body { body, point }
+                }
+                (Some(site), None) => {
+                    if arm.point.is_some() {
+                        return Err((
+                            format!("{at}.point"),
+                            "`point` goes with `body`, not with `site`".into(),
+                        ));
+                    }
+                    EndEffector::Site(site)
+                }
+                (None, None) => {
+                    if arm.point.is_some() {
+                        return Err((format!("{at}.point"), "`point` goes with `body`".into()));
+                    }
+                    EndEffector::Site(format!("{name}_ee"))
+                }
+            };
             arms.insert(
                 name,
                 ArmSpec {
-                    initial_q: arm.initial_q,
-                    site: arm.site,
+                    joints: arm.joints,
+                    end_effector,
+                    initial,
                     terms,
                 },
             );
@@ -110,6 +163,7 @@ impl RawScenario {
             model: self.model,
             duration: self.duration,
             sample_interval: self.sample_interval,
+            keyframe: self.keyframe,
             arms,
         })
     }
@@ -139,7 +193,16 @@ fn fixed<const N: usize>(v: Vec<f64>, field: &str) -> Result<[f64; N], FieldErro
 impl RawTerm {
     fn into_term(self, at: &str) -> Result<TermSpec, FieldError> {
         let enabled = self.enabled.unwrap_or(true);
+        if let RawTermKind::Gravity = self.kind {
+            let (kind, takes) = ("gravity term", "enabled");
+            foreign(&self.stiffness, at, "stiffness", kind, takes)?;
+            foreign(&self.damping, at, "damping", kind, takes)?;
+            foreign(&self.target, at, "target", kind, takes)?;
+            foreign(&self.damped_lambda, at, "damped_lambda", kind, takes)?;
+            return Ok(TermSpec::Gravity { enabled });
+        }
         let (kind, takes) = match self.kind {
+            RawTermKind::Gravity => unreachable!("handled above"),
             RawTermKind::Joint => ("joint term", "stiffness, damping, target, enabled"),
             RawTermKind::Position => ("position term", "stiffness, damping, target, enabled"),
             RawTermKind::Orientation => ("orientation term", "stiffness, damping, target, enabled"),
@@ -171,6 +234,7 @@ impl RawTerm {
                 damped_lambda: self.damped_lambda,
                 enabled,
             },
+            RawTermKind::Gravity => unreachable!("handled above"),
             RawTermKind::Orientation => {
                 let scalar = |g: Gain, field: &str| match g {
                     Gain::Scalar(k) => Ok(k),

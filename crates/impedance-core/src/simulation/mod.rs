@@ -8,14 +8,15 @@
 pub mod record;
 pub mod summary;
 
-pub use record::Recorder;
+pub use record::{ArmId, Axis, Column, MissingColumn, Recorder};
 pub use summary::{Summary, SummaryBuilder};
 
 use crate::control::{Arm, ArmController, ControlError, OscInverse, Targets, TermKind};
 use crate::dynamics::Engine;
 use crate::mjcf::{LoadOptions, MjcfError, load_file, load_str};
 use crate::scenario::{
-    BAXTER_XML, JointTarget, OrientationTarget, PointTarget, Scenario, ScenarioError, TermSpec, fmt_count, fmt_num,
+    ArmSpec, BAXTER_XML, EndEffector, InitialPosture, JointTarget, OrientationTarget, PointTarget, Scenario,
+    ScenarioError, TermSpec, fmt_count, fmt_num,
 };
 use crate::sim::Simulator;
 use crate::trajectory::{JointTrajectory, PointSample, PointTrajectory, Polygon, TrajectoryError};
@@ -188,6 +189,11 @@ pub struct Simulation {
     /// Scratch point Jacobians (3×nv, translation and rotation) for the perturbation, so a drag allocates nothing
     /// per step.
     perturb_jac: (Vec<f64>, Vec<f64>),
+    /// The model's actuators that the arms turned from servos into torque motors (their joints are driven by
+    /// the arms' controllers), for a second backend to do the same.
+    pub motorized: Vec<usize>,
+    /// The controls of the actuators no arm drives (a gripper's servo): the scenario keyframe's, else 0.
+    ctrl_base: Vec<f64>,
 }
 
 /// The engine's model for a scenario: the embedded Baxter, or an MJCF file relative to the scenario's directory.
@@ -209,33 +215,108 @@ fn load_model(scenario: &Scenario, file: &str, base_dir: &Path) -> Result<crate:
 }
 
 impl Simulation {
-    /// Build a scenario: load its model, place the arms at their initial postures (at rest), resolve sites and
-    /// joints, and set up every term. `file` names the scenario in messages; `base_dir` resolves a model path.
+    /// Build a scenario: load its model, resolve each arm's joints, site and actuators, place the arms at their
+    /// initial postures (at rest), and set up every term. `file` names the scenario in messages; `base_dir`
+    /// resolves a model path.
     pub fn new(scenario: Scenario, file: &str, base_dir: &Path) -> Result<Simulation, SimulationError> {
         let model = load_model(&scenario, file, base_dir)?;
+        Simulation::with_model(scenario, file, model)
+    }
+
+    /// [`Self::new`] on a model already loaded (a built-in robot the caller fetched, a model the app holds).
+    pub fn with_model(scenario: Scenario, file: &str, mut model: crate::Model) -> Result<Simulation, SimulationError> {
         check_timing(&scenario, file, model.opt.timestep_s)?;
-        let mut engine = Engine::new(model.clone());
-        // initial posture: the arms' joints as given, everything else at qpos0, at rest
-        let mut qpos = model.qpos0();
+        let invalid = |field: String, message: String| SimulationError::Invalid {
+            file: file.to_string(),
+            field,
+            message,
+        };
+        // the start: the scenario's keyframe (qpos, ctrl) or qpos0 and zero controls, at rest
+        let keyframe = |model: &crate::Model, name: &str, field: String| {
+            model.keyframe_id(name).ok_or_else(|| {
+                let known: Vec<&str> = model.keyframes.iter().map(|k| k.name.as_str()).collect();
+                invalid(
+                    field,
+                    format!(
+                        "the model has no keyframe `{name}` (it has {})",
+                        if known.is_empty() {
+                            "none".to_string()
+                        } else {
+                            format!("`{}`", known.join("`, `"))
+                        }
+                    ),
+                )
+            })
+        };
+        let (mut qpos, mut ctrl_base) = match &scenario.keyframe {
+            Some(k) => {
+                let key = &model.keyframes[keyframe(&model, k, "keyframe".into())?];
+                (key.qpos.clone(), key.ctrl.clone())
+            }
+            None => (model.qpos0(), vec![0.0; model.nu()]),
+        };
         let mut arms_built = Vec::new();
         for (name, spec) in &scenario.arms {
-            let site = spec.site.clone().unwrap_or_else(|| format!("{name}_ee"));
-            let arm = Arm::new(&model, name, &site).map_err(|source| SimulationError::Control {
-                file: file.to_string(),
-                field: format!("arms.{name}"),
-                source: Box::new(source),
-            })?;
-            for (k, &adr) in arm.qpos.iter().enumerate() {
-                qpos[adr] = spec.initial_q[k];
+            let at = format!("arms.{name}");
+            let arm = resolve_arm(&mut model, name, spec, &at).map_err(|e| with_file(e, file))?;
+            for earlier in &arms_built {
+                let earlier: &Arm = earlier;
+                if let Some(j) = arm.joints.iter().find(|j| earlier.joints.contains(j)) {
+                    return Err(invalid(
+                        at,
+                        format!(
+                            "joint `{}` belongs to arm `{}` already (arms may not share joints)",
+                            model.joints[*j].name, earlier.name
+                        ),
+                    ));
+                }
+            }
+            let n = arm.n();
+            for (i, term) in spec.terms.iter().enumerate() {
+                term.check(&format!("{at}.terms[{i}]"), Some(n))
+                    .map_err(|(field, message)| invalid(field, message))?;
+            }
+            match &spec.initial {
+                InitialPosture::Q(q) => {
+                    if q.len() != n {
+                        return Err(invalid(
+                            format!("{at}.initial_q"),
+                            format!("needs {n} values (one per joint of the arm), got {}", q.len()),
+                        ));
+                    }
+                    for (k, &adr) in arm.qpos.iter().enumerate() {
+                        qpos[adr] = q[k];
+                    }
+                }
+                InitialPosture::Keyframe(k) => {
+                    let key = &model.keyframes[keyframe(&model, k, format!("{at}.keyframe"))?];
+                    for &adr in &arm.qpos {
+                        qpos[adr] = key.qpos[adr];
+                    }
+                }
+                InitialPosture::Model => {}
             }
             arms_built.push(arm);
         }
-        engine.set_state(0.0, &qpos, &vec![0.0; model.nv]);
+        // the arms' servos become torque motors; their controls come from the controllers
+        let mut motorized = Vec::new();
+        for arm in &arms_built {
+            for a in arm.servos(&model) {
+                model.actuators[a] = model.actuators[a].as_torque_motor();
+                motorized.push(a);
+            }
+            for &a in &arm.actuators {
+                ctrl_base[a] = 0.0;
+            }
+        }
+        let mut engine = Engine::new(model);
+        let nv = engine.model.nv;
+        engine.set_state(0.0, &qpos, &vec![0.0; nv]);
         let mut arms = Vec::new();
         for ((name, spec), arm) in scenario.arms.iter().zip(arms_built) {
             arms.push(build_arm(&engine, file, name, spec, arm)?);
         }
-        let ctrl = vec![0.0; model.nu()];
+        let ctrl = ctrl_base.clone();
         let mut sim = Simulation {
             scenario,
             file: file.to_string(),
@@ -245,7 +326,9 @@ impl Simulation {
             divergence: None,
             perturbation: None,
             perturbing: false,
-            perturb_jac: (vec![0.0; 3 * model.nv], vec![0.0; 3 * model.nv]),
+            perturb_jac: (vec![0.0; 3 * nv], vec![0.0; 3 * nv]),
+            motorized,
+            ctrl_base,
         };
         sim.sample_targets();
         Ok(sim)
@@ -280,7 +363,7 @@ impl Simulation {
     pub fn control(&mut self) {
         self.engine.step1();
         self.sample_targets();
-        self.ctrl.fill(0.0);
+        self.ctrl.copy_from_slice(&self.ctrl_base);
         let (model, data) = (&self.engine.model, &self.engine.data);
         for arm in &mut self.arms {
             let targets = Targets::new(&arm.q0, &arm.qd0, &arm.p0, arm.r_d);
@@ -479,6 +562,23 @@ impl Simulation {
     }
 }
 
+/// An error made without the scenario's file name, with it.
+fn with_file(e: SimulationError, file: &str) -> SimulationError {
+    match e {
+        SimulationError::Control { field, source, .. } => SimulationError::Control {
+            file: file.to_string(),
+            field,
+            source,
+        },
+        SimulationError::Invalid { field, message, .. } => SimulationError::Invalid {
+            file: file.to_string(),
+            field,
+            message,
+        },
+        other => other,
+    }
+}
+
 /// The scenario's times against the model's timestep: a run of at least one step, and a sample interval that is
 /// a whole number of steps (not silently rounded).
 fn check_timing(scenario: &Scenario, file: &str, h: f64) -> Result<(), SimulationError> {
@@ -535,11 +635,11 @@ fn build_arm(
     };
     let data = &engine.data;
     let (p_start, r_start) = (data.site_xpos[arm.site], data.site_xmat[arm.site]);
-    let mut controller = ArmController::new(arm, engine.model.nv);
+    let n = arm.n();
+    let initial_q: Vec<f64> = arm.qpos.iter().map(|&a| data.qpos[a]).collect();
+    let mut controller = ArmController::new(arm, &engine.model);
     let mut terms = Vec::new();
-    let mut joint_target = JointTrajectory::Constant {
-        q: spec.initial_q.clone(),
-    };
+    let mut joint_target = JointTrajectory::Constant { q: initial_q.clone() };
     let mut point_target: Option<(PointTarget, PointTrajectory)> = None;
     let mut r_d = r_start;
     let gain = |g: &crate::scenario::Gain, n: usize, field: String| {
@@ -554,9 +654,9 @@ fn build_arm(
                 target,
                 enabled,
             } => {
-                controller.gains.joint.stiffness = gain(stiffness, 7, format!("{at}.stiffness"))?;
-                controller.gains.joint.damping = gain(damping, 7, format!("{at}.damping"))?;
-                joint_target = joint_trajectory(target, &spec.initial_q);
+                controller.gains.joint.stiffness = gain(stiffness, n, format!("{at}.stiffness"))?;
+                controller.gains.joint.damping = gain(damping, n, format!("{at}.damping"))?;
+                joint_target = joint_trajectory(target, &initial_q);
                 joint_target.validate().map_err(|source| SimulationError::Trajectory {
                     file: file.to_string(),
                     field: format!("{at}.target"),
@@ -626,6 +726,7 @@ fn build_arm(
                 }
                 (TermKind::Orientation, *enabled)
             }
+            TermSpec::Gravity { enabled } => (TermKind::Gravity, *enabled),
         };
         if terms.contains(&kind) {
             return Err(invalid(at, format!("a second `{}` term for this arm", kind.name())));
@@ -647,11 +748,52 @@ fn build_arm(
         joint_target,
         point_target,
         r_d,
-        q0: vec![0.0; 7],
-        qd0: vec![0.0; 7],
-        qdd0: vec![0.0; 7],
+        q0: vec![0.0; n],
+        qd0: vec![0.0; n],
+        qdd0: vec![0.0; n],
         p0: PointSample::at_rest(p_start),
         point_override: None,
+    })
+}
+
+/// The arm a scenario entry names: its `joints` with its end effector, or the chain that moves the end effector.
+/// A body end effector becomes a site `<arm>_ee` of the model first.
+fn resolve_arm(model: &mut crate::Model, name: &str, spec: &ArmSpec, at: &str) -> Result<Arm, SimulationError> {
+    let site = match &spec.end_effector {
+        EndEffector::Site(site) => site.clone(),
+        EndEffector::Body { body, point } => {
+            let invalid = |field: &str, message: String| SimulationError::Invalid {
+                file: String::new(),
+                field: format!("{at}.{field}"),
+                message,
+            };
+            let b = model
+                .body_id(body)
+                .ok_or_else(|| invalid("body", format!("the model has no body `{body}`")))?;
+            let site = format!("{name}_ee");
+            if model.site_id(&site).is_some() {
+                return Err(invalid(
+                    "body",
+                    format!("the model has a site `{site}` already: name it with `site` instead"),
+                ));
+            }
+            model.sites.push(crate::model::Site {
+                name: site.clone(),
+                body: b,
+                pos_body: Vector3::from(*point),
+                quat_body: nalgebra::UnitQuaternion::identity(),
+            });
+            site
+        }
+    };
+    let arm = match &spec.joints {
+        Some(joints) => Arm::from_joints(model, name, joints, &site),
+        None => Arm::from_site(model, name, &site),
+    };
+    arm.map_err(|source| SimulationError::Control {
+        file: String::new(),
+        field: at.to_string(),
+        source: Box::new(source),
     })
 }
 
