@@ -841,6 +841,33 @@ fn mesh_empty() {
     assert_mesh_error(&d.err(&main), &d.0.join("e.stl"), "the STL file is empty");
 }
 
+/// `inertia="convex"` on a mesh whose vertices have no 3-D convex hull: MuJoCo's refusal (coplanar, collinear).
+#[test]
+fn mesh_convex_hull_degenerate() {
+    let d = Scratch::new("convexflat");
+    for (bytes, words) in [
+        (
+            &b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"[..],
+            "coplanar vertices, cannot compute convex hull",
+        ),
+        (
+            &b"v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nf 1 2 3\nf 1 3 4\n"[..],
+            "collinear vertices, cannot compute convex hull",
+        ),
+    ] {
+        d.write("flat.obj", bytes);
+        let main = d.write(
+            "model.xml",
+            b"<mujoco>\n  <asset>\n    <mesh name=\"m\" file=\"flat.obj\" inertia=\"convex\"/>\n  </asset>\n  \
+              <worldbody>\n    <body><joint/><geom type=\"mesh\" mesh=\"m\"/></body>\n  </worldbody>\n</mujoco>",
+        );
+        let e = d.err(&main);
+        let (variant, line, element, attr, message) = parts(&e);
+        assert_eq!((variant, line, element, attr), ("Invalid", 3, Some("mesh"), Some("file")), "{e}");
+        assert!(message.contains(&format!("mesh 'm' ({}): {words}", d.0.join("flat.obj").display())), "{e}");
+    }
+}
+
 #[test]
 fn mesh_not_a_mesh() {
     let d = Scratch::new("notmesh");

@@ -583,9 +583,7 @@ fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options) -> Result<
 
 /// What a `<mesh>` asset says about compiling its file.
 struct MeshSpec<'a> {
-    /// `None`: `convex`, not supported.
-    mode: Option<MeshInertia>,
-    inertia_attr: Option<AttrVal<'a>>,
+    mode: MeshInertia,
     refpos: [f64; 3],
     refquat: [f64; 4],
     file_attr: AttrVal<'a>,
@@ -790,20 +788,18 @@ impl<'a, 'c> Builder<'a, 'c> {
                         }
                         None => [1.0, 0.0, 0.0, 0.0],
                     };
-                    let inertia_attr = e.get("inertia");
-                    let mode = match inertia_attr {
+                    let mode = match e.get("inertia") {
                         Some(a) => match self.ctx.keyword(&a, &["legacy", "exact", "shell", "convex"])? {
-                            0 => Some(MeshInertia::Legacy),
-                            1 => Some(MeshInertia::Exact),
-                            2 => Some(MeshInertia::Shell),
-                            _ => None,
+                            0 => MeshInertia::Legacy,
+                            1 => MeshInertia::Exact,
+                            2 => MeshInertia::Shell,
+                            _ => MeshInertia::Convex,
                         },
                         // MuJoCo 4.0.1's default (mjsMesh.inertia = mjMESH_INERTIA_LEGACY).
-                        None => Some(MeshInertia::Legacy),
+                        None => MeshInertia::Legacy,
                     };
                     self.mesh_specs.push(MeshSpec {
                         mode,
-                        inertia_attr,
                         refpos: [refpos.x, refpos.y, refpos.z],
                         refquat,
                         file_attr: file,
@@ -986,7 +982,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         let (Some(spec), Some(mesh)) = (self.mesh_specs.get(idx), self.meshes.get(idx)) else {
             return Ok(None);
         };
-        let (file_attr, spec_mode, inertia_attr) = (spec.file_attr, spec.mode, spec.inertia_attr);
+        let (file_attr, mode) = (spec.file_attr, spec.mode);
         let (refpos, refquat) = (spec.refpos, spec.refquat);
         let path = self.mesh_dir.join(&mesh.file);
         let shown = path.display().to_string();
@@ -999,15 +995,6 @@ impl<'a, 'c> Builder<'a, 'c> {
                 return Ok(None);
             }
             Err(e) => return Err(self.ctx.bad(&file_attr, format!("mesh file: {e}"))),
-        };
-        let Some(mode) = spec_mode else {
-            let a = inertia_attr.unwrap_or(file_attr);
-            return Err(self.ctx.unsupported(
-                a.pos,
-                "mesh",
-                Some("inertia"),
-                "inertia=\"convex\" (the convex hull of a mesh is not computed by this loader)",
-            ));
         };
         let ext = path
             .extension()

@@ -27,6 +27,8 @@ pub(crate) enum MeshInertia {
     Legacy,
     Exact,
     Shell,
+    /// The convex hull of the vertices ([`super::hull`]), integrated as `exact`.
+    Convex,
 }
 
 /// The compiled mesh: volume (or area, for `shell`), inertial frame in the mesh file's (transformed) frame,
@@ -272,6 +274,16 @@ pub(crate) fn process(
         }
     }
 
+    // MuJoCo's `ComputeVolume` / `ComputeInertia` take the hull's triangles in convex mode (the face centroid
+    // stays that of the mesh's own faces).
+    let hull;
+    let body_faces: &[[usize; 3]] = if mode == MeshInertia::Convex {
+        hull = super::hull::convex_hull(&vert)?;
+        &hull
+    } else {
+        &faces
+    };
+
     // ComputeFaceCentroid.
     let mut facecen = [0.0; 3];
     let mut total_area = 0.0;
@@ -293,7 +305,7 @@ pub(crate) fn process(
     // ComputeVolume / ComputeSurfaceArea: centre of mass.
     let mut com = [0.0; 3];
     let mut total = 0.0;
-    for f in &faces {
+    for f in body_faces {
         let (area, n, c) = triangle(&vert[f[0]], &vert[f[1]], &vert[f[2]]);
         let w = match mode {
             MeshInertia::Shell => area,
@@ -325,7 +337,7 @@ pub(crate) fn process(
     let c_div = if mode == MeshInertia::Shell { 12.0 } else { 20.0 };
     let mut p = [0.0; 6];
     let mut volume = 0.0;
-    for f in &faces {
+    for f in body_faces {
         let (d, e, ff) = (&centered[f[0]], &centered[f[1]], &centered[f[2]]);
         let (area, n, c) = triangle(d, e, ff);
         let mut w = match mode {

@@ -34,8 +34,9 @@
 //! - Meshes (`meshfile.rs`, `meshinertia.rs`): STL (binary; ASCII too, which MuJoCo does not read) and OBJ files
 //!   are read from the mesh directory (size-capped, vertex and face counts limited, malformed files refused
 //!   naming the file and line) for MuJoCo 4.0.1's mesh compilation: `scale`, `refpos`, `refquat`, `inertia`
-//!   legacy (the default), exact and shell (`convex` is refused: no convex hull), the volume, centre and
-//!   principal frame, geom mass (`mass` or `density`) and box-equivalent inertia. Mesh geoms' poses include the
+//!   legacy (the default), exact, shell and convex (volume and inertia of the convex hull of the vertices,
+//!   `hull.rs`; vertices with no 3-D hull — coplanar, collinear — are refused as MuJoCo refuses them), the volume,
+//!   centre and principal frame, geom mass (`mass` or `density`) and box-equivalent inertia. Mesh geoms' poses include the
 //!   mesh's inertial frame (MuJoCo's `geom_pos`/`geom_quat`; [`crate::model::Mesh::frame_pos`] /
 //!   `frame_quat` say how to place the file's vertices). Primitives with a `mesh` are fitted to it (inertia box,
 //!   or compiler `fitaabb`; geom `fitscale`). Absent mesh files: a moving body that takes its inertia from mesh
@@ -55,7 +56,7 @@
 //!   shortcut takes kp/kv/... from the nearest class up the hierarchy whose default was written with the same
 //!   shortcut or `general`, mechanical attributes from any.
 //! - Errors ([`MjcfError::Unsupported`]): wrapping geoms and pulleys in spatial tendons, `composite`/`replicate`/`attach` in bodies,
-//!   hfield/sdf geoms, mesh `inertia="convex"`, `<freejoint align="true">`, actuators on ball/free joints or with
+//!   hfield/sdf geoms, `<freejoint align="true">`, actuators on ball/free joints or with
 //!   site/body/slider-crank transmissions, actuator dynamics (dyntype other than none, a position `timeconst`),
 //!   gain/bias types other than fixed/affine/none, the other actuator elements (`intvelocity`, `damper`,
 //!   `cylinder`, `muscle`, `adhesion`, ...), actuator `damping`/`armature`. Every unsupported feature of a file is
@@ -77,6 +78,7 @@
 mod compile;
 mod defaults;
 mod error;
+mod hull;
 mod inertia;
 mod meshfile;
 mod meshinertia;
