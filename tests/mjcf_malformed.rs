@@ -484,6 +484,15 @@ case!(
     "'spring' is not one of fixed, affine"
 );
 case!(
+    fluidshape_ellipsoid,
+    "fluidshape_ellipsoid.xml",
+    "Unsupported",
+    4,
+    Some("geom"),
+    Some("fluidshape"),
+    "MuJoCo's ellipsoid fluid model"
+);
+case!(
     actuator_dyntype,
     "actuator_dyntype.xml",
     "Unsupported",
@@ -863,8 +872,15 @@ fn mesh_convex_hull_degenerate() {
         );
         let e = d.err(&main);
         let (variant, line, element, attr, message) = parts(&e);
-        assert_eq!((variant, line, element, attr), ("Invalid", 3, Some("mesh"), Some("file")), "{e}");
-        assert!(message.contains(&format!("mesh 'm' ({}): {words}", d.0.join("flat.obj").display())), "{e}");
+        assert_eq!(
+            (variant, line, element, attr),
+            ("Invalid", 3, Some("mesh"), Some("file")),
+            "{e}"
+        );
+        assert!(
+            message.contains(&format!("mesh 'm' ({}): {words}", d.0.join("flat.obj").display())),
+            "{e}"
+        );
     }
 }
 

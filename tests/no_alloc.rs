@@ -160,3 +160,29 @@ fn servo_steps_do_not_allocate() {
         assert_eq!(n, 0, "{integrator:?}: {n} heap allocations in 2000 steps");
     }
 }
+
+/// Fluid drag (density, viscosity, wind; tests/data/fluid/fluid.xml) with each integrator, implicitfast's fluid
+/// derivative included: the forces and the derivative's Jacobian columns are computed in place.
+#[test]
+fn fluid_steps_do_not_allocate() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fluid/fluid.xml");
+    let model = load_file(&path, &LoadOptions::default()).expect("loads").model;
+    for integrator in [Integrator::Euler, Integrator::Rk4, Integrator::ImplicitFast] {
+        let mut model = model.clone();
+        model.opt.integrator = integrator;
+        let mut engine = Engine::new(model);
+        let qvel = vec![1.0; engine.model.nv];
+        let qpos = engine.qpos().to_vec();
+        engine.set_state(0.0, &qpos, &qvel);
+        let n = allocations_during(|| {
+            for _ in 0..1000 {
+                engine.step();
+            }
+        });
+        assert_eq!(n, 0, "{integrator:?}: {n} heap allocations in 1000 steps");
+        assert!(
+            engine.passive().iter().any(|f| f.abs() > 1e-3),
+            "{integrator:?}: no fluid force"
+        );
+    }
+}

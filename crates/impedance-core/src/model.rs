@@ -34,9 +34,14 @@ pub struct Options {
     pub contact_enabled: bool,
     /// `<flag limit="disable"/>` turns joint-limit constraints off.
     pub limit_enabled: bool,
-    /// Fluid viscosity (`<option viscosity>`, Pa·s): MuJoCo's inertia-box fluid model, viscous terms
+    /// Fluid viscosity (`<option viscosity>`, Pa·s): the viscous terms of MuJoCo's inertia-box fluid model
     /// (`dynamics::fluid`). 0 by default.
     pub viscosity: f64,
+    /// Fluid density (`<option density>`, kg/m³): the quadratic drag terms of the inertia-box fluid model
+    /// (`dynamics::fluid`). 0 by default.
+    pub density_kg_per_m3: f64,
+    /// Velocity of the fluid (`<option wind>`, m/s, world frame). Zero by default.
+    pub wind_m_per_s: Vector3<f64>,
 }
 
 impl Default for Options {
@@ -48,6 +53,8 @@ impl Default for Options {
             contact_enabled: true,
             limit_enabled: true,
             viscosity: 0.0,
+            density_kg_per_m3: 0.0,
+            wind_m_per_s: Vector3::zeros(),
         }
     }
 }

@@ -41,7 +41,8 @@ pub fn euler(model: &Model, data: &mut Data) {
 /// Tendon dampers and tendon actuators add c Jᵀ J within M's pattern
 /// ([`super::actuation::add_tendon_damping_derivative`]). A standalone free body (no children) keeps M in the
 /// global factor and gets its own 6×6 solve with the gyroscopic derivative ([`free_body_acceleration`]), as
-/// MuJoCo 4's `mj_implicitSkip` with `mjd_freeMhat`.
+/// MuJoCo 4's `mj_implicitSkip` with `mjd_freeMhat`. Fluid drag adds its symmetric Jᵀ C J per body
+/// ([`super::fluid::fluid_damping_derivative`], MuJoCo `mjd_passive_vel`), within M's pattern as well.
 pub fn implicit_fast(model: &Model, data: &mut Data) {
     let h = model.opt.timestep_s;
     let mut diag = std::mem::take(&mut data.scratch[1]);
@@ -52,6 +53,9 @@ pub fn implicit_fast(model: &Model, data: &mut Data) {
     }
     let mut qh = std::mem::take(&mut data.qh);
     super::actuation::add_tendon_damping_derivative(model, data, h, &mut qh);
+    super::fluid::fluid_damping_derivative(model, data, None, |i, n, _, c| {
+        qh[data.paths.row(i).start + n] += h * c;
+    });
     data.qh = qh;
     for &j in &data.standalone_free {
         for i in model.joints[j].dofs() {
@@ -81,7 +85,8 @@ pub fn implicit_fast(model: &Model, data: &mut Data) {
 
 /// The implicitfast acceleration of the standalone free body of joint `j` (MuJoCo `mjd_freeMhat`): the solution of
 /// A q̈ = qfrc_smooth + qfrc_constraint on its six DoFs with A = M + h · diag(`neg_deriv`) + h · B, B =
-/// ∂qfrc_bias/∂q̇ ([`free_body_bias_derivative`]); `None` when A is singular (the global solve's value stays).
+/// ∂qfrc_bias/∂q̇ ([`free_body_bias_derivative`]), plus the body's fluid damping; `None` when A is singular (the
+/// global solve's value stays).
 fn free_body_acceleration(
     model: &Model,
     data: &Data,
@@ -101,6 +106,12 @@ fn free_body_acceleration(
         a[(k, k)] += h * neg_deriv[d + k];
     }
     a += free_body_bias_derivative(model, data, j) * h;
+    super::fluid::fluid_damping_derivative(model, data, Some(model.joints[j].body), |r, _, c, v| {
+        a[(r - d, c - d)] += h * v;
+        if r != c {
+            a[(c - d, r - d)] += h * v;
+        }
+    });
     let rhs = nalgebra::Vector6::from_fn(|k, _| data.qfrc_smooth[d + k] + data.qfrc_constraint[d + k]);
     a.lu().solve(&rhs)
 }

@@ -490,6 +490,14 @@ fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options) -> Result<
                 }
                 opt.viscosity = v;
             }
+            "density" => {
+                let v = ctx.float(&a)?;
+                if v < 0.0 {
+                    return Err(ctx.bad(&a, "density must be non-negative"));
+                }
+                opt.density_kg_per_m3 = v;
+            }
+            "wind" => opt.wind_m_per_s = Vector3::from(ctx.vec3(&a)?),
             "integrator" => match ctx.keyword(&a, &["Euler", "RK4", "implicit", "implicitfast"])? {
                 0 => opt.integrator = Integrator::Euler,
                 1 => opt.integrator = Integrator::Rk4,
@@ -1558,6 +1566,16 @@ impl<'a, 'c> Builder<'a, 'c> {
                 None => Ok(d),
             }
         };
+        if let Some(a) = e.get("fluidshape")
+            && self.ctx.keyword(&a, &["none", "ellipsoid"])? == 1
+        {
+            return Err(self.ctx.unsupported(
+                a.pos,
+                "geom",
+                Some("fluidshape"),
+                "fluidshape=\"ellipsoid\" (MuJoCo's ellipsoid fluid model; only the inertia-box model is implemented)",
+            ));
+        }
         let group = int_or(self, "group", 0)?;
         let contype = int_or(self, "contype", 1)?;
         let conaffinity = int_or(self, "conaffinity", 1)?;

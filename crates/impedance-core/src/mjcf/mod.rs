@@ -23,8 +23,9 @@
 //!   exactmeshinertia, convexhull, maxhullvert are refused as MuJoCo 4.0.1 refuses them. (Menagerie's compilers
 //!   use angle, autolimits, meshdir, texturedir, discardvisual, fusestatic only.)
 //! - `<option>`: timestep, gravity, integrator (Euler, RK4, implicitfast; implicit loads as implicitfast with a
-//!   warning), viscosity (MuJoCo's inertia-box fluid drag, `dynamics::fluid`), flags contact/limit/gravity; any
-//!   other option attribute (`density` among them) or non-default flag warns.
+//!   warning), viscosity, density and wind (MuJoCo's inertia-box fluid model, viscous and quadratic drag,
+//!   `dynamics::fluid`), flags contact/limit/gravity; any other option attribute or non-default flag warns.
+//!   Geom `fluidshape="ellipsoid"` (MuJoCo's ellipsoid fluid model) is refused.
 //! - Bodies, inertials (diaginertia / fullinertia), primitive and mesh geoms, sites, meshes, materials, default
 //!   classes with class/childclass; body `gravcomp`, joint `actuatorfrcrange`/`actuatorfrclimited`/
 //!   `actuatorgravcomp`.
@@ -56,7 +57,7 @@
 //!   shortcut takes kp/kv/... from the nearest class up the hierarchy whose default was written with the same
 //!   shortcut or `general`, mechanical attributes from any.
 //! - Errors ([`MjcfError::Unsupported`]): wrapping geoms and pulleys in spatial tendons, `composite`/`replicate`/`attach` in bodies,
-//!   hfield/sdf geoms, `<freejoint align="true">`, actuators on ball/free joints or with
+//!   hfield/sdf geoms, geom `fluidshape="ellipsoid"`, `<freejoint align="true">`, actuators on ball/free joints or with
 //!   site/body/slider-crank transmissions, actuator dynamics (dyntype other than none, a position `timeconst`),
 //!   gain/bias types other than fixed/affine/none, the other actuator elements (`intvelocity`, `damper`,
 //!   `cylinder`, `muscle`, `adhesion`, ...), actuator `damping`/`armature`. Every unsupported feature of a file is
@@ -69,7 +70,7 @@
 //!   lower >= upper, negative position kv/dampratio/timeconst, kv with dampratio, inheritrange without a range.
 //!   A negative kp or velocity kv loads with a warning (MuJoCo accepts them).
 //! - Attributes that affect dynamics but are not modelled (`frictionloss`, actuator `delay`,
-//!   option `density`/`viscosity`, non-default flags...) are ignored with a warning; unknown elements and
+//!   non-default flags...) are ignored with a warning; unknown elements and
 //!   attributes warn too.
 //! - Deliberately ignored without a warning: `size`, `visual`, `statistic`, `contact` (contacts are not simulated;
 //!   an enabled contact flag warns once), cameras, lights, textures; rendering/contact-only attributes.
