@@ -36,9 +36,14 @@ pub struct Options {
     pub limit_enabled: bool,
     /// `<flag frictionloss="disable"/>` turns the joints' and tendons' friction-loss rows off.
     pub frictionloss_enabled: bool,
-    /// Fluid viscosity (`<option viscosity>`, Pa·s): MuJoCo's inertia-box fluid model, viscous terms
+    /// Fluid viscosity (`<option viscosity>`, Pa·s): the viscous terms of MuJoCo's inertia-box fluid model
     /// (`dynamics::fluid`). 0 by default.
     pub viscosity: f64,
+    /// Fluid density (`<option density>`, kg/m³): the quadratic drag terms of the inertia-box fluid model
+    /// (`dynamics::fluid`). 0 by default.
+    pub density_kg_per_m3: f64,
+    /// Velocity of the fluid (`<option wind>`, m/s, world frame). Zero by default.
+    pub wind_m_per_s: Vector3<f64>,
 }
 
 impl Default for Options {
@@ -51,6 +56,8 @@ impl Default for Options {
             limit_enabled: true,
             frictionloss_enabled: true,
             viscosity: 0.0,
+            density_kg_per_m3: 0.0,
+            wind_m_per_s: Vector3::zeros(),
         }
     }
 }
