@@ -268,6 +268,9 @@ pub struct LocalFrames {
     pub body_inertia: Vec<Matrix3<f64>>,
     pub geom_mat: Vec<Matrix3<f64>>,
     pub site_mat: Vec<Matrix3<f64>>,
+    /// Whether a geom's or site's orientation in its body differs from the identity (else its axes are the body's).
+    pub geom_rotated: Vec<bool>,
+    pub site_rotated: Vec<bool>,
     /// Mass properties of each body with DoFs together with the bodies welded to it, in its own frame.
     pub lumped: Vec<LumpedInertial>,
     /// Whether a joint's anchor is off the body origin, and whether its axis is the body's z axis.
@@ -295,6 +298,16 @@ impl LocalFrames {
                 .collect(),
             geom_mat: model.geoms.iter().map(|g| mat(&g.quat_body)).collect(),
             site_mat: model.sites.iter().map(|s| mat(&s.quat_body)).collect(),
+            geom_rotated: model
+                .geoms
+                .iter()
+                .map(|g| g.quat_body != UnitQuaternion::identity())
+                .collect(),
+            site_rotated: model
+                .sites
+                .iter()
+                .map(|s| s.quat_body != UnitQuaternion::identity())
+                .collect(),
             lumped: Vec::new(),
             joint_offset: model.joints.iter().map(|j| j.pos_body != Vector3::zeros()).collect(),
             joint_z_axis: model.joints.iter().map(|j| j.axis_body == Vector3::z()).collect(),

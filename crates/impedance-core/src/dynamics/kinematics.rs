@@ -165,12 +165,16 @@ fn rotate_about_local_axis(xmat: &mut Matrix3<f64>, axis: &Vector3<f64>, z_axis:
     }
 }
 
-/// Site frames in the world, from their bodies' frames.
+/// Site frames in the world, from their bodies' frames (a site not rotated in its body copies the body's axes).
 pub fn site_kinematics(model: &Model, data: &mut Data) {
     for (s, site) in model.sites.iter().enumerate() {
         let b = site.body;
         data.site_xpos[s] = data.xpos[b] + data.xmat[b] * site.pos_body;
-        data.site_xmat[s] = data.xmat[b] * data.local.site_mat[s];
+        data.site_xmat[s] = if data.local.site_rotated[s] {
+            data.xmat[b] * data.local.site_mat[s]
+        } else {
+            data.xmat[b]
+        };
     }
 }
 
@@ -179,7 +183,11 @@ pub fn geom_kinematics(model: &Model, data: &mut Data) {
     for (g, geom) in model.geoms.iter().enumerate() {
         let b = geom.body;
         data.geom_xpos[g] = data.xpos[b] + data.xmat[b] * geom.pos_body;
-        data.geom_xmat[g] = data.xmat[b] * data.local.geom_mat[g];
+        data.geom_xmat[g] = if data.local.geom_rotated[g] {
+            data.xmat[b] * data.local.geom_mat[g]
+        } else {
+            data.xmat[b]
+        };
     }
 }
 
