@@ -41,11 +41,7 @@ pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64
             data.rnea_acc[b] = imposed;
             a_total = a_total.add(&imposed);
         }
-        let inertia = &data.cinert[b];
-        let momentum = inertia.mul_motion(&v);
-        let mut f = inertia.mul_motion(&a_total);
-        f.add_assign(&v.cross_force(&momentum));
-        data.rnea_frc[b] = f;
+        data.rnea_frc[b] = body_force(&data.cinert[b], &v, &a_total);
     }
     // inward pass: accumulate subtree forces, project on each DoF
     for k in (0..data.dof_bodies.len()).rev() {
@@ -69,6 +65,24 @@ pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64
     }
 }
 
+/// Net force on a body of spatial inertia `inertia` moving with velocity `v` and acceleration `a` (gravity
+/// included): f = I a + v ×* (I v) (RBDA eq. 5.9; MuJoCo `mj_rne`'s `cfrc_body`). A body at rest skips the
+/// velocity product and one with no acceleration either carries no force: those terms are exactly zero, so a
+/// robot holding still (with gravity off, as Baxter's model) costs only the test.
+#[inline]
+fn body_force(inertia: &super::spatial::Inertia, v: &Motion, a: &Motion) -> Force {
+    if *v == Motion::ZERO {
+        if *a == Motion::ZERO {
+            return Force::ZERO;
+        }
+        return inertia.mul_motion(a);
+    }
+    let momentum = inertia.mul_motion(v);
+    let mut f = inertia.mul_motion(a);
+    f.add_assign(&v.cross_force(&momentum));
+    f
+}
+
 /// One joint's part of the velocity pass: each DoF's `cdof_dot` = v ×ₘ cdof, then v += Σ cdof q̇ and the
 /// velocity-product acceleration a += Σ cdof_dot q̇ (MuJoCo `mj_comVel`). A ball joint's three `cdof_dot` use the
 /// velocity before its own rotation, a free joint's translations have none (their axes are the world's) and its
@@ -79,6 +93,11 @@ fn velocity_of_joint(jnt: &Joint, data: &mut Data, v: &mut Motion, a: &mut Motio
     let rot = match jnt.kind {
         JointKind::Hinge | JointKind::Slide => {
             let (qd, cdof) = (data.qvel[d], data.cdof[d]);
+            // at rest (v = 0, q̇ = 0) every term below is zero
+            if qd == 0.0 && *v == Motion::ZERO {
+                data.cdof_dot[d] = Motion::ZERO;
+                return;
+            }
             let cdof_dot = v.cross_motion(&cdof);
             data.cdof_dot[d] = cdof_dot;
             *v = v.add(&cdof.scale(qd));
