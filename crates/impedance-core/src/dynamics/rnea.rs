@@ -25,7 +25,14 @@ pub fn rnea(model: &Model, data: &mut Data, qacc: Option<&[f64]>, tau: &mut [f64
         let mut v = data.cvel[p];
         let mut a = data.cacc_vp[p];
         for j in body.joints.clone() {
-            velocity_of_joint(&model.joints[j], data, &mut v, &mut a);
+            velocity_of_joint(
+                &model.joints[j],
+                &data.qvel,
+                &data.cdof,
+                &mut data.cdof_dot,
+                &mut v,
+                &mut a,
+            );
         }
         data.cvel[b] = v;
         data.cacc_vp[b] = a;
@@ -88,37 +95,44 @@ fn body_force(inertia: &super::spatial::Inertia, v: &Motion, a: &Motion) -> Forc
 /// velocity before its own rotation, a free joint's translations have none (their axes are the world's) and its
 /// rotations use the velocity after the translation, as MuJoCo computes them.
 #[inline]
-fn velocity_of_joint(jnt: &Joint, data: &mut Data, v: &mut Motion, a: &mut Motion) {
+fn velocity_of_joint(
+    jnt: &Joint,
+    qvel: &[f64],
+    cdof: &[Motion],
+    cdof_dot: &mut [Motion],
+    v: &mut Motion,
+    a: &mut Motion,
+) {
     let d = jnt.dof;
     let rot = match jnt.kind {
         JointKind::Hinge | JointKind::Slide => {
-            let (qd, cdof) = (data.qvel[d], data.cdof[d]);
+            let (qd, cdof) = (qvel[d], cdof[d]);
             // at rest (v = 0, q̇ = 0) every term below is zero
             if qd == 0.0 && *v == Motion::ZERO {
-                data.cdof_dot[d] = Motion::ZERO;
+                cdof_dot[d] = Motion::ZERO;
                 return;
             }
-            let cdof_dot = v.cross_motion(&cdof);
-            data.cdof_dot[d] = cdof_dot;
+            let dot = v.cross_motion(&cdof);
+            cdof_dot[d] = dot;
             *v = v.add(&cdof.scale(qd));
-            *a = a.add(&cdof_dot.scale(qd));
+            *a = a.add(&dot.scale(qd));
             return;
         }
         JointKind::Ball => d,
         JointKind::Free => {
             for k in d..d + 3 {
-                data.cdof_dot[k] = Motion::ZERO;
-                *v = v.add(&data.cdof[k].scale(data.qvel[k]));
+                cdof_dot[k] = Motion::ZERO;
+                *v = v.add(&cdof[k].scale(qvel[k]));
             }
             d + 3
         }
     };
     for k in rot..rot + 3 {
-        data.cdof_dot[k] = v.cross_motion(&data.cdof[k]);
+        cdof_dot[k] = v.cross_motion(&cdof[k]);
     }
     for k in rot..rot + 3 {
-        *v = v.add(&data.cdof[k].scale(data.qvel[k]));
-        *a = a.add(&data.cdof_dot[k].scale(data.qvel[k]));
+        *v = v.add(&cdof[k].scale(qvel[k]));
+        *a = a.add(&cdof_dot[k].scale(qvel[k]));
     }
 }
 
