@@ -26,9 +26,6 @@ pub fn factor_ltdl(paths: &DofPaths, m: &[f64], diag_add: Option<&[f64]>, ld: &m
 }
 
 /// Factor the packed symmetric matrix held in `ld` in place (as [`factor_ltdl`] after its copy).
-///
-/// As MuJoCo's `mj_factorI`, each row is scaled by the reciprocal of its pivot (one division per row, not one
-/// per entry): L(k, i) = M(k, i) · D(k)⁻¹, and row i −= L(k, i) · row k.
 pub fn factor_ltdl_in_place(paths: &DofPaths, ld: &mut [f64]) {
     let nv = paths.nv();
     for k in (1..nv).rev() {
@@ -38,13 +35,11 @@ pub fn factor_ltdl_in_place(paths: &DofPaths, ld: &mut [f64]) {
         let row_k = &mut tail[..path_k.len()];
         // a vanishing pivot (a massless direction the loader let through) is clamped as MuJoCo's mj_factorM does
         row_k[0] = row_k[0].max(MIN_PIVOT);
-        let inv_dkk = 1.0 / row_k[0];
+        let dkk = row_k[0];
         for (n, &i) in path_k.iter().enumerate().skip(1) {
-            let a = row_k[n] * inv_dkk;
-            // i's path is the rest of k's: row i has as many entries as row_k[n..]
-            let tail_k = &row_k[n..];
-            let start_i = paths.row(i).start;
-            for (x, y) in head[start_i..start_i + tail_k.len()].iter_mut().zip(tail_k) {
+            let a = row_k[n] / dkk;
+            // i's path is the rest of k's
+            for (x, y) in head[paths.row(i)].iter_mut().zip(&row_k[n..]) {
                 *x -= a * y;
             }
             row_k[n] = a;
