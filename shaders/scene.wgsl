@@ -18,7 +18,8 @@ struct InstanceIn {
     @location(7) scale: vec4<f32>,
     @location(8) color: vec4<f32>,
     // x: 1 draws the ground grid; y: 1 shades flat, each triangle's normal from screen-space derivatives
-    // (meshes, whose corners are welded so shared vertices carry no single normal).
+    // (meshes, whose corners are welded so shared vertices carry no single normal); z: highlight strength,
+    // w: Blinn-Phong exponent (the material's specular and shininess, see scene.rs `geom_specular`).
     @location(9) params: vec4<f32>,
 };
 
@@ -27,8 +28,8 @@ struct VertexOut {
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) color: vec4<f32>,
-    // x: grid, y: flat shading.
-    @location(3) flags: vec2<f32>,
+    // x: grid, y: flat shading, z: highlight strength, w: highlight exponent.
+    @location(3) flags: vec4<f32>,
 };
 
 @vertex
@@ -44,7 +45,7 @@ fn vs_main(v: VertexIn, inst: InstanceIn) -> VertexOut {
     out.world = world.xyz;
     out.normal = normalize(n_world);
     out.color = vec4<f32>(pow(inst.color.rgb, vec3<f32>(2.2)), inst.color.a);
-    out.flags = inst.params.xy;
+    out.flags = inst.params;
     return out;
 }
 
@@ -89,8 +90,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         let diffuse = max(dot(n, l.xyz), 0.0);
         light += vec3<f32>(diffuse * l.w);
         let h = normalize(l.xyz + to_eye);
-        spec += pow(max(dot(n, h), 0.0), 48.0) * l.w * select(0.0, 1.0, diffuse > 0.0);
+        spec += pow(max(dot(n, h), 0.0), in.flags.w) * l.w * select(0.0, 1.0, diffuse > 0.0);
     }
-    let rgb = base * light + vec3<f32>(globals.ambient.w * spec);
+    let rgb = base * light + vec3<f32>(in.flags.z * spec);
     return output_color(vec4<f32>(rgb, in.color.a));
 }

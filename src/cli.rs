@@ -140,7 +140,15 @@ pub enum Command {
     #[command(after_help = EXIT_CODES_HELP)]
     Render {
         /// Scenario file, or the name of a preset
-        scenario: String,
+        #[arg(required_unless_present = "robot", conflicts_with = "robot")]
+        scenario: Option<String>,
+        /// Draw a built-in robot at its first keyframe (else qpos0), framed whole, instead of a scenario:
+        /// baxter, panda, iiwa14, xarm7, gen3 or aloha (downloaded on first use unless --offline)
+        #[arg(long, value_parser = parse_robot, conflicts_with_all = ["frames", "t"])]
+        robot: Option<crate::robots::RobotId>,
+        /// Directory of robot folders for --robot (else IMPEDANCE_LAB_ROBOTS, the cache, a download)
+        #[arg(long, requires = "robot")]
+        robots: Option<PathBuf>,
         /// Simulated time of the frame (s), 0 to the scenario's duration (default 0)
         #[arg(long, value_parser = parse_time)]
         t: Option<f64>,
@@ -188,6 +196,14 @@ pub enum Command {
               value_parser = clap::value_parser!(u32).range(1..=1000))]
         rounds: u32,
     },
+}
+
+/// A built-in robot's name ([`crate::robots::RobotId::from_name`]).
+pub fn parse_robot(s: &str) -> Result<crate::robots::RobotId, String> {
+    crate::robots::RobotId::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = crate::robots::RobotId::ALL.iter().map(|r| r.name()).collect();
+        format!("`{}`: not a built-in robot ({})", s.escape_debug(), names.join(", "))
+    })
 }
 
 /// `WIDTHxHEIGHT`, each side 1..=[`MAX_SIDE`], at most [`MAX_PIXELS`] in all.

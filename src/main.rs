@@ -17,6 +17,7 @@ use impedance_lab::mjcf::{LoadOptions, Loaded, load_file, load_str};
 use impedance_lab::model::Model;
 use impedance_lab::output::{OutputDir, figures_index, run_to_dir};
 use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
+use impedance_lab::robots::{RobotId, RobotOptions, RobotScene, obtain_robot_with_progress};
 use impedance_lab::scenario::{BAXTER_XML, PRESETS, Scenario};
 use impedance_lab::sim::Simulator;
 use impedance_lab::simulation::{RunLimits, Simulation, Summary};
@@ -133,6 +134,21 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             Ok(Outcome::Completed)
         }
         Command::Render {
+            robot: Some(robot),
+            robots,
+            out,
+            offline,
+            size,
+            camera,
+            meshes,
+            ..
+        } => {
+            let Some(out) = out else {
+                anyhow::bail!("render --robot needs --out FILE")
+            };
+            render_robot(robot, robots, meshes.as_deref(), offline, size, camera, &out)
+        }
+        Command::Render {
             scenario,
             t,
             out,
@@ -145,7 +161,11 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             camera,
             meshes,
             limits,
+            ..
         } => {
+            let Some(scenario) = scenario else {
+                anyhow::bail!("render needs a SCENARIO or --robot NAME")
+            };
             let mut sim = open_scenario(&scenario)?;
             let plan = plan_render(
                 t,
@@ -302,6 +322,73 @@ fn load_meshes(model: &Model, cli: Option<&Path>, offline: bool) -> Option<Vec<i
         MeshSource::Fetched(..) | MeshSource::Missing(_) => eprintln!("note: {source}"),
     }
     meshes
+}
+
+/// `render --robot`: the robot's folder found or downloaded (a progress bar while downloading), its model at its
+/// first keyframe (else qpos0) with its meshes, framed whole from the `camera` preset's direction, into `out`.
+/// Baxter is the embedded model with the report's meshes ([`load_meshes`]).
+fn render_robot(
+    robot: RobotId,
+    robots_dir: Option<PathBuf>,
+    meshes_cli: Option<&Path>,
+    offline: bool,
+    size: (u32, u32),
+    camera: impedance_lab::render::CameraPreset,
+    out: &Path,
+) -> anyhow::Result<Outcome> {
+    check_writable_file(out)?;
+    let scene = if robot == RobotId::Baxter {
+        let model = load_model_arg(None, &LoadOptions::default())?.model;
+        let meshes = load_meshes(&model, meshes_cli, offline);
+        RobotScene::posed(model, meshes, None)
+    } else {
+        let bar = indicatif::ProgressBar::hidden();
+        let options = RobotOptions {
+            dir: robots_dir,
+            offline,
+            ..RobotOptions::default()
+        };
+        let (path, report) = obtain_robot_with_progress(robot, &options, |done, total, _| {
+            if bar.is_hidden() && done < total {
+                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                bar.set_length(total as u64);
+                bar.set_message(robot.name());
+            }
+            bar.set_position(done as u64);
+        })?;
+        bar.finish_and_clear();
+        if let Some(r) = report {
+            eprintln!(
+                "note: downloaded {} files ({:.1} MB) of {robot} into {}",
+                r.downloaded.len(),
+                r.bytes as f64 / 1e6,
+                path.parent().unwrap_or(Path::new(".")).display()
+            );
+        }
+        let scene = RobotScene::load(&path).with_context(|| format!("loading {}", path.display()))?;
+        if let Some(note) = &scene.note {
+            eprintln!("note: {note}");
+        }
+        scene
+    };
+    let gpu = Offscreen::new()?;
+    let mut renderer = gpu.scene(&scene.model, scene.meshes.as_deref())?;
+    renderer.tint_limits = false;
+    let view = scene.camera(camera, size.0 as f32 / size.1.max(1) as f32);
+    let frame = gpu.render(&mut renderer, &scene.model, &scene.data, &view, size)?;
+    frame.save_png(out)?;
+    println!(
+        "{robot} → {} ({}×{}{})",
+        out.display(),
+        size.0,
+        size.1,
+        if frame.primitive_fallback {
+            ", primitive geoms (no meshes)"
+        } else {
+            ""
+        }
+    );
+    Ok(Outcome::Completed)
 }
 
 /// What one frame is drawn with.

@@ -62,11 +62,53 @@ pub(super) fn parse_model_meshes<'a>(
         .map(|mesh| {
             let (bytes, name) = read(&mesh.file)?;
             let s = mesh.scale;
-            let mut m = load_stl(&bytes, [s.x as f32, s.y as f32, s.z as f32], &name)?;
+            let scale = [s.x as f32, s.y as f32, s.z as f32];
+            let obj = mesh.file.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj"));
+            let mut m = if obj {
+                load_obj(&bytes, scale, &name)?
+            } else {
+                load_stl(&bytes, scale, &name)?
+            };
             to_geom_frame(mesh, &mut m);
             Ok(m)
         })
         .collect()
+}
+
+/// Parses a Wavefront OBJ with the loader's own reader ([`crate::mjcf::read_mesh_triangles`]: the vertices and
+/// triangles MuJoCo reads) and scales it per axis, flat-shaded like [`load_stl`] (one vertex triple per triangle
+/// with the face normal; the winding flipped under a mirroring scale). `name` is only for errors.
+pub(super) fn load_obj(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMesh, MeshError> {
+    let err = |reason: String| MeshError::Obj {
+        name: name.to_string(),
+        reason,
+    };
+    if !scale.iter().all(|s| s.is_finite()) {
+        return Err(err(format!("scale {scale:?} is not finite")));
+    }
+    let (vertices, faces) = crate::mjcf::read_mesh_triangles(bytes, "obj").map_err(err)?;
+    let flip = scale.iter().filter(|s| **s < 0.0).count() % 2 == 1;
+    let mut mesh = TriangleMesh {
+        positions: Vec::with_capacity(3 * faces.len()),
+        normals: Vec::with_capacity(3 * faces.len()),
+        indices: Vec::with_capacity(3 * faces.len()),
+    };
+    for f in &faces {
+        let p = |k: u32| {
+            let v = vertices[k as usize];
+            [v[0] * scale[0], v[1] * scale[1], v[2] * scale[2]]
+        };
+        let mut v = [p(f[0]), p(f[1]), p(f[2])];
+        if flip {
+            v.swap(1, 2);
+        }
+        let n = super::stl::face_normal(&v).unwrap_or([0.0; 3]);
+        let base = u32::try_from(mesh.positions.len()).map_err(|_| err("more than 2³² vertices".into()))?;
+        mesh.positions.extend_from_slice(&v);
+        mesh.normals.extend_from_slice(&[n; 3]);
+        mesh.indices.extend_from_slice(&[base, base + 1, base + 2]);
+    }
+    Ok(mesh)
 }
 
 /// Move the (scaled) file vertices into the frame of the geoms that use the mesh: when the loader read the mesh,

@@ -57,9 +57,20 @@ pub fn mesh_base_url() -> String {
 pub fn fetch_meshes(
     base_url: &str,
     dest: &Path,
+    progress: impl FnMut(usize, usize, &str),
+) -> Result<FetchReport, MeshError> {
+    fetch_files(base_url, &manifest(), dest, progress)
+}
+
+/// [`fetch_meshes`] for any SHA-256 list (`entries`, e.g. a robot's `assets/robots/<robot>/FILES.sha256`): each
+/// file from `<base_url>/<path>` into `dest/<path>`, skipped when present with the right hash, else streamed into a
+/// temporary file, verified, renamed into place; the first error stops it, naming the file.
+pub fn fetch_files(
+    base_url: &str,
+    entries: &[MeshEntry],
+    dest: &Path,
     mut progress: impl FnMut(usize, usize, &str),
 ) -> Result<FetchReport, MeshError> {
-    let entries = manifest();
     let base = base_url.trim_end_matches('/');
     let agent = agent(is_loopback(base));
     let mut report = FetchReport::default();
@@ -110,7 +121,7 @@ fn is_loopback(url: &str) -> bool {
 }
 
 /// SHA-256 (lowercase hex) of a file, `None` if it cannot be read.
-fn hash_file(path: &Path) -> Option<String> {
+pub(crate) fn hash_file(path: &Path) -> Option<String> {
     Some(sha256_hex(
         &crate::files::read_capped(path, crate::files::FileKind::Mesh).ok()?,
     ))

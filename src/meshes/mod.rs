@@ -17,7 +17,9 @@ mod stl;
 
 pub use draw::MeshFiles;
 #[cfg(not(target_arch = "wasm32"))]
-pub use fetch::{DEFAULT_MESH_URL, FetchReport, MESH_URL_ENV, fetch_meshes, mesh_base_url};
+pub(crate) use fetch::hash_file as file_sha256;
+#[cfg(not(target_arch = "wasm32"))]
+pub use fetch::{DEFAULT_MESH_URL, FetchReport, MESH_URL_ENV, fetch_files, fetch_meshes, mesh_base_url};
 #[cfg(not(target_arch = "wasm32"))]
 pub use obtain::{MeshSource, obtain_meshes};
 pub use simplify::{DRAW_CELL_M, cluster_simplify};
@@ -40,6 +42,9 @@ pub enum MeshError {
     /// The bytes are not a valid STL (truncated, corrupt, non-finite coordinates, no triangles).
     #[error("STL `{name}`: {reason}")]
     Stl { name: String, reason: String },
+    /// The bytes are not a valid Wavefront OBJ (as the loader's reader judges it: bad index, no triangles, …).
+    #[error("OBJ `{name}`: {reason}")]
+    Obj { name: String, reason: String },
     /// A mesh file is missing, not a regular file or larger than [`crate::files::FileKind::Mesh`]'s limit.
     #[error(transparent)]
     Read(#[from] crate::files::FileError),

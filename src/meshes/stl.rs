@@ -124,7 +124,7 @@ pub fn load_stl(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMes
     Ok(mesh)
 }
 
-fn face_normal(v: &[[f32; 3]; 3]) -> Option<[f32; 3]> {
+pub(super) fn face_normal(v: &[[f32; 3]; 3]) -> Option<[f32; 3]> {
     let a = [v[1][0] - v[0][0], v[1][1] - v[0][1], v[1][2] - v[0][2]];
     let b = [v[2][0] - v[0][0], v[2][1] - v[0][1], v[2][2] - v[0][2]];
     unit([

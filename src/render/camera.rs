@@ -83,6 +83,45 @@ impl OrbitCamera {
         }
     }
 
+    /// The view of `preset`'s direction (its yaw and pitch) that frames `points` (e.g. a model's drawn geoms,
+    /// [`super::scene::DrawList::world_points`]) in an image of `aspect` (width / height): aimed at the centre
+    /// of their bounding box, just far enough that every point lies inside the field of view with a 6 % margin
+    /// on each side (each point's offset along the view's right and up axes against the half-angles, plus its
+    /// depth towards the eye). `preset` itself when there are no finite points.
+    pub fn framing(points: &[[f32; 3]], preset: CameraPreset, aspect: f32) -> Self {
+        let mut camera = Self::preset(preset);
+        let finite: Vec<Vector3<f32>> = points
+            .iter()
+            .map(|p| Vector3::from(*p))
+            .filter(|p| p.iter().all(|v| v.is_finite()))
+            .collect();
+        if finite.is_empty() {
+            return camera;
+        }
+        let (mut lo, mut hi) = (finite[0], finite[0]);
+        for p in &finite {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        let centre = 0.5 * (lo + hi);
+        camera.target = centre;
+        let back = camera.eye_direction();
+        let (right, up) = camera.right_up();
+        let tan_y = (0.5 * camera.fov_y_rad).tan() / 1.12;
+        let tan_x = tan_y * aspect.max(1e-3);
+        let mut distance = MIN_DISTANCE_M;
+        for p in &finite {
+            let c = p - centre;
+            let depth = c.dot(&back);
+            distance = distance
+                .max(c.dot(&right).abs() / tan_x + depth)
+                .max(c.dot(&up).abs() / tan_y + depth);
+        }
+        camera.distance_m = distance.clamp(MIN_DISTANCE_M, MAX_DISTANCE_M);
+        camera.near_m = (0.02 * camera.distance_m).clamp(0.005, 0.05);
+        camera
+    }
+
     /// Unit vector from the target towards the eye.
     pub fn eye_direction(&self) -> Vector3<f32> {
         let (sp, cp) = self.pitch_rad.sin_cos();

@@ -124,30 +124,99 @@ pub struct DrawList {
     pub primitive_fallback: bool,
 }
 
+/// Which geoms a [`DrawList`] with meshes shows (switchable in the caller). MuJoCo's convention, which Menagerie
+/// follows: a visual geom has `contype="0" conaffinity="0"` (group 1 or 2), a collision geom collides (group 0 or
+/// 3). MuJoCo's viewer shows groups 0–2 by default and hides 3–5; here every group is shown by default and the
+/// collision geoms are hidden on bodies that have a visual geom to draw instead.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GeomVisibility {
+    /// Per geom group 0..=5 (MuJoCo's `mjNGROUP` is 6; a group outside 0..=5 counts as 5): shown or not.
+    pub groups: [bool; 6],
+    /// Draw collision geoms even on bodies that have a visual geom (default false).
+    pub collision: bool,
+}
+
+impl Default for GeomVisibility {
+    fn default() -> Self {
+        Self {
+            groups: [true; 6],
+            collision: false,
+        }
+    }
+}
+
+impl GeomVisibility {
+    /// Whether geom group `group` is shown.
+    pub fn group_shown(&self, group: i32) -> bool {
+        self.groups[group.clamp(0, 5) as usize]
+    }
+}
+
+/// Whether a geom is visual only (MuJoCo convention): it collides with nothing (`contype = conaffinity = 0`).
+pub fn is_visual(geom: &crate::model::Geom) -> bool {
+    geom.contype == 0 && geom.conaffinity == 0
+}
+
 impl DrawList {
     /// Without meshes every non-mesh geom is drawn (for Baxter: the collision primitives) and mesh geoms are
-    /// skipped. With meshes, the visual set: mesh geoms that have data, planes, and primitives outside group 0
-    /// (MuJoCo's collision group).
+    /// skipped. With meshes, [`DrawList::with_visibility`] at [`GeomVisibility::default`].
     pub fn new(model: &Model, meshes: Option<&[TriangleMesh]>) -> Self {
+        Self::with_visibility(model, meshes, &GeomVisibility::default())
+    }
+
+    /// The drawn geoms. Without meshes every non-mesh geom (the collision primitives stand in) and `visibility` is
+    /// not consulted. With meshes: mesh geoms that have data and primitives, each in a shown group, a collision
+    /// geom only where `visibility.collision` or its body has no visual geom to draw (so Baxter's collision
+    /// cylinders and Menagerie's group-3 collision meshes give way to the visual meshes), and planes (the floor)
+    /// always. Geoms with alpha 0 are never drawn.
+    pub fn with_visibility(model: &Model, meshes: Option<&[TriangleMesh]>, visibility: &GeomVisibility) -> Self {
         let has_mesh = |m: usize| meshes.and_then(|ms| ms.get(m)).is_some_and(|d| !d.indices.is_empty());
+        let shape_of = |geom: &crate::model::Geom| -> Option<Shape> {
+            Some(match geom.kind {
+                GeomKind::Plane => Shape::Primitive(Primitive::Plane),
+                GeomKind::Sphere | GeomKind::Ellipsoid => Shape::Primitive(Primitive::Sphere),
+                GeomKind::Capsule => Shape::Primitive(Primitive::Capsule),
+                GeomKind::Cylinder => Shape::Primitive(Primitive::Cylinder),
+                GeomKind::Box => Shape::Primitive(Primitive::Box),
+                GeomKind::Mesh => Shape::Mesh(geom.mesh?),
+            })
+        };
+        let drawable = |g: usize, shape: Shape| match shape {
+            Shape::Mesh(m) => has_mesh(m),
+            Shape::Primitive(_) => geom_color(model, g)[3] > 0.0,
+        };
+        // bodies with a visual geom that will be drawn
+        let mut body_has_visual = vec![false; model.bodies.len()];
+        if meshes.is_some() {
+            for (g, geom) in model.geoms.iter().enumerate() {
+                if let Some(shape) = shape_of(geom)
+                    && is_visual(geom)
+                    && shape != Shape::Primitive(Primitive::Plane)
+                    && visibility.group_shown(geom.group)
+                    && drawable(g, shape)
+                    && let Some(b) = body_has_visual.get_mut(geom.body)
+                {
+                    *b = true;
+                }
+            }
+        }
         let mut geoms: Vec<(usize, Shape)> = model
             .geoms
             .iter()
             .enumerate()
             .filter_map(|(g, geom)| {
-                let shape = match geom.kind {
-                    GeomKind::Plane => Shape::Primitive(Primitive::Plane),
-                    GeomKind::Sphere | GeomKind::Ellipsoid => Shape::Primitive(Primitive::Sphere),
-                    GeomKind::Capsule => Shape::Primitive(Primitive::Capsule),
-                    GeomKind::Cylinder => Shape::Primitive(Primitive::Cylinder),
-                    GeomKind::Box => Shape::Primitive(Primitive::Box),
-                    GeomKind::Mesh => Shape::Mesh(geom.mesh?),
-                };
+                let shape = shape_of(geom)?;
                 let keep = match (meshes.is_some(), shape) {
                     (false, Shape::Mesh(_)) => false,
                     (false, Shape::Primitive(_)) => true,
-                    (true, Shape::Mesh(m)) => has_mesh(m),
-                    (true, Shape::Primitive(p)) => p == Primitive::Plane || geom.group != 0,
+                    (true, Shape::Primitive(Primitive::Plane)) => true,
+                    (true, _) => {
+                        drawable(g, shape)
+                            && visibility.group_shown(geom.group)
+                            && (is_visual(geom)
+                                || visibility.collision
+                                || !body_has_visual.get(geom.body).copied().unwrap_or(false))
+                    }
                 };
                 keep.then_some((g, shape))
             })
@@ -160,18 +229,101 @@ impl DrawList {
             primitive_fallback,
         }
     }
+
+    /// Points of the drawn geoms in the world at `data`'s poses, planes left out (a floor is not the model): mesh
+    /// geoms' vertices (`meshes`, as given to [`DrawList::new`]), primitives' bounding-box corners.
+    pub fn world_points(&self, model: &Model, data: &Data, meshes: Option<&[TriangleMesh]>) -> Vec<[f32; 3]> {
+        let mut out = Vec::new();
+        for &(g, shape) in &self.geoms {
+            let (p, r) = (&data.geom_xpos[g], &data.geom_xmat[g]);
+            let mut add = |v: [f32; 3]| {
+                let mut w = [0.0f32; 3];
+                for (row, w) in w.iter_mut().enumerate() {
+                    *w = p[row] as f32 + (0..3).map(|c| r[(row, c)] as f32 * v[c]).sum::<f32>();
+                }
+                out.push(w);
+            };
+            match shape {
+                Shape::Primitive(Primitive::Plane) => {}
+                Shape::Mesh(m) => {
+                    if let Some(mesh) = meshes.and_then(|ms| ms.get(m)) {
+                        mesh.positions.iter().for_each(|v| add(*v));
+                    }
+                }
+                Shape::Primitive(_) => {
+                    let s = geom_scale(model, g);
+                    let (hx, hy, hz) = match model.geoms[g].kind {
+                        GeomKind::Capsule => (s[0], s[1], s[2] + s[3]),
+                        _ => (s[0], s[1], s[2]),
+                    };
+                    for corner in 0..8 {
+                        let sx = if corner & 1 == 0 { -hx } else { hx };
+                        let sy = if corner & 2 == 0 { -hy } else { hy };
+                        let sz = if corner & 4 == 0 { -hz } else { hz };
+                        add([sx, sy, sz]);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Axis-aligned world bounds `(min, max)` of [`DrawList::world_points`]; `None` when nothing but planes is
+    /// drawn or a pose is not finite.
+    pub fn world_bounds(
+        &self,
+        model: &Model,
+        data: &Data,
+        meshes: Option<&[TriangleMesh]>,
+    ) -> Option<([f32; 3], [f32; 3])> {
+        let mut lo = [f32::INFINITY; 3];
+        let mut hi = [f32::NEG_INFINITY; 3];
+        let points = self.world_points(model, data, meshes);
+        for w in &points {
+            for k in 0..3 {
+                lo[k] = lo[k].min(w[k]);
+                hi[k] = hi[k].max(w[k]);
+            }
+        }
+        let any = !points.is_empty();
+        let finite = lo.iter().chain(&hi).all(|v| v.is_finite());
+        (any && finite).then_some((lo, hi))
+    }
 }
 
-/// A geom's colour: its rgba, or its material's when the geom's is MuJoCo's default.
+/// The colour of a floor plane whose material is a texture with MuJoCo's white rgba (Menagerie's `groundplane`:
+/// a builtin checker of rgb1 `0.2 0.3 0.4` and rgb2 `0.1 0.2 0.3`): the two checker colours' mean, since
+/// textures are not drawn (the renderer's grid lines are drawn over it).
+pub const TEXTURED_FLOOR_RGBA: [f32; 4] = [0.15, 0.25, 0.35, 1.0];
+
+/// The colour of any other geom whose material is a texture with MuJoCo's white rgba (ALOHA's table): a
+/// neutral mid grey, since textures are not drawn.
+pub const TEXTURED_RGBA: [f32; 4] = [0.42, 0.4, 0.38, 1.0];
+
+/// MuJoCo's material rgba when none is given.
+pub const MUJOCO_DEFAULT_MATERIAL_RGBA: [f32; 4] = [1.0, 1.0, 1.0, 1.0];
+
+/// A geom's colour: its rgba, or its material's when the geom's is MuJoCo's default (MuJoCo's rule: an rgba
+/// other than the default overrides the material's); where that material is a texture left at the default
+/// white, [`TEXTURED_FLOOR_RGBA`] for a plane (a floor) and [`TEXTURED_RGBA`] otherwise.
 pub fn geom_color(model: &Model, g: usize) -> [f32; 4] {
     let geom = &model.geoms[g];
     match geom.material.and_then(|m| model.materials.get(m)) {
-        Some(material) if geom.rgba == MUJOCO_DEFAULT_RGBA => material.rgba,
+        Some(material) if geom.rgba == MUJOCO_DEFAULT_RGBA => {
+            match (
+                material.texture.is_some() && material.rgba == MUJOCO_DEFAULT_MATERIAL_RGBA,
+                geom.kind,
+            ) {
+                (true, GeomKind::Plane) => TEXTURED_FLOOR_RGBA,
+                (true, _) => TEXTURED_RGBA,
+                (false, _) => material.rgba,
+            }
+        }
         _ => geom.rgba,
     }
 }
 
-/// The unit-mesh scale of a geom from its MuJoCo `size` (see [`super::tessellate`]).
+/// The unit-mesh scale of a geom from its MuJoCo `size` (see [`super::tessellate`]); 1 for meshes (scaled when read).
 pub fn geom_scale(model: &Model, g: usize) -> [f32; 4] {
     let geom = &model.geoms[g];
     let s = geom.size.map(|v| v as f32);
@@ -185,13 +337,22 @@ pub fn geom_scale(model: &Model, g: usize) -> [f32; 4] {
             let half = |v: f32| if v > 0.0 { v } else { 20.0 };
             [half(s[0]), half(s[1]), 1.0, 0.0]
         }
-        GeomKind::Mesh => {
-            let k = geom
-                .mesh
-                .and_then(|m| model.meshes.get(m))
-                .map_or([1.0; 3], |m| m.scale.map(|v| v as f32).into());
-            [k[0], k[1], k[2], 0.0]
-        }
+        // The mesh's vertices are scaled when it is read (`<mesh scale>`, see `crate::meshes`), in the geom frame:
+        // the instance does not scale them again.
+        GeomKind::Mesh => [1.0, 1.0, 1.0, 0.0],
+    }
+}
+
+/// The renderer's highlight without a material: strength 0.35 (the ambient's w), Blinn-Phong exponent 48.
+pub const DEFAULT_SPECULAR: (f32, f32) = (0.35, 48.0);
+
+/// A geom's highlight `(strength, Blinn-Phong exponent)`: [`DEFAULT_SPECULAR`] without a material, else its
+/// material's MuJoCo `specular` × 0.7 (so MuJoCo's default 0.5 is the renderer's 0.35) and `shininess` × 128
+/// (MuJoCo's OpenGL exponent, `engine_vis`/`render_gl3`: `shininess * 128`), at least 1. Roughly MuJoCo's look.
+pub fn geom_specular(model: &Model, g: usize) -> (f32, f32) {
+    match model.geoms[g].material.and_then(|m| model.materials.get(m)) {
+        None => DEFAULT_SPECULAR,
+        Some(m) => (0.7 * m.specular, (128.0 * m.shininess).max(1.0)),
     }
 }
 
@@ -218,12 +379,15 @@ pub fn instances(model: &Model, data: &Data, list: &DrawList, limit_tint: &[f32]
                 geom_color(model, g),
                 limit_tint.get(model.geoms[g].body).copied().unwrap_or(0.0),
             ),
-            params: [
-                if grid { 1.0 } else { 0.0 },
-                if matches!(shape, Shape::Mesh(_)) { 1.0 } else { 0.0 },
-                0.0,
-                0.0,
-            ],
+            params: {
+                let (strength, exponent) = geom_specular(model, g);
+                [
+                    if grid { 1.0 } else { 0.0 },
+                    if matches!(shape, Shape::Mesh(_)) { 1.0 } else { 0.0 },
+                    strength,
+                    exponent,
+                ]
+            },
         });
     }
 }
@@ -712,6 +876,9 @@ mod tests {
         model.materials.push(crate::model::Material {
             name: "blue".into(),
             rgba: [0.0, 0.0, 1.0, 1.0],
+            specular: 0.5,
+            shininess: 0.5,
+            texture: None,
         });
         let m = model.materials.len() - 1;
         model.geoms[bx].material = Some(m);

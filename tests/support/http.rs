@@ -23,6 +23,11 @@ pub enum Fault {
 /// Serves `MESHES` on 127.0.0.1 for at most `max_requests` requests or 60 s; returns the base URL and the thread
 /// (which returns the number of requests it answered).
 pub fn serve(max_requests: usize, fault: Fault) -> (String, JoinHandle<usize>) {
+    serve_dir(MESHES, max_requests, fault)
+}
+
+/// [`serve`] for another directory (`root`, e.g. the shared Menagerie folders).
+pub fn serve_dir(root: &'static str, max_requests: usize, fault: Fault) -> (String, JoinHandle<usize>) {
     let listener = TcpListener::bind("127.0.0.1:0").unwrap();
     listener.set_nonblocking(true).unwrap();
     let base = format!("http://{}", listener.local_addr().unwrap());
@@ -61,7 +66,7 @@ pub fn serve(max_requests: usize, fault: Fault) -> (String, JoinHandle<usize>) {
                 .trim_start_matches('/')
                 .to_string();
             let file = (!path.contains(".."))
-                .then(|| std::fs::read(Path::new(MESHES).join(&path)).ok())
+                .then(|| std::fs::read(Path::new(root).join(&path)).ok())
                 .flatten();
             let (status, body) = match (fault, file) {
                 (Fault::Missing(p), _) if p == path => ("404 Not Found", b"not found".to_vec()),

@@ -416,6 +416,11 @@ impl Mesh {
 pub struct Material {
     pub name: String,
     pub rgba: [f32; 4],
+    /// Visual only (for a renderer): MuJoCo's `specular` (0..1, default 0.5) and `shininess` (0..1, default 0.5).
+    pub specular: f32,
+    pub shininess: f32,
+    /// Visual only: the name of the material's `texture`, if any (textures themselves are not loaded).
+    pub texture: Option<String>,
 }
 
 /// A compiled kinematic tree.

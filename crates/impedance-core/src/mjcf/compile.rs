@@ -832,9 +832,22 @@ impl<'a, 'c> Builder<'a, 'c> {
                         return Err(self.ctx.bad(&na, format!("duplicate material name '{}'", na.value)));
                     }
                     let rgba = self.rgba(&e, [1.0; 4])?;
+                    // visual only, kept for a renderer: MuJoCo's defaults 0.5 and 0.5
+                    let unit = |name: &str| -> Result<f32, MjcfError> {
+                        let v = self.nonneg(&e, name, 0.5)?;
+                        match e.get(name) {
+                            Some(a) if v > 1.0 => Err(self.ctx.bad(&a, "must be between 0 and 1")),
+                            _ => Ok(v as f32),
+                        }
+                    };
+                    let (specular, shininess) = (unit("specular")?, unit("shininess")?);
+                    let texture = e.get("texture").map(|a| a.value.to_string());
                     self.materials.push(Material {
                         name: na.value.to_string(),
                         rgba,
+                        specular,
+                        shininess,
+                        texture,
                     });
                 }
                 // Textures only matter to a renderer, which reads them itself.

@@ -25,7 +25,8 @@
 //! - `<option>`: timestep, gravity, integrator (Euler, RK4, implicitfast; implicit loads as implicitfast with a
 //!   warning), viscosity (MuJoCo's inertia-box fluid drag, `dynamics::fluid`), flags contact/limit/gravity; any
 //!   other option attribute (`density` among them) or non-default flag warns.
-//! - Bodies, inertials (diaginertia / fullinertia), primitive and mesh geoms, sites, meshes, materials, default
+//! - Bodies, inertials (diaginertia / fullinertia), primitive and mesh geoms, sites, meshes, materials (`rgba`,
+//!   and for a renderer `specular`, `shininess` in 0..1 and the `texture` name; textures are not read), default
 //!   classes with class/childclass; body `gravcomp`, joint `actuatorfrcrange`/`actuatorfrclimited`/
 //!   `actuatorgravcomp`.
 //! - Joints: hinge, slide, ball (quaternion qpos, limit on the rotation angle, range = "0 max") and free
@@ -91,6 +92,16 @@ mod tests_include;
 mod tests_mesh;
 
 pub use error::{Location, MjcfError, Warning};
+
+/// The vertices and triangles of a mesh file (`extension` `stl` or `obj`, any case), read by the loader's own
+/// parser (`meshfile.rs`, MuJoCo 4.0.1's `LoadSTL` / `LoadOBJ` rules: OBJ polygons fan-triangulated, the first
+/// shape only, identical STL vertices merged), for drawing: vertices in the file's frame, unscaled; triangles index
+/// `vertices`. Place a vertex in a geom's frame with [`crate::model::Mesh::vertex_in_geom_frame`]. The error says
+/// what is wrong (and on which line); the caller adds the file name.
+pub fn read_mesh_triangles(bytes: &[u8], extension: &str) -> Result<(Vec<[f32; 3]>, Vec<[u32; 3]>), String> {
+    let data = meshfile::parse(bytes, extension)?;
+    Ok((data.vertices, data.faces))
+}
 
 use crate::Model;
 use std::path::{Path, PathBuf};

@@ -397,14 +397,11 @@ pub(crate) fn spec(kind: &str) -> Option<AttrSpec> {
             silent: &["content_type", "smoothnormal", "maxhullvert"],
         },
         "material" => AttrSpec {
-            implemented: &["name", "class", "rgba"],
+            implemented: &["name", "class", "rgba", "specular", "shininess", "texture"],
             silent: &[
-                "texture",
                 "texrepeat",
                 "texuniform",
                 "emission",
-                "specular",
-                "shininess",
                 "reflectance",
                 "metallic",
                 "roughness",
