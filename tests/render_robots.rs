@@ -53,7 +53,8 @@ fn keyframes_are_read_through_includes() {
     assert_eq!(q[1], -0.96);
     assert_eq!(q[2], 1.16);
     let q = first_keyframe_qpos(&scene_path(RobotId::Iiwa14), 7).expect("iiwa's home");
-    assert!((q[3] + 1.5708).abs() < 1e-12);
+    // the file writes -1.5708 (not π/2)
+    assert_eq!(q[3], "-1.5708".parse::<f64>().unwrap());
     assert_eq!(
         first_keyframe_qpos(&scene_path(RobotId::Iiwa14), 8),
         None,

@@ -152,6 +152,22 @@ impl GeomVisibility {
     }
 }
 
+/// Each body's rigid group for [`DrawList`]'s collision rule: the nearest body at or above it that has a joint,
+/// or the world (MuJoCo's `body_weldid`: a jointless body moves with its parent). So Baxter's head collision
+/// spheres (jointless children of the static torso) give way to the torso's meshes; a static collision-only geom
+/// of a scene that has static visual geoms is hidden too (shown with [`GeomVisibility::collision`]).
+pub fn weld_roots(model: &Model) -> Vec<usize> {
+    let mut root: Vec<usize> = (0..model.bodies.len()).collect();
+    for b in 1..model.bodies.len() {
+        let parent = model.bodies[b].parent;
+        // bodies are topologically ordered: the parent's root is known
+        if model.bodies[b].joints.is_empty() && parent < b {
+            root[b] = root[parent];
+        }
+    }
+    root
+}
+
 /// Whether a geom is visual only (MuJoCo convention): it collides with nothing (`contype = conaffinity = 0`).
 pub fn is_visual(geom: &crate::model::Geom) -> bool {
     geom.contype == 0 && geom.conaffinity == 0
@@ -166,9 +182,10 @@ impl DrawList {
 
     /// The drawn geoms. Without meshes every non-mesh geom (the collision primitives stand in) and `visibility` is
     /// not consulted. With meshes: mesh geoms that have data and primitives, each in a shown group, a collision
-    /// geom only where `visibility.collision` or its body has no visual geom to draw (so Baxter's collision
-    /// cylinders and Menagerie's group-3 collision meshes give way to the visual meshes), and planes (the floor)
-    /// always. Geoms with alpha 0 are never drawn.
+    /// geom only where `visibility.collision` or its rigid group ([`weld_roots`]) has no visual geom to draw (so
+    /// Baxter's collision cylinders and head spheres and Menagerie's group-3 collision meshes give way to the
+    /// visual meshes, while xArm7's links, each one geom that collides and is seen, stay), and planes (the
+    /// floor) always. Geoms with alpha 0 are never drawn.
     pub fn with_visibility(model: &Model, meshes: Option<&[TriangleMesh]>, visibility: &GeomVisibility) -> Self {
         let has_mesh = |m: usize| meshes.and_then(|ms| ms.get(m)).is_some_and(|d| !d.indices.is_empty());
         let shape_of = |geom: &crate::model::Geom| -> Option<Shape> {
@@ -185,7 +202,8 @@ impl DrawList {
             Shape::Mesh(m) => has_mesh(m),
             Shape::Primitive(_) => geom_color(model, g)[3] > 0.0,
         };
-        // bodies with a visual geom that will be drawn
+        // rigid groups (weld roots) with a visual geom that will be drawn
+        let root = weld_roots(model);
         let mut body_has_visual = vec![false; model.bodies.len()];
         if meshes.is_some() {
             for (g, geom) in model.geoms.iter().enumerate() {
@@ -194,7 +212,7 @@ impl DrawList {
                     && shape != Shape::Primitive(Primitive::Plane)
                     && visibility.group_shown(geom.group)
                     && drawable(g, shape)
-                    && let Some(b) = body_has_visual.get_mut(geom.body)
+                    && let Some(b) = root.get(geom.body).and_then(|&r| body_has_visual.get_mut(r))
                 {
                     *b = true;
                 }
@@ -215,7 +233,11 @@ impl DrawList {
                             && visibility.group_shown(geom.group)
                             && (is_visual(geom)
                                 || visibility.collision
-                                || !body_has_visual.get(geom.body).copied().unwrap_or(false))
+                                || !root
+                                    .get(geom.body)
+                                    .and_then(|&r| body_has_visual.get(r))
+                                    .copied()
+                                    .unwrap_or(false))
                     }
                 };
                 keep.then_some((g, shape))
@@ -815,15 +837,57 @@ mod tests {
         let meshes = vec![cube; model.meshes.len()];
         let list = DrawList::new(&model, Some(&meshes));
         assert!(!list.primitive_fallback);
+        let visual_bodies: Vec<usize> = list
+            .geoms
+            .iter()
+            .map(|&(g, _)| &model.geoms[g])
+            .filter(|g| is_visual(g))
+            .map(|g| g.body)
+            .collect();
         for &(g, shape) in &list.geoms {
             let geom = &model.geoms[g];
+            // visual geoms, the floor, and collision geoms only on bodies without a visual one
             assert!(
-                geom.kind == GeomKind::Mesh || geom.kind == GeomKind::Plane || geom.group != 0,
+                is_visual(geom) || geom.kind == GeomKind::Plane || !visual_bodies.contains(&geom.body),
                 "{geom:?}"
             );
             assert_eq!(matches!(shape, Shape::Mesh(_)), geom.kind == GeomKind::Mesh);
         }
-        assert!(list.geoms.iter().any(|&(_, s)| matches!(s, Shape::Mesh(_))));
+        // Baxter's collision cylinders on the arm links give way to the link meshes
+        let upper_elbow = model
+            .geoms
+            .iter()
+            .position(|g| g.name.as_deref() == Some("right_upper_elbow_visual"))
+            .unwrap();
+        assert!(list.geoms.iter().all(|&(g, _)| g != upper_elbow));
+        let shown = DrawList::with_visibility(
+            &model,
+            Some(&meshes),
+            &GeomVisibility {
+                collision: true,
+                ..GeomVisibility::default()
+            },
+        );
+        assert!(shown.geoms.iter().any(|&(g, _)| g == upper_elbow), "switchable");
+        let no_group_1 = DrawList::with_visibility(
+            &model,
+            Some(&meshes),
+            &GeomVisibility {
+                groups: [true, false, true, true, true, true],
+                ..GeomVisibility::default()
+            },
+        );
+        assert!(
+            no_group_1
+                .geoms
+                .iter()
+                .all(|&(g, _)| model.geoms[g].group != 1 || model.geoms[g].kind == GeomKind::Plane)
+        );
+        // the head's collision spheres (a jointless child of the head) and the hand cylinders give way too
+        for &(g, _) in &list.geoms {
+            let geom = &model.geoms[g];
+            assert!(is_visual(geom) || geom.kind == GeomKind::Plane, "{g}: {geom:?}");
+        }
     }
 
     #[test]

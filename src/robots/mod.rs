@@ -286,10 +286,10 @@ fn scan_key(file: &Path, files: &mut usize) -> Option<String> {
             {
                 return Some(q);
             }
-        } else if let Some(attrs) = tag.strip_prefix("key").filter(|a| a.starts_with(char::is_whitespace)) {
-            if let Some(q) = attr(attrs, "qpos") {
-                return Some(q.to_string());
-            }
+        } else if let Some(attrs) = tag.strip_prefix("key").filter(|a| a.starts_with(char::is_whitespace))
+            && let Some(q) = attr(attrs, "qpos")
+        {
+            return Some(q.to_string());
         }
         rest = &rest[end..];
     }

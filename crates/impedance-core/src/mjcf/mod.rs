@@ -93,12 +93,15 @@ mod tests_mesh;
 
 pub use error::{Location, MjcfError, Warning};
 
+/// A mesh file's vertices (file frame, unscaled) and triangles (indices into the vertices).
+pub type MeshTriangles = (Vec<[f32; 3]>, Vec<[u32; 3]>);
+
 /// The vertices and triangles of a mesh file (`extension` `stl` or `obj`, any case), read by the loader's own
 /// parser (`meshfile.rs`, MuJoCo 4.0.1's `LoadSTL` / `LoadOBJ` rules: OBJ polygons fan-triangulated, the first
 /// shape only, identical STL vertices merged), for drawing: vertices in the file's frame, unscaled; triangles index
 /// `vertices`. Place a vertex in a geom's frame with [`crate::model::Mesh::vertex_in_geom_frame`]. The error says
 /// what is wrong (and on which line); the caller adds the file name.
-pub fn read_mesh_triangles(bytes: &[u8], extension: &str) -> Result<(Vec<[f32; 3]>, Vec<[u32; 3]>), String> {
+pub fn read_mesh_triangles(bytes: &[u8], extension: &str) -> Result<MeshTriangles, String> {
     let data = meshfile::parse(bytes, extension)?;
     Ok((data.vertices, data.faces))
 }
