@@ -74,6 +74,9 @@ fn c_path(path: &Path) -> Result<CString, MujocoError> {
     CString::new(path.as_os_str().as_bytes()).map_err(|_| MujocoError::NulInPath(path.to_path_buf()))
 }
 
+/// `mjtGeom::mjGEOM_MESH` (mujoco.h; the enum is not in the bindgen allowlist).
+const MJ_GEOM_MESH: c_int = 7;
+
 fn error_string(buf: &[c_char]) -> String {
     let bytes: Vec<u8> = buf.iter().take_while(|&&c| c != 0).map(|&c| c as u8).collect();
     String::from_utf8_lossy(&bytes).trim().to_string()
@@ -312,6 +315,43 @@ impl MujocoSim {
     /// Number of tendons and equality constraints.
     pub fn ntendon(&self) -> usize {
         self.m().ntendon as usize
+    }
+    /// The first keyframe's qpos (`key_qpos`, length nq), when the model has a keyframe.
+    pub fn first_key_qpos(&self) -> Option<Vec<f64>> {
+        let (nkey, nq) = (self.m().nkey as usize, self.m().nq as usize);
+        (nkey > 0).then(|| self.slice(self.m().key_qpos, nkey * nq)[..nq].to_vec())
+    }
+    /// The world positions (`geom_xpos + geom_xmat · v`) of the vertices that the triangles of mesh geom `g`
+    /// use (`mesh_vert` / `mesh_face` of its `geom_dataid`): the mesh as MuJoCo draws it. `None` for a geom that
+    /// is not a mesh.
+    pub fn mesh_geom_world_vertices(&self, g: usize) -> Option<Vec<[f64; 3]>> {
+        let m = self.m();
+        let ng = self.ngeom();
+        if g >= ng || self.slice(m.geom_type, ng)[g] != MJ_GEOM_MESH {
+            return None;
+        }
+        let mesh = usize::try_from(self.slice(m.geom_dataid, ng)[g]).ok()?;
+        let nmesh = m.nmesh as usize;
+        let (vadr, fadr) = (
+            self.slice(m.mesh_vertadr, nmesh)[mesh] as usize,
+            self.slice(m.mesh_faceadr, nmesh)[mesh] as usize,
+        );
+        let nf = self.slice(m.mesh_facenum, nmesh)[mesh] as usize;
+        let verts = self.slice(m.mesh_vert, 3 * m.nmeshvert as usize);
+        let faces = &self.slice(m.mesh_face, 3 * m.nmeshface as usize)[3 * fadr..3 * (fadr + nf)];
+        let pos = &self.slice(self.d().geom_xpos, 3 * ng)[3 * g..3 * g + 3];
+        let mat = &self.slice(self.d().geom_xmat, 9 * ng)[9 * g..9 * g + 9];
+        let mut used: Vec<usize> = faces.iter().map(|&k| vadr + k as usize).collect();
+        used.sort_unstable();
+        used.dedup();
+        Some(
+            used.into_iter()
+                .map(|k| {
+                    let v = [0, 1, 2].map(|c| f64::from(verts[3 * k + c]));
+                    [0, 1, 2].map(|r| pos[r] + (0..3).map(|c| mat[3 * r + c] * v[c]).sum::<f64>())
+                })
+                .collect(),
+        )
     }
     pub fn neq(&self) -> usize {
         self.m().neq as usize
