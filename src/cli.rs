@@ -149,6 +149,9 @@ pub enum Command {
         /// Directory of robot folders for --robot (else IMPEDANCE_LAB_ROBOTS, the cache, a download)
         #[arg(long, requires = "robot")]
         robots: Option<PathBuf>,
+        /// With --robot: draw the collision geoms too (by default they give way to the visual geoms)
+        #[arg(long, requires = "robot")]
+        show_collision: bool,
         /// Simulated time of the frame (s), 0 to the scenario's duration (default 0)
         #[arg(long, value_parser = parse_time)]
         t: Option<f64>,

@@ -16,6 +16,7 @@ use impedance_lab::meshes::{MeshSource, obtain_meshes};
 use impedance_lab::mjcf::{LoadOptions, Loaded, load_file, load_str};
 use impedance_lab::model::Model;
 use impedance_lab::output::{OutputDir, figures_index, run_to_dir};
+use impedance_lab::render::scene::GeomVisibility;
 use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
 use impedance_lab::robots::{RobotId, RobotOptions, RobotScene, obtain_robot_with_progress};
 use impedance_lab::scenario::{BAXTER_XML, PRESETS, Scenario};
@@ -136,6 +137,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Render {
             robot: Some(robot),
             robots,
+            show_collision,
             out,
             offline,
             size,
@@ -146,7 +148,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             let Some(out) = out else {
                 anyhow::bail!("render --robot needs --out FILE")
             };
-            render_robot(robot, robots, meshes.as_deref(), offline, size, camera, &out)
+            let visibility = GeomVisibility {
+                collision: show_collision,
+                ..GeomVisibility::default()
+            };
+            let options = RobotOptions {
+                dir: robots,
+                offline,
+                ..RobotOptions::default()
+            };
+            render_robot(robot, &options, meshes.as_deref(), size, camera, &visibility, &out)
         }
         Command::Render {
             scenario,
@@ -329,26 +340,21 @@ fn load_meshes(model: &Model, cli: Option<&Path>, offline: bool) -> Option<Vec<i
 /// Baxter is the embedded model with the report's meshes ([`load_meshes`]).
 fn render_robot(
     robot: RobotId,
-    robots_dir: Option<PathBuf>,
+    options: &RobotOptions,
     meshes_cli: Option<&Path>,
-    offline: bool,
     size: (u32, u32),
     camera: impedance_lab::render::CameraPreset,
+    visibility: &GeomVisibility,
     out: &Path,
 ) -> anyhow::Result<Outcome> {
     check_writable_file(out)?;
     let scene = if robot == RobotId::Baxter {
         let model = load_model_arg(None, &LoadOptions::default())?.model;
-        let meshes = load_meshes(&model, meshes_cli, offline);
+        let meshes = load_meshes(&model, meshes_cli, options.offline);
         RobotScene::posed(model, meshes, None)
     } else {
         let bar = indicatif::ProgressBar::hidden();
-        let options = RobotOptions {
-            dir: robots_dir,
-            offline,
-            ..RobotOptions::default()
-        };
-        let (path, report) = obtain_robot_with_progress(robot, &options, |done, total, _| {
+        let (path, report) = obtain_robot_with_progress(robot, options, |done, total, _| {
             if bar.is_hidden() && done < total {
                 bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
                 bar.set_length(total as u64);
@@ -372,7 +378,7 @@ fn render_robot(
         scene
     };
     let gpu = Offscreen::new()?;
-    let mut renderer = gpu.scene(&scene.model, scene.meshes.as_deref())?;
+    let mut renderer = gpu.scene_with(&scene.model, scene.meshes.as_deref(), visibility)?;
     renderer.tint_limits = false;
     let view = scene.camera(camera, size.0 as f32 / size.1.max(1) as f32);
     let frame = gpu.render(&mut renderer, &scene.model, &scene.data, &view, size)?;

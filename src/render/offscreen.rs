@@ -3,6 +3,7 @@
 
 use super::RenderError;
 use super::camera::OrbitCamera;
+use super::scene::GeomVisibility;
 use super::scene::SceneRenderer;
 use super::target::FrameTargets;
 use crate::Model;
@@ -150,8 +151,19 @@ impl Offscreen {
     }
 
     pub fn scene(&self, model: &Model, meshes: Option<&[TriangleMesh]>) -> Result<SceneRenderer, RenderError> {
+        self.scene_with(model, meshes, &GeomVisibility::default())
+    }
+
+    /// [`Offscreen::scene`] with a choice of geom groups and collision geoms ([`GeomVisibility`]).
+    pub fn scene_with(
+        &self,
+        model: &Model,
+        meshes: Option<&[TriangleMesh]>,
+        visibility: &GeomVisibility,
+    ) -> Result<SceneRenderer, RenderError> {
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let scene = SceneRenderer::new(&self.device, model, meshes, COLOR_FORMAT, self.sample_count);
+        let scene =
+            SceneRenderer::with_visibility(&self.device, model, meshes, COLOR_FORMAT, self.sample_count, visibility);
         match pollster::block_on(scope.pop()) {
             Some(e) => Err(RenderError::Gpu(e.to_string())),
             None => scene,

@@ -479,7 +479,26 @@ impl SceneRenderer {
         color_format: wgpu::TextureFormat,
         sample_count: u32,
     ) -> Result<Self, RenderError> {
-        let list = DrawList::new(model, meshes);
+        Self::with_visibility(
+            device,
+            model,
+            meshes,
+            color_format,
+            sample_count,
+            &GeomVisibility::default(),
+        )
+    }
+
+    /// [`SceneRenderer::new`] drawing [`DrawList::with_visibility`]'s geoms (geom groups, collision geoms).
+    pub fn with_visibility(
+        device: &wgpu::Device,
+        model: &Model,
+        meshes: Option<&[TriangleMesh]>,
+        color_format: wgpu::TextureFormat,
+        sample_count: u32,
+        visibility: &GeomVisibility,
+    ) -> Result<Self, RenderError> {
+        let list = DrawList::with_visibility(model, meshes, visibility);
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
             source: wgpu::ShaderSource::Wgsl(shader_source(include_str!("../../shaders/scene.wgsl")).into()),
