@@ -151,6 +151,15 @@ case!(
     "unknown material"
 );
 case!(
+    material_shininess_range,
+    "material_shininess_range.xml",
+    "Invalid",
+    3,
+    Some("material"),
+    Some("shininess"),
+    "must be between 0 and 1"
+);
+case!(
     unknown_class,
     "unknown_class.xml",
     "Invalid",

@@ -861,3 +861,26 @@ fn tendon_friction_loss_warns() {
         l.warnings
     );
 }
+
+#[test]
+fn materials_keep_specular_shininess_and_texture_for_a_renderer() {
+    // Menagerie's pattern: specular and shininess from a default class, a texture by name
+    let m = load(
+        r#"<mujoco>
+        <default><default class="arm"><material specular="0.25" shininess="0.75"/></default></default>
+        <asset>
+            <material class="arm" name="white" rgba="1 1 1 1"/>
+            <material name="floor" texture="grid"/>
+        </asset>
+        <worldbody><geom type="plane" size="1 1 0.1" material="floor"/></worldbody>
+    </mujoco>"#,
+    );
+    let (white, floor) = (&m.materials[0], &m.materials[1]);
+    assert_eq!(
+        (white.specular, white.shininess, white.texture.as_deref()),
+        (0.25, 0.75, None)
+    );
+    // MuJoCo's defaults: 0.5 and 0.5
+    assert_eq!((floor.specular, floor.shininess), (0.5, 0.5));
+    assert_eq!(floor.texture.as_deref(), Some("grid"));
+}
