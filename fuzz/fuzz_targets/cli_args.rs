@@ -44,7 +44,8 @@ fuzz_target!(|data: &[u8]| {
             ..
         }) => {
             assert!(u64::from(size.0) * u64::from(size.1) <= MAX_PIXELS && size.0 > 0 && size.1 > 0);
-            let Some(s) = Scenario::preset(&scenario) else {
+            // `render --robot NAME` has no scenario (clap requires one or the other)
+            let Some(s) = scenario.as_deref().and_then(Scenario::preset) else {
                 return;
             };
             let limits = limits.limits();

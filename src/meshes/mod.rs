@@ -1,5 +1,6 @@
 //! The Baxter link meshes: where they are ([`resolve_mesh_dir`]), what they must be (the committed SHA-256 list,
-//! [`manifest`]), how they are parsed ([`load_stl`]) and simplified ([`cluster_simplify`]), and, natively, how they
+//! [`manifest`]), how they are parsed ([`load_stl`]; OBJ files, as Menagerie's, through the loader's own reader
+//! [`crate::mjcf::read_mesh_triangles`]) and simplified ([`cluster_simplify`]), and, natively, how they
 //! are downloaded and verified ([`fetch_meshes`]). Verify, parse, simplify is one pipeline for both shells: files
 //! from a directory ([`load_draw_meshes`], natively) or fetched into memory ([`MeshFiles`], the browser) become the
 //! [`TriangleMesh`]es that the renderer draws.

@@ -10,7 +10,9 @@
 //! Shaders live in `shaders/*.wgsl`. Camera, tessellation and scene build for wasm32 too (for the browser app
 //! on eframe's device); the off-screen path blocks on futures, so it is native only. Meshes come from the caller as
 //! [`crate::meshes::TriangleMesh`]es indexed like [`crate::Model::meshes`] (the meshes module never names the
-//! renderer); without them the primitive geoms are drawn and the mesh geoms skipped.
+//! renderer); without them the primitive geoms are drawn and the mesh geoms skipped. With them, the visual geoms are
+//! drawn and the collision geoms give way to them ([`scene::GeomVisibility`] switches groups and collision geoms),
+//! each in its rgba or its material's (with the material's specular and shininess; textures are not drawn).
 
 pub mod camera;
 #[cfg(not(target_arch = "wasm32"))]
