@@ -6,7 +6,7 @@
 
 use impedance_lab::meshes::load_model_meshes;
 use impedance_lab::mujoco::MujocoSim;
-use impedance_lab::robots::{RobotId, RobotScene, first_keyframe_qpos};
+use impedance_lab::robots::{RobotId, RobotScene};
 use impedance_lab::sim::Simulator;
 use std::path::Path;
 
@@ -36,7 +36,7 @@ fn every_mesh_is_drawn_where_mujoco_puts_it() {
             .unwrap()
             .model;
         let meshes = load_model_meshes(&model, &model.mesh_dir).unwrap();
-        let qpos = first_keyframe_qpos(&scene, model.nq);
+        let qpos = model.keyframes.first().map(|k| k.qpos.clone());
         let mut mj = MujocoSim::load(&scene, None).unwrap();
         let key = mj.first_key_qpos();
         assert_eq!(key, qpos, "{id}: the keyframe read for drawing is MuJoCo's first");

@@ -8,7 +8,7 @@ mod support;
 use impedance_lab::meshes::load_draw_meshes;
 use impedance_lab::render::scene::{DrawList, GeomVisibility, geom_color, is_visual};
 use impedance_lab::render::{CameraPreset, Frame};
-use impedance_lab::robots::{RobotId, RobotScene, first_keyframe_qpos};
+use impedance_lab::robots::{RobotId, RobotScene};
 use std::path::{Path, PathBuf};
 
 const MENAGERIE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/menagerie_models");
@@ -48,18 +48,19 @@ fn fraction(frame: &Frame, class: impl Fn(u8, u8, u8) -> bool) -> f64 {
 
 #[test]
 fn keyframes_are_read_through_includes() {
+    let first_key = |id: RobotId| {
+        let model = impedance_lab::mjcf::load_file(&scene_path(id), &Default::default())
+            .expect("loads")
+            .model;
+        model.keyframes.first().map(|k| k.qpos.clone())
+    };
     // ALOHA's keyframe is in keyframe_ctrl.xml, included by aloha.xml, included by scene.xml
-    let q = first_keyframe_qpos(&scene_path(RobotId::Aloha), 16).expect("ALOHA's neutral_pose");
+    let q = first_key(RobotId::Aloha).expect("ALOHA's neutral_pose");
     assert_eq!(q[1], -0.96);
     assert_eq!(q[2], 1.16);
-    let q = first_keyframe_qpos(&scene_path(RobotId::Iiwa14), 7).expect("iiwa's home");
+    let q = first_key(RobotId::Iiwa14).expect("iiwa's home");
     // the file writes -1.5708 (not π/2)
     assert_eq!(q[3], "-1.5708".parse::<f64>().unwrap());
-    assert_eq!(
-        first_keyframe_qpos(&scene_path(RobotId::Iiwa14), 8),
-        None,
-        "wrong length: none"
-    );
 }
 
 #[test]

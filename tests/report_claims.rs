@@ -178,7 +178,8 @@ fn fig8_joint_term_makes_the_motion_repeatable() {
 #[test]
 fn scenario_names_are_resolved_against_the_model_with_clear_errors() {
     let mut s = Scenario::preset("fig3").expect("fig3");
-    s.arms.get_mut("right").expect("right").end_effector = impedance_lab::scenario::EndEffector::Site("right_thumb".into());
+    s.arms.get_mut("right").expect("right").end_effector =
+        impedance_lab::scenario::EndEffector::Site("right_thumb".into());
     let e = Simulation::new(s, "my.toml", Path::new("."))
         .expect_err("unknown site")
         .to_string();

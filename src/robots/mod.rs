@@ -247,74 +247,6 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RobotError> {
     std::fs::rename(&tmp, path).map_err(io(path))
 }
 
-/// The most MJCF files (the scene and its includes) [`first_keyframe_qpos`] reads.
-const KEY_SCAN_MAX_FILES: usize = 16;
-
-/// The `qpos` of the first `<key>` of the model at `scene` (its file and the files it `<include>`s, in document
-/// order), when it has `nq` finite numbers; `None` otherwise (no keyframe: the caller draws `qpos0`). The engine's
-/// loader skips `<keyframe>`; this reads just that attribute, for drawing a robot in its home posture.
-pub fn first_keyframe_qpos(scene: &Path, nq: usize) -> Option<Vec<f64>> {
-    let mut files = 0;
-    let qpos = scan_key(scene, &mut files)?;
-    let values: Vec<f64> = qpos
-        .split_ascii_whitespace()
-        .map(str::parse)
-        .collect::<Result<_, _>>()
-        .ok()?;
-    (values.len() == nq && values.iter().all(|v| v.is_finite())).then_some(values)
-}
-
-/// The first `<key … qpos="…">` in `file` or, where an `<include file>` comes first, in the included file.
-fn scan_key(file: &Path, files: &mut usize) -> Option<String> {
-    *files += 1;
-    if *files > KEY_SCAN_MAX_FILES {
-        return None;
-    }
-    let text = crate::files::read_text_capped(file, crate::files::FileKind::Mjcf).ok()?;
-    let dir = file.parent().unwrap_or(Path::new("."));
-    let mut rest = text.as_str();
-    while let Some(i) = rest.find('<') {
-        rest = &rest[i + 1..];
-        let end = rest.find('>').unwrap_or(rest.len());
-        let tag = &rest[..end];
-        if let Some(attrs) = tag
-            .strip_prefix("include")
-            .filter(|a| a.starts_with(char::is_whitespace))
-        {
-            if let Some(inc) = attr(attrs, "file")
-                && let Some(q) = scan_key(&dir.join(inc), files)
-            {
-                return Some(q);
-            }
-        } else if let Some(attrs) = tag.strip_prefix("key").filter(|a| a.starts_with(char::is_whitespace))
-            && let Some(q) = attr(attrs, "qpos")
-        {
-            return Some(q.to_string());
-        }
-        rest = &rest[end..];
-    }
-    None
-}
-
-/// The value of `name="…"` (or `'…'`) in a tag's attribute text.
-fn attr<'a>(attrs: &'a str, name: &str) -> Option<&'a str> {
-    let mut s = attrs;
-    while let Some(i) = s.find(name) {
-        let before_ok = i == 0 || s[..i].ends_with(char::is_whitespace);
-        let after = s[i + name.len()..].trim_start();
-        if before_ok && let Some(v) = after.strip_prefix('=') {
-            let v = v.trim_start();
-            let quote = v.chars().next()?;
-            if quote == '"' || quote == '\'' {
-                let v = &v[1..];
-                return v.find(quote).map(|e| &v[..e]);
-            }
-        }
-        s = &s[i + name.len()..];
-    }
-    None
-}
-
 /// A robot as drawn by `render --robot`: its model, posed at its first keyframe (else `qpos0`) with the geom
 /// poses computed, and its meshes as drawn (`None`: the primitives stand in, `note` says why).
 pub struct RobotScene {
@@ -327,14 +259,14 @@ pub struct RobotScene {
 
 impl RobotScene {
     /// The model at `scene` (an MJCF file whose meshes lie in its mesh directory, as in a Menagerie folder), with
-    /// its meshes read from there ([`crate::meshes::load_draw_meshes`]), at [`first_keyframe_qpos`] or `qpos0`.
+    /// its meshes read from there ([`crate::meshes::load_draw_meshes`]), at its first keyframe or `qpos0`.
     pub fn load(scene: &Path) -> Result<Self, crate::mjcf::MjcfError> {
         let model = crate::mjcf::load_file(scene, &crate::mjcf::LoadOptions::default())?.model;
         let (meshes, note) = match crate::meshes::load_draw_meshes(&model, &model.mesh_dir) {
             Ok(m) => (Some(m), None),
             Err(e) => (None, Some(format!("no meshes: drawing collision primitives ({e})"))),
         };
-        let qpos = first_keyframe_qpos(scene, model.nq);
+        let qpos = model.keyframes.first().map(|k| k.qpos.clone());
         Ok(Self {
             note,
             ..Self::posed(model, meshes, qpos)
@@ -390,12 +322,5 @@ mod tests {
             );
         }
         assert_eq!(RobotId::from_name("ur5e"), None);
-    }
-
-    #[test]
-    fn attributes_are_read_whole_words_only() {
-        assert_eq!(attr(r#" name="home" qpos="0 1 2""#, "qpos"), Some("0 1 2"));
-        assert_eq!(attr(r#" xqpos="9" qpos='3'"#, "qpos"), Some("3"));
-        assert_eq!(attr(r#" name="a""#, "qpos"), None);
     }
 }

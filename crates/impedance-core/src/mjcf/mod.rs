@@ -77,7 +77,8 @@
 //!   attributes warn too.
 //! - Deliberately ignored without a warning: `size`, `visual`, `statistic`, `contact` (contacts are not simulated;
 //!   an enabled contact flag warns once), cameras, lights, textures; rendering/contact-only attributes.
-//!   `sensor`, `keyframe`, `custom`, `extension`, `deformable` warn with the number of skipped elements.
+//!   `sensor`, `custom`, `extension`, `deformable` warn with the number of skipped elements.
+//! - `<keyframe><key>`: name, time, qpos, qvel, ctrl into [`crate::model::Keyframe`]s (`compile/keyframes.rs`).
 
 mod compile;
 mod defaults;
