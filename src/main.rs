@@ -19,7 +19,7 @@ use impedance_lab::output::{OutputDir, figures_index, run_to_dir};
 use impedance_lab::render::scene::GeomVisibility;
 use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
 use impedance_lab::robots::{RobotId, RobotOptions, RobotScene, obtain_robot_with_progress};
-use impedance_lab::scenario::{BAXTER_XML, PRESETS, Scenario};
+use impedance_lab::scenario::{BAXTER_XML, PRESETS, ROBOT_PRESETS, Scenario};
 use impedance_lab::sim::Simulator;
 use impedance_lab::simulation::{RunLimits, Simulation, Summary};
 use impedance_lab::throughput::{WARM_UP_S, time_steps};
@@ -531,19 +531,48 @@ fn render_frames(
     Ok(outcome_of(sim))
 }
 
+/// The simulation of a scenario: on a built-in Menagerie robot's `scene.xml` when its `model` names one (`panda`,
+/// `iiwa14`, …; found or downloaded by [`obtain_robot_with_progress`]: `IMPEDANCE_LAB_ROBOTS`, the cache, the
+/// pinned download), else on its model as [`Simulation::new`] finds it.
+fn simulation_of(scenario: Scenario, file: &str, base: &Path) -> anyhow::Result<Simulation> {
+    if let Some(robot) = RobotId::from_name(&scenario.model).filter(|r| *r != RobotId::Baxter) {
+        let bar = indicatif::ProgressBar::hidden();
+        let (scene, report) = obtain_robot_with_progress(robot, &RobotOptions::default(), |done, total, _| {
+            if bar.is_hidden() && done < total {
+                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                bar.set_length(total as u64);
+                bar.set_message(robot.name());
+            }
+            bar.set_position(done as u64);
+        })?;
+        bar.finish_and_clear();
+        if let Some(r) = report {
+            eprintln!("note: downloaded {} files of {robot}", r.downloaded.len());
+        }
+        let model = impedance_lab::mjcf::load_file(&scene, &impedance_lab::mjcf::LoadOptions::default())
+            .with_context(|| format!("{file}: model `{}`", scenario.model))?
+            .model;
+        return Ok(Simulation::with_model(scenario, file, model)?);
+    }
+    Ok(Simulation::new(scenario, file, base)?)
+}
+
 /// A scenario file, or a preset by name.
 fn open_scenario(arg: &str) -> anyhow::Result<Simulation> {
     let path = Path::new(arg);
     // anything that exists is read as a file (a device or directory is then refused by name)
     if path.exists() {
         let scenario = Scenario::from_file(path)?;
-        let base = path.parent().unwrap_or(Path::new("."));
-        Ok(Simulation::new(scenario, arg, base)?)
+        simulation_of(scenario, arg, path.parent().unwrap_or(Path::new(".")))
     } else if let Some(scenario) = Scenario::preset(arg) {
         let file = format!("assets/scenarios/{}.toml", scenario.name);
-        Ok(Simulation::new(scenario, &file, Path::new("."))?)
+        simulation_of(scenario, &file, Path::new("."))
     } else {
-        let names: Vec<&str> = PRESETS.iter().map(|(f, _)| f.trim_end_matches(".toml")).collect();
+        let names: Vec<&str> = PRESETS
+            .iter()
+            .chain(ROBOT_PRESETS)
+            .map(|(f, _)| f.trim_end_matches(".toml"))
+            .collect();
         anyhow::bail!(
             "{}: no such scenario file, and not a preset ({})",
             shown(arg),

@@ -276,6 +276,11 @@ impl MujocoSim {
     pub fn timestep(&self) -> f64 {
         self.m().opt.timestep
     }
+    /// Set the integrator's timestep (`opt.timestep`, s).
+    pub fn set_timestep(&mut self, h: f64) {
+        // SAFETY: valid model, exclusively borrowed; a plain option field read at each step.
+        unsafe { (*self.model).opt.timestep = h }
+    }
     /// Number of detected contacts after the last forward/step.
     pub fn ncon(&self) -> usize {
         self.d().ncon as usize

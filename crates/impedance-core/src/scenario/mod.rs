@@ -49,6 +49,13 @@ pub const PRESETS: &[(&str, &str)] = &[
     ),
 ];
 
+/// Presets on the built-in Menagerie robots (their models are fetched by the program, not embedded): (file
+/// name, text).
+pub const ROBOT_PRESETS: &[(&str, &str)] = &[(
+    "panda_playground.toml",
+    include_str!("../../../../assets/scenarios/panda_playground.toml"),
+)];
+
 /// A scenario file as written.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -63,6 +70,9 @@ pub struct Scenario {
     /// A model keyframe to start from (its qpos, and ctrl for the actuators the arms do not drive); else qpos0 and
     /// zero controls. Each arm's own initial posture is then set over it.
     pub keyframe: Option<String>,
+    /// The integrator's timestep (s) instead of the model's: a torque-driven arm whose servos no longer damp it
+    /// implicitly may need a shorter one than the model was tuned for.
+    pub timestep: Option<f64>,
     /// Per arm, in name order.
     pub arms: BTreeMap<String, ArmSpec>,
 }
@@ -274,6 +284,7 @@ impl Scenario {
         let wanted = name.strip_suffix(".toml").unwrap_or(name);
         PRESETS
             .iter()
+            .chain(ROBOT_PRESETS)
             .find(|(file, _)| file.strip_suffix(".toml") == Some(wanted))
             .and_then(|(file, text)| Scenario::from_toml(text, file).ok())
     }
@@ -299,6 +310,14 @@ impl Scenario {
             return Err(bad(
                 "sample_interval".into(),
                 format!("must be positive, got {}", fmt_num(dt)),
+            ));
+        }
+        if let Some(h) = self.timestep
+            && !(h.is_finite() && h > 0.0 && h <= 0.1)
+        {
+            return Err(bad(
+                "timestep".into(),
+                format!("must be a positive number of seconds up to 0.1, got {}", fmt_num(h)),
             ));
         }
         if self.name.trim().is_empty() {

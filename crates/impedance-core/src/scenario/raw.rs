@@ -28,6 +28,8 @@ pub(super) struct RawScenario {
     sample_interval: Option<f64>,
     #[serde(default)]
     keyframe: Option<String>,
+    #[serde(default)]
+    timestep: Option<f64>,
     arms: BTreeMap<String, RawArm>,
 }
 
@@ -164,6 +166,7 @@ impl RawScenario {
             duration: self.duration,
             sample_interval: self.sample_interval,
             keyframe: self.keyframe,
+            timestep: self.timestep,
             arms,
         })
     }

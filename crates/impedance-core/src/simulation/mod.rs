@@ -206,7 +206,19 @@ fn load_model(scenario: &Scenario, file: &str, base_dir: &Path) -> Result<crate:
             &LoadOptions::default(),
         )
     } else {
-        load_file(&base_dir.join(&scenario.model), &LoadOptions::default())
+        let path = base_dir.join(&scenario.model);
+        if !path.exists() && !scenario.model.contains(['/', '.']) {
+            return Err(SimulationError::Invalid {
+                file: file.to_string(),
+                field: "model".into(),
+                message: format!(
+                    "`{}` is neither `baxter` nor an MJCF file; a built-in robot (panda, iiwa14, xarm7, gen3, aloha) \
+                     is loaded by the impedance-lab program, which fetches it",
+                    scenario.model
+                ),
+            });
+        }
+        load_file(&path, &LoadOptions::default())
     };
     loaded.map(|l| l.model).map_err(|e| SimulationError::Model {
         file: file.to_string(),
@@ -225,6 +237,9 @@ impl Simulation {
 
     /// [`Self::new`] on a model already loaded (a built-in robot the caller fetched, a model the app holds).
     pub fn with_model(scenario: Scenario, file: &str, mut model: crate::Model) -> Result<Simulation, SimulationError> {
+        if let Some(h) = scenario.timestep {
+            model.opt.timestep_s = h;
+        }
         check_timing(&scenario, file, model.opt.timestep_s)?;
         let invalid = |field: String, message: String| SimulationError::Invalid {
             file: file.to_string(),
