@@ -72,7 +72,9 @@ fn iiwa_found_from_its_site_holds_under_gravity_compensation() {
             .iter()
             .all(|&a| model.actuators[a].bias == impedance_lab::model::BiasKind::None)
     );
-    assert!((s.engine.data.qpos[arm.qpos[3]] + 1.5708).abs() < 1e-12);
+    // the keyframe writes -1.5708 for joint4 (not −π/2)
+    let home = "-1.5708".parse::<f64>().unwrap();
+    assert!((s.engine.data.qpos[arm.qpos[3]] - home).abs() < 1e-12);
     // the gravity term is g(q): the bias at rest
     s.control();
     let g: Vec<f64> = arm.dofs.iter().map(|&d| s.engine.data.qfrc_bias[d]).collect();

@@ -164,16 +164,24 @@ fn unbounded_reads_are_refused_by_kind_and_size() {
 #[test]
 fn a_site_off_the_arm_is_refused_naming_its_chain() {
     let dir = temp_dir("site");
-    let f = scenario(&dir, "other.toml", "name = \"o\"\nduration = 1", "site = \"left_ee\"\n");
+    // listed joints and a site they do not move
+    let joints =
+        "joints = [\"right_s0\", \"right_s1\", \"right_e0\", \"right_e1\", \"right_w0\", \"right_w1\", \"right_w2\"]\n";
+    let f = scenario(
+        &dir,
+        "other.toml",
+        "name = \"o\"\nduration = 1",
+        &format!("{joints}site = \"left_ee\"\n"),
+    );
     assert_error(
         &cli(&["run", &f, "--out", "o"], &dir),
         &[
             "other.toml: arms.right",
             "site `left_ee` is on body `left_gripper_base`, which the arm's joints do not move",
-            "`left_s0` … `left_w2`, the `left` arm",
+            "`left_s0` … `left_w2`",
         ],
     );
-    // a site on no arm: one added to the world body
+    // without a list the arm is the chain that moves its site; a site on no chain: one added to the world body
     let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/baxter/baxter.xml"))
         .expect("baxter.xml")
         .replacen(
@@ -190,7 +198,10 @@ fn a_site_off_the_arm_is_refused_naming_its_chain() {
     );
     assert_error(
         &cli(&["run", &f, "--out", "o"], &dir),
-        &["site `world_site` is on body `world`", "no joint moves it"],
+        &[
+            "none.toml: arms.right",
+            "no hinge or slide joint moves site `world_site`",
+        ],
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -91,7 +91,7 @@ fn spring_terms_are_minus_the_gradient_of_their_potentials() {
     let arm = Arm::from_site(&model, "right", "right_ee").expect("right arm");
     let engine = engine_at(model.clone(), &arm, &FIG3_RIGHT, None);
     let (model, data) = (&engine.model, &engine.data);
-    let mut ctl = ArmController::new(arm.clone(), &model);
+    let mut ctl = ArmController::new(arm.clone(), model);
     let n = 7;
     let q0: Vec<f64> = FIG3_RIGHT
         .iter()
@@ -172,7 +172,7 @@ fn damper_terms_are_minus_b_times_the_velocity_error_through_j() {
     let (jp, jr) = dense_jacobians(&engine, arm.site);
     let qd = DVector::from_column_slice(&qvel);
     let n = 7;
-    let mut ctl = ArmController::new(arm.clone(), &model);
+    let mut ctl = ArmController::new(arm.clone(), model);
     let qd0: Vec<f64> = (0..n).map(|i| 0.2 * (i as f64).sin()).collect();
     let mut t = targets(&FIG3_RIGHT, &qd0);
     t.p0 = data.site_xpos[arm.site];

@@ -100,8 +100,23 @@ fn bad_inputs_name_file_field_and_value() {
         ("name = \"t\"", "name = \"t\"\ncolour = 3", &["unknown field", "colour"]),
         (
             "initial_q = [0, 0, 0, 0, 0, 0, 0]",
-            "initial_q = [0, 0, 0]",
-            &["arms.right.initial_q", "7 values", "got 3"],
+            "joints = [\"a\", \"b\"]\ninitial_q = [0, 0, 0]",
+            &["arms.right.initial_q", "2 values", "got 3"],
+        ),
+        (
+            "initial_q = [0, 0, 0, 0, 0, 0, 0]",
+            "initial_q = [0, 0, 0, 0, 0, 0, 0]\nkeyframe = \"home\"",
+            &["arms.right.keyframe", "not both"],
+        ),
+        (
+            "initial_q = [0, 0, 0, 0, 0, 0, 0]",
+            "initial_q = [0, 0, 0, 0, 0, 0, 0]\nsite = \"s\"\nbody = \"b\"",
+            &["arms.right.body", "not both"],
+        ),
+        (
+            "duration = 1.0",
+            "duration = 1.0\ntimestep = 0.0",
+            &["timestep", "positive"],
         ),
         (
             "initial_q = [0, 0, 0, 0, 0, 0, 0]",
@@ -150,9 +165,12 @@ fn bad_inputs_name_file_field_and_value() {
 }
 
 #[test]
-fn unknown_arms_are_refused() {
-    let msg = error_of(&GOOD.replace("arms.right", "arms.middle"));
-    assert!(msg.contains("arms.middle") && msg.contains("unknown arm"), "{msg}");
+fn arm_names_must_fit_column_names_and_urls() {
+    // any name is an arm's name now (the model says which joints it has) …
+    Scenario::from_toml(&GOOD.replace("arms.right", "arms.middle"), "good.toml").expect("any arm name");
+    // … made of letters, digits, `_` and `-`
+    let msg = error_of(&GOOD.replace("arms.right", "arms.\"a.b\""));
+    assert!(msg.contains("arms.a.b") && msg.contains("ASCII letters"), "{msg}");
 }
 
 #[test]

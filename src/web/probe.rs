@@ -123,13 +123,17 @@ fn gains(app: &ImpedanceLabApp) -> serde_json::Map<String, serde_json::Value> {
     for arm in &app.main_sim().arms {
         let g = &arm.controller.gains;
         for term in TermKind::ALL {
+            let name = format!("{}.{}", arm.name(), term.name());
             let (k, b) = match term {
+                TermKind::Gravity => {
+                    gains.insert(format!("{name}.on"), arm.controller.is_enabled(term).into());
+                    continue;
+                }
                 TermKind::Joint => (mean_diag(&g.joint.stiffness), mean_diag(&g.joint.damping)),
                 TermKind::Position => (g.position.stiffness.trace() / 3.0, g.position.damping.trace() / 3.0),
                 TermKind::Orientation => (g.orientation.stiffness, g.orientation.damping),
                 TermKind::OperationalSpace => (g.osc.stiffness.trace() / 3.0, g.osc.damping.trace() / 3.0),
             };
-            let name = format!("{}.{}", arm.name(), term.name());
             gains.insert(format!("{name}.k"), k.into());
             gains.insert(format!("{name}.b"), b.into());
             gains.insert(format!("{name}.on"), arm.controller.is_enabled(term).into());

@@ -348,17 +348,17 @@ impl Scenario {
         for (arm, spec) in &self.arms {
             let at = format!("arms.{arm}");
             check_arm_name(arm).map_err(|m| bad(at.clone(), m))?;
-            if let Some(joints) = &spec.joints {
-                if joints.is_empty() || joints.len() > crate::control::MAX_ARM_JOINTS {
-                    return Err(bad(
-                        format!("{at}.joints"),
-                        format!(
-                            "needs 1 to {} joint names, got {}",
-                            crate::control::MAX_ARM_JOINTS,
-                            joints.len()
-                        ),
-                    ));
-                }
+            if let Some(joints) = &spec.joints
+                && (joints.is_empty() || joints.len() > crate::control::MAX_ARM_JOINTS)
+            {
+                return Err(bad(
+                    format!("{at}.joints"),
+                    format!(
+                        "needs 1 to {} joint names, got {}",
+                        crate::control::MAX_ARM_JOINTS,
+                        joints.len()
+                    ),
+                ));
             }
             let n = spec.stated_joint_count();
             if let (InitialPosture::Q(q), Some(n)) = (&spec.initial, n) {
