@@ -493,6 +493,24 @@ case!(
     "'spring' is not one of fixed, affine"
 );
 case!(
+    keyframe_qpos_length,
+    "keyframe_qpos_length.xml",
+    "Invalid",
+    4,
+    Some("key"),
+    Some("qpos"),
+    "qpos of key 0 has 3 numbers, expected 2"
+);
+case!(
+    frictionloss_not_a_number,
+    "frictionloss_not_a_number.xml",
+    "Invalid",
+    3,
+    Some("joint"),
+    Some("frictionloss"),
+    "'much' is not a number"
+);
+case!(
     fluidshape_ellipsoid,
     "fluidshape_ellipsoid.xml",
     "Unsupported",

@@ -45,17 +45,21 @@ mkdir -p "$DIST"
 # `binaryen`) runs it after wasm-bindgen instead, the order wasm-bindgen recommends.
 FEATURES="--enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
   --enable-reference-types --enable-multivalue"   # what rustc's wasm32-unknown-unknown enables by default
-bindgen() { wasm-bindgen --target web --no-typescript --out-dir "$DIST" --out-name impedance_lab "$1"; }
+# The function-name and producers sections only help a debugger or a profiler (24 KB); the page does not need them.
+bindgen() {
+  wasm-bindgen --target web --no-typescript --remove-name-section --remove-producers-section \
+    --out-dir "$DIST" --out-name impedance_lab "$1"
+}
 if [ -n "${WASM_OPT_AFTER:-}" ]; then
   echo "== wasm-bindgen --target web, then $WASM_OPT_AFTER -Oz"
   bindgen "$WASM"
   # shellcheck disable=SC2086
-  "$WASM_OPT_AFTER" -Oz $FEATURES "$DIST/impedance_lab_bg.wasm" -o "$DIST/impedance_lab_bg.opt.wasm"
+  "$WASM_OPT_AFTER" -Oz --converge $FEATURES "$DIST/impedance_lab_bg.wasm" -o "$DIST/impedance_lab_bg.opt.wasm"
   mv "$DIST/impedance_lab_bg.opt.wasm" "$DIST/impedance_lab_bg.wasm"
 else
   echo "== wasm-opt -Oz, then wasm-bindgen --target web"
   # shellcheck disable=SC2086
-  wasm-opt -Oz $FEATURES "$WASM" -o "$DIST/impedance_lab.opt.wasm"
+  wasm-opt -Oz --converge $FEATURES "$WASM" -o "$DIST/impedance_lab.opt.wasm"
   if ! bindgen "$DIST/impedance_lab.opt.wasm" 2>"$DIST/bindgen.log"; then
     echo "warning: wasm-bindgen cannot read the wasm-opt output ($(grep -m1 -i 'panicked\|error' "$DIST/bindgen.log" || true));" >&2
     echo "         binding the unoptimised module (set WASM_OPT_AFTER to a binaryen >= 116 wasm-opt)" >&2

@@ -65,7 +65,7 @@ pub(super) fn parse_model_meshes<'a>(
             let scale = [s.x as f32, s.y as f32, s.z as f32];
             let obj = mesh.file.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj"));
             let mut m = if obj {
-                load_obj(&bytes, scale, &name)?
+                obj_mesh(&bytes, scale, &name)?
             } else {
                 load_stl(&bytes, scale, &name)?
             };
@@ -75,9 +75,26 @@ pub(super) fn parse_model_meshes<'a>(
         .collect()
 }
 
+/// An OBJ mesh to draw: [`load_obj`] natively. The browser build draws only the STL meshes it serves (Baxter's)
+/// for now: the OBJ reader would take the `.wasm` past its 6 MB budget (6.02 MB), so there an OBJ mesh is an error
+/// and its geom is drawn as the primitives.
+fn obj_mesh(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMesh, MeshError> {
+    #[cfg(not(target_arch = "wasm32"))]
+    return load_obj(bytes, scale, name);
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = (bytes, scale);
+        Err(MeshError::Obj {
+            name: name.to_string(),
+            reason: "OBJ meshes are not drawn in the browser build yet".into(),
+        })
+    }
+}
+
 /// Parses a Wavefront OBJ with the loader's own reader ([`crate::mjcf::read_mesh_triangles`]: the vertices and
 /// triangles MuJoCo reads) and scales it per axis, flat-shaded like [`load_stl`] (one vertex triple per triangle
 /// with the face normal; the winding flipped under a mirroring scale). `name` is only for errors.
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
 pub(super) fn load_obj(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMesh, MeshError> {
     let err = |reason: String| MeshError::Obj {
         name: name.to_string(),
