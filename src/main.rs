@@ -353,24 +353,7 @@ fn render_robot(
         let meshes = load_meshes(&model, meshes_cli, options.offline);
         RobotScene::posed(model, meshes, None)
     } else {
-        let bar = indicatif::ProgressBar::hidden();
-        let (path, report) = obtain_robot_with_progress(robot, options, |done, total, _| {
-            if bar.is_hidden() && done < total {
-                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-                bar.set_length(total as u64);
-                bar.set_message(robot.name());
-            }
-            bar.set_position(done as u64);
-        })?;
-        bar.finish_and_clear();
-        if let Some(r) = report {
-            eprintln!(
-                "note: downloaded {} files ({:.1} MB) of {robot} into {}",
-                r.downloaded.len(),
-                r.bytes as f64 / 1e6,
-                path.parent().unwrap_or(Path::new(".")).display()
-            );
-        }
+        let path = obtain_robot_shown(robot, options)?;
         let scene = RobotScene::load(&path).with_context(|| format!("loading {}", path.display()))?;
         if let Some(note) = &scene.note {
             eprintln!("note: {note}");
@@ -531,24 +514,36 @@ fn render_frames(
     Ok(outcome_of(sim))
 }
 
+/// A built-in robot's `scene.xml` ([`obtain_robot_with_progress`]), with a progress bar while files download and
+/// a note of what was downloaded.
+fn obtain_robot_shown(robot: RobotId, options: &RobotOptions) -> anyhow::Result<PathBuf> {
+    let bar = indicatif::ProgressBar::hidden();
+    let (path, report) = obtain_robot_with_progress(robot, options, |done, total, _| {
+        if bar.is_hidden() && done < total {
+            bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            bar.set_length(total as u64);
+            bar.set_message(robot.name());
+        }
+        bar.set_position(done as u64);
+    })?;
+    bar.finish_and_clear();
+    if let Some(r) = report {
+        eprintln!(
+            "note: downloaded {} files ({:.1} MB) of {robot} into {}",
+            r.downloaded.len(),
+            r.bytes as f64 / 1e6,
+            path.parent().unwrap_or(Path::new(".")).display()
+        );
+    }
+    Ok(path)
+}
+
 /// The simulation of a scenario: on a built-in Menagerie robot's `scene.xml` when its `model` names one (`panda`,
 /// `iiwa14`, …; found or downloaded by [`obtain_robot_with_progress`]: `IMPEDANCE_LAB_ROBOTS`, the cache, the
 /// pinned download), else on its model as [`Simulation::new`] finds it.
 fn simulation_of(scenario: Scenario, file: &str, base: &Path) -> anyhow::Result<Simulation> {
     if let Some(robot) = RobotId::from_name(&scenario.model).filter(|r| *r != RobotId::Baxter) {
-        let bar = indicatif::ProgressBar::hidden();
-        let (scene, report) = obtain_robot_with_progress(robot, &RobotOptions::default(), |done, total, _| {
-            if bar.is_hidden() && done < total {
-                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-                bar.set_length(total as u64);
-                bar.set_message(robot.name());
-            }
-            bar.set_position(done as u64);
-        })?;
-        bar.finish_and_clear();
-        if let Some(r) = report {
-            eprintln!("note: downloaded {} files of {robot}", r.downloaded.len());
-        }
+        let scene = obtain_robot_shown(robot, &RobotOptions::default())?;
         let model = impedance_lab::mjcf::load_file(&scene, &impedance_lab::mjcf::LoadOptions::default())
             .with_context(|| format!("{file}: model `{}`", scenario.model))?
             .model;

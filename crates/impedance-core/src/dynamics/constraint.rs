@@ -423,62 +423,10 @@ fn instantiate_equality(model: &Model, data: &Data, rows: &mut LimitRows) {
             | EqualityKind::ConnectSites { .. }
             | EqualityKind::Weld { .. }
             | EqualityKind::WeldSites { .. } => {
-                let (b1, b2, p1, p2, weld) = match &eq.kind {
-                    EqualityKind::Connect {
-                        body1,
-                        body2,
-                        anchor1,
-                        anchor2,
-                    } => (
-                        *body1,
-                        *body2,
-                        data.xpos[*body1] + data.xmat[*body1] * anchor1,
-                        data.xpos[*body2] + data.xmat[*body2] * anchor2,
-                        None,
-                    ),
-                    EqualityKind::ConnectSites { site1, site2 } => (
-                        model.sites[*site1].body,
-                        model.sites[*site2].body,
-                        data.site_xpos[*site1],
-                        data.site_xpos[*site2],
-                        None,
-                    ),
-                    EqualityKind::Weld {
-                        body1,
-                        body2,
-                        anchor1,
-                        anchor2,
-                        relquat,
-                        torquescale,
-                    } => {
-                        let q1 = mul_quat(&body_xquat(model, &data.qpos, *body1), relquat);
-                        let q2 = body_xquat(model, &data.qpos, *body2);
-                        (
-                            *body1,
-                            *body2,
-                            data.xpos[*body1] + data.xmat[*body1] * anchor1,
-                            data.xpos[*body2] + data.xmat[*body2] * anchor2,
-                            Some((q1, q2, *torquescale)),
-                        )
-                    }
-                    EqualityKind::WeldSites {
-                        site1,
-                        site2,
-                        torquescale,
-                    } => {
-                        let (s1, s2) = (&model.sites[*site1], &model.sites[*site2]);
-                        let q1 = mul_quat(&body_xquat(model, &data.qpos, s1.body), &quat_of(&s1.quat_body));
-                        let q2 = mul_quat(&body_xquat(model, &data.qpos, s2.body), &quat_of(&s2.quat_body));
-                        (
-                            s1.body,
-                            s2.body,
-                            data.site_xpos[*site1],
-                            data.site_xpos[*site2],
-                            Some((q1, q2, *torquescale)),
-                        )
-                    }
-                    _ => unreachable!("matched above"),
+                let Some((b1, b2, p1, p2)) = equality_anchors(model, data, &eq.kind) else {
+                    continue;
                 };
+                let weld = weld_frames(model, data, &eq.kind);
                 let [jp1, jp2] = &mut rows.jacp;
                 let [jr1, jr2] = &mut rows.jacr;
                 jacobian_point(model, data, b1, &p1, jp1, jr1);
@@ -568,15 +516,14 @@ pub fn polynomial_residual(x1: f64, x2: Option<f64>, c: &[f64; 5]) -> (f64, f64)
     }
 }
 
-/// The velocity-product term J̇ q̇ of a connect's or weld's rows (MuJoCo 4.0.1 subtracts it from their
-/// reference acceleration, so the rows constrain the true acceleration of the residual, J q̈ + J̇ q̇; joint,
-/// tendon and limit rows get none). Translation: the difference of the two anchors' classical accelerations at
-/// q̈ = 0, a_O + α × p + ω × ṗ. Rotation: the time derivative of ½ ts · vec(q̄₂ ⊗ W ⊗ q₁), W = (0, ω₁ − ω₂), at
-/// q̈ = 0: ½ ts · vec(½ q̄₂ (0, −ω₂) W q₁ + q̄₂ (0, α₁ − α₂) q₁ + ½ q̄₂ W (0, ω₁) q₁). Needs the velocity pass of
-/// the bias forces (`cvel`, `cacc_vp`).
-pub fn equality_jdot_qdot(model: &Model, data: &Data, e: usize) -> [f64; 6] {
-    let eq = &model.equalities[e];
-    let (b1, b2, p1, p2) = match &eq.kind {
+/// A connect's or weld's two bodies and anchor points in the world (body or site form); `None` for the other
+/// equalities.
+fn equality_anchors(
+    model: &Model,
+    data: &Data,
+    kind: &EqualityKind,
+) -> Option<(usize, usize, nalgebra::Vector3<f64>, nalgebra::Vector3<f64>)> {
+    match kind {
         EqualityKind::Connect {
             body1,
             body2,
@@ -589,19 +536,63 @@ pub fn equality_jdot_qdot(model: &Model, data: &Data, e: usize) -> [f64; 6] {
             anchor1,
             anchor2,
             ..
-        } => (
+        } => Some((
             *body1,
             *body2,
             data.xpos[*body1] + data.xmat[*body1] * anchor1,
             data.xpos[*body2] + data.xmat[*body2] * anchor2,
-        ),
-        EqualityKind::ConnectSites { site1, site2 } | EqualityKind::WeldSites { site1, site2, .. } => (
+        )),
+        EqualityKind::ConnectSites { site1, site2 } | EqualityKind::WeldSites { site1, site2, .. } => Some((
             model.sites[*site1].body,
             model.sites[*site2].body,
             data.site_xpos[*site1],
             data.site_xpos[*site2],
-        ),
-        _ => return [0.0; 6],
+        )),
+        EqualityKind::Joint { .. } | EqualityKind::Tendon { .. } => None,
+    }
+}
+
+/// A weld's two frame orientations in the world, q₁ (body 1's ⊗ relquat, or site 1's) and q₂, built as MuJoCo
+/// builds them ([`body_xquat`]), and its torquescale; `None` for the other equalities.
+fn weld_frames(model: &Model, data: &Data, kind: &EqualityKind) -> Option<([f64; 4], [f64; 4], f64)> {
+    match kind {
+        EqualityKind::Weld {
+            body1,
+            body2,
+            relquat,
+            torquescale,
+            ..
+        } => Some((
+            mul_quat(&body_xquat(model, &data.qpos, *body1), relquat),
+            body_xquat(model, &data.qpos, *body2),
+            *torquescale,
+        )),
+        EqualityKind::WeldSites {
+            site1,
+            site2,
+            torquescale,
+        } => {
+            let (s1, s2) = (&model.sites[*site1], &model.sites[*site2]);
+            Some((
+                mul_quat(&body_xquat(model, &data.qpos, s1.body), &quat_of(&s1.quat_body)),
+                mul_quat(&body_xquat(model, &data.qpos, s2.body), &quat_of(&s2.quat_body)),
+                *torquescale,
+            ))
+        }
+        _ => None,
+    }
+}
+
+/// The velocity-product term J̇ q̇ of a connect's or weld's rows (MuJoCo 4.0.1 subtracts it from their
+/// reference acceleration, so the rows constrain the true acceleration of the residual, J q̈ + J̇ q̇; joint,
+/// tendon and limit rows get none). Translation: the difference of the two anchors' classical accelerations at
+/// q̈ = 0, a_O + α × p + ω × ṗ. Rotation: the time derivative of ½ ts · vec(q̄₂ ⊗ W ⊗ q₁), W = (0, ω₁ − ω₂), at
+/// q̈ = 0: ½ ts · vec(½ q̄₂ (0, −ω₂) W q₁ + q̄₂ (0, α₁ − α₂) q₁ + ½ q̄₂ W (0, ω₁) q₁). Needs the velocity pass of
+/// the bias forces (`cvel`, `cacc_vp`).
+pub fn equality_jdot_qdot(model: &Model, data: &Data, e: usize) -> [f64; 6] {
+    let eq = &model.equalities[e];
+    let Some((b1, b2, p1, p2)) = equality_anchors(model, data, &eq.kind) else {
+        return [0.0; 6];
     };
     let motion = |b: usize| {
         let o = data.owner[b];
@@ -617,31 +608,8 @@ pub fn equality_jdot_qdot(model: &Model, data: &Data, e: usize) -> [f64; 6] {
     };
     let lin = point_acc(&v1, &a1, &p1) - point_acc(&v2, &a2, &p2);
     let mut out = [lin.x, lin.y, lin.z, 0.0, 0.0, 0.0];
-    let (q1, q2, ts) = match &eq.kind {
-        EqualityKind::Weld {
-            body1,
-            body2,
-            relquat,
-            torquescale,
-            ..
-        } => (
-            mul_quat(&body_xquat(model, &data.qpos, *body1), relquat),
-            body_xquat(model, &data.qpos, *body2),
-            *torquescale,
-        ),
-        EqualityKind::WeldSites {
-            site1,
-            site2,
-            torquescale,
-        } => {
-            let (s1, s2) = (&model.sites[*site1], &model.sites[*site2]);
-            (
-                mul_quat(&body_xquat(model, &data.qpos, s1.body), &quat_of(&s1.quat_body)),
-                mul_quat(&body_xquat(model, &data.qpos, s2.body), &quat_of(&s2.quat_body)),
-                *torquescale,
-            )
-        }
-        _ => return out,
+    let Some((q1, q2, ts)) = weld_frames(model, data, &eq.kind) else {
+        return out;
     };
     let q2c = [q2[0], -q2[1], -q2[2], -q2[3]];
     let pure = |v: nalgebra::Vector3<f64>| [0.0, v.x, v.y, v.z];

@@ -196,16 +196,16 @@ fn fixed<const N: usize>(v: Vec<f64>, field: &str) -> Result<[f64; N], FieldErro
 impl RawTerm {
     fn into_term(self, at: &str) -> Result<TermSpec, FieldError> {
         let enabled = self.enabled.unwrap_or(true);
-        if let RawTermKind::Gravity = self.kind {
-            let (kind, takes) = ("gravity term", "enabled");
-            foreign(&self.stiffness, at, "stiffness", kind, takes)?;
-            foreign(&self.damping, at, "damping", kind, takes)?;
-            foreign(&self.target, at, "target", kind, takes)?;
-            foreign(&self.damped_lambda, at, "damped_lambda", kind, takes)?;
-            return Ok(TermSpec::Gravity { enabled });
-        }
         let (kind, takes) = match self.kind {
-            RawTermKind::Gravity => unreachable!("handled above"),
+            RawTermKind::Gravity => {
+                // no gains and no target: every other field is foreign
+                let (kind, takes) = ("gravity term", "enabled");
+                foreign(&self.stiffness, at, "stiffness", kind, takes)?;
+                foreign(&self.damping, at, "damping", kind, takes)?;
+                foreign(&self.target, at, "target", kind, takes)?;
+                foreign(&self.damped_lambda, at, "damped_lambda", kind, takes)?;
+                return Ok(TermSpec::Gravity { enabled });
+            }
             RawTermKind::Joint => ("joint term", "stiffness, damping, target, enabled"),
             RawTermKind::Position => ("position term", "stiffness, damping, target, enabled"),
             RawTermKind::Orientation => ("orientation term", "stiffness, damping, target, enabled"),
@@ -237,7 +237,7 @@ impl RawTerm {
                 damped_lambda: self.damped_lambda,
                 enabled,
             },
-            RawTermKind::Gravity => unreachable!("handled above"),
+            RawTermKind::Gravity => TermSpec::Gravity { enabled },
             RawTermKind::Orientation => {
                 let scalar = |g: Gain, field: &str| match g {
                     Gain::Scalar(k) => Ok(k),

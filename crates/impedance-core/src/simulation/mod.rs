@@ -270,12 +270,11 @@ impl Simulation {
             }
             None => (model.qpos0(), vec![0.0; model.nu()]),
         };
-        let mut arms_built = Vec::new();
+        let mut arms_built: Vec<Arm> = Vec::new();
         for (name, spec) in &scenario.arms {
             let at = format!("arms.{name}");
-            let arm = resolve_arm(&mut model, name, spec, &at).map_err(|e| with_file(e, file))?;
+            let arm = resolve_arm(&mut model, file, name, spec, &at)?;
             for earlier in &arms_built {
-                let earlier: &Arm = earlier;
                 if let Some(j) = arm.joints.iter().find(|j| earlier.joints.contains(j)) {
                     return Err(invalid(
                         at,
@@ -577,23 +576,6 @@ impl Simulation {
     }
 }
 
-/// An error made without the scenario's file name, with it.
-fn with_file(e: SimulationError, file: &str) -> SimulationError {
-    match e {
-        SimulationError::Control { field, source, .. } => SimulationError::Control {
-            file: file.to_string(),
-            field,
-            source,
-        },
-        SimulationError::Invalid { field, message, .. } => SimulationError::Invalid {
-            file: file.to_string(),
-            field,
-            message,
-        },
-        other => other,
-    }
-}
-
 /// The scenario's times against the model's timestep: a run of at least one step, and a sample interval that is
 /// a whole number of steps (not silently rounded).
 fn check_timing(scenario: &Scenario, file: &str, h: f64) -> Result<(), SimulationError> {
@@ -773,12 +755,18 @@ fn build_arm(
 
 /// The arm a scenario entry names: its `joints` with its end effector, or the chain that moves the end effector.
 /// A body end effector becomes a site `<arm>_ee` of the model first.
-fn resolve_arm(model: &mut crate::Model, name: &str, spec: &ArmSpec, at: &str) -> Result<Arm, SimulationError> {
+fn resolve_arm(
+    model: &mut crate::Model,
+    file: &str,
+    name: &str,
+    spec: &ArmSpec,
+    at: &str,
+) -> Result<Arm, SimulationError> {
     let site = match &spec.end_effector {
         EndEffector::Site(site) => site.clone(),
         EndEffector::Body { body, point } => {
             let invalid = |field: &str, message: String| SimulationError::Invalid {
-                file: String::new(),
+                file: file.to_string(),
                 field: format!("{at}.{field}"),
                 message,
             };
@@ -806,7 +794,7 @@ fn resolve_arm(model: &mut crate::Model, name: &str, spec: &ArmSpec, at: &str) -
         None => Arm::from_site(model, name, &site),
     };
     arm.map_err(|source| SimulationError::Control {
-        file: String::new(),
+        file: file.to_string(),
         field: at.to_string(),
         source: Box::new(source),
     })
