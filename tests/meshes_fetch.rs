@@ -8,24 +8,10 @@ use sha2::{Digest, Sha256};
 use std::path::Path;
 
 mod support;
-use support::http::{Fault, MESHES, serve};
+use support::http::{Fault, MESHES, no_temp_files, serve};
 
 fn sha256_hex(bytes: &[u8]) -> String {
     Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
-}
-
-/// No temporary (`.part`) file anywhere under `dir`.
-fn no_temp_files(dir: &Path) -> bool {
-    std::fs::read_dir(dir).map_or(true, |rd| {
-        rd.flatten().all(|e| {
-            let p = e.path();
-            if p.is_dir() {
-                no_temp_files(&p)
-            } else {
-                !e.file_name().to_string_lossy().contains(".part")
-            }
-        })
-    })
 }
 
 #[test]

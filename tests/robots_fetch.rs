@@ -9,7 +9,7 @@ mod support;
 use impedance_lab::meshes::MeshError;
 use impedance_lab::robots::{RobotError, RobotId, RobotOptions, RobotScene, obtain_robot, obtain_robot_with_progress};
 use std::path::Path;
-use support::http::{Fault, serve_dir};
+use support::http::{Fault, no_temp_files, serve_dir};
 
 const MENAGERIE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/menagerie_models");
 
@@ -20,20 +20,6 @@ fn options(cache: &Path, base: Option<String>, offline: bool) -> RobotOptions {
         cache_dir: Some(cache.to_path_buf()),
         base_url: base,
     }
-}
-
-/// No temporary (`.part`) file anywhere under `dir`.
-fn no_temp_files(dir: &Path) -> bool {
-    std::fs::read_dir(dir).map_or(true, |rd| {
-        rd.flatten().all(|e| {
-            let p = e.path();
-            if p.is_dir() {
-                no_temp_files(&p)
-            } else {
-                !e.file_name().to_string_lossy().contains(".part")
-            }
-        })
-    })
 }
 
 #[test]

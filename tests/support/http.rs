@@ -90,3 +90,17 @@ pub fn serve_dir(root: &'static str, max_requests: usize, fault: Fault) -> (Stri
     });
     (base, handle)
 }
+
+/// No temporary (`.part`) file anywhere under `dir`.
+pub fn no_temp_files(dir: &Path) -> bool {
+    std::fs::read_dir(dir).map_or(true, |rd| {
+        rd.flatten().all(|e| {
+            let p = e.path();
+            if p.is_dir() {
+                no_temp_files(&p)
+            } else {
+                !e.file_name().to_string_lossy().contains(".part")
+            }
+        })
+    })
+}
