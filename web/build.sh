@@ -93,5 +93,35 @@ else
   echo "no mesh directory: the page will draw collision primitives"
 fi
 
+echo "== robots"
+# Each built-in Menagerie robot whose folder is found (the shared copies, $IMPEDANCE_LAB_ROBOTS, or the user's cache
+# that `impedance-lab render --robot NAME` fills) goes into robots/<folder>/: only the files of its committed list,
+# checked against it (the page checks them again), each gzip-compressed (<path>.gz; the page inflates them with the
+# browser's DecompressionStream): the five robots are 61 MB as files, 14 MB compressed (Panda's OBJ meshes are
+# text). robots/ROBOTS lists the robots present; a robot that is absent is refused by the page with a message.
+mkdir -p "$DIST/robots"
+: > "$DIST/robots/ROBOTS"
+cache=${XDG_CACHE_HOME:-$HOME/.cache}/impedance-lab/robots
+for robot_dir in "$ROOT"/assets/robots/*/; do
+  robot=$(basename "$robot_dir")
+  list=$robot_dir/FILES.sha256
+  # the list's first line names the Menagerie folder: "# franka_emika_panda/ of google-deepmind/…"
+  folder=$(awk 'NR == 1 { sub("/$", "", $2); print $2; exit }' "$list")
+  [ -n "$folder" ] || { echo "error: $list does not name its folder on its first line" >&2; exit 1; }
+  src=""
+  for d in "$ROOT/../shared/assets/menagerie_models" "${IMPEDANCE_LAB_ROBOTS:-}" "$cache"; do
+    if [ -n "$d" ] && [ -f "$d/$folder/scene.xml" ]; then src=$d/$folder; break; fi
+  done
+  if [ -z "$src" ]; then echo "$robot: no folder found (the page will say so)"; continue; fi
+  (cd "$src" && sha256sum --quiet -c "$list") || { echo "error: $src does not match $list" >&2; exit 1; }
+  while read -r _ path; do
+    mkdir -p "$DIST/robots/$folder/$(dirname "$path")"
+    gzip -9 -n -c "$src/$path" > "$DIST/robots/$folder/$path.gz"
+  done < <(grep -v '^#' "$list" | grep -v '^$')
+  cp "$list" "$DIST/robots/$folder/FILES.sha256"
+  echo "$robot" >> "$DIST/robots/ROBOTS"
+  echo "$robot from $src ($(du -sk "$DIST/robots/$folder" | cut -f1) KiB compressed)"
+done
+
 size=$(stat -c %s "$DIST/impedance_lab_bg.wasm")
 echo "== web/dist ready: impedance_lab_bg.wasm $size bytes ($(awk "BEGIN { printf \"%.2f\", $size / 1048576 }") MiB)"

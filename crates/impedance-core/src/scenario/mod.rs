@@ -12,6 +12,7 @@
 //! This module only reads and checks the file (everything that does not need the model); the runner resolves
 //! names against the model and builds the controllers.
 
+pub mod playground;
 mod raw;
 
 use std::collections::BTreeMap;
