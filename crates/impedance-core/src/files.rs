@@ -1,10 +1,16 @@
 //! Reading input files with a size limit per kind, so no input — `/dev/zero`, a FIFO, a 100 MB scenario — can
 //! exhaust memory or hang: only regular files are read, their size is checked before reading (and the read
 //! itself stops one byte past the limit, in case the file grows meanwhile), and the error names the file and
-//! the limit. Output files are written with [`write_atomic`].
+//! the limit. Output files are written with [`write_atomic`]. A model's files can also be held in memory
+//! ([`MemoryFiles`], filled file by file or from a `.zip`), for the browser, which has no file system.
 
 use std::io::Read;
 use std::path::Path;
+
+mod memory;
+mod zipfile;
+
+pub use memory::{MemoryFiles, MemoryLimits, kind_of, normalise_folder, normalise_path};
 
 /// What a file is read as; each kind has its own size limit ([`FileKind::limit_bytes`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,6 +71,27 @@ pub enum FileError {
     },
     #[error("{file}: not UTF-8 text (byte {offset})")]
     NotText { file: String, offset: usize },
+    /// A path a [`MemoryFiles`] refuses (absolute, leaving the set's root, empty).
+    #[error("{file}: {reason}")]
+    BadPath { file: String, reason: &'static str },
+    /// No file at this path in a [`MemoryFiles`].
+    #[error("{file}: no such file in the model's files")]
+    NotInSet { file: String },
+    /// A path given twice to a [`MemoryFiles`] (also two zip entries naming one file).
+    #[error("{file}: the path is in the set twice")]
+    Duplicate { file: String },
+    /// One file more than [`MemoryLimits::max_files`].
+    #[error("{file}: more than the set's limit of {limit} files")]
+    TooManyFiles { file: String, limit: usize },
+    /// One file whose bytes take the set past [`MemoryLimits::max_total_bytes`].
+    #[error("{file}: the set's files would total {total} bytes, more than its limit of {limit} bytes")]
+    TotalTooLarge { file: String, total: u64, limit: u64 },
+    /// A `.zip` that cannot be read (`file` is the entry, or "zip archive" for the whole).
+    #[error("{file}: {message}")]
+    Zip { file: String, message: String },
+    /// A zip entry that inflates past the size it declares (a zip bomb): reading stopped one byte past it.
+    #[error("{file}: inflates to more than the {declared} bytes it declares (refused as a zip bomb)")]
+    Inflates { file: String, declared: u64 },
 }
 
 /// The bytes of a regular file of at most `kind.limit_bytes()` bytes.

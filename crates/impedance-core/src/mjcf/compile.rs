@@ -10,6 +10,7 @@ use super::inertia::{self, Part};
 use super::meshinertia::MeshInertia;
 use super::orientation as ori;
 use super::parse::{AttrVal, Ctx, Elem, Node, at, at_attr, check_attrs, orient_names};
+use super::source::Files;
 use crate::model::{
     Actuator, ActuatorKind, BiasKind, Body, GainKind, Geom, GeomKind, Inertial, Integrator, Joint, JointKind, Material,
     Mesh, Model, NPRM, Options, Site, Tendon, Transmission, WORLD,
@@ -144,6 +145,7 @@ fn own<'a>(node: Node<'a>, name: &str) -> Option<AttrVal<'a>> {
 pub(crate) fn compile<'a>(
     ctx: &mut Ctx<'a>,
     root: Node<'a>,
+    files: Files<'a>,
     base_dir: &Path,
     mesh_dir_override: Option<&Path>,
 ) -> Result<Model, MjcfError> {
@@ -220,6 +222,7 @@ pub(crate) fn compile<'a>(
             None => base_dir.to_path_buf(),
         },
     };
+    let mesh_dir = files.normalised(&mesh_dir);
     let mut b = Builder {
         ctx,
         defs: &defs,
@@ -236,6 +239,7 @@ pub(crate) fn compile<'a>(
         mesh_specs: Vec::new(),
         mesh_proc: Vec::new(),
         mesh_dir: mesh_dir.clone(),
+        files,
         body_at: Vec::new(),
         names: HashMap::new(),
         act_specs: HashMap::new(),
@@ -372,19 +376,6 @@ fn resolve_dampratio(model: &mut Model) {
             let mass = 1.0 / minv;
             act.biasprm[2] = -act.biasprm[2] * 2.0 * (act.gainprm[0] * mass).sqrt();
         }
-    }
-}
-
-/// A mesh file's bytes, or `None` when it is absent. The browser build has no file system: there every mesh file
-/// is absent (the model loads as without its meshes), and the mesh parsers are left out of the `.wasm`.
-fn read_mesh_file(path: &Path) -> Result<Option<Vec<u8>>, crate::files::FileError> {
-    if cfg!(target_arch = "wasm32") {
-        return Ok(None);
-    }
-    match crate::files::read_capped(path, crate::files::FileKind::Mesh) {
-        Ok(b) => Ok(Some(b)),
-        Err(crate::files::FileError::Io { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(e) => Err(e),
     }
 }
 
@@ -632,6 +623,8 @@ struct Builder<'a, 'c> {
     mesh_proc: Vec<Option<Option<std::rc::Rc<super::meshinertia::Processed>>>>,
     /// Directory mesh files are read from.
     mesh_dir: PathBuf,
+    /// Where mesh files are read from (disk or a set in memory).
+    files: Files<'a>,
     /// Pose of the `<frame>` the element being compiled is in, in its body's frame (identity outside frames).
     in_frame: (Vector3<f64>, UnitQuaternion<f64>),
     /// Unsupported features found so far (all are reported together).
@@ -1023,8 +1016,8 @@ impl<'a, 'c> Builder<'a, 'c> {
         let (file_attr, mode) = (spec.file_attr, spec.mode);
         let (refpos, refquat) = (spec.refpos, spec.refquat);
         let path = self.mesh_dir.join(&mesh.file);
-        let shown = path.display().to_string();
-        let bytes = match read_mesh_file(&path) {
+        let shown = self.files.shown(&path);
+        let bytes = match self.files.read_mesh(&path) {
             Ok(Some(b)) => b,
             Ok(None) => {
                 if let Some(p) = self.mesh_proc.get_mut(idx) {
@@ -1066,7 +1059,7 @@ impl<'a, 'c> Builder<'a, 'c> {
         let files: Vec<String> = missing
             .iter()
             .filter_map(|m| self.meshes.get(*m))
-            .map(|m| self.mesh_dir.join(&m.file).display().to_string())
+            .map(|m| self.files.shown(&self.mesh_dir.join(&m.file)))
             .collect();
         let at = self.body_at.get(body).copied().unwrap_or(0);
         if moves {

@@ -1,7 +1,9 @@
 //! MJCF (MuJoCo XML) loader: parses with roxmltree and compiles into a [`crate::Model`].
 //!
 //! API contract:
-//! - [`load_file`] reads a file; [`load_str`] parses text with a source name used in messages.
+//! - [`load_file`] reads a file; [`load_str`] parses text with a source name used in messages; [`load_memory`]
+//!   reads a model from a [`crate::files::MemoryFiles`] set (the browser, an uploaded folder or `.zip`): the main
+//!   file, its includes and its meshes from the set, as [`load_file`] reads them from disk.
 //! - Errors are [`MjcfError`] naming file, line:column, element and attribute; unknown elements/attributes become
 //!   [`Warning`]s in [`Loaded::warnings`].
 //! - At the end the loader calls [`crate::dynamics::set_constants`] to fill model constants (`dof_invweight0`,
@@ -95,9 +97,12 @@ mod tests;
 #[cfg(test)]
 mod tests_include;
 #[cfg(test)]
+mod tests_memory;
+#[cfg(test)]
 mod tests_mesh;
 
 pub use error::{Location, MjcfError, Warning};
+pub(crate) use source::parse_xml as parse_xml_document;
 
 /// A mesh file's vertices (file frame, unscaled) and triangles (indices into the vertices).
 pub type MeshTriangles = (Vec<[f32; 3]>, Vec<[u32; 3]>);
@@ -113,12 +118,15 @@ pub fn read_mesh_triangles(bytes: &[u8], extension: &str) -> Result<MeshTriangle
 }
 
 use crate::Model;
+use crate::files::MemoryFiles;
+use source::Files;
 use std::path::{Path, PathBuf};
 
 /// Caller's choices for loading.
 #[derive(Debug, Clone, Default)]
 pub struct LoadOptions {
-    /// Overrides the compiler's `meshdir` (resolved against the current directory when relative).
+    /// Overrides the compiler's `meshdir` (resolved against the current directory when relative; with
+    /// [`load_memory`], a folder of the set, relative to its root).
     pub mesh_dir: Option<PathBuf>,
 }
 
@@ -135,17 +143,47 @@ pub fn load_file(path: &Path, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
         error,
     })?;
     let base_dir = path.parent().unwrap_or(Path::new("."));
-    load_text(text, &path.display().to_string(), base_dir, Some(path), opts)
+    load_text(
+        Files::Disk,
+        text,
+        &path.display().to_string(),
+        base_dir,
+        Some(path),
+        opts,
+    )
+}
+
+/// Load the model whose main file is `main` in `files` (a path in the set, normalised as
+/// [`crate::files::normalise_path`] does): its `<include>`s are looked up in the set as [`load_file`] looks
+/// them up on disk (the main file's folder first, then the including file's), its meshes in the compiler's
+/// `meshdir`/`assetdir` inside the set, on every target (the browser too). A mesh absent from the set is
+/// treated as an absent file on disk. Messages name files by their paths in the set; the model's
+/// [`Model::mesh_dir`] is the mesh folder's path in the set (empty for its root), so
+/// `files.get(&model.mesh_dir.join(&mesh.file).to_string_lossy())` finds a mesh's bytes for drawing.
+pub fn load_memory(files: &MemoryFiles, main: &str, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
+    let io = |file: &str, error| MjcfError::Io {
+        file: file.to_string(),
+        error,
+    };
+    let key = crate::files::normalise_path(main).map_err(|e| io(main, e))?;
+    let src = Files::Memory(files);
+    let path = Path::new(&key);
+    let text = src
+        .read_text(path, crate::files::FileKind::Mjcf)
+        .map_err(|e| io(&key, e))?;
+    let base_dir = path.parent().unwrap_or(Path::new(""));
+    load_text(src, text, &key, base_dir, Some(path), opts)
 }
 
 /// Parse and compile MJCF text. `source_name` names the text in messages; `base_dir` stands for the directory
 /// of the main model file: the compiler's `meshdir` and the paths of `<include>` elements are resolved against it
 /// (includes then also relative to the including file's directory, as [`load_file`] does).
 pub fn load_str(xml: &str, source_name: &str, base_dir: &Path, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
-    load_text(xml.to_string(), source_name, base_dir, None, opts)
+    load_text(Files::Disk, xml.to_string(), source_name, base_dir, None, opts)
 }
 
 fn load_text(
+    files: Files<'_>,
     xml: String,
     source_name: &str,
     base_dir: &Path,
@@ -156,7 +194,7 @@ fn load_text(
         name: source_name.to_string(),
         text: xml,
     };
-    let sources = source::gather(main, base_dir, main_path)?;
+    let sources = source::gather(files, main, base_dir, main_path)?;
     let mut docs = Vec::with_capacity(sources.files.len());
     for s in &sources.files {
         docs.push(source::Parsed {
@@ -174,7 +212,13 @@ fn load_text(
         includes,
         warnings: Vec::new(),
     };
-    let model = compile::compile(&mut ctx, docs[0].doc.root_element(), base_dir, opts.mesh_dir.as_deref())?;
+    let model = compile::compile(
+        &mut ctx,
+        docs[0].doc.root_element(),
+        files,
+        base_dir,
+        opts.mesh_dir.as_deref(),
+    )?;
     Ok(Loaded {
         model,
         warnings: ctx.warnings,

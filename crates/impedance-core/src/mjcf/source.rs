@@ -9,10 +9,104 @@
 //! that inserts no element is an error ("Empty include file"). Limits of this loader: at most
 //! [`MAX_INCLUDE_DEPTH`] nested includes and [`MAX_INCLUDED_FILES`] included files, each read through
 //! [`crate::files::read_text_capped`] as [`crate::files::FileKind::Mjcf`].
+//!
+//! The files are read through [`Files`]: from disk, or from a [`MemoryFiles`] set (the browser, an uploaded
+//! folder or zip), where the same lookup order applies to the set's relative paths (normalised, so
+//! `sub/../a.xml` is `a.xml`; a path leaving the set's root finds nothing), a file is "already included" when
+//! its normalised path is, and messages name files by their paths in the set.
 
 use super::error::{Location, MjcfError};
-use crate::files::{FileKind, read_text_capped};
+use crate::files::{FileError, FileKind, MemoryFiles, normalise_path, read_text_capped};
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
+
+/// Where a model's files — main file, includes, meshes — are read from.
+#[derive(Clone, Copy)]
+pub(crate) enum Files<'f> {
+    /// The file system (paths as given, relative ones against the current directory).
+    Disk,
+    /// A set of files in memory (paths relative to the set's root).
+    Memory(&'f MemoryFiles),
+}
+
+impl<'f> Files<'f> {
+    /// `p` as a path in a memory set (`None` on disk, or when the set refuses the path).
+    fn key(self, p: &Path) -> Option<String> {
+        match self {
+            Files::Disk => None,
+            Files::Memory(_) => normalise_path(p.to_str()?).ok(),
+        }
+    }
+
+    /// Whether `p` names a file (on disk, a regular file).
+    fn is_file(self, p: &Path) -> bool {
+        match self {
+            Files::Disk => p.is_file(),
+            Files::Memory(set) => self.key(p).is_some_and(|k| set.contains(&k)),
+        }
+    }
+
+    /// How a file is recognised when included twice: its canonical path on disk, its normalised path in memory.
+    fn identity(self, p: &Path) -> PathBuf {
+        match self {
+            Files::Disk => identity(p),
+            Files::Memory(_) => self.key(p).map_or_else(|| p.to_path_buf(), PathBuf::from),
+        }
+    }
+
+    /// The name of `p` in messages: as given on disk, its path in the set in memory.
+    pub(crate) fn shown(self, p: &Path) -> String {
+        self.key(p).unwrap_or_else(|| p.display().to_string())
+    }
+
+    /// The text of an MJCF file (at most `kind`'s limit; in memory the set held it to that on the way in).
+    pub(crate) fn read_text(self, p: &Path, kind: FileKind) -> Result<String, FileError> {
+        let set = match self {
+            Files::Disk => return read_text_capped(p, kind),
+            Files::Memory(set) => set,
+        };
+        let file = self.shown(p);
+        let bytes = set
+            .get(&file)
+            .ok_or_else(|| FileError::NotInSet { file: file.clone() })?;
+        String::from_utf8(bytes.to_vec()).map_err(|e| FileError::NotText {
+            file,
+            offset: e.utf8_error().valid_up_to(),
+        })
+    }
+
+    /// A mesh file's bytes, or `None` when it is absent. On disk the browser build has no file system: there
+    /// every mesh file is absent (the model loads as without its meshes); from memory meshes are read on every
+    /// target.
+    pub(crate) fn read_mesh(self, p: &Path) -> Result<Option<Cow<'f, [u8]>>, FileError> {
+        match self {
+            Files::Memory(set) => Ok(self.key(p).and_then(|k| set.get(&k)).map(Cow::Borrowed)),
+            Files::Disk => {
+                if cfg!(target_arch = "wasm32") {
+                    return Ok(None);
+                }
+                match crate::files::read_capped(p, FileKind::Mesh) {
+                    Ok(b) => Ok(Some(Cow::Owned(b))),
+                    Err(FileError::Io { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => Ok(None),
+                    Err(e) => Err(e),
+                }
+            }
+        }
+    }
+
+    /// A path as the loader keeps it (a directory for [`crate::Model::mesh_dir`], an included file's path):
+    /// unchanged on disk; in memory its normalised path in the set (empty for the set's root; unchanged when
+    /// the set refuses it).
+    pub(crate) fn normalised(self, p: &Path) -> PathBuf {
+        match self {
+            Files::Disk => p.to_path_buf(),
+            Files::Memory(_) => match p.to_str().map(crate::files::normalise_folder) {
+                Some(Ok(k)) => PathBuf::from(k),
+                _ => p.to_path_buf(),
+            },
+        }
+    }
+}
 
 /// Deepest chain of nested includes accepted (main file → a → b … counts the included files).
 pub(crate) const MAX_INCLUDE_DEPTH: usize = 16;
@@ -58,11 +152,17 @@ pub(crate) fn parse_xml<'t>(text: &'t str, name: &str) -> Result<roxmltree::Docu
 
 /// Read the files included from `main` (recursively). `model_dir` is the main file's directory; `main_path`,
 /// when the text came from a file, identifies it so that including it again is refused.
-pub(crate) fn gather(main: Source, model_dir: &Path, main_path: Option<&Path>) -> Result<Sources, MjcfError> {
+pub(crate) fn gather(
+    src: Files<'_>,
+    main: Source,
+    model_dir: &Path,
+    main_path: Option<&Path>,
+) -> Result<Sources, MjcfError> {
     let mut g = Gather {
+        src,
         model_dir,
         files: vec![main],
-        ids: vec![main_path.map(identity)],
+        ids: vec![main_path.map(|p| src.identity(p))],
         dirs: vec![model_dir.to_path_buf()],
         includes: Vec::new(),
         chain: vec![0],
@@ -80,6 +180,7 @@ fn identity(p: &Path) -> PathBuf {
 }
 
 struct Gather<'m> {
+    src: Files<'m>,
     model_dir: &'m Path,
     files: Vec<Source>,
     ids: Vec<Option<PathBuf>>,
@@ -134,17 +235,17 @@ impl Gather<'_> {
             }
             let mut candidates = vec![self.model_dir.join(&file)];
             let own = self.dirs[idx].join(&file);
-            if own != candidates[0] {
+            if own != candidates[0] && self.src.shown(&own) != self.src.shown(&candidates[0]) {
                 candidates.push(own);
             }
-            let Some(path) = candidates.iter().find(|p| p.is_file()).cloned() else {
-                let tried: Vec<String> = candidates.iter().map(|p| p.display().to_string()).collect();
+            let Some(path) = candidates.iter().find(|p| self.src.is_file(p)).cloned() else {
+                let tried: Vec<String> = candidates.iter().map(|p| self.src.shown(p)).collect();
                 return Err(invalid(format!(
                     "cannot open included file '{file}' (looked for {})",
                     tried.join(" and ")
                 )));
             };
-            let id = identity(&path);
+            let id = self.src.identity(&path);
             if let Some(k) = self.ids.iter().position(|i| i.as_ref() == Some(&id)) {
                 if let Some(start) = self.chain.iter().position(|c| *c == k) {
                     let mut names: Vec<&str> = self.chain[start..]
@@ -158,11 +259,15 @@ impl Gather<'_> {
                     "file '{file}' is already included (MuJoCo includes a file at most once)"
                 )));
             }
-            let name = path.display().to_string();
-            let text = read_text_capped(&path, FileKind::Mjcf).map_err(|e| invalid(format!("included file: {e}")))?;
+            let name = self.src.shown(&path);
+            let text = self
+                .src
+                .read_text(&path, FileKind::Mjcf)
+                .map_err(|e| invalid(format!("included file: {e}")))?;
             let k = self.files.len();
             self.files.push(Source { name, text });
             self.ids.push(Some(id));
+            let path = self.src.normalised(&path);
             self.dirs
                 .push(path.parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf));
             self.includes.push((idx, byte, k));
