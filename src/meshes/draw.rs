@@ -65,7 +65,7 @@ pub(super) fn parse_model_meshes<'a>(
             let scale = [s.x as f32, s.y as f32, s.z as f32];
             let obj = mesh.file.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj"));
             let mut m = if obj {
-                obj_mesh(&bytes, scale, &name)?
+                load_obj(&bytes, scale, &name)?
             } else {
                 load_stl(&bytes, scale, &name)?
             };
@@ -75,26 +75,9 @@ pub(super) fn parse_model_meshes<'a>(
         .collect()
 }
 
-/// An OBJ mesh to draw: [`load_obj`] natively. The browser build draws only the STL meshes it serves (Baxter's)
-/// for now: the OBJ reader would take the `.wasm` past its 6 MB budget (6.02 MB), so there an OBJ mesh is an error
-/// and its geom is drawn as the primitives.
-fn obj_mesh(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMesh, MeshError> {
-    #[cfg(not(target_arch = "wasm32"))]
-    return load_obj(bytes, scale, name);
-    #[cfg(target_arch = "wasm32")]
-    {
-        let _ = (bytes, scale);
-        Err(MeshError::Obj {
-            name: name.to_string(),
-            reason: "OBJ meshes are not drawn in the browser build yet".into(),
-        })
-    }
-}
-
 /// Parses a Wavefront OBJ with the loader's own reader ([`crate::mjcf::read_mesh_triangles`]: the vertices and
 /// triangles MuJoCo reads) and scales it per axis, flat-shaded like [`load_stl`] (one vertex triple per triangle
 /// with the face normal; the winding flipped under a mirroring scale). `name` is only for errors.
-#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
 pub(super) fn load_obj(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMesh, MeshError> {
     let err = |reason: String| MeshError::Obj {
         name: name.to_string(),
@@ -205,6 +188,21 @@ impl MeshFiles {
     }
 }
 
+/// The model's meshes as drawn, in model order, from files in memory (a robot the browser fetched, a folder the
+/// user picked): each at [`Model::mesh_dir`]`/file` in `files`, as [`crate::mjcf::load_memory`] set it, parsed
+/// with its scale and simplified as [`MeshFiles::draw_meshes`] does. A file not in the set is
+/// [`MeshError::MissingFile`], naming it.
+pub fn draw_meshes_in(model: &Model, files: &crate::files::MemoryFiles) -> Result<Vec<TriangleMesh>, MeshError> {
+    let parsed = parse_model_meshes(model, |file| {
+        let path = list_path(&model.mesh_dir.join(file));
+        match crate::files::normalise_path(&path).ok().and_then(|p| files.get(&p)) {
+            Some(bytes) => Ok((Cow::Borrowed(bytes), path)),
+            None => Err(MeshError::MissingFile { file: path }),
+        }
+    })?;
+    Ok(for_drawing(&parsed))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -233,6 +231,47 @@ mod tests {
         MeshEntry {
             path: "parts/tri.STL".into(),
             sha256,
+        }
+    }
+
+    #[test]
+    fn meshes_in_memory_are_drawn_from_the_models_mesh_folder() {
+        let xml = r#"<mujoco model="m"><compiler meshdir="assets"/>
+            <asset><mesh name="tri" file="parts/tri.STL" scale="2 2 2"/></asset>
+            <worldbody><body name="b">
+                <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+                <geom type="mesh" mesh="tri"/>
+            </body></worldbody>
+        </mujoco>"#;
+        // a tetrahedron (the loader reads the mesh, and MuJoCo wants at least 4 vertices)
+        let facet = |a: &str, b: &str, c: &str| {
+            format!("facet normal 0 0 0\nouter loop\nvertex {a}\nvertex {b}\nvertex {c}\nendloop\nendfacet\n")
+        };
+        let (o, x, y, z) = ("0 0 0", "1 0 0", "0 1 0", "0 0 1");
+        let tet = format!(
+            "solid t\n{}{}{}{}endsolid t\n",
+            facet(o, y, x),
+            facet(o, x, z),
+            facet(o, z, y),
+            facet(x, y, z)
+        );
+        let mut files = crate::files::MemoryFiles::new();
+        files.insert("robot/scene.xml", xml.as_bytes().to_vec()).unwrap();
+        files.insert("robot/assets/parts/tri.STL", tet.into_bytes()).unwrap();
+        let model = crate::mjcf::load_memory(&files, "robot/scene.xml", &LoadOptions::default())
+            .unwrap()
+            .model;
+        let meshes = draw_meshes_in(&model, &files).unwrap();
+        assert_eq!(meshes.len(), 1);
+        assert_eq!(meshes[0].triangle_count(), 4);
+        let mut without = crate::files::MemoryFiles::new();
+        without.insert("robot/scene.xml", xml.as_bytes().to_vec()).unwrap();
+        let model = crate::mjcf::load_memory(&without, "robot/scene.xml", &LoadOptions::default())
+            .unwrap()
+            .model;
+        match draw_meshes_in(&model, &without) {
+            Err(MeshError::MissingFile { file }) => assert_eq!(file, "robot/assets/parts/tri.STL"),
+            other => panic!("{other:?}"),
         }
     }
 

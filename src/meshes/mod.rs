@@ -16,7 +16,7 @@ mod obtain;
 mod simplify;
 mod stl;
 
-pub use draw::MeshFiles;
+pub use draw::{MeshFiles, draw_meshes_in};
 #[cfg(not(target_arch = "wasm32"))]
 pub(crate) use fetch::hash_file as file_sha256;
 #[cfg(not(target_arch = "wasm32"))]
