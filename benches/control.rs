@@ -1,11 +1,14 @@
 //! Controller and scenario speed: each term's cost per step (`ArmController::compute` with only that term on), a
-//! whole preset run, and all presets as `impedance-lab figures` runs them (without writing files).
+//! whole preset run, all of Baxter's presets as `impedance-lab figures` runs them (without writing files), and
+//! each robot preset (`scenario::ROBOT_PRESETS`) on its Menagerie robot, found offline (`IMPEDANCE_LAB_ROBOTS`,
+//! the cache, else the shared copies beside the repository); a robot whose files are not found is skipped, with a
+//! note.
 //!
-//! `cargo bench --bench control`
+//! `cargo bench --bench control` (`-- preset` for the preset group only)
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use impedance_lab::control::{Targets, TermKind};
-use impedance_lab::scenario::PRESETS;
+use impedance_lab::scenario::{PRESETS, ROBOT_PRESETS, Scenario};
 use impedance_lab::simulation::Simulation;
 
 fn term_cost(c: &mut Criterion) {
@@ -66,7 +69,50 @@ fn preset_cost(c: &mut Criterion) {
             }
         })
     });
+    for (file, _) in ROBOT_PRESETS {
+        let name = file.trim_end_matches(".toml");
+        let scenario = Scenario::preset(name).expect("preset");
+        let Some(model) = robot_model(&scenario.model) else {
+            eprintln!("preset/{name}: robot files not found (IMPEDANCE_LAB_ROBOTS, the cache, ../shared); skipped");
+            continue;
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut sim = Simulation::with_model(scenario.clone(), name, model.clone()).expect("builds");
+                let every = sim.record_every(None);
+                sim.run(every, |_| {})
+            })
+        });
+    }
     g.finish();
+}
+
+/// A built-in robot's model, found without downloading: `IMPEDANCE_LAB_ROBOTS`, the cache, then the shared
+/// Menagerie copies beside the repository.
+fn robot_model(robot: &str) -> Option<impedance_lab::model::Model> {
+    use impedance_lab::robots::{RobotId, RobotOptions, obtain_robot};
+    let id = RobotId::from_name(robot)?;
+    let shared = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/menagerie_models");
+    let scene = obtain_robot(
+        id,
+        &RobotOptions {
+            offline: true,
+            ..RobotOptions::default()
+        },
+    )
+    .or_else(|_| {
+        obtain_robot(
+            id,
+            &RobotOptions {
+                dir: Some(shared.into()),
+                offline: true,
+                ..RobotOptions::default()
+            },
+        )
+    })
+    .ok()?;
+    let options = impedance_lab::mjcf::LoadOptions::default();
+    Some(impedance_lab::mjcf::load_file(&scene, &options).ok()?.model)
 }
 
 criterion_group!(control, term_cost, preset_cost);

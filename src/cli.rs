@@ -31,7 +31,8 @@ Exit codes:
   1  error: bad input (the file, field and reason are printed) or output that cannot be written
   2  usage error: unknown command or flag, a flag value that does not parse or is out of range
   3  the simulation diverged (run, render, the no-display fallback): stopped, reported, its data kept
-     (figures exits 0 with divergences listed in index.md: fig7_osc reproduces the report's OSC blow-up)";
+     (figures exits 0 with divergences listed in index.md: fig7_osc reproduces the report's OSC blow-up;
+     it exits 1 when a robot preset's robot cannot be obtained, unless --offline lists them as not run)";
 
 /// What the app opens with when no scenario is named (the browser shell uses the same constant).
 pub use crate::app::DEFAULT_SCENARIO;
@@ -124,11 +125,19 @@ pub enum Command {
         #[command(flatten)]
         limits: LimitArgs,
     },
-    /// Run every preset into --out/<name>/ and write an index (index.md) showing all plots.
+    /// Run every preset (Baxter's, then the robot presets on the built-in Menagerie robots) into --out/<name>/
+    /// and write an index (index.md) showing all plots. A robot that cannot be obtained is an error after the
+    /// rest is written; with --offline its presets are listed in the index as not run.
     #[command(after_help = EXIT_CODES_HELP)]
     Figures {
         #[arg(long)]
         out: PathBuf,
+        /// Directory of robot folders for the robot presets (else IMPEDANCE_LAB_ROBOTS, the cache, a download)
+        #[arg(long)]
+        robots: Option<PathBuf>,
+        /// Never download a robot: the presets of robots not found are listed in index.md as not run
+        #[arg(long)]
+        offline: bool,
         /// Record a row every N steps (default: each scenario's sample_interval)
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000_000))]
         every: Option<u64>,

@@ -15,7 +15,7 @@ use impedance_lab::inspect;
 use impedance_lab::meshes::{MeshSource, obtain_meshes};
 use impedance_lab::mjcf::{LoadOptions, Loaded, load_file, load_str};
 use impedance_lab::model::Model;
-use impedance_lab::output::{OutputDir, figures_index, run_to_dir};
+use impedance_lab::output::{FigureEntry, OutputDir, figures_index_with_robots, run_to_dir};
 use impedance_lab::render::scene::GeomVisibility;
 use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
 use impedance_lab::robots::{RobotId, RobotOptions, RobotScene, obtain_robot_with_progress};
@@ -112,26 +112,102 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             bar.finish_and_clear();
             Ok(report(&summary, &out))
         }
-        Command::Figures { out, every, limits } => {
+        Command::Figures {
+            out,
+            robots,
+            offline,
+            every,
+            limits,
+        } => {
             let mut top = OutputDir::open(&out)?;
-            let bar = progress_bar(PRESETS.len() as u64, "presets");
-            let mut entries = Vec::new();
-            for (file, _) in PRESETS {
-                let name = file.trim_end_matches(".toml");
-                let mut sim = open_scenario(name)?;
-                bar.set_message(name.to_string());
-                let dir = out.join(name);
+            let robot_options = RobotOptions {
+                dir: robots,
+                offline,
+                ..RobotOptions::default()
+            };
+            let total = PRESETS.len() + ROBOT_PRESETS.len();
+            let bar = progress_bar(total as u64, "presets");
+            let run_one = |sim: &mut Simulation| -> anyhow::Result<FigureEntry> {
+                let name = sim.scenario.name.clone();
+                bar.set_message(name.clone());
                 let every = sim.record_every(every.map(|e| e as usize));
-                let (summary, files) = run_to_dir(&mut sim, &dir, every, &limits.limits(), |_| {})
+                let (summary, files) = run_to_dir(sim, &out.join(&name), every, &limits.limits(), |_| {})
                     .with_context(|| format!("preset {name}"))?;
                 bar.inc(1);
-                entries.push((sim.scenario.description.clone(), summary, files));
+                Ok(FigureEntry::Ran {
+                    description: sim.scenario.description.clone(),
+                    summary,
+                    files,
+                })
+            };
+            let mut baxter = Vec::new();
+            for (file, _) in PRESETS {
+                let mut sim = open_scenario(file.trim_end_matches(".toml"))?;
+                baxter.push(run_one(&mut sim)?);
+            }
+            // robot presets: each robot is obtained once; one that cannot be is reported for its presets
+            let mut robot_entries = Vec::new();
+            let mut scenes: Vec<(RobotId, Result<PathBuf, String>)> = Vec::new();
+            for (file, _) in ROBOT_PRESETS {
+                let scenario = Scenario::preset(file).with_context(|| format!("preset {file}"))?;
+                let robot = RobotId::from_name(&scenario.model)
+                    .with_context(|| format!("preset {file}: `{}` is not a built-in robot", scenario.model))?;
+                let scene = match scenes.iter().find(|(r, _)| *r == robot) {
+                    Some((_, s)) => s.clone(),
+                    None => {
+                        let s = obtain_robot_shown(robot, &robot_options).map_err(|e| error_text(e.as_ref()));
+                        if let Err(e) = &s {
+                            eprintln!("warning: {}: its presets are not run", shown(e));
+                        }
+                        scenes.push((robot, s.clone()));
+                        s
+                    }
+                };
+                match scene {
+                    Ok(scene) => {
+                        let file = format!("assets/scenarios/{file}");
+                        let model = load_file(&scene, &LoadOptions::default())
+                            .with_context(|| format!("{file}: model `{}`", scenario.model))?
+                            .model;
+                        let mut sim = Simulation::with_model(scenario, &file, model)?;
+                        robot_entries.push(run_one(&mut sim)?);
+                    }
+                    Err(reason) => {
+                        bar.inc(1);
+                        robot_entries.push(FigureEntry::NotRun {
+                            name: scenario.name,
+                            description: scenario.description,
+                            reason,
+                        });
+                    }
+                }
             }
             bar.finish_and_clear();
-            let path = top.write_atomic("index.md", figures_index(&entries).as_bytes())?;
+            let index = figures_index_with_robots(&baxter, &robot_entries);
+            let path = top.write_atomic("index.md", index.as_bytes())?;
             top.finish()?;
-            println!("{} presets → {}", PRESETS.len(), path.display());
+            let not_run = robot_entries
+                .iter()
+                .filter(|e| matches!(e, FigureEntry::NotRun { .. }))
+                .count();
+            println!("{} presets → {}", total - not_run, path.display());
             // a preset's divergence is part of the figures (fig7_osc reproduces the report's), listed in the index
+            if not_run > 0 {
+                let missing: Vec<&str> = scenes
+                    .iter()
+                    .filter(|(_, s)| s.is_err())
+                    .map(|(r, _)| r.name())
+                    .collect();
+                let note = format!(
+                    "{not_run} robot presets not run: robots {} could not be obtained (listed in {})",
+                    missing.join(", "),
+                    path.display()
+                );
+                if !offline {
+                    anyhow::bail!("{note}");
+                }
+                eprintln!("note: {note}");
+            }
             Ok(Outcome::Completed)
         }
         Command::Render {

@@ -432,40 +432,101 @@ pub fn write_plots(out: &mut OutputDir, sim: &Simulation, rec: &Recorder) -> Res
 /// `index.md` of `impedance-lab figures`: per preset (`(description, summary, files written)`, in order) its
 /// description, whether it completed, the task errors and drifts, and its plots.
 pub fn figures_index(entries: &[(String, Summary, Vec<PathBuf>)]) -> String {
-    use std::fmt::Write;
-    let mut index = String::from(
-        "# Impedance Lab: the report's figures\n\nEvery preset in `assets/scenarios/`, run headless by `impedance-lab figures`.\n",
-    );
+    let mut index = String::from(FIGURES_INDEX_HEADER);
     for (description, summary, files) in entries {
-        let name = &summary.scenario;
-        let _ = write!(index, "\n## {name}\n\n{description}\n\n");
-        match &summary.unstable {
-            Some(d) => {
-                let _ = write!(index, "**Diverged** at t = {:.3} s: {d}.\n\n", d.time_s);
-            }
-            None => {
-                let _ = write!(index, "Completed {:.3} s.\n\n", summary.simulated_s);
-            }
-        }
-        for (arm, a) in &summary.arms {
-            if let Some(e) = a.task_error {
-                let _ = writeln!(index, "- {arm}: task error RMS {:.4} m, max {:.4} m", e.rms, e.max);
-            }
-            if !a.per_period_drift_rad.is_empty() {
-                let d: Vec<String> = a.per_period_drift_rad.iter().map(|d| format!("{d:.2e}")).collect();
-                let _ = writeln!(index, "- {arm}: joint drift per period {} rad", d.join(", "));
-            }
-        }
-        index.push('\n');
-        let mut pngs: Vec<&str> = files
-            .iter()
-            .filter(|p| p.extension().is_some_and(|e| e == "png"))
-            .filter_map(|p| p.file_name().and_then(|f| f.to_str()))
-            .collect();
-        pngs.sort();
-        for f in pngs {
-            let _ = writeln!(index, "![{name} {f}]({name}/{f})");
-        }
+        write_figure_entry(&mut index, description, summary, files);
     }
     index
+}
+
+const FIGURES_INDEX_HEADER: &str = "# Impedance Lab: the report's figures\n\nEvery preset in `assets/scenarios/`, run headless by `impedance-lab figures`.\n";
+
+/// One preset of `impedance-lab figures`: run, or not run because its robot could not be obtained.
+#[derive(Debug, Clone)]
+pub enum FigureEntry {
+    Ran {
+        description: String,
+        summary: Summary,
+        files: Vec<PathBuf>,
+    },
+    NotRun {
+        name: String,
+        description: String,
+        /// Why (the robot's error).
+        reason: String,
+    },
+}
+
+/// [`figures_index`] with Baxter's presets first, then a `# Robot presets` part with the presets on the
+/// built-in Menagerie robots (`scenario::ROBOT_PRESETS`), those not run saying why.
+pub fn figures_index_with_robots(baxter: &[FigureEntry], robots: &[FigureEntry]) -> String {
+    use std::fmt::Write;
+    let mut index = String::from(FIGURES_INDEX_HEADER);
+    let write_all = |index: &mut String, entries: &[FigureEntry]| {
+        for e in entries {
+            match e {
+                FigureEntry::Ran {
+                    description,
+                    summary,
+                    files,
+                } => write_figure_entry(index, description, summary, files),
+                FigureEntry::NotRun {
+                    name,
+                    description,
+                    reason,
+                } => {
+                    let _ = write!(index, "\n## {name}\n\n{description}\n\n**Not run**: {reason}.\n");
+                }
+            }
+        }
+    };
+    write_all(&mut index, baxter);
+    if !robots.is_empty() {
+        index.push_str(
+            "\n# Robot presets\n\nThe presets on the built-in MuJoCo Menagerie robots (Panda, iiwa 14, xArm7, Gen3, ALOHA), \
+             gravity on and compensated; each robot's files are found in `--robots DIR`, `IMPEDANCE_LAB_ROBOTS`, the cache, \
+             or downloaded from the pinned Menagerie commit.\n",
+        );
+        write_all(&mut index, robots);
+    }
+    index
+}
+
+/// One preset's section of the figures index: description, outcome, task errors and drifts, plots.
+fn write_figure_entry(index: &mut String, description: &str, summary: &Summary, files: &[PathBuf]) {
+    use std::fmt::Write;
+    let name = &summary.scenario;
+    let _ = write!(index, "\n## {name}\n\n{description}\n\n");
+    match &summary.unstable {
+        Some(d) => {
+            let _ = write!(index, "**Diverged** at t = {:.3} s: {d}.\n\n", d.time_s);
+        }
+        None => {
+            let _ = write!(index, "Completed {:.3} s.\n\n", summary.simulated_s);
+        }
+    }
+    for (arm, a) in &summary.arms {
+        if let Some(e) = a.task_error {
+            let _ = writeln!(index, "- {arm}: task error RMS {:.4} m, max {:.4} m", e.rms, e.max);
+        }
+        if !a.per_period_drift_rad.is_empty() {
+            let d: Vec<String> = a.per_period_drift_rad.iter().map(|d| format!("{d:.2e}")).collect();
+            let _ = writeln!(index, "- {arm}: joint drift per period {} rad", d.join(", "));
+        }
+        let _ = writeln!(
+            index,
+            "- {arm}: max |τ| commanded {:.3e} N·m, min det(J M⁻¹ Jᵀ) {:.3e}",
+            a.max_abs_torque_nm, a.min_det_lambda_inv
+        );
+    }
+    index.push('\n');
+    let mut pngs: Vec<&str> = files
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .filter_map(|p| p.file_name().and_then(|f| f.to_str()))
+        .collect();
+    pngs.sort();
+    for f in pngs {
+        let _ = writeln!(index, "![{name} {f}]({name}/{f})");
+    }
 }

@@ -168,18 +168,84 @@ fn bad_scenarios_fail_with_file_and_field() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+const MENAGERIE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/menagerie_models");
+
 #[test]
 fn figures_runs_every_preset_and_writes_an_index() {
     let out = temp_dir("figures");
-    let o = run_cli(&["figures", "--out", out.to_str().expect("utf-8"), "--every", "100"]);
+    let o = Command::new(env!("CARGO_BIN_EXE_impedance-lab"))
+        .args(["figures", "--out", out.to_str().expect("utf-8"), "--every", "100"])
+        .env("IMPEDANCE_LAB_ROBOTS", MENAGERIE)
+        .env("IMPEDANCE_LAB_ROBOTS_URL", "http://127.0.0.1:9/")
+        .output()
+        .expect("run the binary");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let index = std::fs::read_to_string(out.join("index.md")).expect("index");
+    let robots_at = index.find("\n# Robot presets\n").expect("a robots heading");
     for (file, _) in impedance_lab::scenario::PRESETS {
         let name = file.trim_end_matches(".toml");
-        assert!(index.contains(&format!("## {name}")), "index lacks {name}");
+        let at = index
+            .find(&format!("## {name}\n"))
+            .unwrap_or_else(|| panic!("index lacks {name}"));
+        assert!(at < robots_at, "{name} is before the robots heading");
         assert!(out.join(name).join("summary.json").is_file());
         assert!(index.contains(&format!("]({name}/det_lambda_inv.png)")));
     }
+    for (file, _) in impedance_lab::scenario::ROBOT_PRESETS {
+        let name = file.trim_end_matches(".toml");
+        let at = index
+            .find(&format!("## {name}\n"))
+            .unwrap_or_else(|| panic!("index lacks {name}"));
+        assert!(at > robots_at, "{name} is under the robots heading");
+        assert!(out.join(name).join("summary.json").is_file(), "{name}");
+        assert!(index.contains(&format!("]({name}/det_lambda_inv.png)")), "{name}");
+    }
     assert!(index.contains("**Diverged**"), "fig7_osc's divergence is in the index");
+    assert!(!index.contains("**Not run**"), "every robot was found");
     let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn figures_offline_without_robots_runs_baxter_and_lists_the_robot_presets_as_not_run() {
+    let out = temp_dir("figures-offline");
+    let empty = temp_dir("figures-offline-robots");
+    std::fs::create_dir_all(&empty).expect("dir");
+    let run = |offline: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_impedance-lab"));
+        c.args(["figures", "--out", out.to_str().expect("utf-8"), "--every", "1000"])
+            .args(["--robots", empty.to_str().expect("utf-8")])
+            .env_remove("IMPEDANCE_LAB_ROBOTS")
+            .env("XDG_CACHE_HOME", &empty)
+            .env("HOME", &empty)
+            .env("IMPEDANCE_LAB_ROBOTS_URL", "http://127.0.0.1:9/");
+        if offline {
+            c.arg("--offline");
+        }
+        c.output().expect("run the binary")
+    };
+    // without --offline a robot that cannot be obtained is an error, after the rest is written
+    let o = run(false);
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("robot presets not run") && stderr.contains("panda"),
+        "{stderr}"
+    );
+    assert!(out.join("index.md").is_file());
+    let o = run(true);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let index = std::fs::read_to_string(out.join("index.md")).expect("index");
+    assert!(index.contains("## fig3\n") && out.join("fig3").join("summary.json").is_file());
+    for (file, _) in impedance_lab::scenario::ROBOT_PRESETS {
+        let name = file.trim_end_matches(".toml");
+        let at = index
+            .find(&format!("## {name}\n"))
+            .unwrap_or_else(|| panic!("index lacks {name}"));
+        let section = &index[at..];
+        let section = &section[..section[3..].find("\n## ").map_or(section.len(), |e| e + 3)];
+        assert!(section.contains("**Not run**: robot `"), "{name}: {section}");
+        assert!(!out.join(name).exists(), "{name} was not run");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_dir_all(&empty);
 }

@@ -51,10 +51,88 @@ pub const PRESETS: &[(&str, &str)] = &[
 
 /// Presets on the built-in Menagerie robots (their models are fetched by the program, not embedded): (file
 /// name, text).
-pub const ROBOT_PRESETS: &[(&str, &str)] = &[(
-    "panda_playground.toml",
-    include_str!("../../../../assets/scenarios/panda_playground.toml"),
-)];
+pub const ROBOT_PRESETS: &[(&str, &str)] = &[
+    (
+        "panda_playground.toml",
+        include_str!("../../../../assets/scenarios/panda_playground.toml"),
+    ),
+    (
+        "panda_circle.toml",
+        include_str!("../../../../assets/scenarios/panda_circle.toml"),
+    ),
+    (
+        "panda_singularity.toml",
+        include_str!("../../../../assets/scenarios/panda_singularity.toml"),
+    ),
+    (
+        "panda_singularity_impedance.toml",
+        include_str!("../../../../assets/scenarios/panda_singularity_impedance.toml"),
+    ),
+    (
+        "iiwa14_playground.toml",
+        include_str!("../../../../assets/scenarios/iiwa14_playground.toml"),
+    ),
+    (
+        "iiwa14_circle.toml",
+        include_str!("../../../../assets/scenarios/iiwa14_circle.toml"),
+    ),
+    (
+        "iiwa14_singularity.toml",
+        include_str!("../../../../assets/scenarios/iiwa14_singularity.toml"),
+    ),
+    (
+        "iiwa14_singularity_impedance.toml",
+        include_str!("../../../../assets/scenarios/iiwa14_singularity_impedance.toml"),
+    ),
+    (
+        "xarm7_playground.toml",
+        include_str!("../../../../assets/scenarios/xarm7_playground.toml"),
+    ),
+    (
+        "xarm7_circle.toml",
+        include_str!("../../../../assets/scenarios/xarm7_circle.toml"),
+    ),
+    (
+        "xarm7_singularity.toml",
+        include_str!("../../../../assets/scenarios/xarm7_singularity.toml"),
+    ),
+    (
+        "xarm7_singularity_impedance.toml",
+        include_str!("../../../../assets/scenarios/xarm7_singularity_impedance.toml"),
+    ),
+    (
+        "gen3_playground.toml",
+        include_str!("../../../../assets/scenarios/gen3_playground.toml"),
+    ),
+    (
+        "gen3_circle.toml",
+        include_str!("../../../../assets/scenarios/gen3_circle.toml"),
+    ),
+    (
+        "gen3_singularity.toml",
+        include_str!("../../../../assets/scenarios/gen3_singularity.toml"),
+    ),
+    (
+        "gen3_singularity_impedance.toml",
+        include_str!("../../../../assets/scenarios/gen3_singularity_impedance.toml"),
+    ),
+    (
+        "aloha_playground.toml",
+        include_str!("../../../../assets/scenarios/aloha_playground.toml"),
+    ),
+    (
+        "aloha_circle.toml",
+        include_str!("../../../../assets/scenarios/aloha_circle.toml"),
+    ),
+    (
+        "aloha_singularity.toml",
+        include_str!("../../../../assets/scenarios/aloha_singularity.toml"),
+    ),
+    (
+        "aloha_singularity_impedance.toml",
+        include_str!("../../../../assets/scenarios/aloha_singularity_impedance.toml"),
+    ),
+];
 
 /// A scenario file as written.
 #[derive(Debug, Clone, PartialEq)]
