@@ -80,9 +80,12 @@ pub enum Command {
         /// Mesh directory (else IMPEDANCE_LAB_MESHES, assets/baxter/meshes, the cache; none: primitives)
         #[arg(long)]
         meshes: Option<PathBuf>,
-        /// Never download the meshes (draw primitives when none are found)
+        /// Never download the meshes (draw primitives when none are found) or the robots
         #[arg(long)]
         offline: bool,
+        /// Directory of robot folders for the robot picker (else IMPEDANCE_LAB_ROBOTS, the cache, a download)
+        #[arg(long)]
+        robots: Option<PathBuf>,
         #[command(flatten)]
         limits: LimitArgs,
     },

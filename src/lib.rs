@@ -25,7 +25,6 @@ pub mod output;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod plot;
 pub mod render;
-#[cfg(not(target_arch = "wasm32"))]
 pub mod robots;
 #[cfg(target_arch = "wasm32")]
 pub mod web;

@@ -50,6 +50,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         scenario: DEFAULT_SCENARIO.into(),
         meshes: None,
         offline: false,
+        robots: None,
         limits: LimitArgs {
             max_steps: RunLimits::default().max_steps,
             max_values: RunLimits::default().max_recorded_values,
@@ -60,8 +61,16 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             scenario,
             meshes,
             offline,
+            robots,
             limits,
-        } => run_app(&scenario, meshes, offline, &limits.limits()),
+        } => {
+            let options = RobotOptions {
+                dir: robots,
+                offline,
+                ..RobotOptions::default()
+            };
+            run_app(&scenario, meshes, options, &limits.limits())
+        }
         Command::Info { model, meshes } => {
             let loaded = load_model_arg(model.as_deref(), &LoadOptions { mesh_dir: meshes })?;
             print!("{}", shown(&describe(&loaded.model)));
@@ -257,7 +266,13 @@ fn check_writable_file(path: &Path) -> anyhow::Result<()> {
 
 /// The interactive app in a window; without a display (or when the window cannot be made) say how to run
 /// headless and run the scenario headless into `impedance-lab-out/<name>/` instead.
-fn run_app(scenario: &str, meshes: Option<PathBuf>, offline: bool, limits: &RunLimits) -> anyhow::Result<Outcome> {
+fn run_app(
+    scenario: &str,
+    meshes: Option<PathBuf>,
+    robot_options: RobotOptions,
+    limits: &RunLimits,
+) -> anyhow::Result<Outcome> {
+    let offline = robot_options.offline;
     let sim = open_scenario(scenario)?;
     let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
         .iter()
@@ -273,6 +288,14 @@ fn run_app(scenario: &str, meshes: Option<PathBuf>, offline: bool, limits: &RunL
             ..Default::default()
         };
         let first = sim.clone();
+        // the scenario's own robot with its meshes, drawn from the first frame; the picker loads the others
+        let preloaded = match RobotId::from_name(&sim.scenario.model).filter(|r| *r != RobotId::Baxter) {
+            Some(robot) => {
+                vec![impedance_lab::app::robots::load_robot(robot, &robot_options).map_err(anyhow::Error::msg)?]
+            }
+            None => Vec::new(),
+        };
+        let provider = impedance_lab::app::robots::NativeRobots { options: robot_options };
         let result = eframe::run_native(
             "Impedance Lab",
             options,
@@ -280,10 +303,12 @@ fn run_app(scenario: &str, meshes: Option<PathBuf>, offline: bool, limits: &RunL
                 impedance_lab::app::setup_context(&cc.egui_ctx);
                 let loader: impedance_lab::app::MeshLoader =
                     Box::new(move |model| load_meshes(model, meshes.as_deref(), offline));
-                Ok(Box::new(impedance_lab::app::ImpedanceLabApp::new(
+                Ok(Box::new(impedance_lab::app::ImpedanceLabApp::new_with_robots(
                     cc.wgpu_render_state.as_ref(),
                     first,
                     Some(loader),
+                    Box::new(provider),
+                    preloaded,
                 )))
             }),
         );

@@ -84,7 +84,15 @@ impl WebHandle {
                 eframe::WebOptions::default(),
                 Box::new(move |cc| {
                     crate::app::setup_context(&cc.egui_ctx);
-                    let mut app = ImpedanceLabApp::new(cc.wgpu_render_state.as_ref(), sim, loader);
+                    // (a placeholder until the browser brings robots' files)
+                    let robots = crate::app::robots::Unavailable("robots in the browser: not yet".into());
+                    let mut app = ImpedanceLabApp::new_with_robots(
+                        cc.wgpu_render_state.as_ref(),
+                        sim,
+                        loader,
+                        Box::new(robots),
+                        Vec::new(),
+                    );
                     let timings = serde_json::json!({
                         "startMs": start_ms,
                         "meshesMs": meshes_ms,

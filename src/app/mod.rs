@@ -10,7 +10,10 @@
 //! - a ghost: `runs[1]`, a copy of the main run that keeps its settings ([`ImpedanceLabApp::start_ghost`]);
 //! - [`controls`], [`plots`]: the panels;
 //! - [`share`]: the view as a URL fragment (the browser's shareable link);
-//! - [`files`]: scenario files in (open, drop, upload), CSV and PNG out (files or downloads).
+//! - [`files`]: scenario files in (open, drop, upload), CSV and PNG out (files or downloads);
+//! - [`robots`]: the robot picker's source (the shell's [`robots::RobotProvider`]): every panel, plot and gizmo
+//!   is generated from the loaded scenario and model (its arms, joint names, terms), and the camera frames a
+//!   robot's model when it is loaded.
 
 pub mod clock;
 pub mod controls;
@@ -18,6 +21,7 @@ pub mod files;
 pub mod gizmo;
 pub mod history;
 pub mod plots;
+pub mod robots;
 pub mod share;
 pub mod viewport;
 
@@ -25,12 +29,13 @@ use crate::Model;
 use crate::control::TermKind;
 use crate::meshes::TriangleMesh;
 use crate::render::{CameraPreset, OrbitCamera, OverlayState};
-use crate::scenario::PRESETS;
+use crate::robots::RobotId;
 use crate::simulation::Simulation;
 use crate::trajectory::PointSample;
 use clock::Clock;
 use gizmo::{PointerInput, Projection, TranslateGizmo};
 use history::{DEFAULT_CAPACITY_ROWS, History, RECORD_INTERVAL_S};
+use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 
 /// The scenario both shells open with when none is named: the desktop's `impedance-lab [app]`, the browser's page
@@ -55,6 +60,26 @@ pub struct PerturbDrag {
     pub body: usize,
     pub anchor_body_m: nalgebra::Vector3<f64>,
     pub plane_point_world_m: nalgebra::Vector3<f64>,
+}
+
+/// What to do once a requested robot has arrived.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AfterLoad {
+    /// Open the robot's default scenario ([`robots::default_scenario`]).
+    DefaultScenario,
+    /// Open this preset.
+    Scenario(String),
+    /// Apply this URL fragment ([`ImpedanceLabApp::apply_fragment`]).
+    Fragment(String),
+    /// Open this scenario file (its `model` names the robot).
+    File(files::Incoming),
+}
+
+/// A robot asked of the provider and not delivered yet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PendingRobot {
+    pub robot: RobotId,
+    pub then: AfterLoad,
 }
 
 /// One running simulation with what it needs for reset and plots.
@@ -112,7 +137,8 @@ pub struct ImpedanceLabApp {
     /// The arm whose target the gizmo drags and whose curves the plots show.
     pub selected_arm: usize,
     pub camera: OrbitCamera,
-    pub gizmo: TranslateGizmo,
+    /// One translate gizmo per arm (used by the arms with a point target), by arm index.
+    pub gizmos: Vec<TranslateGizmo>,
     /// The Ctrl+drag perturbation in progress.
     pub perturb: Option<PerturbDrag>,
     /// Turns the selected arm's R_d when it has an orientation term (R_d stays where it is dropped).
@@ -129,6 +155,20 @@ pub struct ImpedanceLabApp {
     pub inbox: files::Inbox,
     /// Where the 3-D view was drawn last frame (egui points): for tests that aim at the gizmo.
     pub last_view_rect: Option<egui::Rect>,
+    /// A robot asked for and not delivered yet (the panel says so; the current run goes on).
+    pub pending_robot: Option<PendingRobot>,
+    /// Where the provider's deliveries arrive.
+    pub robot_inbox: robots::RobotInbox,
+    robot_provider: Box<dyn robots::RobotProvider>,
+    /// The robots delivered so far: their models and meshes.
+    loaded_robots: BTreeMap<RobotId, robots::LoadedRobot>,
+    /// The loaded model's drawn points at its start (world, m): the camera presets frame them. `None` for
+    /// Baxter, whose presets are made for it.
+    framing_points: Option<Vec<[f32; 3]>>,
+    /// Frame the model on the next drawn frame (the view's aspect is known then).
+    frame_pending: bool,
+    /// egui's context, once a frame ran: deliveries ask it for a frame.
+    ctx: Option<egui::Context>,
     render_state: Option<egui_wgpu::RenderState>,
     view: Option<viewport::SceneView>,
     view_error: Option<String>,
@@ -154,15 +194,35 @@ impl ImpedanceLabApp {
         sim: Simulation,
         meshes: Option<MeshLoader>,
     ) -> ImpedanceLabApp {
+        let none = robots::Unavailable("this app has no robot source (only Baxter's presets)".into());
+        Self::new_with_robots(render_state, sim, meshes, Box::new(none), Vec::new())
+    }
+
+    /// [`Self::new`] with the shell's robot source and the robots it has loaded already (the one `sim` runs
+    /// on, when it is a built-in robot: its meshes are drawn from the first frame).
+    pub fn new_with_robots(
+        render_state: Option<&egui_wgpu::RenderState>,
+        sim: Simulation,
+        meshes: Option<MeshLoader>,
+        provider: Box<dyn robots::RobotProvider>,
+        loaded: Vec<robots::LoadedRobot>,
+    ) -> ImpedanceLabApp {
         let mut app = ImpedanceLabApp {
             scenario_choice: sim.scenario.name.clone(),
             runs: Vec::new(),
             clock: Clock::default(),
             selected_arm: 0,
             camera: OrbitCamera::preset(CameraPreset::Default),
-            gizmo: TranslateGizmo::default(),
+            gizmos: Vec::new(),
             rotate_gizmo: gizmo::RotateGizmo::default(),
             perturb: None,
+            pending_robot: None,
+            robot_inbox: robots::RobotInbox::default(),
+            robot_provider: provider,
+            loaded_robots: loaded.into_iter().map(|l| (l.robot, l)).collect(),
+            framing_points: None,
+            frame_pending: false,
+            ctx: None,
             resume_on_release: false,
             plot_state: plots::PlotState::default(),
             arm_ui: Vec::new(),
@@ -185,8 +245,149 @@ impl ImpedanceLabApp {
         app
     }
 
+    /// The app with the shell's robot source (the picker asks it for the Menagerie robots).
+    pub fn with_robots(mut self, provider: Box<dyn robots::RobotProvider>) -> Self {
+        self.robot_provider = provider;
+        self
+    }
+
+    /// The built-in robot the main run is on (`None`: a model file).
+    pub fn robot(&self) -> Option<RobotId> {
+        robots::robot_of(&self.runs[0].sim.scenario)
+    }
+
+    /// A robot delivered earlier, if any.
+    pub fn loaded_robot(&self, robot: RobotId) -> Option<&robots::LoadedRobot> {
+        self.loaded_robots.get(&robot)
+    }
+
+    /// The picker: open `robot`'s default scenario, asking the provider for the robot first unless it is
+    /// Baxter (embedded) or already delivered.
+    pub fn pick_robot(&mut self, robot: RobotId) {
+        self.request_robot(robot, AfterLoad::DefaultScenario);
+    }
+
+    /// Does `then` now when `robot` is at hand, else asks the provider and does it on delivery.
+    pub fn request_robot(&mut self, robot: RobotId, then: AfterLoad) {
+        if robot == RobotId::Baxter || self.loaded_robots.contains_key(&robot) {
+            self.pending_robot = None;
+            self.after_load(robot, then);
+            return;
+        }
+        self.pending_robot = Some(PendingRobot { robot, then });
+        self.message = Some(format!("loading {}…", robots::display_name(robot)));
+        self.ask_provider(robot);
+        // a provider that answers at once (tests, a cache) is taken now
+        self.receive_robots();
+    }
+
+    /// Asks the provider for `robot`; the answer arrives in [`Self::robot_inbox`].
+    fn ask_provider(&self, robot: RobotId) {
+        let delivery = robots::RobotDelivery::new(robot, self.robot_inbox.clone(), self.ctx.clone());
+        self.robot_provider.request(robot, delivery);
+    }
+
+    /// Keeps a delivered robot (a later delivery of the same robot replaces it).
+    fn store_robot(&mut self, loaded: robots::LoadedRobot) {
+        self.loaded_robots.insert(loaded.robot, loaded);
+    }
+
+    /// Takes what the provider delivered: stores the models, carries out the pending request, reports errors
+    /// (the current run goes on).
+    pub fn receive_robots(&mut self) {
+        for (robot, result) in self.robot_inbox.take() {
+            let pending = self.pending_robot.as_ref().is_some_and(|p| p.robot == robot);
+            match result {
+                Ok(loaded) => {
+                    self.store_robot(loaded);
+                    if pending && let Some(p) = self.pending_robot.take() {
+                        self.message = None;
+                        self.after_load(robot, p.then);
+                    }
+                }
+                Err(e) => {
+                    if pending {
+                        self.pending_robot = None;
+                    }
+                    self.message = Some(format!("{} not loaded: {e}", robots::display_name(robot)));
+                }
+            }
+        }
+    }
+
+    fn after_load(&mut self, robot: RobotId, then: AfterLoad) {
+        let name = match then {
+            AfterLoad::Fragment(f) => {
+                let problems = self.apply_fragment(&f);
+                if !problems.is_empty() {
+                    self.message = Some(format!("URL: {}", problems.join("; ")));
+                }
+                return;
+            }
+            AfterLoad::File(file) => {
+                self.open_incoming(file);
+                return;
+            }
+            AfterLoad::Scenario(name) => name,
+            AfterLoad::DefaultScenario => match robots::default_scenario(robot) {
+                Some(name) => name,
+                None => {
+                    self.message = Some(format!(
+                        "{} is loaded, but has no preset scenario yet: open a scenario file with model = \"{robot}\"",
+                        robots::display_name(robot)
+                    ));
+                    return;
+                }
+            },
+        };
+        if let Err(e) = self.open_preset(&name) {
+            self.message = Some(e);
+        }
+    }
+
+    /// The simulation of a preset (Baxter's or a built-in robot's), if its robot is at hand: `Ok(None)` when it
+    /// must be asked for first.
+    pub fn preset_simulation(&self, name: &str) -> Result<Option<Simulation>, String> {
+        let scenario = crate::scenario::Scenario::preset(name).ok_or_else(|| format!("`{name}`: no such preset"))?;
+        let file = format!("assets/scenarios/{}.toml", scenario.name);
+        match robots::robot_of(&scenario) {
+            Some(RobotId::Baxter) => Simulation::preset(name)
+                .map(Some)
+                .ok_or_else(|| format!("{name}: the preset does not load")),
+            Some(robot) => match self.loaded_robots.get(&robot) {
+                Some(loaded) => Simulation::with_model(scenario, &file, loaded.model.clone())
+                    .map(Some)
+                    .map_err(|e| e.to_string()),
+                None => Ok(None),
+            },
+            None => Err(format!(
+                "{name}: model = \"{}\" is not a built-in robot",
+                scenario.model
+            )),
+        }
+    }
+
+    /// Opens a preset, asking for its robot first when it is not at hand (then it opens on delivery).
+    pub fn open_preset(&mut self, name: &str) -> Result<(), String> {
+        match self.preset_simulation(name)? {
+            Some(sim) => {
+                self.load(sim);
+                Ok(())
+            }
+            None => {
+                let robot = crate::scenario::Scenario::preset(name)
+                    .as_ref()
+                    .and_then(robots::robot_of)
+                    .ok_or_else(|| format!("`{name}`: no robot"))?;
+                self.request_robot(robot, AfterLoad::Scenario(name.to_string()));
+                Ok(())
+            }
+        }
+    }
+
     /// Replace the main simulation (a new scenario): rebuild the view for its model.
     pub fn load(&mut self, sim: Simulation) {
+        let was_baxter = self.runs.first().is_some_and(|r| r.sim.scenario.model == "baxter");
         self.scenario_choice = sim.scenario.name.clone();
         self.arm_ui = sim
             .arms
@@ -205,19 +406,41 @@ impl ImpedanceLabApp {
             })
             .collect();
         self.selected_arm = 0;
-        self.gizmo = TranslateGizmo::default();
+        self.gizmos = vec![TranslateGizmo::default(); sim.arms.len()];
         self.rotate_gizmo = gizmo::RotateGizmo::default();
         self.perturb = None;
         self.view = None;
         self.view_error = None;
+        // a built-in robot's meshes came with it; Baxter's and a model file's from the shell's loader
+        let robot_meshes = robots::robot_of(&sim.scenario)
+            .and_then(|r| self.loaded_robots.get(&r))
+            .map(|l| l.meshes.as_deref());
+        let loaded_meshes = match robot_meshes {
+            Some(_) => None,
+            None => self.meshes.as_ref().and_then(|load| load(&sim.engine.model)),
+        };
+        let meshes = robot_meshes.unwrap_or(loaded_meshes.as_deref());
         if let Some(rs) = &self.render_state {
-            let meshes = self.meshes.as_ref().and_then(|load| load(&sim.engine.model));
-            match viewport::SceneView::new(rs, &sim.engine.model, meshes.as_deref()) {
+            match viewport::SceneView::new(rs, &sim.engine.model, meshes) {
                 Ok(v) => self.view = Some(v),
                 Err(e) => self.view_error = Some(format!("3-D view unavailable: {e}")),
             }
         } else {
             self.view_error = Some("3-D view unavailable: no wgpu render state".into());
+        }
+        // the camera: Baxter's presets on Baxter (kept while its scenarios change), else framing the model
+        if sim.scenario.model == "baxter" {
+            self.framing_points = None;
+            self.frame_pending = false;
+            if !was_baxter {
+                self.camera = OrbitCamera::preset(CameraPreset::Default);
+            }
+        } else {
+            let mut data = sim.engine.data.clone();
+            crate::dynamics::forward_kinematics(&sim.engine.model, &mut data);
+            let list = crate::render::scene::DrawList::new(&sim.engine.model, meshes);
+            self.framing_points = Some(list.world_points(&sim.engine.model, &data, meshes));
+            self.frame_pending = true;
         }
         // a new scenario: no ghost (it compared settings of the old one)
         self.runs.clear();
@@ -257,7 +480,7 @@ impl ImpedanceLabApp {
             copy_settings(&ghost.sim, &mut sim);
             *ghost = SimSlot::new(sim);
         }
-        self.gizmo = TranslateGizmo::default();
+        self.gizmos = vec![TranslateGizmo::default(); self.runs[0].sim.arms.len()];
         self.rotate_gizmo = gizmo::RotateGizmo::default();
         self.perturb = None;
         self.was_diverged = false;
@@ -301,6 +524,10 @@ impl ImpedanceLabApp {
             setup_context(ctx);
             self.context_set = true;
         }
+        if self.ctx.is_none() {
+            self.ctx = Some(ctx.clone());
+        }
+        self.receive_robots();
         if !ctx.egui_wants_keyboard_input() {
             let (space, right, back) = ctx.input(|i| {
                 (
@@ -366,20 +593,30 @@ impl ImpedanceLabApp {
 
     fn controls_panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("Impedance Lab");
+        if let Some(robot) = robot_picker_ui(ui, self.robot(), self.pending_robot.as_ref().map(|p| p.robot)) {
+            self.pick_robot(robot);
+        }
+        if let Some(p) = &self.pending_robot {
+            ui.colored_label(
+                egui::Color32::LIGHT_YELLOW,
+                format!("loading {}… (the current run goes on)", robots::display_name(p.robot)),
+            );
+        }
         ui.horizontal(|ui| {
             let mut choice = self.scenario_choice.clone();
+            let robot = self.robot();
             egui::ComboBox::from_label("scenario")
                 .selected_text(choice.clone())
                 .show_ui(ui, |ui| {
-                    for (file, _) in PRESETS {
-                        let name = file.trim_end_matches(".toml");
-                        ui.selectable_value(&mut choice, name.to_string(), name);
+                    for name in robot.map(robots::presets_of).unwrap_or_default() {
+                        ui.selectable_value(&mut choice, name.clone(), name);
                     }
                 });
             if choice != self.scenario_choice {
-                match Simulation::preset(&choice) {
-                    Some(sim) => self.load(sim),
-                    None => self.message = Some(format!("{choice}: the preset does not load")),
+                self.scenario_choice = choice.clone();
+                if let Err(e) = self.open_preset(&choice) {
+                    self.message = Some(e);
+                    self.scenario_choice = self.runs[0].sim.scenario.name.clone();
                 }
             }
         });
@@ -516,7 +753,20 @@ impl ImpedanceLabApp {
     /// Loads a scenario file that arrived (opened by path, dropped, uploaded); what went wrong, naming the file
     /// and the line or field, goes to the message line and the current run continues.
     pub fn open_incoming(&mut self, file: files::Incoming) {
-        match simulation_from_file(&file) {
+        // a scenario on a built-in robot that is not at hand: ask for it, open the file on delivery
+        let robot = file
+            .text
+            .as_deref()
+            .ok()
+            .and_then(|t| crate::scenario::Scenario::from_toml(t, &file.name).ok())
+            .as_ref()
+            .and_then(robots::robot_of)
+            .filter(|r| *r != RobotId::Baxter && !self.loaded_robots.contains_key(r));
+        if let Some(robot) = robot {
+            self.request_robot(robot, AfterLoad::File(file));
+            return;
+        }
+        match simulation_from_file(&file, &self.loaded_robots) {
             Ok(sim) => {
                 self.load(sim);
                 self.message = Some(format!("opened {}", file.name));
@@ -561,6 +811,10 @@ impl ImpedanceLabApp {
         let rect = ui.max_rect();
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         self.last_view_rect = Some(rect);
+        if self.frame_pending {
+            self.frame_pending = false;
+            self.camera = self.preset_camera(CameraPreset::Default, rect);
+        }
         let ppp = ui.ctx().pixels_per_point();
         let size_px = (
             (rect.width() * ppp).round().max(1.0) as u32,
@@ -595,56 +849,11 @@ impl ImpedanceLabApp {
             }
         }
 
-        // the gizmos on the selected arm's target (translate p0; rotate R_d with an orientation term), then the
-        // camera with what the gizmos did not take
+        // the gizmos: a translate gizmo on every arm's target p0 (a drag selects that arm), rotating R_d on the
+        // selected arm with an orientation term; then the camera with what the gizmos did not take
         let mut gizmo_busy = self.perturb_link(ui, rect, &painter);
-        if !gizmo_busy
-            && let Some(proj) = Projection::new(&self.camera, rect)
-            && let Some(arm) = self.runs[0].sim.arms.get_mut(self.selected_arm)
-        {
-            let length = TranslateGizmo::handle_length_m(&self.camera);
-            let dragging = self.gizmo.is_dragging() || self.rotate_gizmo.is_dragging();
-            let input = ui.input(|i| PointerInput {
-                pos: i.pointer.latest_pos().filter(|p| rect.contains(*p) || dragging),
-                pressed: i.pointer.primary_pressed(),
-                down: i.pointer.primary_down(),
-            });
-            let center = if arm.has_point_target() {
-                arm.p0.p
-            } else {
-                arm.controller.diagnostics.p
-            };
-            let finite = center.iter().all(|x| x.is_finite());
-            let mut translate_hot = None;
-            if finite && arm.has_point_target() && !self.rotate_gizmo.is_dragging() {
-                let out = self.gizmo.update(&proj, &center, length, input);
-                if let Some(p) = out.p_world {
-                    let held = PointSample::at_rest(p);
-                    arm.point_override = Some(held);
-                    arm.p0 = held;
-                }
-                if out.released && self.resume_on_release {
-                    arm.point_override = None;
-                }
-                gizmo_busy |= out.dragging || out.released;
-                translate_hot = out.hot_axis;
-            }
-            if finite && arm.has(crate::control::TermKind::Orientation) {
-                let radius = gizmo::RING_FACTOR * length;
-                let mut hot = None;
-                if !self.gizmo.is_dragging() && translate_hot.is_none() {
-                    let out = self.rotate_gizmo.update(&proj, &center, &arm.r_d, radius, input);
-                    if let Some(r) = out.r_world {
-                        arm.r_d = r;
-                    }
-                    gizmo_busy |= out.dragging || out.released;
-                    hot = out.hot_axis;
-                }
-                gizmo::RotateGizmo::paint(&painter, &proj, &center, radius, hot);
-            }
-            if finite && arm.has_point_target() {
-                TranslateGizmo::paint(&painter, &proj, &arm.p0.p, length, translate_hot);
-            }
+        if !gizmo_busy && let Some(proj) = Projection::new(&self.camera, rect) {
+            gizmo_busy |= self.arm_gizmos(ui, rect, &proj, &painter);
         }
         if !gizmo_busy {
             let delta = response.drag_delta();
@@ -671,7 +880,7 @@ impl ImpedanceLabApp {
             ui.label("camera");
             for preset in CameraPreset::ALL {
                 if ui.button(preset.name()).clicked() {
-                    self.camera = OrbitCamera::preset(preset);
+                    self.camera = self.preset_camera(preset, rect);
                 }
             }
             ui.separator();
@@ -712,6 +921,82 @@ impl ImpedanceLabApp {
 }
 
 impl ImpedanceLabApp {
+    /// A camera preset's direction: Baxter's own view, or framing the loaded model in `rect`.
+    fn preset_camera(&self, preset: CameraPreset, rect: egui::Rect) -> OrbitCamera {
+        match &self.framing_points {
+            Some(points) => OrbitCamera::framing(points, preset, rect.width() / rect.height().max(1.0)),
+            None => OrbitCamera::preset(preset),
+        }
+    }
+
+    /// Every arm's translate gizmo (the one dragged, then the selected arm's, then the others take the pointer
+    /// in that order) and the selected arm's rotate gizmo; returns whether they took the pointer.
+    fn arm_gizmos(&mut self, ui: &egui::Ui, rect: egui::Rect, proj: &Projection, painter: &egui::Painter) -> bool {
+        let arms = &mut self.runs[0].sim.arms;
+        self.gizmos.resize_with(arms.len(), TranslateGizmo::default);
+        let length = TranslateGizmo::handle_length_m(&self.camera);
+        let dragging = self.gizmos.iter().any(|g| g.is_dragging()) || self.rotate_gizmo.is_dragging();
+        let input = ui.input(|i| PointerInput {
+            pos: i.pointer.latest_pos().filter(|p| rect.contains(*p) || dragging),
+            pressed: i.pointer.primary_pressed(),
+            down: i.pointer.primary_down(),
+        });
+        let finite = |p: &nalgebra::Vector3<f64>| p.iter().all(|x| x.is_finite());
+        let mut order: Vec<usize> = (0..arms.len()).collect();
+        order.sort_by_key(|&i| (!self.gizmos[i].is_dragging(), i != self.selected_arm));
+        let mut busy = false;
+        // the pointer is taken by the first gizmo that is dragged or hovered
+        let mut taken = self.rotate_gizmo.is_dragging();
+        let mut hot = vec![None; arms.len()];
+        for i in order {
+            let arm = &mut arms[i];
+            if !arm.has_point_target() || !finite(&arm.p0.p) || (taken && !self.gizmos[i].is_dragging()) {
+                continue;
+            }
+            let out = self.gizmos[i].update(proj, &arm.p0.p, length, input);
+            if let Some(p) = out.p_world {
+                let held = PointSample::at_rest(p);
+                arm.point_override = Some(held);
+                arm.p0 = held;
+            }
+            if out.released && self.resume_on_release {
+                arm.point_override = None;
+            }
+            if out.dragging {
+                self.selected_arm = i;
+            }
+            busy |= out.dragging || out.released;
+            taken |= out.dragging || out.released || out.hot_axis.is_some();
+            hot[i] = out.hot_axis;
+        }
+        if let Some(arm) = arms.get_mut(self.selected_arm) {
+            let center = if arm.has_point_target() {
+                arm.p0.p
+            } else {
+                arm.controller.diagnostics.p
+            };
+            if finite(&center) && arm.has(TermKind::Orientation) {
+                let radius = gizmo::RING_FACTOR * length;
+                let mut ring_hot = None;
+                if !self.gizmos.iter().any(|g| g.is_dragging()) && (!taken || self.rotate_gizmo.is_dragging()) {
+                    let out = self.rotate_gizmo.update(proj, &center, &arm.r_d, radius, input);
+                    if let Some(r) = out.r_world {
+                        arm.r_d = r;
+                    }
+                    busy |= out.dragging || out.released;
+                    ring_hot = out.hot_axis;
+                }
+                gizmo::RotateGizmo::paint(painter, proj, &center, radius, ring_hot);
+            }
+        }
+        for (arm, hot) in arms.iter().zip(hot) {
+            if arm.has_point_target() && finite(&arm.p0.p) {
+                TranslateGizmo::paint(painter, proj, &arm.p0.p, length, hot);
+            }
+        }
+        busy
+    }
+
     /// Ctrl+drag on a link pulls it with a spring-damper ([`crate::simulation::Perturbation`]); returns whether
     /// the pointer is taken by it this frame.
     fn perturb_link(&mut self, ui: &egui::Ui, rect: egui::Rect, painter: &egui::Painter) -> bool {
@@ -786,6 +1071,26 @@ impl ImpedanceLabApp {
     }
 }
 
+/// The robot picker: a combo of the built-in robots showing the current one (or the one loading); returns the
+/// robot picked this frame, if another.
+fn robot_picker_ui(ui: &mut egui::Ui, current: Option<RobotId>, loading: Option<RobotId>) -> Option<RobotId> {
+    let shown = loading.or(current);
+    let mut choice = shown;
+    let text = match (loading, current) {
+        (Some(r), _) => format!("{} (loading…)", robots::display_name(r)),
+        (None, Some(r)) => robots::display_name(r).to_string(),
+        (None, None) => "model file".to_string(),
+    };
+    egui::ComboBox::from_label("robot")
+        .selected_text(text)
+        .show_ui(ui, |ui| {
+            for robot in RobotId::ALL {
+                ui.selectable_value(&mut choice, Some(robot), robots::display_name(robot));
+            }
+        });
+    choice.filter(|c| Some(*c) != shown)
+}
+
 /// The app's fonts: egui's Ubuntu Light for all text (monospace included) and egui's icon font. egui's default
 /// set adds Hack for monospace, which the app does not use: leaving it out keeps 309 kB out of the browser's
 /// `.wasm` (the wasm build has no `default_fonts`). The kittest harness panics on a glyph these fonts lack, so
@@ -832,12 +1137,20 @@ fn copy_settings(from: &Simulation, onto: &mut Simulation) {
 }
 
 /// The simulation of a scenario file that arrived, or why not (naming the file, and the line or field).
-fn simulation_from_file(file: &files::Incoming) -> Result<Simulation, String> {
+/// A built-in robot's scenario runs on its delivered model (`loaded`).
+fn simulation_from_file(
+    file: &files::Incoming,
+    loaded: &BTreeMap<RobotId, robots::LoadedRobot>,
+) -> Result<Simulation, String> {
     let text = file.text.as_deref().map_err(|e| e.to_string())?;
     let scenario = crate::scenario::Scenario::from_toml(text, &file.name).map_err(|e| e.to_string())?;
+    if let Some(l) = robots::robot_of(&scenario).and_then(|r| loaded.get(&r)) {
+        let model = l.model.clone();
+        return Simulation::with_model(scenario, &file.name, model).map_err(|e| e.to_string());
+    }
     if cfg!(target_arch = "wasm32") && scenario.model != "baxter" {
         return Err(format!(
-            "{}: model = \"{}\": the browser has only the embedded Baxter model (model = \"baxter\")",
+            "{}: model = \"{}\": the browser has only the embedded Baxter model and the built-in robots (model = \"baxter\", \"panda\", …)",
             file.name, scenario.model
         ));
     }

@@ -5,7 +5,11 @@
 //! natively.
 //!
 //! Keys (`<arm>` is an arm's name, `<term>` one of `joint`, `position`, `orientation`, `osc`):
-//! - `scenario=<preset>`: a preset name (`fig3`); a different one loads it;
+//! - `robot=<robot>`: a built-in robot (`panda`, `aloha`, …; [`crate::robots::RobotId::from_name`]); absent, the
+//!   robot is the named scenario's (so Baxter's fragments, which never name one, stay as they were), else the
+//!   current one. A robot that is not at hand yet is asked of the app's provider and the rest of the fragment
+//!   applies once it has arrived; without `scenario=` it opens the robot's default scenario;
+//! - `scenario=<preset>`: a preset name (`fig3`, `panda_playground`); a different one loads it;
 //! - `<arm>.<term>.k`, `<arm>.<term>.b`: stiffness / damping, one number (s·I) or, for the matrix terms, one
 //!   number per axis separated by commas (a diagonal); within the sliders' ranges and accepted by the controller's
 //!   validation (SPD), else refused;
@@ -21,8 +25,9 @@ use super::controls::{
     JOINT_DAMPING_RANGE, JOINT_STIFFNESS_RANGE, ORIENTATION_DAMPING_RANGE, ORIENTATION_STIFFNESS_RANGE,
     TASK_DAMPING_RANGE, TASK_STIFFNESS_RANGE, is_scalar,
 };
+use super::{AfterLoad, robots};
 use crate::control::{Gains, TermKind};
-use crate::simulation::Simulation;
+use crate::robots::RobotId;
 use nalgebra::{DMatrix, Matrix3};
 use std::ops::RangeInclusive;
 
@@ -36,6 +41,7 @@ pub enum GainKind {
 /// One `key=value` of a fragment, understood.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Setting {
+    Robot(RobotId),
     Scenario(String),
     /// Gain values: one (s·I) or one per axis (a diagonal).
     Gain {
@@ -63,6 +69,16 @@ pub fn parse_fragment(fragment: &str) -> (Vec<Setting>, Vec<String>) {
     for pair in fragment.trim_start_matches('#').split('&').filter(|p| !p.is_empty()) {
         let (key, value) = pair.split_once('=').unwrap_or((pair, ""));
         let (key, value) = (key.trim(), value.trim());
+        if key == "robot" {
+            match RobotId::from_name(value) {
+                Some(r) => settings.push(Setting::Robot(r)),
+                None => {
+                    let known: Vec<&str> = RobotId::ALL.iter().map(|r| r.name()).collect();
+                    problems.push(format!("robot `{value}`: no such robot ({})", known.join(", ")));
+                }
+            }
+            continue;
+        }
         if key == "scenario" {
             if value.is_empty() {
                 problems.push("scenario: empty name".into());
@@ -197,9 +213,21 @@ fn key(arm: &str, term: TermKind, field: &str) -> String {
 impl ImpedanceLabApp {
     /// The fragment (without `#`) of the current view: the scenario, then each switch and gain that differs from
     /// the loaded scenario's.
+    /// While a robot the fragment named is loading, the fragment itself (so the shell does not overwrite it).
     pub fn fragment(&self) -> String {
+        if let Some(super::PendingRobot {
+            then: AfterLoad::Fragment(f),
+            ..
+        }) = &self.pending_robot
+        {
+            return f.trim_start_matches('#').to_string();
+        }
         let run = &self.runs[0];
-        let mut pairs = vec![format!("scenario={}", run.sim.scenario.name)];
+        let mut pairs = Vec::new();
+        if let Some(robot) = self.robot().filter(|r| *r != RobotId::Baxter) {
+            pairs.push(format!("robot={robot}"));
+        }
+        pairs.push(format!("scenario={}", run.sim.scenario.name));
         for (arm, initial) in run.sim.arms.iter().zip(&run.initial.arms) {
             let name = arm.name();
             for &term in &arm.terms {
@@ -229,16 +257,79 @@ impl ImpedanceLabApp {
     /// Applies a fragment: loads its scenario when it names another one, then sets every switch and gain to the
     /// scenario's own value unless the fragment gives one. Returns the problems (unknown keys, bad or refused
     /// values); what is valid applies regardless.
+    ///
+    /// A robot that is not at hand is asked for first: then this returns at once (with the problems so far and a
+    /// note that it is loading) and applies the fragment again on delivery ([`AfterLoad::Fragment`]).
     pub fn apply_fragment(&mut self, fragment: &str) -> Vec<String> {
         let (settings, mut problems) = parse_fragment(fragment);
-        for s in &settings {
-            if let Setting::Scenario(name) = s
-                && *name != self.runs[0].sim.scenario.name
-            {
-                match Simulation::preset(name) {
-                    Some(sim) => self.load(sim),
-                    None => problems.push(format!("scenario `{name}`: no such preset")),
+        let named_robot = settings.iter().find_map(|s| match s {
+            Setting::Robot(r) => Some(*r),
+            _ => None,
+        });
+        let mut scenario = settings.iter().find_map(|s| match s {
+            Setting::Scenario(name) => Some(name.clone()),
+            _ => None,
+        });
+        let scenario_robot = match &scenario {
+            Some(name) => match crate::scenario::Scenario::preset(name) {
+                Some(s) => robots::robot_of(&s),
+                None => {
+                    problems.push(format!("scenario `{name}`: no such preset"));
+                    scenario = None;
+                    None
                 }
+            },
+            None => None,
+        };
+        if let (Some(r), Some(s), Some(name)) = (named_robot, scenario_robot, &scenario)
+            && r != s
+        {
+            problems.push(format!("scenario `{name}` is {s}'s, not {r}'s"));
+            scenario = None;
+        }
+        let robot = named_robot.or(scenario_robot).or(self.robot());
+        if let Some(robot) = robot
+            && robot != RobotId::Baxter
+            && self.loaded_robot(robot).is_none()
+        {
+            // (this fragment supersedes an earlier request)
+            self.pending_robot = None;
+            self.ask_provider(robot);
+            // a provider that answers at once: its answer is taken here, so this call applies the whole fragment
+            for (r, result) in self.robot_inbox.take() {
+                match result {
+                    Ok(loaded) => self.store_robot(loaded),
+                    Err(e) if r == robot => {
+                        problems.push(format!("{} not loaded: {e}", robots::display_name(r)));
+                        return problems;
+                    }
+                    Err(e) => self.message = Some(format!("{} not loaded: {e}", robots::display_name(r))),
+                }
+            }
+            if self.loaded_robot(robot).is_none() {
+                self.pending_robot = Some(super::PendingRobot {
+                    robot,
+                    then: AfterLoad::Fragment(fragment.to_string()),
+                });
+                problems.push(format!("loading {}…", robots::display_name(robot)));
+                return problems;
+            }
+        }
+        let wanted = match (&scenario, robot) {
+            (Some(name), _) => Some(name.clone()),
+            (None, Some(r)) if Some(r) != self.robot() => robots::default_scenario(r).or_else(|| {
+                problems.push(format!("{r}: no preset scenario yet"));
+                None
+            }),
+            _ => None,
+        };
+        if let Some(name) = wanted
+            && name != self.runs[0].sim.scenario.name
+        {
+            match self.preset_simulation(&name) {
+                Ok(Some(sim)) => self.load(sim),
+                Ok(None) => problems.push(format!("scenario `{name}`: its robot is not loaded")),
+                Err(e) => problems.push(e),
             }
         }
         let run = &mut self.runs[0];
@@ -312,7 +403,7 @@ impl ImpedanceLabApp {
         for s in &settings {
             let a = match s {
                 Setting::Gain { arm, .. } | Setting::Enabled { arm, .. } => arm,
-                Setting::Scenario(_) => continue,
+                Setting::Scenario(_) | Setting::Robot(_) => continue,
             };
             if !run.sim.arms.iter().any(|arm| arm.name() == a) {
                 problems.push(format!("no arm `{a}` in this scenario"));

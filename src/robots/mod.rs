@@ -9,7 +9,13 @@
 //! variable [`ROBOTS_DIR_ENV`] (each a directory holding Menagerie folders, e.g. `franka_emika_panda/scene.xml`),
 //! then the cache ([`robots_cache_dir`]), downloading into it unless [`RobotOptions::offline`].
 
-use crate::meshes::{FetchReport, MeshEntry, MeshError, default_cache_dir, fetch_files, file_sha256, parse_manifest};
+//!
+//! On wasm32 only the names, the lists and [`RobotScene::posed`]/[`RobotScene::camera`] exist: the browser shell
+//! brings a robot's files itself.
+
+#[cfg(not(target_arch = "wasm32"))]
+use crate::meshes::{FetchReport, fetch_files, file_sha256};
+use crate::meshes::{MeshEntry, MeshError, default_cache_dir, parse_manifest};
 use std::path::{Path, PathBuf};
 
 /// The Menagerie commit the lists were made from (google-deepmind/mujoco_menagerie, 2026-07-04).
@@ -163,6 +169,7 @@ pub fn robots_base_url() -> String {
         .unwrap_or_else(|| DEFAULT_ROBOTS_URL.to_string())
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 /// The robot's model file on disk ([`RobotId::scene_file`] in its folder): see the module doc for where it is
 /// looked for. A folder in `options.dir` or [`ROBOTS_DIR_ENV`] is the user's and used as it is (it counts when
 /// the scene file is there); the cache is verified against the committed list and completed by downloading
@@ -172,6 +179,7 @@ pub fn obtain_robot(id: RobotId, options: &RobotOptions) -> Result<PathBuf, Robo
     obtain_robot_with_progress(id, options, |_, _, _| {}).map(|(path, _)| path)
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 /// [`obtain_robot`], with `progress(done, total, path)` after each file checked or downloaded, and what was
 /// downloaded (`None` when nothing had to be).
 pub fn obtain_robot_with_progress(
@@ -234,6 +242,7 @@ pub fn obtain_robot_with_progress(
     Ok((dest.join(id.scene_file()), report))
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 /// `bytes` into `path` (its directory created) through a temporary file renamed into place.
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RobotError> {
     let io = |path: &Path| {
@@ -258,6 +267,7 @@ pub struct RobotScene {
 }
 
 impl RobotScene {
+    #[cfg(not(target_arch = "wasm32"))]
     /// The model at `scene` (an MJCF file whose meshes lie in its mesh directory, as in a Menagerie folder), with
     /// its meshes read from there ([`crate::meshes::load_draw_meshes`]), at its first keyframe or `qpos0`.
     pub fn load(scene: &Path) -> Result<Self, crate::mjcf::MjcfError> {
