@@ -16,7 +16,9 @@
 #[cfg(not(target_arch = "wasm32"))]
 use crate::meshes::{FetchReport, fetch_files, file_sha256};
 use crate::meshes::{MeshEntry, MeshError, default_cache_dir, parse_manifest};
-use std::path::{Path, PathBuf};
+#[cfg(not(target_arch = "wasm32"))]
+use std::path::Path;
+use std::path::PathBuf;
 
 /// The Menagerie commit the lists were made from (google-deepmind/mujoco_menagerie, 2026-07-04).
 pub const MENAGERIE_COMMIT: &str = "71f066ad0be9cd271f7ed58c030243ef157af9f4";
