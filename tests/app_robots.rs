@@ -564,3 +564,59 @@ fn the_aloha_view_matches_its_snapshot() {
     let mut h = aloha();
     snapshot(&mut h, "app_aloha_view");
 }
+
+#[test]
+fn every_robot_opens_its_playground_or_says_it_has_none() {
+    // (the presets of the other robots come with their own work: whichever exist must open and run)
+    let mut h = harness_with(Box::new(SharedRobots));
+    h.run_steps(1);
+    for robot in RobotId::ALL {
+        h.state_mut().pick_robot(robot);
+        h.run_steps(3);
+        let app = h.state();
+        match default_scenario(robot) {
+            Some(name) => {
+                assert_eq!(app.robot(), Some(robot), "{robot}: {:?}", app.message);
+                assert_eq!(app.main_sim().scenario.name, name);
+                let t0 = app.main_sim().time();
+                h.run_steps(4);
+                let sim = h.state().main_sim();
+                assert!(sim.time() > t0 && sim.divergence.is_none(), "{robot} runs");
+            }
+            None => {
+                let message = app.message.clone().unwrap_or_default();
+                assert!(message.contains("no preset scenario yet"), "{robot}: {message}");
+                assert!(app.loaded_robot(robot).is_some(), "{robot} is loaded all the same");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_desktop_provider_loads_on_a_background_thread() {
+    let provider = impedance_lab::app::robots::NativeRobots {
+        options: RobotOptions {
+            dir: Some(MENAGERIE.into()),
+            offline: true,
+            ..RobotOptions::default()
+        },
+    };
+    let mut h = harness_with(Box::new(provider));
+    h.run_steps(1);
+    h.state_mut().pick_robot(RobotId::Panda);
+    // up to 120 s of wall time for the model and its meshes (a debug build on a loaded machine)
+    for _ in 0..1200 {
+        if h.state().pending_robot.is_none() {
+            break;
+        }
+        h.run_steps(1);
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    let app = h.state();
+    assert!(app.pending_robot.is_none(), "delivered");
+    assert_eq!(app.main_sim().scenario.name, "panda_playground", "{:?}", app.message);
+    assert!(
+        app.loaded_robot(RobotId::Panda).is_some_and(|l| l.meshes.is_some()),
+        "with its meshes"
+    );
+}
