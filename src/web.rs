@@ -5,6 +5,9 @@
 //!   list ([`meshes::manifest`]); verifying, parsing and simplifying them is the library's
 //!   ([`meshes::MeshFiles`], as natively). If the build has none (`meshes/MESHES.sha256` empty or absent) or one
 //!   fails, the collision primitives are drawn and the side panel says why.
+//! - Robots: the built-in Menagerie robots' files that `web/build.sh` put beside the page, fetched when the robot
+//!   is picked or named in the fragment (`#robot=panda`), inflated, verified and loaded from memory
+//!   ([`robots`]).
 //! - The URL fragment carries the scenario, the term switches and the gains ([`crate::app::share`]): read at start
 //!   and whenever `location.hash` changes, written back (`history.replaceState`) when the user changes them.
 //! - `?bench[=STEPS]` first times the engine and the full simulation step, measured as `impedance-lab bench`
@@ -27,6 +30,7 @@ use wasm_bindgen_futures::JsFuture;
 
 #[cfg(feature = "e2e-probe")]
 mod probe;
+mod robots;
 
 /// The handle `index.html` holds: `new WebHandle()`, `await handle.start(canvas)`, `handle.destroy()`.
 #[wasm_bindgen]
@@ -84,8 +88,7 @@ impl WebHandle {
                 eframe::WebOptions::default(),
                 Box::new(move |cc| {
                     crate::app::setup_context(&cc.egui_ctx);
-                    // (a placeholder until the browser brings robots' files)
-                    let robots = crate::app::robots::Unavailable("robots in the browser: not yet".into());
+                    let robots = robots::WebRobots;
                     let mut app = ImpedanceLabApp::new_with_robots(
                         cc.wgpu_render_state.as_ref(),
                         sim,

@@ -98,7 +98,7 @@ echo "== robots"
 # that `impedance-lab render --robot NAME` fills) goes into robots/<folder>/: only the files of its committed list,
 # checked against it (the page checks them again), each gzip-compressed (<path>.gz; the page inflates them with the
 # browser's DecompressionStream): the five robots are 61 MB as files, 14 MB compressed (Panda's OBJ meshes are
-# text). robots/ROBOTS lists the robots present; a robot that is absent is refused by the page with a message.
+# text). robots/ROBOTS lists the robots present (for the e2e test); picking one that is absent says so on the page.
 mkdir -p "$DIST/robots"
 : > "$DIST/robots/ROBOTS"
 cache=${XDG_CACHE_HOME:-$HOME/.cache}/impedance-lab/robots

@@ -1,5 +1,9 @@
 //! Files in and out of the app, one interface over the two platforms.
 //!
+//! - Robots in ("Load robot…"): a user's own MJCF with its asset files — an `.xml` dropped or typed on the desktop
+//!   (its folder holds its includes and meshes), a `.zip` of the folder dropped or picked (both platforms), or a
+//!   folder picked in the browser ([`pick_robot_folder`]). They arrive as an [`IncomingRobot`]; the app loads
+//!   the model and opens a generated playground on it ([`crate::scenario::playground`]).
 //! - In: a scenario file dropped on the window (both platforms: egui gives its path on the desktop, its bytes in
 //!   the browser), typed as a path (desktop), or picked with the browser's file chooser ("Upload scenario…",
 //!   [`pick_scenario`]). Whatever the way, the app receives an [`Incoming`] and loads it the same way.
@@ -64,18 +68,128 @@ impl Incoming {
     }
 }
 
+/// Largest `.zip` of a robot folder read (Menagerie's largest folder, the Panda's, is 34 MB unpacked).
+pub const MAX_ROBOT_ZIP_BYTES: u64 = 256 << 20;
+
+/// A robot's files that arrived ("Load robot…"): where they are, or why they cannot be read.
+#[derive(Debug, Clone)]
+pub struct IncomingRobot {
+    /// For messages and the scenario's model label: the file or folder name.
+    pub name: String,
+    pub source: Result<RobotSource, String>,
+}
+
+/// Where a user's robot is.
+#[derive(Debug, Clone)]
+pub enum RobotSource {
+    /// An MJCF file on disk (desktop): its includes and meshes are beside it, as the loader finds them.
+    Disk(std::path::PathBuf),
+    /// Files in memory (a zip, a folder picked in the browser): the main MJCF is chosen among
+    /// [`crate::files::MemoryFiles::model_candidates`].
+    Memory(crate::files::MemoryFiles),
+}
+
+/// Whether a file name is a robot's (an `.xml` MJCF or a `.zip` of a folder) rather than a scenario's.
+pub fn is_robot_file(name: &str) -> bool {
+    let lower = name.to_ascii_lowercase();
+    lower.ends_with(".xml") || lower.ends_with(".zip")
+}
+
+impl IncomingRobot {
+    /// A `.zip` of a robot folder from its bytes (the folder that wraps everything, if one does, is stripped).
+    pub fn from_zip(name: &str, bytes: &[u8]) -> IncomingRobot {
+        let source = if bytes.len() as u64 > MAX_ROBOT_ZIP_BYTES {
+            Err(format!(
+                "{name}: {} bytes, larger than a robot's .zip may be ({MAX_ROBOT_ZIP_BYTES})",
+                bytes.len()
+            ))
+        } else {
+            crate::files::MemoryFiles::from_zip(bytes)
+                .map(|mut files| {
+                    files.strip_common_folder();
+                    RobotSource::Memory(files)
+                })
+                .map_err(|e| format!("{name}: {e}"))
+        };
+        IncomingRobot {
+            name: name.to_string(),
+            source,
+        }
+    }
+
+    /// A robot file on disk (desktop): an MJCF as it is, a `.zip` read (at most [`MAX_ROBOT_ZIP_BYTES`]).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn read(path: &std::path::Path) -> IncomingRobot {
+        let name = path.display().to_string();
+        if !name.to_ascii_lowercase().ends_with(".zip") {
+            return IncomingRobot {
+                name,
+                source: Ok(RobotSource::Disk(path.to_path_buf())),
+            };
+        }
+        let too_large =
+            |size: u64| format!("{name}: {size} bytes, larger than a robot's .zip may be ({MAX_ROBOT_ZIP_BYTES})");
+        match std::fs::metadata(path) {
+            Ok(m) if m.len() > MAX_ROBOT_ZIP_BYTES => IncomingRobot {
+                source: Err(too_large(m.len())),
+                name,
+            },
+            Ok(_) => match std::fs::read(path) {
+                Ok(bytes) => IncomingRobot::from_zip(&name, &bytes),
+                Err(e) => IncomingRobot {
+                    source: Err(format!("{name}: {e}")),
+                    name,
+                },
+            },
+            Err(e) => IncomingRobot {
+                source: Err(format!("{name}: {e}")),
+                name,
+            },
+        }
+    }
+}
+
 /// A file dropped on the window goes to `inbox`: at once on the desktop (read from its path, [`Incoming::read`]),
 /// once the browser has read it on the web (asynchronously; then a repaint is asked of `ctx`).
 pub fn receive_dropped(file: egui::DroppedFileHandle, inbox: &Inbox, ctx: &egui::Context) {
     #[cfg(not(target_arch = "wasm32"))]
     {
         let _ = ctx;
-        inbox.push(Incoming::read(file.path()));
+        if is_robot_file(&file.path().display().to_string()) {
+            inbox.push_robot(IncomingRobot::read(file.path()));
+        } else {
+            inbox.push(Incoming::read(file.path()));
+        }
     }
     #[cfg(target_arch = "wasm32")]
     {
         let name = file.path().display().to_string();
         let (inbox, ctx) = (inbox.clone(), ctx.clone());
+        if is_robot_file(&name) {
+            wasm_bindgen_futures::spawn_local(async move {
+                let robot = match file.bytes_async().await {
+                    Ok(bytes) if name.to_ascii_lowercase().ends_with(".zip") => IncomingRobot::from_zip(&name, &bytes),
+                    // a lone MJCF: no includes or meshes come with it (a zip or a picked folder brings them)
+                    Ok(bytes) => {
+                        let mut files = crate::files::MemoryFiles::new();
+                        IncomingRobot {
+                            source: files
+                                .insert(&name, bytes)
+                                .map(|()| RobotSource::Memory(files))
+                                .map_err(|e| e.to_string()),
+                            name,
+                        }
+                    }
+                    Err(e) => IncomingRobot {
+                        source: Err(format!("{name}: {e}")),
+                        name,
+                    },
+                };
+                inbox.push_robot(robot);
+                ctx.request_repaint();
+            });
+            return;
+        }
         wasm_bindgen_futures::spawn_local(async move {
             inbox.push(match file.bytes_async().await {
                 Ok(bytes) => Incoming::from_bytes(&name, None, &bytes),
@@ -94,9 +208,10 @@ fn too_large(name: &str, size_bytes: f64) -> String {
     format!("{name}: {size_bytes} bytes, too large for a scenario file (at most {MAX_SCENARIO_BYTES})")
 }
 
-/// Where files that arrive asynchronously (the browser's file chooser) wait for the next frame.
+/// Where files that arrive asynchronously (the browser's file chooser) wait for the next frame: scenarios and
+/// robots.
 #[derive(Debug, Clone, Default)]
-pub struct Inbox(Arc<Mutex<Vec<Incoming>>>);
+pub struct Inbox(Arc<Mutex<Vec<Incoming>>>, Arc<Mutex<Vec<IncomingRobot>>>);
 
 impl Inbox {
     pub fn push(&self, file: Incoming) {
@@ -108,6 +223,17 @@ impl Inbox {
     /// Everything that arrived since the last call, oldest first.
     pub fn take(&self) -> Vec<Incoming> {
         self.0.lock().map(|mut f| std::mem::take(&mut *f)).unwrap_or_default()
+    }
+
+    pub fn push_robot(&self, robot: IncomingRobot) {
+        if let Ok(mut robots) = self.1.lock() {
+            robots.push(robot);
+        }
+    }
+
+    /// The robots that arrived since the last call, oldest first.
+    pub fn take_robots(&self) -> Vec<IncomingRobot> {
+        self.1.lock().map(|mut r| std::mem::take(&mut *r)).unwrap_or_default()
     }
 }
 
@@ -166,9 +292,22 @@ pub fn pick_scenario(inbox: Inbox, ctx: egui::Context) -> Result<(), String> {
     web::pick_file(".toml,text/plain,application/toml", inbox, ctx)
 }
 
+/// Opens the browser's folder chooser for a robot ("Load robot folder…"): every file of the chosen folder (with
+/// its path inside it) arrives in `inbox` as one [`IncomingRobot`]. As [`pick_scenario`], right after a click.
+#[cfg(target_arch = "wasm32")]
+pub fn pick_robot_folder(inbox: Inbox, ctx: egui::Context) -> Result<(), String> {
+    web::pick_robot(true, inbox, ctx)
+}
+
+/// Opens the browser's file chooser for a robot folder's `.zip` ("Load robot .zip…").
+#[cfg(target_arch = "wasm32")]
+pub fn pick_robot_zip(inbox: Inbox, ctx: egui::Context) -> Result<(), String> {
+    web::pick_robot(false, inbox, ctx)
+}
+
 #[cfg(target_arch = "wasm32")]
 mod web {
-    use super::{Inbox, Incoming};
+    use super::{Inbox, Incoming, IncomingRobot, RobotSource};
     use wasm_bindgen::JsCast;
     use wasm_bindgen::prelude::*;
 
@@ -235,6 +374,155 @@ mod web {
             .map_err(js)?;
         input.click();
         Ok(())
+    }
+
+    /// A hidden `<input type=file>` (replacing a cancelled one), clicked; `on_change` gets its files.
+    fn file_input(
+        configure: impl FnOnce(&web_sys::HtmlInputElement),
+        on_change: impl FnOnce(web_sys::FileList) + 'static,
+    ) -> Result<(), String> {
+        let document = document()?;
+        if let Some(old) = document.get_element_by_id(INPUT_ID) {
+            old.remove();
+        }
+        let input: web_sys::HtmlInputElement = document
+            .create_element("input")
+            .map_err(js)?
+            .dyn_into()
+            .map_err(|_| "not an input element".to_string())?;
+        input.set_type("file");
+        input.set_id(INPUT_ID);
+        configure(&input);
+        input.style().set_property("display", "none").map_err(js)?;
+        document.body().ok_or("no body")?.append_child(&input).map_err(js)?;
+        let chosen = input.clone();
+        let callback = Closure::once_into_js(move || {
+            let files = chosen.files();
+            chosen.remove();
+            if let Some(files) = files {
+                on_change(files);
+            }
+        });
+        input
+            .add_event_listener_with_callback("change", callback.unchecked_ref())
+            .map_err(js)?;
+        input.click();
+        Ok(())
+    }
+
+    /// The bytes of a picked file.
+    async fn read_file(file: &web_sys::File) -> Result<Vec<u8>, String> {
+        let buffer = wasm_bindgen_futures::JsFuture::from(file.array_buffer())
+            .await
+            .map_err(|e| format!("{}: {}", file.name(), js(e)))?;
+        Ok(js_sys::Uint8Array::new(&buffer).to_vec())
+    }
+
+    /// A robot folder (`folder`: the chooser picks a directory) or its `.zip`.
+    pub fn pick_robot(folder: bool, inbox: Inbox, ctx: egui::Context) -> Result<(), String> {
+        file_input(
+            |input| {
+                if folder {
+                    // Chromium, Firefox and Safari all take the (non-standard) webkitdirectory attribute
+                    let _ = input.set_attribute("webkitdirectory", "");
+                    input.set_multiple(true);
+                } else {
+                    input.set_accept(".zip,application/zip");
+                }
+            },
+            move |list| {
+                wasm_bindgen_futures::spawn_local(async move {
+                    let robot = if folder {
+                        read_folder(&list).await
+                    } else {
+                        read_zip(&list).await
+                    };
+                    inbox.push_robot(robot);
+                    ctx.request_repaint();
+                });
+            },
+        )
+    }
+
+    async fn read_zip(list: &web_sys::FileList) -> IncomingRobot {
+        let Some(file) = list.get(0) else {
+            return IncomingRobot {
+                name: "robot .zip".into(),
+                source: Err("no file chosen".into()),
+            };
+        };
+        let name = file.name();
+        if file.size() > super::MAX_ROBOT_ZIP_BYTES as f64 {
+            return IncomingRobot {
+                source: Err(format!(
+                    "{name}: {} bytes, larger than a robot's .zip may be ({})",
+                    file.size(),
+                    super::MAX_ROBOT_ZIP_BYTES
+                )),
+                name,
+            };
+        }
+        match read_file(&file).await {
+            Ok(bytes) => IncomingRobot::from_zip(&name, &bytes),
+            Err(e) => IncomingRobot { name, source: Err(e) },
+        }
+    }
+
+    /// Every file of a picked folder at its `webkitRelativePath` (the folder's own name first, stripped), within
+    /// [`crate::files::MemoryFiles`]'s limits (checked from the sizes before anything is read).
+    async fn read_folder(list: &web_sys::FileList) -> IncomingRobot {
+        let mut files = crate::files::MemoryFiles::new();
+        let limits = files.limits();
+        let mut name = String::from("robot folder");
+        let (count, mut total) = (list.length(), 0.0);
+        if count as usize > limits.max_files {
+            return IncomingRobot {
+                name,
+                source: Err(format!(
+                    "{count} files: more than a robot folder may have ({})",
+                    limits.max_files
+                )),
+            };
+        }
+        for i in 0..count {
+            let Some(file) = list.get(i) else { continue };
+            total += file.size();
+        }
+        if total > limits.max_total_bytes as f64 {
+            return IncomingRobot {
+                name,
+                source: Err(format!(
+                    "{total} bytes in all: more than a robot folder may have ({})",
+                    limits.max_total_bytes
+                )),
+            };
+        }
+        for i in 0..count {
+            let Some(file) = list.get(i) else { continue };
+            let path = js_sys::Reflect::get(&file, &JsValue::from_str("webkitRelativePath"))
+                .ok()
+                .and_then(|v| v.as_string())
+                .filter(|p| !p.is_empty())
+                .unwrap_or_else(|| file.name());
+            if i == 0 {
+                name = path.split('/').next().unwrap_or(&path).to_string();
+            }
+            let bytes = match read_file(&file).await {
+                Ok(b) => b,
+                Err(e) => return IncomingRobot { name, source: Err(e) },
+            };
+            if let Err(e) = files.insert(&path, bytes) {
+                return IncomingRobot {
+                    name,
+                    source: Err(e.to_string()),
+                };
+            }
+        }
+        files.strip_common_folder();
+        IncomingRobot {
+            name,
+            source: Ok(RobotSource::Memory(files)),
+        }
     }
 
     /// Clicks a temporary `<a download=name href=url>`.

@@ -162,6 +162,8 @@ pub struct ImpedanceLabApp {
     robot_provider: Box<dyn robots::RobotProvider>,
     /// The robots delivered so far: their models and meshes.
     loaded_robots: BTreeMap<RobotId, robots::LoadedRobot>,
+    /// The user's own robot ("Load robot…"): the scenario model label it runs under, and its drawn meshes.
+    user_robot: Option<(String, Option<Vec<TriangleMesh>>)>,
     /// The loaded model's drawn points at its start (world, m): the camera presets frame them. `None` for
     /// Baxter, whose presets are made for it.
     framing_points: Option<Vec<[f32; 3]>>,
@@ -176,6 +178,9 @@ pub struct ImpedanceLabApp {
     scenario_choice: String,
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     open_path: String,
+    /// Desktop: the path typed into "Load robot".
+    #[cfg(not(target_arch = "wasm32"))]
+    robot_path: String,
     screenshot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     was_diverged: bool,
     /// [`setup_context`] ran (on the first frame, unless the shell ran it at creation).
@@ -220,6 +225,7 @@ impl ImpedanceLabApp {
             robot_inbox: robots::RobotInbox::default(),
             robot_provider: provider,
             loaded_robots: loaded.into_iter().map(|l| (l.robot, l)).collect(),
+            user_robot: None,
             framing_points: None,
             frame_pending: false,
             ctx: None,
@@ -235,6 +241,8 @@ impl ImpedanceLabApp {
             view_error: None,
             meshes,
             open_path: String::new(),
+            #[cfg(not(target_arch = "wasm32"))]
+            robot_path: String::new(),
             screenshot: Arc::new(Mutex::new(None)),
             was_diverged: false,
             context_set: false,
@@ -414,7 +422,13 @@ impl ImpedanceLabApp {
         // a built-in robot's meshes came with it; Baxter's and a model file's from the shell's loader
         let robot_meshes = robots::robot_of(&sim.scenario)
             .and_then(|r| self.loaded_robots.get(&r))
-            .map(|l| l.meshes.as_deref());
+            .map(|l| l.meshes.as_deref())
+            .or_else(|| {
+                self.user_robot
+                    .as_ref()
+                    .filter(|(label, _)| *label == sim.scenario.model)
+                    .map(|(_, m)| m.as_deref())
+            });
         let loaded_meshes = match robot_meshes {
             Some(_) => None,
             None => self.meshes.as_ref().and_then(|load| load(&sim.engine.model)),
@@ -553,6 +567,9 @@ impl ImpedanceLabApp {
         for file in self.inbox.take() {
             self.open_incoming(file);
         }
+        for robot in self.inbox.take_robots() {
+            self.open_robot(robot);
+        }
         // the measured frame time while repainting continuously; a prediction after an idle gap (paused)
         let dt = ctx.input(|i| i.stable_dt) as f64;
         self.advance(dt);
@@ -641,6 +658,32 @@ impl ImpedanceLabApp {
             }
         });
         ui.weak("or drop a scenario .toml on the window");
+        #[cfg(target_arch = "wasm32")]
+        ui.horizontal(|ui| {
+            if ui.button("Load robot folder…").clicked()
+                && let Err(e) = files::pick_robot_folder(self.inbox.clone(), ui.ctx().clone())
+            {
+                self.message = Some(format!("load robot: {e}"));
+            }
+            if ui.button("Load robot .zip…").clicked()
+                && let Err(e) = files::pick_robot_zip(self.inbox.clone(), ui.ctx().clone())
+            {
+                self.message = Some(format!("load robot: {e}"));
+            }
+        });
+        #[cfg(not(target_arch = "wasm32"))]
+        ui.horizontal(|ui| {
+            ui.add(egui::TextEdit::singleline(&mut self.robot_path).hint_text("robot.xml or robot.zip"));
+            if ui.button("Load robot").clicked() {
+                if self.robot_path.trim().is_empty() {
+                    self.message = Some("Load robot: type an MJCF file's (or a folder's .zip) path first".into());
+                } else {
+                    let robot = files::IncomingRobot::read(std::path::Path::new(self.robot_path.trim()));
+                    self.open_robot(robot);
+                }
+            }
+        });
+        ui.weak("or drop your robot's MJCF .xml (or its folder as a .zip): it opens under a generated playground");
         ui.horizontal(|ui| {
             if ui.button("Reset").clicked() {
                 self.reset();
@@ -752,6 +795,19 @@ impl ImpedanceLabApp {
 
     /// Loads a scenario file that arrived (opened by path, dropped, uploaded); what went wrong, naming the file
     /// and the line or field, goes to the message line and the current run continues.
+    /// A user's robot ("Load robot…"): its model loaded, its meshes drawn where they parse (else primitives), and
+    /// a generated playground on its arms ([`crate::scenario::playground`]); the status line says what was found.
+    pub fn open_robot(&mut self, robot: files::IncomingRobot) {
+        match user_robot_simulation(robot) {
+            Ok((sim, meshes, note)) => {
+                self.user_robot = Some((sim.scenario.model.clone(), meshes));
+                self.load(sim);
+                self.message = Some(note);
+            }
+            Err(e) => self.message = Some(e),
+        }
+    }
+
     pub fn open_incoming(&mut self, file: files::Incoming) {
         // a scenario on a built-in robot that is not at hand: ask for it, open the file on delivery
         let robot = file
@@ -1138,6 +1194,61 @@ fn copy_settings(from: &Simulation, onto: &mut Simulation) {
 
 /// The simulation of a scenario file that arrived, or why not (naming the file, and the line or field).
 /// A built-in robot's scenario runs on its delivered model (`loaded`).
+/// The model of a user's robot, its drawn meshes and a playground on it, with the status line's note.
+fn user_robot_simulation(
+    robot: files::IncomingRobot,
+) -> Result<(Simulation, Option<Vec<TriangleMesh>>, String), String> {
+    let name = robot.name;
+    let source = robot.source?;
+    let opts = crate::mjcf::LoadOptions::default();
+    let (label, model, meshes, mut notes) = match source {
+        #[cfg(not(target_arch = "wasm32"))]
+        files::RobotSource::Disk(path) => {
+            let model = crate::mjcf::load_file(&path, &opts).map_err(|e| e.to_string())?.model;
+            let meshes = crate::meshes::load_draw_meshes(&model, &model.mesh_dir);
+            let mut notes = Vec::new();
+            if let Err(e) = &meshes {
+                notes.push(format!("meshes: {e}, drawing primitives"));
+            }
+            (name, model, meshes.ok(), notes)
+        }
+        #[cfg(target_arch = "wasm32")]
+        files::RobotSource::Disk(_) => return Err(format!("{name}: no files on disk in the browser")),
+        files::RobotSource::Memory(set) => {
+            let candidates = set.model_candidates();
+            let Some(main) = candidates.first() else {
+                return Err(format!(
+                    "{name}: no MJCF model in it (an .xml file whose root is <mujoco> that no other file includes)"
+                ));
+            };
+            let model = crate::mjcf::load_memory(&set, main, &opts)
+                .map_err(|e| e.to_string())?
+                .model;
+            let meshes = crate::meshes::draw_meshes_in(&model, &set);
+            let mut notes = Vec::new();
+            if candidates.len() > 1 {
+                notes.push(format!("also models: {}", candidates[1..].join(", ")));
+            }
+            if let Err(e) = &meshes {
+                notes.push(format!("meshes: {e}, drawing primitives"));
+            }
+            (format!("{name}/{main}"), model, meshes.ok(), notes)
+        }
+    };
+    let scenario = crate::scenario::playground::playground_for(&model, &label).map_err(|e| e.to_string())?;
+    let arms: Vec<String> = scenario
+        .arms
+        .iter()
+        .map(|(arm, spec)| format!("{arm} ({} joints)", spec.joints.as_ref().map_or(0, Vec::len)))
+        .collect();
+    notes.insert(
+        0,
+        format!("opened {label}: arms {} under a generated playground", arms.join(", ")),
+    );
+    let sim = Simulation::with_model(scenario, &label, model).map_err(|e| e.to_string())?;
+    Ok((sim, meshes, notes.join("; ")))
+}
+
 fn simulation_from_file(
     file: &files::Incoming,
     loaded: &BTreeMap<RobotId, robots::LoadedRobot>,

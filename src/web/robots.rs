@@ -5,7 +5,8 @@
 //! ([`crate::meshes::MeshEntry::verify`]), and loaded from memory ([`crate::mjcf::load_memory`]) with the meshes
 //! drawn from the same bytes.
 
-use crate::files::FileKind;
+use crate::app::robots::{LoadedRobot, RobotDelivery, RobotProvider};
+use crate::files::{FileKind, MemoryFiles};
 use crate::robots::RobotId;
 use wasm_bindgen::prelude::*;
 
@@ -38,18 +39,6 @@ extern "C" {
     async fn fetch_gunzip(url: &str, max_bytes: f64) -> Result<JsValue, JsValue>;
 }
 
-/// The robots this build of the page carries (`robots/ROBOTS`, one name per line); none when the list is absent.
-pub async fn robots_present() -> Vec<RobotId> {
-    let Ok(promise) = super::fetch_start("robots/ROBOTS") else { return Vec::new() };
-    match super::fetch_wait(promise, "robots/ROBOTS").await {
-        Ok(bytes) => String::from_utf8_lossy(&bytes)
-            .lines()
-            .filter_map(|l| RobotId::from_name(l.trim()))
-            .collect(),
-        Err(_) => Vec::new(),
-    }
-}
-
 /// Every file of `robot`'s list, fetched, inflated and verified: (list path, bytes), in list order.
 pub async fn fetch_robot_files(robot: RobotId) -> Result<Vec<(String, Vec<u8>)>, String> {
     let folder = robot
@@ -58,7 +47,11 @@ pub async fn fetch_robot_files(robot: RobotId) -> Result<Vec<(String, Vec<u8>)>,
     let entries = robot.manifest();
     let mut pending = Vec::with_capacity(entries.len());
     for entry in entries {
-        let kind = if entry.path.ends_with(".xml") { FileKind::Mjcf } else { FileKind::Mesh };
+        let kind = if entry.path.ends_with(".xml") {
+            FileKind::Mjcf
+        } else {
+            FileKind::Mesh
+        };
         let url = format!("robots/{folder}/{}.gz", entry.path);
         // the promise starts the request now; awaiting them in order lets them all run at once
         let future = fetch_gunzip_owned(url.clone(), kind.limit_bytes() as f64);
@@ -78,4 +71,43 @@ pub async fn fetch_robot_files(robot: RobotId) -> Result<Vec<(String, Vec<u8>)>,
 fn fetch_gunzip_owned(url: String, max_bytes: f64) -> impl std::future::Future<Output = Result<JsValue, JsValue>> {
     let promise = wasm_bindgen_futures::future_to_promise(async move { fetch_gunzip(&url, max_bytes).await });
     wasm_bindgen_futures::JsFuture::from(promise)
+}
+
+/// `robot` loaded from the page's copy of its files: [`crate::mjcf::load_memory`] on its `scene.xml`, the meshes
+/// drawn from the same bytes ([`crate::meshes::draw_meshes_in`]; `None` when they do not parse: primitives).
+pub async fn load_robot(robot: RobotId) -> Result<LoadedRobot, String> {
+    let fetched = fetch_robot_files(robot).await.map_err(|e| {
+        format!("{robot}: {e} (this page's build may not carry it: web/build.sh copies the robots it finds)")
+    })?;
+    let mut files = MemoryFiles::new();
+    for (path, bytes) in fetched {
+        files.insert(&path, bytes).map_err(|e| format!("{robot}: {e}"))?;
+    }
+    let model = crate::mjcf::load_memory(&files, robot.scene_file(), &crate::mjcf::LoadOptions::default())
+        .map_err(|e| format!("{robot}: {e}"))?
+        .model;
+    let meshes = match crate::meshes::draw_meshes_in(&model, &files) {
+        Ok(m) => Some(m),
+        Err(e) => {
+            log::warn!("{robot}: {e}: drawing collision primitives");
+            None
+        }
+    };
+    Ok(LoadedRobot { robot, model, meshes })
+}
+
+/// The browser's robots: each request fetches and loads the robot in a future ([`load_robot`]).
+pub struct WebRobots;
+
+impl RobotProvider for WebRobots {
+    fn request(&self, robot: RobotId, deliver: RobotDelivery) {
+        wasm_bindgen_futures::spawn_local(async move {
+            let started_ms = super::now_ms();
+            let result = load_robot(robot).await;
+            if result.is_ok() {
+                log::info!("{robot}: loaded in {:.0} ms", super::now_ms() - started_ms);
+            }
+            deliver.deliver(result);
+        });
+    }
 }
