@@ -59,6 +59,8 @@ fn steps_do_not_allocate() {
     for j in model.joints.iter_mut() {
         j.damping = 0.1;
     }
+    // an edited model is finished again (its tree constants hold the joint damping)
+    model.finish();
     for integrator in [Integrator::Euler, Integrator::Rk4, Integrator::ImplicitFast] {
         model.opt.integrator = integrator;
         let mut engine = Engine::new(model.clone());

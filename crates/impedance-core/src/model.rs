@@ -8,6 +8,9 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::PathBuf;
 
+mod finish;
+pub use finish::{DofPaths, LocalFrames, LumpedInertial, RestPoses, TreeConstants};
+
 /// Index of the world body.
 pub const WORLD: usize = 0;
 
@@ -507,6 +510,9 @@ pub struct Model {
     /// MuJoCo's `body_invweight0`: mean translational and rotational diagonal of J M⁻¹ Jᵀ of each body's
     /// centre-of-mass Jacobian at qpos0 (0 for bodies welded to the world).
     pub body_invweight0: Vec<[f64; 2]>,
+    /// The constants of the tree every [`crate::dynamics::Data`] copies, computed by [`Model::finish`] (empty
+    /// before it).
+    pub tree: TreeConstants,
 }
 
 impl Model {

@@ -4,7 +4,8 @@
 use super::constraint::LimitRows;
 use super::spatial::{Force, Inertia, Motion};
 use crate::Model;
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+pub use crate::model::{DofPaths, LocalFrames, TreeConstants};
+use nalgebra::{Matrix3, Vector3};
 
 #[derive(Debug, Clone)]
 pub struct Data {
@@ -122,24 +123,28 @@ pub struct Data {
 }
 
 impl Data {
+    /// Buffers for `model`, at qpos0 and at rest, with the static bodies placed: allocates and copies the
+    /// model's [`TreeConstants`] (computed by [`Model::finish`]). A model edited after it was finished so that
+    /// its constants no longer fit (a site or body added) gets them computed here; debug builds check that a
+    /// model's constants are those of its current tree (else call [`Model::finish`] again after editing it).
     pub fn new(model: &Model) -> Self {
+        if model.tree.fits(model) {
+            debug_assert!(
+                model.tree == TreeConstants::compute(model),
+                "model '{}' was edited after Model::finish: call finish() again",
+                model.name
+            );
+            Data::with_tree(model, &model.tree)
+        } else {
+            Data::with_tree(model, &TreeConstants::compute(model))
+        }
+    }
+
+    /// Buffers for `model` holding copies of `tree`, the bodies and joints at `tree.rest` (left at the origin
+    /// when `tree` has no rest poses yet, as while [`TreeConstants::compute`] places them).
+    pub(crate) fn with_tree(model: &Model, tree: &TreeConstants) -> Self {
         let (nq, nv, nu, nb) = (model.nq, model.nv, model.nu(), model.bodies.len());
         let nj = model.joints.len();
-        let mut body_last_dof = vec![None; nb];
-        for b in 1..nb {
-            let own = model.bodies[b]
-                .joints
-                .clone()
-                .filter_map(|j| model.joints.get(j).map(|jt| jt.dofs().end - 1))
-                .max();
-            body_last_dof[b] = own.or(body_last_dof[model.bodies[b].parent]);
-        }
-        let topo = Topology::new(model, &body_last_dof);
-        let mut dof_damping = vec![0.0; nv];
-        for jnt in &model.joints {
-            dof_damping[jnt.dofs()].fill(jnt.damping);
-        }
-        let has_damping = dof_damping.iter().any(|&d| d > 0.0);
         let mut data = Data {
             time: 0.0,
             qpos: model.qpos0(),
@@ -174,9 +179,9 @@ impl Data {
             cacc_vp: vec![Motion::ZERO; nb],
             rnea_acc: vec![Motion::ZERO; nb],
             rnea_frc: vec![Force::ZERO; nb],
-            qm: vec![0.0; topo.paths.packed_len()],
-            qld: vec![0.0; topo.paths.packed_len()],
-            qh: vec![0.0; topo.paths.packed_len()],
+            qm: vec![0.0; tree.paths.packed_len()],
+            qld: vec![0.0; tree.paths.packed_len()],
+            qh: vec![0.0; tree.paths.packed_len()],
             instability: None,
             limits: LimitRows::new(model),
             ten_length: vec![0.0; model.tendons.len()],
@@ -187,36 +192,29 @@ impl Data {
             } else {
                 [Vec::new(), Vec::new(), Vec::new()]
             },
-            body_last_dof: body_last_dof.clone(),
-            moving: topo.moving,
-            dof_bodies: topo.dof_bodies,
-            owner: topo.owner,
-            owner_parent: topo.owner_parent,
-            paths: topo.paths,
-            local: LocalFrames::new(model),
-            dof_damping,
-            has_damping,
-            gravcomp_bodies: (1..nb)
-                .filter(|&b| {
-                    let body = &model.bodies[b];
-                    body_last_dof[b].is_some() && body.gravcomp != 0.0 && body.inertial.mass_kg != 0.0
-                })
-                .collect(),
-            has_actgravcomp: model.joints.iter().any(|j| j.actgravcomp),
-            standalone_free: model
-                .joints
-                .iter()
-                .enumerate()
-                .filter(|(_, j)| {
-                    j.kind == crate::model::JointKind::Free && !model.bodies.iter().any(|c| c.parent == j.body)
-                })
-                .map(|(i, _)| i)
-                .collect(),
+            body_last_dof: tree.body_last_dof.clone(),
+            moving: tree.moving.clone(),
+            dof_bodies: tree.dof_bodies.clone(),
+            owner: tree.owner.clone(),
+            owner_parent: tree.owner_parent.clone(),
+            paths: tree.paths.clone(),
+            local: tree.local.clone(),
+            dof_damping: tree.dof_damping.clone(),
+            has_damping: tree.has_damping,
+            gravcomp_bodies: tree.gravcomp_bodies.clone(),
+            has_actgravcomp: tree.has_actgravcomp,
+            standalone_free: tree.standalone_free.clone(),
             scratch: [vec![0.0; nv], vec![0.0; nv]],
             rk4: super::integrate::Rk4Scratch::new(nq, nv),
         };
-        super::kinematics::static_kinematics(model, &mut data);
-        data.local.lumped = LumpedInertial::lump_welded(model, &data);
+        let rest = &tree.rest;
+        if rest.xpos.len() == nb && rest.xanchor.len() == nj {
+            data.xpos.copy_from_slice(&rest.xpos);
+            data.xmat.copy_from_slice(&rest.xmat);
+            data.xipos.copy_from_slice(&rest.xipos);
+            data.xanchor.copy_from_slice(&rest.xanchor);
+            data.xaxis.copy_from_slice(&rest.xaxis);
+        }
         data
     }
 
@@ -255,197 +253,5 @@ impl Data {
             }
         }
         0.5 * twice
-    }
-}
-
-/// Constants of the model's local frames, converted once from its quaternions.
-#[derive(Debug, Clone)]
-pub struct LocalFrames {
-    /// Body frame orientation in its parent, and whether it differs from the identity.
-    pub body_mat: Vec<Matrix3<f64>>,
-    pub body_rotated: Vec<bool>,
-    /// Inertia about the centre of mass in body axes, R_i diag(I) R_iᵀ.
-    pub body_inertia: Vec<Matrix3<f64>>,
-    pub geom_mat: Vec<Matrix3<f64>>,
-    pub site_mat: Vec<Matrix3<f64>>,
-    /// Whether a geom's or site's orientation in its body differs from the identity (else its axes are the body's).
-    pub geom_rotated: Vec<bool>,
-    pub site_rotated: Vec<bool>,
-    /// Mass properties of each body with DoFs together with the bodies welded to it, in its own frame.
-    pub lumped: Vec<LumpedInertial>,
-    /// Whether a joint's anchor is off the body origin, and whether its axis is the body's z axis.
-    pub joint_offset: Vec<bool>,
-    pub joint_z_axis: Vec<bool>,
-}
-
-impl LocalFrames {
-    fn new(model: &Model) -> Self {
-        let mat = |q: &UnitQuaternion<f64>| *q.to_rotation_matrix().matrix();
-        Self {
-            body_mat: model.bodies.iter().map(|b| mat(&b.quat_parent)).collect(),
-            body_rotated: model
-                .bodies
-                .iter()
-                .map(|b| b.quat_parent != UnitQuaternion::identity())
-                .collect(),
-            body_inertia: model
-                .bodies
-                .iter()
-                .map(|b| {
-                    let r = mat(&b.inertial.principal_quat_body);
-                    r * Matrix3::from_diagonal(&b.inertial.principal_inertia_kg_m2) * r.transpose()
-                })
-                .collect(),
-            geom_mat: model.geoms.iter().map(|g| mat(&g.quat_body)).collect(),
-            site_mat: model.sites.iter().map(|s| mat(&s.quat_body)).collect(),
-            geom_rotated: model
-                .geoms
-                .iter()
-                .map(|g| g.quat_body != UnitQuaternion::identity())
-                .collect(),
-            site_rotated: model
-                .sites
-                .iter()
-                .map(|s| s.quat_body != UnitQuaternion::identity())
-                .collect(),
-            lumped: Vec::new(),
-            joint_offset: model.joints.iter().map(|j| j.pos_body != Vector3::zeros()).collect(),
-            joint_z_axis: model.joints.iter().map(|j| j.axis_body == Vector3::z()).collect(),
-        }
-    }
-}
-
-/// Which bodies move and how DoFs chain, derived once from the model.
-struct Topology {
-    moving: Vec<usize>,
-    dof_bodies: Vec<usize>,
-    owner: Vec<usize>,
-    owner_parent: Vec<usize>,
-    paths: DofPaths,
-}
-
-/// DoF i's path to the root, i first, as one flat list: `path(i)` = i, parent(i), …, its root DoF.
-#[derive(Debug, Clone)]
-pub struct DofPaths {
-    path: Vec<usize>,
-    adr: Vec<usize>,
-}
-
-impl DofPaths {
-    /// Number of DoFs.
-    #[inline]
-    pub fn nv(&self) -> usize {
-        self.adr.len() - 1
-    }
-
-    #[inline]
-    pub fn path(&self, i: usize) -> &[usize] {
-        &self.path[self.adr[i]..self.adr[i + 1]]
-    }
-
-    /// Where row i of a packed factor lives (one entry per DoF of `path(i)`).
-    #[inline]
-    pub fn row(&self, i: usize) -> std::ops::Range<usize> {
-        self.adr[i]..self.adr[i + 1]
-    }
-
-    /// Length of a packed factor.
-    pub fn packed_len(&self) -> usize {
-        self.path.len()
-    }
-}
-
-impl Topology {
-    fn new(model: &Model, body_last_dof: &[Option<usize>]) -> Self {
-        let nb = model.bodies.len();
-        let moving: Vec<usize> = (1..nb).filter(|&b| body_last_dof[b].is_some()).collect();
-        let has_dofs = |b: usize| !model.bodies[b].joints.is_empty();
-        let mut owner = vec![0; nb];
-        let mut owner_parent = vec![0; nb];
-        for &b in &moving {
-            let p = model.bodies[b].parent;
-            owner[b] = if has_dofs(b) { b } else { owner[p] };
-            if has_dofs(b) {
-                owner_parent[b] = owner[p];
-            }
-        }
-        let mut dof_path = Vec::new();
-        let mut dof_path_adr = vec![0];
-        for i in 0..model.nv {
-            let mut d = Some(i);
-            while let Some(dd) = d {
-                dof_path.push(dd);
-                d = model.dof_parent[dd];
-            }
-            dof_path_adr.push(dof_path.len());
-        }
-        Self {
-            dof_bodies: moving.iter().copied().filter(|&b| has_dofs(b)).collect(),
-            moving,
-            owner,
-            owner_parent,
-            paths: DofPaths {
-                path: dof_path,
-                adr: dof_path_adr,
-            },
-        }
-    }
-}
-
-/// Mass, centre of mass and inertia about it, in a body's frame, of a body and everything welded to it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LumpedInertial {
-    pub mass_kg: f64,
-    pub com_body: Vector3<f64>,
-    pub inertia_com_body: Matrix3<f64>,
-}
-
-impl LumpedInertial {
-    /// Lump every moving body into its owner, using the relative poses of a placed `data` (they are constant:
-    /// welded bodies do not move relative to their owner).
-    fn lump_welded(model: &Model, data: &Data) -> Vec<LumpedInertial> {
-        let nb = model.bodies.len();
-        let zero = LumpedInertial {
-            mass_kg: 0.0,
-            com_body: Vector3::zeros(),
-            inertia_com_body: Matrix3::zeros(),
-        };
-        let mut lumped = vec![zero; nb];
-        // members of each owner, in its frame: (mass, centre, inertia about that centre)
-        let member = |o: usize, b: usize| {
-            let (ro, po) = (&data.xmat[o], &data.xpos[o]);
-            let r_ob = ro.transpose() * data.xmat[b];
-            let inertial = &model.bodies[b].inertial;
-            let c = ro.transpose() * (data.xipos[b] - po);
-            (
-                inertial.mass_kg,
-                c,
-                r_ob * data.local.body_inertia[b] * r_ob.transpose(),
-            )
-        };
-        for &o in &data.dof_bodies {
-            let members: Vec<usize> = data.moving.iter().copied().filter(|&b| data.owner[b] == o).collect();
-            let mass: f64 = members.iter().map(|&b| model.bodies[b].inertial.mass_kg).sum();
-            let mut com = Vector3::zeros();
-            if mass > 0.0 {
-                for &b in &members {
-                    let (m, c, _) = member(o, b);
-                    com += c * m;
-                }
-                com /= mass;
-            }
-            let mut inertia = Matrix3::zeros();
-            for &b in &members {
-                let (m, c, i) = member(o, b);
-                let d = c - com;
-                inertia += i + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m;
-            }
-            lumped[o] = LumpedInertial {
-                mass_kg: mass,
-                com_body: com,
-                inertia_com_body: inertia,
-            };
-        }
-        lumped
     }
 }

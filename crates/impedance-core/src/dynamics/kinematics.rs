@@ -195,7 +195,7 @@ pub fn geom_kinematics(model: &Model, data: &mut Data) {
 ///
 /// A hinge with world axis a through anchor r has cdof = (a, r × a); a slide along a has cdof = (0, a).
 /// Bodies welded to their parent (no joints) move with it, so their mass properties were lumped once into the
-/// nearest body that has DoFs ([`super::data::LumpedInertial`]): only bodies with DoFs get an inertia here, and
+/// nearest body that has DoFs ([`crate::model::LumpedInertial`]): only bodies with DoFs get an inertia here, and
 /// the recursions of CRBA and RNEA visit only them.
 ///
 /// A ball joint's three DoFs rotate about the body's own axes (the columns of its final `xmat`) through the

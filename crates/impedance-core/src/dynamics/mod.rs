@@ -41,6 +41,7 @@ pub use forward::{
 pub use gravity::gravity_forces;
 pub use integrate::{euler, implicit_fast, rk4};
 pub use jacobian::{jacobian_body, jacobian_point, jacobian_site, site_jacdot_qdot};
+pub(crate) use kinematics::static_kinematics;
 pub use kinematics::{body_kinematics, forward_kinematics, geom_kinematics, site_kinematics};
 pub use rnea::{bias_forces, passive_forces, rnea};
 pub use tendon::{tendon_kinematics, tendon_length, tendon_passive_force, tendon_passive_forces, tendon_velocities};
@@ -52,7 +53,8 @@ use crate::sim::Simulator;
 /// Fill the model constants that need dynamics (MuJoCo's `mj_setConst`, at qpos0): `dof_invweight0` =
 /// diag(M⁻¹), the scale of each joint row's regulariser; `body_invweight0` = the mean translational and rotational
 /// diagonal of J M⁻¹ Jᵀ for each body's centre-of-mass Jacobian J (6 × nv; 0 for bodies welded to the world);
-/// each tendon's `length0` and `invweight0` = J M⁻¹ Jᵀ of its moment-arm row.
+/// each tendon's `length0` and `invweight0` = J M⁻¹ Jᵀ of its moment-arm row. The last part of
+/// [`Model::finish`], which computes the tree constants it needs first.
 pub fn set_constants(model: &mut Model) {
     let nv = model.nv;
     model.dof_invweight0 = vec![1.0; nv];

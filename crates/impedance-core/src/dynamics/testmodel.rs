@@ -112,7 +112,11 @@ pub fn tree_model() -> Model {
         equalities: vec![],
         body_invweight0: vec![],
         keyframes: vec![],
+        tree: Default::default(),
     };
-    super::set_constants(&mut model);
+    let (hand_parent, hand_body) = (model.dof_parent.clone(), model.dof_body.clone());
+    model.finish();
+    // the DoF chains Model::finish derives are the ones written by hand above
+    assert_eq!((&model.dof_parent, &model.dof_body), (&hand_parent, &hand_body));
     model
 }

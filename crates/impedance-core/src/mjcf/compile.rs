@@ -313,20 +313,6 @@ pub(crate) fn compile<'a>(
     }
 
     let (nq, nv) = b.next_joint_address();
-    let mut dof_parent = vec![None; nv];
-    let mut dof_body = vec![0; nv];
-    let mut last_dof: Vec<Option<usize>> = vec![None; b.bodies.len()];
-    for (i, body) in b.bodies.iter().enumerate() {
-        let mut prev = if i == WORLD { None } else { last_dof[body.parent] };
-        for j in body.joints.clone() {
-            for d in b.joints[j].dofs() {
-                dof_parent[d] = prev;
-                dof_body[d] = i;
-                prev = Some(d);
-            }
-        }
-        last_dof[i] = prev;
-    }
     let mut model = Model {
         name: root.attribute("model").unwrap_or("MuJoCo Model").to_string(),
         opt,
@@ -340,16 +326,19 @@ pub(crate) fn compile<'a>(
         mesh_dir,
         nq,
         nv,
-        dof_parent,
-        dof_body,
+        dof_parent: Vec::new(),
+        dof_body: Vec::new(),
         dof_invweight0: vec![0.0; nv],
         tendons: std::mem::take(&mut b.tendons),
         equalities,
         body_invweight0: Vec::new(),
         keyframes: Vec::new(),
+        tree: Default::default(),
     };
+    // every tree constant (DoF chains, the constants each Data copies, invweights, tendon lengths at qpos0),
+    // then what MuJoCo's compiler derives from them: equality frames at qpos0, position servos' dampratio
+    model.finish();
     constraints::resolve_equality_frames(&mut model);
-    crate::dynamics::set_constants(&mut model);
     resolve_dampratio(&mut model);
     model.keyframes = keyframes::keyframes(b.ctx, &keyframe_sections, &model)?;
     Ok(model)

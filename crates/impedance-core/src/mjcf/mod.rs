@@ -6,8 +6,10 @@
 //!   file, its includes and its meshes from the set, as [`load_file`] reads them from disk.
 //! - Errors are [`MjcfError`] naming file, line:column, element and attribute; unknown elements/attributes become
 //!   [`Warning`]s in [`Loaded::warnings`].
-//! - At the end the loader calls [`crate::dynamics::set_constants`] to fill model constants (`dof_invweight0`,
-//!   `body_invweight0`, tendon `length0`/`invweight0`), after the equality frames MuJoCo computes at qpos0.
+//! - At the end the loader calls [`crate::Model::finish`], which computes every constant derived from the tree
+//!   (DoF chains, the constants each [`crate::dynamics::Data`] copies, and through
+//!   [`crate::dynamics::set_constants`] `dof_invweight0`, `body_invweight0`, tendon `length0`/`invweight0`),
+//!   then the equality frames MuJoCo computes at qpos0 and position servos' `dampratio`.
 //!
 //! Supported subset and decisions (MuJoCo's semantics unless said otherwise):
 //! - `<include file>` anywhere (see `source.rs`): the included file's root element is dropped and its children

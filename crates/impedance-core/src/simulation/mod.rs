@@ -271,6 +271,7 @@ impl Simulation {
             None => (model.qpos0(), vec![0.0; model.nu()]),
         };
         let mut arms_built: Vec<Arm> = Vec::new();
+        let sites_before = model.sites.len();
         for (name, spec) in &scenario.arms {
             let at = format!("arms.{name}");
             let arm = resolve_arm(&mut model, file, name, spec, &at)?;
@@ -311,6 +312,10 @@ impl Simulation {
                 InitialPosture::Model => {}
             }
             arms_built.push(arm);
+        }
+        if model.sites.len() != sites_before {
+            // an arm's end-effector site was added: the tree constants include every site's frame
+            model.finish();
         }
         // the arms' servos become torque motors; their controls come from the controllers
         let mut motorized = Vec::new();
