@@ -79,7 +79,7 @@ fn reach(model: impedance_lab::Model, label: &str) -> f64 {
     let mut sim = Simulation::with_model(scenario, label, model).expect("builds");
     sim.control();
     for arm in &mut sim.arms {
-        let mut target = arm.p0.clone();
+        let mut target = arm.p0;
         target.p += nalgebra::Vector3::new(0.0, 0.03, 0.05);
         arm.point_override = Some(target);
     }

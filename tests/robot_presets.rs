@@ -55,6 +55,7 @@ struct Expect {
     mujoco_until_s: f64,
 }
 
+#[cfg(feature = "mujoco")]
 const MUJOCO_TOL_RAD: f64 = 1e-6;
 
 const EXPECT: &[Expect] = &[
