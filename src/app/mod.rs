@@ -178,9 +178,6 @@ pub struct ImpedanceLabApp {
     scenario_choice: String,
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     open_path: String,
-    /// Desktop: the path typed into "Load robot".
-    #[cfg(not(target_arch = "wasm32"))]
-    robot_path: String,
     screenshot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     was_diverged: bool,
     /// [`setup_context`] ran (on the first frame, unless the shell ran it at creation).
@@ -241,8 +238,6 @@ impl ImpedanceLabApp {
             view_error: None,
             meshes,
             open_path: String::new(),
-            #[cfg(not(target_arch = "wasm32"))]
-            robot_path: String::new(),
             screenshot: Arc::new(Mutex::new(None)),
             was_diverged: false,
             context_set: false,
@@ -642,10 +637,14 @@ impl ImpedanceLabApp {
             ui.add(egui::TextEdit::singleline(&mut self.open_path).hint_text("scenario.toml"));
             if ui.button("Open file").clicked() {
                 if self.open_path.trim().is_empty() {
-                    self.message = Some("Open file: type a scenario file's path first".into());
+                    self.message = Some("Open file: type a scenario's (or a robot's .xml/.zip) path first".into());
                 } else {
-                    let file = files::Incoming::read(std::path::Path::new(self.open_path.trim()));
-                    self.open_incoming(file);
+                    let path = std::path::Path::new(self.open_path.trim());
+                    if files::is_robot_file(self.open_path.trim()) {
+                        self.open_robot(files::IncomingRobot::read(path));
+                    } else {
+                        self.open_incoming(files::Incoming::read(path));
+                    }
                 }
             }
         });
@@ -657,7 +656,8 @@ impl ImpedanceLabApp {
                 self.message = Some(format!("upload: {e}"));
             }
         });
-        ui.weak("or drop a scenario .toml on the window");
+        // a robot (its MJCF, or its folder as a .zip) opens under a generated playground: `open_robot`
+        ui.weak("or drop a scenario .toml or a robot .xml/.zip");
         #[cfg(target_arch = "wasm32")]
         ui.horizontal(|ui| {
             if ui.button("Load robot folder…").clicked()
@@ -671,19 +671,6 @@ impl ImpedanceLabApp {
                 self.message = Some(format!("load robot: {e}"));
             }
         });
-        #[cfg(not(target_arch = "wasm32"))]
-        ui.horizontal(|ui| {
-            ui.add(egui::TextEdit::singleline(&mut self.robot_path).hint_text("robot.xml or robot.zip"));
-            if ui.button("Load robot").clicked() {
-                if self.robot_path.trim().is_empty() {
-                    self.message = Some("Load robot: type an MJCF file's (or a folder's .zip) path first".into());
-                } else {
-                    let robot = files::IncomingRobot::read(std::path::Path::new(self.robot_path.trim()));
-                    self.open_robot(robot);
-                }
-            }
-        });
-        ui.weak("or drop your robot's MJCF .xml (or its folder as a .zip): it opens under a generated playground");
         ui.horizontal(|ui| {
             if ui.button("Reset").clicked() {
                 self.reset();
