@@ -1,8 +1,8 @@
 //! Files in and out of the app, one interface over the two platforms.
 //!
-//! - Robots in ("Load robot…"): a user's own MJCF with its asset files — an `.xml` dropped or typed on the desktop
-//!   (its folder holds its includes and meshes), a `.zip` of the folder dropped or picked (both platforms), or a
-//!   folder picked in the browser ([`pick_robot_folder`]). They arrive as an [`IncomingRobot`]; the app loads
+//! - Robots in ("Load robot…"): a user's own MJCF with its asset files — on the desktop an `.xml` dropped or typed
+//!   (its folder holds its includes and meshes) or a `.zip` of the folder, in the browser a folder picked
+//!   ([`pick_robot_folder`]; no zip reader in the `.wasm`, its size budget) or a lone `.xml` dropped. They arrive as an [`IncomingRobot`]; the app loads
 //!   the model and opens a generated playground on it ([`crate::scenario::playground`]).
 //! - In: a scenario file dropped on the window (both platforms: egui gives its path on the desktop, its bytes in
 //!   the browser), typed as a path (desktop), or picked with the browser's file chooser ("Upload scenario…",
@@ -97,6 +97,8 @@ pub fn is_robot_file(name: &str) -> bool {
 
 impl IncomingRobot {
     /// A `.zip` of a robot folder from its bytes (the folder that wraps everything, if one does, is stripped).
+    /// Desktop only: the browser build has no zip reader (its `.wasm` budget); there a folder is picked.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn from_zip(name: &str, bytes: &[u8]) -> IncomingRobot {
         let source = if bytes.len() as u64 > MAX_ROBOT_ZIP_BYTES {
             Err(format!(
@@ -168,7 +170,12 @@ pub fn receive_dropped(file: egui::DroppedFileHandle, inbox: &Inbox, ctx: &egui:
         if is_robot_file(&name) {
             wasm_bindgen_futures::spawn_local(async move {
                 let robot = match file.bytes_async().await {
-                    Ok(bytes) if name.to_ascii_lowercase().ends_with(".zip") => IncomingRobot::from_zip(&name, &bytes),
+                    Ok(_) if name.to_ascii_lowercase().ends_with(".zip") => IncomingRobot {
+                        source: Err(format!(
+                            "{name}: the browser does not read .zip files: pick the unpacked folder with \"Load robot folder…\""
+                        )),
+                        name,
+                    },
                     // a lone MJCF: no includes or meshes come with it (a zip or a picked folder brings them)
                     Ok(bytes) => {
                         let mut files = crate::files::MemoryFiles::new();
@@ -296,13 +303,7 @@ pub fn pick_scenario(inbox: Inbox, ctx: egui::Context) -> Result<(), String> {
 /// its path inside it) arrives in `inbox` as one [`IncomingRobot`]. As [`pick_scenario`], right after a click.
 #[cfg(target_arch = "wasm32")]
 pub fn pick_robot_folder(inbox: Inbox, ctx: egui::Context) -> Result<(), String> {
-    web::pick_robot(true, inbox, ctx)
-}
-
-/// Opens the browser's file chooser for a robot folder's `.zip` ("Load robot .zip…").
-#[cfg(target_arch = "wasm32")]
-pub fn pick_robot_zip(inbox: Inbox, ctx: egui::Context) -> Result<(), String> {
-    web::pick_robot(false, inbox, ctx)
+    web::pick_robot_folder(inbox, ctx)
 }
 
 #[cfg(target_arch = "wasm32")]
@@ -418,54 +419,22 @@ mod web {
         Ok(js_sys::Uint8Array::new(&buffer).to_vec())
     }
 
-    /// A robot folder (`folder`: the chooser picks a directory) or its `.zip`.
-    pub fn pick_robot(folder: bool, inbox: Inbox, ctx: egui::Context) -> Result<(), String> {
+    /// A robot folder: the chooser picks a directory.
+    pub fn pick_robot_folder(inbox: Inbox, ctx: egui::Context) -> Result<(), String> {
         file_input(
             |input| {
-                if folder {
-                    // Chromium, Firefox and Safari all take the (non-standard) webkitdirectory attribute
-                    let _ = input.set_attribute("webkitdirectory", "");
-                    input.set_multiple(true);
-                } else {
-                    input.set_accept(".zip,application/zip");
-                }
+                // Chromium, Firefox and Safari all take the (non-standard) webkitdirectory attribute
+                let _ = input.set_attribute("webkitdirectory", "");
+                input.set_multiple(true);
             },
             move |list| {
                 wasm_bindgen_futures::spawn_local(async move {
-                    let robot = if folder {
-                        read_folder(&list).await
-                    } else {
-                        read_zip(&list).await
-                    };
+                    let robot = read_folder(&list).await;
                     inbox.push_robot(robot);
                     ctx.request_repaint();
                 });
             },
         )
-    }
-
-    async fn read_zip(list: &web_sys::FileList) -> IncomingRobot {
-        let Some(file) = list.get(0) else {
-            return IncomingRobot {
-                name: "robot .zip".into(),
-                source: Err("no file chosen".into()),
-            };
-        };
-        let name = file.name();
-        if file.size() > super::MAX_ROBOT_ZIP_BYTES as f64 {
-            return IncomingRobot {
-                source: Err(format!(
-                    "{name}: {} bytes, larger than a robot's .zip may be ({})",
-                    file.size(),
-                    super::MAX_ROBOT_ZIP_BYTES
-                )),
-                name,
-            };
-        }
-        match read_file(&file).await {
-            Ok(bytes) => IncomingRobot::from_zip(&name, &bytes),
-            Err(e) => IncomingRobot { name, source: Err(e) },
-        }
     }
 
     /// Every file of a picked folder at its `webkitRelativePath` (the folder's own name first, stripped), within

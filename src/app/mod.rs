@@ -665,11 +665,6 @@ impl ImpedanceLabApp {
             {
                 self.message = Some(format!("load robot: {e}"));
             }
-            if ui.button("Load robot .zip…").clicked()
-                && let Err(e) = files::pick_robot_zip(self.inbox.clone(), ui.ctx().clone())
-            {
-                self.message = Some(format!("load robot: {e}"));
-            }
         });
         ui.horizontal(|ui| {
             if ui.button("Reset").clicked() {

@@ -8,6 +8,7 @@ use std::io::Read;
 use std::path::Path;
 
 mod memory;
+#[cfg(not(target_arch = "wasm32"))]
 mod zipfile;
 
 pub use memory::{MemoryFiles, MemoryLimits, kind_of, normalise_folder, normalise_path};
