@@ -61,6 +61,7 @@ impl WebHandle {
         #[cfg(feature = "e2e-probe")]
         let e2e = param("e2e").is_some();
         let bench = param("bench").map(|v| bench(&v));
+        robots::set_bench_steps(param("bench").map(|v| bench_steps(&v)));
         if let Some(b) = &bench {
             log::info!("{}", b.line);
         }
@@ -200,14 +201,19 @@ struct BenchResult {
     json: serde_json::Value,
 }
 
-/// `?bench=STEPS`: the bare engine on the default scenario's model (what `impedance-lab bench` times natively),
-/// then the whole simulation step (controllers included).
-fn bench(steps_text: &str) -> BenchResult {
-    let steps = steps_text
+/// The steps of `?bench=STEPS` ([`DEFAULT_STEPS`] when absent or not a positive number).
+fn bench_steps(steps_text: &str) -> u64 {
+    steps_text
         .parse::<u64>()
         .ok()
         .filter(|&n| n > 0)
-        .unwrap_or(DEFAULT_STEPS);
+        .unwrap_or(DEFAULT_STEPS)
+}
+
+/// `?bench=STEPS`: the bare engine on the default scenario's model (what `impedance-lab bench` times natively),
+/// then the whole simulation step (controllers included).
+fn bench(steps_text: &str) -> BenchResult {
+    let steps = bench_steps(steps_text);
     let Some(sim) = Simulation::preset(DEFAULT_SCENARIO) else {
         return BenchResult {
             line: "bench: the default scenario does not load".into(),
@@ -294,6 +300,7 @@ impl WebApp {
             "meshes": self.mesh_note,
             "problems": self.problems,
             "bench": self.bench,
+            "robotBench": robots::robot_bench(),
             "timings": self.timings,
             "hash": self.last_hash,
             "scenario": self.app.main_sim().scenario.name,

@@ -27,4 +27,13 @@ if [ -z "${NATIVE_STEPS_PER_S:-}" ] && [ -x "$TARGET_DIR/release/impedance-lab" 
   export NATIVE_STEPS_PER_S
 fi
 
+# the Panda page's figure against the native engine on the same model (reported)
+panda=../shared/assets/menagerie_models/franka_emika_panda/scene.xml
+if [ -z "${NATIVE_PANDA_STEPS_PER_S:-}" ] && [ -x "$TARGET_DIR/release/impedance-lab" ] && [ -f "$panda" ]; then
+  line=$("$TARGET_DIR/release/impedance-lab" bench "$panda" --steps 20000)
+  echo "native Panda $line"
+  NATIVE_PANDA_STEPS_PER_S=$(echo "$line" | sed -n 's/.*: \([0-9]*\) steps\/s.*/\1/p')
+  export NATIVE_PANDA_STEPS_PER_S
+fi
+
 node web/e2e/run.mjs

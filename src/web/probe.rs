@@ -8,7 +8,7 @@ use crate::control::TermKind;
 use std::sync::{Arc, Mutex};
 
 /// The buttons whose centres the probe publishes.
-pub const E2E_BUTTONS: [&str; 3] = ["Upload scenario…", "Export CSV", "Screenshot PNG"];
+pub const E2E_BUTTONS: [&str; 4] = ["Upload scenario…", "Export CSV", "Screenshot PNG", "Load robot folder…"];
 
 /// A label as painted: its text, its rectangle (points) and whether it is inside its clip rectangle (on screen).
 type Label = (String, egui::Rect, bool);

@@ -8,6 +8,7 @@
 use crate::app::robots::{LoadedRobot, RobotDelivery, RobotProvider};
 use crate::files::{FileKind, MemoryFiles};
 use crate::robots::RobotId;
+use crate::sim::Simulator;
 use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen(inline_js = r#"
@@ -96,6 +97,58 @@ pub async fn load_robot(robot: RobotId) -> Result<LoadedRobot, String> {
     Ok(LoadedRobot { robot, model, meshes })
 }
 
+thread_local! {
+    /// `?bench=STEPS`: time each robot once it has loaded.
+    static BENCH_STEPS: std::cell::Cell<Option<u64>> = const { std::cell::Cell::new(None) };
+    /// The last robot's timings (for `window.__impedanceLab.robotBench`).
+    static ROBOT_BENCH: std::cell::RefCell<Option<serde_json::Value>> = const { std::cell::RefCell::new(None) };
+}
+
+/// With `Some(steps)` (the page's `?bench`), every robot is timed when it has loaded ([`bench_robot`]).
+pub fn set_bench_steps(steps: Option<u64>) {
+    BENCH_STEPS.with(|b| b.set(steps));
+}
+
+/// The last robot's timings, if `?bench` asked for them.
+pub fn robot_bench() -> Option<serde_json::Value> {
+    ROBOT_BENCH.with(|b| b.borrow().clone())
+}
+
+/// The robot's bare engine and its default scenario's whole step (controllers included), timed as `?bench` times
+/// Baxter ([`crate::throughput::time_steps`]), logged and kept for [`robot_bench`]. The engine figure compares
+/// with `impedance-lab bench <robot's scene.xml>` natively.
+fn bench_robot(loaded: &LoadedRobot, steps: u64) {
+    use crate::throughput::{DEFAULT_ROUNDS, WARM_UP_S, time_steps};
+    let now = || super::now_ms() / 1000.0;
+    let model = loaded.model.clone();
+    let engine = time_steps(
+        || crate::dynamics::Engine::new(model.clone()),
+        |e| e.step(),
+        steps,
+        DEFAULT_ROUNDS,
+        WARM_UP_S,
+        now,
+    );
+    let scenario =
+        crate::app::robots::default_scenario(loaded.robot).and_then(|name| crate::scenario::Scenario::preset(&name));
+    let full = scenario
+        .and_then(|s| crate::simulation::Simulation::with_model(s, "bench", loaded.model.clone()).ok())
+        .map(|sim| time_steps(|| sim.clone(), |s| s.step(), steps, DEFAULT_ROUNDS, WARM_UP_S, now));
+    let robot = loaded.robot;
+    log::info!(
+        "bench ({robot}): engine: {}; with the controllers: {}",
+        engine.line(),
+        full.as_ref().map_or_else(|| "no preset".into(), |f| f.line())
+    );
+    let json = serde_json::json!({
+        "robot": robot.name(),
+        "steps": steps,
+        "engineStepsPerS": engine.best_steps_per_s,
+        "simulationStepsPerS": full.as_ref().map(|f| f.best_steps_per_s),
+    });
+    ROBOT_BENCH.with(|b| *b.borrow_mut() = Some(json));
+}
+
 /// The browser's robots: each request fetches and loads the robot in a future ([`load_robot`]).
 pub struct WebRobots;
 
@@ -104,8 +157,11 @@ impl RobotProvider for WebRobots {
         wasm_bindgen_futures::spawn_local(async move {
             let started_ms = super::now_ms();
             let result = load_robot(robot).await;
-            if result.is_ok() {
+            if let Ok(loaded) = &result {
                 log::info!("{robot}: loaded in {:.0} ms", super::now_ms() - started_ms);
+                if let Some(steps) = BENCH_STEPS.with(|b| b.get()) {
+                    bench_robot(loaded, steps);
+                }
             }
             deliver.deliver(result);
         });

@@ -4,7 +4,9 @@
 // slider dragged with the real mouse changes the gain in the simulation and in the fragment; "Export CSV" and
 // "Screenshot PNG" download the plotted window (trajectory.csv's columns) and the window's pixels; a scenario
 // uploaded through the file chooser replaces the run, and a broken one is reported by file and line while the run
-// goes on; the .wasm is at most 6 MB; no console error; no request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
+// goes on; `#robot=panda` loads the Panda from the page's own files (its slider drags its gain) and a robot
+// folder uploaded with "Load robot folder…" opens under a generated playground; the .wasm is at most 6 MB; no
+// console error; no request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
 //
 //   node web/e2e/run.mjs            (web/e2e.sh builds web/dist first)
 //   UPDATE_GOLDEN=1 node ...        rewrites golden.png from this run
@@ -330,6 +332,75 @@ try {
   check(log.foreign.length === 0, `no request outside ${origin} (${JSON.stringify(log.foreign)})`);
   if (failures.length) console.log(log.console.slice(-30).join("\n"));
   await context.close();
+
+  // ---- 8. a built-in robot: #robot=panda loads the Panda from the page's own files ---------------------------------
+  const robots = fs.existsSync(path.join(dist, "robots", "ROBOTS"))
+    ? fs.readFileSync(path.join(dist, "robots", "ROBOTS"), "utf8").split("\n").filter(Boolean)
+    : [];
+  check(robots.includes("panda"), `this build carries the Panda (robots/ROBOTS: ${robots.join(", ") || "none"})`);
+  if (robots.includes("panda")) {
+    const r = await open("/?e2e#robot=panda");
+    current = r.log;
+    const t0 = Date.now();
+    const panda = await waitLab(r.page, (s) => s.scenario === "panda_playground" && s.gains?.["panda.position.k"] !== undefined, "the Panda's playground", 90000).catch((e) => e);
+    check(!(panda instanceof Error), `#robot=panda opens panda_playground (${panda instanceof Error ? panda.message.slice(0, 300) : `${Date.now() - t0} ms`})`);
+    if (!(panda instanceof Error)) {
+      check(Math.abs(panda.gains["panda.position.k"] - 300) < 1e-9, `the Panda's position K is the preset's 300 (${panda.gains["panda.position.k"]})`);
+      check(/robot=panda/.test(panda.hash), `the fragment names the robot (${panda.hash})`);
+      await r.page.waitForTimeout(1500);
+      const shot = await r.page.screenshot();
+      fs.writeFileSync(path.join(outDir, "robot-panda.png"), shot);
+      const sd = await spread(shot, view);
+      check(sd > 8, `the Panda's 3-D view is not uniform (grey-level SD ${sd.toFixed(1)})`);
+      const st = await lab(r.page);
+      const sl = st.sliders.find((s) => s.label === "panda position K" && s.visible);
+      check(sl !== undefined, `the "panda position K" slider is on screen (${JSON.stringify(st.sliders.map((s) => s.label))})`);
+      if (sl) {
+        const k = st.cssPerPoint;
+        const [x0, x1, y] = [sl.x0 * k, sl.x1 * k, sl.y * k];
+        await r.page.mouse.move(x0 + 0.3 * (x1 - x0), y);
+        await r.page.mouse.down();
+        for (let i = 1; i <= 5; i++) await r.page.mouse.move(x0 + (0.3 + 0.08 * i) * (x1 - x0), y);
+        await r.page.mouse.up();
+        const moved = await waitLab(r.page, (s) => s.gains["panda.position.k"] !== 300, "the dragged Panda gain", 5000).catch((e) => e);
+        check(!(moved instanceof Error) && moved.gains["panda.position.k"] > 300, `dragging the Panda's slider raises its position K (300 → ${moved instanceof Error ? "?" : moved.gains["panda.position.k"].toFixed(1)} N/m)`);
+      }
+    }
+
+    // ---- 9. "Load robot folder…": a user's robot folder uploaded through the chooser ---------------------------------
+    const folder = path.join(repo, "..", "shared", "assets", "menagerie_models", "kinova_gen3");
+    if (fs.existsSync(folder)) {
+      const [chooser] = await Promise.all([r.page.waitForEvent("filechooser", { timeout: 10000 }), clickButton(r.page, "Load robot folder…")]);
+      await chooser.setFiles(folder);
+      const gen3 = await waitLab(r.page, (s) => s.message?.startsWith("opened kinova_gen3/"), "the uploaded robot folder", 60000).catch((e) => e);
+      check(!(gen3 instanceof Error), `the uploaded folder opens under a generated playground (${gen3 instanceof Error ? gen3.message.slice(0, 300) : gen3.message})`);
+      if (!(gen3 instanceof Error)) {
+        check(gen3.message.includes("arm (7 joints)") && !gen3.message.includes("primitives"), `its arm is found and its meshes drawn (${gen3.message})`);
+        check(gen3.gains["arm.position.k"] === 300, `its playground's position K (${gen3.gains["arm.position.k"]})`);
+        await r.page.waitForTimeout(1500);
+        fs.writeFileSync(path.join(outDir, "robot-upload-gen3.png"), await r.page.screenshot());
+      }
+    } else {
+      check(false, `the robot folder to upload exists (${folder})`);
+    }
+    check(r.log.errors.length === 0, `robot page: no console errors (${JSON.stringify(r.log.errors)})`);
+    check(r.log.foreign.length === 0, "robot page: no request outside the origin");
+    await r.context.close();
+
+    // ---- 10. ?bench on the Panda page: wasm steps/s of the Panda vs native ------------------------------------------
+    const pb = await open("/?bench=20000#robot=panda");
+    current = pb.log;
+    const pbench = (await waitLab(pb.page, (s) => s.robotBench, "the Panda's bench figures", 180000).catch((e) => ({ robotBench: null }))).robotBench;
+    const pline = pb.log.console.find((l) => l.includes("bench (panda)"));
+    console.log(`wasm ${pline ?? JSON.stringify(pbench)}`);
+    check(pbench?.engineStepsPerS > 0, "the Panda page times the Panda");
+    const nativePanda = Number(process.env.NATIVE_PANDA_STEPS_PER_S ?? NaN);
+    if (pbench && Number.isFinite(nativePanda) && nativePanda > 0) {
+      const ratio = pbench.engineStepsPerS / nativePanda;
+      console.log(`(reported, not enforced) Panda: wasm engine ${pbench.engineStepsPerS.toFixed(0)} steps/s = ${(100 * ratio).toFixed(0)} % of native ${nativePanda.toFixed(0)}`);
+    }
+    await pb.context.close();
+  }
 
   // ---- 7. ?bench: steps/s in wasm ----------------------------------------------------------------------------------
   const b = await open("/?bench=100000");
