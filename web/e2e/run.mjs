@@ -4,7 +4,8 @@
 // slider dragged with the real mouse changes the gain in the simulation and in the fragment; "Export CSV" and
 // "Screenshot PNG" download the plotted window (trajectory.csv's columns) and the window's pixels; a scenario
 // uploaded through the file chooser replaces the run, and a broken one is reported by file and line while the run
-// goes on; `#robot=panda` loads the Panda from the page's own files (its slider drags its gain) and a robot
+// goes on; `#robot=panda` loads the Panda from the page's own files (its slider drags its gain), every other robot
+// the build carries opens through the fragment (screenshots in e2e/out/, README's) and a robot
 // folder uploaded with "Load robot folder…" opens under a generated playground; the .wasm is at most 6.2 MB; no
 // console error; no request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
 //
@@ -366,6 +367,22 @@ try {
         await r.page.mouse.up();
         const moved = await waitLab(r.page, (s) => s.gains["panda.position.k"] !== 300, "the dragged Panda gain", 5000).catch((e) => e);
         check(!(moved instanceof Error) && moved.gains["panda.position.k"] > 300, `dragging the Panda's slider raises its position K (300 → ${moved instanceof Error ? "?" : moved.gains["panda.position.k"].toFixed(1)} N/m)`);
+      }
+    }
+
+    // ---- 8b. every other robot the build carries, through the fragment (screenshots for README) -----------------
+    for (const name of robots.filter((n) => n !== "panda")) {
+      await r.page.evaluate((n) => {
+        location.hash = `#robot=${n}`;
+      }, name);
+      const other = await waitLab(r.page, (s) => s.scenario === `${name}_playground`, `${name}'s playground`, 90000).catch((e) => e);
+      check(!(other instanceof Error), `#robot=${name} opens ${name}_playground`);
+      if (!(other instanceof Error)) {
+        await r.page.waitForTimeout(1500);
+        const shot = await r.page.screenshot();
+        fs.writeFileSync(path.join(outDir, `robot-${name}.png`), shot);
+        const sd = await spread(shot, view);
+        check(sd > 8, `${name}'s 3-D view is not uniform (grey-level SD ${sd.toFixed(1)})`);
       }
     }
 
