@@ -266,7 +266,7 @@ fn plots_name_the_model_joints(h: &mut Harness<'static, ImpedanceLabApp>) {
         h.get_by_label(&format!("{name} joint per axis")).click_accesskit();
         h.run_steps(2);
         for j in &joints {
-            h.get_by_role_and_label(egui::accesskit::Role::Slider, &format!("{name} joint K{j}"));
+            h.get_by_role_and_label(egui::accesskit::Role::Slider, &format!("{name} joint K {j}"));
         }
     }
 }

@@ -92,8 +92,8 @@ pub fn is_scalar(m: &DMatrix<f64>) -> bool {
     })
 }
 
-/// One gain matrix: a single slider `label` for s·I, or one per diagonal entry (`label` + axis name). Returns
-/// whether it changed.
+/// One gain matrix: a single slider `label` for s·I, or one per diagonal entry (`label` + axis name: `Kx` for a
+/// one-letter axis, `K joint1` for a joint's name). Returns whether it changed.
 fn matrix_editor(
     ui: &mut egui::Ui,
     label: &str,
@@ -113,7 +113,11 @@ fn matrix_editor(
                     egui::Slider::new(&mut v, range.clone())
                         .logarithmic(true)
                         .suffix(unit)
-                        .text(format!("{label}{axis}")),
+                        .text(if axis.chars().count() == 1 {
+                            format!("{label}{axis}")
+                        } else {
+                            format!("{label} {axis}")
+                        }),
                 )
                 .changed()
             {
