@@ -328,53 +328,33 @@ mod web {
     }
 
     pub fn pick_file(accept: &str, inbox: Inbox, ctx: egui::Context) -> Result<(), String> {
-        let document = document()?;
-        if let Some(old) = document.get_element_by_id(INPUT_ID) {
-            old.remove();
-        }
-        let input: web_sys::HtmlInputElement = document
-            .create_element("input")
-            .map_err(js)?
-            .dyn_into()
-            .map_err(|_| "not an input element".to_string())?;
-        input.set_type("file");
-        input.set_accept(accept);
-        input.set_id(INPUT_ID);
-        input.style().set_property("display", "none").map_err(js)?;
-        let body = document.body().ok_or("no body")?;
-        body.append_child(&input).map_err(js)?;
-        let chosen = input.clone();
-        let on_change = Closure::once_into_js(move || {
-            let file = chosen.files().and_then(|files| files.get(0));
-            chosen.remove();
-            let Some(file) = file else { return };
-            wasm_bindgen_futures::spawn_local(async move {
-                let name = file.name();
-                let incoming = if file.size() > super::MAX_SCENARIO_BYTES as f64 {
-                    Incoming {
-                        text: Err(super::too_large(&name, file.size())),
-                        name,
-                        dir: None,
-                    }
-                } else {
-                    match wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await {
-                        Ok(buffer) => Incoming::from_bytes(&name, None, &js_sys::Uint8Array::new(&buffer).to_vec()),
-                        Err(e) => Incoming {
-                            name: name.clone(),
+        file_input(
+            |input| input.set_accept(accept),
+            move |list| {
+                let Some(file) = list.get(0) else { return };
+                wasm_bindgen_futures::spawn_local(async move {
+                    let name = file.name();
+                    let incoming = if file.size() > super::MAX_SCENARIO_BYTES as f64 {
+                        Incoming {
+                            text: Err(super::too_large(&name, file.size())),
+                            name,
                             dir: None,
-                            text: Err(format!("{name}: {}", js(e))),
-                        },
-                    }
-                };
-                inbox.push(incoming);
-                ctx.request_repaint();
-            });
-        });
-        input
-            .add_event_listener_with_callback("change", on_change.unchecked_ref())
-            .map_err(js)?;
-        input.click();
-        Ok(())
+                        }
+                    } else {
+                        match read_file(&file).await {
+                            Ok(bytes) => Incoming::from_bytes(&name, None, &bytes),
+                            Err(e) => Incoming {
+                                name,
+                                dir: None,
+                                text: Err(e),
+                            },
+                        }
+                    };
+                    inbox.push(incoming);
+                    ctx.request_repaint();
+                });
+            },
+        )
     }
 
     /// A hidden `<input type=file>` (replacing a cancelled one), clicked; `on_change` gets its files.
