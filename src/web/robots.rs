@@ -6,7 +6,7 @@
 //! drawn from the same bytes.
 
 use crate::app::robots::{LoadedRobot, RobotDelivery, RobotProvider};
-use crate::files::{FileKind, MemoryFiles};
+use crate::files::{MemoryFiles, kind_of};
 use crate::robots::RobotId;
 use crate::sim::Simulator;
 use wasm_bindgen::prelude::*;
@@ -48,14 +48,11 @@ pub async fn fetch_robot_files(robot: RobotId) -> Result<Vec<(String, Vec<u8>)>,
     let entries = robot.manifest();
     let mut pending = Vec::with_capacity(entries.len());
     for entry in entries {
-        let kind = if entry.path.ends_with(".xml") {
-            FileKind::Mjcf
-        } else {
-            FileKind::Mesh
-        };
         let url = format!("robots/{folder}/{}.gz", entry.path);
-        // the promise starts the request now; awaiting them in order lets them all run at once
-        let future = fetch_gunzip_owned(url.clone(), kind.limit_bytes() as f64);
+        // the promise starts the request now; awaiting them in order lets them all run at once; each is held to
+        // the cap MemoryFiles holds its kind of file to
+        let cap_bytes = kind_of(&entry.path).limit_bytes() as f64;
+        let future = fetch_gunzip_owned(url.clone(), cap_bytes);
         pending.push((future, url, entry));
     }
     let mut files = Vec::with_capacity(pending.len());
