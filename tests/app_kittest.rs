@@ -296,11 +296,19 @@ fn csv_and_screenshot_exports_write_the_window_and_the_frame() {
     h.run_steps(6);
     h.state_mut().clock.paused = true;
     h.run_steps(1);
+    // (the button is at the foot of the side panel: scrolled into view first)
+    h.get_by_label("Export CSV").scroll_to_me();
+    h.run_steps(3);
     h.get_by_label("Export CSV").click();
     h.run_steps(1);
     let t_s = h.state().main_sim().time();
     let csv_path = dir.path().join(format!("impedance-lab-fig3-t{t_s:.3}.csv"));
-    let text = std::fs::read_to_string(&csv_path).expect("the CSV is written");
+    let listing: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    let text = std::fs::read_to_string(&csv_path)
+        .unwrap_or_else(|e| panic!("the CSV is written: {e}: {listing:?}, {:?}", h.state().message));
     let history = &h.state().runs[0].history;
     let header = impedance_lab::simulation::Recorder::new(h.state().main_sim())
         .columns

@@ -7,44 +7,21 @@
 use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
 use impedance_lab::app::gizmo::{Projection, TranslateGizmo};
-use impedance_lab::app::robots::{LoadedRobot, RobotDelivery, RobotProvider, default_scenario, load_robot, presets_of};
+use impedance_lab::app::robots::{RobotDelivery, RobotProvider, default_scenario, presets_of};
 use impedance_lab::app::{ImpedanceLabApp, files};
 use impedance_lab::control::TermKind;
 use impedance_lab::robots::{RobotId, RobotOptions};
 use impedance_lab::simulation::{ArmId, Column, Simulation};
 use impedance_lab::trajectory::PointSample;
 use nalgebra::{Matrix3, Vector3};
-use std::collections::BTreeMap;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, Mutex};
 
-const MENAGERIE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/menagerie_models");
+#[path = "support/app.rs"]
+mod app;
+
+use app::{SharedRobots, loaded};
+
 const ALOHA_SCENARIO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/scenarios/aloha_kittest.toml");
-
-/// Each robot loaded once per test binary (models and meshes), from the shared Menagerie copies.
-fn loaded(robot: RobotId) -> Result<LoadedRobot, String> {
-    static CACHE: OnceLock<Mutex<BTreeMap<RobotId, LoadedRobot>>> = OnceLock::new();
-    let cache = CACHE.get_or_init(Default::default);
-    if let Some(l) = cache.lock().unwrap().get(&robot) {
-        return Ok(l.clone());
-    }
-    let options = RobotOptions {
-        dir: Some(MENAGERIE.into()),
-        offline: true,
-        ..RobotOptions::default()
-    };
-    let l = load_robot(robot, &options)?;
-    cache.lock().unwrap().insert(robot, l.clone());
-    Ok(l)
-}
-
-/// Delivers at once, on the calling thread.
-struct SharedRobots;
-
-impl RobotProvider for SharedRobots {
-    fn request(&self, robot: RobotId, deliver: RobotDelivery) {
-        deliver.deliver(loaded(robot));
-    }
-}
 
 /// Keeps the requests; the test delivers them when it wants (as a download would, later).
 #[derive(Clone, Default)]
@@ -56,25 +33,9 @@ impl RobotProvider for LaterRobots {
     }
 }
 
-fn render_state() -> egui_wgpu::RenderState {
-    egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    )
-}
-
 /// The real app on Baxter's fig3 with `provider`, in a 1280×800 window.
 fn harness_with(provider: Box<dyn RobotProvider>) -> Harness<'static, ImpedanceLabApp> {
-    let rs = render_state();
-    let sim = Simulation::preset("fig3").expect("fig3");
-    let app = ImpedanceLabApp::new_with_robots(Some(&rs), sim, None, provider, Vec::new());
-    let h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .with_step_dt(1.0 / 60.0)
-        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs))
-        .build_ui_state(|ui, app: &mut ImpedanceLabApp| app.show(ui), app);
-    impedance_lab::app::setup_context(&h.ctx);
-    h
+    app::harness(Simulation::preset("fig3").expect("fig3"), provider)
 }
 
 /// The app on Panda's playground (picked like the user does: through the app's picker call).
@@ -565,6 +526,39 @@ fn the_aloha_view_matches_its_snapshot() {
     snapshot(&mut h, "app_aloha_view");
 }
 
+/// The app on `robot`'s playground, picked as the user does.
+fn playground_of(robot: RobotId) -> Harness<'static, ImpedanceLabApp> {
+    let mut h = harness_with(Box::new(SharedRobots));
+    h.run_steps(1);
+    h.state_mut().pick_robot(robot);
+    h.run_steps(2);
+    assert_eq!(
+        Some(h.state().main_sim().scenario.name.clone()),
+        default_scenario(robot),
+        "{robot}: {:?}",
+        h.state().message
+    );
+    h
+}
+
+#[test]
+fn the_iiwa14_view_matches_its_snapshot() {
+    let mut h = playground_of(RobotId::Iiwa14);
+    snapshot(&mut h, "app_iiwa14_view");
+}
+
+#[test]
+fn the_xarm7_view_matches_its_snapshot() {
+    let mut h = playground_of(RobotId::Xarm7);
+    snapshot(&mut h, "app_xarm7_view");
+}
+
+#[test]
+fn the_gen3_view_matches_its_snapshot() {
+    let mut h = playground_of(RobotId::Gen3);
+    snapshot(&mut h, "app_gen3_view");
+}
+
 #[test]
 fn every_robot_opens_its_playground_or_says_it_has_none() {
     // (the presets of the other robots come with their own work: whichever exist must open and run)
@@ -596,7 +590,7 @@ fn every_robot_opens_its_playground_or_says_it_has_none() {
 fn the_desktop_provider_loads_on_a_background_thread() {
     let provider = impedance_lab::app::robots::NativeRobots {
         options: RobotOptions {
-            dir: Some(MENAGERIE.into()),
+            dir: Some(app::MENAGERIE.into()),
             offline: true,
             ..RobotOptions::default()
         },

@@ -5,7 +5,7 @@ use impedance_lab::scenario::{Gain, PRESETS, PointTarget, Scenario, ScenarioErro
 
 #[test]
 fn every_preset_parses_and_is_also_on_disk() {
-    assert_eq!(PRESETS.len(), 10);
+    assert_eq!(PRESETS.len(), 11, "the report's ten and fig8_null_space");
     for (file, text) in PRESETS {
         let s = Scenario::from_toml(text, file).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(format!("{}.toml", s.name), *file);
@@ -139,6 +139,16 @@ fn bad_inputs_name_file_field_and_value() {
             &["terms[0].damping", "positive definite"],
         ),
         ("kind = \"joint\"", "kind = \"spring\"", &["unknown variant", "spring"]),
+        (
+            "target = { kind = \"initial\" }",
+            "target = { kind = \"initial\" }\nnull_space = 1",
+            &["null_space", "expected a boolean"],
+        ),
+        (
+            "kind = \"joint\"\nstiffness = 5.0\ndamping = 1.0\ntarget = { kind = \"initial\" }",
+            "kind = \"gravity\"\nnull_space = true",
+            &["terms[0].null_space", "not a field of a gravity term"],
+        ),
         (
             "target = { kind = \"initial\" }",
             "target = { kind = \"spiral\" }",

@@ -9,7 +9,7 @@
 //! - orientation term: 1 / (J_ω M⁻¹ J_ωᵀ)ᵢᵢ, the apparent rotational inertia, for k_θ, b_θ about each axis;
 //! - operational space: 1 (the closed loop is a unit mass, ë = −K e − B ė).
 
-use crate::control::{PerTerm, TermKind, osc::lambda_inv};
+use crate::control::{JointProjection, PerTerm, TermKind, osc::lambda_inv};
 use crate::dynamics::jacobian_site;
 use crate::simulation::{ArmRun, Simulation};
 use crate::trajectory::{JointTrajectory, PointTrajectory};
@@ -214,6 +214,18 @@ pub fn arm_controls(
                         &masses.joint_kg_m2,
                     ))
                     .on_hover_text("m_eff: the diagonal of M(q) at the arm's joints");
+                    let mut null_space = arm.controller.joint_projection.is_null_space();
+                    if ui
+                        .checkbox(&mut null_space, format!("{name} {t} in the null space"))
+                        .on_hover_text(
+                            "τ = τ_task + N^T τ_joint, N^T = I − J^T Λ J M^-1 (Khatib 1987): the posture spring acts only \
+                             where it does not move the hand, so it no longer disturbs the task (off: Eq. 5's sum)",
+                        )
+                        .changed()
+                    {
+                        arm.controller.joint_projection =
+                            if null_space { JointProjection::NullSpace } else { JointProjection::Full };
+                    }
                 }
                 TermKind::Position | TermKind::OperationalSpace => {
                     ui.checkbox(per_axis, format!("{name} {t} per axis"));

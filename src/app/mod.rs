@@ -18,6 +18,7 @@
 pub mod clock;
 pub mod controls;
 pub mod files;
+pub mod formula;
 pub mod gizmo;
 pub mod history;
 pub mod plots;
@@ -145,6 +146,8 @@ pub struct ImpedanceLabApp {
     pub rotate_gizmo: gizmo::RotateGizmo,
     /// On releasing the gizmo: true resumes the trajectory, false holds the target where it was dropped.
     pub resume_on_release: bool,
+    /// The formula panel (right side) for the selected arm.
+    pub show_formulas: bool,
     pub plot_state: plots::PlotState,
     pub arm_ui: Vec<controls::ArmUi>,
     /// The last status or error line (shown in the side panel).
@@ -227,6 +230,7 @@ impl ImpedanceLabApp {
             frame_pending: false,
             ctx: None,
             resume_on_release: false,
+            show_formulas: false,
             plot_state: plots::PlotState::default(),
             arm_ui: Vec::new(),
             message: None,
@@ -516,6 +520,10 @@ impl ImpedanceLabApp {
                 rate
             };
         }
+        if self.show_formulas && self.runs[0].sim.divergence.is_none() {
+            // the panel reads one state: the controllers at the current time (idempotent, no integration)
+            self.runs[0].sim.control();
+        }
         let diverged = self.runs[0].sim.divergence.is_some();
         if diverged && !self.was_diverged {
             self.clock.paused = true;
@@ -597,6 +605,17 @@ impl ImpedanceLabApp {
                     self.selected_arm,
                 );
             });
+        if self.show_formulas
+            && let Some(arm) = (self.selected_arm < self.runs[0].sim.arms.len()).then_some(self.selected_arm)
+        {
+            let formulas = formula::arm_formulas(&self.runs[0].sim, crate::simulation::ArmId(arm));
+            egui::Panel::right("formulas")
+                .resizable(true)
+                .default_size(360.0)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| formula::formula_panel_ui(ui, &formulas));
+                });
+        }
         egui::CentralPanel::no_frame().show(ui, |ui| self.view_panel(ui));
         if !self.clock.paused {
             ctx.request_repaint();
@@ -714,6 +733,8 @@ impl ImpedanceLabApp {
             }
         });
         ui.checkbox(&mut self.resume_on_release, "resume trajectory on release");
+        ui.checkbox(&mut self.show_formulas, "formula panel")
+            .on_hover_text("each term's equation with the selected arm's numbers now (right side)");
         if let Some(arm) = self.runs[0].sim.arms.get_mut(self.selected_arm)
             && arm.point_override.is_some()
             && ui.button("release held target").clicked()
@@ -1167,6 +1188,7 @@ fn copy_settings(from: &Simulation, onto: &mut Simulation) {
     for (a, b) in from.arms.iter().zip(onto.arms.iter_mut()) {
         b.controller.enabled = a.controller.enabled;
         b.controller.gains = a.controller.gains.clone();
+        b.controller.joint_projection = a.controller.joint_projection;
         b.joint_target = a.joint_target.clone();
         b.point_target = a.point_target.clone();
         b.r_d = a.r_d;

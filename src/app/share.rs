@@ -13,7 +13,8 @@
 //! - `<arm>.<term>.k`, `<arm>.<term>.b`: stiffness / damping, one number (s·I) or, for the matrix terms, one
 //!   number per axis separated by commas (a diagonal); within the sliders' ranges and accepted by the controller's
 //!   validation (SPD), else refused;
-//! - `<arm>.<term>.on`: `1` / `0` (also `true` / `false`, `on` / `off`).
+//! - `<arm>.<term>.on`: `1` / `0` (also `true` / `false`, `on` / `off`);
+//! - `<arm>.joint.null_space`: `1` / `0`, the joint term through the task's null-space projector or not.
 //!
 //! A fragment describes the whole state: what it does not mention is the scenario's own value. Unknown keys, bad
 //! numbers and refused values are collected as problems (shown in the UI), never panics; the rest still applies.
@@ -26,7 +27,7 @@ use super::controls::{
     TASK_DAMPING_RANGE, TASK_STIFFNESS_RANGE, is_scalar,
 };
 use super::{AfterLoad, robots};
-use crate::control::{Gains, TermKind};
+use crate::control::{Gains, JointProjection, TermKind};
 use crate::robots::RobotId;
 use nalgebra::{DMatrix, Matrix3};
 use std::ops::RangeInclusive;
@@ -53,6 +54,11 @@ pub enum Setting {
     Enabled {
         arm: String,
         term: TermKind,
+        on: bool,
+    },
+    /// The joint term's null-space projection on or off.
+    NullSpace {
+        arm: String,
         on: bool,
     },
 }
@@ -119,12 +125,24 @@ pub fn parse_fragment(fragment: &str) -> (Vec<Setting>, Vec<String>) {
                     )),
                 }
             }
-            "on" => match value {
-                "1" | "true" | "on" => settings.push(Setting::Enabled { arm, term, on: true }),
-                "0" | "false" | "off" => settings.push(Setting::Enabled { arm, term, on: false }),
-                _ => problems.push(format!("`{key}`: `{value}` is not 1 or 0")),
-            },
-            _ => problems.push(format!("unknown key `{key}` (fields: k, b, on)")),
+            "on" | "null_space" => {
+                let on = match value {
+                    "1" | "true" | "on" => true,
+                    "0" | "false" | "off" => false,
+                    _ => {
+                        problems.push(format!("`{key}`: `{value}` is not 1 or 0"));
+                        continue;
+                    }
+                };
+                if field == "on" {
+                    settings.push(Setting::Enabled { arm, term, on });
+                } else if term == TermKind::Joint {
+                    settings.push(Setting::NullSpace { arm, on });
+                } else {
+                    problems.push(format!("`{key}`: only the joint term has a null-space projection"));
+                }
+            }
+            _ => problems.push(format!("unknown key `{key}` (fields: k, b, on, null_space)")),
         }
     }
     (settings, problems)
@@ -235,6 +253,10 @@ impl ImpedanceLabApp {
                 if on != initial.controller.is_enabled(term) {
                     pairs.push(format!("{}={}", key(name, term, "on"), u8::from(on)));
                 }
+                let projected = arm.controller.joint_projection.is_null_space();
+                if term == TermKind::Joint && projected != initial.controller.joint_projection.is_null_space() {
+                    pairs.push(format!("{}={}", key(name, term, "null_space"), u8::from(projected)));
+                }
                 for (kind, field) in [(GainKind::Stiffness, "k"), (GainKind::Damping, "b")] {
                     let Some(m) = matrix_of(&arm.controller.gains, term, kind) else {
                         continue;
@@ -338,6 +360,7 @@ impl ImpedanceLabApp {
             let name = arm.name().to_string();
             let mut trial = arm.controller.clone();
             trial.gains = initial.gains.clone();
+            trial.joint_projection = initial.joint_projection;
             for &term in &arm.terms {
                 trial.set_enabled(term, initial.is_enabled(term));
             }
@@ -348,6 +371,20 @@ impl ImpedanceLabApp {
                             trial.set_enabled(*term, *on);
                         } else {
                             problems.push(format!("`{}`: the scenario has no such term", key(a, *term, "on")));
+                        }
+                    }
+                    Setting::NullSpace { arm: a, on } if *a == name => {
+                        if arm.terms.contains(&TermKind::Joint) {
+                            trial.joint_projection = if *on {
+                                JointProjection::NullSpace
+                            } else {
+                                JointProjection::Full
+                            };
+                        } else {
+                            problems.push(format!(
+                                "`{}`: the scenario has no joint term",
+                                key(a, TermKind::Joint, "null_space")
+                            ));
                         }
                     }
                     Setting::Gain {
@@ -402,7 +439,7 @@ impl ImpedanceLabApp {
         }
         for s in &settings {
             let a = match s {
-                Setting::Gain { arm, .. } | Setting::Enabled { arm, .. } => arm,
+                Setting::Gain { arm, .. } | Setting::Enabled { arm, .. } | Setting::NullSpace { arm, .. } => arm,
                 Setting::Scenario(_) | Setting::Robot(_) => continue,
             };
             if !run.sim.arms.iter().any(|arm| arm.name() == a) {

@@ -17,11 +17,13 @@
 //! [`ArmController::validate`] checks the gains of the enabled terms.
 
 pub mod joint;
+pub mod null_space;
 pub mod orientation;
 pub mod osc;
 pub mod position;
 
 pub use joint::joint_impedance;
+pub use null_space::{JointProjection, TaskRows, project_null_space};
 pub use orientation::{axis_angle, orientation_error, orientation_impedance};
 pub use osc::{OscGains, OscInverse, det_lambda_inv, operational_space};
 pub use position::position_impedance;
@@ -621,7 +623,9 @@ pub struct ArmController {
     /// Which terms are on.
     pub enabled: PerTerm<bool>,
     pub gains: Gains,
-    /// Each term's torque on the arm's joints (n each; zero when disabled).
+    /// Whether the joint term goes through the task's null-space projector (off: the report's Eq. 5).
+    pub joint_projection: JointProjection,
+    /// Each term's torque on the arm's joints (n each; zero when disabled; the joint term after its projection).
     pub tau_terms: PerTerm<Vec<f64>>,
     /// Their sum.
     pub tau: Vec<f64>,
@@ -634,6 +638,7 @@ pub struct ArmController {
     /// g(q) over all DoFs and one spatial force per body, for the gravity term.
     gravity_nv: Vec<f64>,
     gravity_frc: Vec<Force>,
+    null_space: null_space::NullSpaceScratch,
 }
 
 impl ArmController {
@@ -644,6 +649,7 @@ impl ArmController {
             arm,
             enabled: PerTerm::default(),
             gains: Gains::zero(n),
+            joint_projection: JointProjection::Full,
             tau_terms: PerTerm::from_fn(|_| vec![0.0; n]),
             tau: vec![0.0; n],
             diagnostics: Diagnostics {
@@ -661,6 +667,7 @@ impl ArmController {
             scratch: vec![0.0; 3 * nv],
             gravity_nv: vec![0.0; nv],
             gravity_frc: vec![Force::ZERO; model.bodies.len()],
+            null_space: null_space::NullSpaceScratch::new(nv),
         }
     }
 
@@ -670,6 +677,15 @@ impl ArmController {
 
     pub fn set_enabled(&mut self, term: TermKind, on: bool) {
         self.enabled[term] = on;
+    }
+
+    /// The task rows the null-space projector keeps free of the joint term: translation when the position or the
+    /// OSC term is on, rotation when the orientation term is.
+    pub fn task_rows(&self) -> TaskRows {
+        TaskRows {
+            translation: self.enabled[TermKind::Position] || self.enabled[TermKind::OperationalSpace],
+            rotation: self.enabled[TermKind::Orientation],
+        }
     }
 
     pub fn term(&self, term: TermKind) -> &[f64] {
@@ -771,6 +787,18 @@ impl ArmController {
                     tau,
                 ),
             }
+        }
+        if self.joint_projection.is_null_space() && self.enabled[TermKind::Joint] {
+            let rows = self.task_rows();
+            project_null_space(
+                data,
+                &self.jacp,
+                &self.jacr,
+                rows,
+                &self.arm.dofs,
+                &mut self.null_space,
+                &mut self.tau_terms[TermKind::Joint],
+            );
         }
         for k in 0..n {
             self.tau[k] = self.tau_terms.iter().map(|(_, t)| t[k]).sum();

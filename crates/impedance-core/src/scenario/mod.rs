@@ -48,6 +48,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         "fig8_task_only.toml",
         include_str!("../../../../assets/scenarios/fig8_task_only.toml"),
     ),
+    (
+        "fig8_null_space.toml",
+        include_str!("../../../../assets/scenarios/fig8_null_space.toml"),
+    ),
 ];
 
 /// Presets on the built-in Menagerie robots (their models are fetched by the program, not embedded): (file
@@ -215,6 +219,9 @@ pub enum TermSpec {
         stiffness: Gain,
         damping: Gain,
         target: JointTarget,
+        /// `null_space = true`: the torque goes through Khatib's dynamically consistent null-space projector of
+        /// the arm's task terms ([`crate::control::null_space`]), so it no longer disturbs the task.
+        null_space: bool,
         enabled: bool,
     },
     /// Task-space position impedance (Eq. 3).

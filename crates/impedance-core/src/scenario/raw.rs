@@ -65,6 +65,7 @@ struct RawTerm {
     damping: Option<Gain>,
     target: Option<RawTarget>,
     damped_lambda: Option<f64>,
+    null_space: Option<bool>,
     enabled: Option<bool>,
 }
 
@@ -204,15 +205,19 @@ impl RawTerm {
                 foreign(&self.damping, at, "damping", kind, takes)?;
                 foreign(&self.target, at, "target", kind, takes)?;
                 foreign(&self.damped_lambda, at, "damped_lambda", kind, takes)?;
+                foreign(&self.null_space, at, "null_space", kind, takes)?;
                 return Ok(TermSpec::Gravity { enabled });
             }
-            RawTermKind::Joint => ("joint term", "stiffness, damping, target, enabled"),
+            RawTermKind::Joint => ("joint term", "stiffness, damping, target, null_space, enabled"),
             RawTermKind::Position => ("position term", "stiffness, damping, target, enabled"),
             RawTermKind::Orientation => ("orientation term", "stiffness, damping, target, enabled"),
             RawTermKind::Osc => ("osc term", "stiffness, damping, target, damped_lambda, enabled"),
         };
         if !matches!(self.kind, RawTermKind::Osc) {
             foreign(&self.damped_lambda, at, "damped_lambda", kind, takes)?;
+        }
+        if !matches!(self.kind, RawTermKind::Joint) {
+            foreign(&self.null_space, at, "null_space", kind, takes)?;
         }
         let stiffness = required(self.stiffness, at, "stiffness", kind)?;
         let damping = required(self.damping, at, "damping", kind)?;
@@ -222,6 +227,7 @@ impl RawTerm {
                 stiffness,
                 damping,
                 target: required(self.target, at, "target", kind)?.into_joint(&target_at)?,
+                null_space: self.null_space.unwrap_or(false),
                 enabled,
             },
             RawTermKind::Position => TermSpec::Position {

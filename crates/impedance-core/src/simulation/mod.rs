@@ -11,7 +11,7 @@ pub mod summary;
 pub use record::{ArmId, Axis, Column, MissingColumn, Recorder};
 pub use summary::{Summary, SummaryBuilder};
 
-use crate::control::{Arm, ArmController, ControlError, OscInverse, Targets, TermKind};
+use crate::control::{Arm, ArmController, ControlError, JointProjection, OscInverse, Targets, TermKind};
 use crate::dynamics::Engine;
 use crate::mjcf::{LoadOptions, MjcfError, load_file, load_str};
 use crate::scenario::{
@@ -654,8 +654,12 @@ fn build_arm(
                 stiffness,
                 damping,
                 target,
+                null_space,
                 enabled,
             } => {
+                if *null_space {
+                    controller.joint_projection = JointProjection::NullSpace;
+                }
                 controller.gains.joint.stiffness = gain(stiffness, n, format!("{at}.stiffness"))?;
                 controller.gains.joint.damping = gain(damping, n, format!("{at}.damping"))?;
                 joint_target = joint_trajectory(target, &initial_q);
