@@ -189,15 +189,16 @@ impl MeshFiles {
 }
 
 /// The model's meshes as drawn, in model order, from files in memory (a robot the browser fetched, a folder the
-/// user picked): each at [`Model::mesh_dir`]`/file` in `files`, as [`crate::mjcf::load_memory`] set it, parsed
+/// user picked): each at [`Model::mesh_dir`]`/file` in `files` ([`crate::files::MemoryFiles::find`]: by name when
+/// the folders were lost), as [`crate::mjcf::load_memory`] set it, parsed
 /// with its scale and simplified as [`MeshFiles::draw_meshes`] does. A file not in the set is
 /// [`MeshError::MissingFile`], naming it.
 pub fn draw_meshes_in(model: &Model, files: &crate::files::MemoryFiles) -> Result<Vec<TriangleMesh>, MeshError> {
     let parsed = parse_model_meshes(model, |file| {
         let path = list_path(&model.mesh_dir.join(file));
-        match crate::files::normalise_path(&path).ok().and_then(|p| files.get(&p)) {
-            Some(bytes) => Ok((Cow::Borrowed(bytes), path)),
-            None => Err(MeshError::MissingFile { file: path }),
+        match files.find(&path) {
+            Ok(Some(bytes)) => Ok((Cow::Borrowed(bytes), path)),
+            _ => Err(MeshError::MissingFile { file: path }),
         }
     })?;
     Ok(for_drawing(&parsed))

@@ -2,16 +2,21 @@
 //! exhaust memory or hang: only regular files are read, their size is checked before reading (and the read
 //! itself stops one byte past the limit, in case the file grows meanwhile), and the error names the file and
 //! the limit. Output files are written with [`write_atomic`]. A model's files can also be held in memory
-//! ([`MemoryFiles`], filled file by file or from a `.zip`), for the browser, which has no file system.
+//! ([`MemoryFiles`], filled file by file or from a `.zip`: [`read_zip`], one central-directory reader for both
+//! targets), for the browser, which has no file system.
 
 use std::io::Read;
 use std::path::Path;
 
 mod memory;
+mod ziparchive;
 #[cfg(not(target_arch = "wasm32"))]
 mod zipfile;
 
 pub use memory::{MemoryFiles, MemoryLimits, kind_of, normalise_folder, normalise_path};
+pub use ziparchive::{ARCHIVE, MAX_COMPRESSION_RATIO, RATIO_EXEMPT_BYTES, ZipEntry, ZipMethod, crc32, read_zip};
+#[cfg(not(target_arch = "wasm32"))]
+pub use zipfile::inflate;
 
 /// What a file is read as; each kind has its own size limit ([`FileKind::limit_bytes`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -87,6 +92,13 @@ pub enum FileError {
     /// One file whose bytes take the set past [`MemoryLimits::max_total_bytes`].
     #[error("{file}: the set's files would total {total} bytes, more than its limit of {limit} bytes")]
     TotalTooLarge { file: String, total: u64, limit: u64 },
+    /// A file a model names, absent at its path in a [`MemoryFiles`] whose folders were lost, whose name two
+    /// files of the set have ([`MemoryFiles::resolve`]).
+    #[error(
+        "{file}: not in the model's files at that path, and both {first} and {second} have its name (give the files \
+         with their folders: the folder itself or a .zip of it)"
+    )]
+    Ambiguous { file: String, first: String, second: String },
     /// A `.zip` that cannot be read (`file` is the entry, or "zip archive" for the whole).
     #[error("{file}: {message}")]
     Zip { file: String, message: String },

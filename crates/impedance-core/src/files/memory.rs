@@ -197,6 +197,55 @@ impl MemoryFiles {
         self.get(path).is_some()
     }
 
+    /// The path in the set of the file a model names `path` (what [`crate::mjcf::load_memory`] and the mesh
+    /// drawing look up): `path` itself (normalised) when the set holds it. Otherwise, when no file of the set lies
+    /// in `path`'s folder — the folders were lost, as when files are picked together in a browser's chooser or
+    /// dropped together, which gives names only (`link0.obj` for the MJCF's `meshdir="assets"` `file="link0.obj"`)
+    /// — the one file of the same name anywhere in the set. `Ok(None)` when there is none (or `path` is
+    /// refused); two or more of that name are [`FileError::Ambiguous`], naming two of them.
+    pub fn resolve(&self, path: &str) -> Result<Option<&str>, FileError> {
+        let Ok(key) = normalise_path(path) else {
+            return Ok(None);
+        };
+        if let Some((k, _)) = self.files.get_key_value(&key) {
+            return Ok(Some(k.as_str()));
+        }
+        let Some((folder, name)) = key.rsplit_once('/') else {
+            return Ok(None);
+        };
+        let prefix = format!("{folder}/");
+        let folder_held = self
+            .files
+            .range(prefix.clone()..)
+            .next()
+            .is_some_and(|(k, _)| k.starts_with(&prefix));
+        if folder_held {
+            return Ok(None);
+        }
+        let mut same_name = self
+            .files
+            .keys()
+            .filter(|k| k.rsplit('/').next() == Some(name))
+            .map(String::as_str);
+        match (same_name.next(), same_name.next()) {
+            (Some(only), None) => Ok(Some(only)),
+            (Some(first), Some(second)) => Err(FileError::Ambiguous {
+                file: key.clone(),
+                first: first.to_string(),
+                second: second.to_string(),
+            }),
+            _ => Ok(None),
+        }
+    }
+
+    /// The bytes of the file a model names `path` ([`MemoryFiles::resolve`]).
+    pub fn find(&self, path: &str) -> Result<Option<&[u8]>, FileError> {
+        Ok(self
+            .resolve(path)?
+            .and_then(|k| self.files.get(k))
+            .map(Vec::as_slice))
+    }
+
     /// The paths of the files, sorted.
     pub fn paths(&self) -> impl Iterator<Item = &str> {
         self.files.keys().map(String::as_str)
@@ -357,5 +406,32 @@ mod tests {
         assert_eq!(s.strip_common_folder(), None);
         assert_eq!(s.get("assets\\l0.obj"), Some(&b"v 0 0 0"[..]));
         assert_eq!(s.model_candidates(), ["scene.xml", "sub/scene.xml", "hand.xml"]);
+    }
+    #[test]
+    fn a_path_absent_from_a_set_without_its_folder_is_found_by_a_unique_name() {
+        let mut flat = MemoryFiles::new();
+        for name in ["scene.xml", "link0.obj", "link1.obj"] {
+            flat.insert(name, name.as_bytes().to_vec()).unwrap();
+        }
+        assert_eq!(flat.resolve("scene.xml").unwrap(), Some("scene.xml"));
+        assert_eq!(flat.resolve("assets/link0.obj").unwrap(), Some("link0.obj"));
+        assert_eq!(flat.find("./assets/../assets/link1.obj").unwrap(), Some(&b"link1.obj"[..]));
+        assert_eq!(flat.resolve("assets/link2.obj").unwrap(), None);
+        assert_eq!(flat.resolve("../link0.obj").unwrap(), None, "a refused path finds nothing");
+        assert_eq!(flat.get("assets/link0.obj"), None, "get stays exact");
+        // the folder is there: its paths are exact, as on disk (a missing file is missing)
+        let mut tree = MemoryFiles::new();
+        tree.insert("assets/link0.obj", b"a".to_vec()).unwrap();
+        tree.insert("other/link1.obj", b"b".to_vec()).unwrap();
+        assert_eq!(tree.resolve("assets/link1.obj").unwrap(), None);
+        assert_eq!(tree.resolve("meshes/link1.obj").unwrap(), Some("other/link1.obj"));
+        // two files of the name: an error naming both
+        tree.insert("visual/link0.obj", b"c".to_vec()).unwrap();
+        let e = tree.resolve("meshes/link0.obj").unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "meshes/link0.obj: not in the model's files at that path, and both assets/link0.obj and \
+             visual/link0.obj have its name (give the files with their folders: the folder itself or a .zip of it)"
+        );
     }
 }

@@ -1,25 +1,26 @@
-//! A `.zip` of a model's folder read into a [`MemoryFiles`], zip-bomb safe: the archive's central directory is
-//! checked first — entry count, each kept file's declared size against its kind's limit, their sum against the
-//! set's total — before any entry is inflated, and each entry is then read through a hard cap of its declared
-//! size (one byte more is an error), so no archive makes the reader hold more than the limits allow. Stored and
-//! deflate entries only; directories, symbolic links and the junk archivers add (`__MACOSX/`, `._*`,
-//! `.DS_Store`, `Thumbs.db`) are skipped; encrypted entries are refused.
+//! A `.zip` of a model's folder read into a [`MemoryFiles`] on the desktop: the archive's entries from the
+//! central-directory reader both targets share ([`super::ziparchive::read_zip`], every limit checked before
+//! anything is inflated), each deflated entry inflated by flate2 through a hard cap of one byte past its declared
+//! size, then checked ([`ZipEntry::check`]: exactly its size and CRC-32). The browser inflates with its own
+//! `DecompressionStream` instead (no inflater in the `.wasm`), after the same [`read_zip`], with the same checks.
 
 use super::FileError;
-use super::memory::{Held, MemoryFiles, MemoryLimits, admit, normalise_path};
-use std::collections::BTreeSet;
+use super::memory::{MemoryFiles, MemoryLimits};
+use super::ziparchive::{ZipEntry, read_zip};
 use std::io::Read;
 
-/// Name of the archive in messages about it as a whole.
-const ARCHIVE: &str = "zip archive";
-
-/// Whether an entry is an archiver's by-product rather than a file of the folder.
-fn is_junk(path: &str) -> bool {
-    path.split('/').any(|c| c == "__MACOSX")
-        || path
-            .rsplit('/')
-            .next()
-            .is_some_and(|n| n.starts_with("._") || n == ".DS_Store" || n.eq_ignore_ascii_case("Thumbs.db"))
+/// The raw-deflate data of `entry` inflated, stopping one byte past its declared size (so a bomb costs at most
+/// that; [`ZipEntry::check`] then refuses it).
+pub fn inflate(entry: &ZipEntry<'_>) -> Result<Vec<u8>, FileError> {
+    let mut out = Vec::with_capacity(entry.size_bytes as usize);
+    flate2::read::DeflateDecoder::new(entry.data)
+        .take(entry.size_bytes + 1)
+        .read_to_end(&mut out)
+        .map_err(|e| FileError::Zip {
+            file: entry.path.clone(),
+            message: format!("cannot inflate: {e} (the archive is damaged)"),
+        })?;
+    Ok(out)
 }
 
 impl MemoryFiles {
@@ -31,81 +32,8 @@ impl MemoryFiles {
 
     /// [`MemoryFiles::from_zip`] with other limits.
     pub fn from_zip_with_limits(bytes: &[u8], limits: MemoryLimits) -> Result<MemoryFiles, FileError> {
-        let zip_err = |file: &str, e: zip::result::ZipError| FileError::Zip {
-            file: file.to_string(),
-            message: e.to_string(),
-        };
-        let mut archive = zip::ZipArchive::new(std::io::Cursor::new(bytes)).map_err(|e| zip_err(ARCHIVE, e))?;
-        // A folder entry per file at most, besides the files themselves.
-        let max_entries = limits.max_files.saturating_mul(2);
-        if archive.len() > max_entries {
-            return Err(FileError::Zip {
-                file: ARCHIVE.into(),
-                message: format!(
-                    "{} entries, more than {max_entries} (twice the limit of {} files)",
-                    archive.len(),
-                    limits.max_files
-                ),
-            });
-        }
-        // First pass, the central directory only: which entries are kept, under which path, of what size.
-        let mut set = MemoryFiles::with_limits(limits);
-        let mut keep: Vec<(usize, String, u64)> = Vec::new();
-        let mut keys = BTreeSet::new();
-        let mut declared_total = 0u64;
-        for i in 0..archive.len() {
-            let entry = archive.by_index_raw(i).map_err(|e| zip_err(ARCHIVE, e))?;
-            let name = entry.name().map_err(|e| zip_err(ARCHIVE, e))?.into_owned();
-            if entry.is_dir() || entry.is_symlink() || name.ends_with('/') || name.ends_with('\\') {
-                continue;
-            }
-            let key = normalise_path(&name)?;
-            if is_junk(&key) {
-                continue;
-            }
-            if entry.encrypted() {
-                return Err(FileError::Zip {
-                    file: key,
-                    message: "an encrypted entry (not read)".into(),
-                });
-            }
-            let size = entry.size();
-            // The limits as `insert` applies them, on the declared sizes, before anything is inflated.
-            let held = Held {
-                files: keep.len(),
-                bytes: declared_total,
-                has_key: keys.contains(&key),
-            };
-            admit(limits, held, &key, size)?;
-            keys.insert(key.clone());
-            declared_total += size;
-            keep.push((i, key, size));
-        }
-        // Second pass: inflate each kept entry through a hard cap of its declared size.
-        for (i, key, declared) in keep {
-            let mut entry = archive.by_index(i).map_err(|e| zip_err(&key, e))?;
-            let mut data = Vec::with_capacity(declared as usize);
-            let io_err = |file: &str, e: std::io::Error| FileError::Zip {
-                file: file.to_string(),
-                message: e.to_string(),
-            };
-            (&mut entry)
-                .take(declared)
-                .read_to_end(&mut data)
-                .map_err(|e| io_err(&key, e))?;
-            if (data.len() as u64) < declared {
-                return Err(FileError::Zip {
-                    file: key,
-                    message: format!("{} bytes inflated, {declared} declared", data.len()),
-                });
-            }
-            // One byte more (or the reader's own complaint about it) is a bomb.
-            if !matches!(entry.read(&mut [0u8; 1]), Ok(0)) {
-                return Err(FileError::Inflates { file: key, declared });
-            }
-            set.insert(&key, data)?;
-        }
-        Ok(set)
+        let entries = read_zip(bytes, limits)?;
+        MemoryFiles::from_zip_entries(&entries, limits, inflate)
     }
 }
 

@@ -13,7 +13,8 @@
 //! The files are read through [`Files`]: from disk, or from a [`MemoryFiles`] set (the browser, an uploaded
 //! folder or zip), where the same lookup order applies to the set's relative paths (normalised, so
 //! `sub/../a.xml` is `a.xml`; a path leaving the set's root finds nothing), a file is "already included" when
-//! its normalised path is, and messages name files by their paths in the set.
+//! its normalised path is, and messages name files by their paths in the set. A file absent at its path in a set
+//! whose folders were lost is found by its name ([`MemoryFiles::resolve`]).
 
 use super::error::{Location, MjcfError};
 use crate::files::{FileError, FileKind, MemoryFiles, normalise_path, read_text_capped};
@@ -38,19 +39,24 @@ impl<'f> Files<'f> {
         }
     }
 
-    /// Whether `p` names a file (on disk, a regular file).
+    /// Whether `p` names a file (on disk, a regular file; in memory, one [`MemoryFiles::resolve`] finds, or
+    /// one whose name is ambiguous: reading it then says so).
     fn is_file(self, p: &Path) -> bool {
         match self {
             Files::Disk => p.is_file(),
-            Files::Memory(set) => self.key(p).is_some_and(|k| set.contains(&k)),
+            Files::Memory(set) => self.key(p).is_some_and(|k| !matches!(set.resolve(&k), Ok(None))),
         }
     }
 
-    /// How a file is recognised when included twice: its canonical path on disk, its normalised path in memory.
+    /// How a file is recognised when included twice: its canonical path on disk, its path in the set in memory
+    /// (as [`MemoryFiles::resolve`] finds it).
     fn identity(self, p: &Path) -> PathBuf {
         match self {
             Files::Disk => identity(p),
-            Files::Memory(_) => self.key(p).map_or_else(|| p.to_path_buf(), PathBuf::from),
+            Files::Memory(set) => match self.key(p) {
+                Some(k) => PathBuf::from(set.resolve(&k).ok().flatten().unwrap_or(&k)),
+                None => p.to_path_buf(),
+            },
         }
     }
 
@@ -67,7 +73,7 @@ impl<'f> Files<'f> {
         };
         let file = self.shown(p);
         let bytes = set
-            .get(&file)
+            .find(&file)?
             .ok_or_else(|| FileError::NotInSet { file: file.clone() })?;
         String::from_utf8(bytes.to_vec()).map_err(|e| FileError::NotText {
             file,
@@ -80,7 +86,10 @@ impl<'f> Files<'f> {
     /// target.
     pub(crate) fn read_mesh(self, p: &Path) -> Result<Option<Cow<'f, [u8]>>, FileError> {
         match self {
-            Files::Memory(set) => Ok(self.key(p).and_then(|k| set.get(&k)).map(Cow::Borrowed)),
+            Files::Memory(set) => match self.key(p) {
+                Some(k) => Ok(set.find(&k)?.map(Cow::Borrowed)),
+                None => Ok(None),
+            },
             Files::Disk => {
                 if cfg!(target_arch = "wasm32") {
                     return Ok(None);

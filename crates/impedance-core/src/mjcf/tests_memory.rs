@@ -244,3 +244,39 @@ fn zip_limits_hold_for_models() {
     let e = MemoryFiles::from_zip_with_limits(&zip, limits).unwrap_err().to_string();
     assert_eq!(e, "r/panda.xml: more than the set's limit of 1 files");
 }
+
+#[test]
+fn a_flattened_menagerie_folder_loads_as_from_disk_and_ambiguous_names_are_refused() {
+    // Files picked together in a browser's chooser arrive by name only: every file of the folder at its name.
+    for robot in ["franka_emika_panda", "kinova_gen3", "aloha"] {
+        let dir = assets().join(robot);
+        let disk = load_file(&dir.join("scene.xml"), &LoadOptions::default()).unwrap();
+        let mut flat = MemoryFiles::new();
+        for (rel, path) in folder_files(&dir) {
+            let name = rel.rsplit('/').next().unwrap();
+            flat.insert(name, std::fs::read(&path).unwrap()).unwrap();
+        }
+        assert!(flat.paths().all(|p| !p.contains('/')), "{robot}: flat");
+        assert_eq!(flat.model_candidates()[0], "scene.xml", "{robot}");
+        let mem = load_memory(&flat, "scene.xml", &LoadOptions::default()).unwrap();
+        let read = mem.model.meshes.iter().filter(|m| m.read).count();
+        assert!(read > 0, "{robot}: meshes found by name");
+        assert_eq!(read, disk.model.meshes.iter().filter(|m| m.read).count(), "{robot}");
+        assert_eq!(fingerprint(mem.model), fingerprint(disk.model), "{robot}: flattened vs disk");
+    }
+    // Two files of a mesh's name, neither at its path: the error names both.
+    let mut set = set_of(&[(
+        "r/main.xml",
+        r#"<mujoco><compiler meshdir="assets"/><asset><mesh name="m" file="link.obj"/></asset>
+<worldbody><body><joint/><geom type="mesh" mesh="m"/></body></worldbody></mujoco>"#,
+    )]);
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n";
+    set.insert("r/visual/link.obj", obj.as_bytes().to_vec()).unwrap();
+    set.insert("r/collision/link.obj", obj.as_bytes().to_vec()).unwrap();
+    let e = err(&set, "r/main.xml");
+    assert!(
+        e.contains("r/assets/link.obj: not in the model's files at that path, and both r/collision/link.obj and \
+                    r/visual/link.obj have its name"),
+        "{e}"
+    );
+}
