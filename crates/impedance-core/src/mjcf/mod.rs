@@ -161,7 +161,9 @@ pub fn load_file(path: &Path, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
 /// `meshdir`/`assetdir` inside the set, on every target (the browser too). A mesh absent from the set is
 /// treated as an absent file on disk. Messages name files by their paths in the set; the model's
 /// [`Model::mesh_dir`] is the mesh folder's path in the set (empty for its root), so
-/// `files.get(&model.mesh_dir.join(&mesh.file).to_string_lossy())` finds a mesh's bytes for drawing.
+/// `files.find(&model.mesh_dir.join(&mesh.file).to_string_lossy())` finds a mesh's bytes for drawing. Files of a
+/// set without their folders are found by name ([`MemoryFiles::resolve`]); two mesh paths found as one file so
+/// are refused.
 pub fn load_memory(files: &MemoryFiles, main: &str, opts: &LoadOptions) -> Result<Loaded, MjcfError> {
     let io = |file: &str, error| MjcfError::Io {
         file: file.to_string(),
@@ -174,7 +176,38 @@ pub fn load_memory(files: &MemoryFiles, main: &str, opts: &LoadOptions) -> Resul
         .read_text(path, crate::files::FileKind::Mjcf)
         .map_err(|e| io(&key, e))?;
     let base_dir = path.parent().unwrap_or(Path::new(""));
-    load_text(src, text, &key, base_dir, Some(path), opts)
+    let loaded = load_text(src, text, &key, base_dir, Some(path), opts)?;
+    one_file_per_mesh_path(files, &loaded.model).map_err(|e| io(&key, e))?;
+    Ok(loaded)
+}
+
+/// Refuses a model whose meshes at two different paths were both found, by name, as one file of a set whose
+/// folders were lost ([`MemoryFiles::resolve`]: `visual/link0.obj` and `collision/link0.obj` from the picked
+/// files' one `link0.obj`): the model would silently draw and weigh one mesh for two.
+fn one_file_per_mesh_path(files: &MemoryFiles, model: &crate::Model) -> Result<(), crate::files::FileError> {
+    let mut wanted_by: std::collections::BTreeMap<&str, String> = std::collections::BTreeMap::new();
+    for mesh in model.meshes.iter().filter(|m| m.read) {
+        let Ok(wanted) = crate::files::normalise_path(&model.mesh_dir.join(&mesh.file).to_string_lossy()) else {
+            continue;
+        };
+        let Ok(Some(found)) = files.resolve(&wanted) else {
+            continue;
+        };
+        match wanted_by.get(found) {
+            Some(first) if *first != wanted => {
+                return Err(crate::files::FileError::NameClash {
+                    first: first.clone(),
+                    second: wanted,
+                    found: found.to_string(),
+                });
+            }
+            Some(_) => {}
+            None => {
+                wanted_by.insert(found, wanted);
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Parse and compile MJCF text. `source_name` names the text in messages; `base_dir` stands for the directory

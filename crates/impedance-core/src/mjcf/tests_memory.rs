@@ -279,4 +279,16 @@ fn a_flattened_menagerie_folder_loads_as_from_disk_and_ambiguous_names_are_refus
                     r/visual/link.obj have its name"),
         "{e}"
     );
+    // Two mesh paths of one name, the picked files holding one file of it: one file for two meshes is refused.
+    let mut flat = set_of(&[(
+        "main.xml",
+        r#"<mujoco><asset><mesh name="v" file="visual/link.obj"/><mesh name="c" file="collision/link.obj"/></asset>
+<worldbody><body><joint/><geom type="mesh" mesh="v"/><geom type="mesh" mesh="c"/></body></worldbody></mujoco>"#,
+    )]);
+    flat.insert("link.obj", obj.as_bytes().to_vec()).unwrap();
+    assert_eq!(
+        err(&flat, "main.xml"),
+        "visual/link.obj and collision/link.obj: both found by name as link.obj, one file for two (give the files \
+         with their folders: the folder itself or a .zip of it)"
+    );
 }
