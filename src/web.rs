@@ -8,6 +8,7 @@
 //! - Robots: the built-in Menagerie robots' files that `web/build.sh` put beside the page, fetched when the robot
 //!   is picked or named in the fragment (`#robot=panda`), inflated, verified and loaded from memory
 //!   ([`robots`]).
+//! - A user's robot: a `.zip`, a folder or several files, picked or dropped on the page ([`upload`]).
 //! - The URL fragment carries the scenario, the term switches and the gains ([`crate::app::share`]): read at start
 //!   and whenever `location.hash` changes, written back (`history.replaceState`) when the user changes them.
 //! - `?bench[=STEPS]` first times the engine and the full simulation step, measured as `impedance-lab bench`
@@ -28,9 +29,11 @@ use crate::throughput::{DEFAULT_ROUNDS, DEFAULT_STEPS, WARM_UP_S, time_steps};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen_futures::JsFuture;
 
+mod inflate;
 #[cfg(feature = "e2e-probe")]
 mod probe;
 mod robots;
+pub(crate) mod upload;
 
 /// The handle `index.html` holds: `new WebHandle()`, `await handle.start(canvas)`, `handle.destroy()`.
 #[wasm_bindgen]
@@ -102,6 +105,7 @@ impl WebHandle {
                         "meshesMs": meshes_ms,
                         "appMs": now_ms(),
                     });
+                    upload::install_drop_listener(app.inbox.clone(), cc.egui_ctx.clone());
                     let problems = app.apply_fragment(&hash);
                     app.message = Some(if problems.is_empty() {
                         mesh_note.clone()
@@ -110,6 +114,7 @@ impl WebHandle {
                     });
                     Ok(Box::new(WebApp {
                         app,
+                        last_written: hash.clone(),
                         last_hash: hash,
                         problems,
                         mesh_note,
@@ -252,6 +257,9 @@ struct WebApp {
     app: ImpedanceLabApp,
     /// The fragment last read or written (with `#`, as `location.hash` gives it).
     last_hash: String,
+    /// The fragment last written (as [`ImpedanceLabApp::fragment`] gives it; the browser may then report it
+    /// percent-encoded, e.g. a robot folder's name with a space, in `last_hash`).
+    last_written: String,
     problems: Vec<String>,
     mesh_note: String,
     bench: Option<serde_json::Value>,
@@ -269,19 +277,23 @@ impl WebApp {
         let Some(window) = web_sys::window() else { return };
         let location = window.location();
         let hash = location.hash().unwrap_or_default();
-        if hash != self.last_hash {
+        let changed = hash != self.last_hash;
+        if changed {
             self.problems = self.app.apply_fragment(&hash);
             self.app.message = (!self.problems.is_empty()).then(|| format!("URL: {}", self.problems.join("; ")));
             self.last_hash = hash;
         }
         let wanted = format!("#{}", self.app.fragment());
-        if wanted != self.last_hash
+        if (changed || wanted != self.last_written)
+            && wanted != self.last_hash
             && let Ok(history) = window.history()
             && history
                 .replace_state_with_url(&JsValue::NULL, "", Some(&wanted))
                 .is_ok()
         {
-            self.last_hash = wanted;
+            // as the browser now reports it, so that it is not read back as a change
+            self.last_hash = location.hash().unwrap_or_else(|_| wanted.clone());
+            self.last_written = wanted;
         }
     }
 

@@ -1,6 +1,8 @@
 //! "Load robot…": a user's own MJCF — an `.xml` on disk with its folder, or the folder as a `.zip` — opens in the
 //! real app (egui_kittest) under a generated playground on the arms found in its tree, drawn with its meshes, the
-//! status line naming what was found; what does not load says why and the current run goes on.
+//! status line naming what was found (also from files picked together without their folders, found by name);
+//! what does not load — a broken zip, an encrypted or bzip2 entry, a zip bomb — says why and the current run goes
+//! on.
 
 use egui_kittest::Harness;
 use impedance_lab::app::files::{Inbox, IncomingRobot, RobotSource};
@@ -142,5 +144,81 @@ fn what_does_not_load_says_why_and_the_run_goes_on() {
         .open_robot(IncomingRobot::read(Path::new("/nonexistent/robot.xml")));
     let message = h.state().message.clone().unwrap_or_default();
     assert!(message.contains("/nonexistent/robot.xml"), "{message}");
+    assert_eq!(h.state().main_sim().scenario.name, before, "the current run stays");
+}
+
+#[test]
+fn files_picked_together_without_folders_open_with_their_meshes() {
+    let mut h = harness();
+    let dir = Path::new(MENAGERIE).join("kinova_gen3");
+    let mut flat = MemoryFiles::new();
+    let mut stack = vec![dir.clone()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                let name = path.file_name().unwrap().to_string_lossy().to_string();
+                flat.insert(&name, std::fs::read(&path).unwrap()).unwrap();
+            }
+        }
+    }
+    h.state_mut().open_robot(IncomingRobot {
+        name: "picked files".into(),
+        source: Ok(RobotSource::Memory(flat)),
+    });
+    h.run_steps(3);
+    let message = h.state().message.clone().unwrap_or_default();
+    assert!(
+        message.starts_with("opened picked files/scene.xml: arms arm (7 joints)"),
+        "{message}"
+    );
+    assert!(
+        !message.contains("primitives"),
+        "the meshes are found by name: {message}"
+    );
+}
+
+#[test]
+fn zips_the_reader_refuses_say_why_naming_the_entry() {
+    let mut h = harness();
+    let before = h.state().main_sim().scenario.name.clone();
+    // bzip2 (method 12) and an encrypted entry, written by the zip crate's writer with its flags patched
+    let mut w = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    w.start_file("r/scene.xml", opts).unwrap();
+    w.write_all(b"<mujoco/>").unwrap();
+    let zip = w.finish().unwrap().into_inner();
+    let cd = u32::from_le_bytes(zip[zip.len() - 6..zip.len() - 2].try_into().unwrap()) as usize;
+    let mut bzip2 = zip.clone();
+    bzip2[cd + 10..cd + 12].copy_from_slice(&12u16.to_le_bytes());
+    h.state_mut().open_robot(IncomingRobot::from_zip("bz.zip", &bzip2));
+    let message = h.state().message.clone().unwrap_or_default();
+    assert_eq!(
+        message,
+        "bz.zip: r/scene.xml: compression method 12 (bzip2): not read; only stored (0) and deflate (8) are"
+    );
+    let mut encrypted = zip.clone();
+    encrypted[cd + 8] |= 1;
+    h.state_mut()
+        .open_robot(IncomingRobot::from_zip("secret.zip", &encrypted));
+    let message = h.state().message.clone().unwrap_or_default();
+    assert!(
+        message.starts_with("secret.zip: r/scene.xml: an encrypted entry"),
+        "{message}"
+    );
+    // a bomb: 64 MiB of zeros, honestly declared, deflated ~1000:1
+    let mut w = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let deflated = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    w.start_file("r/bomb.stl", deflated).unwrap();
+    w.write_all(&vec![0u8; 64 << 20]).unwrap();
+    let bomb = w.finish().unwrap().into_inner();
+    h.state_mut().open_robot(IncomingRobot::from_zip("bomb.zip", &bomb));
+    let message = h.state().message.clone().unwrap_or_default();
+    assert!(
+        message.starts_with("bomb.zip: r/bomb.stl: 67108864 bytes from ") && message.contains("zip bomb"),
+        "{message}"
+    );
     assert_eq!(h.state().main_sim().scenario.name, before, "the current run stays");
 }

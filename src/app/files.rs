@@ -1,9 +1,11 @@
 //! Files in and out of the app, one interface over the two platforms.
 //!
 //! - Robots in ("Load robot…"): a user's own MJCF with its asset files — on the desktop an `.xml` dropped or typed
-//!   (its folder holds its includes and meshes) or a `.zip` of the folder, in the browser a folder picked
-//!   ([`pick_robot_folder`]; no zip reader in the `.wasm`, its size budget) or a lone `.xml` dropped. They arrive as an [`IncomingRobot`]; the app loads
-//!   the model and opens a generated playground on it ([`crate::scenario::playground`]).
+//!   (its folder holds its includes and meshes) or a `.zip` of the folder; in the browser a folder picked
+//!   ([`pick_robot_folder`]), a `.zip` or several files picked together ([`pick_robot_files`]), a folder, several
+//!   files or a `.zip` dropped (`crate::web::upload`), or a lone `.xml` dropped. A `.zip` is read by the core's
+//!   one zip reader on both targets ([`crate::files::read_zip`]). They arrive as an [`IncomingRobot`]; the app
+//!   loads the model and opens a generated playground on it ([`crate::scenario::playground`]).
 //! - In: a scenario file dropped on the window (both platforms: egui gives its path on the desktop, its bytes in
 //!   the browser), typed as a path (desktop), or picked with the browser's file chooser ("Upload scenario…",
 //!   [`pick_scenario`]). Whatever the way, the app receives an [`Incoming`] and loads it the same way.
@@ -97,7 +99,8 @@ pub fn is_robot_file(name: &str) -> bool {
 
 impl IncomingRobot {
     /// A `.zip` of a robot folder from its bytes (the folder that wraps everything, if one does, is stripped).
-    /// Desktop only: the browser build has no zip reader (its `.wasm` budget); there a folder is picked.
+    /// Desktop: inflated by flate2; the browser reads the same way with its own inflater
+    /// (`crate::web::upload::zip_robot`).
     #[cfg(not(target_arch = "wasm32"))]
     pub fn from_zip(name: &str, bytes: &[u8]) -> IncomingRobot {
         let source = if bytes.len() as u64 > MAX_ROBOT_ZIP_BYTES {
@@ -170,12 +173,19 @@ pub fn receive_dropped(file: egui::DroppedFileHandle, inbox: &Inbox, ctx: &egui:
         if is_robot_file(&name) {
             wasm_bindgen_futures::spawn_local(async move {
                 let robot = match file.bytes_async().await {
-                    Ok(_) if name.to_ascii_lowercase().ends_with(".zip") => IncomingRobot {
-                        source: Err(format!(
-                            "{name}: the browser does not read .zip files: pick the unpacked folder with \"Load robot folder…\""
-                        )),
-                        name,
-                    },
+                    Ok(bytes) if name.to_ascii_lowercase().ends_with(".zip") => {
+                        if bytes.len() as u64 > MAX_ROBOT_ZIP_BYTES {
+                            IncomingRobot {
+                                source: Err(format!(
+                                    "{name}: {} bytes, larger than a robot's .zip may be ({MAX_ROBOT_ZIP_BYTES})",
+                                    bytes.len()
+                                )),
+                                name,
+                            }
+                        } else {
+                            crate::web::upload::zip_robot(name, bytes).await
+                        }
+                    }
                     // a lone MJCF: no includes or meshes come with it (a zip or a picked folder brings them)
                     Ok(bytes) => {
                         let mut files = crate::files::MemoryFiles::new();
@@ -306,9 +316,17 @@ pub fn pick_robot_folder(inbox: Inbox, ctx: egui::Context) -> Result<(), String>
     web::pick_robot_folder(inbox, ctx)
 }
 
+/// Opens the browser's file chooser for a robot's `.zip`, or several of its files picked together (an MJCF and
+/// its meshes, by name only: the loader finds them by name, [`crate::files::MemoryFiles::resolve`]); they arrive
+/// in `inbox` as one [`IncomingRobot`]. As [`pick_scenario`], right after a click.
+#[cfg(target_arch = "wasm32")]
+pub fn pick_robot_files(inbox: Inbox, ctx: egui::Context) -> Result<(), String> {
+    web::pick_robot_files(inbox, ctx)
+}
+
 #[cfg(target_arch = "wasm32")]
 mod web {
-    use super::{Inbox, Incoming, IncomingRobot, RobotSource};
+    use super::{Inbox, Incoming, IncomingRobot};
     use wasm_bindgen::JsCast;
     use wasm_bindgen::prelude::*;
 
@@ -409,7 +427,7 @@ mod web {
             },
             move |list| {
                 wasm_bindgen_futures::spawn_local(async move {
-                    let robot = read_folder(&list).await;
+                    let robot = read_list(&list, "robot folder").await;
                     inbox.push_robot(robot);
                     ctx.request_repaint();
                 });
@@ -417,61 +435,35 @@ mod web {
         )
     }
 
-    /// Every file of a picked folder at its `webkitRelativePath` (the folder's own name first, stripped), within
-    /// [`crate::files::MemoryFiles`]'s limits (checked from the sizes before anything is read).
-    async fn read_folder(list: &web_sys::FileList) -> IncomingRobot {
-        let mut files = crate::files::MemoryFiles::new();
-        let limits = files.limits();
-        let mut name = String::from("robot folder");
-        let (count, mut total) = (list.length(), 0.0);
-        if count as usize > limits.max_files {
-            return IncomingRobot {
-                name,
-                source: Err(format!(
-                    "{count} files: more than a robot folder may have ({})",
-                    limits.max_files
-                )),
-            };
-        }
-        for i in 0..count {
-            let Some(file) = list.get(i) else { continue };
-            total += file.size();
-        }
-        if total > limits.max_total_bytes as f64 {
-            return IncomingRobot {
-                name,
-                source: Err(format!(
-                    "{total} bytes in all: more than a robot folder may have ({})",
-                    limits.max_total_bytes
-                )),
-            };
-        }
-        for i in 0..count {
-            let Some(file) = list.get(i) else { continue };
-            let path = js_sys::Reflect::get(&file, &JsValue::from_str("webkitRelativePath"))
-                .ok()
-                .and_then(|v| v.as_string())
-                .filter(|p| !p.is_empty())
-                .unwrap_or_else(|| file.name());
-            if i == 0 {
-                name = path.split('/').next().unwrap_or(&path).to_string();
-            }
-            let bytes = match read_file(&file).await {
-                Ok(b) => b,
-                Err(e) => return IncomingRobot { name, source: Err(e) },
-            };
-            if let Err(e) = files.insert(&path, bytes) {
-                return IncomingRobot {
-                    name,
-                    source: Err(e.to_string()),
-                };
-            }
-        }
-        files.strip_common_folder();
-        IncomingRobot {
-            name,
-            source: Ok(RobotSource::Memory(files)),
-        }
+    /// A robot's `.zip`, or several of its files: the chooser picks files.
+    pub fn pick_robot_files(inbox: Inbox, ctx: egui::Context) -> Result<(), String> {
+        file_input(
+            |input| input.set_multiple(true),
+            move |list| {
+                wasm_bindgen_futures::spawn_local(async move {
+                    let robot = read_list(&list, "picked files").await;
+                    inbox.push_robot(robot);
+                    ctx.request_repaint();
+                });
+            },
+        )
+    }
+
+    /// Every file of a chooser's list at its `webkitRelativePath` (a picked folder's, its own name first) or its
+    /// name, read as one robot (`crate::web::upload::read_files`).
+    async fn read_list(list: &web_sys::FileList, fallback_name: &str) -> IncomingRobot {
+        let files = (0..list.length())
+            .filter_map(|i| list.get(i))
+            .map(|file| {
+                let path = js_sys::Reflect::get(&file, &JsValue::from_str("webkitRelativePath"))
+                    .ok()
+                    .and_then(|v| v.as_string())
+                    .filter(|p| !p.is_empty())
+                    .unwrap_or_else(|| file.name());
+                (path, file)
+            })
+            .collect();
+        crate::web::upload::read_files(files, fallback_name).await
     }
 
     /// Clicks a temporary `<a download=name href=url>`.

@@ -657,11 +657,19 @@ impl ImpedanceLabApp {
             }
         });
         // a robot (its MJCF, or its folder as a .zip) opens under a generated playground: `open_robot`
+        #[cfg(not(target_arch = "wasm32"))]
         ui.weak("or drop a scenario .toml or a robot .xml/.zip");
+        #[cfg(target_arch = "wasm32")]
+        ui.weak("or drop a scenario .toml, or a robot: its folder, its files, a .zip or an .xml");
         #[cfg(target_arch = "wasm32")]
         ui.horizontal(|ui| {
             if ui.button("Load robot folder…").clicked()
                 && let Err(e) = files::pick_robot_folder(self.inbox.clone(), ui.ctx().clone())
+            {
+                self.message = Some(format!("load robot: {e}"));
+            }
+            if ui.button("Load robot .zip/files…").clicked()
+                && let Err(e) = files::pick_robot_files(self.inbox.clone(), ui.ctx().clone())
             {
                 self.message = Some(format!("load robot: {e}"));
             }
@@ -952,7 +960,10 @@ impl ImpedanceLabApp {
                 .fill(egui::Color32::from_rgba_unmultiplied(20, 60, 120, 220))
                 .inner_margin(6.0)
                 .show(&mut overlay, |ui| {
-                    ui.colored_label(egui::Color32::WHITE, "Drop a scenario .toml to open it");
+                    ui.colored_label(
+                        egui::Color32::WHITE,
+                        "Drop a scenario .toml, or a robot (.xml, .zip, its folder or files), to open it",
+                    );
                 });
         }
     }

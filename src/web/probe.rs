@@ -8,7 +8,13 @@ use crate::control::TermKind;
 use std::sync::{Arc, Mutex};
 
 /// The buttons whose centres the probe publishes.
-pub const E2E_BUTTONS: [&str; 4] = ["Upload scenario…", "Export CSV", "Screenshot PNG", "Load robot folder…"];
+pub const E2E_BUTTONS: [&str; 5] = [
+    "Upload scenario…",
+    "Export CSV",
+    "Screenshot PNG",
+    "Load robot folder…",
+    "Load robot .zip/files…",
+];
 
 /// A label as painted: its text, its rectangle (points) and whether it is inside its clip rectangle (on screen).
 type Label = (String, egui::Rect, bool);

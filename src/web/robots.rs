@@ -9,36 +9,7 @@ use crate::app::robots::{LoadedRobot, RobotDelivery, RobotProvider};
 use crate::files::{MemoryFiles, kind_of};
 use crate::robots::RobotId;
 use crate::sim::Simulator;
-use wasm_bindgen::prelude::*;
-
-#[wasm_bindgen(inline_js = r#"
-export async function fetch_gunzip(url, maxBytes) {
-  const response = await fetch(url);
-  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
-  const reader = response.body.pipeThrough(new DecompressionStream("gzip")).getReader();
-  const chunks = [];
-  let total = 0;
-  for (;;) {
-    const { done, value } = await reader.read();
-    if (done) break;
-    total += value.length;
-    if (total > maxBytes) {
-      await reader.cancel();
-      throw new Error(`${url}: inflates to more than ${maxBytes} bytes`);
-    }
-    chunks.push(value);
-  }
-  const out = new Uint8Array(total);
-  let at = 0;
-  for (const c of chunks) { out.set(c, at); at += c.length; }
-  return out;
-}
-"#)]
-extern "C" {
-    /// The body of `url`, gzip-inflated by the browser, refused past `max_bytes`.
-    #[wasm_bindgen(catch)]
-    async fn fetch_gunzip(url: &str, max_bytes: f64) -> Result<JsValue, JsValue>;
-}
+use wasm_bindgen::JsValue;
 
 /// Every file of `robot`'s list, fetched, inflated and verified: (list path, bytes), in list order.
 pub async fn fetch_robot_files(robot: RobotId) -> Result<Vec<(String, Vec<u8>)>, String> {
@@ -65,9 +36,10 @@ pub async fn fetch_robot_files(robot: RobotId) -> Result<Vec<(String, Vec<u8>)>,
     Ok(files)
 }
 
-/// [`fetch_gunzip`] as a future that owns its URL and has already started.
+/// [`super::inflate::fetch_gunzip`] as a future that owns its URL and has already started.
 fn fetch_gunzip_owned(url: String, max_bytes: f64) -> impl std::future::Future<Output = Result<JsValue, JsValue>> {
-    let promise = wasm_bindgen_futures::future_to_promise(async move { fetch_gunzip(&url, max_bytes).await });
+    let promise =
+        wasm_bindgen_futures::future_to_promise(async move { super::inflate::fetch_gunzip(&url, max_bytes).await });
     wasm_bindgen_futures::JsFuture::from(promise)
 }
 

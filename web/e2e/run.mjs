@@ -6,7 +6,9 @@
 // uploaded through the file chooser replaces the run, and a broken one is reported by file and line while the run
 // goes on; `#robot=panda` loads the Panda from the page's own files (its slider drags its gain), every other robot
 // the build carries opens through the fragment (screenshots in e2e/out/, README's) and a robot
-// folder uploaded with "Load robot folder…" opens under a generated playground; the .wasm is at most 6.2 MB; no
+// folder uploaded with "Load robot folder…", a Menagerie folder as a .zip uploaded with "Load robot .zip/files…" and
+// a folder's files dropped together by name only each open under a generated playground with their meshes, a
+// broken .zip dropped says why; the .wasm is at most 6.2 MB; no
 // console error; no request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
 //
 //   node web/e2e/run.mjs            (web/e2e.sh builds web/dist first)
@@ -19,6 +21,8 @@ import { chromium } from "playwright-core";
 import http from "node:http";
 import fs from "node:fs";
 import path from "node:path";
+import os from "node:os";
+import { execFileSync } from "node:child_process";
 import { fileURLToPath } from "node:url";
 
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -402,6 +406,78 @@ try {
     } else {
       check(false, `the robot folder to upload exists (${folder})`);
     }
+    // ---- 9b. "Load robot .zip/files…": a Menagerie folder as a .zip (made here with Python's zipfile, deflated, in a
+    // temporary folder), read by the core's zip reader and inflated by the browser's DecompressionStream -----------
+    const menagerie = path.join(repo, "..", "shared", "assets", "menagerie_models");
+    const iiwa = path.join(menagerie, "kuka_iiwa_14");
+    if (fs.existsSync(iiwa)) {
+      const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "impedance-e2e-"));
+      const zipPath = path.join(tmp, "kuka_iiwa_14.zip");
+      const py = [
+        "import pathlib, sys, zipfile",
+        "src = pathlib.Path(sys.argv[1])",
+        "with zipfile.ZipFile(sys.argv[2], 'w', zipfile.ZIP_DEFLATED) as z:",
+        "    for p in sorted(src.rglob('*')):",
+        "        if p.is_file(): z.write(p, pathlib.Path(src.name) / p.relative_to(src))",
+      ].join("\n");
+      execFileSync("python3", ["-c", py, iiwa, zipPath]);
+      const [chooser] = await Promise.all([r.page.waitForEvent("filechooser", { timeout: 10000 }), clickButton(r.page, "Load robot .zip/files…")]);
+      await chooser.setFiles(zipPath);
+      const zipped = await waitLab(r.page, (s) => s.message?.startsWith("opened kuka_iiwa_14.zip/"), "the uploaded .zip", 60000).catch((e) => e);
+      check(!(zipped instanceof Error), `the uploaded .zip opens under a generated playground (${zipped instanceof Error ? zipped.message.slice(0, 300) : zipped.message})`);
+      if (!(zipped instanceof Error)) {
+        check(zipped.message.includes("arm (7 joints)") && !zipped.message.includes("primitives"), `the .zip's arm is found and its meshes drawn (${zipped.message})`);
+        await r.page.waitForTimeout(1500);
+        const shot = await r.page.screenshot();
+        fs.writeFileSync(path.join(outDir, "robot-upload-zip-iiwa14.png"), shot);
+        const sd = await spread(shot, view);
+        check(sd > 8, `the .zip robot's 3-D view is not uniform (grey-level SD ${sd.toFixed(1)})`);
+      }
+      fs.rmSync(tmp, { recursive: true, force: true });
+    } else {
+      check(false, `the robot folder to zip exists (${iiwa})`);
+    }
+
+    // ---- 9c. several files dropped together, by name only (no folders: the MJCF's meshdir="assets" is found by
+    // name), as a DataTransfer of Files built in the page and dropped on the canvas --------------------------------
+    const xarm = path.join(menagerie, "ufactory_xarm7");
+    if (fs.existsSync(xarm)) {
+      const files = [];
+      const walk = (d) => {
+        for (const e of fs.readdirSync(d, { withFileTypes: true })) {
+          const p = path.join(d, e.name);
+          if (e.isDirectory()) walk(p);
+          else files.push([e.name, fs.readFileSync(p).toString("base64")]);
+        }
+      };
+      walk(xarm);
+      const drop = (list) =>
+        r.page.evaluate((list) => {
+          const transfer = new DataTransfer();
+          for (const [name, b64] of list) transfer.items.add(new File([Uint8Array.from(atob(b64), (c) => c.charCodeAt(0))], name));
+          const canvas = document.getElementById("the_canvas");
+          canvas.dispatchEvent(new DragEvent("dragover", { dataTransfer: transfer, bubbles: true, cancelable: true }));
+          canvas.dispatchEvent(new DragEvent("drop", { dataTransfer: transfer, bubbles: true, cancelable: true }));
+        }, list);
+      await drop(files);
+      const dropped = await waitLab(r.page, (s) => s.message?.startsWith("opened dropped files/"), "the dropped files", 60000).catch((e) => e);
+      check(!(dropped instanceof Error), `${files.length} files dropped together open under a generated playground (${dropped instanceof Error ? dropped.message.slice(0, 300) : dropped.message})`);
+      if (!(dropped instanceof Error)) {
+        check(/arm \(7 joints\)/.test(dropped.message) && !dropped.message.includes("primitives"), `their arm is found and the meshes drawn by name (${dropped.message})`);
+        await r.page.waitForTimeout(1500);
+        const shot = await r.page.screenshot();
+        fs.writeFileSync(path.join(outDir, "robot-drop-files-xarm7.png"), shot);
+        const sd = await spread(shot, view);
+        check(sd > 8, `the dropped robot's 3-D view is not uniform (grey-level SD ${sd.toFixed(1)})`);
+      }
+      // a broken .zip dropped alone (eframe's drop path): the message line says why, the run goes on
+      await drop([["broken.zip", Buffer.from("PK\x03\x04 not really a zip").toString("base64")]]);
+      const broken = await waitLab(r.page, (s) => s.message?.startsWith("broken.zip: "), "the broken .zip's message", 10000).catch((e) => e);
+      check(!(broken instanceof Error) && broken.message.includes("zip archive"), `a broken .zip says why (${broken.message ?? broken})`);
+    } else {
+      check(false, `the robot folder to drop exists (${xarm})`);
+    }
+
     check(r.log.errors.length === 0, `robot page: no console errors (${JSON.stringify(r.log.errors)})`);
     check(r.log.foreign.length === 0, "robot page: no request outside the origin");
     await r.context.close();

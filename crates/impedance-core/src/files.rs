@@ -98,13 +98,21 @@ pub enum FileError {
         "{file}: not in the model's files at that path, and both {first} and {second} have its name (give the files \
          with their folders: the folder itself or a .zip of it)"
     )]
-    Ambiguous { file: String, first: String, second: String },
+    Ambiguous {
+        file: String,
+        first: String,
+        second: String,
+    },
     /// Two paths a model names, both found by name as one file of a [`MemoryFiles`] whose folders were lost.
     #[error(
         "{first} and {second}: both found by name as {found}, one file for two (give the files with their \
          folders: the folder itself or a .zip of it)"
     )]
-    NameClash { first: String, second: String, found: String },
+    NameClash {
+        first: String,
+        second: String,
+        found: String,
+    },
     /// A `.zip` that cannot be read (`file` is the entry, or "zip archive" for the whole).
     #[error("{file}: {message}")]
     Zip { file: String, message: String },

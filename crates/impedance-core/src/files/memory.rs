@@ -240,10 +240,7 @@ impl MemoryFiles {
 
     /// The bytes of the file a model names `path` ([`MemoryFiles::resolve`]).
     pub fn find(&self, path: &str) -> Result<Option<&[u8]>, FileError> {
-        Ok(self
-            .resolve(path)?
-            .and_then(|k| self.files.get(k))
-            .map(Vec::as_slice))
+        Ok(self.resolve(path)?.and_then(|k| self.files.get(k)).map(Vec::as_slice))
     }
 
     /// The paths of the files, sorted.
@@ -415,9 +412,16 @@ mod tests {
         }
         assert_eq!(flat.resolve("scene.xml").unwrap(), Some("scene.xml"));
         assert_eq!(flat.resolve("assets/link0.obj").unwrap(), Some("link0.obj"));
-        assert_eq!(flat.find("./assets/../assets/link1.obj").unwrap(), Some(&b"link1.obj"[..]));
+        assert_eq!(
+            flat.find("./assets/../assets/link1.obj").unwrap(),
+            Some(&b"link1.obj"[..])
+        );
         assert_eq!(flat.resolve("assets/link2.obj").unwrap(), None);
-        assert_eq!(flat.resolve("../link0.obj").unwrap(), None, "a refused path finds nothing");
+        assert_eq!(
+            flat.resolve("../link0.obj").unwrap(),
+            None,
+            "a refused path finds nothing"
+        );
         assert_eq!(flat.get("assets/link0.obj"), None, "get stays exact");
         // the folder is there: its paths are exact, as on disk (a missing file is missing)
         let mut tree = MemoryFiles::new();

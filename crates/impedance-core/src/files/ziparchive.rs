@@ -70,17 +70,17 @@ impl ZipEntry<'_> {
         if got < self.size_bytes {
             return Err(zip_error(
                 &self.path,
-                format!("inflates to {got} bytes, {} declared (the archive is damaged)", self.size_bytes),
+                format!(
+                    "inflates to {got} bytes, {} declared (the archive is damaged)",
+                    self.size_bytes
+                ),
             ));
         }
         let crc = crc32(bytes);
         if crc != self.crc32 {
             return Err(zip_error(
                 &self.path,
-                format!(
-                    "CRC-32 {crc:08x}, {:08x} declared (the archive is damaged)",
-                    self.crc32
-                ),
+                format!("CRC-32 {crc:08x}, {:08x} declared (the archive is damaged)", self.crc32),
             ));
         }
         Ok(())
@@ -166,12 +166,7 @@ fn find_eocd(at: &At<'_>) -> Result<usize, FileError> {
             at.u32(i, "").ok() == Some(END_OF_CENTRAL_DIRECTORY)
                 && at.u16(i + 20, "").is_ok_and(|c| i + EOCD_LEN + c as usize == len)
         })
-        .ok_or_else(|| {
-            zip_error(
-                ARCHIVE,
-                "no end of central directory record: not a .zip, or truncated",
-            )
-        })
+        .ok_or_else(|| zip_error(ARCHIVE, "no end of central directory record: not a .zip, or truncated"))
 }
 
 /// The archive's files (see the module doc), in central-directory order, checked against `limits` before
@@ -268,7 +263,10 @@ pub fn read_zip(bytes: &[u8], limits: MemoryLimits) -> Result<Vec<ZipEntry<'_>>,
         }
         // Flag bit 0: encrypted; bit 6: strong encryption; method 99: AES (APPNOTE 4.4.4, 4.4.5).
         if flags & 0x0041 != 0 || method == 99 {
-            return Err(zip_error(&key, "an encrypted entry: not read (zip the folder without a password)"));
+            return Err(zip_error(
+                &key,
+                "an encrypted entry: not read (zip the folder without a password)",
+            ));
         }
         let method = match method {
             0 => ZipMethod::Stored,
@@ -541,11 +539,17 @@ mod tests {
         let methods: Vec<(&str, ZipMethod)> = entries.iter().map(|e| (e.path.as_str(), e.method)).collect();
         assert_eq!(
             methods,
-            [("robot/scene.xml", ZipMethod::Deflated), ("robot/assets/a.stl", ZipMethod::Stored)]
+            [
+                ("robot/scene.xml", ZipMethod::Deflated),
+                ("robot/assets/a.stl", ZipMethod::Stored)
+            ]
         );
         assert!(entries[0].data.len() < xml.len() / 10, "deflated in the archive");
         let set = read(&zip).unwrap();
-        assert_eq!(set.paths().collect::<Vec<_>>(), ["robot/assets/a.stl", "robot/scene.xml"]);
+        assert_eq!(
+            set.paths().collect::<Vec<_>>(),
+            ["robot/assets/a.stl", "robot/scene.xml"]
+        );
         assert_eq!(set.get("robot/scene.xml").unwrap(), &xml[..]);
         assert_eq!(set.get("robot/assets/a.stl").unwrap(), &mesh[..]);
         // the zip crate's writer (an independent implementation) gives an archive read the same
@@ -562,7 +566,10 @@ mod tests {
 
     #[test]
     fn truncated_and_damaged_archives_are_refused_naming_what_is_wrong() {
-        let zip = build(&[deflated("r/scene.xml", &b"<mujoco/>".repeat(100)), stored("r/a.stl", &payload(300))]);
+        let zip = build(&[
+            deflated("r/scene.xml", &b"<mujoco/>".repeat(100)),
+            stored("r/a.stl", &payload(300)),
+        ]);
         assert!(read(&zip).is_ok());
         // cut anywhere: the end record is gone
         for cut in [zip.len() - 1, zip.len() / 2, 10] {
@@ -575,14 +582,19 @@ mod tests {
         bad[cd_offset] = b'X';
         assert_eq!(
             error(&bad),
-            format!("zip archive: central directory entry 1 at byte {cd_offset}: no central directory signature (damaged)")
+            format!(
+                "zip archive: central directory entry 1 at byte {cd_offset}: no central directory signature (damaged)"
+            )
         );
         // the end record's central directory offset past the end record
         let mut bad = zip.clone();
         let at = bad.len() - 6;
         bad[at..at + 4].copy_from_slice(&(zip.len() as u32).to_le_bytes());
         let e = error(&bad);
-        assert!(e.starts_with("zip archive: the central directory") && e.contains("damaged"), "{e}");
+        assert!(
+            e.starts_with("zip archive: the central directory") && e.contains("damaged"),
+            "{e}"
+        );
         // the entries' data cut out from the middle, the directory kept: the local header is not where it says
         let mut gap = zip[..20].to_vec();
         gap.extend_from_slice(&zip[60..]);
@@ -631,12 +643,19 @@ mod tests {
         let mut zip64 = build(&[stored("r/a.xml", b"x")]);
         let at = zip64.len() - 12;
         zip64[at..at + 2].copy_from_slice(&u16::MAX.to_le_bytes());
-        assert!(error(&zip64).starts_with("zip archive: a ZIP64 archive"), "{}", error(&zip64));
+        assert!(
+            error(&zip64).starts_with("zip archive: a ZIP64 archive"),
+            "{}",
+            error(&zip64)
+        );
         let big = Raw {
             size: u32::MAX,
             ..stored("r/huge.stl", b"x")
         };
-        assert_eq!(error(&build(&[big])), "r/huge.stl: a ZIP64 entry (over 4 GiB): not read");
+        assert_eq!(
+            error(&build(&[big])),
+            "r/huge.stl: a ZIP64 entry (over 4 GiB): not read"
+        );
         assert_eq!(
             error(&build(&[stored("r/a.xml", b"1"), stored("r/./a.xml", b"2")])),
             "r/a.xml: the path is in the set twice"
@@ -650,7 +669,8 @@ mod tests {
         assert!(bomb.len() < 20 << 10, "{} bytes", bomb.len());
         let e = error(&bomb);
         assert!(
-            e.starts_with("r/bomb.stl: 4194304 bytes from ") && e.ends_with("a ratio over 200:1 (refused as a zip bomb)"),
+            e.starts_with("r/bomb.stl: 4194304 bytes from ")
+                && e.ends_with("a ratio over 200:1 (refused as a zip bomb)"),
             "{e}"
         );
         // a realistic mesh at a realistic ratio passes the same check
@@ -677,7 +697,10 @@ mod tests {
         assert_eq!(e, "d.xml: more than the set's limit of 3 files");
         let large = [stored("a.stl", &[1; 600]), stored("b.stl", &[2; 600])];
         let e = read_zip(&build(&large), limits).unwrap_err().to_string();
-        assert_eq!(e, "b.stl: the set's files would total 1200 bytes, more than its limit of 1000 bytes");
+        assert_eq!(
+            e,
+            "b.stl: the set's files would total 1200 bytes, more than its limit of 1000 bytes"
+        );
         let xml = Raw {
             size: (16 << 20) + 1,
             ..stored("big.xml", b"")

@@ -262,7 +262,11 @@ fn a_flattened_menagerie_folder_loads_as_from_disk_and_ambiguous_names_are_refus
         let read = mem.model.meshes.iter().filter(|m| m.read).count();
         assert!(read > 0, "{robot}: meshes found by name");
         assert_eq!(read, disk.model.meshes.iter().filter(|m| m.read).count(), "{robot}");
-        assert_eq!(fingerprint(mem.model), fingerprint(disk.model), "{robot}: flattened vs disk");
+        assert_eq!(
+            fingerprint(mem.model),
+            fingerprint(disk.model),
+            "{robot}: flattened vs disk"
+        );
     }
     // Two files of a mesh's name, neither at its path: the error names both.
     let mut set = set_of(&[(
@@ -275,8 +279,10 @@ fn a_flattened_menagerie_folder_loads_as_from_disk_and_ambiguous_names_are_refus
     set.insert("r/collision/link.obj", obj.as_bytes().to_vec()).unwrap();
     let e = err(&set, "r/main.xml");
     assert!(
-        e.contains("r/assets/link.obj: not in the model's files at that path, and both r/collision/link.obj and \
-                    r/visual/link.obj have its name"),
+        e.contains(
+            "r/assets/link.obj: not in the model's files at that path, and both r/collision/link.obj and \
+                    r/visual/link.obj have its name"
+        ),
         "{e}"
     );
     // Two mesh paths of one name, the picked files holding one file of it: one file for two meshes is refused.
