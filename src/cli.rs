@@ -211,6 +211,91 @@ pub enum Command {
               value_parser = clap::value_parser!(u32).range(1..=1000))]
         rounds: u32,
     },
+    /// Run a scenario at every point of a grid of gains, in parallel: sweep.csv (one row per point: parameters,
+    /// metrics, whether and when it diverged), sweep.json and a heatmap PNG per metric in --out.
+    #[command(after_help = SWEEP_HELP)]
+    Sweep(SweepArgs),
+    /// Join the directories of `sweep --shard I/N` runs (all N of them, any order) into one sweep in --out:
+    /// sweep.csv byte for byte what one unsharded run writes, sweep.json, the heatmaps.
+    SweepMerge {
+        /// The shards' --out directories
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output directory of the whole sweep
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+const SWEEP_HELP: &str = "\
+Parameters: <arm>.<term>.<field>, term joint | position | orientation | osc, field k or b (k·I, b·I on the
+  position, osc and joint terms; the scalar k_θ, b_θ of orientation), osc also lambda (a damped inverse).
+Values: A..B:lin:N, A..B:log:N (2 ≤ N ≤ 1000) or a,b,c; at most 10000 points in all.
+Metrics (over the arms the parameters name; a diverged run's up to its divergence):
+  task_rms           RMS of ‖p₀ − p‖ over the run, m (needs a position or osc term)
+  task_max           largest ‖p₀ − p‖, m
+  max_torque         largest commanded |τ| over the arm's joints, N·m
+  final_joint_error  ‖q − q₀‖ at the end, rad (needs a joint term)
+  diverged           1 if the engine saw a NaN, infinite or > 1e10 acceleration, else 0
+  Default: task_rms (where it applies), max_torque, diverged. sweep.csv always has diverged, diverged_at_s.
+Example:
+  impedance-lab sweep fig3 --vary right.position.k=10..1000:log:20 --vary right.position.b=1..100:log:20 \\
+      --metric task_rms,max_torque,diverged --out out/sweep
+Exit codes: 0 done (diverged points are results), 1 error, 2 usage error.";
+
+/// `impedance-lab sweep`'s flags.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Scenario file, or the name of a preset
+    pub scenario: String,
+    /// A parameter and its values, PATH=A..B:lin:N, PATH=A..B:log:N or PATH=a,b,c (repeat for more axes; the
+    /// heatmaps show the first two)
+    #[arg(long = "vary", required = true, value_parser = parse_vary)]
+    pub vary: Vec<crate::sweep::Axis>,
+    /// Metrics, comma-separated or repeated: task_rms, task_max, max_torque, final_joint_error, diverged
+    #[arg(long = "metric", value_delimiter = ',', value_parser = parse_metric)]
+    pub metric: Vec<crate::sweep::Metric>,
+    /// Output directory
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Run only the I-th of N interleaved slices of the grid (1 ≤ I ≤ N); join them with sweep-merge
+    #[arg(long, value_parser = parse_shard)]
+    pub shard: Option<crate::sweep::Shard>,
+    /// Threads (default: one per core)
+    #[arg(short = 'j', long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub jobs: Option<u16>,
+    /// Simulated time of each point, s (default: the scenario's duration)
+    #[arg(long, value_parser = parse_duration)]
+    pub duration: Option<f64>,
+    /// No progress bar (there is none anyway when stdout is not a terminal)
+    #[arg(short, long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+/// `--vary PATH=VALUES` ([`crate::sweep::Axis::parse`]).
+pub fn parse_vary(s: &str) -> Result<crate::sweep::Axis, String> {
+    crate::sweep::Axis::parse(s)
+}
+
+/// One `--metric` name ([`crate::sweep::Metric::from_name`]).
+pub fn parse_metric(s: &str) -> Result<crate::sweep::Metric, String> {
+    crate::sweep::spec::parse_metrics(&[s.to_string()]).map(|m| m[0])
+}
+
+/// `--shard I/N` ([`crate::sweep::Shard::parse`]).
+pub fn parse_shard(s: &str) -> Result<crate::sweep::Shard, String> {
+    crate::sweep::Shard::parse(s)
+}
+
+/// A positive, finite number of seconds.
+pub fn parse_duration(s: &str) -> Result<f64, String> {
+    let t = parse_time(s)?;
+    if t == 0.0 {
+        return Err("0 s: must be a positive time".into());
+    }
+    Ok(t)
 }
 
 /// A built-in robot's name ([`crate::robots::RobotId::from_name`]).

@@ -5,7 +5,7 @@
 //! it shares with the optional MuJoCo backend) → [`control`] (the impedance and operational space terms, per arm,
 //! fed targets from [`trajectory`]) → [`simulation`] (a [`scenario`] running: engine + controllers, recorded rows,
 //! summary) → headless output ([`output`], [`plot`]) and the wgpu renderer ([`render`]), shown live by the
-//! interactive [`app`].
+//! interactive [`app`]; [`sweep`] runs a scenario over a grid of gains.
 
 //!
 //! The core — [`model`], [`mjcf`], [`dynamics`], [`sim`], [`control`], [`trajectory`], [`scenario`],
@@ -26,6 +26,8 @@ pub mod output;
 pub mod plot;
 pub mod render;
 pub mod robots;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod sweep;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

@@ -1,6 +1,6 @@
 //! `impedance-lab` command line (arguments and their checks: `impedance_lab::cli`): with no subcommand (or
 //! `app [SCENARIO]`) the interactive app, `info` describes a model, `inspect` prints its numbers at given states, `run` runs a scenario headless, `figures` runs
-//! every preset, `render` draws a scenario's posture at a time into a PNG, `bench` measures the engine. Errors are
+//! every preset, `render` draws a scenario's posture at a time into a PNG, `bench` measures the engine, `sweep` runs a grid of gains (`sweep-merge` joins its shards). Errors are
 //! printed once, without a backtrace; the exit codes are listed in `--help`.
 
 use anyhow::Context;
@@ -315,7 +315,87 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             println!("engine: {}", t.line());
             Ok(Outcome::Completed)
         }
+        Command::Sweep(args) => run_sweep(args),
+        Command::SweepMerge { shards, out } => {
+            let outcome = impedance_lab::sweep::merge::merge_to_dir(&shards, &out)?;
+            print_sweep_outcome(&outcome, &out, None);
+            Ok(Outcome::Completed)
+        }
     }
+}
+
+/// `sweep`: the scenario and its model as loaded, the grid checked against them, the points run in parallel
+/// into `--out`; diverged points are results (exit 0).
+fn run_sweep(args: impedance_lab::cli::SweepArgs) -> anyhow::Result<Outcome> {
+    use impedance_lab::sweep::Sweep;
+    use std::io::IsTerminal;
+    let base = sweep_base(&args.scenario)?;
+    let sweep = Sweep::prepare(base, args.vary, args.metric, args.duration, &args.limits.limits())?;
+    let points = match args.shard {
+        Some(s) => s.indices(sweep.spec.grid.len()).count(),
+        None => sweep.spec.grid.len(),
+    };
+    let bar = if args.quiet || !std::io::stdout().is_terminal() {
+        indicatif::ProgressBar::hidden()
+    } else {
+        progress_bar(points as u64, &shown(&sweep.base.scenario.name))
+    };
+    let start = std::time::Instant::now();
+    let outcome = impedance_lab::sweep::run_to_dir(
+        &sweep,
+        &args.out,
+        args.shard,
+        args.jobs.map(usize::from),
+        &|| bar.inc(1),
+    )?;
+    bar.finish_and_clear();
+    print_sweep_outcome(&outcome, &args.out, Some(start.elapsed().as_secs_f64()));
+    Ok(Outcome::Completed)
+}
+
+fn print_sweep_outcome(outcome: &impedance_lab::sweep::SweepOutcome, out: &Path, elapsed_s: Option<f64>) {
+    let rate = elapsed_s
+        .filter(|&s| s > 0.0)
+        .map(|s| format!(" in {s:.1} s ({:.1} points/s)", outcome.points as f64 / s))
+        .unwrap_or_default();
+    println!(
+        "{} points, {} diverged{rate} → {}",
+        outcome.points,
+        outcome.diverged,
+        out.join("sweep.csv").display()
+    );
+}
+
+/// What every sweep point starts from: the scenario (a file, or a preset by name), its text (hashed into
+/// `sweep.json`) and its model as loaded, before any arm is set up on it.
+fn sweep_base(arg: &str) -> anyhow::Result<impedance_lab::sweep::SweepBase> {
+    let path = Path::new(arg);
+    let (text, file, base_dir) = if path.exists() {
+        let text = read_text_capped(path, FileKind::Scenario)?;
+        (text, arg.to_string(), path.parent().unwrap_or(Path::new(".")).to_path_buf())
+    } else {
+        let wanted = arg.strip_suffix(".toml").unwrap_or(arg);
+        let Some((name, text)) = PRESETS
+            .iter()
+            .chain(ROBOT_PRESETS)
+            .find(|(f, _)| f.strip_suffix(".toml") == Some(wanted))
+        else {
+            // the same message as `run` gives
+            return Err(open_scenario(arg).err().unwrap_or_else(|| anyhow::anyhow!("{}: not a scenario", shown(arg))));
+        };
+        (text.to_string(), format!("assets/scenarios/{name}"), PathBuf::from("."))
+    };
+    let scenario = Scenario::from_toml(&text, &file)?;
+    let model = match RobotId::from_name(&scenario.model).filter(|r| *r != RobotId::Baxter) {
+        Some(robot) => {
+            let scene = obtain_robot_shown(robot, &RobotOptions::default())?;
+            load_file(&scene, &LoadOptions::default())
+                .with_context(|| format!("{file}: model `{}`", scenario.model))?
+                .model
+        }
+        None => impedance_lab::simulation::load_model(&scenario, &file, &base_dir)?,
+    };
+    Ok(impedance_lab::sweep::SweepBase::new(scenario, &file, &text, model))
 }
 
 /// The MJCF file named on the command line, or the embedded Baxter model when none is (so the command works

@@ -196,8 +196,9 @@ pub struct Simulation {
     ctrl_base: Vec<f64>,
 }
 
-/// The engine's model for a scenario: the embedded Baxter, or an MJCF file relative to the scenario's directory.
-fn load_model(scenario: &Scenario, file: &str, base_dir: &Path) -> Result<crate::Model, SimulationError> {
+/// The engine's model for a scenario: the embedded Baxter, or an MJCF file relative to the scenario's directory
+/// (as loaded, before [`Simulation::with_model`] sets the arms up on it).
+pub fn load_model(scenario: &Scenario, file: &str, base_dir: &Path) -> Result<crate::Model, SimulationError> {
     let loaded = if scenario.model == "baxter" {
         load_str(
             BAXTER_XML,
