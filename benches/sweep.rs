@@ -15,9 +15,14 @@ fn fig3_sweep() -> Sweep {
     let text = PRESETS.iter().find(|(f, _)| *f == "fig3.toml").expect("fig3").1;
     let file = "assets/scenarios/fig3.toml";
     let scenario = Scenario::from_toml(text, file).expect("fig3 parses");
-    let model = load_str(BAXTER_XML, "baxter.xml", Path::new("assets/baxter"), &LoadOptions::default())
-        .expect("Baxter loads")
-        .model;
+    let model = load_str(
+        BAXTER_XML,
+        "baxter.xml",
+        Path::new("assets/baxter"),
+        &LoadOptions::default(),
+    )
+    .expect("Baxter loads")
+    .model;
     let axes = ["right.position.k=100..1000:log:4", "right.position.b=5..20:log:4"]
         .iter()
         .map(|s| Axis::parse(s).expect("axis"))

@@ -341,13 +341,9 @@ fn run_sweep(args: impedance_lab::cli::SweepArgs) -> anyhow::Result<Outcome> {
         progress_bar(points as u64, &shown(&sweep.base.scenario.name))
     };
     let start = std::time::Instant::now();
-    let outcome = impedance_lab::sweep::run_to_dir(
-        &sweep,
-        &args.out,
-        args.shard,
-        args.jobs.map(usize::from),
-        &|| bar.inc(1),
-    )?;
+    let outcome = impedance_lab::sweep::run_to_dir(&sweep, &args.out, args.shard, args.jobs.map(usize::from), &|| {
+        bar.inc(1)
+    })?;
     bar.finish_and_clear();
     print_sweep_outcome(&outcome, &args.out, Some(start.elapsed().as_secs_f64()));
     Ok(Outcome::Completed)
@@ -372,7 +368,11 @@ fn sweep_base(arg: &str) -> anyhow::Result<impedance_lab::sweep::SweepBase> {
     let path = Path::new(arg);
     let (text, file, base_dir) = if path.exists() {
         let text = read_text_capped(path, FileKind::Scenario)?;
-        (text, arg.to_string(), path.parent().unwrap_or(Path::new(".")).to_path_buf())
+        (
+            text,
+            arg.to_string(),
+            path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+        )
     } else {
         let wanted = arg.strip_suffix(".toml").unwrap_or(arg);
         let Some((name, text)) = PRESETS
@@ -381,7 +381,9 @@ fn sweep_base(arg: &str) -> anyhow::Result<impedance_lab::sweep::SweepBase> {
             .find(|(f, _)| f.strip_suffix(".toml") == Some(wanted))
         else {
             // the same message as `run` gives
-            return Err(open_scenario(arg).err().unwrap_or_else(|| anyhow::anyhow!("{}: not a scenario", shown(arg))));
+            return Err(open_scenario(arg)
+                .err()
+                .unwrap_or_else(|| anyhow::anyhow!("{}: not a scenario", shown(arg))));
         };
         (text.to_string(), format!("assets/scenarios/{name}"), PathBuf::from("."))
     };

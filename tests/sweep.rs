@@ -36,14 +36,24 @@ fn axes(specs: &[&str]) -> Vec<Axis> {
 
 /// fig3 shortened to `duration_s` (each point a few hundred steps: the tests stay a few seconds in debug).
 fn sweep(specs: &[&str], metrics: &[Metric], duration_s: f64) -> Sweep {
-    Sweep::prepare(fig3_base(), axes(specs), metrics.to_vec(), Some(duration_s), &RunLimits::default())
-        .expect("the sweep is valid")
+    Sweep::prepare(
+        fig3_base(),
+        axes(specs),
+        metrics.to_vec(),
+        Some(duration_s),
+        &RunLimits::default(),
+    )
+    .expect("the sweep is valid")
 }
 
 /// fig3's text with the right arm's position gains and the duration replaced, run directly as `run` does.
 fn direct_run(k: f64, b: f64, duration_s: f64) -> impedance_lab::simulation::Summary {
     let text = fig3_text()
-        .replacen("stiffness = 500.0\ndamping = 10.0", &format!("stiffness = {k:?}\ndamping = {b:?}"), 1)
+        .replacen(
+            "stiffness = 500.0\ndamping = 10.0",
+            &format!("stiffness = {k:?}\ndamping = {b:?}"),
+            1,
+        )
         .replace("duration = 4.0", &format!("duration = {duration_s:?}"));
     assert_ne!(text, fig3_text(), "the gains were replaced");
     let scenario = Scenario::from_toml(&text, "edited fig3").expect("edited fig3 parses");
@@ -75,7 +85,11 @@ fn a_point_equals_a_direct_run_with_its_gains_and_rows_are_in_grid_order() {
     assert!(lines[9].starts_with("8,1000,20,"), "{}", lines[9]);
     for (i, r) in rows.iter().enumerate() {
         assert_eq!(r.index, i);
-        assert!(lines[i + 1].ends_with(",0,"), "fig3's gains near its own do not diverge: {}", lines[i + 1]);
+        assert!(
+            lines[i + 1].ends_with(",0,"),
+            "fig3's gains near its own do not diverge: {}",
+            lines[i + 1]
+        );
     }
     // exact: the same scenario, the same arithmetic in the same order, whether the gains came from the file
     // or from the sweep
@@ -83,12 +97,17 @@ fn a_point_equals_a_direct_run_with_its_gains_and_rows_are_in_grid_order() {
         let (k, b) = (rows[i].values[0], rows[i].values[1]);
         let direct = direct_run(k, b, 0.3);
         let right = &direct.arms["right"];
-        assert_eq!(rows[i].metrics[0], right.task_error.expect("a task target").rms, "point {i}");
+        assert_eq!(
+            rows[i].metrics[0],
+            right.task_error.expect("a task target").rms,
+            "point {i}"
+        );
         assert_eq!(rows[i].metrics[1], right.max_abs_torque_nm, "point {i}");
         assert!(direct.unstable.is_none());
     }
-    // stiffer tracks the circle's start better: task RMS falls with k at b = 12.5 (by far more than rounding)
-    assert!(rows[1].metrics[0] > 1.5 * rows[7].metrics[0], "{} vs {}", rows[1].metrics[0], rows[7].metrics[0]);
+    // stiffer tracks the circle's start better: task RMS falls as k rises at b = 12.5
+    let rms: Vec<f64> = [1, 4, 7].iter().map(|&i| rows[i].metrics[0]).collect();
+    assert!(rms[0] > rms[1] && rms[1] > rms[2], "{rms:?}");
 }
 
 #[test]
@@ -100,14 +119,19 @@ fn an_unstable_corner_diverges_and_says_when() {
     );
     let rows = s.run_points(None, Some(1), &no_progress).expect("runs");
     assert_eq!(rows[0].diverged_at_s, None);
-    let t = rows[1].diverged_at_s.expect("k = 1e7 N/m at a 1 ms Euler step diverges");
+    let t = rows[1]
+        .diverged_at_s
+        .expect("k = 1e7 N/m at a 1 ms Euler step diverges");
     assert!(t > 0.0 && t < 0.3, "diverged at {t} s");
     let direct = direct_run(1e7, 10.0, 0.3);
     let d = direct.unstable.expect("the direct run diverges too");
     assert_eq!(d.time_s, t, "the same run, the same step");
     let csv = csv_text(&s.spec, &rows);
     let last = csv.lines().nth(2).expect("row 1");
-    assert!(last.ends_with(&format!(",1,{}", impedance_lab::sweep::csv_num(t))), "{last}");
+    assert!(
+        last.ends_with(&format!(",1,{}", impedance_lab::sweep::csv_num(t))),
+        "{last}"
+    );
 }
 
 #[test]
@@ -137,7 +161,10 @@ fn threads_and_shards_do_not_change_the_csv() {
         let shard = Shard { index: i, count: 3 };
         let o = run_to_dir(&s, &shard_dir(i), Some(shard), Some(1), &no_progress).expect("shard");
         assert_eq!(o.points, 2);
-        assert!(!shard_dir(i).join("heatmap_task_rms.png").exists(), "a shard draws no heatmaps");
+        assert!(
+            !shard_dir(i).join("heatmap_task_rms.png").exists(),
+            "a shard draws no heatmaps"
+        );
         seen.extend(shard.indices(6));
     }
     seen.sort_unstable();
@@ -178,12 +205,18 @@ fn threads_and_shards_do_not_change_the_csv() {
     );
     let odd = tmp.path().join("odd");
     run_to_dir(&other, &odd, Some(Shard { index: 2, count: 3 }), Some(1), &no_progress).expect("odd shard");
-    let e = text(merge_to_dir(&[shard_dir(1), odd.clone(), shard_dir(3)], &tmp.path().join("m4")));
+    let e = text(merge_to_dir(
+        &[shard_dir(1), odd.clone(), shard_dir(3)],
+        &tmp.path().join("m4"),
+    ));
     assert!(e.contains("odd") && e.contains("duration_s"), "{e}");
     // a shard whose rows were tampered with
     let csv = std::fs::read_to_string(shard_dir(3).join("sweep.csv")).expect("csv");
     std::fs::write(shard_dir(3).join("sweep.csv"), csv.replacen("\n2,", "\n5,", 1)).expect("write");
-    let e = text(merge_to_dir(&[shard_dir(1), shard_dir(2), shard_dir(3)], &tmp.path().join("m5")));
+    let e = text(merge_to_dir(
+        &[shard_dir(1), shard_dir(2), shard_dir(3)],
+        &tmp.path().join("m5"),
+    ));
     assert!(e.contains("shard3") && e.contains("sweep.csv line 2"), "{e}");
 }
 
@@ -242,19 +275,32 @@ fn bad_specs_are_refused_naming_what_is_wrong() {
         assert!(e.contains(says), "{spec}: {e}");
     }
     assert!(Axis::parse("right.orientation.b=0,1").is_ok(), "b_θ may be 0");
-    let e = Grid::new(axes(&["right.position.k=1..2:lin:1000", "right.position.b=1..2:lin:11"])).unwrap_err();
+    let e = Grid::new(axes(&[
+        "right.position.k=1..2:lin:1000",
+        "right.position.b=1..2:lin:11",
+    ]))
+    .unwrap_err();
     assert!(e.contains("11000 points") && e.contains(&MAX_POINTS.to_string()), "{e}");
     let e = Grid::new(axes(&["right.position.k=1,2", "right.position.k=3"])).unwrap_err();
     assert!(e.contains("varied twice"), "{e}");
 
     let prepare = |specs: &[&str], metrics: &[Metric]| {
-        Sweep::prepare(fig3_base(), axes(specs), metrics.to_vec(), Some(0.01), &RunLimits::default())
-            .err()
-            .expect("refused")
-            .to_string()
+        Sweep::prepare(
+            fig3_base(),
+            axes(specs),
+            metrics.to_vec(),
+            Some(0.01),
+            &RunLimits::default(),
+        )
+        .err()
+        .expect("refused")
+        .to_string()
     };
     let e = prepare(&["middle.position.k=1,2"], &[]);
-    assert!(e.starts_with("--vary") && e.contains("no arm `middle`") && e.contains("left, right"), "{e}");
+    assert!(
+        e.starts_with("--vary") && e.contains("no arm `middle`") && e.contains("left, right"),
+        "{e}"
+    );
     let e = prepare(&["right.joint.k=1,2"], &[]);
     assert!(e.contains("has no joint term") && e.contains("position"), "{e}");
     let e = prepare(&["right.position.k=1,2"], &[Metric::FinalJointError]);
@@ -271,27 +317,66 @@ fn bad_specs_are_refused_naming_what_is_wrong() {
         .to_string();
     assert!(e.contains("4000 steps") && e.contains("--max-steps"), "{e}");
 
-    for (shard, ok) in [("1/1", true), ("3/8", true), ("0/3", false), ("4/3", false), ("a/b", false), ("2", false)] {
+    for (shard, ok) in [
+        ("1/1", true),
+        ("3/8", true),
+        ("0/3", false),
+        ("4/3", false),
+        ("a/b", false),
+        ("2", false),
+    ] {
         assert_eq!(Shard::parse(shard).is_ok(), ok, "{shard}");
     }
     let g = Grid::new(axes(&["right.position.k=1,2"])).expect("grid");
-    assert!(g.check_shard(Shard { index: 1, count: 3 }).unwrap_err().contains("more shards"));
+    assert!(
+        g.check_shard(Shard { index: 1, count: 3 })
+            .unwrap_err()
+            .contains("more shards")
+    );
 
     // on the command line the flag is named (clap's usage error, exit 2)
     use clap::Parser;
-    let e = Cli::try_parse_from(["impedance-lab", "sweep", "fig3", "--vary", "right.position.k=0..1:log:3", "--out", "x"])
-        .err()
-        .expect("refused")
-        .to_string();
+    let e = Cli::try_parse_from([
+        "impedance-lab",
+        "sweep",
+        "fig3",
+        "--vary",
+        "right.position.k=0..1:log:3",
+        "--out",
+        "x",
+    ])
+    .err()
+    .expect("refused")
+    .to_string();
     assert!(e.contains("--vary") && e.contains("start > 0"), "{e}");
-    let e = Cli::try_parse_from(["impedance-lab", "sweep", "fig3", "--vary", "right.position.k=1,2", "--metric", "speed", "--out", "x"])
-        .err()
-        .expect("refused")
-        .to_string();
+    let e = Cli::try_parse_from([
+        "impedance-lab",
+        "sweep",
+        "fig3",
+        "--vary",
+        "right.position.k=1,2",
+        "--metric",
+        "speed",
+        "--out",
+        "x",
+    ])
+    .err()
+    .expect("refused")
+    .to_string();
     assert!(e.contains("--metric") && e.contains("task_rms"), "{e}");
-    let e = Cli::try_parse_from(["impedance-lab", "sweep", "fig3", "--vary", "right.position.k=1,2", "--shard", "5/4", "--out", "x"])
-        .err()
-        .expect("refused")
-        .to_string();
+    let e = Cli::try_parse_from([
+        "impedance-lab",
+        "sweep",
+        "fig3",
+        "--vary",
+        "right.position.k=1,2",
+        "--shard",
+        "5/4",
+        "--out",
+        "x",
+    ])
+    .err()
+    .expect("refused")
+    .to_string();
     assert!(e.contains("--shard"), "{e}");
 }

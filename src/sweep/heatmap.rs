@@ -38,51 +38,14 @@ fn cell_edges(axis: Option<&Axis>) -> Vec<f64> {
     e
 }
 
-/// A tick step of 1, 2 or 5 × 10ᵏ giving about six ticks over `span`.
-fn nice_step(span: f64) -> f64 {
-    let raw = span / 6.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    let f = raw / mag;
-    let m = if f < 1.5 {
-        1.0
-    } else if f < 3.5 {
-        2.0
-    } else if f < 7.5 {
-        5.0
+/// How many labels plotters is asked for on an axis: on a log axis one per decade (so they fall on the decades),
+/// else about eight.
+fn label_count(log: bool, lo: f64, hi: f64) -> usize {
+    if log && (hi - lo).is_finite() {
+        ((hi - lo).floor() as usize + 1).clamp(3, 12)
     } else {
-        10.0
-    };
-    m * mag
-}
-
-/// Tick positions in plot coordinates over [lo, hi]: on a log axis the decades (and 2, 5 × 10ᵏ when the range
-/// is under 2.5 decades), else multiples of [`nice_step`].
-fn ticks(log: bool, lo: f64, hi: f64) -> Vec<f64> {
-    let mut out = Vec::new();
-    if !(lo.is_finite() && hi.is_finite() && hi > lo) {
-        return out;
+        8
     }
-    if log {
-        let mantissas: &[f64] = if hi - lo < 2.5 { &[1.0, 2.0, 5.0] } else { &[1.0] };
-        let mut e = lo.floor();
-        while e <= hi.ceil() && out.len() < 60 {
-            for m in mantissas {
-                let t = e + m.log10();
-                if (lo..=hi).contains(&t) {
-                    out.push(t);
-                }
-            }
-            e += 1.0;
-        }
-    } else {
-        let step = nice_step(hi - lo);
-        let mut k = (lo / step).ceil();
-        while k * step <= hi + 1e-9 * step && out.len() < 60 {
-            out.push(k * step);
-            k += 1.0;
-        }
-    }
-    out
 }
 
 /// A tick's label: four significant digits at most, trailing zeros dropped (`200`, `0.05`, `1e5`).
@@ -120,7 +83,13 @@ fn cell_value(spec: &SweepSpec, r: &PointResult, metric: Metric) -> Option<f64> 
 }
 
 /// Draw `metric` of `rows` (any order, any subset of the grid) into a PNG at `path`.
-pub fn draw(path: &Path, scenario: &str, spec: &SweepSpec, rows: &[PointResult], metric: Metric) -> Result<(), PlotError> {
+pub fn draw(
+    path: &Path,
+    scenario: &str,
+    spec: &SweepSpec,
+    rows: &[PointResult],
+    metric: Metric,
+) -> Result<(), PlotError> {
     crate::plot::register_font();
     let err = |e: &dyn std::fmt::Display| PlotError {
         file: path.display().to_string(),
@@ -149,15 +118,19 @@ pub fn draw(path: &Path, scenario: &str, spec: &SweepSpec, rows: &[PointResult],
         .flat_map(|ix| (0..ny).map(move |iy| (ix, iy)))
         .filter_map(|(ix, iy)| cell(ix, iy).and_then(|r| cell_value(spec, r, metric)))
         .collect();
-    let (lo, hi) = values
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+        (lo.min(v), hi.max(v))
+    });
     // a colour scale in log where the values are positive and span more than two decades
     let log_colour = metric != Metric::Diverged && lo > 0.0 && hi / lo > 100.0;
     let cmap = |v: f64| -> f64 { if log_colour { v.log10() } else { v } };
     let (c_lo, c_hi) = if lo.is_finite() {
         let (a, b) = (cmap(lo), cmap(hi));
-        if b - a > 1e-12 * a.abs().max(1.0) { (a, b) } else { (a - 0.5, a + 0.5) }
+        if b - a > 1e-12 * a.abs().max(1.0) {
+            (a, b)
+        } else {
+            (a - 0.5, a + 0.5)
+        }
     } else {
         (0.0, 1.0)
     };
@@ -195,17 +168,12 @@ pub fn draw(path: &Path, scenario: &str, spec: &SweepSpec, rows: &[PointResult],
             format!("{} ({unit}{scale})", a.param)
         }
     };
-    let x_ticks = ticks(ax.scale == Scale::Log, x0, x1);
-    let y_ticks = match ay {
-        Some(a) => ticks(a.scale == Scale::Log, y0, y1),
-        None => Vec::new(),
-    };
     let mut chart = ChartBuilder::on(&main)
         .caption(&title, ("sans-serif", 20))
         .margin(12)
         .x_label_area_size(48)
         .y_label_area_size(if ay.is_some() { 72 } else { 12 })
-        .build_cartesian_2d((x0..x1).with_key_points(x_ticks), (y0..y1).with_key_points(y_ticks))
+        .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| err(&e))?;
     let x_log = ax.scale == Scale::Log;
     let y_log = ay.is_some_and(|a| a.scale == Scale::Log);
@@ -216,6 +184,8 @@ pub fn draw(path: &Path, scenario: &str, spec: &SweepSpec, rows: &[PointResult],
     chart
         .configure_mesh()
         .disable_mesh()
+        .x_labels(label_count(x_log, x0, x1))
+        .y_labels(if ay.is_some() { label_count(y_log, y0, y1) } else { 0 })
         .x_desc(axis_desc(ax))
         .y_desc(y_desc)
         .x_label_formatter(&x_fmt)
@@ -231,7 +201,10 @@ pub fn draw(path: &Path, scenario: &str, spec: &SweepSpec, rows: &[PointResult],
                 None => WHITE,
                 Some(r) => cell_value(spec, r, metric).map_or(DIVERGED, colour_of),
             };
-            cells.push(Rectangle::new([(ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1])], colour.filled()));
+            cells.push(Rectangle::new(
+                [(ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1])],
+                colour.filled(),
+            ));
         }
     }
     chart.draw_series(cells).map_err(|e| err(&e))?;
@@ -266,7 +239,10 @@ pub fn draw(path: &Path, scenario: &str, spec: &SweepSpec, rows: &[PointResult],
         .draw(&Text::new("black: stability boundary", (4, 28), small.clone()))
         .map_err(|e| err(&e))?;
     if metric == Metric::Diverged {
-        for (k, (colour, text)) in [(STABLE, "did not diverge"), (DIVERGED, "diverged")].into_iter().enumerate() {
+        for (k, (colour, text)) in [(STABLE, "did not diverge"), (DIVERGED, "diverged")]
+            .into_iter()
+            .enumerate()
+        {
             let y = 60 + 30 * k as i32;
             bar_top
                 .draw(&Rectangle::new([(6, y), (26, y + 20)], colour.filled()))
@@ -276,13 +252,12 @@ pub fn draw(path: &Path, scenario: &str, spec: &SweepSpec, rows: &[PointResult],
                 .map_err(|e| err(&e))?;
         }
     } else {
-        let c_ticks = ticks(log_colour, c_lo, c_hi);
         let mut cb = ChartBuilder::on(&bar_top)
             .margin_top(44)
             .margin_bottom(8)
             .margin_right(6)
             .y_label_area_size(62)
-            .build_cartesian_2d(0.0..1.0, (c_lo..c_hi).with_key_points(c_ticks))
+            .build_cartesian_2d(0.0..1.0, c_lo..c_hi)
             .map_err(|e| err(&e))?;
         let c_fmt = label_of(log_colour);
         let desc = if log_colour {
@@ -293,6 +268,7 @@ pub fn draw(path: &Path, scenario: &str, spec: &SweepSpec, rows: &[PointResult],
         cb.configure_mesh()
             .disable_mesh()
             .disable_x_axis()
+            .y_labels(label_count(log_colour, c_lo, c_hi))
             .y_label_formatter(&c_fmt)
             .y_desc(desc)
             .label_style(("sans-serif", 13))
@@ -305,7 +281,11 @@ pub fn draw(path: &Path, scenario: &str, spec: &SweepSpec, rows: &[PointResult],
                 c_lo + (c_hi - c_lo) * k as f64 / steps as f64,
                 c_lo + (c_hi - c_lo) * (k + 1) as f64 / steps as f64,
             );
-            let v = if log_colour { 10f64.powf(0.5 * (a + b)) } else { 0.5 * (a + b) };
+            let v = if log_colour {
+                10f64.powf(0.5 * (a + b))
+            } else {
+                0.5 * (a + b)
+            };
             Rectangle::new([(0.0, a), (1.0, b)], colour_of(v).filled())
         }))
         .map_err(|e| err(&e))?;
@@ -319,11 +299,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn ticks_fall_on_round_values() {
-        let lin: Vec<String> = ticks(false, 0.0, 1.0).iter().map(|t| tick_label(*t)).collect();
-        assert_eq!(lin, ["0", "0.2", "0.4", "0.6", "0.8", "1"]);
-        let t: Vec<String> = ticks(true, 1.0, 3.0).iter().map(|t| tick_label(10f64.powf(*t))).collect();
-        assert_eq!(t, ["10", "20", "50", "100", "200", "500", "1000"]);
+    fn tick_labels_are_short() {
+        let t: Vec<String> = [1.0, 1.30103, 2.0]
+            .iter()
+            .map(|t: &f64| tick_label(10f64.powf(*t)))
+            .collect();
+        assert_eq!(t, ["10", "20", "100"]);
+        assert_eq!(tick_label(0.6000000000000001), "0.6");
         assert_eq!(tick_label(123456.0), "1.23e5");
         assert_eq!(tick_label(0.05), "0.05");
     }

@@ -53,29 +53,48 @@ fn read_shard(dir: &Path) -> Result<ShardDir, SweepError> {
     if record.format != super::FORMAT {
         return Err(merge_err(
             dir,
-            format!("sweep.json: format `{}`, this program reads `{}`", record.format, super::FORMAT),
+            format!(
+                "sweep.json: format `{}`, this program reads `{}`",
+                record.format,
+                super::FORMAT
+            ),
         ));
     }
     let Some(shard) = record.shard else {
-        return Err(merge_err(dir, "not a shard (its sweep.json has no shard: it is a whole sweep already)"));
+        return Err(merge_err(
+            dir,
+            "not a shard (its sweep.json has no shard: it is a whole sweep already)",
+        ));
     };
     let spec = SweepSpec::from_record(&record).map_err(|e| merge_err(dir, format!("sweep.json: {e}")))?;
     if spec.grid.len() != record.points || spec.columns() != record.columns {
-        return Err(merge_err(dir, "sweep.json: its points or columns do not match its parameters"));
+        return Err(merge_err(
+            dir,
+            "sweep.json: its points or columns do not match its parameters",
+        ));
     }
     if shard.index == 0 || shard.index > shard.count || shard.count > spec.grid.len() {
-        return Err(merge_err(dir, format!("sweep.json: shard {shard} of a {}-point grid", spec.grid.len())));
+        return Err(merge_err(
+            dir,
+            format!("sweep.json: shard {shard} of a {}-point grid", spec.grid.len()),
+        ));
     }
     let csv = read_capped(dir, "sweep.csv", MAX_CSV_BYTES)?;
     let header = csv_header(&spec);
     let Some(body) = csv.strip_prefix(header.as_str()) else {
-        return Err(merge_err(dir, format!("sweep.csv: the header is not `{}`", header.trim_end())));
+        return Err(merge_err(
+            dir,
+            format!("sweep.csv: the header is not `{}`", header.trim_end()),
+        ));
     };
     let mut rows: Vec<PointResult> = Vec::new();
     let mut expected = shard.indices(spec.grid.len());
     for (n, line) in body.split_inclusive('\n').enumerate() {
         let Some(text) = line.strip_suffix('\n') else {
-            return Err(merge_err(dir, format!("sweep.csv: line {} is cut short (no newline)", n + 2)));
+            return Err(merge_err(
+                dir,
+                format!("sweep.csv: line {} is cut short (no newline)", n + 2),
+            ));
         };
         let row = parse_csv_row(text, &spec).map_err(|e| merge_err(dir, format!("sweep.csv line {}: {e}", n + 2)))?;
         match expected.next() {
@@ -95,7 +114,11 @@ fn read_shard(dir: &Path) -> Result<ShardDir, SweepError> {
             None => {
                 return Err(merge_err(
                     dir,
-                    format!("sweep.csv line {}: point {}, more rows than shard {shard} has", n + 2, row.index),
+                    format!(
+                        "sweep.csv line {}: point {}, more rows than shard {shard} has",
+                        n + 2,
+                        row.index
+                    ),
                 ));
             }
         }
@@ -104,7 +127,10 @@ fn read_shard(dir: &Path) -> Result<ShardDir, SweepError> {
     if let Some(i) = expected.next() {
         return Err(merge_err(
             dir,
-            format!("sweep.csv: point {i} is missing (the shard stops after {} rows)", rows.len()),
+            format!(
+                "sweep.csv: point {i} is missing (the shard stops after {} rows)",
+                rows.len()
+            ),
         ));
     }
     Ok(ShardDir {
@@ -129,7 +155,11 @@ fn difference(a: &SweepRecord, b: &SweepRecord) -> Option<String> {
         return field("scenario", &a.scenario, &b.scenario);
     }
     if a.scenario_sha256 != b.scenario_sha256 {
-        return field("scenario_sha256 (another scenario file)", &a.scenario_sha256, &b.scenario_sha256);
+        return field(
+            "scenario_sha256 (another scenario file)",
+            &a.scenario_sha256,
+            &b.scenario_sha256,
+        );
     }
     if a.duration_s != b.duration_s {
         return field("duration_s", &a.duration_s, &b.duration_s);
@@ -176,7 +206,10 @@ pub fn merge_to_dir(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, SweepE
     let first = &shards[0];
     for s in &shards[1..] {
         if let Some(d) = difference(&first.record, &s.record) {
-            return Err(merge_err(&s.dir, format!("not a shard of the same sweep as {}: {d}", first.dir.display())));
+            return Err(merge_err(
+                &s.dir,
+                format!("not a shard of the same sweep as {}: {d}", first.dir.display()),
+            ));
         }
     }
     for w in shards.windows(2) {

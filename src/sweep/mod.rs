@@ -170,7 +170,10 @@ pub fn parse_csv_row(line: &str, spec: &SweepSpec) -> Result<PointResult, String
         s.parse::<f64>()
             .map_err(|_| format!("`{}` is not a number", s.escape_debug()))
     };
-    let values = fields[1..1 + n_axes].iter().map(|s| num(s)).collect::<Result<Vec<_>, _>>()?;
+    let values = fields[1..1 + n_axes]
+        .iter()
+        .map(|s| num(s))
+        .collect::<Result<Vec<_>, _>>()?;
     if values != spec.grid.values(index) {
         return Err(format!("the parameters of point {index} are not the grid's"));
     }

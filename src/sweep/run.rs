@@ -112,7 +112,10 @@ impl Sweep {
         }
         if let Some(d) = duration_s {
             if !(d.is_finite() && d > 0.0) {
-                return Err(spec_err("--duration", format!("{}: must be a positive time (s)", fmt_num(d))));
+                return Err(spec_err(
+                    "--duration",
+                    format!("{}: must be a positive time (s)", fmt_num(d)),
+                ));
             }
             base.scenario.duration = d;
         }

@@ -83,7 +83,11 @@ impl ParamPath {
         let fields = fields_of(term);
         let field = fields.iter().copied().find(|f| f.name() == field).ok_or_else(|| {
             if fields.is_empty() {
-                format!("`{}`: the {} term has no gains to vary", text.escape_debug(), term.name())
+                format!(
+                    "`{}`: the {} term has no gains to vary",
+                    text.escape_debug(),
+                    term.name()
+                )
             } else {
                 let names: Vec<&str> = fields.iter().map(|f| f.name()).collect();
                 format!(
@@ -481,7 +485,11 @@ pub fn parse_metrics(texts: &[String]) -> Result<Vec<Metric>, String> {
         for name in text.split(',').map(str::trim) {
             let m = Metric::from_name(name).ok_or_else(|| {
                 let names: Vec<&str> = Metric::ALL.iter().map(|m| m.name()).collect();
-                format!("--metric: `{}` is not a metric ({})", name.escape_debug(), names.join(", "))
+                format!(
+                    "--metric: `{}` is not a metric ({})",
+                    name.escape_debug(),
+                    names.join(", ")
+                )
             })?;
             if metrics.contains(&m) {
                 return Err(format!("--metric: `{name}` is named twice"));
@@ -592,10 +600,7 @@ impl Grid {
 
     /// The point at grid coordinates `c` ([`Self::coords`]'s inverse).
     pub fn index(&self, c: &[usize]) -> usize {
-        self.axes
-            .iter()
-            .zip(c)
-            .fold(0, |acc, (a, &k)| acc * a.values.len() + k)
+        self.axes.iter().zip(c).fold(0, |acc, (a, &k)| acc * a.values.len() + k)
     }
 
     /// The parameter values of point `i`, one per axis.
