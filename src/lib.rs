@@ -8,12 +8,12 @@
 //! interactive [`app`].
 
 //!
-//! The core — [`model`], [`mjcf`], [`dynamics`], [`sim`], [`control`], [`trajectory`], [`scenario`],
+//! The core — [`model`], [`mjcf`], [`dynamics`], [`sim`], [`control`], [`analysis`], [`trajectory`], [`scenario`],
 //! [`simulation`], [`throughput`] — is the `impedance-core` crate (optimised for speed in the browser build
 //! while the rest is optimised for size), re-exported here under the same paths.
 
 pub use impedance_core::{
-    Model, control, dynamics, files, inspect, mjcf, model, scenario, sim, simulation, throughput, trajectory,
+    Model, analysis, control, dynamics, files, inspect, mjcf, model, scenario, sim, simulation, throughput, trajectory,
 };
 
 pub mod app;

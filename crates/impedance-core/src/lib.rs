@@ -10,6 +10,7 @@
 //! `Cargo.toml`): one crate cannot have both, since the generic algebra is compiled where it is used. The
 //! `impedance-lab` crate re-exports every module here under the same path (`impedance_lab::dynamics`, …).
 
+pub mod analysis;
 pub mod control;
 pub mod dynamics;
 pub mod files;

@@ -5,6 +5,7 @@
 //!
 //! [`record`] turns steps into the rows of `trajectory.csv`; [`summary`] accumulates `summary.json`.
 
+pub mod probe;
 pub mod record;
 pub mod summary;
 
@@ -139,6 +140,51 @@ impl Perturbation {
     }
 }
 
+/// How an [`ExternalWrench`]'s magnitude goes in time: the scale s(t) of its force and torque.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WrenchProfile {
+    /// s = 1 always.
+    Constant,
+    /// s = 0 before `start_s`, 1 from then on.
+    Step { start_s: f64 },
+    /// s = sin(2π f (t − start_s)) from `start_s` (0 before): a slow sine for a quasi-static sweep.
+    Sine { start_s: f64, frequency_hz: f64 },
+}
+
+impl WrenchProfile {
+    /// s(t) (see the variants).
+    pub fn scale(&self, t_s: f64) -> f64 {
+        match *self {
+            WrenchProfile::Constant => 1.0,
+            WrenchProfile::Step { start_s } => {
+                if t_s >= start_s {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            WrenchProfile::Sine { start_s, frequency_hz } => {
+                if t_s >= start_s {
+                    (std::f64::consts::TAU * frequency_hz * (t_s - start_s)).sin()
+                } else {
+                    0.0
+                }
+            }
+        }
+    }
+}
+
+/// A known external force and torque at a site (the impedance probe's push, [`probe`]): at time t the world
+/// force s(t) F and torque s(t) τ act at the site point, applied like a [`Perturbation`] as generalised forces
+/// `qfrc_applied` += J_pᵀ s F + J_ωᵀ s τ through the site's Jacobians at the kinematics of `step1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExternalWrench {
+    pub site: usize,
+    pub force_world_n: Vector3<f64>,
+    pub torque_world_n_m: Vector3<f64>,
+    pub profile: WrenchProfile,
+}
+
 /// One arm's controller and its sampled targets.
 #[derive(Debug, Clone)]
 pub struct ArmRun {
@@ -184,6 +230,9 @@ pub struct Simulation {
     pub divergence: Option<Divergence>,
     /// A user's pull on a link, applied at every step while set.
     pub perturbation: Option<Perturbation>,
+    /// A known force and torque at a site (the impedance probe), applied at every step while set, on top of
+    /// any perturbation.
+    pub external_wrench: Option<ExternalWrench>,
     /// Whether `qfrc_applied` holds a perturbation's force (cleared once, when it ends).
     perturbing: bool,
     /// Scratch point Jacobians (3×nv, translation and rotation) for the perturbation, so a drag allocates nothing
@@ -344,6 +393,7 @@ impl Simulation {
             ctrl,
             divergence: None,
             perturbation: None,
+            external_wrench: None,
             perturbing: false,
             perturb_jac: (vec![0.0; 3 * nv], vec![0.0; 3 * nv]),
             motorized,
@@ -393,31 +443,40 @@ impl Simulation {
         self.apply_perturbation();
     }
 
-    /// `qfrc_applied` = Jᵀ f of the perturbation at the kinematics of `step1`; zeroed when it ends, otherwise
-    /// left alone (no allocation without a perturbation).
+    /// `qfrc_applied` = Jᵀ f of the perturbation plus J_pᵀ F + J_ωᵀ τ of the external wrench, at the kinematics
+    /// of `step1`; zeroed when both end, otherwise left alone (no allocation without either).
     fn apply_perturbation(&mut self) {
         let (model, data) = (&self.engine.model, &mut self.engine.data);
-        let Some(pert) = self.perturbation else {
+        if self.perturbation.is_none() && self.external_wrench.is_none() {
             if self.perturbing {
                 data.qfrc_applied.fill(0.0);
                 self.perturbing = false;
             }
             return;
-        };
+        }
         self.perturbing = true;
         data.qfrc_applied.fill(0.0);
         let nv = model.nv;
-        let anchor = pert.anchor_world(data);
         let (jacp, jacr) = (&mut self.perturb_jac.0, &mut self.perturb_jac.1);
-        crate::dynamics::jacobian_point(model, data, pert.body, &anchor, jacp, jacr);
-        let v = crate::control::j_times(jacp, &data.qvel);
-        let f = pert.stiffness_n_per_m * (pert.target_world_m - anchor) - pert.damping_n_s_per_m * v;
-        if !f.iter().all(|x| x.is_finite()) {
-            return;
+        if let Some(pert) = self.perturbation {
+            let anchor = pert.anchor_world(data);
+            crate::dynamics::jacobian_point(model, data, pert.body, &anchor, jacp, jacr);
+            let v = crate::control::j_times(jacp, &data.qvel);
+            let f = pert.stiffness_n_per_m * (pert.target_world_m - anchor) - pert.damping_n_s_per_m * v;
+            if f.iter().all(|x| x.is_finite()) {
+                add_jt_times(jacp, &f, &mut data.qfrc_applied);
+            }
         }
-        for (i, q) in data.qfrc_applied.iter_mut().enumerate() {
-            *q = jacp[i] * f[0] + jacp[nv + i] * f[1] + jacp[2 * nv + i] * f[2];
+        if let Some(w) = self.external_wrench {
+            let s = w.profile.scale(data.time);
+            let (f, tau) = (w.force_world_n * s, w.torque_world_n_m * s);
+            if f.iter().chain(tau.iter()).all(|x| x.is_finite()) {
+                crate::dynamics::jacobian_site(model, data, w.site, jacp, jacr);
+                add_jt_times(jacp, &f, &mut data.qfrc_applied);
+                add_jt_times(jacr, &tau, &mut data.qfrc_applied);
+            }
         }
+        debug_assert_eq!(data.qfrc_applied.len(), nv);
     }
 
     /// Second half: integrate; a NaN, infinite or > 1e10 acceleration marks the run diverged.
@@ -616,6 +675,14 @@ fn check_timing(scenario: &Scenario, file: &str, h: f64) -> Result<(), Simulatio
         }
     }
     Ok(())
+}
+
+/// out += Jᵀ f for a 3×nv row-major J (generalised forces of a world force or torque).
+fn add_jt_times(jac: &[f64], f: &Vector3<f64>, out: &mut [f64]) {
+    let nv = out.len();
+    for (i, q) in out.iter_mut().enumerate() {
+        *q += jac[i] * f[0] + jac[nv + i] * f[1] + jac[2 * nv + i] * f[2];
+    }
 }
 
 fn matrix3(m: &nalgebra::DMatrix<f64>) -> Matrix3<f64> {
