@@ -30,7 +30,7 @@ Exit codes:
   0  completed
   1  error: bad input (the file, field and reason are printed) or output that cannot be written
   2  usage error: unknown command or flag, a flag value that does not parse or is out of range
-  3  the simulation diverged (run, render, the no-display fallback): stopped, reported, its data kept
+  3  the simulation diverged (run, render, probe, the no-display fallback): stopped, reported, its data kept
      (figures exits 0 with divergences listed in index.md: fig7_osc reproduces the report's OSC blow-up;
      it exits 1 when a robot preset's robot cannot be obtained, unless --offline lists them as not run)";
 
@@ -197,6 +197,33 @@ pub enum Command {
         #[command(flatten)]
         limits: LimitArgs,
     },
+    /// Push an arm's end effector with known forces once it has settled at its target: three orthogonal static
+    /// probes (the first along --force, each +F then −F) give the measured 3×3 stiffness against the
+    /// controller's K_x = (J K_eff⁻¹ Jᵀ)⁻¹, and the first probe's step response its overshoot, damping ratio
+    /// and natural frequency against ζ and ω_n from K_x, B_x and Λ (a 1-DoF approximation along --force).
+    #[command(after_help = EXIT_CODES_HELP)]
+    Probe {
+        /// Scenario file, or the name of a preset
+        scenario: String,
+        /// The arm to probe (an arm of the scenario: right, left, …)
+        #[arg(long)]
+        arm: String,
+        /// Force of each static probe FX,FY,FZ (N, world frame); the first probe is along it
+        #[arg(long, value_parser = parse_vector3, allow_hyphen_values = true)]
+        force: [f64; 3],
+        /// Also probe with this torque TX,TY,TZ (N·m, world frame): the site's rotation against the prediction
+        #[arg(long, value_parser = parse_vector3, allow_hyphen_values = true)]
+        torque: Option<[f64; 3]>,
+        /// Hold the targets at their values at this time (s; default the scenario's duration)
+        #[arg(long, value_parser = parse_time)]
+        at: Option<f64>,
+        /// Give up when a phase has not settled after this much simulated time (s)
+        #[arg(long, default_value_t = 60.0, value_parser = parse_settle_limit)]
+        settle_limit: f64,
+        /// Print one JSON object (measured_stiffness, predicted_stiffness, damping_ratio, …) instead of text
+        #[arg(long)]
+        json: bool,
+    },
     /// Step a model with zero torque and print simulation steps per second (wall clock; warm-up, then the best
     /// of several rounds — measured as the browser's `?bench` measures it).
     Bench {
@@ -261,6 +288,36 @@ pub fn parse_time(s: &str) -> Result<f64, String> {
         .map_err(|_| format!("`{}`: not a number of seconds", s.escape_debug()))?;
     if !(t.is_finite() && t >= 0.0) {
         return Err(format!("{}: must be a finite time ≥ 0 s", fmt_num(t)));
+    }
+    Ok(t)
+}
+
+/// A 3-vector `X,Y,Z`: three finite numbers, comma-separated (a force, a torque).
+pub fn parse_vector3(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != 3 {
+        return Err(format!(
+            "`{}`: expected three comma-separated numbers X,Y,Z, e.g. 0,0,-5",
+            s.escape_debug()
+        ));
+    }
+    let mut v = [0.0; 3];
+    for (x, p) in v.iter_mut().zip(&parts) {
+        *x = p
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("`{}`: `{}` is not a finite number", s.escape_debug(), p.escape_debug()))?;
+    }
+    Ok(v)
+}
+
+/// `probe --settle-limit`: a finite time > 0 s and at most a day of simulated time.
+pub fn parse_settle_limit(s: &str) -> Result<f64, String> {
+    let t = parse_time(s)?;
+    if !(t > 0.0 && t <= 86_400.0) {
+        return Err(format!("{}: must be more than 0 s and at most 86400 s", fmt_num(t)));
     }
     Ok(t)
 }
@@ -444,6 +501,11 @@ mod tests {
                 .contains("more than 16777216 pixels")
         );
         assert!(parse_size("0x10").is_err());
+        assert_eq!(parse_vector3("0.3,-0.2, 4"), Ok([0.3, -0.2, 4.0]));
+        for bad in ["1,2", "1,2,3,4", "nan,0,0", "1,inf,0", "a,b,c", ""] {
+            assert!(parse_vector3(bad).is_err(), "{bad}");
+        }
+        assert!(parse_settle_limit("0").is_err() && parse_settle_limit("1e6").is_err());
         for bad in ["-1", "NaN", "inf", "1e400"] {
             assert!(parse_time(bad).is_err(), "{bad}");
             assert!(parse_fps(bad).is_err(), "{bad}");

@@ -1,6 +1,7 @@
 //! `impedance-lab` command line (arguments and their checks: `impedance_lab::cli`): with no subcommand (or
 //! `app [SCENARIO]`) the interactive app, `info` describes a model, `inspect` prints its numbers at given states, `run` runs a scenario headless, `figures` runs
-//! every preset, `render` draws a scenario's posture at a time into a PNG, `bench` measures the engine. Errors are
+//! every preset, `render` draws a scenario's posture at a time into a PNG, `probe` pushes an arm's end effector and
+//! compares its stiffness and step response with the controller's prediction, `bench` measures the engine. Errors are
 //! printed once, without a backtrace; the exit codes are listed in `--help`.
 
 use anyhow::Context;
@@ -21,6 +22,7 @@ use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, SceneRe
 use impedance_lab::robots::{RobotId, RobotOptions, RobotScene, obtain_robot_with_progress};
 use impedance_lab::scenario::{BAXTER_XML, PRESETS, ROBOT_PRESETS, Scenario};
 use impedance_lab::sim::Simulator;
+use impedance_lab::simulation::probe::{self, ProbeError, ProbeSpec, SettleCriterion};
 use impedance_lab::simulation::{RunLimits, Simulation, Summary};
 use impedance_lab::throughput::{WARM_UP_S, time_steps};
 use std::path::{Path, PathBuf};
@@ -300,6 +302,37 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 (RenderPlan::Still { t_s }, None, Some(out)) => render_still(&mut r, &mut sim, t_s, &out),
                 _ => anyhow::bail!("render needs --out FILE or --frames DIR"),
             }
+        }
+        Command::Probe {
+            scenario,
+            arm,
+            force,
+            torque,
+            at,
+            settle_limit,
+            json,
+        } => {
+            let mut sim = open_scenario(&scenario)?;
+            let spec = ProbeSpec {
+                arm,
+                force_world_n: force.into(),
+                torque_world_n_m: torque.map(Into::into),
+                hold_at_s: at,
+                settle: SettleCriterion {
+                    time_limit_s: settle_limit,
+                    ..SettleCriterion::default()
+                },
+            };
+            match probe::probe(&mut sim, &spec) {
+                Ok(report) if json => println!("{}", serde_json::to_string_pretty(&report)?),
+                Ok(report) => print!("{}", shown(&report.text())),
+                Err(e @ ProbeError::Diverged { .. }) => {
+                    eprintln!("error: {}", shown(&e.to_string()));
+                    return Ok(Outcome::Diverged);
+                }
+                Err(e) => return Err(e.into()),
+            }
+            Ok(Outcome::Completed)
         }
         Command::Bench { model, steps, rounds } => {
             let loaded = load_model_arg(model.as_deref(), &LoadOptions::default())?;

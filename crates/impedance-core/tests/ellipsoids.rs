@@ -125,10 +125,22 @@ fn planar_arm_matches_the_closed_forms() {
         // the model's joint damping on q1 adds to B_q
         let bq3 = Matrix3::from_diagonal(&Vector3::new(20.0, 4.0 + DAMP1, 2.0));
         // 1e-10: a 3×3 Cholesky solve and the closed-form inverse, condition ≲ 10³
-        assert!(close(&mats.stiffness_n_per_m().unwrap(), &(j_inv.transpose() * kq3 * j_inv), 1e-10));
-        assert!(close(&mats.damping_n_s_per_m().unwrap(), &(j_inv.transpose() * bq3 * j_inv), 1e-10));
+        assert!(close(
+            &mats.stiffness_n_per_m().unwrap(),
+            &(j_inv.transpose() * kq3 * j_inv),
+            1e-10
+        ));
+        assert!(close(
+            &mats.damping_n_s_per_m().unwrap(),
+            &(j_inv.transpose() * bq3 * j_inv),
+            1e-10
+        ));
         // Λ = J⁻ᵀ M J⁻¹; J Jᵀ; Yoshikawa's w = √det(J Jᵀ) = l₁ l₂ |sin q₂| (times 1 for the slide)
-        assert!(close(&mats.inertia_kg().unwrap(), &(j_inv.transpose() * m * j_inv), 1e-10));
+        assert!(close(
+            &mats.inertia_kg().unwrap(),
+            &(j_inv.transpose() * m * j_inv),
+            1e-10
+        ));
         assert!(close(&mats.manipulability, &(j * j.transpose()), 1e-12));
         let ell = mats.ellipsoids();
         let man = ell.manipulability.as_ref().unwrap();
@@ -169,18 +181,26 @@ fn straight_arm_singularity_refuses_and_its_axes_go_to_zero_and_infinity() {
     let mut e = ArmEllipsoids::new(&p.controller, model);
     let ell = e.compute(model, data, &p.controller).ellipsoids();
     assert!(
-        matches!(ell.manipulability, Err(Refusal::NotPositiveDefinite { matrix: "J Jᵀ", .. })),
+        matches!(
+            ell.manipulability,
+            Err(Refusal::NotPositiveDefinite { matrix: "J Jᵀ", .. })
+        ),
         "{:?}",
         ell.manipulability
     );
     assert!(matches!(
         ell.inertia,
-        Err(Refusal::NotPositiveDefinite { matrix: "J M⁻¹ Jᵀ", .. })
+        Err(Refusal::NotPositiveDefinite {
+            matrix: "J M⁻¹ Jᵀ", ..
+        })
     ));
     // the joint springs cannot be compressed along a straight arm: the compliance is singular, K_x refused
     assert!(matches!(
         ell.stiffness,
-        Err(Refusal::NotPositiveDefinite { matrix: "J K_eff⁻¹ Jᵀ", .. })
+        Err(Refusal::NotPositiveDefinite {
+            matrix: "J K_eff⁻¹ Jᵀ",
+            ..
+        })
     ));
     let message = ell.inertia.unwrap_err().to_string();
     assert!(message.starts_with("J M⁻¹ Jᵀ: not positive definite"), "{message}");
@@ -208,8 +228,14 @@ fn straight_arm_singularity_refuses_and_its_axes_go_to_zero_and_infinity() {
         let det_lam: f64 = lam.semi_axes.iter().product();
         let want = m.determinant() / (L1 * L2 * q2.sin()).powi(2);
         // 1e-5: Λ's largest value comes from the smallest eigenvalue of J M⁻¹ Jᵀ (condition up to ~10⁹), as above
-        assert!((det_lam / want - 1.0).abs() < 1e-5, "det Λ {det_lam} vs {want} at q₂ = {q2}");
-        assert!(lam.axes_world[0].x.abs() > 1.0 - 1e-3, "the heavy axis is along the arm");
+        assert!(
+            (det_lam / want - 1.0).abs() < 1e-5,
+            "det Λ {det_lam} vs {want} at q₂ = {q2}"
+        );
+        assert!(
+            lam.axes_world[0].x.abs() > 1.0 - 1e-3,
+            "the heavy axis is along the arm"
+        );
         assert!(man.axes_world[2].x.abs() > 1.0 - 1e-3, "the slow axis is along the arm");
         if let Some((small, big)) = last {
             // tenfold closer: the small axis 10× smaller, the big one 100× bigger (to 1 %)
@@ -264,8 +290,12 @@ fn dense(sim: &Simulation, a: usize) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64
     let k_eff = term(&g.joint.stiffness, &g.position.stiffness, g.orientation.stiffness, true);
     let b_eff = term(&g.joint.damping, &g.position.damping, g.orientation.damping, false);
     let to3 = |d: DMatrix<f64>| Matrix3::from_fn(|r, c| d[(r, c)]);
-    let kx = to3(&jp * k_eff.try_inverse().unwrap() * jp.transpose()).try_inverse().unwrap();
-    let bx = to3(&jp * b_eff.try_inverse().unwrap() * jp.transpose()).try_inverse().unwrap();
+    let kx = to3(&jp * k_eff.try_inverse().unwrap() * jp.transpose())
+        .try_inverse()
+        .unwrap();
+    let bx = to3(&jp * b_eff.try_inverse().unwrap() * jp.transpose())
+        .try_inverse()
+        .unwrap();
     (kx, bx, to3(lambda_inv).try_inverse().unwrap())
 }
 

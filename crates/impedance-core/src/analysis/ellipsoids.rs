@@ -525,7 +525,7 @@ fn cholesky_in_place(a: &mut DMatrix<f64>, min_pivot: f64) -> bool {
         for k in 0..j {
             d -= a[(j, k)] * a[(j, k)];
         }
-        if !(d > min_pivot) {
+        if d.is_nan() || d <= min_pivot {
             return false;
         }
         let l = d.sqrt();
@@ -770,7 +770,11 @@ mod tests {
 
     #[test]
     fn names_and_units() {
-        assert!(EllipsoidKind::ALL.iter().all(|&k| EllipsoidKind::from_name(k.name()) == Some(k)));
+        assert!(
+            EllipsoidKind::ALL
+                .iter()
+                .all(|&k| EllipsoidKind::from_name(k.name()) == Some(k))
+        );
         let p = PerEllipsoid::from_fn(|k| k.name());
         assert!(EllipsoidKind::ALL.iter().all(|&k| p[k] == k.name()));
         assert_eq!(EllipsoidKind::Inertia.quantity().unit(), "kg");
@@ -790,8 +794,13 @@ mod tests {
         assert!((e.axes_world[0].cross(&e.axes_world[1]) - e.axes_world[2]).norm() < 1e-14);
         assert!((e.matrix() - a).norm() < 1e-11);
         // from the inverse: the same axes, reciprocal values
-        let inv = Ellipsoid::of_inverse(EllipsoidKind::Stiffness, Vector3::zeros(), "C", &a.try_inverse().unwrap())
-            .unwrap();
+        let inv = Ellipsoid::of_inverse(
+            EllipsoidKind::Stiffness,
+            Vector3::zeros(),
+            "C",
+            &a.try_inverse().unwrap(),
+        )
+        .unwrap();
         for i in 0..3 {
             assert!((inv.semi_axes[i] - e.semi_axes[i]).abs() < 1e-10 * 300.0);
         }

@@ -19,8 +19,9 @@
 //! 4. **The step response** is the first of these probes: the force +|F| u₁ switched on at once from rest. Along
 //!    u₁, x(t) = u₁·(p(t) − p_rest) rises to its final value x_f; its overshoot OS = (x_max − x_f)/x_f gives
 //!    ζ = −ln OS / √(π² + ln² OS) ([`damping_ratio_from_overshoot`]), the first two maxima of x − x_f the
-//!    logarithmic decrement δ = ln(e₁/e₂), ζ = δ/√(4π² + δ²) ([`damping_ratio_from_log_decrement`]), and their
-//!    spacing the damped period T_d: ω_n = (2π/T_d)/√(1 − ζ²) (with one peak only, ω_d = π / t_peak).
+//!    logarithmic decrement δ = ln(e₁/e₂), ζ = δ/√(4π² + δ²) ([`damping_ratio_from_log_decrement`]), and the
+//!    peak time t_p the damped frequency ω_d = π/t_p, so ω_n = ω_d/√(1 − ζ²) with ζ from the overshoot. (The
+//!    spacing of the maxima is not used: on a redundant arm the second maximum is often a slower mode's.)
 //!
 //! **The prediction along u₁ is a one-degree-of-freedom approximation**: m ẍ + b ẋ + k x = F with
 //! k = 1/(u₁ᵀ K_x⁻¹ u₁), b = 1/(u₁ᵀ B_x⁻¹ u₁), m = 1/(u₁ᵀ Λ⁻¹ u₁) — what a force along u₁ meets when the hand
@@ -191,6 +192,110 @@ pub struct ProbeReport {
     pub damping_ratio: Compared,
     pub natural_frequency_rad_per_s: Compared,
     pub torque: Option<TorqueProbe>,
+    /// The step response (t since the step in s, x along u₁ in m), decimated to at most [`MAX_STEP_SAMPLES`]:
+    /// for plots, not printed.
+    #[serde(skip)]
+    pub step_samples: Vec<[f64; 2]>,
+}
+
+impl ProbeReport {
+    /// The report for a reader: the stiffness measured against predicted, the step response against the 1-DoF
+    /// model, the torque probe, and why a prediction is missing.
+    pub fn text(&self) -> String {
+        use std::fmt::Write;
+        let opt = |x: Option<f64>, digits: usize| match x {
+            Some(v) => format!("{:.*}", digits, v + 0.0),
+            None => "—".to_string(),
+        };
+        let mat = |s: &mut String, name: &str, m: &[[f64; 3]; 3]| {
+            let _ = writeln!(s, "  {name}");
+            for r in m {
+                let _ = writeln!(s, "    {:>12.3} {:>12.3} {:>12.3}", r[0] + 0.0, r[1] + 0.0, r[2] + 0.0);
+            }
+        };
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "{}: arm `{}` (site `{}`), targets held at t = {} s, settled in {:.3} s at ({:.4}, {:.4}, {:.4}) m",
+            self.scenario,
+            self.arm,
+            self.site,
+            self.hold_at_s,
+            self.initial_settle_time_s,
+            self.site_at_rest_m[0],
+            self.site_at_rest_m[1],
+            self.site_at_rest_m[2]
+        );
+        let _ = writeln!(s, "static probes: ±{} N along", self.force_magnitude_n);
+        for (u, d) in self.directions.iter().zip(&self.displacements_m) {
+            let _ = writeln!(
+                s,
+                "  ({:+.4}, {:+.4}, {:+.4}): displacement ({:+.4e}, {:+.4e}, {:+.4e}) m",
+                u[0], u[1], u[2], d[0], d[1], d[2]
+            );
+        }
+        let _ = writeln!(s, "stiffness (N/m, world frame):");
+        mat(&mut s, "measured K = F X⁻¹", &self.measured_stiffness);
+        match &self.predicted_stiffness {
+            Some(k) => mat(&mut s, "predicted K_x = (J K_eff⁻¹ Jᵀ)⁻¹", k),
+            None => {
+                let _ = writeln!(s, "  predicted K_x: none");
+            }
+        }
+        if let Some(e) = self.stiffness_relative_error {
+            let _ = writeln!(s, "  ‖K − K_x‖ / ‖K_x‖ = {:.3} %", e * 100.0);
+        }
+        let st = &self.step;
+        let _ = writeln!(
+            s,
+            "step response along u₁: final {:.4e} m, peak {:.4e} m at {:.3} s, settled after {:.3} s",
+            st.final_displacement_m, st.peak_displacement_m, st.peak_time_s, st.settle_time_s
+        );
+        let _ = writeln!(
+            s,
+            "  overshoot {} (predicted {}); damping ratio ζ {} (log decrement {}; predicted {}); ω_n {} rad/s \
+             (predicted {})",
+            opt(st.overshoot.measured, 4),
+            opt(st.overshoot.predicted, 4),
+            opt(self.damping_ratio.measured, 3),
+            opt(st.damping_ratio_log_decrement, 3),
+            opt(self.damping_ratio.predicted, 3),
+            opt(self.natural_frequency_rad_per_s.measured, 3),
+            opt(self.natural_frequency_rad_per_s.predicted, 3)
+        );
+        let _ = writeln!(
+            s,
+            "  1-DoF model along u₁: k {} N/m (measured {}), b {} N·s/m, m {} kg",
+            opt(st.stiffness_along_n_per_m.predicted, 2),
+            opt(st.stiffness_along_n_per_m.measured, 2),
+            opt(st.damping_along_n_s_per_m, 3),
+            opt(st.mass_along_kg, 4)
+        );
+        if let Some(t) = &self.torque {
+            let v = |a: &[f64; 3]| format!("({:+.4e}, {:+.4e}, {:+.4e})", a[0], a[1], a[2]);
+            let _ = writeln!(
+                s,
+                "torque probe ±{}: rotation {} rad (predicted {}), displacement {} m (predicted {})",
+                v(&t.torque_n_m),
+                v(&t.rotation_rad),
+                t.predicted_rotation_rad.as_ref().map_or("—".into(), v),
+                v(&t.displacement_m),
+                t.predicted_displacement_m.as_ref().map_or("—".into(), v)
+            );
+        }
+        if self.position_spring_force_at_rest_n > 1e-3 {
+            let _ = writeln!(
+                s,
+                "note: the position spring pulls {:.3e} N at rest (a stretched spring adds a geometric stiffness K_x \
+                 leaves out)",
+                self.position_spring_force_at_rest_n
+            );
+        }
+        for n in &self.prediction_notes {
+            let _ = writeln!(s, "note: {n}");
+        }
+        s
+    }
 }
 
 fn rows(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
@@ -216,7 +321,9 @@ pub fn check_probe_vector(flag: &'static str, v: &Vector3<f64>, allow_zero: bool
         return Err(bad("must not be zero (it sets the first probe's direction)".into()));
     }
     if n > MAX_PROBE_FORCE_N {
-        return Err(bad(format!("magnitude {n:e} is more than the limit of {MAX_PROBE_FORCE_N:e}")));
+        return Err(bad(format!(
+            "magnitude {n:e} is more than the limit of {MAX_PROBE_FORCE_N:e}"
+        )));
     }
     Ok(())
 }
@@ -224,9 +331,7 @@ pub fn check_probe_vector(flag: &'static str, v: &Vector3<f64>, allow_zero: bool
 /// u₁ = v/|v|, u₂ ⊥ u₁ from the world axis least aligned with u₁, u₃ = u₁ × u₂: a right-handed orthonormal set.
 pub fn probe_directions(v: &Vector3<f64>) -> [Vector3<f64>; 3] {
     let u1 = v.normalize();
-    let axis = (0..3)
-        .min_by(|&a, &b| u1[a].abs().total_cmp(&u1[b].abs()))
-        .unwrap_or(0);
+    let axis = (0..3).min_by(|&a, &b| u1[a].abs().total_cmp(&u1[b].abs())).unwrap_or(0);
     let u2 = u1.cross(&Vector3::ith(axis, 1.0)).normalize();
     [u1, u2, u1.cross(&u2)]
 }
@@ -253,15 +358,24 @@ pub fn damping_ratio_from_log_decrement(delta: f64) -> f64 {
     delta / (4.0 * std::f64::consts::PI * std::f64::consts::PI + delta * delta).sqrt()
 }
 
+/// The 1-DoF model along a direction ([`one_dof`]); `None` for a value whose matrix is missing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OneDof {
+    pub k_n_per_m: Option<f64>,
+    pub b_n_s_per_m: Option<f64>,
+    pub m_kg: Option<f64>,
+    pub zeta: Option<f64>,
+    pub omega_n_rad_per_s: Option<f64>,
+}
+
 /// The 1-DoF model along a unit direction u (module docs): k = 1/(uᵀ C_x u), b = 1/(uᵀ B_x⁻¹ u),
-/// m = 1/(uᵀ Λ⁻¹ u), then ζ = b/(2√(k m)) and ω_n = √(k/m). Returns (k, b, m, ζ, ω_n); `None` for a value
-/// whose matrix is missing.
+/// m = 1/(uᵀ Λ⁻¹ u), then ζ = b/(2√(k m)) and ω_n = √(k/m) of m ẍ + b ẋ + k x = F.
 pub fn one_dof(
     u: &Vector3<f64>,
     compliance: Option<&Matrix3<f64>>,
     mobility: Option<&Matrix3<f64>>,
     lambda_inv: &Matrix3<f64>,
-) -> (Option<f64>, Option<f64>, Option<f64>, Option<f64>, Option<f64>) {
+) -> OneDof {
     let along = |a: &Matrix3<f64>| {
         let x = u.dot(&(a * u));
         (x > 0.0 && x.is_finite()).then(|| 1.0 / x)
@@ -273,11 +387,17 @@ pub fn one_dof(
         (Some(k), Some(b), Some(m)) => Some(b / (2.0 * (k * m).sqrt())),
         _ => None,
     };
-    let wn = match (k, m) {
+    let omega_n_rad_per_s = match (k, m) {
         (Some(k), Some(m)) => Some((k / m).sqrt()),
         _ => None,
     };
-    (k, b, m, zeta, wn)
+    OneDof {
+        k_n_per_m: k,
+        b_n_s_per_m: b,
+        m_kg: m,
+        zeta,
+        omega_n_rad_per_s,
+    }
 }
 
 /// Overshoot, ζ (from the overshoot and from the log decrement), ω_n and the peak of a step response x(t)
@@ -324,17 +444,14 @@ pub fn step_metrics(t: &[f64], x: &[f64], x_final: f64) -> StepMetrics {
             }
         }
     }
-    let (zeta_log_decrement, omega_d) = match maxima.as_slice() {
-        [(t1, e1), (t2, e2)] => (
-            Some(damping_ratio_from_log_decrement((e1 / e2).ln())),
-            Some(std::f64::consts::TAU / (t2 - t1)),
-        ),
-        _ if has => (None, Some(std::f64::consts::PI / peak_time_s)),
-        _ => (None, None),
+    let zeta_log_decrement = match maxima.as_slice() {
+        [(_, e1), (_, e2)] => Some(damping_ratio_from_log_decrement((e1 / e2).ln())),
+        _ => None,
     };
-    let zeta_for_wn = zeta_overshoot.or(zeta_log_decrement);
-    let omega_n = match (omega_d, zeta_for_wn) {
-        (Some(wd), Some(z)) if z < 1.0 => Some(wd / (1.0 - z * z).sqrt()),
+    // ω_d = π / t_peak: the first peak belongs to the mode that overshoots, while a later maximum may be a
+    // slower mode's (a redundant arm's null space), so the spacing of maxima is not used for ω_n
+    let omega_n = match zeta_overshoot {
+        Some(z) if z < 1.0 && peak_time_s > 0.0 => Some(std::f64::consts::PI / peak_time_s / (1.0 - z * z).sqrt()),
         _ => None,
     };
     StepMetrics {
@@ -486,9 +603,18 @@ pub fn probe(sim: &mut Simulation, spec: &ProbeSpec) -> Result<ProbeReport, Prob
         0.0
     };
     let mut notes = Vec::new();
-    let k_x = matrices.stiffness_n_per_m().map_err(|e| notes.push(format!("stiffness: {e}"))).ok();
-    let b_x = matrices.damping_n_s_per_m().map_err(|e| notes.push(format!("damping: {e}"))).ok();
-    let lambda = matrices.inertia_kg().map_err(|e| notes.push(format!("inertia: {e}"))).ok();
+    let k_x = matrices
+        .stiffness_n_per_m()
+        .map_err(|e| notes.push(format!("stiffness: {e}")))
+        .ok();
+    let b_x = matrices
+        .damping_n_s_per_m()
+        .map_err(|e| notes.push(format!("damping: {e}")))
+        .ok();
+    let lambda = matrices
+        .inertia_kg()
+        .map_err(|e| notes.push(format!("inertia: {e}")))
+        .ok();
     if matrices.gravity_uncompensated {
         notes.push("the model has gravity that no term compensates: K_x leaves out its stiffness −∂g/∂q".into());
     }
@@ -553,7 +679,8 @@ pub fn probe(sim: &mut Simulation, spec: &ProbeSpec) -> Result<ProbeReport, Prob
     let metrics = step_metrics(&ts, &xs, x_final);
     let compliance = matrices.compliance_m_per_n.ok().filter(|_| k_x.is_some());
     let mobility = matrices.mobility_m_per_n_s.ok().filter(|_| b_x.is_some());
-    let (k_u, b_u, m_u, zeta, wn) = one_dof(&u1, compliance.as_ref(), mobility.as_ref(), &matrices.lambda_inv_per_kg);
+    let model_1dof = one_dof(&u1, compliance.as_ref(), mobility.as_ref(), &matrices.lambda_inv_per_kg);
+    let (zeta, wn) = (model_1dof.zeta, model_1dof.omega_n_rad_per_s);
     let measured_k_u = 1.0 / u1.dot(&(measured.try_inverse().unwrap_or(Matrix3::zeros()) * u1));
     let step = StepResponse {
         direction: arr(&u1),
@@ -568,10 +695,10 @@ pub fn probe(sim: &mut Simulation, spec: &ProbeSpec) -> Result<ProbeReport, Prob
         damping_ratio_log_decrement: metrics.zeta_log_decrement,
         stiffness_along_n_per_m: Compared {
             measured: measured_k_u.is_finite().then_some(measured_k_u),
-            predicted: k_u,
+            predicted: model_1dof.k_n_per_m,
         },
-        damping_along_n_s_per_m: b_u,
-        mass_along_kg: m_u,
+        damping_along_n_s_per_m: model_1dof.b_n_s_per_m,
+        mass_along_kg: model_1dof.m_kg,
     };
 
     // the torque probe
@@ -634,6 +761,7 @@ pub fn probe(sim: &mut Simulation, spec: &ProbeSpec) -> Result<ProbeReport, Prob
             predicted: wn,
         },
         torque,
+        step_samples: ts.iter().zip(&xs).map(|(&t, &x)| [t, x]).collect(),
     })
 }
 
@@ -648,7 +776,10 @@ fn torque_prediction(analysis: &ArmEllipsoids, tau: &Vector3<f64>) -> Option<(Ve
     cartesian_compliance("K_eff", k_eff, &j6, &mut factor, &mut solved, &mut c6).ok()?;
     let w = nalgebra::DVector::from_column_slice(&[0.0, 0.0, 0.0, tau[0], tau[1], tau[2]]);
     let out = c6 * w;
-    Some((Vector3::new(out[3], out[4], out[5]), Vector3::new(out[0], out[1], out[2])))
+    Some((
+        Vector3::new(out[3], out[4], out[5]),
+        Vector3::new(out[0], out[1], out[2]),
+    ))
 }
 
 #[cfg(test)]
