@@ -4,6 +4,7 @@
 //! Every numeric flag is checked before any work starts: finite, in range, and the work it implies — steps,
 //! frames, pixels — within a stated limit, with a message that names the flag and the limit.
 
+use crate::analysis::EllipsoidKind;
 use crate::render::{CameraPreset, MAX_PIXELS};
 use crate::scenario::{fmt_count, fmt_num};
 use crate::simulation::RunLimits;
@@ -182,6 +183,10 @@ pub enum Command {
         /// Leave out the overlays (targets, springs, frames, paths, trails, limit tint)
         #[arg(long)]
         no_overlays: bool,
+        /// Draw these end-effector ellipsoids at every arm, comma-separated: stiffness, damping, manipulability,
+        /// inertia, commanded_stiffness, commanded_damping (their values and units are printed as a legend)
+        #[arg(long, value_parser = parse_ellipsoids, conflicts_with_all = ["robot", "no_overlays"])]
+        ellipsoids: Option<EllipsoidList>,
         /// Never download the meshes (draw primitives when none are found)
         #[arg(long)]
         offline: bool,
@@ -290,6 +295,26 @@ pub fn parse_time(s: &str) -> Result<f64, String> {
         return Err(format!("{}: must be a finite time ≥ 0 s", fmt_num(t)));
     }
     Ok(t)
+}
+
+/// The ellipsoid kinds of `render --ellipsoids`, in the order given, each once.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct EllipsoidList(pub Vec<EllipsoidKind>);
+
+/// `stiffness,damping,manipulability,inertia`: names of [`EllipsoidKind`]s, comma-separated, none twice.
+pub fn parse_ellipsoids(s: &str) -> Result<EllipsoidList, String> {
+    let mut kinds = Vec::new();
+    for name in s.split(',').map(str::trim) {
+        let kind = EllipsoidKind::from_name(name).ok_or_else(|| {
+            let names: Vec<&str> = EllipsoidKind::ALL.iter().map(|k| k.name()).collect();
+            format!("`{}`: not an ellipsoid ({})", name.escape_debug(), names.join(", "))
+        })?;
+        if kinds.contains(&kind) {
+            return Err(format!("`{name}` is listed twice"));
+        }
+        kinds.push(kind);
+    }
+    Ok(EllipsoidList(kinds))
 }
 
 /// A 3-vector `X,Y,Z`: three finite numbers, comma-separated (a force, a torque).
@@ -502,6 +527,12 @@ mod tests {
         );
         assert!(parse_size("0x10").is_err());
         assert_eq!(parse_vector3("0.3,-0.2, 4"), Ok([0.3, -0.2, 4.0]));
+        assert_eq!(
+            parse_ellipsoids("stiffness, inertia"),
+            Ok(EllipsoidList(vec![EllipsoidKind::Stiffness, EllipsoidKind::Inertia]))
+        );
+        assert!(parse_ellipsoids("stiffness,stiffness").unwrap_err().contains("twice"));
+        assert!(parse_ellipsoids("mass").unwrap_err().contains("not an ellipsoid"));
         for bad in ["1,2", "1,2,3,4", "nan,0,0", "1,inf,0", "a,b,c", ""] {
             assert!(parse_vector3(bad).is_err(), "{bad}");
         }

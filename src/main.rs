@@ -18,6 +18,7 @@ use impedance_lab::mjcf::{LoadOptions, Loaded, load_file, load_str};
 use impedance_lab::model::Model;
 use impedance_lab::output::{FigureEntry, OutputDir, figures_index_with_robots, run_to_dir};
 use impedance_lab::render::scene::GeomVisibility;
+use impedance_lab::render::overlay::ellipsoid_legend;
 use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
 use impedance_lab::robots::{RobotId, RobotOptions, RobotScene, obtain_robot_with_progress};
 use impedance_lab::scenario::{BAXTER_XML, PRESETS, ROBOT_PRESETS, Scenario};
@@ -254,6 +255,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             fps,
             until,
             no_overlays,
+            ellipsoids,
             offline,
             size,
             camera,
@@ -287,6 +289,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             scene.tint_limits = !no_overlays;
             let mut view = OverlayState::new(&sim);
             view.enabled = !no_overlays;
+            view.ellipsoids = ellipsoids.map(|e| e.0).unwrap_or_default();
             let camera = OrbitCamera::preset(camera);
             let mut r = Renderer {
                 gpu: &gpu,
@@ -527,6 +530,12 @@ impl Renderer<'_> {
     /// Geom poses at the simulation's current state, this view's overlays, one frame read back into `frame`.
     fn draw(&mut self, sim: &mut Simulation) -> anyhow::Result<()> {
         dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
+        if !self.view.ellipsoids.is_empty() {
+            // the inertia ellipsoid needs M's factor at the drawn state
+            let (model, data) = (&sim.engine.model, &mut sim.engine.data);
+            dynamics::crba(model, data);
+            dynamics::factor_ltdl(&data.paths, &data.qm, None, &mut data.qld);
+        }
         let size = (self.frame.width, self.frame.height);
         let overlays = self.view.build(sim, self.camera, size.1 as f32);
         self.scene.set_overlays(&self.gpu.device, &self.gpu.queue, overlays);
@@ -602,6 +611,11 @@ fn render_still(r: &mut Renderer, sim: &mut Simulation, t_s: f64, out: &Path) ->
         out.display(),
         r.size_note()
     );
+    if !r.view.ellipsoids.is_empty() {
+        for line in ellipsoid_legend(sim, &r.view.ellipsoid_readout, &r.view.ellipsoids) {
+            println!("  {}", shown(&line));
+        }
+    }
     Ok(outcome_of(sim))
 }
 

@@ -1,6 +1,8 @@
 //! What a person needs to read the controller, drawn over the robot: per arm the virtual target p0 (a sphere),
 //! the actual end-effector point, the spring between them, the frames R_c and R_d as axis triads, the path ahead
-//! and a fading trail of the path behind; links whose joint is near a limit are tinted (see [`limit_proximity`]).
+//! and a fading trail of the path behind; links whose joint is near a limit are tinted (see [`limit_proximity`]);
+//! on request the end-effector ellipsoids ([`OverlayState::ellipsoids`]: stiffness, damping, manipulability,
+//! inertia), each scaled to a fixed pixel size with its values in a legend ([`ellipsoid_legend`]).
 //!
 //! Everything is sized in pixels (points by radius, lines by width, triads by a world length clamped to a pixel
 //! range), so it stays readable at any zoom. The CPU side here builds plain instance lists; the GPU side
@@ -9,6 +11,7 @@
 
 use super::camera::OrbitCamera;
 use crate::Model;
+use crate::analysis::{ArmEllipsoids, Ellipsoid, EllipsoidKind, PerEllipsoid, Refusal};
 use crate::control::TermKind;
 use crate::simulation::Simulation;
 use nalgebra::{Matrix3, Vector3};
@@ -45,6 +48,25 @@ pub const TRAIL_COLOR: [f32; 4] = [0.35, 0.85, 1.0, 0.9];
 /// Axis colours x, y, z: the actual frame R_c saturated, the desired R_d pale.
 pub const AXIS_COLORS: [[f32; 4]; 3] = [[0.95, 0.2, 0.2, 1.0], [0.25, 0.85, 0.25, 1.0], [0.25, 0.45, 1.0, 1.0]];
 pub const AXIS_COLORS_DESIRED: [[f32; 4]; 3] = [[1.0, 0.65, 0.65, 0.85], [0.7, 1.0, 0.7, 0.85], [0.7, 0.8, 1.0, 0.85]];
+
+/// End-effector ellipsoids ([`crate::analysis::ellipsoids`]): each drawn as its three principal ellipses, scaled
+/// so that its largest semi-axis spans this many pixels (its values and units go in a legend: quantities of
+/// different units share no scale), with this many segments per ellipse and this line width.
+pub const ELLIPSOID_LARGEST_PX: f32 = 90.0;
+pub const ELLIPSOID_SEGMENTS: usize = 48;
+pub const ELLIPSOID_WIDTH_PX: f32 = 2.0;
+
+/// The colour of each ellipsoid kind (commanded ones paler than the effective ones of the same quantity).
+pub fn ellipsoid_color(kind: EllipsoidKind) -> [f32; 4] {
+    match kind {
+        EllipsoidKind::CommandedStiffness => [0.6, 0.9, 1.0, 0.8],
+        EllipsoidKind::Stiffness => [0.1, 0.75, 1.0, 1.0],
+        EllipsoidKind::CommandedDamping => [0.7, 1.0, 0.7, 0.8],
+        EllipsoidKind::Damping => [0.2, 0.9, 0.3, 1.0],
+        EllipsoidKind::Manipulability => [1.0, 0.3, 0.85, 1.0],
+        EllipsoidKind::Inertia => [1.0, 0.6, 0.1, 1.0],
+    }
+}
 
 /// A screen-facing disc shaded as a sphere, as `PointIn` in shaders/overlay.wgsl.
 #[repr(C)]
@@ -159,6 +181,28 @@ impl Overlays {
     }
 }
 
+impl Overlays {
+    /// The wireframe of an ellipsoid: its three principal ellipses, scaled so that its largest semi-axis is
+    /// `largest_m` long in the world (the others in proportion). Non-finite or non-positive values draw nothing.
+    pub fn ellipsoid(&mut self, e: &Ellipsoid, largest_m: f64, width_px: f32, color: [f32; 4]) {
+        let big = e.semi_axes[0];
+        if !(big.is_finite() && big > 0.0 && largest_m.is_finite() && largest_m > 0.0) {
+            return;
+        }
+        let r = e.semi_axes.map(|s| s / big * largest_m);
+        let c = e.centre_world_m;
+        for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+            let at = |k: usize| {
+                let phi = std::f64::consts::TAU * k as f64 / ELLIPSOID_SEGMENTS as f64;
+                c + e.axes_world[i] * (r[i] * phi.cos()) + e.axes_world[j] * (r[j] * phi.sin())
+            };
+            for k in 0..ELLIPSOID_SEGMENTS {
+                self.segment(&at(k), &at(k + 1), width_px, color, color);
+            }
+        }
+    }
+}
+
 /// The last positions of an end effector, oldest first, at most `capacity` of them (a ring buffer: no growth).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trail {
@@ -227,10 +271,44 @@ impl Default for Trail {
 /// World length of a triad axis at `p_world`: [`TRIAD_LENGTH_M`] clamped to [[`TRIAD_MIN_PX`], [`TRIAD_MAX_PX`]]
 /// pixels of a viewport `viewport_h_px` high.
 pub fn triad_length_m(camera: &OrbitCamera, p_world: &Vector3<f64>, viewport_h_px: f32) -> f64 {
+    let m_per_px = metres_per_pixel(camera, p_world, viewport_h_px);
+    TRIAD_LENGTH_M.clamp(TRIAD_MIN_PX * m_per_px, TRIAD_MAX_PX * m_per_px) as f64
+}
+
+/// The world length one pixel spans at the depth of `p_world`, in a viewport `viewport_h_px` high (the
+/// perspective camera's 2 d tan(fov/2) / height).
+pub fn metres_per_pixel(camera: &OrbitCamera, p_world: &Vector3<f64>, viewport_h_px: f32) -> f32 {
     let p = p_world.cast::<f32>();
     let depth_m = (p - camera.eye()).dot(&-camera.eye_direction()).max(camera.near_m);
-    let m_per_px = 2.0 * depth_m * (0.5 * camera.fov_y_rad).tan() / viewport_h_px.max(1.0);
-    TRIAD_LENGTH_M.clamp(TRIAD_MIN_PX * m_per_px, TRIAD_MAX_PX * m_per_px) as f64
+    2.0 * depth_m * (0.5 * camera.fov_y_rad).tan() / viewport_h_px.max(1.0)
+}
+
+/// One line per arm and shown ellipsoid: its semi-axis values with their unit and axes, or why it is not
+/// drawn (a legend for the headless renderer; the app shows the same on hover).
+pub fn ellipsoid_legend(
+    sim: &Simulation,
+    readout: &[PerEllipsoid<Result<Ellipsoid, Refusal>>],
+    kinds: &[EllipsoidKind],
+) -> Vec<String> {
+    let mut lines = Vec::new();
+    for (arm, per) in sim.arms.iter().zip(readout) {
+        for &kind in kinds {
+            let line = match &per[kind] {
+                Ok(e) => {
+                    let axes: Vec<String> = (0..3)
+                        .map(|i| {
+                            let a = e.axes_world[i];
+                            format!("{:.4e} along ({:+.3}, {:+.3}, {:+.3})", e.semi_axes[i], a.x, a.y, a.z)
+                        })
+                        .collect();
+                    format!("{} {} ({}): {}", arm.name(), kind.label(), e.unit(), axes.join("; "))
+                }
+                Err(why) => format!("{} {}: not drawn: {why}", arm.name(), kind.label()),
+            };
+            lines.push(line);
+        }
+    }
+    lines
 }
 
 /// How close each body's actuated joints are to a limit: 0 when every such joint of the body is farther than
@@ -324,6 +402,12 @@ pub struct OverlayState {
     /// Draw the overlays at all (the limit tint is the scene's [`super::SceneRenderer::tint_limits`]).
     pub enabled: bool,
     pub trails: Vec<Trail>,
+    /// The end-effector ellipsoids to draw at every arm (none by default). They need the mass matrix's factor
+    /// at the drawn state (`step1` or `fwd_position`).
+    pub ellipsoids: Vec<EllipsoidKind>,
+    /// Each arm's ellipsoids (or why not) at the last [`Self::build`] that drew some, for a legend.
+    pub ellipsoid_readout: Vec<PerEllipsoid<Result<Ellipsoid, Refusal>>>,
+    analysis: Vec<ArmEllipsoids>,
     overlays: Overlays,
     path: Vec<Vector3<f64>>,
 }
@@ -333,6 +417,13 @@ impl OverlayState {
         Self {
             enabled: true,
             trails: vec![Trail::default(); sim.arms.len()],
+            ellipsoids: Vec::new(),
+            ellipsoid_readout: Vec::new(),
+            analysis: sim
+                .arms
+                .iter()
+                .map(|a| ArmEllipsoids::new(&a.controller, &sim.engine.model))
+                .collect(),
             overlays: Overlays::default(),
             path: Vec::with_capacity(PATH_SAMPLES),
         }
@@ -361,6 +452,24 @@ impl OverlayState {
                 &mut self.path,
                 &mut self.overlays,
             );
+            if !self.ellipsoids.is_empty() {
+                self.ellipsoid_readout.clear();
+                for (arm, analysis) in sim.arms.iter().zip(&mut self.analysis) {
+                    let per = analysis
+                        .compute(&sim.engine.model, &sim.engine.data, &arm.controller)
+                        .ellipsoids();
+                    for &kind in &self.ellipsoids {
+                        if let Ok(e) = &per[kind] {
+                            let largest_m = f64::from(
+                                ELLIPSOID_LARGEST_PX * metres_per_pixel(camera, &e.centre_world_m, viewport_h_px),
+                            );
+                            self.overlays
+                                .ellipsoid(e, largest_m, ELLIPSOID_WIDTH_PX, ellipsoid_color(kind));
+                        }
+                    }
+                    self.ellipsoid_readout.push(per);
+                }
+            }
         } else {
             self.overlays.clear();
         }
