@@ -74,10 +74,10 @@ fn json_has_the_measured_and_predicted_stiffness_and_damping_ratio() {
     }
     // 1 %: the acceptance tolerance of crates/impedance-core/tests/probe.rs (reasons there)
     assert!((diff / norm).sqrt() < 0.01, "measured {k:?} vs predicted {kx:?}");
-    // K_x is dominated by K_p = [[400, 50, 0], …] N/m with the soft joint springs in series: each diagonal
-    // entry is below K_p's and above half of it
+    // the joint springs act in parallel with K_p = [[400, 50, 0], …] N/m (K_eff ⪰ J_pᵀ K_p J_p, so
+    // K_x − K_p ⪰ 0): each diagonal entry is above K_p's
     for (i, kp) in [400.0, 250.0, 150.0].into_iter().enumerate() {
-        assert!(kx[i][i] < kp && kx[i][i] > 0.5 * kp, "K_x[{i}][{i}] = {}", kx[i][i]);
+        assert!(kx[i][i] > kp, "K_x[{i}][{i}] = {}", kx[i][i]);
     }
     let zeta = &v["damping_ratio"];
     for key in ["measured", "predicted"] {

@@ -45,7 +45,10 @@ fn ellipses_lie_on_the_ellipsoid_and_keep_their_pixel_size_at_any_zoom() {
         };
         let segments = view.build(&sim, &cam, SIZE.1 as f32).segments.clone();
         // three ellipses of ELLIPSOID_SEGMENTS segments per ellipsoid, two kinds, two arms
-        assert_eq!(segments.len() - plain, 3 * ELLIPSOID_SEGMENTS * kinds.len() * sim.arms.len());
+        assert_eq!(
+            segments.len() - plain,
+            3 * ELLIPSOID_SEGMENTS * kinds.len() * sim.arms.len()
+        );
         let e = view.ellipsoid_readout[0].stiffness.expect("fig4's stiffness ellipsoid");
         let largest_m = f64::from(ELLIPSOID_LARGEST_PX * metres_per_pixel(&cam, &e.centre_world_m, SIZE.1 as f32));
         // the right arm's stiffness ellipses come first after the plain overlays; every vertex of the (a0, a1)
@@ -66,8 +69,18 @@ fn ellipses_lie_on_the_ellipsoid_and_keep_their_pixel_size_at_any_zoom() {
     }
     let legend = ellipsoid_legend(&sim, &view.ellipsoid_readout, &kinds);
     assert_eq!(legend.len(), 4);
-    assert!(legend[0].starts_with("right stiffness K_x = (J K_eff⁻¹ Jᵀ)⁻¹ (N/m): "), "{}", legend[0]);
-    assert!(legend[1].starts_with("right inertia Λ = (J M⁻¹ Jᵀ)⁻¹ (kg): "), "{}", legend[1]);
+    // arms in the scenario's order (left, right), each kind in the order asked
+    let first = sim.arms[0].name();
+    assert!(
+        legend[0].starts_with(&format!("{first} stiffness K_x = (J K_eff⁻¹ Jᵀ)⁻¹ (N/m): ")),
+        "{}",
+        legend[0]
+    );
+    assert!(
+        legend[1].starts_with(&format!("{first} inertia Λ = (J M⁻¹ Jᵀ)⁻¹ (kg): ")),
+        "{}",
+        legend[1]
+    );
 }
 
 #[test]
@@ -80,12 +93,17 @@ fn an_undefined_ellipsoid_is_not_drawn_and_the_legend_says_why() {
     let e = view.ellipsoid_readout[0].commanded_damping.expect("B_p");
     assert!(e.semi_axes.iter().all(|&s| (s - 10.0).abs() < 1e-12));
     // with the position term off there is none, and the legend says so
-    sim.arms[0].controller.set_enabled(impedance_lab::control::TermKind::Position, false);
+    sim.arms[0]
+        .controller
+        .set_enabled(impedance_lab::control::TermKind::Position, false);
     view.build(&sim, &OrbitCamera::default(), SIZE.1 as f32);
     let legend = ellipsoid_legend(&sim, &view.ellipsoid_readout, &view.ellipsoids);
     assert_eq!(
         legend[0],
-        "right commanded damping B_p: not drawn: commanded_damping: the position term is off"
+        format!(
+            "{} commanded damping B_p: not drawn: commanded_damping: the position term is off",
+            sim.arms[0].name()
+        )
     );
 }
 
@@ -135,6 +153,7 @@ fn the_frame_shows_the_inertia_ellipsoid_around_the_hand() {
     let with = count(&mut view, &mut scene);
     view.ellipsoids.clear();
     let without = count(&mut view, &mut scene);
-    // three ellipses 2 px wide around a ~90 px figure: hundreds of orange pixels, none without them
-    assert!(with > 200 && with > 10 * without.max(1), "{with} orange pixels with, {without} without");
+    // three ellipses 2 px wide around a ~90 px figure add over a thousand orange pixels (the robot's own
+    // reds and the ground give a few hundred near-orange ones without them)
+    assert!(with > without + 500, "{with} orange pixels with, {without} without");
 }
