@@ -1,6 +1,8 @@
 //! `impedance-lab` command line (arguments and their checks: `impedance_lab::cli`): with no subcommand (or
 //! `app [SCENARIO]`) the interactive app, `info` describes a model, `inspect` prints its numbers at given states, `run` runs a scenario headless, `figures` runs
-//! every preset, `render` draws a scenario's posture at a time into a PNG, `bench` measures the engine, `sweep` runs a grid of gains (`sweep-merge` joins its shards). Errors are
+//! every preset, `render` draws a scenario's posture at a time into a PNG, `probe` pushes an arm's end effector and
+//! compares its stiffness and step response with the controller's prediction, `bench` measures the engine, `sweep`
+//! runs a grid of gains (`sweep-merge` joins its shards). Errors are
 //! printed once, without a backtrace; the exit codes are listed in `--help`.
 
 use anyhow::Context;
@@ -16,11 +18,13 @@ use impedance_lab::meshes::{MeshSource, obtain_meshes};
 use impedance_lab::mjcf::{LoadOptions, Loaded, load_file, load_str};
 use impedance_lab::model::Model;
 use impedance_lab::output::{FigureEntry, OutputDir, figures_index_with_robots, run_to_dir};
+use impedance_lab::render::overlay::ellipsoid_legend;
 use impedance_lab::render::scene::GeomVisibility;
 use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
 use impedance_lab::robots::{RobotId, RobotOptions, RobotScene, obtain_robot_with_progress};
 use impedance_lab::scenario::{BAXTER_XML, PRESETS, ROBOT_PRESETS, Scenario};
 use impedance_lab::sim::Simulator;
+use impedance_lab::simulation::probe::{self, ProbeError, ProbeSpec, SettleCriterion};
 use impedance_lab::simulation::{RunLimits, Simulation, Summary};
 use impedance_lab::throughput::{WARM_UP_S, time_steps};
 use std::path::{Path, PathBuf};
@@ -252,6 +256,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             fps,
             until,
             no_overlays,
+            ellipsoids,
             offline,
             size,
             camera,
@@ -285,6 +290,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             scene.tint_limits = !no_overlays;
             let mut view = OverlayState::new(&sim);
             view.enabled = !no_overlays;
+            view.ellipsoids = ellipsoids.map(|e| e.0).unwrap_or_default();
             let camera = OrbitCamera::preset(camera);
             let mut r = Renderer {
                 gpu: &gpu,
@@ -300,6 +306,37 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 (RenderPlan::Still { t_s }, None, Some(out)) => render_still(&mut r, &mut sim, t_s, &out),
                 _ => anyhow::bail!("render needs --out FILE or --frames DIR"),
             }
+        }
+        Command::Probe {
+            scenario,
+            arm,
+            force,
+            torque,
+            at,
+            settle_limit,
+            json,
+        } => {
+            let mut sim = open_scenario(&scenario)?;
+            let spec = ProbeSpec {
+                arm,
+                force_world_n: force.into(),
+                torque_world_n_m: torque.map(Into::into),
+                hold_at_s: at,
+                settle: SettleCriterion {
+                    time_limit_s: settle_limit,
+                    ..SettleCriterion::default()
+                },
+            };
+            match probe::probe(&mut sim, &spec) {
+                Ok(report) if json => println!("{}", serde_json::to_string_pretty(&report)?),
+                Ok(report) => print!("{}", shown(&report.text())),
+                Err(e @ ProbeError::Diverged { .. }) => {
+                    eprintln!("error: {}", shown(&e.to_string()));
+                    return Ok(Outcome::Diverged);
+                }
+                Err(e) => return Err(e.into()),
+            }
+            Ok(Outcome::Completed)
         }
         Command::Bench { model, steps, rounds } => {
             let loaded = load_model_arg(model.as_deref(), &LoadOptions::default())?;
@@ -576,6 +613,12 @@ impl Renderer<'_> {
     /// Geom poses at the simulation's current state, this view's overlays, one frame read back into `frame`.
     fn draw(&mut self, sim: &mut Simulation) -> anyhow::Result<()> {
         dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
+        if !self.view.ellipsoids.is_empty() {
+            // the inertia ellipsoid needs M's factor at the drawn state
+            let (model, data) = (&sim.engine.model, &mut sim.engine.data);
+            dynamics::crba(model, data);
+            dynamics::factor_ltdl(&data.paths, &data.qm, None, &mut data.qld);
+        }
         let size = (self.frame.width, self.frame.height);
         let overlays = self.view.build(sim, self.camera, size.1 as f32);
         self.scene.set_overlays(&self.gpu.device, &self.gpu.queue, overlays);
@@ -651,6 +694,11 @@ fn render_still(r: &mut Renderer, sim: &mut Simulation, t_s: f64, out: &Path) ->
         out.display(),
         r.size_note()
     );
+    if !r.view.ellipsoids.is_empty() {
+        for line in ellipsoid_legend(sim, &r.view.ellipsoid_readout, &r.view.ellipsoids) {
+            println!("  {}", shown(&line));
+        }
+    }
     Ok(outcome_of(sim))
 }
 

@@ -187,7 +187,7 @@ fn threads_and_shards_do_not_change_the_csv() {
     }
 
     // what a merge refuses, naming the directory
-    let text = |r: Result<_, impedance_lab::sweep::SweepError>| r.err().expect("refused").to_string();
+    let text = |r: Result<_, impedance_lab::sweep::SweepError>| r.expect_err("refused").to_string();
     let e = text(merge_to_dir(&[shard_dir(1), shard_dir(2)], &tmp.path().join("m1")));
     assert!(e.contains("shard1") && e.contains("missing: 3/3"), "{e}");
     let e = text(merge_to_dir(
@@ -195,7 +195,7 @@ fn threads_and_shards_do_not_change_the_csv() {
         &tmp.path().join("m2"),
     ));
     assert!(e.contains("shard2") && e.contains("given twice"), "{e}");
-    let e = text(merge_to_dir(&[whole.clone()], &tmp.path().join("m3")));
+    let e = text(merge_to_dir(std::slice::from_ref(&whole), &tmp.path().join("m3")));
     assert!(e.contains("whole") && e.contains("not a shard"), "{e}");
     // a shard of another sweep (another duration)
     let other = sweep(
@@ -292,8 +292,7 @@ fn bad_specs_are_refused_naming_what_is_wrong() {
             Some(0.01),
             &RunLimits::default(),
         )
-        .err()
-        .expect("refused")
+        .expect_err("refused")
         .to_string()
     };
     let e = prepare(&["middle.position.k=1,2"], &[]);
@@ -312,8 +311,7 @@ fn bad_specs_are_refused_naming_what_is_wrong() {
         ..RunLimits::default()
     };
     let e = Sweep::prepare(fig3_base(), axes(&["right.position.k=1,2"]), vec![], None, &limits)
-        .err()
-        .expect("4000 steps > 100")
+        .expect_err("4000 steps > 100")
         .to_string();
     assert!(e.contains("4000 steps") && e.contains("--max-steps"), "{e}");
 
@@ -345,8 +343,7 @@ fn bad_specs_are_refused_naming_what_is_wrong() {
         "--out",
         "x",
     ])
-    .err()
-    .expect("refused")
+    .expect_err("refused")
     .to_string();
     assert!(e.contains("--vary") && e.contains("start > 0"), "{e}");
     let e = Cli::try_parse_from([
@@ -360,8 +357,7 @@ fn bad_specs_are_refused_naming_what_is_wrong() {
         "--out",
         "x",
     ])
-    .err()
-    .expect("refused")
+    .expect_err("refused")
     .to_string();
     assert!(e.contains("--metric") && e.contains("task_rms"), "{e}");
     let e = Cli::try_parse_from([
@@ -375,8 +371,7 @@ fn bad_specs_are_refused_naming_what_is_wrong() {
         "--out",
         "x",
     ])
-    .err()
-    .expect("refused")
+    .expect_err("refused")
     .to_string();
     assert!(e.contains("--shard"), "{e}");
 }
