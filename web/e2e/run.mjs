@@ -8,7 +8,7 @@
 // the build carries opens through the fragment (screenshots in e2e/out/, README's) and a robot
 // folder uploaded with "Load robot folder…", a Menagerie folder as a .zip uploaded with "Load robot .zip/files…" and
 // a folder's files dropped together by name only each open under a generated playground with their meshes, a
-// broken .zip dropped says why; the .wasm is at most 6.2 MB; no
+// broken .zip dropped says why; the .wasm is at most 6.3 MB; no
 // console error; no request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
 //
 //   node web/e2e/run.mjs            (web/e2e.sh builds web/dist first)
@@ -211,8 +211,9 @@ async function spread(png, rect) {
 // (deterministic for a toolchain: web/build.sh's profile keeps the core at opt-level 3 and the rest at "s")
 const wasmBytes = fs.statSync(path.join(dist, "impedance_lab_bg.wasm")).size;
 // Budget: 6 MB until issue 12 brought the robots into the browser (loading MJCF folders from memory, mesh inertia,
-// the OBJ reader, the generated playground, the robot presets): 6.2 MB, see web/README.md for what it costs.
-check(wasmBytes <= 6_200_000, `impedance_lab_bg.wasm is ${(wasmBytes / 1e6).toFixed(2)} MB ≤ 6.2 MB`);
+// the OBJ reader, the generated playground, the robot presets): 6.2 MB; issue 13 (the formula panel, the null-space
+// projection, the ellipsoid overlays, the zip reader): 6.3 MB — see web/README.md for what it costs.
+check(wasmBytes <= 6_300_000, `impedance_lab_bg.wasm is ${(wasmBytes / 1e6).toFixed(2)} MB ≤ 6.3 MB`);
 
 let exitCode = 0;
 let current = null; // the log of the page under test, printed when something throws
