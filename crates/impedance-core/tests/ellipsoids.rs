@@ -1,7 +1,8 @@
 //! The end-effector ellipsoids (`analysis::ellipsoids`) equal their definitions: on a planar 2-link arm on a
 //! vertical slide, the closed forms of J, J Jᵀ (Yoshikawa's w = l₁ l₂ |sin q₂|), Λ and K_x (joint term alone:
 //! J⁻ᵀ K_q J⁻¹; position term alone: K_p); on Baxter's 7-DoF arms, a direct dense computation with the full
-//! mass matrix; at the straight-arm singularity the manipulability and inertia ellipsoids are refused, and
+//! mass matrix (also with the joint term in the null space, where K_x = K_p and B_x = B_p exactly); at the
+//! straight-arm singularity the manipulability and inertia ellipsoids are refused, and
 //! near it their axes go to 0 and ∞ at the rates the closed forms give.
 
 use impedance_core::analysis::{ArmEllipsoids, EllipsoidKind, Refusal};
@@ -260,7 +261,7 @@ fn dense(sim: &Simulation, a: usize) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64
     let mut m = vec![0.0; nv * nv];
     data.mass_matrix(&mut m);
     let m = DMatrix::from_row_slice(nv, nv, &m);
-    let lambda_inv = &full * m.try_inverse().unwrap() * full.transpose();
+    let lambda_inv = &full * m.clone().try_inverse().unwrap() * full.transpose();
     let g = &c.gains;
     let on = |t| c.is_enabled(t);
     let passive = |k: bool| {
@@ -273,10 +274,26 @@ fn dense(sim: &Simulation, a: usize) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64
             }
         })
     };
+    // the joint term as applied: Nᵀ = I − Jᵀ Λ J M⁻¹ on the arm's DoFs when projected into the null space, with
+    // J the task's rows (position with the position term, rotation with the orientation term) over all DoFs
+    let m_inv = m.clone().try_inverse().unwrap();
+    let task_rows: Vec<&[f64]> = [(on(TermKind::Position), &jacp), (on(TermKind::Orientation), &jacr)]
+        .into_iter()
+        .filter(|(on, _)| *on)
+        .flat_map(|(_, jac)| jac.chunks(nv))
+        .collect();
+    let projector = if c.joint_projection.is_null_space() && !task_rows.is_empty() {
+        let j = DMatrix::from_fn(task_rows.len(), nv, |r, k| task_rows[r][k]);
+        let lambda = (&j * &m_inv * j.transpose()).try_inverse().unwrap();
+        let full_nt = DMatrix::identity(nv, nv) - j.transpose() * lambda * &j * &m_inv;
+        DMatrix::from_fn(n, n, |r, k| full_nt[(c.arm.dofs[r], c.arm.dofs[k])])
+    } else {
+        DMatrix::identity(n, n)
+    };
     let term = |joint: &DMatrix<f64>, pos: &Matrix3<f64>, rot: f64, k: bool| {
         let mut out = passive(k);
         if on(TermKind::Joint) {
-            out += joint;
+            out += &projector * joint;
         }
         if on(TermKind::Position) {
             let pos = DMatrix::from_fn(3, 3, |r, c| pos[(r, c)]);
@@ -321,6 +338,47 @@ fn baxter_arms_match_a_dense_computation() {
             for kind in EllipsoidKind::ALL {
                 let e = ell[kind].as_ref().unwrap_or_else(|r| panic!("{preset} {kind}: {r}"));
                 assert!(e.semi_axes.iter().all(|s| s.is_finite() && *s > 0.0));
+            }
+        }
+    }
+}
+
+#[test]
+fn a_joint_term_in_the_null_space_leaves_k_x_and_b_x_equal_to_k_p_and_b_p() {
+    // fig8_null_space: position (K_p = 60 I, B_p = 10 I) + the joint term through Nᵀ. J M⁻¹ Nᵀ = 0, so the
+    // posture spring adds nothing the hand feels: K_x = K_p, B_x = B_p exactly (ellipsoids.rs module docs),
+    // where fig8's plain joint term stiffens the hand beyond K_p
+    for (preset, projected) in [("fig8_null_space", true), ("fig8", false)] {
+        let mut sim = Simulation::preset(preset).expect("a preset");
+        for _ in 0..300 {
+            sim.step();
+        }
+        sim.control();
+        for a in 0..sim.arms.len() {
+            let c = &sim.arms[a].controller;
+            assert_eq!(c.joint_projection.is_null_space(), projected, "{preset}");
+            let mut e = ArmEllipsoids::new(c, &sim.engine.model);
+            let mats = e.compute(&sim.engine.model, &sim.engine.data, c);
+            let (kx, bx) = (mats.stiffness_n_per_m().unwrap(), mats.damping_n_s_per_m().unwrap());
+            // against the dense definitions (Nᵀ from the dense M⁻¹; LU both ways, condition ≲ 10⁵): 1e-9
+            let (dense_kx, dense_bx, _) = dense(&sim, a);
+            assert!(close(&kx, &dense_kx, 1e-9), "{preset} K_x {kx} vs dense {dense_kx}");
+            assert!(close(&bx, &dense_bx, 1e-9), "{preset} B_x {bx} vs dense {dense_bx}");
+            let (k_p, b_p) = (
+                Matrix3::from_diagonal_element(60.0),
+                Matrix3::from_diagonal_element(10.0),
+            );
+            if projected {
+                // 1e-9: the identity holds to rounding (Λ's inverse and back, condition ≲ 10⁵)
+                assert!(close(&kx, &k_p, 1e-9), "{preset} K_x {kx}");
+                assert!(close(&bx, &b_p, 1e-9), "{preset} B_x {bx}");
+                let ell = mats.ellipsoids();
+                assert!(ell.stiffness.is_ok() && ell.damping.is_ok());
+            } else {
+                // the plain joint term (5 N·m/rad on every joint) stiffens the hand: K_x − K_p is positive
+                // definite and not small
+                let extra = (kx - k_p).symmetric_eigenvalues();
+                assert!(extra.min() > 0.1, "{preset}: K_x − K_p eigenvalues {extra}");
             }
         }
     }

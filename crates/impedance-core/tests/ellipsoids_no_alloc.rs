@@ -1,5 +1,6 @@
 //! Computing an arm's ellipsoids per frame allocates nothing (`ArmEllipsoids::compute` and
-//! `ArmMatrices::ellipsoids`, joint + position + orientation terms, K_eff and B_eff positive definite), and
+//! `ArmMatrices::ellipsoids`, joint + position + orientation terms, K_eff and B_eff positive definite; the joint
+//! term in the null space, K_eff not symmetric), and
 //! neither does a step with the probe's external wrench on (counted by a per-thread global allocator).
 
 use impedance_core::analysis::ArmEllipsoids;
@@ -47,7 +48,17 @@ fn allocations_during(f: impl FnOnce()) -> usize {
 
 #[test]
 fn per_frame_ellipsoids_and_the_wrench_do_not_allocate() {
-    let mut sim = Simulation::preset("fig6").expect("fig6");
+    frames_do_not_allocate("fig6");
+}
+
+#[test]
+fn per_frame_ellipsoids_with_the_joint_term_in_the_null_space_do_not_allocate() {
+    // Nᵀ K_q column by column and the non-symmetric solve (general_compliance)
+    frames_do_not_allocate("fig8_null_space");
+}
+
+fn frames_do_not_allocate(preset: &str) {
+    let mut sim = Simulation::preset(preset).expect("a preset");
     sim.control();
     let mut e: Vec<ArmEllipsoids> = sim
         .arms
@@ -78,6 +89,6 @@ fn per_frame_ellipsoids_and_the_wrench_do_not_allocate() {
             }
         }
     });
-    assert_eq!(n, 0, "allocations per 50 frames");
+    assert_eq!(n, 0, "{preset}: allocations per 50 frames");
     assert!(semi_axes_sum.is_finite() && semi_axes_sum > 0.0);
 }

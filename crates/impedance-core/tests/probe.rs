@@ -1,8 +1,9 @@
 //! The impedance probe (`simulation::probe`) measures what the analysis predicts: on Baxter's 7-DoF right arm
 //! with position + joint impedance (gravity off, as in the Baxter model), the 3×3 stiffness from three small
 //! static probes equals K_x = (J K_eff⁻¹ Jᵀ)⁻¹ to 1 %, a torque probe's rotation equals the 6-D compliance's
-//! to 1 %; the external wrench is exactly qfrc_applied = J_pᵀ s(t) F + J_ωᵀ s(t) τ; an arm that cannot settle,
-//! an unknown arm and bad forces are errors.
+//! to 1 %, and with the joint term in the null space K_x = K_p and the measurement agrees; the external wrench
+//! is exactly qfrc_applied = J_pᵀ s(t) F + J_ωᵀ s(t) τ; an arm that cannot settle, an unknown arm and bad
+//! forces are errors.
 
 use impedance_core::dynamics::jacobian_site;
 use impedance_core::scenario::Scenario;
@@ -104,6 +105,30 @@ fn measured_stiffness_equals_k_x_to_one_percent() {
         report.natural_frequency_rad_per_s.measured,
         report.natural_frequency_rad_per_s.predicted
     );
+}
+
+#[test]
+fn with_the_joint_term_in_the_null_space_the_hand_feels_k_p_alone() {
+    // the same arm with the posture spring through Nᵀ (control::null_space): J M⁻¹ Nᵀ = 0, so K_x = K_p
+    // (ellipsoids.rs module docs) and the measured 3×3 equals it to 1 % (the reasons above: the linearisation
+    // is exact where both springs rest, and the probe's nonlinearity and settle residual are ≲ 10⁻³)
+    // (the joint term is the scenario's last table)
+    let text = format!("{}\nnull_space = true\n", SCENARIO.trim_end());
+    let mut s = sim(&text);
+    assert!(s.arms[0].controller.joint_projection.is_null_space());
+    let report = probe(&mut s, &spec(Vector3::new(0.3, -0.2, 0.4))).expect("the probe runs");
+    let measured = m3(&report.measured_stiffness);
+    let predicted = m3(&report.predicted_stiffness.expect("K_x exists"));
+    let k_p = m3(&[[400.0, 50.0, 0.0], [50.0, 250.0, 30.0], [0.0, 30.0, 150.0]]);
+    // the prediction is K_p to rounding (Nᵀ through Λ and back: 1e-9)
+    assert!((predicted - k_p).norm() < 1e-9 * k_p.norm(), "predicted {predicted}");
+    let error = (measured - predicted).norm() / predicted.norm();
+    assert!(error < 0.01, "‖K − K_p‖/‖K_p‖ = {error}\nmeasured {measured}");
+    eprintln!("null space: stiffness relative error {error:e}");
+    // without the projection the joint spring stiffens the hand beyond K_p: the plain probe's K_x differs
+    let plain = probe(&mut sim(SCENARIO), &spec(Vector3::new(0.3, -0.2, 0.4))).expect("the probe runs");
+    let plain_kx = m3(&plain.predicted_stiffness.expect("K_x exists"));
+    assert!((plain_kx - k_p).norm() > 0.02 * k_p.norm(), "plain K_x {plain_kx}");
 }
 
 #[test]

@@ -35,7 +35,12 @@
 //! With the joint term alone K_x = (J K_q⁻¹ Jᵀ)⁻¹; with the position term alone on a non-redundant arm
 //! K_x = K_p. What each term contributes:
 //!
-//! - *joint* (Eq. 2): K_q, exactly (τ is linear in q).
+//! - *joint* (Eq. 2): K_q, exactly (τ is linear in q). With the joint term in the null space
+//!   ([`crate::control::null_space`]): Nᵀ K_q, the projection's linearisation with (∂Nᵀ/∂q) τ_joint left out
+//!   (it vanishes where the posture spring rests). Nᵀ K_q is not symmetric, so neither is K_eff
+//!   ([`general_compliance`] solves it). Since J M⁻¹ Nᵀ = 0, multiplying K_eff δq = J_pᵀ F by J M⁻¹ leaves
+//!   K_p J_p δq = F: with the position term as the task (and no passive springs) K_x = K_p exactly — the
+//!   posture spring no longer stiffens the hand, which `crates/impedance-core/tests/probe.rs` measures.
 //! - *position* (Eq. 3): J_pᵀ K_p J_p, exact when the spring is at rest (p = p₀); a stretched spring adds the
 //!   geometric term (∂J_pᵀ/∂q) K_p (p₀ − p), of relative size |p₀ − p| / (the arm's length scale), left out.
 //! - *orientation* (Eq. 4): k_θ J_ωᵀ J_ω, its small-angle stiffness (the rotation vector θε changes by −J_ω δq
@@ -69,7 +74,8 @@
 //! Nothing is drawn when a matrix is not finite or not positive definite: a [`Refusal`] says which and why.
 
 use crate::Model;
-use crate::control::{ArmController, TermKind, osc};
+use crate::control::null_space::NullSpaceScratch;
+use crate::control::{ArmController, TermKind, osc, project_null_space};
 use crate::dynamics::{Data, jacobian_site};
 use nalgebra::{DMatrix, Matrix3, SymmetricEigen, Vector3};
 
@@ -439,7 +445,8 @@ pub fn joint_space_gain(
     }
 }
 
-/// The Cartesian compliance of a joint-space gain G (n×n, symmetric positive semi-definite) seen through the
+/// The Cartesian compliance of a joint-space gain G (n×n; symmetric positive semi-definite, or not symmetric at
+/// all when the joint term is projected into the null space: [`general_compliance`]) seen through the
 /// rows×n Jacobian J: C = J G⁻¹ Jᵀ into `out` (rows×rows) — the hand's displacement per unit force for a
 /// stiffness (Mussa-Ivaldi & Hogan 1991), its velocity per unit force for a damping. `matrix` names G in a
 /// refusal.
@@ -473,6 +480,11 @@ pub fn cartesian_compliance(
     let scale = (0..n).map(|i| g[(i, i)]).fold(0.0, f64::max);
     if scale <= 0.0 {
         return Err(Refusal::Unbounded { matrix });
+    }
+    let largest = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let asymmetric = (0..n).any(|r| (0..r).any(|c| (g[(r, c)] - g[(c, r)]).abs() > SYMMETRY_TOLERANCE * largest));
+    if asymmetric {
+        return general_compliance(matrix, g, j, scale, factor, solved, out);
     }
     factor.copy_from(g);
     if cholesky_in_place(factor, NULL_GAIN_TOLERANCE * scale) {
@@ -511,6 +523,68 @@ pub fn cartesian_compliance(
             *out += &jv * jv.transpose() / kappa;
         } else if jv.norm() > 1e-8 * j_norm {
             return Err(Refusal::Unbounded { matrix });
+        }
+    }
+    Ok(())
+}
+
+/// C = J G⁻¹ Jᵀ for a G that is not symmetric (the joint term projected into the null space, Nᵀ K_q: module
+/// docs): Gaussian elimination with partial pivoting on [G | Jᵀ] in `factor` and `solved`, allocating nothing;
+/// a pivot at or below [`NULL_GAIN_TOLERANCE`] of `scale` is a direction without gain, refused as
+/// [`Refusal::Unbounded`] (no pseudo-inverse here). The result need not be symmetric: [`spd_eigen`] refuses it
+/// when it is not (the hand's stiffness is then not that of a potential).
+fn general_compliance(
+    matrix: &'static str,
+    g: &DMatrix<f64>,
+    j: &DMatrix<f64>,
+    scale: f64,
+    factor: &mut DMatrix<f64>,
+    solved: &mut DMatrix<f64>,
+    out: &mut DMatrix<f64>,
+) -> Result<(), Refusal> {
+    let (n, rows) = (g.nrows(), j.nrows());
+    factor.copy_from(g);
+    for i in 0..n {
+        for c in 0..rows {
+            solved[(i, c)] = j[(c, i)];
+        }
+    }
+    for col in 0..n {
+        let pivot_row = (col..n)
+            .max_by(|&a, &b| factor[(a, col)].abs().total_cmp(&factor[(b, col)].abs()))
+            .unwrap_or(col);
+        let p = factor[(pivot_row, col)];
+        if p.is_nan() || p.abs() <= NULL_GAIN_TOLERANCE * scale {
+            return Err(Refusal::Unbounded { matrix });
+        }
+        if pivot_row != col {
+            factor.swap_rows(pivot_row, col);
+            solved.swap_rows(pivot_row, col);
+        }
+        for r in col + 1..n {
+            let f = factor[(r, col)] / p;
+            if f != 0.0 {
+                for k in col..n {
+                    factor[(r, k)] -= f * factor[(col, k)];
+                }
+                for c in 0..rows {
+                    solved[(r, c)] -= f * solved[(col, c)];
+                }
+            }
+        }
+    }
+    for c in 0..rows {
+        for i in (0..n).rev() {
+            let mut s = solved[(i, c)];
+            for k in i + 1..n {
+                s -= factor[(i, k)] * solved[(k, c)];
+            }
+            solved[(i, c)] = s / factor[(i, i)];
+        }
+    }
+    for r in 0..rows {
+        for c in 0..rows {
+            out[(r, c)] = (0..n).map(|k| j[(r, k)] * solved[(k, c)]).sum();
         }
     }
     Ok(())
@@ -644,6 +718,12 @@ pub struct ArmEllipsoids {
     out: DMatrix<f64>,
     passive_k: Vec<f64>,
     passive_b: Vec<f64>,
+    /// Nᵀ K_q and Nᵀ B_q (n×n) when the joint term is projected into the null space, one column at a time
+    /// through `column`.
+    projected_k: DMatrix<f64>,
+    projected_b: DMatrix<f64>,
+    column: Vec<f64>,
+    null_space: NullSpaceScratch,
 }
 
 impl ArmEllipsoids {
@@ -663,6 +743,10 @@ impl ArmEllipsoids {
             out: DMatrix::zeros(3, 3),
             passive_k: arm.joints.iter().map(|&j| model.joints[j].stiffness).collect(),
             passive_b: arm.joints.iter().map(|&j| model.joints[j].damping).collect(),
+            projected_k: DMatrix::zeros(n, n),
+            projected_b: DMatrix::zeros(n, n),
+            column: vec![0.0; n],
+            null_space: NullSpaceScratch::new(nv),
         }
     }
 
@@ -713,8 +797,35 @@ impl ArmEllipsoids {
         };
         let k_task = task(&g.position.stiffness, &g.osc.stiffness);
         let b_task = task(&g.position.damping, &g.osc.damping);
+        // the joint term as the controller applies it: Nᵀ K_q, Nᵀ B_q when projected (module docs)
+        let rows = controller.task_rows();
+        let projected = on(TermKind::Joint) && controller.joint_projection.is_null_space() && !rows.is_empty();
+        let (joint_k, joint_b) = if projected {
+            for (gain, out) in [
+                (&g.joint.stiffness, &mut self.projected_k),
+                (&g.joint.damping, &mut self.projected_b),
+            ] {
+                for c in 0..gain.ncols() {
+                    self.column.iter_mut().enumerate().for_each(|(r, v)| *v = gain[(r, c)]);
+                    project_null_space(
+                        data,
+                        &self.jacp,
+                        &self.jacr,
+                        rows,
+                        &arm.dofs,
+                        &mut self.null_space,
+                        &mut self.column,
+                    );
+                    self.column.iter().enumerate().for_each(|(r, &v)| out[(r, c)] = v);
+                }
+            }
+            (Some(&self.projected_k), Some(&self.projected_b))
+        } else {
+            let joint = on(TermKind::Joint);
+            (joint.then_some(&g.joint.stiffness), joint.then_some(&g.joint.damping))
+        };
         joint_space_gain(
-            on(TermKind::Joint).then_some(&g.joint.stiffness),
+            joint_k,
             &self.passive_k,
             &self.jp,
             k_task.as_ref(),
@@ -723,7 +834,7 @@ impl ArmEllipsoids {
             &mut self.k_eff,
         );
         joint_space_gain(
-            on(TermKind::Joint).then_some(&g.joint.damping),
+            joint_b,
             &self.passive_b,
             &self.jp,
             b_task.as_ref(),
