@@ -11,7 +11,7 @@ use impedance_lab::cli::{
     Cli, Command, DEFAULT_SCENARIO, EXIT_DIVERGED, EXIT_ERROR, LimitArgs, RenderPlan, error_text, plan_render,
     safe_component, shown,
 };
-use impedance_lab::dynamics::{self, Engine};
+use impedance_lab::dynamics::Engine;
 use impedance_lab::files::{FileKind, read_text_capped};
 use impedance_lab::inspect;
 use impedance_lab::meshes::{MeshSource, obtain_meshes};
@@ -612,13 +612,7 @@ struct Renderer<'a> {
 impl Renderer<'_> {
     /// Geom poses at the simulation's current state, this view's overlays, one frame read back into `frame`.
     fn draw(&mut self, sim: &mut Simulation) -> anyhow::Result<()> {
-        dynamics::forward_kinematics(&sim.engine.model, &mut sim.engine.data);
-        if !self.view.ellipsoids.is_empty() {
-            // the inertia ellipsoid needs M's factor at the drawn state
-            let (model, data) = (&sim.engine.model, &mut sim.engine.data);
-            dynamics::crba(model, data);
-            dynamics::factor_ltdl(&data.paths, &data.qm, None, &mut data.qld);
-        }
+        self.view.prepare(sim);
         let size = (self.frame.width, self.frame.height);
         let overlays = self.view.build(sim, self.camera, size.1 as f32);
         self.scene.set_overlays(&self.gpu.device, &self.gpu.queue, overlays);

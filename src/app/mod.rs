@@ -17,16 +17,19 @@
 
 pub mod clock;
 pub mod controls;
+pub mod ellipsoids;
 pub mod files;
 pub mod formula;
 pub mod gizmo;
 pub mod history;
 pub mod plots;
+pub mod probe;
 pub mod robots;
 pub mod share;
 pub mod viewport;
 
 use crate::Model;
+use crate::analysis::PerEllipsoid;
 use crate::control::TermKind;
 use crate::meshes::TriangleMesh;
 use crate::render::{CameraPreset, OrbitCamera, OverlayState};
@@ -91,6 +94,8 @@ pub struct SimSlot {
     pub history: History,
     /// Trails and the per-frame overlay instances of this run's view.
     pub overlays: OverlayState,
+    /// The impedance probe pushing one of this run's arms, while it does ([`probe`]).
+    pub probe: Option<probe::ProbeRun>,
     record_every: u64,
 }
 
@@ -100,6 +105,7 @@ impl SimSlot {
         SimSlot {
             history: History::new(&sim, DEFAULT_CAPACITY_ROWS),
             overlays: OverlayState::new(&sim),
+            probe: None,
             initial: sim.clone(),
             record_every: ((RECORD_INTERVAL_S / h).round() as u64).max(1),
             sim,
@@ -110,6 +116,7 @@ impl SimSlot {
         self.sim = self.initial.clone();
         self.history.clear();
         self.overlays.reset();
+        self.probe = None;
     }
 
     /// Run up to `steps` steps (fewer once diverged), recording a history row every [`RECORD_INTERVAL_S`].
@@ -124,6 +131,9 @@ impl SimSlot {
             if k.is_multiple_of(self.record_every) {
                 self.history.push(&self.sim);
                 self.overlays.observe(&self.sim);
+                if let Some(p) = &mut self.probe {
+                    p.observe(&self.sim);
+                }
             }
             self.sim.integrate();
         }
@@ -148,6 +158,12 @@ pub struct ImpedanceLabApp {
     pub resume_on_release: bool,
     /// The formula panel (right side) for the selected arm.
     pub show_formulas: bool,
+    /// Which end-effector ellipsoids the view draws at every arm ([`ellipsoids`]); kept across scenarios.
+    pub ellipsoids: PerEllipsoid<bool>,
+    /// What the impedance probe applies (kept across scenarios); the probe itself is the main run's.
+    pub probe_settings: probe::ProbeSettings,
+    /// The probe's arrow tip is being dragged.
+    probe_aiming: bool,
     pub plot_state: plots::PlotState,
     pub arm_ui: Vec<controls::ArmUi>,
     /// The last status or error line (shown in the side panel).
@@ -231,6 +247,9 @@ impl ImpedanceLabApp {
             ctx: None,
             resume_on_release: false,
             show_formulas: false,
+            ellipsoids: PerEllipsoid::from_fn(|_| false),
+            probe_settings: probe::ProbeSettings::default(),
+            probe_aiming: false,
             plot_state: plots::PlotState::default(),
             arm_ui: Vec::new(),
             message: None,
@@ -743,6 +762,7 @@ impl ImpedanceLabApp {
         ui.checkbox(&mut self.resume_on_release, "resume trajectory on release");
         ui.checkbox(&mut self.show_formulas, "formula panel")
             .on_hover_text("each term's equation with the selected arm's numbers now (right side)");
+        self.probe_panel(ui);
         if let Some(arm) = self.runs[0].sim.arms.get_mut(self.selected_arm)
             && arm.point_override.is_some()
             && ui.button("release held target").clicked()
@@ -771,6 +791,96 @@ impl ImpedanceLabApp {
         if let Some(m) = &self.message {
             ui.label(m.as_str());
         }
+    }
+
+    /// The probe's controls and, while it pushes, its readout.
+    fn probe_panel(&mut self, ui: &mut egui::Ui) {
+        ui.separator();
+        let run = &self.runs[0];
+        let arm = run.probe.as_ref().map_or(self.selected_arm, |p| p.arm.0);
+        let Some(name) = run.sim.arms.get(arm).map(|a| a.name().to_string()) else {
+            return;
+        };
+        if let Some(intent) = probe::probe_ui(ui, &mut self.probe_settings, run.probe.is_some(), &name) {
+            self.apply_probe(intent);
+        }
+        let run = &self.runs[0];
+        if let Some(r) = run.probe.as_ref().and_then(|p| p.readout(&run.sim)) {
+            for line in probe::readout_lines(&r) {
+                ui.label(egui::RichText::new(line).small());
+            }
+        }
+    }
+
+    /// Start, restart or stop the probe on the main run (the selected arm, or the arm it already pushes).
+    pub fn apply_probe(&mut self, intent: probe::ProbeIntent) {
+        let run = &mut self.runs[0];
+        match intent {
+            probe::ProbeIntent::Start(settings) => {
+                self.probe_settings = settings;
+                let arm = run
+                    .probe
+                    .as_ref()
+                    .map_or(crate::simulation::ArmId(self.selected_arm), |p| p.arm);
+                run.probe = probe::ProbeRun::start(&mut run.sim, arm, settings);
+            }
+            probe::ProbeIntent::Stop => {
+                run.sim.external_wrench = None;
+                run.probe = None;
+            }
+        }
+    }
+
+    /// The probe's arrow at its hand, along its force; dragging the tip (in the plane through the hand facing
+    /// the camera) aims it. Returns whether it took the pointer.
+    fn probe_arrow(&mut self, ui: &egui::Ui, rect: egui::Rect, proj: &Projection, painter: &egui::Painter) -> bool {
+        let Some(run_probe) = &self.runs[0].probe else {
+            self.probe_aiming = false;
+            return false;
+        };
+        let sim = &self.runs[0].sim;
+        let Some(arm) = sim.arms.get(run_probe.arm.0) else {
+            return false;
+        };
+        let hand = sim.engine.data.site_xpos[arm.controller.arm.site];
+        let u = self.probe_settings.direction_world;
+        let length = 1.5 * TranslateGizmo::handle_length_m(&self.camera);
+        let (Some(a), Some(b)) = (proj.to_screen(&hand), proj.to_screen(&(hand + u * length))) else {
+            return false;
+        };
+        let (pos, pressed, down) = ui.input(|i| {
+            (
+                i.pointer
+                    .latest_pos()
+                    .filter(|p| rect.contains(*p) || self.probe_aiming),
+                i.pointer.primary_pressed(),
+                i.pointer.primary_down(),
+            )
+        });
+        let hot = pos.is_some_and(|p| p.distance(b) < probe::HANDLE_RADIUS_PX + 4.0);
+        if pressed && hot {
+            self.probe_aiming = true;
+        }
+        let mut busy = self.probe_aiming;
+        if self.probe_aiming {
+            if !down {
+                self.probe_aiming = false;
+            } else if let Some(p) = pos {
+                let (o, d) = proj.ray(p);
+                let normal = self.camera.eye_direction().cast::<f64>();
+                if let Some(tip) = gizmo::ray_plane(&o, &d, &hand, &normal)
+                    && let Some(aim) = (tip - hand).try_normalize(1e-9)
+                    && (aim - u).norm() > 1e-6
+                {
+                    let mut settings = self.probe_settings;
+                    settings.direction_world = aim;
+                    self.apply_probe(probe::ProbeIntent::Start(settings));
+                }
+            }
+            busy = true;
+        }
+        probe::paint_arrow(painter, a, b, hot || self.probe_aiming);
+        busy
     }
 
     /// "Ghost from here" / "Remove ghost", and how far the two end-effectors are apart.
@@ -887,8 +997,9 @@ impl ImpedanceLabApp {
             (rect.width() * ppp).round().max(1.0) as u32,
             (rect.height() * ppp).round().max(1.0) as u32,
         );
+        self.runs[0].overlays.ellipsoids = ellipsoids::shown_kinds(&self.ellipsoids);
         for run in &mut self.runs {
-            crate::dynamics::forward_kinematics(&run.sim.engine.model, &mut run.sim.engine.data);
+            run.overlays.prepare(&mut run.sim);
         }
         if let (Some(view), Some(rs)) = (&mut self.view, &self.render_state) {
             let (main, ghosts) = self.runs.split_at_mut(1);
@@ -920,7 +1031,10 @@ impl ImpedanceLabApp {
         // selected arm with an orientation term; then the camera with what the gizmos did not take
         let mut gizmo_busy = self.perturb_link(ui, rect, &painter);
         if !gizmo_busy && let Some(proj) = Projection::new(&self.camera, rect) {
-            gizmo_busy |= self.arm_gizmos(ui, rect, &proj, &painter);
+            gizmo_busy |= self.probe_arrow(ui, rect, &proj, &painter);
+            if !gizmo_busy {
+                gizmo_busy |= self.arm_gizmos(ui, rect, &proj, &painter);
+            }
         }
         if !gizmo_busy {
             let delta = response.drag_delta();
@@ -958,6 +1072,8 @@ impl ImpedanceLabApp {
                     .on_hover_text("links turn violet as their joint nears a limit");
             }
         });
+        overlay.horizontal(|ui| ellipsoids::switches_ui(ui, &mut self.ellipsoids));
+        self.ellipsoid_legend(ui, rect);
         if let Some(e) = &self.view_error {
             overlay.colored_label(egui::Color32::YELLOW, e.as_str());
         } else if self.view.as_ref().is_some_and(|v| v.primitive_fallback()) {
@@ -991,6 +1107,21 @@ impl ImpedanceLabApp {
 }
 
 impl ImpedanceLabApp {
+    /// The ellipsoids' legend at the view's bottom left, while some are shown (and the overlays are on).
+    fn ellipsoid_legend(&self, ui: &egui::Ui, rect: egui::Rect) {
+        let run = &self.runs[0];
+        let kinds = &run.overlays.ellipsoids;
+        if kinds.is_empty() || !run.overlays.enabled || self.view.is_none() {
+            return;
+        }
+        let lines = ellipsoids::legend_lines(&run.sim, &run.overlays.ellipsoid_readout, kinds);
+        egui::Area::new(egui::Id::unique("ellipsoid legend"))
+            .pivot(egui::Align2::LEFT_BOTTOM)
+            .fixed_pos(rect.left_bottom() + egui::vec2(8.0, -8.0))
+            .constrain_to(rect)
+            .show(ui.ctx(), |ui| ellipsoids::legend_ui(ui, &lines));
+    }
+
     /// A camera preset's direction: Baxter's own view, or framing the loaded model in `rect`.
     fn preset_camera(&self, preset: CameraPreset, rect: egui::Rect) -> OrbitCamera {
         match &self.framing_points {

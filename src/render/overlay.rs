@@ -13,6 +13,7 @@ use super::camera::OrbitCamera;
 use crate::Model;
 use crate::analysis::{ArmEllipsoids, Ellipsoid, EllipsoidKind, PerEllipsoid, Refusal};
 use crate::control::TermKind;
+use crate::dynamics;
 use crate::simulation::Simulation;
 use nalgebra::{Matrix3, Vector3};
 use std::collections::VecDeque;
@@ -426,6 +427,18 @@ impl OverlayState {
                 .collect(),
             overlays: Overlays::default(),
             path: Vec::with_capacity(PATH_SAMPLES),
+        }
+    }
+
+    /// Bring `sim`'s state up to date for drawing it: its kinematics and, while ellipsoids are shown, M's
+    /// factor (the inertia ellipsoid needs it at the drawn state). The next step recomputes both itself, so
+    /// this changes nothing the simulation computes.
+    pub fn prepare(&self, sim: &mut Simulation) {
+        let (model, data) = (&sim.engine.model, &mut sim.engine.data);
+        dynamics::forward_kinematics(model, data);
+        if self.enabled && !self.ellipsoids.is_empty() {
+            dynamics::crba(model, data);
+            dynamics::factor_ltdl(&data.paths, &data.qm, None, &mut data.qld);
         }
     }
 

@@ -1,19 +1,23 @@
 //! The end-to-end test's probe (cargo feature `e2e-probe`, which `web/e2e.sh` builds; the normal `web/build.sh`
 //! leaves it out of the shipped wasm): with `?e2e`, every frame's `window.__impedanceLab` also carries the gains,
-//! the side panel's status line, the screen rectangles of the gain sliders and the centres of the file buttons
-//! ([`E2E_BUTTONS`]; points), so that `web/e2e/run.mjs` can drag a real slider and click a real button.
+//! the side panel's status line, the screen rectangles of the gain sliders, the centres of the file buttons and
+//! two ellipsoid switches ([`E2E_BUTTONS`]; points) and the ellipsoids drawn, so that `web/e2e/run.mjs` can drag
+//! a real slider and click a real button.
 
 use crate::app::ImpedanceLabApp;
 use crate::control::TermKind;
 use std::sync::{Arc, Mutex};
 
 /// The buttons whose centres the probe publishes.
-pub const E2E_BUTTONS: [&str; 5] = [
+pub const E2E_BUTTONS: [&str; 7] = [
     "Upload scenario…",
     "Export CSV",
     "Screenshot PNG",
     "Load robot folder…",
     "Load robot .zip/files…",
+    // two of the view's ellipsoid switches (their labels: clicking one toggles it)
+    "K_x",
+    "Λ",
 ];
 
 /// A label as painted: its text, its rectangle (points) and whether it is inside its clip rectangle (on screen).
@@ -41,6 +45,7 @@ impl Probe {
         state["sliders"] = sliders(&labels, ctx).into();
         state["buttons"] = buttons(&labels).into();
         state["message"] = app.message.clone().into();
+        state["ellipsoids"] = ellipsoids(app).into();
     }
 
     /// The labels of interest among `shape` (recursively), clipped by `clip`, appended to `out`.
@@ -121,6 +126,23 @@ fn buttons(labels: &[Label]) -> serde_json::Map<String, serde_json::Value> {
             )
         })
         .collect()
+}
+
+/// The ellipsoids the view draws now: per arm and shown kind, its semi-axis values and unit, or why not.
+fn ellipsoids(app: &ImpedanceLabApp) -> Vec<serde_json::Value> {
+    let run = &app.runs[0];
+    let mut out = Vec::new();
+    for (arm, per) in app.main_sim().arms.iter().zip(&run.overlays.ellipsoid_readout) {
+        for &kind in &run.overlays.ellipsoids {
+            out.push(match &per[kind] {
+                Ok(e) => serde_json::json!({
+                    "arm": arm.name(), "kind": kind.name(), "semi_axes": e.semi_axes, "unit": e.unit(),
+                }),
+                Err(why) => serde_json::json!({ "arm": arm.name(), "kind": kind.name(), "refused": why.to_string() }),
+            });
+        }
+    }
+    out
 }
 
 /// Every arm's gains as `<arm>.<term>.k` / `.b` (the mean diagonal) and `.on`.

@@ -8,7 +8,8 @@
 // the build carries opens through the fragment (screenshots in e2e/out/, README's) and a robot
 // folder uploaded with "Load robot folder…", a Menagerie folder as a .zip uploaded with "Load robot .zip/files…" and
 // a folder's files dropped together by name only each open under a generated playground with their meshes, a
-// broken .zip dropped says why; the .wasm is at most 6.3 MB; no
+// broken .zip dropped says why; the view's K_x and Λ switches draw those ellipsoids at both hands (values published,
+// the view changes; e2e/out/ellipsoids.png); the .wasm is at most 6.3 MB; no
 // console error; no request leaves the page's origin. It also reports the first-frame time and, with ?bench, wasm steps/s.
 //
 //   node web/e2e/run.mjs            (web/e2e.sh builds web/dist first)
@@ -181,6 +182,29 @@ async function compare(pngA, pngB, rect) {
   return result;
 }
 
+/** How many pixels inside a rectangle of a PNG are within `tol` (each channel) of the colour `rgb`. */
+async function colorCount(png, rect, rgb, tol) {
+  const context = await browser.newContext();
+  const page = await context.newPage();
+  const n = await page.evaluate(
+    async ([b64, r, c, t]) => {
+      const bytes = Uint8Array.from(atob(b64), (ch) => ch.charCodeAt(0));
+      const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
+      const g = new OffscreenCanvas(bitmap.width, bitmap.height).getContext("2d");
+      g.drawImage(bitmap, 0, 0);
+      const px = g.getImageData(r.x, r.y, r.w, r.h).data;
+      let count = 0;
+      for (let i = 0; i < px.length; i += 4) {
+        if (Math.abs(px[i] - c[0]) <= t && Math.abs(px[i + 1] - c[1]) <= t && Math.abs(px[i + 2] - c[2]) <= t) count += 1;
+      }
+      return count;
+    },
+    [png.toString("base64"), rect, rgb, tol],
+  );
+  await context.close();
+  return n;
+}
+
 /** Standard deviation of the grey level inside a rectangle of a PNG (a uniform view means no robot). */
 async function spread(png, rect) {
   const context = await browser.newContext();
@@ -310,6 +334,29 @@ try {
   fs.writeFileSync(path.join(outDir, "downloaded-screenshot.png"), pngBytes);
   const pngSd = await spread(pngBytes, view);
   check(pngSd > 8, `the downloaded screenshot shows the 3-D view (grey-level SD ${pngSd.toFixed(1)})`);
+
+  // ---- 5b. the ellipsoids: the view's K_x and Λ switches draw them at both hands, values in the legend ----------------
+  const beforeEllipsoids = await page.screenshot();
+  await clickButton(page, "K_x");
+  await clickButton(page, "Λ");
+  const drawn = await waitLab(page, (s) => (s.ellipsoids ?? []).length === 4, "four ellipsoids (K_x and Λ at both arms)", 10000).catch((e) => e);
+  if (drawn instanceof Error) {
+    check(false, `the switches draw the ellipsoids (${JSON.stringify((await lab(page)).ellipsoids)})`);
+  } else {
+    const kinds = drawn.ellipsoids.map((e) => `${e.arm}.${e.kind}`).sort();
+    check(JSON.stringify(kinds) === JSON.stringify(["left.inertia", "left.stiffness", "right.inertia", "right.stiffness"]), `K_x and Λ at both arms (${kinds.join(", ")})`);
+    check(drawn.ellipsoids.every((e) => e.semi_axes?.length === 3 && e.semi_axes.every((v) => Number.isFinite(v) && v > 0)), `each drawn with positive finite semi-axes (${JSON.stringify(drawn.ellipsoids.map((e) => e.semi_axes?.map((v) => v.toPrecision(3))))})`);
+    await page.waitForTimeout(500);
+    const withEllipsoids = await page.screenshot();
+    fs.writeFileSync(path.join(outDir, "ellipsoids.png"), withEllipsoids);
+    // the inertia ellipsoid's orange (ellipsoid_color in src/render/overlay.rs: 1.0, 0.6, 0.1) appears in the view
+    const [orangeBefore, orangeAfter] = [await colorCount(beforeEllipsoids, view, [255, 153, 26], 25), await colorCount(withEllipsoids, view, [255, 153, 26], 25)];
+    check(orangeAfter > orangeBefore + 200, `the inertia ellipsoids' orange is drawn (${orangeBefore} → ${orangeAfter} pixels)`);
+    await clickButton(page, "K_x");
+    await clickButton(page, "Λ");
+    const off = await waitLab(page, (s) => (s.ellipsoids ?? []).length === 0, "no ellipsoids", 10000).catch((e) => e);
+    check(!(off instanceof Error), "switched off again, none is drawn");
+  }
 
   // ---- 6. upload a scenario through the file chooser ----------------------------------------------------------------
   const preset = fs.readFileSync(path.join(repo, "assets", "scenarios", "fig3.toml"), "utf8");

@@ -1,0 +1,374 @@
+//! The impedance probe in the app (issue 13 §3): a known force at an arm's end effector — a step, a constant or a
+//! slow sine — instead of Ctrl+drag's spring, its direction set by an arrow handle in the 3-D view (or an axis
+//! button), its magnitude by a slider; and a readout of what the hand did against the theory, the same as
+//! `impedance-lab probe` reports headless ([`crate::simulation::probe`]).
+//!
+//! On start the probe takes the arm's state as its reference: the hand's position p_start and the 1-DoF model
+//! along the force's unit direction u at that posture ([`one_dof`]: k = 1/(uᵀ C_x u), b, m = 1/(uᵀ Λ⁻¹ u), ζ, ω_n,
+//! from [`crate::analysis::ellipsoids`]). From then on the readout compares
+//!
+//! - the displacement Δx = p − p_start with the static prediction C_x F (m), and along u;
+//! - the measured stiffness along u, |F| / (u · Δx), with k (meaningful once the hand has settled: the readout
+//!   says whether it has);
+//! - for a step: the overshoot of u · Δx over its settled value, and the damping ratio from it
+//!   ([`step_metrics`]), with the 1-DoF model's overshoot and ζ.
+//!
+//! The targets are not held: on a moving trajectory Δx contains the trajectory's motion as well (the headless
+//! probe holds them; in the app the probe is for watching the arm give way, so the trajectory goes on).
+
+use crate::analysis::ArmEllipsoids;
+use crate::simulation::probe::{OneDof, StepMetrics, one_dof, overshoot_of_damping_ratio, step_metrics};
+use crate::simulation::{ArmId, ExternalWrench, Simulation, WrenchProfile};
+use nalgebra::{Matrix3, Vector3};
+
+/// The slider's range (N): up to the pushes a person gives a 7-DoF arm's hand.
+pub const MAX_PROBE_FORCE_N: f64 = 200.0;
+/// The sine's frequency range (Hz).
+pub const PROBE_FREQUENCY_HZ: std::ops::RangeInclusive<f64> = 0.05..=5.0;
+/// The step response kept for its metrics: samples of (t − t_start, u · Δx), at most this many (a minute at the
+/// app's 10 ms recording interval; older samples are not needed for the first peak).
+pub const MAX_PROBE_SAMPLES: usize = 6000;
+/// The hand counts as settled when u · Δx stayed within this fraction of its value (or within
+/// [`SETTLED_FLOOR_M`]) over the last [`SETTLED_SAMPLES`] recorded samples (0.3 s at the app's 10 ms interval):
+/// a peak's momentary standstill is not a settled hand.
+pub const SETTLED_FRACTION: f64 = 0.005;
+pub const SETTLED_FLOOR_M: f64 = 1e-5;
+pub const SETTLED_SAMPLES: usize = 30;
+/// The arrow's colour (matching the overlays' palette: a push, red-orange).
+pub const PROBE_COLOR: egui::Color32 = egui::Color32::from_rgb(255, 80, 40);
+
+/// How the force varies in time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ProbeProfile {
+    /// Off until started, then on: the step response.
+    #[default]
+    Step,
+    /// On whenever the probe is (no step analysis).
+    Constant,
+    /// F sin(2π f (t − t_start)): a slow sine for a quasi-static sweep.
+    Sine,
+}
+
+impl ProbeProfile {
+    pub const ALL: [ProbeProfile; 3] = [ProbeProfile::Step, ProbeProfile::Constant, ProbeProfile::Sine];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            ProbeProfile::Step => "step",
+            ProbeProfile::Constant => "constant",
+            ProbeProfile::Sine => "sine",
+        }
+    }
+}
+
+/// What the probe applies (the side panel edits it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProbeSettings {
+    pub profile: ProbeProfile,
+    pub magnitude_n: f64,
+    /// Unit vector (world frame): set by the arrow handle or an axis button.
+    pub direction_world: Vector3<f64>,
+    pub frequency_hz: f64,
+}
+
+impl Default for ProbeSettings {
+    fn default() -> Self {
+        ProbeSettings {
+            profile: ProbeProfile::Step,
+            magnitude_n: 10.0,
+            direction_world: Vector3::new(0.0, 0.0, -1.0),
+            frequency_hz: 0.2,
+        }
+    }
+}
+
+impl ProbeSettings {
+    pub fn force_world_n(&self) -> Vector3<f64> {
+        self.direction_world * self.magnitude_n
+    }
+
+    fn profile_at(&self, start_s: f64) -> WrenchProfile {
+        match self.profile {
+            ProbeProfile::Step => WrenchProfile::Step { start_s },
+            ProbeProfile::Constant => WrenchProfile::Constant,
+            ProbeProfile::Sine => WrenchProfile::Sine {
+                start_s,
+                frequency_hz: self.frequency_hz,
+            },
+        }
+    }
+}
+
+/// A probe in progress: where it started and what the theory predicts there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProbeRun {
+    pub arm: ArmId,
+    pub settings: ProbeSettings,
+    pub start_s: f64,
+    pub hand_start_world_m: Vector3<f64>,
+    /// C_x at the start posture (m/N), when bounded.
+    pub compliance_m_per_n: Option<Matrix3<f64>>,
+    /// The 1-DoF model along u at the start posture.
+    pub model: OneDof,
+    /// (t − start, u · Δx) since the start, at most [`MAX_PROBE_SAMPLES`].
+    samples_t: Vec<f64>,
+    samples_x: Vec<f64>,
+    /// The last [`SETTLED_SAMPLES`] values of u · Δx (a ring), for the settle test.
+    recent: std::collections::VecDeque<f64>,
+}
+
+/// What the readout shows (module docs); `None` where there is nothing to compare.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProbeReadout {
+    /// The force applied now, s(t) F (N).
+    pub force_now_n: Vector3<f64>,
+    pub displacement_m: Vector3<f64>,
+    pub along_m: f64,
+    /// C_x s(t) F and its component along u.
+    pub predicted_displacement_m: Option<Vector3<f64>>,
+    pub predicted_along_m: Option<f64>,
+    /// |s(t) F| / (u · Δx) and k.
+    pub measured_stiffness_n_per_m: Option<f64>,
+    pub predicted_stiffness_n_per_m: Option<f64>,
+    pub settled: bool,
+    /// The step response so far (step profile only, once the hand has settled).
+    pub step: Option<StepMetrics>,
+    pub predicted_overshoot: Option<f64>,
+    pub predicted_zeta: Option<f64>,
+    pub predicted_omega_n_rad_per_s: Option<f64>,
+}
+
+impl ProbeRun {
+    /// Start a probe on `arm` with `settings` now: its wrench goes into `sim.external_wrench`, the reference state
+    /// and the prediction are taken (after [`Simulation::control`], so kinematics and M's factor are current).
+    /// `None` for an arm that does not exist or a force that is not finite.
+    pub fn start(sim: &mut Simulation, arm: ArmId, settings: ProbeSettings) -> Option<ProbeRun> {
+        let f = settings.force_world_n();
+        if !f.iter().all(|v| v.is_finite()) || arm.0 >= sim.arms.len() {
+            return None;
+        }
+        sim.control();
+        let start_s = sim.time();
+        let controller = &sim.arms[arm.0].controller;
+        let site = controller.arm.site;
+        let mut analysis = ArmEllipsoids::new(controller, &sim.engine.model);
+        let m = analysis.compute(&sim.engine.model, &sim.engine.data, controller);
+        let compliance = m.compliance_m_per_n.ok();
+        let mobility = m.mobility_m_per_n_s.ok();
+        let model = one_dof(
+            &settings.direction_world,
+            compliance.as_ref(),
+            mobility.as_ref(),
+            &m.lambda_inv_per_kg,
+        );
+        sim.external_wrench = Some(ExternalWrench {
+            site,
+            force_world_n: f,
+            torque_world_n_m: Vector3::zeros(),
+            profile: settings.profile_at(start_s),
+        });
+        Some(ProbeRun {
+            arm,
+            settings,
+            start_s,
+            hand_start_world_m: sim.engine.data.site_xpos[site],
+            compliance_m_per_n: compliance,
+            model,
+            samples_t: Vec::new(),
+            samples_x: Vec::new(),
+            recent: std::collections::VecDeque::with_capacity(SETTLED_SAMPLES),
+        })
+    }
+
+    /// Record the hand's displacement along u now (call after each recorded step; bounded).
+    pub fn observe(&mut self, sim: &Simulation) {
+        let Some(arm) = sim.arms.get(self.arm.0) else { return };
+        let p = sim.engine.data.site_xpos[arm.controller.arm.site];
+        let along = self.settings.direction_world.dot(&(p - self.hand_start_world_m));
+        if !along.is_finite() {
+            return;
+        }
+        if self.recent.len() == SETTLED_SAMPLES {
+            self.recent.pop_front();
+        }
+        self.recent.push_back(along);
+        if self.samples_t.len() < MAX_PROBE_SAMPLES {
+            self.samples_t.push(sim.time() - self.start_s);
+            self.samples_x.push(along);
+        }
+    }
+
+    /// Whether the hand has settled (see [`SETTLED_FRACTION`]).
+    pub fn settled(&self) -> bool {
+        let (lo, hi) = self
+            .recent
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+                (lo.min(x), hi.max(x))
+            });
+        self.recent.len() == SETTLED_SAMPLES
+            && hi - lo <= (SETTLED_FRACTION * hi.abs().max(lo.abs())).max(SETTLED_FLOOR_M)
+    }
+
+    /// The readout at `sim`'s current state.
+    pub fn readout(&self, sim: &Simulation) -> Option<ProbeReadout> {
+        let arm = sim.arms.get(self.arm.0)?;
+        let u = self.settings.direction_world;
+        let s = self.settings.profile_at(self.start_s).scale(sim.time());
+        let force_now_n = self.settings.force_world_n() * s;
+        let p = sim.engine.data.site_xpos[arm.controller.arm.site];
+        let displacement_m = p - self.hand_start_world_m;
+        let along_m = u.dot(&displacement_m);
+        let predicted_displacement_m = self.compliance_m_per_n.map(|c| c * force_now_n);
+        let settled = self.settings.profile != ProbeProfile::Sine && self.settled();
+        let push = force_now_n.dot(&u);
+        let measured_stiffness_n_per_m = (along_m.abs() > 1e-9 && push.abs() > 1e-9).then(|| push / along_m);
+        let step =
+            (self.settings.profile == ProbeProfile::Step && settled && along_m > 0.0 && self.samples_t.len() > 2)
+                .then(|| step_metrics(&self.samples_t, &self.samples_x, along_m));
+        Some(ProbeReadout {
+            force_now_n,
+            displacement_m,
+            along_m,
+            predicted_displacement_m,
+            predicted_along_m: predicted_displacement_m.map(|d| u.dot(&d)),
+            measured_stiffness_n_per_m,
+            predicted_stiffness_n_per_m: self.model.k_n_per_m,
+            settled,
+            step,
+            predicted_overshoot: self.model.zeta.map(overshoot_of_damping_ratio),
+            predicted_zeta: self.model.zeta,
+            predicted_omega_n_rad_per_s: self.model.omega_n_rad_per_s,
+        })
+    }
+}
+
+/// What the probe's panel asks for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ProbeIntent {
+    /// Start (or restart, with new settings) the probe on the selected arm.
+    Start(ProbeSettings),
+    Stop,
+}
+
+/// The probe's controls: on/off, the profile, the magnitude, the direction's axis buttons and the sine's
+/// frequency; `running` says whether a probe is on. Returns what to do (applied by the app in one place).
+pub fn probe_ui(ui: &mut egui::Ui, settings: &mut ProbeSettings, running: bool, arm_name: &str) -> Option<ProbeIntent> {
+    let before = *settings;
+    let mut on = running;
+    ui.checkbox(&mut on, format!("probe: push the {arm_name} hand"))
+        .on_hover_text("a known force at the end effector; drag the arrow's tip in the view to aim it");
+    ui.horizontal(|ui| {
+        for profile in ProbeProfile::ALL {
+            ui.radio_value(&mut settings.profile, profile, profile.label());
+        }
+    });
+    ui.add(
+        egui::Slider::new(&mut settings.magnitude_n, 0.0..=MAX_PROBE_FORCE_N)
+            .text("probe |F| (N)")
+            .max_decimals(1),
+    );
+    ui.horizontal(|ui| {
+        ui.label("direction");
+        for (label, v) in [
+            ("+x", Vector3::x()),
+            ("−x", -Vector3::x()),
+            ("+y", Vector3::y()),
+            ("−y", -Vector3::y()),
+            ("+z", Vector3::z()),
+            ("−z", -Vector3::z()),
+        ] {
+            if ui.small_button(label).clicked() {
+                settings.direction_world = v;
+            }
+        }
+    });
+    let d = settings.direction_world;
+    ui.weak(format!("u = ({:+.2}, {:+.2}, {:+.2})", d.x, d.y, d.z));
+    if settings.profile == ProbeProfile::Sine {
+        ui.add(
+            egui::Slider::new(&mut settings.frequency_hz, PROBE_FREQUENCY_HZ)
+                .logarithmic(true)
+                .text("sine (Hz)"),
+        );
+    }
+    if on != running {
+        return Some(if on {
+            ProbeIntent::Start(*settings)
+        } else {
+            ProbeIntent::Stop
+        });
+    }
+    (running && *settings != before).then_some(ProbeIntent::Start(*settings))
+}
+
+fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
+    v.map_or("—".into(), f)
+}
+
+/// The readout's lines, in the app's fonts' glyphs.
+pub fn readout_lines(r: &ProbeReadout) -> Vec<String> {
+    let mm = |v: f64| format!("{:.2} mm", 1e3 * v);
+    let mut lines = vec![
+        format!("F now {:.2} N", r.force_now_n.norm()),
+        format!(
+            "along u: moved {} (predicted C_x F: {})",
+            mm(r.along_m),
+            opt(r.predicted_along_m, mm)
+        ),
+        format!(
+            "stiffness along u: {} N/m measured, {} N/m predicted{}",
+            opt(r.measured_stiffness_n_per_m, |k| format!("{k:.1}")),
+            opt(r.predicted_stiffness_n_per_m, |k| format!("{k:.1}")),
+            if r.settled { "" } else { " (settling)" }
+        ),
+    ];
+    if let Some(step) = r.step {
+        lines.push(format!(
+            "step: overshoot {:.1} % (predicted {}), ζ {} (predicted {})",
+            100.0 * step.overshoot,
+            opt(r.predicted_overshoot, |o| format!("{:.1} %", 100.0 * o)),
+            opt(step.zeta_overshoot, |z| format!("{z:.3}")),
+            opt(r.predicted_zeta, |z| format!("{z:.3}"))
+        ));
+        lines.push(format!(
+            "ω_n {} rad/s (predicted {})",
+            opt(step.omega_n, |w| format!("{w:.2}")),
+            opt(r.predicted_omega_n_rad_per_s, |w| format!("{w:.2}"))
+        ));
+    } else {
+        lines.push(format!(
+            "predicted: ζ {}, ω_n {} rad/s",
+            opt(r.predicted_zeta, |z| format!("{z:.3}")),
+            opt(r.predicted_omega_n_rad_per_s, |w| format!("{w:.2}"))
+        ));
+    }
+    lines
+}
+
+/// The arrow's tip handle (points).
+pub const HANDLE_RADIUS_PX: f32 = 7.0;
+
+/// The probe's arrow from the hand `a` to the tip `b` (screen points), an arrowhead and the tip's handle
+/// (brighter while `hot`).
+pub fn paint_arrow(painter: &egui::Painter, a: egui::Pos2, b: egui::Pos2, hot: bool) {
+    let stroke = egui::Stroke::new(3.0, PROBE_COLOR);
+    painter.line_segment([a, b], stroke);
+    let dir = (b - a).normalized();
+    if dir.x.is_finite() && dir.y.is_finite() {
+        let side = egui::vec2(-dir.y, dir.x);
+        let head = 12.0;
+        let base = b - dir * head;
+        painter.add(egui::Shape::convex_polygon(
+            vec![b, base + side * head * 0.45, base - side * head * 0.45],
+            PROBE_COLOR,
+            egui::Stroke::NONE,
+        ));
+    }
+    let fill = if hot {
+        egui::Color32::WHITE
+    } else {
+        egui::Color32::from_rgba_unmultiplied(255, 80, 40, 90)
+    };
+    painter.circle(b, HANDLE_RADIUS_PX, fill, stroke);
+}

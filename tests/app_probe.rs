@@ -1,0 +1,219 @@
+//! The impedance probe in the real app (issue 13 §3, egui_kittest): switched on from the side panel it applies
+//! exactly s(t)·F at the selected arm's hand (the simulation's external wrench), the readout's predicted
+//! stiffness along u is the headless probe's 1-DoF model (k = 1/(uᵀ C_x u)), a settled constant push measures
+//! that stiffness to 2 % on a 7-DoF arm with position + joint impedance, a step reports its overshoot next to
+//! the prediction, dragging the arrow's tip aims the force in the plane facing the camera, and Reset or a new
+//! scenario ends the probe.
+
+#[path = "support/app.rs"]
+mod app;
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use impedance_lab::app::ImpedanceLabApp;
+use impedance_lab::app::gizmo::{Projection, TranslateGizmo};
+use impedance_lab::app::probe::{ProbeIntent, ProbeProfile, ProbeSettings};
+use impedance_lab::scenario::Scenario;
+use impedance_lab::simulation::{Simulation, WrenchProfile};
+use nalgebra::Vector3;
+use std::path::Path;
+
+/// Baxter's right arm at fig4's posture with position + joint impedance, both targets held at the start (so
+/// the springs rest where the arm settles), gravity off as in the Baxter model: the headless probe's test arm.
+const SCENARIO: &str = r#"
+name = "app_probe_test"
+model = "baxter"
+duration = 30.0
+
+[arms.right]
+initial_q = [-0.511, 0.538, 1.561, 1.609, -0.009, 0.590, -0.017]
+site = "right_ee"
+
+[[arms.right.terms]]
+kind = "position"
+stiffness = [[400.0, 50.0, 0.0], [50.0, 250.0, 30.0], [0.0, 30.0, 150.0]]
+damping = 15.0
+target = { kind = "initial" }
+
+[[arms.right.terms]]
+kind = "joint"
+stiffness = 20.0
+damping = 3.0
+target = { kind = "initial" }
+"#;
+
+/// Click a side-panel widget, scrolled into view first.
+fn click(h: &mut Harness<'static, ImpedanceLabApp>, label: &str) {
+    h.get_by_label(label).scroll_to_me();
+    h.run_steps(2);
+    h.get_by_label(label).click();
+}
+
+fn harness() -> Harness<'static, ImpedanceLabApp> {
+    let scenario = Scenario::from_toml(SCENARIO, "app_probe_test.toml").expect("parses");
+    let sim = Simulation::new(scenario, "app_probe_test.toml", Path::new(".")).expect("builds");
+    let mut h = app::harness(sim, Box::new(app::SharedRobots));
+    h.run_steps(2);
+    h
+}
+
+/// Advance the main run by `t_s` simulated seconds (paused: the frames draw, the clock adds nothing).
+fn advance(h: &mut Harness<'static, ImpedanceLabApp>, t_s: f64) {
+    let dt = h.state().main_sim().engine.model.opt.timestep_s;
+    h.state_mut().clock.paused = true;
+    h.state_mut().runs[0].advance((t_s / dt).round() as usize);
+    h.run_steps(2);
+}
+
+#[test]
+fn a_constant_push_measures_the_predicted_stiffness() {
+    let mut h = harness();
+    let u = Vector3::new(0.3, -0.2, 0.4).normalize();
+    h.state_mut().probe_settings = ProbeSettings {
+        profile: ProbeProfile::Constant,
+        magnitude_n: 2.0,
+        direction_world: u,
+        ..ProbeSettings::default()
+    };
+    click(&mut h, "probe: push the right hand");
+    h.run_steps(1);
+    let app = h.state();
+    let probe = app.runs[0].probe.as_ref().expect("the probe is on");
+    let wrench = app.main_sim().external_wrench.as_ref().expect("the wrench is applied");
+    assert_eq!(wrench.force_world_n, u * 2.0);
+    assert_eq!(wrench.profile, WrenchProfile::Constant);
+    assert_eq!(wrench.site, app.main_sim().arms[0].controller.arm.site);
+    // the prediction is the headless probe's 1-DoF model along u: k = 1/(uᵀ C_x u) at the start posture
+    let c = probe.compliance_m_per_n.expect("C_x is bounded");
+    let k = probe.model.k_n_per_m.expect("k");
+    assert!((k - 1.0 / u.dot(&(c * u))).abs() < 1e-9 * k, "k = {k}");
+    advance(&mut h, 4.0);
+    let app = h.state();
+    let r = app.runs[0]
+        .probe
+        .as_ref()
+        .and_then(|p| p.readout(app.main_sim()))
+        .expect("a readout");
+    assert!(r.settled, "settled after 4 s");
+    let measured = r.measured_stiffness_n_per_m.expect("measured");
+    // Why 2 %: the arm is redundant, so a force along u also moves the hand across u (C_x is not diagonal in
+    // u's frame) and |F| / (u · Δx) is 1/(uᵀ C_x u) only to the static linearisation's accuracy (the probe's
+    // ≈ 4 mm moves the joints ≈ 0.01 rad: O(Δq) ≈ 1 % of nonlinearity, one-sided here, where the headless probe's
+    // central differences cancel it), plus the settle residual (≤ 0.5 %).
+    assert!(
+        (measured - k).abs() < 0.02 * k,
+        "measured {measured} N/m vs predicted {k} N/m"
+    );
+    // the displacement is C_x F to the same tolerance, as a vector
+    let predicted = r.predicted_displacement_m.expect("C_x F");
+    assert!(
+        (r.displacement_m - predicted).norm() < 0.02 * predicted.norm(),
+        "Δx {} vs C_x F {}",
+        r.displacement_m,
+        predicted
+    );
+    // the readout is on screen with both numbers
+    assert!(h.query_by_label_contains("N/m measured").is_some());
+    eprintln!("app probe: measured {measured:.2} N/m, predicted {k:.2} N/m");
+}
+
+#[test]
+fn a_step_reports_its_overshoot_against_the_prediction() {
+    let mut h = harness();
+    h.state_mut().probe_settings = ProbeSettings {
+        profile: ProbeProfile::Step,
+        magnitude_n: 2.0,
+        direction_world: Vector3::z(),
+        ..ProbeSettings::default()
+    };
+    click(&mut h, "probe: push the right hand");
+    h.run_steps(1);
+    advance(&mut h, 6.0);
+    let app = h.state();
+    let r = app.runs[0]
+        .probe
+        .as_ref()
+        .and_then(|p| p.readout(app.main_sim()))
+        .expect("a readout");
+    let step = r.step.expect("the step's metrics once settled");
+    let zeta = r.predicted_zeta.expect("ζ predicted");
+    assert!(zeta > 0.0 && zeta < 1.0, "underdamped along z: ζ = {zeta}");
+    // the measured ζ (from the overshoot) is the 1-DoF model's to 5 %: the model along u = z leaves out the
+    // coupling to the other directions (C_x, B_x and Λ are not diagonal in a common frame) and the null-space
+    // motion of the redundant arm — the headless probe's ζ is 0.635 against 0.640, this one ≈ 0.624 vs 0.631
+    let predicted = r.predicted_overshoot.expect("predicted overshoot");
+    let measured_zeta = step.zeta_overshoot.expect("an overshoot, so a ζ");
+    assert!(
+        (measured_zeta - zeta).abs() < 0.05 * zeta,
+        "ζ {measured_zeta} vs {zeta}; overshoot {} vs {predicted}",
+        step.overshoot
+    );
+    assert!(h.query_by_label_contains("step: overshoot").is_some());
+    eprintln!(
+        "app step: overshoot {:.4} (predicted {predicted:.4}), ζ {:?} (predicted {zeta:.3})",
+        step.overshoot, step.zeta_overshoot
+    );
+}
+
+#[test]
+fn dragging_the_arrow_tip_aims_the_force() {
+    let mut h = harness();
+    h.state_mut().probe_settings.profile = ProbeProfile::Constant;
+    h.state_mut().probe_settings.direction_world = Vector3::x();
+    let settings = h.state().probe_settings;
+    h.state_mut().apply_probe(ProbeIntent::Start(settings));
+    h.state_mut().clock.paused = true;
+    h.run_steps(2);
+    let app = h.state();
+    let rect = app.last_view_rect.expect("drawn");
+    let proj = Projection::new(&app.camera, rect).expect("invertible");
+    let site = app.main_sim().arms[0].controller.arm.site;
+    let hand = app.main_sim().engine.data.site_xpos[site];
+    let length = 1.5 * TranslateGizmo::handle_length_m(&app.camera);
+    let tip = proj.to_screen(&(hand + Vector3::x() * length)).expect("visible");
+    let hand_px = proj.to_screen(&hand).expect("visible");
+    assert!(rect.contains(tip), "the tip {tip:?} is in the view {rect:?}");
+    let eye_before = app.camera.eye_direction();
+    // drag the tip to straight above the hand on the screen
+    let to = hand_px + egui::vec2(0.0, -(tip - hand_px).length());
+    h.hover_at(tip);
+    h.run_steps(1);
+    h.drag_at(tip);
+    h.run_steps(1);
+    for k in 1..=5 {
+        h.hover_at(tip + (to - tip) * (k as f32 / 5.0));
+        h.run_steps(1);
+    }
+    h.drop_at(to);
+    h.run_steps(2);
+    let app = h.state();
+    let u = app.probe_settings.direction_world;
+    assert!((u.norm() - 1.0).abs() < 1e-12, "a unit vector");
+    // in the plane through the hand facing the camera, pointing to the screen's up
+    let view = app.camera.eye_direction().cast::<f64>();
+    assert!(u.dot(&view).abs() < 1e-6, "u ⊥ the view direction: {u}");
+    let (_, up) = app.camera.right_up();
+    assert!(u.dot(&up.cast::<f64>()) > 0.99, "u is the screen's up: {u}");
+    let wrench = app.main_sim().external_wrench.as_ref().expect("still on");
+    assert!((wrench.force_world_n - u * app.probe_settings.magnitude_n).norm() < 1e-12);
+    // the camera did not orbit: the drag was the arrow's
+    assert_eq!(app.camera.eye_direction(), eye_before);
+}
+
+#[test]
+fn reset_and_a_new_scenario_end_the_probe() {
+    let mut h = harness();
+    click(&mut h, "probe: push the right hand");
+    h.run_steps(2);
+    assert!(h.state().main_sim().external_wrench.is_some());
+    h.state_mut().reset();
+    h.run_steps(1);
+    assert!(h.state().runs[0].probe.is_none() && h.state().main_sim().external_wrench.is_none());
+    click(&mut h, "probe: push the right hand");
+    h.run_steps(2);
+    h.state_mut().open_preset("fig4").expect("fig4");
+    h.run_steps(1);
+    assert!(h.state().runs[0].probe.is_none() && h.state().main_sim().external_wrench.is_none());
+    // the settings stay for the next probe
+    assert_eq!(h.state().probe_settings.profile, ProbeProfile::Step);
+}
