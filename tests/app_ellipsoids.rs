@@ -1,7 +1,7 @@
 //! The end-effector ellipsoids in the real app's 3-D view (issue 13 §1, egui_kittest): each kind's switch draws
 //! it at every arm, with the analysis's values at the drawn state in the legend (the same numbers, to the digits
-//! shown); a kind that cannot be drawn says why instead; the choice survives a change of scenario; switched off,
-//! nothing is drawn; the view on Baxter near Fig. 7's singularity and on the Panda matches its snapshot.
+//! shown); a kind that cannot be drawn says why instead; the choice survives a change of scenario and travels in
+//! the URL fragment (with the formula panel's); switched off, nothing is drawn; the view on Baxter near Fig. 7's singularity and on the Panda matches its snapshot.
 
 #[path = "support/app.rs"]
 mod app;
@@ -191,4 +191,26 @@ fn the_ellipsoids_on_panda_match_their_snapshot() {
         assert!(per[kind].is_ok(), "{kind:?}: {:?}", per[kind]);
     }
     snapshot(&mut h, "app_ellipsoids_panda");
+}
+
+#[test]
+fn the_fragment_carries_the_switches_both_ways() {
+    let sim = Simulation::preset("fig3").expect("fig3");
+    let mut h = app::harness(sim, Box::new(app::SharedRobots));
+    h.run_steps(1);
+    assert_eq!(h.state().fragment(), "scenario=fig3", "the preset's own link names no switch");
+    let problems = h.state_mut().apply_fragment("scenario=fig3&ellipsoids=inertia,stiffness&formulas=1");
+    assert!(problems.is_empty(), "{problems:?}");
+    h.run_steps(2);
+    let app = h.state();
+    assert_eq!(app.runs[0].overlays.ellipsoids, [EllipsoidKind::Stiffness, EllipsoidKind::Inertia]);
+    assert!(app.show_formulas);
+    // written back in EllipsoidKind::ALL's order, so the link is stable
+    assert_eq!(app.fragment(), "scenario=fig3&ellipsoids=stiffness,inertia&formulas=1");
+    // a fragment that does not name them switches them off (a fragment is the whole state)
+    h.state_mut().apply_fragment("scenario=fig3");
+    h.run_steps(1);
+    assert!(h.state().runs[0].overlays.ellipsoids.is_empty() && !h.state().show_formulas);
+    let problems = h.state_mut().apply_fragment("scenario=fig3&ellipsoids=mass");
+    assert!(problems.iter().any(|p| p.contains("`mass` is not one")), "{problems:?}");
 }

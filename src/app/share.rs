@@ -14,7 +14,10 @@
 //!   number per axis separated by commas (a diagonal); within the sliders' ranges and accepted by the controller's
 //!   validation (SPD), else refused;
 //! - `<arm>.<term>.on`: `1` / `0` (also `true` / `false`, `on` / `off`);
-//! - `<arm>.joint.null_space`: `1` / `0`, the joint term through the task's null-space projector or not.
+//! - `<arm>.joint.null_space`: `1` / `0`, the joint term through the task's null-space projector or not;
+//! - `ellipsoids=<kind>,<kind>…`: the end-effector ellipsoids the view draws (`stiffness`, `damping`,
+//!   `commanded_stiffness`, `commanded_damping`, `manipulability`, `inertia`; [`EllipsoidKind::name`]);
+//! - `formulas=1`: the formula panel shown.
 //!
 //! A fragment describes the whole state: what it does not mention is the scenario's own value. Unknown keys, bad
 //! numbers and refused values are collected as problems (shown in the UI), never panics; the rest still applies.
@@ -27,6 +30,7 @@ use super::controls::{
     TASK_DAMPING_RANGE, TASK_STIFFNESS_RANGE, is_scalar,
 };
 use super::{AfterLoad, robots};
+use crate::analysis::{EllipsoidKind, PerEllipsoid};
 use crate::control::{Gains, JointProjection, TermKind};
 use crate::robots::RobotId;
 use nalgebra::{DMatrix, Matrix3};
@@ -61,6 +65,19 @@ pub enum Setting {
         arm: String,
         on: bool,
     },
+    /// The ellipsoids the view draws.
+    Ellipsoids(Vec<EllipsoidKind>),
+    /// The formula panel shown or not.
+    Formulas(bool),
+}
+
+/// `1` / `0` (also `true` / `false`, `on` / `off`).
+fn switch_value(value: &str) -> Option<bool> {
+    match value {
+        "1" | "true" | "on" => Some(true),
+        "0" | "false" | "off" => Some(false),
+        _ => None,
+    }
 }
 
 fn term_by_name(name: &str) -> Option<TermKind> {
@@ -82,6 +99,28 @@ pub fn parse_fragment(fragment: &str) -> (Vec<Setting>, Vec<String>) {
                     let known: Vec<&str> = RobotId::ALL.iter().map(|r| r.name()).collect();
                     problems.push(format!("robot `{value}`: no such robot ({})", known.join(", ")));
                 }
+            }
+            continue;
+        }
+        if key == "ellipsoids" {
+            let mut kinds = Vec::new();
+            for name in value.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+                match EllipsoidKind::from_name(name) {
+                    Some(k) if !kinds.contains(&k) => kinds.push(k),
+                    Some(_) => {}
+                    None => {
+                        let known: Vec<&str> = EllipsoidKind::ALL.iter().map(|k| k.name()).collect();
+                        problems.push(format!("ellipsoids: `{name}` is not one ({})", known.join(", ")));
+                    }
+                }
+            }
+            settings.push(Setting::Ellipsoids(kinds));
+            continue;
+        }
+        if key == "formulas" {
+            match switch_value(value) {
+                Some(on) => settings.push(Setting::Formulas(on)),
+                None => problems.push(format!("formulas: `{value}` is not 1 or 0")),
             }
             continue;
         }
@@ -126,13 +165,9 @@ pub fn parse_fragment(fragment: &str) -> (Vec<Setting>, Vec<String>) {
                 }
             }
             "on" | "null_space" => {
-                let on = match value {
-                    "1" | "true" | "on" => true,
-                    "0" | "false" | "off" => false,
-                    _ => {
-                        problems.push(format!("`{key}`: `{value}` is not 1 or 0"));
-                        continue;
-                    }
+                let Some(on) = switch_value(value) else {
+                    problems.push(format!("`{key}`: `{value}` is not 1 or 0"));
+                    continue;
                 };
                 if field == "on" {
                     settings.push(Setting::Enabled { arm, term, on });
@@ -273,6 +308,14 @@ impl ImpedanceLabApp {
                 }
             }
         }
+        let shown = super::ellipsoids::shown_kinds(&self.ellipsoids);
+        if !shown.is_empty() {
+            let names: Vec<&str> = shown.iter().map(|k| k.name()).collect();
+            pairs.push(format!("ellipsoids={}", names.join(",")));
+        }
+        if self.show_formulas {
+            pairs.push("formulas=1".into());
+        }
         pairs.join("&")
     }
 
@@ -354,6 +397,14 @@ impl ImpedanceLabApp {
                 Err(e) => problems.push(e),
             }
         }
+        // the view's switches: what the fragment does not name is off
+        let ellipsoids = settings.iter().rev().find_map(|s| match s {
+            Setting::Ellipsoids(kinds) => Some(kinds.clone()),
+            _ => None,
+        });
+        let kinds = ellipsoids.unwrap_or_default();
+        self.ellipsoids = PerEllipsoid::from_fn(|k| kinds.contains(&k));
+        self.show_formulas = settings.iter().rev().any(|s| matches!(s, Setting::Formulas(true)));
         let run = &mut self.runs[0];
         for (i, arm) in run.sim.arms.iter_mut().enumerate() {
             let initial = &run.initial.arms[i].controller;
@@ -440,7 +491,7 @@ impl ImpedanceLabApp {
         for s in &settings {
             let a = match s {
                 Setting::Gain { arm, .. } | Setting::Enabled { arm, .. } | Setting::NullSpace { arm, .. } => arm,
-                Setting::Scenario(_) | Setting::Robot(_) => continue,
+                Setting::Scenario(_) | Setting::Robot(_) | Setting::Ellipsoids(_) | Setting::Formulas(_) => continue,
             };
             if !run.sim.arms.iter().any(|arm| arm.name() == a) {
                 problems.push(format!("no arm `{a}` in this scenario"));
@@ -472,6 +523,21 @@ mod tests {
             }
         );
         assert_eq!(p.len(), 4, "{p:?}");
+    }
+
+    #[test]
+    fn parses_the_views_switches() {
+        let (s, p) = parse_fragment("ellipsoids=inertia,stiffness,inertia,mass&formulas=1&formulas=maybe");
+        assert_eq!(
+            s,
+            [
+                Setting::Ellipsoids(vec![EllipsoidKind::Inertia, EllipsoidKind::Stiffness]),
+                Setting::Formulas(true)
+            ]
+        );
+        assert_eq!(p.len(), 2, "{p:?}");
+        assert!(p[0].contains("`mass` is not one") && p[0].contains("manipulability"), "{p:?}");
+        assert_eq!(parse_fragment("ellipsoids=").0, [Setting::Ellipsoids(vec![])]);
     }
 
     #[test]
