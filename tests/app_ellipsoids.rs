@@ -198,12 +198,21 @@ fn the_fragment_carries_the_switches_both_ways() {
     let sim = Simulation::preset("fig3").expect("fig3");
     let mut h = app::harness(sim, Box::new(app::SharedRobots));
     h.run_steps(1);
-    assert_eq!(h.state().fragment(), "scenario=fig3", "the preset's own link names no switch");
-    let problems = h.state_mut().apply_fragment("scenario=fig3&ellipsoids=inertia,stiffness&formulas=1");
+    assert_eq!(
+        h.state().fragment(),
+        "scenario=fig3",
+        "the preset's own link names no switch"
+    );
+    let problems = h
+        .state_mut()
+        .apply_fragment("scenario=fig3&ellipsoids=inertia,stiffness&formulas=1");
     assert!(problems.is_empty(), "{problems:?}");
     h.run_steps(2);
     let app = h.state();
-    assert_eq!(app.runs[0].overlays.ellipsoids, [EllipsoidKind::Stiffness, EllipsoidKind::Inertia]);
+    assert_eq!(
+        app.runs[0].overlays.ellipsoids,
+        [EllipsoidKind::Stiffness, EllipsoidKind::Inertia]
+    );
     assert!(app.show_formulas);
     // written back in EllipsoidKind::ALL's order, so the link is stable
     assert_eq!(app.fragment(), "scenario=fig3&ellipsoids=stiffness,inertia&formulas=1");

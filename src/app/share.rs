@@ -536,7 +536,10 @@ mod tests {
             ]
         );
         assert_eq!(p.len(), 2, "{p:?}");
-        assert!(p[0].contains("`mass` is not one") && p[0].contains("manipulability"), "{p:?}");
+        assert!(
+            p[0].contains("`mass` is not one") && p[0].contains("manipulability"),
+            "{p:?}"
+        );
         assert_eq!(parse_fragment("ellipsoids=").0, [Setting::Ellipsoids(vec![])]);
     }
 
