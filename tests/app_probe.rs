@@ -1,9 +1,9 @@
 //! The impedance probe in the real app (issue 13 §3, egui_kittest): switched on from the side panel it applies
 //! exactly s(t)·F at the selected arm's hand (the simulation's external wrench), the readout's predicted
 //! stiffness along u is the headless probe's 1-DoF model (k = 1/(uᵀ C_x u)), a settled constant push measures
-//! that stiffness to 2 % on a 7-DoF arm with position + joint impedance, a step reports its overshoot next to
-//! the prediction, dragging the arrow's tip aims the force in the plane facing the camera, and Reset or a new
-//! scenario ends the probe.
+//! that stiffness to 2 % on a 7-DoF arm with position + joint impedance, a twist turns the hand as the 6-D
+//! compliance predicts (2 %), a step's ζ is the 1-DoF model's to 5 %, dragging the arrow's tip aims the force
+//! in the plane facing the camera, and Reset or a new scenario ends the probe.
 
 #[path = "support/app.rs"]
 mod app;
@@ -12,7 +12,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use impedance_lab::app::ImpedanceLabApp;
 use impedance_lab::app::gizmo::{Projection, TranslateGizmo};
-use impedance_lab::app::probe::{ProbeIntent, ProbeProfile, ProbeSettings};
+use impedance_lab::app::probe::{ProbeIntent, ProbeKind, ProbeProfile, ProbeSettings};
 use impedance_lab::scenario::Scenario;
 use impedance_lab::simulation::{Simulation, WrenchProfile};
 use nalgebra::Vector3;
@@ -44,6 +44,7 @@ target = { kind = "initial" }
 
 /// Click a side-panel widget, scrolled into view first.
 fn click(h: &mut Harness<'static, ImpedanceLabApp>, label: &str) {
+    h.run_steps(1);
     h.get_by_label(label).scroll_to_me();
     h.run_steps(2);
     h.get_by_label(label).click();
@@ -115,6 +116,50 @@ fn a_constant_push_measures_the_predicted_stiffness() {
     // the readout is on screen with both numbers
     assert!(h.query_by_label_contains("N/m measured").is_some());
     eprintln!("app probe: measured {measured:.2} N/m, predicted {k:.2} N/m");
+}
+
+#[test]
+fn a_constant_twist_turns_the_hand_as_the_6d_compliance_predicts() {
+    let mut h = harness();
+    let u = Vector3::new(0.0, 2.0, 1.0).normalize();
+    h.state_mut().probe_settings = ProbeSettings {
+        kind: ProbeKind::Twist,
+        profile: ProbeProfile::Constant,
+        torque_n_m: 0.1,
+        direction_world: u,
+        ..ProbeSettings::default()
+    };
+    click(&mut h, "probe: twist the right hand");
+    h.run_steps(1);
+    let app = h.state();
+    let wrench = app.main_sim().external_wrench.as_ref().expect("the wrench is applied");
+    assert_eq!(wrench.torque_world_n_m, u * 0.1);
+    assert_eq!(wrench.force_world_n, Vector3::zeros());
+    advance(&mut h, 4.0);
+    let app = h.state();
+    let r = app.runs[0]
+        .probe
+        .as_ref()
+        .and_then(|p| p.readout(app.main_sim()))
+        .expect("a readout");
+    assert!(r.settled, "settled after 4 s");
+    let predicted = r.predicted_rotation_rad.expect("the 6-D compliance is bounded");
+    // Why 2 %: as the push's (the linearisation at the start posture, one-sided: ≈ 0.005 rad of joint motion here,
+    // O(Δq) ≈ 0.5 %; the settle residual ≤ 0.5 %)
+    assert!(
+        (r.rotation_rad - predicted).norm() < 0.02 * predicted.norm(),
+        "θ {} vs predicted {}",
+        r.rotation_rad,
+        predicted
+    );
+    let (k, k_pred) = (
+        r.measured_rotational_stiffness_n_m_per_rad.expect("measured"),
+        r.predicted_rotational_stiffness_n_m_per_rad.expect("predicted"),
+    );
+    assert!((k - k_pred).abs() < 0.02 * k_pred, "{k} vs {k_pred} N·m/rad");
+    assert!(r.predicted_zeta.is_none(), "the 1-DoF model is translational");
+    assert!(h.query_by_label_contains("N·m/rad measured").is_some());
+    eprintln!("app twist: {k:.3} N·m/rad measured, {k_pred:.3} predicted");
 }
 
 #[test]

@@ -1,5 +1,5 @@
-//! The impedance probe in the app (issue 13 §3): a known force at an arm's end effector — a step, a constant or a
-//! slow sine — instead of Ctrl+drag's spring, its direction set by an arrow handle in the 3-D view (or an axis
+//! The impedance probe in the app (issue 13 §3): a known force or torque at an arm's end effector — a step, a
+//! constant or a slow sine — instead of Ctrl+drag's spring, its direction set by an arrow handle in the 3-D view (or an axis
 //! button), its magnitude by a slider; and a readout of what the hand did against the theory, the same as
 //! `impedance-lab probe` reports headless ([`crate::simulation::probe`]).
 //!
@@ -13,16 +13,25 @@
 //! - for a step: the overshoot of u · Δx over its settled value, and the damping ratio from it
 //!   ([`step_metrics`]), with the 1-DoF model's overshoot and ζ.
 //!
+//! A torque (the "twist" kind) is read the same way in rotation: the hand's rotation θ (the rotation vector of
+//! R R_startᵀ) against the 6-D compliance's [J_p; J_ω] K_eff⁻¹ [J_p; J_ω]ᵀ τ
+//! ([`crate::simulation::probe::torque_prediction`]) and the rotational stiffness about u, τ / (u · θ); its step
+//! reports the measured overshoot (the 1-DoF model is translational: no predicted ζ for a twist).
+//!
 //! The targets are not held: on a moving trajectory Δx contains the trajectory's motion as well (the headless
 //! probe holds them; in the app the probe is for watching the arm give way, so the trajectory goes on).
 
 use crate::analysis::ArmEllipsoids;
-use crate::simulation::probe::{OneDof, StepMetrics, one_dof, overshoot_of_damping_ratio, step_metrics};
+use crate::control::axis_angle;
+use crate::simulation::probe::{
+    OneDof, StepMetrics, one_dof, overshoot_of_damping_ratio, step_metrics, torque_prediction,
+};
 use crate::simulation::{ArmId, ExternalWrench, Simulation, WrenchProfile};
 use nalgebra::{Matrix3, Vector3};
 
-/// The slider's range (N): up to the pushes a person gives a 7-DoF arm's hand.
+/// The sliders' ranges: up to the pushes (N) and twists (N·m) a person gives a 7-DoF arm's hand.
 pub const MAX_PROBE_FORCE_N: f64 = 200.0;
+pub const MAX_PROBE_TORQUE_N_M: f64 = 20.0;
 /// The sine's frequency range (Hz).
 pub const PROBE_FREQUENCY_HZ: std::ops::RangeInclusive<f64> = 0.05..=5.0;
 /// The step response kept for its metrics: samples of (t − t_start, u · Δx), at most this many (a minute at the
@@ -61,11 +70,40 @@ impl ProbeProfile {
     }
 }
 
+/// A force at the site or a torque about it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ProbeKind {
+    #[default]
+    Push,
+    Twist,
+}
+
+impl ProbeKind {
+    pub fn label(self) -> &'static str {
+        match self {
+            ProbeKind::Push => "push (force)",
+            ProbeKind::Twist => "twist (torque)",
+        }
+    }
+
+    /// The verb of the switch's label ("probe: push the right hand").
+    pub fn verb(self) -> &'static str {
+        match self {
+            ProbeKind::Push => "push",
+            ProbeKind::Twist => "twist",
+        }
+    }
+}
+
 /// What the probe applies (the side panel edits it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProbeSettings {
+    pub kind: ProbeKind,
     pub profile: ProbeProfile,
+    /// |F| of a push (N).
     pub magnitude_n: f64,
+    /// |τ| of a twist (N·m).
+    pub torque_n_m: f64,
     /// Unit vector (world frame): set by the arrow handle or an axis button.
     pub direction_world: Vector3<f64>,
     pub frequency_hz: f64,
@@ -74,8 +112,10 @@ pub struct ProbeSettings {
 impl Default for ProbeSettings {
     fn default() -> Self {
         ProbeSettings {
+            kind: ProbeKind::Push,
             profile: ProbeProfile::Step,
             magnitude_n: 10.0,
+            torque_n_m: 1.0,
             direction_world: Vector3::new(0.0, 0.0, -1.0),
             frequency_hz: 0.2,
         }
@@ -83,8 +123,20 @@ impl Default for ProbeSettings {
 }
 
 impl ProbeSettings {
+    /// The force of a push (zero for a twist).
     pub fn force_world_n(&self) -> Vector3<f64> {
-        self.direction_world * self.magnitude_n
+        match self.kind {
+            ProbeKind::Push => self.direction_world * self.magnitude_n,
+            ProbeKind::Twist => Vector3::zeros(),
+        }
+    }
+
+    /// The torque of a twist (zero for a push).
+    pub fn torque_world_n_m(&self) -> Vector3<f64> {
+        match self.kind {
+            ProbeKind::Push => Vector3::zeros(),
+            ProbeKind::Twist => self.direction_world * self.torque_n_m,
+        }
     }
 
     fn profile_at(&self, start_s: f64) -> WrenchProfile {
@@ -106,6 +158,9 @@ pub struct ProbeRun {
     pub settings: ProbeSettings,
     pub start_s: f64,
     pub hand_start_world_m: Vector3<f64>,
+    pub hand_start_rotation: Matrix3<f64>,
+    /// A twist's (rotation, displacement) under the full torque from the 6-D compliance, when bounded.
+    pub twist_prediction: Option<(Vector3<f64>, Vector3<f64>)>,
     /// C_x at the start posture (m/N), when bounded.
     pub compliance_m_per_n: Option<Matrix3<f64>>,
     /// The 1-DoF model along u at the start posture.
@@ -120,8 +175,16 @@ pub struct ProbeRun {
 /// What the readout shows (module docs); `None` where there is nothing to compare.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProbeReadout {
-    /// The force applied now, s(t) F (N).
+    pub kind: ProbeKind,
+    /// The force applied now, s(t) F (N), and the torque, s(t) τ (N·m).
     pub force_now_n: Vector3<f64>,
+    pub torque_now_n_m: Vector3<f64>,
+    /// The hand's rotation since the start (rotation vector, world, rad), the 6-D compliance's prediction
+    /// for the torque now, and the rotational stiffness about u, measured and predicted (N·m/rad).
+    pub rotation_rad: Vector3<f64>,
+    pub predicted_rotation_rad: Option<Vector3<f64>>,
+    pub measured_rotational_stiffness_n_m_per_rad: Option<f64>,
+    pub predicted_rotational_stiffness_n_m_per_rad: Option<f64>,
     pub displacement_m: Vector3<f64>,
     pub along_m: f64,
     /// C_x s(t) F and its component along u.
@@ -143,8 +206,8 @@ impl ProbeRun {
     /// and the prediction are taken (after [`Simulation::control`], so kinematics and M's factor are current).
     /// `None` for an arm that does not exist or a force that is not finite.
     pub fn start(sim: &mut Simulation, arm: ArmId, settings: ProbeSettings) -> Option<ProbeRun> {
-        let f = settings.force_world_n();
-        if !f.iter().all(|v| v.is_finite()) || arm.0 >= sim.arms.len() {
+        let (f, tau) = (settings.force_world_n(), settings.torque_world_n_m());
+        if !f.iter().chain(tau.iter()).all(|v| v.is_finite()) || arm.0 >= sim.arms.len() {
             return None;
         }
         sim.control();
@@ -161,10 +224,13 @@ impl ProbeRun {
             mobility.as_ref(),
             &m.lambda_inv_per_kg,
         );
+        let twist_prediction = (settings.kind == ProbeKind::Twist)
+            .then(|| torque_prediction(&analysis, &tau))
+            .flatten();
         sim.external_wrench = Some(ExternalWrench {
             site,
             force_world_n: f,
-            torque_world_n_m: Vector3::zeros(),
+            torque_world_n_m: tau,
             profile: settings.profile_at(start_s),
         });
         Some(ProbeRun {
@@ -172,6 +238,8 @@ impl ProbeRun {
             settings,
             start_s,
             hand_start_world_m: sim.engine.data.site_xpos[site],
+            hand_start_rotation: sim.engine.data.site_xmat[site],
+            twist_prediction,
             compliance_m_per_n: compliance,
             model,
             samples_t: Vec::new(),
@@ -183,8 +251,12 @@ impl ProbeRun {
     /// Record the hand's displacement along u now (call after each recorded step; bounded).
     pub fn observe(&mut self, sim: &Simulation) {
         let Some(arm) = sim.arms.get(self.arm.0) else { return };
-        let p = sim.engine.data.site_xpos[arm.controller.arm.site];
-        let along = self.settings.direction_world.dot(&(p - self.hand_start_world_m));
+        let site = arm.controller.arm.site;
+        let u = self.settings.direction_world;
+        let along = match self.settings.kind {
+            ProbeKind::Push => u.dot(&(sim.engine.data.site_xpos[site] - self.hand_start_world_m)),
+            ProbeKind::Twist => u.dot(&self.rotation_since_start(&sim.engine.data.site_xmat[site])),
+        };
         if !along.is_finite() {
             return;
         }
@@ -196,6 +268,12 @@ impl ProbeRun {
             self.samples_t.push(sim.time() - self.start_s);
             self.samples_x.push(along);
         }
+    }
+
+    /// The rotation vector of R R_startᵀ (world frame, rad).
+    fn rotation_since_start(&self, r_world: &Matrix3<f64>) -> Vector3<f64> {
+        let (theta, axis) = axis_angle(&(r_world * self.hand_start_rotation.transpose()));
+        axis * theta
     }
 
     /// Whether the hand has settled (see [`SETTLED_FRACTION`]).
@@ -216,29 +294,50 @@ impl ProbeRun {
         let u = self.settings.direction_world;
         let s = self.settings.profile_at(self.start_s).scale(sim.time());
         let force_now_n = self.settings.force_world_n() * s;
-        let p = sim.engine.data.site_xpos[arm.controller.arm.site];
-        let displacement_m = p - self.hand_start_world_m;
+        let torque_now_n_m = self.settings.torque_world_n_m() * s;
+        let site = arm.controller.arm.site;
+        let displacement_m = sim.engine.data.site_xpos[site] - self.hand_start_world_m;
+        let rotation_rad = self.rotation_since_start(&sim.engine.data.site_xmat[site]);
         let along_m = u.dot(&displacement_m);
-        let predicted_displacement_m = self.compliance_m_per_n.map(|c| c * force_now_n);
         let settled = self.settings.profile != ProbeProfile::Sine && self.settled();
-        let push = force_now_n.dot(&u);
-        let measured_stiffness_n_per_m = (along_m.abs() > 1e-9 && push.abs() > 1e-9).then(|| push / along_m);
+        let ratio = |load: f64, moved: f64| (moved.abs() > 1e-9 && load.abs() > 1e-9).then(|| load / moved);
+        let twist = self.settings.kind == ProbeKind::Twist;
+        // what the step analysis reads: u · Δx for a push, u · θ for a twist
+        let along_probe = if twist { u.dot(&rotation_rad) } else { along_m };
         let step =
-            (self.settings.profile == ProbeProfile::Step && settled && along_m > 0.0 && self.samples_t.len() > 2)
-                .then(|| step_metrics(&self.samples_t, &self.samples_x, along_m));
+            (self.settings.profile == ProbeProfile::Step && settled && along_probe > 0.0 && self.samples_t.len() > 2)
+                .then(|| step_metrics(&self.samples_t, &self.samples_x, along_probe));
+        let predicted_displacement_m = if twist {
+            self.twist_prediction.map(|(_, d)| d * s)
+        } else {
+            self.compliance_m_per_n.map(|c| c * force_now_n)
+        };
+        let predicted_rotation_rad = self.twist_prediction.map(|(r, _)| r * s);
+        let translational = !twist;
         Some(ProbeReadout {
+            kind: self.settings.kind,
             force_now_n,
+            torque_now_n_m,
             displacement_m,
             along_m,
             predicted_displacement_m,
             predicted_along_m: predicted_displacement_m.map(|d| u.dot(&d)),
-            measured_stiffness_n_per_m,
-            predicted_stiffness_n_per_m: self.model.k_n_per_m,
+            measured_stiffness_n_per_m: ratio(force_now_n.dot(&u), along_m),
+            predicted_stiffness_n_per_m: self.model.k_n_per_m.filter(|_| translational),
+            rotation_rad,
+            predicted_rotation_rad,
+            measured_rotational_stiffness_n_m_per_rad: ratio(torque_now_n_m.dot(&u), u.dot(&rotation_rad)),
+            predicted_rotational_stiffness_n_m_per_rad: predicted_rotation_rad
+                .and_then(|r| ratio(torque_now_n_m.dot(&u), u.dot(&r))),
             settled,
             step,
-            predicted_overshoot: self.model.zeta.map(overshoot_of_damping_ratio),
-            predicted_zeta: self.model.zeta,
-            predicted_omega_n_rad_per_s: self.model.omega_n_rad_per_s,
+            predicted_overshoot: self
+                .model
+                .zeta
+                .filter(|_| translational)
+                .map(overshoot_of_damping_ratio),
+            predicted_zeta: self.model.zeta.filter(|_| translational),
+            predicted_omega_n_rad_per_s: self.model.omega_n_rad_per_s.filter(|_| translational),
         })
     }
 }
@@ -256,18 +355,30 @@ pub enum ProbeIntent {
 pub fn probe_ui(ui: &mut egui::Ui, settings: &mut ProbeSettings, running: bool, arm_name: &str) -> Option<ProbeIntent> {
     let before = *settings;
     let mut on = running;
-    ui.checkbox(&mut on, format!("probe: push the {arm_name} hand"))
-        .on_hover_text("a known force at the end effector; drag the arrow's tip in the view to aim it");
+    ui.checkbox(&mut on, format!("probe: {} the {arm_name} hand", settings.kind.verb()))
+        .on_hover_text("a known force or torque at the end effector; drag the arrow's tip in the view to aim it");
+    ui.horizontal(|ui| {
+        for kind in [ProbeKind::Push, ProbeKind::Twist] {
+            ui.radio_value(&mut settings.kind, kind, kind.label());
+        }
+    });
     ui.horizontal(|ui| {
         for profile in ProbeProfile::ALL {
             ui.radio_value(&mut settings.profile, profile, profile.label());
         }
     });
-    ui.add(
-        egui::Slider::new(&mut settings.magnitude_n, 0.0..=MAX_PROBE_FORCE_N)
-            .text("probe |F| (N)")
-            .max_decimals(1),
-    );
+    match settings.kind {
+        ProbeKind::Push => ui.add(
+            egui::Slider::new(&mut settings.magnitude_n, 0.0..=MAX_PROBE_FORCE_N)
+                .text("probe |F| (N)")
+                .max_decimals(1),
+        ),
+        ProbeKind::Twist => ui.add(
+            egui::Slider::new(&mut settings.torque_n_m, 0.0..=MAX_PROBE_TORQUE_N_M)
+                .text("probe |τ| (N·m)")
+                .max_decimals(2),
+        ),
+    };
     ui.horizontal(|ui| {
         ui.label("direction");
         for (label, v) in [
@@ -309,6 +420,9 @@ fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
 /// The readout's lines, in the app's fonts' glyphs.
 pub fn readout_lines(r: &ProbeReadout) -> Vec<String> {
     let mm = |v: f64| format!("{:.2} mm", 1e3 * v);
+    if r.kind == ProbeKind::Twist {
+        return twist_lines(r, mm);
+    }
     let mut lines = vec![
         format!("F now {:.2} N", r.force_now_n.norm()),
         format!(
@@ -371,4 +485,38 @@ pub fn paint_arrow(painter: &egui::Painter, a: egui::Pos2, b: egui::Pos2, hot: b
         egui::Color32::from_rgba_unmultiplied(255, 80, 40, 90)
     };
     painter.circle(b, HANDLE_RADIUS_PX, fill, stroke);
+}
+
+/// A twist's readout lines (the push's are [`readout_lines`]).
+fn twist_lines(r: &ProbeReadout, mm: impl Fn(f64) -> String) -> Vec<String> {
+    let mrad = |v: f64| format!("{:.2} mrad", 1e3 * v);
+    // the rotation about the torque's axis (u = τ / |τ| while it acts; the whole angle before)
+    let about_u = |t: &Vector3<f64>| r.torque_now_n_m.try_normalize(1e-12).map_or(t.norm(), |u| u.dot(t));
+    let mut lines = vec![
+        format!("τ now {:.3} N·m", r.torque_now_n_m.norm()),
+        format!(
+            "about u: turned {} (predicted {})",
+            mrad(about_u(&r.rotation_rad)),
+            opt(r.predicted_rotation_rad.as_ref().map(about_u), mrad)
+        ),
+        format!(
+            "the hand moved {} (predicted {})",
+            mm(r.displacement_m.norm()),
+            opt(r.predicted_displacement_m.map(|d| d.norm()), mm)
+        ),
+        format!(
+            "rotational stiffness about u: {} N·m/rad measured, {} predicted{}",
+            opt(r.measured_rotational_stiffness_n_m_per_rad, |k| format!("{k:.2}")),
+            opt(r.predicted_rotational_stiffness_n_m_per_rad, |k| format!("{k:.2}")),
+            if r.settled { "" } else { " (settling)" }
+        ),
+    ];
+    if let Some(step) = r.step {
+        lines.push(format!(
+            "step: overshoot {:.1} %, ζ {}",
+            100.0 * step.overshoot,
+            opt(step.zeta_overshoot, |z| format!("{z:.3}"))
+        ));
+    }
+    lines
 }

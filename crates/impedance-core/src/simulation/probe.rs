@@ -767,7 +767,7 @@ pub fn probe(sim: &mut Simulation, spec: &ProbeSpec) -> Result<ProbeReport, Prob
 
 /// The site's (rotation, displacement) under a torque τ from the 6-D compliance [J_p; J_ω] K_eff⁻¹ [J_p; J_ω]ᵀ
 /// at the settled posture of the last [`ArmEllipsoids::compute`]; `None` when it is unbounded.
-fn torque_prediction(analysis: &ArmEllipsoids, tau: &Vector3<f64>) -> Option<(Vector3<f64>, Vector3<f64>)> {
+pub fn torque_prediction(analysis: &ArmEllipsoids, tau: &Vector3<f64>) -> Option<(Vector3<f64>, Vector3<f64>)> {
     let (k_eff, _) = analysis.joint_space();
     let (jp, jr) = analysis.jacobians();
     let n = k_eff.nrows();
