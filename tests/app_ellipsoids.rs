@@ -1,13 +1,14 @@
 //! The end-effector ellipsoids in the real app's 3-D view (issue 13 §1, egui_kittest): each kind's switch draws
 //! it at every arm, with the analysis's values at the drawn state in the legend (the same numbers, to the digits
 //! shown); a kind that cannot be drawn says why instead; the choice survives a change of scenario and travels in
-//! the URL fragment (with the formula panel's); switched off, nothing is drawn; the view on Baxter near Fig. 7's singularity and on the Panda matches its snapshot.
+//! the URL fragment (with the formula panel's); switched off, nothing is drawn; the view on Baxter near Fig. 7's
+//! singularity and on the Panda matches its snapshot.
 
 #[path = "support/app.rs"]
 mod app;
 
+use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use egui_kittest::{Harness, SnapshotOptions};
 use impedance_lab::analysis::{ArmEllipsoids, EllipsoidKind, Refusal};
 use impedance_lab::app::ImpedanceLabApp;
 use impedance_lab::app::ellipsoids::{legend_lines, significant};
@@ -140,19 +141,10 @@ fn the_choice_survives_a_scenario_change_and_off_draws_nothing() {
     assert!(h.query_by_label_contains("right Λ: ").is_none(), "no legend");
 }
 
-// Tolerance: as the other app snapshots (CPU adapters differ in MSAA edge coverage): a per-pixel threshold of 2
-// and up to 5120 differing pixels (0.5 % of the 1280×800 window).
-fn snapshot(h: &mut Harness<'static, ImpedanceLabApp>, name: &str) {
-    h.state_mut().message = None;
-    h.run_steps(3);
-    let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(5120);
-    h.snapshot_options(name, &options);
-}
-
 #[test]
 fn the_ellipsoids_on_baxter_near_the_singularity_match_their_snapshot() {
     let mut h = with_switches("fig7_impedance", &["K_x", "Λ"], 4.5);
-    snapshot(&mut h, "app_ellipsoids_baxter");
+    app::snapshot(&mut h, "app_ellipsoids_baxter");
 }
 
 #[test]
@@ -190,7 +182,7 @@ fn the_ellipsoids_on_panda_match_their_snapshot() {
     ] {
         assert!(per[kind].is_ok(), "{kind:?}: {:?}", per[kind]);
     }
-    snapshot(&mut h, "app_ellipsoids_panda");
+    app::snapshot(&mut h, "app_ellipsoids_panda");
 }
 
 #[test]

@@ -6,8 +6,8 @@
 #[path = "support/app.rs"]
 mod app;
 
+use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use egui_kittest::{Harness, SnapshotOptions};
 use impedance_lab::app::ImpedanceLabApp;
 use impedance_lab::app::formula::{ArmFormulas, Quantity, arm_formulas, vector};
 use impedance_lab::control::TermKind;
@@ -178,19 +178,10 @@ fn the_null_space_switch_shows_the_projected_equation() {
     assert!(app.fragment().contains("left.joint.null_space=1"), "{}", app.fragment());
 }
 
-// Tolerance: as the other app snapshots (CPU adapters differ in MSAA edge coverage): a per-pixel threshold of 2
-// and up to 0.5 % of the 1280×800 pixels.
-fn snapshot(h: &mut Harness<'static, ImpedanceLabApp>, name: &str) {
-    h.state_mut().message = None;
-    h.run_steps(3);
-    let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(5120);
-    h.snapshot_options(name, &options);
-}
-
 #[test]
 fn the_formula_panel_on_baxter_matches_its_snapshot() {
     let mut h = with_panel("fig8", 60);
-    snapshot(&mut h, "app_formula_baxter");
+    app::snapshot(&mut h, "app_formula_baxter");
 }
 
 #[test]
@@ -224,5 +215,5 @@ fn the_formula_panel_on_panda_matches_its_snapshot() {
         "the playground's four terms, in the file's order"
     );
     assert_eq!(f.joints.first().map(String::as_str), Some("joint1"));
-    snapshot(&mut h, "app_formula_panda");
+    app::snapshot(&mut h, "app_formula_panda");
 }

@@ -12,7 +12,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use impedance_lab::app::ImpedanceLabApp;
 use impedance_lab::app::gizmo::{Projection, TranslateGizmo};
-use impedance_lab::app::probe::{ProbeIntent, ProbeKind, ProbeProfile, ProbeSettings};
+use impedance_lab::app::probe::{ProbeIntent, ProbeKind, ProbeProfile, ProbeReadout, ProbeSettings};
 use impedance_lab::scenario::Scenario;
 use impedance_lab::simulation::{Simulation, WrenchProfile};
 use nalgebra::Vector3;
@@ -20,27 +20,7 @@ use std::path::Path;
 
 /// Baxter's right arm at fig4's posture with position + joint impedance, both targets held at the start (so
 /// the springs rest where the arm settles), gravity off as in the Baxter model: the headless probe's test arm.
-const SCENARIO: &str = r#"
-name = "app_probe_test"
-model = "baxter"
-duration = 30.0
-
-[arms.right]
-initial_q = [-0.511, 0.538, 1.561, 1.609, -0.009, 0.590, -0.017]
-site = "right_ee"
-
-[[arms.right.terms]]
-kind = "position"
-stiffness = [[400.0, 50.0, 0.0], [50.0, 250.0, 30.0], [0.0, 30.0, 150.0]]
-damping = 15.0
-target = { kind = "initial" }
-
-[[arms.right.terms]]
-kind = "joint"
-stiffness = 20.0
-damping = 3.0
-target = { kind = "initial" }
-"#;
+const SCENARIO: &str = include_str!("data/scenarios/probe_arm.toml");
 
 /// Click a side-panel widget, scrolled into view first.
 fn click(h: &mut Harness<'static, ImpedanceLabApp>, label: &str) {
@@ -51,7 +31,10 @@ fn click(h: &mut Harness<'static, ImpedanceLabApp>, label: &str) {
 }
 
 fn harness() -> Harness<'static, ImpedanceLabApp> {
-    let scenario = Scenario::from_toml(SCENARIO, "app_probe_test.toml").expect("parses");
+    // (the headless probes' 1 s is too short for the app's runs of several seconds)
+    let text = SCENARIO.replace("duration = 1.0", "duration = 30.0");
+    assert_ne!(text, SCENARIO);
+    let scenario = Scenario::from_toml(&text, "app_probe_test.toml").expect("parses");
     let sim = Simulation::new(scenario, "app_probe_test.toml", Path::new(".")).expect("builds");
     let mut h = app::harness(sim, Box::new(app::SharedRobots));
     h.run_steps(2);
@@ -64,6 +47,16 @@ fn advance(h: &mut Harness<'static, ImpedanceLabApp>, t_s: f64) {
     h.state_mut().clock.paused = true;
     h.state_mut().runs[0].advance((t_s / dt).round() as usize);
     h.run_steps(2);
+}
+
+/// The probe's readout now.
+fn readout(h: &Harness<'static, ImpedanceLabApp>) -> ProbeReadout {
+    let app = h.state();
+    app.runs[0]
+        .probe
+        .as_ref()
+        .and_then(|p| p.readout(app.main_sim()))
+        .expect("a probe with a readout")
 }
 
 #[test]
@@ -89,12 +82,7 @@ fn a_constant_push_measures_the_predicted_stiffness() {
     let k = probe.model.k_n_per_m.expect("k");
     assert!((k - 1.0 / u.dot(&(c * u))).abs() < 1e-9 * k, "k = {k}");
     advance(&mut h, 4.0);
-    let app = h.state();
-    let r = app.runs[0]
-        .probe
-        .as_ref()
-        .and_then(|p| p.readout(app.main_sim()))
-        .expect("a readout");
+    let r = readout(&h);
     assert!(r.settled, "settled after 4 s");
     let measured = r.measured_stiffness_n_per_m.expect("measured");
     // Why 2 %: the arm is redundant, so a force along u also moves the hand across u (C_x is not diagonal in
@@ -136,12 +124,7 @@ fn a_constant_twist_turns_the_hand_as_the_6d_compliance_predicts() {
     assert_eq!(wrench.torque_world_n_m, u * 0.1);
     assert_eq!(wrench.force_world_n, Vector3::zeros());
     advance(&mut h, 4.0);
-    let app = h.state();
-    let r = app.runs[0]
-        .probe
-        .as_ref()
-        .and_then(|p| p.readout(app.main_sim()))
-        .expect("a readout");
+    let r = readout(&h);
     assert!(r.settled, "settled after 4 s");
     let predicted = r.predicted_rotation_rad.expect("the 6-D compliance is bounded");
     // Why 2 %: as the push's (the linearisation at the start posture, one-sided: ≈ 0.005 rad of joint motion here,
@@ -174,12 +157,7 @@ fn a_step_reports_its_overshoot_against_the_prediction() {
     click(&mut h, "probe: push the right hand");
     h.run_steps(1);
     advance(&mut h, 6.0);
-    let app = h.state();
-    let r = app.runs[0]
-        .probe
-        .as_ref()
-        .and_then(|p| p.readout(app.main_sim()))
-        .expect("a readout");
+    let r = readout(&h);
     let step = r.step.expect("the step's metrics once settled");
     let zeta = r.predicted_zeta.expect("ζ predicted");
     assert!(zeta > 0.0 && zeta < 1.0, "underdamped along z: ζ = {zeta}");

@@ -9,27 +9,7 @@ use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_impedance-lab");
 
-const SCENARIO: &str = r#"
-name = "probe_cli"
-model = "baxter"
-duration = 1.0
-
-[arms.right]
-initial_q = [-0.511, 0.538, 1.561, 1.609, -0.009, 0.590, -0.017]
-site = "right_ee"
-
-[[arms.right.terms]]
-kind = "position"
-stiffness = [[400.0, 50.0, 0.0], [50.0, 250.0, 30.0], [0.0, 30.0, 150.0]]
-damping = 15.0
-target = { kind = "initial" }
-
-[[arms.right.terms]]
-kind = "joint"
-stiffness = 20.0
-damping = 3.0
-target = { kind = "initial" }
-"#;
+const SCENARIO: &str = include_str!("data/scenarios/probe_arm.toml");
 
 fn probe(dir: &Path, args: &[&str]) -> Output {
     Command::new(BIN)

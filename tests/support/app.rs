@@ -2,7 +2,7 @@
 //! Menagerie copies, for the `tests/app_*.rs` binaries that drive the app (`#[path = "support/app.rs"] mod app;`).
 #![allow(dead_code)]
 
-use egui_kittest::Harness;
+use egui_kittest::{Harness, SnapshotOptions};
 use impedance_lab::app::ImpedanceLabApp;
 use impedance_lab::app::robots::{LoadedRobot, RobotDelivery, RobotProvider, load_robot};
 use impedance_lab::robots::{RobotId, RobotOptions};
@@ -56,4 +56,14 @@ pub fn harness(sim: Simulation, provider: Box<dyn RobotProvider>) -> Harness<'st
         .build_ui_state(|ui, app: &mut ImpedanceLabApp| app.show(ui), app);
     impedance_lab::app::setup_context(&h.ctx);
     h
+}
+
+/// The app's snapshot `name` (the status line cleared, three frames drawn). Tolerance, as every app snapshot (CPU
+/// adapters differ in MSAA edge coverage): a per-pixel threshold of 2 and up to 5120 differing pixels (0.5 % of
+/// the 1280×800 window).
+pub fn snapshot(h: &mut Harness<'static, ImpedanceLabApp>, name: &str) {
+    h.state_mut().message = None;
+    h.run_steps(3);
+    let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(5120);
+    h.snapshot_options(name, &options);
 }

@@ -14,27 +14,7 @@ use std::path::Path;
 
 /// The right arm of fig4's posture with an anisotropic K_p (off-diagonal terms), a joint spring about the
 /// initial posture and both targets at the start, so the springs rest where the arm settles.
-const SCENARIO: &str = r#"
-name = "probe_test"
-model = "baxter"
-duration = 1.0
-
-[arms.right]
-initial_q = [-0.511, 0.538, 1.561, 1.609, -0.009, 0.590, -0.017]
-site = "right_ee"
-
-[[arms.right.terms]]
-kind = "position"
-stiffness = [[400.0, 50.0, 0.0], [50.0, 250.0, 30.0], [0.0, 30.0, 150.0]]
-damping = 15.0
-target = { kind = "initial" }
-
-[[arms.right.terms]]
-kind = "joint"
-stiffness = 20.0
-damping = 3.0
-target = { kind = "initial" }
-"#;
+const SCENARIO: &str = include_str!("../../../tests/data/scenarios/probe_arm.toml");
 
 fn sim(text: &str) -> Simulation {
     let scenario = Scenario::from_toml(text, "probe_test.toml").expect("the scenario parses");
