@@ -2,8 +2,9 @@
 //! exactly s(t)·F at the selected arm's hand (the simulation's external wrench), the readout's predicted
 //! stiffness along u is the headless probe's 1-DoF model (k = 1/(uᵀ C_x u)), a settled constant push measures
 //! that stiffness to 2 % on a 7-DoF arm with position + joint impedance, a twist turns the hand as the 6-D
-//! compliance predicts (2 %), a step's ζ is the 1-DoF model's to 5 %, dragging the arrow's tip aims the force
-//! in the plane facing the camera, and Reset or a new scenario ends the probe.
+//! compliance predicts (2 %), new settings while pushing are read against the unloaded posture, a step's ζ is
+//! the 1-DoF model's to 5 %, dragging the arrow's tip aims the force in the plane facing the camera, and Reset
+//! or a new scenario ends the probe.
 
 #[path = "support/app.rs"]
 mod app;
@@ -28,6 +29,7 @@ fn click(h: &mut Harness<'static, ImpedanceLabApp>, label: &str) {
     h.get_by_label(label).scroll_to_me();
     h.run_steps(2);
     h.get_by_label(label).click();
+    h.run_steps(1);
 }
 
 fn harness() -> Harness<'static, ImpedanceLabApp> {
@@ -104,6 +106,45 @@ fn a_constant_push_measures_the_predicted_stiffness() {
     // the readout is on screen with both numbers
     assert!(h.query_by_label_contains("N/m measured").is_some());
     eprintln!("app probe: measured {measured:.2} N/m, predicted {k:.2} N/m");
+}
+
+#[test]
+fn new_settings_while_pushing_keep_the_unloaded_reference() {
+    let mut h = harness();
+    let mut settings = ProbeSettings {
+        profile: ProbeProfile::Constant,
+        magnitude_n: 2.0,
+        direction_world: Vector3::z(),
+        ..ProbeSettings::default()
+    };
+    h.state_mut().probe_settings = settings;
+    click(&mut h, "probe: push the right hand");
+    advance(&mut h, 3.0);
+    let reference = h.state().runs[0].probe.as_ref().unwrap().reference.hand_world_m;
+    let first = readout(&h);
+    // twice the force (as a dragged slider does): the same reference, twice the displacement, the same k
+    settings.magnitude_n = 4.0;
+    h.state_mut().apply_probe(ProbeIntent::Start(settings));
+    advance(&mut h, 3.0);
+    let probe = h.state().runs[0].probe.as_ref().unwrap();
+    assert_eq!(
+        probe.reference.hand_world_m, reference,
+        "the reference is the unloaded posture"
+    );
+    let second = readout(&h);
+    assert!(second.settled);
+    let (k, k_pred) = (
+        second.measured_stiffness_n_per_m.unwrap(),
+        second.predicted_stiffness_n_per_m.unwrap(),
+    );
+    // 2 %: as the first test (the linearisation over twice the displacement, ≈ 8 mm)
+    assert!((k - k_pred).abs() < 0.02 * k_pred, "{k} vs {k_pred} N/m");
+    assert!(
+        (second.along_m / first.along_m - 2.0).abs() < 0.04,
+        "twice the force, twice the displacement: {} vs {} m",
+        second.along_m,
+        first.along_m
+    );
 }
 
 #[test]

@@ -818,11 +818,14 @@ impl ImpedanceLabApp {
         match intent {
             probe::ProbeIntent::Start(settings) => {
                 self.probe_settings = settings;
-                let arm = run
-                    .probe
-                    .as_ref()
-                    .map_or(crate::simulation::ArmId(self.selected_arm), |p| p.arm);
-                run.probe = probe::ProbeRun::start(&mut run.sim, arm, settings);
+                // a running probe keeps its arm and its reference (probe.rs module docs)
+                run.probe = match &run.probe {
+                    Some(p) => p.retune(&mut run.sim, settings),
+                    None => probe::ProbeRun::start(&mut run.sim, crate::simulation::ArmId(self.selected_arm), settings),
+                };
+                if run.probe.is_none() {
+                    run.sim.external_wrench = None;
+                }
             }
             probe::ProbeIntent::Stop => {
                 run.sim.external_wrench = None;

@@ -18,10 +18,15 @@
 //! ([`crate::simulation::probe::torque_prediction`]) and the rotational stiffness about u, τ / (u · θ); its step
 //! reports the measured overshoot (the 1-DoF model is translational: no predicted ζ for a twist).
 //!
+//! Changing the settings while a probe runs (a slider dragged, the arrow aimed) keeps the reference: the state
+//! from which the probe started and the analysis there, so the displacement and the stiffness stay those of the
+//! whole force from the unloaded posture (a step restarts its clock; its metrics describe a step from rest only
+//! when it started from rest).
+//!
 //! The targets are not held: on a moving trajectory Δx contains the trajectory's motion as well (the headless
 //! probe holds them; in the app the probe is for watching the arm give way, so the trajectory goes on).
 
-use crate::analysis::ArmEllipsoids;
+use crate::analysis::{ArmEllipsoids, ArmMatrices};
 use crate::control::axis_angle;
 use crate::simulation::probe::{
     OneDof, StepMetrics, one_dof, overshoot_of_damping_ratio, step_metrics, torque_prediction,
@@ -151,14 +156,25 @@ impl ProbeSettings {
     }
 }
 
+/// The arm's state when the probe started and the analysis there: what every later setting is read against.
+#[derive(Debug, Clone)]
+pub struct ProbeReference {
+    pub hand_world_m: Vector3<f64>,
+    pub rotation: Matrix3<f64>,
+    /// K_eff and the Jacobians there (for a twist's 6-D compliance).
+    analysis: ArmEllipsoids,
+    /// C_x, B_x⁻¹ and Λ⁻¹ there (for the 1-DoF model along any u).
+    matrices: ArmMatrices,
+}
+
 /// A probe in progress: where it started and what the theory predicts there.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct ProbeRun {
     pub arm: ArmId,
     pub settings: ProbeSettings,
+    /// When the current settings took effect (a step's start).
     pub start_s: f64,
-    pub hand_start_world_m: Vector3<f64>,
-    pub hand_start_rotation: Matrix3<f64>,
+    pub reference: ProbeReference,
     /// A twist's (rotation, displacement) under the full torque from the 6-D compliance, when bounded.
     pub twist_prediction: Option<(Vector3<f64>, Vector3<f64>)>,
     /// C_x at the start posture (m/N), when bounded.
@@ -206,16 +222,41 @@ impl ProbeRun {
     /// and the prediction are taken (after [`Simulation::control`], so kinematics and M's factor are current).
     /// `None` for an arm that does not exist or a force that is not finite.
     pub fn start(sim: &mut Simulation, arm: ArmId, settings: ProbeSettings) -> Option<ProbeRun> {
-        let (f, tau) = (settings.force_world_n(), settings.torque_world_n_m());
-        if !f.iter().chain(tau.iter()).all(|v| v.is_finite()) || arm.0 >= sim.arms.len() {
+        if arm.0 >= sim.arms.len() {
             return None;
         }
         sim.control();
-        let start_s = sim.time();
         let controller = &sim.arms[arm.0].controller;
         let site = controller.arm.site;
         let mut analysis = ArmEllipsoids::new(controller, &sim.engine.model);
-        let m = analysis.compute(&sim.engine.model, &sim.engine.data, controller);
+        let matrices = analysis.compute(&sim.engine.model, &sim.engine.data, controller);
+        let reference = ProbeReference {
+            hand_world_m: sim.engine.data.site_xpos[site],
+            rotation: sim.engine.data.site_xmat[site],
+            analysis,
+            matrices,
+        };
+        ProbeRun::with_reference(sim, arm, settings, reference)
+    }
+
+    /// The same probe with new settings from now, read against the same reference (module docs).
+    pub fn retune(&self, sim: &mut Simulation, settings: ProbeSettings) -> Option<ProbeRun> {
+        ProbeRun::with_reference(sim, self.arm, settings, self.reference.clone())
+    }
+
+    fn with_reference(
+        sim: &mut Simulation,
+        arm: ArmId,
+        settings: ProbeSettings,
+        reference: ProbeReference,
+    ) -> Option<ProbeRun> {
+        let (f, tau) = (settings.force_world_n(), settings.torque_world_n_m());
+        if !f.iter().chain(tau.iter()).all(|v| v.is_finite()) {
+            return None;
+        }
+        let site = sim.arms.get(arm.0)?.controller.arm.site;
+        let start_s = sim.time();
+        let m = &reference.matrices;
         let compliance = m.compliance_m_per_n.ok();
         let mobility = m.mobility_m_per_n_s.ok();
         let model = one_dof(
@@ -225,7 +266,7 @@ impl ProbeRun {
             &m.lambda_inv_per_kg,
         );
         let twist_prediction = (settings.kind == ProbeKind::Twist)
-            .then(|| torque_prediction(&analysis, &tau))
+            .then(|| torque_prediction(&reference.analysis, &tau))
             .flatten();
         sim.external_wrench = Some(ExternalWrench {
             site,
@@ -237,8 +278,7 @@ impl ProbeRun {
             arm,
             settings,
             start_s,
-            hand_start_world_m: sim.engine.data.site_xpos[site],
-            hand_start_rotation: sim.engine.data.site_xmat[site],
+            reference,
             twist_prediction,
             compliance_m_per_n: compliance,
             model,
@@ -254,7 +294,7 @@ impl ProbeRun {
         let site = arm.controller.arm.site;
         let u = self.settings.direction_world;
         let along = match self.settings.kind {
-            ProbeKind::Push => u.dot(&(sim.engine.data.site_xpos[site] - self.hand_start_world_m)),
+            ProbeKind::Push => u.dot(&(sim.engine.data.site_xpos[site] - self.reference.hand_world_m)),
             ProbeKind::Twist => u.dot(&self.rotation_since_start(&sim.engine.data.site_xmat[site])),
         };
         if !along.is_finite() {
@@ -272,7 +312,7 @@ impl ProbeRun {
 
     /// The rotation vector of R R_startᵀ (world frame, rad).
     fn rotation_since_start(&self, r_world: &Matrix3<f64>) -> Vector3<f64> {
-        let (theta, axis) = axis_angle(&(r_world * self.hand_start_rotation.transpose()));
+        let (theta, axis) = axis_angle(&(r_world * self.reference.rotation.transpose()));
         axis * theta
     }
 
@@ -296,7 +336,7 @@ impl ProbeRun {
         let force_now_n = self.settings.force_world_n() * s;
         let torque_now_n_m = self.settings.torque_world_n_m() * s;
         let site = arm.controller.arm.site;
-        let displacement_m = sim.engine.data.site_xpos[site] - self.hand_start_world_m;
+        let displacement_m = sim.engine.data.site_xpos[site] - self.reference.hand_world_m;
         let rotation_rad = self.rotation_since_start(&sim.engine.data.site_xmat[site]);
         let along_m = u.dot(&displacement_m);
         let settled = self.settings.profile != ProbeProfile::Sine && self.settled();
