@@ -4,7 +4,7 @@
 //! that stiffness to 2 % on a 7-DoF arm with position + joint impedance, a twist turns the hand as the 6-D
 //! compliance predicts (2 %), new settings while pushing are read against the unloaded posture, a step's ζ is
 //! the 1-DoF model's to 5 %, dragging the arrow's tip aims the force in the plane facing the camera, and Reset
-//! or a new scenario ends the probe.
+//! or a new scenario ends the probe; the URL fragment starts, retunes and ends it and is written back as given.
 
 #[path = "support/app.rs"]
 mod app;
@@ -280,4 +280,89 @@ fn reset_and_a_new_scenario_end_the_probe() {
     assert!(h.state().runs[0].probe.is_none() && h.state().main_sim().external_wrench.is_none());
     // the settings stay for the next probe
     assert_eq!(h.state().probe_settings.profile, ProbeProfile::Step);
+}
+
+#[test]
+fn the_fragment_starts_retunes_and_ends_the_probe() {
+    let mut h = app::harness(Simulation::preset("fig3").expect("fig3"), Box::new(app::SharedRobots));
+    h.run_steps(1);
+    let link = "scenario=fig3&probe=right&probe.profile=constant&probe.force_n=20&probe.direction=1,0,0";
+    let problems = h.state_mut().apply_fragment(link);
+    assert!(problems.is_empty(), "{problems:?}");
+    let app = h.state();
+    let probe = app.runs[0].probe.as_ref().expect("the link starts the probe");
+    assert_eq!(app.main_sim().arms[probe.arm.0].name(), "right");
+    let wrench = app.main_sim().external_wrench.expect("its wrench");
+    assert_eq!(wrench.force_world_n, Vector3::new(20.0, 0.0, 0.0));
+    assert_eq!(wrench.torque_world_n_m, Vector3::zeros());
+    assert_eq!(wrench.profile, WrenchProfile::Constant);
+    assert_eq!(
+        app.fragment(),
+        link,
+        "written back as given (only what differs from the defaults)"
+    );
+
+    // the same link again (the shell re-reading it) leaves the probe as it is
+    advance(&mut h, 0.2);
+    let (start_s, reference) = {
+        let p = h.state().runs[0].probe.as_ref().unwrap();
+        (p.start_s, p.reference.hand_world_m)
+    };
+    assert!(h.state_mut().apply_fragment(link).is_empty());
+    assert_eq!(h.state().runs[0].probe.as_ref().unwrap().start_s, start_s);
+    // another force retunes it: the same unloaded reference, the new force from now
+    let t_s = h.state().main_sim().time();
+    assert!(t_s > start_s + 0.1);
+    assert!(
+        h.state_mut()
+            .apply_fragment(&link.replace("force_n=20", "force_n=40"))
+            .is_empty()
+    );
+    let p = h.state().runs[0].probe.as_ref().unwrap();
+    assert_eq!((p.start_s, p.reference.hand_world_m), (t_s, reference));
+    assert_eq!(
+        h.state().main_sim().external_wrench.unwrap().force_world_n,
+        Vector3::new(40.0, 0.0, 0.0)
+    );
+
+    // a twist on the other arm: that arm's probe, its torque along the normalised direction
+    let twist = "scenario=fig3&probe=left&probe.kind=twist&probe.torque_n_m=2&probe.direction=0,3,4";
+    assert!(h.state_mut().apply_fragment(twist).is_empty());
+    let app = h.state();
+    let p = app.runs[0].probe.as_ref().unwrap();
+    assert_eq!(app.main_sim().arms[p.arm.0].name(), "left");
+    let wrench = app.main_sim().external_wrench.unwrap();
+    assert!(
+        (wrench.torque_world_n_m - Vector3::new(0.0, 1.2, 1.6)).norm() < 1e-12,
+        "{wrench:?}"
+    );
+    assert_eq!(wrench.force_world_n, Vector3::zeros());
+    assert_eq!(app.probe_settings.kind, ProbeKind::Twist);
+    assert_eq!(
+        app.fragment(),
+        "scenario=fig3&probe=left&probe.kind=twist&probe.torque_n_m=2&probe.direction=0,0.6,0.8"
+    );
+
+    // a link without `probe=` ends it (a fragment is the whole state)
+    assert!(h.state_mut().apply_fragment("scenario=fig3").is_empty());
+    assert!(h.state().runs[0].probe.is_none() && h.state().main_sim().external_wrench.is_none());
+    assert_eq!(h.state().fragment(), "scenario=fig3");
+
+    // bad values are named, none starts a probe
+    let problems = h.state_mut().apply_fragment(
+        "scenario=fig3&probe=elbow&probe.force_n=500&probe.direction=0,0,0&probe.kind=shove&probe.mass=1",
+    );
+    for expected in [
+        "no arm `elbow`",
+        "`probe.force_n` = 500 is outside 0 … 200 N",
+        "`probe.direction`: `0,0,0` is not a direction",
+        "`probe.kind`: `shove` is not push or twist",
+        "unknown key `probe.mass`",
+    ] {
+        assert!(
+            problems.iter().any(|p| p.contains(expected)),
+            "{expected}: {problems:?}"
+        );
+    }
+    assert!(h.state().runs[0].probe.is_none() && h.state().main_sim().external_wrench.is_none());
 }

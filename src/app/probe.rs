@@ -23,6 +23,8 @@
 //! whole force from the unloaded posture (a step restarts its clock; its metrics describe a step from rest only
 //! when it started from rest).
 //!
+//! A link carries a running probe: `#probe=<arm>&probe.force_n=…` ([`super::share`]).
+//!
 //! The targets are not held: on a moving trajectory Δx contains the trajectory's motion as well (the headless
 //! probe holds them; in the app the probe is for watching the arm give way, so the trajectory goes on).
 
@@ -73,6 +75,11 @@ impl ProbeProfile {
             ProbeProfile::Sine => "sine",
         }
     }
+
+    /// The profile of a [`ProbeProfile::label`] (the URL fragment's `probe.profile`).
+    pub fn from_name(name: &str) -> Option<ProbeProfile> {
+        ProbeProfile::ALL.into_iter().find(|p| p.label() == name)
+    }
 }
 
 /// A force at the site or a torque about it.
@@ -84,6 +91,13 @@ pub enum ProbeKind {
 }
 
 impl ProbeKind {
+    pub const ALL: [ProbeKind; 2] = [ProbeKind::Push, ProbeKind::Twist];
+
+    /// The kind of a [`ProbeKind::verb`] (the URL fragment's `probe.kind`).
+    pub fn from_name(name: &str) -> Option<ProbeKind> {
+        ProbeKind::ALL.into_iter().find(|k| k.verb() == name)
+    }
+
     pub fn label(self) -> &'static str {
         match self {
             ProbeKind::Push => "push (force)",

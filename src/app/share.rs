@@ -17,7 +17,12 @@
 //! - `<arm>.joint.null_space`: `1` / `0`, the joint term through the task's null-space projector or not;
 //! - `ellipsoids=<kind>,<kind>…`: the end-effector ellipsoids the view draws (`stiffness`, `damping`,
 //!   `commanded_stiffness`, `commanded_damping`, `manipulability`, `inertia`; [`EllipsoidKind::name`]);
-//! - `formulas=1`: the formula panel shown.
+//! - `formulas=1`: the formula panel shown;
+//! - `probe=<arm>`: the impedance probe pushing that arm's hand ([`super::probe`]), with what differs from its
+//!   defaults: `probe.kind=push|twist`, `probe.profile=step|constant|sine`, `probe.force_n=<N>` (0 … 200),
+//!   `probe.torque_n_m=<N·m>` (0 … 20), `probe.direction=<x>,<y>,<z>` (world frame, normalised; not zero),
+//!   `probe.frequency_hz=<Hz>` (the sine's, 0.05 … 5). A probe already pushing that arm is retuned (it keeps its
+//!   unloaded reference), else one starts when the fragment is applied; a fragment without `probe=` ends it.
 //!
 //! A fragment describes the whole state: what it does not mention is the scenario's own value. Unknown keys, bad
 //! numbers and refused values are collected as problems (shown in the UI), never panics; the rest still applies.
@@ -29,11 +34,15 @@ use super::controls::{
     JOINT_DAMPING_RANGE, JOINT_STIFFNESS_RANGE, ORIENTATION_DAMPING_RANGE, ORIENTATION_STIFFNESS_RANGE,
     TASK_DAMPING_RANGE, TASK_STIFFNESS_RANGE, is_scalar,
 };
+use super::probe::{
+    MAX_PROBE_FORCE_N, MAX_PROBE_TORQUE_N_M, PROBE_FREQUENCY_HZ, ProbeKind, ProbeProfile, ProbeRun, ProbeSettings,
+};
 use super::{AfterLoad, robots};
 use crate::analysis::{EllipsoidKind, PerEllipsoid};
 use crate::control::{Gains, JointProjection, TermKind};
 use crate::robots::RobotId;
-use nalgebra::{DMatrix, Matrix3};
+use crate::simulation::ArmId;
+use nalgebra::{DMatrix, Matrix3, Vector3};
 use std::ops::RangeInclusive;
 
 /// Stiffness or damping.
@@ -69,6 +78,126 @@ pub enum Setting {
     Ellipsoids(Vec<EllipsoidKind>),
     /// The formula panel shown or not.
     Formulas(bool),
+    /// The impedance probe's arm or one of its settings.
+    Probe(ProbeSetting),
+}
+
+/// One `probe…` key of a fragment (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ProbeSetting {
+    /// `probe=<arm>`: the probe pushes this arm.
+    Arm(String),
+    Kind(ProbeKind),
+    Profile(ProbeProfile),
+    ForceN(f64),
+    TorqueNM(f64),
+    /// A unit vector (world frame).
+    Direction(Vector3<f64>),
+    FrequencyHz(f64),
+}
+
+/// A number within `range`, or the problem with it.
+fn number_in(key: &str, value: &str, range: RangeInclusive<f64>, unit: &str) -> Result<f64, String> {
+    match value.parse::<f64>() {
+        Ok(v) if range.contains(&v) => Ok(v),
+        Ok(v) => Err(format!(
+            "`{key}` = {v} is outside {} … {} {unit}",
+            range.start(),
+            range.end()
+        )),
+        Err(_) => Err(format!("`{key}`: `{value}` is not a number")),
+    }
+}
+
+/// A `probe` or `probe.<field>` key: `None` for any other key, else the setting or the problem with it.
+fn parse_probe(key: &str, value: &str) -> Option<Result<ProbeSetting, String>> {
+    let field = if key == "probe" {
+        ""
+    } else {
+        key.strip_prefix("probe.").filter(|f| !f.contains('.'))?
+    };
+    Some(match field {
+        "" if value.is_empty() => Err("probe: no arm named (`probe=<arm>`)".into()),
+        "" => Ok(ProbeSetting::Arm(value.to_string())),
+        "kind" => ProbeKind::from_name(value)
+            .map(ProbeSetting::Kind)
+            .ok_or_else(|| format!("`{key}`: `{value}` is not push or twist")),
+        "profile" => ProbeProfile::from_name(value)
+            .map(ProbeSetting::Profile)
+            .ok_or_else(|| format!("`{key}`: `{value}` is not step, constant or sine")),
+        "force_n" => number_in(key, value, 0.0..=MAX_PROBE_FORCE_N, "N").map(ProbeSetting::ForceN),
+        "torque_n_m" => number_in(key, value, 0.0..=MAX_PROBE_TORQUE_N_M, "N·m").map(ProbeSetting::TorqueNM),
+        "frequency_hz" => number_in(key, value, PROBE_FREQUENCY_HZ, "Hz").map(ProbeSetting::FrequencyHz),
+        "direction" => {
+            let v: Result<Vec<f64>, _> = value.split(',').map(|c| c.trim().parse::<f64>()).collect();
+            match v.as_deref() {
+                Ok(&[x, y, z]) => {
+                    let d = Vector3::new(x, y, z);
+                    let n = d.norm();
+                    if n.is_finite() && n > 1e-9 {
+                        Ok(ProbeSetting::Direction(d / n))
+                    } else {
+                        Err(format!("`{key}`: `{value}` is not a direction (zero or not finite)"))
+                    }
+                }
+                _ => Err(format!("`{key}`: `{value}` is not three comma-separated numbers")),
+            }
+        }
+        _ => Err(format!(
+            "unknown key `{key}` (probe fields: kind, profile, force_n, torque_n_m, direction, frequency_hz)"
+        )),
+    })
+}
+
+/// The probe's settings: the defaults overlaid with the fragment's (the last of each wins); `None` when the
+/// fragment names none.
+fn probe_settings_of(settings: &[Setting]) -> Option<ProbeSettings> {
+    let mut out = ProbeSettings::default();
+    let mut any = false;
+    for s in settings {
+        let Setting::Probe(p) = s else { continue };
+        any = true;
+        match p {
+            ProbeSetting::Arm(_) => {}
+            ProbeSetting::Kind(k) => out.kind = *k,
+            ProbeSetting::Profile(p) => out.profile = *p,
+            ProbeSetting::ForceN(f) => out.magnitude_n = *f,
+            ProbeSetting::TorqueNM(t) => out.torque_n_m = *t,
+            ProbeSetting::Direction(d) => out.direction_world = *d,
+            ProbeSetting::FrequencyHz(f) => out.frequency_hz = *f,
+        }
+    }
+    any.then_some(out)
+}
+
+/// The `probe…` pairs of a running probe on `arm`: its arm, then what differs from the defaults.
+fn probe_pairs(arm: &str, settings: &ProbeSettings) -> Vec<String> {
+    let d = ProbeSettings::default();
+    let mut pairs = vec![format!("probe={arm}")];
+    if settings.kind != d.kind {
+        pairs.push(format!("probe.kind={}", settings.kind.verb()));
+    }
+    if settings.profile != d.profile {
+        pairs.push(format!("probe.profile={}", settings.profile.label()));
+    }
+    // (only the magnitude the kind applies)
+    match settings.kind {
+        ProbeKind::Push if settings.magnitude_n != d.magnitude_n => {
+            pairs.push(format!("probe.force_n={}", short(settings.magnitude_n)));
+        }
+        ProbeKind::Twist if settings.torque_n_m != d.torque_n_m => {
+            pairs.push(format!("probe.torque_n_m={}", short(settings.torque_n_m)));
+        }
+        _ => {}
+    }
+    if settings.direction_world != d.direction_world {
+        let c: Vec<String> = settings.direction_world.iter().map(|&v| short(v)).collect();
+        pairs.push(format!("probe.direction={}", c.join(",")));
+    }
+    if settings.profile == ProbeProfile::Sine && settings.frequency_hz != d.frequency_hz {
+        pairs.push(format!("probe.frequency_hz={}", short(settings.frequency_hz)));
+    }
+    pairs
 }
 
 /// `1` / `0` (also `true` / `false`, `on` / `off`).
@@ -115,6 +244,13 @@ pub fn parse_fragment(fragment: &str) -> (Vec<Setting>, Vec<String>) {
                 }
             }
             settings.push(Setting::Ellipsoids(kinds));
+            continue;
+        }
+        if let Some(probe) = parse_probe(key, value) {
+            match probe {
+                Ok(p) => settings.push(Setting::Probe(p)),
+                Err(e) => problems.push(e),
+            }
             continue;
         }
         if key == "formulas" {
@@ -316,6 +452,11 @@ impl ImpedanceLabApp {
         if self.show_formulas {
             pairs.push("formulas=1".into());
         }
+        if let Some(probe) = &run.probe
+            && let Some(arm) = run.sim.arms.get(probe.arm.0)
+        {
+            pairs.extend(probe_pairs(arm.name(), &probe.settings));
+        }
         pairs.join("&")
     }
 
@@ -488,10 +629,16 @@ impl ImpedanceLabApp {
                 Err(e) => problems.push(format!("{name} arm: refused: {e}")),
             }
         }
+        self.apply_probe_settings(&settings, &mut problems);
+        let run = &self.runs[0];
         for s in &settings {
             let a = match s {
                 Setting::Gain { arm, .. } | Setting::Enabled { arm, .. } | Setting::NullSpace { arm, .. } => arm,
-                Setting::Scenario(_) | Setting::Robot(_) | Setting::Ellipsoids(_) | Setting::Formulas(_) => continue,
+                Setting::Scenario(_)
+                | Setting::Robot(_)
+                | Setting::Ellipsoids(_)
+                | Setting::Formulas(_)
+                | Setting::Probe(_) => continue,
             };
             if !run.sim.arms.iter().any(|arm| arm.name() == a) {
                 problems.push(format!("no arm `{a}` in this scenario"));
@@ -499,6 +646,36 @@ impl ImpedanceLabApp {
         }
         problems.dedup();
         problems
+    }
+
+    /// The fragment's probe (module docs): its settings become the panel's, and the probe pushes the named arm
+    /// (retuned when it already does, else started now) or, with no arm named, stops.
+    fn apply_probe_settings(&mut self, settings: &[Setting], problems: &mut Vec<String>) {
+        if let Some(probe) = probe_settings_of(settings) {
+            self.probe_settings = probe;
+        }
+        let probe = self.probe_settings;
+        let arm_name = settings.iter().rev().find_map(|s| match s {
+            Setting::Probe(ProbeSetting::Arm(a)) => Some(a.as_str()),
+            _ => None,
+        });
+        let run = &mut self.runs[0];
+        let arm = arm_name.and_then(|name| {
+            let found = run.sim.arms.iter().position(|a| a.name() == name).map(ArmId);
+            if found.is_none() {
+                problems.push(format!("probe: no arm `{name}` in this scenario"));
+            }
+            found
+        });
+        run.probe = match (arm, run.probe.take()) {
+            (Some(arm), Some(p)) if p.arm == arm && p.settings == probe => Some(p),
+            (Some(arm), Some(p)) if p.arm == arm => p.retune(&mut run.sim, probe),
+            (Some(arm), _) => ProbeRun::start(&mut run.sim, arm, probe),
+            (None, _) => None,
+        };
+        if run.probe.is_none() {
+            run.sim.external_wrench = None;
+        }
     }
 }
 
@@ -541,6 +718,44 @@ mod tests {
             "{p:?}"
         );
         assert_eq!(parse_fragment("ellipsoids=").0, [Setting::Ellipsoids(vec![])]);
+    }
+
+    #[test]
+    fn parses_the_probe_and_writes_only_what_differs() {
+        let (s, p) = parse_fragment("probe=right&probe.direction=0,0,2&probe.frequency_hz=9&probe.profile=sine&probe");
+        assert_eq!(
+            s,
+            [
+                Setting::Probe(ProbeSetting::Arm("right".into())),
+                Setting::Probe(ProbeSetting::Direction(Vector3::new(0.0, 0.0, 1.0))),
+                Setting::Probe(ProbeSetting::Profile(ProbeProfile::Sine)),
+            ]
+        );
+        assert_eq!(p.len(), 2, "{p:?}");
+        assert!(
+            p[0].contains("9 is outside 0.05 … 5 Hz") && p[1].contains("no arm named"),
+            "{p:?}"
+        );
+        // an arm called `probe` keeps its three-part keys
+        assert!(matches!(
+            parse_fragment("probe.joint.k=10").0[..],
+            [Setting::Gain { .. }]
+        ));
+        assert_eq!(probe_pairs("right", &ProbeSettings::default()), ["probe=right"]);
+        let sine = ProbeSettings {
+            profile: ProbeProfile::Sine,
+            frequency_hz: 1.5,
+            magnitude_n: 12.5,
+            ..ProbeSettings::default()
+        };
+        assert_eq!(
+            probe_pairs("a", &sine).join("&"),
+            "probe=a&probe.profile=sine&probe.force_n=12.5&probe.frequency_hz=1.5"
+        );
+        assert_eq!(
+            probe_settings_of(&parse_fragment(&probe_pairs("a", &sine).join("&")).0),
+            Some(sine)
+        );
     }
 
     #[test]
