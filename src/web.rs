@@ -318,6 +318,8 @@ impl WebApp {
             "scenario": self.app.main_sim().scenario.name,
             "timeS": self.app.main_sim().time(),
             "cssPerPoint": ctx.zoom_factor(),
+            // (the test waits for new frames before it trusts a widget's position)
+            "frame": ctx.cumulative_frame_nr(),
         });
         #[cfg(feature = "e2e-probe")]
         if let Some(probe) = &self.probe {

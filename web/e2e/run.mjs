@@ -16,7 +16,8 @@
 //   UPDATE_GOLDEN=1 node ...        rewrites golden.png from this run
 // Environment: CHROMIUM (browser binary), E2E_DIST (folder served), NATIVE_STEPS_PER_S (native `impedance-lab
 // bench` figure: the wasm/native ratio is reported, and enforced with E2E_REQUIRE_BENCH_RATIO=1),
-// E2E_FIRST_FRAME_LIMIT_MS (default 10000; the 3 s target is reported).
+// E2E_FIRST_FRAME_LIMIT_MS (default 10000; the 3 s target is reported), E2E_DEBUG=1 (logs each click and saves
+// the page as it was, e2e/out/click-*.png).
 
 import { chromium } from "playwright-core";
 import http from "node:http";
@@ -113,21 +114,69 @@ async function open(url) {
 
 const repo = path.resolve(here, "..", "..");
 
-/** Clicks one of the app's published buttons (scrolling the side panel until it is on screen). */
-async function clickButton(page, label) {
-  for (let i = 0; i < 30; i++) {
+/** The page's height while the test works the side panel: the whole panel fits (see [`onScreen`]). */
+const tallHeight = 1300;
+
+/**
+ * Waits until `find(state)` is a visible widget that stays where it is over two frames (the page draws a few
+ * frames per second here: a widget read while the layout moves has moved by the time it is clicked). Returns
+ * [state, widget], or throws naming `what` and `shown(state)`. The side panel is taller than the 800-px page
+ * (its top holds the scenario and robot buttons, its end the arms' sliders and Export CSV); rather than drive
+ * egui's animated wheel scrolling, a widget not on screen makes the page `tallHeight` high, once.
+ */
+async function onScreen(page, find, what, shown) {
+  let last;
+  for (let i = 0; i < 100; i++) {
     const state = await lab(page);
-    const b = state.buttons?.[label];
-    if (b?.visible) {
-      await page.mouse.click(b.x * state.cssPerPoint, b.y * state.cssPerPoint);
-      return;
+    const w = find(state);
+    if (w?.visible) {
+      if (last && state.frame >= last.frame + 2 && JSON.stringify(last.w) === JSON.stringify(w)) return [state, w];
+      if (!last || JSON.stringify(last.w) !== JSON.stringify(w)) last = { w, frame: state.frame };
+      await page.waitForTimeout(100);
+      continue;
     }
-    await page.mouse.move(150, 400);
-    await page.mouse.wheel(0, b && b.y * state.cssPerPoint < 400 ? -200 : 200);
-    await page.waitForTimeout(150);
+    last = undefined;
+    const size = page.viewportSize();
+    if (size.height < tallHeight) await page.setViewportSize({ width: size.width, height: tallHeight });
+    await waitLab(page, (s) => s.frame >= state.frame + 2, "two frames", 20000);
   }
-  throw new Error(`the "${label}" button never came on screen: ${JSON.stringify((await lab(page)).buttons)}`);
+  throw new Error(`${what} never came on screen: ${JSON.stringify(shown(await lab(page)))}`);
 }
+
+/** Clicks one of the app's published buttons once it is on screen ([`onScreen`]). */
+async function clickButton(page, label) {
+  const [state, b] = await onScreen(page, (s) => s.buttons?.[label], `the "${label}" button`, (s) => s.buttons);
+  await clickAt(page, state, b, label);
+}
+
+/**
+ * Clicks a button (scrolled on screen first, so the wait counts from the click) and returns the page event it
+ * causes: a file chooser, a download.
+ */
+async function clickFor(page, label, event) {
+  const [state, b] = await onScreen(page, (s) => s.buttons?.[label], `the "${label}" button`, (s) => s.buttons);
+  const [e] = await Promise.all([page.waitForEvent(event, { timeout: 20000 }), clickAt(page, state, b, label)]);
+  return e;
+}
+const fileChooser = (page, label) => clickFor(page, label, "filechooser");
+
+/** Clicks the centre of a published button `b` (points → CSS pixels); E2E_DEBUG=1 saves what was on screen. */
+async function clickAt(page, state, b, label) {
+  if (process.env.E2E_DEBUG) {
+    console.log("click", label, JSON.stringify(b), state.cssPerPoint);
+    fs.writeFileSync(path.join(outDir, `click-${label.replace(/[^a-z]/gi, "_")}.png`), await page.screenshot());
+  }
+  await page.mouse.click(b.x * state.cssPerPoint, b.y * state.cssPerPoint);
+}
+
+/** A gain slider of the side panel, scrolled on screen: [state, slider], or [undefined, undefined, why]. */
+const sliderOnScreen = (page, label) =>
+  onScreen(
+    page,
+    (s) => (s.sliders ?? []).find((w) => w.label === label),
+    `the "${label}" slider`,
+    (s) => (s.sliders ?? []).map((w) => w.label),
+  ).catch((e) => [undefined, undefined, e.message]);
 
 const lab = (page) => page.evaluate(() => window.__impedanceLab ?? null);
 async function waitLab(page, predicate, what, timeoutMs = 30000) {
@@ -294,9 +343,8 @@ try {
   check(!(after instanceof Error), "a new fragment sets right.position.k = 800");
 
   // ---- 4. drag a gain slider with the mouse ----------------------------------------------------------------------
-  const state = await lab(page);
-  const slider = state.sliders.find((s) => s.label === "right position K" && s.visible);
-  check(slider !== undefined, `the "right position K" slider is on screen (${JSON.stringify(state.sliders)})`);
+  const [state, slider, why] = await sliderOnScreen(page, "right position K");
+  check(slider !== undefined, `the "right position K" slider is on screen${why ? `: ${why}` : ""}`);
   if (slider) {
     const k = state.cssPerPoint;
     const [x0, x1, y] = [slider.x0 * k, slider.x1 * k, slider.y * k];
@@ -319,7 +367,7 @@ try {
   }
 
   // ---- 5. downloads: the plotted window as CSV, the window as PNG ---------------------------------------------------
-  const [csvDownload] = await Promise.all([page.waitForEvent("download", { timeout: 10000 }), clickButton(page, "Export CSV")]);
+  const csvDownload = await clickFor(page, "Export CSV", "download");
   const csvText = fs.readFileSync(await csvDownload.path(), "utf8");
   const csvLines = csvText.trim().split("\n");
   const header = csvLines[0].split(",");
@@ -327,10 +375,10 @@ try {
   check(/^impedance-lab-fig3-t[0-9.]+\.csv$/.test(csvDownload.suggestedFilename()), `the CSV's name (${csvDownload.suggestedFilename()})`);
   check(header[0] === "t" && header.includes("p0.right_ee.x") && header.includes("tau_term.right.position.right_s0"), `trajectory.csv's columns (${header.slice(0, 4).join(",")}…)`);
   check(csvLines.length > 10 && csvLines.slice(1).every((l) => l.split(",").length === header.length && l.split(",").every((v) => Number.isFinite(Number(v)))), "every CSV row is complete and numeric");
-  const [pngDownload] = await Promise.all([page.waitForEvent("download", { timeout: 10000 }), clickButton(page, "Screenshot PNG")]);
+  const pngDownload = await clickFor(page, "Screenshot PNG", "download");
   const pngBytes = fs.readFileSync(await pngDownload.path());
   const [pngW, pngH] = [pngBytes.readUInt32BE(16), pngBytes.readUInt32BE(20)];
-  check(pngBytes.subarray(1, 4).toString() === "PNG" && pngW === viewport.width && pngH === viewport.height, `the screenshot is a ${viewport.width}×${viewport.height} PNG (${pngW}×${pngH})`);
+  check(pngBytes.subarray(1, 4).toString() === "PNG" && pngW === page.viewportSize().width && pngH === page.viewportSize().height, `the screenshot is the page's ${page.viewportSize().width}×${page.viewportSize().height} PNG (${pngW}×${pngH})`);
   fs.writeFileSync(path.join(outDir, "downloaded-screenshot.png"), pngBytes);
   const pngSd = await spread(pngBytes, view);
   check(pngSd > 8, `the downloaded screenshot shows the 3-D view (grey-level SD ${pngSd.toFixed(1)})`);
@@ -362,7 +410,7 @@ try {
   const preset = fs.readFileSync(path.join(repo, "assets", "scenarios", "fig3.toml"), "utf8");
   const mine = preset.replace('name = "fig3"', 'name = "my_circle"').replace("stiffness = 500.0", "stiffness = 640.0");
   const upload = async (name, text) => {
-    const [chooser] = await Promise.all([page.waitForEvent("filechooser", { timeout: 10000 }), clickButton(page, "Upload scenario…")]);
+    const chooser = await fileChooser(page, "Upload scenario…");
     await chooser.setFiles({ name, mimeType: "text/plain", buffer: Buffer.from(text) });
   };
   await upload("my_circle.toml", mine);
@@ -407,9 +455,8 @@ try {
       fs.writeFileSync(path.join(outDir, "robot-panda.png"), shot);
       const sd = await spread(shot, view);
       check(sd > 8, `the Panda's 3-D view is not uniform (grey-level SD ${sd.toFixed(1)})`);
-      const st = await lab(r.page);
-      const sl = st.sliders.find((s) => s.label === "panda position K" && s.visible);
-      check(sl !== undefined, `the "panda position K" slider is on screen (${JSON.stringify(st.sliders.map((s) => s.label))})`);
+      const [st, sl, why] = await sliderOnScreen(r.page, "panda position K");
+      check(sl !== undefined, `the "panda position K" slider is on screen${why ? `: ${why}` : ""}`);
       if (sl) {
         const k = st.cssPerPoint;
         const [x0, x1, y] = [sl.x0 * k, sl.x1 * k, sl.y * k];
@@ -441,7 +488,7 @@ try {
     // ---- 9. "Load robot folder…": a user's robot folder uploaded through the chooser ---------------------------------
     const folder = path.join(repo, "..", "shared", "assets", "menagerie_models", "kinova_gen3");
     if (fs.existsSync(folder)) {
-      const [chooser] = await Promise.all([r.page.waitForEvent("filechooser", { timeout: 10000 }), clickButton(r.page, "Load robot folder…")]);
+      const chooser = await fileChooser(r.page, "Load robot folder…");
       await chooser.setFiles(folder);
       const gen3 = await waitLab(r.page, (s) => s.message?.startsWith("opened kinova_gen3/"), "the uploaded robot folder", 60000).catch((e) => e);
       check(!(gen3 instanceof Error), `the uploaded folder opens under a generated playground (${gen3 instanceof Error ? gen3.message.slice(0, 300) : gen3.message})`);
@@ -469,7 +516,7 @@ try {
         "        if p.is_file(): z.write(p, pathlib.Path(src.name) / p.relative_to(src))",
       ].join("\n");
       execFileSync("python3", ["-c", py, iiwa, zipPath]);
-      const [chooser] = await Promise.all([r.page.waitForEvent("filechooser", { timeout: 10000 }), clickButton(r.page, "Load robot .zip/files…")]);
+      const chooser = await fileChooser(r.page, "Load robot .zip/files…");
       await chooser.setFiles(zipPath);
       const zipped = await waitLab(r.page, (s) => s.message?.startsWith("opened kuka_iiwa_14.zip/"), "the uploaded .zip", 60000).catch((e) => e);
       check(!(zipped instanceof Error), `the uploaded .zip opens under a generated playground (${zipped instanceof Error ? zipped.message.slice(0, 300) : zipped.message})`);
