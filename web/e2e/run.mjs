@@ -114,19 +114,17 @@ async function open(url) {
 
 const repo = path.resolve(here, "..", "..");
 
-/** The page's height while the test works the side panel: the whole panel fits (see [`onScreen`]). */
-const tallHeight = 1300;
-
 /**
- * Waits until `find(state)` is a visible widget that stays where it is over two frames (the page draws a few
- * frames per second here: a widget read while the layout moves has moved by the time it is clicked). Returns
- * [state, widget], or throws naming `what` and `shown(state)`. The side panel is taller than the 800-px page
- * (its top holds the scenario and robot buttons, its end the arms' sliders and Export CSV); rather than drive
- * egui's animated wheel scrolling, a widget not on screen makes the page `tallHeight` high, once.
+ * Scrolls the side panel until `find(state)` is a visible widget that stays where it is over two frames (egui
+ * animates a wheel scroll, and the page draws a few frames per second here: a widget read mid-scroll has moved
+ * by the time it is clicked). Returns [state, widget], or throws naming `what` and `shown(state)`. The side panel
+ * is taller than the 800-px page (its top holds the scenario and robot buttons, its end the arms' sliders and
+ * Export CSV); egui paints no widget outside the panel's clip, so one not listed is looked for up, then down.
  */
 async function onScreen(page, find, what, shown) {
   let last;
-  for (let i = 0; i < 100; i++) {
+  let ups = 0;
+  for (let i = 0; i < 60; i++) {
     const state = await lab(page);
     const w = find(state);
     if (w?.visible) {
@@ -136,9 +134,10 @@ async function onScreen(page, find, what, shown) {
       continue;
     }
     last = undefined;
-    const size = page.viewportSize();
-    if (size.height < tallHeight) await page.setViewportSize({ width: size.width, height: tallHeight });
-    await waitLab(page, (s) => s.frame >= state.frame + 2, "two frames", 20000);
+    const dy = w ? (w.y * state.cssPerPoint < 400 ? -200 : 200) : ups++ < 3 ? -200 : 200;
+    await page.mouse.move(150, 400);
+    await page.mouse.wheel(0, dy);
+    await waitLab(page, (s) => s.frame >= state.frame + 3, "three frames", 20000);
   }
   throw new Error(`${what} never came on screen: ${JSON.stringify(shown(await lab(page)))}`);
 }
@@ -154,9 +153,18 @@ async function clickButton(page, label) {
  * causes: a file chooser, a download.
  */
 async function clickFor(page, label, event) {
-  const [state, b] = await onScreen(page, (s) => s.buttons?.[label], `the "${label}" button`, (s) => s.buttons);
-  const [e] = await Promise.all([page.waitForEvent(event, { timeout: 20000 }), clickAt(page, state, b, label)]);
-  return e;
+  for (let attempt = 1; ; attempt++) {
+    const [state, b] = await onScreen(page, (s) => s.buttons?.[label], `the "${label}" button`, (s) => s.buttons);
+    const awaited = page.waitForEvent(event, { timeout: 10000 });
+    await clickAt(page, state, b, label);
+    try {
+      return await awaited;
+    } catch (e) {
+      // a click egui did not take (seen after an earlier file chooser, at ~1 frame/s): again, up to 8 times (each click a new user activation; the browser opens a chooser only within one)
+      if (attempt >= 8) throw e;
+      console.log(`note: no ${event} within 10 s of clicking "${label}" (try ${attempt}): clicking again`);
+    }
+  }
 }
 const fileChooser = (page, label) => clickFor(page, label, "filechooser");
 
