@@ -814,23 +814,31 @@ impl ImpedanceLabApp {
 
     /// Start, restart or stop the probe on the main run (the selected arm, or the arm it already pushes).
     pub fn apply_probe(&mut self, intent: probe::ProbeIntent) {
-        let run = &mut self.runs[0];
         match intent {
             probe::ProbeIntent::Start(settings) => {
-                self.probe_settings = settings;
                 // a running probe keeps its arm and its reference (probe.rs module docs)
-                run.probe = match &run.probe {
-                    Some(p) => p.retune(&mut run.sim, settings),
-                    None => probe::ProbeRun::start(&mut run.sim, crate::simulation::ArmId(self.selected_arm), settings),
-                };
-                if run.probe.is_none() {
-                    run.sim.external_wrench = None;
-                }
+                let arm = self.runs[0]
+                    .probe
+                    .as_ref()
+                    .map_or(crate::simulation::ArmId(self.selected_arm), |p| p.arm);
+                self.set_probe(Some(arm), settings);
             }
-            probe::ProbeIntent::Stop => {
-                run.sim.external_wrench = None;
-                run.probe = None;
-            }
+            probe::ProbeIntent::Stop => self.set_probe(None, self.probe_settings),
+        }
+    }
+
+    /// The main run's probe: on `arm` with `settings` — retuned when it already pushes that arm (same
+    /// reference), else started now — or, with no arm, none. The settings become the panel's.
+    pub(crate) fn set_probe(&mut self, arm: Option<crate::simulation::ArmId>, settings: probe::ProbeSettings) {
+        self.probe_settings = settings;
+        let run = &mut self.runs[0];
+        run.probe = match (arm, run.probe.take()) {
+            (Some(arm), Some(p)) if p.arm == arm => p.retune(&mut run.sim, settings),
+            (Some(arm), _) => probe::ProbeRun::start(&mut run.sim, arm, settings),
+            (None, _) => None,
+        };
+        if run.probe.is_none() {
+            run.sim.external_wrench = None;
         }
     }
 

@@ -35,7 +35,7 @@ use super::controls::{
     TASK_DAMPING_RANGE, TASK_STIFFNESS_RANGE, is_scalar,
 };
 use super::probe::{
-    MAX_PROBE_FORCE_N, MAX_PROBE_TORQUE_N_M, PROBE_FREQUENCY_HZ, ProbeKind, ProbeProfile, ProbeRun, ProbeSettings,
+    MAX_PROBE_FORCE_N, MAX_PROBE_TORQUE_N_M, PROBE_FREQUENCY_HZ, ProbeKind, ProbeProfile, ProbeSettings,
 };
 use super::{AfterLoad, robots};
 use crate::analysis::{EllipsoidKind, PerEllipsoid};
@@ -659,22 +659,20 @@ impl ImpedanceLabApp {
             Setting::Probe(ProbeSetting::Arm(a)) => Some(a.as_str()),
             _ => None,
         });
-        let run = &mut self.runs[0];
         let arm = arm_name.and_then(|name| {
-            let found = run.sim.arms.iter().position(|a| a.name() == name).map(ArmId);
+            let found = self.runs[0].sim.arms.iter().position(|a| a.name() == name).map(ArmId);
             if found.is_none() {
                 problems.push(format!("probe: no arm `{name}` in this scenario"));
             }
             found
         });
-        run.probe = match (arm, run.probe.take()) {
-            (Some(arm), Some(p)) if p.arm == arm && p.settings == probe => Some(p),
-            (Some(arm), Some(p)) if p.arm == arm => p.retune(&mut run.sim, probe),
-            (Some(arm), _) => ProbeRun::start(&mut run.sim, arm, probe),
-            (None, _) => None,
-        };
-        if run.probe.is_none() {
-            run.sim.external_wrench = None;
+        // the same probe again (the shell re-reading its own link) is left as it runs
+        let unchanged = self.runs[0]
+            .probe
+            .as_ref()
+            .is_some_and(|p| Some(p.arm) == arm && p.settings == probe);
+        if !unchanged {
+            self.set_probe(arm, probe);
         }
     }
 }
