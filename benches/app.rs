@@ -12,7 +12,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use egui_kittest::Harness;
 use impedance_lab::app::{ImpedanceLabApp, MeshLoader, setup_context};
-use impedance_lab::meshes::{load_draw_meshes, resolve_mesh_dir};
+use impedance_lab::meshes::resolve_mesh_dir;
 use impedance_lab::simulation::Simulation;
 use std::path::Path;
 
@@ -57,8 +57,13 @@ fn app_frame(c: &mut Criterion) {
             egui_wgpu::RendererOptions::PREDICTABLE,
         );
         eprintln!("adapter: {}", rs.adapter.get_info().name);
-        let loader: Option<MeshLoader> = mesh_dir
-            .map(|d| Box::new(move |model: &impedance_lab::Model| load_draw_meshes(model, &d).ok()) as MeshLoader);
+        let loader: Option<MeshLoader> = mesh_dir.map(|d| {
+            Box::new(impedance_lab::meshes::NativeBaxterMeshes {
+                cli_dir: Some(d),
+                offline: true,
+                progress: None,
+            }) as MeshLoader
+        });
         let mut h = fig3_harness(Some(&rs), loader);
         g.bench_function(name, |b| {
             b.iter(|| {

@@ -86,7 +86,7 @@ pub enum Command {
         #[arg(long)]
         offline: bool,
         /// Directory of robot folders for the robot picker (else IMPEDANCE_LAB_ROBOTS, the cache, a download)
-        #[arg(long)]
+        #[arg(long, value_parser = parse_robots_dir)]
         robots: Option<PathBuf>,
         #[command(flatten)]
         limits: LimitArgs,
@@ -137,7 +137,7 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
         /// Directory of robot folders for the robot presets (else IMPEDANCE_LAB_ROBOTS, the cache, a download)
-        #[arg(long)]
+        #[arg(long, value_parser = parse_robots_dir)]
         robots: Option<PathBuf>,
         /// Never download a robot: the presets of robots not found are listed in index.md as not run
         #[arg(long)]
@@ -159,8 +159,9 @@ pub enum Command {
         /// baxter, panda, iiwa14, xarm7, gen3 or aloha (downloaded on first use unless --offline)
         #[arg(long, value_parser = parse_robot, conflicts_with_all = ["frames", "t"])]
         robot: Option<crate::robots::RobotId>,
-        /// Directory of robot folders for --robot (else IMPEDANCE_LAB_ROBOTS, the cache, a download)
-        #[arg(long, requires = "robot")]
+        /// Directory of robot folders for --robot or a scenario on a built-in robot (else IMPEDANCE_LAB_ROBOTS, the
+        /// cache, a download)
+        #[arg(long, value_parser = parse_robots_dir)]
         robots: Option<PathBuf>,
         /// With --robot: draw the collision geoms too (by default they give way to the visual geoms)
         #[arg(long, requires = "robot")]
@@ -168,8 +169,8 @@ pub enum Command {
         /// Simulated time of the frame (s), 0 to the scenario's duration (default 0)
         #[arg(long, value_parser = parse_time)]
         t: Option<f64>,
-        /// Output PNG (one frame at --t)
-        #[arg(long, required_unless_present = "frames", conflicts_with = "frames")]
+        /// Output PNG (one frame at --t; the name ends in .png)
+        #[arg(long, required_unless_present = "frames", conflicts_with = "frames", value_parser = parse_png_path)]
         out: Option<PathBuf>,
         /// Write the run as a PNG sequence into this directory (frame_00000.png, ...)
         #[arg(long)]
@@ -328,6 +329,32 @@ pub fn parse_duration(s: &str) -> Result<f64, String> {
         return Err("0 s: must be a positive time".into());
     }
     Ok(t)
+}
+
+/// `--robots DIR`: an existing directory (of robot folders); a file or a missing path is refused here, so the flag
+/// is never ignored.
+pub fn parse_robots_dir(s: &str) -> Result<PathBuf, String> {
+    let p = PathBuf::from(s);
+    match std::fs::metadata(&p) {
+        Ok(m) if m.is_dir() => Ok(p),
+        Ok(_) => Err(format!(
+            "{s}: not a directory (--robots names a directory of robot folders)"
+        )),
+        Err(e) => Err(format!("{s}: {e}")),
+    }
+}
+
+/// An output image's path: PNG is what is written, so the name must say `.png` (any case) — a `.jpg` would hold
+/// PNG bytes.
+pub fn parse_png_path(s: &str) -> Result<PathBuf, String> {
+    let p = PathBuf::from(s);
+    match p.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("png") => Ok(p),
+        Some(e) => Err(format!(
+            "{s}: `.{e}` is not written; the frame is a PNG (name it *.png)"
+        )),
+        None => Err(format!("{s}: the frame is a PNG: name it *.png")),
+    }
 }
 
 /// A built-in robot's name ([`crate::robots::RobotId::from_name`]).

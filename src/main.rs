@@ -8,20 +8,21 @@
 use anyhow::Context;
 use clap::Parser;
 use impedance_lab::cli::{
-    Cli, Command, DEFAULT_SCENARIO, EXIT_DIVERGED, EXIT_ERROR, LimitArgs, RenderPlan, error_text, plan_render,
-    safe_component, shown,
+    Cli, Command, DEFAULT_SCENARIO, EXIT_DIVERGED, EXIT_ERROR, EXIT_USAGE, LimitArgs, RenderPlan, error_text,
+    plan_render, safe_component, shown,
 };
 use impedance_lab::dynamics::Engine;
 use impedance_lab::files::{FileKind, read_text_capped};
 use impedance_lab::inspect;
-use impedance_lab::meshes::{MeshSource, obtain_meshes};
+use impedance_lab::meshes::{DrawMeshes, ModelFiles, NativeBaxterMeshes, draw_meshes_for};
 use impedance_lab::mjcf::{LoadOptions, Loaded, load_file, load_str};
 use impedance_lab::model::Model;
+use impedance_lab::numbers::Num;
 use impedance_lab::output::{FigureEntry, OutputDir, figures_index_with_robots, run_to_dir};
 use impedance_lab::render::overlay::ellipsoid_legend;
 use impedance_lab::render::scene::GeomVisibility;
 use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
-use impedance_lab::robots::{RobotId, RobotOptions, RobotScene, obtain_robot_with_progress};
+use impedance_lab::robots::{ModelRef, ModelResolver, RobotId, RobotOptions, RobotScene};
 use impedance_lab::scenario::{BAXTER_XML, PRESETS, ROBOT_PRESETS, Scenario};
 use impedance_lab::sim::Simulator;
 use impedance_lab::simulation::probe::{self, ProbeError, ProbeSpec, SettleCriterion};
@@ -35,6 +36,8 @@ use std::process::ExitCode;
 enum Outcome {
     Completed,
     Diverged,
+    /// A flag's value was refused after the arguments parsed (exit 2, as clap's own usage errors).
+    Usage,
 }
 
 fn main() -> ExitCode {
@@ -42,6 +45,7 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(Outcome::Completed) => ExitCode::SUCCESS,
         Ok(Outcome::Diverged) => ExitCode::from(EXIT_DIVERGED),
+        Ok(Outcome::Usage) => ExitCode::from(EXIT_USAGE),
         Err(e) => {
             eprintln!("error: {}", error_text(e.as_ref()));
             ExitCode::from(EXIT_ERROR)
@@ -106,6 +110,9 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 eprintln!("warning: {}", shown(&w.to_string()));
             }
             let report = inspect::inspect(&loaded.model, &states);
+            for w in report.warnings() {
+                eprintln!("warning: {}", shown(&w));
+            }
             if json {
                 println!("{}", serde_json::to_string(&report)?);
             } else {
@@ -119,7 +126,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             every,
             limits,
         } => {
-            let mut sim = open_scenario(&scenario)?;
+            let mut sim = open_scenario(&scenario, &resolver(RobotOptions::default()))?;
             let bar = progress_bar(sim.total_steps() as u64, &shown(&sim.scenario.name));
             let summary = run_into(&mut sim, &out, every, &limits.limits(), &bar)?;
             bar.finish_and_clear();
@@ -133,70 +140,73 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             limits,
         } => {
             let mut top = OutputDir::open(&out)?;
-            let robot_options = RobotOptions {
+            let resolver = resolver(RobotOptions {
                 dir: robots,
                 offline,
                 ..RobotOptions::default()
-            };
+            });
             let total = PRESETS.len() + ROBOT_PRESETS.len();
-            let bar = progress_bar(total as u64, "presets");
-            let run_one = |sim: &mut Simulation| -> anyhow::Result<FigureEntry> {
-                let name = sim.scenario.name.clone();
-                bar.set_message(name.clone());
-                let every = sim.record_every(every.map(|e| e as usize));
-                let (summary, files) = run_to_dir(sim, &out.join(&name), every, &limits.limits(), |_| {})
-                    .with_context(|| format!("preset {name}"))?;
-                bar.inc(1);
-                Ok(FigureEntry::Ran {
-                    description: sim.scenario.description.clone(),
-                    summary,
-                    files,
-                })
-            };
-            let mut baxter = Vec::new();
-            for (file, _) in PRESETS {
-                let mut sim = open_scenario(file.trim_end_matches(".toml"))?;
-                baxter.push(run_one(&mut sim)?);
-            }
-            // robot presets: each robot is obtained once; one that cannot be is reported for its presets
-            let mut robot_entries = Vec::new();
-            let mut scenes: Vec<(RobotId, Result<PathBuf, String>)> = Vec::new();
-            for (file, _) in ROBOT_PRESETS {
+            // each robot is obtained once, before anything runs; one that cannot be is reported for its presets
+            let mut missing: Vec<(RobotId, String)> = Vec::new();
+            let mut jobs: Vec<Result<(Scenario, String), FigureEntry>> = Vec::new();
+            for (file, _) in PRESETS.iter().chain(ROBOT_PRESETS) {
                 let scenario = Scenario::preset(file).with_context(|| format!("preset {file}"))?;
-                let robot = RobotId::from_name(&scenario.model)
-                    .with_context(|| format!("preset {file}: `{}` is not a built-in robot", scenario.model))?;
-                let scene = match scenes.iter().find(|(r, _)| *r == robot) {
-                    Some((_, s)) => s.clone(),
-                    None => {
-                        let s = obtain_robot_shown(robot, &robot_options).map_err(|e| error_text(e.as_ref()));
-                        if let Err(e) = &s {
-                            eprintln!("warning: {}: its presets are not run", shown(e));
-                        }
-                        scenes.push((robot, s.clone()));
-                        s
-                    }
-                };
-                match scene {
-                    Ok(scene) => {
-                        let file = format!("assets/scenarios/{file}");
-                        let model = load_file(&scene, &LoadOptions::default())
-                            .with_context(|| format!("{file}: model `{}`", scenario.model))?
-                            .model;
-                        let mut sim = Simulation::with_model(scenario, &file, model)?;
-                        robot_entries.push(run_one(&mut sim)?);
-                    }
-                    Err(reason) => {
-                        bar.inc(1);
-                        robot_entries.push(FigureEntry::NotRun {
+                if let ModelRef::Robot(robot) = ModelRef::of(&scenario.model) {
+                    let reason = match missing.iter().find(|(r, _)| *r == robot) {
+                        Some((_, why)) => Some(why.clone()),
+                        None => match resolver.robot_scene(robot) {
+                            Ok(_) => None,
+                            Err(e) => {
+                                let why = error_text(&e);
+                                eprintln!("warning: {}: its presets are not run", shown(&why));
+                                missing.push((robot, why.clone()));
+                                Some(why)
+                            }
+                        },
+                    };
+                    if let Some(reason) = reason {
+                        jobs.push(Err(FigureEntry::NotRun {
                             name: scenario.name,
                             description: scenario.description,
                             reason,
-                        });
+                        }));
+                        continue;
                     }
                 }
+                jobs.push(Ok((scenario, format!("assets/scenarios/{file}"))));
             }
+            let bar = progress_bar(total as u64, "presets");
+            // the presets are independent runs into their own directories: in parallel (rayon's order-keeping
+            // collect puts the report's own figures first, in preset order, as before)
+            use rayon::prelude::*;
+            let entries: Vec<FigureEntry> = jobs
+                .into_par_iter()
+                .map(|job| -> anyhow::Result<FigureEntry> {
+                    let (scenario, file) = match job {
+                        Ok(j) => j,
+                        Err(not_run) => {
+                            bar.inc(1);
+                            return Ok(not_run);
+                        }
+                    };
+                    let name = scenario.name.clone();
+                    let mut sim = resolver
+                        .simulation(scenario, &file, Path::new("."))
+                        .with_context(|| format!("preset {name}"))?;
+                    let every = sim.record_every(every.map(|e| e as usize));
+                    let (summary, files) = run_to_dir(&mut sim, &out.join(&name), every, &limits.limits(), |_| {})
+                        .with_context(|| format!("preset {name}"))?;
+                    bar.inc(1);
+                    Ok(FigureEntry::Ran {
+                        description: sim.scenario.description.clone(),
+                        summary,
+                        files,
+                    })
+                })
+                .collect::<anyhow::Result<_>>()?;
+            let (baxter, robot_entries) = entries.split_at(PRESETS.len());
             bar.finish_and_clear();
-            let index = figures_index_with_robots(&baxter, &robot_entries);
+            let index = figures_index_with_robots(baxter, robot_entries);
             let path = top.write_atomic("index.md", index.as_bytes())?;
             top.finish()?;
             let not_run = robot_entries
@@ -206,11 +216,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             println!("{} presets → {}", total - not_run, path.display());
             // a preset's divergence is part of the figures (fig7_osc reproduces the report's), listed in the index
             if not_run > 0 {
-                let missing: Vec<&str> = scenes
-                    .iter()
-                    .filter(|(_, s)| s.is_err())
-                    .map(|(r, _)| r.name())
-                    .collect();
+                let missing: Vec<&str> = missing.iter().map(|(r, _)| r.name()).collect();
                 let note = format!(
                     "{not_run} robot presets not run: robots {} could not be obtained (listed in {})",
                     missing.join(", "),
@@ -250,6 +256,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
         }
         Command::Render {
             scenario,
+            robots,
             t,
             out,
             frames,
@@ -267,7 +274,12 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             let Some(scenario) = scenario else {
                 anyhow::bail!("render needs a SCENARIO or --robot NAME")
             };
-            let mut sim = open_scenario(&scenario)?;
+            let options = RobotOptions {
+                dir: robots,
+                offline,
+                ..RobotOptions::default()
+            };
+            let mut sim = open_scenario(&scenario, &resolver(options))?;
             let plan = plan_render(
                 t,
                 frames.is_some(),
@@ -277,21 +289,39 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 sim.engine.model.opt.timestep_s,
                 &limits.limits(),
                 |note| eprintln!("note: {note}"),
-            )
-            .map_err(anyhow::Error::msg)?;
+            );
+            // a time or rate beyond what the scenario has is a flag value out of range: a usage error
+            let plan = match plan {
+                Ok(plan) => plan,
+                Err(e) => {
+                    eprintln!("error: {}", shown(&e));
+                    return Ok(Outcome::Usage);
+                }
+            };
             // the output is checked before anything is simulated or drawn
             let frames_dir = frames.as_deref().map(OutputDir::open).transpose()?;
             if let Some(out) = &out {
                 check_writable_file(out)?;
             }
-            let mesh_data = load_meshes(&sim.engine.model, meshes.as_deref(), offline);
+            let drawn = draw_meshes(&sim.engine.model, meshes.as_deref(), offline);
             let gpu = Offscreen::new()?;
-            let mut scene = gpu.scene(&sim.engine.model, mesh_data.as_deref())?;
+            let mut scene = gpu.scene(&sim.engine.model, drawn.meshes.as_deref())?;
             scene.tint_limits = !no_overlays;
             let mut view = OverlayState::new(&sim);
             view.enabled = !no_overlays;
             view.ellipsoids = ellipsoids.map(|e| e.0).unwrap_or_default();
-            let camera = OrbitCamera::preset(camera);
+            // Baxter's presets are made for it; any other model is framed whole from the preset's direction
+            let camera = match ModelRef::of(&sim.scenario.model) {
+                ModelRef::Baxter => OrbitCamera::preset(camera),
+                _ => {
+                    let posed = RobotScene::posed(sim.engine.model.clone(), None, Some(sim.engine.data.qpos.to_vec()));
+                    RobotScene {
+                        meshes: drawn.meshes,
+                        ..posed
+                    }
+                    .camera(camera, size.0 as f32 / size.1.max(1) as f32)
+                }
+            };
             let mut r = Renderer {
                 gpu: &gpu,
                 scene: &mut scene,
@@ -316,7 +346,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             settle_limit,
             json,
         } => {
-            let mut sim = open_scenario(&scenario)?;
+            let mut sim = open_scenario(&scenario, &resolver(RobotOptions::default()))?;
             let spec = ProbeSpec {
                 arm,
                 force_world_n: force.into(),
@@ -333,6 +363,10 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
                 Err(e @ ProbeError::Diverged { .. }) => {
                     eprintln!("error: {}", shown(&e.to_string()));
                     return Ok(Outcome::Diverged);
+                }
+                Err(e) if e.is_flag_value() => {
+                    eprintln!("error: {}", shown(&e.to_string()));
+                    return Ok(Outcome::Usage);
                 }
                 Err(e) => return Err(e.into()),
             }
@@ -403,7 +437,7 @@ fn print_sweep_outcome(outcome: &impedance_lab::sweep::SweepOutcome, out: &Path,
 /// `sweep.json`) and its model as loaded, before any arm is set up on it.
 fn sweep_base(arg: &str) -> anyhow::Result<impedance_lab::sweep::SweepBase> {
     let path = Path::new(arg);
-    let (text, file, base_dir) = if path.exists() {
+    let (text, file, base_dir) = if path.symlink_metadata().is_ok() {
         let text = read_text_capped(path, FileKind::Scenario)?;
         (
             text,
@@ -418,22 +452,14 @@ fn sweep_base(arg: &str) -> anyhow::Result<impedance_lab::sweep::SweepBase> {
             .find(|(f, _)| f.strip_suffix(".toml") == Some(wanted))
         else {
             // the same message as `run` gives
-            return Err(open_scenario(arg)
+            return Err(open_scenario(arg, &resolver(RobotOptions::default()))
                 .err()
                 .unwrap_or_else(|| anyhow::anyhow!("{}: not a scenario", shown(arg))));
         };
         (text.to_string(), format!("assets/scenarios/{name}"), PathBuf::from("."))
     };
     let scenario = Scenario::from_toml(&text, &file)?;
-    let model = match RobotId::from_name(&scenario.model).filter(|r| *r != RobotId::Baxter) {
-        Some(robot) => {
-            let scene = obtain_robot_shown(robot, &RobotOptions::default())?;
-            load_file(&scene, &LoadOptions::default())
-                .with_context(|| format!("{file}: model `{}`", scenario.model))?
-                .model
-        }
-        None => impedance_lab::simulation::load_model(&scenario, &file, &base_dir)?,
-    };
+    let model = resolver(RobotOptions::default()).model(&scenario, &file, &base_dir)?;
     Ok(impedance_lab::sweep::SweepBase::new(scenario, &file, &text, model))
 }
 
@@ -468,7 +494,8 @@ fn run_app(
     limits: &RunLimits,
 ) -> anyhow::Result<Outcome> {
     let offline = robot_options.offline;
-    let sim = open_scenario(scenario)?;
+    let models = resolver(robot_options.clone());
+    let sim = open_scenario(scenario, &models)?;
     let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
         .iter()
         .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()));
@@ -484,11 +511,11 @@ fn run_app(
         };
         let first = sim.clone();
         // the scenario's own robot with its meshes, drawn from the first frame; the picker loads the others
-        let preloaded = match RobotId::from_name(&sim.scenario.model).filter(|r| *r != RobotId::Baxter) {
-            Some(robot) => {
+        let preloaded = match ModelRef::of(&sim.scenario.model) {
+            ModelRef::Robot(robot) => {
                 vec![impedance_lab::app::robots::load_robot(robot, &robot_options).map_err(anyhow::Error::msg)?]
             }
-            None => Vec::new(),
+            ModelRef::Baxter | ModelRef::File(_) => Vec::new(),
         };
         let provider = impedance_lab::app::robots::NativeRobots { options: robot_options };
         let result = eframe::run_native(
@@ -496,8 +523,11 @@ fn run_app(
             options,
             Box::new(move |cc| {
                 impedance_lab::app::setup_context(&cc.egui_ctx);
-                let loader: impedance_lab::app::MeshLoader =
-                    Box::new(move |model| load_meshes(model, meshes.as_deref(), offline));
+                let loader: impedance_lab::app::MeshLoader = Box::new(NativeBaxterMeshes {
+                    cli_dir: meshes,
+                    offline,
+                    progress: None,
+                });
                 Ok(Box::new(impedance_lab::app::ImpedanceLabApp::new_with_robots(
                     cc.wgpu_render_state.as_ref(),
                     first,
@@ -531,33 +561,40 @@ fn run_app(
     Ok(report(&summary, &out))
 }
 
-/// The model's meshes (found, or downloaded into the cache with a progress bar unless `offline`), or None with
-/// one line in the log saying that primitives are drawn and why.
-fn load_meshes(model: &Model, cli: Option<&Path>, offline: bool) -> Option<Vec<impedance_lab::meshes::TriangleMesh>> {
+/// The model's meshes as drawn ([`draw_meshes_for`]: its own files, or for Baxter the report's meshes found or
+/// downloaded into the cache with a progress bar unless `offline`), with one line in the log when primitives are
+/// drawn (and why) or something was downloaded.
+fn draw_meshes(model: &Model, cli: Option<&Path>, offline: bool) -> DrawMeshes {
     let bar = indicatif::ProgressBar::hidden();
-    let (meshes, source) = obtain_meshes(model, cli, offline, |done, total, path| {
-        if bar.is_hidden() && done < total {
-            bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-            bar.set_length(total as u64);
-            if let Ok(style) = indicatif::ProgressStyle::with_template("{msg:>24} [{bar:40}] {pos}/{len} {wide_msg}") {
-                bar.set_style(style.progress_chars("=> "));
+    let shown_bar = bar.clone();
+    let baxter = NativeBaxterMeshes {
+        cli_dir: cli.map(Path::to_path_buf),
+        offline,
+        progress: Some(Box::new(move |done, total, _path| {
+            if shown_bar.is_hidden() && done < total {
+                shown_bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                shown_bar.set_length(total as u64);
+                if let Ok(style) =
+                    indicatif::ProgressStyle::with_template("{msg:>24} [{bar:40}] {pos}/{len} {wide_msg}")
+                {
+                    shown_bar.set_style(style.progress_chars("=> "));
+                }
+                shown_bar.set_message("meshes");
             }
-            bar.set_message("meshes");
-        }
-        bar.set_position(done as u64);
-        let _ = path;
-    });
+            shown_bar.set_position(done as u64);
+        })),
+    };
+    let drawn = draw_meshes_for(model, ModelFiles::Disk, &baxter);
     bar.finish_and_clear();
-    match &source {
-        MeshSource::Found(_) => {}
-        MeshSource::Fetched(..) | MeshSource::Missing(_) => eprintln!("note: {source}"),
+    if let Some(note) = drawn.note() {
+        eprintln!("note: {}", shown(&note));
     }
-    meshes
+    drawn
 }
 
 /// `render --robot`: the robot's folder found or downloaded (a progress bar while downloading), its model at its
 /// first keyframe (else qpos0) with its meshes, framed whole from the `camera` preset's direction, into `out`.
-/// Baxter is the embedded model with the report's meshes ([`load_meshes`]).
+/// Baxter is the embedded model with the report's meshes ([`draw_meshes`]).
 fn render_robot(
     robot: RobotId,
     options: &RobotOptions,
@@ -570,10 +607,10 @@ fn render_robot(
     check_writable_file(out)?;
     let scene = if robot == RobotId::Baxter {
         let model = load_model_arg(None, &LoadOptions::default())?.model;
-        let meshes = load_meshes(&model, meshes_cli, options.offline);
+        let meshes = draw_meshes(&model, meshes_cli, options.offline).meshes;
         RobotScene::posed(model, meshes, None)
     } else {
-        let path = obtain_robot_shown(robot, options)?;
+        let path = resolver(options.clone()).robot_scene(robot)?;
         let scene = RobotScene::load(&path).with_context(|| format!("loading {}", path.display()))?;
         if let Some(note) = &scene.note {
             eprintln!("note: {note}");
@@ -675,7 +712,7 @@ fn render_still(r: &mut Renderer, sim: &mut Simulation, t_s: f64, out: &Path) ->
     if let Some(d) = &sim.divergence {
         eprintln!(
             "note: the run diverged at t = {:.3} s ({}); rendering its last state",
-            d.time_s,
+            Num(d.time_s),
             shown(&d.to_string())
         );
     }
@@ -684,7 +721,7 @@ fn render_still(r: &mut Renderer, sim: &mut Simulation, t_s: f64, out: &Path) ->
     println!(
         "{} at t = {:.3} s → {} ({})",
         shown(&sim.scenario.name),
-        sim.time(),
+        Num(sim.time()),
         out.display(),
         r.size_note()
     );
@@ -725,68 +762,58 @@ fn render_frames(
     if let Some(d) = &sim.divergence {
         eprintln!(
             "note: the run diverged at t = {:.3} s ({}); the sequence stops there",
-            d.time_s,
+            Num(d.time_s),
             shown(&d.to_string())
         );
     }
     println!(
-        "{}: {written} frames at {fps} fps up to t = {:.3} s → {}/frame_*.png ({})",
+        "{}: {written} frames at {} fps up to t = {:.3} s → {}/frame_*.png ({})",
         shown(&sim.scenario.name),
-        sim.time(),
+        Num(fps),
+        Num(sim.time()),
         path.display(),
         r.size_note()
     );
     Ok(outcome_of(sim))
 }
 
-/// A built-in robot's `scene.xml` ([`obtain_robot_with_progress`]), with a progress bar while files download and
-/// a note of what was downloaded.
-fn obtain_robot_shown(robot: RobotId, options: &RobotOptions) -> anyhow::Result<PathBuf> {
+/// The one model resolver of a command ([`ModelResolver`]) with `options`: a progress bar while a robot's files
+/// download and a note of what was downloaded.
+fn resolver(options: RobotOptions) -> ModelResolver {
     let bar = indicatif::ProgressBar::hidden();
-    let (path, report) = obtain_robot_with_progress(robot, options, |done, total, _| {
-        if bar.is_hidden() && done < total {
-            bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-            bar.set_length(total as u64);
-            bar.set_message(robot.name());
-        }
-        bar.set_position(done as u64);
-    })?;
-    bar.finish_and_clear();
-    if let Some(r) = report {
-        eprintln!(
-            "note: downloaded {} files ({:.1} MB) of {robot} into {}",
-            r.downloaded.len(),
-            r.bytes as f64 / 1e6,
-            path.parent().unwrap_or(Path::new(".")).display()
-        );
-    }
-    Ok(path)
+    let done_bar = bar.clone();
+    ModelResolver::new(options).with_progress(
+        Box::new(move |robot, done, total| {
+            if done < total && (bar.is_hidden() || bar.length() != Some(total as u64)) {
+                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                bar.set_length(total as u64);
+                bar.set_message(robot.name());
+            }
+            bar.set_position(done as u64);
+        }),
+        Box::new(move |robot, report, path| {
+            done_bar.finish_and_clear();
+            eprintln!(
+                "note: downloaded {} files ({:.1} MB) of {robot} into {}",
+                report.downloaded.len(),
+                report.bytes as f64 / 1e6,
+                path.parent().unwrap_or(Path::new(".")).display()
+            );
+        }),
+    )
 }
 
-/// The simulation of a scenario: on a built-in Menagerie robot's `scene.xml` when its `model` names one (`panda`,
-/// `iiwa14`, …; found or downloaded by [`obtain_robot_with_progress`]: `IMPEDANCE_LAB_ROBOTS`, the cache, the
-/// pinned download), else on its model as [`Simulation::new`] finds it.
-fn simulation_of(scenario: Scenario, file: &str, base: &Path) -> anyhow::Result<Simulation> {
-    if let Some(robot) = RobotId::from_name(&scenario.model).filter(|r| *r != RobotId::Baxter) {
-        let scene = obtain_robot_shown(robot, &RobotOptions::default())?;
-        let model = impedance_lab::mjcf::load_file(&scene, &impedance_lab::mjcf::LoadOptions::default())
-            .with_context(|| format!("{file}: model `{}`", scenario.model))?
-            .model;
-        return Ok(Simulation::with_model(scenario, file, model)?);
-    }
-    Ok(Simulation::new(scenario, file, base)?)
-}
-
-/// A scenario file, or a preset by name.
-fn open_scenario(arg: &str) -> anyhow::Result<Simulation> {
+/// A scenario file, or a preset by name, on the model it names ([`ModelResolver::simulation`]).
+fn open_scenario(arg: &str, models: &ModelResolver) -> anyhow::Result<Simulation> {
     let path = Path::new(arg);
-    // anything that exists is read as a file (a device or directory is then refused by name)
-    if path.exists() {
+    // anything that is there is read as a file (a device or directory is then refused by name, a dangling or
+    // looping link by what the system says of it)
+    if path.symlink_metadata().is_ok() {
         let scenario = Scenario::from_file(path)?;
-        simulation_of(scenario, arg, path.parent().unwrap_or(Path::new(".")))
+        Ok(models.simulation(scenario, arg, path.parent().unwrap_or(Path::new(".")))?)
     } else if let Some(scenario) = Scenario::preset(arg) {
         let file = format!("assets/scenarios/{}.toml", scenario.name);
-        simulation_of(scenario, &file, Path::new("."))
+        Ok(models.simulation(scenario, &file, Path::new("."))?)
     } else {
         let names: Vec<&str> = PRESETS
             .iter()
@@ -831,7 +858,7 @@ fn report(summary: &Summary, out: &Path) -> Outcome {
         Some(d) => {
             println!(
                 "{name}: DIVERGED at t = {:.3} s — {}; rows up to then are kept",
-                d.time_s,
+                Num(d.time_s),
                 shown(&d.to_string())
             );
             Outcome::Diverged
@@ -839,7 +866,8 @@ fn report(summary: &Summary, out: &Path) -> Outcome {
         None => {
             println!(
                 "{name}: completed {:.3} s ({} steps)",
-                summary.simulated_s, summary.steps
+                Num(summary.simulated_s),
+                summary.steps
             );
             Outcome::Completed
         }
@@ -848,16 +876,27 @@ fn report(summary: &Summary, out: &Path) -> Outcome {
         let mut line = format!(
             "  {}: max |τ| {:.3} N·m, min det(Λ⁻¹) {:.3e}",
             shown(arm),
-            a.max_abs_torque_nm,
+            Num(a.max_abs_torque_nm),
             a.min_det_lambda_inv
         );
         if let Some(e) = a.task_error {
-            line.push_str(&format!(", task error RMS {:.4} m / max {:.4} m", e.rms, e.max));
+            line.push_str(&format!(
+                ", task error RMS {:.4} m / max {:.4} m",
+                Num(e.rms),
+                Num(e.max)
+            ));
         }
         if let Some(e) = a.final_joint_error_rad {
             line.push_str(&format!(", final joint error {e:.2e} rad"));
         }
         println!("{line}");
+    }
+    if let Some(first) = summary.not_finite.first() {
+        println!(
+            "  note: {} summary values are not finite and are null in summary.json (its not_finite says why), e.g. {}",
+            summary.not_finite.len(),
+            shown(first)
+        );
     }
     println!("  outputs in {}", out.display());
     outcome
@@ -875,17 +914,17 @@ fn describe(m: &Model) -> String {
         m.nu(),
         m.bodies.len(),
         m.geoms.len(),
-        m.opt.timestep_s,
+        Num(m.opt.timestep_s),
         m.opt.integrator,
-        m.opt.gravity_m_per_s2.x,
-        m.opt.gravity_m_per_s2.y,
-        m.opt.gravity_m_per_s2.z
+        Num(m.opt.gravity_m_per_s2.x),
+        Num(m.opt.gravity_m_per_s2.y),
+        Num(m.opt.gravity_m_per_s2.z)
     );
     let _ = writeln!(s, "joints ({}):", m.joints.len());
     for j in &m.joints {
         let kind = j.kind.name();
         let range = match j.range {
-            Some((lo, hi)) => format!("[{lo}, {hi}]"),
+            Some((lo, hi)) => format!("[{}, {}]", Num(lo), Num(hi)),
             None => "unlimited".into(),
         };
         let _ = writeln!(
@@ -904,7 +943,8 @@ fn describe(m: &Model) -> String {
         let _ = writeln!(
             s,
             "  {:<28} parent {parent:<24} mass {:.6} kg",
-            b.name, b.inertial.mass_kg
+            b.name,
+            Num(b.inertial.mass_kg)
         );
     }
     let _ = writeln!(s, "sites ({}):", m.sites.len());
@@ -916,10 +956,10 @@ fn describe(m: &Model) -> String {
         let joints: Vec<String> = t
             .joints
             .iter()
-            .map(|tj| format!("{} × {}", tj.coef, m.joints[tj.joint].name))
+            .map(|tj| format!("{} × {}", Num(tj.coef), m.joints[tj.joint].name))
             .collect();
         let range = match t.range {
-            Some((lo, hi)) => format!("range [{lo}, {hi}]"),
+            Some((lo, hi)) => format!("range [{}, {}]", Num(lo), Num(hi)),
             None => "unlimited".into(),
         };
         let _ = writeln!(
@@ -927,8 +967,8 @@ fn describe(m: &Model) -> String {
             "  {:<28} fixed    {} {range}, stiffness {}, damping {}",
             t.name,
             joints.join(" + "),
-            t.stiffness,
-            t.damping
+            Num(t.stiffness),
+            Num(t.damping)
         );
     }
     let _ = writeln!(s, "equality constraints ({}):", m.equalities.len());
@@ -967,7 +1007,7 @@ fn describe(m: &Model) -> String {
     let _ = writeln!(s, "actuators ({}):", m.actuators.len());
     for a in &m.actuators {
         let range = match a.ctrlrange {
-            Some((lo, hi)) => format!("ctrlrange [{lo}, {hi}]"),
+            Some((lo, hi)) => format!("ctrlrange [{}, {}]", Num(lo), Num(hi)),
             None => "unlimited".into(),
         };
         let kind = match a.kind {
@@ -977,7 +1017,7 @@ fn describe(m: &Model) -> String {
             impedance_lab::model::ActuatorKind::General => "general",
         };
         let force = match a.forcerange {
-            Some((lo, hi)) => format!(" forcerange [{lo}, {hi}]"),
+            Some((lo, hi)) => format!(" forcerange [{}, {}]", Num(lo), Num(hi)),
             None => String::new(),
         };
         let _ = writeln!(
@@ -988,7 +1028,7 @@ fn describe(m: &Model) -> String {
                 impedance_lab::model::Transmission::Joint(j) => format!("joint {}", m.joints[j].name),
                 impedance_lab::model::Transmission::Tendon(t) => format!("tendon {}", m.tendons[t].name),
             },
-            a.gear
+            Num(a.gear)
         );
     }
     s

@@ -77,9 +77,7 @@ impl WebHandle {
         let meshes_ms = now_ms();
         log::info!("{mesh_note} ({:.0} ms)", meshes_ms - start_ms);
         let loader: Option<MeshLoader> = match mesh_files {
-            Ok(files) if !files.is_empty() => Some(Box::new(move |model: &Model| {
-                files.draw_meshes(model).map_err(|e| log::warn!("{e}")).ok()
-            })),
+            Ok(files) if !files.is_empty() => Some(Box::new(files)),
             _ => None,
         };
         let sim = Simulation::preset(DEFAULT_SCENARIO)

@@ -13,6 +13,8 @@
 //! | unclear messages     | `messages_name_the_field_and_read_well`, `the_last_state_is_always_recorded` |
 //! | exit codes           | `exit_codes_tell_completed_error_usage_and_diverged` |
 //! | the embedded model   | `commands_default_to_the_embedded_model` |
+//! | numbers for people   | `numbers_from_input_are_printed_short` |
+//! | flags never ignored  | `flags_are_never_ignored_or_misread` |
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -330,22 +332,22 @@ fn render_flags_are_checked_before_rendering() {
         &["render", "fig3", "--frames", "fr", "--fps", "0"],
         "positive number of frames per second",
     );
-    assert_error(
-        &cli(&["render", "fig3", "--frames", "fr", "--fps", "1e9"], &dir),
-        &["--fps 1e9 is more frames per second than the model has steps (1000 per second)"],
+    usage(
+        &["render", "fig3", "--frames", "fr", "--fps", "1e9"],
+        "--fps 1e9 is more frames per second than the model has steps (1000 per second)",
     );
-    assert_error(
-        &cli(&["render", "fig3", "--frames", "fr", "--until", "1e9"], &dir),
-        &["--until 1e9 s is beyond the scenario's duration of 4 s"],
+    usage(
+        &["render", "fig3", "--frames", "fr", "--until", "1e9"],
+        "--until 1e9 s is beyond the scenario's duration of 4 s",
     );
-    assert_error(
-        &cli(&["render", "fig3", "--t", "7", "--out", "f.png"], &dir),
-        &["--t 7 s is beyond the scenario's duration of 4 s"],
+    usage(
+        &["render", "fig3", "--t", "7", "--out", "f.png"],
+        "--t 7 s is beyond the scenario's duration of 4 s",
     );
     let f = scenario(&dir, "long.toml", "name = \"long\"\nduration = 1000", "");
-    assert_error(
-        &cli(&["render", &f, "--frames", "fr", "--fps", "1000"], &dir),
-        &["1000001 frames, more than the limit of 100000"],
+    usage(
+        &["render", &f, "--frames", "fr", "--fps", "1000"],
+        "1000001 frames, more than the limit of 100000",
     );
     assert!(!dir.join("f.png").exists() && !dir.join("fr").exists());
     let _ = std::fs::remove_dir_all(&dir);
@@ -504,5 +506,81 @@ fn commands_default_to_the_embedded_model() {
     let o = cli(&["bench", "--steps", "200", "--rounds", "1"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("steps/s"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every line of `text` is short: no number is printed with its 300 digits.
+fn assert_short_lines(what: &str, text: &str) {
+    for line in text.lines() {
+        assert!(
+            line.chars().count() < 400,
+            "{what}: a line of {} characters:\n{line}",
+            line.len()
+        );
+        assert!(
+            !line.contains("0000000000000000000000000"),
+            "{what}: a number in full:\n{line}"
+        );
+    }
+}
+
+#[test]
+fn numbers_from_input_are_printed_short() {
+    let dir = temp_dir("numbers");
+    std::fs::write(
+        dir.join("heavy.xml"),
+        r#"<mujoco model="heavy"><worldbody><body name="b"><joint name="j"/>
+           <inertial pos="0 0 0" mass="1e308" diaginertia="1 1 1"/></body></worldbody></mujoco>"#,
+    )
+    .unwrap();
+    let o = cli(&["info", "heavy.xml"], &dir);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_short_lines("info", &out);
+    assert!(out.contains("mass 1.000000e308 kg"), "{out}");
+    // a diverged run's largest torque
+    let f = scenario(
+        &dir,
+        "blow.toml",
+        "name = \"blow\"\nduration = 1",
+        "[[arms.right.terms]]\nkind = \"joint\"\nstiffness = 1e12\ndamping = 1\ntarget = { kind = \"constant\", q = [1, 0, 0, 0, 0, 0, 0] }\n",
+    );
+    let o = cli(&["run", &f, "--out", "o"], &dir);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert_short_lines("run", &String::from_utf8_lossy(&o.stdout));
+    assert_short_lines("run", &stderr(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn flags_are_never_ignored_or_misread() {
+    let dir = temp_dir("flags");
+    std::fs::write(dir.join("plain.txt"), "not a directory").unwrap();
+    // --robots names a directory: a file is refused (exit 2), not ignored
+    for args in [
+        &["figures", "--out", "f", "--robots", "plain.txt"][..],
+        &["render", "--robot", "panda", "--robots", "plain.txt", "--out", "p.png"][..],
+        &["app", "fig3", "--robots", "plain.txt"][..],
+    ] {
+        let o = cli(args, &dir);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("plain.txt: not a directory"), "{}", stderr(&o));
+    }
+    // the frame is a PNG: a .jpg name is refused rather than filled with PNG bytes
+    let o = cli(&["render", "fig3", "--out", "f.jpg"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("`.jpg` is not written"), "{}", stderr(&o));
+    assert!(!dir.join("f.jpg").exists());
+    // a symlink loop is reported as what it is, not as "no such file"
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink("loop_b.toml", dir.join("loop_a.toml")).unwrap();
+        std::os::unix::fs::symlink("loop_a.toml", dir.join("loop_b.toml")).unwrap();
+        let o = cli(&["run", "loop_a.toml", "--out", "o"], &dir);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains("loop_a.toml") && !e.contains("no such scenario file"), "{e}");
+        assert!(e.to_lowercase().contains("symbolic links"), "{e}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

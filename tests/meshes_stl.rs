@@ -109,3 +109,39 @@ fn random_bytes_are_errors_never_panics() {
         }
     }
 }
+
+/// One binary STL triangle with these vertices.
+fn binary_stl(v: [[f32; 3]; 3]) -> Vec<u8> {
+    let mut b = vec![0u8; 80];
+    b.extend_from_slice(&1u32.to_le_bytes());
+    b.extend_from_slice(&[0u8; 12]);
+    for p in v {
+        for c in p {
+            b.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    b.extend_from_slice(&[0u8; 2]);
+    b
+}
+
+#[test]
+fn coordinates_the_loader_refuses_are_refused_for_drawing_too() {
+    // 3e38 is finite in f32, beyond the loader's (and MuJoCo's) 2^30: `info` refuses the file, so must drawing,
+    // instead of drawing nothing
+    let huge = binary_stl([[0.0, 0.0, 0.0], [3e38, 0.0, 0.0], [0.0, 1.0, 0.0]]);
+    let e = load_stl(&huge, [1.0; 3], "huge.stl").expect_err("3e38 is refused");
+    let text = e.to_string();
+    assert!(
+        text.contains("huge.stl") && text.contains("triangle 0") && text.contains("3e38"),
+        "{text}"
+    );
+    assert!(text.len() < 200, "a short number: {text}");
+    // the largest accepted coordinate still loads
+    let edge = binary_stl([[0.0, 0.0, 0.0], [(1u32 << 30) as f32, 0.0, 0.0], [0.0, 1.0, 0.0]]);
+    assert_eq!(
+        load_stl(&edge, [1.0; 3], "edge.stl")
+            .expect("2^30 loads")
+            .triangle_count(),
+        1
+    );
+}

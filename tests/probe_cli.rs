@@ -75,15 +75,26 @@ fn json_has_the_measured_and_predicted_stiffness_and_damping_ratio() {
 fn bad_arguments_are_refused_naming_the_flag() {
     let dir = tempfile::tempdir().expect("temp dir");
     std::fs::write(dir.path().join("probe.toml"), SCENARIO).unwrap();
-    let cases: [(&[&str], i32, &str); 5] = [
+    // every flag value out of range exits 2 (as --help says), its number echoed short: never 300 digits
+    let cases: [(&[&str], i32, &str); 7] = [
+        (
+            &["probe.toml", "--arm", "right", "--force", "1e300,0,0"],
+            2,
+            "--force 1e300,0,0: magnitude 1e300 is more than the limit",
+        ),
+        (
+            &["probe.toml", "--arm", "right", "--force", "0,0,1", "--at", "1e300"],
+            2,
+            "--at 1e300 s: must be a time from 0",
+        ),
         (
             &["probe.toml", "--arm", "left", "--force", "0,0,1"],
-            1,
+            2,
             "--arm left: the scenario has no such arm (it has `right`)",
         ),
         (
             &["probe.toml", "--arm", "right", "--force", "0,0,0"],
-            1,
+            2,
             "--force 0,0,0: must not be zero",
         ),
         (
@@ -98,7 +109,7 @@ fn bad_arguments_are_refused_naming_the_flag() {
         ),
         (
             &["probe.toml", "--arm", "right", "--force", "0,0,1", "--at", "9"],
-            1,
+            2,
             "--at 9 s",
         ),
     ];
@@ -108,6 +119,7 @@ fn bad_arguments_are_refused_naming_the_flag() {
         assert_eq!(o.status.code(), Some(code), "{args:?}: {err}");
         assert!(err.contains(message), "{args:?}: `{message}` in {err}");
         assert!(!err.contains("panicked"), "{err}");
+        assert!(err.len() < 400, "a short message: {err}");
     }
 }
 

@@ -314,6 +314,18 @@ fn bad_specs_are_refused_naming_what_is_wrong() {
         .expect_err("4000 steps > 100")
         .to_string();
     assert!(e.contains("4000 steps") && e.contains("--max-steps"), "{e}");
+    // a --duration beyond the step limit is the flag's fault, named as such (not the file's `duration`)
+    let e = Sweep::prepare(
+        fig3_base(),
+        axes(&["right.position.k=1,2"]),
+        vec![],
+        Some(1e9),
+        &RunLimits::default(),
+    )
+    .expect_err("1e12 steps")
+    .to_string();
+    assert!(e.starts_with("--duration: 1e9 s") && e.contains("--max-steps"), "{e}");
+    assert!(!e.contains(".toml: duration"), "{e}");
 
     for (shard, ok) in [
         ("1/1", true),

@@ -11,6 +11,7 @@
 
 use crate::control::{JointProjection, PerTerm, TermKind, osc::lambda_inv};
 use crate::dynamics::jacobian_site;
+use crate::numbers::Num;
 use crate::simulation::{ArmRun, Simulation};
 use crate::trajectory::{JointTrajectory, PointTrajectory};
 use nalgebra::{DMatrix, Matrix3, Vector3};
@@ -64,9 +65,9 @@ pub fn damping_ratio_text(k: &[f64], b: &[f64], m: &[f64]) -> String {
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
     if hi - lo < 5e-3 * hi.max(1e-12) {
-        format!("ζ = {lo:.2}")
+        format!("ζ = {:.2}", Num(lo))
     } else {
-        format!("ζ = {lo:.2} … {hi:.2}")
+        format!("ζ = {:.2} … {:.2}", Num(lo), Num(hi))
     }
 }
 

@@ -28,10 +28,10 @@ pub mod robots;
 pub mod share;
 pub mod viewport;
 
-use crate::Model;
 use crate::analysis::PerEllipsoid;
 use crate::control::TermKind;
 use crate::meshes::TriangleMesh;
+use crate::numbers::Num;
 use crate::render::{CameraPreset, OrbitCamera, OverlayState};
 use crate::robots::RobotId;
 use crate::simulation::Simulation;
@@ -46,9 +46,17 @@ use std::sync::{Arc, Mutex};
 /// whose fragment names none (and its `?bench`).
 pub const DEFAULT_SCENARIO: &str = "fig3";
 
-/// Gives the model's meshes (or None: collision primitives are drawn). The desktop binary reads a mesh
-/// directory; tests and the browser pass none.
-pub type MeshLoader = Box<dyn Fn(&Model) -> Option<Vec<TriangleMesh>>>;
+/// The shell's way to the report's Baxter meshes (the desktop: found or downloaded, [`crate::meshes::NativeBaxterMeshes`];
+/// the browser: fetched with the page). Every other model's meshes are its own files
+/// ([`crate::meshes::draw_meshes_for`]); without a loader Baxter is drawn with its primitives.
+pub type MeshLoader = Box<dyn crate::meshes::BaxterMeshes>;
+
+/// Where a model loaded by path has its own files: on disk natively, nowhere in the browser (it loads no path).
+const OWN_FILES: crate::meshes::ModelFiles<'static> = if cfg!(target_arch = "wasm32") {
+    crate::meshes::ModelFiles::Nowhere
+} else {
+    crate::meshes::ModelFiles::Disk
+};
 
 /// Ctrl+drag on a link: the spring's constants (as MuJoCo `simulate`'s mouse perturbation, without its scaling
 /// by the body's mass).
@@ -193,6 +201,8 @@ pub struct ImpedanceLabApp {
     render_state: Option<egui_wgpu::RenderState>,
     view: Option<viewport::SceneView>,
     view_error: Option<String>,
+    /// Why the model is drawn with its primitives (what is missing), when it is.
+    pub mesh_note: Option<String>,
     meshes: Option<MeshLoader>,
     scenario_choice: String,
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
@@ -259,6 +269,7 @@ impl ImpedanceLabApp {
             render_state: render_state.cloned(),
             view: None,
             view_error: None,
+            mesh_note: None,
             meshes,
             open_path: String::new(),
             screenshot: Arc::new(Mutex::new(None)),
@@ -447,9 +458,20 @@ impl ImpedanceLabApp {
                     .filter(|(label, _)| *label == sim.scenario.model)
                     .map(|(_, m)| m.as_deref())
             });
+        let no_baxter = crate::meshes::NoBaxterMeshes("this shell has none of the report's meshes");
+        let baxter: &dyn crate::meshes::BaxterMeshes = self.meshes.as_deref().unwrap_or(&no_baxter);
         let loaded_meshes = match robot_meshes {
-            Some(_) => None,
-            None => self.meshes.as_ref().and_then(|load| load(&sim.engine.model)),
+            Some(m) => {
+                self.mesh_note = m
+                    .is_none()
+                    .then(|| "no meshes: drawing collision primitives".to_string());
+                None
+            }
+            None => {
+                let drawn = crate::meshes::draw_meshes_for(&sim.engine.model, OWN_FILES, baxter);
+                self.mesh_note = drawn.meshes.is_none().then(|| drawn.source.to_string());
+                drawn.meshes
+            }
         };
         let meshes = robot_meshes.unwrap_or(loaded_meshes.as_deref());
         if let Some(rs) = &self.render_state {
@@ -478,6 +500,12 @@ impl ImpedanceLabApp {
         self.runs.clear();
         self.runs.push(SimSlot::new(sim));
         self.was_diverged = false;
+    }
+
+    /// Whether the 3-D view draws the collision primitives because meshes are missing ([`Self::mesh_note`] says
+    /// which); `None` without a view.
+    pub fn primitives_drawn(&self) -> Option<bool> {
+        self.view.as_ref().map(|v| v.primitive_fallback())
     }
 
     pub fn main_sim(&self) -> &Simulation {
@@ -918,7 +946,7 @@ impl ImpedanceLabApp {
                 if let (Some(a), Some(b)) = (main.arms.get(self.selected_arm), ghost.arms.get(self.selected_arm)) {
                     let gap_mm = 1e3 * (a.controller.diagnostics.p - b.controller.diagnostics.p).norm();
                     if gap_mm.is_finite() {
-                        ui.label(format!("{} hand vs ghost: {gap_mm:.1} mm", a.name()));
+                        ui.label(format!("{} hand vs ghost: {:.1} mm", a.name(), Num(gap_mm)));
                     }
                 }
             }
@@ -930,7 +958,9 @@ impl ImpedanceLabApp {
     /// A user's robot ("Load robot…"): its model loaded, its meshes drawn where they parse (else primitives), and
     /// a generated playground on its arms ([`crate::scenario::playground`]); the status line says what was found.
     pub fn open_robot(&mut self, robot: files::IncomingRobot) {
-        match user_robot_simulation(robot) {
+        let no_baxter = crate::meshes::NoBaxterMeshes("this shell has none of the report's meshes");
+        let baxter: &dyn crate::meshes::BaxterMeshes = self.meshes.as_deref().unwrap_or(&no_baxter);
+        match user_robot_simulation(robot, baxter) {
             Ok((sim, meshes, note)) => {
                 self.user_robot = Some((sim.scenario.model.clone(), meshes));
                 self.load(sim);
@@ -1088,9 +1118,11 @@ impl ImpedanceLabApp {
         if let Some(e) = &self.view_error {
             overlay.colored_label(egui::Color32::YELLOW, e.as_str());
         } else if self.view.as_ref().is_some_and(|v| v.primitive_fallback()) {
-            overlay.label(
-                egui::RichText::new("no meshes: drawing collision primitives").color(egui::Color32::LIGHT_YELLOW),
-            );
+            let why = self
+                .mesh_note
+                .as_deref()
+                .unwrap_or("no meshes: drawing collision primitives");
+            overlay.label(egui::RichText::new(why).color(egui::Color32::LIGHT_YELLOW));
         }
         if let Some(d) = &self.runs[0].sim.divergence {
             egui::Frame::new()
@@ -1099,7 +1131,7 @@ impl ImpedanceLabApp {
                 .show(&mut overlay, |ui| {
                     ui.colored_label(
                         egui::Color32::WHITE,
-                        format!("Diverged at t = {:.3} s: {d}. Press Reset (Backspace).", d.time_s),
+                        format!("Diverged at t = {:.3} s: {d}. Press Reset (Backspace).", Num(d.time_s)),
                     );
                 });
         }
@@ -1354,6 +1386,7 @@ fn copy_settings(from: &Simulation, onto: &mut Simulation) {
 /// The model of a user's robot, its drawn meshes and a playground on it, with the status line's note.
 fn user_robot_simulation(
     robot: files::IncomingRobot,
+    baxter: &dyn crate::meshes::BaxterMeshes,
 ) -> Result<(Simulation, Option<Vec<TriangleMesh>>, String), String> {
     let name = robot.name;
     let source = robot.source?;
@@ -1362,12 +1395,9 @@ fn user_robot_simulation(
         #[cfg(not(target_arch = "wasm32"))]
         files::RobotSource::Disk(path) => {
             let model = crate::mjcf::load_file(&path, &opts).map_err(|e| e.to_string())?.model;
-            let meshes = crate::meshes::load_draw_meshes(&model, &model.mesh_dir);
-            let mut notes = Vec::new();
-            if let Err(e) = &meshes {
-                notes.push(format!("meshes: {e}, drawing primitives"));
-            }
-            (name, model, meshes.ok(), notes)
+            let drawn = crate::meshes::draw_meshes_for(&model, crate::meshes::ModelFiles::Disk, baxter);
+            let notes: Vec<String> = drawn.note().into_iter().collect();
+            (name, model, drawn.meshes, notes)
         }
         #[cfg(target_arch = "wasm32")]
         files::RobotSource::Disk(_) => return Err(format!("{name}: no files on disk in the browser")),
@@ -1381,15 +1411,13 @@ fn user_robot_simulation(
             let model = crate::mjcf::load_memory(&set, main, &opts)
                 .map_err(|e| e.to_string())?
                 .model;
-            let meshes = crate::meshes::draw_meshes_in(&model, &set);
+            let drawn = crate::meshes::draw_meshes_for(&model, crate::meshes::ModelFiles::Memory(&set), baxter);
             let mut notes = Vec::new();
             if candidates.len() > 1 {
                 notes.push(format!("also models: {}", candidates[1..].join(", ")));
             }
-            if let Err(e) = &meshes {
-                notes.push(format!("meshes: {e}, drawing primitives"));
-            }
-            (format!("{name}/{main}"), model, meshes.ok(), notes)
+            notes.extend(drawn.note());
+            (format!("{name}/{main}"), model, drawn.meshes, notes)
         }
     };
     let scenario = crate::scenario::playground::playground_for(&model, &label).map_err(|e| e.to_string())?;

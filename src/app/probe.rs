@@ -30,6 +30,7 @@
 
 use crate::analysis::{ArmEllipsoids, ArmMatrices};
 use crate::control::axis_angle;
+use crate::numbers::Num;
 use crate::simulation::probe::{
     OneDof, StepMetrics, one_dof, overshoot_of_damping_ratio, step_metrics, torque_prediction,
 };
@@ -473,12 +474,12 @@ fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
 
 /// The readout's lines, in the app's fonts' glyphs.
 pub fn readout_lines(r: &ProbeReadout) -> Vec<String> {
-    let mm = |v: f64| format!("{:.2} mm", 1e3 * v);
+    let mm = |v: f64| format!("{:.2} mm", Num(1e3 * v));
     if r.kind == ProbeKind::Twist {
         return twist_lines(r, mm);
     }
     let mut lines = vec![
-        format!("F now {:.2} N", r.force_now_n.norm()),
+        format!("F now {:.2} N", Num(r.force_now_n.norm())),
         format!(
             "along u: moved {} (predicted C_x F: {})",
             mm(r.along_m),
@@ -486,29 +487,29 @@ pub fn readout_lines(r: &ProbeReadout) -> Vec<String> {
         ),
         format!(
             "stiffness along u: {} N/m measured, {} N/m predicted{}",
-            opt(r.measured_stiffness_n_per_m, |k| format!("{k:.1}")),
-            opt(r.predicted_stiffness_n_per_m, |k| format!("{k:.1}")),
+            opt(r.measured_stiffness_n_per_m, |k| format!("{:.1}", Num(k))),
+            opt(r.predicted_stiffness_n_per_m, |k| format!("{:.1}", Num(k))),
             if r.settled { "" } else { " (settling)" }
         ),
     ];
     if let Some(step) = r.step {
         lines.push(format!(
             "step: overshoot {:.1} % (predicted {}), ζ {} (predicted {})",
-            100.0 * step.overshoot,
-            opt(r.predicted_overshoot, |o| format!("{:.1} %", 100.0 * o)),
-            opt(step.zeta_overshoot, |z| format!("{z:.3}")),
-            opt(r.predicted_zeta, |z| format!("{z:.3}"))
+            Num(100.0 * step.overshoot),
+            opt(r.predicted_overshoot, |o| format!("{:.1} %", Num(100.0 * o))),
+            opt(step.zeta_overshoot, |z| format!("{:.3}", Num(z))),
+            opt(r.predicted_zeta, |z| format!("{:.3}", Num(z)))
         ));
         lines.push(format!(
             "ω_n {} rad/s (predicted {})",
-            opt(step.omega_n, |w| format!("{w:.2}")),
-            opt(r.predicted_omega_n_rad_per_s, |w| format!("{w:.2}"))
+            opt(step.omega_n, |w| format!("{:.2}", Num(w))),
+            opt(r.predicted_omega_n_rad_per_s, |w| format!("{:.2}", Num(w)))
         ));
     } else {
         lines.push(format!(
             "predicted: ζ {}, ω_n {} rad/s",
-            opt(r.predicted_zeta, |z| format!("{z:.3}")),
-            opt(r.predicted_omega_n_rad_per_s, |w| format!("{w:.2}"))
+            opt(r.predicted_zeta, |z| format!("{:.3}", Num(z))),
+            opt(r.predicted_omega_n_rad_per_s, |w| format!("{:.2}", Num(w)))
         ));
     }
     lines
@@ -543,11 +544,11 @@ pub fn paint_arrow(painter: &egui::Painter, a: egui::Pos2, b: egui::Pos2, hot: b
 
 /// A twist's readout lines (the push's are [`readout_lines`]).
 fn twist_lines(r: &ProbeReadout, mm: impl Fn(f64) -> String) -> Vec<String> {
-    let mrad = |v: f64| format!("{:.2} mrad", 1e3 * v);
+    let mrad = |v: f64| format!("{:.2} mrad", Num(1e3 * v));
     // the rotation about the torque's axis (u = τ / |τ| while it acts; the whole angle before)
     let about_u = |t: &Vector3<f64>| r.torque_now_n_m.try_normalize(1e-12).map_or(t.norm(), |u| u.dot(t));
     let mut lines = vec![
-        format!("τ now {:.3} N·m", r.torque_now_n_m.norm()),
+        format!("τ now {:.3} N·m", Num(r.torque_now_n_m.norm())),
         format!(
             "about u: turned {} (predicted {})",
             mrad(about_u(&r.rotation_rad)),
@@ -560,16 +561,22 @@ fn twist_lines(r: &ProbeReadout, mm: impl Fn(f64) -> String) -> Vec<String> {
         ),
         format!(
             "rotational stiffness about u: {} N·m/rad measured, {} predicted{}",
-            opt(r.measured_rotational_stiffness_n_m_per_rad, |k| format!("{k:.2}")),
-            opt(r.predicted_rotational_stiffness_n_m_per_rad, |k| format!("{k:.2}")),
+            opt(r.measured_rotational_stiffness_n_m_per_rad, |k| format!(
+                "{:.2}",
+                Num(k)
+            )),
+            opt(r.predicted_rotational_stiffness_n_m_per_rad, |k| format!(
+                "{:.2}",
+                Num(k)
+            )),
             if r.settled { "" } else { " (settling)" }
         ),
     ];
     if let Some(step) = r.step {
         lines.push(format!(
             "step: overshoot {:.1} %, ζ {}",
-            100.0 * step.overshoot,
-            opt(step.zeta_overshoot, |z| format!("{z:.3}"))
+            Num(100.0 * step.overshoot),
+            opt(step.zeta_overshoot, |z| format!("{:.3}", Num(z)))
         ));
     }
     lines

@@ -118,7 +118,12 @@ pub fn load_robot(robot: RobotId, options: &crate::robots::RobotOptions) -> Resu
     let model = crate::mjcf::load_file(&path, &crate::mjcf::LoadOptions::default())
         .map_err(|e| format!("{robot}: {}: {e}", path.display()))?
         .model;
-    let meshes = crate::meshes::load_draw_meshes(&model, &model.mesh_dir).ok();
+    let meshes = crate::meshes::draw_meshes_for(
+        &model,
+        crate::meshes::ModelFiles::Disk,
+        &crate::meshes::NoBaxterMeshes("a Menagerie robot has no Baxter meshes"),
+    )
+    .meshes;
     Ok(LoadedRobot { robot, model, meshes })
 }
 

@@ -42,7 +42,7 @@ impl MeshEntry {
 
 /// A model mesh's file as the SHA-256 list writes paths ([`MeshEntry::path`]): `/`-separated, without a leading
 /// `./`.
-fn list_path(file: &Path) -> String {
+pub(super) fn list_path(file: &Path) -> String {
     let path = file.to_string_lossy().replace('\\', "/");
     match path.strip_prefix("./") {
         Some(rest) => rest.to_string(),
@@ -185,6 +185,18 @@ impl MeshFiles {
             }
         })?;
         Ok(for_drawing(&parsed))
+    }
+}
+
+/// The browser's Baxter meshes (fetched with the page) for [`super::draw_meshes_for`].
+impl super::BaxterMeshes for MeshFiles {
+    fn baxter_meshes(&self, model: &Model) -> Result<(Vec<TriangleMesh>, String), String> {
+        if self.is_empty() {
+            return Err("this build has no meshes".into());
+        }
+        self.draw_meshes(model)
+            .map(|m| (m, format!("the report's meshes ({} files)", self.len())))
+            .map_err(|e| e.to_string())
     }
 }
 

@@ -13,6 +13,7 @@ mod draw;
 mod fetch;
 #[cfg(not(target_arch = "wasm32"))]
 mod obtain;
+mod resolve;
 mod simplify;
 mod stl;
 
@@ -22,7 +23,10 @@ pub(crate) use fetch::hash_file as file_sha256;
 #[cfg(not(target_arch = "wasm32"))]
 pub use fetch::{DEFAULT_MESH_URL, FetchReport, MESH_URL_ENV, fetch_files, fetch_meshes, mesh_base_url};
 #[cfg(not(target_arch = "wasm32"))]
-pub use obtain::{MeshSource, obtain_meshes};
+pub use obtain::{MeshSource, NativeBaxterMeshes, obtain_meshes};
+pub use resolve::{
+    BaxterMeshes, DrawMeshes, DrawSource, ModelFiles, NoBaxterMeshes, draw_meshes_for, uses_baxter_meshes,
+};
 pub use simplify::{DRAW_CELL_M, cluster_simplify};
 pub use stl::{TriangleMesh, load_stl};
 

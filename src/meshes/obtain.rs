@@ -94,3 +94,28 @@ impl std::fmt::Display for MeshSource {
         }
     }
 }
+
+/// The desktop's Baxter meshes for [`super::draw_meshes_for`]: [`obtain_meshes`] with `--meshes DIR` (`cli_dir`)
+/// and `offline`, `progress(done, total, path)` while files download.
+#[derive(Default)]
+pub struct NativeBaxterMeshes {
+    pub cli_dir: Option<PathBuf>,
+    pub offline: bool,
+    #[allow(clippy::type_complexity)]
+    pub progress: Option<Box<dyn Fn(usize, usize, &str) + Send + Sync>>,
+}
+
+impl super::BaxterMeshes for NativeBaxterMeshes {
+    fn baxter_meshes(&self, model: &Model) -> Result<(Vec<TriangleMesh>, String), String> {
+        let (meshes, source) = obtain_meshes(model, self.cli_dir.as_deref(), self.offline, |done, total, path| {
+            if let Some(p) = &self.progress {
+                p(done, total, path)
+            }
+        });
+        match (meshes, source) {
+            (Some(m), source) => Ok((m, source.to_string())),
+            (None, MeshSource::Missing(why)) => Err(why),
+            (None, source) => Err(source.to_string()),
+        }
+    }
+}

@@ -47,10 +47,13 @@ impl TriangleMesh {
     }
 }
 
+/// The largest vertex coordinate a mesh file may hold (before scaling), as the MJCF loader and MuJoCo accept it.
+pub const MAX_COORDINATE: f32 = (1u32 << 30) as f32;
+
 /// Parses an STL (binary or ASCII) and scales it per axis (MJCF's `<mesh scale>`); `name` is only for errors.
 /// A scale with an odd number of negative components mirrors the mesh, so the winding is flipped to keep
 /// triangles counter-clockwise seen from outside. Errors (never panics) on truncated or corrupt data, non-finite
-/// coordinates, a non-finite scale, or a file without triangles.
+/// coordinates or beyond [`MAX_COORDINATE`], a non-finite scale, or a file without triangles.
 pub fn load_stl(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMesh, MeshError> {
     let err = |reason: String| MeshError::Stl {
         name: name.to_string(),
@@ -98,6 +101,18 @@ pub fn load_stl(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMes
     let mut mesh = TriangleMesh::default();
     for (i, tri) in reader.enumerate() {
         let tri = tri.map_err(|e| err(format!("triangle {i}: {e}")))?;
+        // the loader's (and MuJoCo's) rule for the same file: every coordinate finite and within 2^30, so a file
+        // that `info` refuses is refused here too, naming the triangle, rather than drawn as nothing
+        if let Some(c) = tri
+            .vertices
+            .iter()
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .find(|c| !(c.is_finite() && c.abs() <= MAX_COORDINATE))
+        {
+            return Err(err(format!(
+                "triangle {i}: vertex coordinate {c:e} is not finite or exceeds 2^30"
+            )));
+        }
         let mut v = tri
             .vertices
             .map(|p| [p[0] * scale[0], p[1] * scale[1], p[2] * scale[2]]);

@@ -14,6 +14,11 @@
 //! brings a robot's files itself.
 
 #[cfg(not(target_arch = "wasm32"))]
+mod resolve;
+#[cfg(not(target_arch = "wasm32"))]
+pub use resolve::{ModelError, ModelRef, ModelResolver, RobotDownloaded, RobotProgress};
+
+#[cfg(not(target_arch = "wasm32"))]
 use crate::meshes::{FetchReport, fetch_files, file_sha256};
 use crate::meshes::{MeshEntry, MeshError, default_cache_dir, parse_manifest};
 #[cfg(not(target_arch = "wasm32"))]
@@ -274,10 +279,13 @@ impl RobotScene {
     /// its meshes read from there ([`crate::meshes::load_draw_meshes`]), at its first keyframe or `qpos0`.
     pub fn load(scene: &Path) -> Result<Self, crate::mjcf::MjcfError> {
         let model = crate::mjcf::load_file(scene, &crate::mjcf::LoadOptions::default())?.model;
-        let (meshes, note) = match crate::meshes::load_draw_meshes(&model, &model.mesh_dir) {
-            Ok(m) => (Some(m), None),
-            Err(e) => (None, Some(format!("no meshes: drawing collision primitives ({e})"))),
-        };
+        let drawn = crate::meshes::draw_meshes_for(
+            &model,
+            crate::meshes::ModelFiles::Disk,
+            &crate::meshes::NativeBaxterMeshes::default(),
+        );
+        let note = drawn.note();
+        let meshes = drawn.meshes;
         let qpos = model.keyframes.first().map(|k| k.qpos.clone());
         Ok(Self {
             note,

@@ -7,7 +7,7 @@ use super::spec::{Axis, Grid, Metric, ParamPath, Shard};
 use super::{SweepError, SweepRecord, SweepSpec, VaryRecord};
 use crate::model::Model;
 use crate::scenario::{Scenario, fmt_num};
-use crate::simulation::{Recorder, RowSink, RunLimits, Simulation, Summary};
+use crate::simulation::{Recorder, RowSink, RunLimits, Simulation, SimulationError, Summary};
 use rayon::prelude::*;
 
 /// What every point starts from: the scenario as read and its model as loaded, before any arm is set up.
@@ -126,10 +126,17 @@ impl Sweep {
         };
         for i in [0, sweep.spec.grid.len() - 1] {
             let sim = sweep.simulation(i)?;
-            sim.plan(usize::MAX, limits).map_err(|source| SweepError::Simulation {
-                point: sweep.point_name(i),
-                source: Box::new(source),
-            })?;
+            sim.plan(usize::MAX, limits)
+                .map_err(|source| match (&source, duration_s) {
+                    // the duration is the flag's, not the file's: the flag is named
+                    (SimulationError::Invalid { field, message, .. }, Some(_)) if field == "duration" => {
+                        spec_err("--duration", message.clone())
+                    }
+                    _ => SweepError::Simulation {
+                        point: sweep.point_name(i),
+                        source: Box::new(source),
+                    },
+                })?;
         }
         Ok(sweep)
     }

@@ -56,13 +56,15 @@ pub async fn load_robot(robot: RobotId) -> Result<LoadedRobot, String> {
     let model = crate::mjcf::load_memory(&files, robot.scene_file(), &crate::mjcf::LoadOptions::default())
         .map_err(|e| format!("{robot}: {e}"))?
         .model;
-    let meshes = match crate::meshes::draw_meshes_in(&model, &files) {
-        Ok(m) => Some(m),
-        Err(e) => {
-            log::warn!("{robot}: {e}: drawing collision primitives");
-            None
-        }
-    };
+    let drawn = crate::meshes::draw_meshes_for(
+        &model,
+        crate::meshes::ModelFiles::Memory(&files),
+        &crate::meshes::NoBaxterMeshes("a Menagerie robot has no Baxter meshes"),
+    );
+    if let Some(note) = drawn.note() {
+        log::warn!("{robot}: {note}");
+    }
+    let meshes = drawn.meshes;
     Ok(LoadedRobot { robot, model, meshes })
 }
 

@@ -134,6 +134,38 @@ pub struct StateNumbers {
     pub xpos: Vec<[f64; 3]>,
     pub site_xpos: Vec<[f64; 3]>,
     pub ten_length: Vec<f64>,
+    /// The quantities holding a number that is not finite at this state (JSON writes those as `null`), each
+    /// with how many and why: the reason the nulls are there. Absent when every number is finite.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub not_finite: Vec<String>,
+}
+
+impl StateNumbers {
+    /// [`Self::not_finite`] from the numbers: `"qfrc_bias: 3 of 7 numbers are not finite (NaN or ±inf: the \
+    /// state is beyond what the model's dynamics can evaluate in floating point; written as null)"`.
+    fn find_not_finite(&mut self) {
+        let mut out = Vec::new();
+        let mut check = |name: &str, values: &mut dyn Iterator<Item = f64>| {
+            let (mut bad, mut all) = (0usize, 0usize);
+            for v in values {
+                all += 1;
+                bad += usize::from(!v.is_finite());
+            }
+            if bad > 0 {
+                out.push(format!(
+                    "{name}: {bad} of {all} numbers are not finite (NaN or ±inf: the state is beyond what the \
+                     model's dynamics can evaluate in floating point; written as null)"
+                ));
+            }
+        };
+        check("M", &mut self.mass_matrix.iter().flatten().copied());
+        check("qfrc_bias", &mut self.qfrc_bias.iter().copied());
+        check("qfrc_passive", &mut self.qfrc_passive.iter().copied());
+        check("xpos", &mut self.xpos.iter().flatten().copied());
+        check("site_xpos", &mut self.site_xpos.iter().flatten().copied());
+        check("ten_length", &mut self.ten_length.iter().copied());
+        self.not_finite = out;
+    }
 }
 
 /// Everything `inspect --json` prints.
@@ -150,6 +182,15 @@ pub struct Report {
 }
 
 impl Report {
+    /// One warning per state whose numbers are not all finite (`state 3: qfrc_bias: …`), for stderr.
+    pub fn warnings(&self) -> Vec<String> {
+        self.states
+            .iter()
+            .enumerate()
+            .flat_map(|(k, st)| st.not_finite.iter().map(move |w| format!("state {k}: {w}")))
+            .collect()
+    }
+
     /// The report for a reader: the sizes, then per state the diagonal of M and the force vectors.
     pub fn text(&self) -> String {
         use std::fmt::Write;
@@ -212,7 +253,12 @@ pub fn inspect(model: &Model, states: &[State]) -> Report {
                 xpos: data.xpos.iter().map(|p| [p.x, p.y, p.z]).collect(),
                 site_xpos: data.site_xpos.iter().map(|p| [p.x, p.y, p.z]).collect(),
                 ten_length: data.ten_length.clone(),
+                not_finite: Vec::new(),
             }
+        })
+        .map(|mut n: StateNumbers| {
+            n.find_not_finite();
+            n
         })
         .collect();
     Report {
@@ -286,5 +332,27 @@ mod tests {
         assert_eq!(report.states[0].qfrc_bias, engine.data.qfrc_bias);
         assert_eq!(report.bodies.len(), model.bodies.len());
         assert_eq!(report.states[0].xpos.len(), model.bodies.len());
+        assert!(report.warnings().is_empty());
+    }
+
+    #[test]
+    fn numbers_that_are_not_finite_are_named_with_a_reason() {
+        let model = tree_model();
+        let mut states = default_states(&model);
+        states[0].qvel.fill(1e200);
+        let report = inspect(&model, &states);
+        let json = serde_json::to_value(&report).unwrap();
+        let st = &json["states"][0];
+        // the velocity product overflows: the bias forces are infinite or NaN, written as null, and said so
+        assert!(st["qfrc_bias"].as_array().unwrap().iter().any(|v| v.is_null()), "{st}");
+        let reasons = st["not_finite"].as_array().expect("a not_finite list");
+        assert!(
+            reasons.iter().any(|r| r.as_str().unwrap().starts_with("qfrc_bias: ")),
+            "{reasons:?}"
+        );
+        assert!(report.warnings()[0].starts_with("state 0: "), "{:?}", report.warnings());
+        // a finite state has no such field
+        let fine = serde_json::to_value(inspect(&model, &default_states(&model))).unwrap();
+        assert!(fine["states"][0].get("not_finite").is_none());
     }
 }

@@ -17,6 +17,7 @@ pub mod files;
 pub mod inspect;
 pub mod mjcf;
 pub mod model;
+pub mod numbers;
 pub mod scenario;
 pub mod sim;
 pub mod simulation;

@@ -487,17 +487,9 @@ fn toml_message(text: &str, e: &toml::de::Error, path: &str) -> String {
     out
 }
 
-/// A number as people read it in a message: plain in a usual range (`0.001`, `250`), `{:e}` beyond it (`1e300`
-/// rather than 301 digits), the debug form for NaN and infinities.
-pub fn fmt_num(x: f64) -> String {
-    if !x.is_finite() {
-        format!("{x:?}")
-    } else if x != 0.0 && !(1e-4..1e7).contains(&x.abs()) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
-}
+/// A number as people read it in a message: [`crate::numbers::fmt_num`] (plain in a usual range, `0.001`, `250`;
+/// scientific beyond it, `1e300` rather than 301 digits).
+pub use crate::numbers::fmt_num;
 
 /// A count (of steps, frames) as people read it: every digit while that is readable, else `1.000e300`.
 pub fn fmt_count(x: f64) -> String {

@@ -36,6 +36,7 @@
 use super::{Divergence, ExternalWrench, Simulation, WrenchProfile};
 use crate::analysis::ellipsoids::{ArmEllipsoids, ArmMatrices, cartesian_compliance};
 use crate::control::{TermKind, axis_angle};
+use crate::numbers::Num;
 use crate::trajectory::{JointTrajectory, PointSample, PointTrajectory};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use serde::Serialize;
@@ -91,13 +92,13 @@ pub enum ProbeError {
         value: String,
         requirement: String,
     },
-    #[error("--at {value} s: must be a time from 0 to the scenario's duration ({duration_s} s)")]
+    #[error("--at {} s: must be a time from 0 to the scenario's duration ({} s)", Num(*value), Num(*duration_s))]
     BadHoldTime { value: f64, duration_s: f64 },
     #[error("{field}: {message}")]
     BadSettle { field: &'static str, message: String },
     #[error(
-        "{phase}: arm `{arm}` did not settle within {limit_s} s (a joint still moves at {speed:e} rad/s; settled \
-         means every joint below {threshold:e} for {hold_s} s)"
+        "{phase}: arm `{arm}` did not settle within {} s (a joint still moves at {speed:e} rad/s; settled \
+         means every joint below {threshold:e} for {} s)", Num(*limit_s), Num(*hold_s)
     )]
     NotSettled {
         arm: String,
@@ -107,7 +108,7 @@ pub enum ProbeError {
         threshold: f64,
         hold_s: f64,
     },
-    #[error("{phase}: the simulation diverged at t = {time_s} s: {divergence}")]
+    #[error("{phase}: the simulation diverged at t = {} s: {divergence}", Num(*time_s))]
     Diverged {
         phase: String,
         time_s: f64,
@@ -115,6 +116,20 @@ pub enum ProbeError {
     },
     #[error("the three probes' displacements are not independent (det = {det:e} m³): the arm does not give way")]
     SingularDisplacements { det: f64 },
+}
+
+impl ProbeError {
+    /// Whether the error is about a flag's value (`--force 0,0,0`, `--at` beyond the duration, `--arm` unknown):
+    /// a usage error, as the command line counts them, rather than a failed probe.
+    pub fn is_flag_value(&self) -> bool {
+        matches!(
+            self,
+            ProbeError::UnknownArm { .. }
+                | ProbeError::BadVector { .. }
+                | ProbeError::BadHoldTime { .. }
+                | ProbeError::BadSettle { .. }
+        )
+    }
 }
 
 /// A predicted and a measured value (null in JSON where there is none).
@@ -204,13 +219,19 @@ impl ProbeReport {
     pub fn text(&self) -> String {
         use std::fmt::Write;
         let opt = |x: Option<f64>, digits: usize| match x {
-            Some(v) => format!("{:.*}", digits, v + 0.0),
+            Some(v) => format!("{:.*}", digits, Num(v + 0.0)),
             None => "—".to_string(),
         };
         let mat = |s: &mut String, name: &str, m: &[[f64; 3]; 3]| {
             let _ = writeln!(s, "  {name}");
             for r in m {
-                let _ = writeln!(s, "    {:>12.3} {:>12.3} {:>12.3}", r[0] + 0.0, r[1] + 0.0, r[2] + 0.0);
+                let _ = writeln!(
+                    s,
+                    "    {:>12.3} {:>12.3} {:>12.3}",
+                    Num(r[0] + 0.0),
+                    Num(r[1] + 0.0),
+                    Num(r[2] + 0.0)
+                );
             }
         };
         let mut s = String::new();
@@ -220,13 +241,13 @@ impl ProbeReport {
             self.scenario,
             self.arm,
             self.site,
-            self.hold_at_s,
-            self.initial_settle_time_s,
-            self.site_at_rest_m[0],
-            self.site_at_rest_m[1],
-            self.site_at_rest_m[2]
+            Num(self.hold_at_s),
+            Num(self.initial_settle_time_s),
+            Num(self.site_at_rest_m[0]),
+            Num(self.site_at_rest_m[1]),
+            Num(self.site_at_rest_m[2])
         );
-        let _ = writeln!(s, "static probes: ±{} N along", self.force_magnitude_n);
+        let _ = writeln!(s, "static probes: ±{} N along", Num(self.force_magnitude_n));
         for (u, d) in self.directions.iter().zip(&self.displacements_m) {
             let _ = writeln!(
                 s,
@@ -243,13 +264,16 @@ impl ProbeReport {
             }
         }
         if let Some(e) = self.stiffness_relative_error {
-            let _ = writeln!(s, "  ‖K − K_x‖ / ‖K_x‖ = {:.3} %", e * 100.0);
+            let _ = writeln!(s, "  ‖K − K_x‖ / ‖K_x‖ = {:.3} %", Num(e * 100.0));
         }
         let st = &self.step;
         let _ = writeln!(
             s,
             "step response along u₁: final {:.4e} m, peak {:.4e} m at {:.3} s, settled after {:.3} s",
-            st.final_displacement_m, st.peak_displacement_m, st.peak_time_s, st.settle_time_s
+            st.final_displacement_m,
+            st.peak_displacement_m,
+            Num(st.peak_time_s),
+            Num(st.settle_time_s)
         );
         let _ = writeln!(
             s,
@@ -310,7 +334,7 @@ fn arr(v: &Vector3<f64>) -> [f64; 3] {
 pub fn check_probe_vector(flag: &'static str, v: &Vector3<f64>, allow_zero: bool) -> Result<(), ProbeError> {
     let bad = |requirement: String| ProbeError::BadVector {
         flag,
-        value: format!("{},{},{}", v[0], v[1], v[2]),
+        value: format!("{},{},{}", Num(v[0]), Num(v[1]), Num(v[2])),
         requirement,
     };
     if !v.iter().all(|x| x.is_finite()) {

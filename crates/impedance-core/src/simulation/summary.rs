@@ -21,6 +21,52 @@ pub struct Summary {
     pub arms: BTreeMap<String, ArmSummary>,
     /// Joints that pressed a limit: when first, and for how many steps.
     pub joint_limit_contacts: BTreeMap<String, LimitContact>,
+    /// Each field above that holds a number that is not finite (JSON writes it as `null`), with why: e.g.
+    /// `arms.right.task_error.rms: not finite (the run diverged at t = 0.52 s)`. Absent when all are finite.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub not_finite: Vec<String>,
+}
+
+impl Summary {
+    /// The paths of the fields holding a non-finite number, each with the reason ([`Self::not_finite`]).
+    fn find_not_finite(&self) -> Vec<String> {
+        let why = match &self.unstable {
+            Some(d) => format!("the run diverged at t = {} s", crate::numbers::Num(d.time_s)),
+            None => "an overflow in the run's numbers".to_string(),
+        };
+        let mut out = Vec::new();
+        let mut check = |path: String, x: f64| {
+            if !x.is_finite() {
+                out.push(format!("{path}: not finite ({why}); written as null"));
+            }
+        };
+        check("max_abs_torque_nm".into(), self.max_abs_torque_nm);
+        for (name, a) in &self.arms {
+            let stats = |check: &mut dyn FnMut(String, f64), path: String, e: &ErrorStats| {
+                check(format!("{path}.rms"), e.rms);
+                check(format!("{path}.max"), e.max);
+                check(format!("{path}.mean"), e.mean);
+            };
+            if let Some(e) = &a.task_error {
+                stats(&mut check, format!("arms.{name}.task_error"), e);
+            }
+            for (k, e) in a.task_error_per_period.iter().enumerate() {
+                stats(&mut check, format!("arms.{name}.task_error_per_period[{k}]"), e);
+            }
+            if let Some(e) = &a.orientation_error {
+                stats(&mut check, format!("arms.{name}.orientation_error"), e);
+            }
+            check(format!("arms.{name}.min_det_lambda_inv"), a.min_det_lambda_inv);
+            if let Some(e) = a.final_joint_error_rad {
+                check(format!("arms.{name}.final_joint_error_rad"), e);
+            }
+            for (k, d) in a.per_period_drift_rad.iter().enumerate() {
+                check(format!("arms.{name}.per_period_drift_rad[{k}]"), *d);
+            }
+            check(format!("arms.{name}.max_abs_torque_nm"), a.max_abs_torque_nm);
+        }
+        out
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -227,7 +273,7 @@ impl SummaryBuilder {
                 },
             );
         }
-        Summary {
+        let mut summary = Summary {
             scenario: sim.scenario.name.clone(),
             duration_s: sim.scenario.duration,
             simulated_s: data.time,
@@ -237,6 +283,63 @@ impl SummaryBuilder {
             max_abs_torque_nm: self.max_torque,
             arms,
             joint_limit_contacts: self.limits,
-        }
+            not_finite: Vec::new(),
+        };
+        summary.not_finite = summary.find_not_finite();
+        summary
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! A summary's non-finite numbers (null in JSON) are each named with the reason.
+    use super::*;
+
+    #[test]
+    fn a_not_finite_number_is_named_with_why() {
+        let e = ErrorStats {
+            rms: f64::NAN,
+            max: 0.1,
+            mean: f64::INFINITY,
+        };
+        let arm = ArmSummary {
+            site: "s".into(),
+            task_error: Some(e),
+            task_error_per_period: vec![],
+            orientation_error: None,
+            min_det_lambda_inv: 1.0,
+            final_joint_error_rad: None,
+            per_period_drift_rad: vec![0.0, f64::NAN],
+            max_abs_torque_nm: 2.0,
+        };
+        let mut s = Summary {
+            scenario: "x".into(),
+            duration_s: 1.0,
+            simulated_s: 0.5,
+            steps: 500,
+            completed: false,
+            unstable: Some(Divergence {
+                time_s: 0.5,
+                message: "m".into(),
+                term: "right.joint".into(),
+                term_max_abs_torque_nm: 1.0,
+            }),
+            max_abs_torque_nm: 2.0,
+            arms: [("right".to_string(), arm)].into_iter().collect(),
+            joint_limit_contacts: BTreeMap::new(),
+            not_finite: Vec::new(),
+        };
+        s.not_finite = s.find_not_finite();
+        assert_eq!(
+            s.not_finite,
+            [
+                "arms.right.task_error.rms: not finite (the run diverged at t = 0.5 s); written as null",
+                "arms.right.task_error.mean: not finite (the run diverged at t = 0.5 s); written as null",
+                "arms.right.per_period_drift_rad[1]: not finite (the run diverged at t = 0.5 s); written as null",
+            ]
+        );
+        let json = serde_json::to_value(&s).unwrap();
+        assert!(json["arms"]["right"]["task_error"]["rms"].is_null());
+        assert_eq!(json["not_finite"].as_array().map(Vec::len), Some(3));
     }
 }
