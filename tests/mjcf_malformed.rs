@@ -499,7 +499,7 @@ case!(
     4,
     Some("key"),
     Some("qpos"),
-    "qpos of key 0 has 3 numbers, expected 2"
+    "qpos of key 0 ('home') has 3 numbers, expected at most 2"
 );
 case!(
     frictionloss_not_a_number,

@@ -9,7 +9,10 @@ use nalgebra::{UnitQuaternion, Vector3};
 use std::path::PathBuf;
 
 mod finish;
-pub use finish::{DofPaths, LocalFrames, LumpedInertial, RestPoses, TreeConstants};
+pub(crate) mod work;
+pub use finish::{
+    DenseSizes, DofPaths, LocalFrames, LumpedInertial, MAX_DENSE_ENTRIES, RestPoses, TreeConstants, check_dense_sizes,
+};
 
 /// Index of the world body.
 pub const WORLD: usize = 0;

@@ -112,8 +112,11 @@ pub fn equality_rows(kind: &EqualityKind) -> usize {
 }
 
 impl LimitRows {
-    pub fn new(model: &Model) -> Self {
-        let cap = 2 * model.joints.iter().filter(|j| j.range.is_some()).count()
+    /// Most rows a state of `model` can have: two per limited joint and tendon, each equality's rows, one per DoF
+    /// of a joint with friction loss and one per tendon with friction loss (the dense row storage is sized by it:
+    /// rows × nv Jacobians, rows × rows solver matrices).
+    pub fn capacity(model: &Model) -> usize {
+        2 * model.joints.iter().filter(|j| j.range.is_some()).count()
             + 2 * model.tendons.iter().filter(|t| t.range.is_some()).count()
             + model.equalities.iter().map(|e| equality_rows(&e.kind)).sum::<usize>()
             + model
@@ -122,7 +125,11 @@ impl LimitRows {
                 .filter(|j| j.frictionloss > 0.0)
                 .map(|j| j.kind.nv())
                 .sum::<usize>()
-            + model.tendons.iter().filter(|t| t.frictionloss > 0.0).count();
+            + model.tendons.iter().filter(|t| t.frictionloss > 0.0).count()
+    }
+
+    pub fn new(model: &Model) -> Self {
+        let cap = Self::capacity(model);
         let nv = model.nv;
         Self {
             n: 0,

@@ -235,6 +235,17 @@ impl Data {
         }
     }
 
+    /// M(i, j) from the packed `qm` (needs [`super::crba`] at the current state): the entry of the later DoF's row
+    /// at the earlier DoF, found by a binary search of that row's path (DoFs decrease along a path), 0 when
+    /// neither DoF is on the other's path. O(log depth), so a block of M costs no dense nv×nv matrix.
+    pub fn mass_entry(&self, i: usize, j: usize) -> f64 {
+        let (row, col) = if i >= j { (i, j) } else { (j, i) };
+        match self.paths.path(row).binary_search_by(|d| col.cmp(d)) {
+            Ok(m) => self.qm[self.paths.row(row).start + m],
+            Err(_) => 0.0,
+        }
+    }
+
     /// Moment-arm row of tendon `t` (nv): ∂L_t/∂q, valid after the position stage.
     pub fn tendon_moment(&self, t: usize) -> &[f64] {
         let nv = self.qvel.len();

@@ -28,6 +28,7 @@ pub fn factor_ltdl(paths: &DofPaths, m: &[f64], diag_add: Option<&[f64]>, ld: &m
 /// Factor the packed symmetric matrix held in `ld` in place (as [`factor_ltdl`] after its copy).
 pub fn factor_ltdl_in_place(paths: &DofPaths, ld: &mut [f64]) {
     let nv = paths.nv();
+    crate::model::work::tick(paths.packed_len());
     for k in (1..nv).rev() {
         let path_k = paths.path(k);
         // every row i on k's path comes before row k
@@ -60,6 +61,7 @@ pub fn solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
 /// The first half of a solve, y = L⁻ᵀ b in place: then bᵀ M⁻¹ c = Σ_k y_b(k) y_c(k) / D(k), so a product like
 /// J M⁻¹ Jᵀ needs one half-solve per row of J instead of a full solve per column. Zero entries of b cost nothing.
 pub fn half_solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
+    crate::model::work::tick(paths.nv());
     for i in (1..paths.nv()).rev() {
         let xi = x[i];
         if xi != 0.0 {
@@ -87,6 +89,7 @@ pub fn half_solve_unit(paths: &DofPaths, ld: &[f64], dof: usize, scale: f64, y: 
 /// The second half of a solve: given y = L⁻ᵀ b in `x`, leave x = L⁻¹ D⁻¹ y = M⁻¹ b.
 pub fn finish_solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
     // D z = y, then L x = z
+    crate::model::work::tick(paths.packed_len());
     for i in 0..paths.nv() {
         let (row, path) = (&ld[paths.row(i)], paths.path(i));
         let mut s = x[i] / row[0];

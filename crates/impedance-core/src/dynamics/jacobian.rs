@@ -17,6 +17,7 @@ pub fn jacobian_point(
     jacr: &mut [f64],
 ) {
     let nv = model.nv;
+    crate::model::work::tick(6 * nv);
     jacp[..3 * nv].fill(0.0);
     jacr[..3 * nv].fill(0.0);
     let Some(last) = data.body_last_dof[body] else { return };

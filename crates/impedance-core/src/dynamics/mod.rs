@@ -63,12 +63,10 @@ pub fn set_constants(model: &mut Model) {
     tendon_kinematics(model, &mut data);
     crba(model, &mut data);
     factor_ltdl(&data.paths, &data.qm, None, &mut data.qld);
-    let mut col = vec![0.0; nv];
+    // y = L⁻ᵀ b is non-zero only on the path of b's last DoF: each quadratic form walks that path, never nv
+    let mut y = vec![0.0; nv];
     for i in 0..nv {
-        col.fill(0.0);
-        col[i] = 1.0;
-        solve_ltdl(&data.paths, &data.qld, &mut col);
-        model.dof_invweight0[i] = col[i];
+        model.dof_invweight0[i] = inverse_diagonal(&data.paths, &data.qld, i, &mut y);
     }
     // MuJoCo averages over a ball joint's DoFs, and over a free joint's translations and its rotations
     // (`engine_setconst.c` `set0`)
@@ -85,12 +83,6 @@ pub fn set_constants(model: &mut Model) {
             model.dof_invweight0[dofs].fill(mean);
         }
     }
-    // vᵀ M⁻¹ v
-    let quad = |v: &[f64], col: &mut Vec<f64>| {
-        col.copy_from_slice(v);
-        solve_ltdl(&data.paths, &data.qld, col);
-        v.iter().zip(col.iter()).map(|(a, b)| a * b).sum::<f64>()
-    };
     let nb = model.bodies.len();
     let sliders_only = simple_slider_bodies(model);
     for j in &model.joints {
@@ -99,22 +91,15 @@ pub fn set_constants(model: &mut Model) {
         }
     }
     model.body_invweight0 = vec![[0.0; 2]; nb];
-    let (mut jacp, mut jacr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
     for (b, &slider) in sliders_only.iter().enumerate().skip(1) {
-        if data.body_last_dof[b].is_none() {
+        let Some(last) = data.body_last_dof[b] else {
             continue;
-        }
+        };
         if slider {
             model.body_invweight0[b] = [1.0 / model.bodies[b].inertial.mass_kg.max(1e-15), 0.0];
             continue;
         }
-        jacobian_point(model, &data, b, &data.xipos[b], &mut jacp, &mut jacr);
-        let mut w = [0.0; 2];
-        for r in 0..3 {
-            w[0] += quad(&jacp[r * nv..(r + 1) * nv], &mut col) / 3.0;
-            w[1] += quad(&jacr[r * nv..(r + 1) * nv], &mut col) / 3.0;
-        }
-        model.body_invweight0[b] = w;
+        model.body_invweight0[b] = body_invweight(&data, last, &data.xipos[b], &mut y);
     }
     // a spatial tendon's default spring length: its length at qpos_spring (MuJoCo `setSpring`)
     if model.tendons.iter().any(|t| t.springlength.0.is_nan()) {
@@ -129,11 +114,70 @@ pub fn set_constants(model: &mut Model) {
         }
     }
     for t in 0..model.tendons.len() {
-        let w = quad(data.tendon_moment(t), &mut col);
+        // vᵀ M⁻¹ v = Σₖ yₖ² / D(k) with y = L⁻ᵀ v (a moment row is dense: the whole half-solve)
+        y.copy_from_slice(data.tendon_moment(t));
+        half_solve_ltdl(&data.paths, &data.qld, &mut y);
+        let w = (0..nv)
+            .map(|k| y[k] * y[k] / pivot(&data.paths, &data.qld, k))
+            .sum::<f64>();
         let tendon = &mut model.tendons[t];
         tendon.length0 = data.ten_length[t];
         tendon.invweight0 = w;
     }
+}
+
+/// (M⁻¹)(i, i) = Σ_{k ∈ path(i)} yₖ² / D(k) with y = L⁻ᵀ eᵢ ([`half_solve_unit`], non-zero only on DoF i's path):
+/// O(depth²) per DoF instead of a full solve (O(nM)) per DoF. `y` is zero on entry and left zero.
+fn inverse_diagonal(paths: &data::DofPaths, ld: &[f64], i: usize, y: &mut [f64]) -> f64 {
+    half_solve_unit(paths, ld, i, 1.0, y);
+    crate::model::work::tick(paths.path(i).len());
+    take_quadratic(paths, ld, i, y)
+}
+
+/// Σ_{k ∈ path(dof)} yₖ² / D(k), zeroing y along the path (the quadratic form bᵀ M⁻¹ b of a right-hand side b
+/// supported on `dof`'s path, once y = L⁻ᵀ b is computed there).
+fn take_quadratic(paths: &data::DofPaths, ld: &[f64], dof: usize, y: &mut [f64]) -> f64 {
+    let mut sum = 0.0;
+    for &k in paths.path(dof) {
+        sum += y[k] * y[k] / pivot(paths, ld, k);
+        y[k] = 0.0;
+    }
+    sum
+}
+
+/// y = L⁻ᵀ y in place for a right-hand side supported on `dof`'s path (zero elsewhere): the path walked from
+/// `dof` towards the root, each entry pushing its factor row into its ancestors (which come later on the same
+/// path). O(depth²), where [`half_solve_ltdl`] visits all nv rows.
+fn half_solve_path(paths: &data::DofPaths, ld: &[f64], dof: usize, y: &mut [f64]) {
+    for &n in paths.path(dof) {
+        let yn = y[n];
+        if yn != 0.0 {
+            for (l, &j) in ld[paths.row(n)].iter().zip(paths.path(n)).skip(1) {
+                y[j] -= l * yn;
+            }
+        }
+        crate::model::work::tick(paths.path(n).len());
+    }
+}
+
+/// MuJoCo's `body_invweight0` of a body whose chain ends at DoF `last`: the mean translational and rotational
+/// diagonal of J M⁻¹ Jᵀ for the Jacobian J (6 × nv) of the world point `com` (its centre of mass) — each of J's
+/// rows is non-zero only on `last`'s path, so each row's quadratic form is one path half-solve
+/// ([`half_solve_path`]) and the sum [`take_quadratic`]: O(depth²), no nv-long Jacobian.
+fn body_invweight(data: &Data, last: usize, com: &nalgebra::Vector3<f64>, y: &mut [f64]) -> [f64; 2] {
+    let (paths, ld) = (&data.paths, &data.qld);
+    let mut w = [0.0; 2];
+    for r in 0..3 {
+        for (angular, wk) in [(false, 0), (true, 1)] {
+            for &i in paths.path(last) {
+                let c = &data.cdof[i];
+                y[i] = if angular { c.ang[r] } else { c.point_velocity(com)[r] };
+            }
+            half_solve_path(paths, ld, last, y);
+            w[wk] += take_quadratic(paths, ld, last, y) / 3.0;
+        }
+    }
+    w
 }
 
 /// MuJoCo's `body_simple == 2` (compiler, `mjCModel::CopyTree`): a body with slide joints only, its inertial

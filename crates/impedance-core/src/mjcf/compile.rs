@@ -252,6 +252,7 @@ pub(crate) fn compile<'a>(
         files,
         body_at: Vec::new(),
         names: HashMap::new(),
+        index: NameIndex::default(),
         act_specs: HashMap::new(),
         tendons: Vec::new(),
         in_frame: (Vector3::zeros(), UnitQuaternion::identity()),
@@ -283,6 +284,7 @@ pub(crate) fn compile<'a>(
         }
     }
     b.body_children(&worldbodies, WORLD, None, 0)?;
+    b.index_tree();
     b.finish_inertias()?;
     for (m, p) in b.meshes.iter_mut().zip(&b.mesh_proc) {
         if let Some(Some(p)) = p {
@@ -295,9 +297,10 @@ pub(crate) fn compile<'a>(
     for n in tendon_sections {
         b.tendons(n, &mut tendons)?;
     }
+    b.index_tendons(&tendons);
     let mut equalities = Vec::new();
     for n in equality_sections {
-        b.equalities(n, &tendons, &mut equalities)?;
+        b.equalities(n, &mut equalities)?;
     }
     b.tendons = tendons;
     let mut acts = Vec::new();
@@ -345,6 +348,11 @@ pub(crate) fn compile<'a>(
         keyframes: Vec::new(),
         tree: Default::default(),
     };
+    // a Data's dense and tree-packed arrays must fit (refused before anything allocates them)
+    if let Err(message) = crate::model::check_dense_sizes(&model) {
+        let pos = worldbodies.first().map_or(at(root), |&n| at(n));
+        return Err(b.ctx.invalid(pos, "worldbody", None, message));
+    }
     // every tree constant (DoF chains, the constants each Data copies, invweights, tendon lengths at qpos0),
     // then what MuJoCo's compiler derives from them: equality frames at qpos0, position servos' dampratio
     model.finish();
@@ -352,6 +360,27 @@ pub(crate) fn compile<'a>(
     resolve_dampratio(&mut model);
     model.keyframes = keyframes::keyframes(b.ctx, &keyframe_sections, &model)?;
     Ok(model)
+}
+
+/// Positions of named objects by kind, each name mapped to its first object (the one `iter().position` would find).
+#[derive(Default)]
+struct NameIndex {
+    meshes: HashMap<String, usize>,
+    materials: HashMap<String, usize>,
+    joints: HashMap<String, usize>,
+    bodies: HashMap<String, usize>,
+    sites: HashMap<String, usize>,
+    tendons: HashMap<String, usize>,
+}
+
+/// Each name of `names` (in order) mapped to its first position: O(n) expected.
+fn first_positions<'n>(names: impl Iterator<Item = &'n str>) -> HashMap<String, usize> {
+    let mut map = HashMap::new();
+    for (i, name) in names.enumerate() {
+        map.entry(name.to_string()).or_insert(i);
+        crate::model::work::tick(1);
+    }
+    map
 }
 
 /// What a `<mesh>` asset says about compiling its file.
@@ -382,6 +411,10 @@ struct Builder<'a, 'c> {
     body_at: Vec<usize>,
     /// (kind, name) of every named object, for duplicate detection.
     names: HashMap<(&'static str, String), ()>,
+    /// Objects by name (the first of a name, as a search from the start finds it), so that each reference by name
+    /// is one hash lookup, not a scan: meshes and materials as they are declared, joints, bodies, sites and tendons
+    /// once the tree and the tendons are read ([`Builder::index_tree`], [`Builder::index_tendons`]).
+    index: NameIndex,
     /// The actuator default of each class.
     act_specs: HashMap<&'a str, ActSpec<'a>>,
     /// The compiled tendons, once the `<tendon>` sections are read (actuators may act on them).
@@ -532,6 +565,18 @@ impl<'a, 'c> Builder<'a, 'c> {
         let pos = self.vec3_or(e, "pos", [0.0; 3])?;
         let q = self.orientation(e)?.unwrap_or_else(UnitQuaternion::identity);
         Ok((pos, q))
+    }
+
+    /// Index the body tree's joints, bodies and sites by name (once the tree is read).
+    fn index_tree(&mut self) {
+        self.index.joints = first_positions(self.joints.iter().map(|j| j.name.as_str()));
+        self.index.bodies = first_positions(self.bodies.iter().map(|b| b.name.as_str()));
+        self.index.sites = first_positions(self.sites.iter().map(|s| s.name.as_str()));
+    }
+
+    /// Index the compiled tendons by name (once the `<tendon>` sections are read).
+    fn index_tendons(&mut self, tendons: &[Tendon]) {
+        self.index.tendons = first_positions(tendons.iter().map(|t| t.name.as_str()));
     }
 
     /// Keep an unsupported feature to report with the others of the file, and go on.

@@ -76,13 +76,21 @@
 //!   moving bodies whose welded subtree has no mass or rotational inertia; limited ctrl/force ranges with
 //!   lower >= upper, negative position kv/dampratio/timeconst, kv with dampratio, inheritrange without a range.
 //!   A negative kp or velocity kv loads with a warning (MuJoCo accepts them).
+//! - Size: loading is linear in the model's size (names are looked up in hash maps, the constants of
+//!   [`crate::Model::finish`] walk each DoF's path, never all nv). A model whose [`crate::dynamics::Data`] would
+//!   need an array of more than [`crate::model::MAX_DENSE_ENTRIES`] (2²³) entries is refused
+//!   ([`crate::model::check_dense_sizes`], at `<worldbody>`, naming the quantity): the packed mass matrix `nM`
+//!   (Σ over DoFs of their depth: a wide tree of 60,000 bodies has nM = 60,000, a chain of depth d adds
+//!   d(d+1)/2), constraint rows × nv, rows², ntendon × nv.
 //! - Attributes that affect dynamics but are not modelled (joint and tendon `margin`, actuator `delay`,
 //!   non-default flags...) are ignored with a warning; unknown elements and
 //!   attributes warn too.
 //! - Deliberately ignored without a warning: `size`, `visual`, `statistic`, `contact` (contacts are not simulated;
 //!   an enabled contact flag warns once), cameras, lights, textures; rendering/contact-only attributes.
 //!   `sensor`, `custom`, `extension`, `deformable` warn with the number of skipped elements.
-//! - `<keyframe><key>`: name, time, qpos, qvel, ctrl into [`crate::model::Keyframe`]s (`compile/keyframes.rs`).
+//! - `<keyframe><key>`: name, time, qpos, qvel, ctrl into [`crate::model::Keyframe`]s (`compile/keyframes.rs`);
+//!   as MuJoCo 4.0.1, a vector shorter than the model's is filled from qpos0 (qvel, ctrl: zeros), a longer one is
+//!   refused.
 
 mod compile;
 mod defaults;
@@ -99,9 +107,13 @@ mod tests;
 #[cfg(test)]
 mod tests_include;
 #[cfg(test)]
+mod tests_keyframes;
+#[cfg(test)]
 mod tests_memory;
 #[cfg(test)]
 mod tests_mesh;
+#[cfg(test)]
+mod tests_scale;
 
 pub use error::{Location, MjcfError, Warning};
 pub(crate) use source::parse_xml as parse_xml_document;

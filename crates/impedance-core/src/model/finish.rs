@@ -66,6 +66,98 @@ impl Model {
     }
 }
 
+/// Most entries (f64) any one of a [`Data`]'s dense or tree-packed arrays may hold: 2²³ = 8,388,608, 64 MiB per
+/// array. The mass matrix, its factor and the implicit step's matrix are each packed along the DoF paths (nM
+/// entries, [`DofPaths::packed_len`]), so a wide tree of independent bodies stays small (nM = nv) while a chain
+/// of depth d holds d(d+1)/2; the constraint rows are dense (rows × nv Jacobians, rows × rows solver matrices),
+/// and so are the tendons' moment arms (ntendon × nv). With about eight such arrays a [`Data`] stays under about
+/// half a GiB at the limit; models beyond it are refused by the loader ([`check_dense_sizes`]).
+pub const MAX_DENSE_ENTRIES: usize = 1 << 23;
+
+/// The sizes of a model's dense and tree-packed per-[`Data`] arrays, computed from the bodies, joints, tendons
+/// and equalities alone (before [`Model::finish`]) in O(bodies + joints + tendons + equalities).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DenseSizes {
+    /// MuJoCo's `nM`: entries of the packed mass matrix, Σ over DoFs of the length of the DoF's path to the root.
+    pub nm: usize,
+    /// Most constraint rows ([`crate::dynamics::LimitRows::capacity`]).
+    pub rows: usize,
+    pub nv: usize,
+    pub ntendon: usize,
+}
+
+impl DenseSizes {
+    /// Compute them for `model`: each body's DoF depth is its parent's plus its own DoFs (bodies come after
+    /// their parents), and its k-th DoF's path has (parent's depth + k) entries.
+    pub fn of(model: &Model) -> Self {
+        let nb = model.bodies.len();
+        let mut depth = vec![0usize; nb];
+        let mut nm = 0usize;
+        for b in 1..nb {
+            let body = &model.bodies[b];
+            let own: usize = model
+                .joints
+                .get(body.joints.clone())
+                .map_or(0, |js| js.iter().map(|j| j.kind.nv()).sum());
+            let base = depth.get(body.parent).copied().unwrap_or(0);
+            // Σ_{k=1..own} (base + k)
+            nm = nm.saturating_add(own.saturating_mul(base).saturating_add(own * (own + 1) / 2));
+            depth[b] = base + own;
+        }
+        crate::model::work::tick(nb);
+        DenseSizes {
+            nm,
+            rows: crate::dynamics::LimitRows::capacity(model),
+            nv: model.nv,
+            ntendon: model.tendons.len(),
+        }
+    }
+}
+
+/// Refuse a model whose [`Data`] would need an array of more than [`MAX_DENSE_ENTRIES`] entries, naming the
+/// quantity: `nM` (the packed mass matrix), constraint rows × nv, rows × rows, or ntendon × nv. The message says
+/// which, its size and the limit.
+pub fn check_dense_sizes(model: &Model) -> Result<(), String> {
+    let s = DenseSizes::of(model);
+    let max = MAX_DENSE_ENTRIES;
+    let too = |what: String, value: usize| {
+        format!(
+            "{what} = {value} exceeds this engine's limit of {max} entries per array (64 MiB): the model is too \
+             large (nv = {}, {} bodies)",
+            s.nv,
+            model.bodies.len()
+        )
+    };
+    if s.nm > max {
+        return Err(too(
+            "nM (the mass matrix's entries along the DoF paths, Σ over DoFs of their depth)".into(),
+            s.nm,
+        ));
+    }
+    let rows_nv = s.rows.saturating_mul(s.nv);
+    if rows_nv > max {
+        return Err(too(
+            format!(
+                "constraint rows × nv ({} limit/equality/friction rows × {} DoFs)",
+                s.rows, s.nv
+            ),
+            rows_nv,
+        ));
+    }
+    let rows_sq = s.rows.saturating_mul(s.rows);
+    if rows_sq > max {
+        return Err(too(format!("constraint rows² ({} rows)", s.rows), rows_sq));
+    }
+    let tendon_nv = s.ntendon.saturating_mul(s.nv);
+    if tendon_nv > max {
+        return Err(too(
+            format!("ntendon × nv ({} tendons × {} DoFs)", s.ntendon, s.nv),
+            tendon_nv,
+        ));
+    }
+    Ok(())
+}
+
 /// Each DoF's parent DoF (the previous DoF of its body, else the last DoF of the nearest ancestor with DoFs;
 /// MuJoCo's `dof_parentid`) and the body it moves.
 fn dof_chains(model: &Model) -> (Vec<Option<usize>>, Vec<usize>) {
@@ -88,6 +180,7 @@ fn dof_chains(model: &Model) -> (Vec<Option<usize>>, Vec<usize>) {
         }
         last_dof[i] = prev;
     }
+    crate::model::work::tick(model.bodies.len() + nv);
     (dof_parent, dof_body)
 }
 
@@ -127,13 +220,7 @@ impl TreeConstants {
             dof_damping,
             has_damping,
             has_actgravcomp: model.joints.iter().any(|j| j.actgravcomp),
-            standalone_free: model
-                .joints
-                .iter()
-                .enumerate()
-                .filter(|(_, j)| j.kind == JointKind::Free && !model.bodies.iter().any(|c| c.parent == j.body))
-                .map(|(i, _)| i)
-                .collect(),
+            standalone_free: standalone_free(model),
             rest: RestPoses::default(),
         };
         // Place every body at qpos0 in a Data holding these constants, then lump the welded bodies from it.
@@ -165,6 +252,25 @@ impl TreeConstants {
             && self.local.geom_mat.len() == model.geoms.len()
             && self.local.site_mat.len() == model.sites.len()
     }
+}
+
+/// Free joints whose body has no children (MuJoCo's `mj_isFreeBody`), from one count of each body's children:
+/// O(bodies + joints).
+fn standalone_free(model: &Model) -> Vec<usize> {
+    let mut has_children = vec![false; model.bodies.len()];
+    for body in model.bodies.iter().skip(1) {
+        if let Some(p) = has_children.get_mut(body.parent) {
+            *p = true;
+        }
+    }
+    crate::model::work::tick(model.bodies.len() + model.joints.len());
+    model
+        .joints
+        .iter()
+        .enumerate()
+        .filter(|(_, j)| j.kind == JointKind::Free && !has_children.get(j.body).copied().unwrap_or(false))
+        .map(|(i, _)| i)
+        .collect()
 }
 
 /// Constants of the model's local frames, converted once from its quaternions.
@@ -288,6 +394,7 @@ impl Topology {
             }
             dof_path_adr.push(dof_path.len());
         }
+        crate::model::work::tick(nb + dof_path.len());
         Self {
             dof_bodies: moving.iter().copied().filter(|&b| has_dofs(b)).collect(),
             moving,
@@ -311,7 +418,7 @@ pub struct LumpedInertial {
 
 impl LumpedInertial {
     /// Lump every moving body into its owner, using the relative poses of a placed `data` (they are constant:
-    /// welded bodies do not move relative to their owner).
+    /// welded bodies do not move relative to their owner). The members are grouped by owner once: O(bodies).
     fn lump_welded(model: &Model, data: &Data) -> Vec<LumpedInertial> {
         let nb = model.bodies.len();
         let zero = LumpedInertial {
@@ -320,6 +427,12 @@ impl LumpedInertial {
             inertia_com_body: Matrix3::zeros(),
         };
         let mut lumped = vec![zero; nb];
+        // the members of each owner (its moving bodies, itself first), grouped in one pass over the moving bodies
+        let mut members_of: Vec<Vec<usize>> = vec![Vec::new(); nb];
+        for &b in &data.moving {
+            members_of[data.owner[b]].push(b);
+        }
+        crate::model::work::tick(nb + data.moving.len());
         // members of each owner, in its frame: (mass, centre, inertia about that centre)
         let member = |o: usize, b: usize| {
             let (ro, po) = (&data.xmat[o], &data.xpos[o]);
@@ -333,18 +446,18 @@ impl LumpedInertial {
             )
         };
         for &o in &data.dof_bodies {
-            let members: Vec<usize> = data.moving.iter().copied().filter(|&b| data.owner[b] == o).collect();
+            let members = &members_of[o];
             let mass: f64 = members.iter().map(|&b| model.bodies[b].inertial.mass_kg).sum();
             let mut com = Vector3::zeros();
             if mass > 0.0 {
-                for &b in &members {
+                for &b in members {
                     let (m, c, _) = member(o, b);
                     com += c * m;
                 }
                 com /= mass;
             }
             let mut inertia = Matrix3::zeros();
-            for &b in &members {
+            for &b in members {
                 let (m, c, i) = member(o, b);
                 let d = c - com;
                 inertia += i + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m;

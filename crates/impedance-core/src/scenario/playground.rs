@@ -201,9 +201,6 @@ pub fn playground_toml(model: &Model, label: &str) -> Result<String, PlaygroundE
     }
     crate::dynamics::forward_kinematics(model, &mut data);
     crate::dynamics::crba(model, &mut data);
-    let nv = model.nv;
-    let mut mass = vec![0.0; nv * nv];
-    data.mass_matrix(&mut mass);
     let gravity = model.opt.gravity_m_per_s2.norm() > 0.0;
     // per arm: the posture term's per-joint damping, and the fastest rates its terms make
     let mut damping_of = Vec::with_capacity(arms.len());
@@ -212,9 +209,9 @@ pub fn playground_toml(model: &Model, label: &str) -> Result<String, PlaygroundE
         let dofs: Vec<usize> = arm.joints.iter().map(|&j| model.joints[j].dof).collect();
         let b_q: Vec<f64> = dofs
             .iter()
-            .map(|&d| 2.0 * (POSTURE_STIFFNESS_NM_PER_RAD * mass[d * nv + d].max(1e-6)).sqrt())
+            .map(|&d| 2.0 * (POSTURE_STIFFNESS_NM_PER_RAD * data.mass_entry(d, d).max(1e-6)).sqrt())
             .collect();
-        let (lambda, omega) = fastest_rates(model, &data, &mass, arm, &b_q);
+        let (lambda, omega) = fastest_rates(model, &data, arm, &b_q);
         let limit = 1.0 / lambda.max(omega);
         if limit < timestep_s {
             timestep_s = nice_below(limit);
@@ -316,14 +313,9 @@ pub fn playground_toml(model: &Model, label: &str) -> Result<String, PlaygroundE
 
 /// The playground's largest damping rate λ (1/s, of M⁻¹D) and stiffness frequency ω (rad/s, √ of M⁻¹K's largest
 /// eigenvalue) on `arm`'s joints at `data`'s posture (see the module doc), from the generalised symmetric
-/// eigenproblems through M's Cholesky factor L: eig(L⁻¹ D L⁻ᵀ). `mass` is the dense nv×nv M.
-pub fn fastest_rates(
-    model: &Model,
-    data: &crate::dynamics::Data,
-    mass: &[f64],
-    arm: &FoundArm,
-    b_q: &[f64],
-) -> (f64, f64) {
+/// eigenproblems through M's Cholesky factor L: eig(L⁻¹ D L⁻ᵀ). The arm's block of M is read from `data`'s packed
+/// M ([`crate::dynamics::Data::mass_entry`], after `crba`): no dense nv×nv matrix.
+pub fn fastest_rates(model: &Model, data: &crate::dynamics::Data, arm: &FoundArm, b_q: &[f64]) -> (f64, f64) {
     use nalgebra::DMatrix;
     let nv = model.nv;
     let dofs: Vec<usize> = arm.joints.iter().map(|&j| model.joints[j].dof).collect();
@@ -335,7 +327,7 @@ pub fn fastest_rates(
     }
     let jp = DMatrix::from_fn(3, n, |r, c| jacp[r * nv + dofs[c]]);
     let jr = DMatrix::from_fn(3, n, |r, c| jacr[r * nv + dofs[c]]);
-    let m = DMatrix::from_fn(n, n, |r, c| mass[dofs[r] * nv + dofs[c]]);
+    let m = DMatrix::from_fn(n, n, |r, c| data.mass_entry(dofs[r], dofs[c]));
     let (kp, ko) = (POSITION_STIFFNESS_N_PER_M, ORIENTATION_STIFFNESS_NM_PER_RAD);
     let (bp, bo) = (2.0 * kp.sqrt(), 2.0 * (ko * 0.01).sqrt());
     let task = |kp: f64, ko: f64| jp.transpose() * &jp * kp + jr.transpose() * &jr * ko;

@@ -353,10 +353,12 @@ impl<'a, 'c> Builder<'a, 'c> {
                     .invalid_node(ch, format!("a {tag} actuator needs a 'joint' or a 'tendon'")));
             }
             (Some(ja), None) => {
+                crate::model::work::tick(1);
                 let joint = self
+                    .index
                     .joints
-                    .iter()
-                    .position(|j| j.name == ja.value)
+                    .get(ja.value)
+                    .copied()
                     .ok_or_else(|| self.ctx.bad(&ja, format!("unknown joint '{}'", ja.value)))?;
                 if !matches!(self.joints[joint].kind, JointKind::Hinge | JointKind::Slide) {
                     return Err(self.ctx.unsupported(
@@ -369,10 +371,12 @@ impl<'a, 'c> Builder<'a, 'c> {
                 (ja, Transmission::Joint(joint))
             }
             (None, Some(ta)) => {
+                crate::model::work::tick(1);
                 let tendon = self
+                    .index
                     .tendons
-                    .iter()
-                    .position(|t| t.name == ta.value)
+                    .get(ta.value)
+                    .copied()
                     .ok_or_else(|| self.ctx.bad(&ta, format!("unknown tendon '{}'", ta.value)))?;
                 (ta, Transmission::Tendon(tendon))
             }

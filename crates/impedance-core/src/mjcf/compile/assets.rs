@@ -35,7 +35,8 @@ impl<'a, 'c> Builder<'a, 'c> {
                             .map(|s| s.to_string_lossy().into_owned())
                             .unwrap_or_default(),
                     };
-                    if self.meshes.iter().any(|m| m.name == name) {
+                    crate::model::work::tick(1);
+                    if self.index.meshes.contains_key(&name) {
                         let at = name_attr.unwrap_or(file);
                         return Err(self.ctx.bad(&at, format!("duplicate mesh name '{name}'")));
                     }
@@ -68,6 +69,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                         file_attr: file,
                     });
                     self.mesh_proc.push(None);
+                    self.index.meshes.insert(name.clone(), self.meshes.len());
                     self.meshes.push(Mesh {
                         name,
                         file: path,
@@ -87,7 +89,8 @@ impl<'a, 'c> Builder<'a, 'c> {
                     let Some(na) = e.own("name") else {
                         return Err(self.ctx.invalid_node(ch, "a material needs a 'name'"));
                     };
-                    if self.materials.iter().any(|m| m.name == na.value) {
+                    crate::model::work::tick(1);
+                    if self.index.materials.contains_key(na.value) {
                         return Err(self.ctx.bad(&na, format!("duplicate material name '{}'", na.value)));
                     }
                     let rgba = self.rgba(&e, [1.0; 4])?;
@@ -101,6 +104,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                     };
                     let (specular, shininess) = (unit("specular")?, unit("shininess")?);
                     let texture = e.get("texture").map(|a| a.value.to_string());
+                    self.index.materials.insert(na.value.to_string(), self.materials.len());
                     self.materials.push(Material {
                         name: na.value.to_string(),
                         rgba,

@@ -44,10 +44,12 @@ impl<'a, 'c> Builder<'a, 'c> {
     /// A hinge or slide joint by name: tendons and joint equalities couple scalar joints only (MuJoCo: "must be
     /// slide or hinge").
     fn joint_named(&self, a: &AttrVal<'a>) -> Result<usize, MjcfError> {
+        crate::model::work::tick(1);
         let j = self
+            .index
             .joints
-            .iter()
-            .position(|j| j.name == a.value)
+            .get(a.value)
+            .copied()
             .ok_or_else(|| self.ctx.bad(a, format!("unknown joint '{}'", a.value)))?;
         match self.joints[j].kind {
             crate::model::JointKind::Hinge | crate::model::JointKind::Slide => Ok(j),
@@ -63,16 +65,20 @@ impl<'a, 'c> Builder<'a, 'c> {
     }
 
     fn body_named(&self, a: &AttrVal<'a>) -> Result<usize, MjcfError> {
-        self.bodies
-            .iter()
-            .position(|b| b.name == a.value)
+        crate::model::work::tick(1);
+        self.index
+            .bodies
+            .get(a.value)
+            .copied()
             .ok_or_else(|| self.ctx.bad(a, format!("unknown body '{}'", a.value)))
     }
 
     fn site_named(&self, a: &AttrVal<'a>) -> Result<usize, MjcfError> {
-        self.sites
-            .iter()
-            .position(|s| s.name == a.value)
+        crate::model::work::tick(1);
+        self.index
+            .sites
+            .get(a.value)
+            .copied()
             .ok_or_else(|| self.ctx.bad(a, format!("unknown site '{}'", a.value)))
     }
 
@@ -235,12 +241,7 @@ impl<'a, 'c> Builder<'a, 'c> {
     }
 
     /// The children of one `<equality>` section.
-    pub(super) fn equalities(
-        &mut self,
-        n: Node<'a>,
-        tendons: &[Tendon],
-        out: &mut Vec<Equality>,
-    ) -> Result<(), MjcfError> {
+    pub(super) fn equalities(&mut self, n: Node<'a>, out: &mut Vec<Equality>) -> Result<(), MjcfError> {
         for ch in self.ctx.elements(n) {
             let tag = ch.tag_name().name();
             match tag {
@@ -270,7 +271,7 @@ impl<'a, 'c> Builder<'a, 'c> {
             };
             let kind = match tag {
                 "connect" | "weld" => self.body_equality(ch, &e, tag == "weld")?,
-                _ => self.scalar_equality(ch, &e, tag == "tendon", tendons)?,
+                _ => self.scalar_equality(ch, &e, tag == "tendon")?,
             };
             out.push(Equality {
                 name,
@@ -367,13 +368,7 @@ impl<'a, 'c> Builder<'a, 'c> {
     }
 
     /// `joint` (joint1, joint2) / `tendon` (tendon1, tendon2) equalities with their `polycoef` (5 numbers).
-    fn scalar_equality(
-        &mut self,
-        n: Node<'a>,
-        e: &Elem<'a, '_>,
-        tendon: bool,
-        tendons: &[Tendon],
-    ) -> Result<EqualityKind, MjcfError> {
+    fn scalar_equality(&mut self, n: Node<'a>, e: &Elem<'a, '_>, tendon: bool) -> Result<EqualityKind, MjcfError> {
         let (what, a1, a2) = if tendon {
             ("tendon", "tendon1", "tendon2")
         } else {
@@ -391,9 +386,11 @@ impl<'a, 'c> Builder<'a, 'c> {
         };
         let find = |b: &Self, a: &AttrVal<'a>| -> Result<usize, MjcfError> {
             if tendon {
-                tendons
-                    .iter()
-                    .position(|t| t.name == a.value)
+                crate::model::work::tick(1);
+                b.index
+                    .tendons
+                    .get(a.value)
+                    .copied()
                     .ok_or_else(|| b.ctx.bad(a, format!("unknown tendon '{}'", a.value)))
             } else {
                 b.joint_named(a)

@@ -103,10 +103,12 @@ impl<'a, 'c> Builder<'a, 'c> {
         let mut absent = None;
         match e.get("mesh") {
             Some(a) => {
+                crate::model::work::tick(1);
                 let idx = self
+                    .index
                     .meshes
-                    .iter()
-                    .position(|m| m.name == a.value)
+                    .get(a.value)
+                    .copied()
                     .ok_or_else(|| self.ctx.bad(&a, format!("unknown mesh '{}'", a.value)))?;
                 if let Some(f) = fromto {
                     return Err(self.ctx.bad(&f, "fromto cannot be used with a mesh geom (MuJoCo)"));
@@ -168,9 +170,10 @@ impl<'a, 'c> Builder<'a, 'c> {
         }
         let material = match e.get("material") {
             Some(a) => Some(
-                self.materials
-                    .iter()
-                    .position(|m| m.name == a.value)
+                self.index
+                    .materials
+                    .get(a.value)
+                    .copied()
                     .ok_or_else(|| self.ctx.bad(&a, format!("unknown material '{}'", a.value)))?,
             ),
             None => None,

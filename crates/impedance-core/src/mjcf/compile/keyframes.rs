@@ -1,7 +1,13 @@
 //! `<keyframe><key>`: named states of the model (MuJoCo XML reference, "keyframe/key"): `time`, `qpos` (nq
 //! numbers, default qpos0), `qvel` (nv, default 0), `ctrl` (nu, default 0); `act`, `mpos`, `mquat` have nothing
-//! to set in this engine (no activations, no mocap bodies) and must be empty. Wrong lengths are refused as MuJoCo
-//! refuses them.
+//! to set in this engine (no activations, no mocap bodies) and must be empty.
+//!
+//! Lengths ([`fill_key_vector`]) as MuJoCo 4.0.1 compiles a key: a vector with fewer numbers than the model's
+//! size gives its first entries, and the rest keep their defaults — `qpos` the model's qpos0 (a free joint's
+//! body position and unit quaternion `1 0 0 0` from its body pose, a ball joint's `1 0 0 0`, a hinge or slide its
+//! `ref`), `qvel`, `act` and `ctrl` zeros (and, in MuJoCo, `mpos`/`mquat` the mocap bodies' poses). This lets a
+//! robot's keyframe apply to a scene that appends bodies after it. A vector with more numbers than the model's
+//! size is refused naming the key and the attribute.
 
 use crate::mjcf::error::MjcfError;
 use crate::mjcf::parse::{AttrVal, Ctx, Node, at};
@@ -43,29 +49,48 @@ fn key<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, model: &Model, index: usize) -> Resul
         qvel: vec![0.0; model.nv],
         ctrl: vec![0.0; model.nu()],
     };
+    // the name first, for messages about the key's vectors wherever it is written
+    k.name = n.attribute("name").unwrap_or("").to_string();
     for attr in n.attributes() {
         let a = AttrVal::of(n, attr);
-        let exact = |ctx: &Ctx<'a>, len: usize, what: &str| -> Result<Vec<f64>, MjcfError> {
-            let v = ctx.floats(&a, 0, len.max(1) + 1)?;
-            if v.len() != len {
-                return Err(ctx.bad(
-                    &a,
-                    format!("{what} of key {index} has {} numbers, expected {len}", v.len()),
-                ));
-            }
-            Ok(v)
-        };
         match a.name {
-            "name" => k.name = a.value.to_string(),
+            "name" => {}
             "time" => k.time_s = ctx.float(&a)?,
-            "qpos" => k.qpos = exact(ctx, model.nq, "qpos")?,
-            "qvel" => k.qvel = exact(ctx, model.nv, "qvel")?,
-            "ctrl" => k.ctrl = exact(ctx, model.nu(), "ctrl")?,
-            "act" | "mpos" | "mquat" => {
-                exact(ctx, 0, a.name)?;
-            }
+            "qpos" => fill_key_vector(ctx, &a, index, &k.name, &mut k.qpos)?,
+            "qvel" => fill_key_vector(ctx, &a, index, &k.name, &mut k.qvel)?,
+            "ctrl" => fill_key_vector(ctx, &a, index, &k.name, &mut k.ctrl)?,
+            "act" | "mpos" | "mquat" => fill_key_vector(ctx, &a, index, &k.name, &mut [])?,
             other => ctx.warn(a.pos, format!("<key> attribute '{other}' is unknown, ignored")),
         }
     }
     Ok(k)
+}
+
+/// One vector of a key (MuJoCo 4.0.1's rule, see the module doc): the attribute's numbers overwrite the first
+/// entries of `out`, which holds the model's defaults (qpos0, or zeros) and keeps them past the numbers given;
+/// more numbers than `out.len()` are refused, naming the key (its index, and its name when it has one — a `name`
+/// written before the attribute) and the vector.
+fn fill_key_vector<'a>(
+    ctx: &Ctx<'a>,
+    a: &AttrVal<'a>,
+    index: usize,
+    name: &str,
+    out: &mut [f64],
+) -> Result<(), MjcfError> {
+    let len = out.len();
+    // every number is read (and checked finite): the file's size bounds them
+    let v = ctx.floats(a, 0, usize::MAX)?;
+    if v.len() > len {
+        let key = if name.is_empty() {
+            format!("key {index}")
+        } else {
+            format!("key {index} ('{name}')")
+        };
+        return Err(ctx.bad(
+            a,
+            format!("{} of {key} has {} numbers, expected at most {len}", a.name, v.len()),
+        ));
+    }
+    out[..v.len()].copy_from_slice(&v);
+    Ok(())
 }
