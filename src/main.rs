@@ -766,15 +766,21 @@ fn obtain_robot_shown(robot: RobotId, options: &RobotOptions) -> anyhow::Result<
 /// The simulation of a scenario: on a built-in Menagerie robot's `scene.xml` when its `model` names one (`panda`,
 /// `iiwa14`, …; found or downloaded by [`obtain_robot_with_progress`]: `IMPEDANCE_LAB_ROBOTS`, the cache, the
 /// pinned download), else on its model as [`Simulation::new`] finds it.
+/// The scenario's warnings (an `initial_q` outside a joint's range) are printed to stderr.
 fn simulation_of(scenario: Scenario, file: &str, base: &Path) -> anyhow::Result<Simulation> {
-    if let Some(robot) = RobotId::from_name(&scenario.model).filter(|r| *r != RobotId::Baxter) {
+    let sim = if let Some(robot) = RobotId::from_name(&scenario.model).filter(|r| *r != RobotId::Baxter) {
         let scene = obtain_robot_shown(robot, &RobotOptions::default())?;
         let model = impedance_lab::mjcf::load_file(&scene, &impedance_lab::mjcf::LoadOptions::default())
             .with_context(|| format!("{file}: model `{}`", scenario.model))?
             .model;
-        return Ok(Simulation::with_model(scenario, file, model)?);
+        Simulation::with_model(scenario, file, model)?
+    } else {
+        Simulation::new(scenario, file, base)?
+    };
+    for w in &sim.warnings {
+        eprintln!("{w}");
     }
-    Ok(Simulation::new(scenario, file, base)?)
+    Ok(sim)
 }
 
 /// A scenario file, or a preset by name.

@@ -450,6 +450,17 @@ impl Scenario {
             if let (InitialPosture::Q(q), Some(n)) = (&spec.initial, n) {
                 check_vector(q, n, &format!("{at}.initial_q")).map_err(|(f, m)| bad(f, m))?;
             }
+            if let InitialPosture::Q(q) = &spec.initial {
+                for (i, &x) in q.iter().enumerate() {
+                    check_bounded(x, limits::MAX_INITIAL_Q, &format!("{at}.initial_q[{i}]"))
+                        .map_err(|(f, m)| bad(f, m))?;
+                }
+            }
+            if let EndEffector::Body { point, .. } = &spec.end_effector {
+                for (i, &x) in point.iter().enumerate() {
+                    check_bounded(x, limits::MAX_POINT_M, &format!("{at}.point[{i}]")).map_err(|(f, m)| bad(f, m))?;
+                }
+            }
             if spec.terms.len() > limits::MAX_TERMS_PER_ARM {
                 return Err(bad(
                     format!("{at}.terms"),
@@ -535,6 +546,31 @@ pub mod limits {
     pub const MAX_TERMS_PER_ARM: usize = 16;
     /// Vertices of a polygon target.
     pub const MAX_POLYGON_VERTICES: usize = 1000;
+    /// Largest |value| of an `initial_q` entry (rad for a hinge, m for a slide): 1000 rad is 159 turns, 1000 m
+    /// past any arm; a larger start is a typo (or degrees where radians were meant, beyond a few turns) and
+    /// would put the arm somewhere no joint range allows. Within it, a value outside a limited joint's range
+    /// only warns ([`crate::simulation::Simulation::warnings`]).
+    pub const MAX_INITIAL_Q: f64 = 1e3;
+    /// Largest `damped_lambda` of an osc term. Λ = (J M⁻¹ Jᵀ + λ² I)⁻¹ adds λ² (1/kg) to the arm's inverse
+    /// task-space inertia, which is of order 1/(a few kg) for an arm: λ = 1000 adds 10⁶ 1/kg, already making Λ a
+    /// millionth of a kilogram (the task force vanishes); beyond it λ² only drives Λ to 0 (at 1e200, λ² = ∞
+    /// and every torque is exactly 0).
+    pub const MAX_DAMPED_LAMBDA: f64 = 1e3;
+    /// Largest |coordinate| (m) of a body end effector's `point`, in the body's frame: a kilometre is past any
+    /// robot.
+    pub const MAX_POINT_M: f64 = 1e3;
+}
+
+/// A number that must be finite and at most `max` in magnitude (a value past the stated bound is refused).
+fn check_bounded(x: f64, max: f64, field: &str) -> Result<(), FieldError> {
+    check_finite(x, field)?;
+    if x.abs() > max {
+        return Err((
+            field.to_string(),
+            format!("must be at most {} in magnitude, got {}", fmt_num(max), fmt_num(x)),
+        ));
+    }
+    Ok(())
 }
 
 fn check_finite(x: f64, field: &str) -> Result<(), FieldError> {
@@ -649,7 +685,19 @@ impl TermSpec {
                 stiffness.matrix(3, &format!("{at}.stiffness"))?;
                 damping.matrix(3, &format!("{at}.damping"))?;
                 if let Some(l) = damped_lambda {
-                    check_positive(*l, &format!("{at}.damped_lambda"))?;
+                    let field = format!("{at}.damped_lambda");
+                    check_positive(*l, &field)?;
+                    if *l > limits::MAX_DAMPED_LAMBDA {
+                        return Err((
+                            field,
+                            format!(
+                                "must be at most {} (λ² is added to the arm's inverse task inertia J M⁻¹ Jᵀ, \
+                                 1/kg; a larger λ makes the task force vanish), got {}",
+                                fmt_num(limits::MAX_DAMPED_LAMBDA),
+                                fmt_num(*l)
+                            ),
+                        ));
+                    }
                 }
                 target.check(&format!("{at}.target"))
             }

@@ -217,9 +217,59 @@ impl ArmRun {
     }
 }
 
+/// Something about a scenario that the run accepts but its author should know (an `initial_q` outside a limited
+/// joint's range, which the joint limit then pushes back): the file, the field and what is wrong, shown as
+/// `file: field: message` (the command line prints each before the run).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationWarning {
+    pub file: String,
+    pub field: String,
+    pub message: String,
+}
+
+impl std::fmt::Display for SimulationWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: warning: {}: {}", self.file, self.field, self.message)
+    }
+}
+
+/// The warnings about an arm's `initial_q` (arm `at`, its `joints`, the values `q`): one per value outside its
+/// limited joint's range [lower, upper], naming the arm, the joint and the field `{at}.initial_q[k]`.
+fn initial_q_warnings(
+    model: &crate::Model,
+    file: &str,
+    at: &str,
+    joints: &[usize],
+    q: &[f64],
+) -> Vec<SimulationWarning> {
+    let mut out = Vec::new();
+    for (k, (&j, &x)) in joints.iter().zip(q).enumerate() {
+        let joint = &model.joints[j];
+        if let Some((lo, hi)) = joint.range
+            && !(lo..=hi).contains(&x)
+        {
+            out.push(SimulationWarning {
+                file: file.to_string(),
+                field: format!("{at}.initial_q[{k}]"),
+                message: format!(
+                    "joint `{}` starts at {}, outside its range [{}, {}] (its limit pushes it back from the first \
+                     step)",
+                    joint.name,
+                    crate::scenario::fmt_num(x),
+                    crate::scenario::fmt_num(lo),
+                    crate::scenario::fmt_num(hi)
+                ),
+            });
+        }
+    }
+    out
+}
+
 /// A running scenario.
 #[derive(Debug, Clone)]
 pub struct Simulation {
+    /// What the scenario's checks accepted with a warning, in file order (empty for most scenarios).
+    pub warnings: Vec<SimulationWarning>,
     pub scenario: Scenario,
     /// Where the scenario came from, for messages.
     pub file: String,
@@ -321,6 +371,7 @@ impl Simulation {
             None => (model.qpos0(), vec![0.0; model.nu()]),
         };
         let mut arms_built: Vec<Arm> = Vec::new();
+        let mut warnings = Vec::new();
         let sites_before = model.sites.len();
         for (name, spec) in &scenario.arms {
             let at = format!("arms.{name}");
@@ -349,6 +400,20 @@ impl Simulation {
                             format!("needs {n} values (one per joint of the arm), got {}", q.len()),
                         ));
                     }
+                    for (k, &x) in q.iter().enumerate() {
+                        let max = crate::scenario::limits::MAX_INITIAL_Q;
+                        if !(x.is_finite() && x.abs() <= max) {
+                            return Err(invalid(
+                                format!("{at}.initial_q[{k}]"),
+                                format!(
+                                    "must be a finite number of magnitude at most {}, got {}",
+                                    crate::scenario::fmt_num(max),
+                                    crate::scenario::fmt_num(x)
+                                ),
+                            ));
+                        }
+                    }
+                    warnings.extend(initial_q_warnings(&model, file, &at, &arm.joints, q));
                     for (k, &adr) in arm.qpos.iter().enumerate() {
                         qpos[adr] = q[k];
                     }
@@ -387,6 +452,7 @@ impl Simulation {
         }
         let ctrl = ctrl_base.clone();
         let mut sim = Simulation {
+            warnings,
             scenario,
             file: file.to_string(),
             engine,
@@ -850,6 +916,21 @@ fn resolve_arm(
             let b = model
                 .body_id(body)
                 .ok_or_else(|| invalid("body", format!("the model has no body `{body}`")))?;
+            let max = crate::scenario::limits::MAX_POINT_M;
+            if let Some((i, x)) = point
+                .iter()
+                .enumerate()
+                .find(|(_, x)| !(x.is_finite() && x.abs() <= max))
+            {
+                return Err(invalid(
+                    &format!("point[{i}]"),
+                    format!(
+                        "must be a finite number of metres of magnitude at most {}, got {}",
+                        crate::scenario::fmt_num(max),
+                        crate::scenario::fmt_num(*x)
+                    ),
+                ));
+            }
             let site = format!("{name}_ee");
             if model.site_id(&site).is_some() {
                 return Err(invalid(
