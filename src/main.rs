@@ -803,8 +803,17 @@ fn resolver(options: RobotOptions) -> ModelResolver {
     )
 }
 
-/// A scenario file, or a preset by name, on the model it names ([`ModelResolver::simulation`]).
+/// A scenario file, or a preset by name, on the model it names ([`ModelResolver::simulation`]); its warnings (an
+/// `initial_q` outside a joint's range) are printed to stderr.
 fn open_scenario(arg: &str, models: &ModelResolver) -> anyhow::Result<Simulation> {
+    let sim = open_scenario_quietly(arg, models)?;
+    for w in &sim.warnings {
+        eprintln!("{}", shown(&w.to_string()));
+    }
+    Ok(sim)
+}
+
+fn open_scenario_quietly(arg: &str, models: &ModelResolver) -> anyhow::Result<Simulation> {
     let path = Path::new(arg);
     // anything that is there is read as a file (a device or directory is then refused by name, a dangling or
     // looping link by what the system says of it)
