@@ -348,6 +348,18 @@ mod tests {
     }
 
     #[test]
+    fn stl_vertices_merge_when_bit_identical_so_signed_zeros_stay_apart() {
+        // The tetrahedron with its origin written as 0, -0 and mixed signed zeros in three triangles: MuJoCo 4.0.1
+        // compiles it with mesh_vertnum 6 (checked with its C library), not 4.
+        let mut t = TET;
+        t[1][0] = [-0.0, 0.0, -0.0];
+        t[2][0] = [0.0, -0.0, 0.0];
+        let d = parse(&binary_stl(&t), "stl").unwrap();
+        assert_eq!(d.vertices.len(), 6);
+        assert_eq!(d.faces, [[0, 1, 2], [3, 2, 4], [5, 4, 1], [2, 1, 4]]);
+    }
+
+    #[test]
     fn malformed_meshes_are_refused_with_the_reason() {
         let mut b = binary_stl(&TET);
         b.truncate(b.len() - 7);

@@ -8,7 +8,8 @@
 //! 3. the area-weighted centroid of the triangles (`facecen`) is the apex of one pyramid per triangle: volume
 //!    (`legacy`: |volume| per pyramid; `exact`: signed) or, for `shell`, area, and the centre of mass;
 //! 4. the second moments about the centre of mass (volume / 20 or area / 12 weights) give the inertia, whose
-//!    Jacobi eigen-decomposition (eigenvalues descending) gives the mesh frame's orientation;
+//!    Jacobi eigen-decomposition (eigenvalues descending; [`eig3`], stopped at 1e-7 relative) gives the mesh
+//!    frame's orientation;
 //! 5. the vertices' bounds in that frame (centre of mass at the origin, principal axes along x, y, z).
 //!
 //! MuJoCo's geom then sits at `geom pose * (pos, quat)`, takes `density * volume` (or its `mass`) and the
@@ -20,6 +21,13 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 const MINVAL: f64 = 1e-15;
 /// MuJoCo's mjEPS.
 const EPS: f64 = 1e-14;
+/// MuJoCo's `kEigTOL`: [`eig3`]'s smallest off-diagonal tolerance, relative to the matrix's largest element.
+const EIG_TOL: f64 = 4e-15;
+/// MuJoCo's `kEigEPS`: [`eig3`]'s smallest eigenvalue swap threshold, relative to the matrix's largest element.
+const EIG_SWAP: f64 = 1e-12;
+/// The `reltol` of MuJoCo 4.0.1's `mjCMesh::Process` for the mesh inertia's [`eig3`] (the vertices are single
+/// precision, so the tensor is known to about 1e-7).
+pub(crate) const MESH_EIG_RELTOL: f64 = 1e-7;
 
 /// `mesh/@inertia` (MuJoCo 4.0.1's default is `legacy`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -141,16 +149,23 @@ fn mulmat(a: &[f64; 9], b: &[f64; 9]) -> [f64; 9] {
     r
 }
 
-/// MuJoCo `user_util.cc` `mjuu_eig3`: Jacobi eigen-decomposition of a symmetric 3×3 matrix by quaternion
-/// rotations from the identity; eigenvalues sorted descending by quarter turns. Returns (eigenvalues, quat).
-/// Stopping rule: the largest off-diagonal element below 2e-15 (absolute), no stop on a tiny rotation. MuJoCo
-/// 3.x's published rule (1e-12, and a stop when the rotation's cosine is within 1e-12 of 1) does not reproduce
-/// MuJoCo 4.0.1's mesh frames; this one reproduces the cases of `tests_mesh.rs` and the eigenvalues of every
-/// Menagerie mesh, but not every mesh frame: for 48 of the 136 shared Menagerie meshes MuJoCo 4.0.1 picks
-/// another (equivalent) principal frame — a different sign or order of principal axes, or, for nearly equal
-/// moments, another rotation about them (see the report of issue 11). Mass properties do not depend on it.
-pub(crate) fn eig3(mat: &[f64; 9]) -> ([f64; 3], [f64; 4]) {
-    let eig_eps = 2e-15;
+/// MuJoCo 4.0.1 `user_util.cc` `mjuu_eig3`: Jacobi eigen-decomposition of a symmetric 3×3 matrix by quaternion
+/// rotations from the identity (each rotation built from the tangent of the half angle), eigenvalues then sorted
+/// descending by quarter turns. Returns (eigenvalues, quat). Both thresholds are relative to the largest
+/// |element| of `mat` (`scale`), so that the result does not depend on the matrix's units: the iteration stops
+/// once the largest off-diagonal element is at most `scale · max(reltol, 4e-15)` (`kEigTOL`) — what is left is
+/// dropped, the eigenvalues are the diagonal then — and two eigenvalues are swapped only when they differ by more
+/// than `scale · max(reltol, 1e-12)` (`kEigEPS`). The mesh compiler passes `reltol` = 1e-7
+/// ([`MESH_EIG_RELTOL`]): a mesh tensor whose off-diagonal part is at most 1e-7 of its largest element keeps the
+/// file's axes (its off-diagonal part dropped), a larger one is diagonalised.
+///
+/// An absolute stopping rule (off-diagonal below 2e-15, as this port had) is wrong both ways: a small mesh (a
+/// hand's link, with a unit-density inertia of 1e-10) stopped with its off-diagonal part undiagonalised, up to
+/// 2e-12 kg·m² at density 1000, and a large one was diagonalised where MuJoCo keeps its axes
+/// (`tests/data/meshes_inertia`, `tests_mesh.rs`).
+pub(crate) fn eig3(mat: &[f64; 9], reltol: f64) -> ([f64; 3], [f64; 4]) {
+    let scale = mat.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let tol = scale * reltol.max(EIG_TOL);
     let mut quat = [1.0, 0.0, 0.0, 0.0];
     let mut eigval = [0.0; 3];
     for _ in 0..500 {
@@ -165,7 +180,7 @@ pub(crate) fn eig3(mat: &[f64; 9]) -> ([f64; 3], [f64; 4]) {
         } else {
             (1, 2, 0)
         };
-        if d[3 * rk + ck].abs() < eig_eps {
+        if d[3 * rk + ck].abs() <= tol {
             break;
         }
         let tau = (d[4 * ck] - d[4 * rk]) / (2.0 * d[3 * rk + ck]);
@@ -174,24 +189,17 @@ pub(crate) fn eig3(mat: &[f64; 9]) -> ([f64; 3], [f64; 4]) {
         } else {
             -1.0 / (-tau + (1.0 + tau * tau).sqrt())
         };
-        let c = 1.0 / (1.0 + t * t).sqrt();
+        let h = t / (1.0 + (1.0 + t * t).sqrt());
         let mut tmp = [0.0; 4];
-        tmp[rotk + 1] = if tau >= 0.0 {
-            -(0.5 - 0.5 * c).sqrt()
-        } else {
-            (0.5 - 0.5 * c).sqrt()
-        };
-        if rotk == 1 {
-            tmp[rotk + 1] = -tmp[rotk + 1];
-        }
-        tmp[0] = (1.0 - tmp[rotk + 1] * tmp[rotk + 1]).sqrt();
-        normvec(&mut tmp);
+        tmp[0] = 1.0 / (1.0 + h * h).sqrt();
+        tmp[rotk + 1] = if rotk == 1 { h } else { -h } * tmp[0];
         quat = mulquat(&quat, &tmp);
         normvec(&mut quat);
     }
+    let eps = scale * reltol.max(EIG_SWAP);
     for j in 0..3 {
         let j1 = j % 2;
-        if eigval[j1] + eig_eps < eigval[j1 + 1] {
+        if eigval[j1] + eps < eigval[j1 + 1] {
             eigval.swap(j1, j1 + 1);
             // MuJoCo's literal (not exactly 1/sqrt(2)), kept for identical round-off.
             #[allow(clippy::approx_constant)]
@@ -364,7 +372,7 @@ pub(crate) fn process(
     let full = [
         inert[0], inert[3], inert[4], inert[3], inert[1], inert[5], inert[4], inert[5], inert[2],
     ];
-    let (ev, quat) = eig3(&full);
+    let (ev, quat) = eig3(&full, MESH_EIG_RELTOL);
     if ev[2] <= 0.0 || !ev.iter().all(|x| x.is_finite()) {
         return Err("an eigenvalue of the mesh inertia is not positive (MuJoCo refuses it)".into());
     }

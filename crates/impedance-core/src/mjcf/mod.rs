@@ -48,8 +48,8 @@
 //!   `frame_quat` say how to place the file's vertices). Primitives with a `mesh` are fitted to it (inertia box,
 //!   or compiler `fitaabb`; geom `fitscale`). Absent mesh files: a moving body that takes its inertia from mesh
 //!   geoms is refused naming the body and files; a static one warns; geoms keep their authored pose; a
-//!   primitive fitted to an absent mesh is skipped with a warning. Mesh principal frames use MuJoCo's Jacobi
-//!   algorithm but, for some meshes, MuJoCo 4.0.1 picks another equivalent frame (see `meshinertia::eig3`).
+//!   primitive fitted to an absent mesh is skipped with a warning. Mesh principal frames are MuJoCo's: its Jacobi
+//!   iteration, stopped at 1e-7 of the mesh tensor's largest element (`meshinertia::eig3`).
 //! - Tendons: fixed (`<fixed>`, joint coefficients) and spatial (`<spatial>` through `<site>`s, straight between
 //!   them), with `range`/`limited`, `stiffness`, `damping`, `springlength` (one value or a dead band; the default
 //!   is the length at qpos_spring), solreflimit/solimplimit, `frictionloss` with solreffriction/solimpfriction,

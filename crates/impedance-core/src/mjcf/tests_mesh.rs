@@ -1,9 +1,11 @@
 //! Mesh mass properties and mesh-geom poses against MuJoCo 4.0.1 on real Menagerie mesh files (the shared
 //! `menagerie_models` folder): for each case, body mass, centre, principal inertia and frame and the geom's pose
 //! (and fitted size) agree with what MuJoCo's compiler printed for the same XML (numbers generated with its
-//! Python bindings; not this loader's output). Relative tolerance 1e-10 (observed: round-off).
+//! Python bindings; not this loader's output). Relative tolerance 1e-10 (observed: round-off). And, without
+//! MuJoCo, the closed-form inertia of the sheared boxes of `tests/data/meshes_inertia` as MuJoCo 4.0.1's principal
+//! axes iteration leaves it (stopped at 1e-7 of the tensor's largest element, whatever the mesh's size).
 
-use super::{LoadOptions, load_str};
+use super::{LoadOptions, load_file, load_str};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use std::path::Path;
 
@@ -654,6 +656,135 @@ fn mesh_inertia_and_geom_pose_match_mujoco() {
             assert!(mesh.read, "{}", c.name);
             near(mesh.frame_pos.as_slice(), &c.mesh_pos, tol, "mesh_pos", c.name);
             quat_near(&mesh.frame_quat, &c.mesh_quat, 1e-10, "mesh_quat", c.name);
+        }
+    }
+}
+
+/// The sheared box of `tests/data/meshes_inertia/make_meshes.py` (`[-a, a] × [-b, b] × [-c, c]`, x moved by ±d on
+/// the y = ±b faces: x' = x + (d / b) y) at unit density: its volume and inertia tensor about its centre (which is
+/// the origin), in closed form.
+fn sheared_box(a: f64, b: f64, c: f64, d: f64) -> (f64, Matrix3<f64>) {
+    let v = 8.0 * a * b * c;
+    // ∫x'², ∫y², ∫z², ∫x'y.
+    let (xx, yy, zz, xy) = (
+        v * (a * a + d * d) / 3.0,
+        v * b * b / 3.0,
+        v * c * c / 3.0,
+        v * d * b / 3.0,
+    );
+    (v, Matrix3::new(yy + zz, -xy, 0.0, -xy, xx + zz, 0.0, 0.0, 0.0, xx + yy))
+}
+
+fn row_major(m: &Matrix3<f64>) -> [f64; 9] {
+    [
+        m[(0, 0)],
+        m[(0, 1)],
+        m[(0, 2)],
+        m[(1, 0)],
+        m[(1, 1)],
+        m[(1, 2)],
+        m[(2, 0)],
+        m[(2, 1)],
+        m[(2, 2)],
+    ]
+}
+
+/// R diag(ev) Rᵀ for MuJoCo's (w, x, y, z) quaternion.
+fn from_principal(ev: &[f64; 3], q: &[f64; 4]) -> Matrix3<f64> {
+    let r = UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]))
+        .to_rotation_matrix()
+        .into_inner();
+    r * Matrix3::from_diagonal(&Vector3::from(*ev)) * r.transpose()
+}
+
+#[test]
+fn mesh_principal_axes_stop_at_mujocos_relative_tolerance_at_any_scale() {
+    use super::meshinertia::{MESH_EIG_RELTOL, eig3};
+    let keeps = sheared_box(1.0, 0.75, 0.5, 2f64.powi(-23)).1;
+    let turns = sheared_box(1.0, 0.75, 0.5, 2f64.powi(-10)).1;
+    // |Ixy| is 5.7e-8 of the largest element: no rotation, the diagonal is the answer (sorted descending by
+    // quarter turns) and Ixy is dropped.
+    let (ev1, q1) = eig3(&row_major(&keeps), MESH_EIG_RELTOL);
+    assert_eq!(ev1, [keeps[(2, 2)], keeps[(1, 1)], keeps[(0, 0)]]);
+    let mut diag = keeps;
+    diag[(0, 1)] = 0.0;
+    diag[(1, 0)] = 0.0;
+    near(
+        from_principal(&ev1, &q1).as_slice(),
+        diag.as_slice(),
+        1e-15,
+        "kept axes",
+        "2^-23",
+    );
+    // |Ixy| 4.7e-4: diagonalised.
+    let (ev2, q2) = eig3(&row_major(&turns), MESH_EIG_RELTOL);
+    near(
+        from_principal(&ev2, &q2).as_slice(),
+        turns.as_slice(),
+        1e-15,
+        "diagonalised",
+        "2^-10",
+    );
+    // The same at any size (powers of two scale exactly): a 4 mm link's unit-density inertia is ~1e-10, a 30 m
+    // body's ~1e7. An absolute stopping threshold (2e-15) left the small tensor undiagonalised and turned the large
+    // one's axes.
+    for k in [2f64.powi(-40), 2f64.powi(-20), 2f64.powi(20)] {
+        let (ev, q) = eig3(&row_major(&(keeps * k)), MESH_EIG_RELTOL);
+        assert_eq!((ev, q), (ev1.map(|x| x * k), q1), "2^-23 × {k:e}");
+        let (ev, q) = eig3(&row_major(&(turns * k)), MESH_EIG_RELTOL);
+        assert_eq!((ev, q), (ev2.map(|x| x * k), q2), "2^-10 × {k:e}");
+    }
+}
+
+#[test]
+fn visual_mesh_inertia_of_sheared_boxes_is_mujocos_closed_form() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/meshes_inertia/mesh_inertia.xml");
+    let m = match load_file(&path, &LoadOptions::default()) {
+        Ok(l) => l.model,
+        Err(e) => panic!("{e}"),
+    };
+    let density = 1000.0;
+    // (body, mesh scale, a, b, c, d, MuJoCo keeps the file's axes)
+    let cases = [
+        ("keeps_axes", 2f64.powi(-5), 1.0, 0.75, 0.5, 2f64.powi(-23), true),
+        ("tiny", 2f64.powi(-8), 1.0, 0.75, 0.5, 2f64.powi(-10), false),
+        ("tiny_mm", 1e-3, 1.0, 0.75, 0.5, 2f64.powi(-10), false),
+        (
+            "near_square",
+            1e-2,
+            1.0 - 2f64.powi(-23),
+            1.0,
+            0.5,
+            2f64.powi(-22),
+            false,
+        ),
+    ];
+    for (name, s, a, b, c, d, keeps_axes) in cases {
+        let (v, t) = sheared_box(a, b, c, d);
+        let mut t = t * density * s.powi(5);
+        if keeps_axes {
+            t[(0, 1)] = 0.0;
+            t[(1, 0)] = 0.0;
+        }
+        let Some(body) = m.bodies.iter().find(|x| x.name == name) else {
+            panic!("no body {name}")
+        };
+        let inr = &body.inertial;
+        assert!(
+            rel(inr.mass_kg, density * v * s.powi(3)) <= 1e-14,
+            "{name}: mass {}",
+            inr.mass_kg
+        );
+        assert!(inr.com_body.norm() <= 1e-15 * s, "{name}: centre {:?}", inr.com_body);
+        let r = inr.principal_quat_body.to_rotation_matrix().into_inner();
+        let ours = r * Matrix3::from_diagonal(&inr.principal_inertia_kg_m2) * r.transpose();
+        near(ours.as_slice(), t.as_slice(), 1e-13, "inertia tensor", name);
+        if keeps_axes {
+            // The principal axes are the file's (permuted).
+            assert!(
+                r.iter().all(|x| x.abs() < 1e-15 || (x.abs() - 1.0).abs() < 1e-15),
+                "{name}: {r}"
+            );
         }
     }
 }
