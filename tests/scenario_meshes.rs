@@ -88,10 +88,13 @@ fn assert_same(what: &str, a: &[u8], b: &[u8]) {
     );
 }
 
-/// The fraction of pixels that are not the background or the floor (both dark): the robot's.
-fn robot_fraction(rgba: &[u8]) -> f64 {
-    let n = rgba.chunks_exact(4).filter(|p| p[0].max(p[1]).max(p[2]) > 140).count();
-    n as f64 / (rgba.len() / 4) as f64
+/// The fraction of pixels where `frame` differs from the same model drawn with its collision primitives at the
+/// same camera: how much of the picture the meshes make (near 0 when they are missing).
+fn mesh_fraction(gpu: &impedance_lab::render::Offscreen, scene: &RobotScene, camera: &OrbitCamera, rgba: &[u8]) -> f64 {
+    let mut r = gpu.scene(&scene.model, None).expect("scene");
+    r.tint_limits = false;
+    let primitives = gpu.render(&mut r, &scene.model, &scene.data, camera, SIZE).expect("render");
+    diff(rgba, &primitives.rgba, PIXEL_THRESHOLD).differing_fraction
 }
 
 #[test]
@@ -123,8 +126,8 @@ fn a_scenario_file_on_a_menagerie_path_draws_that_models_meshes() {
         };
         let (a, b) = (draw(&gpu, &ours, &camera), draw(&gpu, &reference, &camera));
         assert!(!a.primitive_fallback, "{id}");
-        let coverage = robot_fraction(&a.rgba);
-        assert!(coverage > 0.01, "{id}: the robot covers {coverage:.4} of the frame");
+        let meshes_make = mesh_fraction(&gpu, &ours, &camera, &a.rgba);
+        assert!(meshes_make > 0.01, "{id}: the meshes make {meshes_make:.4} of the frame");
         assert_same(&format!("{id} by path vs render --robot"), &a.rgba, &b.rgba);
     }
 }
@@ -188,7 +191,8 @@ fn render_draws_a_robot_preset_and_a_scenario_file_with_their_meshes_framed() {
         };
         let (reference, camera) = reference(id, sim.engine.data.qpos.as_slice());
         let expected = draw(&gpu, &reference, &camera);
-        assert!(robot_fraction(&rgba) > 0.01, "{arg}: the robot is in the frame");
+        let meshes_make = mesh_fraction(&gpu, &reference, &camera, &rgba);
+        assert!(meshes_make > 0.01, "{arg}: the meshes make {meshes_make:.4} of the frame");
         assert_same(&format!("render {arg} vs render --robot {id}"), &rgba, &expected.rgba);
     }
 }

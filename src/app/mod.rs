@@ -986,8 +986,14 @@ impl ImpedanceLabApp {
         }
         match simulation_from_file(&file, &self.loaded_robots) {
             Ok(sim) => {
+                // what the file's checks accepted with a warning (a joint started outside its range) is said too
+                let warnings: Vec<String> = sim.warnings.iter().map(|w| w.to_string()).collect();
                 self.load(sim);
-                self.message = Some(format!("opened {}", file.name));
+                self.message = Some(if warnings.is_empty() {
+                    format!("opened {}", file.name)
+                } else {
+                    format!("opened {}; {}", file.name, warnings.join("; "))
+                });
             }
             Err(e) => self.message = Some(e),
         }
