@@ -19,7 +19,6 @@
 //!   feature `e2e-probe` (`web/e2e.sh` does), `?e2e` publishes it every frame with what the test needs to drive
 //!   the real widgets (`probe`); the shipped build has no probe.
 
-use crate::Model;
 use crate::app::{DEFAULT_SCENARIO, ImpedanceLabApp, MeshLoader};
 use crate::dynamics::Engine;
 use crate::meshes::{self, MeshFiles};

@@ -5,7 +5,10 @@
 use impedance_lab::mujoco::MujocoSim;
 use std::path::Path;
 
-const IIWA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/menagerie_models/kuka_iiwa_14");
+const IIWA: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../shared/assets/menagerie_models/kuka_iiwa_14"
+);
 
 /// Copies of the robot folder's files into `dir` (MuJoCo resolves `meshdir` against the main file's folder).
 fn copy_dir(from: &Path, to: &Path) {

@@ -93,7 +93,9 @@ fn assert_same(what: &str, a: &[u8], b: &[u8]) {
 fn mesh_fraction(gpu: &impedance_lab::render::Offscreen, scene: &RobotScene, camera: &OrbitCamera, rgba: &[u8]) -> f64 {
     let mut r = gpu.scene(&scene.model, None).expect("scene");
     r.tint_limits = false;
-    let primitives = gpu.render(&mut r, &scene.model, &scene.data, camera, SIZE).expect("render");
+    let primitives = gpu
+        .render(&mut r, &scene.model, &scene.data, camera, SIZE)
+        .expect("render");
     diff(rgba, &primitives.rgba, PIXEL_THRESHOLD).differing_fraction
 }
 
@@ -127,7 +129,10 @@ fn a_scenario_file_on_a_menagerie_path_draws_that_models_meshes() {
         let (a, b) = (draw(&gpu, &ours, &camera), draw(&gpu, &reference, &camera));
         assert!(!a.primitive_fallback, "{id}");
         let meshes_make = mesh_fraction(&gpu, &ours, &camera, &a.rgba);
-        assert!(meshes_make > 0.01, "{id}: the meshes make {meshes_make:.4} of the frame");
+        assert!(
+            meshes_make > 0.01,
+            "{id}: the meshes make {meshes_make:.4} of the frame"
+        );
         assert_same(&format!("{id} by path vs render --robot"), &a.rgba, &b.rgba);
     }
 }
@@ -192,7 +197,10 @@ fn render_draws_a_robot_preset_and_a_scenario_file_with_their_meshes_framed() {
         let (reference, camera) = reference(id, sim.engine.data.qpos.as_slice());
         let expected = draw(&gpu, &reference, &camera);
         let meshes_make = mesh_fraction(&gpu, &reference, &camera, &rgba);
-        assert!(meshes_make > 0.01, "{arg}: the meshes make {meshes_make:.4} of the frame");
+        assert!(
+            meshes_make > 0.01,
+            "{arg}: the meshes make {meshes_make:.4} of the frame"
+        );
         assert_same(&format!("render {arg} vs render --robot {id}"), &rgba, &expected.rgba);
     }
 }

@@ -36,9 +36,8 @@ impl EffectiveMass {
     pub fn of(sim: &Simulation, arm: &ArmRun) -> EffectiveMass {
         let (model, data) = (&sim.engine.model, &sim.engine.data);
         let nv = model.nv;
-        let mut m = vec![0.0; nv * nv];
-        data.mass_matrix(&mut m);
-        let joint_kg_m2 = arm.controller.arm.dofs.iter().map(|&d| m[d * nv + d]).collect();
+        // the diagonal entries straight from the packed M: no dense nv × nv matrix per frame
+        let joint_kg_m2 = arm.controller.arm.dofs.iter().map(|&d| data.mass_entry(d, d)).collect();
         let (mut jacp, mut jacr, mut scratch) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
         jacobian_site(model, data, arm.controller.arm.site, &mut jacp, &mut jacr);
         let inv_diag = |a: Matrix3<f64>| Vector3::from_fn(|i, _| 1.0 / a[(i, i)]);

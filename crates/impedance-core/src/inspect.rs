@@ -57,6 +57,33 @@ pub enum StatesError {
     },
     #[error("{file}: the file holds no states")]
     Empty { file: String },
+    /// The report's dense M (nv × nv per state) would be larger than [`crate::model::MAX_DENSE_ENTRIES`].
+    #[error(
+        "{model}: nv = {nv}, so each state's dense M has {entries} entries, more than the {limit} that `inspect` \
+         prints (it writes M whole)"
+    )]
+    TooLarge {
+        model: String,
+        nv: usize,
+        entries: u128,
+        limit: usize,
+    },
+}
+
+/// Refuse a model whose dense M (nv × nv, [`StateNumbers::mass_matrix`]) is larger than
+/// [`crate::model::MAX_DENSE_ENTRIES`], before anything is allocated.
+pub fn check_size(model: &Model) -> Result<(), StatesError> {
+    let entries = (model.nv as u128) * (model.nv as u128);
+    let limit = crate::model::MAX_DENSE_ENTRIES;
+    if entries > limit as u128 {
+        return Err(StatesError::TooLarge {
+            model: model.name.clone(),
+            nv: model.nv,
+            entries,
+            limit,
+        });
+    }
+    Ok(())
 }
 
 /// The default input: one state at `qpos0`, at rest.
@@ -70,6 +97,7 @@ pub fn default_states(model: &Model) -> Vec<State> {
 /// Parse a states file's text (`file` names it in messages) and check every state against the model: nq
 /// positions, nv velocities, all finite, at most [`MAX_STATES`].
 pub fn parse_states(text: &str, file: &str, model: &Model) -> Result<Vec<State>, StatesError> {
+    check_size(model)?;
     let mut de = serde_json::Deserializer::from_str(text);
     let parsed: StatesFile = serde_path_to_error::deserialize(&mut de).map_err(|e| StatesError::Json {
         file: file.to_string(),
@@ -333,6 +361,25 @@ mod tests {
         assert_eq!(report.bodies.len(), model.bodies.len());
         assert_eq!(report.states[0].xpos.len(), model.bodies.len());
         assert!(report.warnings().is_empty());
+    }
+
+    #[test]
+    fn a_model_too_large_for_a_dense_m_is_refused_before_anything_is_allocated() {
+        let n = 3000;
+        let mut xml = String::from("<mujoco model=\"wide\"><worldbody>");
+        for _ in 0..n {
+            xml.push_str("<body><joint/><geom size=\".01\"/></body>");
+        }
+        xml.push_str("</worldbody></mujoco>");
+        let model = crate::mjcf::load_str(&xml, "wide.xml", std::path::Path::new("."), &Default::default())
+            .unwrap()
+            .model;
+        assert_eq!(model.nv, n);
+        let e = check_size(&model).unwrap_err().to_string();
+        assert!(e.contains("nv = 3000") && e.contains("9000000 entries"), "{e}");
+        assert!(check_size(&tree_model()).is_ok());
+        let e = parse_states(r#"{"states": []}"#, "s.json", &model).unwrap_err();
+        assert!(matches!(e, StatesError::TooLarge { .. }), "{e}");
     }
 
     #[test]

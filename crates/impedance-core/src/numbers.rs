@@ -72,7 +72,7 @@ mod tests {
         assert_eq!(format!("{:.3}", Num(1.23456)), "1.235");
         assert_eq!(format!("{:.3}", Num(1e308)), "1.000e308");
         assert_eq!(format!("{:.3}", Num(-4.5e200)), "-4.500e200");
-        assert_eq!(format!("{:>8.2}", Num(3.14159)), "    3.14");
+        assert_eq!(format!("{:>8.2}", Num(12.34567)), "   12.35");
         assert_eq!(format!("{:+.1}", Num(2.0)), "+2.0");
         assert_eq!(format!("{:+.1}", Num(-2.0)), "-2.0");
         assert_eq!(format!("{:>12.3}", Num(1e300)).len(), 12);

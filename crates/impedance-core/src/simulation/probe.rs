@@ -342,7 +342,11 @@ pub fn check_probe_vector(flag: &'static str, v: &Vector3<f64>, allow_zero: bool
     }
     // |v| scaled by its largest component, so 1e300 stays 1e300 (v.norm() squares it to inf)
     let largest = v.amax();
-    let n = if largest > 0.0 { largest * (v / largest).norm() } else { 0.0 };
+    let n = if largest > 0.0 {
+        largest * (v / largest).norm()
+    } else {
+        0.0
+    };
     if !allow_zero && n == 0.0 {
         return Err(bad("must not be zero (it sets the first probe's direction)".into()));
     }
