@@ -99,7 +99,7 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             meshes,
         } => {
             let loaded = load_file(&model, &LoadOptions { mesh_dir: meshes })?;
-            inspect::check_size(&loaded.model)?;
+            inspect::check_size(&loaded.model).with_context(|| model.display().to_string())?;
             let states = match &state {
                 Some(path) => {
                     let text = read_text_capped(path, FileKind::States)?;

@@ -858,6 +858,30 @@ fn mesh_truncated_binary_stl() {
 }
 
 #[test]
+fn mesh_coordinates_beyond_2_30_are_refused_by_the_loader_and_for_drawing() {
+    // issue 19: a tetrahedron with a 3e38 vertex (finite in f32): `info` refused it while `render --meshes`
+    // drew nothing without a word; both refuse it now, each naming the file
+    let d = Scratch::new("huge");
+    let v: [[f32; 3]; 4] = [[0.0, 0.0, 0.0], [3e38, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let mut stl = vec![0u8; 80];
+    stl.extend_from_slice(&4u32.to_le_bytes());
+    for f in [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]] {
+        stl.extend_from_slice(&[0u8; 12]);
+        for k in f {
+            for c in v[k] {
+                stl.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+        stl.extend_from_slice(&[0u8; 2]);
+    }
+    let main = mesh_model(&d, "huge.stl", &stl);
+    let e = d.err(&main).to_string();
+    assert!(e.contains("huge.stl") && e.contains("2^30"), "{e}");
+    let draw = impedance_lab::meshes::load_stl(&stl, [1.0; 3], "huge.stl").unwrap_err().to_string();
+    assert!(draw.contains("huge.stl") && draw.contains("2^30"), "{draw}");
+}
+
+#[test]
 fn mesh_obj_face_index_out_of_range() {
     let d = Scratch::new("obj");
     let main = mesh_model(&d, "o.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 -7\n");

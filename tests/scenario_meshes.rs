@@ -250,3 +250,37 @@ fn the_app_on_a_scenario_file_and_on_an_mjcf_draws_their_meshes() {
 
 #[path = "support/app.rs"]
 mod support_app;
+
+#[test]
+fn every_shared_menagerie_folder_resolves_its_own_meshes_and_a_missing_one_is_named() {
+    let mut folders = 0;
+    for entry in std::fs::read_dir(MENAGERIE).unwrap() {
+        let scene = entry.unwrap().path().join("scene.xml");
+        if !scene.is_file() {
+            continue;
+        }
+        folders += 1;
+        let model = impedance_lab::mjcf::load_file(&scene, &Default::default())
+            .unwrap_or_else(|e| panic!("{}: {e}", scene.display()))
+            .model;
+        let drawn = draw_meshes_for(&model, ModelFiles::Disk, &NoBaxterMeshes("not Baxter"));
+        assert!(matches!(drawn.source, DrawSource::Own(_)), "{}: {}", scene.display(), drawn.source);
+        assert_eq!(drawn.meshes.map(|m| m.len()), Some(model.meshes.len()), "{}", scene.display());
+    }
+    assert_eq!(folders, 6, "the six shared folders");
+    // the same robot with its mesh folder gone: primitives, and the note names the file and the folder
+    let dir = tempfile::tempdir().unwrap();
+    let from = Path::new(MENAGERIE).join("kuka_iiwa_14");
+    for f in ["scene.xml", "iiwa14.xml"] {
+        std::fs::copy(from.join(f), dir.path().join(f)).unwrap();
+    }
+    let model = impedance_lab::mjcf::load_file(&dir.path().join("scene.xml"), &Default::default())
+        .expect("loads without its meshes (their inertia is given)")
+        .model;
+    let drawn = draw_meshes_for(&model, ModelFiles::Disk, &NoBaxterMeshes("not Baxter"));
+    assert!(drawn.meshes.is_none());
+    let note = drawn.note().expect("a note");
+    assert!(note.starts_with("no meshes: drawing collision primitives"), "{note}");
+    assert!(note.contains(".obj") && note.contains(&model.mesh_dir.display().to_string()), "{note}");
+    assert!(!note.contains("PEDESTAL"), "{note}");
+}
