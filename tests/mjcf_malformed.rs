@@ -877,7 +877,9 @@ fn mesh_coordinates_beyond_2_30_are_refused_by_the_loader_and_for_drawing() {
     let main = mesh_model(&d, "huge.stl", &stl);
     let e = d.err(&main).to_string();
     assert!(e.contains("huge.stl") && e.contains("2^30"), "{e}");
-    let draw = impedance_lab::meshes::load_stl(&stl, [1.0; 3], "huge.stl").unwrap_err().to_string();
+    let draw = impedance_lab::meshes::load_stl(&stl, [1.0; 3], "huge.stl")
+        .unwrap_err()
+        .to_string();
     assert!(draw.contains("huge.stl") && draw.contains("2^30"), "{draw}");
 }
 

@@ -264,8 +264,18 @@ fn every_shared_menagerie_folder_resolves_its_own_meshes_and_a_missing_one_is_na
             .unwrap_or_else(|e| panic!("{}: {e}", scene.display()))
             .model;
         let drawn = draw_meshes_for(&model, ModelFiles::Disk, &NoBaxterMeshes("not Baxter"));
-        assert!(matches!(drawn.source, DrawSource::Own(_)), "{}: {}", scene.display(), drawn.source);
-        assert_eq!(drawn.meshes.map(|m| m.len()), Some(model.meshes.len()), "{}", scene.display());
+        assert!(
+            matches!(drawn.source, DrawSource::Own(_)),
+            "{}: {}",
+            scene.display(),
+            drawn.source
+        );
+        assert_eq!(
+            drawn.meshes.map(|m| m.len()),
+            Some(model.meshes.len()),
+            "{}",
+            scene.display()
+        );
     }
     assert_eq!(folders, 6, "the six shared folders");
     // the same robot with its mesh folder gone: primitives, and the note names the file and the folder
@@ -281,6 +291,9 @@ fn every_shared_menagerie_folder_resolves_its_own_meshes_and_a_missing_one_is_na
     assert!(drawn.meshes.is_none());
     let note = drawn.note().expect("a note");
     assert!(note.starts_with("no meshes: drawing collision primitives"), "{note}");
-    assert!(note.contains(".obj") && note.contains(&model.mesh_dir.display().to_string()), "{note}");
+    assert!(
+        note.contains(".obj") && note.contains(&model.mesh_dir.display().to_string()),
+        "{note}"
+    );
     assert!(!note.contains("PEDESTAL"), "{note}");
 }
