@@ -4,7 +4,7 @@
 //! future in the browser). The app takes what arrived at the start of its next frame ([`RobotInbox::take`]), so a
 //! slow download never stops the running simulation.
 //!
-//! - [`NativeRobots`] (desktop): [`crate::robots::obtain_robot`] (`--robots DIR`, `IMPEDANCE_LAB_ROBOTS`, the
+//! - [`NativeRobots`] (desktop): [`crate::robots::ModelResolver`] (`--robots DIR`, `IMPEDANCE_LAB_ROBOTS`, the
 //!   cache, the pinned download unless offline), the MJCF loader and the drawn meshes, on a background thread;
 //! - [`Unavailable`]: every request fails with a fixed reason (a shell without robots).
 //!
@@ -83,7 +83,7 @@ impl RobotProvider for Unavailable {
     }
 }
 
-/// The desktop's robots: found or downloaded by [`crate::robots::obtain_robot`] with `options`, loaded and
+/// The desktop's robots: found or downloaded by [`crate::robots::ModelResolver`] with `options`, loaded and
 /// their meshes read on a background thread.
 #[cfg(not(target_arch = "wasm32"))]
 #[derive(Debug, Clone, Default)]
@@ -106,7 +106,7 @@ impl RobotProvider for NativeRobots {
 }
 
 /// A built-in robot's model and drawn meshes, as `render --robot` draws it: its `scene.xml` from
-/// [`crate::robots::obtain_robot`], the MJCF loader, [`crate::meshes::load_draw_meshes`] from the model's mesh
+/// [`crate::robots::ModelResolver`], the MJCF loader, [`crate::meshes::draw_meshes_for`] from the model's mesh
 /// directory (`None` when they do not load: the primitives are drawn). Blocking (it may download); Baxter is
 /// embedded and not loaded here.
 #[cfg(not(target_arch = "wasm32"))]
@@ -114,7 +114,9 @@ pub fn load_robot(robot: RobotId, options: &crate::robots::RobotOptions) -> Resu
     if robot == RobotId::Baxter {
         return Err("baxter: embedded, not loaded from a folder".into());
     }
-    let path = crate::robots::obtain_robot(robot, options).map_err(|e| e.to_string())?;
+    // the commands' resolver: a scenario naming the robot would load exactly this model
+    let resolver = crate::robots::ModelResolver::new(options.clone());
+    let path = resolver.robot_scene(robot).map_err(|e| e.to_string())?;
     let model = crate::mjcf::load_file(&path, &crate::mjcf::LoadOptions::default())
         .map_err(|e| format!("{robot}: {}: {e}", path.display()))?
         .model;
