@@ -566,6 +566,19 @@ fn flags_are_never_ignored_or_misread() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         assert!(stderr(&o).contains("plain.txt: not a directory"), "{}", stderr(&o));
     }
+    // so is IMPEDANCE_LAB_ROBOTS naming a file, when a robot is looked for
+    let o = Command::new(env!("CARGO_BIN_EXE_impedance-lab"))
+        .args(["run", "panda_playground", "--out", "o"])
+        .current_dir(&dir)
+        .env("IMPEDANCE_LAB_ROBOTS", "plain.txt")
+        .output()
+        .expect("run the binary");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("IMPEDANCE_LAB_ROBOTS = plain.txt: not a directory"),
+        "{}",
+        stderr(&o)
+    );
     // the frame is a PNG: a .jpg name is refused rather than filled with PNG bytes
     let o = cli(&["render", "fig3", "--out", "f.jpg"], &dir);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));

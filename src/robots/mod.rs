@@ -154,6 +154,13 @@ pub enum RobotError {
         #[source]
         source: MeshError,
     },
+    /// `--robots DIR` or [`ROBOTS_DIR_ENV`] names something that is not a directory (never skipped in silence).
+    #[error("robot `{robot}`: {what} = {}: not a directory of robot folders", path.display())]
+    NotADirectory {
+        robot: &'static str,
+        what: &'static str,
+        path: PathBuf,
+    },
     /// Writing Baxter's embedded model into the cache failed.
     #[error("{}: {source}", path.display())]
     Io {
@@ -208,6 +215,15 @@ pub fn obtain_robot_with_progress(
     let env = std::env::var_os(ROBOTS_DIR_ENV)
         .filter(|v| !v.is_empty())
         .map(PathBuf::from);
+    for (what, dir) in [("--robots", options.dir.as_ref()), (ROBOTS_DIR_ENV, env.as_ref())] {
+        if let Some(dir) = dir.filter(|d| !d.is_dir()) {
+            return Err(RobotError::NotADirectory {
+                robot,
+                what,
+                path: dir.clone(),
+            });
+        }
+    }
     if let Some(found) = options
         .dir
         .iter()
