@@ -11,6 +11,7 @@
 //! `impedance-lab` crate re-exports every module here under the same path (`impedance_lab::dynamics`, …).
 
 pub mod analysis;
+pub mod collision;
 pub mod control;
 pub mod dynamics;
 pub mod files;
