@@ -20,7 +20,7 @@ use impedance_lab::model::Model;
 use impedance_lab::numbers::Num;
 use impedance_lab::output::{FigureEntry, OutputDir, figures_index_with_robots, run_to_dir};
 use impedance_lab::render::overlay::ellipsoid_legend;
-use impedance_lab::render::scene::GeomVisibility;
+use impedance_lab::render::scene::{DrawList, GeomVisibility};
 use impedance_lab::render::{Frame, Offscreen, OrbitCamera, OverlayState, SceneRenderer};
 use impedance_lab::robots::{ModelRef, ModelResolver, RobotId, RobotOptions, RobotScene};
 use impedance_lab::scenario::{BAXTER_XML, PRESETS, ROBOT_PRESETS, Scenario};
@@ -315,12 +315,9 @@ fn run(cli: Cli) -> anyhow::Result<Outcome> {
             let camera = match ModelRef::of(&sim.scenario.model) {
                 ModelRef::Baxter => OrbitCamera::preset(camera),
                 _ => {
-                    let posed = RobotScene::posed(sim.engine.model.clone(), None, Some(sim.engine.data.qpos.to_vec()));
-                    RobotScene {
-                        meshes: drawn.meshes,
-                        ..posed
-                    }
-                    .camera(camera, size.0 as f32 / size.1.max(1) as f32)
+                    let (model, meshes) = (&sim.engine.model, drawn.meshes.as_deref());
+                    let points = DrawList::model_points(model, &sim.engine.data, meshes);
+                    OrbitCamera::framing(&points, camera, size.0 as f32 / size.1.max(1) as f32)
                 }
             };
             let mut r = Renderer {
@@ -514,7 +511,7 @@ fn run_app(
         // the scenario's own robot with its meshes, drawn from the first frame; the picker loads the others
         let preloaded = match ModelRef::of(&sim.scenario.model) {
             ModelRef::Robot(robot) => {
-                vec![impedance_lab::app::robots::load_robot(robot, &robot_options).map_err(anyhow::Error::msg)?]
+                vec![impedance_lab::app::robots::load_robot_with(&models, robot).map_err(anyhow::Error::msg)?]
             }
             ModelRef::Baxter | ModelRef::File(_) => Vec::new(),
         };
@@ -572,17 +569,7 @@ fn draw_meshes(model: &Model, cli: Option<&Path>, offline: bool) -> DrawMeshes {
         cli_dir: cli.map(Path::to_path_buf),
         offline,
         progress: Some(Box::new(move |done, total, _path| {
-            if shown_bar.is_hidden() && done < total {
-                shown_bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-                shown_bar.set_length(total as u64);
-                if let Ok(style) =
-                    indicatif::ProgressStyle::with_template("{msg:>24} [{bar:40}] {pos}/{len} {wide_msg}")
-                {
-                    shown_bar.set_style(style.progress_chars("=> "));
-                }
-                shown_bar.set_message("meshes");
-            }
-            shown_bar.set_position(done as u64);
+            show_download(&shown_bar, "meshes", done, total)
         })),
     };
     let drawn = draw_meshes_for(model, ModelFiles::Disk, &baxter);
@@ -778,20 +765,27 @@ fn render_frames(
     Ok(outcome_of(sim))
 }
 
+/// A download's progress on `bar` (hidden until files are actually fetched; shown again for each new download of
+/// another length): `done` of `total` files of `what`.
+fn show_download(bar: &indicatif::ProgressBar, what: &str, done: usize, total: usize) {
+    if done < total && (bar.is_hidden() || bar.length() != Some(total as u64)) {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+        bar.set_length(total as u64);
+        if let Ok(style) = indicatif::ProgressStyle::with_template("{msg:>24} [{bar:40}] {pos}/{len} {wide_msg}") {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar.set_message(what.to_string());
+    }
+    bar.set_position(done as u64);
+}
+
 /// The one model resolver of a command ([`ModelResolver`]) with `options`: a progress bar while a robot's files
 /// download and a note of what was downloaded.
 fn resolver(options: RobotOptions) -> ModelResolver {
     let bar = indicatif::ProgressBar::hidden();
     let done_bar = bar.clone();
     ModelResolver::new(options).with_progress(
-        Box::new(move |robot, done, total| {
-            if done < total && (bar.is_hidden() || bar.length() != Some(total as u64)) {
-                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-                bar.set_length(total as u64);
-                bar.set_message(robot.name());
-            }
-            bar.set_position(done as u64);
-        }),
+        Box::new(move |robot, done, total| show_download(&bar, robot.name(), done, total)),
         Box::new(move |robot, report, path| {
             done_bar.finish_and_clear();
             eprintln!(
@@ -807,23 +801,15 @@ fn resolver(options: RobotOptions) -> ModelResolver {
 /// A scenario file, or a preset by name, on the model it names ([`ModelResolver::simulation`]); its warnings (an
 /// `initial_q` outside a joint's range) are printed to stderr.
 fn open_scenario(arg: &str, models: &ModelResolver) -> anyhow::Result<Simulation> {
-    let sim = open_scenario_quietly(arg, models)?;
-    for w in &sim.warnings {
-        eprintln!("{}", shown(&w.to_string()));
-    }
-    Ok(sim)
-}
-
-fn open_scenario_quietly(arg: &str, models: &ModelResolver) -> anyhow::Result<Simulation> {
     let path = Path::new(arg);
     // anything that is there is read as a file (a device or directory is then refused by name, a dangling or
     // looping link by what the system says of it)
-    if path.symlink_metadata().is_ok() {
-        let scenario = Scenario::from_file(path)?;
-        Ok(models.simulation(scenario, arg, path.parent().unwrap_or(Path::new(".")))?)
+    let (scenario, file, base) = if path.symlink_metadata().is_ok() {
+        let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        (Scenario::from_file(path)?, arg.to_string(), base)
     } else if let Some(scenario) = Scenario::preset(arg) {
         let file = format!("assets/scenarios/{}.toml", scenario.name);
-        Ok(models.simulation(scenario, &file, Path::new("."))?)
+        (scenario, file, PathBuf::from("."))
     } else {
         let names: Vec<&str> = PRESETS
             .iter()
@@ -835,7 +821,12 @@ fn open_scenario_quietly(arg: &str, models: &ModelResolver) -> anyhow::Result<Si
             shown(arg),
             names.join(", ")
         )
+    };
+    let sim = models.simulation(scenario, &file, &base)?;
+    for w in &sim.warnings {
+        eprintln!("{}", shown(&w.to_string()));
     }
+    Ok(sim)
 }
 
 fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {

@@ -205,6 +205,17 @@ fn render_draws_a_robot_preset_and_a_scenario_file_with_their_meshes_framed() {
     }
 }
 
+/// The app's 3-D view draws the model's meshes, not its primitives.
+fn assert_meshes_drawn(app: &impedance_lab::app::ImpedanceLabApp) {
+    assert_eq!(
+        app.primitives_drawn(),
+        Some(false),
+        "{:?} / {:?}",
+        app.mesh_note,
+        app.message
+    );
+}
+
 #[test]
 fn the_app_on_a_scenario_file_and_on_an_mjcf_draws_their_meshes() {
     let dir = tempfile::tempdir().unwrap();
@@ -221,13 +232,7 @@ fn the_app_on_a_scenario_file_and_on_an_mjcf_draws_their_meshes() {
         app.main_sim().scenario.model,
         scene_path(RobotId::Xarm7).display().to_string()
     );
-    assert_eq!(
-        app.primitives_drawn(),
-        Some(false),
-        "{:?} / {:?}",
-        app.mesh_note,
-        app.message
-    );
+    assert_meshes_drawn(app);
     assert!(app.mesh_note.is_none(), "{:?}", app.mesh_note);
     support_app::snapshot(&mut h, "app_scenario_file_xarm7");
     // a user's MJCF opened in the app
@@ -237,13 +242,7 @@ fn the_app_on_a_scenario_file_and_on_an_mjcf_draws_their_meshes() {
         )));
     h.run_steps(2);
     let app = h.state();
-    assert_eq!(
-        app.primitives_drawn(),
-        Some(false),
-        "{:?} / {:?}",
-        app.mesh_note,
-        app.message
-    );
+    assert_meshes_drawn(app);
     let message = app.message.clone().unwrap_or_default();
     assert!(!message.contains("primitives"), "{message}");
 }

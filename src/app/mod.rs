@@ -51,6 +51,10 @@ pub const DEFAULT_SCENARIO: &str = "fig3";
 /// ([`crate::meshes::draw_meshes_for`]); without a loader Baxter is drawn with its primitives.
 pub type MeshLoader = Box<dyn crate::meshes::BaxterMeshes>;
 
+/// What the app draws Baxter with when its shell gave no [`MeshLoader`] (tests): the primitives.
+const NO_BAXTER_MESHES: crate::meshes::NoBaxterMeshes =
+    crate::meshes::NoBaxterMeshes("this shell has none of the report's meshes");
+
 /// Where a model loaded by path has its own files: on disk natively, nowhere in the browser (it loads no path).
 const OWN_FILES: crate::meshes::ModelFiles<'static> = if cfg!(target_arch = "wasm32") {
     crate::meshes::ModelFiles::Nowhere
@@ -458,17 +462,14 @@ impl ImpedanceLabApp {
                     .filter(|(label, _)| *label == sim.scenario.model)
                     .map(|(_, m)| m.as_deref())
             });
-        let no_baxter = crate::meshes::NoBaxterMeshes("this shell has none of the report's meshes");
-        let baxter: &dyn crate::meshes::BaxterMeshes = self.meshes.as_deref().unwrap_or(&no_baxter);
         let loaded_meshes = match robot_meshes {
-            Some(m) => {
-                self.mesh_note = m
-                    .is_none()
-                    .then(|| "no meshes: drawing collision primitives".to_string());
+            // a delivered robot's meshes were resolved with it; without them the view's label says so
+            Some(_) => {
+                self.mesh_note = None;
                 None
             }
             None => {
-                let drawn = crate::meshes::draw_meshes_for(&sim.engine.model, OWN_FILES, baxter);
+                let drawn = crate::meshes::draw_meshes_for(&sim.engine.model, OWN_FILES, self.baxter_meshes());
                 self.mesh_note = drawn.meshes.is_none().then(|| drawn.source.to_string());
                 drawn.meshes
             }
@@ -490,16 +491,22 @@ impl ImpedanceLabApp {
                 self.camera = OrbitCamera::preset(CameraPreset::Default);
             }
         } else {
-            let mut data = sim.engine.data.clone();
-            crate::dynamics::forward_kinematics(&sim.engine.model, &mut data);
-            let list = crate::render::scene::DrawList::new(&sim.engine.model, meshes);
-            self.framing_points = Some(list.world_points(&sim.engine.model, &data, meshes));
+            self.framing_points = Some(crate::render::scene::DrawList::model_points(
+                &sim.engine.model,
+                &sim.engine.data,
+                meshes,
+            ));
             self.frame_pending = true;
         }
         // a new scenario: no ghost (it compared settings of the old one)
         self.runs.clear();
         self.runs.push(SimSlot::new(sim));
         self.was_diverged = false;
+    }
+
+    /// The shell's Baxter meshes, or none ([`NO_BAXTER_MESHES`]).
+    fn baxter_meshes(&self) -> &dyn crate::meshes::BaxterMeshes {
+        self.meshes.as_deref().unwrap_or(&NO_BAXTER_MESHES)
     }
 
     /// Whether the 3-D view draws the collision primitives because meshes are missing ([`Self::mesh_note`] says
@@ -958,9 +965,7 @@ impl ImpedanceLabApp {
     /// A user's robot ("Load robot…"): its model loaded, its meshes drawn where they parse (else primitives), and
     /// a generated playground on its arms ([`crate::scenario::playground`]); the status line says what was found.
     pub fn open_robot(&mut self, robot: files::IncomingRobot) {
-        let no_baxter = crate::meshes::NoBaxterMeshes("this shell has none of the report's meshes");
-        let baxter: &dyn crate::meshes::BaxterMeshes = self.meshes.as_deref().unwrap_or(&no_baxter);
-        match user_robot_simulation(robot, baxter) {
+        match user_robot_simulation(robot, self.baxter_meshes()) {
             Ok((sim, meshes, note)) => {
                 self.user_robot = Some((sim.scenario.model.clone(), meshes));
                 self.load(sim);

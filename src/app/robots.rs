@@ -105,17 +105,21 @@ impl RobotProvider for NativeRobots {
     }
 }
 
-/// A built-in robot's model and drawn meshes, as `render --robot` draws it: its `scene.xml` from
-/// [`crate::robots::ModelResolver`], the MJCF loader, [`crate::meshes::draw_meshes_for`] from the model's mesh
-/// directory (`None` when they do not load: the primitives are drawn). Blocking (it may download); Baxter is
-/// embedded and not loaded here.
+/// A built-in robot's model and drawn meshes, as `render --robot` draws it: its `scene.xml` from a
+/// [`crate::robots::ModelResolver`] with `options`, the MJCF loader, [`crate::meshes::draw_meshes_for`] from the
+/// model's mesh directory (`None` when they do not load: the primitives are drawn). Blocking (it may download);
+/// Baxter is embedded and not loaded here.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn load_robot(robot: RobotId, options: &crate::robots::RobotOptions) -> Result<LoadedRobot, String> {
+    load_robot_with(&crate::robots::ModelResolver::new(options.clone()), robot)
+}
+
+/// [`load_robot`] through a command's own `resolver`, so a robot it obtained already is not looked for again.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn load_robot_with(resolver: &crate::robots::ModelResolver, robot: RobotId) -> Result<LoadedRobot, String> {
     if robot == RobotId::Baxter {
         return Err("baxter: embedded, not loaded from a folder".into());
     }
-    // the commands' resolver: a scenario naming the robot would load exactly this model
-    let resolver = crate::robots::ModelResolver::new(options.clone());
     let path = resolver.robot_scene(robot).map_err(|e| e.to_string())?;
     let model = crate::mjcf::load_file(&path, &crate::mjcf::LoadOptions::default())
         .map_err(|e| format!("{robot}: {}: {e}", path.display()))?

@@ -190,12 +190,16 @@ impl MeshFiles {
 
 /// The browser's Baxter meshes (fetched with the page) for [`super::draw_meshes_for`].
 impl super::BaxterMeshes for MeshFiles {
-    fn baxter_meshes(&self, model: &Model) -> Result<(Vec<TriangleMesh>, String), String> {
+    fn baxter_meshes(&self, model: &Model) -> Result<super::BaxterFound, String> {
         if self.is_empty() {
             return Err("this build has no meshes".into());
         }
         self.draw_meshes(model)
-            .map(|m| (m, format!("the report's meshes ({} files)", self.len())))
+            .map(|meshes| super::BaxterFound {
+                meshes,
+                from: format!("the report's meshes ({} files)", self.len()),
+                fetched: false,
+            })
             .map_err(|e| e.to_string())
     }
 }

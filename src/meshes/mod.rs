@@ -25,7 +25,7 @@ pub use fetch::{DEFAULT_MESH_URL, FetchReport, MESH_URL_ENV, fetch_files, fetch_
 #[cfg(not(target_arch = "wasm32"))]
 pub use obtain::{MeshSource, NativeBaxterMeshes, obtain_meshes};
 pub use resolve::{
-    BaxterMeshes, DrawMeshes, DrawSource, ModelFiles, NoBaxterMeshes, draw_meshes_for, uses_baxter_meshes,
+    BaxterFound, BaxterMeshes, DrawMeshes, DrawSource, ModelFiles, NoBaxterMeshes, draw_meshes_for, uses_baxter_meshes,
 };
 pub use simplify::{DRAW_CELL_M, cluster_simplify};
 pub use stl::{TriangleMesh, load_stl};

@@ -106,14 +106,18 @@ pub struct NativeBaxterMeshes {
 }
 
 impl super::BaxterMeshes for NativeBaxterMeshes {
-    fn baxter_meshes(&self, model: &Model) -> Result<(Vec<TriangleMesh>, String), String> {
+    fn baxter_meshes(&self, model: &Model) -> Result<super::BaxterFound, String> {
         let (meshes, source) = obtain_meshes(model, self.cli_dir.as_deref(), self.offline, |done, total, path| {
             if let Some(p) = &self.progress {
                 p(done, total, path)
             }
         });
         match (meshes, source) {
-            (Some(m), source) => Ok((m, source.to_string())),
+            (Some(meshes), source) => Ok(super::BaxterFound {
+                fetched: matches!(source, MeshSource::Fetched(..)),
+                from: source.to_string(),
+                meshes,
+            }),
             (None, MeshSource::Missing(why)) => Err(why),
             (None, source) => Err(source.to_string()),
         }

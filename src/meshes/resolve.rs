@@ -34,8 +34,8 @@ pub enum DrawSource {
     NoMeshes,
     /// The model's own files (its mesh directory, or the set in memory it came from; named here).
     Own(String),
-    /// The report's Baxter meshes, found or fetched (the shell's sentence: where, or what was downloaded).
-    Baxter(String),
+    /// The report's Baxter meshes as the shell found or fetched them ([`BaxterFound`]).
+    Baxter { from: String, fetched: bool },
     /// None: the collision primitives are drawn. The reason names what is missing.
     Missing(String),
 }
@@ -45,7 +45,7 @@ impl std::fmt::Display for DrawSource {
         match self {
             DrawSource::NoMeshes => f.write_str("the model has no meshes"),
             DrawSource::Own(from) => write!(f, "meshes from {from}"),
-            DrawSource::Baxter(how) => f.write_str(how),
+            DrawSource::Baxter { from, .. } => f.write_str(from),
             DrawSource::Missing(why) => write!(f, "no meshes: drawing collision primitives ({why})"),
         }
     }
@@ -58,27 +58,49 @@ pub struct DrawMeshes {
 }
 
 impl DrawMeshes {
+    fn drawn(meshes: Vec<TriangleMesh>, source: DrawSource) -> Self {
+        DrawMeshes {
+            meshes: Some(meshes),
+            source,
+        }
+    }
+
+    fn missing(why: String) -> Self {
+        DrawMeshes {
+            meshes: None,
+            source: DrawSource::Missing(why),
+        }
+    }
+
     /// The line for the log or the status bar when it is worth one: a download, or primitives and why.
     pub fn note(&self) -> Option<String> {
         match &self.source {
             DrawSource::Missing(_) => Some(self.source.to_string()),
-            DrawSource::Baxter(how) if how.starts_with("downloaded") => Some(how.clone()),
+            DrawSource::Baxter { from, fetched: true } => Some(from.clone()),
             _ => None,
         }
     }
 }
 
+/// The report's Baxter meshes as a shell has them: the meshes as drawn, a sentence saying where they came from,
+/// and whether they were downloaded just now.
+pub struct BaxterFound {
+    pub meshes: Vec<TriangleMesh>,
+    pub from: String,
+    pub fetched: bool,
+}
+
 /// How a shell has the report's Baxter meshes.
 pub trait BaxterMeshes {
-    /// The Baxter meshes of `model` as drawn, or why not, with a sentence saying where they came from.
-    fn baxter_meshes(&self, model: &Model) -> Result<(Vec<TriangleMesh>, String), String>;
+    /// The Baxter meshes of `model` as drawn, or why not.
+    fn baxter_meshes(&self, model: &Model) -> Result<BaxterFound, String>;
 }
 
 /// A shell without Baxter's meshes (a test, a browser build without them).
 pub struct NoBaxterMeshes(pub &'static str);
 
 impl BaxterMeshes for NoBaxterMeshes {
-    fn baxter_meshes(&self, _model: &Model) -> Result<(Vec<TriangleMesh>, String), String> {
+    fn baxter_meshes(&self, _model: &Model) -> Result<BaxterFound, String> {
         Err(self.0.to_string())
     }
 }
@@ -100,54 +122,37 @@ pub fn uses_baxter_meshes(model: &Model) -> bool {
 /// its own `files`, primitives with a note naming what is missing.
 pub fn draw_meshes_for(model: &Model, files: ModelFiles<'_>, baxter: &dyn BaxterMeshes) -> DrawMeshes {
     if model.meshes.is_empty() {
-        return DrawMeshes {
-            meshes: Some(Vec::new()),
-            source: DrawSource::NoMeshes,
-        };
+        return DrawMeshes::drawn(Vec::new(), DrawSource::NoMeshes);
     }
-    let own = || own_meshes(model, files);
     if uses_baxter_meshes(model) {
-        return match baxter.baxter_meshes(model) {
-            Ok((meshes, how)) => DrawMeshes {
-                meshes: Some(meshes),
-                source: DrawSource::Baxter(how),
-            },
-            // a copy of the Baxter model with its meshes beside it still draws them (the embedded model's own
-            // folder, `assets/baxter/meshes/`, is one the shell's search already had)
-            Err(why) if model.mesh_dir == std::path::Path::new(super::REPO_MESH_DIR) => DrawMeshes {
-                meshes: None,
-                source: DrawSource::Missing(why),
-            },
-            Err(why) => match own() {
-                Some(Ok((meshes, from))) => DrawMeshes {
-                    meshes: Some(meshes),
-                    source: DrawSource::Own(from),
-                },
-                _ => DrawMeshes {
-                    meshes: None,
-                    source: DrawSource::Missing(why),
-                },
-            },
+        let why = match baxter.baxter_meshes(model) {
+            Ok(found) => {
+                let source = DrawSource::Baxter {
+                    from: found.from,
+                    fetched: found.fetched,
+                };
+                return DrawMeshes::drawn(found.meshes, source);
+            }
+            Err(why) => why,
         };
+        // a copy of the Baxter model with its meshes beside it still draws them (the embedded model's own
+        // folder, `assets/baxter/meshes/`, is one the shell's search already had)
+        if model.mesh_dir != std::path::Path::new(super::REPO_MESH_DIR)
+            && let Some(Ok((meshes, from))) = own_meshes(model, files)
+        {
+            return DrawMeshes::drawn(meshes, DrawSource::Own(from));
+        }
+        return DrawMeshes::missing(why);
     }
-    match own() {
-        Some(Ok((meshes, from))) => DrawMeshes {
-            meshes: Some(meshes),
-            source: DrawSource::Own(from),
-        },
-        Some(Err(e)) => DrawMeshes {
-            meshes: None,
-            source: DrawSource::Missing(missing_reason(model, &e)),
-        },
-        None => DrawMeshes {
-            meshes: None,
-            source: DrawSource::Missing(format!(
-                "the model `{}` came without its mesh files ({} meshes, e.g. `{}`)",
-                model.name,
-                model.meshes.len(),
-                model.meshes[0].file.display()
-            )),
-        },
+    match own_meshes(model, files) {
+        Some(Ok((meshes, from))) => DrawMeshes::drawn(meshes, DrawSource::Own(from)),
+        Some(Err(e)) => DrawMeshes::missing(missing_reason(model, &e)),
+        None => DrawMeshes::missing(format!(
+            "the model `{}` came without its mesh files ({} meshes, e.g. `{}`)",
+            model.name,
+            model.meshes.len(),
+            model.meshes[0].file.display()
+        )),
     }
 }
 
@@ -214,8 +219,12 @@ mod tests {
 
     struct FakeBaxter;
     impl BaxterMeshes for FakeBaxter {
-        fn baxter_meshes(&self, model: &Model) -> Result<(Vec<TriangleMesh>, String), String> {
-            Ok((vec![TriangleMesh::default(); model.meshes.len()], "baxter's".into()))
+        fn baxter_meshes(&self, model: &Model) -> Result<BaxterFound, String> {
+            Ok(BaxterFound {
+                meshes: vec![TriangleMesh::default(); model.meshes.len()],
+                from: "baxter's".into(),
+                fetched: false,
+            })
         }
     }
 
@@ -245,7 +254,14 @@ mod tests {
         let bax = bax.unwrap().model;
         assert!(uses_baxter_meshes(&bax));
         let d = draw_meshes_for(&bax, ModelFiles::Nowhere, &FakeBaxter);
-        assert_eq!(d.source, DrawSource::Baxter("baxter's".into()));
+        assert_eq!(
+            d.source,
+            DrawSource::Baxter {
+                from: "baxter's".into(),
+                fetched: false
+            }
+        );
+        assert_eq!(d.note(), None, "found, not downloaded: nothing to say");
         let d = draw_meshes_for(&bax, ModelFiles::Nowhere, &NoBaxterMeshes("none here"));
         assert_eq!(d.source, DrawSource::Missing("none here".into()));
     }

@@ -47,13 +47,10 @@ impl TriangleMesh {
     }
 }
 
-/// The largest vertex coordinate a mesh file may hold (before scaling), as the MJCF loader and MuJoCo accept it.
-pub const MAX_COORDINATE: f32 = (1u32 << 30) as f32;
-
 /// Parses an STL (binary or ASCII) and scales it per axis (MJCF's `<mesh scale>`); `name` is only for errors.
 /// A scale with an odd number of negative components mirrors the mesh, so the winding is flipped to keep
 /// triangles counter-clockwise seen from outside. Errors (never panics) on truncated or corrupt data, non-finite
-/// coordinates or beyond [`MAX_COORDINATE`], a non-finite scale, or a file without triangles.
+/// coordinates or beyond 2^30 ([`crate::mjcf::mesh_coordinate_ok`], the loader's rule), a non-finite scale, or a file without triangles.
 pub fn load_stl(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMesh, MeshError> {
     let err = |reason: String| MeshError::Stl {
         name: name.to_string(),
@@ -107,7 +104,7 @@ pub fn load_stl(bytes: &[u8], scale: [f32; 3], name: &str) -> Result<TriangleMes
             .vertices
             .iter()
             .flat_map(|p| [p[0], p[1], p[2]])
-            .find(|c| !(c.is_finite() && c.abs() <= MAX_COORDINATE))
+            .find(|c| !crate::mjcf::mesh_coordinate_ok(*c))
         {
             return Err(err(format!(
                 "triangle {i}: vertex coordinate {c:e} is not finite or exceeds 2^30"

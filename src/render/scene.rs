@@ -290,6 +290,15 @@ impl DrawList {
         out
     }
 
+    /// The drawn points of `model` at `data`'s `qpos` (the geom poses recomputed on a copy, so any state will do):
+    /// what a camera that frames the model ([`OrbitCamera::framing`]) looks at, for `render --robot`, `render
+    /// SCENARIO` and the app alike.
+    pub fn model_points(model: &Model, data: &Data, meshes: Option<&[TriangleMesh]>) -> Vec<[f32; 3]> {
+        let mut posed = data.clone();
+        crate::dynamics::forward_kinematics(model, &mut posed);
+        DrawList::new(model, meshes).world_points(model, &posed, meshes)
+    }
+
     /// Axis-aligned world bounds `(min, max)` of [`DrawList::world_points`]; `None` when nothing but planes is
     /// drawn or a pose is not finite.
     pub fn world_bounds(

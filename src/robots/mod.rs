@@ -331,8 +331,7 @@ impl RobotScene {
     /// The camera of `preset`'s direction framing every drawn geom (floor planes left out) in an image of
     /// `aspect`; `preset` itself when nothing is drawn.
     pub fn camera(&self, preset: crate::render::CameraPreset, aspect: f32) -> crate::render::OrbitCamera {
-        let list = crate::render::scene::DrawList::new(&self.model, self.meshes.as_deref());
-        let points = list.world_points(&self.model, &self.data, self.meshes.as_deref());
+        let points = crate::render::scene::DrawList::model_points(&self.model, &self.data, self.meshes.as_deref());
         crate::render::OrbitCamera::framing(&points, preset, aspect)
     }
 }

@@ -68,8 +68,9 @@ fn check(d: &MeshData) -> Result<(), String> {
     Ok(())
 }
 
-/// A vertex coordinate as MuJoCo accepts it: finite and within 2^30.
-fn coord_ok(v: f32) -> bool {
+/// A vertex coordinate as MuJoCo accepts it: finite and within 2^30 (the rule for every mesh file the lab reads,
+/// drawn meshes included).
+pub fn coord_ok(v: f32) -> bool {
     v.is_finite() && f64::from(v).abs() <= f64::from(1u32 << 30)
 }
 

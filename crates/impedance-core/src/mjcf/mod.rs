@@ -116,6 +116,7 @@ mod tests_mesh;
 mod tests_scale;
 
 pub use error::{Location, MjcfError, Warning};
+pub use meshfile::coord_ok as mesh_coordinate_ok;
 pub(crate) use source::parse_xml as parse_xml_document;
 
 /// A mesh file's vertices (file frame, unscaled) and triangles (indices into the vertices).

@@ -400,19 +400,7 @@ impl Simulation {
                             format!("needs {n} values (one per joint of the arm), got {}", q.len()),
                         ));
                     }
-                    for (k, &x) in q.iter().enumerate() {
-                        let max = crate::scenario::limits::MAX_INITIAL_Q;
-                        if !(x.is_finite() && x.abs() <= max) {
-                            return Err(invalid(
-                                format!("{at}.initial_q[{k}]"),
-                                format!(
-                                    "must be a finite number of magnitude at most {}, got {}",
-                                    crate::scenario::fmt_num(max),
-                                    crate::scenario::fmt_num(x)
-                                ),
-                            ));
-                        }
-                    }
+                    // finite and within limits::MAX_INITIAL_Q already (Scenario::check)
                     warnings.extend(initial_q_warnings(&model, file, &at, &arm.joints, q));
                     for (k, &adr) in arm.qpos.iter().enumerate() {
                         qpos[adr] = q[k];
@@ -916,21 +904,6 @@ fn resolve_arm(
             let b = model
                 .body_id(body)
                 .ok_or_else(|| invalid("body", format!("the model has no body `{body}`")))?;
-            let max = crate::scenario::limits::MAX_POINT_M;
-            if let Some((i, x)) = point
-                .iter()
-                .enumerate()
-                .find(|(_, x)| !(x.is_finite() && x.abs() <= max))
-            {
-                return Err(invalid(
-                    &format!("point[{i}]"),
-                    format!(
-                        "must be a finite number of metres of magnitude at most {}, got {}",
-                        crate::scenario::fmt_num(max),
-                        crate::scenario::fmt_num(*x)
-                    ),
-                ));
-            }
             let site = format!("{name}_ee");
             if model.site_id(&site).is_some() {
                 return Err(invalid(
