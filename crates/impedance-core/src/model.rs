@@ -38,6 +38,9 @@ pub struct Options {
     /// `<flag contact="disable"/>` turns this off. Contacts are not simulated by this engine; a model that
     /// enables them gets a loader warning.
     pub contact_enabled: bool,
+    /// The contact parameters of `<option>` and its flags (`cone`, `impratio`, `o_*`, `override`,
+    /// `filterparent`, the convex-collision settings).
+    pub contact: ContactOptions,
     /// `<flag limit="disable"/>` turns joint-limit constraints off.
     pub limit_enabled: bool,
     /// `<flag frictionloss="disable"/>` turns the joints' and tendons' friction-loss rows off.
@@ -59,6 +62,7 @@ impl Default for Options {
             gravity_m_per_s2: Vector3::new(0.0, 0.0, -9.81),
             integrator: Integrator::Euler,
             contact_enabled: true,
+            contact: ContactOptions::default(),
             limit_enabled: true,
             frictionloss_enabled: true,
             viscosity: 0.0,
@@ -66,6 +70,153 @@ impl Default for Options {
             wind_m_per_s: Vector3::zeros(),
         }
     }
+}
+
+/// Friction cone of the contact rows (`option/@cone`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Cone {
+    /// MuJoCo's default: 2 (condim − 1) rows per contact, each force ≥ 0 along an edge of the pyramid.
+    #[default]
+    Pyramidal,
+    /// condim rows per contact, the force inside the elliptic cone (needs the primal solver).
+    Elliptic,
+}
+
+/// MuJoCo's default geom and pair friction: sliding, torsional, rolling (`geom/@friction`).
+pub const FRICTION: [f64; 3] = [1.0, 0.005, 0.0001];
+
+/// The contact settings of `<option>` (MuJoCo 4.0.1's names and defaults).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactOptions {
+    /// `cone`: pyramidal (default) or elliptic.
+    pub cone: Cone,
+    /// `impratio`: ratio of frictional to normal impedance (elliptic cones; default 1).
+    pub impratio: f64,
+    /// `<flag filterparent>` (default on): a body does not collide with its parent (bodies welded to the world
+    /// excepted, as MuJoCo's `filterBodyPair`).
+    pub filterparent_enabled: bool,
+    /// `<flag override>` (default off): every contact takes `o_margin`, `o_solref`, `o_solimp`, `o_friction`.
+    pub override_enabled: bool,
+    /// `o_margin` (m), `o_solref`, `o_solimp`, `o_friction` (5: sliding ×2, torsional, rolling ×2).
+    pub o_margin_m: f64,
+    pub o_solref: [f64; 2],
+    pub o_solimp: [f64; 5],
+    pub o_friction: [f64; 5],
+    /// `<flag multiccd>` (default off): several contacts per convex pair (MuJoCo's multi-point convex collision).
+    pub multiccd_enabled: bool,
+    /// `ccd_iterations` (default 35) and `ccd_tolerance` (default 1e-6, m) of the convex collider.
+    pub ccd_iterations: usize,
+    pub ccd_tolerance: f64,
+}
+
+impl Default for ContactOptions {
+    fn default() -> Self {
+        ContactOptions {
+            cone: Cone::Pyramidal,
+            impratio: 1.0,
+            filterparent_enabled: true,
+            override_enabled: false,
+            o_margin_m: 0.0,
+            o_solref: [0.02, 1.0],
+            o_solimp: [0.9, 0.95, 0.001, 0.5, 2.0],
+            o_friction: [1.0, 1.0, 0.005, 0.0001, 0.0001],
+            multiccd_enabled: false,
+            ccd_iterations: 35,
+            ccd_tolerance: 1e-6,
+        }
+    }
+}
+
+/// Dimensionality of a contact (`condim`): 1 frictionless, 3 sliding friction, 4 + torsional, 6 + rolling.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default)]
+pub enum Condim {
+    One,
+    #[default]
+    Three,
+    Four,
+    Six,
+}
+
+impl Condim {
+    /// The number of rows of an elliptic contact (1, 3, 4 or 6).
+    pub const fn dim(self) -> usize {
+        match self {
+            Condim::One => 1,
+            Condim::Three => 3,
+            Condim::Four => 4,
+            Condim::Six => 6,
+        }
+    }
+
+    /// `condim` from its MJCF value; `None` for anything but 1, 3, 4, 6.
+    pub const fn from_dim(d: i64) -> Option<Condim> {
+        match d {
+            1 => Some(Condim::One),
+            3 => Some(Condim::Three),
+            4 => Some(Condim::Four),
+            6 => Some(Condim::Six),
+            _ => None,
+        }
+    }
+}
+
+/// A geom's contact parameters (MuJoCo's `geom_condim`, `geom_friction`, `geom_solmix`, `geom_solref`,
+/// `geom_solimp`, `geom_margin`, `geom_gap`, `geom_priority`), mixed per pair by the collision driver.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeomContact {
+    pub condim: Condim,
+    /// Sliding, torsional, rolling.
+    pub friction: [f64; 3],
+    pub solmix: f64,
+    pub solref: [f64; 2],
+    pub solimp: [f64; 5],
+    /// Distance (m) within which contacts are detected; `gap` (m) is subtracted from it in the rows.
+    pub margin_m: f64,
+    pub gap_m: f64,
+    /// The geom of higher priority alone sets a pair's parameters.
+    pub priority: i32,
+}
+
+impl Default for GeomContact {
+    fn default() -> Self {
+        GeomContact {
+            condim: Condim::Three,
+            friction: FRICTION,
+            solmix: 1.0,
+            solref: [0.02, 1.0],
+            solimp: [0.9, 0.95, 0.001, 0.5, 2.0],
+            margin_m: 0.0,
+            gap_m: 0.0,
+            priority: 0,
+        }
+    }
+}
+
+/// An explicit contact pair (`<contact><pair>`): geoms `geom1` and `geom2` collide with these parameters,
+/// whatever their `contype`/`conaffinity` (MuJoCo's `pair_*`; unset attributes compiled from the two geoms as
+/// MuJoCo's compiler does).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactPair {
+    pub name: String,
+    pub geom1: usize,
+    pub geom2: usize,
+    pub condim: Condim,
+    /// Sliding ×2, torsional, rolling ×2.
+    pub friction: [f64; 5],
+    pub solref: [f64; 2],
+    /// Solver reference of the frictional rows (`solreffriction`; (0, 0) means "as `solref`").
+    pub solreffriction: [f64; 2],
+    pub solimp: [f64; 5],
+    pub margin_m: f64,
+    pub gap_m: f64,
+}
+
+/// A body pair that never collides (`<contact><exclude>`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ContactExclude {
+    pub name: String,
+    pub body1: usize,
+    pub body2: usize,
 }
 
 /// Mass properties of a body in its own frame: mass, centre of mass and principal inertia.
@@ -226,6 +377,8 @@ pub struct Geom {
     pub group: i32,
     pub contype: i32,
     pub conaffinity: i32,
+    /// Contact parameters.
+    pub contact: GeomContact,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -505,6 +658,10 @@ pub struct Model {
     pub dof_body: Vec<usize>,
     /// Diagonal of M⁻¹ at qpos0 per DoF, MuJoCo's `dof_invweight0`, used to scale constraint impedance.
     pub dof_invweight0: Vec<f64>,
+    /// Explicit contact pairs, sorted as MuJoCo's compiler sorts them (by the bodies' signature
+    /// `(min body << 16) + max body`, file order among equals), and excluded body pairs, sorted likewise.
+    pub pairs: Vec<ContactPair>,
+    pub excludes: Vec<ContactExclude>,
     /// Fixed tendons and equality constraints.
     pub tendons: Vec<Tendon>,
     pub equalities: Vec<Equality>,

@@ -108,6 +108,8 @@ pub fn tree_model() -> Model {
         dof_parent,
         dof_body,
         dof_invweight0: vec![],
+        pairs: vec![],
+        excludes: vec![],
         tendons: vec![],
         equalities: vec![],
         body_invweight0: vec![],

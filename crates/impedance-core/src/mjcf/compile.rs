@@ -342,6 +342,8 @@ pub(crate) fn compile<'a>(
         dof_parent: Vec::new(),
         dof_body: Vec::new(),
         dof_invweight0: vec![0.0; nv],
+        pairs: Vec::new(),
+        excludes: Vec::new(),
         tendons: std::mem::take(&mut b.tendons),
         equalities,
         body_invweight0: Vec::new(),

@@ -287,6 +287,7 @@ impl<'a, 'c> Builder<'a, 'c> {
             group,
             contype,
             conaffinity,
+            contact: crate::model::GeomContact::default(),
         });
         Ok(())
     }
