@@ -51,6 +51,26 @@ pub struct JointInfo {
     pub range: Option<(f64, f64)>,
 }
 
+/// One contact as MuJoCo produced it (`mjContact`, the fields the cross-checks compare).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactInfo {
+    pub dist: f64,
+    pub pos: [f64; 3],
+    /// Normal (geom 0 → geom 1) then the two tangents, row by row.
+    pub frame: [f64; 9],
+    pub includemargin: f64,
+    pub friction: [f64; 5],
+    pub solref: [f64; 2],
+    pub solreffriction: [f64; 2],
+    pub solimp: [f64; 5],
+    pub mu: f64,
+    pub dim: usize,
+    pub geom: [usize; 2],
+    pub exclude: i32,
+    /// First row in `efc_*`, −1 when the contact made no rows.
+    pub efc_address: i32,
+}
+
 /// One MuJoCo model with its data. Not `Sync` (MuJoCo's `mjData` has scratch memory); `Send` because the pair
 /// is owned exclusively and MuJoCo keeps no thread-local or global state tied to it.
 pub struct MujocoSim {
@@ -284,6 +304,64 @@ impl MujocoSim {
     /// Number of detected contacts after the last forward/step.
     pub fn ncon(&self) -> usize {
         self.d().ncon as usize
+    }
+    /// The contacts of the last forward/step (`d->contact[0..ncon]`), copied.
+    pub fn contacts(&self) -> Vec<ContactInfo> {
+        self.slice(self.d().contact, self.ncon())
+            .iter()
+            .map(|c| ContactInfo {
+                dist: c.dist,
+                pos: c.pos,
+                frame: c.frame,
+                includemargin: c.includemargin,
+                friction: c.friction,
+                solref: c.solref,
+                solreffriction: c.solreffriction,
+                solimp: c.solimp,
+                mu: c.mu,
+                dim: c.dim as usize,
+                geom: [c.geom[0] as usize, c.geom[1] as usize],
+                exclude: c.exclude,
+                efc_address: c.efc_address,
+            })
+            .collect()
+    }
+    /// World positions of the geoms (`geom_xpos`), 3 per geom.
+    pub fn geom_xpos(&self) -> &[f64] {
+        self.slice(self.d().geom_xpos, 3 * self.ngeom())
+    }
+    /// World orientations of the geoms (`geom_xmat`, row-major), 9 per geom.
+    pub fn geom_xmat(&self) -> &[f64] {
+        self.slice(self.d().geom_xmat, 9 * self.ngeom())
+    }
+    /// The geoms' bounding-sphere radii (`geom_rbound`; 0 for planes) and local boxes (`geom_aabb`: centre,
+    /// half-sizes; 6 per geom).
+    pub fn geom_rbound(&self) -> &[f64] {
+        self.slice(self.m().geom_rbound, self.ngeom())
+    }
+    pub fn geom_aabb(&self) -> &[f64] {
+        self.slice(self.m().geom_aabb, 6 * self.ngeom())
+    }
+    /// Name of geom `id`, if named.
+    pub fn geom_name(&self, id: usize) -> Option<String> {
+        self.id2name(ffi::mjtObj_mjOBJ_GEOM, id)
+    }
+    /// Constraint rows' Jacobian (`efc_J`, dense nefc × nv when MuJoCo uses the dense layout, `None` when it is
+    /// sparse).
+    pub fn efc_j_dense(&self) -> Option<&[f64]> {
+        // mjJAC_DENSE = 0, mjJAC_SPARSE = 1, mjJAC_AUTO = 2 (dense below 60 DoFs).
+        let jac = self.m().opt.jacobian;
+        let dense = jac == 0 || (jac == 2 && self.nv() < 60);
+        dense.then(|| self.slice(self.d().efc_J, self.nefc() * self.nv()))
+    }
+    /// Sensor outputs (`sensordata`), length nsensordata.
+    pub fn sensordata(&self) -> &[f64] {
+        self.slice(self.d().sensordata, self.m().nsensordata as usize)
+    }
+    /// External (contact) wrench on each body about its subtree's centre of mass (`cfrc_ext`): torque then force,
+    /// 6 per body.
+    pub fn cfrc_ext(&self) -> &[f64] {
+        self.slice(self.d().cfrc_ext, 6 * self.model_nbody())
     }
     /// Number of active constraint rows (joint limits, contacts, ...) after the last forward/step.
     pub fn nefc(&self) -> usize {
