@@ -107,6 +107,9 @@ pub struct ContactOptions {
     /// `ccd_iterations` (default 35) and `ccd_tolerance` (default 1e-6, m) of the convex collider.
     pub ccd_iterations: usize,
     pub ccd_tolerance: f64,
+    /// Contacts a simulation keeps per step (not a MuJoCo option; a scenario may set it): `None` for
+    /// [`crate::collision::driver::contact_capacity`]'s default.
+    pub capacity: Option<usize>,
 }
 
 impl Default for ContactOptions {
@@ -123,6 +126,7 @@ impl Default for ContactOptions {
             multiccd_enabled: false,
             ccd_iterations: 35,
             ccd_tolerance: 1e-6,
+            capacity: None,
         }
     }
 }
@@ -350,7 +354,9 @@ impl Joint {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Geom types, in MuJoCo's `mjtGeom` order (without `hfield` and `sdf`): a pair's colliders take the lower type
+/// first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum GeomKind {
     Plane,
     Sphere,

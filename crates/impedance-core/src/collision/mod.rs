@@ -10,6 +10,7 @@
 //! boxes against each other), the contact rows in the constraint stage and the sensors. Nothing in the step calls
 //! this module yet: the engine still runs without contacts, as before.
 
+pub mod driver;
 pub mod primitive;
 
 use nalgebra::{Matrix3, Vector3};

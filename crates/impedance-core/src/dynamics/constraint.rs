@@ -49,6 +49,9 @@ pub enum RowKind {
     DofFriction(usize),
     /// The friction loss of tendon `i` (force in [−F, F]).
     TendonFriction(usize),
+    /// A row of contact `i` of [`crate::collision::driver::Collisions::contacts`] (force ≥ 0; see
+    /// [`super::contact`]).
+    Contact(usize),
 }
 
 /// Where a row's force sits in the active-set solve: off its bounds (solved for) or held at one of them.
@@ -98,8 +101,8 @@ pub struct LimitRows {
     idx: Vec<usize>,
     step: Vec<f64>,
     // Jacobian scratch (3 × nv each)
-    jacp: [Vec<f64>; 2],
-    jacr: [Vec<f64>; 2],
+    pub(super) jacp: [Vec<f64>; 2],
+    pub(super) jacr: [Vec<f64>; 2],
 }
 
 /// Number of rows of an equality constraint (MuJoCo: connect 3, weld 6, joint and tendon 1).
@@ -116,6 +119,13 @@ impl LimitRows {
     /// of a joint with friction loss and one per tendon with friction loss (the dense row storage is sized by it:
     /// rows × nv Jacobians, rows × rows solver matrices).
     pub fn capacity(model: &Model) -> usize {
+        Self::base_capacity(model)
+            + crate::collision::driver::contact_capacity(model) * crate::collision::driver::rows_per_contact(model)
+    }
+
+    /// The rows of everything but contacts: two per limited joint and tendon, each equality's rows, the
+    /// friction-loss rows.
+    pub fn base_capacity(model: &Model) -> usize {
         2 * model.joints.iter().filter(|j| j.range.is_some()).count()
             + 2 * model.tendons.iter().filter(|t| t.range.is_some()).count()
             + model.equalities.iter().map(|e| equality_rows(&e.kind)).sum::<usize>()
@@ -160,7 +170,7 @@ impl LimitRows {
     }
 
     /// No rows and no storage (allocates nothing): a placeholder while the rows are borrowed out of [`Data`].
-    fn empty() -> Self {
+    pub(super) fn empty() -> Self {
         Self {
             n: 0,
             kind: Vec::new(),
@@ -201,12 +211,12 @@ impl LimitRows {
     }
 
     /// Start a row: record its kind, residual and force bounds, return its index (its Jacobian row zeroed).
-    fn push(&mut self, nv: usize, kind: RowKind, pos: f64) -> usize {
+    pub(super) fn push(&mut self, nv: usize, kind: RowKind, pos: f64) -> usize {
         let k = self.n;
         self.kind[k] = kind;
         (self.lower[k], self.upper[k]) = match kind {
             RowKind::Equality(_) => (f64::NEG_INFINITY, f64::INFINITY),
-            RowKind::JointLimit(_) | RowKind::TendonLimit(_) => (0.0, f64::INFINITY),
+            RowKind::JointLimit(_) | RowKind::TendonLimit(_) | RowKind::Contact(_) => (0.0, f64::INFINITY),
             // set by the caller
             RowKind::DofFriction(_) | RowKind::TendonFriction(_) => (0.0, 0.0),
         };
@@ -636,6 +646,8 @@ pub fn equality_jdot_qdot(model: &Model, data: &Data, e: usize) -> [f64; 6] {
 /// the joint's dof_invweight0, tendon-limit rows the tendon's tendon_invweight0.
 fn diag_approx(model: &Model, kind: RowKind, row_in_eq: usize) -> f64 {
     match kind {
+        // contacts have their own regulariser (super::contact::reference_contact)
+        RowKind::Contact(_) => 0.0,
         RowKind::JointLimit(j) => model.dof_invweight0[model.joints[j].dof],
         RowKind::TendonLimit(t) | RowKind::TendonFriction(t) => model.tendons[t].invweight0,
         RowKind::DofFriction(d) => model.dof_invweight0[d],
@@ -671,7 +683,12 @@ pub fn reference_limits(model: &Model, data: &mut Data) {
     while r < data.limits.n {
         let rows = &data.limits;
         let kind = rows.kind[r];
+        if let RowKind::Contact(c) = kind {
+            r += super::contact::reference_contact(model, data, r, c);
+            continue;
+        }
         let (solref, solimp, dim) = match kind {
+            RowKind::Contact(_) => unreachable!("handled above"),
             RowKind::JointLimit(j) => (model.joints[j].solref_limit, model.joints[j].solimp_limit, 1),
             RowKind::TendonLimit(t) => (model.tendons[t].solref_limit, model.tendons[t].solimp_limit, 1),
             RowKind::DofFriction(_) => {

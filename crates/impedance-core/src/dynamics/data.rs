@@ -84,6 +84,9 @@ pub struct Data {
     pub instability: Option<super::Instability>,
     /// Constraint rows of the current state: equality, joint-limit and tendon-limit rows.
     pub limits: LimitRows,
+    /// The contacts of the current state and the collision driver's scratch (empty when the model cannot
+    /// collide).
+    pub collisions: crate::collision::driver::Collisions,
     /// Tendon lengths (m) and velocities (m/s) after the position / velocity stages (MuJoCo's `ten_length`,
     /// `ten_velocity`), and their moment-arm rows ∂L/∂q, ntendon × nv row-major (MuJoCo's dense `ten_J`).
     pub ten_length: Vec<f64>,
@@ -184,6 +187,10 @@ impl Data {
             qh: vec![0.0; tree.paths.packed_len()],
             instability: None,
             limits: LimitRows::new(model),
+            collisions: crate::collision::driver::Collisions::new(
+                model,
+                crate::collision::driver::contact_capacity(model),
+            ),
             ten_length: vec![0.0; model.tendons.len()],
             ten_velocity: vec![0.0; model.tendons.len()],
             ten_moment: vec![0.0; model.tendons.len() * nv],

@@ -4,19 +4,21 @@
 use super::Data;
 use super::actuation::{actuation, actuator_lengths, actuator_velocities, gravcomp_forces};
 use super::constraint::{instantiate_limits, reference_limits, solve_limits};
+use super::contact::instantiate_contacts;
 use super::crba::crba;
 use super::factor::{factor_ltdl, solve_ltdl};
 use super::fluid::fluid_forces;
 use super::integrate::{euler, implicit_fast, rk4};
-use super::kinematics::{body_kinematics, site_kinematics};
+use super::kinematics::{body_kinematics, geom_kinematics, site_kinematics};
 use super::rnea::{bias_forces, passive_forces};
 use super::tendon::{tendon_kinematics, tendon_passive_forces, tendon_velocities};
 use crate::Model;
 use crate::model::Integrator;
 
-/// Position stage: body and site kinematics, tendon lengths and moment arms, mass matrix and its factor, the
-/// equality rows and which joint and tendon limits are violated.
-/// (Geom frames are left to [`super::geom_kinematics`]: without contacts only drawing needs them.)
+/// Position stage: body and site kinematics, tendon lengths and moment arms, mass matrix and its factor,
+/// collision detection (geom frames, then [`crate::collision::driver`]), the equality rows, which joint and
+/// tendon limits are violated, and the contact rows. (A model that cannot collide skips the geom frames: only
+/// drawing needs them, [`super::geom_kinematics`].)
 pub fn fwd_position(model: &Model, data: &mut Data) {
     body_kinematics(model, data);
     site_kinematics(model, data);
@@ -24,7 +26,12 @@ pub fn fwd_position(model: &Model, data: &mut Data) {
     crba(model, data);
     factor_ltdl(&data.paths, &data.qm, None, &mut data.qld);
     actuator_lengths(model, data);
+    if data.collisions.capacity() > 0 {
+        geom_kinematics(model, data);
+        data.collisions.detect(model, &data.geom_xpos, &data.geom_xmat);
+    }
     instantiate_limits(model, data);
+    instantiate_contacts(model, data);
 }
 
 /// Velocity stage: tendon and actuator velocities, Coriolis/centrifugal/gravity bias, passive spring-dampers of

@@ -13,6 +13,7 @@
 
 pub mod actuation;
 mod constraint;
+pub mod contact;
 mod crba;
 mod data;
 mod factor;

@@ -1,0 +1,122 @@
+//! Contact rows of the constraint stage (MuJoCo 4.0.1 `engine_core_constraint.c`: `mj_instantiateContact`, the
+//! contact cases of `mj_diagApprox` and `mj_makeImpedance`), after the equality, friction-loss and limit rows.
+//!
+//! A contact between geoms on bodies b₁ and b₂ at world point p with frame rows (n, t₁, t₂) has the relative
+//! Jacobian ΔJ = J_b₂(p) − J_b₁(p) (translational and rotational, 3 × nv each) seen in the contact frame:
+//! J₀ = n·ΔJ_p, J₁ = t₁·ΔJ_p, J₂ = t₂·ΔJ_p, J₃ = n·ΔJ_r (torsion), J₄ = t₁·ΔJ_r, J₅ = t₂·ΔJ_r (rolling).
+//! - condim 1: one row J₀, force ≥ 0 (`mjCNSTR_CONTACT_FRICTIONLESS`).
+//! - pyramidal cone (condim 3, 4, 6): for k = 1 … condim − 1 the pair of pyramid edges J₀ ± μ_k J_k, each force
+//!   ≥ 0 (`mjCNSTR_CONTACT_PYRAMIDAL`); μ = (sliding, sliding, torsional, rolling, rolling).
+//!
+//! Every row's residual is the contact distance, and its reference acceleration uses distance − `includemargin`.
+//! One impedance d per contact from that distance; the regulariser of condim 1 is
+//! R = (1 − d)/d · (invweight₀ᵗʳᵃⁿ(b₁) + (b₂)), and a pyramid's rows share R_py = 2 μ₁² R₀ / impratio with
+//! R₀ = (1 − d)/d · (1 + μ₁²) tran (MuJoCo's "friction impedance matching the elliptic model").
+//!
+//! The elliptic cone (`cone="elliptic"`) is not yet implemented: such models get pyramidal rows and a warning.
+
+use super::Data;
+use super::constraint::{LimitRows, RowKind, clamp_solimp, impedance, reference_gains};
+use super::jacobian::jacobian_point;
+use crate::Model;
+use crate::collision::driver::ContactPoint;
+
+/// MuJoCo's `mjMINVAL`.
+const MIN_VAL: f64 = 1e-15;
+
+/// Number of rows contact `c` makes: 1 for condim 1, else 2 (condim − 1).
+pub fn contact_rows(c: &ContactPoint) -> usize {
+    let dim = c.condim.dim();
+    if dim == 1 { 1 } else { 2 * (dim - 1) }
+}
+
+/// Position stage: the rows of every detected contact that is not excluded (MuJoCo `mj_instantiateContact`),
+/// appended after the limit rows. Contacts beyond the row storage (never, with the capacity the rows were sized
+/// for) are left out.
+pub fn instantiate_contacts(model: &Model, data: &mut Data) {
+    if data.collisions.contacts().is_empty() || model.nv == 0 {
+        return;
+    }
+    let nv = model.nv;
+    // the Jacobians read `data` while the rows are written: borrow the rows out (the placeholder allocates
+    // nothing)
+    let mut rows = std::mem::replace(&mut data.limits, LimitRows::empty());
+    for (ci, c) in data.collisions.contacts().iter().enumerate() {
+        if c.excluded {
+            continue;
+        }
+        let n = contact_rows(c);
+        if rows.n + n > rows.kind.len() {
+            break;
+        }
+        let (b1, b2) = (model.geoms[c.geom[0]].body, model.geoms[c.geom[1]].body);
+        let [jp1, jp2] = &mut rows.jacp;
+        let [jr1, jr2] = &mut rows.jacr;
+        jacobian_point(model, data, b1, &c.pos_m, jp1, jr1);
+        jacobian_point(model, data, b2, &c.pos_m, jp2, jr2);
+        // J_k[i] in the contact frame, from the difference of the two bodies' Jacobians
+        let frame_row = |k: usize, i: usize, jp1: &[f64], jp2: &[f64], jr1: &[f64], jr2: &[f64]| -> f64 {
+            let (axis, a, b) = if k < 3 { (k, jp1, jp2) } else { (k - 3, jr1, jr2) };
+            (0..3)
+                .map(|r| c.frame[(axis, r)] * (b[r * nv + i] - a[r * nv + i]))
+                .sum::<f64>()
+        };
+        let dim = c.condim.dim();
+        if dim == 1 {
+            let k = rows.push(nv, RowKind::Contact(ci), c.dist_m);
+            for i in 0..nv {
+                rows.jac[k * nv + i] = frame_row(0, i, &rows.jacp[0], &rows.jacp[1], &rows.jacr[0], &rows.jacr[1]);
+            }
+            continue;
+        }
+        for kdim in 1..dim {
+            let mu = c.friction[kdim - 1];
+            let kp = rows.push(nv, RowKind::Contact(ci), c.dist_m);
+            let km = rows.push(nv, RowKind::Contact(ci), c.dist_m);
+            for i in 0..nv {
+                let (jp1, jp2, jr1, jr2) = (&rows.jacp[0], &rows.jacp[1], &rows.jacr[0], &rows.jacr[1]);
+                let j0 = frame_row(0, i, jp1, jp2, jr1, jr2);
+                let jk = frame_row(kdim, i, jp1, jp2, jr1, jr2);
+                rows.jac[kp * nv + i] = j0 + mu * jk;
+                rows.jac[km * nv + i] = j0 - mu * jk;
+            }
+        }
+    }
+    data.limits = rows;
+}
+
+/// Velocity stage for the rows of contact `ci` starting at row `r`: velocities J q̇, the contact's impedance,
+/// the regularisers and reference accelerations (see the module doc). Returns the number of rows.
+pub fn reference_contact(model: &Model, data: &mut Data, r: usize, ci: usize) -> usize {
+    let nv = model.nv;
+    let c = data.collisions.contacts()[ci];
+    let n = contact_rows(&c);
+    let (b1, b2) = (model.geoms[c.geom[0]].body, model.geoms[c.geom[1]].body);
+    let (w1, w2) = (model.body_invweight0[b1], model.body_invweight0[b2]);
+    let tran = w1[0] + w2[0];
+    let solimp = clamp_solimp(&c.solimp);
+    let depth = c.dist_m - c.includemargin_m;
+    let imp = impedance(depth, &solimp);
+    let (k, b) = reference_gains(&c.solref, solimp[1], model.opt.timestep_s);
+    let reg = if n == 1 {
+        ((1.0 - imp) * tran / imp).max(MIN_VAL)
+    } else {
+        let mu1 = c.friction[0];
+        let r0 = ((1.0 - imp) * (tran + mu1 * mu1 * tran) / imp).max(MIN_VAL);
+        let r1 = r0 / model.opt.contact.impratio.max(MIN_VAL);
+        let mu = mu1 * (r1 / r0).sqrt();
+        2.0 * mu * mu * r0
+    };
+    let rows = &mut data.limits;
+    for row in r..r + n {
+        rows.vel[row] = rows.jac[row * nv..(row + 1) * nv]
+            .iter()
+            .zip(&data.qvel)
+            .map(|(j, v)| j * v)
+            .sum();
+        rows.imp[row] = imp;
+        rows.r[row] = reg;
+        rows.aref[row] = -b * rows.vel[row] - k * imp * depth;
+    }
+    n
+}

@@ -1,0 +1,205 @@
+//! With contacts on, our collision driver and contact rows agree with MuJoCo 4.0.1 at ≥ 200 seeded random states
+//! per scene, most of them in contact or penetrating: the same contacts in the same order (geom pairs), `dist`,
+//! `pos` and the contact frame ≤ 1e-12, the mixed parameters exactly, and — with MuJoCo's solver at tolerance
+//! 1e-15 — every row's residual, regulariser and reference acceleration, `efc_force`, `qfrc_constraint` and
+//! `qacc` ≤ 1e-8 relative.
+#![cfg(feature = "mujoco")]
+
+use impedance_lab::dynamics::Engine;
+use impedance_lab::mjcf::{LoadOptions, load_file};
+use impedance_lab::mujoco::MujocoSim;
+use impedance_lab::sim::Simulator;
+use std::path::{Path, PathBuf};
+
+/// Contact geometry (m, and unit vectors).
+const GEOM_TOL: f64 = 1e-12;
+/// Rows, forces and accelerations, relative to the largest of MuJoCo's values (absolute below 1).
+const FORCE_REL_TOL: f64 = 1e-8;
+/// Seeded random states per scene.
+const STATES: usize = 200;
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/contact")
+        .join(name)
+}
+
+fn max_abs(x: &[f64]) -> f64 {
+    x.iter().fold(0.0f64, |a, &v| a.max(v.abs()))
+}
+
+/// max |ours − theirs| / max(1, max |theirs|).
+fn rel_err(ours: &[f64], theirs: &[f64]) -> f64 {
+    assert_eq!(ours.len(), theirs.len(), "lengths differ");
+    let diff = ours.iter().zip(theirs).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    diff / max_abs(theirs).max(1.0)
+}
+
+/// A uniformly random unit quaternion (w, x, y, z).
+fn unit_quaternion(rng: &mut fastrand::Rng) -> [f64; 4] {
+    loop {
+        let q: [f64; 4] = std::array::from_fn(|_| rng.f64() * 2.0 - 1.0);
+        let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if n > 0.1 && n <= 1.0 {
+            return q.map(|x| x / n);
+        }
+    }
+}
+
+/// A state with every free body's centre in `lo..hi` (so that bodies crowd each other and the floor), random
+/// orientations and velocities within ±1.
+fn crowded_state(sim: &MujocoSim, lo: [f64; 3], hi: [f64; 3], rng: &mut fastrand::Rng) -> (Vec<f64>, Vec<f64>) {
+    let mut qpos = vec![0.0; sim.nq()];
+    for j in sim.joints() {
+        let a = j.qpos_adr;
+        match j.kind {
+            0 => {
+                for k in 0..3 {
+                    qpos[a + k] = lo[k] + (hi[k] - lo[k]) * rng.f64();
+                }
+                qpos[a + 3..a + 7].copy_from_slice(&unit_quaternion(rng));
+            }
+            1 => qpos[a..a + 4].copy_from_slice(&unit_quaternion(rng)),
+            _ => {
+                let (l, h) = j.range.unwrap_or((-1.0, 1.0));
+                qpos[a] = l + (h - l) * rng.f64();
+            }
+        }
+    }
+    let qvel = (0..sim.nv()).map(|_| rng.f64() * 2.0 - 1.0).collect();
+    (qpos, qvel)
+}
+
+struct Totals {
+    states_in_contact: usize,
+    contacts: usize,
+    max_geom_err: f64,
+    max_force_err: f64,
+}
+
+/// Compare one state: contacts, rows and the constrained acceleration.
+fn compare_state(ours: &Engine, theirs: &MujocoSim, label: &str, totals: &mut Totals) {
+    let mine = ours.data.collisions.contacts();
+    let ref_contacts = theirs.contacts();
+    let names = |g: [usize; 2]| {
+        (
+            theirs.geom_name(g[0]).unwrap_or_default(),
+            theirs.geom_name(g[1]).unwrap_or_default(),
+        )
+    };
+    let our_pairs: Vec<_> = mine.iter().map(|c| names(c.geom)).collect();
+    let their_pairs: Vec<_> = ref_contacts.iter().map(|c| names(c.geom)).collect();
+    assert_eq!(our_pairs, their_pairs, "{label}: contact pairs");
+    assert_eq!(ours.data.collisions.dropped(), 0, "{label}: contacts dropped");
+    if !mine.is_empty() {
+        totals.states_in_contact += 1;
+    }
+    totals.contacts += mine.len();
+    for (i, (c, r)) in mine.iter().zip(&ref_contacts).enumerate() {
+        let what = format!("{label}: contact {i} {:?}", names(c.geom));
+        let mut err = (c.dist_m - r.dist).abs();
+        for k in 0..3 {
+            err = err.max((c.pos_m[k] - r.pos[k]).abs());
+        }
+        for row in 0..3 {
+            for col in 0..3 {
+                err = err.max((c.frame[(row, col)] - r.frame[3 * row + col]).abs());
+            }
+        }
+        assert!(
+            err <= GEOM_TOL,
+            "{what}: geometry differs by {err:e}: ours dist {} pos {:?} frame {:?}, MuJoCo {r:?}",
+            c.dist_m,
+            c.pos_m,
+            c.frame
+        );
+        totals.max_geom_err = totals.max_geom_err.max(err);
+        assert_eq!(c.condim.dim(), r.dim, "{what}: dim");
+        assert_eq!(c.friction, r.friction, "{what}: friction");
+        assert_eq!(c.solref, r.solref, "{what}: solref");
+        assert_eq!(c.solreffriction, r.solreffriction, "{what}: solreffriction");
+        assert_eq!(c.solimp, r.solimp, "{what}: solimp");
+        assert!(
+            (c.includemargin_m - r.includemargin).abs() <= 1e-15,
+            "{what}: includemargin"
+        );
+        assert_eq!(c.excluded, r.exclude != 0, "{what}: exclude");
+    }
+    // rows: ours are the equality/friction/limit rows then the contact rows, in MuJoCo's order
+    let rows = &ours.data.limits;
+    assert_eq!(rows.n, theirs.nefc(), "{label}: nefc");
+    let n = rows.n;
+    let checks: [(&str, &[f64], &[f64]); 4] = [
+        ("efc_pos", &rows.pos[..n], theirs.efc_pos()),
+        ("efc_R", &rows.r[..n], theirs.efc_r()),
+        ("efc_aref", &rows.aref[..n], theirs.efc_aref()),
+        ("efc_force", &rows.force[..n], theirs.efc_force()),
+    ];
+    for (what, a, b) in checks {
+        let e = rel_err(a, b);
+        assert!(
+            e <= FORCE_REL_TOL,
+            "{label}: {what} differs by {e:e}\nours {a:?}\nMuJoCo {b:?}"
+        );
+        totals.max_force_err = totals.max_force_err.max(e);
+    }
+    if let Some(j) = theirs.efc_j_dense() {
+        let e = rel_err(&rows.jac[..n * ours.model.nv], j);
+        assert!(e <= GEOM_TOL * 10.0, "{label}: efc_J differs by {e:e}");
+    }
+    for (what, a, b) in [
+        (
+            "qfrc_constraint",
+            &ours.data.qfrc_constraint[..],
+            theirs.qfrc_constraint(),
+        ),
+        ("qacc", &ours.data.qacc[..], theirs.qacc()),
+    ] {
+        let e = rel_err(a, b);
+        assert!(
+            e <= FORCE_REL_TOL,
+            "{label}: {what} differs by {e:e}\nours {a:?}\nMuJoCo {b:?}"
+        );
+        totals.max_force_err = totals.max_force_err.max(e);
+    }
+}
+
+/// Load `file` in both engines and compare them at [`STATES`] crowded random states; returns the totals.
+fn crosscheck(file: &str, lo: [f64; 3], hi: [f64; 3], seed: u64) -> Totals {
+    let path = data(file);
+    let loaded = load_file(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("our loader: {e}"));
+    let mut ours = Engine::new(loaded.model);
+    let mut theirs = MujocoSim::load(&path, None).expect("MuJoCo loads the scene");
+    theirs.set_solver_tolerance(1e-15, 1000);
+    assert_eq!(ours.model.geoms.len(), theirs.ngeom(), "ngeom");
+    let mut rng = fastrand::Rng::with_seed(seed);
+    let mut totals = Totals {
+        states_in_contact: 0,
+        contacts: 0,
+        max_geom_err: 0.0,
+        max_force_err: 0.0,
+    };
+    for s in 0..STATES {
+        let (qpos, qvel) = crowded_state(&theirs, lo, hi, &mut rng);
+        theirs.set_state(0.0, &qpos, &qvel);
+        theirs.forward();
+        ours.set_state(0.0, &qpos, &qvel);
+        compare_state(&ours, &theirs, &format!("{file} state {s}"), &mut totals);
+    }
+    eprintln!(
+        "{file}: {} of {STATES} states in contact, {} contacts, geometry ≤ {:e}, rows/forces ≤ {:e}",
+        totals.states_in_contact, totals.contacts, totals.max_geom_err, totals.max_force_err
+    );
+    totals
+}
+
+#[test]
+fn primitive_pairs_resting_and_penetrating_agree_with_mujoco() {
+    let t = crosscheck("primitives.xml", [-0.25, -0.25, -0.05], [0.25, 0.25, 0.25], 20);
+    assert!(
+        t.states_in_contact >= STATES * 3 / 4,
+        "only {} states in contact",
+        t.states_in_contact
+    );
+    assert!(t.contacts >= 3 * STATES, "only {} contacts", t.contacts);
+}
