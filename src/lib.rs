@@ -8,13 +8,13 @@
 //! interactive [`app`]; [`sweep`] runs a scenario over a grid of gains.
 
 //!
-//! The core — [`model`], [`mjcf`], [`dynamics`], [`sim`], [`control`], [`analysis`], [`trajectory`], [`scenario`],
+//! The core — [`model`], [`mjcf`], [`dynamics`], [`collision`], [`sim`], [`control`], [`analysis`], [`trajectory`], [`scenario`],
 //! [`simulation`], [`throughput`] — is the `impedance-core` crate (optimised for speed in the browser build
 //! while the rest is optimised for size), re-exported here under the same paths.
 
 pub use impedance_core::{
-    Model, analysis, control, dynamics, files, inspect, mjcf, model, numbers, scenario, sim, simulation, throughput,
-    trajectory,
+    Model, analysis, collision, control, dynamics, files, inspect, mjcf, model, numbers, scenario, sim, simulation,
+    throughput, trajectory,
 };
 
 pub mod app;

@@ -81,12 +81,16 @@ struct Totals {
 fn compare_state(ours: &Engine, theirs: &MujocoSim, label: &str, totals: &mut Totals) {
     let mine = ours.data.collisions.contacts();
     let ref_contacts = theirs.contacts();
-    let names = |g: [usize; 2]| {
-        (
-            theirs.geom_name(g[0]).unwrap_or_default(),
-            theirs.geom_name(g[1]).unwrap_or_default(),
-        )
+    // geoms by name, or by body name and index when unnamed
+    let geom = |g: usize| {
+        theirs.geom_name(g).unwrap_or_else(|| {
+            format!(
+                "{}#{g}",
+                theirs.body_name(theirs.geom_bodyid()[g] as usize).unwrap_or_default()
+            )
+        })
     };
+    let names = |g: [usize; 2]| (geom(g[0]), geom(g[1]));
     let our_pairs: Vec<_> = mine.iter().map(|c| names(c.geom)).collect();
     let their_pairs: Vec<_> = ref_contacts.iter().map(|c| names(c.geom)).collect();
     assert_eq!(our_pairs, their_pairs, "{label}: contact pairs");
@@ -126,7 +130,7 @@ fn compare_state(ours: &Engine, theirs: &MujocoSim, label: &str, totals: &mut To
         assert_eq!(c.excluded, r.exclude != 0, "{what}: exclude");
     }
     // rows: ours are the equality/friction/limit rows then the contact rows, in MuJoCo's order
-    let rows = &ours.data.limits;
+    let rows = &ours.data.efc;
     assert_eq!(rows.n, theirs.nefc(), "{label}: nefc");
     let n = rows.n;
     let checks: [(&str, &[f64], &[f64]); 4] = [
@@ -202,4 +206,89 @@ fn primitive_pairs_resting_and_penetrating_agree_with_mujoco() {
         t.states_in_contact
     );
     assert!(t.contacts >= 3 * STATES, "only {} contacts", t.contacts);
+}
+
+/// The Menagerie scenes in `../shared/assets/menagerie_models`.
+fn menagerie(scene: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/assets/menagerie_models")
+        .join(scene)
+}
+
+/// At every keyframe and at random joint states inside the limits, the contacts our driver has colliders for
+/// are MuJoCo's (the same pairs in the same order, the same geometry); where MuJoCo has no contact of a pair we
+/// lack, the rows, forces and qacc agree too. Returns (states compared in full, contacts compared).
+fn crosscheck_scene(scene: &str, seed: u64) -> (usize, usize) {
+    use impedance_lab::collision::driver::has_collider;
+    let path = menagerie(scene);
+    let loaded = load_file(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{scene}: our loader: {e}"));
+    let mut ours = Engine::new(loaded.model);
+    let mut theirs = MujocoSim::load(&path, None).expect("MuJoCo loads the scene");
+    theirs.set_solver_tolerance(1e-15, 1000);
+    let kinds: Vec<_> = ours.model.geoms.iter().map(|g| g.kind).collect();
+    let supported = |g: [usize; 2]| has_collider(kinds[g[0]], kinds[g[1]]);
+    let mut states: Vec<(Vec<f64>, Vec<f64>)> = ours
+        .model
+        .keyframes
+        .iter()
+        .map(|k| (k.qpos.clone(), k.qvel.clone()))
+        .collect();
+    let mut rng = fastrand::Rng::with_seed(seed);
+    while states.len() < STATES {
+        states.push(crowded_state(&theirs, [-0.3, -0.3, 0.0], [0.3, 0.3, 0.3], &mut rng));
+    }
+    let (mut full, mut compared) = (0, 0);
+    let mut totals = Totals {
+        states_in_contact: 0,
+        contacts: 0,
+        max_geom_err: 0.0,
+        max_force_err: 0.0,
+    };
+    for (s, (qpos, qvel)) in states.iter().enumerate() {
+        theirs.set_state(0.0, qpos, qvel);
+        theirs.forward();
+        ours.set_state(0.0, qpos, qvel);
+        let label = format!("{scene} state {s}");
+        let theirs_all = theirs.contacts();
+        if theirs_all.iter().all(|c| supported(c.geom)) {
+            compare_state(&ours, &theirs, &label, &mut totals);
+            full += 1;
+            compared += theirs_all.len();
+            continue;
+        }
+        let theirs_kept: Vec<_> = theirs_all.iter().filter(|c| supported(c.geom)).collect();
+        let mine = ours.data.collisions.contacts();
+        let pairs = |v: &mut dyn Iterator<Item = [usize; 2]>| v.collect::<Vec<_>>();
+        assert_eq!(
+            pairs(&mut mine.iter().map(|c| c.geom)),
+            pairs(&mut theirs_kept.iter().map(|c| c.geom)),
+            "{label}: contact pairs"
+        );
+        for (c, r) in mine.iter().zip(&theirs_kept) {
+            let e = (c.dist_m - r.dist)
+                .abs()
+                .max((0..3).map(|k| (c.pos_m[k] - r.pos[k]).abs()).fold(0.0, f64::max));
+            assert!(e <= GEOM_TOL, "{label}: contact {:?} differs by {e:e}", c.geom);
+        }
+        compared += theirs_kept.len();
+    }
+    eprintln!(
+        "{scene}: {} states, {full} compared in full, {compared} contacts",
+        states.len()
+    );
+    (full, compared)
+}
+
+#[test]
+fn menagerie_scenes_contacts_agree_with_mujoco() {
+    for (scene, seed) in [
+        ("kuka_iiwa_14/scene.xml", 1),
+        ("franka_emika_panda/scene.xml", 2),
+        ("ufactory_xarm7/scene.xml", 3),
+        ("kinova_gen3/scene.xml", 4),
+        ("robotiq_2f85/scene.xml", 5),
+        ("aloha/scene.xml", 6),
+    ] {
+        crosscheck_scene(scene, seed);
+    }
 }

@@ -131,8 +131,8 @@ fn ball_joint_limits_match_mujoco() {
         let (qpos, qvel) = random_state(&theirs, &mut rng);
         ours.set_state(0.0, &qpos, &qvel);
         theirs.set_state(0.0, &qpos, &qvel);
-        active += ours.data.limits.n;
-        assert_eq!(ours.data.limits.n, theirs.nefc(), "rows");
+        active += ours.data.efc.n;
+        assert_eq!(ours.data.efc.n, theirs.nefc(), "rows");
         let e = rel_err(ours.qacc(), theirs.qacc());
         assert!(e <= 1e-9, "qacc: relative error {e:e}");
         let e = rel_err(&ours.data.qfrc_constraint, theirs.qfrc_constraint());
@@ -158,7 +158,7 @@ fn ball_joint_limits_match_mujoco() {
     for _ in 0..5000 {
         ours.step();
         theirs.step();
-        limited_steps += usize::from(ours.data.limits.n > 0);
+        limited_steps += usize::from(ours.data.efc.n > 0);
         worst = worst.max(max_diff(ours.qpos(), theirs.qpos()));
     }
     eprintln!("ball limits: worst qpos difference over 5 s {worst:.2e}, {limited_steps} steps with a limit row");

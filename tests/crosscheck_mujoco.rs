@@ -319,8 +319,8 @@ fn constrained_accelerations_match_mujoco() {
         theirs.set_state(0.0, &qpos, &qvel);
         qacc_err = qacc_err.max(rel_err(ours.qacc(), theirs.qacc()));
         frc_err = frc_err.max(rel_err(&ours.data.qfrc_constraint, theirs.qfrc_constraint()));
-        rows += ours.data.limits.n;
-        assert_eq!(ours.data.limits.n, theirs.nefc(), "number of limit rows");
+        rows += ours.data.efc.n;
+        assert_eq!(ours.data.efc.n, theirs.nefc(), "number of limit rows");
     }
     println!(
         "constrained states: {rows} limit rows; max relative error qacc {qacc_err:.3e}, qfrc_constraint {frc_err:.3e}"

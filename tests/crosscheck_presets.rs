@@ -28,7 +28,7 @@ fn presets_through_mujoco_match_our_engine_until_the_first_limit_contact() {
             ours.control();
             controls.engine.set_state(mj.time(), mj.qpos(), mj.qvel());
             controls.control();
-            if contact_at.is_none() && (ours.engine.data.limits.n > 0 || controls.engine.data.limits.n > 0) {
+            if contact_at.is_none() && (ours.engine.data.efc.n > 0 || controls.engine.data.efc.n > 0) {
                 contact_at = Some(ours.time());
             }
             mj.step1();

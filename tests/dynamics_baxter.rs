@@ -2,7 +2,7 @@
 //! decouples the two arms; site Jacobians equal finite differences of forward kinematics; free motion conserves
 //! kinetic energy to the integrator's order; a joint pushed into its limit is held there by the soft constraint.
 
-use impedance_lab::dynamics::{self, Data, Engine};
+use impedance_lab::dynamics::{self, Data, Engine, InstabilityCause};
 use impedance_lab::mjcf::{LoadOptions, load_file};
 use impedance_lab::model::{Integrator, Model};
 use impedance_lab::sim::Simulator;
@@ -191,7 +191,10 @@ fn a_diverging_run_is_detected_with_time_and_dof() {
     engine.set_ctrl(&ctrl);
     engine.step();
     let bad = engine.data.instability.expect("NaN torque must be reported");
-    assert_eq!(bad.bad_ctrl, Some(act));
+    let InstabilityCause::Acceleration { bad_ctrl, .. } = bad.cause else {
+        panic!("{bad}")
+    };
+    assert_eq!(bad_ctrl, Some(act));
     assert!((bad.time - 0.010).abs() < 1e-12, "time {}", bad.time);
     assert!(bad.to_string().contains("t = 0.0100 s"), "{bad}");
     // a huge but finite torque is caught by the 1e10 threshold
@@ -203,6 +206,9 @@ fn a_diverging_run_is_detected_with_time_and_dof() {
     engine.set_ctrl(&ctrl);
     engine.step();
     let bad = engine.data.instability.expect("1e12 N·m must be reported");
-    assert!(bad.qacc.abs() > 1e10);
-    assert_eq!(bad.bad_ctrl, None);
+    let InstabilityCause::Acceleration { qacc, bad_ctrl, .. } = bad.cause else {
+        panic!("{bad}")
+    };
+    assert!(qacc.abs() > 1e10);
+    assert_eq!(bad_ctrl, None);
 }

@@ -76,7 +76,7 @@ fn steps_do_not_allocate() {
                 let _ = dynamics::site_jacdot_qdot(&engine.model, &engine.data, site);
                 engine.set_ctrl(&ctrl);
                 engine.step2();
-                rows = rows.max(engine.data.limits.n);
+                rows = rows.max(engine.data.efc.n);
             }
         });
         assert!(
@@ -131,7 +131,7 @@ fn steps_with_tendons_and_equalities_do_not_allocate() {
                     }
                     engine.step1();
                     engine.step2();
-                    rows = rows.max(engine.data.limits.n);
+                    rows = rows.max(engine.data.efc.n);
                 }
             });
             assert!(rows >= 1, "{file} {integrator:?}: no constraint rows");

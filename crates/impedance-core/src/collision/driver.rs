@@ -76,7 +76,7 @@ pub fn contact_capacity(model: &Model) -> usize {
     let wanted = (8 * collidable).clamp(64, 512);
     let max = crate::model::MAX_DENSE_ENTRIES;
     let fit_rows = ((max as f64).sqrt() as usize).min(max / model.nv.max(1));
-    let base = crate::dynamics::LimitRows::base_capacity(model);
+    let base = crate::dynamics::ConstraintRows::base_capacity(model);
     let fit = fit_rows.saturating_sub(base) / rows_per_contact(model).max(1);
     wanted.min(fit)
 }
@@ -97,6 +97,17 @@ pub fn rows_per_contact(model: &Model) -> usize {
         crate::model::Cone::Pyramidal => 2 * (condim - 1),
         crate::model::Cone::Elliptic => condim,
     }
+}
+
+/// Whether the narrow phase has a collider for geoms of these types (`k1 ≤ k2`): today the primitive pairs of
+/// plane, sphere, capsule and plane–box; MuJoCo also collides boxes, ellipsoids, cylinders and meshes (pairs
+/// with no collider here are counted in [`Collisions::unsupported_pairs`]).
+pub fn has_collider(k1: GeomKind, k2: GeomKind) -> bool {
+    use GeomKind::*;
+    matches!(
+        (k1, k2),
+        (Plane, Sphere | Capsule | Box) | (Sphere, Sphere | Capsule) | (Capsule, Capsule)
+    )
 }
 
 /// One contact with its parameters, as MuJoCo's `mjContact` after `mj_setContact`.
@@ -556,6 +567,10 @@ impl Collisions {
         };
         let (p1, p2) = (pose(g1), pose(g2));
         self.raw.clear();
+        if !has_collider(k1, k2) {
+            self.unsupported_pairs += 1;
+            return;
+        }
         let found = match (k1, k2) {
             (GeomKind::Plane, GeomKind::Sphere) => primitive::plane_sphere(&p1, &p2, margin, &mut self.raw),
             (GeomKind::Plane, GeomKind::Capsule) => primitive::plane_capsule(&p1, &p2, margin, &mut self.raw),
@@ -563,10 +578,7 @@ impl Collisions {
             (GeomKind::Sphere, GeomKind::Sphere) => primitive::sphere_sphere(&p1, &p2, margin, &mut self.raw),
             (GeomKind::Sphere, GeomKind::Capsule) => primitive::sphere_capsule(&p1, &p2, margin, &mut self.raw),
             (GeomKind::Capsule, GeomKind::Capsule) => primitive::capsule_capsule(&p1, &p2, margin, &mut self.raw),
-            _ => {
-                self.unsupported_pairs += 1;
-                0
-            }
+            _ => 0,
         };
         if found == 0 {
             return;

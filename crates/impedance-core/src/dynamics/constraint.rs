@@ -6,28 +6,16 @@
 //! `vel` = J_r q̇, and its own `solref`/`solimp` (MuJoCo's defaults `solref = (0.02, 1)`,
 //! `solimp = (0.9, 0.95, 0.001, 0.5, 2)`, margin 0).
 //!
-//! MuJoCo's convex problem is: minimise over q̈
-//!   ½ (q̈ − q̈₀)ᵀ M (q̈ − q̈₀) + Σ_rows s_r(J_r q̈ − a_ref,r)
-//! with s = ½ D x² on equality rows, on limit rows while x < 0 (else 0), and on friction-loss rows while
-//! |x| < R F (beyond, the linear Huber branch F |x| − ½ R F²; MuJoCo's `mj_constraintUpdate`). Its optimum has
-//! forces f = −D (J q̈ − a_ref) clipped to each row's bounds: free on equality rows, ≥ 0 on limit rows and in
-//! [−F, F] on friction rows. With A = J M⁻¹ Jᵀ and R = 1/D the forces are the minimiser of the dual, the
-//! strictly convex box-constrained quadratic program
-//!   min_f ½ fᵀ (A + R) f + fᵀ (J q̈₀ − a_ref)   subject to   lo_r ≤ f_r ≤ hi_r,
-//! whose gradient y = (A + R) f + (J q̈₀ − a_ref) is J q̈ − a_ref + R f. [`solve_limits`] solves it exactly with
-//! the primal active-set method for bound constraints (Nocedal & Wright, *Numerical Optimization*, 2nd ed.,
-//! Algorithm 16.3): finitely many steps, each a dense Cholesky solve on the rows off their bounds — the same
-//! minimiser MuJoCo's Newton solver converges to.
+//! The rows' forces are the solver's ([`super::solver`]); contact rows are built in [`super::contact`].
 
 use super::Data;
-use super::factor::{finish_solve_ltdl, half_solve_ltdl, pivot};
 use super::jacobian::jacobian_point;
 use super::spatial::mul_quat;
 use crate::Model;
 use crate::model::{EqualityKind, JointKind};
 
 /// MuJoCo's `mjMINVAL`, `mjMINIMP`, `mjMAXIMP`.
-const MIN_VAL: f64 = 1e-15;
+pub(super) const MIN_VAL: f64 = 1e-15;
 const MIN_IMP: f64 = 0.0001;
 const MAX_IMP: f64 = 0.9999;
 
@@ -56,7 +44,7 @@ pub enum RowKind {
 
 /// Where a row's force sits in the active-set solve: off its bounds (solved for) or held at one of them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Bound {
+pub(super) enum Bound {
     Free,
     Lower,
     Upper,
@@ -65,7 +53,7 @@ enum Bound {
 /// Constraint rows of the current state (MuJoCo's `efc_*` arrays), preallocated for every equality's rows and
 /// every limited joint's and tendon's two sides.
 #[derive(Debug, Clone)]
-pub struct LimitRows {
+pub struct ConstraintRows {
     /// Number of rows in use.
     pub n: usize,
     pub kind: Vec<RowKind>,
@@ -93,13 +81,13 @@ pub struct LimitRows {
     /// nearly singular problem); the forces are then the last feasible iterate's.
     pub converged: bool,
     // solver scratch: half-solves L⁻ᵀ Jᵀ of each row (nv each)
-    half: Vec<f64>,
-    a_plus_r: Vec<f64>,
-    chol: Vec<f64>,
-    rhs: Vec<f64>,
-    bound: Vec<Bound>,
-    idx: Vec<usize>,
-    step: Vec<f64>,
+    pub(super) half: Vec<f64>,
+    pub(super) a_plus_r: Vec<f64>,
+    pub(super) chol: Vec<f64>,
+    pub(super) rhs: Vec<f64>,
+    pub(super) bound: Vec<Bound>,
+    pub(super) idx: Vec<usize>,
+    pub(super) step: Vec<f64>,
     // Jacobian scratch (3 × nv each)
     pub(super) jacp: [Vec<f64>; 2],
     pub(super) jacr: [Vec<f64>; 2],
@@ -114,7 +102,7 @@ pub fn equality_rows(kind: &EqualityKind) -> usize {
     }
 }
 
-impl LimitRows {
+impl ConstraintRows {
     /// Most rows a state of `model` can have: two per limited joint and tendon, each equality's rows, one per DoF
     /// of a joint with friction loss and one per tendon with friction loss (the dense row storage is sized by it:
     /// rows × nv Jacobians, rows × rows solver matrices).
@@ -330,16 +318,16 @@ pub fn body_xquat(model: &Model, qpos: &[f64], b: usize) -> [f64; 4] {
 
 /// Position stage: the rows of the active equality constraints (MuJoCo `mj_instantiateEquality`), then one row
 /// per violated side of each limited joint and tendon (`mj_instantiateLimit`, `dist < margin`, margin 0).
-pub fn instantiate_limits(model: &Model, data: &mut Data) {
-    data.limits.n = 0;
+pub fn instantiate_constraints(model: &Model, data: &mut Data) {
+    data.efc.n = 0;
     if !model.equalities.is_empty() {
         // the Jacobians read `data` while the rows are written: borrow the rows out (the placeholder allocates
         // nothing)
-        let mut rows = std::mem::replace(&mut data.limits, LimitRows::empty());
+        let mut rows = std::mem::replace(&mut data.efc, ConstraintRows::empty());
         instantiate_equality(model, data, &mut rows);
-        data.limits = rows;
+        data.efc = rows;
     }
-    let rows = &mut data.limits;
+    let rows = &mut data.efc;
     let nv = model.nv;
     if model.opt.frictionloss_enabled {
         instantiate_friction(model, &data.ten_moment, rows);
@@ -381,7 +369,7 @@ pub fn instantiate_limits(model: &Model, data: &mut Data) {
 /// The friction-loss rows (MuJoCo `mj_instantiateFriction`): one per DoF with `frictionloss` F > 0 (Jacobian
 /// e_dof; every DoF of a ball or free joint gets the joint's F), then one per tendon with F > 0 (Jacobian the
 /// tendon's moment row), residual 0, force bounds [−F, F].
-fn instantiate_friction(model: &Model, ten_moment: &[f64], rows: &mut LimitRows) {
+fn instantiate_friction(model: &Model, ten_moment: &[f64], rows: &mut ConstraintRows) {
     let nv = model.nv;
     for (j, jnt) in model.joints.iter().enumerate().filter(|(_, j)| j.frictionloss > 0.0) {
         for dof in jnt.dofs() {
@@ -405,7 +393,7 @@ fn instantiate_friction(model: &Model, ten_moment: &[f64], rows: &mut LimitRows)
 /// A ball joint's limit (MuJoCo `mj_instantiateLimit`): with the joint's rotation written as angle θ ≥ 0 about
 /// the unit axis a (`mju_quat2Vel`), one row when θ exceeds the largest range value, distance max − θ, Jacobian
 /// −a on the joint's three DoFs (the rate of θ is a · ω).
-fn ball_limit(j: usize, jnt: &crate::model::Joint, max_angle: f64, qpos: &[f64], nv: usize, rows: &mut LimitRows) {
+fn ball_limit(j: usize, jnt: &crate::model::Joint, max_angle: f64, qpos: &[f64], nv: usize, rows: &mut ConstraintRows) {
     let a = jnt.qpos_adr;
     let q = [qpos[a], qpos[a + 1], qpos[a + 2], qpos[a + 3]];
     let rot = super::rnea::quat_to_vel(&q, 1.0);
@@ -428,7 +416,7 @@ fn ball_limit(j: usize, jnt: &crate::model::Joint, max_angle: f64, qpos: &[f64],
 /// - joint / tendon: r = x₁ − x₁₀ − polycoef₀ − Σ_{k≥1} polycoef_k (x₂ − x₂₀)^k, J = J₁ − (dpoly/dx₂) J₂.
 ///
 /// A row set whose Jacobian is all zero (two bodies that nothing moves) is skipped, as MuJoCo does.
-fn instantiate_equality(model: &Model, data: &Data, rows: &mut LimitRows) {
+fn instantiate_equality(model: &Model, data: &Data, rows: &mut ConstraintRows) {
     let nv = model.nv;
     for (e, eq) in model.equalities.iter().enumerate() {
         if !eq.active {
@@ -677,11 +665,11 @@ fn diag_approx(model: &Model, kind: RowKind, row_in_eq: usize) -> f64 {
 /// `getposdim`), regulariser R = max(mjMINVAL, (1 − d)/d · diagApprox) and reference acceleration
 /// a_ref = −B·vel − K·d·pos (MuJoCo's `mj_makeImpedance`, `mj_referenceConstraint`), minus J̇ q̇ on connect and
 /// weld rows ([`equality_jdot_qdot`]).
-pub fn reference_limits(model: &Model, data: &mut Data) {
+pub fn reference_constraints(model: &Model, data: &mut Data) {
     let nv = model.nv;
     let mut r = 0;
-    while r < data.limits.n {
-        let rows = &data.limits;
+    while r < data.efc.n {
+        let rows = &data.efc;
         let kind = rows.kind[r];
         if let RowKind::Contact(c) = kind {
             r += super::contact::reference_contact(model, data, r, c);
@@ -713,7 +701,7 @@ pub fn reference_limits(model: &Model, data: &mut Data) {
             RowKind::Equality(e) if dim > 1 => equality_jdot_qdot(model, data, e),
             _ => [0.0; 6],
         };
-        let rows = &mut data.limits;
+        let rows = &mut data.efc;
         for (i, jd) in jdot.iter().enumerate().take(dim) {
             let row = r + i;
             rows.vel[row] = rows.jac[row * nv..(row + 1) * nv]
@@ -726,198 +714,6 @@ pub fn reference_limits(model: &Model, data: &mut Data) {
             rows.aref[row] = -b * rows.vel[row] - k * imp * rows.pos[row] - jd;
         }
         r += dim;
-    }
-}
-
-/// Constraint stage: solve for the row forces given `qacc_smooth` and the factor of M in `data.qld`, then
-/// set `qfrc_constraint` = Jᵀ f and `qacc`.
-pub fn solve_limits(model: &Model, data: &mut Data) {
-    let nv = model.nv;
-    data.qfrc_constraint.fill(0.0);
-    data.qacc.copy_from_slice(&data.qacc_smooth);
-    let n = data.limits.n;
-    if n == 0 {
-        return;
-    }
-    let rows = &mut data.limits;
-    let paths = &data.paths;
-    // y_r = L⁻ᵀ J_rᵀ for each row; then A = J M⁻¹ Jᵀ = Yᵀ D⁻¹ Y
-    for r in 0..n {
-        let y = &mut rows.half[r * nv..(r + 1) * nv];
-        y.copy_from_slice(&rows.jac[r * nv..(r + 1) * nv]);
-        half_solve_ltdl(paths, &data.qld, y);
-    }
-    for r in 0..n {
-        for s in 0..=r {
-            let mut a_rs = 0.0;
-            for k in 0..nv {
-                let (yr, ys) = (rows.half[r * nv + k], rows.half[s * nv + k]);
-                if yr != 0.0 && ys != 0.0 {
-                    a_rs += yr * ys / pivot(paths, &data.qld, k);
-                }
-            }
-            rows.a_plus_r[r * n + s] = a_rs;
-            rows.a_plus_r[s * n + r] = a_rs;
-        }
-        rows.a_plus_r[r * n + r] += rows.r[r];
-        // y at f = 0: J q̈₀ − a_ref
-        let jq: f64 = rows.jac[r * nv..(r + 1) * nv]
-            .iter()
-            .zip(&data.qacc_smooth)
-            .map(|(j, a)| j * a)
-            .sum();
-        rows.rhs[r] = jq - rows.aref[r];
-    }
-    active_set(rows, n);
-    // q̈ = q̈₀ + M⁻¹ Jᵀ f, one second half-solve for all rows: M⁻¹ Jᵀ f = L⁻¹ D⁻¹ (Σ_r f_r y_r)
-    let dq = &mut data.scratch[0];
-    dq.fill(0.0);
-    for r in 0..n {
-        let f = rows.force[r];
-        let (jac, half) = (&rows.jac[r * nv..(r + 1) * nv], &rows.half[r * nv..(r + 1) * nv]);
-        for ((q, d), (j, y)) in data
-            .qfrc_constraint
-            .iter_mut()
-            .zip(dq.iter_mut())
-            .zip(jac.iter().zip(half))
-        {
-            *q += j * f;
-            *d += f * y;
-        }
-    }
-    finish_solve_ltdl(paths, &data.qld, dq);
-    for (a, d) in data.qacc.iter_mut().zip(dq.iter()) {
-        *a += d;
-    }
-}
-
-/// The dual problem min ½ fᵀ H f + fᵀ rhs over lower ≤ f ≤ upper, H = A + R (in `a_plus_r`), by the primal
-/// active-set method for bound constraints (Nocedal & Wright, Algorithm 16.3). It starts at the feasible f = 0
-/// with the limit rows that need no force (rhs ≥ 0) held at their bound 0 and every other row free; each
-/// iteration solves for the free rows with the held ones at their bounds and moves toward that solution until a
-/// free row meets a bound (which it is then held at); at the free optimum it releases the held row whose
-/// gradient y = H f + rhs points most into the box (y < 0 at a lower bound, y > 0 at an upper one), or stops when
-/// none does — the Karush–Kuhn–Tucker point, which is unique since H is positive definite.
-fn active_set(rows: &mut LimitRows, n: usize) {
-    for r in 0..n {
-        rows.force[r] = 0.0;
-        let held = rows.lower[r] == 0.0 && rows.upper[r] == f64::INFINITY && rows.rhs[r] >= 0.0;
-        rows.bound[r] = if held { Bound::Lower } else { Bound::Free };
-    }
-    let max_iterations = 64 * n + 64;
-    rows.converged = false;
-    for _ in 0..max_iterations {
-        solve_free(rows, n);
-        // the longest step α ≤ 1 along step that keeps every free row within its bounds
-        let (mut alpha, mut blocking) = (1.0, None);
-        for r in 0..n {
-            if rows.bound[r] != Bound::Free {
-                continue;
-            }
-            let (f, p) = (rows.force[r], rows.step[r]);
-            let (limit, side) = if p < 0.0 {
-                (rows.lower[r], Bound::Lower)
-            } else if p > 0.0 {
-                (rows.upper[r], Bound::Upper)
-            } else {
-                continue;
-            };
-            let to_bound = ((limit - f) / p).max(0.0);
-            if to_bound < alpha {
-                (alpha, blocking) = (to_bound, Some((r, side)));
-            }
-        }
-        for r in 0..n {
-            if rows.bound[r] == Bound::Free {
-                rows.force[r] += alpha * rows.step[r];
-            }
-        }
-        if let Some((r, side)) = blocking {
-            rows.bound[r] = side;
-            rows.force[r] = if side == Bound::Lower {
-                rows.lower[r]
-            } else {
-                rows.upper[r]
-            };
-            continue;
-        }
-        // at the optimum over the free rows: release the held row whose multiplier has the wrong sign
-        let mut release = None;
-        let mut worst = 0.0;
-        for r in 0..n {
-            let into_box = match rows.bound[r] {
-                Bound::Free => continue,
-                Bound::Lower => -gradient(rows, n, r),
-                Bound::Upper => gradient(rows, n, r),
-            };
-            if into_box > worst {
-                (worst, release) = (into_box, Some(r));
-            }
-        }
-        match release {
-            Some(r) => rows.bound[r] = Bound::Free,
-            None => {
-                rows.converged = true;
-                break;
-            }
-        }
-    }
-}
-
-/// Row `r` of the dual's gradient H f + rhs.
-fn gradient(rows: &LimitRows, n: usize, r: usize) -> f64 {
-    rows.rhs[r] + (0..n).map(|s| rows.a_plus_r[r * n + s] * rows.force[s]).sum::<f64>()
-}
-
-/// The step to the minimiser over the free rows with the held rows at their current forces: step_F = t_F − f_F
-/// with H_FF t_F = −(rhs_F + H_FB f_B), a dense Cholesky solve of the small free block; 0 on held rows.
-fn solve_free(rows: &mut LimitRows, n: usize) {
-    // right-hand side −(rhs_F + H_FB f_B): the solve gives the free rows' target forces, the step is then
-    // target − f (solving for the targets, not the steps, keeps an all-free solve one plain solve)
-    let mut m = 0;
-    for r in 0..n {
-        rows.step[r] = 0.0;
-        if rows.bound[r] == Bound::Free {
-            let held: f64 = (0..n)
-                .filter(|&s| rows.bound[s] != Bound::Free)
-                .map(|s| rows.a_plus_r[r * n + s] * rows.force[s])
-                .sum();
-            rows.step[r] = -(rows.rhs[r] + held);
-            rows.idx[m] = r;
-            m += 1;
-        }
-    }
-    let (chol, idx, step) = (&mut rows.chol, &rows.idx, &mut rows.step);
-    for a in 0..m {
-        for b in 0..=a {
-            let mut s = rows.a_plus_r[idx[a] * n + idx[b]];
-            for c in 0..b {
-                s -= chol[a * m + c] * chol[b * m + c];
-            }
-            chol[a * m + b] = if a == b {
-                s.max(MIN_VAL).sqrt()
-            } else {
-                s / chol[b * m + b]
-            };
-        }
-    }
-    // forward then backward substitution in place
-    for a in 0..m {
-        let mut s = step[idx[a]];
-        for c in 0..a {
-            s -= chol[a * m + c] * step[idx[c]];
-        }
-        step[idx[a]] = s / chol[a * m + a];
-    }
-    for a in (0..m).rev() {
-        let mut s = step[idx[a]];
-        for c in a + 1..m {
-            s -= chol[c * m + a] * step[idx[c]];
-        }
-        step[idx[a]] = s / chol[a * m + a];
-    }
-    for &r in &idx[..m] {
-        step[r] -= rows.force[r];
     }
 }
 
@@ -943,7 +739,7 @@ mod tests {
                 data.qfrc_applied[i] = rng.f64() * 20.0 - 10.0;
             }
             forward(&model, &mut data);
-            let rows = &data.limits;
+            let rows = &data.efc;
             rows_seen += rows.n;
             let mut m = vec![0.0; nv * nv];
             data.mass_matrix(&mut m);
@@ -989,7 +785,7 @@ mod tests {
                 data.qfrc_applied[i] = (rng.f64() * 2.0 - 1.0) * 10.0_f64.powf(rng.f64() * 2.0 - 1.0);
             }
             forward(&model, &mut data);
-            let rows = &data.limits;
+            let rows = &data.efc;
             assert!(rows.converged);
             for r in 0..rows.n {
                 let f = rows.force[r];

@@ -16,7 +16,7 @@
 //! The elliptic cone (`cone="elliptic"`) is not yet implemented: such models get pyramidal rows and a warning.
 
 use super::Data;
-use super::constraint::{LimitRows, RowKind, clamp_solimp, impedance, reference_gains};
+use super::constraint::{ConstraintRows, RowKind, clamp_solimp, impedance, reference_gains};
 use super::jacobian::jacobian_point;
 use crate::Model;
 use crate::collision::driver::ContactPoint;
@@ -40,7 +40,7 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
     let nv = model.nv;
     // the Jacobians read `data` while the rows are written: borrow the rows out (the placeholder allocates
     // nothing)
-    let mut rows = std::mem::replace(&mut data.limits, LimitRows::empty());
+    let mut rows = std::mem::replace(&mut data.efc, ConstraintRows::empty());
     for (ci, c) in data.collisions.contacts().iter().enumerate() {
         if c.excluded {
             continue;
@@ -82,7 +82,7 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
             }
         }
     }
-    data.limits = rows;
+    data.efc = rows;
 }
 
 /// Velocity stage for the rows of contact `ci` starting at row `r`: velocities J q̇, the contact's impedance,
@@ -107,7 +107,7 @@ pub fn reference_contact(model: &Model, data: &mut Data, r: usize, ci: usize) ->
         let mu = mu1 * (r1 / r0).sqrt();
         2.0 * mu * mu * r0
     };
-    let rows = &mut data.limits;
+    let rows = &mut data.efc;
     for row in r..r + n {
         rows.vel[row] = rows.jac[row * nv..(row + 1) * nv]
             .iter()
@@ -119,4 +119,64 @@ pub fn reference_contact(model: &Model, data: &mut Data, r: usize, ci: usize) ->
         rows.aref[row] = -b * rows.vel[row] - k * imp * depth;
     }
     n
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::dynamics::{Data, InstabilityCause, step};
+    use crate::mjcf::{LoadOptions, load_str};
+
+    const TWO_BALLS: &str = r#"<mujoco>
+      <worldbody>
+        <geom type="plane" size="0 0 1"/>
+        <body pos="0 0 0.09"><freejoint/><geom type="sphere" size="0.1" mass="1"/></body>
+        <body pos="0.5 0 0.09"><freejoint/><geom type="sphere" size="0.1" mass="1"/></body>
+      </worldbody>
+    </mujoco>"#;
+
+    #[test]
+    fn a_sphere_pressed_into_the_floor_is_pushed_out_and_rows_hold_it() {
+        let model = load_str(
+            TWO_BALLS,
+            "two_balls.xml",
+            std::path::Path::new("."),
+            &LoadOptions::default(),
+        )
+        .expect("loads")
+        .model;
+        let mut data = Data::new(&model);
+        for _ in 0..500 {
+            step(&model, &mut data);
+        }
+        assert_eq!(data.instability, None);
+        // two contacts (one per ball), four pyramid rows each, the normal force carrying the weight
+        assert_eq!(data.collisions.contacts().len(), 2);
+        assert_eq!(data.efc.n, 8);
+        let normal: f64 = data.efc.force[..4].iter().sum();
+        assert!((normal - 9.81).abs() < 0.05, "normal force {normal} N for a 1 kg ball");
+        let z = data.qpos[2];
+        assert!(z > 0.09 && z < 0.1, "resting height {z}");
+    }
+
+    #[test]
+    fn more_contacts_than_the_capacity_stop_the_run_with_a_report() {
+        let mut model = load_str(
+            TWO_BALLS,
+            "two_balls.xml",
+            std::path::Path::new("."),
+            &LoadOptions::default(),
+        )
+        .expect("loads")
+        .model;
+        model.opt.contact.capacity = Some(1);
+        let mut data = Data::new(&model);
+        step(&model, &mut data);
+        let bad = data.instability.expect("the overflow is reported");
+        assert_eq!(bad.cause, InstabilityCause::ContactCapacity { found: 2, capacity: 1 });
+        assert!(
+            bad.to_string()
+                .contains("2 contacts found, more than the capacity of 1"),
+            "{bad}"
+        );
+    }
 }

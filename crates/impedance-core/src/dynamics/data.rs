@@ -1,7 +1,7 @@
 //! Preallocated per-simulation buffers (Pinocchio's `Data`, MuJoCo's `mjData`). Everything a step writes lives
 //! here, sized once from the [`Model`]; no step allocates.
 
-use super::constraint::LimitRows;
+use super::constraint::ConstraintRows;
 use super::spatial::{Force, Inertia, Motion};
 use crate::Model;
 pub use crate::model::{DofPaths, LocalFrames, TreeConstants};
@@ -83,7 +83,7 @@ pub struct Data {
     /// Set by the first step whose acceleration is NaN, infinite or beyond [`super::MAX_QACC`].
     pub instability: Option<super::Instability>,
     /// Constraint rows of the current state: equality, joint-limit and tendon-limit rows.
-    pub limits: LimitRows,
+    pub efc: ConstraintRows,
     /// The contacts of the current state and the collision driver's scratch (empty when the model cannot
     /// collide).
     pub collisions: crate::collision::driver::Collisions,
@@ -186,7 +186,7 @@ impl Data {
             qld: vec![0.0; tree.paths.packed_len()],
             qh: vec![0.0; tree.paths.packed_len()],
             instability: None,
-            limits: LimitRows::new(model),
+            efc: ConstraintRows::new(model),
             collisions: crate::collision::driver::Collisions::new(
                 model,
                 crate::collision::driver::contact_capacity(model),

@@ -3,7 +3,7 @@
 
 use super::Data;
 use super::actuation::{actuation, actuator_lengths, actuator_velocities, gravcomp_forces};
-use super::constraint::{instantiate_limits, reference_limits, solve_limits};
+use super::constraint::{instantiate_constraints, reference_constraints};
 use super::contact::instantiate_contacts;
 use super::crba::crba;
 use super::factor::{factor_ltdl, solve_ltdl};
@@ -11,6 +11,7 @@ use super::fluid::fluid_forces;
 use super::integrate::{euler, implicit_fast, rk4};
 use super::kinematics::{body_kinematics, geom_kinematics, site_kinematics};
 use super::rnea::{bias_forces, passive_forces};
+use super::solver::solve_constraints;
 use super::tendon::{tendon_kinematics, tendon_passive_forces, tendon_velocities};
 use crate::Model;
 use crate::model::Integrator;
@@ -30,7 +31,7 @@ pub fn fwd_position(model: &Model, data: &mut Data) {
         geom_kinematics(model, data);
         data.collisions.detect(model, &data.geom_xpos, &data.geom_xmat);
     }
-    instantiate_limits(model, data);
+    instantiate_constraints(model, data);
     instantiate_contacts(model, data);
 }
 
@@ -44,7 +45,7 @@ pub fn fwd_velocity(model: &Model, data: &mut Data) {
     tendon_passive_forces(model, data);
     fluid_forces(model, data);
     gravcomp_forces(model, data);
-    reference_limits(model, data);
+    reference_constraints(model, data);
 }
 
 /// Actuation stage: actuator forces gain · ctrl + bias (control and force clamped to their ranges) and their
@@ -64,34 +65,56 @@ pub fn fwd_acceleration(model: &Model, data: &mut Data) {
 
 /// Constraint stage: equality and limit forces and the constrained acceleration, then the check that it is sane.
 pub fn fwd_constraint(model: &Model, data: &mut Data) {
-    solve_limits(model, data);
+    solve_constraints(model, data);
     check_acceleration(data);
 }
 
 /// MuJoCo's `mjWARN_BADQACC` threshold: an acceleration beyond this (or NaN/Inf) means the run has diverged.
 pub const MAX_QACC: f64 = 1e10;
 
-/// A diverged run: when, which DoF's acceleration went bad first, and the input to blame when there is one.
+/// A diverged run: when, and what went wrong first.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Instability {
     pub time: f64,
-    pub dof: usize,
-    pub qacc: f64,
-    /// The first actuator whose control was NaN or infinite, if any (MuJoCo's `mjWARN_BADCTRL`).
-    pub bad_ctrl: Option<usize>,
+    pub cause: InstabilityCause,
+}
+
+/// What stopped a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InstabilityCause {
+    /// A DoF's acceleration is NaN, infinite or beyond [`MAX_QACC`]; `bad_ctrl` is the first actuator whose
+    /// control was NaN or infinite, if any (MuJoCo's `mjWARN_BADCTRL`).
+    Acceleration {
+        dof: usize,
+        qacc: f64,
+        bad_ctrl: Option<usize>,
+    },
+    /// The collision stage found more contacts than the simulation keeps (`dropped` beyond `capacity`; MuJoCo's
+    /// `mjWARN_CONTACTFULL`): the run stops rather than go on with contacts missing.
+    ContactCapacity { found: usize, capacity: usize },
 }
 
 impl std::fmt::Display for Instability {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "simulation diverged at t = {:.4} s: acceleration of DoF {} is {:e}",
-            self.time, self.dof, self.qacc
-        )?;
-        if let Some(a) = self.bad_ctrl {
-            write!(f, " (control of actuator {a} is not finite)")?;
+        match self.cause {
+            InstabilityCause::Acceleration { dof, qacc, bad_ctrl } => {
+                write!(
+                    f,
+                    "simulation diverged at t = {:.4} s: acceleration of DoF {dof} is {qacc:e}",
+                    self.time
+                )?;
+                if let Some(a) = bad_ctrl {
+                    write!(f, " (control of actuator {a} is not finite)")?;
+                }
+                Ok(())
+            }
+            InstabilityCause::ContactCapacity { found, capacity } => write!(
+                f,
+                "simulation stopped at t = {:.4} s: {found} contacts found, more than the capacity of {capacity} \
+                 (raise the scenario's contact_capacity)",
+                self.time
+            ),
         }
-        Ok(())
     }
 }
 
@@ -99,6 +122,18 @@ impl std::fmt::Display for Instability {
 /// caller can stop and keep what it recorded.
 fn check_acceleration(data: &mut Data) {
     if data.instability.is_some() {
+        return;
+    }
+    let dropped = data.collisions.dropped();
+    if dropped > 0 {
+        let capacity = data.collisions.capacity();
+        data.instability = Some(Instability {
+            time: data.time,
+            cause: InstabilityCause::ContactCapacity {
+                found: capacity + dropped,
+                capacity,
+            },
+        });
         return;
     }
     if let Some((dof, &qacc)) = data
@@ -110,9 +145,7 @@ fn check_acceleration(data: &mut Data) {
         let bad_ctrl = data.ctrl.iter().position(|u| !u.is_finite());
         data.instability = Some(Instability {
             time: data.time,
-            dof,
-            qacc,
-            bad_ctrl,
+            cause: InstabilityCause::Acceleration { dof, qacc, bad_ctrl },
         });
     }
 }

@@ -24,11 +24,12 @@ mod integrate;
 mod jacobian;
 mod kinematics;
 mod rnea;
+mod solver;
 pub mod spatial;
 mod tendon;
 
 pub use constraint::{
-    LimitRows, RowKind, SOLIMP, SOLREF, body_xquat, clamp_solimp, equality_rows, impedance, polynomial_residual,
+    ConstraintRows, RowKind, SOLIMP, SOLREF, body_xquat, clamp_solimp, equality_rows, impedance, polynomial_residual,
     reference_gains,
 };
 pub use crba::crba;
@@ -36,8 +37,8 @@ pub use data::Data;
 pub use factor::{factor_ltdl, finish_solve_ltdl, half_solve_ltdl, half_solve_unit, pivot, solve_ltdl};
 pub use fluid::fluid_forces;
 pub use forward::{
-    Instability, MAX_QACC, forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position, fwd_velocity, step,
-    step1, step2,
+    Instability, InstabilityCause, MAX_QACC, forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position,
+    fwd_velocity, step, step1, step2,
 };
 pub use gravity::gravity_forces;
 pub use integrate::{euler, implicit_fast, rk4};

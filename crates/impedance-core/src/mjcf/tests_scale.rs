@@ -147,6 +147,8 @@ fn a_wide_tree_of_60000_bodies_is_within_the_limits() {
     }
     m.nv = 60_000;
     let s = crate::model::DenseSizes::of(&m);
-    assert_eq!((s.nm, s.rows, s.nv), (60_000, 0, 60_000));
+    // no constraint rows but the contacts' (the bodies' geoms may collide), kept within the limit
+    let contact_rows = crate::collision::driver::contact_capacity(&m) * crate::collision::driver::rows_per_contact(&m);
+    assert_eq!((s.nm, s.rows, s.nv), (60_000, contact_rows, 60_000));
     assert!(crate::model::check_dense_sizes(&m).is_ok());
 }

@@ -80,7 +80,7 @@ pub const MAX_DENSE_ENTRIES: usize = 1 << 23;
 pub struct DenseSizes {
     /// MuJoCo's `nM`: entries of the packed mass matrix, Σ over DoFs of the length of the DoF's path to the root.
     pub nm: usize,
-    /// Most constraint rows ([`crate::dynamics::LimitRows::capacity`]).
+    /// Most constraint rows ([`crate::dynamics::ConstraintRows::capacity`]).
     pub rows: usize,
     pub nv: usize,
     pub ntendon: usize,
@@ -107,7 +107,7 @@ impl DenseSizes {
         crate::model::work::tick(nb);
         DenseSizes {
             nm,
-            rows: crate::dynamics::LimitRows::capacity(model),
+            rows: crate::dynamics::ConstraintRows::capacity(model),
             nv: model.nv,
             ntendon: model.tendons.len(),
         }

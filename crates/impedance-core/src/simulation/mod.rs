@@ -13,7 +13,7 @@ pub use record::{ArmId, Axis, Column, MissingColumn, Recorder};
 pub use summary::{Summary, SummaryBuilder};
 
 use crate::control::{Arm, ArmController, ControlError, JointProjection, OscInverse, Targets, TermKind};
-use crate::dynamics::Engine;
+use crate::dynamics::{Engine, InstabilityCause};
 use crate::mjcf::{LoadOptions, MjcfError, load_file, load_str};
 use crate::scenario::{
     ArmSpec, BAXTER_XML, EndEffector, InitialPosture, JointTarget, OrientationTarget, PointTarget, Scenario,
@@ -542,15 +542,24 @@ impl Simulation {
         {
             let (term, torque) = self.strongest_term();
             let model = &self.engine.model;
-            let joint = model
-                .joints
-                .iter()
-                .find(|j| j.dofs().contains(&bad.dof))
-                .map_or("?", |j| j.name.as_str());
-            let mut message = format!("acceleration of {joint} is {:e} rad/s²", bad.qacc);
-            if let Some(a) = bad.bad_ctrl {
-                message.push_str(&format!(" (the control of {} is not finite)", model.actuators[a].name));
-            }
+            let message = match bad.cause {
+                InstabilityCause::Acceleration { dof, qacc, bad_ctrl } => {
+                    let joint = model
+                        .joints
+                        .iter()
+                        .find(|j| j.dofs().contains(&dof))
+                        .map_or("?", |j| j.name.as_str());
+                    let mut message = format!("acceleration of {joint} is {qacc:e} rad/s²");
+                    if let Some(a) = bad_ctrl {
+                        message.push_str(&format!(" (the control of {} is not finite)", model.actuators[a].name));
+                    }
+                    message
+                }
+                InstabilityCause::ContactCapacity { found, capacity } => format!(
+                    "{found} contacts at once, more than the contact capacity of {capacity} (set contact_capacity \
+                     in the scenario)"
+                ),
+            };
             self.divergence = Some(Divergence {
                 time_s: bad.time,
                 message,

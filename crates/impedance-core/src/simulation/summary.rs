@@ -206,7 +206,7 @@ impl SummaryBuilder {
             self.max_torque = self.max_torque.max(m);
         }
         let model = &sim.engine.model;
-        let rows = &data.limits;
+        let rows = &data.efc;
         for r in 0..rows.n {
             // joint-limit rows only (equality and tendon-limit rows have no joint)
             let crate::dynamics::RowKind::JointLimit(j) = rows.kind[r] else {
