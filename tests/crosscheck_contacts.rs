@@ -292,3 +292,62 @@ fn menagerie_scenes_contacts_agree_with_mujoco() {
         crosscheck_scene(scene, seed);
     }
 }
+
+/// Joint trajectories of 2 s runs (rad or m) from the same start under the same controls.
+const RUN_TOL: f64 = 1e-6;
+
+/// Run `file` for `seconds` from its initial state under constant `ctrl` in both engines, comparing qpos every
+/// step; returns the largest difference and the number of steps with contacts.
+fn run_both(file: &str, ctrl: &[f64], seconds: f64) -> (f64, usize) {
+    let path = data(file);
+    let loaded = load_file(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("our loader: {e}"));
+    let mut ours = Engine::new(loaded.model);
+    let mut theirs = MujocoSim::load(&path, None).expect("MuJoCo loads the scene");
+    theirs.set_solver_tolerance(1e-15, 1000);
+    ours.set_ctrl(ctrl);
+    theirs.set_ctrl(ctrl);
+    let steps = (seconds / ours.model.opt.timestep_s).round() as usize;
+    let (mut worst, mut in_contact) = (0.0f64, 0);
+    for s in 0..steps {
+        ours.step();
+        theirs.step();
+        assert_eq!(ours.data.instability, None, "{file}: step {s}");
+        let e = ours
+            .qpos()
+            .iter()
+            .zip(theirs.qpos())
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(
+            e <= RUN_TOL,
+            "{file}: step {s} (t = {:.3} s): qpos differs by {e:e}",
+            ours.time()
+        );
+        worst = worst.max(e);
+        in_contact += usize::from(theirs.ncon() > 0);
+        assert_eq!(
+            ours.data.collisions.contacts().len(),
+            theirs.ncon(),
+            "{file}: step {s}: contacts"
+        );
+    }
+    eprintln!("{file}: {steps} steps, {in_contact} in contact, qpos within {worst:e}");
+    (worst, in_contact)
+}
+
+#[test]
+fn resting_bodies_settle_as_in_mujoco_over_two_seconds() {
+    let (_, in_contact) = run_both("resting.xml", &[], 2.0);
+    assert!(
+        in_contact >= 900,
+        "the bodies rest on the floor: {in_contact} steps in contact"
+    );
+}
+
+#[test]
+fn an_arm_pressing_the_floor_under_servos_follows_mujoco_over_two_seconds() {
+    let (_, in_contact) = run_both("pressing.xml", &[0.6, -0.2], 2.0);
+    assert!(
+        in_contact >= 500,
+        "the tip presses the floor: {in_contact} steps in contact"
+    );
+}
