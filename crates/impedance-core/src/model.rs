@@ -102,9 +102,11 @@ pub struct ContactOptions {
     pub o_solref: [f64; 2],
     pub o_solimp: [f64; 5],
     pub o_friction: [f64; 5],
-    /// `<flag multiccd>` (default off): several contacts per convex pair (MuJoCo's multi-point convex collision).
+    /// `<flag multiccd>`: several contacts per convex pair (MuJoCo's multi-point convex collision). On by default
+    /// in MuJoCo 4.0.1, where it is a disable flag (`mjDSBL_MULTICCD`): `multiccd="disable"` turns it off.
     pub multiccd_enabled: bool,
-    /// `ccd_iterations` (default 35) and `ccd_tolerance` (default 1e-6, m) of the convex collider.
+    /// `ccd_iterations` (default 35) and `ccd_tolerance` (default 1e-6, m) of the convex collider (MuJoCo 4.0.1's
+    /// `mj_defaultOption`).
     pub ccd_iterations: usize,
     pub ccd_tolerance: f64,
 }
@@ -120,7 +122,7 @@ impl Default for ContactOptions {
             o_solref: [0.02, 1.0],
             o_solimp: [0.9, 0.95, 0.001, 0.5, 2.0],
             o_friction: [1.0, 1.0, 0.005, 0.0001, 0.0001],
-            multiccd_enabled: false,
+            multiccd_enabled: true,
             ccd_iterations: 35,
             ccd_tolerance: 1e-6,
         }
@@ -192,9 +194,20 @@ impl Default for GeomContact {
     }
 }
 
+/// MuJoCo's body-pair signature (`pair_signature`, `exclude_signature`): `(body1 << 16) + body2` for the bodies
+/// ordered `body1 <= body2`. Body ids fit in 16 bits: the loader refuses 65,534 bodies or more, as MuJoCo 4.0.1
+/// does ("number of bodies plus flexes must be less than 65534", `user_model.cc`).
+pub fn body_pair_signature(body1: usize, body2: usize) -> u32 {
+    let (lo, hi) = if body1 <= body2 { (body1, body2) } else { (body2, body1) };
+    ((lo as u32) << 16) + hi as u32
+}
+
 /// An explicit contact pair (`<contact><pair>`): geoms `geom1` and `geom2` collide with these parameters,
-/// whatever their `contype`/`conaffinity` (MuJoCo's `pair_*`; unset attributes compiled from the two geoms as
-/// MuJoCo's compiler does).
+/// whatever their `contype`/`conaffinity` (MuJoCo's `pair_*`). As in MuJoCo 4.0.1, an attribute the pair (or its
+/// `<default><pair>` class) does not set takes the pair default (`mjs_defaultPair`: condim 3, friction
+/// 1 1 0.005 0.0001 0.0001, solref 0.02 1, solreffriction 0 0, solimp 0.9 0.95 0.001 0.5 2, margin and gap 0),
+/// never the two geoms' parameters; the geoms are swapped when geom1's body has the larger id (`mjCPair::Compile`),
+/// so the body of `geom1` is never after the body of `geom2`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContactPair {
     pub name: String,
@@ -211,7 +224,8 @@ pub struct ContactPair {
     pub gap_m: f64,
 }
 
-/// A body pair that never collides (`<contact><exclude>`).
+/// A body pair that never collides (`<contact><exclude>`), ordered `body1 <= body2` (MuJoCo keeps only the
+/// signature, [`body_pair_signature`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ContactExclude {
     pub name: String,
@@ -659,7 +673,8 @@ pub struct Model {
     /// Diagonal of M⁻¹ at qpos0 per DoF, MuJoCo's `dof_invweight0`, used to scale constraint impedance.
     pub dof_invweight0: Vec<f64>,
     /// Explicit contact pairs, sorted as MuJoCo's compiler sorts them (by the bodies' signature
-    /// `(min body << 16) + max body`, file order among equals), and excluded body pairs, sorted likewise.
+    /// [`body_pair_signature`], file order among equals: `pairs[i]` is MuJoCo's pair i), and excluded body pairs,
+    /// sorted likewise.
     pub pairs: Vec<ContactPair>,
     pub excludes: Vec<ContactExclude>,
     /// Fixed tendons and equality constraints.

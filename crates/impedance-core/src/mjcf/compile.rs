@@ -7,6 +7,7 @@ mod actuators;
 mod assets;
 mod bodies;
 mod constraints;
+mod contact;
 mod geoms;
 mod joints;
 mod keyframes;
@@ -192,6 +193,7 @@ pub(crate) fn compile<'a>(
     let mut tendon_sections = Vec::new();
     let mut equality_sections = Vec::new();
     let mut keyframe_sections = Vec::new();
+    let mut contact_sections = Vec::new();
     let mut contact_flag_pos = at(root);
     // Unsupported features: all of them are reported together once the tree is read.
     let refusals = Vec::new();
@@ -206,9 +208,11 @@ pub(crate) fn compile<'a>(
             "asset" => assets.push(n),
             "worldbody" => worldbodies.push(n),
             "actuator" => actuators.push(n),
-            // Rendering and bookkeeping only, deliberately ignored; contacts are not simulated (see the warning
-            // below), so `<contact>` pairs and excludes have nothing to change.
-            "size" | "visual" | "statistic" | "contact" => {}
+            // Rendering and bookkeeping only, deliberately ignored.
+            "size" | "visual" | "statistic" => {}
+            // Pairs and excludes, compiled once the geoms and bodies exist (contacts themselves are not simulated
+            // yet, see the warning below).
+            "contact" => contact_sections.push(n),
             "tendon" => tendon_sections.push(n),
             "equality" => equality_sections.push(n),
             "keyframe" => keyframe_sections.push(n),
@@ -233,6 +237,7 @@ pub(crate) fn compile<'a>(
         },
     };
     let mesh_dir = files.normalised(&mesh_dir);
+    let pair_geoms = contact::pair_geom_names(ctx, &contact_sections);
     let mut b = Builder {
         ctx,
         defs: &defs,
@@ -257,6 +262,7 @@ pub(crate) fn compile<'a>(
         tendons: Vec::new(),
         in_frame: (Vector3::zeros(), UnitQuaternion::identity()),
         refusals,
+        pair_geoms,
     };
     for n in assets {
         b.assets(n)?;
@@ -286,6 +292,13 @@ pub(crate) fn compile<'a>(
     b.body_children(&worldbodies, WORLD, None, 0)?;
     b.index_tree();
     b.finish_inertias()?;
+    let (mut pairs, mut excludes) = (Vec::new(), Vec::new());
+    for n in contact_sections {
+        b.contact_section(n, &mut pairs, &mut excludes)?;
+    }
+    // as MuJoCo's compiler: by signature, file order among equal ones (a stable sort)
+    pairs.sort_by_key(|(sig, _)| *sig);
+    excludes.sort_by_key(|(sig, _)| *sig);
     for (m, p) in b.meshes.iter_mut().zip(&b.mesh_proc) {
         if let Some(Some(p)) = p {
             m.frame_pos = p.pos;
@@ -342,8 +355,8 @@ pub(crate) fn compile<'a>(
         dof_parent: Vec::new(),
         dof_body: Vec::new(),
         dof_invweight0: vec![0.0; nv],
-        pairs: Vec::new(),
-        excludes: Vec::new(),
+        pairs: pairs.into_iter().map(|(_, p)| p).collect(),
+        excludes: excludes.into_iter().map(|(_, x)| x).collect(),
         tendons: std::mem::take(&mut b.tendons),
         equalities,
         body_invweight0: Vec::new(),
@@ -364,6 +377,14 @@ pub(crate) fn compile<'a>(
     Ok(model)
 }
 
+/// A vector attribute filled as MuJoCo fills it ([`Builder::filled`]): the values and, per component, the
+/// attribute that wrote it (`None`: the built-in default).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Filled<'a, const N: usize> {
+    pub v: [f64; N],
+    pub from: [Option<AttrVal<'a>>; N],
+}
+
 /// Positions of named objects by kind, each name mapped to its first object (the one `iter().position` would find).
 #[derive(Default)]
 struct NameIndex {
@@ -373,6 +394,8 @@ struct NameIndex {
     bodies: HashMap<String, usize>,
     sites: HashMap<String, usize>,
     tendons: HashMap<String, usize>,
+    /// Named geoms only (an unnamed geom cannot be referred to).
+    geoms: HashMap<String, usize>,
 }
 
 /// Each name of `names` (in order) mapped to its first position: O(n) expected.
@@ -433,6 +456,8 @@ struct Builder<'a, 'c> {
     in_frame: (Vector3<f64>, UnitQuaternion<f64>),
     /// Unsupported features found so far (all are reported together).
     refusals: Vec<MjcfError>,
+    /// Names of the geoms the `<contact>` pairs refer to (kept by compiler `discardvisual`, as in MuJoCo).
+    pair_geoms: std::collections::HashSet<&'a str>,
 }
 
 impl<'a, 'c> Builder<'a, 'c> {
@@ -459,6 +484,60 @@ impl<'a, 'c> Builder<'a, 'c> {
             return Err(self.ctx.bad(&a, format!("duplicate {kind} name '{name}'")));
         }
         Ok(name)
+    }
+
+    /// Vector attribute `name` as MuJoCo 4.0.1's XML reader fills it (`xml_native_reader.cc`, `ReadAttr` with
+    /// `exact=false` into a spec initialised from the element's default class): from `base`, each value written
+    /// along the element's class chain (oldest first, [`ClassDef::layers`]) and then the element's own value
+    /// write their `min..=N` numbers over the first components, the others keep what was there. A value with
+    /// fewer than `min` or more than `N` numbers, or a non-finite one, is refused where it was written.
+    pub(super) fn filled<const N: usize>(
+        &self,
+        e: &Elem<'a, '_>,
+        name: &str,
+        base: [f64; N],
+        min: usize,
+    ) -> Result<Filled<'a, N>, MjcfError> {
+        let mut out = Filled {
+            v: base,
+            from: [None; N],
+        };
+        let own = match e.own(name) {
+            Some(a) => Some((a, self.ctx.floats(&a, min, N)?)),
+            None => None,
+        };
+        let mut layers = Vec::new();
+        if own.as_ref().is_none_or(|(_, v)| v.len() < N)
+            && let Some(c) = e.class
+        {
+            for a in c.layers(e.kind, name, N) {
+                let v = self.ctx.floats(&a, min, N)?;
+                layers.push((a, v));
+            }
+        }
+        layers.extend(own);
+        for (a, v) in layers {
+            for (k, x) in v.into_iter().enumerate() {
+                out.v[k] = x;
+                out.from[k] = Some(a);
+            }
+        }
+        Ok(out)
+    }
+
+    /// Refuse the first component of `f` that is negative, at the attribute that wrote it (`what` names the
+    /// quantity in the message).
+    pub(super) fn nonneg_filled<const N: usize>(&self, f: &Filled<'a, N>, what: &str) -> Result<(), MjcfError> {
+        for (k, (x, a)) in f.v.iter().zip(&f.from).enumerate() {
+            if *x < 0.0
+                && let Some(a) = a
+            {
+                return Err(self
+                    .ctx
+                    .bad(a, format!("{what} must be non-negative, number {} is {x}", k + 1)));
+            }
+        }
+        Ok(())
     }
 
     fn f64_or(&self, e: &Elem<'a, '_>, name: &str, default: f64) -> Result<f64, MjcfError> {
@@ -574,6 +653,14 @@ impl<'a, 'c> Builder<'a, 'c> {
         self.index.joints = first_positions(self.joints.iter().map(|j| j.name.as_str()));
         self.index.bodies = first_positions(self.bodies.iter().map(|b| b.name.as_str()));
         self.index.sites = first_positions(self.sites.iter().map(|s| s.name.as_str()));
+        let mut geoms = HashMap::new();
+        for (i, g) in self.geoms.iter().enumerate() {
+            if let Some(name) = &g.name {
+                geoms.entry(name.clone()).or_insert(i);
+            }
+            crate::model::work::tick(1);
+        }
+        self.index.geoms = geoms;
     }
 
     /// Index the compiled tendons by name (once the `<tendon>` sections are read).

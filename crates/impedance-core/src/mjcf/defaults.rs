@@ -4,6 +4,7 @@
 use super::error::MjcfError;
 use super::parse::{AttrVal, Ctx, Node, at, at_attr, check_attrs};
 use std::collections::HashMap;
+use std::rc::Rc;
 
 /// Deepest nesting of `<default>` or `<body>` accepted (protects the recursive descent).
 pub(crate) const MAX_DEPTH: usize = 200;
@@ -22,11 +23,28 @@ pub(crate) const ACTUATOR_TAGS: [&str; 10] = [
     "plugin",
 ];
 
+/// One value written for an attribute in a class (or a class it inherits from), with the values written before
+/// it that it does not entirely cover: a persistent list, newest first, shared between a class and the classes
+/// nested in it (cloning a class is O(attributes)). Values along it have strictly fewer numbers than the ones
+/// before them (a value with as many numbers as an earlier one replaces it entirely, see [`ClassDef::layers`]).
+#[derive(Debug)]
+pub(crate) struct Layer<'a> {
+    pub value: AttrVal<'a>,
+    /// Whitespace-separated tokens in `value`.
+    pub count: usize,
+    pub earlier: Option<Rc<Layer<'a>>>,
+}
+
 /// The merged attributes of one class: (element kind, attribute) → value.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ClassDef<'a> {
     pub name: &'a str,
     attrs: HashMap<(&'static str, &'a str), AttrVal<'a>>,
+    /// Every value written for (kind, attribute) along the class's chain that still shows through, newest first:
+    /// MuJoCo's XML reader writes a vector attribute's numbers over the class's values, so a class's
+    /// `friction="0.2"` over its parent's `friction="0.7 0.8 0.9"` gives 0.2 0.8 0.9 (`xml_native_reader.cc`,
+    /// `ReadAttr` into the inherited default; measured on MuJoCo 4.0.1).
+    layers: HashMap<(&'static str, &'a str), Rc<Layer<'a>>>,
     /// The class this one is nested in (`None` for a top-level class).
     pub parent: Option<&'a str>,
     /// This class's own actuator elements, in document order: as in MuJoCo, each one edits the class's single
@@ -37,6 +55,44 @@ pub(crate) struct ClassDef<'a> {
 impl<'a> ClassDef<'a> {
     pub fn get(&self, kind: &'static str, name: &str) -> Option<AttrVal<'a>> {
         self.attrs.get(&(kind, name)).copied()
+    }
+
+    /// The values written for (kind, attribute) along the class's chain that show through a vector of `n`
+    /// numbers, oldest first: the newest one, then each earlier one while the later ones have fewer than `n`
+    /// numbers (at most `n` + 1 values, whatever the nesting).
+    pub fn layers(&self, kind: &'static str, name: &str, n: usize) -> Vec<AttrVal<'a>> {
+        let mut out = Vec::new();
+        let mut at = self.layers.get(&(kind, name));
+        while let Some(l) = at {
+            out.push(l.value);
+            if l.count >= n {
+                break;
+            }
+            at = l.earlier.as_ref();
+        }
+        out.reverse();
+        out
+    }
+
+    /// Record `v` as the newest value of (kind, attribute): the earlier values with no more numbers than it are
+    /// hidden by it and dropped, so the list's counts strictly decrease towards the newest.
+    fn write(&mut self, kind: &'static str, v: AttrVal<'a>) {
+        let count = v.value.split_ascii_whitespace().count();
+        let mut earlier = self.layers.get(&(kind, v.name)).cloned();
+        while let Some(l) = earlier.clone()
+            && l.count <= count
+        {
+            earlier = l.earlier.clone();
+        }
+        self.layers.insert(
+            (kind, v.name),
+            Rc::new(Layer {
+                value: v,
+                count,
+                earlier,
+            }),
+        );
+        self.attrs.insert((kind, v.name), v);
     }
 }
 
@@ -126,7 +182,7 @@ impl<'a> Defaults<'a> {
             let tag = child.tag_name().name();
             match tag {
                 "default" => nested.push(child),
-                "joint" | "geom" | "site" | "mesh" | "material" | "tendon" | "equality" => {
+                "joint" | "geom" | "site" | "mesh" | "material" | "tendon" | "equality" | "pair" => {
                     let kind: &'static str = match tag {
                         "joint" => "joint",
                         "geom" => "geom",
@@ -134,11 +190,15 @@ impl<'a> Defaults<'a> {
                         "mesh" => "mesh",
                         "tendon" => "tendon",
                         "equality" => "equality",
+                        "pair" => "pair",
                         _ => "material",
                     };
                     check_attrs(ctx, child, kind);
                     for a in child.attributes() {
-                        if a.name() == "name" || a.name() == "class" {
+                        // A pair's geoms are named by the pair itself (MuJoCo's schema has no geom1/geom2 in
+                        // a default `<pair>`).
+                        let per_element = kind == "pair" && matches!(a.name(), "geom1" | "geom2");
+                        if a.name() == "name" || a.name() == "class" || per_element {
                             ctx.warn(
                                 at_attr(child, a),
                                 format!("attribute '{}' has no meaning in a default class, ignored", a.name()),
@@ -147,7 +207,7 @@ impl<'a> Defaults<'a> {
                         }
                         let mut v = AttrVal::of(child, a);
                         v.class = Some(name);
-                        def.attrs.insert((kind, a.name()), v);
+                        def.write(kind, v);
                     }
                 }
                 t if ACTUATOR_TAGS.contains(&t) => {
@@ -155,7 +215,7 @@ impl<'a> Defaults<'a> {
                     def.actuator_nodes.push(child);
                 }
                 // Rendering-only or belonging to features that are rejected where they are used.
-                "camera" | "light" | "pair" | "texture" => {}
+                "camera" | "light" | "texture" => {}
                 _ => ctx.warn(at(child), format!("unknown element <{tag}> in <default>, ignored")),
             }
         }

@@ -28,8 +28,26 @@
 //!   use angle, autolimits, meshdir, texturedir, discardvisual, fusestatic only.)
 //! - `<option>`: timestep, gravity, integrator (Euler, RK4, implicitfast; implicit loads as implicitfast with a
 //!   warning), viscosity, density and wind (MuJoCo's inertia-box fluid model, viscous and quadratic drag,
-//!   `dynamics::fluid`), flags contact/limit/gravity/frictionloss; any other option attribute or non-default
-//!   flag warns. Geom `fluidshape="ellipsoid"` (MuJoCo's ellipsoid fluid model) is refused.
+//!   `dynamics::fluid`), flags contact/limit/gravity/frictionloss; the contact settings (`compile/options.rs`,
+//!   into [`crate::model::ContactOptions`]): cone, impratio (> 0), o_margin (≥ 0), o_solref, o_solimp,
+//!   o_friction (1 to 5 numbers written over the defaults, ≥ 0), ccd_iterations, ccd_tolerance (≥ 0), flags
+//!   override, filterparent, multiccd (on by default: a disable flag in MuJoCo 4.0.1); `nativeccd="disable"`
+//!   warns (only MuJoCo's native convex collider is implemented), `noslip_iterations` > 0 warns (no no-slip
+//!   solver); any other option attribute or non-default flag warns. Geom `fluidshape="ellipsoid"` (MuJoCo's
+//!   ellipsoid fluid model) is refused.
+//! - Contact parameters (`compile/contact.rs`), read although contacts are not simulated yet (an enabled contact
+//!   flag still warns once): geom condim (1, 3, 4 or 6), friction (1 to 3 numbers), solmix, solref, solimp,
+//!   margin, gap, priority, in geoms and `<default><geom>`; `<contact>` `<pair>` (geom1, geom2, condim, friction
+//!   1 to 5 numbers, solref, solreffriction, solimp, margin, gap, class; `<default><pair>`) and `<exclude>`
+//!   (body1, body2). As in MuJoCo 4.0.1, a vector attribute writes its numbers over those of its default class
+//!   chain (`friction="0.2"` over a class's `0.7 0.8 0.9` gives `0.2 0.8 0.9`, for every vector attribute
+//!   read with [`crate::mjcf`]'s solref/solimp helpers too); a pair's unset attributes take the pair defaults,
+//!   never the geoms'; a pair's geoms are swapped so that geom1's body comes first; pairs and excludes are
+//!   sorted by body signature (`(body1 << 16) + body2`), file order among equals, so `pairs[i]` is MuJoCo's
+//!   pair i; with `discardvisual` a visual geom a pair names is kept. Refused although MuJoCo accepts them:
+//!   negative friction, margin or gap. Accepted with a warning: a negative solmix (weighs as 0), a pair of two
+//!   geoms of one body, an exclude of a body with itself. A model has at most 65,533 bodies with the world
+//!   (MuJoCo's limit; a signature holds a body id in 16 bits).
 //! - Bodies, inertials (diaginertia / fullinertia), primitive and mesh geoms, sites, meshes, materials (`rgba`,
 //!   and for a renderer `specular`, `shininess` in 0..1 and the `texture` name; textures are not read), default
 //!   classes with class/childclass; body `gravcomp`, joint `actuatorfrcrange`/`actuatorfrclimited`/
@@ -70,7 +88,8 @@
 //!   `cylinder`, `muscle`, `adhesion`, ...), actuator `damping`/`armature`. Every unsupported feature of a file is
 //!   reported ([`MjcfError::Several`], one per line), not only the first.
 //! - Invalid ([`MjcfError::Invalid`], at a [`Location`]): non-finite or malformed numbers, wrong component
-//!   counts, unknown mesh/material/class/joint/tendon/body/site names, duplicate names, negative masses/inertias,
+//!   counts, unknown mesh/material/class/joint/tendon/body/site/geom names, duplicate names, bad contact
+//!   parameters (see above), negative masses/inertias,
 //!   lower > upper ranges, zero axes/quaternions, inertias violating A + B >= C, bad includes and mesh files, a
 //!   free joint below the top level, more than 6 DoFs in a body, a ball range not starting at 0, and (as MuJoCo)
 //!   moving bodies whose welded subtree has no mass or rotational inertia; limited ctrl/force ranges with
@@ -85,8 +104,8 @@
 //! - Attributes that affect dynamics but are not modelled (joint and tendon `margin`, actuator `delay`,
 //!   non-default flags...) are ignored with a warning; unknown elements and
 //!   attributes warn too.
-//! - Deliberately ignored without a warning: `size`, `visual`, `statistic`, `contact` (contacts are not simulated;
-//!   an enabled contact flag warns once), cameras, lights, textures; rendering/contact-only attributes.
+//! - Deliberately ignored without a warning: `size`, `visual`, `statistic`, cameras, lights, textures;
+//!   rendering-only attributes.
 //!   `sensor`, `custom`, `extension`, `deformable` warn with the number of skipped elements.
 //! - `<keyframe><key>`: name, time, qpos, qvel, ctrl into [`crate::model::Keyframe`]s (`compile/keyframes.rs`);
 //!   as MuJoCo 4.0.1, a vector shorter than the model's is filled from qpos0 (qvel, ctrl: zeros), a longer one is
@@ -104,6 +123,8 @@ mod parse;
 mod source;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_contact;
 #[cfg(test)]
 mod tests_include;
 #[cfg(test)]

@@ -148,6 +148,16 @@ impl<'a, 'c> Builder<'a, 'c> {
                 .invalid_node(n, format!("bodies nested deeper than {MAX_DEPTH}")));
         }
         check_attrs(self.ctx, n, "body");
+        if self.bodies.len() >= super::contact::MAX_BODIES {
+            return Err(self.ctx.invalid_node(
+                n,
+                format!(
+                    "a model may have at most {} bodies with the world (MuJoCo 4.0.1: \"number of bodies plus \
+                     flexes must be less than 65534\"; a contact signature holds a body id in 16 bits)",
+                    super::contact::MAX_BODIES
+                ),
+            ));
+        }
         let childclass = match own(n, "childclass") {
             Some(a) => {
                 let defs: &'c Defaults<'a> = self.defs;

@@ -19,26 +19,16 @@ pub(crate) const MAX_EQUALITIES: usize = 10_000;
 const AT_QPOS0: f64 = f64::NAN;
 
 impl<'a, 'c> Builder<'a, 'c> {
-    /// `solref`-like attribute: 1 or 2 numbers, the rest from `default`.
+    /// `solref`-like attribute: 1 or 2 numbers written over `default` and the default class's values, as MuJoCo
+    /// 4.0.1 reads it ([`Builder::filled`]).
     pub(super) fn solref_attr(&self, e: &Elem<'a, '_>, name: &str, default: [f64; 2]) -> Result<[f64; 2], MjcfError> {
-        let mut out = default;
-        if let Some(a) = e.get(name) {
-            for (o, v) in out.iter_mut().zip(self.ctx.floats(&a, 1, 2)?) {
-                *o = v;
-            }
-        }
-        Ok(out)
+        Ok(self.filled(e, name, default, 1)?.v)
     }
 
-    /// `solimp`-like attribute: 1 to 5 numbers, the rest from `default`.
+    /// `solimp`-like attribute: 1 to 5 numbers written over `default` and the default class's values, as MuJoCo
+    /// 4.0.1 reads it ([`Builder::filled`]).
     pub(super) fn solimp_attr(&self, e: &Elem<'a, '_>, name: &str, default: [f64; 5]) -> Result<[f64; 5], MjcfError> {
-        let mut out = default;
-        if let Some(a) = e.get(name) {
-            for (o, v) in out.iter_mut().zip(self.ctx.floats(&a, 1, 5)?) {
-                *o = v;
-            }
-        }
-        Ok(out)
+        Ok(self.filled(e, name, default, 1)?.v)
     }
 
     /// A hinge or slide joint by name: tendons and joint equalities couple scalar joints only (MuJoCo: "must be

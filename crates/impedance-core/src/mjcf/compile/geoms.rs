@@ -262,8 +262,13 @@ impl<'a, 'c> Builder<'a, 'c> {
                 }
             }
         }
-        // As MuJoCo: a discarded visual geom still counts for the body's inertia.
-        if self.comp.discardvisual && contype == 0 && conaffinity == 0 {
+        let contact = self.geom_contact(&e)?;
+        // As MuJoCo: a discarded visual geom still counts for the body's inertia; one a contact pair names is kept.
+        if self.comp.discardvisual
+            && contype == 0
+            && conaffinity == 0
+            && (name.is_empty() || !self.pair_geoms.contains(name.as_str()))
+        {
             return Ok(());
         }
         if fitted && let Some(m) = absent {
@@ -287,7 +292,7 @@ impl<'a, 'c> Builder<'a, 'c> {
             group,
             contype,
             conaffinity,
-            contact: crate::model::GeomContact::default(),
+            contact,
         });
         Ok(())
     }

@@ -3,7 +3,7 @@
 use super::{Compiler, InertiaFromGeom};
 use crate::mjcf::error::MjcfError;
 use crate::mjcf::parse::{AttrVal, Ctx, Node, at};
-use crate::model::{Integrator, Options};
+use crate::model::{Cone, Integrator, Options};
 use nalgebra::Vector3;
 
 pub(super) fn read_compiler<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, c: &mut Compiler<'a>) -> Result<(), MjcfError> {
@@ -93,7 +93,28 @@ pub(super) fn read_compiler<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, c: &mut Compiler
     Ok(())
 }
 
-/// Returns the position of the contact flag when one is given.
+/// Numbers of `a` (1 to `N`) written over the first components of `v`, as MuJoCo 4.0.1 reads `o_solref`,
+/// `o_solimp` and `o_friction` (`xml_native_reader.cc`, `ReadAttr` with `exact=false`); non-finite numbers refused.
+fn fill<'a, const N: usize>(ctx: &Ctx<'a>, a: &AttrVal<'a>, v: &mut [f64; N]) -> Result<(), MjcfError> {
+    for (o, x) in v.iter_mut().zip(ctx.floats(a, 1, N)?) {
+        *o = x;
+    }
+    Ok(())
+}
+
+/// A non-negative integer option (`ccd_iterations`).
+fn count<'a>(ctx: &Ctx<'a>, a: &AttrVal<'a>) -> Result<usize, MjcfError> {
+    let v = ctx.int(a)?;
+    usize::try_from(v).map_err(|_| ctx.bad(a, format!("{} must be a non-negative integer, got {v}", a.name)))
+}
+
+/// `<option>` and its `<flag>`s, MuJoCo 4.0.1's names and defaults (XML reference "option", `mj_defaultOption`).
+/// The contact settings (`cone`, `impratio`, `o_margin`, `o_solref`, `o_solimp`, `o_friction`, `ccd_iterations`,
+/// `ccd_tolerance`, flags `override`, `filterparent`, `multiccd`) go to [`Options::contact`]. MuJoCo accepts some
+/// that have no meaning and this loader refuses them: impratio ≤ 0 (MuJoCo clamps it to 1e-15, which takes the
+/// friction out of elliptic cones), a negative o_margin or o_friction, ccd_iterations or ccd_tolerance.
+/// `nativeccd="disable"` (MuJoCo's libccd collider) and `noslip_iterations` > 0 (the no-slip solver) warn: this
+/// engine has neither. Returns the position of the contact flag when one is given.
 pub(super) fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options) -> Result<Option<usize>, MjcfError> {
     for attr in n.attributes() {
         let a = AttrVal::of(n, attr);
@@ -133,6 +154,61 @@ pub(super) fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options)
                 }
                 _ => opt.integrator = Integrator::ImplicitFast,
             },
+            "cone" => {
+                opt.contact.cone = match ctx.keyword(&a, &["pyramidal", "elliptic"])? {
+                    0 => Cone::Pyramidal,
+                    _ => Cone::Elliptic,
+                }
+            }
+            "impratio" => {
+                let v = ctx.float(&a)?;
+                if v <= 0.0 {
+                    return Err(ctx.bad(
+                        &a,
+                        format!(
+                            "impratio must be positive, got {v} (MuJoCo clamps it to 1e-15, which takes the friction \
+                             out of elliptic cones)"
+                        ),
+                    ));
+                }
+                opt.contact.impratio = v;
+            }
+            "o_margin" => {
+                let v = ctx.float(&a)?;
+                if v < 0.0 {
+                    return Err(ctx.bad(&a, format!("o_margin must be non-negative, got {v}")));
+                }
+                opt.contact.o_margin_m = v;
+            }
+            "o_solref" => fill(ctx, &a, &mut opt.contact.o_solref)?,
+            "o_solimp" => fill(ctx, &a, &mut opt.contact.o_solimp)?,
+            "o_friction" => {
+                let mut f = opt.contact.o_friction;
+                fill(ctx, &a, &mut f)?;
+                if let Some((k, x)) = f.iter().enumerate().find(|(_, x)| **x < 0.0) {
+                    return Err(ctx.bad(&a, format!("o_friction must be non-negative, number {} is {x}", k + 1)));
+                }
+                opt.contact.o_friction = f;
+            }
+            "ccd_iterations" => opt.contact.ccd_iterations = count(ctx, &a)?,
+            "ccd_tolerance" => {
+                let v = ctx.float(&a)?;
+                if v < 0.0 {
+                    return Err(ctx.bad(&a, format!("ccd_tolerance must be non-negative, got {v}")));
+                }
+                opt.contact.ccd_tolerance = v;
+            }
+            "noslip_iterations" => {
+                let v = ctx.int(&a)?;
+                if v > 0 {
+                    ctx.warn(
+                        a.pos,
+                        format!(
+                            "noslip_iterations=\"{v}\": the no-slip solver is not implemented by this engine, ignored"
+                        ),
+                    );
+                }
+            }
             other => ctx.warn(
                 a.pos,
                 format!("<option> attribute '{other}' is not supported by this engine, ignored"),
@@ -163,20 +239,31 @@ pub(super) fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options)
                 "limit" => opt.limit_enabled = enable,
                 "frictionloss" => opt.frictionloss_enabled = enable,
                 "gravity" => gravity_off = !enable,
+                "override" => opt.contact.override_enabled = enable,
+                "filterparent" => opt.contact.filterparent_enabled = enable,
+                // a disable flag in MuJoCo 4.0.1 (mjDSBL_MULTICCD): on unless disabled
+                "multiccd" => opt.contact.multiccd_enabled = enable,
+                "nativeccd" => {
+                    if !enable {
+                        ctx.warn(
+                            a.pos,
+                            "nativeccd=\"disable\" asks for MuJoCo's libccd convex collider: only MuJoCo's native \
+                             convex collider is implemented by this engine, flag ignored",
+                        );
+                    }
+                }
                 name => {
-                    const DEFAULT_ON: [&str; 18] = [
+                    const DEFAULT_ON: [&str; 16] = [
                         "constraint",
                         "equality",
                         "spring",
                         "damper",
                         "clampctrl",
                         "warmstart",
-                        "filterparent",
                         "actuation",
                         "refsafe",
                         "sensor",
                         "midphase",
-                        "nativeccd",
                         "eulerdamp",
                         "autoreset",
                         "passive",
@@ -184,7 +271,16 @@ pub(super) fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options)
                         "contact",
                         "limit",
                     ];
-                    const DEFAULT_OFF: [&str; 6] = ["override", "energy", "fwdinv", "invdiscrete", "multiccd", "sleep"];
+                    // MuJoCo 4.0.1's enable flags (mjtEnableBit) but override, which is read above
+                    const DEFAULT_OFF: [&str; 7] = [
+                        "energy",
+                        "fwdinv",
+                        "invdiscrete",
+                        "sleep",
+                        "diagexact",
+                        "ipc",
+                        "speculative",
+                    ];
                     if DEFAULT_ON.contains(&name) {
                         if !enable {
                             ctx.warn(
