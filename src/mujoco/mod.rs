@@ -799,3 +799,146 @@ impl MujocoSim {
         self.slice(self.m().mesh_pos, 3 * self.nmesh())
     }
 }
+
+/// Compiled contact parameters (MuJoCo's geom, pair, exclude and `opt` contact fields), for comparing a loader
+/// with MuJoCo's compiler.
+impl MujocoSim {
+    /// `geom_condim`, length ngeom.
+    pub fn geom_condim(&self) -> &[i32] {
+        self.slice(self.m().geom_condim, self.ngeom())
+    }
+    /// `geom_friction` (sliding, torsional, rolling), 3 per geom.
+    pub fn geom_friction(&self) -> &[f64] {
+        self.slice(self.m().geom_friction, 3 * self.ngeom())
+    }
+    /// `geom_solmix`, length ngeom.
+    pub fn geom_solmix(&self) -> &[f64] {
+        self.slice(self.m().geom_solmix, self.ngeom())
+    }
+    /// `geom_solref`, 2 per geom.
+    pub fn geom_solref(&self) -> &[f64] {
+        self.slice(self.m().geom_solref, 2 * self.ngeom())
+    }
+    /// `geom_solimp`, 5 per geom.
+    pub fn geom_solimp(&self) -> &[f64] {
+        self.slice(self.m().geom_solimp, 5 * self.ngeom())
+    }
+    /// `geom_margin`, length ngeom.
+    pub fn geom_margin(&self) -> &[f64] {
+        self.slice(self.m().geom_margin, self.ngeom())
+    }
+    /// `geom_gap`, length ngeom.
+    pub fn geom_gap(&self) -> &[f64] {
+        self.slice(self.m().geom_gap, self.ngeom())
+    }
+    /// `geom_priority`, length ngeom.
+    pub fn geom_priority(&self) -> &[i32] {
+        self.slice(self.m().geom_priority, self.ngeom())
+    }
+    /// Number of explicit contact pairs (`npair`).
+    pub fn npair(&self) -> usize {
+        self.m().npair as usize
+    }
+    /// `pair_dim` (condim), length npair.
+    pub fn pair_dim(&self) -> &[i32] {
+        self.slice(self.m().pair_dim, self.npair())
+    }
+    /// `pair_geom1`, length npair.
+    pub fn pair_geom1(&self) -> &[i32] {
+        self.slice(self.m().pair_geom1, self.npair())
+    }
+    /// `pair_geom2`, length npair.
+    pub fn pair_geom2(&self) -> &[i32] {
+        self.slice(self.m().pair_geom2, self.npair())
+    }
+    /// `pair_signature` (`(body1 << 16) + body2`), length npair.
+    pub fn pair_signature(&self) -> &[i32] {
+        self.slice(self.m().pair_signature, self.npair())
+    }
+    /// `pair_solref`, 2 per pair.
+    pub fn pair_solref(&self) -> &[f64] {
+        self.slice(self.m().pair_solref, 2 * self.npair())
+    }
+    /// `pair_solreffriction`, 2 per pair.
+    pub fn pair_solreffriction(&self) -> &[f64] {
+        self.slice(self.m().pair_solreffriction, 2 * self.npair())
+    }
+    /// `pair_solimp`, 5 per pair.
+    pub fn pair_solimp(&self) -> &[f64] {
+        self.slice(self.m().pair_solimp, 5 * self.npair())
+    }
+    /// `pair_margin`, length npair.
+    pub fn pair_margin(&self) -> &[f64] {
+        self.slice(self.m().pair_margin, self.npair())
+    }
+    /// `pair_gap`, length npair.
+    pub fn pair_gap(&self) -> &[f64] {
+        self.slice(self.m().pair_gap, self.npair())
+    }
+    /// `pair_friction` (sliding ×2, torsional, rolling ×2), 5 per pair.
+    pub fn pair_friction(&self) -> &[f64] {
+        self.slice(self.m().pair_friction, 5 * self.npair())
+    }
+    /// The name of pair `id` (`None` when unnamed).
+    pub fn pair_name(&self, id: usize) -> Option<String> {
+        self.id2name(ffi::mjtObj_mjOBJ_PAIR, id)
+    }
+    /// Number of excluded body pairs (`nexclude`).
+    pub fn nexclude(&self) -> usize {
+        self.m().nexclude as usize
+    }
+    /// `exclude_signature` (`(body1 << 16) + body2`), length nexclude.
+    pub fn exclude_signature(&self) -> &[i32] {
+        self.slice(self.m().exclude_signature, self.nexclude())
+    }
+    /// The name of exclude `id` (`None` when unnamed).
+    pub fn exclude_name(&self, id: usize) -> Option<String> {
+        self.id2name(ffi::mjtObj_mjOBJ_EXCLUDE, id)
+    }
+    /// `opt.cone` (`mjtCone`: 0 pyramidal, 1 elliptic).
+    pub fn opt_cone(&self) -> i32 {
+        self.m().opt.cone
+    }
+    /// `opt.impratio`.
+    pub fn opt_impratio(&self) -> f64 {
+        self.m().opt.impratio
+    }
+    /// `opt.o_margin`.
+    pub fn opt_o_margin(&self) -> f64 {
+        self.m().opt.o_margin
+    }
+    /// `opt.o_solref`.
+    pub fn opt_o_solref(&self) -> [f64; 2] {
+        self.m().opt.o_solref
+    }
+    /// `opt.o_solimp`.
+    pub fn opt_o_solimp(&self) -> [f64; 5] {
+        self.m().opt.o_solimp
+    }
+    /// `opt.o_friction`.
+    pub fn opt_o_friction(&self) -> [f64; 5] {
+        self.m().opt.o_friction
+    }
+    /// `opt.enableflags` (`mjtEnableBit`, see the `ENABLE_*` constants).
+    pub fn opt_enableflags(&self) -> i32 {
+        self.m().opt.enableflags
+    }
+    /// `opt.disableflags` (`mjtDisableBit`, see the `DISABLE_*` constants).
+    pub fn opt_disableflags(&self) -> i32 {
+        self.m().opt.disableflags
+    }
+    /// `opt.ccd_iterations`.
+    pub fn opt_ccd_iterations(&self) -> i32 {
+        self.m().opt.ccd_iterations
+    }
+    /// `opt.ccd_tolerance`.
+    pub fn opt_ccd_tolerance(&self) -> f64 {
+        self.m().opt.ccd_tolerance
+    }
+    /// `mjENBL_OVERRIDE` (MuJoCo 4.0.1's `mjtEnableBit`, mjmodel.h).
+    pub const ENABLE_OVERRIDE: i32 = 1;
+    /// `mjDSBL_FILTERPARENT`, `mjDSBL_NATIVECCD`, `mjDSBL_MULTICCD` (MuJoCo 4.0.1's `mjtDisableBit`).
+    pub const DISABLE_FILTERPARENT: i32 = 1 << 10;
+    pub const DISABLE_NATIVECCD: i32 = 1 << 17;
+    pub const DISABLE_MULTICCD: i32 = 1 << 19;
+}
