@@ -730,6 +730,217 @@ case!(
     "capsule, cylinder, box or ellipsoid geom"
 );
 
+// Contact parameters (geoms, <contact> pairs and excludes, <option>): MuJoCo 4.0.1 refuses the condims,
+// counts, unknown names, missing attributes, keywords and non-integers too; it accepts negative friction, margin,
+// gap, o_margin, ccd values, impratio <= 0 and NaN, which this loader refuses (see mjcf/compile/contact.rs).
+case!(
+    geom_bad_condim,
+    "geom_bad_condim.xml",
+    "Invalid",
+    4,
+    Some("geom"),
+    Some("condim"),
+    "condim must be 1, 3, 4 or 6, got 2"
+);
+case!(
+    geom_negative_friction,
+    "geom_negative_friction.xml",
+    "Invalid",
+    4,
+    Some("geom"),
+    Some("friction"),
+    "friction must be non-negative, number 2 is -0.1"
+);
+case!(
+    geom_friction_count,
+    "geom_friction_count.xml",
+    "Invalid",
+    4,
+    Some("geom"),
+    Some("friction"),
+    "expected 1 to 3 numbers"
+);
+case!(
+    geom_negative_margin,
+    "geom_negative_margin.xml",
+    "Invalid",
+    4,
+    Some("geom"),
+    Some("margin"),
+    "margin must be non-negative, got -0.01"
+);
+case!(
+    geom_negative_gap,
+    "geom_negative_gap.xml",
+    "Invalid",
+    4,
+    Some("geom"),
+    Some("gap"),
+    "gap must be non-negative, got -0.001"
+);
+case!(
+    geom_nan_solref,
+    "geom_nan_solref.xml",
+    "Invalid",
+    4,
+    Some("geom"),
+    Some("solref"),
+    "'nan' is not a finite number"
+);
+case!(
+    geom_priority_not_integer,
+    "geom_priority_not_integer.xml",
+    "Invalid",
+    4,
+    Some("geom"),
+    Some("priority"),
+    "'0.5' is not an integer"
+);
+case!(
+    default_geom_bad_condim,
+    "default_geom_bad_condim.xml",
+    "Invalid",
+    4,
+    Some("geom"),
+    Some("condim"),
+    "got 5 (inherited from default class 'c')"
+);
+case!(
+    default_pair_bad_friction,
+    "default_pair_bad_friction.xml",
+    "Invalid",
+    3,
+    Some("pair"),
+    Some("friction"),
+    "'inf' is not a finite number (inherited from default class 'main')"
+);
+case!(
+    pair_unknown_geom,
+    "pair_unknown_geom.xml",
+    "Invalid",
+    10,
+    Some("pair"),
+    Some("geom2"),
+    "unknown geom 'flor'"
+);
+case!(
+    pair_missing_geom,
+    "pair_missing_geom.xml",
+    "Invalid",
+    10,
+    Some("pair"),
+    N,
+    "missing required attribute 'geom2'"
+);
+case!(
+    pair_bad_condim,
+    "pair_bad_condim.xml",
+    "Invalid",
+    10,
+    Some("pair"),
+    Some("condim"),
+    "condim must be 1, 3, 4 or 6, got 0"
+);
+case!(
+    pair_negative_friction,
+    "pair_negative_friction.xml",
+    "Invalid",
+    10,
+    Some("pair"),
+    Some("friction"),
+    "friction must be non-negative, number 5 is -0.0001"
+);
+case!(
+    pair_negative_margin,
+    "pair_negative_margin.xml",
+    "Invalid",
+    10,
+    Some("pair"),
+    Some("margin"),
+    "margin must be non-negative, got -1"
+);
+case!(
+    pair_duplicate_name,
+    "pair_duplicate_name.xml",
+    "Invalid",
+    10,
+    Some("pair"),
+    Some("name"),
+    "duplicate pair name 'p'"
+);
+case!(
+    exclude_unknown_body,
+    "exclude_unknown_body.xml",
+    "Invalid",
+    10,
+    Some("exclude"),
+    Some("body2"),
+    "unknown body 'c'"
+);
+case!(
+    exclude_missing_body,
+    "exclude_missing_body.xml",
+    "Invalid",
+    10,
+    Some("exclude"),
+    N,
+    "missing required attribute 'body2'"
+);
+case!(
+    option_bad_cone,
+    "option_bad_cone.xml",
+    "Invalid",
+    2,
+    Some("option"),
+    Some("cone"),
+    "'conic' is not one of pyramidal, elliptic"
+);
+case!(
+    option_impratio_zero,
+    "option_impratio_zero.xml",
+    "Invalid",
+    2,
+    Some("option"),
+    Some("impratio"),
+    "impratio must be positive, got 0"
+);
+case!(
+    option_negative_o_margin,
+    "option_negative_o_margin.xml",
+    "Invalid",
+    2,
+    Some("option"),
+    Some("o_margin"),
+    "o_margin must be non-negative"
+);
+case!(
+    option_o_friction_count,
+    "option_o_friction_count.xml",
+    "Invalid",
+    2,
+    Some("option"),
+    Some("o_friction"),
+    "expected 1 to 5 numbers"
+);
+case!(
+    option_negative_ccd_iterations,
+    "option_negative_ccd_iterations.xml",
+    "Invalid",
+    2,
+    Some("option"),
+    Some("ccd_iterations"),
+    "ccd_iterations must be a non-negative integer, got -5"
+);
+case!(
+    option_negative_ccd_tolerance,
+    "option_negative_ccd_tolerance.xml",
+    "Invalid",
+    2,
+    Some("option"),
+    Some("ccd_tolerance"),
+    "ccd_tolerance must be non-negative"
+);
+
 #[test]
 fn missing_file_is_io_error() {
     let e = load_err("does_not_exist.xml");
@@ -753,7 +964,7 @@ fn whole_corpus_errors_without_panic() {
             Err(_) => panic!("{name} panicked"),
         }
     }
-    assert!(n >= 62, "corpus has {n} files");
+    assert!(n >= 99, "corpus has {n} files");
 }
 
 /// A scratch directory for malformed inputs made of several files (removed when dropped).

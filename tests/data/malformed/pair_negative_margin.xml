@@ -1,0 +1,12 @@
+<mujoco model="bad">
+  <worldbody>
+    <geom name="floor" type="plane" size="1 1 0.1"/>
+    <body name="b">
+      <freejoint/>
+      <geom name="ball" size="0.1"/>
+    </body>
+  </worldbody>
+  <contact>
+    <pair geom1="ball" geom2="floor" margin="-1"/>
+  </contact>
+</mujoco>
