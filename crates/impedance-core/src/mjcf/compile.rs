@@ -1,7 +1,8 @@
 //! From the parsed document to a [`Model`]: `compile` and the `Builder` it fills, its shared helpers, and one
 //! file per concern beside it: `options.rs` (`<compiler>`, `<option>`), `assets.rs` (meshes, materials),
-//! `bodies.rs` (the body tree, frames, inertias), `joints.rs`, `geoms.rs` (geoms and sites), `actuators.rs`,
-//! `constraints.rs` (tendons, equalities) and `keyframes.rs`.
+//! `bodies.rs` (the body tree, frames, inertias), `joints.rs`, `geoms.rs` (geoms and sites), `contact.rs` (geom
+//! contact parameters, `<contact>` pairs and excludes), `actuators.rs`, `constraints.rs` (tendons, equalities) and
+//! `keyframes.rs`.
 
 mod actuators;
 mod assets;
@@ -526,7 +527,7 @@ impl<'a, 'c> Builder<'a, 'c> {
     }
 
     /// Refuse the first component of `f` that is negative, at the attribute that wrote it (`what` names the
-    /// quantity in the message).
+    /// quantity in the message): friction coefficients, which MuJoCo 4.0.1 stores unchecked (see `contact.rs`).
     pub(super) fn nonneg_filled<const N: usize>(&self, f: &Filled<'a, N>, what: &str) -> Result<(), MjcfError> {
         for (k, (x, a)) in f.v.iter().zip(&f.from).enumerate() {
             if *x < 0.0

@@ -40,8 +40,8 @@
 //!   margin, gap, priority, in geoms and `<default><geom>`; `<contact>` `<pair>` (geom1, geom2, condim, friction
 //!   1 to 5 numbers, solref, solreffriction, solimp, margin, gap, class; `<default><pair>`) and `<exclude>`
 //!   (body1, body2). As in MuJoCo 4.0.1, a vector attribute writes its numbers over those of its default class
-//!   chain (`friction="0.2"` over a class's `0.7 0.8 0.9` gives `0.2 0.8 0.9`, for every vector attribute
-//!   read with [`crate::mjcf`]'s solref/solimp helpers too); a pair's unset attributes take the pair defaults,
+//!   chain (`friction="0.2"` over a class's `0.7 0.8 0.9` gives `0.2 0.8 0.9`; so do the joints', tendons' and
+//!   equalities' solref/solimp attributes); a pair's unset attributes take the pair defaults,
 //!   never the geoms'; a pair's geoms are swapped so that geom1's body comes first; pairs and excludes are
 //!   sorted by body signature (`(body1 << 16) + body2`), file order among equals, so `pairs[i]` is MuJoCo's
 //!   pair i; with `discardvisual` a visual geom a pair names is kept. Refused although MuJoCo accepts them:
