@@ -250,7 +250,10 @@ fn crosscheck_scene(scene: &str, seed: u64) -> (usize, usize) {
         ours.set_state(0.0, qpos, qvel);
         let label = format!("{scene} state {s}");
         let theirs_all = theirs.contacts();
-        if theirs_all.iter().all(|c| supported(c.geom)) {
+        // rows and forces only where every contact has a collider here and the cone is pyramidal (the elliptic
+        // cone's solver is not in yet)
+        let pyramidal = ours.model.opt.contact.cone == impedance_lab::model::Cone::Pyramidal;
+        if pyramidal && theirs_all.iter().all(|c| supported(c.geom)) {
             compare_state(&ours, &theirs, &label, &mut totals);
             full += 1;
             compared += theirs_all.len();

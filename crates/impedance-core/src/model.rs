@@ -381,6 +381,21 @@ pub enum GeomKind {
     Mesh,
 }
 
+impl GeomKind {
+    /// MuJoCo's name of the type (`geom/@type`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            GeomKind::Plane => "plane",
+            GeomKind::Sphere => "sphere",
+            GeomKind::Capsule => "capsule",
+            GeomKind::Ellipsoid => "ellipsoid",
+            GeomKind::Cylinder => "cylinder",
+            GeomKind::Box => "box",
+            GeomKind::Mesh => "mesh",
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Geom {
     pub name: Option<String>,

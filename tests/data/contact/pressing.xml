@@ -10,7 +10,7 @@
       <body name="lower" pos="0.3 0 0">
         <joint name="elbow" type="hinge" axis="0 1 0" damping="0.5"/>
         <geom name="lower" type="capsule" fromto="0 0 0 0 0 -0.35" size="0.025" mass="0.6"/>
-        <geom name="tip" type="sphere" pos="0 0 -0.38" size="0.04" mass="0.2"/>
+        <geom name="tip" type="sphere" pos="0 0 -0.38" size="0.04" mass="0.2" condim="6"/>
       </body>
     </body>
   </worldbody>

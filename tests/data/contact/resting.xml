@@ -18,7 +18,7 @@
     </body>
     <body name="leaner" pos="0.16 0 0.25" euler="0 -40 0">
       <freejoint/>
-      <geom name="leaner" type="capsule" size="0.03 0.12" mass="0.3"/>
+      <geom name="leaner" type="capsule" size="0.03 0.12" mass="0.3" condim="4"/>
     </body>
   </worldbody>
 </mujoco>

@@ -110,6 +110,41 @@ pub fn has_collider(k1: GeomKind, k2: GeomKind) -> bool {
     )
 }
 
+/// The geom-type pairs of `model` that may collide (some geoms of those types on different bodies whose
+/// `contype`/`conaffinity` match, or an explicit pair) but have no collider here ([`has_collider`]), lower type
+/// first, each once.
+pub fn uncollided_kinds(model: &Model) -> Vec<(GeomKind, GeomKind)> {
+    use std::collections::BTreeMap;
+    // per kind: OR of contype, OR of conaffinity, and up to two distinct bodies
+    let mut kinds: BTreeMap<GeomKind, (i32, i32, usize, Option<usize>)> = BTreeMap::new();
+    for g in model.geoms.iter().filter(|g| g.contype != 0 || g.conaffinity != 0) {
+        let e = kinds.entry(g.kind).or_insert((0, 0, g.body, None));
+        e.0 |= g.contype;
+        e.1 |= g.conaffinity;
+        if g.body != e.2 {
+            e.3 = Some(g.body);
+        }
+    }
+    let mut out = Vec::new();
+    for (&k1, a) in &kinds {
+        for (&k2, b) in kinds.range(k1..) {
+            let matches = (a.0 & b.1) != 0 || (b.0 & a.1) != 0;
+            let two_bodies = k1 != k2 || a.3.is_some();
+            if matches && two_bodies && !has_collider(k1, k2) {
+                out.push((k1, k2));
+            }
+        }
+    }
+    for p in &model.pairs {
+        let (a, b) = (model.geoms[p.geom1].kind, model.geoms[p.geom2].kind);
+        let key = if a <= b { (a, b) } else { (b, a) };
+        if !has_collider(key.0, key.1) && !out.contains(&key) {
+            out.push(key);
+        }
+    }
+    out
+}
+
 /// One contact with its parameters, as MuJoCo's `mjContact` after `mj_setContact`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactPoint {

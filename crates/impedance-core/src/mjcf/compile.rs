@@ -332,13 +332,6 @@ pub(crate) fn compile<'a>(
     }
     b.check_moving_masses()?;
 
-    if opt.contact_enabled && !b.geoms.is_empty() {
-        b.ctx.warn(
-            contact_flag_pos,
-            "contacts are enabled but not simulated by this engine (add <flag contact=\"disable\"/> to silence)",
-        );
-    }
-
     let (nq, nv) = b.next_joint_address();
     let mut model = Model {
         name: root.attribute("model").unwrap_or("MuJoCo Model").to_string(),
@@ -364,6 +357,26 @@ pub(crate) fn compile<'a>(
         keyframes: Vec::new(),
         tree: Default::default(),
     };
+    // what this engine does not yet simulate of the model's contacts, said once
+    if model.opt.contact_enabled {
+        for (k1, k2) in crate::collision::driver::uncollided_kinds(&model) {
+            b.ctx.warn(
+                contact_flag_pos,
+                format!(
+                    "contacts between {} and {} geoms are not simulated yet by this engine (no collider for the \
+                     pair); add <flag contact=\"disable\"/> to silence",
+                    k1.name(),
+                    k2.name()
+                ),
+            );
+        }
+        if model.opt.contact.cone == crate::model::Cone::Elliptic && crate::collision::driver::can_collide(&model) {
+            b.ctx.warn(
+                contact_flag_pos,
+                "cone=\"elliptic\" is simulated as a pyramidal cone until the elliptic solver lands",
+            );
+        }
+    }
     // a Data's dense and tree-packed arrays must fit (refused before anything allocates them)
     if let Err(message) = crate::model::check_dense_sizes(&model) {
         let pos = worldbodies.first().map_or(at(root), |&n| at(n));

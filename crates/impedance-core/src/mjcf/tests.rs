@@ -418,7 +418,6 @@ fn options_and_warnings() {
         "{text:?}"
     );
     assert!(text.iter().any(|w| w.contains("<sensor>")), "{text:?}");
-    assert!(text.iter().any(|w| w.contains("contacts are enabled")), "{text:?}");
 }
 
 #[test]

@@ -86,8 +86,6 @@ fn a_plain_geom_has_mujoco_s_contact_defaults_and_so_do_the_options() {
     assert_eq!((o.ccd_iterations, o.ccd_tolerance), (35, 1e-6));
     assert!(o.filterparent_enabled && !o.override_enabled && o.multiccd_enabled);
     assert!(m.pairs.is_empty() && m.excludes.is_empty());
-    // contacts are read, not simulated: the warning stays
-    assert!(warned(&scene("", "", ""), "contacts are enabled but not simulated"));
 }
 
 #[test]
