@@ -146,10 +146,10 @@ fn check_states(p: &mut Pair, seed: u64, states: usize) -> (usize, f64) {
             assert!(e <= REL_TOL, "{what}: relative error {e:e}");
             worst_static = worst_static.max(e);
         }
-        let n = d.limits.n;
+        let n = d.efc.n;
         assert_eq!(n, p.theirs.nefc(), "number of constraint rows");
         rows += n;
-        let l = &d.limits;
+        let l = &d.efc;
         for (what, ours, theirs) in [
             ("efc_pos", &l.pos[..n], p.theirs.efc_pos()),
             ("efc_R", &l.r[..n], p.theirs.efc_r()),

@@ -125,7 +125,9 @@ fn compare_state(ours: &Engine, theirs: &MujocoSim, label: &str, totals: &mut To
         assert_eq!(c.solimp, r.solimp, "{what}: solimp");
         assert!(
             (c.includemargin_m - r.includemargin).abs() <= 1e-15,
-            "{what}: includemargin"
+            "{what}: includemargin {} vs MuJoCo {}",
+            c.includemargin_m,
+            r.includemargin
         );
         assert_eq!(c.excluded, r.exclude != 0, "{what}: exclude");
     }
@@ -198,6 +200,16 @@ fn crosscheck(file: &str, lo: [f64; 3], hi: [f64; 3], seed: u64) -> Totals {
 }
 
 #[test]
+fn elliptic_cones_with_impratio_agree_with_mujoco() {
+    let t = crosscheck("primitives_elliptic.xml", [-0.25, -0.25, -0.05], [0.25, 0.25, 0.25], 21);
+    assert!(
+        t.states_in_contact >= STATES * 3 / 4,
+        "only {} states in contact",
+        t.states_in_contact
+    );
+}
+
+#[test]
 fn primitive_pairs_resting_and_penetrating_agree_with_mujoco() {
     let t = crosscheck("primitives.xml", [-0.25, -0.25, -0.05], [0.25, 0.25, 0.25], 20);
     assert!(
@@ -250,10 +262,8 @@ fn crosscheck_scene(scene: &str, seed: u64) -> (usize, usize) {
         ours.set_state(0.0, qpos, qvel);
         let label = format!("{scene} state {s}");
         let theirs_all = theirs.contacts();
-        // rows and forces only where every contact has a collider here and the cone is pyramidal (the elliptic
-        // cone's solver is not in yet)
-        let pyramidal = ours.model.opt.contact.cone == impedance_lab::model::Cone::Pyramidal;
-        if pyramidal && theirs_all.iter().all(|c| supported(c.geom)) {
+        // rows and forces only where every contact has a collider here
+        if theirs_all.iter().all(|c| supported(c.geom)) {
             compare_state(&ours, &theirs, &label, &mut totals);
             full += 1;
             compared += theirs_all.len();

@@ -13,10 +13,10 @@
 //!    explicit pair, the contacts of a pair of multi-geom bodies sorted by their geom ids as MuJoCo's midphase
 //!    sorts them; the explicit pairs left at the end.
 //! 3. [`Collisions::collide_geoms`] (`mj_collideGeoms`) — one geom pair: ordered by type, the bitmask filter
-//!    (dynamic pairs), the margin (the larger geom margin, the pair's margin, or `o_margin`), the bounding-sphere
-//!    filter, the narrow phase, then the parameters ([`mix_params`], `mj_contactParam`) and the frame
-//!    ([`make_frame`], `mju_makeFrame`); a contact at or beyond `margin − gap` is kept but excluded from the
-//!    rows (MuJoCo's `exclude = 1`).
+//!    (dynamic pairs), the margin and gap (MuJoCo 4.0.1: the sums of the geoms', a pair's own; `o_margin`
+//!    under `override`), the bounding-sphere filter and the narrow phase within margin + gap, then the
+//!    parameters ([`mix_params`], `mj_contactParam`) and the frame ([`make_frame`], `mju_makeFrame`); a contact
+//!    at or beyond the margin is kept but excluded from the rows (MuJoCo's `exclude = 1`).
 //!
 //! Everything is sized when the model is loaded; detection allocates nothing (the candidate list may grow past
 //! its first reservation on a model with unusually many overlapping bodies, once). A step that finds more
@@ -156,7 +156,8 @@ pub struct ContactPoint {
     pub pos_m: Vector3<f64>,
     /// Rows: the normal, then the two tangents (MuJoCo's `frame`, world coordinates).
     pub frame: Matrix3<f64>,
-    /// `margin − gap` (m): the distance below which the contact makes constraint rows.
+    /// The margin (m): the distance below which the contact makes constraint rows (it is detected within
+    /// margin + gap).
     pub includemargin_m: f64,
     pub condim: Condim,
     /// Sliding ×2, torsional, rolling ×2, each ≥ [`MIN_MU`].
@@ -183,10 +184,10 @@ pub struct PairParams {
 /// The parameters of a dynamic pair from its two geoms' (MuJoCo 4.0.1 `mj_contactParam`): the geom of higher
 /// `priority` gives condim, solref, solimp and friction; at equal priority condim and friction are the larger,
 /// solimp the `solmix`-weighted mean, and solref that mean when both time constants are positive, else the
-/// element-wise minimum (direct stiffness/damping). The gap is always the larger.
+/// element-wise minimum (direct stiffness/damping). The gap is the sum (MuJoCo 4.0.1's `getGap`).
 pub fn mix_params(model: &Model, g1: usize, g2: usize) -> PairParams {
     let (a, b) = (&model.geoms[g1].contact, &model.geoms[g2].contact);
-    let gap_m = a.gap_m.max(b.gap_m);
+    let gap_m = a.gap_m + b.gap_m;
     let (condim, solref, solimp, fri) = if a.priority > b.priority {
         (a.condim, a.solref, a.solimp, a.friction)
     } else if a.priority < b.priority {
@@ -440,8 +441,8 @@ impl Collisions {
                 f64::NEG_INFINITY,
             ];
             for &g in &self.consts.body_geoms[b] {
-                let margin = override_margin.unwrap_or(model.geoms[g].contact.margin_m);
-                let r = self.consts.geom_rbound[g] + margin;
+                let c = &model.geoms[g].contact;
+                let r = self.consts.geom_rbound[g] + override_margin.unwrap_or(c.margin_m) + c.gap_m;
                 let p = geom_xpos[g];
                 for k in 0..3 {
                     bx[k] = bx[k].min(p[k] - r);
@@ -585,14 +586,20 @@ impl Collisions {
                 return;
             }
         }
-        let margin = Self::assign_margin(
-            model,
-            match pair {
-                Some(p) => model.pairs[p].margin_m,
-                None => model.geoms[g1].contact.margin_m.max(model.geoms[g2].contact.margin_m),
-            },
-        );
-        if self.sphere_filtered(model, g1, g2, margin, geom_xpos, geom_xmat) {
+        // MuJoCo 4.0.1: a dynamic pair's margin and gap are the sums of its geoms' (a pair's its own), contacts
+        // are detected within margin + gap and make rows within margin
+        let (margin, gap) = match pair {
+            Some(p) => (
+                Self::assign_margin(model, model.pairs[p].margin_m),
+                model.pairs[p].gap_m,
+            ),
+            None => {
+                let (a, b) = (&model.geoms[g1].contact, &model.geoms[g2].contact);
+                (Self::assign_margin(model, a.margin_m + b.margin_m), a.gap_m + b.gap_m)
+            }
+        };
+        let detect = margin + gap;
+        if self.sphere_filtered(model, g1, g2, detect, geom_xpos, geom_xmat) {
             return;
         }
         let pose = |g: usize| GeomPose {
@@ -607,12 +614,12 @@ impl Collisions {
             return;
         }
         let found = match (k1, k2) {
-            (GeomKind::Plane, GeomKind::Sphere) => primitive::plane_sphere(&p1, &p2, margin, &mut self.raw),
-            (GeomKind::Plane, GeomKind::Capsule) => primitive::plane_capsule(&p1, &p2, margin, &mut self.raw),
-            (GeomKind::Plane, GeomKind::Box) => primitive::plane_box(&p1, &p2, margin, &mut self.raw),
-            (GeomKind::Sphere, GeomKind::Sphere) => primitive::sphere_sphere(&p1, &p2, margin, &mut self.raw),
-            (GeomKind::Sphere, GeomKind::Capsule) => primitive::sphere_capsule(&p1, &p2, margin, &mut self.raw),
-            (GeomKind::Capsule, GeomKind::Capsule) => primitive::capsule_capsule(&p1, &p2, margin, &mut self.raw),
+            (GeomKind::Plane, GeomKind::Sphere) => primitive::plane_sphere(&p1, &p2, detect, &mut self.raw),
+            (GeomKind::Plane, GeomKind::Capsule) => primitive::plane_capsule(&p1, &p2, detect, &mut self.raw),
+            (GeomKind::Plane, GeomKind::Box) => primitive::plane_box(&p1, &p2, detect, &mut self.raw),
+            (GeomKind::Sphere, GeomKind::Sphere) => primitive::sphere_sphere(&p1, &p2, detect, &mut self.raw),
+            (GeomKind::Sphere, GeomKind::Capsule) => primitive::sphere_capsule(&p1, &p2, detect, &mut self.raw),
+            (GeomKind::Capsule, GeomKind::Capsule) => primitive::capsule_capsule(&p1, &p2, detect, &mut self.raw),
             _ => 0,
         };
         if found == 0 {
@@ -643,7 +650,7 @@ impl Collisions {
             (params.solref, params.solreffriction, params.solimp, params.friction)
         };
         let friction = friction_src.map(|f| f.max(MIN_MU));
-        let includemargin_m = margin - params.gap_m;
+        let includemargin_m = margin;
         for k in 0..self.raw.len() {
             let c: Contact = self.raw.as_slice()[k];
             if self.contacts.len() >= self.capacity {

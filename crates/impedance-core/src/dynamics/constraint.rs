@@ -77,6 +77,11 @@ pub struct ConstraintRows {
     /// Bounds of each row's force: (−∞, ∞) on equality rows, [0, ∞) on limit rows, [−F, F] on friction rows.
     pub lower: Vec<f64>,
     pub upper: Vec<f64>,
+    /// Rows of an elliptic contact (the primal solver's cone), with the contact's regularised-cone μ and its
+    /// five friction coefficients ([`super::newton`]); false, 0 and zeros on other rows.
+    pub elliptic: Vec<bool>,
+    pub mu: Vec<f64>,
+    pub friction: Vec<[f64; 5]>,
     /// False when the active-set solve stopped at its iteration cap (only possible through round-off on a
     /// nearly singular problem); the forces are then the last feasible iterate's.
     pub converged: bool,
@@ -144,6 +149,9 @@ impl ConstraintRows {
             force: vec![0.0; cap],
             lower: vec![0.0; cap],
             upper: vec![0.0; cap],
+            elliptic: vec![false; cap],
+            mu: vec![0.0; cap],
+            friction: vec![[0.0; 5]; cap],
             converged: true,
             half: vec![0.0; cap * nv],
             a_plus_r: vec![0.0; cap * cap],
@@ -174,6 +182,9 @@ impl ConstraintRows {
             force: Vec::new(),
             lower: Vec::new(),
             upper: Vec::new(),
+            elliptic: Vec::new(),
+            mu: Vec::new(),
+            friction: Vec::new(),
             converged: true,
             half: Vec::new(),
             a_plus_r: Vec::new(),
@@ -208,6 +219,7 @@ impl ConstraintRows {
             // set by the caller
             RowKind::DofFriction(_) | RowKind::TendonFriction(_) => (0.0, 0.0),
         };
+        self.elliptic[k] = false;
         self.joint[k] = usize::MAX;
         self.dof[k] = usize::MAX;
         self.sign[k] = 0.0;

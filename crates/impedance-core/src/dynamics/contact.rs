@@ -13,21 +13,29 @@
 //! R = (1 − d)/d · (invweight₀ᵗʳᵃⁿ(b₁) + (b₂)), and a pyramid's rows share R_py = 2 μ₁² R₀ / impratio with
 //! R₀ = (1 − d)/d · (1 + μ₁²) tran (MuJoCo's "friction impedance matching the elliptic model").
 //!
-//! The elliptic cone (`cone="elliptic"`) is not yet implemented: such models get pyramidal rows and a warning.
+//! - elliptic cone: the condim rows J₀ … J_{condim−1} themselves (`mjCNSTR_CONTACT_ELLIPTIC`), residual the
+//!   distance on the normal row and 0 on the others; R₀ = (1 − d)/d · tran, R₁ = R₀ / impratio,
+//!   R_j μ_j² = R₁ μ₁², the regularised cone's μ = μ₁ √(R₁/R₀), no stiffness on the frictional rows (their
+//!   damping from `solreffriction` when set); the forces lie in the cone, found by [`super::newton`].
 
 use super::Data;
 use super::constraint::{ConstraintRows, RowKind, clamp_solimp, impedance, reference_gains};
 use super::jacobian::jacobian_point;
 use crate::Model;
 use crate::collision::driver::ContactPoint;
+use crate::model::Cone;
 
 /// MuJoCo's `mjMINVAL`.
 const MIN_VAL: f64 = 1e-15;
 
-/// Number of rows contact `c` makes: 1 for condim 1, else 2 (condim − 1).
-pub fn contact_rows(c: &ContactPoint) -> usize {
+/// Number of rows contact `c` makes: 1 for condim 1, condim in an elliptic cone, else 2 (condim − 1).
+pub fn contact_rows(c: &ContactPoint, cone: Cone) -> usize {
     let dim = c.condim.dim();
-    if dim == 1 { 1 } else { 2 * (dim - 1) }
+    match cone {
+        _ if dim == 1 => 1,
+        Cone::Elliptic => dim,
+        Cone::Pyramidal => 2 * (dim - 1),
+    }
 }
 
 /// Position stage: the rows of every detected contact that is not excluded (MuJoCo `mj_instantiateContact`),
@@ -45,7 +53,8 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
         if c.excluded {
             continue;
         }
-        let n = contact_rows(c);
+        let cone = model.opt.contact.cone;
+        let n = contact_rows(c, cone);
         if rows.n + n > rows.kind.len() {
             break;
         }
@@ -66,6 +75,18 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
             let k = rows.push(nv, RowKind::Contact(ci), c.dist_m);
             for i in 0..nv {
                 rows.jac[k * nv + i] = frame_row(0, i, &rows.jacp[0], &rows.jacp[1], &rows.jacr[0], &rows.jacr[1]);
+            }
+            continue;
+        }
+        if cone == Cone::Elliptic {
+            for kdim in 0..dim {
+                let k = rows.push(nv, RowKind::Contact(ci), if kdim == 0 { c.dist_m } else { 0.0 });
+                rows.elliptic[k] = true;
+                rows.friction[k] = c.friction;
+                for i in 0..nv {
+                    rows.jac[k * nv + i] =
+                        frame_row(kdim, i, &rows.jacp[0], &rows.jacp[1], &rows.jacr[0], &rows.jacr[1]);
+                }
             }
             continue;
         }
@@ -90,23 +111,17 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
 pub fn reference_contact(model: &Model, data: &mut Data, r: usize, ci: usize) -> usize {
     let nv = model.nv;
     let c = data.collisions.contacts()[ci];
-    let n = contact_rows(&c);
+    let cone = model.opt.contact.cone;
+    let n = contact_rows(&c, cone);
     let (b1, b2) = (model.geoms[c.geom[0]].body, model.geoms[c.geom[1]].body);
     let (w1, w2) = (model.body_invweight0[b1], model.body_invweight0[b2]);
     let tran = w1[0] + w2[0];
     let solimp = clamp_solimp(&c.solimp);
     let depth = c.dist_m - c.includemargin_m;
     let imp = impedance(depth, &solimp);
-    let (k, b) = reference_gains(&c.solref, solimp[1], model.opt.timestep_s);
-    let reg = if n == 1 {
-        ((1.0 - imp) * tran / imp).max(MIN_VAL)
-    } else {
-        let mu1 = c.friction[0];
-        let r0 = ((1.0 - imp) * (tran + mu1 * mu1 * tran) / imp).max(MIN_VAL);
-        let r1 = r0 / model.opt.contact.impratio.max(MIN_VAL);
-        let mu = mu1 * (r1 / r0).sqrt();
-        2.0 * mu * mu * r0
-    };
+    let h = model.opt.timestep_s;
+    let (k, b) = reference_gains(&c.solref, solimp[1], h);
+    let impratio = model.opt.contact.impratio.max(MIN_VAL);
     let rows = &mut data.efc;
     for row in r..r + n {
         rows.vel[row] = rows.jac[row * nv..(row + 1) * nv]
@@ -115,8 +130,45 @@ pub fn reference_contact(model: &Model, data: &mut Data, r: usize, ci: usize) ->
             .map(|(j, v)| j * v)
             .sum();
         rows.imp[row] = imp;
-        rows.r[row] = reg;
-        rows.aref[row] = -b * rows.vel[row] - k * imp * depth;
+    }
+    if n == 1 {
+        rows.r[r] = ((1.0 - imp) * tran / imp).max(MIN_VAL);
+        rows.aref[r] = -b * rows.vel[r] - k * imp * depth;
+    } else if cone == Cone::Pyramidal {
+        let mu1 = c.friction[0];
+        let r0 = ((1.0 - imp) * (tran + mu1 * mu1 * tran) / imp).max(MIN_VAL);
+        let r1 = r0 / impratio;
+        let mu = mu1 * (r1 / r0).sqrt();
+        for row in r..r + n {
+            rows.r[row] = 2.0 * mu * mu * r0;
+            rows.aref[row] = -b * rows.vel[row] - k * imp * depth;
+        }
+    } else {
+        // elliptic: R₀ from the normal's diagApprox, R₁ = R₀ / impratio, R_j μ_j² = R₁ μ₁² (MuJoCo
+        // `mj_makeImpedance`); the frictional rows have no stiffness and use `solreffriction` when it is set
+        let r0 = ((1.0 - imp) * tran / imp).max(MIN_VAL);
+        let r1 = r0 / impratio;
+        let f = &c.friction;
+        rows.r[r] = r0;
+        rows.r[r + 1] = r1;
+        for j in 1..n - 1 {
+            rows.r[r + j + 1] = r1 * f[0] * f[0] / (f[j] * f[j]);
+        }
+        let mu = f[0] * (r1 / r0).sqrt();
+        let sf = c.solreffriction;
+        let fric_ref = if (sf[0] != 0.0 || sf[1] != 0.0) && !((sf[0] > 0.0) ^ (sf[1] > 0.0)) {
+            sf
+        } else {
+            c.solref
+        };
+        let (_, b_fric) = reference_gains(&fric_ref, solimp[1], h);
+        rows.aref[r] = -b * rows.vel[r] - k * imp * depth;
+        for row in r..r + n {
+            rows.mu[row] = mu;
+            if row > r {
+                rows.aref[row] = -b_fric * rows.vel[row];
+            }
+        }
     }
     n
 }

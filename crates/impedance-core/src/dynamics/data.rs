@@ -87,6 +87,8 @@ pub struct Data {
     /// The contacts of the current state and the collision driver's scratch (empty when the model cannot
     /// collide).
     pub collisions: crate::collision::driver::Collisions,
+    /// Scratch of the primal Newton solver (sized for models with an elliptic cone; empty otherwise).
+    pub newton: super::newton::NewtonScratch,
     /// Tendon lengths (m) and velocities (m/s) after the position / velocity stages (MuJoCo's `ten_length`,
     /// `ten_velocity`), and their moment-arm rows ∂L/∂q, ntendon × nv row-major (MuJoCo's dense `ten_J`).
     pub ten_length: Vec<f64>,
@@ -187,6 +189,11 @@ impl Data {
             qh: vec![0.0; tree.paths.packed_len()],
             instability: None,
             efc: ConstraintRows::new(model),
+            newton: if model.opt.contact.cone == crate::model::Cone::Elliptic {
+                super::newton::NewtonScratch::new(nv, ConstraintRows::capacity(model))
+            } else {
+                Default::default()
+            },
             collisions: crate::collision::driver::Collisions::new(
                 model,
                 crate::collision::driver::contact_capacity(model),

@@ -65,7 +65,12 @@ pub fn fwd_acceleration(model: &Model, data: &mut Data) {
 
 /// Constraint stage: equality and limit forces and the constrained acceleration, then the check that it is sane.
 pub fn fwd_constraint(model: &Model, data: &mut Data) {
-    solve_constraints(model, data);
+    // the exact dual active-set solver for bounded rows; the primal Newton solver when the cone is elliptic
+    if model.opt.contact.cone == crate::model::Cone::Elliptic {
+        super::newton::solve_newton(model, data);
+    } else {
+        solve_constraints(model, data);
+    }
     check_acceleration(data);
 }
 

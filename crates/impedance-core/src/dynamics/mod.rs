@@ -23,6 +23,7 @@ mod gravity;
 mod integrate;
 mod jacobian;
 mod kinematics;
+pub mod newton;
 mod rnea;
 mod solver;
 pub mod spatial;

@@ -370,12 +370,6 @@ pub(crate) fn compile<'a>(
                 ),
             );
         }
-        if model.opt.contact.cone == crate::model::Cone::Elliptic && crate::collision::driver::can_collide(&model) {
-            b.ctx.warn(
-                contact_flag_pos,
-                "cone=\"elliptic\" is simulated as a pyramidal cone until the elliptic solver lands",
-            );
-        }
     }
     // a Data's dense and tree-packed arrays must fit (refused before anything allocates them)
     if let Err(message) = crate::model::check_dense_sizes(&model) {

@@ -1,0 +1,490 @@
+//! The primal Newton solver (MuJoCo 4.0.1 `engine_solver.c`, `mj_solNewton`, with `mj_constraintUpdate`'s cost
+//! per row): minimise over q̈ the convex cost
+//!   C(q̈) = ½ (q̈ − q̈₀)ᵀ M (q̈ − q̈₀) + Σ s(J q̈ − a_ref)
+//! whose constraint terms s are, per row with D = 1/R and x = J_r q̈ − a_ref,r: ½ D x² on equality rows; on limit,
+//! frictionless and pyramidal contact rows ½ D x² while x < 0, else 0; on friction-loss rows of bound F the Huber
+//! function (½ D x² for |x| < R F, else F |x| − ½ R F²); and per elliptic contact of condim d, with
+//! N = μ x₀ and u_j = μ_j x_j (j ≥ 1), T = |u|, in three zones: 0 when N ≥ μ T (the top: separating or sticking
+//! inside the cone), ½ Σ D_j x_j² when μ N + T ≤ 0 (the bottom), else ½ D_m (N − μ T)² with
+//! D_m = D₀ / (μ² (1 + μ²)) (the cone's side). The forces are f = −∂s/∂x.
+//!
+//! Each iteration: the gradient g = M q̈ − qfrc_smooth − Jᵀ f, the Hessian H = M + Jᵀ ∂²s J (with the cone's
+//! d×d Hessian on the side zone), its Cholesky factor, the Newton direction −H⁻¹ g, and an exact line search
+//! along it (a safeguarded 1-D Newton iteration on the convex, continuously differentiable C(q̈ + α d)). It starts
+//! from the better of q̈₀ and the previous step's q̈ (MuJoCo's warm start) and stops when the gradient or the
+//! improvement is at round-off, so it returns the same minimiser as MuJoCo's Newton solver at tolerance 1e-15.
+//! The step is allocation-free: the scratch is sized once ([`NewtonScratch::new`]).
+
+use super::Data;
+use super::constraint::{ConstraintRows, RowKind};
+use crate::Model;
+
+/// Most Newton iterations per solve (MuJoCo's default `iterations` is 100; the exact stopping rule below ends
+/// much earlier).
+pub const MAX_ITERATIONS: usize = 200;
+/// Most iterations of one line search.
+const MAX_LINE_ITERATIONS: usize = 60;
+
+/// Which rows' terms are quadratic at a point (their D enters the Hessian), and each elliptic contact on its
+/// cone's side with its d × d cost Hessian in x (stored at the contact's first row).
+#[derive(Debug, Clone, Default)]
+struct Pattern {
+    quadratic: Vec<bool>,
+    cone_h: Vec<[f64; 36]>,
+    cone_side: Vec<bool>,
+}
+
+/// Preallocated Newton scratch: dense nv × nv Hessian and its factor, nv vectors, per-row residuals.
+#[derive(Debug, Clone, Default)]
+pub struct NewtonScratch {
+    mass: Vec<f64>,
+    hess: Vec<f64>,
+    qacc: Vec<f64>,
+    grad: Vec<f64>,
+    dir: Vec<f64>,
+    mdir: Vec<f64>,
+    ma: Vec<f64>,
+    jar: Vec<f64>,
+    jdir: Vec<f64>,
+    trial: Vec<f64>,
+    pattern: Pattern,
+    /// Warm start: the last solve's acceleration (empty before the first).
+    pub warm: Vec<f64>,
+}
+
+impl NewtonScratch {
+    pub fn new(nv: usize, rows: usize) -> Self {
+        NewtonScratch {
+            mass: vec![0.0; nv * nv],
+            hess: vec![0.0; nv * nv],
+            qacc: vec![0.0; nv],
+            grad: vec![0.0; nv],
+            dir: vec![0.0; nv],
+            mdir: vec![0.0; nv],
+            ma: vec![0.0; nv],
+            jar: vec![0.0; rows],
+            jdir: vec![0.0; rows],
+            trial: vec![0.0; rows],
+            pattern: Pattern {
+                quadratic: vec![false; rows],
+                cone_h: vec![[0.0; 36]; rows],
+                cone_side: vec![false; rows],
+            },
+            warm: Vec::with_capacity(nv),
+        }
+    }
+}
+
+/// The condim of an elliptic contact group starting at row `r` (rows of one contact are consecutive).
+fn group_len(rows: &ConstraintRows, r: usize) -> usize {
+    let RowKind::Contact(c) = rows.kind[r] else { return 1 };
+    let mut k = r + 1;
+    while k < rows.n && rows.kind[k] == RowKind::Contact(c) {
+        k += 1;
+    }
+    k - r
+}
+
+/// Whether the rows from `r` are an elliptic contact (more than one row per contact, not a pyramid).
+fn is_elliptic(rows: &ConstraintRows, r: usize) -> bool {
+    matches!(rows.kind[r], RowKind::Contact(_)) && rows.elliptic[r]
+}
+
+/// The constraint cost at residuals `x` (n rows), with the forces written to `force` when given and the
+/// Hessian pattern recorded in `s` when `hessian` is set (MuJoCo `mj_constraintUpdate`).
+fn constraint_cost(
+    rows: &ConstraintRows,
+    x: &[f64],
+    mut force: Option<&mut [f64]>,
+    s: &mut Pattern,
+    hessian: bool,
+) -> f64 {
+    let n = rows.n;
+    let mut cost = 0.0;
+    let mut r = 0;
+    while r < n {
+        let d = 1.0 / rows.r[r];
+        if is_elliptic(rows, r) {
+            let dim = group_len(rows, r);
+            let (mu, fr) = (rows.mu[r], &rows.friction[r]);
+            let nrm = x[r] * mu;
+            let mut u = [0.0; 6];
+            for j in 1..dim {
+                u[j] = x[r + j] * fr[j - 1];
+            }
+            let t = u[1..dim].iter().map(|v| v * v).sum::<f64>().sqrt();
+            if hessian {
+                s.cone_side[r] = false;
+                for j in 0..dim {
+                    s.quadratic[r + j] = false;
+                }
+            }
+            if nrm >= mu * t || (t <= 0.0 && nrm >= 0.0) {
+                if let Some(f) = force.as_deref_mut() {
+                    f[r..r + dim].fill(0.0);
+                }
+            } else if mu * nrm + t <= 0.0 || (t <= 0.0 && nrm < 0.0) {
+                for j in 0..dim {
+                    let dj = 1.0 / rows.r[r + j];
+                    cost += 0.5 * dj * x[r + j] * x[r + j];
+                    if let Some(f) = force.as_deref_mut() {
+                        f[r + j] = -dj * x[r + j];
+                    }
+                    if hessian {
+                        s.quadratic[r + j] = true;
+                    }
+                }
+            } else {
+                let dm = d / (mu * mu * (1.0 + mu * mu));
+                let nmt = nrm - mu * t;
+                cost += 0.5 * dm * nmt * nmt;
+                if let Some(f) = force.as_deref_mut() {
+                    f[r] = -dm * nmt * mu;
+                    for j in 1..dim {
+                        f[r + j] = -f[r] / t * u[j] * fr[j - 1];
+                    }
+                }
+                if hessian {
+                    s.cone_side[r] = true;
+                    let h = &mut s.cone_h[r];
+                    let scale = |j: usize| if j == 0 { mu } else { fr[j - 1] };
+                    h[0] = dm * mu * mu;
+                    for j in 1..dim {
+                        let v = -mu / t * u[j] * dm * scale(0) * scale(j);
+                        h[j] = v;
+                        h[j * dim] = v;
+                        for k in 1..dim {
+                            let diag = if j == k { mu * mu - mu * nrm / t } else { 0.0 };
+                            h[j * dim + k] = (mu * nrm / (t * t * t) * u[j] * u[k] + diag) * dm * scale(j) * scale(k);
+                        }
+                    }
+                }
+            }
+            r += dim;
+            continue;
+        }
+        let xr = x[r];
+        let (f, c, quad) = match rows.kind[r] {
+            RowKind::Equality(_) => (-d * xr, 0.5 * d * xr * xr, true),
+            RowKind::DofFriction(_) | RowKind::TendonFriction(_) => {
+                let fl = rows.upper[r];
+                let rf = rows.r[r] * fl;
+                if xr <= -rf {
+                    (fl, -fl * xr - 0.5 * rf * fl, false)
+                } else if xr >= rf {
+                    (-fl, fl * xr - 0.5 * rf * fl, false)
+                } else {
+                    (-d * xr, 0.5 * d * xr * xr, true)
+                }
+            }
+            _ => {
+                if xr < 0.0 {
+                    (-d * xr, 0.5 * d * xr * xr, true)
+                } else {
+                    (0.0, 0.0, false)
+                }
+            }
+        };
+        cost += c;
+        if let Some(fo) = force.as_deref_mut() {
+            fo[r] = f;
+        }
+        if hessian {
+            s.quadratic[r] = quad;
+        }
+        r += 1;
+    }
+    cost
+}
+
+/// The lower triangle of H += w · a bᵀ (H nv × nv, row-major).
+fn add_outer(h: &mut [f64], nv: usize, w: f64, a: &[f64], b: &[f64]) {
+    for i in 0..nv {
+        if a[i] == 0.0 {
+            continue;
+        }
+        let wa = w * a[i];
+        for k in 0..=i {
+            h[i * nv + k] += wa * b[k];
+        }
+    }
+}
+
+/// x = J q̈ − a_ref for the first n rows.
+fn residuals(rows: &ConstraintRows, nv: usize, qacc: &[f64], x: &mut [f64]) {
+    for ((xr, j), aref) in x.iter_mut().zip(rows.jac.chunks_exact(nv)).zip(&rows.aref).take(rows.n) {
+        *xr = j.iter().zip(qacc).map(|(a, b)| a * b).sum::<f64>() - aref;
+    }
+}
+
+/// y = M v (dense M, nv × nv).
+fn mul_mass(m: &[f64], v: &[f64], y: &mut [f64]) {
+    let nv = v.len();
+    for i in 0..nv {
+        y[i] = m[i * nv..(i + 1) * nv].iter().zip(v).map(|(a, b)| a * b).sum();
+    }
+}
+
+/// The total cost at acceleration `qacc` (with `ma` = M qacc precomputed): the Gauss term
+/// ½ (a − a₀)ᵀ M (a − a₀) = ½ aᵀ M a − aᵀ qfrc_smooth + const (M a₀ = qfrc_smooth; the constant dropped) plus
+/// the constraints'.
+fn total_cost(rows: &ConstraintRows, qfrc_smooth: &[f64], qacc: &[f64], ma: &[f64], x: &[f64], s: &mut Pattern) -> f64 {
+    let gauss: f64 = qacc.iter().zip(ma).map(|(a, m)| 0.5 * a * m).sum::<f64>()
+        - qacc.iter().zip(qfrc_smooth).map(|(a, f)| a * f).sum::<f64>();
+    gauss + constraint_cost(rows, x, None, s, false)
+}
+
+/// In-place dense Cholesky of the SPD matrix `a` (nv × nv, lower triangle used), pivots below 1e-15 raised to
+/// it; false when an entry is not finite.
+fn cholesky(a: &mut [f64], nv: usize) -> bool {
+    for j in 0..nv {
+        let mut d = a[j * nv + j];
+        for k in 0..j {
+            d -= a[j * nv + k] * a[j * nv + k];
+        }
+        if !d.is_finite() {
+            return false;
+        }
+        // as MuJoCo's `mju_cholFactor` with mindiag mjMINVAL: a pivot lost to round-off is raised, not fatal
+        let d = d.max(1e-15).sqrt();
+        a[j * nv + j] = d;
+        for i in j + 1..nv {
+            let mut v = a[i * nv + j];
+            for k in 0..j {
+                v -= a[i * nv + k] * a[j * nv + k];
+            }
+            a[i * nv + j] = v / d;
+        }
+    }
+    true
+}
+
+/// Solve L Lᵀ x = b in place (L from [`cholesky`]).
+fn cholesky_solve(l: &[f64], nv: usize, x: &mut [f64]) {
+    for i in 0..nv {
+        let mut v = x[i];
+        for k in 0..i {
+            v -= l[i * nv + k] * x[k];
+        }
+        x[i] = v / l[i * nv + i];
+    }
+    for i in (0..nv).rev() {
+        let mut v = x[i];
+        for k in i + 1..nv {
+            v -= l[k * nv + i] * x[k];
+        }
+        x[i] = v / l[i * nv + i];
+    }
+}
+
+/// Constraint stage with the primal Newton method: `qacc`, the row forces and `qfrc_constraint`.
+pub fn solve_newton(model: &Model, data: &mut Data) {
+    let nv = model.nv;
+    let n = data.efc.n;
+    data.qfrc_constraint.fill(0.0);
+    data.qacc.copy_from_slice(&data.qacc_smooth);
+    if n == 0 || nv == 0 {
+        return;
+    }
+    let mut s = std::mem::take(&mut data.newton);
+    if s.mass.len() != nv * nv || s.jar.len() < n {
+        s = NewtonScratch::new(nv, data.efc.kind.len().max(n));
+    }
+    data.mass_matrix(&mut s.mass);
+    let rows = &mut data.efc;
+    let smooth = &data.qfrc_smooth[..];
+    // start: the better of q̈₀ and the warm start
+    s.qacc.copy_from_slice(&data.qacc_smooth);
+    mul_mass(&s.mass, &s.qacc, &mut s.ma);
+    residuals(rows, nv, &s.qacc, &mut s.jar);
+    let mut cost = total_cost(rows, smooth, &s.qacc, &s.ma, &s.jar, &mut s.pattern);
+    if s.warm.len() == nv && s.warm.iter().all(|v| v.is_finite()) {
+        let warm = std::mem::take(&mut s.warm);
+        mul_mass(&s.mass, &warm, &mut s.mdir);
+        residuals(rows, nv, &warm, &mut s.trial);
+        let trial = std::mem::take(&mut s.trial);
+        let c = total_cost(rows, smooth, &warm, &s.mdir, &trial, &mut s.pattern);
+        if c < cost {
+            cost = c;
+            s.qacc.copy_from_slice(&warm);
+            s.ma.copy_from_slice(&s.mdir);
+            s.jar[..n].copy_from_slice(&trial[..n]);
+        }
+        s.trial = trial;
+        s.warm = warm;
+    }
+    for _ in 0..MAX_ITERATIONS {
+        // forces, Hessian pattern, gradient
+        let mut force = std::mem::take(&mut rows.force);
+        constraint_cost(rows, &s.jar, Some(&mut force[..]), &mut s.pattern, true);
+        // stop at round-off: the gradient below 1e-14 of the forces it balances
+        let jtf = &mut s.dir;
+        jtf.fill(0.0);
+        for (j, &f) in rows.jac.chunks_exact(nv).zip(&force).take(n) {
+            if f != 0.0 {
+                for (t, a) in jtf.iter_mut().zip(j) {
+                    *t += a * f;
+                }
+            }
+        }
+        let mut gscale = 0.0f64;
+        for (((g, &ma), &sm), &t) in s.grad.iter_mut().zip(&s.ma).zip(smooth).zip(jtf.iter()) {
+            *g = ma - sm - t;
+            gscale = gscale.max(ma.abs()).max(sm.abs()).max(t.abs());
+        }
+        rows.force = force;
+        let gnorm = s.grad.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+        if gnorm <= 1e-14 * gscale || gnorm == 0.0 {
+            break;
+        }
+        // Hessian H = M + Jᵀ ∂²s J
+        s.hess.copy_from_slice(&s.mass);
+        let mut r = 0;
+        while r < n {
+            // an elliptic contact's rows as one: its cone Hessian on the cone's side, else its quadratic rows
+            let dim = if is_elliptic(rows, r) { group_len(rows, r) } else { 1 };
+            if dim > 1 && s.pattern.cone_side[r] {
+                let h = &s.pattern.cone_h[r];
+                for a in 0..dim {
+                    for b in 0..dim {
+                        let hab = h[a * dim + b];
+                        if hab != 0.0 {
+                            add_outer(
+                                &mut s.hess,
+                                nv,
+                                hab,
+                                &rows.jac[(r + a) * nv..(r + a + 1) * nv],
+                                &rows.jac[(r + b) * nv..(r + b + 1) * nv],
+                            );
+                        }
+                    }
+                }
+            } else {
+                for a in 0..dim {
+                    if s.pattern.quadratic[r + a] {
+                        let j = &rows.jac[(r + a) * nv..(r + a + 1) * nv];
+                        add_outer(&mut s.hess, nv, 1.0 / rows.r[r + a], j, j);
+                    }
+                }
+            }
+            r += dim;
+        }
+        if !cholesky(&mut s.hess, nv) {
+            break;
+        }
+        for i in 0..nv {
+            s.dir[i] = -s.grad[i];
+        }
+        cholesky_solve(&s.hess, nv, &mut s.dir);
+        // exact line search on φ(α) = C(q̈ + α d)
+        mul_mass(&s.mass, &s.dir, &mut s.mdir);
+        for r in 0..n {
+            let j = &rows.jac[r * nv..(r + 1) * nv];
+            s.jdir[r] = j.iter().zip(&s.dir).map(|(a, b)| a * b).sum();
+        }
+        let dmd: f64 = s.dir.iter().zip(&s.mdir).map(|(a, b)| a * b).sum();
+        // φ'(α) and φ''(α) from the forces and Hessian pattern at q̈ + α d
+        let slope = |alpha: f64, s: &mut NewtonScratch, rows: &mut ConstraintRows| -> (f64, f64) {
+            for r in 0..n {
+                s.trial[r] = s.jar[r] + alpha * s.jdir[r];
+            }
+            let mut force = std::mem::take(&mut rows.force);
+            let trial = std::mem::take(&mut s.trial);
+            constraint_cost(rows, &trial, Some(&mut force[..]), &mut s.pattern, true);
+            s.trial = trial;
+            let mut d1: f64 = (0..nv)
+                .map(|i| (s.ma[i] + alpha * s.mdir[i] - smooth[i]) * s.dir[i])
+                .sum();
+            let mut d2 = dmd;
+            let mut r = 0;
+            while r < n {
+                if is_elliptic(rows, r) {
+                    let dim = group_len(rows, r);
+                    for a in 0..dim {
+                        d1 -= force[r + a] * s.jdir[r + a];
+                    }
+                    if s.pattern.cone_side[r] {
+                        let h = s.pattern.cone_h[r];
+                        for a in 0..dim {
+                            for b in 0..dim {
+                                d2 += s.jdir[r + a] * h[a * dim + b] * s.jdir[r + b];
+                            }
+                        }
+                    } else {
+                        for a in 0..dim {
+                            if s.pattern.quadratic[r + a] {
+                                d2 += s.jdir[r + a] * s.jdir[r + a] / rows.r[r + a];
+                            }
+                        }
+                    }
+                    r += dim;
+                    continue;
+                }
+                d1 -= force[r] * s.jdir[r];
+                if s.pattern.quadratic[r] {
+                    d2 += s.jdir[r] * s.jdir[r] / rows.r[r];
+                }
+                r += 1;
+            }
+            rows.force = force;
+            (d1, d2)
+        };
+        let (d0, _) = slope(0.0, &mut s, rows);
+        if d0 >= 0.0 {
+            break;
+        }
+        let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
+        let mut alpha = 1.0;
+        for _ in 0..MAX_LINE_ITERATIONS {
+            let (d1, d2) = slope(alpha, &mut s, rows);
+            if d1.abs() <= 1e-15 * d0.abs() {
+                break;
+            }
+            if d1 < 0.0 {
+                lo = alpha;
+            } else {
+                hi = alpha;
+            }
+            let mut next = if d2 > 0.0 { alpha - d1 / d2 } else { f64::NAN };
+            if !(next > lo && next < hi) {
+                next = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * alpha };
+            }
+            if (next - alpha).abs() <= 1e-15 * alpha.abs().max(1e-300) {
+                alpha = next;
+                break;
+            }
+            alpha = next;
+        }
+        for i in 0..nv {
+            s.qacc[i] += alpha * s.dir[i];
+            s.ma[i] += alpha * s.mdir[i];
+        }
+        for r in 0..n {
+            s.jar[r] += alpha * s.jdir[r];
+        }
+        let new_cost = total_cost(rows, smooth, &s.qacc, &s.ma, &s.jar, &mut s.pattern);
+        let improvement = cost - new_cost;
+        cost = new_cost;
+        // no progress left at round-off
+        if improvement <= 1e-15 * cost.abs() {
+            break;
+        }
+    }
+    // final forces from the final point
+    let mut force = std::mem::take(&mut rows.force);
+    constraint_cost(rows, &s.jar, Some(&mut force[..]), &mut s.pattern, false);
+    rows.force = force;
+    for r in 0..n {
+        let f = rows.force[r];
+        if f != 0.0 {
+            for i in 0..nv {
+                data.qfrc_constraint[i] += rows.jac[r * nv + i] * f;
+            }
+        }
+    }
+    data.qacc.copy_from_slice(&s.qacc);
+    s.warm.clear();
+    s.warm.extend_from_slice(&s.qacc);
+    rows.converged = true;
+    data.newton = s;
+}
