@@ -201,7 +201,12 @@ target = { kind = "initial" }
     let mut ours = sim(toml).expect("builds");
     let mut controls = sim(toml).expect("builds");
     let mut mj = MujocoSim::load(&Path::new(MENAGERIE).join("franka_emika_panda/scene.xml"), None).expect("loads");
-    mj.disable(MujocoSim::DISABLE_CONTACT);
+    // contacts on in both engines where ours has a collider for every geom pair the model can make (issue 20), else off in both
+    if !impedance_lab::collision::driver::uncollided_kinds(&ours.engine.model).is_empty() {
+        mj.disable(MujocoSim::DISABLE_CONTACT);
+        ours.engine.model.opt.contact_enabled = false;
+        controls.engine.model.opt.contact_enabled = false;
+    }
     for &a in &ours.motorized {
         mj.make_torque_motor(a);
     }

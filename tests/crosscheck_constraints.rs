@@ -263,7 +263,11 @@ fn menagerie(rel: &str) -> PathBuf {
 fn gripper_check(rel: &str, seed: u64, min_rows: usize, torque: f64) {
     println!("{rel}");
     let mut p = load_pair(&menagerie(rel));
-    p.theirs.disable(MujocoSim::DISABLE_CONTACT);
+    // contacts on in both engines where ours has a collider for every geom pair the model can make (issue 20), else off in both
+    if !impedance_lab::collision::driver::uncollided_kinds(&p.ours.model).is_empty() {
+        p.theirs.disable(MujocoSim::DISABLE_CONTACT);
+        p.ours.model.opt.contact_enabled = false;
+    }
     for (j, info) in p.theirs.joints().iter().enumerate() {
         assert_eq!(p.ours.model.joints[j].name, info.name, "joint order");
     }

@@ -197,9 +197,13 @@ fn every_model_mujoco_loads_loads_and_agrees_or_is_listed() {
         let listed = NOT_YET.iter().find(|(f, _)| *f == name);
         match (load_file(path, &LoadOptions::default()), listed) {
             (Ok(loaded), None) => {
-                theirs.disable(MujocoSim::DISABLE_CONTACT);
                 theirs.set_solver_tolerance(1e-15, 1000);
                 let mut ours = Engine::new(loaded.model);
+                // contacts on in both engines where ours has a collider for every geom pair the model can make (issue 20), else off in both
+                if !impedance_lab::collision::driver::uncollided_kinds(&ours.model).is_empty() {
+                    theirs.disable(MujocoSim::DISABLE_CONTACT);
+                    ours.model.opt.contact_enabled = false;
+                }
                 let (rel, pos) = compare(&mut ours, &mut theirs, 1000 + k as u64);
                 let run = run_5s(&mut ours, &mut theirs, 2000 + k as u64);
                 report.push(format!(

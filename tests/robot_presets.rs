@@ -374,7 +374,12 @@ fn robot_presets_through_mujoco_match_our_engine() {
         let (mut ours, scene) = preset_sim(name);
         let (mut controls, _) = preset_sim(name);
         let mut mj = MujocoSim::load(&scene, None).expect("MuJoCo loads");
-        mj.disable(MujocoSim::DISABLE_CONTACT);
+        // contacts on in both engines where ours has a collider for every geom pair the model can make (issue 20), else off in both
+        if !impedance_lab::collision::driver::uncollided_kinds(&ours.engine.model).is_empty() {
+            mj.disable(MujocoSim::DISABLE_CONTACT);
+            ours.engine.model.opt.contact_enabled = false;
+            controls.engine.model.opt.contact_enabled = false;
+        }
         mj.set_timestep(ours.engine.model.opt.timestep_s);
         for &a in &ours.motorized {
             mj.make_torque_motor(a);

@@ -119,6 +119,21 @@ fn bad_inputs_name_file_field_and_value() {
             &["timestep", "positive"],
         ),
         (
+            "duration = 1.0",
+            "duration = 1.0\ncontact_capacity = 0",
+            &["contact_capacity", "must be 1 to 4096", "got 0"],
+        ),
+        (
+            "duration = 1.0",
+            "duration = 1.0\ncontact_capacity = 5000",
+            &["contact_capacity", "got 5000"],
+        ),
+        (
+            "duration = 1.0",
+            "duration = 1.0\ncontact_capacity = -3",
+            &["contact_capacity"],
+        ),
+        (
             "initial_q = [0, 0, 0, 0, 0, 0, 0]",
             "initial_q = [0, 0, 0, 0, 0, 0, nan]",
             &["initial_q[6]", "finite"],

@@ -65,8 +65,10 @@ pub fn fwd_acceleration(model: &Model, data: &mut Data) {
 
 /// Constraint stage: equality and limit forces and the constrained acceleration, then the check that it is sane.
 pub fn fwd_constraint(model: &Model, data: &mut Data) {
-    // the exact dual active-set solver for bounded rows; the primal Newton solver when the cone is elliptic
-    if model.opt.contact.cone == crate::model::Cone::Elliptic {
+    // the exact dual active-set solver for bounded rows; the primal Newton solver for a step with elliptic
+    // contact rows (a cone is not a bound)
+    let n = data.efc.n;
+    if data.efc.elliptic[..n].iter().any(|&e| e) {
         super::newton::solve_newton(model, data);
     } else {
         solve_constraints(model, data);

@@ -156,6 +156,10 @@ pub struct Scenario {
     /// The integrator's timestep (s) instead of the model's: a torque-driven arm whose servos no longer damp it
     /// implicitly may need a shorter one than the model was tuned for.
     pub timestep: Option<f64>,
+    /// Contacts the simulation keeps per step instead of the model's default
+    /// ([`crate::collision::driver::contact_capacity`]); 1 to [`crate::collision::driver::MAX_CONTACT_CAPACITY`],
+    /// and within the engine's dense-array limit for the model. A step that finds more stops the run, reported.
+    pub contact_capacity: Option<usize>,
     /// Per arm, in name order.
     pub arms: BTreeMap<String, ArmSpec>,
 }
@@ -404,6 +408,17 @@ impl Scenario {
             return Err(bad(
                 "timestep".into(),
                 format!("must be a positive number of seconds up to 0.1, got {}", fmt_num(h)),
+            ));
+        }
+        if let Some(c) = self.contact_capacity
+            && !(1..=crate::collision::driver::MAX_CONTACT_CAPACITY).contains(&c)
+        {
+            return Err(bad(
+                "contact_capacity".into(),
+                format!(
+                    "must be 1 to {} contacts, got {c}",
+                    crate::collision::driver::MAX_CONTACT_CAPACITY
+                ),
             ));
         }
         if self.name.trim().is_empty() {

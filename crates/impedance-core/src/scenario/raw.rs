@@ -30,6 +30,8 @@ pub(super) struct RawScenario {
     keyframe: Option<String>,
     #[serde(default)]
     timestep: Option<f64>,
+    #[serde(default)]
+    contact_capacity: Option<usize>,
     arms: BTreeMap<String, RawArm>,
 }
 
@@ -168,6 +170,7 @@ impl RawScenario {
             sample_interval: self.sample_interval,
             keyframe: self.keyframe,
             timestep: self.timestep,
+            contact_capacity: self.contact_capacity,
             arms,
         })
     }

@@ -346,6 +346,13 @@ impl Simulation {
             field,
             message,
         };
+        if let Some(c) = scenario.contact_capacity {
+            model.opt.contact.capacity = Some(c);
+            // the contact rows are dense: the capacity must fit the engine's per-array limit for this model
+            if let Err(message) = crate::model::check_dense_sizes(&model) {
+                return Err(invalid("contact_capacity".into(), format!("{c} contacts: {message}")));
+            }
+        }
         // the start: the scenario's keyframe (qpos, ctrl) or qpos0 and zero controls, at rest
         let keyframe = |model: &crate::Model, name: &str, field: String| {
             model.keyframe_id(name).ok_or_else(|| {
