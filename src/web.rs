@@ -5,6 +5,8 @@
 //!   list ([`meshes::manifest`]); verifying, parsing and simplifying them is the library's
 //!   ([`meshes::MeshFiles`], as natively). If the build has none (`meshes/MESHES.sha256` empty or absent) or one
 //!   fails, the collision primitives are drawn and the side panel says why.
+//! - The text font (Ubuntu Light): fetched from `fonts/Ubuntu-Light.ttf` and checked against its SHA-256 before the
+//!   app starts ([`crate::app::set_text_font`]): the `.wasm` does not embed it.
 //! - Robots: the built-in Menagerie robots' files that `web/build.sh` put beside the page, fetched when the robot
 //!   is picked or named in the fragment (`#robot=panda`), inflated, verified and loaded from memory
 //!   ([`robots`]).
@@ -67,6 +69,11 @@ impl WebHandle {
         if let Some(b) = &bench {
             log::info!("{}", b.line);
         }
+        // the text font is fetched, not embedded (362 kB the .wasm does not carry), and checked
+        let font = fetch_wait(fetch_start(FONT_URL).map_err(js_str)?, FONT_URL)
+            .await
+            .map_err(js_str)?;
+        crate::app::set_text_font(font).map_err(js_str)?;
         let mesh_files = fetch_meshes().await;
         let mesh_note = match &mesh_files {
             Ok(files) if files.is_empty() => "this build has no meshes: drawing collision primitives".to_string(),
@@ -153,6 +160,13 @@ fn js_error(e: JsValue) -> String {
         .or_else(|| js_sys::JSON::stringify(&e).ok().and_then(|s| s.as_string()))
         .unwrap_or_else(|| "unknown JavaScript error".into())
 }
+
+fn js_str(e: String) -> JsValue {
+    JsValue::from_str(&e)
+}
+
+/// Where `web/build.sh` puts the text font (relative to the page).
+const FONT_URL: &str = "fonts/Ubuntu-Light.ttf";
 
 /// Starts fetching `url` (relative to the page).
 fn fetch_start(url: &str) -> Result<js_sys::Promise, String> {

@@ -93,6 +93,15 @@ else
   echo "no mesh directory: the page will draw collision primitives"
 fi
 
+echo "== fonts"
+# The app's text font is fetched by the page rather than embedded in the .wasm (src/app/mod.rs text_font): copy
+# the one epaint_default_fonts ships (the crate in Cargo.lock; the page checks its SHA-256).
+font_crate=$(cargo metadata --format-version 1 --locked 2>/dev/null \
+  | python3 -c 'import json, sys; print(next(p["manifest_path"] for p in json.load(sys.stdin)["packages"] if p["name"] == "epaint_default_fonts"))')
+mkdir -p "$DIST/fonts"
+cp "$(dirname "$font_crate")/fonts/Ubuntu-Light.ttf" "$DIST/fonts/Ubuntu-Light.ttf"
+cp "$(dirname "$font_crate")/fonts/UFL.txt" "$DIST/fonts/UFL.txt"
+
 echo "== robots"
 # Each built-in Menagerie robot whose folder is found (the shared copies, $IMPEDANCE_LAB_ROBOTS, or the user's cache
 # that `impedance-lab render --robot NAME` fills) goes into robots/<folder>/: only the files of its committed list,

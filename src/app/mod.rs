@@ -1354,7 +1354,7 @@ pub fn font_definitions() -> egui::FontDefinitions {
     let mut fonts = egui::FontDefinitions::empty();
     fonts.font_data.insert(
         "Ubuntu-Light".into(),
-        Arc::new(egui::FontData::from_static(epaint_default_fonts::UBUNTU_LIGHT)),
+        Arc::new(egui::FontData::from_static(text_font())),
     );
     // as egui's own definitions tweak it
     let icons = egui::FontData::from_static(epaint_default_fonts::EGUI_ICONS).tweak(egui::FontTweak {
@@ -1368,6 +1368,44 @@ pub fn font_definitions() -> egui::FontDefinitions {
             .insert(family, vec!["Ubuntu-Light".into(), "egui-icons".into()]);
     }
     fonts
+}
+
+/// The SHA-256 of the text font, Ubuntu Light as `epaint_default_fonts` 0.37 ships it: the browser checks the copy
+/// it fetched against it.
+pub const TEXT_FONT_SHA256: &str = "80307b8da7649aa4ee4d484b232140e3ce1ec0ca093073d3c53c8f5a5ced7a70";
+
+/// The text font's bytes (Ubuntu Light, 362 kB): natively embedded from `epaint_default_fonts`; in the browser the
+/// copy the shell fetched from the page's origin (`fonts/Ubuntu-Light.ttf`, put there by `web/build.sh`) and
+/// installed with [`set_text_font`] before the app starts, so the `.wasm` does not carry it.
+#[cfg(not(target_arch = "wasm32"))]
+fn text_font() -> &'static [u8] {
+    epaint_default_fonts::UBUNTU_LIGHT
+}
+
+#[cfg(target_arch = "wasm32")]
+static TEXT_FONT: std::sync::OnceLock<&'static [u8]> = std::sync::OnceLock::new();
+
+#[cfg(target_arch = "wasm32")]
+fn text_font() -> &'static [u8] {
+    TEXT_FONT
+        .get()
+        .copied()
+        .expect("the web shell installs the text font before the app starts")
+}
+
+/// Install the fetched text font (browser): its SHA-256 must be [`TEXT_FONT_SHA256`]. Kept for the page's
+/// lifetime; a second call keeps the first font.
+#[cfg(target_arch = "wasm32")]
+pub fn set_text_font(bytes: Vec<u8>) -> Result<(), String> {
+    use sha2::{Digest, Sha256};
+    let digest: String = Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect();
+    if digest != TEXT_FONT_SHA256 {
+        return Err(format!(
+            "fonts/Ubuntu-Light.ttf: SHA-256 {digest}, expected {TEXT_FONT_SHA256} (rebuild with web/build.sh)"
+        ));
+    }
+    let _ = TEXT_FONT.set(Box::leak(bytes.into_boxed_slice()));
+    Ok(())
 }
 
 /// What the app needs of its egui context: [`font_definitions`] and the dark theme (the labels drawn over the 3-D
