@@ -15,6 +15,7 @@ pub mod collision;
 pub mod control;
 pub mod dynamics;
 pub mod files;
+pub mod geometry;
 pub mod inspect;
 pub mod mjcf;
 pub mod model;

@@ -600,6 +600,11 @@ pub struct Mesh {
     pub frame_quat: UnitQuaternion<f64>,
     /// Whether the loader read the file (when not, the frame is the identity and geoms keep the authored pose).
     pub read: bool,
+    /// The mesh as it collides (MuJoCo collides a mesh as the convex hull of its vertices): the processed
+    /// vertices in the geom frame, the hull graph and the polygons, made when the file was read
+    /// ([`crate::geometry::hull::ConvexHull`]); `None` when the file was not read or its vertices have no 3-D
+    /// hull (which the loader refuses for a mesh a colliding geom uses, as MuJoCo does).
+    pub hull: Option<std::sync::Arc<crate::geometry::hull::ConvexHull>>,
 }
 
 impl Mesh {

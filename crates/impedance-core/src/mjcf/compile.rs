@@ -291,6 +291,7 @@ pub(crate) fn compile<'a>(
             m.frame_pos = p.pos;
             m.frame_quat = p.unit_quat();
             m.read = true;
+            m.hull = p.hull.as_ref().ok().cloned();
         }
     }
     let mut tendons = Vec::new();

@@ -35,7 +35,7 @@ pub(crate) enum MeshInertia {
     Legacy,
     Exact,
     Shell,
-    /// The convex hull of the vertices ([`super::hull`]), integrated as `exact`.
+    /// The convex hull of the vertices ([`crate::geometry::hull`]), integrated as `exact`.
     Convex,
 }
 
@@ -52,6 +52,9 @@ pub(crate) struct Processed {
     pub boxsz: [f64; 3],
     /// Axis-aligned bounds (min x y z, max x y z) of the vertices in the inertial frame.
     pub aamm: [f64; 6],
+    /// The mesh as MuJoCo collides it (its processed vertices in the inertial frame, hull graph and polygons), or
+    /// why MuJoCo cannot make its hull (degenerate vertices; an error only for a mesh that collides).
+    pub hull: Result<std::sync::Arc<crate::geometry::hull::ConvexHull>, String>,
 }
 
 impl Processed {
@@ -236,6 +239,11 @@ pub(crate) fn process(
         .iter()
         .map(|v| [f64::from(v[0]), f64::from(v[1]), f64::from(v[2])])
         .collect();
+    // MuJoCo makes the hull (`MakeGraph`, qhull) of the vertices as read, before any transformation; its own
+    // degeneracy tests come first.
+    let order =
+        crate::geometry::hull::mujoco_degeneracy(&vert).and_then(|()| crate::geometry::hull::qhull_order(&vert));
+    let file_vert = vert.clone();
 
     if mode == MeshInertia::Exact {
         // Half-edges of the non-degenerate triangles: a repeated one means inconsistent orientation.
@@ -284,9 +292,17 @@ pub(crate) fn process(
 
     // MuJoCo's `ComputeVolume` / `ComputeInertia` take the hull's triangles in convex mode (the face centroid
     // stays that of the mesh's own faces).
-    let hull;
+    let hull: Vec<[usize; 3]>;
     let body_faces: &[[usize; 3]] = if mode == MeshInertia::Convex {
-        hull = super::hull::convex_hull(&vert)?;
+        let q = order.as_ref().map_err(|e| e.clone())?;
+        hull = q
+            .faces
+            .iter()
+            .map(|f| {
+                let f = [f[0] as usize, f[1] as usize, f[2] as usize];
+                if righthand { f } else { [f[0], f[2], f[1]] }
+            })
+            .collect();
         &hull
     } else {
         &faces
@@ -392,6 +408,7 @@ pub(crate) fn process(
     // Into the inertial frame (Rotate: by the conjugate quaternion).
     let m = quat2mat(&[quat[0], -quat[1], -quat[2], -quat[3]]);
     let mut aamm = [1e10, 1e10, 1e10, -1e10, -1e10, -1e10];
+    let mut processed = Vec::with_capacity(centered.len());
     for x in &centered {
         {
             let r = [
@@ -403,14 +420,19 @@ pub(crate) fn process(
                 aamm[k] = f64::min(aamm[k], r[k]);
                 aamm[k + 3] = f64::max(aamm[k + 3], r[k]);
             }
+            processed.push(r);
         }
     }
+    let hull = order.and_then(|q| {
+        crate::geometry::hull::ConvexHull::from_order(&file_vert, &processed, righthand, q).map(std::sync::Arc::new)
+    });
     Ok(Processed {
         volume,
         pos: Vector3::from(com),
         quat,
         boxsz,
         aamm,
+        hull,
     })
 }
 

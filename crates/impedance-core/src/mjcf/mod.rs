@@ -95,7 +95,7 @@
 mod compile;
 mod defaults;
 mod error;
-mod hull;
+
 mod inertia;
 mod meshfile;
 mod meshinertia;

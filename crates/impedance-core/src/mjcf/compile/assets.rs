@@ -81,6 +81,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                         frame_pos: Vector3::zeros(),
                         frame_quat: UnitQuaternion::identity(),
                         read: false,
+                        hull: None,
                     });
                 }
                 "material" => {

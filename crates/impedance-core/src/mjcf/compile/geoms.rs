@@ -197,6 +197,24 @@ impl<'a, 'c> Builder<'a, 'c> {
         let group = int_or(self, "group", 0)?;
         let contype = int_or(self, "contype", 1)?;
         let conaffinity = int_or(self, "conaffinity", 1)?;
+        // As MuJoCo 4.0.1 (`mjCMesh::MakeGraph`): a mesh a colliding geom uses needs a 3-D convex hull.
+        if kind == GeomKind::Mesh
+            && (contype != 0 || conaffinity != 0)
+            && let Some(m) = mesh
+            && let Some(Some(Some(p))) = self.mesh_proc.get(m)
+            && let Err(why) = &p.hull
+        {
+            let shown = self.files.shown(&self.mesh_dir.join(&self.meshes[m].file));
+            let msg = format!(
+                "mesh '{}' ({shown}) has {why} (MuJoCo refuses a mesh that a colliding geom uses; \
+                 contype=\"0\" conaffinity=\"0\" makes the geom visual only)",
+                self.meshes[m].name
+            );
+            return Err(match e.get("mesh") {
+                Some(a) => self.ctx.bad(&a, msg),
+                None => self.ctx.invalid_node(n, msg),
+            });
+        }
         let rgba = self.rgba(&e, [0.5, 0.5, 0.5, 1.0])?;
         let mass_attr = e.get("mass");
         let mass = match mass_attr {
