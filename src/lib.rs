@@ -13,8 +13,8 @@
 //! while the rest is optimised for size), re-exported here under the same paths.
 
 pub use impedance_core::{
-    Model, analysis, control, dynamics, files, inspect, mjcf, model, numbers, scenario, sim, simulation, throughput,
-    trajectory,
+    Model, analysis, collision, control, dynamics, files, geometry, inspect, mjcf, model, numbers, scenario, sim,
+    simulation, throughput, trajectory,
 };
 
 pub mod app;

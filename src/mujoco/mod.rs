@@ -495,6 +495,19 @@ impl MujocoSim {
         // SAFETY: valid model, exclusively borrowed; a plain option field read at each step.
         unsafe { (*self.model).opt.disableflags |= bits }
     }
+    /// Replace `opt.disableflags` (every bit; `mjDSBL_MULTICCD` is `1 << 19`).
+    pub fn set_disableflags(&mut self, bits: i32) {
+        // SAFETY: as for disable().
+        unsafe { (*self.model).opt.disableflags = bits }
+    }
+    /// Set geom `g`'s contact margin (`geom_margin`, m); ignored for an unknown geom.
+    pub fn set_geom_margin(&mut self, g: usize, margin: f64) {
+        let n = self.ngeom();
+        let ptr = self.m().geom_margin;
+        if let Some(x) = self.slice_mut(ptr, n).get_mut(g) {
+            *x = margin;
+        }
+    }
     /// Use MuJoCo's semi-implicit Euler integrator (`mjINT_EULER`) whatever the file asked for.
     pub fn use_euler(&mut self) {
         // SAFETY: as for disable().
@@ -798,4 +811,80 @@ impl MujocoSim {
     pub fn mesh_pos(&self) -> &[f64] {
         self.slice(self.m().mesh_pos, 3 * self.nmesh())
     }
+    /// `opt.disableflags` (`mjtDisableBit`), `opt.ccd_iterations` and `opt.ccd_tolerance`.
+    pub fn disableflags(&self) -> i32 {
+        self.m().opt.disableflags
+    }
+    pub fn ccd_iterations(&self) -> usize {
+        self.m().opt.ccd_iterations as usize
+    }
+    pub fn ccd_tolerance(&self) -> f64 {
+        self.m().opt.ccd_tolerance
+    }
+    /// What MuJoCo collides of mesh `k`: its vertices (`mesh_vert`), hull graph (`mesh_graph` from
+    /// `mesh_graphadr`, empty if none), hill-climb seeds (`mesh_extrema`), polygons (`mesh_polyvert`,
+    /// `mesh_polynormal`) and the polygons through each vertex (`mesh_polymap`).
+    pub fn mesh_collision(&self, k: usize) -> Option<MeshCollision> {
+        let m = self.m();
+        let nmesh = self.nmesh();
+        if k >= nmesh {
+            return None;
+        }
+        let at = |p: *const i32, n: usize, i: usize| self.slice(p, n)[i] as usize;
+        let (vadr, vnum) = (at(m.mesh_vertadr, nmesh, k), at(m.mesh_vertnum, nmesh, k));
+        let verts = self.slice(m.mesh_vert, 3 * m.nmeshvert as usize);
+        let vert = (vadr..vadr + vnum)
+            .map(|i| [verts[3 * i], verts[3 * i + 1], verts[3 * i + 2]])
+            .collect();
+        let all = self.slice(m.mesh_graph, m.nmeshgraph as usize);
+        let graph = match usize::try_from(self.slice(m.mesh_graphadr, nmesh)[k]) {
+            Ok(adr) => {
+                let (nv, nf) = (all[adr] as usize, all[adr + 1] as usize);
+                all[adr..adr + 2 + 3 * nv + 6 * nf].to_vec()
+            }
+            Err(_) => Vec::new(),
+        };
+        let mut extrema = [0; 27];
+        extrema.copy_from_slice(&self.slice(m.mesh_extrema, 27 * nmesh)[27 * k..27 * k + 27]);
+        let npoly = m.nmeshpoly as usize;
+        let (padr, pnum) = (at(m.mesh_polyadr, nmesh, k), at(m.mesh_polynum, nmesh, k));
+        let pv = self.slice(m.mesh_polyvert, m.nmeshpolyvert as usize);
+        let pn = self.slice(m.mesh_polynormal, 3 * npoly);
+        let mut polys = Vec::new();
+        let mut polynormal = Vec::new();
+        for i in padr..padr + pnum {
+            let (a, n) = (at(m.mesh_polyvertadr, npoly, i), at(m.mesh_polyvertnum, npoly, i));
+            polys.push(pv[a..a + n].to_vec());
+            polynormal.push([pn[3 * i], pn[3 * i + 1], pn[3 * i + 2]]);
+        }
+        let nvert = m.nmeshvert as usize;
+        let map = self.slice(m.mesh_polymap, m.nmeshpolymap as usize);
+        let polymap = (vadr..vadr + vnum)
+            .map(|i| {
+                let (a, n) = (at(m.mesh_polymapadr, nvert, i), at(m.mesh_polymapnum, nvert, i));
+                map[a..a + n].to_vec()
+            })
+            .collect();
+        Some(MeshCollision {
+            vert,
+            graph,
+            extrema,
+            polys,
+            polynormal,
+            polymap,
+        })
+    }
+}
+
+/// One mesh as MuJoCo collides it ([`MujocoSim::mesh_collision`]); polygon and map entries are local to the
+/// mesh (vertex ids within it, polygon ids within it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshCollision {
+    pub vert: Vec<[f32; 3]>,
+    /// `numvert, numface, vert_edgeadr, vert_globalid, edge_localid, face_globalid`.
+    pub graph: Vec<i32>,
+    pub extrema: [i32; 27],
+    pub polys: Vec<Vec<i32>>,
+    pub polynormal: Vec<[f64; 3]>,
+    pub polymap: Vec<Vec<i32>>,
 }

@@ -1,15 +1,25 @@
-//! Collision detection (issue 20, first step): what MuJoCo's `mj_collision` produces for a pair of geoms — zero or
+//! Collision detection (issue 20): what MuJoCo 4.0.1's `mj_collision` produces for a pair of geoms — zero or
 //! more [`Contact`]s, each a signed distance, a world point midway between the surfaces and the normal from the
-//! first geom to the second — computed by the narrow-phase colliders of one family per file, as MuJoCo splits
-//! them (`engine_collision_primitive.c`, …):
+//! first geom to the second, with MuJoCo's contact frame ([`Contact::frame`]) — computed by the narrow-phase
+//! colliders of one family per file, as MuJoCo splits them, behind one dispatch ([`narrow::collide`], MuJoCo's
+//! `mjCOLLISIONFUNC` table):
 //!
-//! - [`primitive`]: plane–sphere, plane–capsule, plane–box, sphere–sphere, sphere–capsule, capsule–capsule.
+//! - [`primitive`] (`engine_collision_primitive.c`): plane–sphere, plane–capsule, plane–cylinder, plane–box,
+//!   sphere–sphere, sphere–capsule, sphere–cylinder, capsule–capsule;
+//! - [`boxes`] (`engine_collision_box.c`): sphere–box, capsule–box, box–box;
+//! - [`convex`] (`engine_collision_convex.c`): plane–ellipsoid and plane–mesh, and every other pair
+//!   (ellipsoids, cylinders, meshes, boxes against round geoms) through MuJoCo's native GJK/EPA and its
+//!   multi-contact clipping in [`gjk`] (`engine_collision_gjk.c`); meshes collide as their convex hull
+//!   ([`crate::geometry::hull::ConvexHull`]).
 //!
 //! Not yet here (the issue's next steps): the broad phase (bounding volumes, `contype`/`conaffinity`, the
-//! parent–child filter, `<exclude>`/`<pair>`), the convex colliders (GJK/EPA for meshes, ellipsoids, cylinders,
-//! boxes against each other), the contact rows in the constraint stage and the sensors. Nothing in the step calls
-//! this module yet: the engine still runs without contacts, as before.
+//! parent–child filter, `<exclude>`/`<pair>`), parameter mixing, the contact rows in the constraint stage and the
+//! sensors. Nothing in the step calls this module yet: the engine still runs without contacts, as before.
 
+pub mod boxes;
+pub mod convex;
+pub mod gjk;
+pub mod narrow;
 pub mod primitive;
 
 use nalgebra::{Matrix3, Vector3};
@@ -30,6 +40,34 @@ pub struct Contact {
     /// A direction the contact frame's first tangent is aligned with (a capsule's axis), or zero when the frame
     /// is built from the normal alone.
     pub tangent_hint: Vector3<f64>,
+}
+
+impl Contact {
+    /// The contact frame as MuJoCo stores it (`mjContact.frame`, row-major 3×3: the normal, then two tangents),
+    /// completed from the normal and the collider's [`Self::tangent_hint`] as MuJoCo 4.0.1's `mj_setContact`
+    /// does with `mju_makeFrame`: the normal renormalised (by the reciprocal of its length, x if shorter than
+    /// 1e-15), the first tangent the hint — or, when the hint is shorter than 0.5, (0, 1, 0) if the normal's y
+    /// component is within (−0.5, 0.5), else (0, 0, 1) — made orthogonal to the normal and normalised, the
+    /// second tangent normal × first.
+    pub fn frame(&self) -> [f64; 9] {
+        use gjk::{cross3, dot3, normalize3};
+        let mut x = [self.normal.x, self.normal.y, self.normal.z];
+        normalize3(&mut x);
+        let mut y = [self.tangent_hint.x, self.tangent_hint.y, self.tangent_hint.z];
+        if dot3(&y, &y) < 0.25 {
+            y = if x[1] < 0.5 && x[1] > -0.5 {
+                [0.0, 1.0, 0.0]
+            } else {
+                [0.0, 0.0, 1.0]
+            };
+        }
+        let d = dot3(&x, &y);
+        let tmp = [x[0] * d, x[1] * d, x[2] * d];
+        y = [y[0] - tmp[0], y[1] - tmp[1], y[2] - tmp[2]];
+        normalize3(&mut y);
+        let z = cross3(&x, &y);
+        [x[0], x[1], x[2], y[0], y[1], y[2], z[0], z[1], z[2]]
+    }
 }
 
 /// A geom's world pose and MuJoCo's `geom_size` (radius, half-length, … by type), what a collider reads.
@@ -77,10 +115,10 @@ impl ContactBuffer {
         true
     }
 
-    /// Aligns the last contact's frame with `hint` (a capsule's axis).
-    pub(crate) fn last_mut_hint(&mut self, hint: Vector3<f64>) {
+    /// Reverses the last contact's normal (a collider that computed it for the swapped pair).
+    pub(crate) fn last_mut_normal_flip(&mut self) {
         if let Some(c) = self.contacts.last_mut() {
-            c.tangent_hint = hint;
+            c.normal = -c.normal;
         }
     }
 

@@ -12,96 +12,183 @@
 //! Each function appends to a [`ContactBuffer`] and returns how many contacts it appended (fewer when the buffer is
 //! full, which the buffer counts in [`ContactBuffer::dropped`]).
 
+use super::boxes::mat9;
+use super::gjk::{V3, add3, cross3, dot3, mul_mat_vec3, normalize3, scl3, sub3};
 use super::{Contact, ContactBuffer, GeomPose};
 use nalgebra::Vector3;
 
 /// MuJoCo's `mjMINVAL`: below this a length counts as zero.
 pub const MIN_VAL: f64 = 1e-15;
 
-/// `v / |v|`, or (1, 0, 0) when |v| < [`MIN_VAL`] (MuJoCo's `mju_normalize3`), with the length.
+/// `v / |v|` (by the reciprocal), or (1, 0, 0) when |v| < [`MIN_VAL`] (MuJoCo's `mju_normalize3`), with the
+/// length.
 pub fn normalize_or_x(v: Vector3<f64>) -> (Vector3<f64>, f64) {
-    let n = v.norm();
-    if n < MIN_VAL { (Vector3::x(), n) } else { (v / n, n) }
+    let mut a = [v.x, v.y, v.z];
+    let n = normalize3(&mut a);
+    (Vector3::from(a), n)
 }
 
-fn push(out: &mut ContactBuffer, dist_m: f64, pos_m: Vector3<f64>, normal: Vector3<f64>, hint: Vector3<f64>) -> usize {
+fn v3(v: &Vector3<f64>) -> V3 {
+    [v.x, v.y, v.z]
+}
+
+fn push(out: &mut ContactBuffer, dist_m: f64, pos: V3, normal: V3, hint: V3) -> usize {
     usize::from(out.push(Contact {
         dist_m,
-        pos_m,
-        normal,
-        tangent_hint: hint,
+        pos_m: Vector3::from(pos),
+        normal: Vector3::from(normal),
+        tangent_hint: Vector3::from(hint),
     }))
 }
 
-/// A sphere of radius `radius` at `center` against the plane through `plane.pos_m` with normal `plane`'s z axis
-/// (the plane is infinite on its front side: MuJoCo's planes are one-sided half-spaces).
-fn plane_point_sphere(
-    plane: &GeomPose,
-    center: Vector3<f64>,
-    radius: f64,
-    margin: f64,
+/// `res += v · s` (MuJoCo's `mju_addToScl3`).
+#[inline]
+fn add_to_scl(res: &mut V3, v: &V3, s: f64) {
+    res[0] += v[0] * s;
+    res[1] += v[1] * s;
+    res[2] += v[2] * s;
+}
+
+/// MuJoCo's `mju_clip`.
+#[inline]
+fn clip(x: f64, lo: f64, hi: f64) -> f64 {
+    if x < lo {
+        lo
+    } else if x > hi {
+        hi
+    } else {
+        x
+    }
+}
+
+/// MuJoCo's `mjraw_PlaneSphere`: a sphere (centre `pos2`, radius `r2`) against the plane through `pos1` with
+/// normal `normal` (MuJoCo's planes are one-sided half-spaces, infinite on their front).
+fn raw_plane_sphere(
     out: &mut ContactBuffer,
+    margin: f64,
+    pos1: &V3,
+    normal: &V3,
+    pos2: &V3,
+    r2: f64,
+    hint: V3,
 ) -> usize {
-    let normal = plane.axis_z();
-    let height = (center - plane.pos_m).dot(&normal);
-    if height > margin + radius {
+    let cdist = dot3(&sub3(pos2, pos1), normal);
+    if cdist > margin + r2 {
         return 0;
     }
-    let dist = height - radius;
-    push(
+    let dist = cdist - r2;
+    let pos = add3(pos2, &scl3(normal, -dist / 2.0 - r2));
+    push(out, dist, pos, *normal, hint)
+}
+
+fn axis_z(p: &GeomPose) -> V3 {
+    let z = p.rot.column(2);
+    [z[0], z[1], z[2]]
+}
+
+/// Plane : sphere (MuJoCo's `mjc_PlaneSphere`).
+pub fn plane_sphere(plane: &GeomPose, sphere: &GeomPose, margin: f64, out: &mut ContactBuffer) -> usize {
+    raw_plane_sphere(
         out,
-        dist,
-        center - normal * (dist / 2.0 + radius),
-        normal,
-        Vector3::zeros(),
+        margin,
+        &v3(&plane.pos_m),
+        &axis_z(plane),
+        &v3(&sphere.pos_m),
+        sphere.size.x,
+        [0.0; 3],
     )
 }
 
-/// Plane : sphere.
-pub fn plane_sphere(plane: &GeomPose, sphere: &GeomPose, margin: f64, out: &mut ContactBuffer) -> usize {
-    plane_point_sphere(plane, sphere.pos_m, sphere.size.x, margin, out)
-}
-
-/// Plane : capsule — its two end spheres, each contact's frame aligned with the capsule's axis.
+/// Plane : capsule (MuJoCo's `mjc_PlaneCapsule`): its two end spheres, the end along +axis first, each contact's
+/// frame aligned with the axis.
 pub fn plane_capsule(plane: &GeomPose, capsule: &GeomPose, margin: f64, out: &mut ContactBuffer) -> usize {
-    let axis = capsule.axis_z();
-    let half = axis * capsule.size.y;
-    let mut added = 0;
-    for end in [capsule.pos_m + half, capsule.pos_m - half] {
-        let before = out.len();
-        added += plane_point_sphere(plane, end, capsule.size.x, margin, out);
-        if out.len() > before {
-            out.last_mut_hint(axis);
-        }
-    }
-    added
+    let axis = axis_z(capsule);
+    let h = capsule.size.y;
+    let segment = [h * axis[0], h * axis[1], h * axis[2]];
+    let (pos1, normal, pos2) = (v3(&plane.pos_m), axis_z(plane), v3(&capsule.pos_m));
+    let r = capsule.size.x;
+    raw_plane_sphere(out, margin, &pos1, &normal, &add3(&pos2, &segment), r, axis)
+        + raw_plane_sphere(out, margin, &pos1, &normal, &sub3(&pos2, &segment), r, axis)
 }
 
-/// Plane : box — the corners within `margin` of the plane that do not point away from it, at most 4.
+/// Plane : cylinder (MuJoCo's `mjc_PlaneCylinder`): the rim point nearest the plane on the cap nearer it, then
+/// the matching point of the other cap, then two more points of the near cap 120° either side, each within
+/// `margin` (none when the nearest is not): at most 4.
+pub fn plane_cylinder(plane: &GeomPose, cylinder: &GeomPose, margin: f64, out: &mut ContactBuffer) -> usize {
+    let (pos1, pos2) = (v3(&plane.pos_m), v3(&cylinder.pos_m));
+    let mat2 = mat9(cylinder);
+    let size2 = v3(&cylinder.size);
+    let normal = axis_z(plane);
+    let mut axis = axis_z(cylinder);
+    let mut prjaxis = dot3(&normal, &axis);
+    if prjaxis > 0.0 {
+        axis = scl3(&axis, -1.0);
+        prjaxis = -prjaxis;
+    }
+    let dist0 = dot3(&sub3(&pos2, &pos1), &normal);
+    let mut vec = sub3(&scl3(&axis, prjaxis), &normal);
+    let len_sqr = dot3(&vec, &vec);
+    if len_sqr >= MIN_VAL * MIN_VAL {
+        let scl = size2[0] / len_sqr.sqrt();
+        vec = [vec[0] * scl, vec[1] * scl, vec[2] * scl];
+    } else {
+        vec = [mat2[0] * size2[0], mat2[3] * size2[0], mat2[6] * size2[0]];
+    }
+    let prjvec = dot3(&vec, &normal);
+    axis = scl3(&axis, size2[1]);
+    prjaxis *= size2[1];
+    let contact = |out: &mut ContactBuffer, dist: f64, mut pos: V3| {
+        add_to_scl(&mut pos, &normal, -dist * 0.5);
+        push(out, dist, pos, normal, [0.0; 3])
+    };
+    let d1 = dist0 + prjaxis + prjvec;
+    if d1 > margin {
+        return 0;
+    }
+    let mut cnt = contact(out, d1, add3(&add3(&pos2, &vec), &axis));
+    let d2 = dist0 - prjaxis + prjvec;
+    if d2 <= margin {
+        cnt += contact(out, d2, sub3(&add3(&pos2, &vec), &axis));
+    }
+    let prjvec1 = -prjvec * 0.5;
+    let d3 = dist0 + prjaxis + prjvec1;
+    if d3 <= margin {
+        let mut vec1 = cross3(&vec, &axis);
+        normalize3(&mut vec1);
+        vec1 = scl3(&vec1, size2[0] * 3f64.sqrt() / 2.0);
+        let mut a = add3(&add3(&pos2, &vec1), &axis);
+        add_to_scl(&mut a, &vec, -0.5);
+        cnt += contact(out, d3, a);
+        let mut b = add3(&sub3(&pos2, &vec1), &axis);
+        add_to_scl(&mut b, &vec, -0.5);
+        cnt += contact(out, d3, b);
+    }
+    cnt
+}
+
+/// Plane : box (MuJoCo's `mjc_PlaneBox`): the corners within `margin` of the plane that do not point away from
+/// it, in corner order x, then y, then z (− before +), at most 4.
 pub fn plane_box(plane: &GeomPose, cuboid: &GeomPose, margin: f64, out: &mut ContactBuffer) -> usize {
-    let normal = plane.axis_z();
-    let centre_height = (cuboid.pos_m - plane.pos_m).dot(&normal);
-    let s = cuboid.size;
+    let (pos1, pos2) = (v3(&plane.pos_m), v3(&cuboid.pos_m));
+    let mat2 = mat9(cuboid);
+    let s = v3(&cuboid.size);
+    let norm = axis_z(plane);
+    let dist = dot3(&sub3(&pos2, &pos1), &norm);
     let (mut added, mut found) = (0, 0);
     for i in 0..8 {
-        let local = Vector3::new(
-            if i & 1 != 0 { s.x } else { -s.x },
-            if i & 2 != 0 { s.y } else { -s.y },
-            if i & 4 != 0 { s.z } else { -s.z },
-        );
-        let corner = cuboid.rot * local;
-        let along = normal.dot(&corner);
-        if centre_height + along > margin || along > 0.0 {
+        let vec = [
+            if i & 1 != 0 { s[0] } else { -s[0] },
+            if i & 2 != 0 { s[1] } else { -s[1] },
+            if i & 4 != 0 { s[2] } else { -s[2] },
+        ];
+        let corner = mul_mat_vec3(&mat2, &vec);
+        let ldist = dot3(&norm, &corner);
+        if dist + ldist > margin || ldist > 0.0 {
             continue;
         }
-        let dist = centre_height + along;
-        added += push(
-            out,
-            dist,
-            corner + cuboid.pos_m - normal * (dist / 2.0),
-            normal,
-            Vector3::zeros(),
-        );
+        let d = dist + ldist;
+        let pos = add3(&add3(&corner, &pos2), &scl3(&norm, -d / 2.0));
+        added += push(out, d, pos, norm, [0.0; 3]);
         found += 1;
         if found >= 4 {
             break;
@@ -110,113 +197,188 @@ pub fn plane_box(plane: &GeomPose, cuboid: &GeomPose, margin: f64, out: &mut Con
     added
 }
 
-/// Two spheres given by centre, radius and frame (the frames only choose the normal when the centres coincide:
-/// the cross product of the two z axes, or x when those are parallel).
+/// MuJoCo's `mjraw_SphereSphere`: two spheres given by centre, radius and z axis (the axes only choose the
+/// normal when the centres coincide: their cross product, or x when parallel).
 #[allow(clippy::too_many_arguments)]
-fn sphere_sphere_raw(
-    c1: Vector3<f64>,
-    z1: Vector3<f64>,
-    r1: f64,
-    c2: Vector3<f64>,
-    z2: Vector3<f64>,
-    r2: f64,
-    margin: f64,
+fn raw_sphere_sphere(
     out: &mut ContactBuffer,
+    margin: f64,
+    pos1: &V3,
+    z1: &V3,
+    r1: f64,
+    pos2: &V3,
+    z2: &V3,
+    r2: f64,
 ) -> usize {
-    let reach = margin + r1 + r2;
-    let gap = c1 - c2;
-    let centre_dist_sq = gap.dot(&gap);
-    if centre_dist_sq > reach * reach {
+    let dif = sub3(pos1, pos2);
+    let cdist_sqr = dot3(&dif, &dif);
+    let min_dist = margin + r1 + r2;
+    if cdist_sqr > min_dist * min_dist {
         return 0;
     }
-    let dist = centre_dist_sq.sqrt() - r1 - r2;
-    let (mut normal, len) = normalize_or_x(c2 - c1);
+    let dist = cdist_sqr.sqrt() - r1 - r2;
+    let mut normal = sub3(pos2, pos1);
+    let len = normalize3(&mut normal);
     if len < MIN_VAL {
-        normal = normalize_or_x(z1.cross(&z2)).0;
+        normal = cross3(z1, z2);
+        normalize3(&mut normal);
     }
-    push(out, dist, c1 + normal * (r1 + dist / 2.0), normal, Vector3::zeros())
+    let pos = add3(&scl3(&normal, r1 + dist / 2.0), pos1);
+    push(out, dist, pos, normal, [0.0; 3])
 }
 
-/// Sphere : sphere.
+/// Sphere : sphere (MuJoCo's `mjc_SphereSphere`).
 pub fn sphere_sphere(a: &GeomPose, b: &GeomPose, margin: f64, out: &mut ContactBuffer) -> usize {
-    sphere_sphere_raw(
-        a.pos_m,
-        a.axis_z(),
+    raw_sphere_sphere(
+        out,
+        margin,
+        &v3(&a.pos_m),
+        &axis_z(a),
         a.size.x,
-        b.pos_m,
-        b.axis_z(),
+        &v3(&b.pos_m),
+        &axis_z(b),
         b.size.x,
-        margin,
-        out,
     )
 }
 
-/// Sphere : capsule — the sphere against the nearest point of the capsule's axis segment.
+/// Sphere : capsule (MuJoCo's `mjc_SphereCapsule`): the sphere against the nearest point of the capsule's axis
+/// segment.
 pub fn sphere_capsule(sphere: &GeomPose, capsule: &GeomPose, margin: f64, out: &mut ContactBuffer) -> usize {
-    let axis = capsule.axis_z();
-    let h = capsule.size.y;
-    let t = axis.dot(&(sphere.pos_m - capsule.pos_m)).clamp(-h, h);
-    let nearest = capsule.pos_m + axis * t;
-    sphere_sphere_raw(
-        sphere.pos_m,
-        sphere.axis_z(),
-        sphere.size.x,
-        nearest,
-        axis,
-        capsule.size.x,
-        margin,
+    let axis = axis_z(capsule);
+    let (pos1, pos2) = (v3(&sphere.pos_m), v3(&capsule.pos_m));
+    let len = capsule.size.y;
+    let x = clip(dot3(&axis, &sub3(&pos1, &pos2)), -len, len);
+    let nearest = add3(&scl3(&axis, x), &pos2);
+    raw_sphere_sphere(
         out,
+        margin,
+        &pos1,
+        &axis_z(sphere),
+        sphere.size.x,
+        &nearest,
+        &axis,
+        capsule.size.x,
     )
 }
 
-/// Capsule : capsule — the nearest points of the two axis segments (clipped to the segments as MuJoCo clips
-/// them); parallel axes give up to two contacts, from the segments' ends.
+/// Sphere : cylinder (MuJoCo's `mjc_SphereCylinder`): against the side (sphere–sphere with the nearest axis
+/// point), a cap (plane–sphere, normal flipped) or the rim (sphere–sphere with a point sphere), by where the
+/// centre projects; a centre inside takes the nearer of side and cap.
+pub fn sphere_cylinder(sphere: &GeomPose, cylinder: &GeomPose, margin: f64, out: &mut ContactBuffer) -> usize {
+    let (pos1, pos2) = (v3(&sphere.pos_m), v3(&cylinder.pos_m));
+    let (radius, height) = (cylinder.size.x, cylinder.size.y);
+    let axis = axis_z(cylinder);
+    let z1 = axis_z(sphere);
+    let r1 = sphere.size.x;
+    let vec = sub3(&pos1, &pos2);
+    let x = dot3(&axis, &vec);
+    let a_proj = scl3(&axis, x);
+    let mut p_proj = sub3(&vec, &a_proj);
+    let p_proj_sqr = dot3(&p_proj, &p_proj);
+    let mut collide_side = x.abs() < height;
+    let mut collide_cap = p_proj_sqr < radius * radius;
+    if collide_side && collide_cap {
+        let dist_cap = height - x.abs();
+        let dist_radius = radius - p_proj_sqr.sqrt();
+        if dist_cap < dist_radius {
+            collide_side = false;
+        } else {
+            collide_cap = false;
+        }
+    }
+    if collide_side {
+        let c = add3(&a_proj, &pos2);
+        return raw_sphere_sphere(out, margin, &pos1, &z1, r1, &c, &axis, radius);
+    }
+    if collide_cap {
+        let (pos_cap, cap_normal) = if x > 0.0 {
+            (add3(&pos2, &scl3(&axis, height)), axis)
+        } else {
+            (add3(&pos2, &scl3(&axis, -height)), [-axis[0], -axis[1], -axis[2]])
+        };
+        let before = out.len();
+        let n = raw_plane_sphere(out, margin, &pos_cap, &cap_normal, &pos1, r1, [0.0; 3]);
+        if n == 1 && out.len() > before {
+            out.last_mut_normal_flip();
+        }
+        return n;
+    }
+    p_proj = scl3(&p_proj, radius / p_proj_sqr.sqrt());
+    let mut c = scl3(&axis, if x > 0.0 { height } else { -height });
+    c = add3(&c, &p_proj);
+    c = add3(&c, &pos2);
+    raw_sphere_sphere(out, margin, &pos1, &z1, r1, &c, &axis, 0.0)
+}
+
+/// MuJoCo's `clampSeg`: clamp t to [0, 1], re-solving s at the clamped end.
+fn clamp_seg(s: f64, t: f64, s0: f64, s1: f64) -> [f64; 2] {
+    if t < 0.0 {
+        [clip(s0, 0.0, 1.0), 0.0]
+    } else if t > 1.0 {
+        [clip(s1, 0.0, 1.0), 1.0]
+    } else {
+        [s, t]
+    }
+}
+
+/// MuJoCo's `mjc_segWeights`: weights (s, t) in [0, 1] of the nearest points a + s(b − a), c + t(d − c) of two
+/// segments; two pairs (from the ends of the first) when they are parallel within sin² = 1e-8.
+fn seg_weights(a: &V3, b: &V3, c: &V3, d: &V3) -> ([f64; 4], usize) {
+    let sin2 = 1e-8;
+    let ab = sub3(b, a);
+    let cd = sub3(d, c);
+    let ca = sub3(a, c);
+    let dot1 = dot3(&ab, &ab);
+    let dot2 = dot3(&cd, &cd);
+    let dot3v = dot3(&cd, &ca);
+    let dot4 = dot3(&ab, &ca);
+    let dot5 = dot3(&ab, &cd);
+    if dot1 <= MIN_VAL && dot2 <= MIN_VAL {
+        return ([0.0; 4], 1);
+    }
+    if dot1 <= MIN_VAL {
+        return ([0.0, clip(dot3v / dot2, 0.0, 1.0), 0.0, 0.0], 1);
+    }
+    if dot2 <= MIN_VAL {
+        return ([clip(-dot4 / dot1, 0.0, 1.0), 0.0, 0.0, 0.0], 1);
+    }
+    let s0 = -dot4 / dot1;
+    let s1 = (dot5 - dot4) / dot1;
+    let cross = cross3(&ab, &cd);
+    let det = dot3(&cross, &cross);
+    if det > sin2 * dot1 * dot2 {
+        let cross_ca = cross3(&cd, &ca);
+        let s = clip(dot3(&cross, &cross_ca) / det, 0.0, 1.0);
+        let w = clamp_seg(s, (dot5 * s + dot3v) / dot2, s0, s1);
+        return ([w[0], w[1], 0.0, 0.0], 1);
+    }
+    let w1 = clamp_seg(0.0, dot3v / dot2, s0, s1);
+    let w2 = clamp_seg(1.0, (dot5 + dot3v) / dot2, s0, s1);
+    ([w1[0], w1[1], w2[0], w2[1]], 2)
+}
+
+/// Capsule : capsule (MuJoCo 4.0.1's `mjc_CapsuleCapsule`): the nearest points of the two axis segments
+/// (`mjc_segWeights`), one pair, or two for parallel axes (from the first segment's ends), each collided as two
+/// spheres.
 pub fn capsule_capsule(a: &GeomPose, b: &GeomPose, margin: f64, out: &mut ContactBuffer) -> usize {
-    let (za, zb) = (a.axis_z(), b.axis_z());
-    let (ra, rb) = (a.size.x, b.size.x);
-    let half_a = za * a.size.y;
-    let half_b = zb * b.size.y;
-    let gap = a.pos_m - b.pos_m;
-    // the nearest points a.pos + s·half_a, b.pos + t·half_b solve [[aa, ab], [ab, bb]] (s, t) = (u, v)
-    let aa = half_a.dot(&half_a);
-    let ab = -half_a.dot(&half_b);
-    let bb = half_b.dot(&half_b);
-    let u = -half_a.dot(&gap);
-    let v = half_b.dot(&gap);
-    let det = aa * bb - ab * ab;
-    let pair = |s: f64, t: f64, out: &mut ContactBuffer| {
-        sphere_sphere_raw(a.pos_m + half_a * s, za, ra, b.pos_m + half_b * t, zb, rb, margin, out)
-    };
-    if det.abs() >= MIN_VAL {
-        let mut s = (bb * u - ab * v) / det;
-        let mut t = (aa * v - ab * u) / det;
-        if s > 1.0 {
-            s = 1.0;
-            t = (v - ab) / bb;
-        } else if s < -1.0 {
-            s = -1.0;
-            t = (v + ab) / bb;
+    let (pos1, pos2) = (v3(&a.pos_m), v3(&b.pos_m));
+    let (z1, z2) = (axis_z(a), axis_z(b));
+    let axis1 = [z1[0] * a.size.y, z1[1] * a.size.y, z1[2] * a.size.y];
+    let axis2 = [z2[0] * b.size.y, z2[1] * b.size.y, z2[2] * b.size.y];
+    let (p1, p2) = (sub3(&pos1, &axis1), add3(&pos1, &axis1));
+    let (q1, q2) = (sub3(&pos2, &axis2), add3(&pos2, &axis2));
+    let (w, n) = seg_weights(&p1, &p2, &q1, &q2);
+    let mut ncon = 0;
+    for i in 0..n {
+        let mut v1 = [0.0; 3];
+        let mut v2 = [0.0; 3];
+        for k in 0..3 {
+            v1[k] = p1[k] + w[2 * i] * (p2[k] - p1[k]);
+            v2[k] = q1[k] + w[2 * i + 1] * (q2[k] - q1[k]);
         }
-        if t > 1.0 {
-            t = 1.0;
-            s = ((u - ab) / aa).clamp(-1.0, 1.0);
-        } else if t < -1.0 {
-            t = -1.0;
-            s = ((u + ab) / aa).clamp(-1.0, 1.0);
-        }
-        return pair(s, t, out);
+        ncon += raw_sphere_sphere(out, margin, &v1, &z1, a.size.x, &v2, &z2, b.size.x);
     }
-    // parallel axes: a's ends against b's segment, then b's ends against a's, until two contacts are found
-    let mut found = pair(1.0, ((v - ab) / bb).clamp(-1.0, 1.0), out);
-    found += pair(-1.0, ((v + ab) / bb).clamp(-1.0, 1.0), out);
-    if found >= 2 {
-        return found;
-    }
-    found += pair(((u - ab) / aa).clamp(-1.0, 1.0), 1.0, out);
-    if found >= 2 {
-        return found;
-    }
-    found + pair(((u + ab) / aa).clamp(-1.0, 1.0), -1.0, out)
+    ncon
 }
 
 #[cfg(test)]

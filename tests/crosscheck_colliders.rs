@@ -1,0 +1,354 @@
+//! Pins that for every pair of geom types MuJoCo 4.0.1 collides (plane, sphere, capsule, ellipsoid, cylinder,
+//! box, a convex mesh and a non-convex one), `collision::narrow::collide` fed MuJoCo's geom poses and our
+//! loaded sizes and hulls gives MuJoCo's contacts: the same number, in the same order, each distance, point and
+//! full contact frame within 1e-12 — with multi-contact (`multiccd`) off and on, with and without a margin, at
+//! seeded random poses (many penetrating, some within the margin, some apart); and that our meshes' collision
+//! data (vertices, hull graph, seeds, polygons) are MuJoCo's.
+#![cfg(feature = "mujoco")]
+
+use impedance_lab::collision::narrow::{CollisionGeom, CollisionScratch, collide};
+use impedance_lab::collision::{ContactBuffer, GeomPose};
+use impedance_lab::mjcf::{LoadOptions, load_file};
+use impedance_lab::model::GeomKind;
+use impedance_lab::mujoco::MujocoSim;
+use impedance_lab::sim::Simulator;
+use nalgebra::{Matrix3, Vector3};
+use std::path::PathBuf;
+
+const TOL: f64 = 1e-12;
+/// Random poses per scene and variant.
+const STATES: usize = 250;
+/// `mjDSBL_MULTICCD`.
+const DSBL_MULTICCD: i32 = 1 << 19;
+
+const TYPES: [&str; 8] = [
+    "plane",
+    "sphere",
+    "capsule",
+    "ellipsoid",
+    "cylinder",
+    "box",
+    "convex",
+    "dented",
+];
+
+fn scene(name: &str) -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/contact_pairs")).join(format!("{name}.xml"))
+}
+
+fn scenes() -> Vec<String> {
+    let mut v = Vec::new();
+    for (i, a) in TYPES.iter().enumerate() {
+        for b in &TYPES[i..] {
+            if !(*a == "plane" && *b == "plane") {
+                v.push(format!("{a}_{b}"));
+            }
+        }
+    }
+    v
+}
+
+#[derive(Debug, Default, Clone, Copy)]
+struct Worst {
+    states: usize,
+    touching: usize,
+    contacts: usize,
+    dist: f64,
+    pos: f64,
+    frame: f64,
+}
+
+impl Worst {
+    fn merge(&mut self, o: &Worst) {
+        self.states += o.states;
+        self.touching += o.touching;
+        self.contacts += o.contacts;
+        self.dist = self.dist.max(o.dist);
+        self.pos = self.pos.max(o.pos);
+        self.frame = self.frame.max(o.frame);
+    }
+}
+
+fn quat(rng: &mut fastrand::Rng) -> [f64; 4] {
+    loop {
+        let q: [f64; 4] = std::array::from_fn(|_| 2.0 * rng.f64() - 1.0);
+        let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if n > 0.1 && n <= 1.0 {
+            return q.map(|x| x / n);
+        }
+    }
+}
+
+fn unit(rng: &mut fastrand::Rng) -> [f64; 3] {
+    let q = quat(rng);
+    let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt().max(1e-9);
+    [q[0] / n, q[1] / n, q[2] / n]
+}
+
+/// One scene under one variant: the worst errors, or the first mismatches described.
+fn run(name: &str, seed: u64, multiccd: bool, margin: f64) -> Result<Worst, Vec<String>> {
+    let path = scene(name);
+    let mut theirs = MujocoSim::load(&path, None).expect("MuJoCo loads the scene");
+    let loaded = load_file(&path, &LoadOptions::default()).expect("we load the scene");
+    let model = &loaded.model;
+    assert_eq!(model.geoms.len(), theirs.ngeom(), "{name}: geom count");
+    let flags = theirs.disableflags() & !DSBL_MULTICCD;
+    theirs.set_disableflags(if multiccd { flags } else { flags | DSBL_MULTICCD });
+    theirs.set_geom_margin(0, margin);
+    let mut opt = model.opt.contact.clone();
+    opt.multiccd_enabled = multiccd;
+    opt.ccd_iterations = theirs.ccd_iterations();
+    opt.ccd_tolerance = theirs.ccd_tolerance();
+    let mut scratch = CollisionScratch::for_model(model);
+    let mut out = ContactBuffer::with_capacity(64);
+    let sizes = theirs.geom_size().to_vec();
+    for (g, geom) in model.geoms.iter().enumerate().filter(|(_, g)| g.kind != GeomKind::Mesh) {
+        for k in 0..3 {
+            assert_eq!(geom.size[k], sizes[3 * g + k], "{name}: geom {g} size[{k}]");
+        }
+    }
+    let rbound = theirs.geom_rbound().to_vec();
+    let plane = model.geoms[0].kind == GeomKind::Plane;
+    let mut rng = fastrand::Rng::with_seed(seed);
+    let mut worst = Worst::default();
+    let mut errors = Vec::new();
+    let nq = theirs.nq();
+    for state in 0..STATES {
+        let mut q = vec![0.0; nq];
+        if plane {
+            // the free body above, on or through the tilted plane
+            let n = {
+                let m = &theirs.geom_xmat()[0..9];
+                [m[2], m[5], m[8]]
+            };
+            let r = rbound[1];
+            let h = r * (1.5 * rng.f64() - 0.45) + margin * rng.f64();
+            let t = [
+                0.1 * (rng.f64() - 0.5),
+                0.1 * (rng.f64() - 0.5),
+                0.1 * (rng.f64() - 0.5),
+            ];
+            let tn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
+            for k in 0..3 {
+                q[k] = t[k] - tn * n[k] + h * n[k];
+            }
+            q[3..7].copy_from_slice(&quat(&mut rng));
+        } else {
+            let p1: [f64; 3] = std::array::from_fn(|_| 0.04 * (rng.f64() - 0.5));
+            let d = unit(&mut rng);
+            let s = 0.15 + 0.9 * rng.f64();
+            let reach = (rbound[0] + rbound[1]) * s + margin * rng.f64();
+            q[0..3].copy_from_slice(&p1);
+            q[3..7].copy_from_slice(&quat(&mut rng));
+            for k in 0..3 {
+                q[7 + k] = p1[k] + reach * d[k];
+            }
+            q[10..14].copy_from_slice(&quat(&mut rng));
+        }
+        theirs.set_state(0.0, &q, &vec![0.0; theirs.nv()]);
+        theirs.forward();
+        let mj = theirs.contacts();
+        let (xpos, xmat) = (theirs.geom_xpos().to_vec(), theirs.geom_xmat().to_vec());
+        let geom = |g: usize| {
+            let m = &xmat[9 * g..9 * g + 9];
+            let geom = &model.geoms[g];
+            CollisionGeom {
+                kind: geom.kind,
+                pose: GeomPose {
+                    pos_m: Vector3::new(xpos[3 * g], xpos[3 * g + 1], xpos[3 * g + 2]),
+                    rot: Matrix3::new(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]),
+                    size: Vector3::from(geom.size),
+                },
+                hull: geom.mesh.and_then(|k| model.meshes[k].hull.as_deref()),
+            }
+        };
+        let (a, b) = if (model.geoms[0].kind as u8) <= (model.geoms[1].kind as u8) {
+            (0, 1)
+        } else {
+            (1, 0)
+        };
+        out.clear();
+        let n = collide(&geom(a), &geom(b), margin, &opt, &mut scratch, &mut out);
+        let ours = out.as_slice();
+        worst.states += 1;
+        worst.touching += usize::from(!mj.is_empty());
+        worst.contacts += mj.len();
+        if n != mj.len() || ours.len() != mj.len() {
+            if errors.len() < 6 {
+                errors.push(format!(
+                    "{name} (multiccd {multiccd}, margin {margin}) state {state}: MuJoCo {} contacts, ours {n}: \
+                     MuJoCo {:?}, ours {:?}",
+                    mj.len(),
+                    mj.iter().map(|c| (c.dist, c.pos)).collect::<Vec<_>>(),
+                    ours.iter().map(|c| (c.dist_m, c.pos_m)).collect::<Vec<_>>()
+                ));
+            }
+            continue;
+        }
+        for (i, (m, o)) in mj.iter().zip(ours).enumerate() {
+            if m.geom != [a, b] && errors.len() < 6 {
+                errors.push(format!(
+                    "{name} state {state}: MuJoCo's contact {i} is of geoms {:?}",
+                    m.geom
+                ));
+            }
+            let ed = (m.dist - o.dist_m).abs();
+            let ep = (0..3).map(|k| (m.pos[k] - o.pos_m[k]).abs()).fold(0.0, f64::max);
+            let f = o.frame();
+            let ef = (0..9).map(|k| (m.frame[k] - f[k]).abs()).fold(0.0, f64::max);
+            worst.dist = worst.dist.max(ed);
+            worst.pos = worst.pos.max(ep);
+            worst.frame = worst.frame.max(ef);
+            if !(ed <= TOL && ep <= TOL && ef <= TOL)
+                && let Ok(dir) = std::env::var("COLLIDERS_DUMP")
+            {
+                use std::io::Write;
+                let st = scratch.debug_stats();
+                if let Ok(mut f) = std::fs::OpenOptions::new()
+                    .create(true)
+                    .append(true)
+                    .open(format!("{dir}/{name}.txt"))
+                {
+                    let _ = writeln!(f, "{multiccd} {margin} {:?} {:?} {:?}", q, st, (o.dist_m, m.dist));
+                }
+            }
+            if !(ed <= TOL && ep <= TOL && ef <= TOL) && errors.len() < 6 {
+                errors.push(format!(
+                    "{name} (multiccd {multiccd}, margin {margin}) state {state} contact {i}: dist {ed:.1e} pos \
+                     {ep:.1e} frame {ef:.1e} (MuJoCo {} {:?} {:?}; ours {} {:?} {:?})",
+                    m.dist, m.pos, m.frame, o.dist_m, o.pos_m, f
+                ));
+            }
+        }
+    }
+    if errors.is_empty() { Ok(worst) } else { Err(errors) }
+}
+
+#[test]
+fn every_collider_gives_mujocos_contacts() {
+    let mut failures = Vec::new();
+    let mut families: std::collections::BTreeMap<String, Worst> = Default::default();
+    for (s, name) in scenes().iter().enumerate() {
+        let mut total = Worst::default();
+        for (v, (multiccd, margin)) in [(false, 0.0), (true, 0.0), (false, 0.01), (true, 0.01)]
+            .iter()
+            .enumerate()
+        {
+            match run(name, 1000 + 10 * s as u64 + v as u64, *multiccd, *margin) {
+                Ok(w) => total.merge(&w),
+                Err(e) => failures.extend(e),
+            }
+        }
+        eprintln!(
+            "{name:20} {:4} states, {:4} touching, {:5} contacts; max error dist {:.1e} pos {:.1e} frame {:.1e}",
+            total.states, total.touching, total.contacts, total.dist, total.pos, total.frame
+        );
+        families.entry(name.clone()).or_default().merge(&total);
+    }
+    for f in &failures {
+        eprintln!("{f}");
+    }
+    assert!(failures.is_empty(), "{} mismatches (first shown above)", failures.len());
+    for (name, w) in &families {
+        assert!(w.touching > 0, "{name}: no state touched");
+    }
+}
+
+/// Our meshes' collision data are MuJoCo's: processed vertices, hull graph (vertex order, neighbour lists,
+/// triangles), hill-climb seeds, polygons (order, starting vertex, normals to 1e-12) and the vertex-to-polygon map.
+#[test]
+fn mesh_hulls_are_mujocos() {
+    for name in ["plane_convex", "plane_dented"] {
+        let path = scene(name);
+        let theirs = MujocoSim::load(&path, None).expect("MuJoCo loads");
+        let loaded = load_file(&path, &LoadOptions::default()).expect("loads");
+        let mesh = &loaded.model.meshes[0];
+        let hull = mesh.hull.as_deref().expect("the mesh has a hull");
+        let mj = theirs.mesh_collision(0).expect("MuJoCo's mesh");
+        assert_eq!(hull.vert.len(), mj.vert.len(), "{name}: vertices");
+        for (a, b) in hull.vert.iter().zip(&mj.vert) {
+            for k in 0..3 {
+                assert_eq!(a[k], f64::from(b[k]), "{name}: vertex {a:?} vs {b:?}");
+            }
+        }
+        let g = hull.graph.as_ref().expect("graph");
+        let nv = g.globalid.len();
+        assert_eq!(mj.graph[0] as usize, nv, "{name}: hull vertices");
+        assert_eq!(mj.graph[1] as usize, g.faces.len(), "{name}: hull triangles");
+        let ours: Vec<i32> = g
+            .edge_adr
+            .iter()
+            .map(|&x| x as i32)
+            .chain(g.globalid.iter().map(|&x| x as i32))
+            .chain(g.edge_localid.iter().copied())
+            .chain(g.faces.iter().flat_map(|f| f.iter().map(|&x| x as i32)))
+            .collect();
+        assert_eq!(&ours[..], &mj.graph[2..], "{name}: graph");
+        let extrema: Vec<i32> = hull.extrema.iter().map(|&x| x as i32).collect();
+        assert_eq!(&extrema[..], &mj.extrema[..], "{name}: extrema");
+        let polys: Vec<Vec<i32>> = (0..hull.poly_adr.len())
+            .map(|i| {
+                let a = hull.poly_adr[i] as usize;
+                hull.poly_vert[a..a + hull.poly_num[i] as usize]
+                    .iter()
+                    .map(|&x| x as i32)
+                    .collect()
+            })
+            .collect();
+        assert_eq!(polys, mj.polys, "{name}: polygons");
+        for (a, b) in hull.poly_normal.iter().zip(&mj.polynormal) {
+            for k in 0..3 {
+                assert!((a[k] - b[k]).abs() <= TOL, "{name}: polygon normal {a:?} vs {b:?}");
+            }
+        }
+        let map: Vec<Vec<i32>> = (0..hull.map_adr.len())
+            .map(|v| {
+                let a = hull.map_adr[v] as usize;
+                hull.map[a..a + hull.map_num[v] as usize]
+                    .iter()
+                    .map(|&x| x as i32)
+                    .collect()
+            })
+            .collect();
+        assert_eq!(map, mj.polymap, "{name}: vertex-to-polygon map");
+    }
+}
+
+/// Diagnostics (`COLLIDERS_GJK=scene:line`): our GJK trajectory on a dumped state, iteration by iteration.
+#[test]
+#[ignore]
+fn debug_gjk_trajectory() {
+    let Ok(spec) = std::env::var("COLLIDERS_GJK") else {
+        return;
+    };
+    let (name, line) = spec.split_once(':').unwrap();
+    let text = std::fs::read_to_string(format!("/tmp/dump/{name}.txt")).unwrap();
+    let l = text.lines().nth(line.parse().unwrap()).unwrap();
+    let q: Vec<f64> = l[l.find('[').unwrap() + 1..l.find(']').unwrap()]
+        .split(',')
+        .map(|x| x.trim().parse().unwrap())
+        .collect();
+    let path = scene(name);
+    let mut theirs = MujocoSim::load(&path, None).unwrap();
+    let loaded = load_file(&path, &LoadOptions::default()).unwrap();
+    let model = &loaded.model;
+    theirs.set_state(0.0, &q, &vec![0.0; theirs.nv()]);
+    theirs.forward();
+    let (xpos, xmat) = (theirs.geom_xpos().to_vec(), theirs.geom_xmat().to_vec());
+    let geom = |g: usize| {
+        let m = &xmat[9 * g..9 * g + 9];
+        CollisionGeom {
+            kind: model.geoms[g].kind,
+            pose: GeomPose {
+                pos_m: Vector3::new(xpos[3 * g], xpos[3 * g + 1], xpos[3 * g + 2]),
+                rot: Matrix3::new(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]),
+                size: Vector3::from(model.geoms[g].size),
+            },
+            hull: model.geoms[g].mesh.and_then(|k| model.meshes[k].hull.as_deref()),
+        }
+    };
+    for it in 1..8 {
+        let r = impedance_lab::collision::narrow::debug_gjk(&geom(0), &geom(1), 0.0, 1e-6, it);
+        println!("it {it}: {r:?}");
+    }
+}

@@ -1,0 +1,12 @@
+<!-- Collider cross-check scene: capsule : dented (tests/crosscheck_colliders.rs sets the poses) -->
+<mujoco model="capsule_dented">
+  <compiler meshdir="../contact_meshes"/>
+  <option><flag gravity="disable"/></option>
+  <asset>
+    <mesh name="dented38" file="dented38.obj" scale="1.2 0.9 1.1"/>
+  </asset>
+  <worldbody>
+    <body name="b1"><freejoint/><geom name="g1" type="capsule" size="0.04 0.06"/></body>
+    <body name="b2" pos="0.2 0 0"><freejoint/><geom name="g2" type="mesh" mesh="dented38"/></body>
+  </worldbody>
+</mujoco>

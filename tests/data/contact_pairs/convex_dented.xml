@@ -1,0 +1,13 @@
+<!-- Collider cross-check scene: convex : dented (tests/crosscheck_colliders.rs sets the poses) -->
+<mujoco model="convex_dented">
+  <compiler meshdir="../contact_meshes"/>
+  <option><flag gravity="disable"/></option>
+  <asset>
+    <mesh name="convex14" file="convex14.obj"/>
+    <mesh name="dented38" file="dented38.obj" scale="1.2 0.9 1.1"/>
+  </asset>
+  <worldbody>
+    <body name="b1"><freejoint/><geom name="g1" type="mesh" mesh="convex14"/></body>
+    <body name="b2" pos="0.2 0 0"><freejoint/><geom name="g2" type="mesh" mesh="dented38"/></body>
+  </worldbody>
+</mujoco>

@@ -1,0 +1,9 @@
+<!-- Collider cross-check scene: plane : cylinder (tests/crosscheck_colliders.rs sets the poses) -->
+<mujoco model="plane_cylinder">
+  <compiler meshdir="../contact_meshes"/>
+  <option><flag gravity="disable"/></option>
+  <worldbody>
+    <geom name="g1" type="plane" size="0 0 0.01" euler="0.2 -0.1 0"/>
+    <body name="b2" pos="0 0 0.1"><freejoint/><geom name="g2" type="cylinder" size="0.05 0.04"/></body>
+  </worldbody>
+</mujoco>
