@@ -314,16 +314,19 @@ fn mesh_hulls_are_mujocos() {
     }
 }
 
-/// Diagnostics (`COLLIDERS_GJK=scene:line`): our GJK trajectory on a dumped state, iteration by iteration.
+/// Diagnostics (`COLLIDERS_STATE=scene:line`): our contacts on a dumped state (`COLLIDERS_DUMP`).
 #[test]
 #[ignore]
-fn debug_gjk_trajectory() {
-    let Ok(spec) = std::env::var("COLLIDERS_GJK") else {
+fn debug_dumped_state() {
+    let Ok(spec) = std::env::var("COLLIDERS_STATE") else {
         return;
     };
     let (name, line) = spec.split_once(':').unwrap();
     let text = std::fs::read_to_string(format!("/tmp/dump/{name}.txt")).unwrap();
     let l = text.lines().nth(line.parse().unwrap()).unwrap();
+    let mut words = l.split(' ');
+    let multiccd: bool = words.next().unwrap().parse().unwrap();
+    let margin: f64 = words.next().unwrap().parse().unwrap();
     let q: Vec<f64> = l[l.find('[').unwrap() + 1..l.find(']').unwrap()]
         .split(',')
         .map(|x| x.trim().parse().unwrap())
@@ -332,6 +335,13 @@ fn debug_gjk_trajectory() {
     let mut theirs = MujocoSim::load(&path, None).unwrap();
     let loaded = load_file(&path, &LoadOptions::default()).unwrap();
     let model = &loaded.model;
+    let flags = theirs.disableflags() & !DSBL_MULTICCD;
+    theirs.set_disableflags(if multiccd { flags } else { flags | DSBL_MULTICCD });
+    theirs.set_geom_margin(0, margin);
+    let mut opt = model.opt.contact.clone();
+    opt.multiccd_enabled = multiccd;
+    opt.ccd_iterations = theirs.ccd_iterations();
+    opt.ccd_tolerance = theirs.ccd_tolerance();
     theirs.set_state(0.0, &q, &vec![0.0; theirs.nv()]);
     theirs.forward();
     let (xpos, xmat) = (theirs.geom_xpos().to_vec(), theirs.geom_xmat().to_vec());
@@ -347,8 +357,15 @@ fn debug_gjk_trajectory() {
             hull: model.geoms[g].mesh.and_then(|k| model.meshes[k].hull.as_deref()),
         }
     };
-    for it in 1..8 {
-        let r = impedance_lab::collision::narrow::debug_gjk(&geom(0), &geom(1), 0.0, 1e-6, it);
-        println!("it {it}: {r:?}");
+    let mut scratch = CollisionScratch::for_model(model);
+    let mut out = ContactBuffer::with_capacity(64);
+    let n = collide(&geom(0), &geom(1), margin, &opt, &mut scratch, &mut out);
+    println!("ours {n}: {:?}", scratch.debug_stats());
+    for c in out.as_slice() {
+        println!("  {:?} {:?}", c.dist_m, c.pos_m);
+    }
+    println!("MuJoCo:");
+    for c in theirs.contacts() {
+        println!("  {:?} {:?}", c.dist, c.pos);
     }
 }

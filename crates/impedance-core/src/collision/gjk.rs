@@ -22,14 +22,14 @@ use super::convex::{CcdObj, ObjKind, SupportMode};
 
 pub(crate) type V3 = [f64; 3];
 
-/// MuJoCo's `mjMINVAL`, its square, `mjMAXVAL²`, `mjMAX_LIMIT`.
+/// MuJoCo's `mjMINVAL`, its square, `mjMAX_LIMIT`.
 pub(crate) const MINVAL: f64 = 1e-15;
 const MINVAL2: f64 = MINVAL * MINVAL;
-const MAXVAL2: f64 = 1e10 * 1e10;
 pub(crate) const MAX_LIMIT: f64 = f64::MAX;
 /// `mjMINDIST2/3/4` and `mjMINEPATOL` in double precision.
 const MINDIST: f64 = MINVAL2;
 const MINEPATOL: f64 = MINVAL;
+const MINEPATOL2: f64 = MINEPATOL * MINEPATOL;
 /// `mjFACE_TOL`, `mjEDGE_TOL` (about 5.1°).
 const FACE_TOL: f64 = 0.996;
 const EDGE_TOL: f64 = 0.0888;
@@ -134,10 +134,6 @@ fn globalcoord(m: &[f64; 9], pos: Option<&V3>, l1: f64, l2: f64, l3: f64) -> V3 
     }
     r
 }
-#[inline]
-fn equal_zero(x: f64) -> bool {
-    x == 0.0
-}
 
 /// A polytope vertex: the Minkowski-difference point and the two support points (with mesh/box vertex ids).
 #[derive(Debug, Clone, Copy, Default)]
@@ -223,6 +219,9 @@ pub struct CcdScratch {
     idx2: Vec<usize>,
     n1: Vec<V3>,
     n2: Vec<V3>,
+    /// Edge directions of the two objects' support features (kept apart from their face normals).
+    e1: Vec<V3>,
+    e2: Vec<V3>,
     endverts: Vec<V3>,
     face1: Vec<V3>,
     face2: Vec<V3>,
@@ -264,6 +263,8 @@ impl CcdScratch {
             idx2: vec![0; ndeg],
             n1: vec![[0.0; 3]; ndeg],
             n2: vec![[0.0; 3]; ndeg],
+            e1: vec![[0.0; 3]; ndeg],
+            e2: vec![[0.0; 3]; ndeg],
             endverts: vec![[0.0; 3]; ndeg],
             face1: vec![[0.0; 3]; npoly],
             face2: vec![[0.0; 3]; npoly],
@@ -344,77 +345,6 @@ fn gjk_support(o1: &mut CcdObj, o2: &mut CcdObj, x_k: &V3, x_norm: f64) -> Verte
     support(o1, o2, &dir, &dir_neg)
 }
 
-/// MuJoCo's `signedDistance` of a face and its unit normal (mjMAX_LIMIT when the normal cannot be recovered).
-fn signed_distance(normal: &mut V3, v1: &Vertex, v2: &Vertex, v3: &Vertex) -> f64 {
-    let diff1 = sub3(&v3.vert, &v1.vert);
-    let diff2 = sub3(&v2.vert, &v1.vert);
-    *normal = cross3(&diff1, &diff2);
-    let norm2 = dot3(normal, normal);
-    if norm2 > MINVAL2 && norm2 < MAXVAL2 {
-        *normal = scl3(normal, 1.0 / norm2.sqrt());
-        return dot3(normal, &v1.vert);
-    }
-    MAX_LIMIT
-}
-
-/// MuJoCo's `gjkIntersect`: 1 in contact, 0 not, -1 inconclusive (from the current tetrahedron).
-fn gjk_intersect(st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> i32 {
-    let mut simplex = [Vertex::default(); 4];
-    for (i, s) in simplex.iter_mut().enumerate() {
-        s.vert1 = [o1.suppvert[3 * i], o1.suppvert[3 * i + 1], o1.suppvert[3 * i + 2]];
-        s.vert2 = [o2.suppvert[3 * i], o2.suppvert[3 * i + 1], o2.suppvert[3 * i + 2]];
-        s.vert = sub3(&s.vert1, &s.vert2);
-        s.index1 = o1.suppind[i];
-        s.index2 = o2.suppind[i];
-    }
-    let mut s = [0usize, 1, 2, 3];
-    let mut k = st.gjk_iterations;
-    let kmax = st.max_iterations;
-    while k < kmax {
-        let mut dist = [0.0; 4];
-        let mut normals = [[0.0; 3]; 4];
-        dist[0] = signed_distance(&mut normals[0], &simplex[s[2]], &simplex[s[1]], &simplex[s[3]]);
-        dist[1] = signed_distance(&mut normals[1], &simplex[s[0]], &simplex[s[2]], &simplex[s[3]]);
-        dist[2] = signed_distance(&mut normals[2], &simplex[s[1]], &simplex[s[0]], &simplex[s[3]]);
-        dist[3] = signed_distance(&mut normals[3], &simplex[s[0]], &simplex[s[1]], &simplex[s[2]]);
-        if equal_zero(dist[3]) || equal_zero(dist[2]) || equal_zero(dist[1]) || equal_zero(dist[0]) {
-            st.gjk_iterations = k;
-            return -1;
-        }
-        let i = if dist[0] < dist[1] { 0 } else { 1 };
-        let j = if dist[2] < dist[3] { 2 } else { 3 };
-        let index = if dist[i] < dist[j] { i } else { j };
-        if dist[index] > 0.0 {
-            o1.nsupp = 4;
-            o2.nsupp = 4;
-            for m in 0..4 {
-                let v = simplex[s[m]];
-                o1.suppvert[3 * m..3 * m + 3].copy_from_slice(&v.vert1);
-                o2.suppvert[3 * m..3 * m + 3].copy_from_slice(&v.vert2);
-                o1.suppind[m] = v.index1;
-                o2.suppind[m] = v.index2;
-            }
-            st.gjk_iterations = k;
-            return 1;
-        }
-        let dir = normals[index];
-        let dir_neg = [-dir[0], -dir[1], -dir[2]];
-        simplex[s[index]] = support(o1, o2, &dir, &dir_neg);
-        if dot3(&normals[index], &simplex[s[index]].vert) < 0.0 {
-            o1.nsupp = 0;
-            o2.nsupp = 0;
-            st.gjk_iterations = k;
-            return 0;
-        }
-        let i = (index + 1) & 3;
-        let j = (index + 2) & 3;
-        s.swap(i, j);
-        k += 1;
-    }
-    st.gjk_iterations = k;
-    -1
-}
-
 /// MuJoCo's `lincomb` of up to 4 vectors.
 #[inline]
 fn lincomb(coef: &[f64; 4], n: usize, v: &[V3; 4]) -> V3 {
@@ -451,7 +381,8 @@ fn vec_at(s: &[f64; 12], i: usize) -> V3 {
     [s[3 * i], s[3 * i + 1], s[3 * i + 2]]
 }
 
-/// MuJoCo's `projectOriginPlane`: the origin projected on the plane of (v1, v2, v3); `None` if degenerate.
+/// MuJoCo 4's `projectOriginPlane`: the origin projected on the plane of (v1, v2, v3), from the normal at v2,
+/// then v1, then v3 (the first usable one); `None` when a normal vanishes.
 fn project_origin_plane(v1: &V3, v2: &V3, v3: &V3) -> Option<V3> {
     let diff21 = sub3(v2, v1);
     let diff31 = sub3(v3, v1);
@@ -477,17 +408,25 @@ fn project_origin_plane(v1: &V3, v2: &V3, v3: &V3) -> Option<V3> {
     let n = cross3(&diff31, &diff32);
     let nv = dot3(&n, v3);
     let nn = dot3(&n, &n);
+    if nn == 0.0 {
+        return None;
+    }
     Some(scl3(&n, nv / nn))
 }
 
-/// MuJoCo's `projectOriginLine`.
-fn project_origin_line(v1: &V3, v2: &V3) -> V3 {
+/// MuJoCo 4's `projectOriginLine`: `v2 − (v2·d / d·d)·d` with `d = v2 − v1`; `None` when the points coincide
+/// (`d·d < mjMINVAL²`).
+fn project_origin_line(v1: &V3, v2: &V3) -> Option<V3> {
     let diff = sub3(v2, v1);
-    let scl = -(dot3(v2, &diff) / dot3(&diff, &diff));
-    [v2[0] + scl * diff[0], v2[1] + scl * diff[1], v2[2] + scl * diff[2]]
+    let dd = dot3(&diff, &diff);
+    if dd < MINVAL2 {
+        return None;
+    }
+    let scl = -(dot3(v2, &diff) / dd);
+    Some([v2[0] + scl * diff[0], v2[1] + scl * diff[1], v2[2] + scl * diff[2]])
 }
 
-/// 1 both positive, -1 both negative, 0 otherwise.
+/// 1 both positive, -1 both negative, 0 otherwise (MuJoCo's `sameSign2`).
 #[inline]
 fn same_sign2(a: f64, b: f64) -> i32 {
     if a > 0.0 && b > 0.0 {
@@ -499,7 +438,8 @@ fn same_sign2(a: f64, b: f64) -> i32 {
     0
 }
 
-/// MuJoCo's `subdistance`: barycentric coordinates of the point of the n-simplex nearest the origin.
+/// MuJoCo's `subdistance` (Montanari et al. 2017): barycentric coordinates of the point of the n-simplex
+/// nearest the origin.
 fn subdistance(lambda: &mut [f64; 4], n: usize, s: &[f64; 12]) {
     *lambda = [0.0; 4];
     let (s1, s2, s3, s4) = (vec_at(s, 0), vec_at(s, 1), vec_at(s, 2), vec_at(s, 3));
@@ -519,6 +459,8 @@ fn subdistance(lambda: &mut [f64; 4], n: usize, s: &[f64; 12]) {
     }
 }
 
+/// MuJoCo's `S3D`: the tetrahedron's own coordinates when the four cofactors share the determinant's sign, else
+/// the nearest of the faces whose cofactor disagrees (the earlier on ties).
 fn s3d(lambda: &mut [f64; 4], s1: &V3, s2: &V3, s3: &V3, s4: &V3) {
     let c41 = -det3(s2, s3, s4);
     let c42 = det3(s1, s3, s4);
@@ -573,34 +515,49 @@ fn s3d(lambda: &mut [f64; 4], s1: &V3, s2: &V3, s3: &V3, s4: &V3) {
     }
 }
 
-fn s2d(lambda: &mut [f64; 3], s1: &V3, s2: &V3, s3: &V3) {
-    let Some(p_o) = project_origin_plane(s1, s2, s3) else {
-        let mut l = [0.0; 2];
-        s1d(&mut l, s1, s2);
-        *lambda = [l[0], l[1], 0.0];
-        return;
-    };
-    let m14 = s2[1] * s3[2] - s2[2] * s3[1] - s1[1] * s3[2] + s1[2] * s3[1] + s1[1] * s2[2] - s1[2] * s2[1];
-    let m24 = s2[0] * s3[2] - s2[2] * s3[0] - s1[0] * s3[2] + s1[2] * s3[0] + s1[0] * s2[2] - s1[2] * s2[0];
-    let m34 = s2[0] * s3[1] - s2[1] * s3[0] - s1[0] * s3[1] + s1[1] * s3[0] + s1[0] * s2[1] - s1[1] * s2[0];
+/// The two coordinate axes kept when projecting a triangle with edges `d21`, `d31` (from its first vertex) to
+/// 2-D: those of the largest minor (`M_14`, `M_24`, `M_34` in that order of preference), and that minor.
+#[inline]
+fn largest_minor(d21: &V3, d31: &V3) -> (f64, usize, usize) {
+    let m14 = d21[1] * d31[2] - d21[2] * d31[1];
+    let m24 = d21[0] * d31[2] - d21[2] * d31[0];
+    let m34 = d21[0] * d31[1] - d21[1] * d31[0];
     let (mu1, mu2, mu3) = (m14.abs(), m24.abs(), m34.abs());
-    let (m_max, x, y) = if mu1 >= mu2 && mu1 >= mu3 {
+    if mu1 >= mu2 && mu1 >= mu3 {
         (m14, 1, 2)
     } else if mu2 >= mu3 {
         (m24, 0, 2)
     } else {
         (m34, 0, 1)
-    };
-    let (a, b, c, p) = ([s1[x], s1[y]], [s2[x], s2[y]], [s3[x], s3[y]], [p_o[x], p_o[y]]);
-    let c31 = p[0] * b[1] + p[1] * c[0] + b[0] * c[1] - p[0] * c[1] - p[1] * b[0] - c[0] * b[1];
-    let c32 = p[0] * c[1] + p[1] * a[0] + c[0] * a[1] - p[0] * a[1] - p[1] * c[0] - a[0] * c[1];
-    let c33 = p[0] * a[1] + p[1] * b[0] + a[0] * b[1] - p[0] * b[1] - p[1] * a[0] - b[0] * a[1];
-    let comp1 = same_sign2(m_max, c31);
-    let comp2 = same_sign2(m_max, c32);
-    let comp3 = same_sign2(m_max, c33);
-    if comp1 != 0 && comp2 != 0 && comp3 != 0 {
-        *lambda = [c31 / m_max, c32 / m_max, c33 / m_max];
-        return;
+    }
+}
+
+/// The 2-D cofactors of `p` in the triangle (v1, v2, v3) on axes (x, y): the signed areas of (p, v2, v3),
+/// (p, v3, v1), (p, v1, v2), each from the vertices relative to p.
+#[inline]
+fn cofactors2(v1: &V3, v2: &V3, v3: &V3, p: &V3, x: usize, y: usize) -> [f64; 3] {
+    let (d1x, d1y) = (v1[x] - p[x], v1[y] - p[y]);
+    let (d2x, d2y) = (v2[x] - p[x], v2[y] - p[y]);
+    let (d3x, d3y) = (v3[x] - p[x], v3[y] - p[y]);
+    [d2x * d3y - d3x * d2y, d3x * d1y - d1x * d3y, d1x * d2y - d2x * d1y]
+}
+
+/// MuJoCo 4's `S2D`: the origin projected on the triangle's plane, its coordinates on the coordinate plane of
+/// the largest minor (cofactors over their sum) when all three agree in sign with that minor, else the nearest
+/// of the edges whose cofactor disagrees (the earlier on ties); a degenerate plane tries all three edges.
+fn s2d(lambda: &mut [f64; 3], s1: &V3, s2: &V3, s3: &V3) {
+    let (mut comp1, mut comp2, mut comp3) = (0, 0, 0);
+    if let Some(p_o) = project_origin_plane(s1, s2, s3) {
+        let (m_max, x, y) = largest_minor(&sub3(s2, s1), &sub3(s3, s1));
+        let [c31, c32, c33] = cofactors2(s1, s2, s3, &p_o, x, y);
+        comp1 = same_sign2(m_max, c31);
+        comp2 = same_sign2(m_max, c32);
+        comp3 = same_sign2(m_max, c33);
+        if comp1 != 0 && comp2 != 0 && comp3 != 0 {
+            let m_det = c31 + c32 + c33;
+            *lambda = [c31 / m_det, c32 / m_det, c33 / m_det];
+            return;
+        }
     }
     let mut dmin = MAX_LIMIT;
     if comp1 == 0 {
@@ -632,8 +589,13 @@ fn s2d(lambda: &mut [f64; 3], s1: &V3, s2: &V3, s3: &V3) {
     }
 }
 
+/// MuJoCo 4's `S1D`: the origin projected on the segment's line, its coordinate along the axis of the longest
+/// shadow (the later axis on ties), or the nearer end; a degenerate segment gives its second point.
 fn s1d(lambda: &mut [f64; 2], s1: &V3, s2: &V3) {
-    let p_o = project_origin_line(s1, s2);
+    let Some(p_o) = project_origin_line(s1, s2) else {
+        *lambda = [0.0, 1.0];
+        return;
+    };
     let mut mu = s1[0] - s2[0];
     let mut mu_max = mu;
     let mut index = 0;
@@ -649,16 +611,26 @@ fn s1d(lambda: &mut [f64; 2], s1: &V3, s2: &V3) {
     }
     let c1 = p_o[index] - s2[index];
     let c2 = s1[index] - p_o[index];
-    let same = same_sign2(mu_max, c1) != 0 && same_sign2(mu_max, c2) != 0;
-    lambda[0] = if same { c1 / mu_max } else { 0.0 };
-    lambda[1] = if same { c2 / mu_max } else { 1.0 };
+    let comp1 = same_sign2(mu_max, c1);
+    let comp2 = same_sign2(mu_max, c2);
+    *lambda = if comp1 != 0 && comp2 != 0 {
+        [c1 / mu_max, c2 / mu_max]
+    } else if comp1 != 0 {
+        [1.0, 0.0]
+    } else {
+        [0.0, 1.0]
+    };
 }
 
-/// MuJoCo's `gjk`: the distance of the two objects (or that they intersect), witness points in `st.x1`/`x2`,
-/// the final simplex in the objects' `suppvert`.
+/// MuJoCo 4's `gjk` (`engine_collision_gjk.c`): from the witness guesses in `st.x1`/`x2`, support points
+/// towards the origin and the signed-volume subalgorithm shrink the simplex to its part nearest the origin; the
+/// next point is the origin's exact projection on the simplex's plane or line (the barycentric combination for a
+/// point or a degenerate simplex). Stops on a separating support (or one beyond the distance cutoff), on the
+/// Frank–Wolfe gap, on a tetrahedron holding the origin, or when the norm converges or falls below the
+/// tolerance. Leaves the distance (0 inside), the witness points and the final simplex in the objects'
+/// `suppvert`.
 fn gjk(st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) {
     let get_dist = st.dist_cutoff > 0.0;
-    let mut backup_gjk = !get_dist;
     let mut simplex = [0.0f64; 12];
     let mut n = 0usize;
     let mut k = 0usize;
@@ -673,11 +645,11 @@ fn gjk(st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) {
     let min_norm = if is_discrete || get_dist { MINVAL } else { st.tolerance };
     let mut x_k = sub3(&[st.x1[0], st.x1[1], st.x1[2]], &[st.x2[0], st.x2[1], st.x2[2]]);
     let mut x_norm = norm3(&x_k);
-    let mut x_norm_prev = 0.0;
+    if x_norm < MINVAL {
+        x_k = [1.0, 0.0, 0.0];
+        x_norm = 1.0;
+    }
     while k < kmax {
-        if x_norm < min_norm || (x_norm_prev - x_norm).abs() < MINVAL {
-            break;
-        }
         let v = gjk_support(o1, o2, &x_k, x_norm);
         let s_k = v.vert;
         simplex[3 * n..3 * n + 3].copy_from_slice(&v.vert);
@@ -685,10 +657,7 @@ fn gjk(st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) {
         o2.suppvert[3 * n..3 * n + 3].copy_from_slice(&v.vert2);
         o1.suppind[n] = v.index1;
         o2.suppind[n] = v.index2;
-        let diff = sub3(&x_k, &s_k);
-        if dot3(&x_k, &diff) < epsilon {
-            break;
-        }
+        // lower / x_norm bounds the distance from below: positive means apart
         let lower = dot3(&x_k, &s_k);
         if !get_dist {
             if lower > 0.0 {
@@ -698,24 +667,21 @@ fn gjk(st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) {
                 st.dist[0] = MAX_LIMIT;
                 return;
             }
-        } else if st.dist_cutoff < MAX_LIMIT && lower > 0.0 && lower >= st.dist_cutoff * x_norm {
+        } else if lower > 0.0 {
             st.separated = true;
-            st.gjk_iterations = k;
-            st.nx = 0;
-            st.dist[0] = MAX_LIMIT;
-            return;
-        }
-        if n == 3 && backup_gjk {
-            st.gjk_iterations = k;
-            let ret = gjk_intersect(st, o1, o2);
-            if ret != -1 {
+            if st.dist_cutoff < MAX_LIMIT && lower >= st.dist_cutoff * x_norm {
+                st.gjk_iterations = k;
                 st.nx = 0;
-                st.separated = ret == 0;
-                st.dist[0] = if ret > 0 { 0.0 } else { MAX_LIMIT };
+                st.dist[0] = MAX_LIMIT;
                 return;
             }
-            k = st.gjk_iterations;
-            backup_gjk = false;
+        }
+        // the Frank-Wolfe duality gap
+        if k > 0 {
+            let gap = x_k[0] * (x_k[0] - s_k[0]) + x_k[1] * (x_k[1] - s_k[1]) + x_k[2] * (x_k[2] - s_k[2]);
+            if gap < epsilon {
+                break;
+            }
         }
         subdistance(&mut lambda, n + 1, &simplex);
         n = 0;
@@ -740,16 +706,31 @@ fn gjk(st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) {
             st.separated = true;
             return;
         }
+        if n == 4 {
+            if !st.separated {
+                x_norm = 0.0;
+            }
+            break;
+        }
         let sv = [
             vec_at(&simplex, 0),
             vec_at(&simplex, 1),
             vec_at(&simplex, 2),
             vec_at(&simplex, 3),
         ];
-        x_k = lincomb(&lambda, n, &sv);
-        x_norm_prev = x_norm;
-        x_norm = norm3(&x_k);
-        if n == 4 {
+        let projected = match n {
+            3 => project_origin_plane(&sv[0], &sv[1], &sv[2]),
+            2 => project_origin_line(&sv[0], &sv[1]),
+            _ => None,
+        };
+        let x_next = projected.unwrap_or_else(|| lincomb(&lambda, n, &sv));
+        let x_next_norm = norm3(&x_next);
+        // a single point cannot seed EPA: only stop there at the origin
+        let tol = if n > 1 { min_norm } else { MINVAL };
+        let converged = x_next_norm < tol || (k > 0 && (x_next_norm - x_norm).abs() < MINVAL);
+        x_k = x_next;
+        x_norm = x_next_norm;
+        if converged {
             break;
         }
         k += 1;
@@ -772,15 +753,18 @@ fn gjk(st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) {
         st.x1[..3].copy_from_slice(&x1);
         st.x2[..3].copy_from_slice(&x2);
     }
-    let tmp = gjk_support(o1, o2, &x_k, x_norm);
-    if dot3(&x_k, &tmp.vert) > 0.0 {
-        st.separated = true;
+    // an early exit: the final separation check
+    if !st.separated && n < 4 && x_norm >= MINVAL {
+        let tmp = gjk_support(o1, o2, &x_k, x_norm);
+        if dot3(&x_k, &tmp.vert) > 0.0 {
+            st.separated = true;
+        }
     }
     st.nx = 1;
     st.gjk_iterations = k;
     o1.nsupp = n;
     o2.nsupp = n;
-    st.dist[0] = if n == 4 && !st.separated { 0.0 } else { x_norm };
+    st.dist[0] = x_norm;
 }
 
 // ------------------------------------------------------------------------------------------------ EPA
@@ -872,26 +856,30 @@ fn rotmat(axis: &V3) -> [f64; 9] {
     ]
 }
 
-/// MuJoCo's `rayTriangle`: nonzero if the ray v1→v2 meets the triangle (v3, v4, v5).
-fn ray_triangle(v1: &V3, v2: &V3, v3: &V3, v4: &V3, v5: &V3) -> i32 {
+/// MuJoCo 4's `rayTriangle`: 1 or -1 when the three volumes of the ray v1→v2 against the edges of the
+/// triangle (v3, v4, v5) all reach `tol` with one sign (the ray crosses it), 0 otherwise; the volumes in `det`.
+fn ray_triangle(det: &mut [f64; 3], v1: &V3, v2: &V3, v3: &V3, v4: &V3, v5: &V3, tol: f64) -> i32 {
     let diff12 = sub3(v2, v1);
     let diff13 = sub3(v3, v1);
     let diff14 = sub3(v4, v1);
     let diff15 = sub3(v5, v1);
-    let vol1 = det3(&diff13, &diff14, &diff12);
-    let vol2 = det3(&diff14, &diff15, &diff12);
-    let vol3 = det3(&diff15, &diff13, &diff12);
-    if vol1 >= 0.0 && vol2 >= 0.0 && vol3 >= 0.0 {
+    *det = [
+        det3(&diff13, &diff14, &diff12),
+        det3(&diff14, &diff15, &diff12),
+        det3(&diff15, &diff13, &diff12),
+    ];
+    if det[0] >= tol && det[1] >= tol && det[2] >= tol {
         return 1;
     }
-    if vol1 <= 0.0 && vol2 <= 0.0 && vol3 <= 0.0 {
+    if det[0] <= -tol && det[1] <= -tol && det[2] <= -tol {
         return -1;
     }
     0
 }
 
-/// MuJoCo's `attachFace`: a new face (v1, v2, v3) with its neighbours; returns its squared distance (0 if the
-/// origin's projection cannot be made).
+/// MuJoCo's `attachFace`: a new face (v1, v2, v3) with its neighbours across (v1,v2), (v2,v3), (v3,v1); its
+/// vector is the origin's projection on its plane (from the vertices reversed), turned outward from the
+/// polytope's centre. Returns its squared distance, 0 if the projection cannot be made.
 fn attach_face(sc: &mut CcdScratch, pt: &mut Polytope, v: [usize; 3], adj: [usize; 3]) -> f64 {
     let fi = pt.nfaces;
     pt.nfaces += 1;
@@ -917,13 +905,102 @@ fn attach_face(sc: &mut CcdScratch, pt: &mut Polytope, v: [usize; 3], adj: [usiz
     face.dist2
 }
 
-/// MuJoCo's `polytope2`: a hexahedron around the segment GJK ended with.
+/// Polytope vertex `i`'s Minkowski point.
+#[inline]
+fn pv(sc: &CcdScratch, i: usize) -> V3 {
+    sc.verts.get(i).map_or([0.0; 3], |v| v.vert)
+}
+
+/// Copy polytope vertex `v` into the objects' support slot `slot`.
+fn copy_support(sc: &CcdScratch, o1: &mut CcdObj, o2: &mut CcdObj, slot: usize, v: usize) {
+    let vx = sc.verts[v];
+    o1.suppvert[3 * slot..3 * slot + 3].copy_from_slice(&vx.vert1);
+    o2.suppvert[3 * slot..3 * slot + 3].copy_from_slice(&vx.vert2);
+    o1.suppind[slot] = vx.index1;
+    o2.suppind[slot] = vx.index2;
+}
+
+/// MuJoCo 4's `replaceSimplex2`: the simplex becomes the polytope's edge (v1, v2); the polytope is emptied.
+fn replace_simplex2(sc: &CcdScratch, pt: &mut Polytope, o1: &mut CcdObj, o2: &mut CcdObj, v1: usize, v2: usize) {
+    copy_support(sc, o1, o2, 0, v1);
+    copy_support(sc, o1, o2, 1, v2);
+    o1.nsupp = 2;
+    o2.nsupp = 2;
+    pt.nfaces = 0;
+    pt.nverts = 0;
+    pt.nmap = 0;
+}
+
+/// MuJoCo 4's `originOnEdge`: the origin strictly between v1 and v2, within `mjMINEPATOL` of their line.
+fn origin_on_edge(v1: &V3, v2: &V3) -> bool {
+    if dot3(v1, v2) < 0.0
+        && let Some(p) = project_origin_line(v1, v2)
+    {
+        return dot3(&p, &p) < MINEPATOL2;
+    }
+    false
+}
+
+/// MuJoCo 4's `replaceBestSimplex3`: the simplex becomes the better of the triangles (v1, va, vb) and
+/// (v2, vb, va) around the segment (v1, v2): a degenerate one loses, else the one whose nearest point to the
+/// origin is nearer (the first on ties).
+#[allow(clippy::too_many_arguments)]
+fn replace_best_simplex3(
+    sc: &CcdScratch,
+    pt: &mut Polytope,
+    o1: &mut CcdObj,
+    o2: &mut CcdObj,
+    v1i: usize,
+    v2i: usize,
+    vai: usize,
+    vbi: usize,
+) {
+    let (v1, v2, va, vb) = (pv(sc, v1i), pv(sc, v2i), pv(sc, vai), pv(sc, vbi));
+    let n1 = cross3(&sub3(&va, &v1), &sub3(&vb, &v1));
+    let nn1 = dot3(&n1, &n1);
+    let n2 = cross3(&sub3(&vb, &v2), &sub3(&va, &v2));
+    let nn2 = dot3(&n2, &n2);
+    if nn1 < MINVAL && nn2 >= MINVAL {
+        replace_simplex3(sc, pt, o1, o2, [v2i, vbi, vai]);
+        return;
+    }
+    if nn2 < MINVAL && nn1 >= MINVAL {
+        replace_simplex3(sc, pt, o1, o2, [v1i, vai, vbi]);
+        return;
+    }
+    let mut l1 = [0.0; 3];
+    s2d(&mut l1, &v1, &va, &vb);
+    let p1 = lincomb3(&l1, &v1, &va, &vb);
+    let d1 = dot3(&p1, &p1);
+    let mut l2 = [0.0; 3];
+    s2d(&mut l2, &v2, &vb, &va);
+    let p2 = lincomb3(&l2, &v2, &vb, &va);
+    let d2 = dot3(&p2, &p2);
+    if d2 < d1 {
+        replace_simplex3(sc, pt, o1, o2, [v2i, vbi, vai]);
+    } else {
+        replace_simplex3(sc, pt, o1, o2, [v1i, vai, vbi]);
+    }
+}
+
+/// Map every face of the initial polytope.
+fn map_all_faces(sc: &mut CcdScratch, pt: &mut Polytope) -> i32 {
+    for i in 0..pt.nfaces {
+        sc.map[i] = i;
+        sc.faces[i].index = i as i32;
+    }
+    pt.nmap = pt.nfaces;
+    0
+}
+
+/// MuJoCo 4's `polytope2`: the initial polytope from GJK's segment (v1, v2): three support points 120° apart
+/// around it; when the ray v1→v2 misses their triangle, a fourth support across the weakest edge replaces one
+/// of them; then a hexahedron of six faces. A face through the origin starts `polytope3` over from the better
+/// neighbouring triangle; a non-convex hexahedron stops EPA (unless a face is within `mjMINEPATOL`).
 fn polytope2(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> i32 {
     let v1i = insert_vertex(sc, pt, o1, o2, 0);
     let v2i = insert_vertex(sc, pt, o1, o2, 1);
-    let (v1, v2) = (sc.verts[v1i].vert, sc.verts[v2i].vert);
-    pt.center = scl3(&add3(&v1, &v2), 0.5);
-    let diff = sub3(&v2, &v1);
+    let diff = sub3(&pv(sc, v2i), &pv(sc, v1i));
     let mut value = MAX_LIMIT;
     let mut index = 0;
     for i in 0..3 {
@@ -941,52 +1018,87 @@ fn polytope2(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mu
     let v3i = epa_support(sc, pt, o1, o2, &d1, norm3(&d1));
     let v4i = epa_support(sc, pt, o1, o2, &d2, norm3(&d2));
     let v5i = epa_support(sc, pt, o1, o2, &d3, norm3(&d3));
-    let (v3, v4, v5) = (sc.verts[v3i].vert, sc.verts[v4i].vert, sc.verts[v5i].vert);
-    let faces = [
-        ([v1i, v3i, v4i], [1, 3, 2]),
-        ([v1i, v5i, v3i], [2, 4, 0]),
-        ([v1i, v4i, v5i], [0, 5, 1]),
-        ([v2i, v4i, v3i], [5, 0, 4]),
-        ([v2i, v3i, v5i], [3, 1, 5]),
-        ([v2i, v5i, v4i], [4, 2, 3]),
-    ];
-    for (v, adj) in faces {
-        if attach_face(sc, pt, v, adj) < MINDIST {
-            replace_simplex3(sc, pt, o1, o2, v);
-            return polytope3(sc, pt, st, o1, o2);
+    let mut det = [0.0; 3];
+    let diff2 = dot3(&diff, &diff);
+    let tol = MINVAL * diff2 * diff2.sqrt();
+    let (v1, v2) = (pv(sc, v1i), pv(sc, v2i));
+    if ray_triangle(&mut det, &v1, &v2, &pv(sc, v3i), &pv(sc, v4i), &pv(sc, v5i), tol) == 0 {
+        // the equator edge (va, vb) of least volume, which the segment passes on or outside of
+        let (vai, vbi, vci) = if det[0] <= det[1] && det[0] <= det[2] {
+            (v3i, v4i, v5i)
+        } else if det[1] <= det[0] && det[1] <= det[2] {
+            (v4i, v5i, v3i)
+        } else {
+            (v5i, v3i, v4i)
+        };
+        let (va, vb, vc) = (pv(sc, vai), pv(sc, vbi), pv(sc, vci));
+        let edge = sub3(&vb, &va);
+        let d1c = sub3(&vc, &v1);
+        let mut d4 = cross3(&edge, &diff);
+        let sign = if dot3(&d1c, &diff) >= 0.5 * diff2 { 1e-3 } else { -1e-3 };
+        let s = sign * norm3(&edge);
+        d4 = [d4[0] + s * diff[0], d4[1] + s * diff[1], d4[2] + s * diff[2]];
+        // the new support is popped so that it can replace an equator vertex in place
+        let v6i = epa_support(sc, pt, o1, o2, &d4, norm3(&d4));
+        pt.nverts -= 1;
+        let v6 = sc.verts[v6i];
+        let mut scratch = [0.0; 3];
+        let replace = if ray_triangle(&mut scratch, &v1, &v2, &v6.vert, &vb, &vc, tol) != 0 {
+            Some(vai)
+        } else if ray_triangle(&mut scratch, &v1, &v2, &va, &v6.vert, &vc, tol) != 0 {
+            Some(vbi)
+        } else if ray_triangle(&mut scratch, &v1, &v2, &va, &vb, &v6.vert, tol) != 0 {
+            Some(vci)
+        } else {
+            None
+        };
+        if let Some(r) = replace {
+            sc.verts[r] = v6;
         }
     }
-    if ray_triangle(&v1, &v2, &v3, &v4, &v5) == 0 {
+    let (v3, v4, v5) = (pv(sc, v3i), pv(sc, v4i), pv(sc, v5i));
+    for i in 0..3 {
+        pt.center[i] = 0.2 * (v1[i] + v2[i] + v3[i] + v4[i] + v5[i]);
+    }
+    // the hexahedron; a face through the origin falls back to the better triangle at it
+    let faces = [
+        ([v1i, v3i, v4i], [1, 3, 2], (v3i, v4i)),
+        ([v1i, v5i, v3i], [2, 4, 0], (v5i, v3i)),
+        ([v1i, v4i, v5i], [0, 5, 1], (v4i, v5i)),
+        ([v2i, v4i, v3i], [5, 0, 4], (v3i, v4i)),
+        ([v2i, v3i, v5i], [3, 1, 5], (v5i, v3i)),
+        ([v2i, v5i, v4i], [4, 2, 3], (v4i, v5i)),
+    ];
+    for (v, adj, (va, vb)) in faces {
+        if attach_face(sc, pt, v, adj) < MINDIST {
+            replace_best_simplex3(sc, pt, o1, o2, v1i, v2i, va, vb);
+            return polytope3(sc, pt, st, o1, o2, false);
+        }
+    }
+    let mut scratch = [0.0; 3];
+    if ray_triangle(&mut scratch, &v1, &v2, &v3, &v4, &v5, 0.0) == 0 {
+        for (i, (_, _, (va, vb))) in faces.iter().enumerate() {
+            if sc.faces[i].dist2 < MINEPATOL2 {
+                replace_best_simplex3(sc, pt, o1, o2, v1i, v2i, *va, *vb);
+                return polytope3(sc, pt, st, o1, o2, false);
+            }
+        }
         return EPA_P2_NONCONVEX;
     }
-    for i in 0..6 {
-        sc.map[i] = i;
-        sc.faces[i].index = i as i32;
-    }
-    pt.nmap = 6;
-    0
+    map_all_faces(sc, pt)
 }
 
-/// MuJoCo's `triAffineCoord`: affine coordinates of p on the triangle (v1, v2, v3).
+/// MuJoCo 4's `triAffineCoord`: the affine coordinates of `p` (in the plane of the triangle), from the signed
+/// areas relative to `p` on the coordinate plane of the triangle's largest minor, over their sum.
 fn tri_affine_coord(v1: &V3, v2: &V3, v3: &V3, p: &V3) -> [f64; 3] {
-    let m14 = v2[1] * v3[2] - v2[2] * v3[1] - v1[1] * v3[2] + v1[2] * v3[1] + v1[1] * v2[2] - v1[2] * v2[1];
-    let m24 = v2[0] * v3[2] - v2[2] * v3[0] - v1[0] * v3[2] + v1[2] * v3[0] + v1[0] * v2[2] - v1[2] * v2[0];
-    let m34 = v2[0] * v3[1] - v2[1] * v3[0] - v1[0] * v3[1] + v1[1] * v3[0] + v1[0] * v2[1] - v1[1] * v2[0];
-    let (mu1, mu2, mu3) = (m14.abs(), m24.abs(), m34.abs());
-    let (m_max, x, y) = if mu1 >= mu2 && mu1 >= mu3 {
-        (m14, 1, 2)
-    } else if mu2 >= mu3 {
-        (m24, 0, 2)
-    } else {
-        (m34, 0, 1)
-    };
-    let c31 = p[x] * v2[y] + p[y] * v3[x] + v2[x] * v3[y] - p[x] * v3[y] - p[y] * v2[x] - v3[x] * v2[y];
-    let c32 = p[x] * v3[y] + p[y] * v1[x] + v3[x] * v1[y] - p[x] * v1[y] - p[y] * v3[x] - v1[x] * v3[y];
-    let c33 = p[x] * v1[y] + p[y] * v2[x] + v1[x] * v2[y] - p[x] * v2[y] - p[y] * v1[x] - v2[x] * v1[y];
-    [c31 / m_max, c32 / m_max, c33 / m_max]
+    let (_, x, y) = largest_minor(&sub3(v2, v1), &sub3(v3, v1));
+    let [c31, c32, c33] = cofactors2(v1, v2, v3, p, x, y);
+    let m_det = c31 + c32 + c33;
+    [c31 / m_det, c32 / m_det, c33 / m_det]
 }
 
-/// MuJoCo's `triPointIntersect`.
+/// MuJoCo's `triPointIntersect`: `p` in the triangle (non-negative coordinates that rebuild it within
+/// `mjMINVAL`).
 fn tri_point_intersect(v1: &V3, v2: &V3, v3: &V3, p: &V3) -> bool {
     let l = tri_affine_coord(v1, v2, v3, p);
     if l[0] < 0.0 || l[1] < 0.0 || l[2] < 0.0 {
@@ -1000,16 +1112,53 @@ fn tri_point_intersect(v1: &V3, v2: &V3, v3: &V3, p: &V3) -> bool {
     norm3(&sub3(&pr, p)) < MINVAL
 }
 
-/// MuJoCo's `polytope3`: a hexahedron on the triangle GJK ended with.
-fn polytope3(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> i32 {
+/// MuJoCo 4's `recoverHexa`: when the ray between the poles v4, v5 misses the triangle (v1, v2, v3), one
+/// positive volume with the other two negative reorders the five vertices into a convex hexahedron (true);
+/// otherwise the edge of most negative volume gives a tetrahedron (false, its edge in `idx[0..2]`).
+fn recover_hexa(idx: &mut [usize; 5], det: &[f64; 3]) -> bool {
+    let [i1, i2, i3, i4, i5] = *idx;
+    if det[0] > 0.0 && det[1] < -MINVAL && det[2] < -MINVAL {
+        *idx = [i3, i5, i4, i1, i2];
+        return true;
+    }
+    if det[1] > 0.0 && det[2] < -MINVAL && det[0] < -MINVAL {
+        *idx = [i1, i5, i4, i2, i3];
+        return true;
+    }
+    if det[2] > 0.0 && det[0] < -MINVAL && det[1] < -MINVAL {
+        *idx = [i2, i5, i4, i3, i1];
+        return true;
+    }
+    if det[0] <= det[1] && det[0] <= det[2] {
+        idx[0] = i1;
+        idx[1] = i2;
+    } else if det[1] <= det[0] && det[1] <= det[2] {
+        idx[0] = i2;
+        idx[1] = i3;
+    } else {
+        idx[0] = i3;
+        idx[1] = i1;
+    }
+    false
+}
+
+/// MuJoCo 4's `polytope3`: the initial polytope from GJK's triangle: the supports against and along its normal
+/// (in that order) close a hexahedron (or the tetrahedron [`recover_hexa`] finds). A degenerate normal, a pole in
+/// the triangle or in its plane, or a polytope missing the origin stops EPA; a face through the origin does too,
+/// unless (`allow_p2`) the origin is on an edge of the triangle, which starts `polytope2` from that edge.
+fn polytope3(
+    sc: &mut CcdScratch,
+    pt: &mut Polytope,
+    st: &mut CcdStatus,
+    o1: &mut CcdObj,
+    o2: &mut CcdObj,
+    allow_p2: bool,
+) -> i32 {
     let v1i = insert_vertex(sc, pt, o1, o2, 0);
     let v2i = insert_vertex(sc, pt, o1, o2, 1);
     let v3i = insert_vertex(sc, pt, o1, o2, 2);
-    let (v1, v2, v3) = (sc.verts[v1i].vert, sc.verts[v2i].vert, sc.verts[v3i].vert);
-    pt.center = scl3(&add3(&add3(&v1, &v2), &v3), 1.0 / 3.0);
-    let diff1 = sub3(&v2, &v1);
-    let diff2 = sub3(&v3, &v1);
-    let n = cross3(&diff1, &diff2);
+    let (v1, v2, v3) = (pv(sc, v1i), pv(sc, v2i), pv(sc, v3i));
+    let n = cross3(&sub3(&v2, &v1), &sub3(&v3, &v1));
     let n_norm = norm3(&n);
     if n_norm < MINVAL {
         return EPA_P3_BAD_NORMAL;
@@ -1017,52 +1166,83 @@ fn polytope3(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mu
     let n_neg = scl3(&n, -1.0);
     let v5i = epa_support(sc, pt, o1, o2, &n_neg, n_norm);
     let v4i = epa_support(sc, pt, o1, o2, &n, n_norm);
-    let (v4, v5) = (sc.verts[v4i].vert, sc.verts[v5i].vert);
+    let (v4, v5) = (pv(sc, v4i), pv(sc, v5i));
     if tri_point_intersect(&v1, &v2, &v3, &v4) {
         return EPA_P3_INVALID_V4;
     }
     if tri_point_intersect(&v1, &v2, &v3, &v5) {
         return EPA_P3_INVALID_V5;
     }
-    let d4 = sub3(&v4, &v1);
-    let d5 = sub3(&v5, &v1);
-    if dot3(&n, &d4) < MINEPATOL * n_norm || dot3(&n_neg, &d5) < MINEPATOL * n_norm {
+    if dot3(&n, &sub3(&v4, &v1)) < MINEPATOL * n_norm || dot3(&n_neg, &sub3(&v5, &v1)) < MINEPATOL * n_norm {
         return EPA_P3_ORIGIN_ON_FACE;
     }
-    if st.dist[0] > 10.0 * MINVAL && !test_tetra(&v1, &v2, &v3, &v4) && !test_tetra(&v1, &v2, &v3, &v5) {
+    let mut det = [0.0; 3];
+    let mut idx = [v1i, v2i, v3i, v4i, v5i];
+    let mut is_hexa = true;
+    if ray_triangle(&mut det, &v4, &v5, &v1, &v2, &v3, 0.0) == 0 {
+        is_hexa = recover_hexa(&mut idx, &det);
+    }
+    let [p1, p2, p3, p4, p5] = idx.map(|i| pv(sc, i));
+    let mut dist = [MAX_LIMIT; 6];
+    if is_hexa {
+        for i in 0..3 {
+            pt.center[i] = 0.2 * (p1[i] + p2[i] + p3[i] + p4[i] + p5[i]);
+        }
+        dist[0] = attach_face(sc, pt, [idx[3], idx[0], idx[1]], [1, 3, 2]);
+        dist[1] = attach_face(sc, pt, [idx[3], idx[2], idx[0]], [2, 4, 0]);
+        dist[2] = attach_face(sc, pt, [idx[3], idx[1], idx[2]], [0, 5, 1]);
+        dist[3] = attach_face(sc, pt, [idx[4], idx[1], idx[0]], [5, 0, 4]);
+        dist[4] = attach_face(sc, pt, [idx[4], idx[0], idx[2]], [3, 1, 5]);
+        dist[5] = attach_face(sc, pt, [idx[4], idx[2], idx[1]], [4, 2, 3]);
+    } else {
+        let c = add3(&add3(&add3(&p1, &p2), &p4), &p5);
+        pt.center = scl3(&c, 0.25);
+        dist[0] = attach_face(sc, pt, [idx[0], idx[1], idx[3]], [1, 3, 2]);
+        dist[1] = attach_face(sc, pt, [idx[0], idx[4], idx[1]], [2, 3, 0]);
+        dist[2] = attach_face(sc, pt, [idx[0], idx[3], idx[4]], [0, 3, 1]);
+        dist[3] = attach_face(sc, pt, [idx[4], idx[3], idx[1]], [2, 0, 1]);
+    }
+    if dist.iter().any(|&d| d < MINDIST) {
+        if allow_p2 {
+            for (a, b) in [(v1i, v2i), (v2i, v3i), (v3i, v1i)] {
+                if origin_on_edge(&pv(sc, a), &pv(sc, b)) {
+                    replace_simplex2(sc, pt, o1, o2, a, b);
+                    return polytope2(sc, pt, st, o1, o2);
+                }
+            }
+        }
+        return EPA_P3_ORIGIN_ON_FACE;
+    }
+    // the polytope must hold the origin (faces within the tolerance pass)
+    let tol2 = st.tolerance * st.tolerance;
+    let missing = if is_hexa {
+        (!same_side(&p4, &p1, &p2, &p3) && dist[0] >= tol2)
+            || (!same_side(&p4, &p3, &p1, &p2) && dist[1] >= tol2)
+            || (!same_side(&p4, &p2, &p3, &p1) && dist[2] >= tol2)
+            || (!same_side(&p5, &p2, &p1, &p3) && dist[3] >= tol2)
+            || (!same_side(&p5, &p1, &p3, &p2) && dist[4] >= tol2)
+            || (!same_side(&p5, &p3, &p2, &p1) && dist[5] >= tol2)
+    } else {
+        (!same_side(&p1, &p2, &p4, &p5) && dist[0] >= tol2)
+            || (!same_side(&p1, &p5, &p2, &p4) && dist[1] >= tol2)
+            || (!same_side(&p1, &p4, &p5, &p2) && dist[2] >= tol2)
+            || (!same_side(&p5, &p4, &p2, &p1) && dist[3] >= tol2)
+    };
+    if missing {
         return EPA_P3_MISSING_ORIGIN;
     }
-    let faces = [
-        ([v4i, v1i, v2i], [1, 3, 2]),
-        ([v4i, v3i, v1i], [2, 4, 0]),
-        ([v4i, v2i, v3i], [0, 5, 1]),
-        ([v5i, v2i, v1i], [5, 0, 4]),
-        ([v5i, v1i, v3i], [3, 1, 5]),
-        ([v5i, v3i, v2i], [4, 2, 3]),
-    ];
-    for (v, adj) in faces {
-        if attach_face(sc, pt, v, adj) < MINDIST {
-            return EPA_P3_ORIGIN_ON_FACE;
-        }
-    }
-    for i in 0..6 {
-        sc.map[i] = i;
-        sc.faces[i].index = i as i32;
-    }
-    pt.nmap = 6;
-    0
+    map_all_faces(sc, pt)
 }
 
-/// MuJoCo's `polytope4`: the tetrahedron GJK ended with.
+/// MuJoCo 4's `polytope4`: the initial polytope is GJK's tetrahedron; a face through the origin, or a
+/// tetrahedron that numerically misses the origin with a face within `mjMINEPATOL`, starts `polytope3` over
+/// from that face.
 fn polytope4(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> i32 {
     let v1 = insert_vertex(sc, pt, o1, o2, 0);
     let v2 = insert_vertex(sc, pt, o1, o2, 1);
     let v3 = insert_vertex(sc, pt, o1, o2, 2);
     let v4 = insert_vertex(sc, pt, o1, o2, 3);
-    let c = add3(
-        &add3(&add3(&sc.verts[v1].vert, &sc.verts[v2].vert), &sc.verts[v3].vert),
-        &sc.verts[v4].vert,
-    );
+    let c = add3(&add3(&add3(&pv(sc, v1), &pv(sc, v2)), &pv(sc, v3)), &pv(sc, v4));
     pt.center = scl3(&c, 0.25);
     let faces = [
         ([v1, v2, v3], [1, 3, 2]),
@@ -1070,26 +1250,30 @@ fn polytope4(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mu
         ([v1, v3, v4], [0, 3, 1]),
         ([v4, v3, v2], [2, 0, 1]),
     ];
-    for (v, adj) in faces {
-        if attach_face(sc, pt, v, adj) < MINDIST {
-            replace_simplex3(sc, pt, o1, o2, v);
-            return polytope3(sc, pt, st, o1, o2);
+    let mut dist = [0.0; 4];
+    for (i, (v, adj)) in faces.iter().enumerate() {
+        dist[i] = attach_face(sc, pt, *v, *adj);
+        if dist[i] < MINDIST {
+            replace_simplex3(sc, pt, o1, o2, *v);
+            return polytope3(sc, pt, st, o1, o2, true);
         }
     }
-    if !test_tetra(
-        &sc.verts[v1].vert,
-        &sc.verts[v2].vert,
-        &sc.verts[v3].vert,
-        &sc.verts[v4].vert,
-    ) {
+    if !test_tetra(&pv(sc, v1), &pv(sc, v2), &pv(sc, v3), &pv(sc, v4)) {
+        let mut dmin = dist[0];
+        let mut best = faces[0].0;
+        for i in 1..4 {
+            if dist[i] < dmin {
+                dmin = dist[i];
+                best = faces[i].0;
+            }
+        }
+        if dmin < MINEPATOL2 {
+            replace_simplex3(sc, pt, o1, o2, best);
+            return polytope3(sc, pt, st, o1, o2, true);
+        }
         return EPA_P4_MISSING_ORIGIN;
     }
-    for i in 0..4 {
-        sc.map[i] = i;
-        sc.faces[i].index = i as i32;
-    }
-    pt.nmap = 4;
-    0
+    map_all_faces(sc, pt)
 }
 
 /// MuJoCo's `deleteFace`.
@@ -1132,7 +1316,13 @@ fn get_edge(sc: &CcdScratch, f: usize, vertex: usize) -> usize {
 /// MuJoCo's `horizonRec`, depth first with an explicit stack: 1 if `face` is visible from w (deleted, its
 /// neighbours walked), 0 if not, -1 if the horizon overflowed below it.
 fn horizon_rec(sc: &mut CcdScratch, pt: &mut Polytope, face: usize, e: usize) -> i32 {
-    let visible = |sc: &CcdScratch, pt: &Polytope, f: usize| dot3(&sc.faces[f].v, &pt.w) - sc.faces[f].dist2 > MINVAL;
+    // visible by more than mjMINEPATOL times the face's distance (at least mjMINVAL)
+    let visible = |sc: &CcdScratch, pt: &Polytope, f: usize| {
+        let face = &sc.faces[f];
+        let tol = MINEPATOL * face.dist2.sqrt();
+        let vis_tol = if tol > MINVAL { tol } else { MINVAL };
+        dot3(&face.v, &pt.w) - face.dist2 > vis_tol
+    };
     if !visible(sc, pt, face) {
         return 0;
     }
@@ -1272,8 +1462,9 @@ fn epa(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdO
             upper = upper_k;
             upper2 = upper * upper;
         }
-        if upper - lower < tolerance {
-            if k == 0 && upper < lower - 1e-10 {
+        if upper_k - lower < tolerance {
+            // GJK may stop within its tolerance with the origin just outside: no contact then
+            if k == 0 && upper < lower - tolerance {
                 face = None;
                 st.epa_status = EPA_NOCONTACT;
             }
@@ -1302,7 +1493,8 @@ fn epa(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdO
             // MuJoCo warns: "EPA: out of memory for faces on expanding polytope"
             break;
         }
-        let mut bad = false;
+        // the fan of new faces around w; a degenerate first face ends EPA at once, a later one with an empty map
+        let mut first_degenerate = false;
         for i in 0..nedges {
             let cur = nfaces + i;
             let prev = if i == 0 { nfaces + nedges - 1 } else { cur - 1 };
@@ -1315,8 +1507,11 @@ fn epa(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdO
             sc.faces[hor_index].adj[hor_edge] = cur;
             let dist2 = attach_face(sc, pt, [wi, v2, v1], [prev, hor_index, next]);
             if dist2 == 0.0 {
-                face = None;
-                bad = true;
+                if i == 0 {
+                    first_degenerate = true;
+                } else {
+                    pt.nmap = 0;
+                }
                 break;
             }
             if dist2 >= lower2 && dist2 <= upper2 {
@@ -1326,7 +1521,7 @@ fn epa(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdO
                 sc.faces[pt.nfaces - 1].index = idx as i32;
             }
         }
-        if bad {
+        if first_degenerate {
             break;
         }
         pt.nedges = 0;
@@ -1502,7 +1697,7 @@ fn polygon_clip(
     }
     for e in 0..nface1 {
         let mut nclipped = 0;
-        let (fe, pne, pde) = (sc.face1[e], sc.pn[e], sc.pd[e]);
+        let (fe, pne) = (sc.face1[e], sc.pn[e]);
         for i in 0..npolygon {
             let p = sc.polygon[i];
             let q = if i < npolygon - 1 {
@@ -1523,9 +1718,12 @@ fn polygon_clip(
                 }
                 continue;
             }
-            let tmp = dot3(&pne, &pq);
-            if tmp != 0.0 {
-                let t = (pde - dot3(&pne, &p)) / tmp;
+            // the crossing, from the two ends' signed distances to the clipping plane
+            let dist_p = (p[0] - fe[0]) * pne[0] + (p[1] - fe[1]) * pne[1] + (p[2] - fe[2]) * pne[2];
+            let dist_q = (q[0] - fe[0]) * pne[0] + (q[1] - fe[1]) * pne[1] + (q[2] - fe[2]) * pne[2];
+            let denom = dist_p - dist_q;
+            if denom != 0.0 {
+                let t = dist_p / denom;
                 if (0.0..=1.0).contains(&t) && nclipped < cap {
                     sc.clipped[nclipped] = add_scl3(&p, &pq, t);
                     nclipped += 1;
@@ -1687,7 +1885,7 @@ fn mesh_edge_normals(
     let Ok(v1i) = usize::try_from(vi[0]) else { return 0 };
     let p1 = vert(v1i);
     v[0] = globalcoord(&obj.mat, Some(&obj.pos), p1[0], p1[1], p1[2]);
-    let res = if second { &mut sc.n2 } else { &mut sc.n1 };
+    let res = if second { &mut sc.e2 } else { &mut sc.e1 };
     if dim == 2 {
         let Ok(v2i) = usize::try_from(vi[1]) else { return 0 };
         let p2 = vert(v2i);
@@ -1842,7 +2040,7 @@ fn box_edge_normals(
     v: &mut [V3; 3],
     vi: &[i32; 3],
 ) -> usize {
-    let res = if second { &mut sc.n2 } else { &mut sc.n1 };
+    let res = if second { &mut sc.e2 } else { &mut sc.e1 };
     let (mat, pos, size) = (&obj.mat, &obj.pos, &obj.size);
     let corner = |c: i32| {
         (
@@ -1876,44 +2074,37 @@ fn box_edge_normals(
     0
 }
 
-/// MuJoCo's `cylinderEdgeNormals`: the cylinder's side line through the witness point.
-fn cylinder_edge_normals(
-    sc: &mut CcdScratch,
-    second: bool,
-    dim: usize,
-    obj: &CcdObj,
-    v: &mut [V3; 3],
-    v1i: i32,
-) -> usize {
-    let res = if second { &mut sc.n2 } else { &mut sc.n1 };
-    if dim == 1 || dim == 2 {
-        let sgn = if v1i != 0 { 1.0 } else { -1.0 };
-        res[0] = [sgn * obj.mat[2], sgn * obj.mat[5], sgn * obj.mat[8]];
-        if obj.margin > 0.0 {
-            let diff = sub3(&v[0], &obj.pos);
-            let local = [
-                obj.mat[0] * diff[0] + obj.mat[3] * diff[1] + obj.mat[6] * diff[2],
-                obj.mat[1] * diff[0] + obj.mat[4] * diff[1] + obj.mat[7] * diff[2],
-            ];
-            let n2 = local[0] * local[0] + local[1] * local[1];
-            let scl = if n2 >= MINVAL2 { obj.size[0] / n2.sqrt() } else { 0.0 };
-            v[0] = globalcoord(
-                &obj.mat,
-                Some(&obj.pos),
-                scl * local[0],
-                scl * local[1],
-                -sgn * obj.size[1],
-            );
-        }
-        sc.endverts[0] = add_scl3(&v[0], &res[0], 2.0 * obj.size[1]);
-        return 1;
+/// MuJoCo 4's `geomEdgeNormals` for a cylinder: its edge direction is the axis (the segment itself is the
+/// generator [`cylinder_generator`] picks once the facing face is known).
+fn cylinder_edge_normals(sc: &mut CcdScratch, second: bool, obj: &CcdObj) -> usize {
+    let res = if second { &mut sc.e2 } else { &mut sc.e1 };
+    res[0] = [obj.mat[2], obj.mat[5], obj.mat[8]];
+    1
+}
+
+/// MuJoCo 4's cylinder edge in `mjc_multicontact`: the generator of the cylinder's side on the far side from
+/// the other geom's face normal `n` (`n` less its axial part, scaled to −radius, the full height along the axis),
+/// from the bottom end to the top; `None` when `n` is (nearly) the axis.
+fn cylinder_generator(obj: &CcdObj, n: &V3) -> Option<[V3; 2]> {
+    let a = [obj.mat[2], obj.mat[5], obj.mat[8]];
+    let d = n[0] * a[0] + n[1] * a[1] + n[2] * a[2];
+    let p = [n[0] - d * a[0], n[1] - d * a[1], n[2] - d * a[2]];
+    let norm = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+    if MINVAL > norm || norm.is_nan() {
+        return None;
     }
-    0
+    let s = -obj.size[0] / norm;
+    let c = [s * p[0] + obj.pos[0], s * p[1] + obj.pos[1], s * p[2] + obj.pos[2]];
+    let h = obj.size[1];
+    Some([
+        [c[0] - h * a[0], c[1] - h * a[1], c[2] - h * a[2]],
+        [c[0] + h * a[0], c[1] + h * a[1], c[2] + h * a[2]],
+    ])
 }
 
 /// MuJoCo's `capsuleEdgeNormals`: the capsule's axis segment, shifted through the witness point w.
 fn capsule_edge_normals(sc: &mut CcdScratch, second: bool, obj: &CcdObj, v: &mut [V3; 3], w: &V3) -> usize {
-    let res = if second { &mut sc.n2 } else { &mut sc.n1 };
+    let res = if second { &mut sc.e2 } else { &mut sc.e1 };
     res[0] = [obj.mat[2], obj.mat[5], obj.mat[8]];
     let tmp = sub3(w, &obj.pos);
     let pr = dot3(&tmp, &res[0]);
@@ -2182,8 +2373,8 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
         }
         _ => 0,
     };
-    let mut nnorms1 = face_normals(sc, false, o1, nface1, &triface1i, &dir_neg);
-    let mut nnorms2 = face_normals(sc, true, o2, nface2, &triface2i, &dir);
+    let nnorms1 = face_normals(sc, false, o1, nface1, &triface1i, &dir_neg);
+    let nnorms2 = face_normals(sc, true, o2, nface2, &triface2i, &dir);
     let mut res = [0usize; 2];
     let (mut edgecon1, mut edgecon2) = (false, false);
     let face_tol = if plane1 || plane2 { 0.0 } else { FACE_TOL };
@@ -2193,34 +2384,49 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
         {
             ObjKind::Box => box_edge_normals(sc, second, nface, o, tri, vi),
             ObjKind::Mesh => mesh_edge_normals(sc, second, nface, o, tri, vi),
-            ObjKind::Cylinder => cylinder_edge_normals(sc, second, nface, o, tri, vi[0]),
+            ObjKind::Cylinder => cylinder_edge_normals(sc, second, o),
             ObjKind::Capsule => capsule_edge_normals(sc, second, o, tri, w),
             _ => 0,
         };
     if !aligned_faces(&mut res, &sc.n1[..nnorms1], &sc.n2[..nnorms2], &dir, face_tol) {
-        if nface1 < 3 && nnorms2 > 0 && (nface1 <= nface2 || nnorms1 == 0) {
-            let x1 = [st.x1[0], st.x1[1], st.x1[2]];
-            nnorms1 = edge_normals(sc, false, o1, nface1, &mut triface1, &triface1i, &x1);
-            if !aligned_face_edge(&mut res, &sc.n1[..nnorms1], &sc.n2[..nnorms2], &dir) {
-                return 1;
+        // an edge of one against a face of the other: geom 1's edge first, unless geom 2's support feature is
+        // the smaller (or geom 1 offers no face to geom 2's edge... as MuJoCo orders the two tries)
+        let swap_order = (nface2 < nface1 || nnorms2 == 0) && nface2 < 3 && nnorms1 != 0;
+        for k in 0..2 {
+            let which = if swap_order { 2 - k } else { 1 + k };
+            if which == 1 && nface1 < 3 && nnorms2 != 0 {
+                let x1 = [st.x1[0], st.x1[1], st.x1[2]];
+                let nedge = edge_normals(sc, false, o1, nface1, &mut triface1, &triface1i, &x1);
+                if aligned_face_edge(&mut res, &sc.e1[..nedge], &sc.n2[..nnorms2], &dir) {
+                    edgecon1 = true;
+                    break;
+                }
             }
-            edgecon1 = true;
-        } else if nface2 < 3 {
-            let x2 = [st.x2[0], st.x2[1], st.x2[2]];
-            nnorms2 = edge_normals(sc, true, o2, nface2, &mut triface2, &triface2i, &x2);
-            if !aligned_face_edge(&mut res, &sc.n2[..nnorms2], &sc.n1[..nnorms1], &dir_neg) {
-                return 1;
+            if which == 2 && nface2 < 3 && nnorms1 != 0 {
+                let x2 = [st.x2[0], st.x2[1], st.x2[2]];
+                let nedge = edge_normals(sc, true, o2, nface2, &mut triface2, &triface2i, &x2);
+                if aligned_face_edge(&mut res, &sc.e2[..nedge], &sc.n1[..nnorms1], &dir_neg) {
+                    edgecon2 = true;
+                    break;
+                }
             }
-            edgecon2 = true;
-        } else {
+        }
+        if !edgecon1 && !edgecon2 {
             return 1;
         }
     }
     let (i, j) = (res[0], res[1]);
     // geom 1's edge or face
     if edgecon1 {
-        sc.face1[0] = triface1[0];
-        sc.face1[1] = sc.endverts[i];
+        if o1.kind == ObjKind::Cylinder {
+            let Some(g) = cylinder_generator(o1, &sc.n2[j]) else {
+                return 1;
+            };
+            sc.face1[..2].copy_from_slice(&g);
+        } else {
+            sc.face1[0] = triface1[0];
+            sc.face1[1] = sc.endverts[i];
+        }
         nface1 = 2;
     } else {
         let ind = if edgecon2 { sc.idx1[j] } else { sc.idx1[i] };
@@ -2239,8 +2445,15 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
     }
     // geom 2's edge or face
     if edgecon2 {
-        sc.face2[0] = triface2[0];
-        sc.face2[1] = sc.endverts[i];
+        if o2.kind == ObjKind::Cylinder {
+            let Some(g) = cylinder_generator(o2, &sc.n1[j]) else {
+                return 1;
+            };
+            sc.face2[..2].copy_from_slice(&g);
+        } else {
+            sc.face2[0] = triface2[0];
+            sc.face2[1] = sc.endverts[i];
+        }
         nface2 = 2;
     } else {
         let ind = sc.idx2[j];
@@ -2427,7 +2640,7 @@ fn ccd_run(config: &CcdConfig, sc: &mut CcdScratch, st: &mut CcdStatus, o1: &mut
         let ret = if o1.nsupp == 2 {
             polytope2(sc, &mut pt, st, o1, o2)
         } else if o1.nsupp == 3 {
-            polytope3(sc, &mut pt, st, o1, o2)
+            polytope3(sc, &mut pt, st, o1, o2, true)
         } else {
             polytope4(sc, &mut pt, st, o1, o2)
         };
@@ -2451,36 +2664,4 @@ fn ccd_run(config: &CcdConfig, sc: &mut CcdScratch, st: &mut CcdStatus, o1: &mut
         }
     }
     min_dist
-}
-
-/// MuJoCo's `mjc_gjk` (diagnostics): GJK alone from the witness guesses `x1`, `x2`; returns the distance and the
-/// final witness points and GJK iterations.
-#[doc(hidden)]
-pub(crate) fn debug_gjk(
-    o1: &mut CcdObj,
-    o2: &mut CcdObj,
-    x1: V3,
-    x2: V3,
-    dist_cutoff: f64,
-    tolerance: f64,
-    max_iterations: usize,
-) -> (f64, V3, V3, usize, usize) {
-    let mut st = CcdStatus::default();
-    st.x1[..3].copy_from_slice(&x1);
-    st.x2[..3].copy_from_slice(&x2);
-    st.dist_cutoff = dist_cutoff;
-    st.tolerance = tolerance;
-    st.max_iterations = max_iterations;
-    gjk(&mut st, o1, o2);
-    (
-        st.dist[0],
-        vec_at3(&st.x1),
-        vec_at3(&st.x2),
-        st.gjk_iterations,
-        o1.nsupp,
-    )
-}
-
-fn vec_at3(x: &[f64]) -> V3 {
-    [x[0], x[1], x[2]]
 }

@@ -110,19 +110,3 @@ pub fn collide(
         _ => 0,
     }
 }
-
-/// MuJoCo's `mjc_gjk` on two geoms (diagnostics): GJK from their centres; the distance, witness points, GJK
-/// iterations and simplex size.
-#[doc(hidden)]
-pub fn debug_gjk(
-    g1: &CollisionGeom,
-    g2: &CollisionGeom,
-    margin: f64,
-    tolerance: f64,
-    max_iterations: usize,
-) -> (f64, [f64; 3], [f64; 3], usize, usize) {
-    let mut o1 = super::convex::CcdObj::new(g1, margin);
-    let mut o2 = super::convex::CcdObj::new(g2, margin);
-    let (c1, c2) = (o1.center(), o2.center());
-    super::gjk::debug_gjk(&mut o1, &mut o2, c1, c2, 0.0, tolerance, max_iterations)
-}
