@@ -99,6 +99,8 @@ mod mujoco {
             .allowlist_type("mjtObj")
             .allowlist_type("mjtJoint")
             .allowlist_var("mjVERSION_HEADER")
+            .allowlist_var("mjCOLLISIONFUNC")
+            .allowlist_type("mjPreContact")
             .derive_debug(false)
             .layout_tests(true)
             .generate()

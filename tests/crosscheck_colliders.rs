@@ -16,8 +16,15 @@ use nalgebra::{Matrix3, Vector3};
 use std::path::PathBuf;
 
 const TOL: f64 = 1e-12;
-/// Random poses per scene and variant.
+/// Random poses per scene and variant (`COLLIDERS_STATES` overrides, for longer searches).
 const STATES: usize = 250;
+
+fn states() -> usize {
+    std::env::var("COLLIDERS_STATES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(STATES)
+}
 /// `mjDSBL_MULTICCD`.
 const DSBL_MULTICCD: i32 = 1 << 19;
 
@@ -53,6 +60,8 @@ struct Worst {
     states: usize,
     touching: usize,
     contacts: usize,
+    /// States MuJoCo's broad phase rejected though its narrow phase (and ours) touch.
+    broadphase: usize,
     dist: f64,
     pos: f64,
     frame: f64,
@@ -63,6 +72,7 @@ impl Worst {
         self.states += o.states;
         self.touching += o.touching;
         self.contacts += o.contacts;
+        self.broadphase += o.broadphase;
         self.dist = self.dist.max(o.dist);
         self.pos = self.pos.max(o.pos);
         self.frame = self.frame.max(o.frame);
@@ -83,6 +93,19 @@ fn unit(rng: &mut fastrand::Rng) -> [f64; 3] {
     let q = quat(rng);
     let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt().max(1e-9);
     [q[0] / n, q[1] / n, q[2] / n]
+}
+
+/// Diagnostics: append a mismatching state to `$COLLIDERS_DUMP/{scene}.txt` (variant, qpos, GJK/EPA statistics).
+fn dump(name: &str, multiccd: bool, margin: f64, q: &[f64], stats: (usize, usize, i32, usize)) {
+    use std::io::Write;
+    if let Ok(dir) = std::env::var("COLLIDERS_DUMP")
+        && let Ok(mut f) = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(format!("{dir}/{name}.txt"))
+    {
+        let _ = writeln!(f, "{multiccd} {margin} {q:?} {stats:?}");
+    }
 }
 
 /// One scene under one variant: the worst errors, or the first mismatches described.
@@ -113,7 +136,7 @@ fn run(name: &str, seed: u64, multiccd: bool, margin: f64) -> Result<Worst, Vec<
     let mut worst = Worst::default();
     let mut errors = Vec::new();
     let nq = theirs.nq();
-    for state in 0..STATES {
+    for state in 0..states() {
         let mut q = vec![0.0; nq];
         if plane {
             // the free body above, on or through the tilted plane
@@ -173,7 +196,23 @@ fn run(name: &str, seed: u64, multiccd: bool, margin: f64) -> Result<Worst, Vec<
         worst.states += 1;
         worst.touching += usize::from(!mj.is_empty());
         worst.contacts += mj.len();
+        if mj.is_empty() && n > 0 {
+            // MuJoCo's broad phase (bounding spheres, then boxes) may reject a pair its narrow phase would touch:
+            // then compare with the narrow-phase function itself
+            let raw = theirs.narrow_phase(a, b, margin).expect("MuJoCo collides the pair");
+            let same = raw.len() == n
+                && raw.iter().zip(ours).all(|(r, o)| {
+                    (r.dist - o.dist_m).abs() <= TOL
+                        && (0..3)
+                            .all(|k| (r.pos[k] - o.pos_m[k]).abs() <= TOL && (r.normal[k] - o.normal[k]).abs() <= TOL)
+                });
+            if same {
+                worst.broadphase += 1;
+                continue;
+            }
+        }
         if n != mj.len() || ours.len() != mj.len() {
+            dump(name, multiccd, margin, &q, scratch.debug_stats());
             if errors.len() < 6 {
                 errors.push(format!(
                     "{name} (multiccd {multiccd}, margin {margin}) state {state}: MuJoCo {} contacts, ours {n}: \
@@ -199,18 +238,8 @@ fn run(name: &str, seed: u64, multiccd: bool, margin: f64) -> Result<Worst, Vec<
             worst.dist = worst.dist.max(ed);
             worst.pos = worst.pos.max(ep);
             worst.frame = worst.frame.max(ef);
-            if !(ed <= TOL && ep <= TOL && ef <= TOL)
-                && let Ok(dir) = std::env::var("COLLIDERS_DUMP")
-            {
-                use std::io::Write;
-                let st = scratch.debug_stats();
-                if let Ok(mut f) = std::fs::OpenOptions::new()
-                    .create(true)
-                    .append(true)
-                    .open(format!("{dir}/{name}.txt"))
-                {
-                    let _ = writeln!(f, "{multiccd} {margin} {:?} {:?} {:?}", q, st, (o.dist_m, m.dist));
-                }
+            if !(ed <= TOL && ep <= TOL && ef <= TOL) {
+                dump(name, multiccd, margin, &q, scratch.debug_stats());
             }
             if !(ed <= TOL && ep <= TOL && ef <= TOL) && errors.len() < 6 {
                 errors.push(format!(
@@ -230,18 +259,24 @@ fn every_collider_gives_mujocos_contacts() {
     let mut families: std::collections::BTreeMap<String, Worst> = Default::default();
     for (s, name) in scenes().iter().enumerate() {
         let mut total = Worst::default();
-        for (v, (multiccd, margin)) in [(false, 0.0), (true, 0.0), (false, 0.01), (true, 0.01)]
-            .iter()
-            .enumerate()
-        {
-            match run(name, 1000 + 10 * s as u64 + v as u64, *multiccd, *margin) {
+        let m: f64 = std::env::var("COLLIDERS_MARGIN")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0.01);
+        for (v, (multiccd, margin)) in [(false, 0.0), (true, 0.0), (false, m), (true, m)].iter().enumerate() {
+            let seed0: u64 = std::env::var("COLLIDERS_SEED")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(1000);
+            match run(name, seed0 + 10 * s as u64 + v as u64, *multiccd, *margin) {
                 Ok(w) => total.merge(&w),
                 Err(e) => failures.extend(e),
             }
         }
         eprintln!(
-            "{name:20} {:4} states, {:4} touching, {:5} contacts; max error dist {:.1e} pos {:.1e} frame {:.1e}",
-            total.states, total.touching, total.contacts, total.dist, total.pos, total.frame
+            "{name:20} {:4} states, {:4} touching, {:5} contacts, {} broad-phase rejections; max error dist {:.1e} pos \
+             {:.1e} frame {:.1e}",
+            total.states, total.touching, total.contacts, total.broadphase, total.dist, total.pos, total.frame
         );
         families.entry(name.clone()).or_default().merge(&total);
     }

@@ -71,6 +71,18 @@ pub struct ContactInfo {
     pub efc_address: i32,
 }
 
+/// What one of MuJoCo's narrow-phase collision functions wrote for a contact (`mjPreContact`), before the
+/// driver completes the frame and the parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreContact {
+    pub dist: f64,
+    pub pos: [f64; 3],
+    /// Geom 1 → geom 2.
+    pub normal: [f64; 3],
+    /// The collider's first tangent (zero when it leaves the frame to `mju_makeFrame`).
+    pub tangent: [f64; 3],
+}
+
 /// One MuJoCo model with its data. Not `Sync` (MuJoCo's `mjData` has scratch memory); `Send` because the pair
 /// is owned exclusively and MuJoCo keeps no thread-local or global state tied to it.
 pub struct MujocoSim {
@@ -499,6 +511,51 @@ impl MujocoSim {
     pub fn set_disableflags(&mut self, bits: i32) {
         // SAFETY: as for disable().
         unsafe { (*self.model).opt.disableflags = bits }
+    }
+    /// MuJoCo's own narrow-phase collision function for geoms `g1`, `g2` (`mjCOLLISIONFUNC[type1][type2]`, which
+    /// wants `g1`'s type not above `g2`'s) with `margin`, at the state of the last `forward()`: its contacts before
+    /// the broad phase (bounding spheres, boxes) could reject the pair and before the driver sets them up. `None`
+    /// for an unknown geom, a pair in the wrong order or one MuJoCo has no function for.
+    pub fn narrow_phase(&mut self, g1: usize, g2: usize, margin: f64) -> Option<Vec<PreContact>> {
+        let n = self.ngeom();
+        if g1 >= n || g2 >= n {
+            return None;
+        }
+        let types = self.geom_type();
+        let (t1, t2) = (usize::try_from(types[g1]).ok()?, usize::try_from(types[g2]).ok()?);
+        if t1 > t2 {
+            return None;
+        }
+        // SAFETY: mjCOLLISIONFUNC is MuJoCo's constant table of function pointers, read by value; the bounds are
+        // checked by `get`.
+        let func = unsafe { *std::ptr::addr_of!(ffi::mjCOLLISIONFUNC) }
+            .get(t1)?
+            .get(t2)
+            .copied()
+            .flatten()?;
+        const MAXCONPAIR: usize = 50;
+        let empty = ffi::mjPreContact {
+            dist: 0.0,
+            pos: [0.0; 3],
+            normal: [0.0; 3],
+            tangent: [0.0; 3],
+        };
+        let mut con = [empty; MAXCONPAIR];
+        // SAFETY: model and data are live and consistent; the function writes at most mjMAXCONPAIR contacts into
+        // `con` and uses the data's own stack for scratch.
+        let k = unsafe { func(self.model, self.data, con.as_mut_ptr(), g1 as i32, g2 as i32, margin) };
+        let k = usize::try_from(k).unwrap_or(0).min(MAXCONPAIR);
+        Some(
+            con[..k]
+                .iter()
+                .map(|c| PreContact {
+                    dist: c.dist,
+                    pos: c.pos,
+                    normal: c.normal,
+                    tangent: c.tangent,
+                })
+                .collect(),
+        )
     }
     /// Set geom `g`'s contact margin (`geom_margin`, m); ignored for an unknown geom.
     pub fn set_geom_margin(&mut self, g: usize, margin: f64) {
