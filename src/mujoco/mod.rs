@@ -71,6 +71,18 @@ pub struct ContactInfo {
     pub efc_address: i32,
 }
 
+/// What one of MuJoCo's narrow-phase collision functions wrote for a contact (`mjPreContact`), before the
+/// driver completes the frame and the parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreContact {
+    pub dist: f64,
+    pub pos: [f64; 3],
+    /// Geom 1 → geom 2.
+    pub normal: [f64; 3],
+    /// The collider's first tangent (zero when it leaves the frame to `mju_makeFrame`).
+    pub tangent: [f64; 3],
+}
+
 /// One MuJoCo model with its data. Not `Sync` (MuJoCo's `mjData` has scratch memory); `Send` because the pair
 /// is owned exclusively and MuJoCo keeps no thread-local or global state tied to it.
 pub struct MujocoSim {
@@ -495,6 +507,64 @@ impl MujocoSim {
         // SAFETY: valid model, exclusively borrowed; a plain option field read at each step.
         unsafe { (*self.model).opt.disableflags |= bits }
     }
+    /// Replace `opt.disableflags` (every bit; `mjDSBL_MULTICCD` is `1 << 19`).
+    pub fn set_disableflags(&mut self, bits: i32) {
+        // SAFETY: as for disable().
+        unsafe { (*self.model).opt.disableflags = bits }
+    }
+    /// MuJoCo's own narrow-phase collision function for geoms `g1`, `g2` (`mjCOLLISIONFUNC[type1][type2]`, which
+    /// wants `g1`'s type not above `g2`'s) with `margin`, at the state of the last `forward()`: its contacts before
+    /// the broad phase (bounding spheres, boxes) could reject the pair and before the driver sets them up. `None`
+    /// for an unknown geom, a pair in the wrong order or one MuJoCo has no function for.
+    pub fn narrow_phase(&mut self, g1: usize, g2: usize, margin: f64) -> Option<Vec<PreContact>> {
+        let n = self.ngeom();
+        if g1 >= n || g2 >= n {
+            return None;
+        }
+        let types = self.geom_type();
+        let (t1, t2) = (usize::try_from(types[g1]).ok()?, usize::try_from(types[g2]).ok()?);
+        if t1 > t2 {
+            return None;
+        }
+        // SAFETY: mjCOLLISIONFUNC is MuJoCo's constant table of function pointers, read by value; the bounds are
+        // checked by `get`.
+        let func = unsafe { *std::ptr::addr_of!(ffi::mjCOLLISIONFUNC) }
+            .get(t1)?
+            .get(t2)
+            .copied()
+            .flatten()?;
+        const MAXCONPAIR: usize = 50;
+        let empty = ffi::mjPreContact {
+            dist: 0.0,
+            pos: [0.0; 3],
+            normal: [0.0; 3],
+            tangent: [0.0; 3],
+        };
+        let mut con = [empty; MAXCONPAIR];
+        // SAFETY: model and data are live and consistent; the function writes at most mjMAXCONPAIR contacts into
+        // `con` and uses the data's own stack for scratch.
+        let k = unsafe { func(self.model, self.data, con.as_mut_ptr(), g1 as i32, g2 as i32, margin) };
+        let k = usize::try_from(k).unwrap_or(0).min(MAXCONPAIR);
+        Some(
+            con[..k]
+                .iter()
+                .map(|c| PreContact {
+                    dist: c.dist,
+                    pos: c.pos,
+                    normal: c.normal,
+                    tangent: c.tangent,
+                })
+                .collect(),
+        )
+    }
+    /// Set geom `g`'s contact margin (`geom_margin`, m); ignored for an unknown geom.
+    pub fn set_geom_margin(&mut self, g: usize, margin: f64) {
+        let n = self.ngeom();
+        let ptr = self.m().geom_margin;
+        if let Some(x) = self.slice_mut(ptr, n).get_mut(g) {
+            *x = margin;
+        }
+    }
     /// Use MuJoCo's semi-implicit Euler integrator (`mjINT_EULER`) whatever the file asked for.
     pub fn use_euler(&mut self) {
         // SAFETY: as for disable().
@@ -798,6 +868,82 @@ impl MujocoSim {
     pub fn mesh_pos(&self) -> &[f64] {
         self.slice(self.m().mesh_pos, 3 * self.nmesh())
     }
+    /// `opt.disableflags` (`mjtDisableBit`), `opt.ccd_iterations` and `opt.ccd_tolerance`.
+    pub fn disableflags(&self) -> i32 {
+        self.m().opt.disableflags
+    }
+    pub fn ccd_iterations(&self) -> usize {
+        self.m().opt.ccd_iterations as usize
+    }
+    pub fn ccd_tolerance(&self) -> f64 {
+        self.m().opt.ccd_tolerance
+    }
+    /// What MuJoCo collides of mesh `k`: its vertices (`mesh_vert`), hull graph (`mesh_graph` from
+    /// `mesh_graphadr`, empty if none), hill-climb seeds (`mesh_extrema`), polygons (`mesh_polyvert`,
+    /// `mesh_polynormal`) and the polygons through each vertex (`mesh_polymap`).
+    pub fn mesh_collision(&self, k: usize) -> Option<MeshCollision> {
+        let m = self.m();
+        let nmesh = self.nmesh();
+        if k >= nmesh {
+            return None;
+        }
+        let at = |p: *const i32, n: usize, i: usize| self.slice(p, n)[i] as usize;
+        let (vadr, vnum) = (at(m.mesh_vertadr, nmesh, k), at(m.mesh_vertnum, nmesh, k));
+        let verts = self.slice(m.mesh_vert, 3 * m.nmeshvert as usize);
+        let vert = (vadr..vadr + vnum)
+            .map(|i| [verts[3 * i], verts[3 * i + 1], verts[3 * i + 2]])
+            .collect();
+        let all = self.slice(m.mesh_graph, m.nmeshgraph as usize);
+        let graph = match usize::try_from(self.slice(m.mesh_graphadr, nmesh)[k]) {
+            Ok(adr) => {
+                let (nv, nf) = (all[adr] as usize, all[adr + 1] as usize);
+                all[adr..adr + 2 + 3 * nv + 6 * nf].to_vec()
+            }
+            Err(_) => Vec::new(),
+        };
+        let mut extrema = [0; 27];
+        extrema.copy_from_slice(&self.slice(m.mesh_extrema, 27 * nmesh)[27 * k..27 * k + 27]);
+        let npoly = m.nmeshpoly as usize;
+        let (padr, pnum) = (at(m.mesh_polyadr, nmesh, k), at(m.mesh_polynum, nmesh, k));
+        let pv = self.slice(m.mesh_polyvert, m.nmeshpolyvert as usize);
+        let pn = self.slice(m.mesh_polynormal, 3 * npoly);
+        let mut polys = Vec::new();
+        let mut polynormal = Vec::new();
+        for i in padr..padr + pnum {
+            let (a, n) = (at(m.mesh_polyvertadr, npoly, i), at(m.mesh_polyvertnum, npoly, i));
+            polys.push(pv[a..a + n].to_vec());
+            polynormal.push([pn[3 * i], pn[3 * i + 1], pn[3 * i + 2]]);
+        }
+        let nvert = m.nmeshvert as usize;
+        let map = self.slice(m.mesh_polymap, m.nmeshpolymap as usize);
+        let polymap = (vadr..vadr + vnum)
+            .map(|i| {
+                let (a, n) = (at(m.mesh_polymapadr, nvert, i), at(m.mesh_polymapnum, nvert, i));
+                map[a..a + n].to_vec()
+            })
+            .collect();
+        Some(MeshCollision {
+            vert,
+            graph,
+            extrema,
+            polys,
+            polynormal,
+            polymap,
+        })
+    }
+}
+
+/// One mesh as MuJoCo collides it ([`MujocoSim::mesh_collision`]); polygon and map entries are local to the
+/// mesh (vertex ids within it, polygon ids within it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshCollision {
+    pub vert: Vec<[f32; 3]>,
+    /// `numvert, numface, vert_edgeadr, vert_globalid, edge_localid, face_globalid`.
+    pub graph: Vec<i32>,
+    pub extrema: [i32; 27],
+    pub polys: Vec<Vec<i32>>,
+    pub polynormal: Vec<[f64; 3]>,
+    pub polymap: Vec<Vec<i32>>,
 }
 
 /// Compiled contact parameters (MuJoCo's geom, pair, exclude and `opt` contact fields), for comparing a loader
