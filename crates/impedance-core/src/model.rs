@@ -35,8 +35,7 @@ pub struct Options {
     pub timestep_s: f64,
     pub gravity_m_per_s2: Vector3<f64>,
     pub integrator: Integrator,
-    /// `<flag contact="disable"/>` turns this off. Contacts are not simulated by this engine; a model that
-    /// enables them gets a loader warning.
+    /// `<flag contact="disable"/>` turns collision detection and the contact rows off.
     pub contact_enabled: bool,
     /// The contact parameters of `<option>` and its flags (`cone`, `impratio`, `o_*`, `override`,
     /// `filterparent`, the convex-collision settings).

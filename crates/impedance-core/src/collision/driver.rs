@@ -15,7 +15,7 @@
 //! 3. [`Collisions::collide_geoms`] (`mj_collideGeoms`) — one geom pair: ordered by type, the bitmask filter
 //!    (dynamic pairs), the margin and gap (MuJoCo 4.0.1: the sums of the geoms', a pair's own; `o_margin`
 //!    under `override`), the bounding-sphere filter and the narrow phase within margin + gap, then the
-//!    parameters ([`mix_params`], `mj_contactParam`) and the frame ([`make_frame`], `mju_makeFrame`); a contact
+//!    parameters ([`mix_params`], `mj_contactParam`) and the frame ([`Contact::frame`], `mju_makeFrame`); a contact
 //!    at or beyond the margin is kept but excluded from the rows (MuJoCo's `exclude = 1`).
 //!
 //! Everything is sized when the model is loaded; detection allocates nothing (the candidate list may grow past
@@ -23,7 +23,8 @@
 //! contacts than the capacity keeps the first ones and counts the rest in [`Collisions::dropped`]: the simulation
 //! stops on it.
 
-use super::primitive::{self, MIN_VAL};
+use super::narrow::{self, CollisionGeom, CollisionScratch};
+use super::primitive::MIN_VAL;
 use super::{Contact, ContactBuffer, GeomPose, MAX_CONTACTS_PER_PAIR};
 use crate::model::{Condim, GeomKind, Model, WORLD};
 use nalgebra::{Matrix3, Vector3};
@@ -99,50 +100,10 @@ pub fn rows_per_contact(model: &Model) -> usize {
     }
 }
 
-/// Whether the narrow phase has a collider for geoms of these types (`k1 ≤ k2`): today the primitive pairs of
-/// plane, sphere, capsule and plane–box; MuJoCo also collides boxes, ellipsoids, cylinders and meshes (pairs
-/// with no collider here are counted in [`Collisions::unsupported_pairs`]).
+/// Whether the narrow phase has a collider for geoms of these types (`k1 ≤ k2`): every pair but plane–plane, as
+/// MuJoCo's table ([`super::narrow`]).
 pub fn has_collider(k1: GeomKind, k2: GeomKind) -> bool {
-    use GeomKind::*;
-    matches!(
-        (k1, k2),
-        (Plane, Sphere | Capsule | Box) | (Sphere, Sphere | Capsule) | (Capsule, Capsule)
-    )
-}
-
-/// The geom-type pairs of `model` that may collide (some geoms of those types on different bodies whose
-/// `contype`/`conaffinity` match, or an explicit pair) but have no collider here ([`has_collider`]), lower type
-/// first, each once.
-pub fn uncollided_kinds(model: &Model) -> Vec<(GeomKind, GeomKind)> {
-    use std::collections::BTreeMap;
-    // per kind: OR of contype, OR of conaffinity, and up to two distinct bodies
-    let mut kinds: BTreeMap<GeomKind, (i32, i32, usize, Option<usize>)> = BTreeMap::new();
-    for g in model.geoms.iter().filter(|g| g.contype != 0 || g.conaffinity != 0) {
-        let e = kinds.entry(g.kind).or_insert((0, 0, g.body, None));
-        e.0 |= g.contype;
-        e.1 |= g.conaffinity;
-        if g.body != e.2 {
-            e.3 = Some(g.body);
-        }
-    }
-    let mut out = Vec::new();
-    for (&k1, a) in &kinds {
-        for (&k2, b) in kinds.range(k1..) {
-            let matches = (a.0 & b.1) != 0 || (b.0 & a.1) != 0;
-            let two_bodies = k1 != k2 || a.3.is_some();
-            if matches && two_bodies && !has_collider(k1, k2) {
-                out.push((k1, k2));
-            }
-        }
-    }
-    for p in &model.pairs {
-        let (a, b) = (model.geoms[p.geom1].kind, model.geoms[p.geom2].kind);
-        let key = if a <= b { (a, b) } else { (b, a) };
-        if !has_collider(key.0, key.1) && !out.contains(&key) {
-            out.push(key);
-        }
-    }
-    out
+    !(k1 == GeomKind::Plane && k2 == GeomKind::Plane)
 }
 
 /// One contact with its parameters, as MuJoCo's `mjContact` after `mj_setContact`.
@@ -216,26 +177,6 @@ pub fn mix_params(model: &Model, g1: usize, g2: usize) -> PairParams {
         solreffriction: [0.0, 0.0],
         solimp,
     }
-}
-
-/// The contact frame from its normal and an optional first tangent (MuJoCo's `mju_makeFrame`): the normal
-/// normalised; a tangent hint shorter than 0.5 is replaced by the world y axis, or z when the normal is within
-/// 60° of y; the tangent made orthogonal to the normal and normalised; the second tangent normal × tangent.
-/// Rows of the result: normal, tangent 1, tangent 2.
-pub fn make_frame(normal: Vector3<f64>, hint: Vector3<f64>) -> Matrix3<f64> {
-    let (n, _) = primitive::normalize_or_x(normal);
-    let mut t = hint;
-    if t.dot(&t) < 0.25 {
-        t = if n.y < 0.5 && n.y > -0.5 {
-            Vector3::y()
-        } else {
-            Vector3::z()
-        };
-    }
-    t -= n * n.dot(&t);
-    let (t, _) = primitive::normalize_or_x(t);
-    let b = n.cross(&t);
-    Matrix3::from_rows(&[n.transpose(), t.transpose(), b.transpose()])
 }
 
 /// A geom's bounding sphere radius about its centre (MuJoCo's `geom_rbound`; 0 for a plane, which the filters
@@ -351,9 +292,8 @@ pub struct Collisions {
     contacts: Vec<ContactPoint>,
     capacity: usize,
     dropped: usize,
-    /// Geom pairs the narrow phase has no collider for yet (counted, so the caller can say so once).
-    pub unsupported_pairs: usize,
     raw: ContactBuffer,
+    scratch: CollisionScratch,
     body_pairs: Vec<u32>,
     sweep: Vec<(f64, u32)>,
     active: Vec<u32>,
@@ -373,8 +313,8 @@ impl Collisions {
             contacts: Vec::with_capacity(capacity),
             capacity,
             dropped: 0,
-            unsupported_pairs: 0,
             raw: ContactBuffer::with_capacity(MAX_CONTACTS_PER_PAIR),
+            scratch: CollisionScratch::for_model(model),
             body_pairs: Vec::with_capacity(pair_reserve),
             sweep: Vec::with_capacity(2 * nbody),
             active: Vec::with_capacity(nbody),
@@ -515,7 +455,6 @@ impl Collisions {
     pub fn detect(&mut self, model: &Model, geom_xpos: &[Vector3<f64>], geom_xmat: &[Matrix3<f64>]) {
         self.contacts.clear();
         self.dropped = 0;
-        self.unsupported_pairs = 0;
         if !model.opt.contact_enabled || model.bodies.len() < 2 {
             return;
         }
@@ -602,26 +541,21 @@ impl Collisions {
         if self.sphere_filtered(model, g1, g2, detect, geom_xpos, geom_xmat) {
             return;
         }
-        let pose = |g: usize| GeomPose {
-            pos_m: geom_xpos[g],
-            rot: geom_xmat[g],
-            size: Vector3::from(model.geoms[g].size),
+        let collision_geom = |g: usize| {
+            let geom = &model.geoms[g];
+            CollisionGeom {
+                kind: geom.kind,
+                pose: GeomPose {
+                    pos_m: geom_xpos[g],
+                    rot: geom_xmat[g],
+                    size: Vector3::from(geom.size),
+                },
+                hull: geom.mesh.and_then(|m| model.meshes[m].hull.as_deref()),
+            }
         };
-        let (p1, p2) = (pose(g1), pose(g2));
+        let (c1, c2) = (collision_geom(g1), collision_geom(g2));
         self.raw.clear();
-        if !has_collider(k1, k2) {
-            self.unsupported_pairs += 1;
-            return;
-        }
-        let found = match (k1, k2) {
-            (GeomKind::Plane, GeomKind::Sphere) => primitive::plane_sphere(&p1, &p2, detect, &mut self.raw),
-            (GeomKind::Plane, GeomKind::Capsule) => primitive::plane_capsule(&p1, &p2, detect, &mut self.raw),
-            (GeomKind::Plane, GeomKind::Box) => primitive::plane_box(&p1, &p2, detect, &mut self.raw),
-            (GeomKind::Sphere, GeomKind::Sphere) => primitive::sphere_sphere(&p1, &p2, detect, &mut self.raw),
-            (GeomKind::Sphere, GeomKind::Capsule) => primitive::sphere_capsule(&p1, &p2, detect, &mut self.raw),
-            (GeomKind::Capsule, GeomKind::Capsule) => primitive::capsule_capsule(&p1, &p2, detect, &mut self.raw),
-            _ => 0,
-        };
+        let found = narrow::collide(&c1, &c2, detect, &model.opt.contact, &mut self.scratch, &mut self.raw);
         if found == 0 {
             return;
         }
@@ -651,7 +585,7 @@ impl Collisions {
         };
         let friction = friction_src.map(|f| f.max(MIN_MU));
         let includemargin_m = margin;
-        for k in 0..self.raw.len() {
+        for k in 0..found {
             let c: Contact = self.raw.as_slice()[k];
             if self.contacts.len() >= self.capacity {
                 self.dropped += 1;
@@ -661,7 +595,7 @@ impl Collisions {
                 geom: [g1, g2],
                 dist_m: c.dist_m,
                 pos_m: c.pos_m,
-                frame: make_frame(c.normal, c.tangent_hint),
+                frame: Matrix3::from_row_slice(&c.frame()),
                 includemargin_m,
                 condim: params.condim,
                 friction,

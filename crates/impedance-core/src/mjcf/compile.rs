@@ -195,16 +195,13 @@ pub(crate) fn compile<'a>(
     let mut equality_sections = Vec::new();
     let mut keyframe_sections = Vec::new();
     let mut contact_sections = Vec::new();
-    let mut contact_flag_pos = at(root);
     // Unsupported features: all of them are reported together once the tree is read.
     let refusals = Vec::new();
     for n in ctx.elements(root) {
         match n.tag_name().name() {
             "compiler" | "default" => {}
             "option" => {
-                if let Some(p) = read_option(ctx, n, &mut opt)? {
-                    contact_flag_pos = p;
-                }
+                read_option(ctx, n, &mut opt)?;
             }
             "asset" => assets.push(n),
             "worldbody" => worldbodies.push(n),
@@ -358,20 +355,6 @@ pub(crate) fn compile<'a>(
         keyframes: Vec::new(),
         tree: Default::default(),
     };
-    // what this engine does not yet simulate of the model's contacts, said once
-    if model.opt.contact_enabled {
-        for (k1, k2) in crate::collision::driver::uncollided_kinds(&model) {
-            b.ctx.warn(
-                contact_flag_pos,
-                format!(
-                    "contacts between {} and {} geoms are not simulated yet by this engine (no collider for the \
-                     pair); add <flag contact=\"disable\"/> to silence",
-                    k1.name(),
-                    k2.name()
-                ),
-            );
-        }
-    }
     // a Data's dense and tree-packed arrays must fit (refused before anything allocates them)
     if let Err(message) = crate::model::check_dense_sizes(&model) {
         let pos = worldbodies.first().map_or(at(root), |&n| at(n));
