@@ -92,6 +92,8 @@ mod mujoco {
             .allowlist_function("mj_jacBody")
             .allowlist_function("mj_fullM")
             .allowlist_function("mj_name2id")
+            .allowlist_function("mj_contactForce")
+            .allowlist_function("mj_rnePostConstraint")
             .allowlist_function("mj_id2name")
             .allowlist_type("mjModel")
             .allowlist_type("mjData")

@@ -363,6 +363,41 @@ impl MujocoSim {
     pub fn cfrc_ext(&self) -> &[f64] {
         self.slice(self.d().cfrc_ext, 6 * self.model_nbody())
     }
+    /// Number of sensors and the length of `sensordata` (`nsensor`, `nsensordata`).
+    pub fn nsensor(&self) -> usize {
+        self.m().nsensor as usize
+    }
+    pub fn nsensordata(&self) -> usize {
+        self.m().nsensordata as usize
+    }
+    /// Per sensor: its `mjtSensor` type, `sensor_adr`, `sensor_dim` and `sensor_objid`.
+    pub fn sensor_type(&self) -> &[i32] {
+        self.slice(self.m().sensor_type, self.nsensor())
+    }
+    pub fn sensor_adr(&self) -> &[i32] {
+        self.slice(self.m().sensor_adr, self.nsensor())
+    }
+    pub fn sensor_dim(&self) -> &[i32] {
+        self.slice(self.m().sensor_dim, self.nsensor())
+    }
+    pub fn sensor_objid(&self) -> &[i32] {
+        self.slice(self.m().sensor_objid, self.nsensor())
+    }
+    /// Force and torque of contact `i` in its contact frame (`mj_contactForce`).
+    pub fn contact_force(&self, i: usize) -> [f64; 6] {
+        assert!(i < self.ncon(), "contact {i} of {}", self.ncon());
+        let mut out = [0.0; 6];
+        // SAFETY: valid model/data pair; i < ncon; out holds the 6 numbers MuJoCo writes. mj_contactForce reads
+        // d only (its mjData pointer is const).
+        unsafe { ffi::mj_contactForce(self.model, self.data, i as c_int, out.as_mut_ptr()) };
+        out
+    }
+    /// Run `mj_rnePostConstraint` (fills `cacc`, `cfrc_int`, `cfrc_ext`; `mj_forward` runs it only for the
+    /// sensors that need it).
+    pub fn rne_post_constraint(&mut self) {
+        // SAFETY: valid model/data pair, exclusively borrowed.
+        unsafe { ffi::mj_rnePostConstraint(self.model, self.data) }
+    }
     /// Number of active constraint rows (joint limits, contacts, ...) after the last forward/step.
     pub fn nefc(&self) -> usize {
         self.d().nefc as usize

@@ -9,10 +9,12 @@ use nalgebra::{UnitQuaternion, Vector3};
 use std::path::PathBuf;
 
 mod finish;
+mod sensor;
 pub(crate) mod work;
 pub use finish::{
     DenseSizes, DofPaths, LocalFrames, LumpedInertial, MAX_DENSE_ENTRIES, RestPoses, TreeConstants, check_dense_sizes,
 };
+pub use sensor::{FrameObject, Sensor, SensorData, SensorKind, SensorStage};
 
 /// Index of the world body.
 pub const WORLD: usize = 0;
@@ -393,6 +395,27 @@ pub struct Site {
     pub body: usize,
     pub pos_body: Vector3<f64>,
     pub quat_body: UnitQuaternion<f64>,
+    /// Shape of the site's volume (sphere, capsule, ellipsoid, cylinder or box; `type`) and its MuJoCo `size`:
+    /// what a touch sensor's zone is.
+    pub kind: GeomKind,
+    pub size: [f64; 3],
+}
+
+/// MuJoCo's default site size (`site/@size`).
+pub const SITE_SIZE: [f64; 3] = [0.005, 0.005, 0.005];
+
+impl Site {
+    /// A point site: a sphere of MuJoCo's default size.
+    pub fn point(name: impl Into<String>, body: usize, pos_body: Vector3<f64>, quat_body: UnitQuaternion<f64>) -> Self {
+        Site {
+            name: name.into(),
+            body,
+            pos_body,
+            quat_body,
+            kind: GeomKind::Sphere,
+            size: SITE_SIZE,
+        }
+    }
 }
 
 /// What an actuator acts on (MuJoCo's `actuator_trntype` / `actuator_trnid`).
@@ -673,6 +696,9 @@ pub struct Model {
     pub equalities: Vec<Equality>,
     /// Named states (`<keyframe><key>`), in file order.
     pub keyframes: Vec<Keyframe>,
+    /// Sensors in file order, and the length of `sensordata` they fill (MuJoCo's `nsensordata`).
+    pub sensors: Vec<Sensor>,
+    pub nsensordata: usize,
     /// MuJoCo's `body_invweight0`: mean translational and rotational diagonal of J M⁻¹ Jᵀ of each body's
     /// centre-of-mass Jacobian at qpos0 (0 for bodies welded to the world).
     pub body_invweight0: Vec<[f64; 2]>,
@@ -699,6 +725,9 @@ impl Model {
     }
     pub fn actuator_id(&self, name: &str) -> Option<usize> {
         self.actuators.iter().position(|a| a.name == name)
+    }
+    pub fn sensor_id(&self, name: &str) -> Option<usize> {
+        self.sensors.iter().position(|s| s.name == name)
     }
     /// Number of actuators (controls).
     pub fn nu(&self) -> usize {

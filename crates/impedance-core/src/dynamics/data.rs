@@ -120,6 +120,20 @@ pub struct Data {
     /// Free joints whose body has no children (MuJoCo's `mj_isFreeBody`): `implicitfast` solves their 6×6
     /// block with the gyroscopic derivative ([`super::integrate::implicit_fast`]).
     pub standalone_free: Vec<usize>,
+    /// Sensor values (MuJoCo's `sensordata`, `nsensordata` long; see [`super::sensor`]).
+    pub sensordata: Vec<f64>,
+    /// Per body, from [`super::sensor::rne_post_constraint`] (computed by the acceleration-stage sensors when a
+    /// force or torque sensor needs them, else on request): the external wrench of contacts and connect/weld
+    /// constraints in MuJoCo's layout (`cfrc_ext`: torque about the subtree centre of mass of the body's root,
+    /// then force, world axes), the wrench the body's subtree receives from its parent (`cfrc_int`, about the
+    /// world origin), the body's acceleration with gravity as an upward acceleration of the world (`cacc`, about
+    /// the world origin) and each subtree's centre of mass (`subtree_com`).
+    pub cfrc_ext: Vec<[f64; 6]>,
+    pub cfrc_int: Vec<Force>,
+    pub cacc: Vec<Motion>,
+    pub subtree_com: Vec<Vector3<f64>>,
+    pub(crate) cfrc_ext_o: Vec<Force>,
+    pub(crate) subtree_mass: Vec<f64>,
     /// Scratch vectors (nv) for solves and integrators.
     pub(crate) scratch: [Vec<f64>; 2],
     pub(crate) rk4: super::integrate::Rk4Scratch,
@@ -211,6 +225,13 @@ impl Data {
             gravcomp_bodies: tree.gravcomp_bodies.clone(),
             has_actgravcomp: tree.has_actgravcomp,
             standalone_free: tree.standalone_free.clone(),
+            sensordata: vec![0.0; model.nsensordata],
+            cfrc_ext: vec![[0.0; 6]; nb],
+            cfrc_int: vec![Force::ZERO; nb],
+            cacc: vec![Motion::ZERO; nb],
+            subtree_com: vec![Vector3::zeros(); nb],
+            cfrc_ext_o: vec![Force::ZERO; nb],
+            subtree_mass: vec![0.0; nb],
             scratch: [vec![0.0; nv], vec![0.0; nv]],
             rk4: super::integrate::Rk4Scratch::new(nq, nv),
         };

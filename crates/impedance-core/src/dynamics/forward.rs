@@ -11,6 +11,7 @@ use super::fluid::fluid_forces;
 use super::integrate::{euler, implicit_fast, rk4};
 use super::kinematics::{body_kinematics, geom_kinematics, site_kinematics};
 use super::rnea::{bias_forces, passive_forces};
+use super::sensor::{sensor_acceleration, sensor_position, sensor_velocity};
 use super::tendon::{tendon_kinematics, tendon_passive_forces, tendon_velocities};
 use crate::Model;
 use crate::model::Integrator;
@@ -117,8 +118,20 @@ fn check_acceleration(data: &mut Data) {
     }
 }
 
-/// Forward dynamics at the current state and controls (`mj_forward`).
+/// Forward dynamics at the current state and controls (`mj_forward`), with each stage's sensors after it.
 pub fn forward(model: &Model, data: &mut Data) {
+    fwd_position(model, data);
+    sensor_position(model, data);
+    fwd_velocity(model, data);
+    sensor_velocity(model, data);
+    fwd_actuation(model, data);
+    fwd_acceleration(model, data);
+    fwd_constraint(model, data);
+    sensor_acceleration(model, data);
+}
+
+/// [`forward`] without the sensors (MuJoCo's `mj_forwardSkip` with `skipsensor`): the Runge-Kutta stages.
+pub(crate) fn forward_skip_sensors(model: &Model, data: &mut Data) {
     fwd_position(model, data);
     fwd_velocity(model, data);
     fwd_actuation(model, data);
@@ -126,17 +139,21 @@ pub fn forward(model: &Model, data: &mut Data) {
     fwd_constraint(model, data);
 }
 
-/// `mj_step1`: everything that depends on position and velocity, so a controller can read M, J and bias.
+/// `mj_step1`: everything that depends on position and velocity, so a controller can read M, J and bias (and
+/// the position and velocity sensors).
 pub fn step1(model: &Model, data: &mut Data) {
     fwd_position(model, data);
+    sensor_position(model, data);
     fwd_velocity(model, data);
+    sensor_velocity(model, data);
 }
 
-/// `mj_step2`: actuation, acceleration, constraints, then integrate one timestep.
+/// `mj_step2`: actuation, acceleration, constraints and the acceleration sensors, then integrate one timestep.
 pub fn step2(model: &Model, data: &mut Data) {
     fwd_actuation(model, data);
     fwd_acceleration(model, data);
     fwd_constraint(model, data);
+    sensor_acceleration(model, data);
     integrate(model, data);
 }
 

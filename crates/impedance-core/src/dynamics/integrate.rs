@@ -2,7 +2,7 @@
 
 use super::Data;
 use super::factor::{factor_ltdl, factor_ltdl_in_place, solve_ltdl};
-use super::forward::forward;
+use super::forward::forward_skip_sensors;
 use crate::Model;
 use crate::model::JointKind;
 use nalgebra::Vector3;
@@ -224,7 +224,7 @@ pub fn rk4(model: &Model, data: &mut Data) {
         // the stage's position rate: its velocity, with ball and free rotations mapped to rotation-vector rates
         s.k_qvel[stage].copy_from_slice(&data.qvel);
         rkmk_rates(model, &mut s.k_qvel[stage], &data.scratch[0], h);
-        forward(model, data);
+        forward_skip_sensors(model, data);
         s.k_qacc[stage].copy_from_slice(&data.qacc);
     }
     for i in 0..model.nv {
@@ -327,12 +327,12 @@ mod tests {
             .model;
         let mut data = Data::new(&model);
         data.qvel.copy_from_slice(&[0.3, -0.2, 0.5, 1.1, -0.7, 2.3]);
-        forward(&model, &mut data);
+        crate::dynamics::forward(&model, &mut data);
         let b = free_body_bias_derivative(&model, &data, 0);
         let bias_at = |qvel: &[f64]| {
             let mut d = data.clone();
             d.qvel.copy_from_slice(qvel);
-            forward(&model, &mut d);
+            crate::dynamics::forward(&model, &mut d);
             d.qfrc_bias.clone()
         };
         let scale = b.amax();

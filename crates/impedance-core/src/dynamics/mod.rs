@@ -24,6 +24,7 @@ mod integrate;
 mod jacobian;
 mod kinematics;
 mod rnea;
+pub mod sensor;
 pub mod spatial;
 mod tendon;
 

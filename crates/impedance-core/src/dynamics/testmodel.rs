@@ -79,12 +79,12 @@ pub fn tree_model() -> Model {
         joint("j_b1", Hinge, 5, [0.0, 1.0, -0.3], [0.0, 0.0, 0.0], 5),
         joint("j_b2", Slide, 6, [1.0, 0.0, 0.0], [0.0, 0.0, 0.0], 6),
     ];
-    let sites = vec![Site {
-        name: "tip".into(),
-        body: 7,
-        pos_body: Vector3::new(0.02, 0.01, 0.2),
-        quat_body: UnitQuaternion::from_euler_angles(0.1, 0.0, 0.0),
-    }];
+    let sites = vec![Site::point(
+        "tip",
+        7,
+        Vector3::new(0.02, 0.01, 0.2),
+        UnitQuaternion::from_euler_angles(0.1, 0.0, 0.0),
+    )];
     let dof_parent = vec![None, Some(0), Some(1), Some(2), Some(3), Some(0), Some(5)];
     let dof_body = vec![1, 2, 3, 3, 4, 5, 6];
     let opt = Options {
@@ -114,6 +114,8 @@ pub fn tree_model() -> Model {
         equalities: vec![],
         body_invweight0: vec![],
         keyframes: vec![],
+        sensors: vec![],
+        nsensordata: 0,
         tree: Default::default(),
     };
     let (hand_parent, hand_body) = (model.dof_parent.clone(), model.dof_body.clone());

@@ -11,6 +11,7 @@ mod geoms;
 mod joints;
 mod keyframes;
 mod options;
+mod sensors;
 
 use super::defaults::{ClassDef, Defaults};
 use super::error::MjcfError;
@@ -192,6 +193,7 @@ pub(crate) fn compile<'a>(
     let mut tendon_sections = Vec::new();
     let mut equality_sections = Vec::new();
     let mut keyframe_sections = Vec::new();
+    let mut sensor_sections = Vec::new();
     let mut contact_flag_pos = at(root);
     // Unsupported features: all of them are reported together once the tree is read.
     let refusals = Vec::new();
@@ -212,7 +214,8 @@ pub(crate) fn compile<'a>(
             "tendon" => tendon_sections.push(n),
             "equality" => equality_sections.push(n),
             "keyframe" => keyframe_sections.push(n),
-            tag @ ("sensor" | "custom" | "extension" | "deformable") => {
+            "sensor" => sensor_sections.push(n),
+            tag @ ("custom" | "extension" | "deformable") => {
                 let count = ctx.elements(n).len();
                 if count > 0 {
                     ctx.warn(
@@ -308,6 +311,10 @@ pub(crate) fn compile<'a>(
     for n in actuators {
         b.actuators(n, &mut acts)?;
     }
+    let (mut sensors, mut nsensordata) = (Vec::new(), 0);
+    for n in sensor_sections {
+        b.sensors(n, &acts, &mut sensors, &mut nsensordata)?;
+    }
     if !b.refusals.is_empty() {
         let mut all = std::mem::take(&mut b.refusals);
         return Err(if all.len() == 1 {
@@ -348,6 +355,8 @@ pub(crate) fn compile<'a>(
         equalities,
         body_invweight0: Vec::new(),
         keyframes: Vec::new(),
+        sensors,
+        nsensordata,
         tree: Default::default(),
     };
     // a Data's dense and tree-packed arrays must fit (refused before anything allocates them)

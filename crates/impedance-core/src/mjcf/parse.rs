@@ -270,10 +270,30 @@ const ACTUATOR_COMMON: [&str; 17] = [
 /// Actuator attributes without effect on a joint-driven actuator without internal dynamics.
 const ACTUATOR_SILENT: [&str; 5] = ["group", "user", "lengthrange", "input", "cranklength"];
 
+/// Sensor attributes without effect here (`user` data) or refused where they are read (sampling history).
+const SENSOR_SILENT: [&str; 5] = ["user", "nsample", "interp", "delay", "interval"];
+
 const ORIENT: [&str; 5] = ["quat", "euler", "axisangle", "xyaxes", "zaxis"];
 
 pub(crate) fn spec(kind: &str) -> Option<AttrSpec> {
     let s = match kind {
+        // sensors (mjcf/compile/sensors.rs): the sampling history attributes are refused where they are read
+        "sensor_site" => AttrSpec {
+            implemented: &["name", "site", "noise", "cutoff"],
+            silent: &SENSOR_SILENT,
+        },
+        "sensor_frame" => AttrSpec {
+            implemented: &["name", "objtype", "objname", "reftype", "refname", "noise", "cutoff"],
+            silent: &SENSOR_SILENT,
+        },
+        "sensor_joint" => AttrSpec {
+            implemented: &["name", "joint", "noise", "cutoff"],
+            silent: &SENSOR_SILENT,
+        },
+        "sensor_actuator" => AttrSpec {
+            implemented: &["name", "actuator", "noise", "cutoff"],
+            silent: &SENSOR_SILENT,
+        },
         "joint" => AttrSpec {
             implemented: &[
                 "name",

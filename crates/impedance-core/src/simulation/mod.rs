@@ -911,12 +911,12 @@ fn resolve_arm(
                     format!("the model has a site `{site}` already: name it with `site` instead"),
                 ));
             }
-            model.sites.push(crate::model::Site {
-                name: site.clone(),
-                body: b,
-                pos_body: Vector3::from(*point),
-                quat_body: nalgebra::UnitQuaternion::identity(),
-            });
+            model.sites.push(crate::model::Site::point(
+                site.clone(),
+                b,
+                Vector3::from(*point),
+                nalgebra::UnitQuaternion::identity(),
+            ));
             site
         }
     };

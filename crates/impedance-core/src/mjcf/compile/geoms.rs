@@ -308,18 +308,36 @@ impl<'a, 'c> Builder<'a, 'c> {
                 .keyword(&a, &["sphere", "capsule", "ellipsoid", "cylinder", "box"])?,
             None => 0,
         };
+        let kind = [
+            GeomKind::Sphere,
+            GeomKind::Capsule,
+            GeomKind::Ellipsoid,
+            GeomKind::Cylinder,
+            GeomKind::Box,
+        ][site_type];
+        let mut size = crate::model::SITE_SIZE;
+        if let Some(a) = e.get("size") {
+            for (s, v) in size.iter_mut().zip(self.ctx.floats(&a, 1, 3)?) {
+                *s = v;
+            }
+        }
         if let Some(a) = e.get("fromto") {
             if site_type == 0 {
                 return Err(self
                     .ctx
                     .bad(&a, "fromto needs a capsule, cylinder, box or ellipsoid site"));
             }
-            let (p, q, _) = self.fromto(&a)?;
+            let (p, q, half) = self.fromto(&a)?;
             pos = p;
             quat = q;
-        }
-        if let Some(a) = e.get("size") {
-            self.ctx.floats(&a, 1, 3)?;
+            // as for geoms: the half-length along the segment, a square / circular cross-section
+            match kind {
+                GeomKind::Capsule | GeomKind::Cylinder => size[1] = half,
+                _ => {
+                    size[1] = size[0];
+                    size[2] = half;
+                }
+            }
         }
         let (pos, quat) = self.framed(pos, quat);
         self.sites.push(Site {
@@ -327,6 +345,8 @@ impl<'a, 'c> Builder<'a, 'c> {
             body,
             pos_body: pos,
             quat_body: quat,
+            kind,
+            size,
         });
         Ok(())
     }

@@ -1,0 +1,297 @@
+//! `<sensor>` compiled into [`Sensor`]s, MuJoCo 4.0.1's attributes and checks (XML reference, "sensor"):
+//! `touch`, `force`, `torque` (on a site), `framepos`, `framequat`, `framelinvel` (on a body, xbody, geom or
+//! site, optionally in a reference frame), `jointpos`, `jointvel` (hinge or slide joint) and `actuatorfrc`.
+//! Every other MuJoCo sensor type of fixed size keeps its place in `sensordata` (MuJoCo's addresses) with NaN
+//! values and a warning; the types whose size depends on their attributes or on plugins are refused.
+
+use super::Builder;
+use crate::mjcf::error::MjcfError;
+use crate::mjcf::parse::{AttrVal, Elem, Node, at, check_attrs};
+use crate::model::{Actuator, FrameObject, JointKind, Sensor, SensorKind};
+use std::collections::HashMap;
+
+/// Most sensors a model may declare.
+pub(crate) const MAX_SENSORS: usize = 100_000;
+
+/// MuJoCo's sensor types this engine does not compute, with their dimension (MuJoCo `sensorSize`).
+const UNSUPPORTED: [(&str, usize); 31] = [
+    ("accelerometer", 3),
+    ("velocimeter", 3),
+    ("gyro", 3),
+    ("magnetometer", 3),
+    ("camprojection", 2),
+    ("jointlimitpos", 1),
+    ("jointlimitvel", 1),
+    ("jointlimitfrc", 1),
+    ("jointactuatorfrc", 1),
+    ("ballquat", 4),
+    ("ballangvel", 3),
+    ("tendonpos", 1),
+    ("tendonvel", 1),
+    ("tendonactuatorfrc", 1),
+    ("tendonlimitpos", 1),
+    ("tendonlimitvel", 1),
+    ("tendonlimitfrc", 1),
+    ("actuatorpos", 1),
+    ("actuatorvel", 1),
+    ("framexaxis", 3),
+    ("frameyaxis", 3),
+    ("framezaxis", 3),
+    ("frameangvel", 3),
+    ("framelinacc", 3),
+    ("frameangacc", 3),
+    ("subtreecom", 3),
+    ("subtreelinvel", 3),
+    ("subtreeangmom", 3),
+    ("distance", 1),
+    ("normal", 3),
+    ("fromto", 6),
+];
+
+/// Fixed-size types beyond [`UNSUPPORTED`]'s array length (kept apart to keep the table's type simple).
+const UNSUPPORTED_MORE: [(&str, usize); 4] = [("clock", 1), ("e_potential", 1), ("e_kinetic", 1), ("insidesite", 1)];
+
+/// Types whose size depends on their attributes, the model or a plugin: refused.
+const VARIABLE: [&str; 5] = ["rangefinder", "contact", "user", "plugin", "tactile"];
+
+/// Attributes every sensor may have that change its output over time: refused when set (MuJoCo 3.3+'s
+/// sampling history).
+const HISTORY: [&str; 4] = ["nsample", "interp", "delay", "interval"];
+
+impl<'a, 'c> Builder<'a, 'c> {
+    /// The children of one `<sensor>` section, appended to `out`; `nsensordata` counts the values so far.
+    pub(super) fn sensors(
+        &mut self,
+        n: Node<'a>,
+        acts: &[Actuator],
+        out: &mut Vec<Sensor>,
+        nsensordata: &mut usize,
+    ) -> Result<(), MjcfError> {
+        let mut geoms: Option<HashMap<String, usize>> = None;
+        for ch in self.ctx.elements(n) {
+            if out.len() >= MAX_SENSORS {
+                return Err(self.ctx.invalid_node(ch, format!("more than {MAX_SENSORS} sensors")));
+            }
+            let tag = ch.tag_name().name();
+            if VARIABLE.contains(&tag) {
+                let e = self.ctx.unsupported_node(
+                    ch,
+                    format!("the <{tag}> sensor (its size in sensordata depends on its settings)"),
+                );
+                self.refuse(e);
+                continue;
+            }
+            let fixed = UNSUPPORTED.iter().chain(&UNSUPPORTED_MORE).find(|(t, _)| *t == tag);
+            let e = Elem::new(ch, "sensor", None);
+            let kind = match tag {
+                "touch" => SensorKind::Touch {
+                    site: self.sensor_site(ch, &e)?,
+                },
+                "force" => SensorKind::Force {
+                    site: self.sensor_site(ch, &e)?,
+                },
+                "torque" => SensorKind::Torque {
+                    site: self.sensor_site(ch, &e)?,
+                },
+                "framepos" | "framequat" | "framelinvel" => {
+                    let object = self.frame_object(ch, &e, "objtype", "objname", &mut geoms)?;
+                    let object = object.ok_or_else(|| {
+                        self.ctx
+                            .invalid_node(ch, format!("<{tag}> needs 'objtype' and 'objname'"))
+                    })?;
+                    let reference = self.frame_object(ch, &e, "reftype", "refname", &mut geoms)?;
+                    match tag {
+                        "framepos" => SensorKind::FramePos { object, reference },
+                        "framequat" => SensorKind::FrameQuat { object, reference },
+                        _ => SensorKind::FrameLinVel { object, reference },
+                    }
+                }
+                "jointpos" => SensorKind::JointPos {
+                    joint: self.sensor_joint(ch, &e)?,
+                },
+                "jointvel" => SensorKind::JointVel {
+                    joint: self.sensor_joint(ch, &e)?,
+                },
+                "actuatorfrc" => {
+                    let a = required(self, ch, &e, "actuator")?;
+                    let actuator = acts
+                        .iter()
+                        .position(|x| !x.name.is_empty() && x.name == a.value)
+                        .ok_or_else(|| self.ctx.bad(&a, format!("unknown actuator '{}'", a.value)))?;
+                    SensorKind::ActuatorFrc { actuator }
+                }
+                _ if fixed.is_some() => {
+                    self.ctx.warn(
+                        at(ch),
+                        format!(
+                            "the <{tag}> sensor is not computed by this engine: its {} value(s) in sensordata are NaN",
+                            fixed.map_or(0, |f| f.1)
+                        ),
+                    );
+                    SensorKind::Unsupported { tag: tag.to_string() }
+                }
+                _ => {
+                    self.ctx
+                        .warn(at(ch), format!("unknown element <{tag}> in <sensor>, ignored"));
+                    continue;
+                }
+            };
+            if !matches!(kind, SensorKind::Unsupported { .. }) {
+                check_attrs(self.ctx, ch, tag_spec(tag));
+            }
+            for h in HISTORY {
+                if let Some(a) = e.own(h) {
+                    let err = self.ctx.unsupported(
+                        a.pos,
+                        tag,
+                        Some(h),
+                        "sensor sampling history (nsample, delay, interval)",
+                    );
+                    self.refuse(err);
+                }
+            }
+            let name = self.unique("sensor", e.own("name"))?;
+            let noise = self.nonneg(&e, "noise", 0.0)?;
+            let cutoff = self.nonneg(&e, "cutoff", 0.0)?;
+            if cutoff > 0.0
+                && matches!(kind, SensorKind::FrameQuat { .. })
+                && let Some(a) = e.own("cutoff")
+            {
+                return Err(self.ctx.bad(&a, "a quaternion sensor cannot have a cutoff (MuJoCo)"));
+            }
+            let dim = match &kind {
+                SensorKind::FramePos { .. }
+                | SensorKind::FrameLinVel { .. }
+                | SensorKind::Force { .. }
+                | SensorKind::Torque { .. } => 3,
+                SensorKind::FrameQuat { .. } => 4,
+                SensorKind::Touch { .. }
+                | SensorKind::JointPos { .. }
+                | SensorKind::JointVel { .. }
+                | SensorKind::ActuatorFrc { .. } => 1,
+                SensorKind::Unsupported { .. } => fixed.map_or(0, |f| f.1),
+            };
+            out.push(Sensor {
+                name,
+                kind,
+                noise,
+                cutoff,
+                adr: *nsensordata,
+                dim,
+            });
+            *nsensordata += dim;
+        }
+        Ok(())
+    }
+
+    fn sensor_site(&self, n: Node<'a>, e: &Elem<'a, '_>) -> Result<usize, MjcfError> {
+        let a = required(self, n, e, "site")?;
+        crate::model::work::tick(1);
+        self.index
+            .sites
+            .get(a.value)
+            .copied()
+            .ok_or_else(|| self.ctx.bad(&a, format!("unknown site '{}'", a.value)))
+    }
+
+    /// A hinge or slide joint (MuJoCo: "joint must be slide or hinge in sensor").
+    fn sensor_joint(&self, n: Node<'a>, e: &Elem<'a, '_>) -> Result<usize, MjcfError> {
+        let a = required(self, n, e, "joint")?;
+        crate::model::work::tick(1);
+        let j = self
+            .index
+            .joints
+            .get(a.value)
+            .copied()
+            .ok_or_else(|| self.ctx.bad(&a, format!("unknown joint '{}'", a.value)))?;
+        match self.joints[j].kind {
+            JointKind::Hinge | JointKind::Slide => Ok(j),
+            kind => Err(self.ctx.bad(
+                &a,
+                format!(
+                    "joint '{}' is a {} joint: a joint sensor needs a hinge or slide joint",
+                    a.value,
+                    kind.name()
+                ),
+            )),
+        }
+    }
+
+    /// The object of a frame sensor's `type_attr` / `name_attr` pair (`None` when neither is given).
+    fn frame_object(
+        &self,
+        n: Node<'a>,
+        e: &Elem<'a, '_>,
+        type_attr: &str,
+        name_attr: &str,
+        geoms: &mut Option<HashMap<String, usize>>,
+    ) -> Result<Option<FrameObject>, MjcfError> {
+        let (t, name) = (e.own(type_attr), e.own(name_attr));
+        let (t, name) = match (t, name) {
+            (None, None) => return Ok(None),
+            (Some(t), Some(name)) => (t, name),
+            (Some(t), None) => return Err(self.ctx.bad(&t, format!("'{type_attr}' needs '{name_attr}'"))),
+            (None, Some(name)) => return Err(self.ctx.bad(&name, format!("'{name_attr}' needs '{type_attr}'"))),
+        };
+        if t.value == "camera" {
+            return Err(self
+                .ctx
+                .unsupported(t.pos, n.tag_name().name(), Some(type_attr), "frame sensors of cameras"));
+        }
+        let kind = self.ctx.keyword(&t, &["body", "xbody", "geom", "site"])?;
+        let unknown = |s: &Self, what: &str| s.ctx.bad(&name, format!("unknown {what} '{}'", name.value));
+        crate::model::work::tick(1);
+        Ok(Some(match kind {
+            0 | 1 => {
+                let b = self
+                    .index
+                    .bodies
+                    .get(name.value)
+                    .copied()
+                    .ok_or_else(|| unknown(self, "body"))?;
+                if kind == 0 {
+                    FrameObject::Body(b)
+                } else {
+                    FrameObject::XBody(b)
+                }
+            }
+            2 => {
+                let index = geoms.get_or_insert_with(|| {
+                    let mut m = HashMap::new();
+                    for (i, g) in self.geoms.iter().enumerate() {
+                        if let Some(nm) = &g.name {
+                            m.entry(nm.clone()).or_insert(i);
+                        }
+                    }
+                    m
+                });
+                FrameObject::Geom(index.get(name.value).copied().ok_or_else(|| unknown(self, "geom"))?)
+            }
+            _ => FrameObject::Site(
+                self.index
+                    .sites
+                    .get(name.value)
+                    .copied()
+                    .ok_or_else(|| unknown(self, "site"))?,
+            ),
+        }))
+    }
+}
+
+/// A required attribute, or an error naming the element.
+fn required<'a>(b: &Builder<'a, '_>, n: Node<'a>, e: &Elem<'a, '_>, name: &str) -> Result<AttrVal<'a>, MjcfError> {
+    e.own(name).ok_or_else(|| {
+        b.ctx
+            .invalid_node(n, format!("<{}> needs a '{name}'", n.tag_name().name()))
+    })
+}
+
+/// The attribute spec ([`crate::mjcf::parse::spec`]) of a computed sensor type.
+fn tag_spec(tag: &str) -> &'static str {
+    match tag {
+        "touch" | "force" | "torque" => "sensor_site",
+        "framepos" | "framequat" | "framelinvel" => "sensor_frame",
+        "jointpos" | "jointvel" => "sensor_joint",
+        _ => "sensor_actuator",
+    }
+}

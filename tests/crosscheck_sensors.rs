@@ -1,0 +1,194 @@
+//! Our sensors, external body wrenches and contact forces agree with MuJoCo 4.0.1 at ≥ 200 seeded random states
+//! of an authored scene (tests/data/sensors/sensors.xml), most of them in contact: the same `sensor_adr` and
+//! `sensor_dim` for every sensor, every computed sensor's `sensordata` (cutoff included, noise not added),
+//! `cfrc_ext` of every body and `mj_contactForce` of every contact ≤ 1e-10 relative (to the largest of MuJoCo's
+//! values of the sensor / body / contact, absolute below 1), with MuJoCo's solver at tolerance 1e-15.
+#![cfg(feature = "mujoco")]
+
+use impedance_lab::dynamics::Engine;
+use impedance_lab::dynamics::sensor::contact_force;
+use impedance_lab::mjcf::{LoadOptions, load_file};
+use impedance_lab::model::{SensorData, SensorKind};
+use impedance_lab::mujoco::MujocoSim;
+use impedance_lab::sim::Simulator;
+use std::path::Path;
+
+/// Sensor values, body wrenches and contact forces, relative to the largest of MuJoCo's values (absolute
+/// below 1).
+const REL_TOL: f64 = 1e-10;
+/// Seeded random states.
+const STATES: usize = 240;
+
+fn max_abs(x: &[f64]) -> f64 {
+    x.iter().fold(0.0f64, |a, &v| a.max(v.abs()))
+}
+
+/// max |ours − theirs| / max(1, max |theirs|).
+fn rel_err(ours: &[f64], theirs: &[f64]) -> f64 {
+    assert_eq!(ours.len(), theirs.len(), "lengths differ");
+    let diff = ours.iter().zip(theirs).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    diff / max_abs(theirs).max(1.0)
+}
+
+/// A uniformly random unit quaternion (w, x, y, z).
+fn unit_quaternion(rng: &mut fastrand::Rng) -> [f64; 4] {
+    loop {
+        let q: [f64; 4] = std::array::from_fn(|_| rng.f64() * 2.0 - 1.0);
+        let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if n > 0.1 && n <= 1.0 {
+            return q.map(|x| x / n);
+        }
+    }
+}
+
+/// A state with the free bodies near the floor (centres at heights −0.02 … 0.15, around their authored x, y),
+/// random orientations, the arm's joints anywhere in their ranges, velocities within ±1 and controls within ±2
+/// (beyond the shoulder motor's control range).
+fn random_state(sim: &MujocoSim, rng: &mut fastrand::Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let mut qpos = vec![0.0; sim.nq()];
+    for (i, j) in sim.joints().iter().enumerate() {
+        let a = j.qpos_adr;
+        match j.kind {
+            0 => {
+                let centre = [[0.3, 0.3], [0.0, 0.0]][i.min(1)];
+                qpos[a] = centre[0] + 0.2 * (rng.f64() - 0.5);
+                qpos[a + 1] = centre[1] + 0.2 * (rng.f64() - 0.5);
+                qpos[a + 2] = -0.02 + 0.17 * rng.f64();
+                qpos[a + 3..a + 7].copy_from_slice(&unit_quaternion(rng));
+            }
+            _ => {
+                let (l, h) = j.range.unwrap_or((-1.0, 1.0));
+                qpos[a] = l + (h - l) * rng.f64();
+            }
+        }
+    }
+    let qvel = (0..sim.nv()).map(|_| rng.f64() * 2.0 - 1.0).collect();
+    let ctrl = (0..sim.nu()).map(|_| rng.f64() * 4.0 - 2.0).collect();
+    (qpos, qvel, ctrl)
+}
+
+#[derive(Default)]
+struct Totals {
+    states_in_contact: usize,
+    contacts: usize,
+    touches: usize,
+    clamped: usize,
+    max_sensor_err: f64,
+    max_cfrc_err: f64,
+    max_contact_err: f64,
+}
+
+#[test]
+fn sensors_cfrc_ext_and_contact_forces_agree_with_mujoco() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/sensors/sensors.xml");
+    let loaded = load_file(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("our loader: {e}"));
+    assert!(
+        loaded
+            .warnings
+            .iter()
+            .any(|w| w.message.contains("accelerometer") && w.message.contains("NaN")),
+        "the accelerometer is reported as not computed: {:?}",
+        loaded.warnings
+    );
+    let mut ours = Engine::new(loaded.model);
+    let mut theirs = MujocoSim::load(&path, None).expect("MuJoCo loads the scene");
+    theirs.set_solver_tolerance(1e-15, 1000);
+
+    // the layout: every sensor at MuJoCo's address with MuJoCo's dimension
+    let sensors = ours.model.sensors.clone();
+    assert_eq!(sensors.len(), theirs.nsensor(), "nsensor");
+    assert_eq!(ours.model.nsensordata, theirs.nsensordata(), "nsensordata");
+    for (i, s) in sensors.iter().enumerate() {
+        assert_eq!(s.adr, theirs.sensor_adr()[i] as usize, "sensor {} adr", s.name);
+        assert_eq!(s.dim, theirs.sensor_dim()[i] as usize, "sensor {} dim", s.name);
+    }
+
+    let mut rng = fastrand::Rng::with_seed(31);
+    let mut t = Totals::default();
+    for state in 0..STATES {
+        let label = format!("state {state}");
+        let (qpos, qvel, ctrl) = random_state(&theirs, &mut rng);
+        theirs.set_ctrl(&ctrl);
+        theirs.set_state(0.0, &qpos, &qvel);
+        theirs.forward();
+        ours.set_ctrl(&ctrl);
+        ours.set_state(0.0, &qpos, &qvel);
+
+        let names = |g: [usize; 2]| (theirs.geom_name(g[0]), theirs.geom_name(g[1]));
+        let mine = ours.data.collisions.contacts();
+        let reference = theirs.contacts();
+        assert_eq!(
+            mine.iter().map(|c| names(c.geom)).collect::<Vec<_>>(),
+            reference.iter().map(|c| names(c.geom)).collect::<Vec<_>>(),
+            "{label}: contacts"
+        );
+        if !mine.is_empty() {
+            t.states_in_contact += 1;
+        }
+        t.contacts += mine.len();
+        for i in 0..mine.len() {
+            let (a, b) = (contact_force(&ours.data, i), theirs.contact_force(i));
+            let e = rel_err(&a, &b);
+            assert!(
+                e <= REL_TOL,
+                "{label}: contact {i} force differs by {e:e}: ours {a:?}, MuJoCo {b:?}"
+            );
+            t.max_contact_err = t.max_contact_err.max(e);
+        }
+
+        let data = theirs.sensordata().to_vec();
+        for s in &sensors {
+            let r = s.range();
+            if let SensorKind::Unsupported { .. } = s.kind {
+                assert!(
+                    ours.data.sensordata[r].iter().all(|x| x.is_nan()),
+                    "{label}: {} is NaN",
+                    s.name
+                );
+                continue;
+            }
+            let (a, b) = (&ours.data.sensordata[r.clone()], &data[r]);
+            let e = rel_err(a, b);
+            assert!(
+                e <= REL_TOL,
+                "{label}: sensor {} ({}) differs by {e:e}: ours {a:?}, MuJoCo {b:?}",
+                s.name,
+                s.kind.tag()
+            );
+            t.max_sensor_err = t.max_sensor_err.max(e);
+            if matches!(s.kind, SensorKind::Touch { .. }) && b[0] > 0.0 {
+                t.touches += 1;
+            }
+            if s.cutoff > 0.0 && s.datatype() != SensorData::Quaternion && b.iter().any(|x| x.abs() == s.cutoff) {
+                t.clamped += 1;
+            }
+        }
+
+        let nb = ours.model.bodies.len();
+        let cfrc: Vec<f64> = ours.data.cfrc_ext.iter().flatten().copied().collect();
+        let reference = theirs.cfrc_ext();
+        assert_eq!(reference.len(), 6 * nb, "cfrc_ext length");
+        for b in 0..nb {
+            let e = rel_err(&cfrc[6 * b..6 * b + 6], &reference[6 * b..6 * b + 6]);
+            assert!(
+                e <= REL_TOL,
+                "{label}: cfrc_ext of body {b} differs by {e:e}: ours {:?}, MuJoCo {:?}",
+                &cfrc[6 * b..6 * b + 6],
+                &reference[6 * b..6 * b + 6]
+            );
+            t.max_cfrc_err = t.max_cfrc_err.max(e);
+        }
+    }
+    eprintln!(
+        "sensors.xml: {} of {STATES} states in contact, {} contacts, {} touch readings > 0, {} clamped readings; \
+         sensordata ≤ {:e}, cfrc_ext ≤ {:e}, contact forces ≤ {:e}",
+        t.states_in_contact, t.contacts, t.touches, t.clamped, t.max_sensor_err, t.max_cfrc_err, t.max_contact_err
+    );
+    assert!(
+        t.states_in_contact >= STATES / 2,
+        "only {} states in contact",
+        t.states_in_contact
+    );
+    assert!(t.touches >= STATES / 4, "only {} touch readings", t.touches);
+    assert!(t.clamped >= 20, "only {} clamped readings", t.clamped);
+}
