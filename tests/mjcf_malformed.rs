@@ -969,3 +969,111 @@ fn several_unsupported_features_are_all_reported() {
     assert_eq!(text.lines().count(), 4, "{text}");
     assert!(text.starts_with("3 problems:\n"), "{text}");
 }
+case!(
+    sensor_unknown_site,
+    "sensor_unknown_site.xml",
+    "Invalid",
+    13,
+    Some("touch"),
+    Some("site"),
+    "unknown site 'nope'"
+);
+case!(
+    sensor_unknown_joint,
+    "sensor_unknown_joint.xml",
+    "Invalid",
+    13,
+    Some("jointpos"),
+    Some("joint"),
+    "unknown joint 'nope'"
+);
+case!(
+    sensor_unknown_actuator,
+    "sensor_unknown_actuator.xml",
+    "Invalid",
+    13,
+    Some("actuatorfrc"),
+    Some("actuator"),
+    "unknown actuator 'nope'"
+);
+case!(
+    sensor_negative_noise,
+    "sensor_negative_noise.xml",
+    "Invalid",
+    13,
+    Some("force"),
+    Some("noise"),
+    "must be non-negative"
+);
+case!(
+    sensor_negative_cutoff,
+    "sensor_negative_cutoff.xml",
+    "Invalid",
+    13,
+    Some("jointvel"),
+    Some("cutoff"),
+    "must be non-negative"
+);
+case!(
+    sensor_quat_cutoff,
+    "sensor_quat_cutoff.xml",
+    "Invalid",
+    13,
+    Some("framequat"),
+    Some("cutoff"),
+    "quaternion sensor cannot have a cutoff"
+);
+case!(
+    sensor_unknown_objname,
+    "sensor_unknown_objname.xml",
+    "Invalid",
+    13,
+    Some("framepos"),
+    Some("objname"),
+    "unknown geom 'nope'"
+);
+case!(
+    sensor_refname_without_reftype,
+    "sensor_refname_without_reftype.xml",
+    "Invalid",
+    13,
+    Some("framelinvel"),
+    Some("refname"),
+    "'refname' needs 'reftype'"
+);
+case!(
+    sensor_no_site,
+    "sensor_no_site.xml",
+    "Invalid",
+    13,
+    Some("touch"),
+    N,
+    "needs a 'site'"
+);
+case!(
+    sensor_ball_joint,
+    "sensor_ball_joint.xml",
+    "Invalid",
+    9,
+    Some("jointvel"),
+    Some("joint"),
+    "a joint sensor needs a hinge or slide joint"
+);
+case!(
+    sensor_rangefinder,
+    "sensor_rangefinder.xml",
+    "Unsupported",
+    13,
+    Some("rangefinder"),
+    N,
+    "size in sensordata depends on its settings"
+);
+case!(
+    sensor_delay,
+    "sensor_delay.xml",
+    "Unsupported",
+    13,
+    Some("jointpos"),
+    Some("delay"),
+    "sampling history"
+);
