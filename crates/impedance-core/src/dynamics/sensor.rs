@@ -31,7 +31,7 @@ const MIN_VAL: f64 = 1e-15;
 
 /// The first constraint row of contact `ci`, `None` when it has none (excluded, or no DoFs).
 pub fn contact_row(data: &Data, ci: usize) -> Option<usize> {
-    let rows = &data.limits;
+    let rows = &data.efc;
     rows.kind[..rows.n].iter().position(|k| *k == RowKind::Contact(ci))
 }
 
@@ -47,7 +47,7 @@ pub fn contact_force(data: &Data, ci: usize) -> [f64; 6] {
 /// [`contact_force`] of contact `ci` whose rows start at `r`.
 fn decode_contact(data: &Data, ci: usize, r: usize) -> [f64; 6] {
     let c = &data.collisions.contacts()[ci];
-    let f = &data.limits.force;
+    let f = &data.efc.force;
     let dim = c.condim.dim();
     let mut out = [0.0; 6];
     if dim == 1 {
@@ -267,7 +267,7 @@ fn touch(model: &Model, data: &Data, site: usize) -> f64 {
     let body = model.sites[site].body;
     let s = &model.sites[site];
     let mut total = 0.0;
-    let rows = &data.limits;
+    let rows = &data.efc;
     let mut last = usize::MAX;
     for r in 0..rows.n {
         let RowKind::Contact(ci) = rows.kind[r] else { continue };
@@ -465,7 +465,7 @@ pub fn rne_post_constraint(model: &Model, data: &mut Data) {
     // external wrenches, about the origin (taken out while the rows are read; the placeholder allocates nothing)
     let mut ext = std::mem::take(&mut data.cfrc_ext_o);
     ext.fill(Force::ZERO);
-    let rows = &data.limits;
+    let rows = &data.efc;
     let mut last = usize::MAX;
     let mut r = 0;
     while r < rows.n {
