@@ -249,3 +249,51 @@ fn figures_offline_without_robots_runs_baxter_and_lists_the_robot_presets_as_not
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_dir_all(&empty);
 }
+
+/// A model with sensors records one column per computed sensor value, named `sensor.<name>` (dim 1) or
+/// `sensor.<name>.<k>`, holding `sensordata`; a sensor this engine does not compute has none.
+#[test]
+fn sensor_columns_record_sensordata() {
+    use impedance_lab::scenario::Scenario;
+    use impedance_lab::simulation::{Column, Recorder, SensorId, Simulation};
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/sensors");
+    let toml = "name = \"sensors\"\nmodel = \"sensors.xml\"\nduration = 0.01\n\
+                [arms.arm]\njoints = [\"shoulder\", \"elbow\"]\nsite = \"palm\"\n\
+                [[arms.arm.terms]]\nkind = \"gravity\"\n";
+    let scenario = Scenario::from_toml(toml, "sensors.toml").expect("scenario parses");
+    let mut sim = Simulation::new(scenario, "sensors.toml", &dir).expect("builds");
+    let (recorder, _) = sim.run(1, |_| {});
+    let names = &recorder.columns;
+    for needed in [
+        "sensor.crate_touch",
+        "sensor.elbow_force.0",
+        "sensor.elbow_force.2",
+        "sensor.hand_quat.3",
+        "sensor.shoulder_pos",
+        "sensor.elbow_frc",
+    ] {
+        assert!(names.iter().any(|h| h == needed), "missing column {needed}: {names:?}");
+    }
+    assert!(!names.iter().any(|h| h.starts_with("sensor.tip_acc")), "{names:?}");
+    let model = &sim.engine.model;
+    let s = model.sensor_id("palm_in_arm").expect("sensor");
+    let column = Column::Sensor {
+        sensor: SensorId(s),
+        k: 2,
+    };
+    assert_eq!(Recorder::name_of(&sim, column), "sensor.palm_in_arm.2");
+    assert_eq!(
+        recorder.values(column).expect("column").len(),
+        recorder.rows(),
+        "one value per row"
+    );
+    // position sensors are those of the row's state: the shoulder's is q, the elbow's q clamped to its cutoff
+    let shoulder = recorder.column("sensor.shoulder_pos").expect("column");
+    assert_eq!(shoulder, recorder.column("q.shoulder").expect("column"));
+    let elbow = recorder.column("sensor.elbow_pos").expect("column");
+    let q = recorder.column("q.elbow").expect("column");
+    assert_eq!(elbow.len(), q.len());
+    for (e, q) in elbow.iter().zip(&q) {
+        assert_eq!(*e, q.clamp(-1.0, 1.0), "the elbow sensor is q clamped to its cutoff");
+    }
+}

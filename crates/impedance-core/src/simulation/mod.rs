@@ -9,7 +9,7 @@ pub mod probe;
 pub mod record;
 pub mod summary;
 
-pub use record::{ArmId, Axis, Column, MissingColumn, Recorder};
+pub use record::{ArmId, Axis, Column, MissingColumn, Recorder, SensorId};
 pub use summary::{Summary, SummaryBuilder};
 
 use crate::control::{Arm, ArmController, ControlError, JointProjection, OscInverse, Targets, TermKind};

@@ -6,7 +6,12 @@
 //! - for every arm's end-effector site `p.<site>.x/.y/.z`; when the arm has a task-space target (position or
 //!   operational space term) `p0.<site>.x/.y/.z`; `det_lambda_inv.<site>` (det(Jp M⁻¹ Jpᵀ), always); with an
 //!   orientation term `ori_err.<site>` (‖R_cᵀR_d − I‖, Frobenius);
-//! - for every term the arm's scenario configures (enabled or not) `tau_term.<arm>.<term>.<joint>`.
+//! - for every term the arm's scenario configures (enabled or not) `tau_term.<arm>.<term>.<joint>`;
+//! - for every sensor the model computes, in model order, `sensor.<name>` (one value) or `sensor.<name>.<k>`
+//!   (k = 0 … dim − 1), an unnamed sensor by its index (`sensor.<i>`); types this engine does not compute
+//!   (NaN in `sensordata`) get no column. Position and velocity sensors are those of the row's state; the
+//!   acceleration-stage ones (touch, force, torque, actuatorfrc) are those of the last acceleration stage, the
+//!   previous step's (as MuJoCo's `sensordata` after `mj_step1`).
 //!
 //! A row is the state at time t together with the targets and torques computed from it, so record after
 //! [`super::Simulation::control`] and before [`super::Simulation::integrate`].
@@ -19,6 +24,10 @@ use std::io::Write;
 /// An arm of the running scenario: an index into [`Simulation::arms`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ArmId(pub usize);
+
+/// A sensor of the model: an index into [`crate::Model::sensors`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct SensorId(pub usize);
 
 /// A world axis of a position column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -89,6 +98,11 @@ pub enum Column {
         term: TermKind,
         k: usize,
     },
+    /// Value `k` of a sensor (`sensordata[adr + k]`).
+    Sensor {
+        sensor: SensorId,
+        k: usize,
+    },
 }
 
 /// A column the recording does not have (its arm has no such term, the joint is not an arm's).
@@ -147,6 +161,11 @@ impl Recorder {
                 }
             }
         }
+        for (i, sensor) in model.sensors.iter().enumerate() {
+            if !matches!(sensor.kind, crate::model::SensorKind::Unsupported { .. }) {
+                ids.extend((0..sensor.dim).map(|k| Column::Sensor { sensor: SensorId(i), k }));
+            }
+        }
         Recorder {
             columns: ids.iter().map(|&c| Recorder::name_of(sim, c)).collect(),
             ids,
@@ -156,7 +175,7 @@ impl Recorder {
 
     /// The CSV name of a column: `t`, `q.<joint>`, `dq.<joint>`, `tau.<joint or tendon>`, `q0.<joint>`,
     /// `p.<site>.<axis>`, `p0.<site>.<axis>`, `det_lambda_inv.<site>`, `ori_err.<site>`,
-    /// `tau_term.<arm>.<term>.<joint>` — the one place these names are made.
+    /// `tau_term.<arm>.<term>.<joint>`, `sensor.<name>[.<k>]` — the one place these names are made.
     pub fn name_of(sim: &Simulation, column: Column) -> String {
         let model = &sim.engine.model;
         let arm = |a: ArmId| &sim.arms[a.0].controller.arm;
@@ -180,6 +199,19 @@ impl Recorder {
             Column::OriErr { arm: a } => format!("ori_err.{}", site(a)),
             Column::TermTorque { arm: a, term, k } => {
                 format!("tau_term.{}.{}.{}", arm(a).name, term.name(), arm_joint(a, k))
+            }
+            Column::Sensor { sensor, k } => {
+                let s = &model.sensors[sensor.0];
+                let name = if s.name.is_empty() {
+                    sensor.0.to_string()
+                } else {
+                    s.name.clone()
+                };
+                if s.dim == 1 {
+                    format!("sensor.{name}")
+                } else {
+                    format!("sensor.{name}.{k}")
+                }
             }
         }
     }
@@ -302,5 +334,6 @@ pub fn value_of(sim: &Simulation, column: Column) -> f64 {
         Column::DetLambdaInv { arm } => sim.arms[arm.0].controller.diagnostics.det_lambda_inv,
         Column::OriErr { arm } => sim.arms[arm.0].controller.diagnostics.ori_err,
         Column::TermTorque { arm, term, k } => sim.arms[arm.0].controller.term(term)[k],
+        Column::Sensor { sensor, k } => data.sensordata[model.sensors[sensor.0].adr + k],
     }
 }
