@@ -1,7 +1,8 @@
 //! `impedance-lab inspect MODEL --state STATES.json --json` prints, for every state, MuJoCo 4.0.1's own numbers
 //! after `mj_forward` (M, qfrc_bias, qfrc_passive to 1e-10 relative; xpos, site_xpos, ten_length to 1e-12 m),
-//! with the joints, bodies, sites and tendons in MuJoCo's order; a bad states file is refused naming the file and
-//! the field.
+//! with the joints, bodies, sites and tendons in MuJoCo's order, and for a scene with contacts and sensors its
+//! contacts, constraint forces, sensordata and cfrc_ext; a bad states file is refused naming the file and the
+//! field.
 #![cfg(feature = "mujoco")]
 
 mod support;
@@ -208,4 +209,123 @@ fn a_bad_states_file_is_refused_naming_the_file_and_field() {
         );
         assert!(out.stdout.is_empty(), "case {k}: nothing on stdout");
     }
+}
+
+/// For a scene with contacts and sensors (tests/data/sensors/sensors.xml), each state's `contacts` (geom names,
+/// `dist`, `pos`, `frame` ≤ 1e-12; `mj_contactForce` ≤ 1e-10 relative), `efc_force` and `qfrc_constraint`
+/// (≤ 1e-8 relative, MuJoCo's solver at tolerance 1e-15), `sensordata` and `cfrc_ext` (≤ 1e-10 relative) are
+/// MuJoCo's; the sensors are listed with MuJoCo's addresses, the one this engine does not compute as null.
+#[test]
+fn inspect_prints_contacts_constraint_forces_and_sensors() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let xml = repo("tests/data/sensors/sensors.xml");
+    let mut sim = MujocoSim::load(&xml, None).expect("MuJoCo loads the scene");
+    sim.set_solver_tolerance(1e-15, 1000);
+    sim.set_ctrl(&vec![0.0; sim.nu()]);
+    let mut rng = fastrand::Rng::with_seed(5);
+    let joints = sim.joints();
+    let states: Vec<(Vec<f64>, Vec<f64>)> = (0..60)
+        .map(|_| {
+            let (mut q, v) = support::states::random_state(&joints, sim.nq(), sim.nv(), 1.0, &mut rng);
+            // the free bodies near the floor, where they touch it
+            for (k, j) in joints.iter().filter(|j| j.kind == 0).enumerate() {
+                let a = j.qpos_adr;
+                q[a] = [0.3, 0.0][k] + 0.2 * (rng.f64() - 0.5);
+                q[a + 1] = [0.3, 0.0][k] + 0.2 * (rng.f64() - 0.5);
+                q[a + 2] = -0.02 + 0.15 * rng.f64();
+            }
+            (q, v)
+        })
+        .collect();
+    let json: Vec<Value> = states
+        .iter()
+        .map(|(q, v)| serde_json::json!({"qpos": q, "qvel": v}))
+        .collect();
+    let file = dir.path().join("states.json");
+    std::fs::write(&file, serde_json::json!({ "states": json }).to_string()).expect("write states");
+    let out = Command::new(BIN)
+        .arg("inspect")
+        .arg(&xml)
+        .arg("--state")
+        .arg(&file)
+        .arg("--json")
+        .output()
+        .expect("run impedance-lab");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: Value = serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
+
+    let sensors = report["sensors"].as_array().expect("sensors");
+    assert_eq!(sensors.len(), sim.nsensor());
+    for (i, s) in sensors.iter().enumerate() {
+        assert_eq!(s["adr"], sim.sensor_adr()[i], "sensor {i}");
+        assert_eq!(s["dim"], sim.sensor_dim()[i], "sensor {i}");
+    }
+    let not_computed: Vec<&Value> = sensors.iter().filter(|s| s["computed"] == false).collect();
+    assert_eq!(not_computed.len(), 1);
+    assert_eq!(not_computed[0]["type"], "accelerometer");
+
+    let (mut contacts, mut worst_geom, mut worst_force, mut worst_efc) = (0usize, 0.0f64, 0.0f64, 0.0f64);
+    for (k, ((q, v), st)) in states
+        .iter()
+        .zip(report["states"].as_array().expect("states"))
+        .enumerate()
+    {
+        sim.set_state(0.0, q, v);
+        let reference = sim.contacts();
+        let printed = st["contacts"].as_array().expect("contacts");
+        assert_eq!(printed.len(), reference.len(), "state {k}: contacts");
+        contacts += printed.len();
+        for (i, (c, r)) in printed.iter().zip(&reference).enumerate() {
+            assert_eq!(
+                c["geom1"].as_str(),
+                sim.geom_name(r.geom[0]).as_deref(),
+                "state {k} contact {i}"
+            );
+            assert_eq!(
+                c["geom2"].as_str(),
+                sim.geom_name(r.geom[1]).as_deref(),
+                "state {k} contact {i}"
+            );
+            let geometry: Vec<f64> = [numbers(&c["dist"]), numbers(&c["pos"]), numbers(&c["frame"])].concat();
+            let theirs: Vec<f64> = [vec![r.dist], r.pos.to_vec(), r.frame.to_vec()].concat();
+            worst_geom = worst_geom.max(abs_err(&geometry, &theirs));
+            let f = sim.contact_force(i);
+            worst_force =
+                worst_force.max(abs_err(&numbers(&c["force"]), &f) / f.iter().fold(1.0f64, |a, x| a.max(x.abs())));
+        }
+        for (what, theirs) in [
+            ("efc_force", sim.efc_force()),
+            ("qfrc_constraint", sim.qfrc_constraint()),
+        ] {
+            let ours = numbers(&st[what]);
+            let scale = theirs.iter().fold(1.0f64, |a, x| a.max(x.abs()));
+            worst_efc = worst_efc.max(abs_err(&ours, theirs) / scale);
+        }
+        let data = st["sensordata"].as_array().expect("sensordata");
+        let theirs = sim.sensordata();
+        assert_eq!(data.len(), theirs.len());
+        for s in sensors {
+            let (adr, dim) = (s["adr"].as_u64().unwrap() as usize, s["dim"].as_u64().unwrap() as usize);
+            if s["computed"] == false {
+                assert!(data[adr..adr + dim].iter().all(Value::is_null), "state {k}: {s}");
+                continue;
+            }
+            let ours: Vec<f64> = data[adr..adr + dim].iter().flat_map(numbers).collect();
+            let r = &theirs[adr..adr + dim];
+            let e = abs_err(&ours, r) / r.iter().fold(1.0f64, |a, x| a.max(x.abs()));
+            assert!(e <= 1e-10, "state {k}: sensor {s} differs by {e:e}: {ours:?} vs {r:?}");
+        }
+        let cfrc = numbers(&st["cfrc_ext"]);
+        let theirs = sim.cfrc_ext();
+        let e = abs_err(&cfrc, theirs) / theirs.iter().fold(1.0f64, |a, x| a.max(x.abs()));
+        assert!(e <= 1e-10, "state {k}: cfrc_ext differs by {e:e}");
+    }
+    eprintln!(
+        "sensors.xml: {contacts} contacts in 60 states, geometry ≤ {worst_geom:.1e}, contact forces ≤ \
+         {worst_force:.1e}, efc_force/qfrc_constraint ≤ {worst_efc:.1e}"
+    );
+    assert!(contacts >= 60, "only {contacts} contacts");
+    assert!(worst_geom <= 1e-12, "geometry {worst_geom:e}");
+    assert!(worst_force <= 1e-10, "contact forces {worst_force:e}");
+    assert!(worst_efc <= 1e-8, "efc_force / qfrc_constraint {worst_efc:e}");
 }

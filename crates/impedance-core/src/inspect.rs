@@ -4,8 +4,10 @@
 //! Input ([`parse_states`]): `{"states": [{"qpos": [...], "qvel": [...]}, ...]}` in MuJoCo's qpos/qvel order;
 //! without a file, one state at `qpos0` at rest ([`default_states`]). Output ([`inspect`]): one [`Report`], the
 //! same quantities MuJoCo holds after `mj_forward` — `mj_fullM` (M, armature included), `qfrc_bias`,
-//! `qfrc_passive`, `xpos`, `site_xpos`, `ten_length` — with the model's joints, bodies, sites and tendons in
-//! MuJoCo's order (world body first).
+//! `qfrc_passive`, `xpos`, `site_xpos`, `ten_length`, the contacts (`d->contact`: geoms, `dist`, `pos`,
+//! `frame` with the normal first, and `mj_contactForce`), `efc_force`, `qfrc_constraint`, `sensordata` and
+//! `cfrc_ext` — with the model's joints, bodies, sites, tendons and sensors in MuJoCo's order (world body
+//! first).
 
 use crate::Model;
 use crate::dynamics::{Engine, forward};
@@ -150,6 +152,50 @@ pub struct JointEntry {
     pub dof_adr: usize,
 }
 
+/// A geom as a contact names it: its name, or its index when it has none.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum GeomRef {
+    Name(String),
+    Index(usize),
+}
+
+impl GeomRef {
+    fn of(model: &Model, g: usize) -> GeomRef {
+        match &model.geoms[g].name {
+            Some(n) if !n.is_empty() => GeomRef::Name(n.clone()),
+            _ => GeomRef::Index(g),
+        }
+    }
+}
+
+/// One contact of a state (MuJoCo's `mjContact` and `mj_contactForce`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContactEntry {
+    pub geom1: GeomRef,
+    pub geom2: GeomRef,
+    /// Signed distance (m), negative in penetration.
+    pub dist: f64,
+    pub pos: [f64; 3],
+    /// The contact frame, row-major: the normal (from geom1 to geom2), then the two tangents.
+    pub frame: [f64; 9],
+    /// Force and torque in the contact frame (normal, tangents; torsion, rolling), zero for a contact without
+    /// constraint rows.
+    pub force: [f64; 6],
+}
+
+/// A sensor as the report lists it: name, MuJoCo type name, address and dimension in `sensordata`, and
+/// whether this engine computes it (else its values are null).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SensorEntry {
+    pub name: String,
+    #[serde(rename = "type")]
+    pub kind: String,
+    pub adr: usize,
+    pub dim: usize,
+    pub computed: bool,
+}
+
 /// The model's numbers at one state.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StateNumbers {
@@ -162,6 +208,17 @@ pub struct StateNumbers {
     pub xpos: Vec<[f64; 3]>,
     pub site_xpos: Vec<[f64; 3]>,
     pub ten_length: Vec<f64>,
+    /// The contacts, in MuJoCo's order.
+    pub contacts: Vec<ContactEntry>,
+    /// Force of each constraint row (equality, friction loss, limits, contacts: MuJoCo's `efc_force`) and their
+    /// generalised force (nv).
+    pub efc_force: Vec<f64>,
+    pub qfrc_constraint: Vec<f64>,
+    /// Sensor values (`nsensordata`; null for the sensors this engine does not compute).
+    pub sensordata: Vec<f64>,
+    /// External wrench on each body (MuJoCo's `cfrc_ext` after `mj_rnePostConstraint`: torque about the subtree
+    /// centre of mass of the body's root, then force), world first.
+    pub cfrc_ext: Vec<[f64; 6]>,
     /// The quantities holding a number that is not finite at this state (JSON writes those as `null`), each
     /// with how many and why: the reason the nulls are there. Absent when every number is finite.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -171,7 +228,7 @@ pub struct StateNumbers {
 impl StateNumbers {
     /// [`Self::not_finite`] from the numbers: `"qfrc_bias: 3 of 7 numbers are not finite (NaN or ±inf: the \
     /// state is beyond what the model's dynamics can evaluate in floating point; written as null)"`.
-    fn find_not_finite(&mut self) {
+    fn find_not_finite(&mut self, model: &Model) {
         let mut out = Vec::new();
         let mut check = |name: &str, values: &mut dyn Iterator<Item = f64>| {
             let (mut bad, mut all) = (0usize, 0usize);
@@ -192,6 +249,25 @@ impl StateNumbers {
         check("xpos", &mut self.xpos.iter().flatten().copied());
         check("site_xpos", &mut self.site_xpos.iter().flatten().copied());
         check("ten_length", &mut self.ten_length.iter().copied());
+        check(
+            "contacts",
+            &mut self
+                .contacts
+                .iter()
+                .flat_map(|c| std::iter::once(c.dist).chain(c.pos).chain(c.frame).chain(c.force)),
+        );
+        check("efc_force", &mut self.efc_force.iter().copied());
+        check("qfrc_constraint", &mut self.qfrc_constraint.iter().copied());
+        // the sensors this engine does not compute are NaN by design (and listed as such)
+        check(
+            "sensordata",
+            &mut model
+                .sensors
+                .iter()
+                .filter(|s| !matches!(s.kind, crate::model::SensorKind::Unsupported { .. }))
+                .flat_map(|s| self.sensordata[s.range()].iter().copied()),
+        );
+        check("cfrc_ext", &mut self.cfrc_ext.iter().flatten().copied());
         self.not_finite = out;
     }
 }
@@ -206,6 +282,7 @@ pub struct Report {
     pub bodies: Vec<String>,
     pub sites: Vec<String>,
     pub tendons: Vec<String>,
+    pub sensors: Vec<SensorEntry>,
     pub states: Vec<StateNumbers>,
 }
 
@@ -250,11 +327,26 @@ impl Report {
             if !st.ten_length.is_empty() {
                 let _ = writeln!(s, "  ten_length   {}", list(&st.ten_length));
             }
+            if !st.contacts.is_empty() {
+                let normal: Vec<f64> = st.contacts.iter().map(|c| c.force[0]).collect();
+                let _ = writeln!(
+                    s,
+                    "  contacts     {} (normal forces {})",
+                    st.contacts.len(),
+                    list(&normal)
+                );
+            }
+            if !st.sensordata.is_empty() {
+                let _ = writeln!(s, "  sensordata   {}", list(&st.sensordata));
+            }
             for (name, p) in self.sites.iter().zip(&st.site_xpos) {
                 let _ = writeln!(s, "  site {name}: [{:.6}, {:.6}, {:.6}] m", p[0], p[1], p[2]);
             }
         }
-        s.push_str("(--json prints every number: M, qfrc_bias, qfrc_passive, xpos, site_xpos, ten_length)\n");
+        s.push_str(
+            "(--json prints every number: M, qfrc_bias, qfrc_passive, xpos, site_xpos, ten_length, contacts, \
+             efc_force, qfrc_constraint, sensordata, cfrc_ext)\n",
+        );
         s
     }
 }
@@ -273,7 +365,22 @@ pub fn inspect(model: &Model, states: &[State]) -> Report {
             data.ctrl.fill(0.0);
             data.clear_instability();
             forward(model, data);
+            crate::dynamics::sensor::rne_post_constraint(model, data);
             data.mass_matrix(&mut dense);
+            let contacts = data
+                .collisions
+                .contacts()
+                .iter()
+                .enumerate()
+                .map(|(i, c)| ContactEntry {
+                    geom1: GeomRef::of(model, c.geom[0]),
+                    geom2: GeomRef::of(model, c.geom[1]),
+                    dist: c.dist_m,
+                    pos: [c.pos_m.x, c.pos_m.y, c.pos_m.z],
+                    frame: std::array::from_fn(|k| c.frame[(k / 3, k % 3)]),
+                    force: crate::dynamics::sensor::contact_force(data, i),
+                })
+                .collect();
             StateNumbers {
                 mass_matrix: dense.chunks(nv.max(1)).take(nv).map(<[f64]>::to_vec).collect(),
                 qfrc_bias: data.qfrc_bias.clone(),
@@ -281,11 +388,16 @@ pub fn inspect(model: &Model, states: &[State]) -> Report {
                 xpos: data.xpos.iter().map(|p| [p.x, p.y, p.z]).collect(),
                 site_xpos: data.site_xpos.iter().map(|p| [p.x, p.y, p.z]).collect(),
                 ten_length: data.ten_length.clone(),
+                contacts,
+                efc_force: data.efc.force[..data.efc.n].to_vec(),
+                qfrc_constraint: data.qfrc_constraint.clone(),
+                sensordata: data.sensordata.clone(),
+                cfrc_ext: data.cfrc_ext.clone(),
                 not_finite: Vec::new(),
             }
         })
         .map(|mut n: StateNumbers| {
-            n.find_not_finite();
+            n.find_not_finite(model);
             n
         })
         .collect();
@@ -306,6 +418,17 @@ pub fn inspect(model: &Model, states: &[State]) -> Report {
         bodies: model.bodies.iter().map(|b| b.name.clone()).collect(),
         sites: model.sites.iter().map(|s| s.name.clone()).collect(),
         tendons: model.tendons.iter().map(|t| t.name.clone()).collect(),
+        sensors: model
+            .sensors
+            .iter()
+            .map(|s| SensorEntry {
+                name: s.name.clone(),
+                kind: s.kind.tag().to_string(),
+                adr: s.adr,
+                dim: s.dim,
+                computed: !matches!(s.kind, crate::model::SensorKind::Unsupported { .. }),
+            })
+            .collect(),
         states: numbers,
     }
 }
