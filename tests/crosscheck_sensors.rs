@@ -2,7 +2,12 @@
 //! of an authored scene (tests/data/sensors/sensors.xml), most of them in contact: the same `sensor_adr` and
 //! `sensor_dim` for every sensor, every computed sensor's `sensordata` (cutoff included, noise not added),
 //! `cfrc_ext` of every body and `mj_contactForce` of every contact ≤ 1e-10 relative (to the largest of MuJoCo's
-//! values of the sensor / body / contact, absolute below 1), with MuJoCo's solver at tolerance 1e-15.
+//! values of the sensor / body / contact, absolute below 1), with MuJoCo's solver at tolerance 1e-15. With
+//! elliptic cones both engines solve the contact forces iteratively (Newton), which agree to ~1e-10, and a free
+//! body's `force` sensor (the interaction with the world through its free joint, physically zero) reads each
+//! solver's residual of the equations of motion (MuJoCo's up to ~1e-7 N): there the force-derived values are
+//! held to [`ELLIPTIC_TOL`], a free body's force and torque sensors to 100 × that; the few states where the two
+//! solvers' constraint forces differ (> 1e-6 relative: a solver matter) are counted, bounded and skipped.
 #![cfg(feature = "mujoco")]
 
 use impedance_lab::dynamics::Engine;
@@ -16,6 +21,8 @@ use std::path::Path;
 /// Sensor values, body wrenches and contact forces, relative to the largest of MuJoCo's values (absolute
 /// below 1).
 const REL_TOL: f64 = 1e-10;
+/// Force-derived values with elliptic cones (see the module doc).
+const ELLIPTIC_TOL: f64 = 1e-7;
 /// Seeded random states.
 const STATES: usize = 240;
 
@@ -76,11 +83,36 @@ struct Totals {
     max_sensor_err: f64,
     max_cfrc_err: f64,
     max_contact_err: f64,
+    solver_mismatch: usize,
+}
+
+fn scene() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/sensors/sensors.xml")
 }
 
 #[test]
 fn sensors_cfrc_ext_and_contact_forces_agree_with_mujoco() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/sensors/sensors.xml");
+    crosscheck(&scene(), 31, REL_TOL);
+}
+
+/// The same scene with elliptic friction cones (MuJoCo's primal solver): the contact force is the contact's rows.
+#[test]
+fn with_elliptic_cones_sensors_and_contact_forces_agree_with_mujoco() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(scene()).expect("scene");
+    let elliptic = text.replace(
+        r#"<option gravity="0 0 -9.81"/>"#,
+        r#"<option gravity="0 0 -9.81" cone="elliptic" impratio="3"/>"#,
+    );
+    assert_ne!(text, elliptic, "the option line was found");
+    let path = dir.path().join("sensors_elliptic.xml");
+    std::fs::write(&path, elliptic).expect("write the scene");
+    crosscheck(&path, 32, ELLIPTIC_TOL);
+}
+
+/// Load `path` in both engines and compare them at [`STATES`] random states.
+fn crosscheck(path: &Path, seed: u64, force_tol: f64) {
+    let path = path.to_path_buf();
     let loaded = load_file(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("our loader: {e}"));
     assert!(
         loaded
@@ -96,6 +128,14 @@ fn sensors_cfrc_ext_and_contact_forces_agree_with_mujoco() {
 
     // the layout: every sensor at MuJoCo's address with MuJoCo's dimension
     let sensors = ours.model.sensors.clone();
+    let model = ours.model.clone();
+    let on_free_body = |site: usize| {
+        let body = model.sites[site].body;
+        model
+            .joints
+            .iter()
+            .any(|j| j.body == body && j.kind == impedance_lab::model::JointKind::Free)
+    };
     assert_eq!(sensors.len(), theirs.nsensor(), "nsensor");
     assert_eq!(ours.model.nsensordata, theirs.nsensordata(), "nsensordata");
     for (i, s) in sensors.iter().enumerate() {
@@ -103,7 +143,7 @@ fn sensors_cfrc_ext_and_contact_forces_agree_with_mujoco() {
         assert_eq!(s.dim, theirs.sensor_dim()[i] as usize, "sensor {} dim", s.name);
     }
 
-    let mut rng = fastrand::Rng::with_seed(31);
+    let mut rng = fastrand::Rng::with_seed(seed);
     let mut t = Totals::default();
     for state in 0..STATES {
         let label = format!("state {state}");
@@ -126,11 +166,17 @@ fn sensors_cfrc_ext_and_contact_forces_agree_with_mujoco() {
             t.states_in_contact += 1;
         }
         t.contacts += mine.len();
+        // with elliptic cones, a state where the two Newton solvers reach different forces compares no forces
+        // (a solver matter, tests/crosscheck_contacts.rs's; counted and bounded below)
+        if force_tol > REL_TOL && rel_err(&ours.data.efc.force[..ours.data.efc.n], theirs.efc_force()) > 1e-6 {
+            t.solver_mismatch += 1;
+            continue;
+        }
         for i in 0..mine.len() {
             let (a, b) = (contact_force(&ours.data, i), theirs.contact_force(i));
             let e = rel_err(&a, &b);
             assert!(
-                e <= REL_TOL,
+                e <= force_tol,
                 "{label}: contact {i} force differs by {e:e}: ours {a:?}, MuJoCo {b:?}"
             );
             t.max_contact_err = t.max_contact_err.max(e);
@@ -149,8 +195,16 @@ fn sensors_cfrc_ext_and_contact_forces_agree_with_mujoco() {
             }
             let (a, b) = (&ours.data.sensordata[r.clone()], &data[r]);
             let e = rel_err(a, b);
+            let tol = match s.kind {
+                // the interaction of a free body with the world: each solver's residual (see the module doc)
+                SensorKind::Force { site } | SensorKind::Torque { site } if on_free_body(site) => {
+                    force_tol.max(REL_TOL) * if force_tol > REL_TOL { 100.0 } else { 1.0 }
+                }
+                _ if s.kind.stage() == impedance_lab::model::SensorStage::Acceleration => force_tol,
+                _ => REL_TOL,
+            };
             assert!(
-                e <= REL_TOL,
+                e <= tol,
                 "{label}: sensor {} ({}) differs by {e:e}: ours {a:?}, MuJoCo {b:?}",
                 s.name,
                 s.kind.tag()
@@ -171,7 +225,7 @@ fn sensors_cfrc_ext_and_contact_forces_agree_with_mujoco() {
         for b in 0..nb {
             let e = rel_err(&cfrc[6 * b..6 * b + 6], &reference[6 * b..6 * b + 6]);
             assert!(
-                e <= REL_TOL,
+                e <= force_tol,
                 "{label}: cfrc_ext of body {b} differs by {e:e}: ours {:?}, MuJoCo {:?}",
                 &cfrc[6 * b..6 * b + 6],
                 &reference[6 * b..6 * b + 6]
@@ -180,9 +234,22 @@ fn sensors_cfrc_ext_and_contact_forces_agree_with_mujoco() {
         }
     }
     eprintln!(
-        "sensors.xml: {} of {STATES} states in contact, {} contacts, {} touch readings > 0, {} clamped readings; \
-         sensordata ≤ {:e}, cfrc_ext ≤ {:e}, contact forces ≤ {:e}",
-        t.states_in_contact, t.contacts, t.touches, t.clamped, t.max_sensor_err, t.max_cfrc_err, t.max_contact_err
+        "{}: {} of {STATES} states in contact, {} contacts, {} touch readings > 0, {} clamped readings; \
+         sensordata ≤ {:e}, cfrc_ext ≤ {:e}, contact forces ≤ {:e}; {} states skipped (solvers' forces differ)",
+        path.display(),
+        t.states_in_contact,
+        t.contacts,
+        t.touches,
+        t.clamped,
+        t.max_sensor_err,
+        t.max_cfrc_err,
+        t.max_contact_err,
+        t.solver_mismatch
+    );
+    assert!(
+        t.solver_mismatch <= STATES / 20,
+        "{} states where the solvers' forces differ",
+        t.solver_mismatch
     );
     assert!(
         t.states_in_contact >= STATES / 2,

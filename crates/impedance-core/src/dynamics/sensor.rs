@@ -6,8 +6,8 @@
 //! MuJoCo 4.0.1's `mj_forward`). Nothing here allocates.
 //!
 //! - [`contact_force`]: a contact's force and torque in its frame (normal, tangents) from its rows' forces: a
-//!   frictionless contact's one row; a pyramid's normal force is the sum of its edge forces and its k-th
-//!   frictional component (f₊ − f₋) μ_k.
+//!   frictionless contact's one row; an elliptic contact's condim rows as they are; a pyramid's normal force is
+//!   the sum of its edge forces and its k-th frictional component (f₊ − f₋) μ_k.
 //! - [`rne_post_constraint`]: the bodies' accelerations with the constrained q̈, the external wrench of the
 //!   contacts and of connect/weld constraints on each body ([`Data::cfrc_ext`], MuJoCo's layout: torque about
 //!   the subtree centre of mass of the body's root, then force, world axes), and the interaction wrench each
@@ -52,6 +52,11 @@ fn decode_contact(data: &Data, ci: usize, r: usize) -> [f64; 6] {
     let mut out = [0.0; 6];
     if dim == 1 {
         out[0] = f[r];
+        return out;
+    }
+    // an elliptic contact's rows are its frame's components
+    if data.efc.elliptic[r] {
+        out[..dim].copy_from_slice(&f[r..r + dim]);
         return out;
     }
     for k in 0..2 * (dim - 1) {

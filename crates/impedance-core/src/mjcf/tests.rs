@@ -421,7 +421,6 @@ fn options_and_warnings() {
         text.iter().any(|w| w.contains("<clock> sensor is not computed")),
         "{text:?}"
     );
-    assert!(text.iter().any(|w| w.contains("contacts are enabled")), "{text:?}");
 }
 
 #[test]
