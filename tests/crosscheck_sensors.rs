@@ -259,3 +259,68 @@ fn crosscheck(path: &Path, seed: u64, force_tol: f64) {
     assert!(t.touches >= STATES / 4, "only {} touch readings", t.touches);
     assert!(t.clamped >= 20, "only {} clamped readings", t.clamped);
 }
+
+/// Stepping from the authored pose (the box and ball dropping onto the floor and resting, the arm swinging down
+/// under its motors onto the floor and the ball) with Euler and with RK4: after every step both engines'
+/// `sensordata` agree (≤ 1e-6 relative: MuJoCo's solver leaves residuals of ~1e-8 in q̈ that the 400 steps
+/// integrate; a sensor computed one stage or one step off would differ by ~h q̈ ≈ 1e-3), so each stage's
+/// sensors are computed where MuJoCo computes them (the acceleration sensors before the integration, none in
+/// RK4's inner stages); the free box's force and torque sensors, which read MuJoCo's solver residual, to 1e-5.
+#[test]
+fn sensors_agree_while_stepping() {
+    for rk4 in [false, true] {
+        let loaded = load_file(&scene(), &LoadOptions::default()).expect("our loader");
+        let mut model = loaded.model;
+        if rk4 {
+            model.opt.integrator = impedance_lab::model::Integrator::Rk4;
+        }
+        let mut ours = Engine::new(model);
+        let mut theirs = MujocoSim::load(&scene(), None).expect("MuJoCo loads the scene");
+        theirs.set_solver_tolerance(1e-15, 1000);
+        if rk4 {
+            theirs.use_rk4();
+        }
+        let ctrl = [0.7, -0.4];
+        ours.set_ctrl(&ctrl);
+        theirs.set_ctrl(&ctrl);
+        let (mut worst, mut touching) = (0.0f64, 0usize);
+        for step in 0..400 {
+            ours.step();
+            theirs.step();
+            let (a, b) = (&ours.data.sensordata, theirs.sensordata());
+            for s in &ours.model.sensors {
+                if matches!(s.kind, SensorKind::Unsupported { .. }) {
+                    continue;
+                }
+                let e = rel_err(&a[s.range()], &b[s.range()]);
+                // a free body's interaction with the world is physically zero: it reads MuJoCo's residual of the
+                // equations of motion (up to ~1e-8 N here), ours is ~1e-30
+                let free = match s.kind {
+                    SensorKind::Force { site } | SensorKind::Torque { site } => {
+                        let body = ours.model.sites[site].body;
+                        ours.model
+                            .joints
+                            .iter()
+                            .any(|j| j.body == body && j.kind == impedance_lab::model::JointKind::Free)
+                    }
+                    _ => false,
+                };
+                assert!(
+                    e <= if free { 1e-5 } else { 1e-6 },
+                    "rk4 {rk4}, step {step}: sensor {} differs by {e:e}: ours {:?}, MuJoCo {:?}",
+                    s.name,
+                    &a[s.range()],
+                    &b[s.range()]
+                );
+                if !free {
+                    worst = worst.max(e);
+                }
+                if matches!(s.kind, SensorKind::Touch { .. }) && b[s.adr] > 0.0 {
+                    touching += 1;
+                }
+            }
+        }
+        eprintln!("rk4 {rk4}: 400 steps, sensordata ≤ {worst:e}, {touching} touch readings > 0");
+        assert!(touching >= 400, "only {touching} touch readings");
+    }
+}

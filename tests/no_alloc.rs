@@ -188,3 +188,32 @@ fn fluid_steps_do_not_allocate() {
         );
     }
 }
+
+/// Sensors (touch, force, torque, frame, joint and actuator sensors, one not computed) with contacts, each
+/// integrator: every stage writes `sensordata` and the post-constraint pass (`cfrc_ext`, `cfrc_int`) in place.
+#[test]
+fn sensor_steps_do_not_allocate() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/sensors/sensors.xml");
+    let model = load_file(&path, &LoadOptions::default()).expect("loads").model;
+    for integrator in [Integrator::Euler, Integrator::Rk4, Integrator::ImplicitFast] {
+        let mut model = model.clone();
+        model.opt.integrator = integrator;
+        let mut engine = Engine::new(model);
+        engine.set_ctrl(&[0.5, -0.3]);
+        let n = allocations_during(|| {
+            for _ in 0..500 {
+                engine.step();
+            }
+        });
+        assert_eq!(n, 0, "{integrator:?}: {n} heap allocations in 500 steps");
+        assert!(
+            !engine.data.collisions.contacts().is_empty(),
+            "{integrator:?}: the bodies rest on the floor"
+        );
+        let touch = engine.model.sensor_id("ball_touch").expect("sensor");
+        assert!(
+            engine.data.sensordata[engine.model.sensors[touch].adr] > 0.0,
+            "{integrator:?}: the resting ball touches"
+        );
+    }
+}
