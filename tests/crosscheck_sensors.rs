@@ -324,3 +324,56 @@ fn sensors_agree_while_stepping() {
         assert!(touching >= 400, "only {touching} touch readings");
     }
 }
+
+/// Connect and weld constraints, by bodies and by sites (tests/data/sensors/equality.xml, contacts off): their
+/// forces enter `cfrc_ext` and the force and torque sensors of the bodies they pull, ≤ 1e-10 relative at 200
+/// random states.
+#[test]
+fn equality_forces_enter_cfrc_ext_and_the_force_sensors() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/sensors/equality.xml");
+    let loaded = load_file(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("our loader: {e}"));
+    let mut ours = Engine::new(loaded.model);
+    let mut theirs = MujocoSim::load(&path, None).expect("MuJoCo loads the scene");
+    theirs.set_solver_tolerance(1e-15, 1000);
+    let mut rng = fastrand::Rng::with_seed(41);
+    let (mut worst, mut largest) = (0.0f64, 0.0f64);
+    for state in 0..200 {
+        let mut qpos = vec![0.0; theirs.nq()];
+        for j in theirs.joints() {
+            let a = j.qpos_adr;
+            if j.kind == 0 {
+                qpos[a..a + 3].copy_from_slice(&[0.5 + 0.2 * rng.f64(), 0.2 * rng.f64(), 0.8 + 0.2 * rng.f64()]);
+                qpos[a + 3..a + 7].copy_from_slice(&unit_quaternion(&mut rng));
+            } else {
+                let (l, h) = j.range.unwrap_or((-1.0, 1.0));
+                qpos[a] = l + (h - l) * rng.f64();
+            }
+        }
+        let qvel: Vec<f64> = (0..theirs.nv()).map(|_| rng.f64() * 2.0 - 1.0).collect();
+        theirs.set_state(0.0, &qpos, &qvel);
+        ours.set_state(0.0, &qpos, &qvel);
+        let cfrc: Vec<f64> = ours.data.cfrc_ext.iter().flatten().copied().collect();
+        let reference = theirs.cfrc_ext();
+        for b in 0..ours.model.bodies.len() {
+            let e = rel_err(&cfrc[6 * b..6 * b + 6], &reference[6 * b..6 * b + 6]);
+            assert!(
+                e <= REL_TOL,
+                "state {state}: cfrc_ext of body {b} differs by {e:e}: ours {:?}, MuJoCo {:?}",
+                &cfrc[6 * b..6 * b + 6],
+                &reference[6 * b..6 * b + 6]
+            );
+            worst = worst.max(e);
+        }
+        largest = largest.max(max_abs(reference));
+        let e = rel_err(&ours.data.sensordata, theirs.sensordata());
+        assert!(
+            e <= REL_TOL,
+            "state {state}: sensordata differs by {e:e}: ours {:?}, MuJoCo {:?}",
+            ours.data.sensordata,
+            theirs.sensordata()
+        );
+        worst = worst.max(e);
+    }
+    eprintln!("equality.xml: 200 states, cfrc_ext and sensordata ≤ {worst:e} (largest wrench {largest:.1})");
+    assert!(largest > 1.0, "the constraints pull ({largest})");
+}

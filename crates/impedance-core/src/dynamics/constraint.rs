@@ -571,7 +571,7 @@ fn equality_anchors(
 
 /// A weld's two frame orientations in the world, q₁ (body 1's ⊗ relquat, or site 1's) and q₂, built as MuJoCo
 /// builds them ([`body_xquat`]), and its torquescale; `None` for the other equalities.
-fn weld_frames(model: &Model, data: &Data, kind: &EqualityKind) -> Option<([f64; 4], [f64; 4], f64)> {
+pub(crate) fn weld_frames(model: &Model, data: &Data, kind: &EqualityKind) -> Option<([f64; 4], [f64; 4], f64)> {
     match kind {
         EqualityKind::Weld {
             body1,

@@ -532,10 +532,15 @@ pub fn rne_post_constraint(model: &Model, data: &mut Data) {
                         continue;
                     }
                 };
-                let t = if weld {
-                    Vector3::new(rows.force[r + 3], rows.force[r + 4], rows.force[r + 5])
-                } else {
-                    Vector3::zeros()
+                // a weld's rotational rows are 0.5 ts · Im(q₂* ⊗ Δω ⊗ q₁) (constraint.rs): the world torque is their
+                // adjoint applied to the rows' forces, 0.5 ts · Im(q₂ ⊗ f ⊗ q₁*)
+                let t = match super::constraint::weld_frames(model, data, &model.equalities[i].kind) {
+                    Some((q1, q2, ts)) if weld => {
+                        let f = [0.0, rows.force[r + 3], rows.force[r + 4], rows.force[r + 5]];
+                        let q = mul_quat(&mul_quat(&q2, &f), &[q1[0], -q1[1], -q1[2], -q1[3]]);
+                        Vector3::new(q[1], q[2], q[3]) * (0.5 * ts)
+                    }
+                    _ => Vector3::zeros(),
                 };
                 if b1 != WORLD {
                     ext[b1].add_assign(&Force {
