@@ -325,9 +325,10 @@ fn sensors_agree_while_stepping() {
     }
 }
 
-/// Connect and weld constraints, by bodies and by sites (tests/data/sensors/equality.xml, contacts off): their
-/// forces enter `cfrc_ext` and the force and torque sensors of the bodies they pull, ≤ 1e-10 relative at 200
-/// random states.
+/// Connect and weld constraints, by bodies and by sites, and a spatial tendon's total force (limit and
+/// friction-loss rows, motor, spring-damper) along its path (tests/data/sensors/equality.xml, contacts off):
+/// their forces enter `cfrc_ext` and the force and torque sensors of the bodies they pull, ≤ 1e-10 relative at
+/// 200 random states, about half of them with the tendon at a limit.
 #[test]
 fn equality_forces_enter_cfrc_ext_and_the_force_sensors() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/sensors/equality.xml");
@@ -336,7 +337,7 @@ fn equality_forces_enter_cfrc_ext_and_the_force_sensors() {
     let mut theirs = MujocoSim::load(&path, None).expect("MuJoCo loads the scene");
     theirs.set_solver_tolerance(1e-15, 1000);
     let mut rng = fastrand::Rng::with_seed(41);
-    let (mut worst, mut largest) = (0.0f64, 0.0f64);
+    let (mut worst, mut largest, mut limits) = (0.0f64, 0.0f64, 0usize);
     for state in 0..200 {
         let mut qpos = vec![0.0; theirs.nq()];
         for j in theirs.joints() {
@@ -350,8 +351,15 @@ fn equality_forces_enter_cfrc_ext_and_the_force_sensors() {
             }
         }
         let qvel: Vec<f64> = (0..theirs.nv()).map(|_| rng.f64() * 2.0 - 1.0).collect();
+        let ctrl = [rng.f64() * 4.0 - 2.0];
+        theirs.set_ctrl(&ctrl);
+        ours.set_ctrl(&ctrl);
         theirs.set_state(0.0, &qpos, &qvel);
         ours.set_state(0.0, &qpos, &qvel);
+        let at_limit = ours.data.efc.kind[..ours.data.efc.n]
+            .iter()
+            .any(|k| matches!(k, impedance_lab::dynamics::RowKind::TendonLimit(_)));
+        limits += usize::from(at_limit);
         let cfrc: Vec<f64> = ours.data.cfrc_ext.iter().flatten().copied().collect();
         let reference = theirs.cfrc_ext();
         for b in 0..ours.model.bodies.len() {
@@ -374,6 +382,10 @@ fn equality_forces_enter_cfrc_ext_and_the_force_sensors() {
         );
         worst = worst.max(e);
     }
-    eprintln!("equality.xml: 200 states, cfrc_ext and sensordata ≤ {worst:e} (largest wrench {largest:.1})");
+    eprintln!(
+        "equality.xml: 200 states ({limits} with the tendon at a limit), cfrc_ext and sensordata ≤ {worst:e} \
+         (largest wrench {largest:.1})"
+    );
     assert!(largest > 1.0, "the constraints pull ({largest})");
+    assert!(limits >= 40, "only {limits} states with the tendon at a limit");
 }

@@ -1,5 +1,6 @@
-<!-- Equality constraints for tests/crosscheck_sensors.rs: connect and weld constraints, by bodies and by sites,
-     between a two-link arm, a free box, a slider and the world, with force and torque sensors on the bodies they
+<!-- Equality constraints and a spatial tendon for tests/crosscheck_sensors.rs: connect and weld constraints, by
+     bodies and by sites, between a two-link arm, a free box, a slider and the world, and a limited spatial
+     tendon with a spring-damper, friction loss and a motor, with force and torque sensors on the bodies they
      pull: their forces enter cfrc_ext (MuJoCo's mj_rnePostConstraint) and the sensors' interaction wrenches.
      Contacts are off. -->
 <mujoco model="sensor_equality">
@@ -35,6 +36,16 @@
     <connect site1="d_site" site2="a_site"/>
     <weld body1="d" body2="c" torquescale="0.5"/>
   </equality>
+  <tendon>
+    <spatial name="rope" stiffness="40" damping="2" springlength="0.3" range="0.2 0.7" frictionloss="0.5">
+      <site site="a_site"/>
+      <site site="c_site"/>
+      <site site="b_tip"/>
+    </spatial>
+  </tendon>
+  <actuator>
+    <motor name="winch" tendon="rope" gear="3"/>
+  </actuator>
   <sensor>
     <force name="a_force" site="a_site"/>
     <torque name="a_torque" site="a_site"/>

@@ -125,8 +125,8 @@ pub struct Data {
     /// Sensor values (MuJoCo's `sensordata`, `nsensordata` long; see [`super::sensor`]).
     pub sensordata: Vec<f64>,
     /// Per body, from [`super::sensor::rne_post_constraint`] (computed by the acceleration-stage sensors when a
-    /// force or torque sensor needs them, else on request): the external wrench of contacts and connect/weld
-    /// constraints in MuJoCo's layout (`cfrc_ext`: torque about the subtree centre of mass of the body's root,
+    /// force or torque sensor needs them, else on request): the external wrench of contacts, connect/weld
+    /// constraints and spatial tendons in MuJoCo's layout (`cfrc_ext`: torque about the subtree centre of mass of the body's root,
     /// then force, world axes), the wrench the body's subtree receives from its parent (`cfrc_int`, about the
     /// world origin), the body's acceleration with gravity as an upward acceleration of the world (`cacc`, about
     /// the world origin) and each subtree's centre of mass (`subtree_com`).
@@ -136,6 +136,7 @@ pub struct Data {
     pub subtree_com: Vec<Vector3<f64>>,
     pub(crate) cfrc_ext_o: Vec<Force>,
     pub(crate) subtree_mass: Vec<f64>,
+    pub(crate) ten_force: Vec<f64>,
     /// Scratch vectors (nv) for solves and integrators.
     pub(crate) scratch: [Vec<f64>; 2],
     pub(crate) rk4: super::integrate::Rk4Scratch,
@@ -239,6 +240,7 @@ impl Data {
             subtree_com: vec![Vector3::zeros(); nb],
             cfrc_ext_o: vec![Force::ZERO; nb],
             subtree_mass: vec![0.0; nb],
+            ten_force: vec![0.0; model.tendons.len()],
             scratch: [vec![0.0; nv], vec![0.0; nv]],
             rk4: super::integrate::Rk4Scratch::new(nq, nv),
         };

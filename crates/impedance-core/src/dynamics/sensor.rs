@@ -9,7 +9,7 @@
 //!   frictionless contact's one row; an elliptic contact's condim rows as they are; a pyramid's normal force is
 //!   the sum of its edge forces and its k-th frictional component (f₊ − f₋) μ_k.
 //! - [`rne_post_constraint`]: the bodies' accelerations with the constrained q̈, the external wrench of the
-//!   contacts and of connect/weld constraints on each body ([`Data::cfrc_ext`], MuJoCo's layout: torque about
+//!   contacts, of connect/weld constraints and of spatial tendons on each body ([`Data::cfrc_ext`], MuJoCo's layout: torque about
 //!   the subtree centre of mass of the body's root, then force, world axes), and the interaction wrench each
 //!   body's subtree receives from its parent (what `force` and `torque` sensors read, in the site frame).
 //! - `touch`: the normal forces of the contacts of the site's body whose point lies in the site's volume, or
@@ -470,6 +470,10 @@ pub fn rne_post_constraint(model: &Model, data: &mut Data) {
     // external wrenches, about the origin (taken out while the rows are read; the placeholder allocates nothing)
     let mut ext = std::mem::take(&mut data.cfrc_ext_o);
     ext.fill(Force::ZERO);
+    // the total force along each tendon (constraint rows, actuators, spring-damper), for the spatial ones' paths
+    let mut ten = std::mem::take(&mut data.ten_force);
+    ten.fill(0.0);
+    let mut limit_rows_seen = usize::MAX;
     let rows = &data.efc;
     let mut last = usize::MAX;
     let mut r = 0;
@@ -527,7 +531,22 @@ pub fn rne_post_constraint(model: &Model, data: &mut Data) {
                     ),
                     EqualityKind::ConnectSites { site1, site2 } => site_pair(model, data, *site1, *site2, false),
                     EqualityKind::WeldSites { site1, site2, .. } => site_pair(model, data, *site1, *site2, true),
-                    EqualityKind::Joint { .. } | EqualityKind::Tendon { .. } => {
+                    EqualityKind::Tendon {
+                        tendon1,
+                        tendon2,
+                        polycoef: p,
+                    } => {
+                        // the row's force along tendon 1, and along tendon 2 through the coupling's derivative
+                        ten[*tendon1] += rows.force[r];
+                        if let Some(t2) = tendon2 {
+                            let x = data.ten_length[*t2] - model.tendons[*t2].length0;
+                            let deriv = p[1] + 2.0 * p[2] * x + 3.0 * p[3] * x * x + 4.0 * p[4] * x * x * x;
+                            ten[*t2] -= deriv * rows.force[r];
+                        }
+                        r += 1;
+                        continue;
+                    }
+                    EqualityKind::Joint { .. } => {
                         r += 1;
                         continue;
                     }
@@ -555,9 +574,69 @@ pub fn rne_post_constraint(model: &Model, data: &mut Data) {
                 }
                 r += if weld { 6 } else { 3 };
             }
+            RowKind::TendonFriction(t) => {
+                ten[t] += rows.force[r];
+                r += 1;
+            }
+            RowKind::TendonLimit(t) => {
+                // the lower side's row (Jacobian +moment) comes first when both are violated
+                let (lo, _) = model.tendons[t].range.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+                let lower = limit_rows_seen != t && data.ten_length[t] - lo < 0.0;
+                limit_rows_seen = t;
+                ten[t] += if lower { rows.force[r] } else { -rows.force[r] };
+                r += 1;
+            }
             _ => r += 1,
         }
     }
+    for (a, act) in model.actuators.iter().enumerate() {
+        if let crate::model::Transmission::Tendon(t) = act.transmission {
+            ten[t] += data.actuator_force[a] * act.gear;
+        }
+    }
+    for (t, tendon) in model.tendons.iter().enumerate() {
+        if tendon.sites.is_empty() {
+            continue;
+        }
+        let f = ten[t]
+            + super::tendon::tendon_passive_force(
+                tendon.stiffness,
+                tendon.damping,
+                tendon.springlength,
+                data.ten_length[t],
+                data.ten_velocity[t],
+            );
+        if f == 0.0 {
+            continue;
+        }
+        // each straight segment between sites on different bodies pulls both ends towards each other
+        for w in tendon.sites.windows(2) {
+            let (s0, s1) = (w[0], w[1]);
+            let (b0, b1) = (model.sites[s0].body, model.sites[s1].body);
+            if b0 == b1 {
+                continue;
+            }
+            let (p0, p1) = (data.site_xpos[s0], data.site_xpos[s1]);
+            let d = p1 - p0;
+            let n = d.norm();
+            if n < MIN_VAL {
+                continue;
+            }
+            let dir = d * (1.0 / n) * f;
+            if b1 != WORLD {
+                ext[b1].add_assign(&Force {
+                    ang: p1.cross(&dir),
+                    lin: dir,
+                });
+            }
+            if b0 != WORLD {
+                let e = &mut ext[b0];
+                e.ang -= p0.cross(&dir);
+                e.lin -= dir;
+            }
+        }
+    }
+    data.ten_force = ten;
     data.cfrc_ext_o = ext;
     // accelerations (gravity as an upward acceleration of the world) and the bodies' net wrenches, outward
     data.cacc[WORLD] = Motion::new(Vector3::zeros(), -model.opt.gravity_m_per_s2);
