@@ -506,6 +506,26 @@ mod tests {
     }
 
     #[test]
+    fn contacts_name_their_geoms_or_give_their_index() {
+        let xml = r#"<mujoco><worldbody><geom type="plane" size="0 0 1"/>
+            <body pos="0 0 0.09"><freejoint/><geom name="ball" size="0.1"/></body></worldbody>
+            <sensor><touch site="nowhere"/></sensor></mujoco>"#;
+        let e = crate::mjcf::load_str(xml, "t.xml", std::path::Path::new("."), &Default::default()).unwrap_err();
+        assert!(e.to_string().contains("unknown site 'nowhere'"), "{e}");
+        let xml = xml.replace(r#"<sensor><touch site="nowhere"/></sensor>"#, "");
+        let model = crate::mjcf::load_str(&xml, "t.xml", std::path::Path::new("."), &Default::default())
+            .unwrap()
+            .model;
+        let json = serde_json::to_value(inspect(&model, &default_states(&model))).unwrap();
+        let c = &json["states"][0]["contacts"][0];
+        assert_eq!(c["geom1"], 0, "{c}");
+        assert_eq!(c["geom2"], "ball", "{c}");
+        assert!(c["force"][0].as_f64().unwrap() > 0.0, "{c}");
+        assert_eq!(c["frame"].as_array().unwrap().len(), 9);
+        assert!(json["states"][0]["sensordata"].as_array().unwrap().is_empty());
+    }
+
+    #[test]
     fn numbers_that_are_not_finite_are_named_with_a_reason() {
         let model = tree_model();
         let mut states = default_states(&model);

@@ -8,6 +8,7 @@
 //! - [`actuation`] (actuation.rs): actuator lengths, velocities and forces (motor, servo gain/bias), their
 //!   generalised forces with the joint force ranges, gravity compensation, and the actuator velocity derivative.
 //! - tendon.rs: fixed tendons (lengths, moment arms, spring-dampers).
+//! - sensor.rs: MuJoCo's sensors after each stage, `mj_contactForce`, `mj_rnePostConstraint` (`cfrc_ext`).
 //! - constraint.rs: MuJoCo's soft equality, joint-limit and tendon-limit constraints. integrate.rs: Euler,
 //!   implicitfast and RK4. forward.rs: the staged step.
 
