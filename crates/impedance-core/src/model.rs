@@ -1,6 +1,6 @@
 //! The immutable description of a kinematic tree (Pinocchio's `Model`): bodies, joints, geoms, sites, actuators,
-//! sensors and simulation options, all compiled from MJCF by [`crate::mjcf`]. Everything the dynamics need per step lives
-//! in [`crate::dynamics::Data`]; nothing here changes while a simulation runs.
+//! sensors and simulation options, all compiled from MJCF by [`crate::mjcf`]. Everything the dynamics need per step
+//! lives in [`crate::dynamics::Data`]; nothing here changes while a simulation runs.
 //!
 //! Frames and units follow MuJoCo: every pose is given in the parent body's frame, lengths in metres, angles in
 //! radians, masses in kilograms. Body 0 is the world.

@@ -126,8 +126,8 @@ pub struct Data {
     pub sensordata: Vec<f64>,
     /// Per body, from [`super::sensor::rne_post_constraint`] (computed by the acceleration-stage sensors when a
     /// force or torque sensor needs them, else on request): the external wrench of contacts, connect/weld
-    /// constraints and spatial tendons in MuJoCo's layout (`cfrc_ext`: torque about the subtree centre of mass of the body's root,
-    /// then force, world axes), the wrench the body's subtree receives from its parent (`cfrc_int`, about the
+    /// constraints and spatial tendons in MuJoCo's layout (`cfrc_ext`: torque about the subtree centre of mass of
+    /// the body's root, then force, world axes), the wrench the body's subtree receives from its parent (`cfrc_int`, about the
     /// world origin), the body's acceleration with gravity as an upward acceleration of the world (`cacc`, about
     /// the world origin) and each subtree's centre of mass (`subtree_com`).
     pub cfrc_ext: Vec<[f64; 6]>,

@@ -9,9 +9,10 @@
 //!   frictionless contact's one row; an elliptic contact's condim rows as they are; a pyramid's normal force is
 //!   the sum of its edge forces and its k-th frictional component (f₊ − f₋) μ_k.
 //! - [`rne_post_constraint`]: the bodies' accelerations with the constrained q̈, the external wrench of the
-//!   contacts, of connect/weld constraints and of spatial tendons on each body ([`Data::cfrc_ext`], MuJoCo's layout: torque about
-//!   the subtree centre of mass of the body's root, then force, world axes), and the interaction wrench each
-//!   body's subtree receives from its parent (what `force` and `torque` sensors read, in the site frame).
+//!   contacts, of connect/weld constraints and of spatial tendons on each body ([`Data::cfrc_ext`], MuJoCo's
+//!   layout: torque about the subtree centre of mass of the body's root, then force, world axes), and the
+//!   interaction wrench each body's subtree receives from its parent (what `force` and `torque` sensors read, in
+//!   the site frame).
 //! - `touch`: the normal forces of the contacts of the site's body whose point lies in the site's volume, or
 //!   whose normal ray from the point (pointing into the site's body) enters it (`mju_rayGeom`).
 //!
