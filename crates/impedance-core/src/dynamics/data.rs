@@ -127,9 +127,9 @@ pub struct Data {
     /// Per body, from [`super::sensor::rne_post_constraint`] (computed by the acceleration-stage sensors when a
     /// force or torque sensor needs them, else on request): the external wrench of contacts, connect/weld
     /// constraints and spatial tendons in MuJoCo's layout (`cfrc_ext`: torque about the subtree centre of mass of
-    /// the body's root, then force, world axes), the wrench the body's subtree receives from its parent (`cfrc_int`, about the
-    /// world origin), the body's acceleration with gravity as an upward acceleration of the world (`cacc`, about
-    /// the world origin) and each subtree's centre of mass (`subtree_com`).
+    /// the body's root, then force, world axes), the wrench the body's subtree receives from its parent
+    /// (`cfrc_int`, about the world origin), the body's acceleration with gravity as an upward acceleration of the
+    /// world (`cacc`, about the world origin) and each subtree's centre of mass (`subtree_com`).
     pub cfrc_ext: Vec<[f64; 6]>,
     pub cfrc_int: Vec<Force>,
     pub cacc: Vec<Motion>,
