@@ -214,7 +214,7 @@ fn a_bad_states_file_is_refused_naming_the_file_and_field() {
 /// For a scene with contacts and sensors (tests/data/sensors/sensors.xml), each state's `contacts` (geom names,
 /// `dist`, `pos`, `frame` ≤ 1e-12; `mj_contactForce` ≤ 1e-10 relative), `efc_force` and `qfrc_constraint`
 /// (≤ 1e-8 relative, MuJoCo's solver at tolerance 1e-15), `sensordata` and `cfrc_ext` (≤ 1e-10 relative) are
-/// MuJoCo's; the sensors are listed with MuJoCo's addresses, the one this engine does not compute as null.
+/// MuJoCo's; the sensors are listed with MuJoCo's addresses, those this engine does not compute as null.
 #[test]
 fn inspect_prints_contacts_constraint_forces_and_sensors() {
     let dir = tempfile::tempdir().expect("temp dir");
@@ -261,8 +261,8 @@ fn inspect_prints_contacts_constraint_forces_and_sensors() {
         assert_eq!(s["dim"], sim.sensor_dim()[i], "sensor {i}");
     }
     let not_computed: Vec<&Value> = sensors.iter().filter(|s| s["computed"] == false).collect();
-    assert_eq!(not_computed.len(), 1);
-    assert_eq!(not_computed[0]["type"], "accelerometer");
+    let types: Vec<&str> = not_computed.iter().map(|s| s["type"].as_str().unwrap()).collect();
+    assert_eq!(types, ["accelerometer", "rangefinder", "user"]);
 
     let (mut contacts, mut worst_geom, mut worst_force, mut worst_efc) = (0usize, 0.0f64, 0.0f64, 0.0f64);
     for (k, ((q, v), st)) in states

@@ -10,6 +10,6 @@
     <motor name="m" joint="j"/>
   </actuator>
   <sensor>
-    <rangefinder site="s"/>
+    <rangefinder site="s" data="dist normal"/>
   </sensor>
 </mujoco>

@@ -2,8 +2,8 @@
      into it, and a motor-driven two-link arm whose welded hand touches the floor and the ball. Sites carry
      touch, force and torque sensors; frame sensors read bodies, xbodies, geoms and sites with and without a
      reference frame; joint and actuator sensors read the arm. Some sensors have a noise (metadata only) or a
-     cutoff (which clamps); an accelerometer (not computed by this engine) sits between the others so that
-     the addresses after it must be MuJoCo's. Only plane, sphere, capsule and box-plane pairs collide: the box
+     cutoff (which clamps); an accelerometer, a rangefinder and a user sensor (not computed by this engine) sit
+     between the others so that the addresses after them must be MuJoCo's. Only plane, sphere, capsule and box-plane pairs collide: the box
      collides with the floor alone (contype/conaffinity 2). -->
 <mujoco model="sensor_scene">
   <option gravity="0 0 -9.81"/>
@@ -55,6 +55,8 @@
     <force name="crate_force" site="crate_top"/>
     <accelerometer name="tip_acc" site="palm"/>
     <torque name="crate_torque" site="crate_top"/>
+    <rangefinder name="palm_range" site="palm"/>
+    <user name="custom" dim="2" needstage="acc" datatype="real"/>
     <framepos name="forearm_com" objtype="body" objname="forearm"/>
     <framepos name="arm_origin" objtype="xbody" objname="arm"/>
     <framepos name="ball_geom" objtype="geom" objname="ball" cutoff="0.2"/>

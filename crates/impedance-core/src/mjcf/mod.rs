@@ -110,10 +110,11 @@
 //! - `<sensor>`: `touch`, `force`, `torque`, `framepos`, `framequat`, `framelinvel`, `jointpos`, `jointvel`,
 //!   `actuatorfrc` into [`crate::model::Sensor`]s (`compile/sensors.rs`, computed by `dynamics/sensor.rs`); the
 //!   other fixed-size MuJoCo sensor types keep their place and MuJoCo dimension in `sensordata` as NaN, with a
-//!   warning; variable-size types (`rangefinder`, `contact`, `user`, `plugin`, `tactile`), the sampling history
-//!   (`nsample`, `delay`, `interval`) and camera frames are refused; unknown sites, joints (or ball/free
-//!   joints), actuators, bodies and geoms, negative `noise` or `cutoff`, a cutoff on a quaternion sensor are
-//!   errors naming the attribute.
+//!   warning (so do a site's distance-only `rangefinder` and a `user` sensor of given `dim`); the other
+//!   variable-size types (`rangefinder` with more data or on a camera, `contact`, `plugin`, `tactile`), the
+//!   sampling history (`nsample`, `delay`, `interval`) and camera frames are refused; unknown sites, joints (or
+//!   ball/free joints), actuators, bodies and geoms, negative `noise` or `cutoff`, a cutoff on a quaternion
+//!   sensor are errors naming the attribute.
 //! - `<keyframe><key>`: name, time, qpos, qvel, ctrl into [`crate::model::Keyframe`]s (`compile/keyframes.rs`);
 //!   as MuJoCo 4.0.1, a vector shorter than the model's is filled from qpos0 (qvel, ctrl: zeros), a longer one is
 //!   refused.

@@ -2,7 +2,8 @@
 //! `touch`, `force`, `torque` (on a site), `framepos`, `framequat`, `framelinvel` (on a body, xbody, geom or
 //! site, optionally in a reference frame), `jointpos`, `jointvel` (hinge or slide joint) and `actuatorfrc`.
 //! Every other MuJoCo sensor type of fixed size keeps its place in `sensordata` (MuJoCo's addresses) with NaN
-//! values and a warning; the types whose size depends on their attributes or on plugins are refused.
+//! values and a warning, and so do a site's distance-only `rangefinder` and a `user` sensor; the types whose
+//! size this engine cannot tell (other rangefinders, `contact`, `plugin`, `tactile`) are refused.
 
 use super::Builder;
 use crate::mjcf::error::MjcfError;
@@ -51,7 +52,9 @@ const UNSUPPORTED: [(&str, usize); 31] = [
 /// Fixed-size types beyond [`UNSUPPORTED`]'s array length (kept apart to keep the table's type simple).
 const UNSUPPORTED_MORE: [(&str, usize); 4] = [("clock", 1), ("e_potential", 1), ("e_kinetic", 1), ("insidesite", 1)];
 
-/// Types whose size depends on their attributes, the model or a plugin: refused.
+/// Types whose size depends on their attributes, the model or a plugin: refused (but a site's rangefinder that
+/// measures the distance alone has one value, and a `user` sensor its `dim`: those are kept as NaN, see
+/// [`variable_dim`]).
 const VARIABLE: [&str; 5] = ["rangefinder", "contact", "user", "plugin", "tactile"];
 
 /// Attributes every sensor may have that change its output over time: refused when set (MuJoCo 3.3+'s
@@ -73,7 +76,12 @@ impl<'a, 'c> Builder<'a, 'c> {
                 return Err(self.ctx.invalid_node(ch, format!("more than {MAX_SENSORS} sensors")));
             }
             let tag = ch.tag_name().name();
-            if VARIABLE.contains(&tag) {
+            let variable = if VARIABLE.contains(&tag) {
+                variable_dim(self, ch)?
+            } else {
+                None
+            };
+            if VARIABLE.contains(&tag) && variable.is_none() {
                 let e = self.ctx.unsupported_node(
                     ch,
                     format!("the <{tag}> sensor (its size in sensordata depends on its settings)"),
@@ -81,7 +89,12 @@ impl<'a, 'c> Builder<'a, 'c> {
                 self.refuse(e);
                 continue;
             }
-            let fixed = UNSUPPORTED.iter().chain(&UNSUPPORTED_MORE).find(|(t, _)| *t == tag);
+            let fixed = UNSUPPORTED
+                .iter()
+                .chain(&UNSUPPORTED_MORE)
+                .find(|(t, _)| *t == tag)
+                .map(|&(_, d)| d)
+                .or(variable);
             let e = Elem::new(ch, "sensor", None);
             let kind = match tag {
                 "touch" => SensorKind::Touch {
@@ -125,7 +138,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                         at(ch),
                         format!(
                             "the <{tag}> sensor is not computed by this engine: its {} value(s) in sensordata are NaN",
-                            fixed.map_or(0, |f| f.1)
+                            fixed.unwrap_or(0)
                         ),
                     );
                     SensorKind::Unsupported { tag: tag.to_string() }
@@ -169,7 +182,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                 | SensorKind::JointPos { .. }
                 | SensorKind::JointVel { .. }
                 | SensorKind::ActuatorFrc { .. } => 1,
-                SensorKind::Unsupported { .. } => fixed.map_or(0, |f| f.1),
+                SensorKind::Unsupported { .. } => fixed.unwrap_or(0),
             };
             out.push(Sensor {
                 name,
@@ -275,6 +288,28 @@ impl<'a, 'c> Builder<'a, 'c> {
                     .ok_or_else(|| unknown(self, "site"))?,
             ),
         }))
+    }
+}
+
+/// The size of a variable-size sensor when this engine can tell it: a site's `rangefinder` measuring the distance
+/// alone (no `data`, or `data="dist"`: one value) and a `user` sensor (its `dim`, ≥ 1); `None` for the others.
+fn variable_dim<'a>(b: &Builder<'a, '_>, n: Node<'a>) -> Result<Option<usize>, MjcfError> {
+    let e = Elem::new(n, "sensor", None);
+    match n.tag_name().name() {
+        "rangefinder" => {
+            Ok((e.own("site").is_some() && e.own("data").is_none_or(|d| d.value.trim() == "dist")).then_some(1))
+        }
+        "user" => match e.own("dim") {
+            Some(a) => {
+                let d = b.ctx.int(&a)?;
+                if d < 1 {
+                    return Err(b.ctx.bad(&a, "a user sensor needs a positive dim"));
+                }
+                Ok(Some(d as usize))
+            }
+            None => Ok(None),
+        },
+        _ => Ok(None),
     }
 }
 
