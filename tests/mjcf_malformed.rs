@@ -1288,3 +1288,12 @@ case!(
     Some("delay"),
     "sampling history"
 );
+case!(
+    sensor_user_dim_overflow,
+    "sensor_user_dim_overflow.xml",
+    "Invalid",
+    9,
+    Some("user"),
+    N,
+    "more than the 8388608 numbers"
+);

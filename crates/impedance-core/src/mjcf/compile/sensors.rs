@@ -184,6 +184,15 @@ impl<'a, 'c> Builder<'a, 'c> {
                 | SensorKind::ActuatorFrc { .. } => 1,
                 SensorKind::Unsupported { .. } => fixed.unwrap_or(0),
             };
+            if *nsensordata + dim > crate::model::MAX_DENSE_ENTRIES {
+                return Err(self.ctx.invalid_node(
+                    ch,
+                    format!(
+                        "the sensors' values would be more than the {} numbers a model's arrays may hold",
+                        crate::model::MAX_DENSE_ENTRIES
+                    ),
+                ));
+            }
             out.push(Sensor {
                 name,
                 kind,
