@@ -60,6 +60,14 @@ const DICT: &[&str] = &[
     "<![CDATA[x]]>",
     "é",
     "\u{1F600}",
+    "<sensor>",
+    "</sensor>",
+    "<touch site=\"s\"/>",
+    "<force site=\"s\" cutoff=\"1\"/>",
+    "<framequat objtype=\"body\" objname=\"b\" reftype=\"site\" refname=\"s\"/>",
+    "<user dim=\"3\"/>",
+    "<accelerometer site=\"s\"/>",
+    "noise=\"-1\"",
 ];
 
 fn seeds() -> Vec<String> {
@@ -68,6 +76,7 @@ fn seeds() -> Vec<String> {
     for dir in [
         root.join("tests/data/malformed"),
         root.join("tests/data/constraints"),
+        root.join("tests/data/sensors"),
         root.join("../shared/assets/menagerie"),
     ] {
         let Ok(rd) = std::fs::read_dir(&dir) else {
