@@ -389,3 +389,30 @@ fn equality_forces_enter_cfrc_ext_and_the_force_sensors() {
     assert!(largest > 1.0, "the constraints pull ({largest})");
     assert!(limits >= 40, "only {limits} states with the tendon at a limit");
 }
+
+/// `<flag sensor="disable"/>`: neither engine computes sensors, `sensordata` stays zero.
+#[test]
+fn disabled_sensors_leave_sensordata_alone() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(scene()).expect("scene");
+    let off = text.replace(
+        r#"<option gravity="0 0 -9.81"/>"#,
+        r#"<option gravity="0 0 -9.81"><flag sensor="disable"/></option>"#,
+    );
+    let path = dir.path().join("sensors_off.xml");
+    std::fs::write(&path, off).expect("write the scene");
+    let loaded = load_file(&path, &LoadOptions::default()).expect("our loader");
+    assert!(!loaded.model.opt.sensor_enabled);
+    let mut ours = Engine::new(loaded.model);
+    let mut theirs = MujocoSim::load(&path, None).expect("MuJoCo loads the scene");
+    for _ in 0..10 {
+        ours.step();
+        theirs.step();
+    }
+    assert!(
+        ours.data.sensordata.iter().all(|&x| x == 0.0),
+        "{:?}",
+        ours.data.sensordata
+    );
+    assert_eq!(ours.data.sensordata, theirs.sensordata());
+}

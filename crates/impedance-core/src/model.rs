@@ -47,6 +47,9 @@ pub struct Options {
     pub limit_enabled: bool,
     /// `<flag frictionloss="disable"/>` turns the joints' and tendons' friction-loss rows off.
     pub frictionloss_enabled: bool,
+    /// `<flag sensor="disable"/>` turns the sensors off: `sensordata` is left as it is (MuJoCo's
+    /// `mjDSBL_SENSOR`).
+    pub sensor_enabled: bool,
     /// Fluid viscosity (`<option viscosity>`, Pa·s): the viscous terms of MuJoCo's inertia-box fluid model
     /// (`dynamics::fluid`). 0 by default.
     pub viscosity: f64,
@@ -67,6 +70,7 @@ impl Default for Options {
             contact: ContactOptions::default(),
             limit_enabled: true,
             frictionloss_enabled: true,
+            sensor_enabled: true,
             viscosity: 0.0,
             density_kg_per_m3: 0.0,
             wind_m_per_s: Vector3::zeros(),

@@ -137,9 +137,21 @@ pub struct Data {
     pub(crate) cfrc_ext_o: Vec<Force>,
     pub(crate) subtree_mass: Vec<f64>,
     pub(crate) ten_force: Vec<f64>,
+    /// The top-level ancestor of each body (a child of the world; the world for itself), MuJoCo's `body_rootid`.
+    pub body_root: Vec<usize>,
     /// Scratch vectors (nv) for solves and integrators.
     pub(crate) scratch: [Vec<f64>; 2],
     pub(crate) rk4: super::integrate::Rk4Scratch,
+}
+
+/// Each body's top-level ancestor, in one pass (a parent precedes its children).
+fn body_roots(model: &Model) -> Vec<usize> {
+    let mut root = vec![0; model.bodies.len()];
+    for b in 1..model.bodies.len() {
+        let p = model.bodies[b].parent;
+        root[b] = if p == 0 { b } else { root[p] };
+    }
+    root
 }
 
 impl Data {
@@ -241,6 +253,7 @@ impl Data {
             cfrc_ext_o: vec![Force::ZERO; nb],
             subtree_mass: vec![0.0; nb],
             ten_force: vec![0.0; model.tendons.len()],
+            body_root: body_roots(model),
             scratch: [vec![0.0; nv], vec![0.0; nv]],
             rk4: super::integrate::Rk4Scratch::new(nq, nv),
         };

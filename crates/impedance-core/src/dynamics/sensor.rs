@@ -3,7 +3,7 @@
 //! [`sensor_position`] after the position stage, [`sensor_velocity`] after the velocity stage and
 //! [`sensor_acceleration`] after the constraint stage, each writing its sensors' values into
 //! [`Data::sensordata`] at their MuJoCo addresses and clamping them to `cutoff` (noise is metadata only, as in
-//! MuJoCo 4.0.1's `mj_forward`). Nothing here allocates.
+//! MuJoCo 4.0.1's `mj_forward`); `<flag sensor="disable"/>` leaves `sensordata` alone. Nothing here allocates.
 //!
 //! - [`contact_force`]: a contact's force and torque in its frame (normal, tangents) from its rows' forces: a
 //!   frictionless contact's one row; an elliptic contact's condim rows as they are; a pyramid's normal force is
@@ -71,7 +71,7 @@ fn decode_contact(data: &Data, ci: usize, r: usize) -> [f64; 6] {
 
 /// Position-stage sensors (after [`super::fwd_position`]): frame positions and orientations, joint positions.
 pub fn sensor_position(model: &Model, data: &mut Data) {
-    if model.sensors.is_empty() {
+    if model.sensors.is_empty() || !model.opt.sensor_enabled {
         return;
     }
     // geom frames are computed by the position stage only when the model can collide
@@ -114,6 +114,9 @@ pub fn sensor_position(model: &Model, data: &mut Data) {
 
 /// Velocity-stage sensors (after [`super::fwd_velocity`]): frame linear velocities, joint velocities.
 pub fn sensor_velocity(model: &Model, data: &mut Data) {
+    if !model.opt.sensor_enabled {
+        return;
+    }
     for s in &model.sensors {
         if s.kind.stage() != SensorStage::Velocity {
             continue;
@@ -145,7 +148,7 @@ pub fn sensor_velocity(model: &Model, data: &mut Data) {
 /// (and NaN for the types this engine does not compute). Runs [`rne_post_constraint`] first when a force or
 /// torque sensor needs it.
 pub fn sensor_acceleration(model: &Model, data: &mut Data) {
-    if model.sensors.is_empty() {
+    if model.sensors.is_empty() || !model.opt.sensor_enabled {
         return;
     }
     if model
@@ -672,7 +675,7 @@ pub fn rne_post_constraint(model: &Model, data: &mut Data) {
     }
     // MuJoCo's layout of the external wrenches
     for b in 0..nb {
-        let c = data.subtree_com[root_of(model, b)];
+        let c = data.subtree_com[data.body_root[b]];
         let e = &data.cfrc_ext_o[b];
         let n = e.ang - c.cross(&e.lin);
         data.cfrc_ext[b] = [n.x, n.y, n.z, e.lin.x, e.lin.y, e.lin.z];
@@ -698,14 +701,6 @@ fn site_pair(
         data.site_xpos[s2],
         weld,
     )
-}
-
-/// The top-level ancestor of `b` (a child of the world; the world for itself), MuJoCo's `body_rootid`.
-fn root_of(model: &Model, mut b: usize) -> usize {
-    while b != WORLD && model.bodies[b].parent != WORLD {
-        b = model.bodies[b].parent;
-    }
-    b
 }
 
 /// Body `b`'s own spatial inertia in the world (not lumped with the bodies welded to it).

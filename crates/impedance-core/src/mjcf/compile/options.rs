@@ -238,6 +238,7 @@ pub(super) fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options)
                 }
                 "limit" => opt.limit_enabled = enable,
                 "frictionloss" => opt.frictionloss_enabled = enable,
+                "sensor" => opt.sensor_enabled = enable,
                 "gravity" => gravity_off = !enable,
                 "override" => opt.contact.override_enabled = enable,
                 "filterparent" => opt.contact.filterparent_enabled = enable,
@@ -253,7 +254,7 @@ pub(super) fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options)
                     }
                 }
                 name => {
-                    const DEFAULT_ON: [&str; 16] = [
+                    const DEFAULT_ON: [&str; 15] = [
                         "constraint",
                         "equality",
                         "spring",
@@ -262,7 +263,6 @@ pub(super) fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options)
                         "warmstart",
                         "actuation",
                         "refsafe",
-                        "sensor",
                         "midphase",
                         "eulerdamp",
                         "autoreset",
