@@ -118,8 +118,8 @@ fn crosscheck(path: &Path, seed: u64, force_tol: f64) {
         loaded
             .warnings
             .iter()
-            .any(|w| w.message.contains("accelerometer") && w.message.contains("NaN")),
-        "the accelerometer is reported as not computed: {:?}",
+            .any(|w| w.message.contains("magnetometer") && w.message.contains("NaN")),
+        "the magnetometer is reported as not computed: {:?}",
         loaded.warnings
     );
     let mut ours = Engine::new(loaded.model);
@@ -337,17 +337,22 @@ fn equality_forces_enter_cfrc_ext_and_the_force_sensors() {
     let mut theirs = MujocoSim::load(&path, None).expect("MuJoCo loads the scene");
     theirs.set_solver_tolerance(1e-15, 1000);
     let mut rng = fastrand::Rng::with_seed(41);
-    let (mut worst, mut largest, mut limits) = (0.0f64, 0.0f64, 0usize);
+    let (mut worst, mut largest, mut limits, mut joint_limits) = (0.0f64, 0.0f64, 0usize, 0usize);
     for state in 0..200 {
         let mut qpos = vec![0.0; theirs.nq()];
         for j in theirs.joints() {
             let a = j.qpos_adr;
-            if j.kind == 0 {
-                qpos[a..a + 3].copy_from_slice(&[0.5 + 0.2 * rng.f64(), 0.2 * rng.f64(), 0.8 + 0.2 * rng.f64()]);
-                qpos[a + 3..a + 7].copy_from_slice(&unit_quaternion(&mut rng));
-            } else {
-                let (l, h) = j.range.unwrap_or((-1.0, 1.0));
-                qpos[a] = l + (h - l) * rng.f64();
+            match j.kind {
+                0 => {
+                    qpos[a..a + 3].copy_from_slice(&[0.5 + 0.2 * rng.f64(), 0.2 * rng.f64(), 0.8 + 0.2 * rng.f64()]);
+                    qpos[a + 3..a + 7].copy_from_slice(&unit_quaternion(&mut rng));
+                }
+                1 => qpos[a..a + 4].copy_from_slice(&unit_quaternion(&mut rng)),
+                _ => {
+                    // 10 % beyond each end of the range: the limits are often violated
+                    let (l, h) = j.range.unwrap_or((-1.0, 1.0));
+                    qpos[a] = l - 0.1 * (h - l) + 1.2 * (h - l) * rng.f64();
+                }
             }
         }
         let qvel: Vec<f64> = (0..theirs.nv()).map(|_| rng.f64() * 2.0 - 1.0).collect();
@@ -356,10 +361,14 @@ fn equality_forces_enter_cfrc_ext_and_the_force_sensors() {
         ours.set_ctrl(&ctrl);
         theirs.set_state(0.0, &qpos, &qvel);
         ours.set_state(0.0, &qpos, &qvel);
-        let at_limit = ours.data.efc.kind[..ours.data.efc.n]
-            .iter()
-            .any(|k| matches!(k, impedance_lab::dynamics::RowKind::TendonLimit(_)));
-        limits += usize::from(at_limit);
+        let at_limit =
+            |f: fn(&impedance_lab::dynamics::RowKind) -> bool| ours.data.efc.kind[..ours.data.efc.n].iter().any(f);
+        limits += usize::from(at_limit(|k| {
+            matches!(k, impedance_lab::dynamics::RowKind::TendonLimit(_))
+        }));
+        joint_limits += usize::from(at_limit(|k| {
+            matches!(k, impedance_lab::dynamics::RowKind::JointLimit(_))
+        }));
         let cfrc: Vec<f64> = ours.data.cfrc_ext.iter().flatten().copied().collect();
         let reference = theirs.cfrc_ext();
         for b in 0..ours.model.bodies.len() {
@@ -383,9 +392,10 @@ fn equality_forces_enter_cfrc_ext_and_the_force_sensors() {
         worst = worst.max(e);
     }
     eprintln!(
-        "equality.xml: 200 states ({limits} with the tendon at a limit), cfrc_ext and sensordata ≤ {worst:e} \
-         (largest wrench {largest:.1})"
+        "equality.xml: 200 states ({limits} with the tendon at a limit, {joint_limits} with a joint at one), \
+         cfrc_ext and sensordata ≤ {worst:e} (largest wrench {largest:.1})"
     );
+    assert!(joint_limits >= 40, "only {joint_limits} states with a joint at a limit");
     assert!(largest > 1.0, "the constraints pull ({largest})");
     assert!(limits >= 40, "only {limits} states with the tendon at a limit");
 }

@@ -1232,7 +1232,7 @@ case!(
     13,
     Some("framequat"),
     Some("cutoff"),
-    "quaternion sensor cannot have a cutoff"
+    "quaternion or axis sensor cannot have a cutoff"
 );
 case!(
     sensor_unknown_objname,

@@ -1,7 +1,7 @@
 <!-- Equality constraints and a spatial tendon for tests/crosscheck_sensors.rs: connect and weld constraints, by
      bodies and by sites, between a two-link arm, a free box, a slider and the world, and a limited spatial
-     tendon with a spring-damper, friction loss and a motor, with force and torque sensors on the bodies they
-     pull: their forces enter cfrc_ext (MuJoCo's mj_rnePostConstraint) and the sensors' interaction wrenches.
+     tendon with a spring-damper, friction loss and a motor, and a limited ball joint, with force and torque
+     sensors on the bodies they pull and the joint, tendon and actuator sensors: their forces enter cfrc_ext (MuJoCo's mj_rnePostConstraint) and the sensors' interaction wrenches.
      Contacts are off. -->
 <mujoco model="sensor_equality">
   <option gravity="0 0 -9.81">
@@ -23,6 +23,11 @@
       <freejoint/>
       <geom type="box" size="0.05 0.04 0.03" mass="0.7"/>
       <site name="c_site" pos="0.02 0 0" euler="0 20 0"/>
+    </body>
+    <body name="e" pos="0.2 -0.4 0.6">
+      <joint name="e_ball" type="ball" range="0 60"/>
+      <geom type="capsule" fromto="0 0 0 0 0 -0.2" size="0.02" mass="0.4"/>
+      <site name="e_site" pos="0 0 -0.2"/>
     </body>
     <body name="d" pos="-0.3 0 0.5">
       <joint name="d1" type="slide" axis="0 0 1" range="-1 1"/>
@@ -47,6 +52,21 @@
     <motor name="winch" tendon="rope" gear="3"/>
   </actuator>
   <sensor>
+    <ballquat name="e_quat" joint="e_ball"/>
+    <ballangvel name="e_w" joint="e_ball"/>
+    <tendonpos name="rope_len" tendon="rope"/>
+    <tendonvel name="rope_rate" tendon="rope" cutoff="0.5"/>
+    <tendonlimitpos name="rope_limit_pos" tendon="rope"/>
+    <tendonlimitvel name="rope_limit_vel" tendon="rope"/>
+    <tendonlimitfrc name="rope_limit_frc" tendon="rope"/>
+    <jointlimitpos name="d_limit_pos" joint="d1"/>
+    <jointlimitvel name="d_limit_vel" joint="d1"/>
+    <jointlimitfrc name="d_limit_frc" joint="d1"/>
+    <jointlimitfrc name="a_limit_frc" joint="a1" cutoff="3"/>
+    <actuatorpos name="winch_len" actuator="winch"/>
+    <actuatorvel name="winch_rate" actuator="winch"/>
+    <accelerometer name="e_acc" site="e_site"/>
+    <force name="e_force" site="e_site"/>
     <force name="a_force" site="a_site"/>
     <torque name="a_torque" site="a_site"/>
     <force name="b_force" site="b_mid"/>

@@ -2,7 +2,7 @@
      into it, and a motor-driven two-link arm whose welded hand touches the floor and the ball. Sites carry
      touch, force and torque sensors; frame sensors read bodies, xbodies, geoms and sites with and without a
      reference frame; joint and actuator sensors read the arm. Some sensors have a noise (metadata only) or a
-     cutoff (which clamps); an accelerometer, a rangefinder and a user sensor (not computed by this engine) sit
+     cutoff (which clamps); a magnetometer, a rangefinder and a user sensor (not computed by this engine) sit
      between the others so that the addresses after them must be MuJoCo's. Only plane, sphere, capsule and box-plane pairs collide: the box
      collides with the floor alone (contype/conaffinity 2). -->
 <mujoco model="sensor_scene">
@@ -53,7 +53,7 @@
     <force name="wrist_force" site="wrist"/>
     <torque name="wrist_torque" site="wrist" cutoff="0.3"/>
     <force name="crate_force" site="crate_top"/>
-    <accelerometer name="tip_acc" site="palm"/>
+    <magnetometer name="tip_mag" site="palm"/>
     <torque name="crate_torque" site="crate_top"/>
     <rangefinder name="palm_range" site="palm"/>
     <user name="custom" dim="2" needstage="acc" datatype="real"/>
@@ -78,5 +78,23 @@
     <jointvel name="elbow_vel" joint="elbow"/>
     <actuatorfrc name="shoulder_frc" actuator="shoulder_motor"/>
     <actuatorfrc name="elbow_frc" actuator="elbow_motor" cutoff="0.5"/>
+    <accelerometer name="palm_acc" site="palm"/>
+    <accelerometer name="crate_acc" site="crate_top" cutoff="20"/>
+    <gyro name="crate_gyro" site="crate_top"/>
+    <velocimeter name="wrist_vel" site="wrist" cutoff="0.8"/>
+    <framexaxis name="palm_x_in_ball" objtype="site" objname="palm" reftype="xbody" refname="ball"/>
+    <frameyaxis name="crate_y" objtype="geom" objname="crate"/>
+    <framezaxis name="forearm_z" objtype="body" objname="forearm"/>
+    <frameangvel name="hand_w" objtype="xbody" objname="hand"/>
+    <frameangvel name="wrist_w_in_crate" objtype="site" objname="wrist" reftype="geom" refname="crate"/>
+    <framelinacc name="palm_lin_acc" objtype="site" objname="palm"/>
+    <frameangacc name="forearm_ang_acc" objtype="body" objname="forearm"/>
+    <framelinacc name="ball_lin_acc" objtype="geom" objname="ball" cutoff="15"/>
+    <subtreecom name="arm_com" body="arm"/>
+    <subtreecom name="world_com" body="world"/>
+    <jointactuatorfrc name="shoulder_act" joint="shoulder"/>
+    <actuatorpos name="shoulder_len" actuator="shoulder_motor"/>
+    <actuatorvel name="elbow_rate" actuator="elbow_motor"/>
+    <clock name="time"/>
   </sensor>
 </mujoco>

@@ -13,6 +13,9 @@
 //!   layout: torque about the subtree centre of mass of the body's root, then force, world axes), and the
 //!   interaction wrench each body's subtree receives from its parent (what `force` and `torque` sensors read, in
 //!   the site frame).
+//! - frame, site-velocity and acceleration sensors from the bodies' `cvel` and (after [`rne_post_constraint`])
+//!   `cacc`: a point's velocity is v_O + ω × p, its acceleration a_O + α × p + ω × ṗ (MuJoCo's
+//!   `mj_objectVelocity`, `mj_objectAcceleration`); quaternions compose the bodies' `xquat` as MuJoCo does.
 //! - `touch`: the normal forces of the contacts of the site's body whose point lies in the site's volume, or
 //!   whose normal ray from the point (pointing into the site's body) enters it (`mju_rayGeom`).
 //!
@@ -78,6 +81,13 @@ pub fn sensor_position(model: &Model, data: &mut Data) {
     if data.collisions.capacity() == 0 && model.sensors.iter().any(uses_geom_frame) {
         geom_kinematics(model, data);
     }
+    if model
+        .sensors
+        .iter()
+        .any(|s| matches!(s.kind, SensorKind::SubtreeCom { .. }))
+    {
+        subtree_com(model, data);
+    }
     for s in &model.sensors {
         if s.kind.stage() != SensorStage::Position {
             continue;
@@ -106,10 +116,43 @@ pub fn sensor_position(model: &Model, data: &mut Data) {
                 };
             }
             SensorKind::JointPos { joint } => v[0] = data.qpos[model.joints[*joint].qpos_adr],
+            SensorKind::FrameAxis {
+                object,
+                reference,
+                axis,
+            } => {
+                let (_, r) = frame_of(model, data, *object);
+                let a = r.column(*axis).clone_owned();
+                let out = match reference {
+                    None => a,
+                    Some(f) => frame_of(model, data, *f).1.transpose() * a,
+                };
+                v[..3].copy_from_slice(out.as_slice());
+            }
+            SensorKind::SubtreeCom { body } => v[..3].copy_from_slice(data.subtree_com[*body].as_slice()),
+            SensorKind::BallQuat { joint } => {
+                let a = model.joints[*joint].qpos_adr;
+                v.copy_from_slice(&data.qpos[a..a + 4]);
+                super::kinematics::normalize4(&mut v);
+            }
+            SensorKind::JointLimitPos { joint } => {
+                v[0] = first_row(data, RowKind::JointLimit(*joint)).map_or(0.0, |r| data.efc.pos[r])
+            }
+            SensorKind::TendonLimitPos { tendon } => {
+                v[0] = first_row(data, RowKind::TendonLimit(*tendon)).map_or(0.0, |r| data.efc.pos[r])
+            }
+            SensorKind::TendonPos { tendon } => v[0] = data.ten_length[*tendon],
+            SensorKind::ActuatorPos { actuator } => v[0] = data.actuator_length[*actuator],
+            SensorKind::Clock => v[0] = data.time,
             _ => {}
         }
         write(data, s, &v);
     }
+}
+
+/// The first constraint row of `kind` (a joint's or tendon's first violated limit), if any.
+fn first_row(data: &Data, kind: RowKind) -> Option<usize> {
+    data.efc.kind[..data.efc.n].iter().position(|k| *k == kind)
 }
 
 /// Velocity-stage sensors (after [`super::fwd_velocity`]): frame linear velocities, joint velocities.
@@ -138,6 +181,39 @@ pub fn sensor_velocity(model: &Model, data: &mut Data) {
                 v[..3].copy_from_slice(out.as_slice());
             }
             SensorKind::JointVel { joint } => v[0] = data.qvel[model.joints[*joint].dof],
+            SensorKind::Gyro { site } | SensorKind::Velocimeter { site } => {
+                let (w, lin) = object_velocity(model, data, FrameObject::Site(*site));
+                let rt = data.site_xmat[*site].transpose();
+                let out = if matches!(s.kind, SensorKind::Gyro { .. }) {
+                    rt * w
+                } else {
+                    rt * lin
+                };
+                v[..3].copy_from_slice(out.as_slice());
+            }
+            SensorKind::FrameAngVel { object, reference } => {
+                let (w, _) = object_velocity(model, data, *object);
+                let out = match reference {
+                    None => w,
+                    Some(r) => {
+                        let (wr, _) = object_velocity(model, data, *r);
+                        frame_of(model, data, *r).1.transpose() * (w - wr)
+                    }
+                };
+                v[..3].copy_from_slice(out.as_slice());
+            }
+            SensorKind::BallAngVel { joint } => {
+                let d = model.joints[*joint].dof;
+                v[..3].copy_from_slice(&data.qvel[d..d + 3]);
+            }
+            SensorKind::JointLimitVel { joint } => {
+                v[0] = first_row(data, RowKind::JointLimit(*joint)).map_or(0.0, |r| data.efc.vel[r])
+            }
+            SensorKind::TendonLimitVel { tendon } => {
+                v[0] = first_row(data, RowKind::TendonLimit(*tendon)).map_or(0.0, |r| data.efc.vel[r])
+            }
+            SensorKind::TendonVel { tendon } => v[0] = data.ten_velocity[*tendon],
+            SensorKind::ActuatorVel { actuator } => v[0] = data.actuator_velocity[*actuator],
             _ => {}
         }
         write(data, s, &v);
@@ -151,11 +227,16 @@ pub fn sensor_acceleration(model: &Model, data: &mut Data) {
     if model.sensors.is_empty() || !model.opt.sensor_enabled {
         return;
     }
-    if model
-        .sensors
-        .iter()
-        .any(|s| matches!(s.kind, SensorKind::Force { .. } | SensorKind::Torque { .. }))
-    {
+    if model.sensors.iter().any(|s| {
+        matches!(
+            s.kind,
+            SensorKind::Force { .. }
+                | SensorKind::Torque { .. }
+                | SensorKind::Accelerometer { .. }
+                | SensorKind::FrameLinAcc { .. }
+                | SensorKind::FrameAngAcc { .. }
+        )
+    }) {
         rne_post_constraint(model, data);
     }
     for s in &model.sensors {
@@ -178,6 +259,23 @@ pub fn sensor_acceleration(model: &Model, data: &mut Data) {
                 v[..3].copy_from_slice(out.as_slice());
             }
             SensorKind::ActuatorFrc { actuator } => v[0] = data.actuator_force[*actuator],
+            SensorKind::Accelerometer { site } => {
+                let (_, lin) = object_acceleration(model, data, FrameObject::Site(*site));
+                v[..3].copy_from_slice((data.site_xmat[*site].transpose() * lin).as_slice());
+            }
+            SensorKind::FrameLinAcc { object } => {
+                v[..3].copy_from_slice(object_acceleration(model, data, *object).1.as_slice())
+            }
+            SensorKind::FrameAngAcc { object } => {
+                v[..3].copy_from_slice(object_acceleration(model, data, *object).0.as_slice())
+            }
+            SensorKind::JointLimitFrc { joint } => {
+                v[0] = first_row(data, RowKind::JointLimit(*joint)).map_or(0.0, |r| data.efc.force[r])
+            }
+            SensorKind::TendonLimitFrc { tendon } => {
+                v[0] = first_row(data, RowKind::TendonLimit(*tendon)).map_or(0.0, |r| data.efc.force[r])
+            }
+            SensorKind::JointActuatorFrc { joint } => v[0] = data.qfrc_actuator[model.joints[*joint].dof],
             SensorKind::Unsupported { .. } => v = [f64::NAN; 4],
             _ => {}
         }
@@ -206,8 +304,13 @@ fn uses_geom_frame(s: &crate::model::Sensor) -> bool {
     match &s.kind {
         SensorKind::FramePos { object, reference }
         | SensorKind::FrameQuat { object, reference }
-        | SensorKind::FrameLinVel { object, reference } => {
+        | SensorKind::FrameLinVel { object, reference }
+        | SensorKind::FrameAngVel { object, reference }
+        | SensorKind::FrameAxis { object, reference, .. } => {
             matches!(object, FrameObject::Geom(_)) || matches!(reference, Some(FrameObject::Geom(_)))
+        }
+        SensorKind::FrameLinAcc { object } | SensorKind::FrameAngAcc { object } => {
+            matches!(object, FrameObject::Geom(_))
         }
         _ => false,
     }
@@ -269,6 +372,16 @@ fn object_velocity(model: &Model, data: &Data, o: FrameObject) -> (Vector3<f64>,
     let v = body_velocity(data, body_of(model, o));
     let (p, _) = frame_of(model, data, o);
     (v.ang, v.point_velocity(&p))
+}
+
+/// Angular acceleration and the linear acceleration of a frame's origin, world axes (MuJoCo's
+/// `mj_objectAcceleration` without `flg_local`: the body's `cacc` at the point plus ω × v, gravity as an upward
+/// acceleration; needs [`rne_post_constraint`]).
+fn object_acceleration(model: &Model, data: &Data, o: FrameObject) -> (Vector3<f64>, Vector3<f64>) {
+    let b = body_of(model, o);
+    let (p, _) = frame_of(model, data, o);
+    let (a, v) = (data.cacc[b], body_velocity(data, b));
+    (a.ang, a.point_velocity(&p) + v.ang.cross(&v.point_velocity(&p)))
 }
 
 /// The touch sensor of `site` (see the module doc).

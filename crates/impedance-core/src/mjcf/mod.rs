@@ -107,14 +107,19 @@
 //! - Deliberately ignored without a warning: `size`, `visual`, `statistic`, cameras, lights, textures;
 //!   rendering-only attributes.
 //!   `custom`, `extension`, `deformable` warn with the number of skipped elements.
-//! - `<sensor>`: `touch`, `force`, `torque`, `framepos`, `framequat`, `framelinvel`, `jointpos`, `jointvel`,
-//!   `actuatorfrc` into [`crate::model::Sensor`]s (`compile/sensors.rs`, computed by `dynamics/sensor.rs`); the
-//!   other fixed-size MuJoCo sensor types keep their place and MuJoCo dimension in `sensordata` as NaN, with a
-//!   warning (so do a site's distance-only `rangefinder` and a `user` sensor of given `dim`); the other
-//!   variable-size types (`rangefinder` with more data or on a camera, `contact`, `plugin`, `tactile`), the
-//!   sampling history (`nsample`, `delay`, `interval`) and camera frames are refused; unknown sites, joints (or
-//!   ball/free joints), actuators, bodies and geoms, negative `noise` or `cutoff`, a cutoff on a quaternion
-//!   sensor are errors naming the attribute.
+//! - `<sensor>`: `touch`, `force`, `torque`, `gyro`, `velocimeter`, `accelerometer`, the frame sensors
+//!   (`framepos`, `framequat`, `framexaxis`/`y`/`z`, `framelinvel`, `frameangvel`, `framelinacc`, `frameangacc`),
+//!   `subtreecom`, the joint, ball-joint, tendon and actuator sensors (`jointpos`, `jointvel`, `jointactuatorfrc`,
+//!   `jointlimitpos`/`vel`/`frc`, `ballquat`, `ballangvel`, `tendonpos`, `tendonvel`, `tendonlimitpos`/`vel`/`frc`,
+//!   `actuatorpos`, `actuatorvel`, `actuatorfrc`) and `clock` into [`crate::model::Sensor`]s (`compile/sensors.rs`,
+//!   computed by `dynamics/sensor.rs`); the other fixed-size MuJoCo sensor types (`magnetometer`,
+//!   `subtreelinvel`, `subtreeangmom`, `camprojection`, the geom-distance and energy sensors, `insidesite`) keep
+//!   their place and MuJoCo dimension in `sensordata` as NaN, with a warning (so do a site's distance-only
+//!   `rangefinder` and a `user` sensor of given `dim`); the other variable-size types (`rangefinder` with more
+//!   data or on a camera, `contact`, `plugin`, `tactile`), the sampling history (`nsample`, `delay`,
+//!   `interval`) and camera frames are refused; unknown sites, joints (or joints of the wrong type), tendons,
+//!   actuators, bodies and geoms, negative `noise` or `cutoff`, a cutoff on a quaternion or axis sensor are
+//!   errors naming the attribute.
 //! - `<keyframe><key>`: name, time, qpos, qvel, ctrl into [`crate::model::Keyframe`]s (`compile/keyframes.rs`);
 //!   as MuJoCo 4.0.1, a vector shorter than the model's is filled from qpos0 (qvel, ctrl: zeros), a longer one is
 //!   refused.

@@ -294,6 +294,18 @@ pub(crate) fn spec(kind: &str) -> Option<AttrSpec> {
             implemented: &["name", "actuator", "noise", "cutoff"],
             silent: &SENSOR_SILENT,
         },
+        "sensor_tendon" => AttrSpec {
+            implemented: &["name", "tendon", "noise", "cutoff"],
+            silent: &SENSOR_SILENT,
+        },
+        "sensor_body" => AttrSpec {
+            implemented: &["name", "body", "noise", "cutoff"],
+            silent: &SENSOR_SILENT,
+        },
+        "sensor_clock" => AttrSpec {
+            implemented: &["name", "noise", "cutoff"],
+            silent: &SENSOR_SILENT,
+        },
         "joint" => AttrSpec {
             implemented: &[
                 "name",

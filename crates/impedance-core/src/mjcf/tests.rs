@@ -396,7 +396,7 @@ fn mesh_dir_and_assets() {
 fn options_and_warnings() {
     let l = load_str(
         r#"<mujoco><option timestep="0.005" gravity="0 0 -1" integrator="implicit"><flag limit="disable"/></option>
-        <worldbody><body><geom size="0.1" foo="1"/><joint/></body><light/></worldbody><sensor><clock/></sensor></mujoco>"#,
+        <worldbody><body><geom size="0.1" foo="1"/><joint/></body><light/></worldbody><sensor><e_kinetic/></sensor></mujoco>"#,
         "w.xml",
         Path::new("."),
         &LoadOptions::default(),
@@ -418,7 +418,7 @@ fn options_and_warnings() {
         "{text:?}"
     );
     assert!(
-        text.iter().any(|w| w.contains("<clock> sensor is not computed")),
+        text.iter().any(|w| w.contains("<e_kinetic> sensor is not computed")),
         "{text:?}"
     );
 }

@@ -73,6 +73,84 @@ pub enum SensorKind {
     ActuatorFrc {
         actuator: usize,
     },
+    /// Angular velocity, linear velocity and linear acceleration (gravity as an upward acceleration) of a site, in
+    /// the site frame (MuJoCo's `gyro`, `velocimeter`, `accelerometer`, dim 3).
+    Gyro {
+        site: usize,
+    },
+    Velocimeter {
+        site: usize,
+    },
+    Accelerometer {
+        site: usize,
+    },
+    /// Axis `axis` (0 x, 1 y, 2 z) of a frame, in the world or the reference frame (`framexaxis` … , dim 3).
+    FrameAxis {
+        object: FrameObject,
+        reference: Option<FrameObject>,
+        axis: usize,
+    },
+    /// Angular velocity of a frame, in the world or relative to the reference frame in its axes (dim 3).
+    FrameAngVel {
+        object: FrameObject,
+        reference: Option<FrameObject>,
+    },
+    /// Linear and angular acceleration of a frame in the world (`framelinacc`, `frameangacc`, dim 3).
+    FrameLinAcc {
+        object: FrameObject,
+    },
+    FrameAngAcc {
+        object: FrameObject,
+    },
+    /// Centre of mass of a body's subtree (dim 3).
+    SubtreeCom {
+        body: usize,
+    },
+    /// A ball joint's quaternion (normalised, dim 4) and angular velocity (dim 3).
+    BallQuat {
+        joint: usize,
+    },
+    BallAngVel {
+        joint: usize,
+    },
+    /// Residual, velocity and force of the first limit row of a joint or tendon (0 when none is active, dim 1).
+    JointLimitPos {
+        joint: usize,
+    },
+    JointLimitVel {
+        joint: usize,
+    },
+    JointLimitFrc {
+        joint: usize,
+    },
+    TendonLimitPos {
+        tendon: usize,
+    },
+    TendonLimitVel {
+        tendon: usize,
+    },
+    TendonLimitFrc {
+        tendon: usize,
+    },
+    /// Tendon length and velocity, actuator length and velocity (dim 1).
+    TendonPos {
+        tendon: usize,
+    },
+    TendonVel {
+        tendon: usize,
+    },
+    ActuatorPos {
+        actuator: usize,
+    },
+    ActuatorVel {
+        actuator: usize,
+    },
+    /// The actuators' generalised force on a hinge or slide joint (`qfrc_actuator`, dim 1).
+    JointActuatorFrc {
+        joint: usize,
+    },
+    /// Simulated time (dim 1).
+    Clock,
     /// A MuJoCo sensor type this engine does not compute (`tag` is its element name): its `dim` numbers are NaN.
     Unsupported {
         tag: String,
@@ -100,6 +178,28 @@ impl SensorKind {
             SensorKind::JointPos { .. } => "jointpos",
             SensorKind::JointVel { .. } => "jointvel",
             SensorKind::ActuatorFrc { .. } => "actuatorfrc",
+            SensorKind::Gyro { .. } => "gyro",
+            SensorKind::Velocimeter { .. } => "velocimeter",
+            SensorKind::Accelerometer { .. } => "accelerometer",
+            SensorKind::FrameAxis { axis, .. } => ["framexaxis", "frameyaxis", "framezaxis"][(*axis).min(2)],
+            SensorKind::FrameAngVel { .. } => "frameangvel",
+            SensorKind::FrameLinAcc { .. } => "framelinacc",
+            SensorKind::FrameAngAcc { .. } => "frameangacc",
+            SensorKind::SubtreeCom { .. } => "subtreecom",
+            SensorKind::BallQuat { .. } => "ballquat",
+            SensorKind::BallAngVel { .. } => "ballangvel",
+            SensorKind::JointLimitPos { .. } => "jointlimitpos",
+            SensorKind::JointLimitVel { .. } => "jointlimitvel",
+            SensorKind::JointLimitFrc { .. } => "jointlimitfrc",
+            SensorKind::TendonLimitPos { .. } => "tendonlimitpos",
+            SensorKind::TendonLimitVel { .. } => "tendonlimitvel",
+            SensorKind::TendonLimitFrc { .. } => "tendonlimitfrc",
+            SensorKind::TendonPos { .. } => "tendonpos",
+            SensorKind::TendonVel { .. } => "tendonvel",
+            SensorKind::ActuatorPos { .. } => "actuatorpos",
+            SensorKind::ActuatorVel { .. } => "actuatorvel",
+            SensorKind::JointActuatorFrc { .. } => "jointactuatorfrc",
+            SensorKind::Clock => "clock",
             SensorKind::Unsupported { tag } => tag,
         }
     }
@@ -107,14 +207,37 @@ impl SensorKind {
     /// The stage that computes it.
     pub fn stage(&self) -> SensorStage {
         match self {
-            SensorKind::FramePos { .. } | SensorKind::FrameQuat { .. } | SensorKind::JointPos { .. } => {
-                SensorStage::Position
-            }
-            SensorKind::FrameLinVel { .. } | SensorKind::JointVel { .. } => SensorStage::Velocity,
+            SensorKind::FramePos { .. }
+            | SensorKind::FrameQuat { .. }
+            | SensorKind::JointPos { .. }
+            | SensorKind::FrameAxis { .. }
+            | SensorKind::SubtreeCom { .. }
+            | SensorKind::BallQuat { .. }
+            | SensorKind::JointLimitPos { .. }
+            | SensorKind::TendonLimitPos { .. }
+            | SensorKind::TendonPos { .. }
+            | SensorKind::ActuatorPos { .. }
+            | SensorKind::Clock => SensorStage::Position,
+            SensorKind::FrameLinVel { .. }
+            | SensorKind::JointVel { .. }
+            | SensorKind::Gyro { .. }
+            | SensorKind::Velocimeter { .. }
+            | SensorKind::FrameAngVel { .. }
+            | SensorKind::BallAngVel { .. }
+            | SensorKind::JointLimitVel { .. }
+            | SensorKind::TendonLimitVel { .. }
+            | SensorKind::TendonVel { .. }
+            | SensorKind::ActuatorVel { .. } => SensorStage::Velocity,
             SensorKind::Touch { .. }
             | SensorKind::Force { .. }
             | SensorKind::Torque { .. }
             | SensorKind::ActuatorFrc { .. }
+            | SensorKind::Accelerometer { .. }
+            | SensorKind::FrameLinAcc { .. }
+            | SensorKind::FrameAngAcc { .. }
+            | SensorKind::JointLimitFrc { .. }
+            | SensorKind::TendonLimitFrc { .. }
+            | SensorKind::JointActuatorFrc { .. }
             | SensorKind::Unsupported { .. } => SensorStage::Acceleration,
         }
     }
@@ -127,7 +250,7 @@ pub enum SensorData {
     Real,
     /// Clamped to ≤ cutoff (touch).
     Positive,
-    /// Not clamped (quaternions).
+    /// Not clamped (quaternions, and axes: a cutoff on either is refused by the loader).
     Quaternion,
 }
 
@@ -151,9 +274,36 @@ impl Sensor {
     pub fn datatype(&self) -> SensorData {
         match self.kind {
             SensorKind::Touch { .. } => SensorData::Positive,
-            SensorKind::FrameQuat { .. } => SensorData::Quaternion,
+            SensorKind::FrameQuat { .. } | SensorKind::BallQuat { .. } | SensorKind::FrameAxis { .. } => {
+                SensorData::Quaternion
+            }
             _ => SensorData::Real,
         }
+    }
+
+    /// Its number of values (MuJoCo's `sensor_dim`) for a computed type; `None` for [`SensorKind::Unsupported`].
+    pub fn dim_of(kind: &SensorKind) -> Option<usize> {
+        Some(match kind {
+            SensorKind::FrameQuat { .. } | SensorKind::BallQuat { .. } => 4,
+            SensorKind::Touch { .. }
+            | SensorKind::JointPos { .. }
+            | SensorKind::JointVel { .. }
+            | SensorKind::ActuatorFrc { .. }
+            | SensorKind::JointLimitPos { .. }
+            | SensorKind::JointLimitVel { .. }
+            | SensorKind::JointLimitFrc { .. }
+            | SensorKind::TendonLimitPos { .. }
+            | SensorKind::TendonLimitVel { .. }
+            | SensorKind::TendonLimitFrc { .. }
+            | SensorKind::TendonPos { .. }
+            | SensorKind::TendonVel { .. }
+            | SensorKind::ActuatorPos { .. }
+            | SensorKind::ActuatorVel { .. }
+            | SensorKind::JointActuatorFrc { .. }
+            | SensorKind::Clock => 1,
+            SensorKind::Unsupported { .. } => return None,
+            _ => 3,
+        })
     }
 
     /// Its values' indices into `sensordata`.

@@ -1,6 +1,9 @@
 //! `<sensor>` compiled into [`Sensor`]s, MuJoCo 4.0.1's attributes and checks (XML reference, "sensor"):
-//! `touch`, `force`, `torque` (on a site), `framepos`, `framequat`, `framelinvel` (on a body, xbody, geom or
-//! site, optionally in a reference frame), `jointpos`, `jointvel` (hinge or slide joint) and `actuatorfrc`.
+//! `touch`, `force`, `torque`, `gyro`, `velocimeter`, `accelerometer` (on a site); `framepos`, `framequat`,
+//! `framexaxis`/`y`/`z`, `framelinvel`, `frameangvel` (on a body, xbody, geom or site, optionally in a reference
+//! frame), `framelinacc`, `frameangacc`; `subtreecom`; `jointpos`, `jointvel`, `jointactuatorfrc`,
+//! `jointlimitpos`/`vel`/`frc` (hinge or slide joint), `ballquat`, `ballangvel` (ball joint); `tendonpos`,
+//! `tendonvel`, `tendonlimitpos`/`vel`/`frc`; `actuatorpos`, `actuatorvel`, `actuatorfrc`; `clock`.
 //! Every other MuJoCo sensor type of fixed size keeps its place in `sensordata` (MuJoCo's addresses) with NaN
 //! values and a warning, and so do a site's distance-only `rangefinder` and a `user` sensor; the types whose
 //! size this engine cannot tell (other rangefinders, `contact`, `plugin`, `tactile`) are refused.
@@ -14,43 +17,19 @@ use std::collections::HashMap;
 /// Most sensors a model may declare.
 pub(crate) const MAX_SENSORS: usize = 100_000;
 
-/// MuJoCo's sensor types this engine does not compute, with their dimension (MuJoCo `sensorSize`).
-const UNSUPPORTED: [(&str, usize); 31] = [
-    ("accelerometer", 3),
-    ("velocimeter", 3),
-    ("gyro", 3),
+/// MuJoCo's fixed-size sensor types this engine does not compute, with their dimension (MuJoCo `sensorSize`).
+const UNSUPPORTED: [(&str, usize); 10] = [
     ("magnetometer", 3),
     ("camprojection", 2),
-    ("jointlimitpos", 1),
-    ("jointlimitvel", 1),
-    ("jointlimitfrc", 1),
-    ("jointactuatorfrc", 1),
-    ("ballquat", 4),
-    ("ballangvel", 3),
-    ("tendonpos", 1),
-    ("tendonvel", 1),
-    ("tendonactuatorfrc", 1),
-    ("tendonlimitpos", 1),
-    ("tendonlimitvel", 1),
-    ("tendonlimitfrc", 1),
-    ("actuatorpos", 1),
-    ("actuatorvel", 1),
-    ("framexaxis", 3),
-    ("frameyaxis", 3),
-    ("framezaxis", 3),
-    ("frameangvel", 3),
-    ("framelinacc", 3),
-    ("frameangacc", 3),
-    ("subtreecom", 3),
     ("subtreelinvel", 3),
     ("subtreeangmom", 3),
     ("distance", 1),
     ("normal", 3),
     ("fromto", 6),
+    ("e_potential", 1),
+    ("e_kinetic", 1),
+    ("insidesite", 1),
 ];
-
-/// Fixed-size types beyond [`UNSUPPORTED`]'s array length (kept apart to keep the table's type simple).
-const UNSUPPORTED_MORE: [(&str, usize); 4] = [("clock", 1), ("e_potential", 1), ("e_kinetic", 1), ("insidesite", 1)];
 
 /// Types whose size depends on their attributes, the model or a plugin: refused (but a site's rangefinder that
 /// measures the distance alone has one value, and a `user` sensor its `dim`: those are kept as NaN, see
@@ -91,7 +70,6 @@ impl<'a, 'c> Builder<'a, 'c> {
             }
             let fixed = UNSUPPORTED
                 .iter()
-                .chain(&UNSUPPORTED_MORE)
                 .find(|(t, _)| *t == tag)
                 .map(|&(_, d)| d)
                 .or(variable);
@@ -106,7 +84,17 @@ impl<'a, 'c> Builder<'a, 'c> {
                 "torque" => SensorKind::Torque {
                     site: self.sensor_site(ch, &e)?,
                 },
-                "framepos" | "framequat" | "framelinvel" => {
+                "gyro" => SensorKind::Gyro {
+                    site: self.sensor_site(ch, &e)?,
+                },
+                "velocimeter" => SensorKind::Velocimeter {
+                    site: self.sensor_site(ch, &e)?,
+                },
+                "accelerometer" => SensorKind::Accelerometer {
+                    site: self.sensor_site(ch, &e)?,
+                },
+                "framepos" | "framequat" | "framelinvel" | "framexaxis" | "frameyaxis" | "framezaxis"
+                | "frameangvel" | "framelinacc" | "frameangacc" => {
                     let object = self.frame_object(ch, &e, "objtype", "objname", &mut geoms)?;
                     let object = object.ok_or_else(|| {
                         self.ctx
@@ -116,23 +104,78 @@ impl<'a, 'c> Builder<'a, 'c> {
                     match tag {
                         "framepos" => SensorKind::FramePos { object, reference },
                         "framequat" => SensorKind::FrameQuat { object, reference },
-                        _ => SensorKind::FrameLinVel { object, reference },
+                        "framelinvel" => SensorKind::FrameLinVel { object, reference },
+                        "frameangvel" => SensorKind::FrameAngVel { object, reference },
+                        "framexaxis" | "frameyaxis" | "framezaxis" => SensorKind::FrameAxis {
+                            object,
+                            reference,
+                            axis: usize::from(tag.as_bytes()[5] - b'x'),
+                        },
+                        // MuJoCo's frame accelerations are in the world whatever the reference
+                        "framelinacc" => SensorKind::FrameLinAcc { object },
+                        _ => SensorKind::FrameAngAcc { object },
                     }
                 }
+                "subtreecom" => {
+                    let a = required(self, ch, &e, "body")?;
+                    crate::model::work::tick(1);
+                    let body = self
+                        .index
+                        .bodies
+                        .get(a.value)
+                        .copied()
+                        .ok_or_else(|| self.ctx.bad(&a, format!("unknown body '{}'", a.value)))?;
+                    SensorKind::SubtreeCom { body }
+                }
                 "jointpos" => SensorKind::JointPos {
-                    joint: self.sensor_joint(ch, &e)?,
+                    joint: self.sensor_joint(ch, &e, false)?,
                 },
                 "jointvel" => SensorKind::JointVel {
-                    joint: self.sensor_joint(ch, &e)?,
+                    joint: self.sensor_joint(ch, &e, false)?,
                 },
-                "actuatorfrc" => {
-                    let a = required(self, ch, &e, "actuator")?;
-                    let actuator = acts
-                        .iter()
-                        .position(|x| !x.name.is_empty() && x.name == a.value)
-                        .ok_or_else(|| self.ctx.bad(&a, format!("unknown actuator '{}'", a.value)))?;
-                    SensorKind::ActuatorFrc { actuator }
-                }
+                "jointactuatorfrc" => SensorKind::JointActuatorFrc {
+                    joint: self.sensor_joint(ch, &e, false)?,
+                },
+                "jointlimitpos" => SensorKind::JointLimitPos {
+                    joint: self.sensor_joint(ch, &e, false)?,
+                },
+                "jointlimitvel" => SensorKind::JointLimitVel {
+                    joint: self.sensor_joint(ch, &e, false)?,
+                },
+                "jointlimitfrc" => SensorKind::JointLimitFrc {
+                    joint: self.sensor_joint(ch, &e, false)?,
+                },
+                "ballquat" => SensorKind::BallQuat {
+                    joint: self.sensor_joint(ch, &e, true)?,
+                },
+                "ballangvel" => SensorKind::BallAngVel {
+                    joint: self.sensor_joint(ch, &e, true)?,
+                },
+                "tendonpos" => SensorKind::TendonPos {
+                    tendon: self.sensor_tendon(ch, &e)?,
+                },
+                "tendonvel" => SensorKind::TendonVel {
+                    tendon: self.sensor_tendon(ch, &e)?,
+                },
+                "tendonlimitpos" => SensorKind::TendonLimitPos {
+                    tendon: self.sensor_tendon(ch, &e)?,
+                },
+                "tendonlimitvel" => SensorKind::TendonLimitVel {
+                    tendon: self.sensor_tendon(ch, &e)?,
+                },
+                "tendonlimitfrc" => SensorKind::TendonLimitFrc {
+                    tendon: self.sensor_tendon(ch, &e)?,
+                },
+                "actuatorfrc" => SensorKind::ActuatorFrc {
+                    actuator: self.sensor_actuator(ch, &e, acts)?,
+                },
+                "actuatorpos" => SensorKind::ActuatorPos {
+                    actuator: self.sensor_actuator(ch, &e, acts)?,
+                },
+                "actuatorvel" => SensorKind::ActuatorVel {
+                    actuator: self.sensor_actuator(ch, &e, acts)?,
+                },
+                "clock" => SensorKind::Clock,
                 _ if fixed.is_some() => {
                     self.ctx.warn(
                         at(ch),
@@ -167,23 +210,17 @@ impl<'a, 'c> Builder<'a, 'c> {
             let noise = self.nonneg(&e, "noise", 0.0)?;
             let cutoff = self.nonneg(&e, "cutoff", 0.0)?;
             if cutoff > 0.0
-                && matches!(kind, SensorKind::FrameQuat { .. })
+                && matches!(
+                    kind,
+                    SensorKind::FrameQuat { .. } | SensorKind::BallQuat { .. } | SensorKind::FrameAxis { .. }
+                )
                 && let Some(a) = e.own("cutoff")
             {
-                return Err(self.ctx.bad(&a, "a quaternion sensor cannot have a cutoff (MuJoCo)"));
+                return Err(self
+                    .ctx
+                    .bad(&a, "a quaternion or axis sensor cannot have a cutoff (MuJoCo)"));
             }
-            let dim = match &kind {
-                SensorKind::FramePos { .. }
-                | SensorKind::FrameLinVel { .. }
-                | SensorKind::Force { .. }
-                | SensorKind::Torque { .. } => 3,
-                SensorKind::FrameQuat { .. } => 4,
-                SensorKind::Touch { .. }
-                | SensorKind::JointPos { .. }
-                | SensorKind::JointVel { .. }
-                | SensorKind::ActuatorFrc { .. } => 1,
-                SensorKind::Unsupported { .. } => fixed.unwrap_or(0),
-            };
+            let dim = Sensor::dim_of(&kind).or(fixed).unwrap_or(0);
             if *nsensordata + dim > crate::model::MAX_DENSE_ENTRIES {
                 return Err(self.ctx.invalid_node(
                     ch,
@@ -216,8 +253,8 @@ impl<'a, 'c> Builder<'a, 'c> {
             .ok_or_else(|| self.ctx.bad(&a, format!("unknown site '{}'", a.value)))
     }
 
-    /// A hinge or slide joint (MuJoCo: "joint must be slide or hinge in sensor").
-    fn sensor_joint(&self, n: Node<'a>, e: &Elem<'a, '_>) -> Result<usize, MjcfError> {
+    /// A hinge or slide joint (MuJoCo: "joint must be slide or hinge in sensor"), or a ball joint when `ball`.
+    fn sensor_joint(&self, n: Node<'a>, e: &Elem<'a, '_>, ball: bool) -> Result<usize, MjcfError> {
         let a = required(self, n, e, "joint")?;
         crate::model::work::tick(1);
         let j = self
@@ -226,17 +263,40 @@ impl<'a, 'c> Builder<'a, 'c> {
             .get(a.value)
             .copied()
             .ok_or_else(|| self.ctx.bad(&a, format!("unknown joint '{}'", a.value)))?;
-        match self.joints[j].kind {
-            JointKind::Hinge | JointKind::Slide => Ok(j),
-            kind => Err(self.ctx.bad(
+        match (self.joints[j].kind, ball) {
+            (JointKind::Hinge | JointKind::Slide, false) | (JointKind::Ball, true) => Ok(j),
+            (kind, _) => Err(self.ctx.bad(
                 &a,
                 format!(
-                    "joint '{}' is a {} joint: a joint sensor needs a hinge or slide joint",
+                    "joint '{}' is a {} joint: {}",
                     a.value,
-                    kind.name()
+                    kind.name(),
+                    if ball {
+                        "a ball joint sensor needs a ball joint"
+                    } else {
+                        "a joint sensor needs a hinge or slide joint"
+                    }
                 ),
             )),
         }
+    }
+
+    fn sensor_tendon(&self, n: Node<'a>, e: &Elem<'a, '_>) -> Result<usize, MjcfError> {
+        let a = required(self, n, e, "tendon")?;
+        crate::model::work::tick(1);
+        self.index
+            .tendons
+            .get(a.value)
+            .copied()
+            .ok_or_else(|| self.ctx.bad(&a, format!("unknown tendon '{}'", a.value)))
+    }
+
+    fn sensor_actuator(&self, n: Node<'a>, e: &Elem<'a, '_>, acts: &[Actuator]) -> Result<usize, MjcfError> {
+        let a = required(self, n, e, "actuator")?;
+        crate::model::work::tick(1);
+        acts.iter()
+            .position(|x| !x.name.is_empty() && x.name == a.value)
+            .ok_or_else(|| self.ctx.bad(&a, format!("unknown actuator '{}'", a.value)))
     }
 
     /// The object of a frame sensor's `type_attr` / `name_attr` pair (`None` when neither is given).
@@ -333,9 +393,12 @@ fn required<'a>(b: &Builder<'a, '_>, n: Node<'a>, e: &Elem<'a, '_>, name: &str) 
 /// The attribute spec ([`crate::mjcf::parse::spec`]) of a computed sensor type.
 fn tag_spec(tag: &str) -> &'static str {
     match tag {
-        "touch" | "force" | "torque" => "sensor_site",
-        "framepos" | "framequat" | "framelinvel" => "sensor_frame",
-        "jointpos" | "jointvel" => "sensor_joint",
+        "touch" | "force" | "torque" | "gyro" | "velocimeter" | "accelerometer" => "sensor_site",
+        t if t.starts_with("frame") => "sensor_frame",
+        t if t.starts_with("joint") || t.starts_with("ball") => "sensor_joint",
+        t if t.starts_with("tendon") => "sensor_tendon",
+        "subtreecom" => "sensor_body",
+        "clock" => "sensor_clock",
         _ => "sensor_actuator",
     }
 }
