@@ -101,8 +101,8 @@ fn with_elliptic_cones_sensors_and_contact_forces_agree_with_mujoco() {
     let dir = tempfile::tempdir().expect("temp dir");
     let text = std::fs::read_to_string(scene()).expect("scene");
     let elliptic = text.replace(
-        r#"<option gravity="0 0 -9.81"/>"#,
-        r#"<option gravity="0 0 -9.81" cone="elliptic" impratio="3"/>"#,
+        r#"<option gravity="0 0 -9.81" magnetic="0.1 -0.4 0.2"/>"#,
+        r#"<option gravity="0 0 -9.81" magnetic="0.1 -0.4 0.2" cone="elliptic" impratio="3"/>"#,
     );
     assert_ne!(text, elliptic, "the option line was found");
     let path = dir.path().join("sensors_elliptic.xml");
@@ -118,8 +118,8 @@ fn crosscheck(path: &Path, seed: u64, force_tol: f64) {
         loaded
             .warnings
             .iter()
-            .any(|w| w.message.contains("magnetometer") && w.message.contains("NaN")),
-        "the magnetometer is reported as not computed: {:?}",
+            .any(|w| w.message.contains("subtreelinvel") && w.message.contains("NaN")),
+        "the subtree velocity is reported as not computed: {:?}",
         loaded.warnings
     );
     let mut ours = Engine::new(loaded.model);
@@ -406,8 +406,8 @@ fn disabled_sensors_leave_sensordata_alone() {
     let dir = tempfile::tempdir().expect("temp dir");
     let text = std::fs::read_to_string(scene()).expect("scene");
     let off = text.replace(
-        r#"<option gravity="0 0 -9.81"/>"#,
-        r#"<option gravity="0 0 -9.81"><flag sensor="disable"/></option>"#,
+        r#"<option gravity="0 0 -9.81" magnetic="0.1 -0.4 0.2"/>"#,
+        r#"<option gravity="0 0 -9.81" magnetic="0.1 -0.4 0.2"><flag sensor="disable"/></option>"#,
     );
     let path = dir.path().join("sensors_off.xml");
     std::fs::write(&path, off).expect("write the scene");

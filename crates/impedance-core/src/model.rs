@@ -58,6 +58,9 @@ pub struct Options {
     pub density_kg_per_m3: f64,
     /// Velocity of the fluid (`<option wind>`, m/s, world frame). Zero by default.
     pub wind_m_per_s: Vector3<f64>,
+    /// The global magnetic field a magnetometer reads (`<option magnetic>`, world frame; MuJoCo's default
+    /// (0, −0.5, 0)).
+    pub magnetic: Vector3<f64>,
 }
 
 impl Default for Options {
@@ -74,6 +77,7 @@ impl Default for Options {
             viscosity: 0.0,
             density_kg_per_m3: 0.0,
             wind_m_per_s: Vector3::zeros(),
+            magnetic: Vector3::new(0.0, -0.5, 0.0),
         }
     }
 }

@@ -2,11 +2,11 @@
      into it, and a motor-driven two-link arm whose welded hand touches the floor and the ball. Sites carry
      touch, force and torque sensors; frame sensors read bodies, xbodies, geoms and sites with and without a
      reference frame; joint and actuator sensors read the arm. Some sensors have a noise (metadata only) or a
-     cutoff (which clamps); a magnetometer, a rangefinder and a user sensor (not computed by this engine) sit
+     cutoff (which clamps); a subtree velocity, a rangefinder and a user sensor (not computed by this engine) sit
      between the others so that the addresses after them must be MuJoCo's. Only plane, sphere, capsule and box-plane pairs collide: the box
      collides with the floor alone (contype/conaffinity 2). -->
 <mujoco model="sensor_scene">
-  <option gravity="0 0 -9.81"/>
+  <option gravity="0 0 -9.81" magnetic="0.1 -0.4 0.2"/>
   <worldbody>
     <geom name="floor" type="plane" size="0 0 1" conaffinity="3"/>
     <body name="crate" pos="0.3 0.3 0.1">
@@ -53,6 +53,7 @@
     <force name="wrist_force" site="wrist"/>
     <torque name="wrist_torque" site="wrist" cutoff="0.3"/>
     <force name="crate_force" site="crate_top"/>
+    <subtreelinvel name="arm_linvel" body="arm"/>
     <magnetometer name="tip_mag" site="palm"/>
     <torque name="crate_torque" site="crate_top"/>
     <rangefinder name="palm_range" site="palm"/>

@@ -144,6 +144,9 @@ pub fn sensor_position(model: &Model, data: &mut Data) {
             SensorKind::TendonPos { tendon } => v[0] = data.ten_length[*tendon],
             SensorKind::ActuatorPos { actuator } => v[0] = data.actuator_length[*actuator],
             SensorKind::Clock => v[0] = data.time,
+            SensorKind::Magnetometer { site } => {
+                v[..3].copy_from_slice((data.site_xmat[*site].transpose() * model.opt.magnetic).as_slice())
+            }
             _ => {}
         }
         write(data, s, &v);

@@ -75,6 +75,10 @@ pub enum SensorKind {
     },
     /// Angular velocity, linear velocity and linear acceleration (gravity as an upward acceleration) of a site, in
     /// the site frame (MuJoCo's `gyro`, `velocimeter`, `accelerometer`, dim 3).
+    /// The global magnetic field in the site frame (`magnetometer`, dim 3).
+    Magnetometer {
+        site: usize,
+    },
     Gyro {
         site: usize,
     },
@@ -179,6 +183,7 @@ impl SensorKind {
             SensorKind::JointVel { .. } => "jointvel",
             SensorKind::ActuatorFrc { .. } => "actuatorfrc",
             SensorKind::Gyro { .. } => "gyro",
+            SensorKind::Magnetometer { .. } => "magnetometer",
             SensorKind::Velocimeter { .. } => "velocimeter",
             SensorKind::Accelerometer { .. } => "accelerometer",
             SensorKind::FrameAxis { axis, .. } => ["framexaxis", "frameyaxis", "framezaxis"][(*axis).min(2)],
@@ -217,6 +222,7 @@ impl SensorKind {
             | SensorKind::TendonLimitPos { .. }
             | SensorKind::TendonPos { .. }
             | SensorKind::ActuatorPos { .. }
+            | SensorKind::Magnetometer { .. }
             | SensorKind::Clock => SensorStage::Position,
             SensorKind::FrameLinVel { .. }
             | SensorKind::JointVel { .. }

@@ -142,6 +142,7 @@ pub(super) fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options)
                 opt.density_kg_per_m3 = v;
             }
             "wind" => opt.wind_m_per_s = Vector3::from(ctx.vec3(&a)?),
+            "magnetic" => opt.magnetic = Vector3::from(ctx.vec3(&a)?),
             "integrator" => match ctx.keyword(&a, &["Euler", "RK4", "implicit", "implicitfast"])? {
                 0 => opt.integrator = Integrator::Euler,
                 1 => opt.integrator = Integrator::Rk4,

@@ -1,5 +1,5 @@
 //! `<sensor>` compiled into [`Sensor`]s, MuJoCo 4.0.1's attributes and checks (XML reference, "sensor"):
-//! `touch`, `force`, `torque`, `gyro`, `velocimeter`, `accelerometer` (on a site); `framepos`, `framequat`,
+//! `touch`, `force`, `torque`, `gyro`, `velocimeter`, `accelerometer`, `magnetometer` (on a site); `framepos`, `framequat`,
 //! `framexaxis`/`y`/`z`, `framelinvel`, `frameangvel` (on a body, xbody, geom or site, optionally in a reference
 //! frame), `framelinacc`, `frameangacc`; `subtreecom`; `jointpos`, `jointvel`, `jointactuatorfrc`,
 //! `jointlimitpos`/`vel`/`frc` (hinge or slide joint), `ballquat`, `ballangvel` (ball joint); `tendonpos`,
@@ -18,8 +18,7 @@ use std::collections::HashMap;
 pub(crate) const MAX_SENSORS: usize = 100_000;
 
 /// MuJoCo's fixed-size sensor types this engine does not compute, with their dimension (MuJoCo `sensorSize`).
-const UNSUPPORTED: [(&str, usize); 10] = [
-    ("magnetometer", 3),
+const UNSUPPORTED: [(&str, usize); 9] = [
     ("camprojection", 2),
     ("subtreelinvel", 3),
     ("subtreeangmom", 3),
@@ -85,6 +84,9 @@ impl<'a, 'c> Builder<'a, 'c> {
                     site: self.sensor_site(ch, &e)?,
                 },
                 "gyro" => SensorKind::Gyro {
+                    site: self.sensor_site(ch, &e)?,
+                },
+                "magnetometer" => SensorKind::Magnetometer {
                     site: self.sensor_site(ch, &e)?,
                 },
                 "velocimeter" => SensorKind::Velocimeter {
@@ -393,7 +395,7 @@ fn required<'a>(b: &Builder<'a, '_>, n: Node<'a>, e: &Elem<'a, '_>, name: &str) 
 /// The attribute spec ([`crate::mjcf::parse::spec`]) of a computed sensor type.
 fn tag_spec(tag: &str) -> &'static str {
     match tag {
-        "touch" | "force" | "torque" | "gyro" | "velocimeter" | "accelerometer" => "sensor_site",
+        "touch" | "force" | "torque" | "gyro" | "velocimeter" | "accelerometer" | "magnetometer" => "sensor_site",
         t if t.starts_with("frame") => "sensor_frame",
         t if t.starts_with("joint") || t.starts_with("ball") => "sensor_joint",
         t if t.starts_with("tendon") => "sensor_tendon",
