@@ -118,8 +118,8 @@ fn crosscheck(path: &Path, seed: u64, force_tol: f64) {
         loaded
             .warnings
             .iter()
-            .any(|w| w.message.contains("subtreelinvel") && w.message.contains("NaN")),
-        "the subtree velocity is reported as not computed: {:?}",
+            .any(|w| w.message.contains("distance") && w.message.contains("NaN")),
+        "the geom distance is reported as not computed: {:?}",
         loaded.warnings
     );
     let mut ours = Engine::new(loaded.model);

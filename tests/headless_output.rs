@@ -274,7 +274,7 @@ fn sensor_columns_record_sensordata() {
     ] {
         assert!(names.iter().any(|h| h == needed), "missing column {needed}: {names:?}");
     }
-    assert!(!names.iter().any(|h| h.starts_with("sensor.arm_linvel")), "{names:?}");
+    assert!(!names.iter().any(|h| h.starts_with("sensor.ball_crate")), "{names:?}");
     let model = &sim.engine.model;
     let s = model.sensor_id("palm_in_arm").expect("sensor");
     let column = Column::Sensor {

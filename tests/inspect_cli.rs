@@ -262,7 +262,7 @@ fn inspect_prints_contacts_constraint_forces_and_sensors() {
     }
     let not_computed: Vec<&Value> = sensors.iter().filter(|s| s["computed"] == false).collect();
     let types: Vec<&str> = not_computed.iter().map(|s| s["type"].as_str().unwrap()).collect();
-    assert_eq!(types, ["subtreelinvel", "rangefinder", "user"]);
+    assert_eq!(types, ["distance", "rangefinder", "user"]);
 
     let (mut contacts, mut worst_geom, mut worst_force, mut worst_efc) = (0usize, 0.0f64, 0.0f64, 0.0f64);
     for (k, ((q, v), st)) in states

@@ -2,7 +2,7 @@
      into it, and a motor-driven two-link arm whose welded hand touches the floor and the ball. Sites carry
      touch, force and torque sensors; frame sensors read bodies, xbodies, geoms and sites with and without a
      reference frame; joint and actuator sensors read the arm. Some sensors have a noise (metadata only) or a
-     cutoff (which clamps); a subtree velocity, a rangefinder and a user sensor (not computed by this engine) sit
+     cutoff (which clamps); a geom distance, a rangefinder and a user sensor (not computed by this engine) sit
      between the others so that the addresses after them must be MuJoCo's. Only plane, sphere, capsule and box-plane pairs collide: the box
      collides with the floor alone (contype/conaffinity 2). -->
 <mujoco model="sensor_scene">
@@ -53,7 +53,7 @@
     <force name="wrist_force" site="wrist"/>
     <torque name="wrist_torque" site="wrist" cutoff="0.3"/>
     <force name="crate_force" site="crate_top"/>
-    <subtreelinvel name="arm_linvel" body="arm"/>
+    <distance name="ball_crate" geom1="ball" geom2="crate"/>
     <magnetometer name="tip_mag" site="palm"/>
     <torque name="crate_torque" site="crate_top"/>
     <rangefinder name="palm_range" site="palm"/>
@@ -93,6 +93,10 @@
     <framelinacc name="ball_lin_acc" objtype="geom" objname="ball" cutoff="15"/>
     <subtreecom name="arm_com" body="arm"/>
     <subtreecom name="world_com" body="world"/>
+    <subtreelinvel name="arm_linvel" body="arm"/>
+    <subtreelinvel name="world_linvel" body="world" cutoff="0.4"/>
+    <subtreeangmom name="forearm_angmom" body="forearm"/>
+    <subtreeangmom name="world_angmom" body="world"/>
     <jointactuatorfrc name="shoulder_act" joint="shoulder"/>
     <actuatorpos name="shoulder_len" actuator="shoulder_motor"/>
     <actuatorvel name="elbow_rate" actuator="elbow_motor"/>

@@ -134,6 +134,12 @@ pub struct Data {
     pub cfrc_int: Vec<Force>,
     pub cacc: Vec<Motion>,
     pub subtree_com: Vec<Vector3<f64>>,
+    /// Per body, from [`super::sensor::subtree_velocity`] (computed by the velocity-stage sensors that need them):
+    /// the velocity of its subtree's centre of mass and the subtree's angular momentum about it (MuJoCo's
+    /// `subtree_linvel`, `subtree_angmom`).
+    pub subtree_linvel: Vec<Vector3<f64>>,
+    pub subtree_angmom: Vec<Vector3<f64>>,
+    pub(crate) body_vel: Vec<Motion>,
     pub(crate) cfrc_ext_o: Vec<Force>,
     pub(crate) subtree_mass: Vec<f64>,
     pub(crate) ten_force: Vec<f64>,
@@ -250,6 +256,9 @@ impl Data {
             cfrc_int: vec![Force::ZERO; nb],
             cacc: vec![Motion::ZERO; nb],
             subtree_com: vec![Vector3::zeros(); nb],
+            subtree_linvel: vec![Vector3::zeros(); nb],
+            subtree_angmom: vec![Vector3::zeros(); nb],
+            body_vel: vec![Motion::ZERO; nb],
             cfrc_ext_o: vec![Force::ZERO; nb],
             subtree_mass: vec![0.0; nb],
             ten_force: vec![0.0; model.tendons.len()],

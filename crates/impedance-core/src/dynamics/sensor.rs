@@ -163,6 +163,14 @@ pub fn sensor_velocity(model: &Model, data: &mut Data) {
     if !model.opt.sensor_enabled {
         return;
     }
+    if model.sensors.iter().any(|s| {
+        matches!(
+            s.kind,
+            SensorKind::SubtreeLinVel { .. } | SensorKind::SubtreeAngMom { .. }
+        )
+    }) {
+        subtree_velocity(model, data);
+    }
     for s in &model.sensors {
         if s.kind.stage() != SensorStage::Velocity {
             continue;
@@ -216,6 +224,8 @@ pub fn sensor_velocity(model: &Model, data: &mut Data) {
                 v[0] = first_row(data, RowKind::TendonLimit(*tendon)).map_or(0.0, |r| data.efc.vel[r])
             }
             SensorKind::TendonVel { tendon } => v[0] = data.ten_velocity[*tendon],
+            SensorKind::SubtreeLinVel { body } => v[..3].copy_from_slice(data.subtree_linvel[*body].as_slice()),
+            SensorKind::SubtreeAngMom { body } => v[..3].copy_from_slice(data.subtree_angmom[*body].as_slice()),
             SensorKind::ActuatorVel { actuator } => v[0] = data.actuator_velocity[*actuator],
             _ => {}
         }
@@ -848,5 +858,40 @@ pub fn subtree_com(model: &Model, data: &mut Data) {
         } else {
             data.subtree_com[b] /= data.subtree_mass[b];
         }
+    }
+}
+
+/// Each subtree's centre-of-mass velocity and angular momentum about its centre of mass (MuJoCo's
+/// `mj_subtreeVel`): the bodies' momenta summed towards the root, each subtree's angular momentum carrying its
+/// bodies' spin, their motion relative to its centre of mass and its children's. Needs [`subtree_com`] at the
+/// current positions and the velocity stage.
+pub fn subtree_velocity(model: &Model, data: &mut Data) {
+    let nb = model.bodies.len();
+    for b in 0..nb {
+        let i = &model.bodies[b].inertial;
+        let v = body_velocity(data, b);
+        let lin = v.point_velocity(&data.xipos[b]);
+        data.body_vel[b] = Motion::new(v.ang, lin);
+        data.subtree_linvel[b] = lin * i.mass_kg;
+        let r = data.xmat[b] * principal_axes(model, b);
+        data.subtree_angmom[b] = r * (r.transpose() * v.ang).component_mul(&i.principal_inertia_kg_m2);
+    }
+    for b in (0..nb).rev() {
+        if b != WORLD {
+            let l = data.subtree_linvel[b];
+            data.subtree_linvel[model.bodies[b].parent] += l;
+        }
+        data.subtree_linvel[b] /= data.subtree_mass[b].max(MIN_VAL);
+    }
+    for b in (1..nb).rev() {
+        let p = model.bodies[b].parent;
+        let m = model.bodies[b].inertial.mass_kg;
+        let own = (data.xipos[b] - data.subtree_com[b]).cross(&((data.body_vel[b].lin - data.subtree_linvel[b]) * m));
+        data.subtree_angmom[b] += own;
+        let l = data.subtree_angmom[b];
+        data.subtree_angmom[p] += l;
+        let rel = (data.subtree_com[b] - data.subtree_com[p])
+            .cross(&((data.subtree_linvel[b] - data.subtree_linvel[p]) * data.subtree_mass[b]));
+        data.subtree_angmom[p] += rel;
     }
 }

@@ -107,13 +107,13 @@
 //! - Deliberately ignored without a warning: `size`, `visual`, `statistic`, cameras, lights, textures;
 //!   rendering-only attributes.
 //!   `custom`, `extension`, `deformable` warn with the number of skipped elements.
-//! - `<sensor>`: `touch`, `force`, `torque`, `gyro`, `velocimeter`, `accelerometer`, `magnetometer`, the frame sensors
-//!   (`framepos`, `framequat`, `framexaxis`/`y`/`z`, `framelinvel`, `frameangvel`, `framelinacc`, `frameangacc`),
-//!   `subtreecom`, the joint, ball-joint, tendon and actuator sensors (`jointpos`, `jointvel`, `jointactuatorfrc`,
-//!   `jointlimitpos`/`vel`/`frc`, `ballquat`, `ballangvel`, `tendonpos`, `tendonvel`, `tendonlimitpos`/`vel`/`frc`,
-//!   `actuatorpos`, `actuatorvel`, `actuatorfrc`) and `clock` into [`crate::model::Sensor`]s (`compile/sensors.rs`,
-//!   computed by `dynamics/sensor.rs`); the other fixed-size MuJoCo sensor types (
-//!   `subtreelinvel`, `subtreeangmom`, `camprojection`, the geom-distance and energy sensors, `insidesite`) keep
+//! - `<sensor>`: `touch`, `force`, `torque`, `gyro`, `velocimeter`, `accelerometer`, `magnetometer`, the frame
+//!   sensors (`framepos`, `framequat`, `framexaxis`/`y`/`z`, `framelinvel`, `frameangvel`, `framelinacc`,
+//!   `frameangacc`), `subtreecom`, `subtreelinvel`, `subtreeangmom`, the joint, ball-joint, tendon and actuator
+//!   sensors (`jointpos`, `jointvel`, `jointactuatorfrc`, `jointlimitpos`/`vel`/`frc`, `ballquat`, `ballangvel`,
+//!   `tendonpos`, `tendonvel`, `tendonlimitpos`/`vel`/`frc`, `actuatorpos`, `actuatorvel`, `actuatorfrc`) and
+//!   `clock` into [`crate::model::Sensor`]s (`compile/sensors.rs`, computed by `dynamics/sensor.rs`); the other
+//!   fixed-size MuJoCo sensor types (`camprojection`, the geom-distance and energy sensors, `insidesite`) keep
 //!   their place and MuJoCo dimension in `sensordata` as NaN, with a warning (so do a site's distance-only
 //!   `rangefinder` and a `user` sensor of given `dim`); the other variable-size types (`rangefinder` with more
 //!   data or on a camera, `contact`, `plugin`, `tactile`), the sampling history (`nsample`, `delay`,

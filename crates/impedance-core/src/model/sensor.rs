@@ -106,6 +106,14 @@ pub enum SensorKind {
     FrameAngAcc {
         object: FrameObject,
     },
+    /// Linear velocity of a body's subtree's centre of mass and the subtree's angular momentum about it
+    /// (MuJoCo's `subtreelinvel`, `subtreeangmom`, `mj_subtreeVel`, dim 3).
+    SubtreeLinVel {
+        body: usize,
+    },
+    SubtreeAngMom {
+        body: usize,
+    },
     /// Centre of mass of a body's subtree (dim 3).
     SubtreeCom {
         body: usize,
@@ -191,6 +199,8 @@ impl SensorKind {
             SensorKind::FrameLinAcc { .. } => "framelinacc",
             SensorKind::FrameAngAcc { .. } => "frameangacc",
             SensorKind::SubtreeCom { .. } => "subtreecom",
+            SensorKind::SubtreeLinVel { .. } => "subtreelinvel",
+            SensorKind::SubtreeAngMom { .. } => "subtreeangmom",
             SensorKind::BallQuat { .. } => "ballquat",
             SensorKind::BallAngVel { .. } => "ballangvel",
             SensorKind::JointLimitPos { .. } => "jointlimitpos",
@@ -233,7 +243,9 @@ impl SensorKind {
             | SensorKind::JointLimitVel { .. }
             | SensorKind::TendonLimitVel { .. }
             | SensorKind::TendonVel { .. }
-            | SensorKind::ActuatorVel { .. } => SensorStage::Velocity,
+            | SensorKind::ActuatorVel { .. }
+            | SensorKind::SubtreeLinVel { .. }
+            | SensorKind::SubtreeAngMom { .. } => SensorStage::Velocity,
             SensorKind::Touch { .. }
             | SensorKind::Force { .. }
             | SensorKind::Torque { .. }

@@ -1,9 +1,10 @@
 //! `<sensor>` compiled into [`Sensor`]s, MuJoCo 4.0.1's attributes and checks (XML reference, "sensor"):
-//! `touch`, `force`, `torque`, `gyro`, `velocimeter`, `accelerometer`, `magnetometer` (on a site); `framepos`, `framequat`,
-//! `framexaxis`/`y`/`z`, `framelinvel`, `frameangvel` (on a body, xbody, geom or site, optionally in a reference
-//! frame), `framelinacc`, `frameangacc`; `subtreecom`; `jointpos`, `jointvel`, `jointactuatorfrc`,
-//! `jointlimitpos`/`vel`/`frc` (hinge or slide joint), `ballquat`, `ballangvel` (ball joint); `tendonpos`,
-//! `tendonvel`, `tendonlimitpos`/`vel`/`frc`; `actuatorpos`, `actuatorvel`, `actuatorfrc`; `clock`.
+//! `touch`, `force`, `torque`, `gyro`, `velocimeter`, `accelerometer`, `magnetometer` (on a site); `framepos`,
+//! `framequat`, `framexaxis`/`y`/`z`, `framelinvel`, `frameangvel` (on a body, xbody, geom or site, optionally in
+//! a reference frame), `framelinacc`, `frameangacc`; `subtreecom`, `subtreelinvel`, `subtreeangmom`; `jointpos`,
+//! `jointvel`, `jointactuatorfrc`, `jointlimitpos`/`vel`/`frc` (hinge or slide joint), `ballquat`, `ballangvel`
+//! (ball joint); `tendonpos`, `tendonvel`, `tendonlimitpos`/`vel`/`frc`; `actuatorpos`, `actuatorvel`,
+//! `actuatorfrc`; `clock`.
 //! Every other MuJoCo sensor type of fixed size keeps its place in `sensordata` (MuJoCo's addresses) with NaN
 //! values and a warning, and so do a site's distance-only `rangefinder` and a `user` sensor; the types whose
 //! size this engine cannot tell (other rangefinders, `contact`, `plugin`, `tactile`) are refused.
@@ -18,10 +19,8 @@ use std::collections::HashMap;
 pub(crate) const MAX_SENSORS: usize = 100_000;
 
 /// MuJoCo's fixed-size sensor types this engine does not compute, with their dimension (MuJoCo `sensorSize`).
-const UNSUPPORTED: [(&str, usize); 9] = [
+const UNSUPPORTED: [(&str, usize); 7] = [
     ("camprojection", 2),
-    ("subtreelinvel", 3),
-    ("subtreeangmom", 3),
     ("distance", 1),
     ("normal", 3),
     ("fromto", 6),
@@ -118,7 +117,7 @@ impl<'a, 'c> Builder<'a, 'c> {
                         _ => SensorKind::FrameAngAcc { object },
                     }
                 }
-                "subtreecom" => {
+                "subtreecom" | "subtreelinvel" | "subtreeangmom" => {
                     let a = required(self, ch, &e, "body")?;
                     crate::model::work::tick(1);
                     let body = self
@@ -127,7 +126,11 @@ impl<'a, 'c> Builder<'a, 'c> {
                         .get(a.value)
                         .copied()
                         .ok_or_else(|| self.ctx.bad(&a, format!("unknown body '{}'", a.value)))?;
-                    SensorKind::SubtreeCom { body }
+                    match tag {
+                        "subtreecom" => SensorKind::SubtreeCom { body },
+                        "subtreelinvel" => SensorKind::SubtreeLinVel { body },
+                        _ => SensorKind::SubtreeAngMom { body },
+                    }
                 }
                 "jointpos" => SensorKind::JointPos {
                     joint: self.sensor_joint(ch, &e, false)?,
@@ -399,7 +402,7 @@ fn tag_spec(tag: &str) -> &'static str {
         t if t.starts_with("frame") => "sensor_frame",
         t if t.starts_with("joint") || t.starts_with("ball") => "sensor_joint",
         t if t.starts_with("tendon") => "sensor_tendon",
-        "subtreecom" => "sensor_body",
+        "subtreecom" | "subtreelinvel" | "subtreeangmom" => "sensor_body",
         "clock" => "sensor_clock",
         _ => "sensor_actuator",
     }
