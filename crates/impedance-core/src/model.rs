@@ -1,6 +1,6 @@
-//! The immutable description of a kinematic tree (Pinocchio's `Model`): bodies, joints, geoms, sites, actuators
-//! and simulation options, all compiled from MJCF by [`crate::mjcf`]. Everything the dynamics need per step lives
-//! in [`crate::dynamics::Data`]; nothing here changes while a simulation runs.
+//! The immutable description of a kinematic tree (Pinocchio's `Model`): bodies, joints, geoms, sites, actuators,
+//! sensors and simulation options, all compiled from MJCF by [`crate::mjcf`]. Everything the dynamics need per step
+//! lives in [`crate::dynamics::Data`]; nothing here changes while a simulation runs.
 //!
 //! Frames and units follow MuJoCo: every pose is given in the parent body's frame, lengths in metres, angles in
 //! radians, masses in kilograms. Body 0 is the world.
@@ -9,10 +9,12 @@ use nalgebra::{UnitQuaternion, Vector3};
 use std::path::PathBuf;
 
 mod finish;
+mod sensor;
 pub(crate) mod work;
 pub use finish::{
     DenseSizes, DofPaths, LocalFrames, LumpedInertial, MAX_DENSE_ENTRIES, RestPoses, TreeConstants, check_dense_sizes,
 };
+pub use sensor::{FrameObject, Sensor, SensorData, SensorKind, SensorStage};
 
 /// Index of the world body.
 pub const WORLD: usize = 0;
@@ -44,6 +46,9 @@ pub struct Options {
     pub limit_enabled: bool,
     /// `<flag frictionloss="disable"/>` turns the joints' and tendons' friction-loss rows off.
     pub frictionloss_enabled: bool,
+    /// `<flag sensor="disable"/>` turns the sensors off: `sensordata` is left as it is (MuJoCo's
+    /// `mjDSBL_SENSOR`).
+    pub sensor_enabled: bool,
     /// Fluid viscosity (`<option viscosity>`, Pa·s): the viscous terms of MuJoCo's inertia-box fluid model
     /// (`dynamics::fluid`). 0 by default.
     pub viscosity: f64,
@@ -52,6 +57,9 @@ pub struct Options {
     pub density_kg_per_m3: f64,
     /// Velocity of the fluid (`<option wind>`, m/s, world frame). Zero by default.
     pub wind_m_per_s: Vector3<f64>,
+    /// The global magnetic field a magnetometer reads (`<option magnetic>`, world frame; MuJoCo's default
+    /// (0, −0.5, 0)).
+    pub magnetic: Vector3<f64>,
 }
 
 impl Default for Options {
@@ -64,9 +72,11 @@ impl Default for Options {
             contact: ContactOptions::default(),
             limit_enabled: true,
             frictionloss_enabled: true,
+            sensor_enabled: true,
             viscosity: 0.0,
             density_kg_per_m3: 0.0,
             wind_m_per_s: Vector3::zeros(),
+            magnetic: Vector3::new(0.0, -0.5, 0.0),
         }
     }
 }
@@ -421,6 +431,27 @@ pub struct Site {
     pub body: usize,
     pub pos_body: Vector3<f64>,
     pub quat_body: UnitQuaternion<f64>,
+    /// Shape of the site's volume (sphere, capsule, ellipsoid, cylinder or box; `type`) and its MuJoCo `size`:
+    /// what a touch sensor's zone is.
+    pub kind: GeomKind,
+    pub size: [f64; 3],
+}
+
+/// MuJoCo's default site size (`site/@size`).
+pub const SITE_SIZE: [f64; 3] = [0.005, 0.005, 0.005];
+
+impl Site {
+    /// A point site: a sphere of MuJoCo's default size.
+    pub fn point(name: impl Into<String>, body: usize, pos_body: Vector3<f64>, quat_body: UnitQuaternion<f64>) -> Self {
+        Site {
+            name: name.into(),
+            body,
+            pos_body,
+            quat_body,
+            kind: GeomKind::Sphere,
+            size: SITE_SIZE,
+        }
+    }
 }
 
 /// What an actuator acts on (MuJoCo's `actuator_trntype` / `actuator_trnid`).
@@ -707,6 +738,9 @@ pub struct Model {
     pub equalities: Vec<Equality>,
     /// Named states (`<keyframe><key>`), in file order.
     pub keyframes: Vec<Keyframe>,
+    /// Sensors in file order, and the length of `sensordata` they fill (MuJoCo's `nsensordata`).
+    pub sensors: Vec<Sensor>,
+    pub nsensordata: usize,
     /// MuJoCo's `body_invweight0`: mean translational and rotational diagonal of J M⁻¹ Jᵀ of each body's
     /// centre-of-mass Jacobian at qpos0 (0 for bodies welded to the world).
     pub body_invweight0: Vec<[f64; 2]>,
@@ -733,6 +767,9 @@ impl Model {
     }
     pub fn actuator_id(&self, name: &str) -> Option<usize> {
         self.actuators.iter().position(|a| a.name == name)
+    }
+    pub fn sensor_id(&self, name: &str) -> Option<usize> {
+        self.sensors.iter().position(|s| s.name == name)
     }
     /// Number of actuators (controls).
     pub fn nu(&self) -> usize {

@@ -122,9 +122,42 @@ pub struct Data {
     /// Free joints whose body has no children (MuJoCo's `mj_isFreeBody`): `implicitfast` solves their 6×6
     /// block with the gyroscopic derivative ([`super::integrate::implicit_fast`]).
     pub standalone_free: Vec<usize>,
+    /// Sensor values (MuJoCo's `sensordata`, `nsensordata` long; see [`super::sensor`]).
+    pub sensordata: Vec<f64>,
+    /// Per body, from [`super::sensor::rne_post_constraint`] (computed by the acceleration-stage sensors when a
+    /// force or torque sensor needs them, else on request): the external wrench of contacts, connect/weld
+    /// constraints and spatial tendons in MuJoCo's layout (`cfrc_ext`: torque about the subtree centre of mass of
+    /// the body's root, then force, world axes), the wrench the body's subtree receives from its parent
+    /// (`cfrc_int`, about the world origin), the body's acceleration with gravity as an upward acceleration of the
+    /// world (`cacc`, about the world origin) and each subtree's centre of mass (`subtree_com`).
+    pub cfrc_ext: Vec<[f64; 6]>,
+    pub cfrc_int: Vec<Force>,
+    pub cacc: Vec<Motion>,
+    pub subtree_com: Vec<Vector3<f64>>,
+    /// Per body, from [`super::sensor::subtree_velocity`] (computed by the velocity-stage sensors that need them):
+    /// the velocity of its subtree's centre of mass and the subtree's angular momentum about it (MuJoCo's
+    /// `subtree_linvel`, `subtree_angmom`).
+    pub subtree_linvel: Vec<Vector3<f64>>,
+    pub subtree_angmom: Vec<Vector3<f64>>,
+    pub(crate) body_vel: Vec<Motion>,
+    pub(crate) cfrc_ext_o: Vec<Force>,
+    pub(crate) subtree_mass: Vec<f64>,
+    pub(crate) ten_force: Vec<f64>,
+    /// The top-level ancestor of each body (a child of the world; the world for itself), MuJoCo's `body_rootid`.
+    pub body_root: Vec<usize>,
     /// Scratch vectors (nv) for solves and integrators.
     pub(crate) scratch: [Vec<f64>; 2],
     pub(crate) rk4: super::integrate::Rk4Scratch,
+}
+
+/// Each body's top-level ancestor, in one pass (a parent precedes its children).
+fn body_roots(model: &Model) -> Vec<usize> {
+    let mut root = vec![0; model.bodies.len()];
+    for b in 1..model.bodies.len() {
+        let p = model.bodies[b].parent;
+        root[b] = if p == 0 { b } else { root[p] };
+    }
+    root
 }
 
 impl Data {
@@ -218,6 +251,18 @@ impl Data {
             gravcomp_bodies: tree.gravcomp_bodies.clone(),
             has_actgravcomp: tree.has_actgravcomp,
             standalone_free: tree.standalone_free.clone(),
+            sensordata: vec![0.0; model.nsensordata],
+            cfrc_ext: vec![[0.0; 6]; nb],
+            cfrc_int: vec![Force::ZERO; nb],
+            cacc: vec![Motion::ZERO; nb],
+            subtree_com: vec![Vector3::zeros(); nb],
+            subtree_linvel: vec![Vector3::zeros(); nb],
+            subtree_angmom: vec![Vector3::zeros(); nb],
+            body_vel: vec![Motion::ZERO; nb],
+            cfrc_ext_o: vec![Force::ZERO; nb],
+            subtree_mass: vec![0.0; nb],
+            ten_force: vec![0.0; model.tendons.len()],
+            body_root: body_roots(model),
             scratch: [vec![0.0; nv], vec![0.0; nv]],
             rk4: super::integrate::Rk4Scratch::new(nq, nv),
         };

@@ -9,7 +9,7 @@ pub mod probe;
 pub mod record;
 pub mod summary;
 
-pub use record::{ArmId, Axis, Column, MissingColumn, Recorder};
+pub use record::{ArmId, Axis, Column, MissingColumn, Recorder, SensorId};
 pub use summary::{Summary, SummaryBuilder};
 
 use crate::control::{Arm, ArmController, ControlError, JointProjection, OscInverse, Targets, TermKind};
@@ -927,12 +927,12 @@ fn resolve_arm(
                     format!("the model has a site `{site}` already: name it with `site` instead"),
                 ));
             }
-            model.sites.push(crate::model::Site {
-                name: site.clone(),
-                body: b,
-                pos_body: Vector3::from(*point),
-                quat_body: nalgebra::UnitQuaternion::identity(),
-            });
+            model.sites.push(crate::model::Site::point(
+                site.clone(),
+                b,
+                Vector3::from(*point),
+                nalgebra::UnitQuaternion::identity(),
+            ));
             site
         }
     };

@@ -142,6 +142,7 @@ pub(super) fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options)
                 opt.density_kg_per_m3 = v;
             }
             "wind" => opt.wind_m_per_s = Vector3::from(ctx.vec3(&a)?),
+            "magnetic" => opt.magnetic = Vector3::from(ctx.vec3(&a)?),
             "integrator" => match ctx.keyword(&a, &["Euler", "RK4", "implicit", "implicitfast"])? {
                 0 => opt.integrator = Integrator::Euler,
                 1 => opt.integrator = Integrator::Rk4,
@@ -238,6 +239,7 @@ pub(super) fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options)
                 }
                 "limit" => opt.limit_enabled = enable,
                 "frictionloss" => opt.frictionloss_enabled = enable,
+                "sensor" => opt.sensor_enabled = enable,
                 "gravity" => gravity_off = !enable,
                 "override" => opt.contact.override_enabled = enable,
                 "filterparent" => opt.contact.filterparent_enabled = enable,
@@ -253,7 +255,7 @@ pub(super) fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options)
                     }
                 }
                 name => {
-                    const DEFAULT_ON: [&str; 16] = [
+                    const DEFAULT_ON: [&str; 15] = [
                         "constraint",
                         "equality",
                         "spring",
@@ -262,7 +264,6 @@ pub(super) fn read_option<'a>(ctx: &mut Ctx<'a>, n: Node<'a>, opt: &mut Options)
                         "warmstart",
                         "actuation",
                         "refsafe",
-                        "sensor",
                         "midphase",
                         "eulerdamp",
                         "autoreset",
