@@ -11,8 +11,9 @@
 //! Each iteration: the gradient g = M q̈ − qfrc_smooth − Jᵀ f, the Hessian H = M + Jᵀ ∂²s J (with the cone's
 //! d×d Hessian on the side zone), its Cholesky factor, the Newton direction −H⁻¹ g, and an exact line search
 //! along it (a safeguarded 1-D Newton iteration on the convex, continuously differentiable C(q̈ + α d)). It starts
-//! from the better of q̈₀ and the previous step's q̈ (MuJoCo's warm start) and stops when the gradient or the
-//! improvement is at round-off, so it returns the same minimiser as MuJoCo's Newton solver at tolerance 1e-15.
+//! from the better of q̈₀ and the previous step's q̈ (MuJoCo's warm start) and stops when the gradient is at
+//! round-off (1e-14 of the forces it balances) or a step no longer moves q̈, so it returns the minimiser MuJoCo's
+//! Newton solver approaches at tolerance 1e-15 (the two agree to ~1e-8 relative: MuJoCo's own stopping rule).
 //! The step is allocation-free: the scratch is sized once ([`NewtonScratch::new`]).
 
 use super::Data;
@@ -297,7 +298,7 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
     s.qacc.copy_from_slice(&data.qacc_smooth);
     mul_mass(&s.mass, &s.qacc, &mut s.ma);
     residuals(rows, nv, &s.qacc, &mut s.jar);
-    let mut cost = total_cost(rows, smooth, &s.qacc, &s.ma, &s.jar, &mut s.pattern);
+    let cost = total_cost(rows, smooth, &s.qacc, &s.ma, &s.jar, &mut s.pattern);
     if s.warm.len() == nv && s.warm.iter().all(|v| v.is_finite()) {
         let warm = std::mem::take(&mut s.warm);
         mul_mass(&s.mass, &warm, &mut s.mdir);
@@ -305,7 +306,6 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
         let trial = std::mem::take(&mut s.trial);
         let c = total_cost(rows, smooth, &warm, &s.mdir, &trial, &mut s.pattern);
         if c < cost {
-            cost = c;
             s.qacc.copy_from_slice(&warm);
             s.ma.copy_from_slice(&s.mdir);
             s.jar[..n].copy_from_slice(&trial[..n]);
@@ -462,11 +462,11 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
         for r in 0..n {
             s.jar[r] += alpha * s.jdir[r];
         }
-        let new_cost = total_cost(rows, smooth, &s.qacc, &s.ma, &s.jar, &mut s.pattern);
-        let improvement = cost - new_cost;
-        cost = new_cost;
-        // no progress left at round-off
-        if improvement <= 1e-15 * cost.abs() {
+        // the cost's changes vanish under its round-off long before the gradient does: stop on the step instead,
+        // once it no longer moves q̈
+        let moved = s.dir.iter().fold(0.0f64, |m, d| m.max((alpha * d).abs()));
+        let size = s.qacc.iter().fold(1.0f64, |m, a| m.max(a.abs()));
+        if moved <= 1e-15 * size {
             break;
         }
     }
