@@ -736,6 +736,33 @@ fn missing_file_is_io_error() {
     assert!(matches!(e, MjcfError::Io { .. }), "{e}");
 }
 
+// As MuJoCo 4.0.1 ("mesh 'flat' has coplanar vertices, cannot compute convex hull"): a geom that collides
+// needs its mesh's 3-D convex hull, which a flat mesh has not; the error names the mesh and its file.
+case!(
+    collision_mesh_coplanar,
+    "collision_mesh_coplanar.xml",
+    "Invalid",
+    10,
+    Some("geom"),
+    Some("mesh"),
+    "flat_square.obj"
+);
+
+/// The same flat mesh on a geom that collides with nothing is only drawn: it loads, without a hull (MuJoCo 4.0.1
+/// loads it too).
+#[test]
+fn collision_mesh_coplanar_visual_only_loads() {
+    let meshes = dir().join("../contact_meshes");
+    let text = std::fs::read_to_string(dir().join("collision_mesh_coplanar.xml"))
+        .unwrap()
+        .replace("mesh=\"flat\"/>", "mesh=\"flat\" contype=\"0\" conaffinity=\"0\"/>")
+        .replace("../contact_meshes", &meshes.display().to_string());
+    let d = Scratch::new("visual-flat");
+    let file = d.write("visual_flat.xml", text.as_bytes());
+    let loaded = load_file(&file, &LoadOptions::default()).expect("a visual-only flat mesh loads");
+    assert!(loaded.model.meshes[0].hull.is_none());
+}
+
 /// Every file of the corpus errors (without panicking), and each has its own case above.
 #[test]
 fn whole_corpus_errors_without_panic() {
