@@ -1,19 +1,29 @@
 //! MuJoCo 4.0.1's native convex collision (`engine_collision_gjk.c`): GJK for the distance of two convex sets
 //! (Montanari, Petrinic, Barbieri, ToG 2017: the signed-volume distance subalgorithm), EPA for the penetration
 //! depth of intersecting ones, and the multi-contact recovery (`mjc_multicontact`) that clips the two touching
-//! faces against each other. The arithmetic follows MuJoCo's operation by operation (same formulas, same order,
-//! same tolerances and tie rules), so that the witness points — and the contacts made from them — agree to
-//! round-off:
+//! features against each other. The arithmetic follows MuJoCo's operation by operation (same formulas, same
+//! order, same tolerances and tie rules), so that the witness points — and the contacts made from them — are
+//! MuJoCo's to the bit (`tests/crosscheck_colliders.rs`):
 //!
-//! - GJK stops on the Frank–Wolfe duality gap (½·tolerance², 0 for two discrete shapes), on stagnation, on a
-//!   separating plane, or with a tetrahedron containing the origin (then `gjkIntersect` decides);
-//! - EPA starts from the final simplex (a hexahedron for a segment or a triangle, the tetrahedron itself),
-//!   expands by support points along the nearest face's normal until the upper and lower bounds of the depth
-//!   meet within the tolerance (1e-15 for discrete shapes), at most `ccd_iterations` (≤ 1000) times, with the
-//!   polytope's faces, map and horizon in fixed arrays sized once ([`CcdScratch`]);
-//! - multi-contact finds, from the support features of the final EPA face, two anti-parallel faces (within
-//!   0.996) or a face and an edge (within 0.0888), and clips one against the other (Sutherland–Hodgman), keeping
-//!   points within the margin of the reference face, at most 4 (the largest-area quadrilateral) for faces.
+//! - GJK's next point is the origin's exact projection on the simplex's plane or line; it stops on a
+//!   separating support point, the Frank–Wolfe duality gap (½·tolerance², 0 for two discrete shapes), a
+//!   tetrahedron holding the origin, or a converged norm;
+//! - EPA starts from GJK's final simplex (a hexahedron around a segment or on a triangle, repaired or reduced to
+//!   a tetrahedron when it is not convex, or the tetrahedron itself), expands by support points along the
+//!   nearest face's normal until the upper and lower bounds of the depth meet within the tolerance (1e-15 for
+//!   discrete shapes), at most `ccd_iterations` (≤ 1000) times, with the polytope's faces, map and horizon in
+//!   fixed arrays sized once ([`CcdScratch`]);
+//! - multi-contact finds, from the support features of the final simplex, two anti-parallel faces (within
+//!   0.996) or an edge in a face (within 0.0888; a cylinder's edge is its generator facing the other face), and
+//!   clips one against the other (Sutherland–Hodgman), keeping points within the margin of the reference face,
+//!   at most 4 (the largest-area quadrilateral) for faces, the two farthest apart for an edge.
+//!
+//! Sources: the MuJoCo repository's `engine_collision_gjk.c` (the version with `mjc_gjk`) for the structure, and
+//! for what 4.0.1 changed since (the GJK step, `S1D`/`S2D`, the initial polytopes with `replaceSimplex2`,
+//! `recoverHexa`, `originOnEdge` and `replaceBestSimplex3`, EPA's stopping and horizon tolerances,
+//! `polygonClip`'s crossings, `geomEdgeNormals`' cylinder) the released 4.0.1 library itself, whose behaviour
+//! these functions reproduce (GJK trajectories through its exported `mjc_gjk`, `mjc_ccd` and
+//! `mjc_multicontact` on recorded states, and its machine code where those did not decide).
 //!
 //! Nothing here allocates: every buffer is in [`CcdScratch`], created once. The objects ([`CcdObj`]) and their
 //! support functions are in [`super::convex`].
@@ -2540,6 +2550,9 @@ pub(crate) fn ccd(config: &CcdConfig, sc: &mut CcdScratch, o1: &mut CcdObj, o2: 
     r
 }
 
+/// The body of MuJoCo 4.0.1's `mjc_ccd`: spheres and capsules shrunk to points and segments and the margins
+/// taken out for a first GJK (a shallow contact is inflated back, and multi-contact run on it), else GJK on the
+/// full shapes, the initial polytope and EPA, then multi-contact; returns the least distance.
 fn ccd_run(config: &CcdConfig, sc: &mut CcdScratch, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> f64 {
     let c1 = o1.center();
     let c2 = o2.center();

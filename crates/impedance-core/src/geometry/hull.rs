@@ -25,6 +25,10 @@
 //!    the vertex list, and hands the visible facets' outside points to new facets by qhull's directed search
 //!    (`qh_partitionvisible`, `qh_findbest`, `qh_findbestnew`, `qh_findbesthorizon`).
 //!
+//! The polygons come out in MuJoCo's order too: `MakePolygons` keys them by their normals' rounded angles in a
+//! libc++ `std::unordered_map` with boost's `hash_combine`, whose iteration order this file reproduces
+//! (`LibcxxPairMap`).
+//!
 //! Robustness (as before the port): a point counts as above a facet only beyond a distance tolerance ε (a few
 //! hundred ulps of the points' extent), so duplicate and nearly coplanar points never make facets; the visible
 //! set grows only through shared edges, so the horizon is the boundary of one connected region; each step makes
@@ -177,11 +181,13 @@ struct Builder<'a> {
 }
 
 impl<'a> Builder<'a> {
+    /// qhull's `qh_distplane`: point `q`'s signed distance above facet `f`'s plane.
     fn dist(&self, f: usize, q: u32) -> f64 {
         let fc = &self.f[f];
         dot(&fc.n, &self.p[q as usize]) - fc.offset
     }
 
+    /// qhull's `qh_removefacet`: unlink facet `f` from the facet list.
     fn facet_remove(&mut self, f: usize) {
         if self.facet_next == f {
             self.facet_next = self.f[f].next;
@@ -201,6 +207,7 @@ impl<'a> Builder<'a> {
         self.f[f].next = NIL;
     }
 
+    /// qhull's `qh_appendfacet`: link facet `f` at the end of the facet list.
     fn facet_append(&mut self, f: usize) {
         if self.facet_next == NIL {
             self.facet_next = f;
@@ -216,6 +223,7 @@ impl<'a> Builder<'a> {
         self.tail = f;
     }
 
+    /// qhull's `qh_removevertex`: unlink vertex `q` from the vertex list.
     fn vertex_remove(&mut self, q: usize) {
         let (prev, next) = (self.vprev[q], self.vnext[q]);
         if prev == NIL {
@@ -232,6 +240,7 @@ impl<'a> Builder<'a> {
         self.vnext[q] = NIL;
     }
 
+    /// qhull's `qh_appendvertex`: link vertex `q` at the end of the vertex list.
     fn vertex_append(&mut self, q: usize) {
         self.vprev[q] = self.vtail;
         self.vnext[q] = NIL;
@@ -432,6 +441,9 @@ impl<'a> Builder<'a> {
         false
     }
 
+    /// qhull's `qh_partitionpoint`: hand point `q` to the facet qhull's directed search from `start` finds
+    /// (`qh_findbest`, or `qh_findbestnew` while partitioning visible facets' points), else — for robustness —
+    /// to the first facet it is above; a point above none is inside and dropped.
     fn partitionpoint(&mut self, q: u32, start: usize) {
         let found = if self.findbestnew {
             self.findbestnew(q, start)
@@ -934,6 +946,8 @@ impl MeshPolygon {
         }
     }
 
+    /// MuJoCo's `MeshPolygon::CombineIslands` (`user_mesh.cc`): merge two islands of coplanar hull triangles
+    /// into one polygon.
     fn combine(&mut self, island1: &mut usize, island2: usize) {
         let (mut a, mut b) = (*island1, island2);
         if b < a {
@@ -1072,15 +1086,18 @@ impl LibcxxPairMap {
         }
     }
 
+    /// libc++'s `std::hash<double>`: the bits, with −0 hashed as +0.
     fn bits(x: f64) -> u64 {
         if x == 0.0 { 0 } else { x.to_bits() }
     }
 
+    /// MuJoCo's `PairHash` (`user_mesh.cc`): boost's `hash_combine` of the two doubles' hashes.
     fn hash(k: (f64, f64)) -> u64 {
         let (h1, h2) = (Self::bits(k.0), Self::bits(k.1));
         h1 ^ h2.wrapping_add(0x9e37_79b9).wrapping_add(h1 << 6).wrapping_add(h1 >> 2)
     }
 
+    /// libc++'s `__constrain_hash`: the bucket of hash `h` among `bc` buckets (a mask for powers of two).
     fn constrain(h: u64, bc: usize) -> usize {
         let bc64 = bc as u64;
         if bc & (bc - 1) == 0 {
@@ -1092,6 +1109,7 @@ impl LibcxxPairMap {
         }
     }
 
+    /// libc++'s `__next_prime`: the least prime not below `n` (the bucket counts `rehash` picks).
     fn next_prime(mut n: usize) -> usize {
         let prime = |n: usize| n >= 2 && (2..).take_while(|d| d * d <= n).all(|d| n % d != 0);
         while !prime(n) {
