@@ -319,7 +319,8 @@ pub fn convex_convex(
         dist_cutoff: 0.0,
     };
     let dist = gjk::ccd(&config, scratch, &mut o1, &mut o2);
-    if !(dist < 0.0) {
+    // no contact unless they penetrate (a NaN distance included)
+    if dist.is_nan() || dist >= 0.0 {
         return 0;
     }
     let st = &scratch.status;
@@ -353,7 +354,7 @@ fn hull4f(res: &mut [usize; 4], vert: &[[f64; 3]], idx: &[u32], a: usize) -> usi
     loop {
         let d_next = (d + 1) % nhull;
         let m_next = area(a, b, c, d_next);
-        if !(m_next > m) {
+        if gjk::not_above(m_next, m) {
             break;
         }
         d = d_next;
@@ -362,7 +363,7 @@ fn hull4f(res: &mut [usize; 4], vert: &[[f64; 3]], idx: &[u32], a: usize) -> usi
         loop {
             let c_next = (c + 1) % nhull;
             let m_next = area(a, b, c_next, d);
-            if !(m_next > m) {
+            if gjk::not_above(m_next, m) {
                 break;
             }
             c = c_next;
@@ -372,7 +373,7 @@ fn hull4f(res: &mut [usize; 4], vert: &[[f64; 3]], idx: &[u32], a: usize) -> usi
         loop {
             let b_next = (b + 1) % nhull;
             let m_next = area(a, b_next, c, d);
-            if !(m_next > m) {
+            if gjk::not_above(m_next, m) {
                 break;
             }
             b = b_next;
@@ -396,7 +397,10 @@ pub fn plane_convex(plane: &CollisionGeom, g2: &CollisionGeom, margin: f64, out:
     let dir = [-normal[0], -normal[1], -normal[2]];
     let v = obj.support(&dir);
     let dist = dot3(&normal, &sub3(&v, &pos1));
-    if !(dist <= margin) {
+    if !matches!(
+        dist.partial_cmp(&margin),
+        Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+    ) {
         return 0;
     }
     let mut pos = v;

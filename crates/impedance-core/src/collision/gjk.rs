@@ -1013,9 +1013,9 @@ fn polytope2(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mu
     let diff = sub3(&pv(sc, v2i), &pv(sc, v1i));
     let mut value = MAX_LIMIT;
     let mut index = 0;
-    for i in 0..3 {
-        if diff[i].abs() < value {
-            value = diff[i].abs();
+    for (i, d) in diff.iter().enumerate() {
+        if d.abs() < value {
+            value = d.abs();
             index = i;
         }
     }
@@ -1566,6 +1566,12 @@ fn epa(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdO
 
 // ------------------------------------------------------------------------------------------------ MultiCCD
 
+/// `!(a > b)`: `a` not above `b`, or either NaN (MuJoCo's loops continue only while strictly larger).
+#[inline]
+pub(crate) fn not_above(a: f64, b: f64) -> bool {
+    !matches!(a.partial_cmp(&b), Some(std::cmp::Ordering::Greater))
+}
+
 /// MuJoCo's `area4`: area of the quadrilateral (a, b, c, d) of `hull`.
 fn area4(hull: &[V3], a: usize, b: usize, c: usize, d: usize) -> f64 {
     let ca = sub3(&hull[a], &hull[c]);
@@ -1583,7 +1589,7 @@ fn hull4(res: &mut [usize; 4], hull: &[V3], nhull: usize) {
         loop {
             let d_next = (d + 1) % nhull;
             let m_next = area4(hull, a, b, c, d_next);
-            if !(m_next > m) {
+            if not_above(m_next, m) {
                 break;
             }
             d = d_next;
@@ -1592,7 +1598,7 @@ fn hull4(res: &mut [usize; 4], hull: &[V3], nhull: usize) {
             loop {
                 let c_next = (c + 1) % nhull;
                 let m_next = area4(hull, a, b, c_next, d);
-                if !(m_next > m) {
+                if not_above(m_next, m) {
                     break;
                 }
                 c = c_next;
@@ -1602,7 +1608,7 @@ fn hull4(res: &mut [usize; 4], hull: &[V3], nhull: usize) {
             loop {
                 let b_next = (b + 1) % nhull;
                 let m_next = area4(hull, a, b_next, c, d);
-                if !(m_next > m) {
+                if not_above(m_next, m) {
                     break;
                 }
                 b = b_next;
@@ -1911,7 +1917,7 @@ fn mesh_edge_normals(
         }
         let a = h.map_adr[v1i] as usize;
         let num = (h.map_num[v1i] as usize).min(res.len());
-        for i in 0..num {
+        for (i, r) in res.iter_mut().enumerate().take(num) {
             let idx = h.map[a + i] as usize;
             let adr = h.poly_adr[idx] as usize;
             let nvert = h.poly_num[idx] as usize;
@@ -1920,8 +1926,8 @@ fn mesh_edge_normals(
                     let k = if j == 0 { nvert - 1 } else { j - 1 };
                     let pk = vert(h.poly_vert[adr + k] as usize);
                     sc.endverts[i] = globalcoord(&obj.mat, Some(&obj.pos), pk[0], pk[1], pk[2]);
-                    res[i] = sub3(&sc.endverts[i], &v[0]);
-                    normalize3(&mut res[i]);
+                    *r = sub3(&sc.endverts[i], &v[0]);
+                    normalize3(r);
                     break;
                 }
             }

@@ -296,10 +296,7 @@ impl<'a> Builder<'a> {
     /// qhull's `qh_partitionpoint` into an outside set: the furthest point stays last.
     fn add_outside(&mut self, f: usize, q: u32, d: f64) {
         let fc = &mut self.f[f];
-        if fc.outside.is_empty() {
-            fc.outside.push(q);
-            fc.furthest = d;
-        } else if fc.furthest < d {
+        if fc.outside.is_empty() || fc.furthest < d {
             fc.outside.push(q);
             fc.furthest = d;
         } else {
@@ -799,9 +796,9 @@ pub(crate) fn qhull_order(points: &[[f64; 3]]) -> Result<QhullOrder, String> {
     }
     for fi in 0..4 {
         let v = b.f[fi].v;
-        for k in 0..3 {
+        for (k, &vk) in v.iter().enumerate() {
             // the facet omitting v[k]
-            let j = desc.iter().position(|&d| d as u32 == v[k]).unwrap_or(0);
+            let j = desc.iter().position(|&d| d as u32 == vk).unwrap_or(0);
             b.f[fi].nb[k] = j;
         }
     }
@@ -1111,7 +1108,7 @@ impl LibcxxPairMap {
 
     /// libc++'s `__next_prime`: the least prime not below `n` (the bucket counts `rehash` picks).
     fn next_prime(mut n: usize) -> usize {
-        let prime = |n: usize| n >= 2 && (2..).take_while(|d| d * d <= n).all(|d| n % d != 0);
+        let prime = |n: usize| n >= 2 && (2..).take_while(|d| d * d <= n).all(|d| !n.is_multiple_of(d));
         while !prime(n) {
             n += 1;
         }
@@ -1324,7 +1321,7 @@ impl ConvexHull {
         let mut facets_of: Vec<Vec<usize>> = vec![Vec::new(); q.vertices.len()];
         for (fi, f) in q.facets.iter().enumerate() {
             for &v in f {
-                if let Some(l) = usize::try_from(local[v as usize]).ok() {
+                if let Ok(l) = usize::try_from(local[v as usize]) {
                     facets_of[l].push(fi);
                 }
             }
