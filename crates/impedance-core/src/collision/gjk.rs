@@ -238,7 +238,6 @@ pub struct CcdScratch {
     polygon: Vec<V3>,
     clipped: Vec<V3>,
     pn: Vec<V3>,
-    pd: Vec<f64>,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -281,7 +280,6 @@ impl CcdScratch {
             polygon: vec![[0.0; 3]; 2 * npoly + 8],
             clipped: vec![[0.0; 3]; 2 * npoly + 8],
             pn: vec![[0.0; 3]; npoly],
-            pd: vec![0.0; npoly],
         }
     }
 
@@ -1365,6 +1363,11 @@ fn horizon_rec(sc: &mut CcdScratch, pt: &mut Polytope, face: usize, e: usize) ->
             if sc.faces[adj].index > -2 {
                 let adj_edge = get_edge(sc, adj, frame.verts[(i + 1) % 3]);
                 if visible(sc, pt, adj) {
+                    // one frame per deleted face, so the stack made for 6·iterations faces never grows (never
+                    // allocates); were it full, the horizon counts as overflowed
+                    if sc.hor_stack.len() >= sc.hor_stack.capacity() {
+                        return -1;
+                    }
                     // descend: the child deletes itself and walks its neighbours
                     frame.pending = Some((i, adj_edge));
                     if let Some(slot) = sc.hor_stack.last_mut() {
@@ -1702,9 +1705,7 @@ fn polygon_clip(
     if nface1 > 0 {
         for i in 0..nface1 {
             let j = if i + 1 < nface1 { i + 1 } else { 0 };
-            let (pn, pd) = plane_normal(&sc.face1[i], &sc.face1[j], n);
-            sc.pn[i] = pn;
-            sc.pd[i] = pd;
+            sc.pn[i] = plane_normal(&sc.face1[i], &sc.face1[j], n).0;
         }
     }
     let mut npolygon = nface2;
