@@ -1,19 +1,29 @@
 //! MuJoCo 4.0.1's native convex collision (`engine_collision_gjk.c`): GJK for the distance of two convex sets
 //! (Montanari, Petrinic, Barbieri, ToG 2017: the signed-volume distance subalgorithm), EPA for the penetration
 //! depth of intersecting ones, and the multi-contact recovery (`mjc_multicontact`) that clips the two touching
-//! faces against each other. The arithmetic follows MuJoCo's operation by operation (same formulas, same order,
-//! same tolerances and tie rules), so that the witness points — and the contacts made from them — agree to
-//! round-off:
+//! features against each other. The arithmetic follows MuJoCo's operation by operation (same formulas, same
+//! order, same tolerances and tie rules), so that the witness points — and the contacts made from them — are
+//! MuJoCo's to the bit (`tests/crosscheck_colliders.rs`):
 //!
-//! - GJK stops on the Frank–Wolfe duality gap (½·tolerance², 0 for two discrete shapes), on stagnation, on a
-//!   separating plane, or with a tetrahedron containing the origin (then `gjkIntersect` decides);
-//! - EPA starts from the final simplex (a hexahedron for a segment or a triangle, the tetrahedron itself),
-//!   expands by support points along the nearest face's normal until the upper and lower bounds of the depth
-//!   meet within the tolerance (1e-15 for discrete shapes), at most `ccd_iterations` (≤ 1000) times, with the
-//!   polytope's faces, map and horizon in fixed arrays sized once ([`CcdScratch`]);
-//! - multi-contact finds, from the support features of the final EPA face, two anti-parallel faces (within
-//!   0.996) or a face and an edge (within 0.0888), and clips one against the other (Sutherland–Hodgman), keeping
-//!   points within the margin of the reference face, at most 4 (the largest-area quadrilateral) for faces.
+//! - GJK's next point is the origin's exact projection on the simplex's plane or line; it stops on a
+//!   separating support point, the Frank–Wolfe duality gap (½·tolerance², 0 for two discrete shapes), a
+//!   tetrahedron holding the origin, or a converged norm;
+//! - EPA starts from GJK's final simplex (a hexahedron around a segment or on a triangle, repaired or reduced to
+//!   a tetrahedron when it is not convex, or the tetrahedron itself), expands by support points along the
+//!   nearest face's normal until the upper and lower bounds of the depth meet within the tolerance (1e-15 for
+//!   discrete shapes), at most `ccd_iterations` (≤ 1000) times, with the polytope's faces, map and horizon in
+//!   fixed arrays sized once ([`CcdScratch`]);
+//! - multi-contact finds, from the support features of the final simplex, two anti-parallel faces (within
+//!   0.996) or an edge in a face (within 0.0888; a cylinder's edge is its generator facing the other face), and
+//!   clips one against the other (Sutherland–Hodgman), keeping points within the margin of the reference face,
+//!   at most 4 (the largest-area quadrilateral) for faces, the two farthest apart for an edge.
+//!
+//! Sources: the MuJoCo repository's `engine_collision_gjk.c` (the version with `mjc_gjk`) for the structure, and
+//! for what 4.0.1 changed since (the GJK step, `S1D`/`S2D`, the initial polytopes with `replaceSimplex2`,
+//! `recoverHexa`, `originOnEdge` and `replaceBestSimplex3`, EPA's stopping and horizon tolerances,
+//! `polygonClip`'s crossings, `geomEdgeNormals`' cylinder) the released 4.0.1 library itself, whose behaviour
+//! these functions reproduce (GJK trajectories through its exported `mjc_gjk`, `mjc_ccd` and
+//! `mjc_multicontact` on recorded states, and its machine code where those did not decide).
 //!
 //! Nothing here allocates: every buffer is in [`CcdScratch`], created once. The objects ([`CcdObj`]) and their
 //! support functions are in [`super::convex`].
@@ -228,7 +238,6 @@ pub struct CcdScratch {
     polygon: Vec<V3>,
     clipped: Vec<V3>,
     pn: Vec<V3>,
-    pd: Vec<f64>,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -271,7 +280,6 @@ impl CcdScratch {
             polygon: vec![[0.0; 3]; 2 * npoly + 8],
             clipped: vec![[0.0; 3]; 2 * npoly + 8],
             pn: vec![[0.0; 3]; npoly],
-            pd: vec![0.0; npoly],
         }
     }
 
@@ -1003,9 +1011,9 @@ fn polytope2(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mu
     let diff = sub3(&pv(sc, v2i), &pv(sc, v1i));
     let mut value = MAX_LIMIT;
     let mut index = 0;
-    for i in 0..3 {
-        if diff[i].abs() < value {
-            value = diff[i].abs();
+    for (i, d) in diff.iter().enumerate() {
+        if d.abs() < value {
+            value = d.abs();
             index = i;
         }
     }
@@ -1355,6 +1363,11 @@ fn horizon_rec(sc: &mut CcdScratch, pt: &mut Polytope, face: usize, e: usize) ->
             if sc.faces[adj].index > -2 {
                 let adj_edge = get_edge(sc, adj, frame.verts[(i + 1) % 3]);
                 if visible(sc, pt, adj) {
+                    // one frame per deleted face, so the stack made for 6·iterations faces never grows (never
+                    // allocates); were it full, the horizon counts as overflowed
+                    if sc.hor_stack.len() >= sc.hor_stack.capacity() {
+                        return -1;
+                    }
                     // descend: the child deletes itself and walks its neighbours
                     frame.pending = Some((i, adj_edge));
                     if let Some(slot) = sc.hor_stack.last_mut() {
@@ -1556,6 +1569,12 @@ fn epa(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdO
 
 // ------------------------------------------------------------------------------------------------ MultiCCD
 
+/// `!(a > b)`: `a` not above `b`, or either NaN (MuJoCo's loops continue only while strictly larger).
+#[inline]
+pub(crate) fn not_above(a: f64, b: f64) -> bool {
+    !matches!(a.partial_cmp(&b), Some(std::cmp::Ordering::Greater))
+}
+
 /// MuJoCo's `area4`: area of the quadrilateral (a, b, c, d) of `hull`.
 fn area4(hull: &[V3], a: usize, b: usize, c: usize, d: usize) -> f64 {
     let ca = sub3(&hull[a], &hull[c]);
@@ -1573,7 +1592,7 @@ fn hull4(res: &mut [usize; 4], hull: &[V3], nhull: usize) {
         loop {
             let d_next = (d + 1) % nhull;
             let m_next = area4(hull, a, b, c, d_next);
-            if !(m_next > m) {
+            if not_above(m_next, m) {
                 break;
             }
             d = d_next;
@@ -1582,7 +1601,7 @@ fn hull4(res: &mut [usize; 4], hull: &[V3], nhull: usize) {
             loop {
                 let c_next = (c + 1) % nhull;
                 let m_next = area4(hull, a, b, c_next, d);
-                if !(m_next > m) {
+                if not_above(m_next, m) {
                     break;
                 }
                 c = c_next;
@@ -1592,7 +1611,7 @@ fn hull4(res: &mut [usize; 4], hull: &[V3], nhull: usize) {
             loop {
                 let b_next = (b + 1) % nhull;
                 let m_next = area4(hull, a, b_next, c, d);
-                if !(m_next > m) {
+                if not_above(m_next, m) {
                     break;
                 }
                 b = b_next;
@@ -1686,9 +1705,7 @@ fn polygon_clip(
     if nface1 > 0 {
         for i in 0..nface1 {
             let j = if i + 1 < nface1 { i + 1 } else { 0 };
-            let (pn, pd) = plane_normal(&sc.face1[i], &sc.face1[j], n);
-            sc.pn[i] = pn;
-            sc.pd[i] = pd;
+            sc.pn[i] = plane_normal(&sc.face1[i], &sc.face1[j], n).0;
         }
     }
     let mut npolygon = nface2;
@@ -1901,7 +1918,7 @@ fn mesh_edge_normals(
         }
         let a = h.map_adr[v1i] as usize;
         let num = (h.map_num[v1i] as usize).min(res.len());
-        for i in 0..num {
+        for (i, r) in res.iter_mut().enumerate().take(num) {
             let idx = h.map[a + i] as usize;
             let adr = h.poly_adr[idx] as usize;
             let nvert = h.poly_num[idx] as usize;
@@ -1910,8 +1927,8 @@ fn mesh_edge_normals(
                     let k = if j == 0 { nvert - 1 } else { j - 1 };
                     let pk = vert(h.poly_vert[adr + k] as usize);
                     sc.endverts[i] = globalcoord(&obj.mat, Some(&obj.pos), pk[0], pk[1], pk[2]);
-                    res[i] = sub3(&sc.endverts[i], &v[0]);
-                    normalize3(&mut res[i]);
+                    *r = sub3(&sc.endverts[i], &v[0]);
+                    normalize3(r);
                     break;
                 }
             }
@@ -2540,6 +2557,9 @@ pub(crate) fn ccd(config: &CcdConfig, sc: &mut CcdScratch, o1: &mut CcdObj, o2: 
     r
 }
 
+/// The body of MuJoCo 4.0.1's `mjc_ccd`: spheres and capsules shrunk to points and segments and the margins
+/// taken out for a first GJK (a shallow contact is inflated back, and multi-contact run on it), else GJK on the
+/// full shapes, the initial polytope and EPA, then multi-contact; returns the least distance.
 fn ccd_run(config: &CcdConfig, sc: &mut CcdScratch, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> f64 {
     let c1 = o1.center();
     let c2 = o2.center();
