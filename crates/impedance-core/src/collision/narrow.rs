@@ -102,7 +102,8 @@ pub fn uses_convex_path(model: &Model) -> bool {
     }
     let convex = |a: GeomKind, b: GeomKind| {
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
-        !(a == GeomKind::Plane && b == GeomKind::Plane) && !is_closed_form(a, b)
+        let plane_plane = a == GeomKind::Plane && b == GeomKind::Plane;
+        !(plane_plane || is_closed_form(a, b))
     };
     kinds.iter().any(|a| {
         kinds
