@@ -4,6 +4,11 @@
 //! the Franka Panda with its hand (Menagerie `panda.xml`: 9 DoFs, the fingers' tendon and equality, eight
 //! `general` servos holding the home posture, implicitfast), ours and MuJoCo's (contacts off, as ours).
 //!
+//! `step/*/moving` (ours and MuJoCo): both arms moving all run under the same joint + task impedance controller,
+//! its targets following min-jerk segments between the start posture and an offset one (and their end-effector
+//! points), 2 s each way; one iteration is the same 20,000 steps (20 s) from the same start, and the setup checks
+//! once, before timing, that the two engines' trajectories agree to 1e-5 rad.
+//!
 //! `cargo bench --bench step` (add `--features mujoco` for the side-by-side figures).
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -96,6 +101,90 @@ impl Controller {
     }
 }
 
+/// Steps of one `moving` iteration (20 s at Baxter's 1 ms).
+const MOVING_STEPS: usize = 20_000;
+/// Offset of the moving case's second posture from the start (right arm; the left arm's s0, e0, w0, w2 mirrored).
+const MOVE_OFFSET: [f64; 7] = [0.35, -0.25, 0.3, -0.45, 0.3, 0.35, 0.3];
+/// Duration of each min-jerk segment (s).
+const MOVE_SEGMENT: f64 = 2.0;
+
+/// The moving case's targets: min-jerk segments back and forth between posture A (the start) and posture B, in
+/// joint space and, for the task term, between the end-effector points of A and B.
+struct Motion {
+    qa: [[f64; 7]; 2],
+    qb: [[f64; 7]; 2],
+    pa: [[f64; 3]; 2],
+    pb: [[f64; 3]; 2],
+}
+
+impl Motion {
+    fn new(model: &impedance_lab::Model) -> Self {
+        let qa = [Q_RIGHT, Q_LEFT];
+        let mut qb = qa;
+        for k in 0..7 {
+            qb[0][k] += MOVE_OFFSET[k];
+            let mirror = if matches!(k, 0 | 2 | 4 | 6) { -1.0 } else { 1.0 };
+            qb[1][k] += mirror * MOVE_OFFSET[k];
+        }
+        let mut engine = Engine::new(model.clone());
+        let site = [model.site_id("right_ee").unwrap(), model.site_id("left_ee").unwrap()];
+        let mut point = |q: &[[f64; 7]; 2]| {
+            set_arms(&mut engine, model, q);
+            engine.step1();
+            [engine.site_pose(site[0]).0, engine.site_pose(site[1]).0]
+        };
+        let (pa, pb) = (point(&qa), point(&qb));
+        Self { qa, qb, pa, pb }
+    }
+
+    /// Set the controller's targets for time `t`.
+    fn targets(&self, t: f64, ctl: &mut Controller) {
+        let seg = (t / MOVE_SEGMENT).floor();
+        let s = t / MOVE_SEGMENT - seg;
+        let blend = s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
+        // even segments go A → B, odd ones back
+        let b = if seg as i64 % 2 == 0 { blend } else { 1.0 - blend };
+        for a in 0..2 {
+            for k in 0..7 {
+                ctl.q0[a][k] = self.qa[a][k] + b * (self.qb[a][k] - self.qa[a][k]);
+            }
+            for r in 0..3 {
+                ctl.p0[a][r] = self.pa[a][r] + b * (self.pb[a][r] - self.pa[a][r]);
+            }
+        }
+    }
+}
+
+/// One `moving` iteration: from the start, MOVING_STEPS steps with the targets moving; `record` sees qpos after
+/// each step.
+fn run_moving(
+    sim: &mut impl Simulator,
+    model: &impedance_lab::Model,
+    ctl: &mut Controller,
+    motion: &Motion,
+    mut record: impl FnMut(&[f64]),
+) {
+    start(sim, model);
+    for _ in 0..MOVING_STEPS {
+        sim.step1();
+        motion.targets(sim.time(), ctl);
+        ctl.update(sim);
+        sim.step2();
+        record(sim.qpos());
+    }
+}
+
+fn set_arms(sim: &mut impl Simulator, model: &impedance_lab::Model, arms: &[[f64; 7]; 2]) {
+    let mut q = model.qpos0();
+    for (a, arm) in ARMS.iter().enumerate() {
+        for (k, j) in ARM_JOINTS.iter().enumerate() {
+            let id = model.joint_id(&format!("{arm}_{j}")).expect("arm joint");
+            q[model.joints[id].qpos_adr] = arms[a][k];
+        }
+    }
+    sim.set_state(0.0, &q, &vec![0.0; model.nv]);
+}
+
 fn start(sim: &mut impl Simulator, model: &impedance_lab::Model) {
     let mut q = model.qpos0();
     for (a, arm) in ARMS.iter().enumerate() {
@@ -142,6 +231,7 @@ fn benches(c: &mut Criterion) {
         });
     }
     g.finish();
+    moving(c, &model);
 
     if Path::new(PANDA).exists() {
         panda(c);
@@ -161,6 +251,52 @@ fn benches(c: &mut Criterion) {
         b.iter(|| dynamics::jacobian_site(m, &d, black_box(site), &mut jacp, &mut jacr))
     });
     g.bench_function("forward_dynamics", |b| b.iter(|| dynamics::forward(m, &mut d)));
+    g.finish();
+}
+
+/// Both arms moving for 20,000 steps (`step_moving/*/moving`), ours then MuJoCo's, whose trajectory is checked
+/// against ours before it is timed. Criterion's throughput is per step.
+fn moving(c: &mut Criterion, model: &impedance_lab::Model) {
+    let motion = Motion::new(model);
+    let mut engine = Engine::new(model.clone());
+    start(&mut engine, model);
+    let mut ctl = Controller::new(&engine, model);
+    let mut ours = Vec::with_capacity(MOVING_STEPS * model.nq);
+    run_moving(&mut engine, model, &mut ctl, &motion, |q| ours.extend_from_slice(q));
+    // the arms do move: the widest excursion of any joint from the start is far beyond the tolerance
+    let excursion = (0..model.nq)
+        .map(|i| {
+            (0..MOVING_STEPS)
+                .map(|s| (ours[s * model.nq + i] - ours[i]).abs())
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max);
+    assert!(excursion > 0.1, "moving case barely moves: {excursion}");
+    let mut g = c.benchmark_group("step_moving");
+    g.sample_size(10);
+    g.throughput(criterion::Throughput::Elements(MOVING_STEPS as u64));
+    g.bench_function("ours/moving", |b| {
+        b.iter(|| run_moving(&mut engine, model, &mut ctl, &motion, |q| _ = black_box(q)))
+    });
+    #[cfg(feature = "mujoco")]
+    {
+        let meshes = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/baxter/meshes"));
+        let mut mj = impedance_lab::mujoco::MujocoSim::load(Path::new(MODEL), Some(meshes)).expect("MuJoCo loads");
+        start(&mut mj, model);
+        let mut ctl = Controller::new(&mj, model);
+        let (mut worst, mut s) = (0.0f64, 0);
+        run_moving(&mut mj, model, &mut ctl, &motion, |q| {
+            for (i, x) in q.iter().enumerate() {
+                worst = worst.max((x - ours[s * model.nq + i]).abs());
+            }
+            s += 1;
+        });
+        assert!(worst <= 1e-5, "moving case: ours and MuJoCo differ by {worst:e} rad");
+        eprintln!("step_moving: ours vs MuJoCo, largest qpos difference over {MOVING_STEPS} steps {worst:.2e} rad");
+        g.bench_function("mujoco/moving", |b| {
+            b.iter(|| run_moving(&mut mj, model, &mut ctl, &motion, |q| _ = black_box(q)))
+        });
+    }
     g.finish();
 }
 
