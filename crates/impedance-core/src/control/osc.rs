@@ -2,7 +2,7 @@
 //! report plots.
 
 use super::{PointTarget, SiteState, jt_times};
-use crate::dynamics::{Data, half_solve_ltdl, pivot, solve_ltdl};
+use crate::dynamics::{Data, half_solve_ltdl_upto, pivot, solve_ltdl};
 use nalgebra::{Matrix3, Vector3};
 
 /// How Λ = (J M⁻¹ Jᵀ)⁻¹ is formed.
@@ -37,17 +37,25 @@ impl OscGains {
 /// Λ⁻¹ = J M⁻¹ Jᵀ (3×3) of a 3×nv row-major `jacp`, with M⁻¹ applied through the sparse LᵀDL factor
 /// (`data.qld`, valid after `step1`). `scratch` holds 3·nv values; nothing allocates.
 pub fn lambda_inv(data: &Data, jacp: &[f64], scratch: &mut [f64]) -> Matrix3<f64> {
-    // J M⁻¹ Jᵀ = Yᵀ D⁻¹ Y with Y = L⁻ᵀ Jᵀ: three half-solves of M's factor, then dot products scaled by 1/D
+    // J M⁻¹ Jᵀ = Yᵀ D⁻¹ Y with Y = L⁻ᵀ Jᵀ: three half-solves of M's factor, then dot products scaled by 1/D.
+    // J is zero beyond its last non-zero column (a site's chain ends there), and so is Y: neither the solves nor
+    // the sums visit those DoFs, and a DoF where all three rows of Y vanish adds only zeros (skipped)
     let nv = scratch.len() / 3;
+    let Some(last) = (0..nv).rev().find(|&i| (0..3).any(|k| jacp[k * nv + i] != 0.0)) else {
+        return Matrix3::zeros();
+    };
     for k in 0..3 {
         let y = &mut scratch[k * nv..(k + 1) * nv];
         y.copy_from_slice(&jacp[k * nv..(k + 1) * nv]);
-        half_solve_ltdl(&data.paths, &data.qld, y);
+        half_solve_ltdl_upto(&data.paths, &data.qld, y, last);
     }
     let mut a = Matrix3::zeros();
-    for i in 0..nv {
-        let inv_d = 1.0 / pivot(&data.paths, &data.qld, i);
+    for i in 0..=last {
         let y = [scratch[i], scratch[nv + i], scratch[2 * nv + i]];
+        if y == [0.0; 3] {
+            continue;
+        }
+        let inv_d = 1.0 / pivot(&data.paths, &data.qld, i);
         for r in 0..3 {
             for k in 0..=r {
                 a[(r, k)] += y[r] * y[k] * inv_d;

@@ -87,6 +87,8 @@ pub struct ConstraintRows {
     pub converged: bool,
     // solver scratch: half-solves L⁻ᵀ Jᵀ of each row (nv each)
     pub(super) half: Vec<f64>,
+    // the DoFs first..last + 1 outside which a row's half-solve is zero
+    pub(super) span: Vec<(usize, usize)>,
     pub(super) a_plus_r: Vec<f64>,
     pub(super) chol: Vec<f64>,
     pub(super) rhs: Vec<f64>,
@@ -154,6 +156,7 @@ impl ConstraintRows {
             friction: vec![[0.0; 5]; cap],
             converged: true,
             half: vec![0.0; cap * nv],
+            span: vec![(0, 0); cap],
             a_plus_r: vec![0.0; cap * cap],
             chol: vec![0.0; cap * cap],
             rhs: vec![0.0; cap],
@@ -187,6 +190,7 @@ impl ConstraintRows {
             friction: Vec::new(),
             converged: true,
             half: Vec::new(),
+            span: Vec::new(),
             a_plus_r: Vec::new(),
             chol: Vec::new(),
             rhs: Vec::new(),

@@ -29,19 +29,24 @@ pub fn factor_ltdl(paths: &DofPaths, m: &[f64], diag_add: Option<&[f64]>, ld: &m
 pub fn factor_ltdl_in_place(paths: &DofPaths, ld: &mut [f64]) {
     let nv = paths.nv();
     crate::model::work::tick(paths.packed_len());
+    let (adr, flat) = (paths.adr(), paths.flat());
     for k in (1..nv).rev() {
-        let path_k = paths.path(k);
+        let (start, end) = (adr[k], adr[k + 1]);
+        let len = end - start;
+        let path_k = &flat[start..end];
         // every row i on k's path comes before row k
-        let (head, tail) = ld.split_at_mut(paths.row(k).start);
-        let row_k = &mut tail[..path_k.len()];
+        let (head, tail) = ld.split_at_mut(start);
+        let row_k = &mut tail[..len];
         // a vanishing pivot (a massless direction the loader let through) is clamped as MuJoCo's mj_factorM does
         row_k[0] = row_k[0].max(MIN_PIVOT);
         let dkk = row_k[0];
-        for (n, &i) in path_k.iter().enumerate().skip(1) {
+        for n in 1..len {
             let a = row_k[n] / dkk;
-            // i's path is the rest of k's
-            for (x, y) in head[paths.row(i)].iter_mut().zip(&row_k[n..]) {
-                *x -= a * y;
+            // i's path is the rest of k's: its row has len − n entries
+            let s = adr[path_k[n]];
+            let (row_i, rest) = (&mut head[s..s + (len - n)], &row_k[n..]);
+            for m in 0..row_i.len() {
+                row_i[m] -= a * rest[m];
             }
             row_k[n] = a;
         }
@@ -61,13 +66,20 @@ pub fn solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
 /// The first half of a solve, y = L⁻ᵀ b in place: then bᵀ M⁻¹ c = Σ_k y_b(k) y_c(k) / D(k), so a product like
 /// J M⁻¹ Jᵀ needs one half-solve per row of J instead of a full solve per column. Zero entries of b cost nothing.
 pub fn half_solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
+    half_solve_ltdl_upto(paths, ld, x, paths.nv().saturating_sub(1));
+}
+
+/// [`half_solve_ltdl`] for a right-hand side that is zero beyond DoF `last` (a DoF's descendants come after
+/// it, so y = L⁻ᵀ b is zero there too): the same operations, without visiting the DoFs after `last`.
+pub fn half_solve_ltdl_upto(paths: &DofPaths, ld: &[f64], x: &mut [f64], last: usize) {
     crate::model::work::tick(paths.nv());
-    for i in (1..paths.nv()).rev() {
+    let (adr, flat) = (paths.adr(), paths.flat());
+    for i in (1..=last.min(paths.nv().saturating_sub(1))).rev() {
         let xi = x[i];
         if xi != 0.0 {
-            let (row, path) = (&ld[paths.row(i)], paths.path(i));
-            for m in 1..path.len() {
-                x[path[m]] -= row[m] * xi;
+            let (s, e) = (adr[i] + 1, adr[i + 1]);
+            for (l, &j) in ld[s..e].iter().zip(&flat[s..e]) {
+                x[j] -= l * xi;
             }
         }
     }
@@ -90,11 +102,12 @@ pub fn half_solve_unit(paths: &DofPaths, ld: &[f64], dof: usize, scale: f64, y: 
 pub fn finish_solve_ltdl(paths: &DofPaths, ld: &[f64], x: &mut [f64]) {
     // D z = y, then L x = z
     crate::model::work::tick(paths.packed_len());
+    let (adr, flat) = (paths.adr(), paths.flat());
     for i in 0..paths.nv() {
-        let (row, path) = (&ld[paths.row(i)], paths.path(i));
-        let mut s = x[i] / row[0];
-        for m in 1..path.len() {
-            s -= row[m] * x[path[m]];
+        let (start, end) = (adr[i], adr[i + 1]);
+        let mut s = x[i] / ld[start];
+        for (l, &j) in ld[start + 1..end].iter().zip(&flat[start + 1..end]) {
+            s -= l * x[j];
         }
         x[i] = s;
     }

@@ -35,7 +35,9 @@ pub use constraint::{
 };
 pub use crba::crba;
 pub use data::Data;
-pub use factor::{factor_ltdl, finish_solve_ltdl, half_solve_ltdl, half_solve_unit, pivot, solve_ltdl};
+pub use factor::{
+    factor_ltdl, finish_solve_ltdl, half_solve_ltdl, half_solve_ltdl_upto, half_solve_unit, pivot, solve_ltdl,
+};
 pub use fluid::fluid_forces;
 pub use forward::{
     Instability, InstabilityCause, MAX_QACC, forward, fwd_acceleration, fwd_actuation, fwd_constraint, fwd_position,

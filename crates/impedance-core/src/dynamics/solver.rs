@@ -16,7 +16,7 @@
 
 use super::Data;
 use super::constraint::{Bound, ConstraintRows, MIN_VAL};
-use super::factor::{finish_solve_ltdl, half_solve_ltdl, pivot};
+use super::factor::{finish_solve_ltdl, half_solve_ltdl_upto, pivot};
 use crate::Model;
 
 /// Constraint stage: solve for the row forces given `qacc_smooth` and the factor of M in `data.qld`, then
@@ -32,15 +32,25 @@ pub fn solve_constraints(model: &Model, data: &mut Data) {
     let rows = &mut data.efc;
     let paths = &data.paths;
     // y_r = L⁻ᵀ J_rᵀ for each row; then A = J M⁻¹ Jᵀ = Yᵀ D⁻¹ Y
+    // a row's half-solve is zero beyond its last non-zero Jacobian entry (descendants come after a DoF) and
+    // outside its span (first..last + 1 of its non-zeros): the products below skip zeros, so summing over the
+    // overlap of two spans alone adds the same terms in the same order
     for r in 0..n {
         let y = &mut rows.half[r * nv..(r + 1) * nv];
         y.copy_from_slice(&rows.jac[r * nv..(r + 1) * nv]);
-        half_solve_ltdl(paths, &data.qld, y);
+        rows.span[r] = match y.iter().rposition(|&v| v != 0.0) {
+            Some(last) => {
+                half_solve_ltdl_upto(paths, &data.qld, y, last);
+                (y.iter().position(|&v| v != 0.0).unwrap_or(last), last + 1)
+            }
+            None => (0, 0),
+        };
     }
     for r in 0..n {
         for s in 0..=r {
             let mut a_rs = 0.0;
-            for k in 0..nv {
+            let (first, end) = (rows.span[r].0.max(rows.span[s].0), rows.span[r].1.min(rows.span[s].1));
+            for k in first..end {
                 let (yr, ys) = (rows.half[r * nv + k], rows.half[s * nv + k]);
                 if yr != 0.0 && ys != 0.0 {
                     a_rs += yr * ys / pivot(paths, &data.qld, k);

@@ -364,6 +364,19 @@ impl DofPaths {
         self.adr[i]..self.adr[i + 1]
     }
 
+    /// Where each row of a packed factor starts (nv + 1 entries, the last the packed length): row i is
+    /// `adr()[i]..adr()[i + 1]`.
+    #[inline]
+    pub fn adr(&self) -> &[usize] {
+        &self.adr
+    }
+
+    /// Every DoF's path, concatenated (`flat()[adr()[i]..adr()[i + 1]]` is `path(i)`).
+    #[inline]
+    pub fn flat(&self) -> &[usize] {
+        &self.path
+    }
+
     /// Length of a packed factor.
     pub fn packed_len(&self) -> usize {
         self.path.len()
