@@ -2,7 +2,7 @@
 //! report plots.
 
 use super::{PointTarget, SiteState, jt_times};
-use crate::dynamics::{Data, half_solve_ltdl_upto, pivot, solve_ltdl};
+use crate::dynamics::{Data, half_solve3_ltdl_upto, pivot, solve_ltdl};
 use nalgebra::{Matrix3, Vector3};
 
 /// How Λ = (J M⁻¹ Jᵀ)⁻¹ is formed.
@@ -44,11 +44,8 @@ pub fn lambda_inv(data: &Data, jacp: &[f64], scratch: &mut [f64]) -> Matrix3<f64
     let Some(last) = (0..nv).rev().find(|&i| (0..3).any(|k| jacp[k * nv + i] != 0.0)) else {
         return Matrix3::zeros();
     };
-    for k in 0..3 {
-        let y = &mut scratch[k * nv..(k + 1) * nv];
-        y.copy_from_slice(&jacp[k * nv..(k + 1) * nv]);
-        half_solve_ltdl_upto(&data.paths, &data.qld, y, last);
-    }
+    scratch[..3 * nv].copy_from_slice(&jacp[..3 * nv]);
+    half_solve3_ltdl_upto(&data.paths, &data.qld, scratch, last);
     let mut a = Matrix3::zeros();
     for i in 0..=last {
         let y = [scratch[i], scratch[nv + i], scratch[2 * nv + i]];

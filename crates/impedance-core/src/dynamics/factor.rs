@@ -85,6 +85,38 @@ pub fn half_solve_ltdl_upto(paths: &DofPaths, ld: &[f64], x: &mut [f64], last: u
     }
 }
 
+/// [`half_solve_ltdl_upto`] of three right-hand sides at once, `x` holding them one after the other (nv each):
+/// each gets exactly the operations of its own half-solve, in the same order (a zero entry skips its update as
+/// there), with each row of the factor read once for all three.
+pub fn half_solve3_ltdl_upto(paths: &DofPaths, ld: &[f64], x: &mut [f64], last: usize) {
+    let nv = paths.nv();
+    crate::model::work::tick(3 * nv);
+    let (adr, flat) = (paths.adr(), paths.flat());
+    let (x0, rest) = x.split_at_mut(nv);
+    let (x1, x2) = rest.split_at_mut(nv);
+    let x2 = &mut x2[..nv];
+    for i in (1..=last.min(nv.saturating_sub(1))).rev() {
+        let (a, b, c) = (x0[i], x1[i], x2[i]);
+        let (s, e) = (adr[i] + 1, adr[i + 1]);
+        let (row, path) = (&ld[s..e], &flat[s..e]);
+        if a != 0.0 && b != 0.0 && c != 0.0 {
+            for (l, &j) in row.iter().zip(path) {
+                x0[j] -= l * a;
+                x1[j] -= l * b;
+                x2[j] -= l * c;
+            }
+        } else {
+            for (y, v) in [(&mut *x0, a), (&mut *x1, b), (&mut *x2, c)] {
+                if v != 0.0 {
+                    for (l, &j) in row.iter().zip(path) {
+                        y[j] -= l * v;
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// The first half of a solve for a right-hand side `scale · e_dof`: y = L⁻ᵀ (scale · e_dof), which is non-zero only
 /// on the DoF's path. `y` must be zero on entry (it is left zero off the path). With these half-solves,
 /// (M⁻¹)(i, j) = Σ_k y_i(k) y_j(k) / D(k) costs a walk along two paths instead of a solve.

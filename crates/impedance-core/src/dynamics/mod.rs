@@ -36,7 +36,8 @@ pub use constraint::{
 pub use crba::crba;
 pub use data::Data;
 pub use factor::{
-    factor_ltdl, finish_solve_ltdl, half_solve_ltdl, half_solve_ltdl_upto, half_solve_unit, pivot, solve_ltdl,
+    factor_ltdl, finish_solve_ltdl, half_solve_ltdl, half_solve_ltdl_upto, half_solve_unit, half_solve3_ltdl_upto,
+    pivot, solve_ltdl,
 };
 pub use fluid::fluid_forces;
 pub use forward::{
