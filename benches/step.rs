@@ -9,6 +9,16 @@
 //! points), 2 s each way; one iteration is the same 20,000 steps (20 s) from the same start, and the setup checks
 //! once, before timing, that the two engines' trajectories agree to 1e-5 rad.
 //!
+//! `kernel/<robot>/*`: per-call cost of the dynamics kernels on the Panda (arm + hand, 9 DoFs), the iiwa 14
+//! (7) and Baxter (19), the figures Pinocchio's benchmarks report. Method: 10⁵ random states drawn once (each
+//! joint uniform in its range, or in [−π, π] when it has none; q̇ uniform in [−1, 1] rad/s; a fixed seed), and
+//! every timed call first copies the next state's q (and q̇ for the bias forces) into the [`dynamics::Data`] and then runs
+//! `kinematics` = [`dynamics::body_kinematics`] (body frames, joint axes, motion subspaces and spatial inertias:
+//! more than Pinocchio's `forwardKinematics`), `kinematics_crba` = it + [`dynamics::crba`], `kinematics_crba_bias`
+//! = those + [`dynamics::bias_forces`] (RNEA at q̇, q̈ = 0). `site_jacobian` is [`dynamics::jacobian_site`] (the
+//! Panda, which has no site: [`dynamics::jacobian_body`] of its hand) at the kinematics of the last state: its
+//! arithmetic does not depend on the state's values. Criterion reports ns per call (the copy included).
+//!
 //! `cargo bench --bench step` (add `--features mujoco` for the side-by-side figures).
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -320,5 +330,91 @@ fn panda(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(step, benches);
+/// Kernel costs over 10⁵ random states (see the module docs for the method).
+fn kernels(c: &mut Criterion) {
+    const STATES: usize = 100_000;
+    let shared = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/assets/menagerie_models");
+    let robots = [
+        ("panda", PANDA.to_string(), "hand", false),
+        (
+            "iiwa14",
+            format!("{shared}/kuka_iiwa_14/iiwa14.xml"),
+            "attachment_site",
+            true,
+        ),
+        ("baxter", MODEL.to_string(), "right_ee", true),
+    ];
+    for (name, file, frame, is_site) in robots {
+        if !Path::new(&file).exists() {
+            eprintln!("kernel/{name}: {file} not found; skipped");
+            continue;
+        }
+        let model = load_file(Path::new(&file), &LoadOptions::default())
+            .expect("model loads")
+            .model;
+        let (nq, nv) = (model.nq, model.nv);
+        let mut rng = fastrand::Rng::with_seed(20_261_224);
+        let mut qpos = Vec::with_capacity(STATES * nq);
+        let mut qvel = Vec::with_capacity(STATES * nv);
+        for _ in 0..STATES {
+            let mut q = model.qpos0();
+            for jnt in &model.joints {
+                let (lo, hi) = jnt.range.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+                if jnt.qpos_range().len() == 1 {
+                    q[jnt.qpos_adr] = lo + (hi - lo) * rng.f64();
+                }
+            }
+            qpos.extend_from_slice(&q);
+            qvel.extend((0..nv).map(|_| 2.0 * rng.f64() - 1.0));
+        }
+        let mut d = dynamics::Data::new(&model);
+        let m = &model;
+        let mut g = c.benchmark_group(format!("kernel/{name}"));
+        let mut k = 0;
+        let mut next = move |d: &mut dynamics::Data, with_qvel: bool| {
+            k = if k + 1 == STATES { 0 } else { k + 1 };
+            d.qpos.copy_from_slice(&qpos[k * nq..(k + 1) * nq]);
+            if with_qvel {
+                d.qvel.copy_from_slice(&qvel[k * nv..(k + 1) * nv]);
+            }
+        };
+        g.bench_function("kinematics", |b| {
+            b.iter(|| {
+                next(&mut d, false);
+                dynamics::body_kinematics(m, &mut d);
+            })
+        });
+        g.bench_function("kinematics_crba", |b| {
+            b.iter(|| {
+                next(&mut d, false);
+                dynamics::body_kinematics(m, &mut d);
+                dynamics::crba(m, &mut d);
+            })
+        });
+        g.bench_function("kinematics_crba_bias", |b| {
+            b.iter(|| {
+                next(&mut d, true);
+                dynamics::body_kinematics(m, &mut d);
+                dynamics::crba(m, &mut d);
+                dynamics::bias_forces(m, &mut d);
+            })
+        });
+        dynamics::forward_kinematics(m, &mut d);
+        let (mut jacp, mut jacr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
+        if is_site {
+            let site = m.site_id(frame).expect("site");
+            g.bench_function("site_jacobian", |b| {
+                b.iter(|| dynamics::jacobian_site(m, &d, black_box(site), &mut jacp, &mut jacr))
+            });
+        } else {
+            let body = m.body_id(frame).expect("body");
+            g.bench_function("site_jacobian", |b| {
+                b.iter(|| dynamics::jacobian_body(m, &d, black_box(body), &mut jacp, &mut jacr))
+            });
+        }
+        g.finish();
+    }
+}
+
+criterion_group!(step, benches, kernels);
 criterion_main!(step);
