@@ -2,7 +2,11 @@
 //! impedance controller computed every step; with `--features mujoco`, MuJoCo's `mj_step1`/`mj_step2` on the same
 //! XML with the same controller through the same [`Simulator`] interface; per-call cost of each algorithm. And
 //! the Franka Panda with its hand (Menagerie `panda.xml`: 9 DoFs, the fingers' tendon and equality, eight
-//! `general` servos holding the home posture, implicitfast), ours and MuJoCo's (contacts off, as ours).
+//! `general` servos holding the home posture, implicitfast), ours and MuJoCo's, both with contacts on (the panda
+//! file has no floor: its self-contacts are excluded, so it makes none at home).
+//!
+//! `contact/*` (`support/contacts.rs`): scenes with contacts, ours and MuJoCo's in one run — resting primitives,
+//! ten stacked boxes, the Panda pressing its hand on a table, the Robotiq 2F-85 closing on its hanging box.
 //!
 //! `step/*/moving` (ours and MuJoCo): both arms moving all run under the same joint + task impedance controller,
 //! its targets following min-jerk segments between the start posture and an offset one (and their end-effector
@@ -323,7 +327,6 @@ fn panda(c: &mut Criterion) {
     {
         use impedance_lab::mujoco::MujocoSim;
         let mut mj = MujocoSim::load(Path::new(PANDA), None).expect("MuJoCo loads the Panda");
-        mj.disable(MujocoSim::DISABLE_CONTACT);
         mj.set_ctrl(&PANDA_HOME);
         g.bench_function("mujoco/servo_hold", |b| b.iter(|| mj.step()));
     }
@@ -416,5 +419,8 @@ fn kernels(c: &mut Criterion) {
     }
 }
 
-criterion_group!(step, benches, kernels);
+#[path = "support/contacts.rs"]
+mod contacts;
+
+criterion_group!(step, benches, kernels, contacts::benches);
 criterion_main!(step);

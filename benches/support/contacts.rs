@@ -123,7 +123,11 @@ pub fn benches(c: &mut Criterion) {
         assert_eq!(ours.data.instability, None, "{}: our run is stable", scene.name);
         #[cfg(feature = "mujoco")]
         {
-            let dev = ours.qpos().iter().zip(mj.qpos()).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            let dev = ours
+                .qpos()
+                .iter()
+                .zip(mj.qpos())
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
             let (n_ours, n_mj) = (ours.data.collisions.contacts().len(), mj.ncon());
             eprintln!(
                 "contact/{}: after {} steps {n_ours} contacts (MuJoCo {n_mj}), qpos within {dev:e}",
