@@ -159,7 +159,9 @@ const EXPECT: &[Expect] = &[
     Expect {
         name: "gen3_playground",
         behaviour: Behaviour::Playground {
-            moved_min_m: 0.15,
+            // 0.147 m with contacts on: at `home` the shoulder link presses into the base (four contacts 1.2 cm
+            // deep, in MuJoCo too), whose friction holds joint 1 back a little
+            moved_min_m: 0.14,
             final_error_max_m: 0.04,
             rms_max_m: 0.035,
         },

@@ -3,7 +3,8 @@
 //! warm-up (so the contacts are made): resting primitives, ten stacked boxes, the Panda pressing its hand on a
 //! table (servos driving it down), and the Robotiq 2F-85 closing on its hanging box. Before timing, each scene
 //! checks that the two engines have the same number of contacts and states within 1e-6 after the warm-up (the
-//! box stack, chaotic, within 1e-3): like against like.
+//! box stack, chaotic, within 1e-3; the elliptic grasp within 1e-4, MuJoCo's solver at its default tolerance):
+//! like against like.
 
 use criterion::Criterion;
 use impedance_lab::dynamics::Engine;
@@ -60,6 +61,8 @@ struct Scene {
     path: PathBuf,
     ctrl: Vec<f64>,
     warm_up_steps: usize,
+    /// The agreement with MuJoCo required after the warm-up (checked with `--features mujoco`).
+    #[cfg_attr(not(feature = "mujoco"), allow(dead_code))]
     tolerance: f64,
 }
 
@@ -97,7 +100,8 @@ fn scenes() -> Vec<Scene> {
             path: grasp,
             ctrl: vec![255.0],
             warm_up_steps: 1000,
-            tolerance: 1e-6,
+            // elliptic cones: MuJoCo's Newton at its default tolerance (1e-8), ours exact
+            tolerance: 1e-4,
         });
     }
     v
