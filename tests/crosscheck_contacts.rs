@@ -5,6 +5,11 @@
 //! `qacc` ≤ 1e-8 relative.
 #![cfg(feature = "mujoco")]
 
+mod support;
+
+use support::compare::rel_err_floor1 as rel_err;
+use support::states::unit_quaternion;
+
 use impedance_lab::dynamics::Engine;
 use impedance_lab::mjcf::{LoadOptions, load_file};
 use impedance_lab::mujoco::MujocoSim;
@@ -22,28 +27,6 @@ fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/contact")
         .join(name)
-}
-
-fn max_abs(x: &[f64]) -> f64 {
-    x.iter().fold(0.0f64, |a, &v| a.max(v.abs()))
-}
-
-/// max |ours − theirs| / max(1, max |theirs|).
-fn rel_err(ours: &[f64], theirs: &[f64]) -> f64 {
-    assert_eq!(ours.len(), theirs.len(), "lengths differ");
-    let diff = ours.iter().zip(theirs).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-    diff / max_abs(theirs).max(1.0)
-}
-
-/// A uniformly random unit quaternion (w, x, y, z).
-fn unit_quaternion(rng: &mut fastrand::Rng) -> [f64; 4] {
-    loop {
-        let q: [f64; 4] = std::array::from_fn(|_| rng.f64() * 2.0 - 1.0);
-        let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if n > 0.1 && n <= 1.0 {
-            return q.map(|x| x / n);
-        }
-    }
 }
 
 /// A state with every free body's centre in `lo..hi` (so that bodies crowd each other and the floor), random

@@ -22,3 +22,9 @@ pub fn rel_err(ours: &[f64], theirs: &[f64]) -> f64 {
         d / max_abs(theirs).max(f64::MIN_POSITIVE)
     }
 }
+
+/// max |ours − theirs| / max(1, max |theirs|): relative to MuJoCo's largest entry, absolute below 1 (rows, forces
+/// and accelerations that may all be small).
+pub fn rel_err_floor1(ours: &[f64], theirs: &[f64]) -> f64 {
+    max_diff(ours, theirs) / max_abs(theirs).max(1.0)
+}
