@@ -24,32 +24,6 @@ use crate::geometry::hull::ConvexHull;
 use crate::model::{ContactOptions, GeomKind};
 use nalgebra::Vector3;
 
-/// The shape of a convex object.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum ObjKind {
-    Plane,
-    Sphere,
-    Capsule,
-    Ellipsoid,
-    Cylinder,
-    Box,
-    Mesh,
-}
-
-impl From<GeomKind> for ObjKind {
-    fn from(k: GeomKind) -> Self {
-        match k {
-            GeomKind::Plane => ObjKind::Plane,
-            GeomKind::Sphere => ObjKind::Sphere,
-            GeomKind::Capsule => ObjKind::Capsule,
-            GeomKind::Ellipsoid => ObjKind::Ellipsoid,
-            GeomKind::Cylinder => ObjKind::Cylinder,
-            GeomKind::Box => ObjKind::Box,
-            GeomKind::Mesh => ObjKind::Mesh,
-        }
-    }
-}
-
 /// Which support function is in use: the shape's own, or a sphere's centre / a capsule's segment (MuJoCo
 /// swaps `mjc_pointSupport` / `mjc_lineSupport` in while it measures their distance).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,7 +37,7 @@ pub(crate) enum SupportMode {
 /// size and margin, warm-start state of the mesh search, and the support points of the last simplex.
 #[derive(Debug, Clone)]
 pub(crate) struct CcdObj<'a> {
-    pub kind: ObjKind,
+    pub kind: GeomKind,
     pub mode: SupportMode,
     pub size: [f64; 3],
     pub pos: V3,
@@ -100,7 +74,7 @@ impl<'a> CcdObj<'a> {
     pub fn new(g: &CollisionGeom<'a>, margin: f64) -> Self {
         let r = &g.pose.rot;
         CcdObj {
-            kind: ObjKind::from(g.kind),
+            kind: g.kind,
             mode: SupportMode::Shape,
             size: [g.pose.size.x, g.pose.size.y, g.pose.size.z],
             pos: [g.pose.pos_m.x, g.pose.pos_m.y, g.pose.pos_m.z],
@@ -148,17 +122,17 @@ impl<'a> CcdObj<'a> {
         }
         let (mat, pos, size) = (&self.mat, &self.pos, &self.size);
         match self.kind {
-            ObjKind::Sphere => {
+            GeomKind::Sphere => {
                 let r = size[0];
                 [r * dir[0] + pos[0], r * dir[1] + pos[1], r * dir[2] + pos[2]]
             }
-            ObjKind::Capsule => {
+            GeomKind::Capsule => {
                 let l = mul_mat_t_vec3(mat, dir);
                 let mut s = [l[0] * size[0], l[1] * size[0], l[2] * size[0]];
                 s[2] += if l[2] >= 0.0 { size[1] } else { -size[1] };
                 local_to_global(mat, &s, pos)
             }
-            ObjKind::Ellipsoid => {
+            GeomKind::Ellipsoid => {
                 let l = mul_mat_t_vec3(mat, dir);
                 let mut s = [l[0] * size[0], l[1] * size[1], l[2] * size[2]];
                 let norm2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
@@ -175,7 +149,7 @@ impl<'a> CcdObj<'a> {
                 s[2] *= inv * size[2];
                 local_to_global(mat, &s, pos)
             }
-            ObjKind::Cylinder => {
+            GeomKind::Cylinder => {
                 let l = mul_mat_t_vec3(mat, dir);
                 let n2 = l[0] * l[0] + l[1] * l[1];
                 let scl = if n2 >= gjk::MINVAL * gjk::MINVAL {
@@ -187,7 +161,7 @@ impl<'a> CcdObj<'a> {
                 self.vertindex = if l[2] >= 0.0 { 0 } else { 1 };
                 local_to_global(mat, &s, pos)
             }
-            ObjKind::Box => {
+            GeomKind::Box => {
                 let l = mul_mat_t_vec3(mat, dir);
                 let s = [
                     if l[0] >= 0.0 { size[0] } else { -size[0] },
@@ -197,8 +171,8 @@ impl<'a> CcdObj<'a> {
                 self.vertindex = i32::from(s[0] > 0.0) | (i32::from(s[1] > 0.0) << 1) | (i32::from(s[2] > 0.0) << 2);
                 local_to_global(mat, &s, pos)
             }
-            ObjKind::Mesh => self.mesh_support(dir),
-            ObjKind::Plane => *pos,
+            GeomKind::Mesh => self.mesh_support(dir),
+            GeomKind::Plane => *pos,
         }
     }
 

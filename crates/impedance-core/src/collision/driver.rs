@@ -135,7 +135,6 @@ pub struct ContactPoint {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PairParams {
     pub condim: Condim,
-    pub gap_m: f64,
     pub friction: [f64; 5],
     pub solref: [f64; 2],
     pub solreffriction: [f64; 2],
@@ -145,10 +144,9 @@ pub struct PairParams {
 /// The parameters of a dynamic pair from its two geoms' (MuJoCo 4.0.1 `mj_contactParam`): the geom of higher
 /// `priority` gives condim, solref, solimp and friction; at equal priority condim and friction are the larger,
 /// solimp the `solmix`-weighted mean, and solref that mean when both time constants are positive, else the
-/// element-wise minimum (direct stiffness/damping). The gap is the sum (MuJoCo 4.0.1's `getGap`).
+/// element-wise minimum (direct stiffness/damping). (Margins and gaps are summed where the pair is collided.)
 pub fn mix_params(model: &Model, g1: usize, g2: usize) -> PairParams {
     let (a, b) = (&model.geoms[g1].contact, &model.geoms[g2].contact);
-    let gap_m = a.gap_m + b.gap_m;
     let (condim, solref, solimp, fri) = if a.priority > b.priority {
         (a.condim, a.solref, a.solimp, a.friction)
     } else if a.priority < b.priority {
@@ -171,7 +169,6 @@ pub fn mix_params(model: &Model, g1: usize, g2: usize) -> PairParams {
     };
     PairParams {
         condim,
-        gap_m,
         friction: [fri[0], fri[0], fri[1], fri[2], fri[2]],
         solref,
         solreffriction: [0.0, 0.0],
@@ -564,14 +561,9 @@ impl Collisions {
                 let p = &model.pairs[p];
                 PairParams {
                     condim: p.condim,
-                    gap_m: p.gap_m,
                     friction: p.friction,
                     solref: p.solref,
-                    solreffriction: if p.solreffriction != [0.0, 0.0] {
-                        p.solreffriction
-                    } else {
-                        [0.0, 0.0]
-                    },
+                    solreffriction: p.solreffriction,
                     solimp: p.solimp,
                 }
             }

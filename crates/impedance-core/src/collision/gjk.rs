@@ -28,7 +28,8 @@
 //! Nothing here allocates: every buffer is in [`CcdScratch`], created once. The objects ([`CcdObj`]) and their
 //! support functions are in [`super::convex`].
 
-use super::convex::{CcdObj, ObjKind, SupportMode};
+use super::convex::{CcdObj, SupportMode};
+use crate::model::GeomKind;
 
 pub(crate) type V3 = [f64; 3];
 
@@ -317,7 +318,7 @@ fn discrete(o: &CcdObj) -> bool {
     if matches!(o.mode, SupportMode::Point | SupportMode::Line) {
         return true;
     }
-    matches!(o.kind, ObjKind::Box | ObjKind::Mesh)
+    matches!(o.kind, GeomKind::Box | GeomKind::Mesh)
 }
 
 /// Support points of both objects (MuJoCo's `support`): `dir` on object 1, `dir_neg` on object 2, each pushed
@@ -2325,12 +2326,12 @@ fn inflate(st: &mut CcdStatus, nx: usize, margin1: f64, margin2: f64, normal: Op
 /// MuJoCo's `mjc_multicontact`: from the support features of the last GJK/EPA simplex, the contact polygon
 /// (module docs); the first contact is in `st` already. Returns the number of contacts (1 when none found).
 fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdObj, nconmax: usize) -> usize {
-    let plane1 = o1.kind == ObjKind::Plane;
-    let plane2 = o2.kind == ObjKind::Plane;
+    let plane1 = o1.kind == GeomKind::Plane;
+    let plane2 = o2.kind == GeomKind::Plane;
     if (!plane1 && o1.nsupp < 1) || (!plane2 && o2.nsupp < 1) {
         return 1;
     }
-    let no_polys = |o: &CcdObj| o.kind == ObjKind::Mesh && o.hull.is_none_or(|h| h.poly_adr.is_empty());
+    let no_polys = |o: &CcdObj| o.kind == GeomKind::Mesh && o.hull.is_none_or(|h| h.poly_adr.is_empty());
     if no_polys(o1) || no_polys(o2) {
         return 1;
     }
@@ -2374,10 +2375,10 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
     };
     let face_normals = |sc: &mut CcdScratch, second: bool, o: &CcdObj, nface: usize, vi: &[i32; 3], d: &V3| match o.kind
     {
-        ObjKind::Box => box_normals(sc, second, nface, o, vi, d),
-        ObjKind::Mesh => mesh_normals(sc, second, nface, o, vi),
-        ObjKind::Cylinder => cylinder_normals(sc, second, nface, o, vi),
-        ObjKind::Plane => {
+        GeomKind::Box => box_normals(sc, second, nface, o, vi, d),
+        GeomKind::Mesh => mesh_normals(sc, second, nface, o, vi),
+        GeomKind::Cylinder => cylinder_normals(sc, second, nface, o, vi),
+        GeomKind::Plane => {
             let n = [o.mat[2], o.mat[5], o.mat[8]];
             if second {
                 sc.n2[0] = n;
@@ -2399,10 +2400,10 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
         |sc: &mut CcdScratch, second: bool, o: &CcdObj, nface: usize, tri: &mut [V3; 3], vi: &[i32; 3], w: &V3| match o
             .kind
         {
-            ObjKind::Box => box_edge_normals(sc, second, nface, o, tri, vi),
-            ObjKind::Mesh => mesh_edge_normals(sc, second, nface, o, tri, vi),
-            ObjKind::Cylinder => cylinder_edge_normals(sc, second, o),
-            ObjKind::Capsule => capsule_edge_normals(sc, second, o, tri, w),
+            GeomKind::Box => box_edge_normals(sc, second, nface, o, tri, vi),
+            GeomKind::Mesh => mesh_edge_normals(sc, second, nface, o, tri, vi),
+            GeomKind::Cylinder => cylinder_edge_normals(sc, second, o),
+            GeomKind::Capsule => capsule_edge_normals(sc, second, o, tri, w),
             _ => 0,
         };
     if !aligned_faces(&mut res, &sc.n1[..nnorms1], &sc.n2[..nnorms2], &dir, face_tol) {
@@ -2435,7 +2436,7 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
     let (i, j) = (res[0], res[1]);
     // geom 1's edge or face
     if edgecon1 {
-        if o1.kind == ObjKind::Cylinder {
+        if o1.kind == GeomKind::Cylinder {
             let Some(g) = cylinder_generator(o1, &sc.n2[j]) else {
                 return 1;
             };
@@ -2449,10 +2450,10 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
         let ind = if edgecon2 { sc.idx1[j] } else { sc.idx1[i] };
         let mut f1 = std::mem::take(&mut sc.face1);
         nface1 = match o1.kind {
-            ObjKind::Box => box_face(&mut f1, o1, ind),
-            ObjKind::Mesh => mesh_face(&mut f1, o1, ind),
-            ObjKind::Cylinder => cylinder_face(&mut f1, o1, ind),
-            ObjKind::Plane => {
+            GeomKind::Box => box_face(&mut f1, o1, ind),
+            GeomKind::Mesh => mesh_face(&mut f1, o1, ind),
+            GeomKind::Cylinder => cylinder_face(&mut f1, o1, ind),
+            GeomKind::Plane => {
                 f1[0] = o1.pos;
                 0
             }
@@ -2462,7 +2463,7 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
     }
     // geom 2's edge or face
     if edgecon2 {
-        if o2.kind == ObjKind::Cylinder {
+        if o2.kind == GeomKind::Cylinder {
             let Some(g) = cylinder_generator(o2, &sc.n1[j]) else {
                 return 1;
             };
@@ -2476,10 +2477,10 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
         let ind = sc.idx2[j];
         let mut f2 = std::mem::take(&mut sc.face2);
         nface2 = match o2.kind {
-            ObjKind::Box => box_face(&mut f2, o2, ind),
-            ObjKind::Mesh => mesh_face(&mut f2, o2, ind),
-            ObjKind::Cylinder => cylinder_face(&mut f2, o2, ind),
-            ObjKind::Plane => {
+            GeomKind::Box => box_face(&mut f2, o2, ind),
+            GeomKind::Mesh => mesh_face(&mut f2, o2, ind),
+            GeomKind::Cylinder => cylinder_face(&mut f2, o2, ind),
+            GeomKind::Plane => {
                 f2[0] = o2.pos;
                 0
             }
@@ -2487,12 +2488,12 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
         };
         sc.face2 = f2;
     }
-    let margin1 = if o1.kind != ObjKind::Capsule {
+    let margin1 = if o1.kind != GeomKind::Capsule {
         0.5 * o1.margin
     } else {
         0.0
     };
-    let margin2 = if o2.kind != ObjKind::Capsule {
+    let margin2 = if o2.kind != GeomKind::Capsule {
         0.5 * o2.margin
     } else {
         0.0
@@ -2573,7 +2574,7 @@ fn ccd_run(config: &CcdConfig, sc: &mut CcdScratch, st: &mut CcdStatus, o1: &mut
     st.max_contacts = config.max_contacts.min(MAXCONPAIR);
     st.dist_cutoff = config.dist_cutoff;
 
-    let shrink = |k: ObjKind| matches!(k, ObjKind::Sphere | ObjKind::Capsule);
+    let shrink = |k: GeomKind| matches!(k, GeomKind::Sphere | GeomKind::Capsule);
     if shrink(o1.kind) || shrink(o2.kind) || o1.margin > 0.0 || o2.margin > 0.0 {
         let (margin1, margin2) = (o1.margin, o2.margin);
         let (mode1, mode2) = (o1.mode, o2.mode);
@@ -2582,22 +2583,22 @@ fn ccd_run(config: &CcdConfig, sc: &mut CcdScratch, st: &mut CcdStatus, o1: &mut
         o1.margin = 0.0;
         o2.margin = 0.0;
         match o1.kind {
-            ObjKind::Sphere => {
+            GeomKind::Sphere => {
                 full_margin1 += o1.size[0];
                 o1.mode = SupportMode::Point;
             }
-            ObjKind::Capsule => {
+            GeomKind::Capsule => {
                 full_margin1 += o1.size[0];
                 o1.mode = SupportMode::Line;
             }
             _ => {}
         }
         match o2.kind {
-            ObjKind::Sphere => {
+            GeomKind::Sphere => {
                 full_margin2 += o2.size[0];
                 o2.mode = SupportMode::Point;
             }
-            ObjKind::Capsule => {
+            GeomKind::Capsule => {
                 full_margin2 += o2.size[0];
                 o2.mode = SupportMode::Line;
             }
