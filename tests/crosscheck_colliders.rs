@@ -2,8 +2,9 @@
 //! box, a convex mesh and a non-convex one), `collision::narrow::collide` fed MuJoCo's geom poses and our
 //! loaded sizes and hulls gives MuJoCo's contacts: the same number, in the same order, each distance, point and
 //! full contact frame within 1e-12 — with multi-contact (`multiccd`) off and on, with and without a margin, at
-//! seeded random poses (many penetrating, some within the margin, some apart); and that our meshes' collision
-//! data (vertices, hull graph, seeds, polygons) are MuJoCo's.
+//! seeded random poses (many penetrating, some within the margin, some apart); that our meshes' collision
+//! data (vertices, hull graph, seeds, polygons) are MuJoCo's; and that in the six Menagerie scenes every nearby
+//! geom pair collides as MuJoCo's narrow phase does (meshes whose hull is not yet MuJoCo's listed and left out).
 #![cfg(feature = "mujoco")]
 
 use impedance_lab::collision::narrow::{CollisionGeom, CollisionScratch, collide};
@@ -289,6 +290,86 @@ fn every_collider_gives_mujocos_contacts() {
     }
 }
 
+/// One mesh's collision data against MuJoCo's: the first difference, described.
+fn compare_hull(theirs: &MujocoSim, model: &impedance_lab::model::Model, k: usize) -> Result<(), String> {
+    let mesh = &model.meshes[k];
+    let Some(hull) = mesh.hull.as_deref() else {
+        return Err("no hull".into());
+    };
+    let mj = theirs.mesh_collision(k).ok_or("MuJoCo has no mesh data")?;
+    if hull.vert.len() != mj.vert.len() {
+        return Err(format!("vertices: ours {}, MuJoCo {}", hull.vert.len(), mj.vert.len()));
+    }
+    for (a, b) in hull.vert.iter().zip(&mj.vert) {
+        if (0..3).any(|k| a[k] != f64::from(b[k])) {
+            return Err(format!("vertex {a:?} vs {b:?}"));
+        }
+    }
+    let g = hull.graph.as_ref().ok_or("no graph")?;
+    let nv = g.globalid.len();
+    if mj.graph.len() < 2 {
+        return Err("MuJoCo has no hull graph".into());
+    }
+    if mj.graph[0] as usize != nv || mj.graph[1] as usize != g.faces.len() {
+        return Err(format!(
+            "hull: ours {nv} vertices {} triangles, MuJoCo {} and {}",
+            g.faces.len(),
+            mj.graph[0],
+            mj.graph[1]
+        ));
+    }
+    let ours: Vec<i32> = g
+        .edge_adr
+        .iter()
+        .map(|&x| x as i32)
+        .chain(g.globalid.iter().map(|&x| x as i32))
+        .chain(g.edge_localid.iter().copied())
+        .chain(g.faces.iter().flat_map(|f| f.iter().map(|&x| x as i32)))
+        .collect();
+    if ours[..] != mj.graph[2..] {
+        let at = ours.iter().zip(&mj.graph[2..]).position(|(a, b)| a != b);
+        return Err(format!(
+            "graph differs ({nv} vertices, {} triangles) from entry {at:?} of {}",
+            g.faces.len(),
+            ours.len()
+        ));
+    }
+    let extrema: Vec<i32> = hull.extrema.iter().map(|&x| x as i32).collect();
+    if extrema[..] != mj.extrema[..] {
+        return Err("extrema differ".into());
+    }
+    let polys: Vec<Vec<i32>> = (0..hull.poly_adr.len())
+        .map(|i| {
+            let a = hull.poly_adr[i] as usize;
+            hull.poly_vert[a..a + hull.poly_num[i] as usize]
+                .iter()
+                .map(|&x| x as i32)
+                .collect()
+        })
+        .collect();
+    if polys != mj.polys {
+        return Err(format!("polygons: ours {}, MuJoCo {}", polys.len(), mj.polys.len()));
+    }
+    for (a, b) in hull.poly_normal.iter().zip(&mj.polynormal) {
+        if (0..3).any(|k| (a[k] - b[k]).abs() > TOL) {
+            return Err(format!("polygon normal {a:?} vs {b:?}"));
+        }
+    }
+    let map: Vec<Vec<i32>> = (0..hull.map_adr.len())
+        .map(|v| {
+            let a = hull.map_adr[v] as usize;
+            hull.map[a..a + hull.map_num[v] as usize]
+                .iter()
+                .map(|&x| x as i32)
+                .collect()
+        })
+        .collect();
+    if map != mj.polymap {
+        return Err("vertex-to-polygon map differs".into());
+    }
+    Ok(())
+}
+
 /// Our meshes' collision data are MuJoCo's: processed vertices, hull graph (vertex order, neighbour lists,
 /// triangles), hill-climb seeds, polygons (order, starting vertex, normals to 1e-12) and the vertex-to-polygon map.
 #[test]
@@ -297,56 +378,280 @@ fn mesh_hulls_are_mujocos() {
         let path = scene(name);
         let theirs = MujocoSim::load(&path, None).expect("MuJoCo loads");
         let loaded = load_file(&path, &LoadOptions::default()).expect("loads");
-        let mesh = &loaded.model.meshes[0];
-        let hull = mesh.hull.as_deref().expect("the mesh has a hull");
-        let mj = theirs.mesh_collision(0).expect("MuJoCo's mesh");
-        assert_eq!(hull.vert.len(), mj.vert.len(), "{name}: vertices");
-        for (a, b) in hull.vert.iter().zip(&mj.vert) {
-            for k in 0..3 {
-                assert_eq!(a[k], f64::from(b[k]), "{name}: vertex {a:?} vs {b:?}");
-            }
+        if let Err(e) = compare_hull(&theirs, &loaded.model, 0) {
+            panic!("{name}: {e}");
         }
-        let g = hull.graph.as_ref().expect("graph");
-        let nv = g.globalid.len();
-        assert_eq!(mj.graph[0] as usize, nv, "{name}: hull vertices");
-        assert_eq!(mj.graph[1] as usize, g.faces.len(), "{name}: hull triangles");
-        let ours: Vec<i32> = g
-            .edge_adr
-            .iter()
-            .map(|&x| x as i32)
-            .chain(g.globalid.iter().map(|&x| x as i32))
-            .chain(g.edge_localid.iter().copied())
-            .chain(g.faces.iter().flat_map(|f| f.iter().map(|&x| x as i32)))
-            .collect();
-        assert_eq!(&ours[..], &mj.graph[2..], "{name}: graph");
-        let extrema: Vec<i32> = hull.extrema.iter().map(|&x| x as i32).collect();
-        assert_eq!(&extrema[..], &mj.extrema[..], "{name}: extrema");
-        let polys: Vec<Vec<i32>> = (0..hull.poly_adr.len())
-            .map(|i| {
-                let a = hull.poly_adr[i] as usize;
-                hull.poly_vert[a..a + hull.poly_num[i] as usize]
-                    .iter()
-                    .map(|&x| x as i32)
-                    .collect()
-            })
-            .collect();
-        assert_eq!(polys, mj.polys, "{name}: polygons");
-        for (a, b) in hull.poly_normal.iter().zip(&mj.polynormal) {
-            for k in 0..3 {
-                assert!((a[k] - b[k]).abs() <= TOL, "{name}: polygon normal {a:?} vs {b:?}");
-            }
-        }
-        let map: Vec<Vec<i32>> = (0..hull.map_adr.len())
-            .map(|v| {
-                let a = hull.map_adr[v] as usize;
-                hull.map[a..a + hull.map_num[v] as usize]
-                    .iter()
-                    .map(|&x| x as i32)
-                    .collect()
-            })
-            .collect();
-        assert_eq!(map, mj.polymap, "{name}: vertex-to-polygon map");
     }
+}
+
+/// The Menagerie scenes in `../shared/assets/menagerie_models`.
+fn menagerie(scene: &str) -> PathBuf {
+    PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/assets/menagerie_models"
+    ))
+    .join(scene)
+}
+
+const MENAGERIE: [&str; 6] = [
+    "kuka_iiwa_14/scene.xml",
+    "franka_emika_panda/scene.xml",
+    "ufactory_xarm7/scene.xml",
+    "kinova_gen3/scene.xml",
+    "robotiq_2f85/scene.xml",
+    "aloha/scene.xml",
+];
+
+/// Menagerie collision meshes whose hulls are not yet MuJoCo's (scene folder, mesh name). qhull, which MuJoCo
+/// builds its hulls with, merges nearly coplanar facets (its default pre-merge, `C-0`) and drops the vertices
+/// that merging leaves redundant; `geometry::hull` does not merge yet (issue 20, open), so on CAD meshes with
+/// flat faces its hull keeps vertices MuJoCo's drops, or splits a flat face into other triangles. This list
+/// may only shrink.
+const HULLS_NOT_YET_MUJOCOS: &[(&str, &str)] = &[
+    ("franka_emika_panda", "link5_c0"),
+    ("franka_emika_panda", "link5_c2"),
+    ("ufactory_xarm7", "link_base"),
+    ("ufactory_xarm7", "link1"),
+    ("ufactory_xarm7", "link2"),
+    ("ufactory_xarm7", "link3"),
+    ("ufactory_xarm7", "link4"),
+    ("ufactory_xarm7", "link5"),
+    ("ufactory_xarm7", "link6"),
+    ("ufactory_xarm7", "end_tool"),
+    ("ufactory_xarm7", "base_link"),
+    ("ufactory_xarm7", "left_outer_knuckle"),
+    ("ufactory_xarm7", "left_inner_knuckle"),
+    ("ufactory_xarm7", "right_outer_knuckle"),
+    ("ufactory_xarm7", "right_inner_knuckle"),
+    ("kinova_gen3", "base_link"),
+    ("kinova_gen3", "shoulder_link"),
+    ("kinova_gen3", "half_arm_1_link"),
+    ("kinova_gen3", "half_arm_2_link"),
+    ("kinova_gen3", "forearm_link"),
+    ("kinova_gen3", "spherical_wrist_1_link"),
+    ("kinova_gen3", "spherical_wrist_2_link"),
+    ("kinova_gen3", "bracelet_with_vision_link"),
+    ("robotiq_2f85", "base_mount"),
+    ("robotiq_2f85", "base"),
+    ("robotiq_2f85", "driver"),
+    ("robotiq_2f85", "coupler"),
+    ("robotiq_2f85", "follower"),
+    ("robotiq_2f85", "spring_link"),
+    ("aloha", "vx300s_1_base"),
+    ("aloha", "vx300s_2_shoulder"),
+    ("aloha", "vx300s_3_upper_arm"),
+    ("aloha", "vx300s_4_upper_forearm"),
+    ("aloha", "vx300s_5_lower_forearm"),
+    ("aloha", "vx300s_6_wrist"),
+    ("aloha", "vx300s_7_gripper_prop"),
+    ("aloha", "vx300s_7_gripper_bar"),
+    ("aloha", "vx300s_7_gripper_wrist_mount"),
+    ("aloha", "vx300s_8_custom_finger_left"),
+    ("aloha", "vx300s_8_custom_finger_right"),
+    ("aloha", "d405_solid"),
+    ("aloha", "extrusion_2040_880"),
+    ("aloha", "extrusion_150"),
+    ("aloha", "corner_bracket"),
+    ("aloha", "extrusion_1220"),
+    ("aloha", "extrusion_1000"),
+    ("aloha", "angled_extrusion"),
+    ("aloha", "extrusion_600"),
+    ("aloha", "overhead_mount"),
+    ("aloha", "extrusion_2040_1000"),
+    ("aloha", "wormseye_mount"),
+];
+
+/// Whether mesh `k` of `scene` is on [`HULLS_NOT_YET_MUJOCOS`].
+fn hull_known_to_differ(scene: &str, model: &impedance_lab::model::Model, k: usize) -> bool {
+    let folder = scene.split('/').next().unwrap_or_default();
+    HULLS_NOT_YET_MUJOCOS
+        .iter()
+        .any(|&(f, m)| f == folder && m == model.meshes[k].name)
+}
+
+/// Every collision mesh of the six Menagerie scenes has MuJoCo's collision data, except those listed in
+/// [`HULLS_NOT_YET_MUJOCOS`] (each of which must still differ, so that the list only shrinks).
+#[test]
+fn menagerie_mesh_hulls_are_mujocos() {
+    let mut failures = Vec::new();
+    let (mut checked, mut same) = (0, 0);
+    for scene in MENAGERIE {
+        let path = menagerie(scene);
+        let theirs = MujocoSim::load(&path, None).expect("MuJoCo loads");
+        let loaded = load_file(&path, &LoadOptions::default()).expect("loads");
+        let model = &loaded.model;
+        for (k, mesh) in model.meshes.iter().enumerate() {
+            // MuJoCo builds hulls only for meshes that collide
+            if theirs.mesh_collision(k).is_none_or(|m| m.graph.len() < 2) {
+                continue;
+            }
+            checked += 1;
+            match (compare_hull(&theirs, model, k), hull_known_to_differ(scene, model, k)) {
+                (Ok(()), false) => same += 1,
+                (Ok(()), true) => failures.push(format!(
+                    "{scene} mesh {k} ({}): now MuJoCo's; take it off HULLS_NOT_YET_MUJOCOS",
+                    mesh.name
+                )),
+                (Err(e), false) => failures.push(format!("{scene} mesh {k} ({}): {e}", mesh.name)),
+                (Err(_), true) => {}
+            }
+        }
+    }
+    eprintln!("{same} of {checked} Menagerie collision meshes have MuJoCo's hull data");
+    for f in &failures {
+        eprintln!("{f}");
+    }
+    assert!(checked > 50, "only {checked} meshes with hulls");
+    assert!(failures.is_empty(), "{} meshes", failures.len());
+}
+
+/// In the six Menagerie scenes, at their keyframes and at seeded random joint states, every pair of collidable
+/// geoms of different bodies whose bounding spheres meet: our narrow phase on MuJoCo's geom poses gives MuJoCo's
+/// narrow phase's contacts (count, order, distance, point and normal within 1e-12) — where each mesh among them
+/// has MuJoCo's hull (see [`menagerie_mesh_hulls_are_mujocos`]).
+#[test]
+fn menagerie_geom_pairs_give_mujocos_contacts() {
+    let mut failures = Vec::new();
+    let mut total = 0;
+    for (s, scene) in MENAGERIE.iter().enumerate() {
+        let path = menagerie(scene);
+        let mut theirs = MujocoSim::load(&path, None).expect("MuJoCo loads");
+        let loaded = load_file(&path, &LoadOptions::default()).expect("loads");
+        let model = &loaded.model;
+        let opt = model.opt.contact.clone();
+        let mut scratch = CollisionScratch::for_model(model);
+        let mut out = ContactBuffer::with_capacity(64);
+        let rbound = theirs.geom_rbound().to_vec();
+        let bodies = theirs.geom_bodyid().to_vec();
+        let same_hull: Vec<bool> = (0..model.meshes.len())
+            .map(|k| compare_hull(&theirs, model, k).is_ok())
+            .collect();
+        let collidable: Vec<usize> = (0..model.geoms.len())
+            .filter(|&g| model.geoms[g].contype != 0 || model.geoms[g].conaffinity != 0)
+            .filter(|&g| model.geoms[g].mesh.is_none_or(|k| same_hull[k]))
+            .collect();
+        let mut rng = fastrand::Rng::with_seed(77 + s as u64);
+        let mut states: Vec<Vec<f64>> = model.keyframes.iter().map(|k| k.qpos.clone()).collect();
+        while states.len() < 200 {
+            let mut q = vec![0.0; theirs.nq()];
+            for j in theirs.joints() {
+                let a = j.qpos_adr;
+                match j.kind {
+                    0 => {
+                        for k in 0..3 {
+                            q[a + k] = 0.6 * rng.f64() - 0.3 + if k == 2 { 0.3 } else { 0.0 };
+                        }
+                        let u: [f64; 4] = std::array::from_fn(|_| rng.f64() - 0.5);
+                        let n = u.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-9);
+                        q[a + 3..a + 7].copy_from_slice(&u.map(|x| x / n));
+                    }
+                    1 => q[a..a + 4].copy_from_slice(&quat(&mut rng)),
+                    _ => {
+                        let (l, h) = j.range.unwrap_or((-1.0, 1.0));
+                        q[a] = l + (h - l) * rng.f64();
+                    }
+                }
+            }
+            states.push(q);
+        }
+        let (mut pairs, mut contacts) = (0, 0);
+        for (st, q) in states.iter().enumerate() {
+            theirs.set_state(0.0, q, &vec![0.0; theirs.nv()]);
+            theirs.forward();
+            let (xpos, xmat) = (theirs.geom_xpos().to_vec(), theirs.geom_xmat().to_vec());
+            let geom = |g: usize| {
+                let m = &xmat[9 * g..9 * g + 9];
+                let geom = &model.geoms[g];
+                CollisionGeom {
+                    kind: geom.kind,
+                    pose: GeomPose {
+                        pos_m: Vector3::new(xpos[3 * g], xpos[3 * g + 1], xpos[3 * g + 2]),
+                        rot: Matrix3::new(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]),
+                        size: Vector3::from(geom.size),
+                    },
+                    hull: geom.mesh.and_then(|k| model.meshes[k].hull.as_deref()),
+                }
+            };
+            for (i, &g1) in collidable.iter().enumerate() {
+                for &g2 in &collidable[i + 1..] {
+                    if bodies[g1] == bodies[g2] {
+                        continue;
+                    }
+                    let (k1, k2) = (model.geoms[g1].kind, model.geoms[g2].kind);
+                    if k1 == GeomKind::Plane && k2 == GeomKind::Plane {
+                        continue;
+                    }
+                    let d = (0..3)
+                        .map(|k| (xpos[3 * g1 + k] - xpos[3 * g2 + k]).powi(2))
+                        .sum::<f64>()
+                        .sqrt();
+                    let plane = k1 == GeomKind::Plane || k2 == GeomKind::Plane;
+                    if !plane && d > rbound[g1] + rbound[g2] {
+                        continue;
+                    }
+                    let (a, b) = if (k1 as u8) <= (k2 as u8) { (g1, g2) } else { (g2, g1) };
+                    let margin = model.geoms[a].contact.margin_m + model.geoms[b].contact.margin_m;
+                    let Some(mj) = theirs.narrow_phase(a, b, margin) else {
+                        continue;
+                    };
+                    out.clear();
+                    let n = collide(&geom(a), &geom(b), margin, &opt, &mut scratch, &mut out);
+                    pairs += 1;
+                    contacts += mj.len();
+                    let ours = out.as_slice();
+                    let what = || {
+                        let label = |g: usize| {
+                            let geom = &model.geoms[g];
+                            match geom.mesh {
+                                Some(k) => format!("mesh:{}", model.meshes[k].name),
+                                None => format!("{:?}", geom.kind),
+                            }
+                        };
+                        format!("{scene} state {st} geoms {a} {b} {} {} ::", label(a), label(b))
+                    };
+                    if n != mj.len() {
+                        failures.push(format!(
+                            "{}: MuJoCo {} contacts, ours {n}: MuJoCo {:?}, ours {:?}",
+                            what(),
+                            mj.len(),
+                            mj.iter().map(|c| (c.dist, c.pos)).collect::<Vec<_>>(),
+                            ours.iter().map(|c| (c.dist_m, c.pos_m)).collect::<Vec<_>>()
+                        ));
+                        continue;
+                    }
+                    for (i, (m, o)) in mj.iter().zip(ours).enumerate() {
+                        let ed = (m.dist - o.dist_m).abs();
+                        let ep = (0..3).map(|k| (m.pos[k] - o.pos_m[k]).abs()).fold(0.0, f64::max);
+                        let en = (0..3).map(|k| (m.normal[k] - o.normal[k]).abs()).fold(0.0, f64::max);
+                        if !(ed <= TOL && ep <= TOL && en <= TOL) {
+                            failures.push(format!(
+                                "{} contact {i}: dist {ed:.1e} pos {ep:.1e} normal {en:.1e} (MuJoCo {} {:?} {:?}; \
+                                 ours {} {:?} {:?})",
+                                what(),
+                                m.dist,
+                                m.pos,
+                                m.normal,
+                                o.dist_m,
+                                o.pos_m,
+                                o.normal
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!("{scene}: {} states, {pairs} pairs, {contacts} contacts", states.len());
+        total += contacts;
+    }
+    let show = std::env::var("COLLIDERS_SHOW")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(30);
+    for f in failures.iter().take(show) {
+        eprintln!("{f}");
+    }
+    assert!(failures.is_empty(), "{} mismatches (first shown above)", failures.len());
+    assert!(total > 15_000, "only {total} contacts compared");
 }
 
 /// Diagnostics (`COLLIDERS_STATE=scene:line`): our contacts on a dumped state (`COLLIDERS_DUMP`).
