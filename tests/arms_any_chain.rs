@@ -4,6 +4,8 @@
 //! 1e-9 rad, and sags without it), recorded under typed columns named after the model's joints; through MuJoCo
 //! 4.0.1 (the same servos turned into motors there) a Panda scenario follows our engine to 1e-6 rad.
 
+mod support;
+
 use impedance_lab::control::TermKind;
 use impedance_lab::scenario::Scenario;
 use impedance_lab::simulation::{ArmId, Column, Recorder, Simulation, SimulationError};
@@ -201,9 +203,9 @@ target = { kind = "initial" }
     let mut ours = sim(toml).expect("builds");
     let mut controls = sim(toml).expect("builds");
     let mut mj = MujocoSim::load(&Path::new(MENAGERIE).join("franka_emika_panda/scene.xml"), None).expect("loads");
-    // contacts on in both engines, except where some pair goes through the convex path (GJK/EPA): in the
-    // Menagerie scenes a few of those contacts still differ from MuJoCo's (issue 20, open)
-    if impedance_lab::collision::narrow::uses_convex_path(&ours.engine.model) {
+    // contacts on in both engines, except where some collision mesh's hull is not yet MuJoCo's (qhull's
+    // merging, issue 20, open: tests/support/hulls.rs): those models run without contacts in both
+    if !support::hulls::every_hull_is_mujocos(&mj, &ours.engine.model) {
         mj.disable(MujocoSim::DISABLE_CONTACT);
         ours.engine.model.opt.contact_enabled = false;
         controls.engine.model.opt.contact_enabled = false;

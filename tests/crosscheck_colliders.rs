@@ -7,6 +7,10 @@
 //! geom pair collides as MuJoCo's narrow phase does (meshes whose hull is not yet MuJoCo's listed and left out).
 #![cfg(feature = "mujoco")]
 
+mod support;
+
+use support::hulls::{compare_hull, hull_known_to_differ};
+
 use impedance_lab::collision::narrow::{CollisionGeom, CollisionScratch, collide};
 use impedance_lab::collision::{ContactBuffer, GeomPose};
 use impedance_lab::mjcf::{LoadOptions, load_file};
@@ -290,86 +294,6 @@ fn every_collider_gives_mujocos_contacts() {
     }
 }
 
-/// One mesh's collision data against MuJoCo's: the first difference, described.
-fn compare_hull(theirs: &MujocoSim, model: &impedance_lab::model::Model, k: usize) -> Result<(), String> {
-    let mesh = &model.meshes[k];
-    let Some(hull) = mesh.hull.as_deref() else {
-        return Err("no hull".into());
-    };
-    let mj = theirs.mesh_collision(k).ok_or("MuJoCo has no mesh data")?;
-    if hull.vert.len() != mj.vert.len() {
-        return Err(format!("vertices: ours {}, MuJoCo {}", hull.vert.len(), mj.vert.len()));
-    }
-    for (a, b) in hull.vert.iter().zip(&mj.vert) {
-        if (0..3).any(|k| a[k] != f64::from(b[k])) {
-            return Err(format!("vertex {a:?} vs {b:?}"));
-        }
-    }
-    let g = hull.graph.as_ref().ok_or("no graph")?;
-    let nv = g.globalid.len();
-    if mj.graph.len() < 2 {
-        return Err("MuJoCo has no hull graph".into());
-    }
-    if mj.graph[0] as usize != nv || mj.graph[1] as usize != g.faces.len() {
-        return Err(format!(
-            "hull: ours {nv} vertices {} triangles, MuJoCo {} and {}",
-            g.faces.len(),
-            mj.graph[0],
-            mj.graph[1]
-        ));
-    }
-    let ours: Vec<i32> = g
-        .edge_adr
-        .iter()
-        .map(|&x| x as i32)
-        .chain(g.globalid.iter().map(|&x| x as i32))
-        .chain(g.edge_localid.iter().copied())
-        .chain(g.faces.iter().flat_map(|f| f.iter().map(|&x| x as i32)))
-        .collect();
-    if ours[..] != mj.graph[2..] {
-        let at = ours.iter().zip(&mj.graph[2..]).position(|(a, b)| a != b);
-        return Err(format!(
-            "graph differs ({nv} vertices, {} triangles) from entry {at:?} of {}",
-            g.faces.len(),
-            ours.len()
-        ));
-    }
-    let extrema: Vec<i32> = hull.extrema.iter().map(|&x| x as i32).collect();
-    if extrema[..] != mj.extrema[..] {
-        return Err("extrema differ".into());
-    }
-    let polys: Vec<Vec<i32>> = (0..hull.poly_adr.len())
-        .map(|i| {
-            let a = hull.poly_adr[i] as usize;
-            hull.poly_vert[a..a + hull.poly_num[i] as usize]
-                .iter()
-                .map(|&x| x as i32)
-                .collect()
-        })
-        .collect();
-    if polys != mj.polys {
-        return Err(format!("polygons: ours {}, MuJoCo {}", polys.len(), mj.polys.len()));
-    }
-    for (a, b) in hull.poly_normal.iter().zip(&mj.polynormal) {
-        if (0..3).any(|k| (a[k] - b[k]).abs() > TOL) {
-            return Err(format!("polygon normal {a:?} vs {b:?}"));
-        }
-    }
-    let map: Vec<Vec<i32>> = (0..hull.map_adr.len())
-        .map(|v| {
-            let a = hull.map_adr[v] as usize;
-            hull.map[a..a + hull.map_num[v] as usize]
-                .iter()
-                .map(|&x| x as i32)
-                .collect()
-        })
-        .collect();
-    if map != mj.polymap {
-        return Err("vertex-to-polygon map differs".into());
-    }
-    Ok(())
-}
-
 /// Our meshes' collision data are MuJoCo's: processed vertices, hull graph (vertex order, neighbour lists,
 /// triangles), hill-climb seeds, polygons (order, starting vertex, normals to 1e-12) and the vertex-to-polygon map.
 #[test]
@@ -402,75 +326,8 @@ const MENAGERIE: [&str; 6] = [
     "aloha/scene.xml",
 ];
 
-/// Menagerie collision meshes whose hulls are not yet MuJoCo's (scene folder, mesh name). qhull, which MuJoCo
-/// builds its hulls with, merges nearly coplanar facets (its default pre-merge, `C-0`) and drops the vertices
-/// that merging leaves redundant; `geometry::hull` does not merge yet (issue 20, open), so on CAD meshes with
-/// flat faces its hull keeps vertices MuJoCo's drops, or splits a flat face into other triangles. This list
-/// may only shrink.
-const HULLS_NOT_YET_MUJOCOS: &[(&str, &str)] = &[
-    ("franka_emika_panda", "link5_c0"),
-    ("franka_emika_panda", "link5_c2"),
-    ("ufactory_xarm7", "link_base"),
-    ("ufactory_xarm7", "link1"),
-    ("ufactory_xarm7", "link2"),
-    ("ufactory_xarm7", "link3"),
-    ("ufactory_xarm7", "link4"),
-    ("ufactory_xarm7", "link5"),
-    ("ufactory_xarm7", "link6"),
-    ("ufactory_xarm7", "end_tool"),
-    ("ufactory_xarm7", "base_link"),
-    ("ufactory_xarm7", "left_outer_knuckle"),
-    ("ufactory_xarm7", "left_inner_knuckle"),
-    ("ufactory_xarm7", "right_outer_knuckle"),
-    ("ufactory_xarm7", "right_inner_knuckle"),
-    ("kinova_gen3", "base_link"),
-    ("kinova_gen3", "shoulder_link"),
-    ("kinova_gen3", "half_arm_1_link"),
-    ("kinova_gen3", "half_arm_2_link"),
-    ("kinova_gen3", "forearm_link"),
-    ("kinova_gen3", "spherical_wrist_1_link"),
-    ("kinova_gen3", "spherical_wrist_2_link"),
-    ("kinova_gen3", "bracelet_with_vision_link"),
-    ("robotiq_2f85", "base_mount"),
-    ("robotiq_2f85", "base"),
-    ("robotiq_2f85", "driver"),
-    ("robotiq_2f85", "coupler"),
-    ("robotiq_2f85", "follower"),
-    ("robotiq_2f85", "spring_link"),
-    ("aloha", "vx300s_1_base"),
-    ("aloha", "vx300s_2_shoulder"),
-    ("aloha", "vx300s_3_upper_arm"),
-    ("aloha", "vx300s_4_upper_forearm"),
-    ("aloha", "vx300s_5_lower_forearm"),
-    ("aloha", "vx300s_6_wrist"),
-    ("aloha", "vx300s_7_gripper_prop"),
-    ("aloha", "vx300s_7_gripper_bar"),
-    ("aloha", "vx300s_7_gripper_wrist_mount"),
-    ("aloha", "vx300s_8_custom_finger_left"),
-    ("aloha", "vx300s_8_custom_finger_right"),
-    ("aloha", "d405_solid"),
-    ("aloha", "extrusion_2040_880"),
-    ("aloha", "extrusion_150"),
-    ("aloha", "corner_bracket"),
-    ("aloha", "extrusion_1220"),
-    ("aloha", "extrusion_1000"),
-    ("aloha", "angled_extrusion"),
-    ("aloha", "extrusion_600"),
-    ("aloha", "overhead_mount"),
-    ("aloha", "extrusion_2040_1000"),
-    ("aloha", "wormseye_mount"),
-];
-
-/// Whether mesh `k` of `scene` is on [`HULLS_NOT_YET_MUJOCOS`].
-fn hull_known_to_differ(scene: &str, model: &impedance_lab::model::Model, k: usize) -> bool {
-    let folder = scene.split('/').next().unwrap_or_default();
-    HULLS_NOT_YET_MUJOCOS
-        .iter()
-        .any(|&(f, m)| f == folder && m == model.meshes[k].name)
-}
-
 /// Every collision mesh of the six Menagerie scenes has MuJoCo's collision data, except those listed in
-/// [`HULLS_NOT_YET_MUJOCOS`] (each of which must still differ, so that the list only shrinks).
+/// `HULLS_NOT_YET_MUJOCOS` (each of which must still differ, so that the list only shrinks).
 #[test]
 fn menagerie_mesh_hulls_are_mujocos() {
     let mut failures = Vec::new();

@@ -6,6 +6,8 @@
 //! minimiser of the same convex problem and the forces agree to round-off.
 #![cfg(feature = "mujoco")]
 
+mod support;
+
 use impedance_lab::dynamics::Engine;
 use impedance_lab::mjcf::{LoadOptions, load_file};
 use impedance_lab::mujoco::MujocoSim;
@@ -269,10 +271,9 @@ fn gripper_check(rel: &str, seed: u64, min_rows: usize, torque: f64) {
 fn gripper_check_with(rel: &str, seed: u64, min_rows: usize, torque: f64, run_contacts: bool) {
     println!("{rel}");
     let mut p = load_pair(&menagerie(rel));
-    // contacts on in both engines, except where some pair goes through the convex path (GJK/EPA): in the
-    // Menagerie scenes a few of those contacts still differ from MuJoCo's (issue 20, open), so those models
-    // run without contacts in both
-    if impedance_lab::collision::narrow::uses_convex_path(&p.ours.model) {
+    // contacts on in both engines, except where some collision mesh's hull is not yet MuJoCo's (qhull's
+    // merging, issue 20, open: tests/support/hulls.rs): those models run without contacts in both
+    if !support::hulls::every_hull_is_mujocos(&p.theirs, &p.ours.model) {
         p.theirs.disable(MujocoSim::DISABLE_CONTACT);
         p.ours.model.opt.contact_enabled = false;
     }

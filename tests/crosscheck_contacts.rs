@@ -1,6 +1,7 @@
 //! With contacts on, our collision driver and contact rows agree with MuJoCo 4.0.1 at ≥ 200 seeded random states
-//! per scene, most of them in contact or penetrating: the same contacts in the same order (geom pairs), `dist`,
-//! `pos` and the contact frame ≤ 1e-12, the mixed parameters exactly, and — with MuJoCo's solver at tolerance
+//! per scene, most of them in contact or penetrating: the same contacts in the same order (geom pairs; within a
+//! pair matched by position, since equal-depth box–box points may come in another order after a round-off
+//! difference in the poses), `dist`, `pos` and the contact frame ≤ 1e-12, the mixed parameters exactly, and — with MuJoCo's solver at tolerance
 //! 1e-15 — every row's residual, regulariser and reference acceleration, `efc_force`, `qfrc_constraint` and
 //! `qacc` ≤ 1e-8 relative.
 #![cfg(feature = "mujoco")]
@@ -8,6 +9,7 @@
 mod support;
 
 use support::compare::rel_err_floor1 as rel_err;
+use support::hulls::compare_hull;
 use support::states::unit_quaternion;
 
 use impedance_lab::dynamics::Engine;
@@ -60,6 +62,33 @@ struct Totals {
     max_force_err: f64,
 }
 
+/// For each of our contacts (geom pair, dist, pos), the index of MuJoCo's contact it is: the same pair, within
+/// the same run of that pair, the nearest point not yet taken (so the identity when the orders agree).
+fn match_within_pairs(ours: &[([usize; 2], f64, [f64; 3])], theirs: &[([usize; 2], f64, [f64; 3])]) -> Vec<usize> {
+    let mut taken = vec![false; theirs.len()];
+    let mut perm = Vec::with_capacity(ours.len());
+    let mut i = 0;
+    while i < ours.len() {
+        let g = ours[i].0;
+        let end = i + ours[i..].iter().take_while(|c| c.0 == g).count();
+        for (k, c) in ours.iter().enumerate().take(end).skip(i) {
+            let d = |j: usize| {
+                (c.1 - theirs[j].1)
+                    .abs()
+                    .max((0..3).map(|a| (c.2[a] - theirs[j].2[a]).abs()).fold(0.0, f64::max))
+            };
+            let best = (i..end.min(theirs.len()))
+                .filter(|&j| !taken[j] && theirs[j].0 == g)
+                .min_by(|&a, &b| d(a).total_cmp(&d(b)))
+                .unwrap_or(k.min(theirs.len().saturating_sub(1)));
+            taken[best] = true;
+            perm.push(best);
+        }
+        i = end;
+    }
+    perm
+}
+
 /// Compare one state: contacts, rows and the constrained acceleration.
 fn compare_state(ours: &Engine, theirs: &MujocoSim, label: &str, totals: &mut Totals) {
     let mine = ours.data.collisions.contacts();
@@ -82,7 +111,18 @@ fn compare_state(ours: &Engine, theirs: &MujocoSim, label: &str, totals: &mut To
         totals.states_in_contact += 1;
     }
     totals.contacts += mine.len();
-    for (i, (c, r)) in mine.iter().zip(&ref_contacts).enumerate() {
+    // Within one geom pair, equal-depth contacts of parallel faces (box–box) come out in an order that a
+    // round-off difference in the geoms' poses can change: match each of ours to MuJoCo's nearest of the same
+    // pair, and compare rows in that order.
+    let perm = match_within_pairs(
+        &mine
+            .iter()
+            .map(|c| (c.geom, c.dist_m, [c.pos_m.x, c.pos_m.y, c.pos_m.z]))
+            .collect::<Vec<_>>(),
+        &ref_contacts.iter().map(|r| (r.geom, r.dist, r.pos)).collect::<Vec<_>>(),
+    );
+    for (i, c) in mine.iter().enumerate() {
+        let r = &ref_contacts[perm[i]];
         let what = format!("{label}: contact {i} {:?}", names(c.geom));
         let mut err = (c.dist_m - r.dist).abs();
         for k in 0..3 {
@@ -118,11 +158,40 @@ fn compare_state(ours: &Engine, theirs: &MujocoSim, label: &str, totals: &mut To
     let rows = &ours.data.efc;
     assert_eq!(rows.n, theirs.nefc(), "{label}: nefc");
     let n = rows.n;
+    // MuJoCo's row of each of our rows: the same below the first contact row, then contact by contact in our order
+    let elliptic = ours.model.opt.contact.cone == impedance_lab::model::Cone::Elliptic;
+    let row_count = |dim: usize| match dim {
+        1 => 1,
+        d if elliptic => d,
+        d => 2 * (d - 1),
+    };
+    let first = ref_contacts
+        .iter()
+        .filter(|r| r.efc_address >= 0)
+        .map(|r| r.efc_address as usize)
+        .min()
+        .unwrap_or(n);
+    let mut row_of: Vec<usize> = (0..first).collect();
+    for &j in &perm {
+        let r = &ref_contacts[j];
+        if r.efc_address >= 0 {
+            let a = r.efc_address as usize;
+            row_of.extend(a..a + row_count(r.dim));
+        }
+    }
+    assert_eq!(row_of.len(), n, "{label}: contact rows");
+    let reorder = |v: &[f64]| row_of.iter().map(|&k| v[k]).collect::<Vec<f64>>();
+    let (pos, r, aref, force) = (
+        reorder(theirs.efc_pos()),
+        reorder(theirs.efc_r()),
+        reorder(theirs.efc_aref()),
+        reorder(theirs.efc_force()),
+    );
     let checks: [(&str, &[f64], &[f64]); 4] = [
-        ("efc_pos", &rows.pos[..n], theirs.efc_pos()),
-        ("efc_R", &rows.r[..n], theirs.efc_r()),
-        ("efc_aref", &rows.aref[..n], theirs.efc_aref()),
-        ("efc_force", &rows.force[..n], theirs.efc_force()),
+        ("efc_pos", &rows.pos[..n], &pos),
+        ("efc_R", &rows.r[..n], &r),
+        ("efc_aref", &rows.aref[..n], &aref),
+        ("efc_force", &rows.force[..n], &force),
     ];
     for (what, a, b) in checks {
         let e = rel_err(a, b);
@@ -133,7 +202,12 @@ fn compare_state(ours: &Engine, theirs: &MujocoSim, label: &str, totals: &mut To
         totals.max_force_err = totals.max_force_err.max(e);
     }
     if let Some(j) = theirs.efc_j_dense() {
-        let e = rel_err(&rows.jac[..n * ours.model.nv], j);
+        let nv = ours.model.nv;
+        let j: Vec<f64> = row_of
+            .iter()
+            .flat_map(|&k| j[k * nv..(k + 1) * nv].iter().copied())
+            .collect();
+        let e = rel_err(&rows.jac[..n * nv], &j);
         assert!(e <= GEOM_TOL * 10.0, "{label}: efc_J differs by {e:e}");
     }
     for (what, a, b) in [
@@ -210,23 +284,27 @@ fn menagerie(scene: &str) -> PathBuf {
         .join(scene)
 }
 
-/// At every keyframe and at random joint states inside the limits, the contacts of closed-form colliders are
-/// MuJoCo's (the same pairs in the same order, the same geometry); where every contact is of such a pair, the
-/// rows, forces and qacc agree too. Returns (states compared in full, contacts compared).
+/// At every keyframe and at random joint states inside the limits, the contacts of every geom pair whose meshes
+/// have MuJoCo's hull are MuJoCo's (the same pairs in the same order, the same geometry; within a pair, as a
+/// set); where every contact is of such a pair, the rows, forces and qacc agree too. Returns (states compared in
+/// full, contacts compared).
 fn crosscheck_scene(scene: &str, seed: u64) -> (usize, usize) {
-    use impedance_lab::collision::narrow::is_closed_form;
-    use impedance_lab::model::GeomKind;
     let path = menagerie(scene);
     let loaded = load_file(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{scene}: our loader: {e}"));
     let mut ours = Engine::new(loaded.model);
     let mut theirs = MujocoSim::load(&path, None).expect("MuJoCo loads the scene");
     theirs.set_solver_tolerance(1e-15, 1000);
-    let kinds: Vec<_> = ours.model.geoms.iter().map(|g| g.kind).collect();
-    // the contacts of closed-form colliders; the convex path's (GJK/EPA, plane–mesh) are pinned on authored
-    // pairs by tests/crosscheck_colliders.rs, and in these scenes a few still differ (issue 20, open)
-    // and box–box: in these scenes' thin finger pads a few box–box contacts still differ (open)
-    let boxbox = |g: [usize; 2]| kinds[g[0]] == GeomKind::Box && kinds[g[1]] == GeomKind::Box;
-    let supported = |g: [usize; 2]| is_closed_form(kinds[g[0]], kinds[g[1]]) && !boxbox(g);
+    // every pair whose meshes have MuJoCo's hull (tests/support/hulls.rs lists those that do not yet)
+    let model = &ours.model;
+    let same_hull: Vec<bool> = (0..model.meshes.len())
+        .map(|k| compare_hull(&theirs, model, k).is_ok())
+        .collect();
+    let geom_ok: Vec<bool> = model
+        .geoms
+        .iter()
+        .map(|g| g.mesh.is_none_or(|k| same_hull[k]))
+        .collect();
+    let supported = |g: [usize; 2]| geom_ok[g[0]] && geom_ok[g[1]];
     let mut states: Vec<(Vec<f64>, Vec<f64>)> = ours
         .model
         .keyframes
@@ -272,24 +350,21 @@ fn crosscheck_scene(scene: &str, seed: u64) -> (usize, usize) {
             "{label}: contact pairs"
         );
         // each geom pair's contacts, as a set
-        let mut i = 0;
-        while i < mine.len() {
-            let g = mine[i].geom;
-            let j = i + mine[i..].iter().take_while(|c| c.geom == g).count();
-            let mut a: Vec<_> = mine[i..j]
-                .iter()
-                .map(|c| (c.dist_m, [c.pos_m.x, c.pos_m.y, c.pos_m.z]))
-                .collect();
-            let mut b: Vec<_> = theirs_kept[i..j].iter().map(|c| (c.dist, c.pos)).collect();
-            a.sort_by(|x, y| x.1.partial_cmp(&y.1).unwrap_or(std::cmp::Ordering::Equal));
-            b.sort_by(|x, y| x.1.partial_cmp(&y.1).unwrap_or(std::cmp::Ordering::Equal));
-            for ((da, pa), (db, pb)) in a.iter().zip(&b) {
-                let e = (da - db)
-                    .abs()
-                    .max((0..3).map(|k| (pa[k] - pb[k]).abs()).fold(0.0, f64::max));
-                assert!(e <= GEOM_TOL, "{label}: contact {g:?} differs by {e:e}");
-            }
-            i = j;
+        let ours_c: Vec<_> = mine
+            .iter()
+            .map(|c| (c.geom, c.dist_m, [c.pos_m.x, c.pos_m.y, c.pos_m.z]))
+            .collect();
+        let theirs_c: Vec<_> = theirs_kept.iter().map(|c| (c.geom, c.dist, c.pos)).collect();
+        for (k, &j) in match_within_pairs(&ours_c, &theirs_c).iter().enumerate() {
+            let (g, da, pa) = ours_c[k];
+            let (_, db, pb) = theirs_c[j];
+            let e = (da - db)
+                .abs()
+                .max((0..3).map(|k| (pa[k] - pb[k]).abs()).fold(0.0, f64::max));
+            assert!(
+                e <= GEOM_TOL,
+                "{label}: contact {g:?} differs by {e:e}: ours {da} {pa:?}, MuJoCo {db} {pb:?}"
+            );
         }
         compared += theirs_kept.len();
     }

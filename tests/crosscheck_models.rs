@@ -199,10 +199,9 @@ fn every_model_mujoco_loads_loads_and_agrees_or_is_listed() {
             (Ok(loaded), None) => {
                 theirs.set_solver_tolerance(1e-15, 1000);
                 let mut ours = Engine::new(loaded.model);
-                // contacts on in both engines, except where some pair goes through the convex path (GJK/EPA): in the
-                // Menagerie scenes a few of those contacts still differ from MuJoCo's (issue 20, open), so those models
-                // run without contacts in both
-                if impedance_lab::collision::narrow::uses_convex_path(&ours.model) {
+                // contacts on in both engines, except where some collision mesh's hull is not yet MuJoCo's (qhull's
+                // merging, issue 20, open: tests/support/hulls.rs): those models run without contacts in both
+                if !support::hulls::every_hull_is_mujocos(&theirs, &ours.model) {
                     theirs.disable(MujocoSim::DISABLE_CONTACT);
                     ours.model.opt.contact_enabled = false;
                 }

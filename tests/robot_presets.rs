@@ -5,6 +5,8 @@
 //! MuJoCo 4.0.1 (the arm's servos made torque motors there too) follow our engine's closed loop to 1e-6 rad, up to
 //! the stated time where a run at the edge of the workspace turns chaotic.
 
+mod support;
+
 use impedance_lab::mjcf::{LoadOptions, load_file};
 use impedance_lab::scenario::{ROBOT_PRESETS, Scenario};
 use impedance_lab::simulation::{Simulation, Summary};
@@ -376,9 +378,9 @@ fn robot_presets_through_mujoco_match_our_engine() {
         let (mut ours, scene) = preset_sim(name);
         let (mut controls, _) = preset_sim(name);
         let mut mj = MujocoSim::load(&scene, None).expect("MuJoCo loads");
-        // contacts on in both engines, except where some pair goes through the convex path (GJK/EPA): in the
-        // Menagerie scenes a few of those contacts still differ from MuJoCo's (issue 20, open)
-        if impedance_lab::collision::narrow::uses_convex_path(&ours.engine.model) {
+        // contacts on in both engines, except where some collision mesh's hull is not yet MuJoCo's (qhull's
+        // merging, issue 20, open: tests/support/hulls.rs): those models run without contacts in both
+        if !support::hulls::every_hull_is_mujocos(&mj, &ours.engine.model) {
             mj.disable(MujocoSim::DISABLE_CONTACT);
             ours.engine.model.opt.contact_enabled = false;
             controls.engine.model.opt.contact_enabled = false;

@@ -3,6 +3,7 @@
 pub mod compare;
 pub mod gpu;
 pub mod http;
+pub mod hulls;
 pub mod snapshot;
 pub mod states;
 // Generated (scripts/mujoco-goldens.py), one table row per line: left as the script writes it.

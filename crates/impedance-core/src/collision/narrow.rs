@@ -69,52 +69,6 @@ impl CollisionScratch {
     }
 }
 
-/// Whether MuJoCo collides geoms of these types (`k1 ≤ k2`) with a closed-form collider (primitive or box),
-/// rather than through the convex path (GJK/EPA, multi-contact clipping, plane–convex).
-pub fn is_closed_form(k1: GeomKind, k2: GeomKind) -> bool {
-    use GeomKind::*;
-    matches!(
-        (k1, k2),
-        (Plane, Sphere | Capsule | Cylinder | Box)
-            | (Sphere, Sphere | Capsule | Cylinder | Box)
-            | (Capsule, Capsule | Box)
-            | (Box, Box)
-    )
-}
-
-/// Whether some geom pair of `model` that may collide (`contype`/`conaffinity` allow it, on different bodies, or
-/// an explicit pair) goes through the convex path ([`is_closed_form`] false).
-pub fn uses_convex_path(model: &Model) -> bool {
-    let collidable: Vec<&crate::model::Geom> = model
-        .geoms
-        .iter()
-        .filter(|g| g.contype != 0 || g.conaffinity != 0)
-        .collect();
-    let mut kinds: Vec<(GeomKind, i32, i32)> = Vec::new();
-    for g in &collidable {
-        match kinds.iter_mut().find(|k| k.0 == g.kind) {
-            Some(k) => {
-                k.1 |= g.contype;
-                k.2 |= g.conaffinity;
-            }
-            None => kinds.push((g.kind, g.contype, g.conaffinity)),
-        }
-    }
-    let convex = |a: GeomKind, b: GeomKind| {
-        let (a, b) = if a <= b { (a, b) } else { (b, a) };
-        let plane_plane = a == GeomKind::Plane && b == GeomKind::Plane;
-        !(plane_plane || is_closed_form(a, b))
-    };
-    kinds.iter().any(|a| {
-        kinds
-            .iter()
-            .any(|b| ((a.1 & b.2) != 0 || (b.1 & a.2) != 0) && convex(a.0, b.0))
-    }) || model
-        .pairs
-        .iter()
-        .any(|p| convex(model.geoms[p.geom1].kind, model.geoms[p.geom2].kind))
-}
-
 fn finite(g: &CollisionGeom) -> bool {
     let p = &g.pose;
     p.pos_m.iter().all(|x| x.is_finite()) && p.rot.iter().all(|x| x.is_finite()) && p.size.iter().all(|x| x.is_finite())
