@@ -305,6 +305,21 @@ fn crosscheck_scene(scene: &str, seed: u64) -> (usize, usize) {
         .map(|g| g.mesh.is_none_or(|k| same_hull[k]))
         .collect();
     let supported = |g: [usize; 2]| geom_ok[g[0]] && geom_ok[g[1]];
+    // bounding spheres: MuJoCo's (a mesh's from the box of its vertices, which MuJoCo takes before rounding
+    // them to single precision: within 1e-6 relative)
+    for (g, (&a, &b)) in ours
+        .data
+        .collisions
+        .consts
+        .geom_rbound
+        .iter()
+        .zip(theirs.geom_rbound())
+        .enumerate()
+    {
+        if geom_ok[g] && a.is_finite() {
+            assert!((a - b).abs() <= 1e-6 * b, "{scene}: geom {g} rbound {a} vs MuJoCo {b}");
+        }
+    }
     let mut states: Vec<(Vec<f64>, Vec<f64>)> = ours
         .model
         .keyframes

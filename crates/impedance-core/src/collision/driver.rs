@@ -191,6 +191,56 @@ pub fn geom_rbound(kind: GeomKind, size: &[f64; 3], mesh_rbound: Option<f64>) ->
     }
 }
 
+/// A geom's bounding box in its frame (centre, half-sizes), from its type and size, or a mesh's from its
+/// processed vertices (unbounded when they were not read; a plane is unbounded in x and y).
+fn geom_aabb(model: &Model, g: &crate::model::Geom) -> [f64; 6] {
+    let s = g.size;
+    let half = match g.kind {
+        GeomKind::Plane => [f64::INFINITY, f64::INFINITY, 0.0],
+        GeomKind::Sphere => [s[0]; 3],
+        GeomKind::Capsule => [s[0], s[0], s[0] + s[1]],
+        GeomKind::Ellipsoid | GeomKind::Box => s,
+        GeomKind::Cylinder => [s[0], s[0], s[1]],
+        GeomKind::Mesh => {
+            let vert = g.mesh.and_then(|k| model.meshes[k].hull.as_deref()).map(|h| &h.vert[..]);
+            let Some(vert) = vert.filter(|v| !v.is_empty()) else {
+                return [0.0, 0.0, 0.0, f64::INFINITY, f64::INFINITY, f64::INFINITY];
+            };
+            let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+            for v in vert {
+                for k in 0..3 {
+                    lo[k] = lo[k].min(v[k]);
+                    hi[k] = hi[k].max(v[k]);
+                }
+            }
+            return [
+                0.5 * (lo[0] + hi[0]),
+                0.5 * (lo[1] + hi[1]),
+                0.5 * (lo[2] + hi[2]),
+                0.5 * (hi[0] - lo[0]),
+                0.5 * (hi[1] - lo[1]),
+                0.5 * (hi[2] - lo[2]),
+            ];
+        }
+    };
+    [0.0, 0.0, 0.0, half[0], half[1], half[2]]
+}
+
+/// A geom's world-aligned box (centre, half-sizes) at pose (`pos`, `rot`) from its box in its own frame
+/// (`aabb`): the centre moved, the half-sizes |R| h. A plane (radius 0) is a point box at its centre and a geom
+/// with an unbounded box gets its sphere's (both as the bounding-sphere broad phase had them).
+fn world_box(aabb: &[f64; 6], rbound: f64, pos: &Vector3<f64>, rot: &Matrix3<f64>) -> [f64; 6] {
+    if rbound == 0.0 || !aabb[3..].iter().all(|h| h.is_finite()) {
+        return [pos.x, pos.y, pos.z, rbound, rbound, rbound];
+    }
+    let c = pos + rot * Vector3::new(aabb[0], aabb[1], aabb[2]);
+    let mut out = [c.x, c.y, c.z, 0.0, 0.0, 0.0];
+    for i in 0..3 {
+        out[3 + i] = (0..3).map(|j| rot[(i, j)].abs() * aabb[3 + j]).sum();
+    }
+    out
+}
+
 /// The per-model constants of collision detection (what MuJoCo's compiler stores as `body_weldid`,
 /// `body_contype`, `body_conaffinity`, `body_geomadr`, `geom_rbound`, `pair_signature`, `exclude_signature`).
 #[derive(Debug, Clone)]
@@ -209,6 +259,9 @@ pub struct CollisionConstants {
     pub always: Vec<usize>,
     /// Bounding-sphere radius of each geom.
     pub geom_rbound: Vec<f64>,
+    /// Each geom's bounding box in its own frame, centre then half-sizes (MuJoCo's `geom_aabb`; a plane's is
+    /// unbounded in x and y).
+    pub geom_aabb: Vec<[f64; 6]>,
     /// Signatures of the explicit pairs and excluded body pairs (sorted, as `Model::pairs`/`excludes`).
     pub pair_signature: Vec<u32>,
     pub exclude_signature: Vec<u32>,
@@ -243,7 +296,19 @@ impl CollisionConstants {
                 collidable(b) && ((b == WORLD && !body_geoms[b].is_empty()) || (weld[b] == WORLD && has_plane[b]))
             })
             .collect();
-        let geom_rbound = model.geoms.iter().map(|g| geom_rbound(g.kind, &g.size, None)).collect();
+        let geom_aabb: Vec<[f64; 6]> = model.geoms.iter().map(|g| geom_aabb(model, g)).collect();
+        // a mesh's sphere bounds its box (MuJoCo: the distance to the box's farthest corner); a mesh whose
+        // vertices were not read stays unbounded
+        let geom_rbound = model
+            .geoms
+            .iter()
+            .zip(&geom_aabb)
+            .map(|(g, b)| {
+                let mesh = (g.kind == GeomKind::Mesh && b[3].is_finite())
+                    .then(|| (0..3).map(|k| (b[k].abs() + b[k + 3]).powi(2)).sum::<f64>().sqrt());
+                geom_rbound(g.kind, &g.size, mesh)
+            })
+            .collect();
         let geom_body = |g: usize| model.geoms[g].body;
         CollisionConstants {
             pair_signature: model
@@ -259,6 +324,7 @@ impl CollisionConstants {
             body_conaffinity,
             always,
             geom_rbound,
+            geom_aabb,
         }
     }
 
@@ -295,6 +361,8 @@ pub struct Collisions {
     sweep: Vec<(f64, u32)>,
     active: Vec<u32>,
     boxes: Vec<[f64; 6]>,
+    /// Each collidable geom's world-aligned box this step (centre, half-sizes; see [`world_box`]).
+    world_boxes: Vec<[f64; 6]>,
     keys: Vec<([usize; 2], usize)>,
     reorder: Vec<ContactPoint>,
 }
@@ -316,6 +384,7 @@ impl Collisions {
             sweep: Vec::with_capacity(2 * nbody),
             active: Vec::with_capacity(nbody),
             boxes: vec![[0.0; 6]; nbody],
+            world_boxes: vec![[0.0; 6]; model.geoms.len()],
             keys: Vec::with_capacity(capacity),
             reorder: Vec::with_capacity(capacity),
         }
@@ -345,7 +414,7 @@ impl Collisions {
     }
 
     /// Stage 1: the candidate body pairs into `self.body_pairs`, sorted and unique.
-    fn broad_phase(&mut self, model: &Model, geom_xpos: &[Vector3<f64>]) {
+    fn broad_phase(&mut self, model: &Model, geom_xpos: &[Vector3<f64>], geom_xmat: &[Matrix3<f64>]) {
         let c = &self.consts;
         let filterparent = model.opt.contact.filterparent_enabled;
         self.body_pairs.clear();
@@ -363,6 +432,9 @@ impl Collisions {
             .contact
             .override_enabled
             .then_some(0.5 * model.opt.contact.o_margin_m);
+        for (g, wb) in self.world_boxes.iter_mut().enumerate() {
+            *wb = world_box(&self.consts.geom_aabb[g], self.consts.geom_rbound[g], &geom_xpos[g], &geom_xmat[g]);
+        }
         self.sweep.clear();
         let (mut lo, mut hi) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
         for b in 1..nbody {
@@ -379,11 +451,11 @@ impl Collisions {
             ];
             for &g in &self.consts.body_geoms[b] {
                 let c = &model.geoms[g].contact;
-                let r = self.consts.geom_rbound[g] + override_margin.unwrap_or(c.margin_m) + c.gap_m;
-                let p = geom_xpos[g];
+                let grow = override_margin.unwrap_or(c.margin_m) + c.gap_m;
+                let wb = self.world_boxes[g];
                 for k in 0..3 {
-                    bx[k] = bx[k].min(p[k] - r);
-                    bx[k + 3] = bx[k + 3].max(p[k] + r);
+                    bx[k] = bx[k].min(wb[k] - wb[k + 3] - grow);
+                    bx[k + 3] = bx[k + 3].max(wb[k] + wb[k + 3] + grow);
                 }
             }
             // A NaN pose makes a box that overlaps nothing; the step reports the NaN elsewhere.
@@ -455,7 +527,7 @@ impl Collisions {
         if !model.opt.contact_enabled || model.bodies.len() < 2 {
             return;
         }
-        self.broad_phase(model, geom_xpos);
+        self.broad_phase(model, geom_xpos, geom_xmat);
         let npair = model.pairs.len();
         let mut pairadr = 0;
         for i in 0..self.body_pairs.len() {
@@ -535,7 +607,7 @@ impl Collisions {
             }
         };
         let detect = margin + gap;
-        if self.sphere_filtered(model, g1, g2, detect, geom_xpos, geom_xmat) {
+        if self.sphere_filtered(model, g1, g2, detect, geom_xpos, geom_xmat) || self.box_filtered(g1, g2, detect) {
             return;
         }
         let collision_geom = |g: usize| {
@@ -613,6 +685,18 @@ impl Collisions {
         self.reorder.extend(self.keys.iter().map(|&(_, i)| run[i]));
         self.contacts.truncate(start);
         self.contacts.extend_from_slice(&self.reorder);
+    }
+
+    /// True when the two geoms' world-aligned boxes (this step's, from their frames' boxes) are more than
+    /// `margin` apart along a world axis: then the geoms are too, and no collider would find a contact. A
+    /// plane, or a geom without a bounded box, is never filtered here.
+    fn box_filtered(&self, g1: usize, g2: usize, margin: f64) -> bool {
+        let (a, b) = (&self.world_boxes[g1], &self.world_boxes[g2]);
+        let plane = self.consts.geom_rbound[g1] == 0.0 || self.consts.geom_rbound[g2] == 0.0;
+        if plane || !(a[3..].iter().chain(&b[3..]).all(|h| h.is_finite())) {
+            return false;
+        }
+        (0..3).any(|k| a[k] + a[k + 3] + margin < b[k] - b[k + 3] || b[k] + b[k + 3] + margin < a[k] - a[k + 3])
     }
 
     /// MuJoCo's `mj_filterSphere`: true when the bounding spheres (grown by `margin`) are apart, or a plane's

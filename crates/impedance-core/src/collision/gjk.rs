@@ -217,7 +217,15 @@ pub(crate) struct CcdConfig {
 /// polygon and `vertex_degree` polygons per vertex (at least a cylinder's 16-gon and a box's 3 faces).
 #[derive(Debug, Clone)]
 pub struct CcdScratch {
+    /// The last run's result (read by the caller after [`ccd`]).
     pub(crate) status: CcdStatus,
+    buf: CcdBuffers,
+}
+
+/// The polytope's, EPA's and multi-contact's arrays (kept apart from [`CcdStatus`] so that a run borrows the
+/// two separately, without moving the status in and out).
+#[derive(Debug, Clone)]
+struct CcdBuffers {
     iterations: usize,
     verts: Vec<Vertex>,
     faces: Vec<Face>,
@@ -257,11 +265,30 @@ impl CcdScratch {
     /// vertices and vertices in at most `vertex_degree` polygons.
     pub fn new(iterations: usize, polygon_vertices: usize, vertex_degree: usize) -> Self {
         let n = iterations.clamp(1, 1000);
-        let maxedges = 24 + n.saturating_sub(35);
         let npoly = polygon_vertices.max(16);
         let ndeg = vertex_degree.max(3);
         CcdScratch {
             status: CcdStatus::default(),
+            buf: CcdBuffers::new(n, npoly, ndeg),
+        }
+    }
+
+    /// The last run's GJK iterations, EPA iterations, EPA status and witness count.
+    pub(crate) fn debug_stats(&self) -> (usize, usize, i32, usize) {
+        let s = &self.status;
+        (s.gjk_iterations, s.epa_iterations, s.epa_status, s.nx)
+    }
+
+    /// The EPA iterations these buffers hold.
+    pub fn iterations(&self) -> usize {
+        self.buf.iterations
+    }
+}
+
+impl CcdBuffers {
+    fn new(n: usize, npoly: usize, ndeg: usize) -> Self {
+        let maxedges = 24 + n.saturating_sub(35);
+        CcdBuffers {
             iterations: n,
             verts: vec![Vertex::default(); 5 + n + 1],
             faces: vec![Face::default(); 6 * n],
@@ -282,17 +309,6 @@ impl CcdScratch {
             clipped: vec![[0.0; 3]; 2 * npoly + 8],
             pn: vec![[0.0; 3]; npoly],
         }
-    }
-
-    /// The last run's GJK iterations, EPA iterations, EPA status and witness count.
-    pub(crate) fn debug_stats(&self) -> (usize, usize, i32, usize) {
-        let s = &self.status;
-        (s.gjk_iterations, s.epa_iterations, s.epa_status, s.nx)
-    }
-
-    /// The EPA iterations these buffers hold.
-    pub fn iterations(&self) -> usize {
-        self.iterations
     }
 }
 
@@ -779,7 +795,7 @@ fn gjk(st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) {
 // ------------------------------------------------------------------------------------------------ EPA
 
 /// MuJoCo's `epaSupport`: a new polytope vertex along `d` (normalised by `dnorm`; x when too short).
-fn epa_support(sc: &mut CcdScratch, pt: &mut Polytope, o1: &mut CcdObj, o2: &mut CcdObj, d: &V3, dnorm: f64) -> usize {
+fn epa_support(sc: &mut CcdBuffers, pt: &mut Polytope, o1: &mut CcdObj, o2: &mut CcdObj, d: &V3, dnorm: f64) -> usize {
     let mut dir = [1.0, 0.0, 0.0];
     let mut dir_neg = [-1.0, 0.0, 0.0];
     if dnorm > MINVAL {
@@ -796,7 +812,7 @@ fn epa_support(sc: &mut CcdScratch, pt: &mut Polytope, o1: &mut CcdObj, o2: &mut
 }
 
 /// MuJoCo's `insertVertex`: simplex vertex `i` of the two objects into the polytope.
-fn insert_vertex(sc: &mut CcdScratch, pt: &mut Polytope, o1: &CcdObj, o2: &CcdObj, i: usize) -> usize {
+fn insert_vertex(sc: &mut CcdBuffers, pt: &mut Polytope, o1: &CcdObj, o2: &CcdObj, i: usize) -> usize {
     let n = pt.nverts;
     pt.nverts += 1;
     let vert1 = vec_at(&o1.suppvert, i);
@@ -814,7 +830,7 @@ fn insert_vertex(sc: &mut CcdScratch, pt: &mut Polytope, o1: &CcdObj, o2: &CcdOb
 }
 
 /// MuJoCo's `replaceSimplex3`: the simplex becomes a triangle of the polytope, which is reset.
-fn replace_simplex3(sc: &CcdScratch, pt: &mut Polytope, o1: &mut CcdObj, o2: &mut CcdObj, v: [usize; 3]) {
+fn replace_simplex3(sc: &CcdBuffers, pt: &mut Polytope, o1: &mut CcdObj, o2: &mut CcdObj, v: [usize; 3]) {
     o1.nsupp = 3;
     o2.nsupp = 3;
     for (i, &vi) in v.iter().enumerate() {
@@ -889,7 +905,7 @@ fn ray_triangle(det: &mut [f64; 3], v1: &V3, v2: &V3, v3: &V3, v4: &V3, v5: &V3,
 /// MuJoCo's `attachFace`: a new face (v1, v2, v3) with its neighbours across (v1,v2), (v2,v3), (v3,v1); its
 /// vector is the origin's projection on its plane (from the vertices reversed), turned outward from the
 /// polytope's centre. Returns its squared distance, 0 if the projection cannot be made.
-fn attach_face(sc: &mut CcdScratch, pt: &mut Polytope, v: [usize; 3], adj: [usize; 3]) -> f64 {
+fn attach_face(sc: &mut CcdBuffers, pt: &mut Polytope, v: [usize; 3], adj: [usize; 3]) -> f64 {
     let fi = pt.nfaces;
     pt.nfaces += 1;
     let (Some(a), Some(b), Some(c)) = (sc.verts.get(v[0]), sc.verts.get(v[1]), sc.verts.get(v[2])) else {
@@ -916,12 +932,12 @@ fn attach_face(sc: &mut CcdScratch, pt: &mut Polytope, v: [usize; 3], adj: [usiz
 
 /// Polytope vertex `i`'s Minkowski point.
 #[inline]
-fn pv(sc: &CcdScratch, i: usize) -> V3 {
+fn pv(sc: &CcdBuffers, i: usize) -> V3 {
     sc.verts.get(i).map_or([0.0; 3], |v| v.vert)
 }
 
 /// Copy polytope vertex `v` into the objects' support slot `slot`.
-fn copy_support(sc: &CcdScratch, o1: &mut CcdObj, o2: &mut CcdObj, slot: usize, v: usize) {
+fn copy_support(sc: &CcdBuffers, o1: &mut CcdObj, o2: &mut CcdObj, slot: usize, v: usize) {
     let vx = sc.verts[v];
     o1.suppvert[3 * slot..3 * slot + 3].copy_from_slice(&vx.vert1);
     o2.suppvert[3 * slot..3 * slot + 3].copy_from_slice(&vx.vert2);
@@ -930,7 +946,7 @@ fn copy_support(sc: &CcdScratch, o1: &mut CcdObj, o2: &mut CcdObj, slot: usize, 
 }
 
 /// MuJoCo 4's `replaceSimplex2`: the simplex becomes the polytope's edge (v1, v2); the polytope is emptied.
-fn replace_simplex2(sc: &CcdScratch, pt: &mut Polytope, o1: &mut CcdObj, o2: &mut CcdObj, v1: usize, v2: usize) {
+fn replace_simplex2(sc: &CcdBuffers, pt: &mut Polytope, o1: &mut CcdObj, o2: &mut CcdObj, v1: usize, v2: usize) {
     copy_support(sc, o1, o2, 0, v1);
     copy_support(sc, o1, o2, 1, v2);
     o1.nsupp = 2;
@@ -955,7 +971,7 @@ fn origin_on_edge(v1: &V3, v2: &V3) -> bool {
 /// origin is nearer (the first on ties).
 #[allow(clippy::too_many_arguments)]
 fn replace_best_simplex3(
-    sc: &CcdScratch,
+    sc: &CcdBuffers,
     pt: &mut Polytope,
     o1: &mut CcdObj,
     o2: &mut CcdObj,
@@ -993,7 +1009,7 @@ fn replace_best_simplex3(
 }
 
 /// Map every face of the initial polytope.
-fn map_all_faces(sc: &mut CcdScratch, pt: &mut Polytope) -> i32 {
+fn map_all_faces(sc: &mut CcdBuffers, pt: &mut Polytope) -> i32 {
     for i in 0..pt.nfaces {
         sc.map[i] = i;
         sc.faces[i].index = i as i32;
@@ -1006,7 +1022,7 @@ fn map_all_faces(sc: &mut CcdScratch, pt: &mut Polytope) -> i32 {
 /// around it; when the ray v1→v2 misses their triangle, a fourth support across the weakest edge replaces one
 /// of them; then a hexahedron of six faces. A face through the origin starts `polytope3` over from the better
 /// neighbouring triangle; a non-convex hexahedron stops EPA (unless a face is within `mjMINEPATOL`).
-fn polytope2(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> i32 {
+fn polytope2(sc: &mut CcdBuffers, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> i32 {
     let v1i = insert_vertex(sc, pt, o1, o2, 0);
     let v2i = insert_vertex(sc, pt, o1, o2, 1);
     let diff = sub3(&pv(sc, v2i), &pv(sc, v1i));
@@ -1156,7 +1172,7 @@ fn recover_hexa(idx: &mut [usize; 5], det: &[f64; 3]) -> bool {
 /// the triangle or in its plane, or a polytope missing the origin stops EPA; a face through the origin does too,
 /// unless (`allow_p2`) the origin is on an edge of the triangle, which starts `polytope2` from that edge.
 fn polytope3(
-    sc: &mut CcdScratch,
+    sc: &mut CcdBuffers,
     pt: &mut Polytope,
     st: &mut CcdStatus,
     o1: &mut CcdObj,
@@ -1246,7 +1262,7 @@ fn polytope3(
 /// MuJoCo 4's `polytope4`: the initial polytope is GJK's tetrahedron; a face through the origin, or a
 /// tetrahedron that numerically misses the origin with a face within `mjMINEPATOL`, starts `polytope3` over
 /// from that face.
-fn polytope4(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> i32 {
+fn polytope4(sc: &mut CcdBuffers, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> i32 {
     let v1 = insert_vertex(sc, pt, o1, o2, 0);
     let v2 = insert_vertex(sc, pt, o1, o2, 1);
     let v3 = insert_vertex(sc, pt, o1, o2, 2);
@@ -1286,7 +1302,7 @@ fn polytope4(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mu
 }
 
 /// MuJoCo's `deleteFace`.
-fn delete_face(sc: &mut CcdScratch, pt: &mut Polytope, f: usize) {
+fn delete_face(sc: &mut CcdBuffers, pt: &mut Polytope, f: usize) {
     let idx = sc.faces[f].index;
     if idx >= 0 {
         let idx = idx as usize;
@@ -1299,7 +1315,7 @@ fn delete_face(sc: &mut CcdScratch, pt: &mut Polytope, f: usize) {
 }
 
 /// MuJoCo's `addEdge`: false when the horizon is full (the count still grows, for the warning).
-fn add_edge(sc: &mut CcdScratch, pt: &mut Polytope, index: usize, edge: usize) -> bool {
+fn add_edge(sc: &mut CcdBuffers, pt: &mut Polytope, index: usize, edge: usize) -> bool {
     let i = pt.nedges;
     pt.nedges += 1;
     if i < pt.maxedges {
@@ -1311,7 +1327,7 @@ fn add_edge(sc: &mut CcdScratch, pt: &mut Polytope, index: usize, edge: usize) -
 }
 
 /// MuJoCo's `getEdge`: the edge of face `f` that starts at `vertex`.
-fn get_edge(sc: &CcdScratch, f: usize, vertex: usize) -> usize {
+fn get_edge(sc: &CcdBuffers, f: usize, vertex: usize) -> usize {
     let v = sc.faces[f].verts;
     if v[0] == vertex {
         0
@@ -1324,9 +1340,9 @@ fn get_edge(sc: &CcdScratch, f: usize, vertex: usize) -> usize {
 
 /// MuJoCo's `horizonRec`, depth first with an explicit stack: 1 if `face` is visible from w (deleted, its
 /// neighbours walked), 0 if not, -1 if the horizon overflowed below it.
-fn horizon_rec(sc: &mut CcdScratch, pt: &mut Polytope, face: usize, e: usize) -> i32 {
+fn horizon_rec(sc: &mut CcdBuffers, pt: &mut Polytope, face: usize, e: usize) -> i32 {
     // visible by more than mjMINEPATOL times the face's distance (at least mjMINVAL)
-    let visible = |sc: &CcdScratch, pt: &Polytope, f: usize| {
+    let visible = |sc: &CcdBuffers, pt: &Polytope, f: usize| {
         let face = &sc.faces[f];
         let tol = MINEPATOL * face.dist2.sqrt();
         let vis_tol = if tol > MINVAL { tol } else { MINVAL };
@@ -1406,7 +1422,7 @@ fn horizon_rec(sc: &mut CcdScratch, pt: &mut Polytope, face: usize, e: usize) ->
 }
 
 /// MuJoCo's `horizon`: delete `face` and walk its three neighbours; 0 on success, -1 on overflow.
-fn horizon(sc: &mut CcdScratch, pt: &mut Polytope, face: usize) -> i32 {
+fn horizon(sc: &mut CcdBuffers, pt: &mut Polytope, face: usize) -> i32 {
     delete_face(sc, pt, face);
     let verts = sc.faces[face].verts;
     let mut ret = 0;
@@ -1424,7 +1440,7 @@ fn horizon(sc: &mut CcdScratch, pt: &mut Polytope, face: usize) -> i32 {
 }
 
 /// MuJoCo's `epaWitness`: witness points on the face; returns the signed distance.
-fn epa_witness(sc: &CcdScratch, f: usize, x1: &mut V3, x2: &mut V3) -> f64 {
+fn epa_witness(sc: &CcdBuffers, f: usize, x1: &mut V3, x2: &mut V3) -> f64 {
     let face = &sc.faces[f];
     let (a, b, c) = (
         &sc.verts[face.verts[0]],
@@ -1438,7 +1454,7 @@ fn epa_witness(sc: &CcdScratch, f: usize, x1: &mut V3, x2: &mut V3) -> f64 {
 }
 
 /// MuJoCo's `epa`: the face of the expanded polytope nearest the origin (witness points in `st`), or `None`.
-fn epa(sc: &mut CcdScratch, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> Option<usize> {
+fn epa(sc: &mut CcdBuffers, pt: &mut Polytope, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> Option<usize> {
     let mut upper = MAX_LIMIT;
     let mut upper2 = MAX_LIMIT;
     let mut face: Option<usize> = None;
@@ -1690,7 +1706,7 @@ impl Witness<'_> {
 /// nface1 = 0), keep vertices within `margin` of face1, write witness points; returns how many.
 #[allow(clippy::too_many_arguments)]
 fn polygon_clip(
-    sc: &mut CcdScratch,
+    sc: &mut CcdBuffers,
     out: &mut Witness,
     nconmax: usize,
     nface1: usize,
@@ -1826,7 +1842,7 @@ fn intersect(res: &mut [usize; 2], a: &[u32], b: &[u32]) -> usize {
 }
 
 /// MuJoCo's `meshNormals`: the polygons (normals in world, indices) a mesh feature of `dim` vertices lies on.
-fn mesh_normals(sc: &mut CcdScratch, second: bool, dim: usize, obj: &CcdObj, vi: &[i32; 3]) -> usize {
+fn mesh_normals(sc: &mut CcdBuffers, second: bool, dim: usize, obj: &CcdObj, vi: &[i32; 3]) -> usize {
     let Some(h) = obj.hull else { return 0 };
     let valid = |v: i32| usize::try_from(v).ok().filter(|&v| v < h.map_adr.len());
     let polys = |v: usize| {
@@ -1891,7 +1907,7 @@ fn mesh_normals(sc: &mut CcdScratch, second: bool, dim: usize, obj: &CcdObj, vi:
 /// MuJoCo's `meshEdgeNormals`: unit directions of the mesh edges a feature of `dim` (1 or 2) vertices is on,
 /// with their far vertices; `v` (the feature's vertices) is set from the mesh.
 fn mesh_edge_normals(
-    sc: &mut CcdScratch,
+    sc: &mut CcdBuffers,
     second: bool,
     dim: usize,
     obj: &CcdObj,
@@ -1940,7 +1956,7 @@ fn mesh_edge_normals(
 }
 
 /// MuJoCo's `cylinderNormals`: a cap's normal when the feature is one cap vertex.
-fn cylinder_normals(sc: &mut CcdScratch, second: bool, dim: usize, obj: &CcdObj, vi: &[i32; 3]) -> usize {
+fn cylinder_normals(sc: &mut CcdBuffers, second: bool, dim: usize, obj: &CcdObj, vi: &[i32; 3]) -> usize {
     let (res, resind) = if second {
         (&mut sc.n2, &mut sc.idx2)
     } else {
@@ -1977,7 +1993,7 @@ fn box_normals2(res: &mut [V3], resind: &mut [usize], mat: &[f64; 9], n: &V3) ->
 }
 
 /// MuJoCo's `boxNormals`: the faces a box feature of `dim` corners (corner ids 0..7) lies on.
-fn box_normals(sc: &mut CcdScratch, second: bool, dim: usize, obj: &CcdObj, vi: &[i32; 3], dir: &V3) -> usize {
+fn box_normals(sc: &mut CcdBuffers, second: bool, dim: usize, obj: &CcdObj, vi: &[i32; 3], dir: &V3) -> usize {
     let (res, resind) = if second {
         (&mut sc.n2, &mut sc.idx2)
     } else {
@@ -2051,7 +2067,7 @@ fn box_normals(sc: &mut CcdScratch, second: bool, dim: usize, obj: &CcdObj, vi: 
 
 /// MuJoCo's `boxEdgeNormals`: directions of the box edges at a corner (dim 1) or along an edge (dim 2).
 fn box_edge_normals(
-    sc: &mut CcdScratch,
+    sc: &mut CcdBuffers,
     second: bool,
     dim: usize,
     obj: &CcdObj,
@@ -2094,7 +2110,7 @@ fn box_edge_normals(
 
 /// MuJoCo 4's `geomEdgeNormals` for a cylinder: its edge direction is the axis (the segment itself is the
 /// generator [`cylinder_generator`] picks once the facing face is known).
-fn cylinder_edge_normals(sc: &mut CcdScratch, second: bool, obj: &CcdObj) -> usize {
+fn cylinder_edge_normals(sc: &mut CcdBuffers, second: bool, obj: &CcdObj) -> usize {
     let res = if second { &mut sc.e2 } else { &mut sc.e1 };
     res[0] = [obj.mat[2], obj.mat[5], obj.mat[8]];
     1
@@ -2121,7 +2137,7 @@ fn cylinder_generator(obj: &CcdObj, n: &V3) -> Option<[V3; 2]> {
 }
 
 /// MuJoCo's `capsuleEdgeNormals`: the capsule's axis segment, shifted through the witness point w.
-fn capsule_edge_normals(sc: &mut CcdScratch, second: bool, obj: &CcdObj, v: &mut [V3; 3], w: &V3) -> usize {
+fn capsule_edge_normals(sc: &mut CcdBuffers, second: bool, obj: &CcdObj, v: &mut [V3; 3], w: &V3) -> usize {
     let res = if second { &mut sc.e2 } else { &mut sc.e1 };
     res[0] = [obj.mat[2], obj.mat[5], obj.mat[8]];
     let tmp = sub3(w, &obj.pos);
@@ -2325,7 +2341,7 @@ fn inflate(st: &mut CcdStatus, nx: usize, margin1: f64, margin2: f64, normal: Op
 
 /// MuJoCo's `mjc_multicontact`: from the support features of the last GJK/EPA simplex, the contact polygon
 /// (module docs); the first contact is in `st` already. Returns the number of contacts (1 when none found).
-fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdObj, nconmax: usize) -> usize {
+fn multicontact(sc: &mut CcdBuffers, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdObj, nconmax: usize) -> usize {
     let plane1 = o1.kind == GeomKind::Plane;
     let plane2 = o2.kind == GeomKind::Plane;
     if (!plane1 && o1.nsupp < 1) || (!plane2 && o2.nsupp < 1) {
@@ -2373,7 +2389,7 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
         let (x1, x2) = ([st.x1[0], st.x1[1], st.x1[2]], [st.x2[0], st.x2[1], st.x2[2]]);
         (sub3(&x2, &x1), sub3(&x1, &x2))
     };
-    let face_normals = |sc: &mut CcdScratch, second: bool, o: &CcdObj, nface: usize, vi: &[i32; 3], d: &V3| match o.kind
+    let face_normals = |sc: &mut CcdBuffers, second: bool, o: &CcdObj, nface: usize, vi: &[i32; 3], d: &V3| match o.kind
     {
         GeomKind::Box => box_normals(sc, second, nface, o, vi, d),
         GeomKind::Mesh => mesh_normals(sc, second, nface, o, vi),
@@ -2397,7 +2413,7 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
     let (mut edgecon1, mut edgecon2) = (false, false);
     let face_tol = if plane1 || plane2 { 0.0 } else { FACE_TOL };
     let edge_normals =
-        |sc: &mut CcdScratch, second: bool, o: &CcdObj, nface: usize, tri: &mut [V3; 3], vi: &[i32; 3], w: &V3| match o
+        |sc: &mut CcdBuffers, second: bool, o: &CcdObj, nface: usize, tri: &mut [V3; 3], vi: &[i32; 3], w: &V3| match o
             .kind
         {
             GeomKind::Box => box_edge_normals(sc, second, nface, o, tri, vi),
@@ -2552,16 +2568,13 @@ fn multicontact(sc: &mut CcdScratch, st: &mut CcdStatus, o1: &CcdObj, o2: &CcdOb
 /// `config.max_contacts` witness pairs (module docs). Returns the least signed distance; results in
 /// `scratch.status`.
 pub(crate) fn ccd(config: &CcdConfig, sc: &mut CcdScratch, o1: &mut CcdObj, o2: &mut CcdObj) -> f64 {
-    let mut st = std::mem::take(&mut sc.status);
-    let r = ccd_run(config, sc, &mut st, o1, o2);
-    sc.status = st;
-    r
+    ccd_run(config, &mut sc.buf, &mut sc.status, o1, o2)
 }
 
 /// The body of MuJoCo 4.0.1's `mjc_ccd`: spheres and capsules shrunk to points and segments and the margins
 /// taken out for a first GJK (a shallow contact is inflated back, and multi-contact run on it), else GJK on the
 /// full shapes, the initial polytope and EPA, then multi-contact; returns the least distance.
-fn ccd_run(config: &CcdConfig, sc: &mut CcdScratch, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> f64 {
+fn ccd_run(config: &CcdConfig, sc: &mut CcdBuffers, st: &mut CcdStatus, o1: &mut CcdObj, o2: &mut CcdObj) -> f64 {
     let c1 = o1.center();
     let c2 = o2.center();
     st.x1[..3].copy_from_slice(&c1);
