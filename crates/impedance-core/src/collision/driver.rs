@@ -202,7 +202,10 @@ fn geom_aabb(model: &Model, g: &crate::model::Geom) -> [f64; 6] {
         GeomKind::Ellipsoid | GeomKind::Box => s,
         GeomKind::Cylinder => [s[0], s[0], s[1]],
         GeomKind::Mesh => {
-            let vert = g.mesh.and_then(|k| model.meshes[k].hull.as_deref()).map(|h| &h.vert[..]);
+            let vert = g
+                .mesh
+                .and_then(|k| model.meshes[k].hull.as_deref())
+                .map(|h| &h.vert[..]);
             let Some(vert) = vert.filter(|v| !v.is_empty()) else {
                 return [0.0, 0.0, 0.0, f64::INFINITY, f64::INFINITY, f64::INFINITY];
             };
@@ -433,7 +436,12 @@ impl Collisions {
             .override_enabled
             .then_some(0.5 * model.opt.contact.o_margin_m);
         for (g, wb) in self.world_boxes.iter_mut().enumerate() {
-            *wb = world_box(&self.consts.geom_aabb[g], self.consts.geom_rbound[g], &geom_xpos[g], &geom_xmat[g]);
+            *wb = world_box(
+                &self.consts.geom_aabb[g],
+                self.consts.geom_rbound[g],
+                &geom_xpos[g],
+                &geom_xmat[g],
+            );
         }
         self.sweep.clear();
         let (mut lo, mut hi) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));

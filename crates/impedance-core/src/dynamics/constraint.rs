@@ -111,8 +111,9 @@ pub fn equality_rows(kind: &EqualityKind) -> usize {
 
 impl ConstraintRows {
     /// Most rows a state of `model` can have: two per limited joint and tendon, each equality's rows, one per DoF
-    /// of a joint with friction loss and one per tendon with friction loss (the dense row storage is sized by it:
-    /// rows × nv Jacobians, rows × rows solver matrices).
+    /// of a joint with friction loss and one per tendon with friction loss, and each contact's (the dense row
+    /// storage is sized by it: rows × nv Jacobians; the dual solver's rows × rows matrices by
+    /// [`Self::base_capacity`], since only steps without contacts use it).
     pub fn capacity(model: &Model) -> usize {
         Self::base_capacity(model)
             + crate::collision::driver::contact_capacity(model) * crate::collision::driver::rows_per_contact(model)
@@ -135,6 +136,8 @@ impl ConstraintRows {
 
     pub fn new(model: &Model) -> Self {
         let cap = Self::capacity(model);
+        // the dual solver's dense rows × rows scratch: only steps without contacts use it
+        let dual = Self::base_capacity(model);
         let nv = model.nv;
         Self {
             n: 0,
@@ -155,17 +158,22 @@ impl ConstraintRows {
             mu: vec![0.0; cap],
             friction: vec![[0.0; 5]; cap],
             converged: true,
-            half: vec![0.0; cap * nv],
-            span: vec![(0, 0); cap],
-            a_plus_r: vec![0.0; cap * cap],
-            chol: vec![0.0; cap * cap],
-            rhs: vec![0.0; cap],
-            bound: vec![Bound::Free; cap],
-            idx: vec![0; cap],
-            step: vec![0.0; cap],
+            half: vec![0.0; dual * nv],
+            span: vec![(0, 0); dual],
+            a_plus_r: vec![0.0; dual * dual],
+            chol: vec![0.0; dual * dual],
+            rhs: vec![0.0; dual],
+            bound: vec![Bound::Free; dual],
+            idx: vec![0; dual],
+            step: vec![0.0; dual],
             jacp: [vec![0.0; 3 * nv], vec![0.0; 3 * nv]],
             jacr: [vec![0.0; 3 * nv], vec![0.0; 3 * nv]],
         }
+    }
+
+    /// Most rows the dual solver's scratch holds ([`Self::base_capacity`]).
+    pub fn dual_capacity(&self) -> usize {
+        self.rhs.len()
     }
 
     /// No rows and no storage (allocates nothing): a placeholder while the rows are borrowed out of [`Data`].

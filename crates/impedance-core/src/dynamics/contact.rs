@@ -70,10 +70,14 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
                 .map(|r| c.frame[(axis, r)] * (b[r * nv + i] - a[r * nv + i]))
                 .sum::<f64>()
         };
+        // only the DoFs on either body's path to the root move the contact (the rows are zero elsewhere); a DoF
+        // on both paths is visited twice, with the same result
+        let path = |b: usize| data.body_last_dof[b].map_or(&[][..], |d| data.paths.path(d));
+        let dofs = || path(b1).iter().chain(path(b2)).copied();
         let dim = c.condim.dim();
         if dim == 1 {
             let k = rows.push(nv, RowKind::Contact(ci), c.dist_m);
-            for i in 0..nv {
+            for i in dofs() {
                 rows.jac[k * nv + i] = frame_row(0, i, &rows.jacp[0], &rows.jacp[1], &rows.jacr[0], &rows.jacr[1]);
             }
             continue;
@@ -83,7 +87,7 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
                 let k = rows.push(nv, RowKind::Contact(ci), if kdim == 0 { c.dist_m } else { 0.0 });
                 rows.elliptic[k] = true;
                 rows.friction[k] = c.friction;
-                for i in 0..nv {
+                for i in dofs() {
                     rows.jac[k * nv + i] =
                         frame_row(kdim, i, &rows.jacp[0], &rows.jacp[1], &rows.jacr[0], &rows.jacr[1]);
                 }
@@ -94,7 +98,7 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
             let mu = c.friction[kdim - 1];
             let kp = rows.push(nv, RowKind::Contact(ci), c.dist_m);
             let km = rows.push(nv, RowKind::Contact(ci), c.dist_m);
-            for i in 0..nv {
+            for i in dofs() {
                 let (jp1, jp2, jr1, jr2) = (&rows.jacp[0], &rows.jacp[1], &rows.jacr[0], &rows.jacr[1]);
                 let j0 = frame_row(0, i, jp1, jp2, jr1, jr2);
                 let jk = frame_row(kdim, i, jp1, jp2, jr1, jr2);

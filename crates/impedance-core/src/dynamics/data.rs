@@ -222,7 +222,7 @@ impl Data {
             qh: vec![0.0; tree.paths.packed_len()],
             instability: None,
             efc: ConstraintRows::new(model),
-            newton: if model.opt.contact.cone == crate::model::Cone::Elliptic {
+            newton: if crate::collision::driver::can_collide(model) {
                 super::newton::NewtonScratch::new(nv, ConstraintRows::capacity(model))
             } else {
                 Default::default()

@@ -66,10 +66,14 @@ pub fn fwd_acceleration(model: &Model, data: &mut Data) {
 
 /// Constraint stage: equality and limit forces and the constrained acceleration, then the check that it is sane.
 pub fn fwd_constraint(model: &Model, data: &mut Data) {
-    // the exact dual active-set solver for bounded rows; the primal Newton solver for a step with elliptic
-    // contact rows (a cone is not a bound)
+    // the exact dual active-set solver for a step without contacts (a few limit, equality and friction rows:
+    // its dense rows × rows problem is small); the primal Newton solver, MuJoCo's default, for a step with
+    // contact rows (many rows, few of them coupled; and an elliptic cone is not a bound)
     let n = data.efc.n;
-    if data.efc.elliptic[..n].iter().any(|&e| e) {
+    let contacts = data.efc.kind[..n]
+        .iter()
+        .any(|k| matches!(k, super::constraint::RowKind::Contact(_)));
+    if contacts || n > data.efc.dual_capacity() {
         super::newton::solve_newton(model, data);
     } else {
         solve_constraints(model, data);

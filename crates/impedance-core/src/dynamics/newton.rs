@@ -49,6 +49,15 @@ pub struct NewtonScratch {
     jdir: Vec<f64>,
     trial: Vec<f64>,
     pattern: Pattern,
+    /// Each row's non-zero Jacobian columns (CSR: `nz_col[nz_adr[r]..nz_adr[r + 1]]`, ascending), found once
+    /// per solve: every product with J skips the zeros.
+    nz_adr: Vec<usize>,
+    nz_col: Vec<usize>,
+    /// The envelope of the Hessian's lower triangle: row i's first possibly non-zero column (M's along the
+    /// DoF's path, and each row's that touches the DoF). The Cholesky factor stays inside it.
+    first: Vec<usize>,
+    /// The same for M alone (its row i is zero left of the first DoF of i's path).
+    mfirst: Vec<usize>,
     /// Warm start: the last solve's acceleration (empty before the first).
     pub warm: Vec<f64>,
 }
@@ -71,6 +80,10 @@ impl NewtonScratch {
                 cone_h: vec![[0.0; 36]; rows],
                 cone_side: vec![false; rows],
             },
+            nz_adr: vec![0; rows + 1],
+            nz_col: vec![0; rows * nv],
+            first: vec![0; nv],
+            mfirst: vec![0; nv],
             warm: Vec::with_capacity(nv),
         }
     }
@@ -198,31 +211,89 @@ fn constraint_cost(
     cost
 }
 
-/// The lower triangle of H += w · a bᵀ (H nv × nv, row-major).
-fn add_outer(h: &mut [f64], nv: usize, w: f64, a: &[f64], b: &[f64]) {
-    for i in 0..nv {
-        if a[i] == 0.0 {
-            continue;
-        }
-        let wa = w * a[i];
-        for k in 0..=i {
-            h[i * nv + k] += wa * b[k];
+/// The lower triangle of H += w · a bᵀ over the non-zeros `ca` of row a and `cb` of row b (H nv × nv,
+/// row-major; `ja`, `jb` the dense rows).
+fn add_outer(h: &mut [f64], nv: usize, w: f64, ja: &[f64], ca: &[usize], jb: &[f64], cb: &[usize]) {
+    for &i in ca {
+        let wa = w * ja[i];
+        for &k in cb {
+            if k > i {
+                break;
+            }
+            h[i * nv + k] += wa * jb[k];
         }
     }
+}
+
+/// J_r · v over row r's non-zeros.
+fn row_dot(rows: &ConstraintRows, s_adr: &[usize], s_col: &[usize], nv: usize, r: usize, v: &[f64]) -> f64 {
+    let j = &rows.jac[r * nv..(r + 1) * nv];
+    s_col[s_adr[r]..s_adr[r + 1]].iter().map(|&k| j[k] * v[k]).sum()
 }
 
 /// x = J q̈ − a_ref for the first n rows.
-fn residuals(rows: &ConstraintRows, nv: usize, qacc: &[f64], x: &mut [f64]) {
-    for ((xr, j), aref) in x.iter_mut().zip(rows.jac.chunks_exact(nv)).zip(&rows.aref).take(rows.n) {
-        *xr = j.iter().zip(qacc).map(|(a, b)| a * b).sum::<f64>() - aref;
+fn residuals(rows: &ConstraintRows, s_adr: &[usize], s_col: &[usize], nv: usize, qacc: &[f64], x: &mut [f64]) {
+    for r in 0..rows.n {
+        x[r] = row_dot(rows, s_adr, s_col, nv, r, qacc) - rows.aref[r];
     }
 }
 
-/// y = M v (dense M, nv × nv).
-fn mul_mass(m: &[f64], v: &[f64], y: &mut [f64]) {
+/// y = M v (dense symmetric M, nv × nv, zero left of `mfirst` in each row of its lower triangle).
+fn mul_mass(m: &[f64], mfirst: &[usize], v: &[f64], y: &mut [f64]) {
     let nv = v.len();
+    y.fill(0.0);
     for i in 0..nv {
-        y[i] = m[i * nv..(i + 1) * nv].iter().zip(v).map(|(a, b)| a * b).sum();
+        let row = &m[i * nv..(i + 1) * nv];
+        let mut yi = row[i] * v[i];
+        for j in mfirst[i]..i {
+            yi += row[j] * v[j];
+            y[j] += row[j] * v[i];
+        }
+        y[i] += yi;
+    }
+}
+
+/// In-place Cholesky of the SPD matrix `a` (nv × nv, lower triangle, zero left of `first` in each row: the
+/// factor is too), pivots below 1e-15 raised to it; false when an entry is not finite.
+fn cholesky(a: &mut [f64], nv: usize, first: &[usize]) -> bool {
+    for i in 0..nv {
+        let fi = first[i];
+        for j in fi..i {
+            let start = fi.max(first[j]);
+            let mut v = a[i * nv + j];
+            for k in start..j {
+                v -= a[i * nv + k] * a[j * nv + k];
+            }
+            a[i * nv + j] = v / a[j * nv + j];
+        }
+        let mut d = a[i * nv + i];
+        for k in fi..i {
+            d -= a[i * nv + k] * a[i * nv + k];
+        }
+        if !d.is_finite() {
+            return false;
+        }
+        // as MuJoCo's `mju_cholFactor` with mindiag mjMINVAL: a pivot lost to round-off is raised, not fatal
+        a[i * nv + i] = d.max(1e-15).sqrt();
+    }
+    true
+}
+
+/// Solve L Lᵀ x = b in place (L from [`cholesky`], inside the envelope `first`).
+fn cholesky_solve(l: &[f64], nv: usize, first: &[usize], x: &mut [f64]) {
+    for i in 0..nv {
+        let mut v = x[i];
+        for k in first[i]..i {
+            v -= l[i * nv + k] * x[k];
+        }
+        x[i] = v / l[i * nv + i];
+    }
+    for i in (0..nv).rev() {
+        x[i] /= l[i * nv + i];
+        let xi = x[i];
+        for k in first[i]..i {
+            x[k] -= l[i * nv + k] * xi;
+        }
     }
 }
 
@@ -235,46 +306,41 @@ fn total_cost(rows: &ConstraintRows, qfrc_smooth: &[f64], qacc: &[f64], ma: &[f6
     gauss + constraint_cost(rows, x, None, s, false)
 }
 
-/// In-place dense Cholesky of the SPD matrix `a` (nv × nv, lower triangle used), pivots below 1e-15 raised to
-/// it; false when an entry is not finite.
-fn cholesky(a: &mut [f64], nv: usize) -> bool {
-    for j in 0..nv {
-        let mut d = a[j * nv + j];
-        for k in 0..j {
-            d -= a[j * nv + k] * a[j * nv + k];
-        }
-        if !d.is_finite() {
-            return false;
-        }
-        // as MuJoCo's `mju_cholFactor` with mindiag mjMINVAL: a pivot lost to round-off is raised, not fatal
-        let d = d.max(1e-15).sqrt();
-        a[j * nv + j] = d;
-        for i in j + 1..nv {
-            let mut v = a[i * nv + j];
-            for k in 0..j {
-                v -= a[i * nv + k] * a[j * nv + k];
+/// Row `r`'s non-zero columns and the envelope of the Hessian (see [`NewtonScratch`]), for the current rows.
+fn sparsity(data: &Data, s: &mut NewtonScratch, nv: usize) {
+    let rows = &data.efc;
+    let n = rows.n;
+    let mut at = 0;
+    for r in 0..n {
+        s.nz_adr[r] = at;
+        for (k, &v) in rows.jac[r * nv..(r + 1) * nv].iter().enumerate() {
+            if v != 0.0 {
+                s.nz_col[at] = k;
+                at += 1;
             }
-            a[i * nv + j] = v / d;
         }
     }
-    true
-}
-
-/// Solve L Lᵀ x = b in place (L from [`cholesky`]).
-fn cholesky_solve(l: &[f64], nv: usize, x: &mut [f64]) {
+    s.nz_adr[n] = at;
     for i in 0..nv {
-        let mut v = x[i];
-        for k in 0..i {
-            v -= l[i * nv + k] * x[k];
-        }
-        x[i] = v / l[i * nv + i];
+        // DoFs decrease along a path: its last is the tree's first
+        s.mfirst[i] = data.paths.path(i).last().copied().unwrap_or(i).min(i);
+        s.first[i] = s.mfirst[i];
     }
-    for i in (0..nv).rev() {
-        let mut v = x[i];
-        for k in i + 1..nv {
-            v -= l[k * nv + i] * x[k];
+    // a row couples all its columns (an elliptic contact: all its rows' columns)
+    let mut r = 0;
+    while r < n {
+        let dim = if is_elliptic(rows, r) { group_len(rows, r) } else { 1 };
+        let lo = (r..r + dim)
+            .filter_map(|q| (s.nz_adr[q] < s.nz_adr[q + 1]).then(|| s.nz_col[s.nz_adr[q]]))
+            .min();
+        if let Some(lo) = lo {
+            for q in r..r + dim {
+                for &i in &s.nz_col[s.nz_adr[q]..s.nz_adr[q + 1]] {
+                    s.first[i] = s.first[i].min(lo);
+                }
+            }
         }
-        x[i] = v / l[i * nv + i];
+        r += dim;
     }
 }
 
@@ -292,17 +358,18 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
         s = NewtonScratch::new(nv, data.efc.kind.len().max(n));
     }
     data.mass_matrix(&mut s.mass);
+    sparsity(data, &mut s, nv);
     let rows = &mut data.efc;
     let smooth = &data.qfrc_smooth[..];
     // start: the better of q̈₀ and the warm start
     s.qacc.copy_from_slice(&data.qacc_smooth);
-    mul_mass(&s.mass, &s.qacc, &mut s.ma);
-    residuals(rows, nv, &s.qacc, &mut s.jar);
+    mul_mass(&s.mass, &s.mfirst, &s.qacc, &mut s.ma);
+    residuals(rows, &s.nz_adr, &s.nz_col, nv, &s.qacc, &mut s.jar);
     let cost = total_cost(rows, smooth, &s.qacc, &s.ma, &s.jar, &mut s.pattern);
     if s.warm.len() == nv && s.warm.iter().all(|v| v.is_finite()) {
         let warm = std::mem::take(&mut s.warm);
-        mul_mass(&s.mass, &warm, &mut s.mdir);
-        residuals(rows, nv, &warm, &mut s.trial);
+        mul_mass(&s.mass, &s.mfirst, &warm, &mut s.mdir);
+        residuals(rows, &s.nz_adr, &s.nz_col, nv, &warm, &mut s.trial);
         let trial = std::mem::take(&mut s.trial);
         let c = total_cost(rows, smooth, &warm, &s.mdir, &trial, &mut s.pattern);
         if c < cost {
@@ -320,10 +387,11 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
         // stop at round-off: the gradient below 1e-14 of the forces it balances
         let jtf = &mut s.dir;
         jtf.fill(0.0);
-        for (j, &f) in rows.jac.chunks_exact(nv).zip(&force).take(n) {
+        for (r, &f) in force.iter().enumerate().take(n) {
             if f != 0.0 {
-                for (t, a) in jtf.iter_mut().zip(j) {
-                    *t += a * f;
+                let j = &rows.jac[r * nv..(r + 1) * nv];
+                for &k in &s.nz_col[s.nz_adr[r]..s.nz_adr[r + 1]] {
+                    jtf[k] += j[k] * f;
                 }
             }
         }
@@ -337,50 +405,48 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
         if gnorm <= 1e-14 * gscale || gnorm == 0.0 {
             break;
         }
-        // Hessian H = M + Jᵀ ∂²s J
-        s.hess.copy_from_slice(&s.mass);
+        // Hessian H = M + Jᵀ ∂²s J, inside the envelope
+        for i in 0..nv {
+            let row = i * nv;
+            s.hess[row + s.first[i]..=row + i].copy_from_slice(&s.mass[row + s.first[i]..=row + i]);
+        }
         let mut r = 0;
         while r < n {
             // an elliptic contact's rows as one: its cone Hessian on the cone's side, else its quadratic rows
             let dim = if is_elliptic(rows, r) { group_len(rows, r) } else { 1 };
+            let cols = |q: usize| &s.nz_col[s.nz_adr[q]..s.nz_adr[q + 1]];
+            let jrow = |q: usize| &rows.jac[q * nv..(q + 1) * nv];
             if dim > 1 && s.pattern.cone_side[r] {
                 let h = &s.pattern.cone_h[r];
                 for a in 0..dim {
                     for b in 0..dim {
                         let hab = h[a * dim + b];
                         if hab != 0.0 {
-                            add_outer(
-                                &mut s.hess,
-                                nv,
-                                hab,
-                                &rows.jac[(r + a) * nv..(r + a + 1) * nv],
-                                &rows.jac[(r + b) * nv..(r + b + 1) * nv],
-                            );
+                            add_outer(&mut s.hess, nv, hab, jrow(r + a), cols(r + a), jrow(r + b), cols(r + b));
                         }
                     }
                 }
             } else {
                 for a in 0..dim {
                     if s.pattern.quadratic[r + a] {
-                        let j = &rows.jac[(r + a) * nv..(r + a + 1) * nv];
-                        add_outer(&mut s.hess, nv, 1.0 / rows.r[r + a], j, j);
+                        let q = r + a;
+                        add_outer(&mut s.hess, nv, 1.0 / rows.r[q], jrow(q), cols(q), jrow(q), cols(q));
                     }
                 }
             }
             r += dim;
         }
-        if !cholesky(&mut s.hess, nv) {
+        if !cholesky(&mut s.hess, nv, &s.first) {
             break;
         }
         for i in 0..nv {
             s.dir[i] = -s.grad[i];
         }
-        cholesky_solve(&s.hess, nv, &mut s.dir);
+        cholesky_solve(&s.hess, nv, &s.first, &mut s.dir);
         // exact line search on φ(α) = C(q̈ + α d)
-        mul_mass(&s.mass, &s.dir, &mut s.mdir);
+        mul_mass(&s.mass, &s.mfirst, &s.dir, &mut s.mdir);
         for r in 0..n {
-            let j = &rows.jac[r * nv..(r + 1) * nv];
-            s.jdir[r] = j.iter().zip(&s.dir).map(|(a, b)| a * b).sum();
+            s.jdir[r] = row_dot(rows, &s.nz_adr, &s.nz_col, nv, r, &s.dir);
         }
         let dmd: f64 = s.dir.iter().zip(&s.mdir).map(|(a, b)| a * b).sum();
         // φ'(α) and φ''(α) from the forces and Hessian pattern at q̈ + α d
@@ -477,8 +543,9 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
     for r in 0..n {
         let f = rows.force[r];
         if f != 0.0 {
-            for i in 0..nv {
-                data.qfrc_constraint[i] += rows.jac[r * nv + i] * f;
+            let j = &rows.jac[r * nv..(r + 1) * nv];
+            for &k in &s.nz_col[s.nz_adr[r]..s.nz_adr[r + 1]] {
+                data.qfrc_constraint[k] += j[k] * f;
             }
         }
     }
