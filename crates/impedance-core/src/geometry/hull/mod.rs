@@ -29,6 +29,12 @@
 //! libc++ `std::unordered_map` with boost's `hash_combine`, whose iteration order this file reproduces
 //! (`LibcxxPairMap`).
 //!
+//! Arithmetic: facet hyperplanes and point distances are qhull's to the bit (`plane`: `qh_setfacetplane`,
+//! `qh_sethyperplane_det` / `_gauss`, `qh_distplane`), and qhull's precision constants are computed as it
+//! computes them (`precision`: `qh_maxmin`, `qh_detroundoff`). The tests below still use the tolerance ε:
+//! qhull's own thresholds (`qh.MINvisible`, `qh.MAXcoplanar`, `qh.MINoutside`, a few ulps) are only safe
+//! together with its merging of coplanar facets, which is not ported yet.
+//!
 //! Robustness (as before the port): a point counts as above a facet only beyond a distance tolerance ε (a few
 //! hundred ulps of the points' extent), so duplicate and nearly coplanar points never make facets; the visible
 //! set grows only through shared edges, so the horizon is the boundary of one connected region; each step makes
@@ -41,6 +47,12 @@
 //! almost no room left under its size budget for a general geometry crate.
 
 use std::collections::HashMap;
+
+mod plane;
+mod precision;
+
+use plane::{Plane, distplane, setfacetplane};
+use precision::Precision;
 
 /// MuJoCo's `mjMINVAL`.
 const MINVAL: f64 = 1e-15;
@@ -128,9 +140,8 @@ struct Facet {
     v: [u32; 3],
     /// The same points counter-clockwise seen from outside.
     ccw: [u32; 3],
-    /// Unit outward normal and offset (n · x = offset on the plane).
-    n: [f64; 3],
-    offset: f64,
+    /// qhull's hyperplane (unit outward normal, n · x + offset = 0), to the bit.
+    plane: Plane,
     /// Neighbour `i` shares the edge opposite `v[i]`.
     nb: [usize; 3],
     /// Points above this facet, the furthest last.
@@ -175,6 +186,9 @@ struct Builder<'a> {
     stamp: u64,
     /// qhull's MINvisible / MINoutside, its `qh_DISToutside` and `DISTround` (here ε, 2ε, ε/2).
     eps: f64,
+    /// qhull's precision constants and `qh.interior_point` (for [`setfacetplane`]).
+    prec: Precision,
+    interior: [f64; 3],
     first_new: usize,
     findbestnew: bool,
     notsharp: bool,
@@ -183,8 +197,7 @@ struct Builder<'a> {
 impl<'a> Builder<'a> {
     /// qhull's `qh_distplane`: point `q`'s signed distance above facet `f`'s plane.
     fn dist(&self, f: usize, q: u32) -> f64 {
-        let fc = &self.f[f];
-        dot(&fc.n, &self.p[q as usize]) - fc.offset
+        distplane(&self.p[q as usize], &self.f[f].plane)
     }
 
     /// qhull's `qh_removefacet`: unlink facet `f` from the facet list.
@@ -258,27 +271,18 @@ impl<'a> Builder<'a> {
     fn new_facet(&mut self, ccw: [u32; 3]) -> usize {
         let mut v = ccw;
         v.sort_by(|a, b| self.vid[*b as usize].cmp(&self.vid[*a as usize]));
-        let (a, b, c) = (
-            &self.p[ccw[0] as usize],
-            &self.p[ccw[1] as usize],
-            &self.p[ccw[2] as usize],
-        );
-        let n = cross(&sub(b, a), &sub(c, a));
-        let len = norm(&n);
-        let (n, offset) = if len > 0.0 {
-            let n = [n[0] / len, n[1] / len, n[2] / len];
-            (n, dot(&n, a))
-        } else {
-            ([0.0; 3], 0.0)
-        };
+        // qhull's toporient: the determinant normal (v2 - v0) × (v1 - v0) points out when v is not a
+        // rotation of the counter-clockwise order
+        let rotation = (0..3).any(|r| (0..3).all(|j| v[j] == ccw[(j + r) % 3]));
+        let rows = [&self.p[v[0] as usize], &self.p[v[1] as usize], &self.p[v[2] as usize]];
+        let plane = setfacetplane(rows, !rotation, &self.interior, &self.prec);
         for q in v {
             self.vcount[q as usize] += 1;
         }
         self.f.push(Facet {
             v,
             ccw,
-            n,
-            offset,
+            plane,
             nb: [NIL; 3],
             outside: Vec::new(),
             furthest: f64::NEG_INFINITY,
@@ -427,7 +431,7 @@ impl<'a> Builder<'a> {
         let first = f;
         let mut quadrant = [false; 3];
         while f != NIL {
-            let n = self.f[f].n;
+            let n = self.f[f].plane.normal;
             if f == first {
                 quadrant = [n[0] > 0.0, n[1] > 0.0, n[2] > 0.0];
             } else if (0..3).any(|k| quadrant[k] != (n[k] > 0.0)) {
@@ -617,27 +621,12 @@ pub(crate) fn qhull_order(points: &[[f64; 3]]) -> Result<QhullOrder, String> {
         .fold(0.0_f64, |m, x| m.max(x.abs()));
     let eps = 1e3 * f64::EPSILON * maxabs.max(f64::MIN_POSITIVE);
 
-    // qh_maxmin: the points of least and greatest coordinate k, for k = x, y, z
-    let mut maxpoints: Vec<usize> = Vec::with_capacity(6);
-    let mut maxwidth = f64::MIN;
-    let mut maxsum = 0.0;
-    let mut nearzero = [0.0; 3];
-    for k in 0..3 {
-        let (mut mn, mut mx) = (0usize, 0usize);
-        for (i, p) in points.iter().enumerate() {
-            if points[mx][k] < p[k] {
-                mx = i;
-            } else if points[mn][k] > p[k] {
-                mn = i;
-            }
-        }
-        let maxcoord = points[mx][k].max(-points[mn][k]);
-        maxwidth = maxwidth.max(points[mx][k] - points[mn][k]);
-        maxsum += maxcoord;
-        nearzero[k] = 80.0 * maxsum * f64::EPSILON;
-        maxpoints.push(mn);
-        maxpoints.push(mx);
-    }
+    // qh_maxmin: the points of least and greatest coordinate k, for k = x, y, z; qh_detroundoff
+    let mm = precision::maxmin(points);
+    let maxpoints: Vec<usize> = mm.points.to_vec();
+    let maxwidth = mm.max_width;
+    let nearzero = mm.near_zero;
+    let prec = Precision::new(&mm);
 
     // Degenerate inputs (the tolerance ε): the points' extent, a line, a plane.
     let collinear = || "collinear vertices, cannot compute convex hull. Consider using a thin capsule instead";
@@ -757,6 +746,8 @@ pub(crate) fn qhull_order(points: &[[f64; 3]]) -> Result<QhullOrder, String> {
         next_id: 0,
         stamp: 0,
         eps,
+        prec,
+        interior: [0.0; 3],
         first_new: NIL,
         findbestnew: false,
         notsharp: false,
@@ -769,6 +760,10 @@ pub(crate) fn qhull_order(points: &[[f64; 3]]) -> Result<QhullOrder, String> {
     let desc = [simplex[3], simplex[2], simplex[1], simplex[0]];
     for &s in &desc {
         b.vertex_append(s);
+    }
+    // qh_initialhull: qh.interior_point is qh_getcenter of the simplex's vertices (in set order)
+    for (k, c) in b.interior.iter_mut().enumerate() {
+        *c = desc.iter().fold(0.0, |sum, &s| sum + points[s][k]) / 4.0;
     }
     let centre = {
         let mut c = [0.0; 3];
@@ -1618,7 +1613,7 @@ mod tests {
 
     /// The vertices of `tests/data/contact_meshes/convex14.obj` (single precision, as read).
     pub(crate) fn general_position_points() -> Vec<[f64; 3]> {
-        include_str!("../../../../tests/data/contact_meshes/convex14.obj")
+        include_str!("../../../../../tests/data/contact_meshes/convex14.obj")
             .lines()
             .filter_map(|l| l.strip_prefix("v "))
             .map(|l| {
