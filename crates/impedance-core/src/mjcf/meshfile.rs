@@ -296,6 +296,27 @@ fn parse_obj(bytes: &[u8]) -> Result<MeshData, String> {
 
 #[cfg(test)]
 mod tests {
+
+    /// Not a test: writes the points MuJoCo's qhull (and our hull builder) receives for the mesh file
+    /// `$QHULL_MESH` (its vertices as read, widened to double) to `$QHULL_OUT`, in the format of
+    /// scripts/qhull-trace (the count, then each point's three f64 bit patterns in hex).
+    #[test]
+    #[ignore]
+    fn qhull_input_dump() {
+        let (Ok(mesh), Ok(out)) = (std::env::var("QHULL_MESH"), std::env::var("QHULL_OUT")) else {
+            panic!("set QHULL_MESH (a mesh file) and QHULL_OUT (the points file to write)");
+        };
+        let bytes = std::fs::read(&mesh).expect("reads the mesh file");
+        let ext = mesh.rsplit('.').next().unwrap_or_default();
+        let data = parse(&bytes, ext).expect("parses the mesh file");
+        let mut txt = format!("{}\n", data.vertices.len());
+        for v in &data.vertices {
+            let [x, y, z] = v.map(|c| f64::from(c).to_bits());
+            txt += &format!("{x:016x} {y:016x} {z:016x}\n");
+        }
+        std::fs::write(&out, txt).expect("writes the points");
+    }
+
     use super::*;
 
     fn binary_stl(tris: &[[[f32; 3]; 3]]) -> Vec<u8> {
