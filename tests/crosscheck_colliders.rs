@@ -411,7 +411,6 @@ const HULLS_NOT_YET_MUJOCOS: &[(&str, &str)] = &[
     ("franka_emika_panda", "link5_c0"),
     ("franka_emika_panda", "link5_c2"),
     ("ufactory_xarm7", "link_base"),
-    ("ufactory_xarm7", "link1"),
     ("ufactory_xarm7", "link2"),
     ("ufactory_xarm7", "link3"),
     ("ufactory_xarm7", "link4"),

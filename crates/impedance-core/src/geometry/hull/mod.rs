@@ -29,11 +29,15 @@
 //! libc++ `std::unordered_map` with boost's `hash_combine`, whose iteration order this file reproduces
 //! (`LibcxxPairMap`).
 //!
-//! Arithmetic: facet hyperplanes and point distances are qhull's to the bit (`plane`: `qh_setfacetplane`,
-//! `qh_sethyperplane_det` / `_gauss`, `qh_distplane`), and qhull's precision constants are computed as it
-//! computes them (`precision`: `qh_maxmin`, `qh_detroundoff`). The tests below still use the tolerance ε:
-//! qhull's own thresholds (`qh.MINvisible`, `qh.MAXcoplanar`, `qh.MINoutside`, a few ulps) are only safe
-//! together with its merging of coplanar facets, which is not ported yet.
+//! Two builds, both with qhull's hyperplanes and distances to the bit (`plane`: `qh_setfacetplane`,
+//! `qh_sethyperplane_det` / `_gauss`, `qh_distplane`):
+//!
+//! - where qhull merges no facet — no point coplanar with a horizon facet, every new cone clearly convex
+//!   (`qh_checkzero`) — `qhull` is qhull's own build: its precision constants (`precision`: `qh_maxmin`,
+//!   `qh_detroundoff`) and thresholds, its partitioning with coplanar sets and `qh.max_outside`, and its
+//!   searches, which can lose a point that is just outside the hull (so MuJoCo's hull does not contain it);
+//! - elsewhere (qhull merges coplanar facets, not ported yet) the ε build described here and below, which
+//!   makes qhull's choices with a tolerance ε instead of qhull's thresholds and merges nothing.
 //!
 //! Robustness (as before the port): a point counts as above a facet only beyond a distance tolerance ε (a few
 //! hundred ulps of the points' extent), so duplicate and nearly coplanar points never make facets; the visible
@@ -50,6 +54,7 @@ use std::collections::HashMap;
 
 mod plane;
 mod precision;
+mod qhull;
 
 use plane::{Plane, distplane, setfacetplane};
 use precision::Precision;
@@ -451,18 +456,6 @@ impl<'a> Builder<'a> {
         } else {
             self.findbest(q, start)
         };
-        // robustness: a point above the hull is never dropped, whatever qhull's local search would do
-        let found = found.or_else(|| {
-            let mut f = self.head;
-            while f != NIL {
-                let d = self.dist(f, q);
-                if d > self.eps {
-                    return Some((f, d));
-                }
-                f = self.f[f].next;
-            }
-            None
-        });
         if let Some((f, d)) = found {
             self.add_outside(f, q, d);
         }
@@ -603,9 +596,9 @@ fn determinant(rows: &[[f64; 3]], dim: usize, nearzero: &[f64; 3]) -> (f64, bool
     }
 }
 
-/// Build the hull in qhull's orders (module docs). Errors for fewer than 4 points, non-finite coordinates, or
-/// points with no 3-D hull within the tolerance.
-pub(crate) fn qhull_order(points: &[[f64; 3]]) -> Result<QhullOrder, String> {
+/// The checks and the initial simplex of [`qhull_order`]: qhull's simplex (`qh_maxsimplex`, in order), its
+/// precision constants, and the tolerance ε of the ε build.
+pub(crate) fn initial_simplex(points: &[[f64; 3]]) -> Result<(Vec<usize>, Precision, f64), String> {
     if points.len() < 4 {
         return Err("at least 4 vertices are required".into());
     }
@@ -729,6 +722,27 @@ pub(crate) fn qhull_order(points: &[[f64; 3]]) -> Result<QhullOrder, String> {
         return Err(coplanar().into());
     }
 
+    Ok((simplex, prec, eps))
+}
+
+/// Build the hull in qhull's orders (module docs): qhull's own build ([`qhull::build`]) where qhull merges no
+/// facet, else the ε build. Errors for fewer than 4 points, non-finite coordinates, or points with no 3-D hull
+/// within the tolerance.
+pub(crate) fn qhull_order(points: &[[f64; 3]]) -> Result<QhullOrder, String> {
+    let (simplex, prec, eps) = initial_simplex(points)?;
+    if let Some(order) = qhull::build(points, &simplex, prec.clone()) {
+        return Ok(order);
+    }
+    epsilon_order(points, &simplex, prec, eps)
+}
+
+/// The ε build (module docs) from the initial `simplex`.
+pub(crate) fn epsilon_order(
+    points: &[[f64; 3]],
+    simplex: &[usize],
+    prec: Precision,
+    eps: f64,
+) -> Result<QhullOrder, String> {
     let n = points.len();
     let mut b = Builder {
         p: points,
