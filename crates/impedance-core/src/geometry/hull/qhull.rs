@@ -4,10 +4,10 @@
 //! hull is qhull's to the bit (libqhull_r.c, geom_r.c, poly_r.c, poly2_r.c, merge_r.c `qh_checkzero`).
 //!
 //! [`build`] returns `None` as soon as qhull would merge facets — a point coplanar with a horizon facet
-//! (`qh_findhorizon` marks it `coplanarhorizon`, and `qh_premerge` merges the new facet into it), a new facet
-//! that `qh_checkzero` does not find clearly convex with its neighbours (`qh_premerge` then tests it for
-//! merging), or a flipped new facet — since merging is not ported yet; the caller then builds the hull its own
-//! (tolerance ε) way.
+//! (`qh_findhorizon` marks it `coplanarhorizon`, and `qh_premerge` merges the new facet into it), a new cone
+//! that `qh_checkzero` does not find clearly convex and in which `qh_getmergeset_initial`'s centrum tests
+//! (`qh_test_centrum_merge`) find a pair to merge, or a flipped new facet — since merging is not ported yet;
+//! the caller then builds the hull its own (tolerance ε) way.
 //!
 //! Differences from the ε builder of the parent module, each qhull's:
 //! - a facet is visible beyond `qh.MINvisible`, a point is outside beyond `qh.MINoutside`, `qh_findbestnew`
@@ -455,15 +455,10 @@ impl<'a> Qhull<'a> {
         }
     }
 
-    /// qhull's `qh_checkzero` for the new facets (not `testall`): every new facet's horizon neighbour is
-    /// simplicial, no new facet is flipped, and each new facet is clearly convex with its neighbours.
+    /// qhull's `qh_checkzero` for the new facets (not `testall`), after its test for flipped new facets
+    /// (`LABELproblem`, see [`Self::flipped`]): each new facet is clearly convex with its neighbours.
     fn checkzero(&self, new_facets: &[usize]) -> bool {
         let twice = -2.0 * self.prec.dist_round;
-        for &f in new_facets {
-            if self.flipped(f) {
-                return false;
-            }
-        }
         for &f in new_facets {
             let fc = &self.f[f];
             for i in 1..3 {
@@ -487,6 +482,52 @@ impl<'a> Qhull<'a> {
             .max_outside
             .max(self.prec.one_merge + self.prec.dist_round)
             .max(self.prec.min_outside);
+    }
+
+    /// qhull's `qh_getcentrum` of a simplicial facet: its vertices' mean (`qh_getcenter`, summed in vertex
+    /// order) projected onto its hyperplane (`qh_projectpoint`).
+    fn getcentrum(&self, f: usize) -> [f64; 3] {
+        let fc = &self.f[f];
+        let mut center = [0.0; 3];
+        for (k, c) in center.iter_mut().enumerate() {
+            *c = fc.v.iter().fold(0.0, |sum, &q| sum + self.p[q as usize][k]) / 3.0;
+        }
+        let dist = distplane(&center, &fc.plane);
+        let n = &fc.plane.normal;
+        [
+            center[0] - dist * n[0],
+            center[1] - dist * n[1],
+            center[2] - dist * n[2],
+        ]
+    }
+
+    /// qhull's `qh_test_centrum_merge` (no angle test): whether facet `f` and its neighbour `nb` would be
+    /// merged, each one's centrum not clearly below the other's hyperplane (`qh.centrum_radius`, the
+    /// pre-merge centrum).
+    fn test_centrum_merge(&self, f: usize, nb: usize) -> bool {
+        let radius = self.prec.premerge_centrum;
+        let dist = distplane(&self.getcentrum(f), &self.f[nb].plane);
+        let dist2 = distplane(&self.getcentrum(nb), &self.f[f].plane);
+        let isconcave = dist > radius || dist2 > radius;
+        let iscoplanar = dist >= -radius || dist2 >= -radius;
+        isconcave || iscoplanar
+    }
+
+    /// qhull's `qh_getmergeset_initial` over the new facets (in list order, each pair once, a horizon facet
+    /// once per new facet): whether any pair would be merged (`qh_test_appendmerge`).
+    fn getmergeset_initial(&mut self, new_facets: &[usize]) -> bool {
+        self.stamp += 1;
+        let stamp = self.stamp;
+        for &f in new_facets {
+            self.f[f].visit = stamp;
+            for k in 0..3 {
+                let nb = self.f[f].nb[k];
+                if self.f[nb].visit != stamp && self.test_centrum_merge(f, nb) {
+                    return true;
+                }
+            }
+        }
+        false
     }
 
     /// qhull's `qh_addpoint` of `apex`, the furthest point of facet `start`, without merging.
@@ -581,8 +622,12 @@ impl<'a> Qhull<'a> {
             // unmatched ridges (qhull's duplicate ridges are merged)
             return Err(NeedsMerge);
         }
-        // qh_premerge: nothing to merge when qh_checkzero finds the new facets clearly convex
-        if !self.checkzero(&new_facets) {
+        // qh_premerge: qh_checkzero's problems (a flipped new facet: qh_flippedmerges merges it); nothing
+        // to merge when it finds the new facets clearly convex, else qh_getmergeset_initial's tests decide
+        if new_facets.iter().any(|&f| self.flipped(f)) {
+            return Err(NeedsMerge);
+        }
+        if !self.checkzero(&new_facets) && self.getmergeset_initial(&new_facets) {
             return Err(NeedsMerge);
         }
         // qh_update_vertexneighbors_cone: the visible facets' vertices in no new facet are deleted (in
