@@ -404,8 +404,10 @@ const MENAGERIE: [&str; 6] = [
 
 /// Menagerie collision meshes whose hulls are not yet MuJoCo's (scene folder, mesh name). qhull, which MuJoCo
 /// builds its hulls with, merges nearly coplanar facets (its default pre-merge, `C-0`) and drops the vertices
-/// that merging leaves redundant; `geometry::hull` does not merge yet (issue 20, open), so on CAD meshes with
-/// flat faces its hull keeps vertices MuJoCo's drops, or splits a flat face into other triangles. This list
+/// that merging leaves redundant; `geometry::hull` builds qhull's own hull only where qhull merges nothing
+/// (issue 20, open), so on CAD meshes with flat faces its hull keeps vertices MuJoCo's drops, or splits a flat
+/// face into other triangles. qhull merges facets on every mesh listed here, mostly new facets into coplanar
+/// horizon facets (`qh_mergecycle_all`; `scripts/qhull-trace/run POINTS T1` shows qhull's merges). This list
 /// may only shrink.
 const HULLS_NOT_YET_MUJOCOS: &[(&str, &str)] = &[
     ("franka_emika_panda", "link5_c0"),
