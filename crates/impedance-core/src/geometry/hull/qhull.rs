@@ -918,6 +918,59 @@ mod tests {
         assert_eq!(q.facets.len(), 2 * n - 4);
     }
 
+    /// Awkward inputs — grids (coplanar and collinear points, duplicates), near-duplicate clusters, noisy
+    /// spheres, far-off offsets — never panic; every hull is a closed triangulated sphere (each directed edge
+    /// once, its reverse once, F = 2V - 4).
+    #[test]
+    fn awkward_inputs_give_closed_hulls() {
+        let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut rnd = move || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..300 {
+            let n = 4 + (rnd() * 60.0) as usize;
+            let offset = if case % 5 == 0 { 1e6 } else { 0.0 };
+            let p: Vec<[f64; 3]> = (0..n)
+                .map(|i| {
+                    let q = match case % 4 {
+                        0 => [rnd(), rnd(), rnd()],
+                        1 => [(rnd() * 3.0).floor(), (rnd() * 3.0).floor(), (rnd() * 3.0).floor()],
+                        2 => {
+                            let c = [(i % 5) as f64, ((i / 5) % 3) as f64, 0.5];
+                            [c[0] + 1e-12 * rnd(), c[1] + 1e-12 * rnd(), c[2] + rnd() * 1e-9]
+                        }
+                        _ => {
+                            let (z, t) = (2.0 * rnd() - 1.0, std::f64::consts::TAU * rnd());
+                            let r = (1.0 - z * z).sqrt() * (1.0 + 1e-14 * rnd());
+                            [r * t.cos(), r * t.sin(), z]
+                        }
+                    };
+                    [q[0] + offset, q[1] + offset, q[2]]
+                })
+                .collect();
+            let Ok(h) = super::super::qhull_order(&p) else { continue };
+            let mut edges = std::collections::HashSet::new();
+            for f in &h.faces {
+                for k in 0..3 {
+                    assert!(edges.insert((f[k], f[(k + 1) % 3])), "case {case}: edge twice");
+                }
+            }
+            for &(a, b) in &edges {
+                assert!(edges.contains(&(b, a)), "case {case}: open edge");
+            }
+            assert_eq!(h.faces.len(), 2 * h.vertices.len() - 4, "case {case}");
+            let mut used: Vec<u32> = h.faces.iter().flatten().copied().collect();
+            used.sort_unstable();
+            used.dedup();
+            let mut listed = h.vertices.clone();
+            listed.sort_unstable();
+            assert_eq!(used, listed, "case {case}: vertex list");
+        }
+    }
+
     /// A cube's face centres are coplanar with its faces: qhull merges, so the merge-free build declines and
     /// the hull comes from the ε build.
     #[test]
