@@ -23,7 +23,10 @@
 //! Panda, which has no site: [`dynamics::jacobian_body`] of its hand) at the kinematics of the last state: its
 //! arithmetic does not depend on the state's values. Criterion reports ns per call (the copy included).
 //!
-//! `cargo bench --bench step` (add `--features mujoco` for the side-by-side figures).
+//! `cargo bench --bench step` (add `--features mujoco` for the side-by-side figures). The groups' setups (the
+//! moving case's 20,000-step check, the contact scenes' warm-ups) run whatever criterion's filter; for a
+//! profile of one case, `IMPEDANCE_BENCH_ONLY=box_stack_10,panda` (a comma-separated list of group or scene
+//! names) skips the setups and benches of everything else.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use impedance_lab::dynamics::{self, Engine};
@@ -270,7 +273,15 @@ fn benches(c: &mut Criterion) {
 
 /// Both arms moving for 20,000 steps (`step_moving/*/moving`), ours then MuJoCo's, whose trajectory is checked
 /// against ours before it is timed. Criterion's throughput is per step.
+/// Whether the group or scene `name` is wanted: `IMPEDANCE_BENCH_ONLY` unset, or `name` one of its entries.
+pub(crate) fn wanted(name: &str) -> bool {
+    std::env::var("IMPEDANCE_BENCH_ONLY").map_or(true, |only| only.split(',').any(|w| w.trim() == name))
+}
+
 fn moving(c: &mut Criterion, model: &impedance_lab::Model) {
+    if !wanted("step_moving") {
+        return;
+    }
     let motion = Motion::new(model);
     let mut engine = Engine::new(model.clone());
     start(&mut engine, model);
@@ -316,6 +327,9 @@ fn moving(c: &mut Criterion, model: &impedance_lab::Model) {
 
 /// One step of the Panda with its hand, its servos holding the home posture.
 fn panda(c: &mut Criterion) {
+    if !wanted("panda") {
+        return;
+    }
     let model = load_file(Path::new(PANDA), &LoadOptions::default())
         .expect("Panda loads")
         .model;

@@ -109,7 +109,7 @@ fn scenes() -> Vec<Scene> {
 
 pub fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("contact");
-    for scene in scenes() {
+    for scene in scenes().into_iter().filter(|s| super::wanted(s.name)) {
         let loaded = load_file(&scene.path, &LoadOptions::default()).expect("our loader reads the scene");
         let mut ours = Engine::new(loaded.model);
         ours.set_ctrl(&scene.ctrl);

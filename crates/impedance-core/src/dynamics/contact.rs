@@ -49,6 +49,8 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
     // the Jacobians read `data` while the rows are written: borrow the rows out (the placeholder allocates
     // nothing)
     let mut rows = std::mem::replace(&mut data.efc, ConstraintRows::empty());
+    // the point Jacobians' scratch, likewise out of the rows while the rows are written
+    let (mut jacp, mut jacr) = (std::mem::take(&mut rows.jacp), std::mem::take(&mut rows.jacr));
     for (ci, c) in data.collisions.contacts().iter().enumerate() {
         if c.excluded {
             continue;
@@ -59,54 +61,71 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
             break;
         }
         let (b1, b2) = (model.geoms[c.geom[0]].body, model.geoms[c.geom[1]].body);
-        let [jp1, jp2] = &mut rows.jacp;
-        let [jr1, jr2] = &mut rows.jacr;
+        let [jp1, jp2] = &mut jacp;
+        let [jr1, jr2] = &mut jacr;
         jacobian_point(model, data, b1, &c.pos_m, jp1, jr1);
         jacobian_point(model, data, b2, &c.pos_m, jp2, jr2);
-        // J_k[i] in the contact frame, from the difference of the two bodies' Jacobians
-        let frame_row = |k: usize, i: usize, jp1: &[f64], jp2: &[f64], jr1: &[f64], jr2: &[f64]| -> f64 {
-            let (axis, a, b) = if k < 3 { (k, jp1, jp2) } else { (k - 3, jr1, jr2) };
-            (0..3)
-                .map(|r| c.frame[(axis, r)] * (b[r * nv + i] - a[r * nv + i]))
-                .sum::<f64>()
-        };
-        // only the DoFs on either body's path to the root move the contact (the rows are zero elsewhere); a DoF
-        // on both paths is visited twice, with the same result
+        // only the DoFs on either body's path to the root move the contact (the rows are zero elsewhere): the
+        // common ancestors' DoFs, a suffix of both paths, once
         let path = |b: usize| data.body_last_dof[b].map_or(&[][..], |d| data.paths.path(d));
-        let dofs = || path(b1).iter().chain(path(b2)).copied();
+        let (p1, p2) = (path(b1), path(b2));
+        let common = p1.iter().rev().zip(p2.iter().rev()).take_while(|(a, b)| a == b).count();
+        let dofs = p1.iter().chain(&p2[..p2.len() - common]).copied();
         let dim = c.condim.dim();
+        // J_k[i] in the contact frame for k < dim, from the difference of the two bodies' Jacobians at DoF i
+        let frame_rows = |i: usize| -> [f64; 6] {
+            let (jp1, jp2, jr1, jr2) = (&jacp[0], &jacp[1], &jacr[0], &jacr[1]);
+            let dp = [0, 1, 2].map(|r| jp2[r * nv + i] - jp1[r * nv + i]);
+            let dr = if dim > 3 {
+                [0, 1, 2].map(|r| jr2[r * nv + i] - jr1[r * nv + i])
+            } else {
+                [0.0; 3]
+            };
+            let mut out = [0.0; 6];
+            for (k, o) in out.iter_mut().enumerate().take(dim) {
+                let (axis, d) = if k < 3 { (k, &dp) } else { (k - 3, &dr) };
+                *o = (0..3).map(|r| c.frame[(axis, r)] * d[r]).sum::<f64>();
+            }
+            out
+        };
         if dim == 1 {
             let k = rows.push(nv, RowKind::Contact(ci), c.dist_m);
-            for i in dofs() {
-                rows.jac[k * nv + i] = frame_row(0, i, &rows.jacp[0], &rows.jacp[1], &rows.jacr[0], &rows.jacr[1]);
+            for i in dofs.clone() {
+                rows.jac[k * nv + i] = frame_rows(i)[0];
             }
             continue;
         }
+        let first = rows.n;
         if cone == Cone::Elliptic {
             for kdim in 0..dim {
                 let k = rows.push(nv, RowKind::Contact(ci), if kdim == 0 { c.dist_m } else { 0.0 });
                 rows.elliptic[k] = true;
                 rows.friction[k] = c.friction;
-                for i in dofs() {
-                    rows.jac[k * nv + i] =
-                        frame_row(kdim, i, &rows.jacp[0], &rows.jacp[1], &rows.jacr[0], &rows.jacr[1]);
+            }
+            for i in dofs.clone() {
+                let f = frame_rows(i);
+                for (kdim, v) in f.iter().enumerate().take(dim) {
+                    rows.jac[(first + kdim) * nv + i] = *v;
                 }
             }
             continue;
         }
-        for kdim in 1..dim {
-            let mu = c.friction[kdim - 1];
-            let kp = rows.push(nv, RowKind::Contact(ci), c.dist_m);
-            let km = rows.push(nv, RowKind::Contact(ci), c.dist_m);
-            for i in dofs() {
-                let (jp1, jp2, jr1, jr2) = (&rows.jacp[0], &rows.jacp[1], &rows.jacr[0], &rows.jacr[1]);
-                let j0 = frame_row(0, i, jp1, jp2, jr1, jr2);
-                let jk = frame_row(kdim, i, jp1, jp2, jr1, jr2);
-                rows.jac[kp * nv + i] = j0 + mu * jk;
-                rows.jac[km * nv + i] = j0 - mu * jk;
+        for _ in 1..dim {
+            rows.push(nv, RowKind::Contact(ci), c.dist_m);
+            rows.push(nv, RowKind::Contact(ci), c.dist_m);
+        }
+        for i in dofs.clone() {
+            let f = frame_rows(i);
+            for kdim in 1..dim {
+                let mu = c.friction[kdim - 1];
+                let (kp, km) = (first + 2 * (kdim - 1), first + 2 * (kdim - 1) + 1);
+                rows.jac[kp * nv + i] = f[0] + mu * f[kdim];
+                rows.jac[km * nv + i] = f[0] - mu * f[kdim];
             }
         }
     }
+    rows.jacp = jacp;
+    rows.jacr = jacr;
     data.efc = rows;
 }
 
@@ -126,13 +145,16 @@ pub fn reference_contact(model: &Model, data: &mut Data, r: usize, ci: usize) ->
     let h = model.opt.timestep_s;
     let (k, b) = reference_gains(&c.solref, solimp[1], h);
     let impratio = model.opt.contact.impratio.max(MIN_VAL);
+    // J q̇ over the DoFs that move either body (their paths to the root share the common ancestors' DoFs, a
+    // suffix of both: counted once)
+    let path = |b: usize| data.body_last_dof[b].map_or(&[][..], |d| data.paths.path(d));
+    let (p1, p2) = (path(b1), path(b2));
+    let common = p1.iter().rev().zip(p2.iter().rev()).take_while(|(a, b)| a == b).count();
+    let dofs = p1.iter().chain(&p2[..p2.len() - common]);
     let rows = &mut data.efc;
     for row in r..r + n {
-        rows.vel[row] = rows.jac[row * nv..(row + 1) * nv]
-            .iter()
-            .zip(&data.qvel)
-            .map(|(j, v)| j * v)
-            .sum();
+        let j = &rows.jac[row * nv..(row + 1) * nv];
+        rows.vel[row] = dofs.clone().map(|&i| j[i] * data.qvel[i]).sum();
         rows.imp[row] = imp;
     }
     if n == 1 {

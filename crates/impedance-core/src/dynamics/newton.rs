@@ -25,6 +25,8 @@ use crate::Model;
 pub const MAX_ITERATIONS: usize = 200;
 /// Most iterations of one line search.
 const MAX_LINE_ITERATIONS: usize = 60;
+/// The line search stops once |φ'(α)| is below this fraction of |φ'(0)|.
+const LINE_TOLERANCE: f64 = 1e-10;
 
 /// Which rows' terms are quadratic at a point (their D enters the Hessian), and each elliptic contact on its
 /// cone's side with its d × d cost Hessian in x (stored at the contact's first row).
@@ -53,6 +55,8 @@ pub struct NewtonScratch {
     /// per solve: every product with J skips the zeros.
     nz_adr: Vec<usize>,
     nz_col: Vec<usize>,
+    /// The rows' values at those columns.
+    nz_val: Vec<f64>,
     /// The envelope of the Hessian's lower triangle: row i's first possibly non-zero column (M's along the
     /// DoF's path, and each row's that touches the DoF). The Cholesky factor stays inside it.
     first: Vec<usize>,
@@ -60,6 +64,9 @@ pub struct NewtonScratch {
     mfirst: Vec<usize>,
     /// Warm start: the last solve's acceleration (empty before the first).
     pub warm: Vec<f64>,
+    /// The last solve's Newton iterations and line-search evaluations (MuJoCo's `solver_niter`).
+    pub iterations: usize,
+    pub line_evaluations: usize,
 }
 
 impl NewtonScratch {
@@ -82,9 +89,12 @@ impl NewtonScratch {
             },
             nz_adr: vec![0; rows + 1],
             nz_col: vec![0; rows * nv],
+            nz_val: vec![0.0; rows * nv],
             first: vec![0; nv],
             mfirst: vec![0; nv],
             warm: Vec::with_capacity(nv),
+            iterations: 0,
+            line_evaluations: 0,
         }
     }
 }
@@ -211,34 +221,51 @@ fn constraint_cost(
     cost
 }
 
-/// The lower triangle of H += w · a bᵀ over the non-zeros `ca` of row a and `cb` of row b (H nv × nv,
-/// row-major; `ja`, `jb` the dense rows).
-fn add_outer(h: &mut [f64], nv: usize, w: f64, ja: &[f64], ca: &[usize], jb: &[f64], cb: &[usize]) {
-    for &i in ca {
-        let wa = w * ja[i];
-        for &k in cb {
+/// Row `q` of the compressed Jacobian: its columns (ascending) and values.
+fn sparse_row<'a>(s_adr: &[usize], s_col: &'a [usize], s_val: &'a [f64], q: usize) -> (&'a [usize], &'a [f64]) {
+    let range = s_adr[q]..s_adr[q + 1];
+    (&s_col[range.clone()], &s_val[range])
+}
+
+/// The lower triangle of H += w · a bᵀ for two compressed rows (columns ascending; H nv × nv, row-major).
+fn add_outer(h: &mut [f64], nv: usize, w: f64, (ca, va): (&[usize], &[f64]), (cb, vb): (&[usize], &[f64])) {
+    for (&i, &a) in ca.iter().zip(va) {
+        let wa = w * a;
+        let row = &mut h[i * nv..i * nv + i + 1];
+        for (&k, &b) in cb.iter().zip(vb) {
             if k > i {
                 break;
             }
-            h[i * nv + k] += wa * jb[k];
+            row[k] += wa * b;
         }
     }
 }
 
-/// J_r · v over row r's non-zeros.
-fn row_dot(rows: &ConstraintRows, s_adr: &[usize], s_col: &[usize], nv: usize, r: usize, v: &[f64]) -> f64 {
-    let j = &rows.jac[r * nv..(r + 1) * nv];
-    s_col[s_adr[r]..s_adr[r + 1]].iter().map(|&k| j[k] * v[k]).sum()
-}
-
-/// x = J q̈ − a_ref for the first n rows.
-fn residuals(rows: &ConstraintRows, s_adr: &[usize], s_col: &[usize], nv: usize, qacc: &[f64], x: &mut [f64]) {
-    for r in 0..rows.n {
-        x[r] = row_dot(rows, s_adr, s_col, nv, r, qacc) - rows.aref[r];
+/// The lower triangle of H += w · a aᵀ for one compressed row: entry p pairs with entries 0..=p.
+fn add_square(h: &mut [f64], nv: usize, w: f64, (c, v): (&[usize], &[f64])) {
+    for (p, (&i, &a)) in c.iter().zip(v).enumerate() {
+        let wa = w * a;
+        let row = &mut h[i * nv..i * nv + i + 1];
+        for (&k, &b) in c[..=p].iter().zip(&v[..=p]) {
+            row[k] += wa * b;
+        }
     }
 }
 
-/// y = M v (dense symmetric M, nv × nv, zero left of `mfirst` in each row of its lower triangle).
+/// J_r · v for compressed row r.
+fn row_dot(s_adr: &[usize], s_col: &[usize], s_val: &[f64], r: usize, v: &[f64]) -> f64 {
+    let (c, j) = sparse_row(s_adr, s_col, s_val, r);
+    c.iter().zip(j).map(|(&k, &a)| a * v[k]).sum()
+}
+
+/// x = J q̈ − a_ref for the first n rows.
+fn residuals(rows: &ConstraintRows, (adr, col, val): (&[usize], &[usize], &[f64]), qacc: &[f64], x: &mut [f64]) {
+    for r in 0..rows.n {
+        x[r] = row_dot(adr, col, val, r, qacc) - rows.aref[r];
+    }
+}
+
+/// y = M v (symmetric M from its lower triangle, nv × nv row-major, zero left of `mfirst` in each row).
 fn mul_mass(m: &[f64], mfirst: &[usize], v: &[f64], y: &mut [f64]) {
     let nv = v.len();
     y.fill(0.0);
@@ -307,20 +334,62 @@ fn total_cost(rows: &ConstraintRows, qfrc_smooth: &[f64], qacc: &[f64], ma: &[f6
 }
 
 /// Row `r`'s non-zero columns and the envelope of the Hessian (see [`NewtonScratch`]), for the current rows.
-fn sparsity(data: &Data, s: &mut NewtonScratch, nv: usize) {
+fn sparsity(model: &Model, data: &Data, s: &mut NewtonScratch, nv: usize) {
     let rows = &data.efc;
     let n = rows.n;
     let mut at = 0;
     for r in 0..n {
         s.nz_adr[r] = at;
-        for (k, &v) in rows.jac[r * nv..(r + 1) * nv].iter().enumerate() {
-            if v != 0.0 {
-                s.nz_col[at] = k;
+        if let RowKind::Contact(ci) = rows.kind[r] {
+            // a contact's rows share their columns: the DoFs on either body's path to the root (ascending; a
+            // column there may still be zero)
+            if r > 0 && rows.kind[r - 1] == rows.kind[r] {
+                let (a, b) = (s.nz_adr[r - 1], s.nz_adr[r]);
+                s.nz_col.copy_within(a..b, b);
+                at = b + (b - a);
+                continue;
+            }
+            let c = &data.collisions.contacts()[ci];
+            let path = |g: usize| data.body_last_dof[model.geoms[g].body].map_or(&[][..], |d| data.paths.path(d));
+            let (p1, p2) = (path(c.geom[0]), path(c.geom[1]));
+            let (mut i, mut j) = (p1.len(), p2.len());
+            while i > 0 || j > 0 {
+                let next = match (i > 0, j > 0) {
+                    (true, true) if p1[i - 1] == p2[j - 1] => {
+                        j -= 1;
+                        i -= 1;
+                        p1[i]
+                    }
+                    (true, true) if p1[i - 1] < p2[j - 1] => {
+                        i -= 1;
+                        p1[i]
+                    }
+                    (true, _) if j == 0 => {
+                        i -= 1;
+                        p1[i]
+                    }
+                    _ => {
+                        j -= 1;
+                        p2[j]
+                    }
+                };
+                s.nz_col[at] = next;
                 at += 1;
             }
+            continue;
+        }
+        for (k, &v) in rows.jac[r * nv..(r + 1) * nv].iter().enumerate() {
+            s.nz_col[at] = k;
+            at += usize::from(v != 0.0);
         }
     }
     s.nz_adr[n] = at;
+    for r in 0..n {
+        let j = &rows.jac[r * nv..(r + 1) * nv];
+        for p in s.nz_adr[r]..s.nz_adr[r + 1] {
+            s.nz_val[p] = j[s.nz_col[p]];
+        }
+    }
     for i in 0..nv {
         // DoFs decrease along a path: its last is the tree's first
         s.mfirst[i] = data.paths.path(i).last().copied().unwrap_or(i).min(i);
@@ -357,19 +426,25 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
     if s.mass.len() != nv * nv || s.jar.len() < n {
         s = NewtonScratch::new(nv, data.efc.kind.len().max(n));
     }
-    data.mass_matrix(&mut s.mass);
-    sparsity(data, &mut s, nv);
+    sparsity(model, data, &mut s, nv);
+    // M's lower triangle inside its envelope (the rest of `mass` is never written, so stays zero)
+    for i in 0..nv {
+        s.mass[i * nv + s.mfirst[i]..=i * nv + i].fill(0.0);
+        for (m, &j) in data.qm[data.paths.row(i)].iter().zip(data.paths.path(i)) {
+            s.mass[i * nv + j] = *m;
+        }
+    }
     let rows = &mut data.efc;
     let smooth = &data.qfrc_smooth[..];
     // start: the better of q̈₀ and the warm start
     s.qacc.copy_from_slice(&data.qacc_smooth);
     mul_mass(&s.mass, &s.mfirst, &s.qacc, &mut s.ma);
-    residuals(rows, &s.nz_adr, &s.nz_col, nv, &s.qacc, &mut s.jar);
+    residuals(rows, (&s.nz_adr, &s.nz_col, &s.nz_val), &s.qacc, &mut s.jar);
     let cost = total_cost(rows, smooth, &s.qacc, &s.ma, &s.jar, &mut s.pattern);
     if s.warm.len() == nv && s.warm.iter().all(|v| v.is_finite()) {
         let warm = std::mem::take(&mut s.warm);
         mul_mass(&s.mass, &s.mfirst, &warm, &mut s.mdir);
-        residuals(rows, &s.nz_adr, &s.nz_col, nv, &warm, &mut s.trial);
+        residuals(rows, (&s.nz_adr, &s.nz_col, &s.nz_val), &warm, &mut s.trial);
         let trial = std::mem::take(&mut s.trial);
         let c = total_cost(rows, smooth, &warm, &s.mdir, &trial, &mut s.pattern);
         if c < cost {
@@ -380,7 +455,10 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
         s.trial = trial;
         s.warm = warm;
     }
+    s.iterations = 0;
+    s.line_evaluations = 0;
     for _ in 0..MAX_ITERATIONS {
+        s.iterations += 1;
         // forces, Hessian pattern, gradient
         let mut force = std::mem::take(&mut rows.force);
         constraint_cost(rows, &s.jar, Some(&mut force[..]), &mut s.pattern, true);
@@ -389,9 +467,9 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
         jtf.fill(0.0);
         for (r, &f) in force.iter().enumerate().take(n) {
             if f != 0.0 {
-                let j = &rows.jac[r * nv..(r + 1) * nv];
-                for &k in &s.nz_col[s.nz_adr[r]..s.nz_adr[r + 1]] {
-                    jtf[k] += j[k] * f;
+                let (c, j) = sparse_row(&s.nz_adr, &s.nz_col, &s.nz_val, r);
+                for (&k, &a) in c.iter().zip(j) {
+                    jtf[k] += a * f;
                 }
             }
         }
@@ -414,15 +492,14 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
         while r < n {
             // an elliptic contact's rows as one: its cone Hessian on the cone's side, else its quadratic rows
             let dim = if is_elliptic(rows, r) { group_len(rows, r) } else { 1 };
-            let cols = |q: usize| &s.nz_col[s.nz_adr[q]..s.nz_adr[q + 1]];
-            let jrow = |q: usize| &rows.jac[q * nv..(q + 1) * nv];
+            let row = |q: usize| sparse_row(&s.nz_adr, &s.nz_col, &s.nz_val, q);
             if dim > 1 && s.pattern.cone_side[r] {
                 let h = &s.pattern.cone_h[r];
                 for a in 0..dim {
                     for b in 0..dim {
                         let hab = h[a * dim + b];
                         if hab != 0.0 {
-                            add_outer(&mut s.hess, nv, hab, jrow(r + a), cols(r + a), jrow(r + b), cols(r + b));
+                            add_outer(&mut s.hess, nv, hab, row(r + a), row(r + b));
                         }
                     }
                 }
@@ -430,7 +507,7 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
                 for a in 0..dim {
                     if s.pattern.quadratic[r + a] {
                         let q = r + a;
-                        add_outer(&mut s.hess, nv, 1.0 / rows.r[q], jrow(q), cols(q), jrow(q), cols(q));
+                        add_square(&mut s.hess, nv, 1.0 / rows.r[q], row(q));
                     }
                 }
             }
@@ -446,7 +523,7 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
         // exact line search on φ(α) = C(q̈ + α d)
         mul_mass(&s.mass, &s.mfirst, &s.dir, &mut s.mdir);
         for r in 0..n {
-            s.jdir[r] = row_dot(rows, &s.nz_adr, &s.nz_col, nv, r, &s.dir);
+            s.jdir[r] = row_dot(&s.nz_adr, &s.nz_col, &s.nz_val, r, &s.dir);
         }
         let dmd: f64 = s.dir.iter().zip(&s.mdir).map(|(a, b)| a * b).sum();
         // φ'(α) and φ''(α) from the forces and Hessian pattern at q̈ + α d
@@ -495,15 +572,19 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
             rows.force = force;
             (d1, d2)
         };
-        let (d0, _) = slope(0.0, &mut s, rows);
+        // φ'(0) = gᵀ d (the gradient is the cost's at α = 0)
+        let d0: f64 = s.grad.iter().zip(&s.dir).map(|(g, d)| g * d).sum();
         if d0 >= 0.0 {
             break;
         }
         let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
         let mut alpha = 1.0;
         for _ in 0..MAX_LINE_ITERATIONS {
+            s.line_evaluations += 1;
             let (d1, d2) = slope(alpha, &mut s, rows);
-            if d1.abs() <= 1e-15 * d0.abs() {
+            // φ is piecewise quadratic: on one piece the Newton step on φ' lands at its zero up to round-off, and
+            // the outer iteration polishes what a looser stop leaves
+            if d1.abs() <= LINE_TOLERANCE * d0.abs() {
                 break;
             }
             if d1 < 0.0 {
@@ -543,9 +624,9 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
     for r in 0..n {
         let f = rows.force[r];
         if f != 0.0 {
-            let j = &rows.jac[r * nv..(r + 1) * nv];
-            for &k in &s.nz_col[s.nz_adr[r]..s.nz_adr[r + 1]] {
-                data.qfrc_constraint[k] += j[k] * f;
+            let (c, j) = sparse_row(&s.nz_adr, &s.nz_col, &s.nz_val, r);
+            for (&k, &a) in c.iter().zip(j) {
+                data.qfrc_constraint[k] += a * f;
             }
         }
     }
