@@ -233,8 +233,8 @@ fn row_dot(rows: &ConstraintRows, s_adr: &[usize], s_col: &[usize], nv: usize, r
 
 /// x = J q̈ − a_ref for the first n rows.
 fn residuals(rows: &ConstraintRows, s_adr: &[usize], s_col: &[usize], nv: usize, qacc: &[f64], x: &mut [f64]) {
-    for r in 0..rows.n {
-        x[r] = row_dot(rows, s_adr, s_col, nv, r, qacc) - rows.aref[r];
+    for (r, xr) in x.iter_mut().enumerate().take(rows.n) {
+        *xr = row_dot(rows, s_adr, s_col, nv, r, qacc) - rows.aref[r];
     }
 }
 
@@ -331,7 +331,8 @@ fn sparsity(data: &Data, s: &mut NewtonScratch, nv: usize) {
     while r < n {
         let dim = if is_elliptic(rows, r) { group_len(rows, r) } else { 1 };
         let lo = (r..r + dim)
-            .filter_map(|q| (s.nz_adr[q] < s.nz_adr[q + 1]).then(|| s.nz_col[s.nz_adr[q]]))
+            .filter(|&q| s.nz_adr[q] < s.nz_adr[q + 1])
+            .map(|q| s.nz_col[s.nz_adr[q]])
             .min();
         if let Some(lo) = lo {
             for q in r..r + dim {
