@@ -55,6 +55,9 @@ use std::collections::HashMap;
 mod plane;
 mod precision;
 mod qhull;
+// qhull's sets, for the port of qhull's facet merging (not used by the merge-free build yet)
+#[allow(dead_code)]
+mod set;
 
 use plane::{Plane, distplane, setfacetplane};
 use precision::Precision;
