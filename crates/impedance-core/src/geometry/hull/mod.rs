@@ -55,7 +55,9 @@ use std::collections::HashMap;
 mod plane;
 mod precision;
 mod qhull;
-// qhull's sets, for the port of qhull's facet merging (not used by the merge-free build yet)
+// qhull's facet merging and its sets, being ported (not used by the merge-free build yet)
+#[allow(dead_code)]
+mod merge;
 #[allow(dead_code)]
 mod set;
 
