@@ -3,9 +3,14 @@
 //! orders — which decide the order of qhull's merges, vertex renames and `qh_triangulate`'s triangles — are
 //! qhull's.
 //!
-//! Ported so far: the facet and ridge records and `qh_makeridges` (the explicit ridges a simplicial facet
-//! gets before its first merge). Not used by the merge-free build ([`super::qhull`]) yet.
+//! Ported so far: the facet, ridge and vertex records, the vertex list (`qh_appendvertex`,
+//! `qh_removevertex`, `qh_newvertices`, `qh.newvertex_list`), `qh_makeridges` (the explicit ridges a
+//! simplicial facet gets before its first merge), `qh_addfacetvertex`, `qh_delridge`, `qh_delridge_merge`,
+//! `qh_mergevertex_del` and `qh_mergesimplex` (the merge of a simplicial facet into a neighbour, which is how
+//! qhull merges a new facet into a coplanar horizon facet). Not used by the merge-free build
+//! ([`super::qhull`]) yet; no vertex merges are ported, so `qh.vertex_mergeset` is always empty.
 
+use super::NIL;
 use super::set::{QSet, SetError};
 
 /// qhull's `qh_MERGEridge`: the neighbour slot of a duplicated ridge (`qh_matchdupridge`).
@@ -28,6 +33,43 @@ pub(crate) struct GFacet {
     pub(crate) simplicial: bool,
     pub(crate) tested: bool,
     pub(crate) seen: bool,
+    /// `facet->newfacet`, `facet->dupridge`, `facet->visitid`.
+    pub(crate) newfacet: bool,
+    pub(crate) dupridge: bool,
+    pub(crate) visitid: u64,
+}
+
+/// A qhull `vertexT` (the fields the merge path reads).
+#[derive(Clone, Debug)]
+pub(crate) struct GVertex {
+    /// `vertex->id`.
+    pub(crate) id: u32,
+    /// `vertex->neighbors`: the facets that contain the vertex.
+    pub(crate) neighbors: QSet<usize>,
+    /// `vertex->seen`, `vertex->delridge`, `vertex->deleted`, `vertex->newfacet`.
+    pub(crate) seen: bool,
+    pub(crate) delridge: bool,
+    pub(crate) deleted: bool,
+    pub(crate) newfacet: bool,
+    /// `vertex->next`, `vertex->previous` on `qh.vertex_list` (NIL: none).
+    pub(crate) next: usize,
+    pub(crate) prev: usize,
+}
+
+impl GVertex {
+    /// A vertex with id `id`, on no list.
+    pub(crate) fn new(id: u32) -> Self {
+        GVertex {
+            id,
+            neighbors: QSet::default(),
+            seen: false,
+            delridge: false,
+            deleted: false,
+            newfacet: false,
+            next: NIL,
+            prev: NIL,
+        }
+    }
 }
 
 /// A qhull `ridgeT` in 3-d: an edge between two facets.
@@ -44,6 +86,8 @@ pub(crate) struct Ridge {
     pub(crate) simplicialtop: bool,
     pub(crate) simplicialbot: bool,
     pub(crate) tested: bool,
+    /// False once `qh_delridge` freed it.
+    pub(crate) alive: bool,
 }
 
 /// The facets and ridges qhull's merge functions work on (qhull's `qhT` facet and ridge memory).
@@ -51,8 +95,18 @@ pub(crate) struct Ridge {
 pub(crate) struct Merge {
     pub(crate) facets: Vec<GFacet>,
     pub(crate) ridges: Vec<Ridge>,
+    pub(crate) vertices: Vec<GVertex>,
     /// `qh.ridge_id`: the id of the next ridge.
     pub(crate) ridge_id: u32,
+    /// `qh.vertex_list`, its last vertex (qhull's sentinel `qh.vertex_tail` is implicit) and
+    /// `qh.newvertex_list` (NIL: the sentinel, i.e. no new vertices).
+    pub(crate) vertex_head: usize,
+    pub(crate) vertex_last: usize,
+    pub(crate) newvertex_list: usize,
+    /// `qh.visit_id`.
+    pub(crate) visit_id: u64,
+    /// `qh.del_vertices`: vertices deleted by merges, for `qh_deletevisible`/`qh_reducevertices`.
+    pub(crate) del_vertices: QSet<usize>,
 }
 
 /// `otherfacet_(ridge, facet)`.
@@ -71,9 +125,214 @@ impl Merge {
             simplicialtop: false,
             simplicialbot: false,
             tested: false,
+            alive: true,
         });
         self.ridge_id += 1;
         self.ridges.len() - 1
+    }
+
+    /// qhull's `qh_appendvertex` (poly_r.c): `v` goes to the end of `qh.vertex_list`, marked new (the first
+    /// new vertex starts `qh.newvertex_list`).
+    pub(crate) fn appendvertex(&mut self, v: usize) {
+        if self.newvertex_list == NIL {
+            self.newvertex_list = v;
+        }
+        let last = self.vertex_last;
+        let vx = &mut self.vertices[v];
+        vx.newfacet = true;
+        vx.prev = last;
+        vx.next = NIL;
+        if last == NIL {
+            self.vertex_head = v;
+        } else {
+            self.vertices[last].next = v;
+        }
+        self.vertex_last = v;
+    }
+
+    /// qhull's `qh_removevertex` (poly_r.c): unlinks `v` from `qh.vertex_list`.
+    pub(crate) fn removevertex(&mut self, v: usize) {
+        let (next, prev) = (self.vertices[v].next, self.vertices[v].prev);
+        if self.newvertex_list == v {
+            self.newvertex_list = next;
+        }
+        if prev == NIL {
+            self.vertex_head = next;
+        } else {
+            self.vertices[prev].next = next;
+        }
+        if next == NIL {
+            self.vertex_last = prev;
+        } else {
+            self.vertices[next].prev = prev;
+        }
+        self.vertices[v].next = NIL;
+        self.vertices[v].prev = NIL;
+    }
+
+    /// qhull's `qh_newvertices` (merge_r.c): the vertices of `vertices` not yet new move to the end of
+    /// `qh.vertex_list` (onto `qh.newvertex_list`).
+    pub(crate) fn newvertices(&mut self, vertices: &QSet<usize>) {
+        for v in vertices.iter() {
+            if !self.vertices[v].newfacet {
+                self.removevertex(v);
+                self.appendvertex(v);
+            }
+        }
+    }
+
+    /// qhull's `qh_addfacetvertex` (poly2_r.c): inserts `v` into `facet`'s vertices (decreasing id) unless
+    /// there; true if inserted.
+    pub(crate) fn addfacetvertex(&mut self, facet: usize, v: usize) -> Result<bool, SetError> {
+        let id = self.vertices[v].id;
+        let mut at = 0;
+        for (i, w) in self.facets[facet].vertices.iter().enumerate() {
+            at = i;
+            if self.vertices[w].id < id {
+                break;
+            } else if self.vertices[w].id == id {
+                return Ok(false);
+            }
+            at = i + 1;
+        }
+        self.facets[facet].vertices.addnth(at, v)?;
+        Ok(true)
+    }
+
+    /// qhull's `qh_delridge` (poly2_r.c): removes `ridge` from its facets' ridge sets and frees it.
+    pub(crate) fn delridge(&mut self, ridge: usize) {
+        let (top, bottom) = (self.ridges[ridge].top, self.ridges[ridge].bottom);
+        self.facets[top].ridges.del(ridge);
+        self.facets[bottom].ridges.del(ridge);
+        self.ridges[ridge].alive = false;
+        self.ridges[ridge].vertices = QSet::default();
+    }
+
+    /// qhull's `qh_delridge_merge` (merge_r.c): deletes `ridge` because of a merge, marking its vertices
+    /// `delridge` for `qh_reducevertices` (no ridge is nonconvex and `qh.vertex_mergeset` is empty for
+    /// MuJoCo's options so far: `qh_copynonconvex` and the merge-set scan have nothing to do).
+    pub(crate) fn delridge_merge(&mut self, ridge: usize) {
+        for v in self.ridges[ridge].vertices.to_vec() {
+            self.vertices[v].delridge = true;
+        }
+        let (top, bottom) = (self.ridges[ridge].top, self.ridges[ridge].bottom);
+        self.facets[top].ridges.del(ridge);
+        self.facets[bottom].ridges.del(ridge);
+        self.delridge(ridge);
+    }
+
+    /// qhull's `qh_mergevertex_del` (merge_r.c): `v` is deleted because of merging into `facet2`.
+    pub(crate) fn mergevertex_del(&mut self, v: usize, facet2: usize) {
+        self.facets[facet2].vertices.delsorted(v);
+        self.vertices[v].deleted = true;
+        self.del_vertices.append(v);
+    }
+
+    /// qhull's `qh_mergesimplex` (merge_r.c): merges simplicial `facet1` into `facet2` (both with ridges);
+    /// `mergeapex` (`qh_MERGEapex`) when `facet1` is a new facet merged into its horizon facet, whose apex
+    /// is `facet1`'s first vertex. `facet1` is not deleted.
+    pub(crate) fn mergesimplex(&mut self, facet1: usize, facet2: usize, mergeapex: bool) -> Result<(), SetError> {
+        let mut isnew = false;
+        let opposite;
+        if mergeapex {
+            opposite = self.facets[facet1]
+                .vertices
+                .first()
+                .ok_or(SetError("qh_mergesimplex: facet without vertices"))?;
+            if !self.facets[facet2].newfacet {
+                let vertices = self.facets[facet2].vertices.clone();
+                self.newvertices(&vertices);
+            }
+            if self.facets[facet2].vertices.first() != Some(opposite) {
+                self.facets[facet2].vertices.addnth(0, opposite)?;
+                isnew = true;
+            }
+        } else {
+            for v in self.facets[facet1].vertices.to_vec() {
+                self.vertices[v].seen = false;
+            }
+            for r in self.facets[facet1].ridges.to_vec() {
+                if otherfacet(&self.ridges[r], facet1) == facet2 {
+                    for v in self.ridges[r].vertices.to_vec() {
+                        self.vertices[v].seen = true;
+                        self.vertices[v].delridge = true;
+                    }
+                    break;
+                }
+            }
+            // "must occur": a simplicial facet has a vertex off its ridge with facet2
+            opposite = self.facets[facet1]
+                .vertices
+                .iter()
+                .find(|&v| !self.vertices[v].seen)
+                .ok_or(SetError("qh_mergesimplex: no vertex opposite the merged ridge"))?;
+            isnew = self.addfacetvertex(facet2, opposite)?;
+            if !self.facets[facet2].newfacet {
+                let vertices = self.facets[facet2].vertices.clone();
+                self.newvertices(&vertices);
+            } else if !self.vertices[opposite].newfacet {
+                self.removevertex(opposite);
+                self.appendvertex(opposite);
+            }
+        }
+        for v in self.facets[facet1].vertices.to_vec() {
+            if v == opposite && isnew {
+                self.vertices[v].neighbors.replace(facet1, Some(facet2))?;
+            } else {
+                self.vertices[v].neighbors.del(facet1);
+                if self.vertices[v].neighbors.second().is_none() {
+                    self.mergevertex_del(v, facet2);
+                }
+            }
+        }
+        self.visit_id += 1;
+        let visit = self.visit_id;
+        for nb in self.facets[facet2].neighbors.to_vec() {
+            self.facets[nb].visitid = visit;
+        }
+        // FOREACHridge_ with `ridgep--` after a deletion: the slot is visited again (qh_setdel moved the
+        // last ridge into it); each turn deletes a ridge or advances
+        let mut i = 0;
+        for _ in 0..2 * self.facets[facet1].ridges.size() + 1 {
+            let Some(r) = self.facets[facet1].ridges.nth(i) else {
+                return Ok(());
+            };
+            let other = otherfacet(&self.ridges[r], facet1);
+            if other == facet2 {
+                self.delridge_merge(r);
+                self.facets[facet2].neighbors.del(facet1);
+                continue;
+            }
+            if self.facets[other].dupridge && !self.facets[other].neighbors.contains(facet1) {
+                return Err(SetError("qh_mergesimplex: a dupridge neighbour cannot be merged"));
+            }
+            self.facets[facet2].ridges.append(r);
+            if self.facets[other].visitid != visit {
+                self.facets[facet2].neighbors.append(other);
+                self.facets[other].neighbors.replace(facet1, Some(facet2))?;
+                self.facets[other].visitid = visit;
+            } else {
+                if self.facets[other].simplicial {
+                    self.makeridges(other)?;
+                }
+                if self.facets[other].neighbors.first() == Some(facet1) {
+                    self.facets[other].neighbors.del(facet2);
+                    self.facets[other].neighbors.replace(facet1, Some(facet2))?;
+                } else {
+                    self.facets[other].neighbors.del(facet1);
+                }
+            }
+            let ridge = &mut self.ridges[r];
+            if ridge.top == facet1 {
+                ridge.top = facet2;
+                ridge.simplicialtop = false;
+            } else {
+                ridge.bottom = facet2;
+                ridge.simplicialbot = false;
+            }
+            i += 1;
+        }
+        Err(SetError("qh_mergesimplex: ridge loop did not end"))
     }
 
     /// qhull's `qh_makeridges` (merge_r.c): explicit ridges between simplicial `facet` and each neighbour it
@@ -162,7 +421,81 @@ mod tests {
                 ..GFacet::default()
             });
         }
+        // qh_vertexneighbors: each vertex's facets in facet order; no vertex new
+        for v in 0..4 {
+            m.vertices.push(GVertex::new(v as u32));
+        }
+        m.vertex_head = NIL;
+        m.vertex_last = NIL;
+        m.newvertex_list = NIL;
+        for v in desc {
+            m.appendvertex(v);
+            m.vertices[v].newfacet = false;
+        }
+        m.newvertex_list = NIL;
+        for f in 0..4 {
+            for v in m.facets[f].vertices.to_vec() {
+                m.vertices[v].neighbors.append(f);
+            }
+        }
         m
+    }
+
+    fn vertex_list(m: &Merge) -> Vec<usize> {
+        let mut out = Vec::new();
+        let mut v = m.vertex_head;
+        while v != NIL && out.len() <= m.vertices.len() {
+            out.push(v);
+            v = m.vertices[v].next;
+        }
+        out
+    }
+
+    #[test]
+    fn mergesimplex_moves_the_ridges_neighbours_and_opposite_vertex() {
+        let mut m = simplex();
+        for f in 0..4 {
+            m.makeridges(f).unwrap();
+        }
+        // facet 0 = {2, 1, 0} into facet 1 = {3, 1, 0}: their ridge {1, 0} goes, vertex 2 joins facet 1
+        m.mergesimplex(0, 1, false).unwrap();
+        assert_eq!(m.facets[1].vertices.to_vec(), [3, 2, 1, 0]);
+        // qh_setdel of facet 0 from [0, 2, 3] moves the last neighbour into its slot
+        assert_eq!(m.facets[1].neighbors.to_vec(), [3, 2]);
+        assert_eq!(m.facets[2].neighbors.to_vec(), [1, 3]);
+        assert_eq!(m.facets[3].neighbors.to_vec(), [1, 2]);
+        assert!(!m.ridges[0].alive && m.facets[1].ridges.size() == 4);
+        for r in m.facets[1].ridges.iter() {
+            let ridge = &m.ridges[r];
+            assert!(ridge.alive && (ridge.top == 1 || ridge.bottom == 1) && ridge.top != 0 && ridge.bottom != 0);
+        }
+        assert!(m.vertices[1].delridge && m.vertices[0].delridge && !m.vertices[2].delridge);
+        assert_eq!(m.vertices[2].neighbors.to_vec(), [1, 2, 3]);
+        assert_eq!(m.vertices[1].neighbors.to_vec(), [3, 1]);
+        assert_eq!(m.vertices[0].neighbors.to_vec(), [2, 1]);
+        assert!(m.del_vertices.is_empty());
+        // qh_newvertices: facet 1's vertices, in its order, become the new vertices
+        assert_eq!(vertex_list(&m), [3, 2, 1, 0]);
+        assert_eq!(m.newvertex_list, 3);
+        assert!((0..4).all(|v| m.vertices[v].newfacet));
+    }
+
+    #[test]
+    fn mergesimplex_of_an_apex_puts_it_first() {
+        let mut m = simplex();
+        for f in 0..4 {
+            m.makeridges(f).unwrap();
+        }
+        // facet 3 = {3, 2, 1} has the largest vertex first, as a new facet's apex; facet 2 = {3, 2, 0}
+        // already holds vertex 3 first, so only the ridges and neighbours move
+        m.facets[3].newfacet = true;
+        m.mergesimplex(3, 2, true).unwrap();
+        assert_eq!(m.facets[2].vertices.to_vec(), [3, 2, 0]);
+        assert_eq!(m.facets[2].neighbors.to_vec(), [0, 1]);
+        // vertex 3 was in facets 1, 2, 3 (not isnew: deleted from its neighbours, keeps two)
+        assert_eq!(m.vertices[3].neighbors.to_vec(), [1, 2]);
+        assert!(m.del_vertices.is_empty());
+        assert_eq!(m.newvertex_list, 3);
     }
 
     #[test]
