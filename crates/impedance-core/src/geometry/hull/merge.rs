@@ -7,7 +7,8 @@
 //! `qh_removevertex`, `qh_newvertices`, `qh.newvertex_list`), `qh_makeridges` (the explicit ridges a
 //! simplicial facet gets before its first merge), `qh_addfacetvertex`, `qh_delridge`, `qh_delridge_merge`,
 //! `qh_mergevertex_del` and `qh_mergesimplex` (the merge of a simplicial facet into a neighbour, which is how
-//! qhull merges a new facet into a coplanar horizon facet). Not used by the merge-free build
+//! qhull merges a new facet into a coplanar horizon facet); for merges of non-simplicial facets,
+//! `qh_mergeneighbors`, `qh_mergeridges`, `qh_mergevertices` and `qh_mergevertex_neighbors`. Not used by the merge-free build
 //! ([`super::qhull`]) yet; no vertex merges are ported, so `qh.vertex_mergeset` is always empty.
 
 use super::NIL;
@@ -54,6 +55,8 @@ pub(crate) struct GVertex {
     /// `vertex->next`, `vertex->previous` on `qh.vertex_list` (NIL: none).
     pub(crate) next: usize,
     pub(crate) prev: usize,
+    /// `vertex->visitid` (compared with `qh.vertex_visit`).
+    pub(crate) visitid: u64,
 }
 
 impl GVertex {
@@ -68,6 +71,7 @@ impl GVertex {
             newfacet: false,
             next: NIL,
             prev: NIL,
+            visitid: 0,
         }
     }
 }
@@ -103,8 +107,9 @@ pub(crate) struct Merge {
     pub(crate) vertex_head: usize,
     pub(crate) vertex_last: usize,
     pub(crate) newvertex_list: usize,
-    /// `qh.visit_id`.
+    /// `qh.visit_id`, `qh.vertex_visit`.
     pub(crate) visit_id: u64,
+    pub(crate) vertex_visit: u64,
     /// `qh.del_vertices`: vertices deleted by merges, for `qh_deletevisible`/`qh_reducevertices`.
     pub(crate) del_vertices: QSet<usize>,
 }
@@ -335,6 +340,117 @@ impl Merge {
         Err(SetError("qh_mergesimplex: ridge loop did not end"))
     }
 
+    /// qhull's `qh_mergeneighbors` (merge_r.c, 3-d): facet1's neighbours become facet2's; a neighbour of
+    /// both keeps facet2 in facet1's slot if facet1 came first (a new facet keeps its horizon facet first).
+    pub(crate) fn mergeneighbors(&mut self, facet1: usize, facet2: usize) -> Result<(), SetError> {
+        self.visit_id += 1;
+        let visit = self.visit_id;
+        for nb in self.facets[facet2].neighbors.to_vec() {
+            self.facets[nb].visitid = visit;
+        }
+        for nb in self.facets[facet1].neighbors.to_vec() {
+            if self.facets[nb].visitid == visit {
+                if self.facets[nb].simplicial {
+                    self.makeridges(nb)?;
+                }
+                if self.facets[nb].neighbors.first() != Some(facet1) {
+                    self.facets[nb].neighbors.del(facet1);
+                } else {
+                    self.facets[nb].neighbors.del(facet2);
+                    self.facets[nb].neighbors.replace(facet1, Some(facet2))?;
+                }
+            } else if nb != facet2 {
+                self.facets[facet2].neighbors.append(nb);
+                self.facets[nb].neighbors.replace(facet1, Some(facet2))?;
+            }
+        }
+        self.facets[facet1].neighbors.del(facet2);
+        self.facets[facet2].neighbors.del(facet1);
+        Ok(())
+    }
+
+    /// qhull's `qh_mergeridges` (merge_r.c): the ridges between facet1 and facet2 are deleted, facet1's
+    /// others move to facet2 (appended in facet1's order).
+    pub(crate) fn mergeridges(&mut self, facet1: usize, facet2: usize) {
+        // FOREACHridge_ with `ridgep--` after a deletion (qh_setdel moved the last ridge into the slot)
+        let mut i = 0;
+        for _ in 0..2 * self.facets[facet2].ridges.size() + 1 {
+            let Some(r) = self.facets[facet2].ridges.nth(i) else {
+                break;
+            };
+            if self.ridges[r].top == facet1 || self.ridges[r].bottom == facet1 {
+                self.delridge_merge(r);
+            } else {
+                i += 1;
+            }
+        }
+        for r in self.facets[facet1].ridges.to_vec() {
+            let ridge = &mut self.ridges[r];
+            if ridge.top == facet1 {
+                ridge.top = facet2;
+                ridge.simplicialtop = false;
+            } else {
+                ridge.bottom = facet2;
+                ridge.simplicialbot = false;
+            }
+            self.facets[facet2].ridges.append(r);
+        }
+    }
+
+    /// qhull's `qh_mergevertices` (merge_r.c, 3-d): facet2's vertices become the union of both facets'
+    /// (decreasing id); an error if they share fewer than two vertices (no ridge).
+    pub(crate) fn mergevertices(&mut self, facet1: usize, facet2: usize) -> Result<(), SetError> {
+        let (v1, v2) = (
+            self.facets[facet1].vertices.to_vec(),
+            self.facets[facet2].vertices.to_vec(),
+        );
+        let newsize = (v1.len() + v2.len() + 1).saturating_sub(3);
+        let id = |v: usize| self.vertices[v].id;
+        let mut merged = QSet::default();
+        let mut j = 0;
+        for &v in &v1 {
+            if j >= v2.len() || id(v) > id(v2[j]) {
+                merged.append(v);
+            } else {
+                while j < v2.len() && id(v2[j]) > id(v) {
+                    merged.append(v2[j]);
+                    j += 1;
+                }
+                if j >= v2.len() || id(v2[j]) < id(v) {
+                    merged.append(v);
+                } else {
+                    merged.append(v2[j]);
+                    j += 1;
+                }
+            }
+        }
+        for &v in &v2[j..] {
+            merged.append(v);
+        }
+        if newsize < merged.size() {
+            return Err(SetError("qh_mergevertices: facets did not share a ridge"));
+        }
+        self.facets[facet2].vertices = merged;
+        Ok(())
+    }
+
+    /// qhull's `qh_mergevertex_neighbors` (merge_r.c): in the vertex neighbours of facet1's vertices, facet1
+    /// becomes facet2, or is deleted where the vertex was already facet2's (`vertex->visitid ==
+    /// qh.vertex_visit`); a vertex left with one facet is deleted (`qh_mergevertex_del`).
+    pub(crate) fn mergevertex_neighbors(&mut self, facet1: usize, facet2: usize) -> Result<(), SetError> {
+        for v in self.facets[facet1].vertices.to_vec() {
+            if self.vertices[v].visitid != self.vertex_visit {
+                self.vertices[v].neighbors.replace(facet1, Some(facet2))?;
+            } else {
+                self.vertices[v].neighbors.del(facet1);
+                if self.vertices[v].neighbors.second().is_none() {
+                    self.mergevertex_del(v, facet2);
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// qhull's `qh_makeridges` (merge_r.c): explicit ridges between simplicial `facet` and each neighbour it
     /// has no ridge with yet, in neighbour order; the ridge opposite `vertices[i]` is oriented for `facet`
     /// when `facet->toporient ^ (i & 1)`; `qh_MERGEridge` slots are dropped at the end.
@@ -478,6 +594,47 @@ mod tests {
         assert_eq!(vertex_list(&m), [3, 2, 1, 0]);
         assert_eq!(m.newvertex_list, 3);
         assert!((0..4).all(|v| m.vertices[v].newfacet));
+    }
+
+    #[test]
+    fn merging_non_simplicial_facets_joins_vertices_ridges_and_neighbours() {
+        let mut m = simplex();
+        for f in 0..4 {
+            m.makeridges(f).unwrap();
+        }
+        // qh_mergefacet's general branch for facet 0 = {2, 1, 0} into facet 1 = {3, 1, 0}
+        m.vertex_visit += 1;
+        for v in m.facets[1].vertices.to_vec() {
+            m.vertices[v].visitid = m.vertex_visit;
+        }
+        m.mergeneighbors(0, 1).unwrap();
+        m.mergevertices(0, 1).unwrap();
+        m.mergeridges(0, 1);
+        m.mergevertex_neighbors(0, 1).unwrap();
+        assert_eq!(m.facets[1].vertices.to_vec(), [3, 2, 1, 0]);
+        // facets 2 and 3 neighboured both: facet 0 came first in theirs, so facet 1 takes its slot
+        assert_eq!(m.facets[1].neighbors.to_vec(), [3, 2]);
+        assert_eq!(m.facets[2].neighbors.to_vec(), [1, 3]);
+        assert_eq!(m.facets[3].neighbors.to_vec(), [1, 2]);
+        assert!(!m.ridges[0].alive);
+        let ridges = m.facets[1].ridges.to_vec();
+        assert_eq!(ridges.len(), 4);
+        assert!(
+            ridges
+                .iter()
+                .all(|&r| m.ridges[r].alive && (m.ridges[r].top == 1 || m.ridges[r].bottom == 1))
+        );
+        assert_eq!(m.vertices[2].neighbors.to_vec(), [1, 2, 3]);
+        assert_eq!(m.vertices[1].neighbors.to_vec(), [3, 1]);
+        assert!(m.del_vertices.is_empty());
+        // facets {3, 2, 0} and {2, 1, 0} share a ridge; {4, 1, 0} and {3, 2, 0} share one vertex only
+        m.facets[3].vertices = QSet::from_slice(&[2, 1, 0]);
+        m.mergevertices(3, 2).unwrap();
+        assert_eq!(m.facets[2].vertices.to_vec(), [3, 2, 1, 0]);
+        m.vertices.push(GVertex::new(4));
+        m.facets[2].vertices = QSet::from_slice(&[3, 2, 0]);
+        m.facets[3].vertices = QSet::from_slice(&[4, 1, 0]);
+        assert!(m.mergevertices(3, 2).is_err());
     }
 
     #[test]
