@@ -8,7 +8,8 @@
 //! simplicial facet gets before its first merge), `qh_addfacetvertex`, `qh_delridge`, `qh_delridge_merge`,
 //! `qh_mergevertex_del` and `qh_mergesimplex` (the merge of a simplicial facet into a neighbour, which is how
 //! qhull merges a new facet into a coplanar horizon facet); for merges of non-simplicial facets,
-//! `qh_mergeneighbors`, `qh_mergeridges`, `qh_mergevertices` and `qh_mergevertex_neighbors`. Not used by the merge-free build
+//! `qh_mergeneighbors`, `qh_mergeridges`, `qh_mergevertices` and `qh_mergevertex_neighbors`; for
+//! `qh_reducevertices`, `qh_vertexridges` (with `qh_vertexridges_facet`). Not used by the merge-free build
 //! ([`super::qhull`]) yet; no vertex merges are ported, so `qh.vertex_mergeset` is always empty.
 
 use super::NIL;
@@ -451,6 +452,41 @@ impl Merge {
         Ok(())
     }
 
+    /// qhull's `qh_vertexridges` (merge_r.c): the ridges of `vertex`'s facets that contain it, each once
+    /// (facet by facet in `vertex->neighbors` order, a ridge when first met from an unvisited side); the
+    /// last facet is skipped unless `allneighbors` (its ridges are its neighbours' for new facets).
+    pub(crate) fn vertexridges(&mut self, vertex: usize, allneighbors: bool) -> QSet<usize> {
+        // visit_id for the vertex's facets, visit_id - 1 for those already processed
+        self.visit_id += 2;
+        let visit = self.visit_id;
+        let neighbors = self.vertices[vertex].neighbors.to_vec();
+        for &nb in &neighbors {
+            self.facets[nb].visitid = visit;
+        }
+        let mut ridges = QSet::default();
+        for (i, &nb) in neighbors.iter().enumerate() {
+            if i + 1 < neighbors.len() || allneighbors {
+                self.vertexridges_facet(vertex, nb, &mut ridges);
+            }
+        }
+        ridges
+    }
+
+    /// qhull's `qh_vertexridges_facet` (merge_r.c, 3-d): appends `facet`'s ridges with `vertex` whose other
+    /// facet is still unprocessed (`visitid == qh.visit_id`), then marks `facet` processed.
+    pub(crate) fn vertexridges_facet(&mut self, vertex: usize, facet: usize, ridges: &mut QSet<usize>) {
+        for r in self.facets[facet].ridges.to_vec() {
+            let ridge = &self.ridges[r];
+            let neighbor = otherfacet(ridge, facet);
+            if self.facets[neighbor].visitid == self.visit_id
+                && (ridge.vertices.first() == Some(vertex) || ridge.vertices.nth(1) == Some(vertex))
+            {
+                ridges.append(r);
+            }
+        }
+        self.facets[facet].visitid = self.visit_id - 1;
+    }
+
     /// qhull's `qh_makeridges` (merge_r.c): explicit ridges between simplicial `facet` and each neighbour it
     /// has no ridge with yet, in neighbour order; the ridge opposite `vertices[i]` is oriented for `facet`
     /// when `facet->toporient ^ (i & 1)`; `qh_MERGEridge` slots are dropped at the end.
@@ -635,6 +671,23 @@ mod tests {
         m.facets[2].vertices = QSet::from_slice(&[3, 2, 0]);
         m.facets[3].vertices = QSet::from_slice(&[4, 1, 0]);
         assert!(m.mergevertices(3, 2).is_err());
+    }
+
+    #[test]
+    fn vertexridges_lists_each_ridge_of_a_vertex_once() {
+        let mut m = simplex();
+        for f in 0..4 {
+            m.makeridges(f).unwrap();
+        }
+        // vertex 0 is in facets 0, 1, 2 (ridges r0 = 0|1, r1 = 2|0, r3 = 1|2 hold it); the last facet's
+        // ridges are its neighbours'
+        let all = m.vertexridges(0, true).to_vec();
+        let skip_last = m.vertexridges(0, false).to_vec();
+        assert_eq!(all, skip_last);
+        assert_eq!(all, [0, 1, 3]);
+        for &r in &all {
+            assert!(m.ridges[r].vertices.contains(0));
+        }
     }
 
     #[test]
