@@ -260,8 +260,8 @@ fn row_dot(s_adr: &[usize], s_col: &[usize], s_val: &[f64], r: usize, v: &[f64])
 
 /// x = J q̈ − a_ref for the first n rows.
 fn residuals(rows: &ConstraintRows, (adr, col, val): (&[usize], &[usize], &[f64]), qacc: &[f64], x: &mut [f64]) {
-    for r in 0..rows.n {
-        x[r] = row_dot(adr, col, val, r, qacc) - rows.aref[r];
+    for (r, (xr, aref)) in x.iter_mut().zip(&rows.aref).enumerate().take(rows.n) {
+        *xr = row_dot(adr, col, val, r, qacc) - aref;
     }
 }
 
@@ -400,7 +400,8 @@ fn sparsity(model: &Model, data: &Data, s: &mut NewtonScratch, nv: usize) {
     while r < n {
         let dim = if is_elliptic(rows, r) { group_len(rows, r) } else { 1 };
         let lo = (r..r + dim)
-            .filter_map(|q| (s.nz_adr[q] < s.nz_adr[q + 1]).then(|| s.nz_col[s.nz_adr[q]]))
+            .filter(|&q| s.nz_adr[q] < s.nz_adr[q + 1])
+            .map(|q| s.nz_col[s.nz_adr[q]])
             .min();
         if let Some(lo) = lo {
             for q in r..r + dim {

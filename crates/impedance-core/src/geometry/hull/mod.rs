@@ -55,6 +55,11 @@ use std::collections::HashMap;
 mod plane;
 mod precision;
 mod qhull;
+// qhull's facet merging and its sets, being ported (not used by the merge-free build yet)
+#[allow(dead_code)]
+mod merge;
+#[allow(dead_code)]
+mod set;
 
 use plane::{Plane, distplane, setfacetplane};
 use precision::Precision;
