@@ -100,6 +100,26 @@ fn unit(rng: &mut fastrand::Rng) -> [f64; 3] {
     [q[0] / n, q[1] / n, q[2] / n]
 }
 
+/// Geom `g` of `model` as the narrow phase takes it, at MuJoCo's pose (`geom_xpos`, `geom_xmat`).
+fn collision_geom<'a>(
+    model: &'a impedance_lab::model::Model,
+    xpos: &[f64],
+    xmat: &[f64],
+    g: usize,
+) -> CollisionGeom<'a> {
+    let m = &xmat[9 * g..9 * g + 9];
+    let geom = &model.geoms[g];
+    CollisionGeom {
+        kind: geom.kind,
+        pose: GeomPose {
+            pos_m: Vector3::new(xpos[3 * g], xpos[3 * g + 1], xpos[3 * g + 2]),
+            rot: Matrix3::new(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]),
+            size: Vector3::from(geom.size),
+        },
+        hull: geom.mesh.and_then(|k| model.meshes[k].hull.as_deref()),
+    }
+}
+
 /// Diagnostics: append a mismatching state to `$COLLIDERS_DUMP/{scene}.txt` (variant, qpos, GJK/EPA statistics).
 fn dump(name: &str, multiccd: bool, margin: f64, q: &[f64], stats: (usize, usize, i32, usize)) {
     use std::io::Write;
@@ -177,19 +197,7 @@ fn run(name: &str, seed: u64, multiccd: bool, margin: f64) -> Result<Worst, Vec<
         theirs.forward();
         let mj = theirs.contacts();
         let (xpos, xmat) = (theirs.geom_xpos().to_vec(), theirs.geom_xmat().to_vec());
-        let geom = |g: usize| {
-            let m = &xmat[9 * g..9 * g + 9];
-            let geom = &model.geoms[g];
-            CollisionGeom {
-                kind: geom.kind,
-                pose: GeomPose {
-                    pos_m: Vector3::new(xpos[3 * g], xpos[3 * g + 1], xpos[3 * g + 2]),
-                    rot: Matrix3::new(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]),
-                    size: Vector3::from(geom.size),
-                },
-                hull: geom.mesh.and_then(|k| model.meshes[k].hull.as_deref()),
-            }
-        };
+        let geom = |g: usize| collision_geom(model, &xpos, &xmat, g);
         let (a, b) = if (model.geoms[0].kind as u8) <= (model.geoms[1].kind as u8) {
             (0, 1)
         } else {
@@ -416,19 +424,7 @@ fn menagerie_geom_pairs_give_mujocos_contacts() {
             theirs.set_state(0.0, q, &vec![0.0; theirs.nv()]);
             theirs.forward();
             let (xpos, xmat) = (theirs.geom_xpos().to_vec(), theirs.geom_xmat().to_vec());
-            let geom = |g: usize| {
-                let m = &xmat[9 * g..9 * g + 9];
-                let geom = &model.geoms[g];
-                CollisionGeom {
-                    kind: geom.kind,
-                    pose: GeomPose {
-                        pos_m: Vector3::new(xpos[3 * g], xpos[3 * g + 1], xpos[3 * g + 2]),
-                        rot: Matrix3::new(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]),
-                        size: Vector3::from(geom.size),
-                    },
-                    hull: geom.mesh.and_then(|k| model.meshes[k].hull.as_deref()),
-                }
-            };
+            let geom = |g: usize| collision_geom(model, &xpos, &xmat, g);
             for (i, &g1) in collidable.iter().enumerate() {
                 for &g2 in &collidable[i + 1..] {
                     if bodies[g1] == bodies[g2] {
@@ -542,18 +538,7 @@ fn debug_dumped_state() {
     theirs.set_state(0.0, &q, &vec![0.0; theirs.nv()]);
     theirs.forward();
     let (xpos, xmat) = (theirs.geom_xpos().to_vec(), theirs.geom_xmat().to_vec());
-    let geom = |g: usize| {
-        let m = &xmat[9 * g..9 * g + 9];
-        CollisionGeom {
-            kind: model.geoms[g].kind,
-            pose: GeomPose {
-                pos_m: Vector3::new(xpos[3 * g], xpos[3 * g + 1], xpos[3 * g + 2]),
-                rot: Matrix3::new(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]),
-                size: Vector3::from(model.geoms[g].size),
-            },
-            hull: model.geoms[g].mesh.and_then(|k| model.meshes[k].hull.as_deref()),
-        }
-    };
+    let geom = |g: usize| collision_geom(model, &xpos, &xmat, g);
     let mut scratch = CollisionScratch::for_model(model);
     let mut out = ContactBuffer::with_capacity(64);
     let n = collide(&geom(0), &geom(1), margin, &opt, &mut scratch, &mut out);
