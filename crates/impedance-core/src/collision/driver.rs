@@ -364,7 +364,7 @@ pub struct Collisions {
     sweep: Vec<(f64, u32)>,
     active: Vec<u32>,
     boxes: Vec<[f64; 6]>,
-    /// Each collidable geom's world-aligned box this step (centre, half-sizes; see [`world_box`]).
+    /// Each geom's world-aligned box this step (centre, half-sizes; see [`world_box`]).
     world_boxes: Vec<[f64; 6]>,
     keys: Vec<([usize; 2], usize)>,
     reorder: Vec<ContactPoint>,

@@ -9,12 +9,18 @@
 //! D_m = D₀ / (μ² (1 + μ²)) (the cone's side). The forces are f = −∂s/∂x.
 //!
 //! Each iteration: the gradient g = M q̈ − qfrc_smooth − Jᵀ f, the Hessian H = M + Jᵀ ∂²s J (with the cone's
-//! d×d Hessian on the side zone), its Cholesky factor, the Newton direction −H⁻¹ g, and an exact line search
-//! along it (a safeguarded 1-D Newton iteration on the convex, continuously differentiable C(q̈ + α d)). It starts
-//! from the better of q̈₀ and the previous step's q̈ (MuJoCo's warm start) and stops when the gradient is at
-//! round-off (1e-14 of the forces it balances) or a step no longer moves q̈, so it returns the minimiser MuJoCo's
-//! Newton solver approaches at tolerance 1e-15 (the two agree to ~1e-8 relative: MuJoCo's own stopping rule).
-//! The step is allocation-free: the scratch is sized once ([`NewtonScratch::new`]).
+//! d×d Hessian on the side zone), its Cholesky factor, the Newton direction −H⁻¹ g, and a line search along it
+//! (a safeguarded 1-D Newton iteration on the convex, continuously differentiable C(q̈ + α d), stopped when
+//! |φ'(α)| ≤ 1e-10 |φ'(0)|: φ is piecewise quadratic, so on one piece it lands at the zero up to round-off). It
+//! starts from the better of q̈₀ and the previous step's q̈ (MuJoCo's warm start) and stops when the gradient is
+//! at round-off (1e-14 of the forces it balances) or a step no longer moves q̈, so it returns the minimiser
+//! MuJoCo's Newton solver approaches at tolerance 1e-15 (the two agree to ~1e-8 relative: MuJoCo's own stopping
+//! rule).
+//!
+//! Sparsity: J is taken row by row over its non-zeros (a contact's rows over the DoFs of its two bodies' paths
+//! to the root), and H is factored inside its envelope — row i from the first column any row or M couples to
+//! DoF i — so that a scene of many free bodies costs what its couplings do, not nv³. The step is
+//! allocation-free: the scratch is sized once ([`NewtonScratch::new`]).
 
 use super::Data;
 use super::constraint::{ConstraintRows, RowKind};
@@ -636,4 +642,58 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
     s.warm.extend_from_slice(&s.qacc);
     rows.converged = true;
     data.newton = s;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An SPD matrix coupling DoFs in blocks of 3 with each next block (a chain of free bodies), its envelope,
+    /// and a right-hand side.
+    fn banded(nv: usize, seed: u64) -> (Vec<f64>, Vec<usize>, Vec<f64>) {
+        let mut rng = fastrand::Rng::with_seed(seed);
+        let first: Vec<usize> = (0..nv).map(|i| (i / 3).saturating_sub(1) * 3).collect();
+        let mut a = vec![0.0; nv * nv];
+        for i in 0..nv {
+            for j in first[i]..i {
+                let v = rng.f64() - 0.5;
+                a[i * nv + j] = v;
+                a[j * nv + i] = v;
+            }
+            a[i * nv + i] = 8.0 + rng.f64();
+        }
+        let b = (0..nv).map(|_| rng.f64() - 0.5).collect();
+        (a, first, b)
+    }
+
+    /// The envelope Cholesky solves H x = b as the dense one would (residual at round-off), and the symmetric
+    /// envelope product is the dense product.
+    #[test]
+    fn envelope_cholesky_and_product_match_dense() {
+        for (nv, seed) in [(3, 1), (12, 2), (30, 3)] {
+            let (a, first, b) = banded(nv, seed);
+            let mut l = a.clone();
+            assert!(cholesky(&mut l, nv, &first));
+            let mut x = b.clone();
+            cholesky_solve(&l, nv, &first, &mut x);
+            for i in 0..nv {
+                let ax: f64 = (0..nv).map(|j| a[i * nv + j] * x[j]).sum();
+                assert!((ax - b[i]).abs() <= 1e-13, "nv {nv}: residual {} at row {i}", ax - b[i]);
+            }
+            let mut y = vec![0.0; nv];
+            mul_mass(&a, &first, &x, &mut y);
+            for i in 0..nv {
+                let ax: f64 = (0..nv).map(|j| a[i * nv + j] * x[j]).sum();
+                assert!((ax - y[i]).abs() <= 1e-14, "nv {nv}: product row {i}");
+            }
+        }
+    }
+
+    /// A non-finite entry is reported, not factored.
+    #[test]
+    fn cholesky_refuses_non_finite() {
+        let (mut a, first, _) = banded(6, 4);
+        a[4 * 6 + 3] = f64::NAN;
+        assert!(!cholesky(&mut a, 6, &first));
+    }
 }
