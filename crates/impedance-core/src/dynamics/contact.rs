@@ -20,10 +20,10 @@
 
 use super::Data;
 use super::constraint::{ConstraintRows, RowKind, clamp_solimp, impedance, reference_gains};
-use super::jacobian::jacobian_point;
 use crate::Model;
 use crate::collision::driver::ContactPoint;
 use crate::model::Cone;
+use crate::model::DofPaths;
 
 /// MuJoCo's `mjMINVAL`.
 const MIN_VAL: f64 = 1e-15;
@@ -49,8 +49,6 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
     // the Jacobians read `data` while the rows are written: borrow the rows out (the placeholder allocates
     // nothing)
     let mut rows = std::mem::replace(&mut data.efc, ConstraintRows::empty());
-    // the point Jacobians' scratch, likewise out of the rows while the rows are written
-    let (mut jacp, mut jacr) = (std::mem::take(&mut rows.jacp), std::mem::take(&mut rows.jacr));
     for (ci, c) in data.collisions.contacts().iter().enumerate() {
         if c.excluded {
             continue;
@@ -61,37 +59,27 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
             break;
         }
         let (b1, b2) = (model.geoms[c.geom[0]].body, model.geoms[c.geom[1]].body);
-        let [jp1, jp2] = &mut jacp;
-        let [jr1, jr2] = &mut jacr;
-        jacobian_point(model, data, b1, &c.pos_m, jp1, jr1);
-        jacobian_point(model, data, b2, &c.pos_m, jp2, jr2);
-        // only the DoFs on either body's path to the root move the contact (the rows are zero elsewhere): the
-        // common ancestors' DoFs, a suffix of both paths, once
-        let path = |b: usize| data.body_last_dof[b].map_or(&[][..], |d| data.paths.path(d));
-        let (p1, p2) = (path(b1), path(b2));
-        let common = p1.iter().rev().zip(p2.iter().rev()).take_while(|(a, b)| a == b).count();
-        let dofs = p1.iter().chain(&p2[..p2.len() - common]).copied();
+        let (x1, x2) = exclusive_paths(&data.paths, &data.body_last_dof, b1, b2);
         let dim = c.condim.dim();
-        // J_k[i] in the contact frame for k < dim, from the difference of the two bodies' Jacobians at DoF i
-        let frame_rows = |i: usize| -> [f64; 6] {
-            let (jp1, jp2, jr1, jr2) = (&jacp[0], &jacp[1], &jacr[0], &jacr[1]);
-            let dp = [0, 1, 2].map(|r| jp2[r * nv + i] - jp1[r * nv + i]);
-            let dr = if dim > 3 {
-                [0, 1, 2].map(|r| jr2[r * nv + i] - jr1[r * nv + i])
-            } else {
-                [0.0; 3]
-            };
+        // J_k[i] in the contact frame for k < dim: the column of MuJoCo's mj_jacDifPair (body 2's point Jacobian
+        // minus body 1's at the contact point) projected on the frame's axes, the linear part on the normal and
+        // tangents, the angular part on the torsional and rolling axes
+        let frame_rows = |i: usize, sign: f64| -> [f64; 6] {
+            let cd = &data.cdof[i];
+            let lin = cd.point_velocity(&c.pos_m) * sign;
+            let ang = cd.ang * sign;
             let mut out = [0.0; 6];
             for (k, o) in out.iter_mut().enumerate().take(dim) {
-                let (axis, d) = if k < 3 { (k, &dp) } else { (k - 3, &dr) };
+                let (axis, d) = if k < 3 { (k, &lin) } else { (k - 3, &ang) };
                 *o = (0..3).map(|r| c.frame[(axis, r)] * d[r]).sum::<f64>();
             }
             out
         };
+        let dofs = x1.iter().map(|&i| (i, -1.0)).chain(x2.iter().map(|&i| (i, 1.0)));
         if dim == 1 {
             let k = rows.push(nv, RowKind::Contact(ci), c.dist_m);
-            for i in dofs.clone() {
-                rows.jac[k * nv + i] = frame_rows(i)[0];
+            for (i, sign) in dofs.clone() {
+                rows.jac[k * nv + i] = frame_rows(i, sign)[0];
             }
             continue;
         }
@@ -102,8 +90,8 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
                 rows.elliptic[k] = true;
                 rows.friction[k] = c.friction;
             }
-            for i in dofs.clone() {
-                let f = frame_rows(i);
+            for (i, sign) in dofs.clone() {
+                let f = frame_rows(i, sign);
                 for (kdim, v) in f.iter().enumerate().take(dim) {
                     rows.jac[(first + kdim) * nv + i] = *v;
                 }
@@ -114,8 +102,8 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
             rows.push(nv, RowKind::Contact(ci), c.dist_m);
             rows.push(nv, RowKind::Contact(ci), c.dist_m);
         }
-        for i in dofs.clone() {
-            let f = frame_rows(i);
+        for (i, sign) in dofs.clone() {
+            let f = frame_rows(i, sign);
             for kdim in 1..dim {
                 let mu = c.friction[kdim - 1];
                 let (kp, km) = (first + 2 * (kdim - 1), first + 2 * (kdim - 1) + 1);
@@ -124,9 +112,22 @@ pub fn instantiate_contacts(model: &Model, data: &mut Data) {
             }
         }
     }
-    rows.jacp = jacp;
-    rows.jacr = jacr;
     data.efc = rows;
+}
+
+/// The DoFs that move one of two bodies but not the other: each body's path to the root without the common
+/// ancestors' DoFs (a suffix of both paths). A common DoF moves both bodies' points alike, so its column of a
+/// contact's Jacobian (the difference of the two) is zero, as MuJoCo's `mj_jacDifPair` finds it.
+pub(crate) fn exclusive_paths<'a>(
+    paths: &'a DofPaths,
+    body_last_dof: &[Option<usize>],
+    b1: usize,
+    b2: usize,
+) -> (&'a [usize], &'a [usize]) {
+    let path = |b: usize| body_last_dof[b].map_or(&[][..], |d| paths.path(d));
+    let (p1, p2) = (path(b1), path(b2));
+    let common = p1.iter().rev().zip(p2.iter().rev()).take_while(|(a, b)| a == b).count();
+    (&p1[..p1.len() - common], &p2[..p2.len() - common])
 }
 
 /// Velocity stage for the rows of contact `ci` starting at row `r`: velocities J q̇, the contact's impedance,
@@ -145,12 +146,9 @@ pub fn reference_contact(model: &Model, data: &mut Data, r: usize, ci: usize) ->
     let h = model.opt.timestep_s;
     let (k, b) = reference_gains(&c.solref, solimp[1], h);
     let impratio = model.opt.contact.impratio.max(MIN_VAL);
-    // J q̇ over the DoFs that move either body (their paths to the root share the common ancestors' DoFs, a
-    // suffix of both: counted once)
-    let path = |b: usize| data.body_last_dof[b].map_or(&[][..], |d| data.paths.path(d));
-    let (p1, p2) = (path(b1), path(b2));
-    let common = p1.iter().rev().zip(p2.iter().rev()).take_while(|(a, b)| a == b).count();
-    let dofs = p1.iter().chain(&p2[..p2.len() - common]);
+    // J q̇ over the row's non-zero columns
+    let (x1, x2) = exclusive_paths(&data.paths, &data.body_last_dof, b1, b2);
+    let dofs = x1.iter().chain(x2);
     let rows = &mut data.efc;
     for row in r..r + n {
         let j = &rows.jac[row * nv..(row + 1) * nv];

@@ -347,8 +347,8 @@ fn sparsity(model: &Model, data: &Data, s: &mut NewtonScratch, nv: usize) {
     for r in 0..n {
         s.nz_adr[r] = at;
         if let RowKind::Contact(ci) = rows.kind[r] {
-            // a contact's rows share their columns: the DoFs on either body's path to the root (ascending; a
-            // column there may still be zero)
+            // a contact's rows share their columns: the DoFs that move one body but not the other (ascending;
+            // a column there may still be zero)
             if r > 0 && rows.kind[r - 1] == rows.kind[r] {
                 let (a, b) = (s.nz_adr[r - 1], s.nz_adr[r]);
                 s.nz_col.copy_within(a..b, b);
@@ -356,8 +356,8 @@ fn sparsity(model: &Model, data: &Data, s: &mut NewtonScratch, nv: usize) {
                 continue;
             }
             let c = &data.collisions.contacts()[ci];
-            let path = |g: usize| data.body_last_dof[model.geoms[g].body].map_or(&[][..], |d| data.paths.path(d));
-            let (p1, p2) = (path(c.geom[0]), path(c.geom[1]));
+            let (b1, b2) = (model.geoms[c.geom[0]].body, model.geoms[c.geom[1]].body);
+            let (p1, p2) = super::contact::exclusive_paths(&data.paths, &data.body_last_dof, b1, b2);
             let (mut i, mut j) = (p1.len(), p2.len());
             while i > 0 || j > 0 {
                 let next = match (i > 0, j > 0) {
@@ -464,6 +464,7 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
     }
     s.iterations = 0;
     s.line_evaluations = 0;
+    let mut current = false;
     for _ in 0..MAX_ITERATIONS {
         s.iterations += 1;
         // forces, Hessian pattern, gradient
@@ -488,6 +489,8 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
         rows.force = force;
         let gnorm = s.grad.iter().fold(0.0f64, |m, g| m.max(g.abs()));
         if gnorm <= 1e-14 * gscale || gnorm == 0.0 {
+            // the forces and Jᵀ f (in `dir`) are the final point's
+            current = true;
             break;
         }
         // Hessian H = M + Jᵀ ∂²s J, inside the envelope
@@ -624,16 +627,20 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
             break;
         }
     }
-    // final forces from the final point
-    let mut force = std::mem::take(&mut rows.force);
-    constraint_cost(rows, &s.jar, Some(&mut force[..]), &mut s.pattern, false);
-    rows.force = force;
-    for r in 0..n {
-        let f = rows.force[r];
-        if f != 0.0 {
-            let (c, j) = sparse_row(&s.nz_adr, &s.nz_col, &s.nz_val, r);
-            for (&k, &a) in c.iter().zip(j) {
-                data.qfrc_constraint[k] += a * f;
+    if current {
+        data.qfrc_constraint.copy_from_slice(&s.dir);
+    } else {
+        // final forces from the final point
+        let mut force = std::mem::take(&mut rows.force);
+        constraint_cost(rows, &s.jar, Some(&mut force[..]), &mut s.pattern, false);
+        rows.force = force;
+        for r in 0..n {
+            let f = rows.force[r];
+            if f != 0.0 {
+                let (c, j) = sparse_row(&s.nz_adr, &s.nz_col, &s.nz_val, r);
+                for (&k, &a) in c.iter().zip(j) {
+                    data.qfrc_constraint[k] += a * f;
+                }
             }
         }
     }
