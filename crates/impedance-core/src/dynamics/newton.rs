@@ -537,7 +537,8 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
         }
         let dmd: f64 = s.dir.iter().zip(&s.mdir).map(|(a, b)| a * b).sum();
         // φ'(α) and φ''(α) from the forces and Hessian pattern at q̈ + α d
-        let slope = |alpha: f64, s: &mut NewtonScratch, rows: &mut ConstraintRows| -> (f64, f64) {
+        // φ'(α), φ''(α), and the sum of |terms| of φ' (its round-off scale)
+        let slope = |alpha: f64, s: &mut NewtonScratch, rows: &mut ConstraintRows| -> (f64, f64, f64) {
             for r in 0..n {
                 s.trial[r] = s.jar[r] + alpha * s.jdir[r];
             }
@@ -545,16 +546,21 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
             let trial = std::mem::take(&mut s.trial);
             constraint_cost(rows, &trial, Some(&mut force[..]), &mut s.pattern, true);
             s.trial = trial;
-            let mut d1: f64 = (0..nv)
-                .map(|i| (s.ma[i] + alpha * s.mdir[i] - smooth[i]) * s.dir[i])
-                .sum();
+            let (mut d1, mut scale) = (0.0f64, 0.0f64);
+            for i in 0..nv {
+                let t = (s.ma[i] + alpha * s.mdir[i] - smooth[i]) * s.dir[i];
+                d1 += t;
+                scale += t.abs();
+            }
             let mut d2 = dmd;
             let mut r = 0;
             while r < n {
                 if is_elliptic(rows, r) {
                     let dim = group_len(rows, r);
                     for a in 0..dim {
-                        d1 -= force[r + a] * s.jdir[r + a];
+                        let t = force[r + a] * s.jdir[r + a];
+                        d1 -= t;
+                        scale += t.abs();
                     }
                     if s.pattern.cone_side[r] {
                         let h = s.pattern.cone_h[r];
@@ -573,14 +579,16 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
                     r += dim;
                     continue;
                 }
-                d1 -= force[r] * s.jdir[r];
+                let t = force[r] * s.jdir[r];
+                d1 -= t;
+                scale += t.abs();
                 if s.pattern.quadratic[r] {
                     d2 += s.jdir[r] * s.jdir[r] / rows.r[r];
                 }
                 r += 1;
             }
             rows.force = force;
-            (d1, d2)
+            (d1, d2, scale)
         };
         // φ'(0) = gᵀ d (the gradient is the cost's at α = 0)
         let d0: f64 = s.grad.iter().zip(&s.dir).map(|(g, d)| g * d).sum();
@@ -591,10 +599,11 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
         let mut alpha = 1.0;
         for _ in 0..MAX_LINE_ITERATIONS {
             s.line_evaluations += 1;
-            let (d1, d2) = slope(alpha, &mut s, rows);
-            // φ is piecewise quadratic: on one piece the Newton step on φ' lands at its zero up to round-off, and
-            // the outer iteration polishes what a looser stop leaves
-            if d1.abs() <= LINE_TOLERANCE * d0.abs() {
+            let (d1, d2, scale) = slope(alpha, &mut s, rows);
+            // φ is piecewise quadratic on pyramids (smooth on a cone's side): on one piece the Newton step on φ'
+            // lands at its zero up to round-off, and the outer iteration polishes what a looser stop leaves; a
+            // slope within its own round-off is zero
+            if d1.abs() <= LINE_TOLERANCE * d0.abs() || d1.abs() <= 1e-13 * scale {
                 break;
             }
             if d1 < 0.0 {
