@@ -547,8 +547,8 @@ pub fn solve_newton(model: &Model, data: &mut Data) {
             constraint_cost(rows, &trial, Some(&mut force[..]), &mut s.pattern, true);
             s.trial = trial;
             let (mut d1, mut scale) = (0.0f64, 0.0f64);
-            for i in 0..nv {
-                let t = (s.ma[i] + alpha * s.mdir[i] - smooth[i]) * s.dir[i];
+            for (((&ma, &md), &sm), &d) in s.ma.iter().zip(&s.mdir).zip(smooth).zip(&s.dir) {
+                let t = (ma + alpha * md - sm) * d;
                 d1 += t;
                 scale += t.abs();
             }
