@@ -6,6 +6,14 @@
 use impedance_lab::model::Model;
 use impedance_lab::mujoco::MujocoSim;
 
+/// A ragged array (entry i is `data[adr[i]..adr[i] + num[i]]`) as lists, in MuJoCo's integer type.
+fn ragged(adr: &[u32], num: &[u32], data: &[u32]) -> Vec<Vec<i32>> {
+    adr.iter()
+        .zip(num)
+        .map(|(&a, &n)| data[a as usize..(a + n) as usize].iter().map(|&x| x as i32).collect())
+        .collect()
+}
+
 /// One mesh's collision data against MuJoCo's: the first difference, described.
 pub fn compare_hull(theirs: &MujocoSim, model: &Model, k: usize) -> Result<(), String> {
     let mesh = &model.meshes[k];
@@ -54,15 +62,7 @@ pub fn compare_hull(theirs: &MujocoSim, model: &Model, k: usize) -> Result<(), S
     if extrema[..] != mj.extrema[..] {
         return Err("extrema differ".into());
     }
-    let polys: Vec<Vec<i32>> = (0..hull.poly_adr.len())
-        .map(|i| {
-            let a = hull.poly_adr[i] as usize;
-            hull.poly_vert[a..a + hull.poly_num[i] as usize]
-                .iter()
-                .map(|&x| x as i32)
-                .collect()
-        })
-        .collect();
+    let polys = ragged(&hull.poly_adr, &hull.poly_num, &hull.poly_vert);
     if polys != mj.polys {
         return Err(format!("polygons: ours {}, MuJoCo {}", polys.len(), mj.polys.len()));
     }
@@ -71,15 +71,7 @@ pub fn compare_hull(theirs: &MujocoSim, model: &Model, k: usize) -> Result<(), S
             return Err(format!("polygon normal {a:?} vs {b:?}"));
         }
     }
-    let map: Vec<Vec<i32>> = (0..hull.map_adr.len())
-        .map(|v| {
-            let a = hull.map_adr[v] as usize;
-            hull.map[a..a + hull.map_num[v] as usize]
-                .iter()
-                .map(|&x| x as i32)
-                .collect()
-        })
-        .collect();
+    let map = ragged(&hull.map_adr, &hull.map_num, &hull.map);
     if map != mj.polymap {
         return Err("vertex-to-polygon map differs".into());
     }
