@@ -265,6 +265,9 @@ pub struct CollisionConstants {
     /// Each geom's bounding box in its own frame, centre then half-sizes (MuJoCo's `geom_aabb`; a plane's is
     /// unbounded in x and y).
     pub geom_aabb: Vec<[f64; 6]>,
+    /// Whether each geom can take part in a collision (`contype` or `conaffinity` set, or in an explicit
+    /// pair): the only geoms whose world boxes a step needs, and the only ones a body's sweep box spans.
+    pub geom_colliding: Vec<bool>,
     /// Signatures of the explicit pairs and excluded body pairs (sorted, as `Model::pairs`/`excludes`).
     pub pair_signature: Vec<u32>,
     pub exclude_signature: Vec<u32>,
@@ -313,6 +316,15 @@ impl CollisionConstants {
             })
             .collect();
         let geom_body = |g: usize| model.geoms[g].body;
+        let mut geom_colliding: Vec<bool> = model
+            .geoms
+            .iter()
+            .map(|g| g.contype != 0 || g.conaffinity != 0)
+            .collect();
+        for p in &model.pairs {
+            geom_colliding[p.geom1] = true;
+            geom_colliding[p.geom2] = true;
+        }
         CollisionConstants {
             pair_signature: model
                 .pairs
@@ -328,6 +340,7 @@ impl CollisionConstants {
             always,
             geom_rbound,
             geom_aabb,
+            geom_colliding,
         }
     }
 
@@ -364,7 +377,8 @@ pub struct Collisions {
     sweep: Vec<(f64, u32)>,
     active: Vec<u32>,
     boxes: Vec<[f64; 6]>,
-    /// Each geom's world-aligned box this step (centre, half-sizes; see [`world_box`]).
+    /// Each colliding geom's world-aligned box this step (centre, half-sizes; see [`world_box`]); the others'
+    /// are never read.
     world_boxes: Vec<[f64; 6]>,
     keys: Vec<([usize; 2], usize)>,
     reorder: Vec<ContactPoint>,
@@ -435,8 +449,8 @@ impl Collisions {
             .contact
             .override_enabled
             .then_some(0.5 * model.opt.contact.o_margin_m);
-        for (g, wb) in self.world_boxes.iter_mut().enumerate() {
-            *wb = world_box(
+        for g in (0..self.world_boxes.len()).filter(|&g| self.consts.geom_colliding[g]) {
+            self.world_boxes[g] = world_box(
                 &self.consts.geom_aabb[g],
                 self.consts.geom_rbound[g],
                 &geom_xpos[g],
@@ -457,7 +471,10 @@ impl Collisions {
                 f64::NEG_INFINITY,
                 f64::NEG_INFINITY,
             ];
-            for &g in &self.consts.body_geoms[b] {
+            for &g in self.consts.body_geoms[b]
+                .iter()
+                .filter(|&&g| self.consts.geom_colliding[g])
+            {
                 let c = &model.geoms[g].contact;
                 let grow = override_margin.unwrap_or(c.margin_m) + c.gap_m;
                 let wb = self.world_boxes[g];
